@@ -1,0 +1,68 @@
+"""The command line: listing, bad input (one line, exit 2, no traceback), atomic results."""
+
+import json
+
+import pytest
+
+from workbench.problem import registry
+
+
+def test_list_names_every_problem(cli):
+    r = cli("list")
+    assert r.returncode == 0
+    for name in registry():
+        assert name in r.stdout
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["solve", "no-such-problem"], "problem = 'no-such-problem'"),
+    (["solve", "gritli-hopf", "--set", "mass=1"], "--set name = 'mass'"),
+    (["solve", "gritli-hopf", "--set", "m1=heavy"], "--set m1 = 'heavy'"),
+    (["solve", "gritli-hopf", "--set", "m1=-2"], "parameter m1 = -2.0"),
+    (["solve", "gritli-hopf", "--set", "I2"], "--set = 'I2'"),
+    (["solve", "gritli-hopf", "--seed", "-3"], "seed = -3"),
+    (["show", "gritli-hopf", "--results", "/nonexistent"], "results folder"),
+    (["frobnicate"], "invalid choice"),
+])
+def test_bad_input_is_one_line_exit_2(cli, args, needle, tmp_path):
+    r = cli(*args, "--quiet", cwd=tmp_path) if args[0] == "solve" else cli(*args, cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
+    assert needle in lines[0]
+
+
+def test_solve_show_export_and_override(cli, tmp_path):
+    out = tmp_path / "hopf"
+    r = cli("solve", "gritli-hopf", "--fast", "--quiet", "--out", str(out),
+            "--set", "I1=0.04")
+    assert r.returncode == 0, r.stdout + r.stderr
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["overrides"] == {"I1": 0.04}
+    for key in ("packages", "git", "timings_s", "parameters", "conventions", "tolerances",
+                "seed"):
+        assert key in man
+    summ = json.loads((out / "summary.json").read_text())
+    assert [h["criticality"] for h in summ["hopf_points"]] == ["subcritical", "supercritical"]
+    for ext in ("pdf", "png"):
+        assert (out / f"stability_chart.{ext}").stat().st_size > 1000
+    r = cli("show", "gritli-hopf", "--results", str(out))
+    assert r.returncode == 0 and "Hopf points" in r.stdout
+    tex = tmp_path / "t.tex"
+    r = cli("export", "gritli-hopf", "--format", "latex", "--table", "hopf_points",
+            "--results", str(out), "--out", str(tex))
+    assert r.returncode == 0
+    body = tex.read_text()
+    assert r"\toprule" in body and r"\label{tab:hopf_points}" in body and "(1/s)" in body
+
+
+def test_readme_quick_start_has_exactly_two_commands_and_ci_runs_the_second():
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    text = (root / "README.md").read_text()
+    block = text.split("## Quick start", 1)[1].split("```", 2)[1]
+    cmds = [ln for ln in block.splitlines() if ln.strip()]
+    assert len(cmds) == 2
+    assert "workbench solve all" in cmds[0] and "pytest" in cmds[1]
+    ci = (root / ".ci" / "run").read_text()
+    assert "sed -n 2p" in ci and "bash -c" in ci

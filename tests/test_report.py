@@ -1,0 +1,46 @@
+"""Tables and atomic result folders."""
+
+import pytest
+
+from workbench.report import Column, Table, atomic_folder
+
+
+def table():
+    t = Table("demo", "A demo_table & 50% caption", [Column("k4", "1/s", ".4f"),
+                                                     Column("name"), Column("ok")])
+    t.add(27.2, "a_b", True)
+    t.add(None, "c", False)
+    return t
+
+
+def test_formats_have_units_caption_label_and_booktabs():
+    t = table()
+    tex = t.to_latex()
+    assert r"\toprule" in tex and r"\midrule" in tex and r"\bottomrule" in tex
+    assert r"\caption{A demo\_table \& 50\% caption}" in tex and r"\label{tab:demo}" in tex
+    assert "k4 (1/s)" in tex and "27.2000" in tex and r"a\_b" in tex
+    md = t.to_markdown()
+    assert "| k4 [1/s] | name | ok |" in md and "| -- | c | no |" in md
+    csv = t.to_csv()
+    assert csv.splitlines()[0] == "k4 [1/s],name,ok" and "27.2" in csv
+
+
+def test_row_length_is_checked():
+    with pytest.raises(ValueError):
+        table().add(1.0)
+
+
+def test_atomic_folder_keeps_previous_results_on_failure(tmp_path):
+    target = tmp_path / "res"
+    atomic_folder(target, lambda d: (d / "a.txt").write_text("first"))
+
+    def crash(d):
+        (d / "a.txt").write_text("half")
+        raise RuntimeError("solver crashed")
+
+    with pytest.raises(RuntimeError):
+        atomic_folder(target, crash)
+    assert (target / "a.txt").read_text() == "first"
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]  # no half-written sibling
+    atomic_folder(target, lambda d: (d / "b.txt").write_text("second"))
+    assert sorted(p.name for p in target.iterdir()) == ["b.txt"]

@@ -1,0 +1,3 @@
+"""Sub-commands beyond list/solve/show/export, registered by :mod:`workbench.cli`."""
+
+COMMANDS: list = []

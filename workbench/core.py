@@ -1,0 +1,158 @@
+"""Shared conventions: input errors, self-validating options and result objects.
+
+Every public function of the workbench takes a problem (a model and parameter values),
+sometimes a method, and a frozen ``Options`` dataclass, and it returns a ``Result``.
+A failed solve is a *status* on the result (with the best iterate and a hint), never an
+exception.  Bad *input* raises :class:`InputError` (a ``ValueError``), whose message names
+the argument, the value received and what was expected; the CLI prints it as one line.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+class InputError(ValueError):
+    """Bad user input: the message names the argument, its value and what is expected."""
+
+
+def bad(name: str, value: Any, expected: str) -> InputError:
+    """Build the one-line error used everywhere for bad input."""
+    return InputError(f"{name} = {value!r} is invalid: expected {expected}")
+
+
+def check_positive(name: str, value: float, strict: bool = True) -> float:
+    """Return ``value`` as float if it is finite and positive (or non-negative)."""
+    v = as_float(name, value)
+    if (strict and v <= 0) or (not strict and v < 0):
+        raise bad(name, value, "a number > 0" if strict else "a number >= 0")
+    return v
+
+
+def as_float(name: str, value: Any) -> float:
+    """Convert to a finite float or raise :class:`InputError`."""
+    if isinstance(value, bool):
+        raise bad(name, value, "a finite number")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise bad(name, value, "a finite number") from None
+    if not math.isfinite(v):
+        raise bad(name, value, "a finite number")
+    return v
+
+
+def check_int(name: str, value: Any, lo: int | None = None, hi: int | None = None) -> int:
+    """Return ``value`` as int within ``[lo, hi]`` or raise :class:`InputError`."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise bad(name, value, "an integer")
+    v = int(value)
+    if (lo is not None and v < lo) or (hi is not None and v > hi):
+        rng = f"between {lo} and {hi}" if hi is not None else f">= {lo}"
+        raise bad(name, value, f"an integer {rng}")
+    return v
+
+
+def check_choice(name: str, value: Any, choices: tuple[str, ...] | list[str]) -> str:
+    """Return ``value`` if it is one of ``choices``."""
+    if value not in choices:
+        raise bad(name, value, "one of " + ", ".join(repr(c) for c in choices))
+    return value
+
+
+@dataclass(frozen=True)
+class Options:
+    """Base of all option sets: frozen, self-validating, copied with :meth:`replace`.
+
+    Subclasses declare fields with documented defaults and implement ``validate`` to raise
+    :class:`InputError` naming the bad field (``Options.field = value``).
+    """
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:  # pragma: no cover - default: nothing to check
+        """Check every field; raise :class:`InputError` on a bad value."""
+
+    def _name(self, fld: str) -> str:
+        return f"{type(self).__name__}.{fld}"
+
+    def positive(self, *names: str, strict: bool = True) -> None:
+        """Check that the named fields are positive numbers."""
+        for n in names:
+            check_positive(self._name(n), getattr(self, n), strict=strict)
+
+    def integer(self, name: str, lo: int | None = None, hi: int | None = None) -> None:
+        """Check that the named field is an integer within bounds."""
+        check_int(self._name(name), getattr(self, name), lo, hi)
+
+    def choice(self, name: str, choices: tuple[str, ...]) -> None:
+        """Check that the named field is one of ``choices``."""
+        check_choice(self._name(name), getattr(self, name), choices)
+
+    def replace(self, **changes: Any) -> "Options":
+        """Return a validated copy with some fields changed."""
+        for k in changes:
+            if k not in {f.name for f in dataclasses.fields(self)}:
+                raise bad(f"{type(self).__name__} field", k,
+                          "one of " + ", ".join(f.name for f in dataclasses.fields(self)))
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-JSON view of the options (for manifests)."""
+        return {k: jsonable(v) for k, v in dataclasses.asdict(self).items()}
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """Base of all results: ``status`` ('success' or a failure code), ``message``, options.
+
+    ``success`` is true only for status ``'success'``.  A failure keeps the best iterate
+    in the subclass's data fields and says in ``message`` what failed and what to try.
+    """
+
+    status: str
+    message: str
+    options: Options | None = field(default=None, repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status == "success"
+
+
+def jsonable(obj: Any) -> Any:
+    """Convert numpy / dataclass / complex values into JSON-serialisable Python objects."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        if isinstance(obj, Options):
+            return obj.to_dict()
+        return {f.name: jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)
+                if f.repr}
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    if isinstance(obj, complex):
+        return [jsonable(obj.real), jsonable(obj.imag)]
+    return obj
+
+
+def complex_pairs(values: Any) -> list[list[float]]:
+    """Complex numbers as ``[re, im]`` pairs (the JSON convention for eigenvalues)."""
+    return [[float(np.real(v)), float(np.imag(v))] for v in np.atleast_1d(values)]

@@ -1,0 +1,286 @@
+"""The model object: symbolic CasADi (SX) right-hand side with named states, inputs, parameters.
+
+A :class:`Model` is built once by a factory (``gritli.closed_loop()``, ...) and is then
+immutable.  It exposes ``casadi.Function`` objects for the right-hand side ``f(x, u, p)`` and
+its Jacobians; parameters are always passed explicitly, as in python-control's
+``updfcn(t, x, u, params)``.  Every parameter carries its unit, default, admissible range
+and the paper equation or table it comes from.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Iterable, Mapping
+
+import casadi as ca
+import numpy as np
+
+from ..core import InputError, as_float, bad
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One named model or problem parameter.
+
+    Attributes
+    ----------
+    name : str
+        ASCII paper symbol (``m1``, ``I1``, ``gamma``, ``k4``, ``sigma``, ...).
+    default : float
+        Default value (from the paper table cited in ``source``).
+    unit : str
+        SI unit, ``"-"`` for dimensionless.
+    source : str
+        Where the value and its meaning come from, e.g. ``"Gritli 2017, Table 1"``.
+    description : str
+        One line.
+    lower, upper : float or None
+        Admissible range; ``lower_strict``/``upper_strict`` make the bound exclusive.
+    """
+
+    name: str
+    default: float
+    unit: str
+    source: str
+    description: str = ""
+    lower: float | None = None
+    upper: float | None = None
+    lower_strict: bool = True
+    upper_strict: bool = False
+
+    def expected(self) -> str:
+        parts = []
+        if self.lower is not None:
+            parts.append(("> " if self.lower_strict else ">= ") + f"{self.lower:g}")
+        if self.upper is not None:
+            parts.append(("< " if self.upper_strict else "<= ") + f"{self.upper:g}")
+        rng = " and ".join(parts) if parts else "a finite number"
+        unit = f" {self.unit}" if self.unit not in ("", "-") else ""
+        return f"{rng}{unit} ({self.description}; {self.source})"
+
+    def validate(self, value: Any) -> float:
+        """Return ``value`` as a float inside the physical range, or raise InputError."""
+        try:
+            v = as_float(f"parameter {self.name}", value)
+        except InputError:
+            raise bad(f"parameter {self.name}", value, "a finite number: " + self.expected())
+        lo, hi = self.lower, self.upper
+        if lo is not None and (v < lo or (self.lower_strict and v == lo)):
+            raise bad(f"parameter {self.name}", value, self.expected())
+        if hi is not None and (v > hi or (self.upper_strict and v == hi)):
+            raise bad(f"parameter {self.name}", value, self.expected())
+        return v
+
+
+def positive(name: str, default: float, unit: str, source: str, description: str) -> Parameter:
+    """A strictly positive physical parameter (mass, inertia, length, ...)."""
+    return Parameter(name, default, unit, source, description, lower=0.0)
+
+
+def nonnegative(name: str, default: float, unit: str, source: str,
+                description: str) -> Parameter:
+    """A parameter that may be zero but not negative (friction, disturbance bound, ...)."""
+    return Parameter(name, default, unit, source, description, lower=0.0, lower_strict=False)
+
+
+def free(name: str, default: float, unit: str, source: str, description: str) -> Parameter:
+    """A parameter with no physical range (a gain that may take either sign)."""
+    return Parameter(name, default, unit, source, description)
+
+
+class ParameterSet:
+    """An ordered, validated collection of :class:`Parameter` with lookup by name."""
+
+    def __init__(self, params: Iterable[Parameter]):
+        self._params = tuple(params)
+        self._index = {p.name: i for i, p in enumerate(self._params)}
+        if len(self._index) != len(self._params):
+            raise ValueError("duplicate parameter names")
+
+    def __iter__(self):
+        return iter(self._params)
+
+    def __len__(self) -> int:
+        return len(self._params)
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._index
+
+    def __getitem__(self, name: str) -> Parameter:
+        return self._params[self.index(name)]
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self._params)
+
+    def index(self, name: str) -> int:
+        try:
+            return self._index[name]
+        except KeyError:
+            raise bad("parameter name", name, "one of " + ", ".join(self.names)) from None
+
+    def defaults(self) -> dict[str, float]:
+        return {p.name: float(p.default) for p in self._params}
+
+    def values(self, overrides: Mapping[str, Any] | None = None) -> dict[str, float]:
+        """Defaults with ``overrides`` applied; every value validated against its range."""
+        vals = self.defaults()
+        for k, v in (overrides or {}).items():
+            vals[k] = self[k].validate(v)
+        return vals
+
+
+class Model:
+    """An immutable symbolic model ``dx/dt = f(x, u, p)``.
+
+    Parameters
+    ----------
+    name : str
+        Identifier (used in manifests).
+    x, u, p : casadi.SX
+        Column symbols for states, inputs and parameters.
+    rhs : casadi.SX
+        Right-hand side, same shape as ``x``.
+    states, inputs : sequence of str
+        Names of the entries of ``x`` and ``u``.
+    parameters : sequence of Parameter
+        One per entry of ``p``, in order.
+    reference : str
+        Paper and equation numbers of the model.
+    functions : mapping of str to casadi.Function, optional
+        Extra maps that belong to the model (control laws, coordinate changes).
+    state_units : sequence of str, optional
+        Units of the states (for tables and plots).
+
+    Notes
+    -----
+    ``f``, ``jac_x``, ``jac_u`` and ``jac_p`` are ``casadi.Function`` objects with inputs
+    ``(x, u, p)``.  Use :meth:`p_vector` to turn a dict of parameter values into ``p``.
+    """
+
+    _frozen = False
+
+    def __init__(self, name: str, x: ca.SX, u: ca.SX, p: ca.SX, rhs: ca.SX,
+                 states: Iterable[str], inputs: Iterable[str],
+                 parameters: Iterable[Parameter], reference: str = "",
+                 functions: Mapping[str, ca.Function] | None = None,
+                 state_units: Iterable[str] | None = None, description: str = "",
+                 constraints: Iterable[Any] = ()):
+        self.name = name
+        self.x, self.u, self.p, self.rhs = x, u, p, rhs
+        self.states = tuple(states)
+        self.inputs = tuple(inputs)
+        self.parameters = ParameterSet(parameters)
+        self.reference = reference
+        self.description = description
+        self.state_units = tuple(state_units) if state_units else ("",) * len(self.states)
+        if (len(self.states), len(self.inputs), len(self.parameters)) != (
+                x.numel(), u.numel(), p.numel()):
+            raise ValueError(f"model {name}: names do not match symbol sizes")
+        args, names = [x, u, p], ["x", "u", "p"]
+        self.f = ca.Function(f"{name}_f", args, [rhs], names, ["xdot"])
+        self.jac_x = ca.Function(f"{name}_jac_x", args, [ca.jacobian(rhs, x)], names, ["A"])
+        self.jac_u = ca.Function(f"{name}_jac_u", args, [ca.jacobian(rhs, u)], names, ["B"])
+        self.jac_p = ca.Function(f"{name}_jac_p", args, [ca.jacobian(rhs, p)], names, ["Fp"])
+        self.functions = dict(functions or {})
+        self.constraints = tuple(constraints)
+        self._frozen = True
+
+    def __setattr__(self, key: str, value: Any) -> None:
+        if self._frozen:
+            raise AttributeError(f"Model {self.name!r} is immutable; build a new one")
+        super().__setattr__(key, value)
+
+    def __repr__(self) -> str:
+        return (f"Model({self.name!r}, states={self.states}, inputs={self.inputs}, "
+                f"parameters={self.parameters.names})")
+
+    @property
+    def nx(self) -> int:
+        return len(self.states)
+
+    @property
+    def nu(self) -> int:
+        return len(self.inputs)
+
+    def state_index(self, name: str) -> int:
+        try:
+            return self.states.index(name)
+        except ValueError:
+            raise bad("state name", name, "one of " + ", ".join(self.states)) from None
+
+    def param_values(self, overrides: Mapping[str, Any] | None = None) -> dict[str, float]:
+        """Validated parameter dict: defaults with ``overrides`` (unknown names rejected).
+
+        Cross-parameter constraints (callables returning an error message or None, e.g.
+        a positive-definite mass matrix) are checked after the single-parameter ranges.
+        """
+        vals = self.parameters.values(overrides)
+        for rule in self.constraints:
+            msg = rule(vals)
+            if msg:
+                raise InputError(msg)
+        return vals
+
+    def p_vector(self, values: Mapping[str, Any] | None = None) -> np.ndarray:
+        """Parameter vector in model order from a (partial) dict of values."""
+        vals = self.param_values(
+            {k: v for k, v in (values or {}).items() if k in self.parameters})
+        return np.array([vals[n] for n in self.parameters.names], dtype=float)
+
+    def u_vector(self, u: Any = None) -> np.ndarray:
+        """Input vector (zeros if ``u`` is None)."""
+        if u is None:
+            return np.zeros(self.nu)
+        arr = np.atleast_1d(np.asarray(u, dtype=float))
+        if arr.shape != (self.nu,):
+            raise bad("u", u, f"{self.nu} input values ({', '.join(self.inputs)})")
+        return arr
+
+    def rhs_numeric(self, x: Any, u: Any = None, p: Any = None) -> np.ndarray:
+        """Evaluate ``f`` at numeric arguments (``p`` a vector or dict)."""
+        pv = p if isinstance(p, np.ndarray) else self.p_vector(p)
+        return np.asarray(self.f(x, self.u_vector(u), pv)).ravel()
+
+    def vector_field(self, u: Any = None) -> ca.Function:
+        """Autonomous field ``F(x, p) = f(x, u0, p)`` with the inputs held at ``u0``."""
+        u0 = self.u_vector(u)
+        return ca.Function(f"{self.name}_F", [self.x, self.p],
+                           [ca.substitute(self.rhs, self.u, ca.DM(u0))], ["x", "p"], ["xdot"])
+
+    def restrict(self, keep: Iterable[str], name: str | None = None) -> "Model":
+        """The model on a subset of states, dropping cyclic states.
+
+        A dropped state must not appear in any kept right-hand side (a cyclic coordinate,
+        such as the disk angle of an inertia wheel pendulum when the feedback does not
+        use it).  The reduced model has isolated equilibria and closed periodic orbits.
+        """
+        keep = tuple(keep)
+        idx = [self.state_index(s) for s in keep]
+        drop = [i for i in range(self.nx) if i not in idx]
+        rhs = ca.vertcat(*[self.rhs[i] for i in idx])
+        for i in drop:
+            if ca.depends_on(rhs, self.x[i]):
+                raise bad("restrict(keep)", keep,
+                          f"states whose dynamics do not depend on dropped {self.states[i]!r}")
+        xr = ca.vertcat(*[self.x[i] for i in idx])
+        return Model(name or f"{self.name}_reduced", xr, self.u, self.p, rhs, keep,
+                     self.inputs, list(self.parameters), self.reference, self.functions,
+                     [self.state_units[i] for i in idx], self.description, self.constraints)
+
+
+def numeric(f: ca.Function, *args: Any) -> np.ndarray:
+    """Call a casadi.Function and return its first output as a dense numpy array."""
+    out = f(*args)
+    return np.array(out[0] if isinstance(out, (tuple, list)) else out, dtype=float)
+
+
+def sym(name: str, n: int = 1) -> ca.SX:
+    """A column SX symbol."""
+    return ca.SX.sym(name, n)
+
+
+def deg(x: float) -> float:
+    """Degrees to radians."""
+    return x * math.pi / 180.0
