@@ -37,3 +37,31 @@ def figure(nrows: int = 1, ncols: int = 1, width: float = 6.4, height: float = 3
            **kw):
     """A new figure and axes array."""
     return plt.subplots(nrows, ncols, figsize=(width, height), squeeze=False, **kw)
+
+
+def plot_branch(ax, x, y, stable, label: str = "", **kw):
+    """Plot a branch with stable parts solid and unstable parts dashed.
+
+    ``stable`` is a boolean per point (None for points of unknown stability, which join
+    the neighbouring segment)."""
+    import numpy as np
+
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    st = [bool(s) if s is not None else None for s in stable]
+    for i in range(len(st)):
+        if st[i] is None:
+            st[i] = st[i + 1] if i + 1 < len(st) and st[i + 1] is not None else (
+                st[i - 1] if i > 0 else True)
+    start = 0
+    first = {True: True, False: True}
+    for i in range(1, len(st) + 1):
+        if i == len(st) or st[i] != st[start]:
+            style = dict(STABLE if st[start] else UNSTABLE)
+            style.update(kw)
+            lab = (f"{label} ({'stable' if st[start] else 'unstable'})"
+                   if label and first[st[start]] else None)
+            first[st[start]] = False
+            ax.plot(x[start:i + 1 if i < len(st) else i], y[start:i + 1 if i < len(st) else i],
+                    label=lab, **style)
+            start = i
+    return ax

@@ -385,9 +385,12 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
     P[k, :] = grid
     dvals = np.array(hurw.map(grid.size)(P), dtype=float).ravel()
     points: list[HopfPoint] = []
+    roots = [float(grid[i]) for i in np.nonzero(dvals == 0)[0]]      # exactly on the grid
     for i in np.nonzero(np.sign(dvals[:-1]) * np.sign(dvals[1:]) < 0)[0]:
-        a_h = brentq(lambda a: float(hurw(_with_param(pv, k, a))), grid[i], grid[i + 1],
-                     xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+        roots.append(brentq(lambda a: float(hurw(_with_param(pv, k, a))), grid[i],
+                            grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                            maxiter=200))
+    for a_h in sorted(roots):
         hp = _refine_hopf(model, k, a_h, pv, x_eq, u, opts.newton)
         if hp is not None:
             points.append(hp)

@@ -1,0 +1,412 @@
+"""gritli-bifurcation: the self-generated limit cycle of Gritli et al. 2017, Fig. 3-5.
+
+* Fig. 3: the cycle branch born at the supercritical Hopf point k4,2 ~ 27.198, continued
+  by pseudo-arclength (collocation, multipliers at every point) up to k4 = 30, with the
+  equilibrium branch and its Hopf points (located by a test function).
+* Fig. 4: the cycles at k4 = 27.201, 27.21, 27.22, 27.25 (pendulum and wheel).
+* Fig. 5: the simulation from theta1(0) = -10 deg against the reference, first and last
+  seconds of 500 s, with the time constant -T / ln|mu| of the slowest Floquet multiplier
+  beside the convergence observed in the simulation.
+* Table: period and max theta1 by collocation and by Poincare shooting (11), the
+  simulation route, and the paper's values, with the gaps explained (errata README).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench import collocation as col
+from workbench import continuation as cn
+from workbench import shooting as sh
+from workbench import simulation as sim
+from workbench import stability as st
+from workbench.core import complex_pairs
+from workbench.models import gritli
+from workbench.models.base import Parameter, positive
+from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.report import Column
+
+NAME = "gritli-bifurcation"
+DESCRIPTION = "Gritli 2017 Fig. 3-5: limit-cycle branch in k4 by collocation, shooting, Floquet"
+CYCLE_K4 = (27.201, 27.21, 27.22, 27.25)
+PAPER = {27.201: {"period": 0.5900, "theta1_max_deg": 9.0},      # Sect. 2.4 "about"
+         27.25: {"period": 0.5989, "theta1_max_deg": 30.0}}
+#: Independent reference values from ../shared/seeds/README.md (Newton shooting, Table 1).
+ERRATA = {27.201: {"period": 0.58999, "theta1_max_deg": 7.24},
+          27.25: {"period": 0.59832, "theta1_max_deg": 30.73, "period_I04373": 0.59888}}
+PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
+    positive("k4_end", 30.0, "1/s", "Gritli 2017, Fig. 3", "end of the cycle branch"),
+    Parameter("ntst", 40, "-", "workbench", "mesh intervals (branch and table orbits)",
+              lower=2),
+    Parameter("degree", 4, "-", "workbench", "collocation degree", lower=0, upper=7),
+    Parameter("adapt_every", 5, "-", "workbench", "mesh adaptation every N branch steps",
+              lower=0, lower_strict=False),
+    positive("t_fig5", 500.0, "s", "Gritli 2017, Fig. 5", "length of the Fig. 5 simulation"),
+    positive("t_transient", 100.0, "s", "workbench",
+             "transient of the simulation-based diagram (the paper's route)"),
+    positive("paper_I", gritli.PAPER["I_reproducing"], "kg m^2",
+             "../shared/seeds/README.md (errata)", "inertia I that reproduces the paper"),
+]
+DEFAULT_SEED = 0
+SECTION = sh.Section((0.0, 0.0, 1.0, 0.0), 0.0, -1)   # (11): x3 = p1 = 0, x3' < 0
+SHOOT = sh.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
+
+
+def _theta1_max_deg(x) -> float:
+    return float(np.rad2deg(np.max(x[:, 0])))
+
+
+def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
+    say = progress or (lambda msg: None)
+    timer = Timer()
+    model = gritli.closed_loop()
+    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
+    values = model.param_values({k: allv[k] for k in model.parameters.names})
+    ntst, deg = int(allv["ntst"]), int(allv["degree"])
+    t_fig5 = allv["t_fig5"] if not fast else 150.0
+    t_trans = allv["t_transient"] if not fast else 30.0
+    checks: list[Check] = []
+
+    # -- Hopf point and equilibrium branch ------------------------------------------------
+    with timer("equilibria"):
+        say("Hopf points and the equilibrium branch")
+        hopf = st.hopf_points(model, "k4", (0.05, allv["k4_end"]), values, np.zeros(4))
+        cf = gritli.hopf_closed_form(values)
+        eq = cn.equilibrium_branch(model, "k4", np.zeros(4), dict(values, k4=0.05),
+                                   options=cn.ContinuationOptions(
+                                       ds=0.5, ds_max=2.0, p_max=allv["k4_end"]))
+        hs = eq.specials("H")
+        checks.append(Check("equilibrium branch: two Hopf points detected by test function",
+                            len(hs) == 2, len(hs), 2))
+        for i, sp_ in enumerate(hs[:2], start=1):
+            checks.append(close(f"located H{i} vs closed form (84)", sp_.parameter,
+                                cf[f"k4_{i}"], 1e-8))
+    h2 = hopf.points[-1]
+
+    # -- the cycle branch -------------------------------------------------------------------
+    with timer("branch"):
+        say("cycle branch from the Hopf point (pseudo-arclength collocation)")
+        copts = col.CollocationOptions(ntst=ntst, degree=deg)
+        branch = cn.cycle_branch_from_hopf(
+            model, h2, values, amplitude=0.05, collocation=copts,
+            options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
+                                           stops=CYCLE_K4),
+            adapt_every=int(allv["adapt_every"]), progress=say)
+    rows = [r for r in branch.rows]
+    checks.append(Check("branch reached k4_end", branch.success and
+                        abs(rows[-1]["k4"] - allv["k4_end"]) < 1e-9, rows[-1]["k4"],
+                        allv["k4_end"]))
+    checks.append(Check("branch has >= 50 orbits with multipliers", len(rows) >= 51,
+                        len(rows) - 1, 50))
+    checks.append(close("branch starts at the Hopf point of gritli-hopf (84)", rows[0]["k4"],
+                        cf["k4_2"], 1e-11))
+    checks.append(close("first orbit: period -> 2 pi / omega at the Hopf point",
+                        rows[1]["period"], 2 * np.pi / h2.omega, 1e-6))
+    triv = max(r["trivial_error"] for r in rows[1:])
+    checks.append(Check("trivial multiplier within 1e-6 of 1 on the whole branch",
+                        triv < 1e-6, triv, 0.0, 1e-6))
+
+    # -- the four cycles: collocation (fine mesh, adapted) vs shooting ---------------------
+    with timer("cycles"):
+        say("cycles at k4 = 27.201 ... 27.25: collocation and Poincare shooting")
+        cycles, orbits, shots = [], {}, {}
+        fine = col.CollocationOptions(ntst=ntst, degree=deg, adapt=2)
+        for k4 in CYCLE_K4:
+            sp_ = [s for s in branch.special_points if s.kind == "USER" and
+                   abs(s.parameter - k4) < 1e-9][0]
+            z = branch.solutions[sp_.index]
+            coarse = branch.problem
+            tg, xg = (np.linspace(0, 1, 400) * z[-2],
+                      coarse.sys.evaluate(z[:-1], coarse.mesh, np.linspace(0, 1, 400)))
+            v = dict(values, k4=k4)
+            o = col.solve_orbit(model, (tg, xg, z[-2]), v, options=fine)
+            xs0, Ts0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + z[-2]],
+                                                np.vstack([xg, xg[1:]]), SECTION)
+            # near the Hopf point the shooting Newton matrix M - I has condition ~ 1/(1-|mu|)
+            # ~ 1e3: CVODES error is amplified by that much, hence the tight tolerance
+            s_ = sh.poincare_orbit(model, xs0, Ts0, v, SECTION, options=SHOOT)
+            orbits[k4], shots[k4] = o, s_
+            mu = col.nontrivial(o.multipliers)
+            mu_slow = mu[np.argmax(np.abs(mu))]
+            cycles.append({"k4": k4, "period": o.period,
+                           "theta1_max_deg": float(np.rad2deg(o.extreme(0, 32)[1])),
+                           "floquet_multipliers": complex_pairs(o.multipliers),
+                           "stable": o.stable, "slowest_multiplier": abs(mu_slow),
+                           "time_constant_s": float(-o.period / np.log(abs(mu_slow))),
+                           "closing_error": o.closing_error,
+                           "shooting_period": s_.period,
+                           # the section (11), p1 = 0 crossed downwards, is where theta1
+                           # peaks: the fixed point's q1 is max theta1 exactly
+                           "shooting_theta1_max_deg": float(np.rad2deg(s_.x0[0])),
+                           "shooting_sampled_max_deg": _theta1_max_deg(s_.x),
+                           "shooting_multipliers": complex_pairs(s_.multipliers)})
+            c = cycles[-1]
+            checks.append(Check(f"k4={k4}: collocation and shooting converged",
+                                o.success and s_.success, f"{o.status}/{s_.status}"))
+            checks.append(close(f"k4={k4}: period, collocation vs shooting", o.period,
+                                s_.period, 1e-8))
+            checks.append(close(f"k4={k4}: max theta1, collocation vs shooting",
+                                c["theta1_max_deg"], c["shooting_theta1_max_deg"], 1e-6,
+                                relative=False, note="deg; shooting limited by CVODES error "
+                                "times 1/(1-|mu|) near the Hopf point"))
+            checks.append(close(f"k4={k4}: slowest multiplier, collocation vs shooting",
+                                abs(mu_slow), np.sort(np.abs(col.nontrivial(
+                                    s_.multipliers)))[-1], 1e-6, relative=False))
+            checks.append(Check(f"k4={k4}: closing error of the re-integrated orbit < 1e-8",
+                                o.closing_error < 1e-8, o.closing_error, 0.0, 1e-8))
+            checks.append(Check(f"k4={k4}: cycle is stable (paper)", o.stable))
+        for k4, ref in ERRATA.items():
+            c = [c for c in cycles if c["k4"] == k4][0]
+            checks.append(close(f"k4={k4}: period vs errata reference", c["period"],
+                                ref["period"], 1e-5, relative=False, note="s, 5 digits"))
+            checks.append(close(f"k4={k4}: max theta1 vs errata reference",
+                                c["theta1_max_deg"], ref["theta1_max_deg"], 0.006,
+                                relative=False, note="deg, as printed to 2 decimals"))
+
+    # -- loss of stability near k4 = 30: located BPC, confirmed by shooting on both sides -
+    with timer("bpc"):
+        bpcs = [s_ for s_ in branch.special_points if s_.kind in ("BPC", "LPC", "PD", "NS")]
+        for s_ in bpcs:
+            z = branch.solutions[s_.index]
+            sides = []
+            for dk in (-2e-3, 2e-3):
+                v = dict(values, k4=s_.parameter + dk)
+                tg = np.linspace(0, 1, 400) * z[-2]
+                xg = branch.problem.sys.evaluate(z[:-1], branch.problem.mesh,
+                                                 np.linspace(0, 1, 400))
+                g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + z[-2]],
+                                                  np.vstack([xg, xg[1:]]), SECTION)
+                r_ = sh.poincare_orbit(model, g0, T0, v, SECTION, options=SHOOT)
+                sides.append(float(np.max(np.abs(col.nontrivial(r_.multipliers))))
+                             if r_.success else np.nan)
+            checks.append(Check(f"{s_.kind} at k4 = {s_.parameter:.6f}: shooting multipliers "
+                                "cross the unit circle", sides[0] < 1 < sides[1], sides,
+                                [1, 1], None, "max |mu| at k4 -/+ 0.002 by shooting"))
+
+    # -- the paper's inertia: period at 27.25 with I = 0.04373 --------------------------
+    with timer("paper_override"):
+        d = gritli.derived(values)
+        vI = model.param_values({**values, "I1": allv["paper_I"] - (d["I"] - values["I1"]),
+                                 "k4": 27.25})
+        o = orbits[27.25]
+        tg, xg = o.states()
+        oI = col.solve_orbit(model, (tg, xg, o.period), vI, options=fine)
+        checks.append(close("k4=27.25, I = 0.04373: period vs errata (0.59888)", oI.period,
+                            ERRATA[27.25]["period_I04373"], 1e-5, relative=False))
+
+    # -- the simulation route (the paper's): long simulation, max theta1 ----------------
+    with timer("simulation_diagram"):
+        say(f"simulation-based diagram ({t_trans:g} s transients)")
+        k4s = list(CYCLE_K4) + ([] if fast else [27.5, 28.0, 29.0, 30.0])
+        diag = sim.simulation_diagram(model, "k4", k4s, gritli.reference_ic(values), values, 0,
+                                      t_transient=t_trans, t_record=2.0)
+
+    # -- Fig. 5: 500 s from theta1(0) = -10 deg -----------------------------------------
+    with timer("fig5"):
+        say(f"Fig. 5: {t_fig5:g} s simulation from theta1(0) = -10 deg")
+        v5 = dict(values, k4=27.201)
+        dt = 2e-3
+        t = np.arange(0, t_fig5 + dt / 2, dt)
+        x_ic = gritli.theta_to_x([np.deg2rad(-10.0), 0, 0, 0], v5)
+        run = sim.simulate(model, x_ic, t, v5, options=sim.SimOptions(rtol=1e-10, atol=1e-12))
+        ref = sim.simulate(model, gritli.reference_ic(v5), t, v5,
+                           options=sim.SimOptions(rtol=1e-10, atol=1e-12))
+        c201 = [c for c in cycles if c["k4"] == 27.201][0]
+        qmax = np.deg2rad(c201["theta1_max_deg"])
+        tau_obs, peaks = _observed_time_constant(run.t, run.x[:, 0], qmax,
+                                                 t_fit=(0.2 * t_fig5, t_fig5))
+        # The run from -10 deg stays ~10 % above the cycle's amplitude for the whole 500 s,
+        # where the amplitude dynamics are nonlinear; -T/ln|mu| is the *linear* rate.  A run
+        # started 1 % off the cycle isolates it:
+        x_near = orbits[27.201].x0() * 1.01
+        near = sim.simulate(model, x_near, t, v5, options=sim.SimOptions(rtol=1e-10,
+                                                                        atol=1e-12))
+        tau_lin, _ = _observed_time_constant(near.t, near.x[:, 0], qmax,
+                                             t_fit=(0.2 * t_fig5, t_fig5))
+        checks.append(close("Fig. 5: time constant of a run 1 % off the cycle vs -T/ln|mu|",
+                            tau_lin, c201["time_constant_s"], 0.03,
+                            note="linear regime; envelope fit over the last 80 % of the run"))
+
+    # -- tables -------------------------------------------------------------------------
+    cyc_tab = new_table(
+        "cycles", "Limit cycles of (8) at the k4 values of Fig. 4: collocation, shooting, paper",
+        [Column("k4", "1/s", ".6g"), Column("T collocation", "s", ".9f"),
+         Column("T shooting", "s", ".9f"), Column("T paper", "s", ".4f"),
+         Column("max theta1 collocation", "deg", ".5f"),
+         Column("max theta1 shooting", "deg", ".5f"), Column("max theta1 paper", "deg", ".1f"),
+         Column(f"max theta1 simulation ({t_trans:g} s)", "deg", ".3f"),
+         Column("|mu| slowest", "", ".6f"), Column("-T/ln|mu|", "s", ".4g"),
+         Column("stable")],
+        notes=("Table 1 values. The paper's 'about 9 deg' at 27.201 comes from a simulation "
+               "that had not converged: the slowest Floquet multiplier is close to 1 "
+               f"(time constant ~{c201['time_constant_s']:.0f} s), which is the effect of "
+               "Fig. 5; the simulation column shows the same bias after "
+               f"{t_trans:g} s. The paper's 0.5989 s at 27.25 corresponds to I ~ 0.04373 "
+               f"(workbench with that I: {oI.period:.5f} s; with Table 1: "
+               f"{orbits[27.25].period:.5f} s)."))
+    for c in cycles:
+        k4 = c["k4"]
+        simmax = float(np.rad2deg(diag.maxima[list(diag.values).index(k4)]))
+        cyc_tab.add(k4, c["period"], c["shooting_period"], PAPER.get(k4, {}).get("period"),
+                    c["theta1_max_deg"], c["shooting_theta1_max_deg"],
+                    PAPER.get(k4, {}).get("theta1_max_deg"), simmax, c["slowest_multiplier"],
+                    c["time_constant_s"], c["stable"])
+    br_tab = new_table("branch", "Cycle branch from the Hopf point (every point computed)",
+                       [Column("k4", "1/s", ".8f"), Column("period", "s", ".8f"),
+                        Column("max theta1", "deg", ".5f"), Column("|mu| slowest", "", ".6f"),
+                        Column("stable"), Column("special")])
+    branch_rows = []
+    for r in rows:
+        mu = col.nontrivial(r["multipliers"]) if r.get("stable") is not None else None
+        slow = float(np.max(np.abs(mu))) if mu is not None and mu.size else None
+        br_tab.add(r["k4"], r["period"], np.rad2deg(r["q1_max"]), slow, r["stable"],
+                   r.get("special", ""))
+        branch_rows.append({"k4": r["k4"], "period": r["period"],
+                            "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
+                            "stable": r["stable"], "special": r.get("special", "")})
+    fig5_tab = new_table("fig5_convergence",
+                         "Fig. 5: convergence to the cycle at k4 = 27.201 from theta1(0) = -10 deg",
+                         [Column("quantity"), Column("value", "", ".5g"), Column("unit")],
+                         notes=("-T/ln|mu| is the linear rate. The run from -10 deg is still "
+                                "about 10 % above the cycle's amplitude after 500 s; there the "
+                                "amplitude equation is nonlinear and the envelope decays "
+                                "faster. A run started 1 % off the cycle shows the linear "
+                                "rate."))
+    fig5_tab.add("slowest non-trivial multiplier |mu|", c201["slowest_multiplier"], "-")
+    fig5_tab.add("predicted time constant -T/ln|mu|", c201["time_constant_s"], "s")
+    fig5_tab.add("observed, run from theta1(0) = -10 deg (nonlinear regime)", tau_obs, "s")
+    fig5_tab.add("observed, run started 1 % off the cycle (linear regime)", tau_lin, "s")
+    fig5_tab.add("max theta1 of the exact cycle", c201["theta1_max_deg"], "deg")
+    fig5_tab.add("last peak of theta1 in the simulation", float(np.rad2deg(peaks[1][-1])),
+                 "deg")
+    fig5_tab.add("simulated time", t_fig5, "s")
+
+    specials = [{"kind": s_.kind, "k4": s_.parameter, "index": s_.index, "note": s_.note}
+                for s_ in branch.special_points]
+    specials += [{"kind": "H", "k4": s_.parameter, "branch": "equilibrium",
+                  "note": "Hopf point of the equilibrium (test function)"}
+                 for s_ in eq.specials("H")]
+    summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
+               "hopf_points": [h.summary() for h in hopf.points],
+               "fig5": {"tau_predicted_s": c201["time_constant_s"], "tau_observed_s": tau_obs,
+                        "tau_observed_near_cycle_s": tau_lin},
+               "simulation_diagram": {"k4": diag.values, "theta1_max_deg":
+                                      np.rad2deg(diag.maxima), "t_transient_s": t_trans}}
+    status, msg = standard_checks_message(checks)
+    figures = {
+        "fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch),
+        "fig4_cycles": lambda: _fig4(orbits, values),
+        "fig5_convergence": lambda: _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin),
+    }
+    return ProblemResult(
+        status, msg, None, NAME, summary, [cyc_tab, br_tab, fig5_tab], figures, checks,
+        {**values, **{k: allv[k] for k in ("k4_end", "ntst", "ntst", "degree", "t_fig5",
+                                           "t_transient", "paper_I")}},
+        {"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans},
+        {"section": "(11): x3 = p1 = 0 crossed with x3' < 0",
+         "theta1_max": "max of q1 = theta1 over one period (32 samples per interval)",
+         "multipliers": "eigenvalues of the monodromy matrix, sorted by modulus",
+         "time_constant": "-T / ln|mu| of the non-trivial multiplier closest to the circle"},
+        {"collocation_newton": copts.tol, "shooting_newton": SHOOT.tol,
+         "shooting_cvodes": SHOOT.integrator_tol, "cvodes": 1e-12,
+         "continuation_corrector": 1e-10},
+        timer.total(), seed,
+        {"branch": branch, "equilibria": eq, "orbits": orbits, "shooting": shots,
+         "diagram": diag,
+         "options": {"collocation": copts, "collocation_fine": fine}})
+
+
+def _observed_time_constant(t, q1, qmax, t_fit):
+    """Fit log|peak_k - qmax| = a - t_k / tau over the peaks of q1 in the window."""
+    i = np.nonzero((q1[1:-1] > q1[:-2]) & (q1[1:-1] >= q1[2:]))[0] + 1
+    # parabolic refinement of each sampled peak
+    y0, y1, y2 = q1[i - 1], q1[i], q1[i + 1]
+    den = y0 - 2 * y1 + y2
+    off = np.where(den != 0, 0.5 * (y0 - y2) / den, 0.0)
+    tp = t[i] + off * (t[1] - t[0])
+    yp = y1 - 0.25 * (y0 - y2) * off
+    sel = (tp >= t_fit[0]) & (tp <= t_fit[1]) & (np.abs(yp - qmax) > 0)
+    slope = np.polyfit(tp[sel], np.log(np.abs(yp[sel] - qmax)), 1)[0]
+    return float(-1.0 / slope), (tp, yp)
+
+
+def _fig3(rows, eq, diag, hopf, branch):
+    from workbench.plotting import figure, plot_branch
+
+    fig, ax = figure(1, 2, 9.0, 3.6)
+    for a, xlim in zip(ax[0], (None, (27.195, 27.26))):
+        plot_branch(a, [r["k4"] for r in rows], [np.rad2deg(r["q1_max"]) for r in rows],
+                    [r["stable"] for r in rows], "limit cycle")
+        plot_branch(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
+                    "equilibrium", color="k")
+        for h in hopf.points:
+            a.plot(h.value, 0, "o", mfc="w", mec="tab:red", ms=6)
+        for s_ in branch.special_points:
+            if s_.kind in ("BPC", "LPC", "PD", "NS"):
+                a.plot(s_.parameter, np.rad2deg(rows[s_.index]["q1_max"]), "s", mfc="w",
+                       mec="tab:purple", ms=6, label=f"{s_.kind} (k4 = {s_.parameter:.4f})")
+        a.plot(diag.values, np.rad2deg(diag.maxima), "x", color="tab:green",
+               label="simulation route")
+        a.set_xlabel("k4 [1/s]")
+        a.set_ylabel("max theta1 [deg]")
+        if xlim:
+            a.set_xlim(*xlim)
+            a.set_ylim(-1, 35)
+            a.set_title("near the Hopf point")
+        else:
+            a.set_xlim(0, rows[-1]["k4"] + 0.5)
+            a.set_title("Fig. 3: bifurcation diagram (HB: open circles)")
+            a.legend(loc="upper left")
+    return fig
+
+
+def _fig4(orbits, values):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 2, 9.0, 3.6)
+    for k4, o in orbits.items():
+        _, x = o.states(16)
+        th = gritli.x_to_theta(x.T, values | {"k4": k4})
+        ax[0, 0].plot(np.rad2deg(th[0]), th[2], label=f"k4 = {k4}")
+        ax[0, 1].plot(th[1], th[3], label=f"k4 = {k4}")
+    ax[0, 0].set_xlabel("theta1 [deg]")
+    ax[0, 0].set_ylabel("dtheta1/dt [rad/s]")
+    ax[0, 0].set_title("Fig. 4(a): pendulum")
+    ax[0, 1].set_xlabel("theta2 [rad]")
+    ax[0, 1].set_ylabel("dtheta2/dt [rad/s]")
+    ax[0, 1].set_title("Fig. 4(b): inertia wheel")
+    ax[0, 0].legend()
+    return fig
+
+
+def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 3, 11.0, 3.4)
+    T = run.t[-1]
+    for a, (lo, hi), title in zip(ax[0, :2], ((0, 3), (T - 3, T)),
+                                  ("Fig. 5(a): first 3 s", "Fig. 5(b): last 3 s")):
+        m = (run.t >= lo) & (run.t <= hi)
+        a.plot(ref.t[m], np.rad2deg(ref.x[m, 0]), label="reference (paper's IC)")
+        a.plot(run.t[m], np.rad2deg(run.x[m, 0]), "--", label="theta1(0) = -10 deg")
+        a.axhline(c201["theta1_max_deg"], color="k", lw=0.7, ls=":")
+        a.set_xlabel("t [s]")
+        a.set_ylabel("theta1 [deg]")
+        a.set_title(title)
+    ax[0, 0].legend(loc="lower right")
+    tau = c201["time_constant_s"]
+    for (tp, yp), lab in ((peaks, f"from -10 deg (fit {tau_obs:.0f} s)"),
+                          (_observed_time_constant(near.t, near.x[:, 0],
+                                                   np.deg2rad(c201["theta1_max_deg"]),
+                                                   (0, near.t[-1]))[1],
+                           f"1 % off the cycle (fit {tau_lin:.0f} s)")):
+        dev = np.abs(np.rad2deg(yp) - c201["theta1_max_deg"])
+        ax[0, 2].semilogy(tp, dev, ".", ms=2, label=lab)
+        k = len(tp) // 2
+        ax[0, 2].semilogy(tp, dev[k] * np.exp(-(tp - tp[k]) / tau), "k--", lw=0.8)
+    ax[0, 2].plot([], [], "k--", lw=0.8, label=f"exp(-t/{tau:.0f} s), -T/ln|mu|")
+    ax[0, 2].set_xlabel("t [s]")
+    ax[0, 2].set_ylabel("|peak theta1 - max of cycle| [deg]")
+    ax[0, 2].set_title("convergence of the peaks")
+    ax[0, 2].legend(fontsize=7)
+    return fig

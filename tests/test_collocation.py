@@ -1,0 +1,78 @@
+"""Collocation: measured convergence order, multipliers, mesh adaptation, failures."""
+
+import numpy as np
+import pytest
+from reference_systems import circle
+
+from workbench import collocation as C
+from workbench.core import InputError
+
+
+def guess(T, n=200):
+    t = np.linspace(0, T, n)
+    return t, np.c_[np.cos(2 * np.pi * t / T), np.sin(2 * np.pi * t / T)], 1.05 * T
+
+
+@pytest.mark.parametrize("degree", [2, 3])
+def test_measured_convergence_order_is_2d(degree):
+    """Gauss collocation is superconvergent: period error O(h^(2d))."""
+    m, ref = circle()
+    errs = []
+    Ns = (8, 16, 32)
+    for N in Ns:
+        o = C.solve_orbit(m, guess(ref["T"]), {}, options=C.CollocationOptions(ntst=N,
+                                                                             degree=degree))
+        assert o.success
+        errs.append(abs(o.period - ref["T"]))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders >= 2 * degree - 0.5), orders
+
+
+def test_multipliers_closing_error_and_phase():
+    m, ref = circle()
+    o = C.solve_orbit(m, guess(ref["T"]), {}, options=C.CollocationOptions(ntst=30, degree=4))
+    assert o.trivial_error < 1e-10
+    assert abs(C.nontrivial(o.multipliers)[0] - ref["mu"]) < 1e-9
+    assert o.stable and o.closing_error < 1e-8
+    # superconvergence O(h^(2d)) at the mesh points, O(h^(d+1)) in between
+    xm = o.system.evaluate(o.w, o.mesh, o.mesh[:-1])
+    np.testing.assert_allclose(np.hypot(xm[:, 0], xm[:, 1]), 1.0, atol=1e-9)
+    _, x = o.states()
+    np.testing.assert_allclose(np.hypot(x[:, 0], x[:, 1]), 1.0, atol=1e-5)
+    lo, hi = o.extreme(0)
+    assert hi == pytest.approx(1.0, abs=1e-5) and lo == pytest.approx(-1.0, abs=1e-5)
+
+
+def test_mesh_adaptation_reduces_the_error():
+    """Strongly non-uniform speed (a = 0.95): equidistribution lowers the error at fixed N."""
+    from workbench.simulation import simulate
+
+    m, ref = circle(a=0.95)
+    t = np.linspace(0, ref["T"], 4001)
+    g = (t, simulate(m, [1.0, 0.0], t, {}).x, ref["T"])
+    opts = C.CollocationOptions(ntst=12, degree=3)
+    uni = C.solve_orbit(m, g, {}, options=opts)
+    ada = C.solve_orbit(m, g, {}, options=opts.replace(adapt=3))
+    assert uni.success and ada.success
+    assert ada.error_estimate < 0.5 * uni.error_estimate
+    assert abs(ada.period - ref["T"]) < 0.2 * abs(uni.period - ref["T"])
+    assert np.all(np.diff(ada.mesh) > 0) and not np.allclose(np.diff(ada.mesh), 1 / 12)
+
+
+def test_failed_solve_is_a_status_with_the_best_iterate():
+    m, ref = circle()
+    t = np.linspace(0, 1, 50)
+    bad_guess = (t, np.c_[3 * np.cos(2 * np.pi * t), np.sin(4 * np.pi * t)], 0.3)
+    o = C.solve_orbit(m, bad_guess, {}, options=C.CollocationOptions(max_iter=2))
+    assert o.status == "not_converged" and "try" in o.message
+    assert np.isfinite(o.residual) and o.w.size > 0
+    eq = C.solve_orbit(m, (t, np.zeros((50, 2)) + 1e-9, 1.0), {})
+    assert eq.status == "equilibrium"
+
+
+def test_bad_input():
+    m, _ = circle()
+    with pytest.raises(InputError, match="guess"):
+        C.solve_orbit(m, (np.arange(3), np.zeros((3, 5)), 1.0), {})
+    with pytest.raises(InputError, match="CollocationOptions.degree"):
+        C.CollocationOptions(degree=9)

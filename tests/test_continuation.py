@@ -1,0 +1,93 @@
+"""Pseudo-arclength continuation: closed-form branches, special points, step failure,
+weighted norm, and the Gritli branch's start at the Hopf point."""
+
+import numpy as np
+import pytest
+from reference_systems import fold, hopf_normal_form
+
+from workbench import collocation as C
+from workbench import continuation as K
+from workbench import stability as S
+from workbench.core import InputError
+from workbench.models import gritli
+
+
+def test_fold_is_detected_and_located():
+    m = fold()
+    br = K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0}, direction=-1,
+                              options=K.ContinuationOptions(ds=0.05, ds_max=0.1, max_steps=60,
+                                                            p_max=2.0))
+    lps = br.specials("LP")
+    assert len(lps) == 1 and abs(lps[0].parameter) < 1e-9
+    x = np.array([r["x"][0] for r in br.rows])
+    lam = br.column("lam")
+    np.testing.assert_allclose(x ** 2, lam, atol=1e-9)      # on x^2 = lam
+    assert x.min() < -0.5                                     # went around the fold
+
+
+def _cycle_branch(scale_y=1.0, stops=()):
+    m = hopf_normal_form(scale_y=scale_y)
+    h = S.hopf_points(m, "alpha", (-0.5, 0.5), {}, np.zeros(2)).points[0]
+    return m, K.cycle_branch_from_hopf(
+        m, h, {}, dlam=1e-6, collocation=C.CollocationOptions(ntst=10, degree=4),
+        options=K.ContinuationOptions(ds=0.05, ds_max=0.3, p_max=1.0, stops=stops))
+
+
+def test_cycle_branch_matches_the_normal_form():
+    """r^2 = alpha on the whole branch, T = 2 pi / omega, stable (s = -1)."""
+    m, br = _cycle_branch(stops=(0.25,))
+    assert br.success and br.rows[-1]["alpha"] == pytest.approx(1.0)
+    alpha = br.column("alpha")[1:]
+    # non-trivial multiplier of the computed orbit: radial rate alpha - 3 r^2 (= -2 alpha
+    # on the exact orbit r^2 = alpha)
+    mu = np.array([C.nontrivial(r["multipliers"])[0].real for r in br.rows[1:]])
+    r = br.column("x_max")[1:]
+    # rtol: discretisation error of the collocated variational equation at ntst = 10
+    np.testing.assert_allclose(mu, np.exp((alpha - 3 * r ** 2) * 2 * np.pi / 1.3), rtol=1e-5,
+                               atol=1e-8)
+    # amplitude: near the Hopf point it is determined only to ~ tol / (1 - mu)
+    # (the corrector stops at |G| <= tol); add the collocation/sampling error
+    bound = 10 * 1e-10 / (1 - mu) + 1e-3 * np.sqrt(alpha)
+    assert np.all(np.abs(br.column("x_max")[1:] - np.sqrt(alpha)) <= bound)
+    np.testing.assert_allclose(br.column("period")[1:], 2 * np.pi / 1.3, rtol=1e-9)
+    assert all(r["stable"] for r in br.rows[1:])
+    user = br.specials("USER")
+    assert len(user) == 1 and user[0].parameter == pytest.approx(0.25, abs=1e-12)
+
+
+def test_weighted_norm_does_not_let_a_large_state_starve_the_step():
+    """Rescaling y by 1000 leaves the branch (in scaled units) essentially unchanged."""
+    _, a = _cycle_branch(1.0)
+    _, b = _cycle_branch(1000.0)
+    assert b.success and abs(len(b.rows) - len(a.rows)) <= 0.2 * len(a.rows)
+
+
+def test_failed_step_ends_the_branch_with_its_points():
+    m = fold()
+    br = K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0},
+                              options=K.ContinuationOptions(ds=0.5, ds_min=0.25, ds_max=0.5,
+                                                            tol=1e-300, max_newton=2))
+    assert br.status == "step_failed" and "ds_min" in br.message
+    assert len(br.rows) >= 1
+
+
+def test_options_validate_themselves():
+    with pytest.raises(InputError, match="ContinuationOptions.ds"):
+        K.ContinuationOptions(ds=1.0, ds_max=0.5)
+    with pytest.raises(InputError, match="predictor"):
+        K.ContinuationOptions(predictor="euler")
+
+
+def test_gritli_branch_starts_at_the_hopf_point_and_loses_stability_at_a_bpc():
+    m = gritli.closed_loop()
+    v = m.param_values()
+    h = S.hopf_points(m, "k4", (10, 40), v, np.zeros(4)).points[0]
+    br = K.cycle_branch_from_hopf(m, h, v, amplitude=0.05,
+                                  collocation=C.CollocationOptions(ntst=20, degree=4),
+                                  options=K.ContinuationOptions(ds=0.05, ds_max=0.2,
+                                                                p_max=30.0))
+    assert br.rows[0]["k4"] == pytest.approx(gritli.hopf_closed_form(v)["k4_2"], rel=1e-12)
+    assert br.rows[1]["period"] == pytest.approx(2 * np.pi / h.omega, rel=1e-6)
+    bpc = br.specials("BPC")
+    assert len(bpc) == 1 and 29.9 < bpc[0].parameter < 30.0
+    assert br.rows[-1]["stable"] is False and br.rows[-3]["stable"] is True

@@ -1,0 +1,45 @@
+"""Simulation: CasADi integrators against closed forms; sensitivities; input checks."""
+
+import numpy as np
+import pytest
+from reference_systems import hopf_normal_form, linear
+from scipy.linalg import expm
+
+from workbench import simulation as S
+from workbench.core import InputError
+
+A = np.array([[0.0, 1.0], [-4.0, -0.3]])
+
+
+@pytest.mark.parametrize("method,tol", [("cvodes", 1e-8), ("rk", 1e-6)])
+def test_linear_system_matches_expm(method, tol):
+    m = linear(A)
+    t = np.linspace(0, 5, 2001)
+    r = S.simulate(m, [1.0, 0.0], t, {}, options=S.SimOptions(method=method))
+    exact = np.array([expm(A * tk) @ [1.0, 0.0] for tk in t])
+    assert r.success
+    np.testing.assert_allclose(r.x, exact, atol=tol)
+
+
+def test_flow_sensitivity_is_the_matrix_exponential():
+    m = linear(A)
+    xT, M, dT = (np.array(v) for v in S.flow_sensitivities(m)([1.0, 2.0], 1.7, [0.0]))
+    np.testing.assert_allclose(M, expm(1.7 * A), atol=1e-9)
+    np.testing.assert_allclose(dT.ravel(), A @ xT.ravel(), atol=1e-8)
+
+
+def test_simulation_diagram_recovers_the_normal_form_amplitude():
+    m = hopf_normal_form()
+    d = S.simulation_diagram(m, "alpha", [0.04, 0.25], [0.1, 0.0], {}, 0, t_transient=200,
+                             t_record=10)
+    np.testing.assert_allclose(d.maxima, np.sqrt([0.04, 0.25]), rtol=1e-4)
+
+
+def test_bad_inputs_are_rejected():
+    m = linear(A)
+    with pytest.raises(InputError, match="t ="):
+        S.simulate(m, [1, 0], [0, 1, 1], {})
+    with pytest.raises(InputError, match="x0"):
+        S.simulate(m, [1, 0, 0], [0, 1], {})
+    with pytest.raises(InputError, match="SimOptions.method"):
+        S.SimOptions(method="euler")

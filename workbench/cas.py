@@ -1,0 +1,42 @@
+"""Small CasADi helpers shared by the numerical modules."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import scipy.sparse as sp
+
+
+class FastFunction:
+    """Evaluate a ``casadi.Function`` into preallocated numpy buffers.
+
+    ``casadi.Function.buffer`` avoids creating DM objects on every call (about 10x less
+    overhead than ``f(*args)`` plus conversions for a 400-unknown collocation system).
+    Dense outputs come back as flat arrays (column-major), sparse ones as their
+    non-zeros; :meth:`csc` rebuilds a scipy matrix with the cached sparsity.
+    """
+
+    def __init__(self, fn: ca.Function):
+        self.fn = fn
+        self._buf, self._eval = fn.buffer()
+        self._in = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
+        self._out = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
+        for i, a in enumerate(self._in):
+            self._buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(self._out):
+            self._buf.set_res(i, memoryview(a))
+        self._ccs = {}
+        for i in range(fn.n_out()):
+            s = fn.sparsity_out(i)
+            colind, row = s.get_ccs()
+            self._ccs[i] = (np.array(row), np.array(colind), (s.size1(), s.size2()))
+
+    def __call__(self, *args) -> list[np.ndarray]:
+        for dst, a in zip(self._in, args):
+            dst[:] = np.ravel(np.asarray(a, dtype=float), order="F")
+        self._eval()
+        return [o.copy() for o in self._out]
+
+    def csc(self, i: int, data: np.ndarray) -> sp.csc_matrix:
+        row, colind, shape = self._ccs[i]
+        return sp.csc_matrix((data, row, colind), shape=shape)

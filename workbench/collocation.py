@@ -1,0 +1,667 @@
+"""Periodic orbits by orthogonal collocation (Gauss-Legendre), Floquet multipliers, mesh
+adaptation.  Works for any :class:`~workbench.models.base.Model`.
+
+Discretisation (Ascher, Mattheij & Russell 1995, Sect. 5.6; Doedel's AUTO, Sect. 6)
+------------------------------------------------------------------------------
+Time is scaled, t = T tau with tau in [0, 1], on a mesh 0 = tau_0 < ... < tau_N = 1 with
+h_i = tau_{i+1} - tau_i.  On interval i the orbit is the degree-d polynomial through the
+interval start (s_0 = 0) and the d Gauss-Legendre points c_1..c_d in (0, 1)::
+
+    x(tau_i + s h_i) = sum_{j=0..d} L_j(s) X_{i,j}
+
+Unknowns w = (X_{0,0..d}, ..., X_{N-1,0..d}, T).  Equations::
+
+    collocation   sum_j L_j'(c_k) X_{i,j} = h_i T f(X_{i,k}, p)        k = 1..d
+    continuity    X_{(i+1) mod N, 0} = sum_j L_j(1) X_{i,j}            (periodicity at i = N-1)
+    phase         sum_i h_i sum_k b_k <X_{i,k} - Xref_{i,k}, Fref_{i,k}> = 0
+
+The phase condition is the integral condition of Doedel (AUTO) with respect to a reference
+orbit (Xref, its derivative Fref).  The block structure of the Jacobian, for N = 3::
+
+    [ C0  D0              |  t0 ]      C_i: d n x (d+1) n collocation blocks
+    [ E0  -I              |     ]      E_i, -I: continuity (E_i = L(1) (x) I)
+    [      C1  D1         |  t1 ]
+    [      E1  -I         |     ]
+    [ -I          C2 D2   |  t2 ]
+    [           E2        |     ]
+    [ phase row           |  0  ]
+
+Newton solves it with exact CasADi Jacobians and a sparse LU.  Gauss collocation is
+superconvergent at the mesh points, O(h^{2d}).
+
+Floquet multipliers: eliminating the interior unknowns of each interval from the
+linearised collocation equations gives the interval transition matrix
+Phi_i = L_0(1) I - (L_{1..d}(1) (x) I) C_{i,c}^{-1} C_{i,0}; the monodromy matrix is
+M = Phi_{N-1} ... Phi_0 (the collocation approximation of the variational equation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any, Mapping
+
+import casadi as ca
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .cas import FastFunction
+from .core import Options, Result, bad
+from .models.base import Model
+
+
+# ----------------------------------------------------------------- Gauss-Legendre data
+@lru_cache(maxsize=16)
+def gauss_data(d: int) -> dict[str, np.ndarray]:
+    """Collocation data for degree d: nodes s (0 and the Gauss points), derivative matrix
+    D[k, j] = L_j'(c_k), end weights E[j] = L_j(1), quadrature weights b, and the d-th
+    derivative weights Dd[j] = L_j^{(d)} (a constant)."""
+    g, wq = np.polynomial.legendre.leggauss(d)
+    c = (g + 1) / 2
+    b = wq / 2
+    s = np.concatenate([[0.0], c])
+    polys = []
+    for j in range(d + 1):
+        others = np.delete(s, j)
+        coef = np.poly(others) / np.prod(s[j] - others)
+        polys.append(np.poly1d(coef))
+    D = np.array([[polys[j].deriv()(ck) for j in range(d + 1)] for ck in c])
+    E = np.array([polys[j](1.0) for j in range(d + 1)])
+    Dd = np.array([polys[j].deriv(d)(0.0) for j in range(d + 1)])
+    return {"s": s, "c": c, "b": b, "D": D, "E": E, "Dd": Dd, "polys": polys}
+
+
+# ------------------------------------------------------------------------- options
+@dataclass(frozen=True)
+class CollocationOptions(Options):
+    """Collocation and Newton settings.
+
+    Attributes
+    ----------
+    ntst : int
+        Number of mesh intervals. Default 40.
+    degree : int
+        Collocation degree d (Gauss-Legendre points per interval), 1..7. Default 4.
+    tol : float
+        Newton tolerance on the residual infinity norm. Default 1e-10.
+    max_iter : int
+        Newton iteration limit. Default 25.
+    adapt : int
+        Mesh adaptation passes after the first solve (equidistribution). Default 0.
+    recheck : bool
+        Re-integrate the orbit over one period with CVODES and report the closing error.
+        Default True.
+    recheck_tol : float
+        Relative and absolute tolerance of that integration. Default 1e-12.
+    """
+
+    ntst: int = 40
+    degree: int = 4
+    tol: float = 1e-10
+    max_iter: int = 25
+    adapt: int = 0
+    recheck: bool = True
+    recheck_tol: float = 1e-12
+
+    def validate(self) -> None:
+        self.integer("ntst", 2, 100000)
+        self.integer("degree", 1, 7)
+        self.positive("tol", "recheck_tol")
+        self.integer("max_iter", 1)
+        self.integer("adapt", 0, 20)
+
+
+# ------------------------------------------------------------------ the discretisation
+class Collocation:
+    """The collocation system of one model for a given (ntst, degree), built once.
+
+    The unknowns are z = (w, lambda) with lambda = p[k] for a chosen parameter index k.
+    A *bordered* system adds one linear row a^T (z - zp) = 0: a = e_lambda pins the
+    parameter (fixed-parameter solve), a = W t is the pseudo-arclength condition.
+
+    Linear algebra: condensation of parameters (AUTO; Doedel, Keller & Kernevez 1991).
+    The collocation equations of interval i are linear in the interior unknowns after
+    Newton linearisation, C0_i dX_i0 + Cc_i dX_ic + g_i d(T, lambda) = r_i, so
+    dX_ic = Cc_i^{-1} (r_i - C0_i dX_i0 - g_i dG) with batched dense solves; the
+    continuity equations then give dX_{i+1,0} = Phi_i dX_i0 + Psi_i dG + rho_i, and with
+    the phase and border rows a sparse (N n + 2)-square cyclic system remains.  Phi_i are
+    the interval transition matrices, so the monodromy matrix M = Phi_{N-1} ... Phi_0 is a
+    by-product.  Only a per-interval Jacobian is built symbolically (cheap), and every
+    Newton iteration is a full Newton step.
+    """
+
+    def __init__(self, model: Model, ntst: int, degree: int, u: Any = None):
+        self.model, self.N, self.d, self.n = model, ntst, degree, model.nx
+        self.u = model.u_vector(u)
+        self.gauss = gauss_data(degree)
+        self.F = model.vector_field(self.u)
+        self.nw = ntst * (degree + 1) * model.nx + 1
+        self.np = model.p.numel()
+        self.F_map = self.F.map(ntst * degree)
+        self._blocks: dict[int, FastFunction] = {}
+
+    # -- per-interval blocks -------------------------------------------------------------
+    def _interval(self, k: int) -> FastFunction:
+        """Mapped (over intervals) residual and Jacobian blocks for lambda = p[k]."""
+        if k not in self._blocks:
+            n, d = self.n, self.d
+            X = ca.SX.sym("X", n, d + 1)
+            T, lam, h = ca.SX.sym("T"), ca.SX.sym("lam"), ca.SX.sym("h")
+            p = ca.SX.sym("p", self.np)
+            pk = ca.vertcat(p[:k], lam, p[k + 1:])
+            fX = ca.horzcat(*[self.F(X[:, j + 1], pk) for j in range(d)])
+            r = ca.vec(ca.mtimes(X, ca.DM(self.gauss["D"].T)) - h * T * fX)
+            Xv = ca.vec(X)
+            fn = ca.Function("interval", [Xv, T, lam, p, h],
+                             [r, ca.densify(ca.jacobian(r, Xv)), ca.densify(ca.jacobian(r, T)),
+                              ca.densify(ca.jacobian(r, lam))])
+            self._blocks[k] = FastFunction(fn.map(self.N))
+        return self._blocks[k]
+
+    def blocks(self, z: np.ndarray, pv: np.ndarray, h: np.ndarray, k: int):
+        """(r (N, dn), J (N, dn, (d+1)n), JT (N, dn), Jl (N, dn)) at z = (w, lambda)."""
+        N, d, n = self.N, self.d, self.n
+        X, T = self.split(z[:-1])
+        dn = d * n
+        r, J, JT, Jl = self._interval(k)(X.reshape(N, -1).T, np.full(N, T),
+                                         np.full(N, z[-1]), np.tile(pv[:, None], N), h)
+        # mapped outputs are horizontally concatenated, column-major
+        return (r.reshape(N, dn), J.reshape(N, (d + 1) * n, dn).transpose(0, 2, 1),
+                JT.reshape(N, dn), Jl.reshape(N, dn))
+
+    # -- the bordered Newton system ------------------------------------------------------
+    def linearise(self, z, pv, h, xref, fref, a, zp, k: int) -> "Linearisation":
+        """Residual and condensed factorisation of the bordered system at z."""
+        N, d, n = self.N, self.d, self.n
+        G = self.gauss
+        X, T = self.split(z[:-1])
+        r, J, JT, Jl = self.blocks(z, pv, h, k)
+        E = G["E"]
+        cont = np.roll(X[:, 0, :], -1, axis=0) - np.einsum("j,ijn->in", E, X)   # (N, n)
+        fr = fref.reshape(N, d, n)
+        pc = (h[:, None, None] * G["b"][None, :, None] * fr).reshape(N, d * n)  # d phase/dXc
+        phase = float(np.sum(pc * (X[:, 1:, :] - xref.reshape(N, d, n)).reshape(N, d * n)))
+        border = float(a @ (z - zp))
+        lin = Linearisation(self, J, JT, Jl, pc, a)
+        lin.residual = np.concatenate([r.reshape(-1), cont.reshape(-1), [phase, border]])
+        lin.parts = (r, cont, phase, border)
+        return lin
+
+    # -- helpers -----------------------------------------------------------------------
+    def split(self, w: np.ndarray) -> tuple[np.ndarray, float]:
+        """Nodes as an array (N, d+1, n) and the period."""
+        N, d, n = self.N, self.d, self.n
+        return w[:self.nw - 1].reshape(N, d + 1, n), float(w[self.nw - 1])
+
+    def reference(self, w: np.ndarray, p: np.ndarray, h: np.ndarray):
+        """(xref, fref) at the collocation points: the orbit and dx/dtau there, flat."""
+        X, T = self.split(w)
+        Xc = X[:, 1:, :]                                       # N, d, n
+        f = np.array(self.F_map(Xc.reshape(-1, self.n).T, p))
+        f = (f * T).T.reshape(Xc.shape)                        # dx/dtau = T f
+        return Xc.reshape(-1), f.reshape(-1)
+
+    def pack(self, X: np.ndarray, T: float) -> np.ndarray:
+        """Inverse of :meth:`split` (X of shape (N, d+1, n))."""
+        return np.concatenate([X.reshape(-1), [T]])
+
+    def monodromy(self, w: np.ndarray, p: np.ndarray, h: np.ndarray, k: int = 0
+                  ) -> np.ndarray:
+        """Monodromy matrix M = Phi_{N-1} ... Phi_0 (class notes)."""
+        z = np.concatenate([w, [p[k]]])
+        _, J, _, _ = self.blocks(z, p, h, k)
+        return _product(self._transitions(J))
+
+    @lru_cache(maxsize=1)
+    def reduced_pattern(self) -> tuple[np.ndarray, np.ndarray]:
+        """Row and column indices of the reduced system's non-zeros (constant): identity
+        blocks, -Phi_i blocks, -Psi_i columns, then the phase and border rows."""
+        N, n = self.N, self.n
+        i_, r_, c_ = np.meshgrid(np.arange(N), np.arange(n), np.arange(n), indexing="ij")
+        ig, rg, cg = np.meshgrid(np.arange(N), np.arange(n), np.arange(2), indexing="ij")
+        ii = np.arange(N)[:, None] * n + np.arange(n)[None, :]
+        full = np.arange(N * n + 2)
+        rows = np.concatenate([ii.ravel(), (i_ * n + r_).ravel(), (ig * n + rg).ravel(),
+                               np.full(full.size, N * n), np.full(full.size, N * n + 1)])
+        cols = np.concatenate([((np.arange(N)[:, None] + 1) % N * n
+                                + np.arange(n)[None, :]).ravel(),
+                               (i_ * n + c_).ravel(), (N * n + cg).ravel(), full, full])
+        return rows, cols
+
+    def _transitions(self, J: np.ndarray) -> np.ndarray:
+        n, d = self.n, self.d
+        B = -np.linalg.solve(J[:, :, n:], J[:, :, :n])          # dXc/dX0: (N, dn, n)
+        E = self.gauss["E"]
+        return E[0] * np.eye(n) + np.einsum("j,ijab->iab", E[1:],
+                                            B.reshape(self.N, d, n, n))
+
+    def evaluate(self, w: np.ndarray, mesh: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The collocation polynomial at normalised times tau in [0, 1] -> (len(tau), n)."""
+        X, _ = self.split(w)
+        tau = np.mod(np.asarray(tau, dtype=float), 1.0)
+        i = np.clip(np.searchsorted(mesh, tau, side="right") - 1, 0, self.N - 1)
+        s = (tau - mesh[i]) / (mesh[i + 1] - mesh[i])
+        L = np.stack([pj(s) for pj in self.gauss["polys"]], axis=1)     # len, d+1
+        return np.einsum("kj,kjn->kn", L, X[i])
+
+    def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int
+               ) -> "NewtonReport":
+        """Full Newton on the bordered system (condensed linear algebra)."""
+        z = np.array(z0, dtype=float)
+        best = NewtonReport(False, 0, np.inf, z.copy())
+        for it in range(max_iter + 1):
+            lin = self.linearise(z, pv, h, xref, fref, a, zp, k)
+            nrm = float(np.max(np.abs(lin.residual)))
+            if not np.isfinite(nrm):
+                break
+            if nrm < best.residual:
+                best = NewtonReport(False, it, nrm, z.copy(), lin)
+            if nrm <= tol:
+                return NewtonReport(True, it, nrm, z, lin)
+            if it == max_iter:
+                break
+            try:
+                dz = lin.solve(-lin.residual)
+            except (np.linalg.LinAlgError, RuntimeError):
+                break
+            if not np.all(np.isfinite(dz)):
+                break
+            z = z + dz
+        return best
+
+    def solve_fixed(self, w0: np.ndarray, pv: np.ndarray, mesh: np.ndarray, tol: float,
+                    max_iter: int, ref: tuple | None = None, k: int = 0) -> "NewtonReport":
+        """Newton at fixed parameters (lambda = p[k] pinned by the border row)."""
+        h = np.diff(mesh)
+        xref, fref = ref if ref is not None else self.reference(w0, pv, h)
+        a = np.zeros(self.nw + 1)
+        a[-1] = 1.0
+        z0 = np.concatenate([w0, [pv[k]]])
+        rep = self.newton(z0, pv, h, xref, fref, a, z0, k, tol, max_iter)
+        rep.w = rep.w[:-1]
+        return rep
+
+
+def _product(Phi: np.ndarray) -> np.ndarray:
+    M = np.eye(Phi.shape[1])
+    for P in Phi:
+        M = P @ M
+    return M
+
+
+class Linearisation:
+    """The Jacobian of the bordered collocation system at one point, condensed.
+
+    ``solve(b)`` solves J dz = b for a right-hand side ordered like ``residual``:
+    collocation (N d n), continuity (N n), phase (1), border (1).
+    """
+
+    def __init__(self, sysm: Collocation, J, JT, Jl, pc, a):
+        N, d, n = sysm.N, sysm.d, sysm.n
+        self.sys = sysm
+        Cc = J[:, :, n:]
+        C0 = J[:, :, :n]
+        g = np.stack([JT, Jl], axis=2)                          # (N, dn, 2)
+        self.Cc_inv = np.linalg.inv(Cc)                         # (N, dn, dn)
+        self.B = -self.Cc_inv @ C0                              # (N, dn, n)
+        self.Gam = -self.Cc_inv @ g                             # (N, dn, 2)
+        E = sysm.gauss["E"]
+        Ec = np.kron(E[1:][None, :], np.eye(n))                 # (n, dn)
+        self.Ec = Ec
+        self.Phi = E[0] * np.eye(n) + Ec @ self.B               # (N, n, n)
+        self.Psi = Ec @ self.Gam                                # (N, n, 2)
+        nX = N * (d + 1) * n
+        aX = a[:nX].reshape(N, d + 1, n)
+        self.a0 = aX[:, 0, :]                                   # (N, n)
+        self.ac = aX[:, 1:, :].reshape(N, d * n)                # (N, dn)
+        self.aG = a[nX:]                                        # (T, lambda)
+        self.pc = pc
+        # reduced unknowns y = (dX_00 .. dX_{N-1,0}, dT, dlambda); block row i reads
+        # dX_{i+1,0} - Phi_i dX_{i,0} - Psi_i dG = bS_i + Ec Cc_i^-1 bR_i
+        m = N * n + 2
+        rows, cols = sysm.reduced_pattern()
+        vals = [np.ones(N * n), -self.Phi.ravel(), -self.Psi.ravel()]
+        # phase row: sum_i pc_i (B_i dX_i0 + Gam_i dG)
+        ph_x = np.einsum("ik,ikn->in", pc, self.B).reshape(-1)
+        ph_g = np.einsum("ik,ikg->g", pc, self.Gam)
+        # border row: sum_i (a0_i + ac_i B_i) dX_i0 + (aG + sum ac_i Gam_i) dG
+        bo_x = (self.a0 + np.einsum("ik,ikn->in", self.ac, self.B)).reshape(-1)
+        bo_g = self.aG + np.einsum("ik,ikg->g", self.ac, self.Gam)
+        vals += [ph_x, ph_g, bo_x, bo_g]
+        self._A = sp.csc_matrix((np.concatenate(vals), (rows, cols)), shape=(m, m))
+        self._lu = None
+        self.residual: np.ndarray | None = None
+
+    @property
+    def lu(self):
+        """Sparse LU of the reduced (N n + 2)-square system, computed on first use."""
+        if self._lu is None:
+            self._lu = spla.splu(self._A)
+        return self._lu
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        sysm = self.sys
+        N, d, n = sysm.N, sysm.d, sysm.n
+        bR = b[:N * d * n].reshape(N, d * n)
+        bS = b[N * d * n:N * (d + 1) * n].reshape(N, n)
+        bphi, bbo = b[-2], b[-1]
+        aa = np.einsum("ikl,il->ik", self.Cc_inv, bR)          # Cc^-1 bR: (N, dn)
+        rhs = np.concatenate([(bS + aa @ self.Ec.T).reshape(-1),
+                              [bphi - np.sum(self.pc * aa), bbo - np.sum(self.ac * aa)]])
+        y = self.lu.solve(rhs)
+        dX0 = y[:N * n].reshape(N, n)
+        dG = y[N * n:]
+        dXc = aa + np.einsum("ikn,in->ik", self.B, dX0) + self.Gam @ dG
+        X = np.concatenate([dX0[:, None, :], dXc.reshape(N, d, n)], axis=1)
+        return np.concatenate([X.reshape(-1), dG])
+
+    def monodromy(self) -> np.ndarray:
+        """Monodromy matrix at this linearisation point (fixed T and lambda)."""
+        return _product(self.Phi)
+
+
+@lru_cache(maxsize=32)
+def _system(model: Model, ntst: int, degree: int, u: tuple) -> Collocation:
+    return Collocation(model, ntst, degree, np.array(u) if u else None)
+
+
+def system(model: Model, ntst: int, degree: int, u: Any = None) -> Collocation:
+    """Cached :class:`Collocation` for (model, ntst, degree, u)."""
+    uu = tuple(np.atleast_1d(model.u_vector(u)).tolist())
+    return _system(model, int(ntst), int(degree), uu)
+
+
+# ---------------------------------------------------------------------- sparse Newton
+@dataclass
+class NewtonReport:
+    """Outcome of :func:`sparse_newton`; ``lu`` is the last factorisation (for reuse)."""
+
+    converged: bool
+    iterations: int
+    residual: float
+    w: np.ndarray
+    lu: Any = None
+    factorizations: int = 0
+
+
+def sparse_newton(fun_jac, w0: np.ndarray, tol: float, max_iter: int,
+                  lu: Any = None, refactor: float = 0.95) -> NewtonReport:
+    """Newton (chord when ``lu`` is given) with a sparse LU; best iterate on failure.
+
+    ``fun_jac(w, jac)`` returns (residual, CSC Jacobian or None when ``jac`` is False).
+    With a factorisation ``lu`` of a nearby Jacobian the iteration starts as a chord method
+    and refactorises only when the residual falls by less than ``refactor`` per step.
+    """
+    w = np.array(w0, dtype=float)
+    best = NewtonReport(False, 0, np.inf, w.copy())
+    prev = np.inf
+    nfac = 0
+    chord = lu is not None            # without a factorisation to start from: full Newton
+    for it in range(max_iter + 1):
+        need = lu is None or not chord
+        r, J = fun_jac(w, need)
+        nrm = float(np.max(np.abs(r))) if r.size else 0.0
+        if not np.isfinite(nrm):
+            break
+        if nrm < best.residual:
+            best = NewtonReport(False, it, nrm, w.copy(), lu, nfac)
+        if nrm <= tol:
+            return NewtonReport(True, it, nrm, w, lu, nfac)
+        if it == max_iter:
+            break
+        if lu is None or not chord or nrm > refactor * prev:
+            if J is None:
+                J = fun_jac(w, True)[1]
+            try:
+                lu = spla.splu(J)
+                nfac += 1
+            except RuntimeError:
+                break
+        prev = nrm
+        dw = lu.solve(-r)
+        if not np.all(np.isfinite(dw)):
+            break
+        w = w + dw
+    best.factorizations = nfac
+    return best
+
+
+# ------------------------------------------------------------------------- the result
+@dataclass(frozen=True, eq=False)
+class OrbitResult(Result):
+    """A periodic orbit.
+
+    Attributes
+    ----------
+    period : float
+    parameters : ndarray
+        Full parameter vector of the model.
+    w : ndarray
+        Collocation unknowns (use :meth:`states`).
+    mesh : ndarray, shape (ntst + 1,)
+    multipliers : ndarray (complex)
+        Floquet multipliers, sorted by modulus (descending).
+    trivial_error : float
+        Distance of the multiplier closest to 1 from 1 (an accuracy check).
+    stable : bool
+        All non-trivial multipliers inside the unit circle.
+    closing_error : float
+        |x(T) - x(0)| of an independent CVODES integration from x(0) (nan if skipped).
+    residual : float
+    iterations : int
+    error_estimate : float
+        max_i h_i^(d+1) |x^(d+1)| (scaled), the quantity mesh adaptation equidistributes.
+    """
+
+    period: float = np.nan
+    parameters: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    w: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    mesh: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    trivial_error: float = np.nan
+    stable: bool = False
+    closing_error: float = np.nan
+    residual: float = np.inf
+    iterations: int = 0
+    error_estimate: float = np.nan
+    model: Model | None = field(default=None, repr=False)
+
+    @property
+    def system(self) -> Collocation:
+        return system(self.model, len(self.mesh) - 1, self.options.degree)
+
+    def states(self, n_per_interval: int = 8) -> tuple[np.ndarray, np.ndarray]:
+        """(t, x) sampled along one period, t in [0, T], x of shape (len(t), n)."""
+        tau = np.linspace(0, 1, (len(self.mesh) - 1) * n_per_interval + 1)
+        return tau * self.period, self.system.evaluate(self.w, self.mesh, tau)
+
+    def x0(self) -> np.ndarray:
+        return self.system.split(self.w)[0][0, 0]
+
+    def extreme(self, index: int, n_per_interval: int = 16) -> tuple[float, float]:
+        """(min, max) of state ``index`` along the orbit: sampled, then refined on the
+        collocation polynomial by a bounded scalar search around each sampled extreme."""
+        from scipy.optimize import minimize_scalar
+
+        tau = np.linspace(0, 1, (len(self.mesh) - 1) * n_per_interval + 1)
+        x = self.system.evaluate(self.w, self.mesh, tau)[:, index]
+        dt = tau[1] - tau[0]
+        out = []
+        for sign, i in ((1.0, int(np.argmin(x))), (-1.0, int(np.argmax(x)))):
+            def f(s, sg=sign):
+                return (sg * self.system.evaluate(self.w, self.mesh, [s])[0, index])
+            r = minimize_scalar(f, bounds=(tau[i] - dt, tau[i] + dt), method="bounded",
+                                options={"xatol": 1e-12})
+            out.append(sign * min(r.fun, sign * x[i]))
+        return float(out[0]), float(out[1])
+
+
+def nontrivial(multipliers: np.ndarray) -> np.ndarray:
+    """Multipliers without the one closest to 1."""
+    mu = np.asarray(multipliers)
+    return np.delete(mu, int(np.argmin(np.abs(mu - 1)))) if mu.size else mu
+
+
+def floquet(M: np.ndarray) -> tuple[np.ndarray, float, bool]:
+    """Multipliers (sorted by modulus), trivial-multiplier error and stability."""
+    mu = np.linalg.eigvals(M)
+    mu = mu[np.argsort(-np.abs(mu))]
+    triv = float(np.min(np.abs(mu - 1)))
+    return mu, triv, bool(np.all(np.abs(nontrivial(mu)) < 1))
+
+
+# -------------------------------------------------------------------- public solve
+def initial_guess(sysm: Collocation, t: np.ndarray, x: np.ndarray, period: float,
+                  mesh: np.ndarray) -> np.ndarray:
+    """Collocation unknowns interpolated from samples (t in [0, period], x (len, n))."""
+    N, d, n = sysm.N, sysm.d, sysm.n
+    s = sysm.gauss["s"]
+    tau_nodes = (mesh[:-1, None] + s[None, :] * np.diff(mesh)[:, None]).ravel()
+    tt = np.asarray(t, dtype=float) / period
+    X = np.stack([np.interp(tau_nodes, tt, x[:, j], period=1.0) for j in range(n)], axis=1)
+    return sysm.pack(X.reshape(N, d + 1, n), period)
+
+
+def solve_orbit(model: Model, guess: tuple[np.ndarray, np.ndarray, float],
+                p: Mapping[str, float] | np.ndarray, *, u: Any = None,
+                mesh: np.ndarray | None = None,
+                options: CollocationOptions | None = None) -> OrbitResult:
+    """Periodic orbit of ``model`` at parameters ``p`` by collocation.
+
+    Parameters
+    ----------
+    model : Model
+    guess : (t, x, T)
+        Samples of an approximate orbit over one period: t (m,), x (m, n), period T.
+    p : dict or ndarray
+        Parameter values.
+    mesh : ndarray, optional
+        Initial mesh in [0, 1] (uniform by default).
+    options : CollocationOptions
+
+    Returns
+    -------
+    OrbitResult
+        With the multipliers, closing error of an independent re-integration and the
+        mesh error estimate; on failure the best iterate with a hint in ``message``.
+    """
+    opts = options or CollocationOptions()
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    t, x, T = guess
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 2 or x.shape[1] != model.nx or len(t) != x.shape[0]:
+        raise bad("guess", f"x of shape {x.shape}", f"(len(t), {model.nx}) samples")
+    if not T > 0:
+        raise bad("guess period", T, "a positive number")
+    sysm = system(model, opts.ntst, opts.degree, u)
+    mesh = np.linspace(0, 1, opts.ntst + 1) if mesh is None else np.asarray(mesh, float)
+    w0 = initial_guess(sysm, t, x, T, mesh)
+    res = _solve_fixed(sysm, w0, pv, mesh, opts)
+    for _ in range(opts.adapt):
+        if not res.success:
+            break
+        res = adapt(res)
+    return res
+
+
+def _solve_fixed(sysm: Collocation, w0: np.ndarray, pv: np.ndarray, mesh: np.ndarray,
+                 opts: CollocationOptions, ref: tuple | None = None) -> OrbitResult:
+    rep = sysm.solve_fixed(w0, pv, mesh, opts.tol, opts.max_iter, ref)
+    return finish(sysm, rep, pv, mesh, opts)
+
+
+def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarray,
+           opts: CollocationOptions) -> OrbitResult:
+    """Orbit result from a Newton report: multipliers, re-check, error estimate."""
+    w = rep.w
+    T = float(w[-1])
+    ok = rep.converged and T > 0
+    X, _ = sysm.split(w)
+    if ok and np.ptp(X.reshape(-1, sysm.n), axis=0).max() <= 1e-8 * max(1.0, np.abs(X).max()):
+        return OrbitResult("equilibrium", "Newton converged to an equilibrium (a trivial "
+                           "solution of the collocation equations); start from a guess with "
+                           "the orbit's amplitude", opts, T, pv, w, mesh, residual=rep.residual,
+                           iterations=rep.iterations, model=sysm.model)
+    if ok:
+        M = (rep.lu.monodromy() if isinstance(rep.lu, Linearisation)
+             else sysm.monodromy(w, pv, np.diff(mesh)))
+        mu, triv, stable = floquet(M)
+    else:
+        mu, triv, stable = np.zeros(0), np.nan, False
+    closing = recheck(sysm, w, pv, opts.recheck_tol) if (ok and opts.recheck) else np.nan
+    err = error_estimate(sysm, w, mesh)[1] if ok else np.nan
+    if ok:
+        msg = (f"converged in {rep.iterations} Newton steps, T = {T:.10g}, closing error "
+               f"{closing:.1e}, trivial multiplier error {triv:.1e}")
+    else:
+        msg = (f"Newton did not converge (best residual {rep.residual:.2e} after "
+               f"{rep.iterations} steps); try a better guess, a larger ntst or "
+               "CollocationOptions.max_iter")
+    return OrbitResult("success" if ok else "not_converged", msg, opts, T, pv, w, mesh, mu,
+                       triv, stable, closing, rep.residual, rep.iterations, err, sysm.model)
+
+
+def recheck(sysm: Collocation, w: np.ndarray, pv: np.ndarray, tol: float) -> float:
+    """Closing error of a CVODES integration over one period from the orbit's x(0)."""
+    from .simulation import flow
+
+    X, T = sysm.split(w)
+    xT = np.array(flow(sysm.model, tuple(sysm.u.tolist()), tol)(X[0, 0], T, pv)).ravel()
+    return float(np.linalg.norm(xT - X[0, 0]) / max(1.0, np.linalg.norm(X[0, 0])))
+
+
+# ------------------------------------------------------------------- mesh adaptation
+def error_estimate(sysm: Collocation, w: np.ndarray, mesh: np.ndarray
+                   ) -> tuple[np.ndarray, float]:
+    """Per-interval error indicator h_i^(d+1) |x^(d+1)| and its maximum.
+
+    The collocation polynomial's d-th derivative is constant on each interval; its jump
+    between neighbours estimates x^(d+1) (as in AUTO).  States are scaled by their range
+    along the orbit so that every component counts.
+    """
+    X, _ = sysm.split(w)
+    d = sysm.d
+    h = np.diff(mesh)
+    xd = np.einsum("j,ijn->in", sysm.gauss["Dd"], X) / h[:, None] ** d    # N, n
+    scale = np.ptp(X.reshape(-1, sysm.n), axis=0)
+    scale = np.where(scale > 1e-12 * max(1.0, scale.max()), scale, 1.0)
+    xd = xd / scale
+    jump = np.roll(xd, -1, axis=0) - xd
+    hbar = (h + np.roll(h, -1)) / 2
+    d1 = np.linalg.norm(jump / hbar[:, None], axis=1)
+    d1 = np.maximum(d1, np.roll(d1, 1))          # interval sees both of its mesh points
+    ind = h ** (d + 1) * d1
+    return ind, float(ind.max())
+
+
+def equidistribute(sysm: Collocation, w: np.ndarray, mesh: np.ndarray) -> np.ndarray:
+    """New mesh equidistributing the monitor |x^(d+1)|^(1/(d+1)) (de Boor's rule)."""
+    ind, _ = error_estimate(sysm, w, mesh)
+    h = np.diff(mesh)
+    d = sysm.d
+    dens = (ind / h ** (d + 1)) ** (1.0 / (d + 1))
+    dens = np.maximum(dens, 1e-3 * dens.max() + 1e-300)
+    cum = np.concatenate([[0.0], np.cumsum(dens * h)])
+    targets = np.linspace(0, cum[-1], sysm.N + 1)
+    new = np.interp(targets, cum, mesh)
+    new[0], new[-1] = 0.0, 1.0
+    return new
+
+
+def regrid(sysm_old: Collocation, w: np.ndarray, mesh_old: np.ndarray,
+           sysm_new: Collocation, mesh_new: np.ndarray) -> np.ndarray:
+    """Interpolate an orbit onto a new mesh (and possibly new ntst/degree)."""
+    s = sysm_new.gauss["s"]
+    tau = (mesh_new[:-1, None] + s[None, :] * np.diff(mesh_new)[:, None]).ravel()
+    X = sysm_old.evaluate(w, mesh_old, tau)
+    return sysm_new.pack(X.reshape(sysm_new.N, sysm_new.d + 1, sysm_new.n), float(w[-1]))
+
+
+def adapt(orbit: OrbitResult) -> OrbitResult:
+    """One pass of mesh adaptation: equidistribute, interpolate, re-solve."""
+    sysm = orbit.system
+    new_mesh = equidistribute(sysm, orbit.w, orbit.mesh)
+    w0 = regrid(sysm, orbit.w, orbit.mesh, sysm, new_mesh)
+    ref = sysm.reference(w0, orbit.parameters, np.diff(new_mesh))
+    return _solve_fixed(sysm, w0, orbit.parameters, new_mesh, orbit.options, ref)

@@ -1,0 +1,630 @@
+"""Pseudo-arclength continuation of equilibria and periodic orbits in any named parameter.
+
+The driver (:func:`continue_branch`) is generic: a *branch problem* supplies the residual
+G(z) = 0, z = (w, lambda), its Jacobian [G_w, G_lambda], the weights of the arclength
+norm, what to record per point and the test functions of its special points.
+
+Algorithm (Keller's pseudo-arclength; Kuznetsov 2004, Sect. 10.2; BifurcationKit PALC)
+---------------------------------------------------------------------------------------
+predictor   z_p = z_k + ds t_k,            |t_k|_W = 1
+corrector   G(z) = 0,  t_k^T W (z - z_p) = 0        (Newton, sparse LU)
+tangent     [G_z; t_k^T W] t_{k+1} = [0; 1],  normalised, t_{k+1}^T W t_k > 0
+step        the predictor error e = |z_{k+1} - z_p|_W measures the curvature; the next
+            ds = ds sqrt(target_error / e), clipped to [shrink, grow] and [ds_min, ds_max]
+            (Allgower & Georg 1990, Sect. 6.1); a failed corrector halves ds; below ds_min
+            the branch ends with status 'step_failed' and keeps the points computed so far
+            (it never raises them away)
+events      a sign change of a test function between two points is located by the
+            secant (Illinois) method on the arclength s in (0, ds), re-correcting each time
+
+The weighted norm |z|_W^2 = sum W_i z_i^2 scales each state by its size along the current
+solution (for orbits: its range over the period), the period by itself and the parameter
+by ``param_scale``, so that one large state (the wheel angle) does not starve the step.
+
+Special points (test functions)
+-------------------------------
+equilibria  H  (Hopf)  prod_{i<j} (lambda_i + lambda_j)   [bialternate product]
+            LP (fold)  det F_x
+cycles      LPC        d lambda / ds (tangent component)
+            BPC        prod (mu_i - 1) over non-trivial multipliers, without LPC
+            PD         prod (mu_i + 1)
+            NS         prod_{i<j} (mu_i mu_j - 1), with a complex pair on |mu| = 1
+user        lambda - value   for each requested value (``stops``)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from . import collocation as col
+from .core import Options, Result, bad
+from .models.base import Model
+from .stability import HopfPoint, first_lyapunov, jacobian
+
+
+@dataclass(frozen=True)
+class ContinuationOptions(Options):
+    """Pseudo-arclength settings (BifurcationKit's ContinuationPar, in spirit).
+
+    Attributes
+    ----------
+    ds : float
+        Initial arclength step (weighted norm). Default 0.05.
+    ds_min, ds_max : float
+        Step bounds. Defaults 1e-7 and 0.3.
+    max_steps : int
+        Maximum number of accepted points. Default 400.
+    p_min, p_max : float
+        Bounds on the parameter; the branch ends exactly on a bound. Defaults -inf, inf.
+    tol : float
+        Corrector tolerance (residual infinity norm). Default 1e-10.
+    max_newton : int
+        Corrector iterations before the step is declared failed. Default 10.
+    target_error : float
+        Target predictor error in the weighted norm (step control). Default 0.01.
+    grow, shrink : float
+        Bounds on the step factor. Defaults 1.5 and 0.5.
+    param_scale : float
+        Scale of the parameter in the arclength norm. Default 1.
+    detect : bool
+        Detect and locate special points. Default True.
+    stops : tuple of float
+        Parameter values at which a point is located exactly (user points).
+    locate_tol : float
+        Relative tolerance on the arclength when locating events. Default 1e-10.
+    predictor : str
+        'secant' (default: direction of the last step, no extra factorisation) or
+        'tangent' (solve [G_z; t^T W] t = e at every point).
+    """
+
+    ds: float = 0.05
+    ds_min: float = 1e-7
+    ds_max: float = 0.3
+    max_steps: int = 400
+    p_min: float = -np.inf
+    p_max: float = np.inf
+    tol: float = 1e-10
+    max_newton: int = 15
+    target_error: float = 0.01
+    grow: float = 1.5
+    shrink: float = 0.5
+    param_scale: float = 1.0
+    detect: bool = True
+    stops: tuple = ()
+    locate_tol: float = 1e-10
+    predictor: str = "secant"
+
+    def validate(self) -> None:
+        self.choice("predictor", ("secant", "tangent"))
+        self.positive("ds", "ds_min", "ds_max", "tol", "param_scale", "locate_tol")
+        if not self.ds_min <= self.ds <= self.ds_max:
+            from .core import bad as _bad
+            raise _bad("ContinuationOptions.ds", self.ds,
+                       f"ds_min ({self.ds_min}) <= ds <= ds_max ({self.ds_max})")
+        if not self.p_min < self.p_max:
+            raise bad("ContinuationOptions.p_min", self.p_min, f"< p_max = {self.p_max}")
+        self.integer("max_steps", 1)
+        self.integer("max_newton", 1)
+        self.positive("target_error")
+        if not (self.grow >= 1 and 0 < self.shrink < 1):
+            raise bad("ContinuationOptions.grow/shrink", (self.grow, self.shrink),
+                      "grow >= 1 and 0 < shrink < 1")
+
+
+@dataclass(frozen=True)
+class SpecialPoint:
+    """A located special point: ``kind`` (H, LP, LPC, BPC, PD, NS, USER, BOUND, HB start),
+    ``index`` of its row in the branch, parameter value and a short description."""
+
+    kind: str
+    index: int
+    parameter: float
+    note: str = ""
+    data: dict = field(default_factory=dict, repr=False)
+
+
+@dataclass(frozen=True, eq=False)
+class BranchResult(Result):
+    """A continued branch: one row per point (dict), special points into it, and the
+    solution vectors (``solutions[i]`` = z of row i)."""
+
+    parameter: str = ""
+    rows: list = field(default_factory=list)
+    special_points: list = field(default_factory=list)
+    solutions: list = field(default_factory=list, repr=False)
+    problem: Any = field(default=None, repr=False)
+
+    def column(self, key: str) -> np.ndarray:
+        return np.array([r.get(key, np.nan) for r in self.rows])
+
+    def specials(self, kind: str) -> list[SpecialPoint]:
+        return [s for s in self.special_points if s.kind == kind]
+
+
+# ------------------------------------------------------------------ branch problems
+class BranchProblem:
+    """Interface of a branch problem (see the module notes)."""
+
+    name: str = ""
+    kinds: tuple = ()
+
+    def residual(self, z: np.ndarray) -> np.ndarray: ...
+    def jacobian(self, z: np.ndarray): ...
+    def weights(self, z: np.ndarray) -> np.ndarray: ...
+    def accept(self, z: np.ndarray) -> None: ...
+
+    def bordered(self, z: np.ndarray, a: np.ndarray, zp: np.ndarray, jacobian: bool = True):
+        """(H, dH) of the system G(z) = 0, a^T (z - zp) = 0."""
+        H = np.concatenate([self.residual(z), [a @ (z - zp)]])
+        if not jacobian:
+            return H, None
+        return H, sp.vstack([self.jacobian(z), sp.csr_matrix(a[None, :])], format="csc")
+
+    def correct(self, zp: np.ndarray, a: np.ndarray, tol: float, max_iter: int,
+                hint=None) -> col.NewtonReport:
+        """Newton on G(z) = 0, a^T (z - zp) = 0 from zp (``hint``: a factorisation to start
+        a chord iteration from).  Override for structured linear algebra."""
+        def fj(z, jac=True):
+            return self.bordered(z, a, zp, jacobian=jac)
+
+        rep = col.sparse_newton(fj, zp, tol, max_iter, lu=hint)
+        if not rep.converged and hint is not None:
+            rep = col.sparse_newton(fj, zp, tol, max_iter)
+        return rep
+
+    def tangent_solve(self, z: np.ndarray, a: np.ndarray):
+        """Solve [G_z; a^T] t = e_last; returns (t, factorisation)."""
+        A = self.bordered(z, a, z)[1]
+        rhs = np.zeros(A.shape[0])
+        rhs[-1] = 1.0
+        lu = spla.splu(A)
+        return lu.solve(rhs), lu
+
+    def record(self, z: np.ndarray) -> dict: ...
+    def confirm(self, kind: str, row: dict) -> bool:
+        return True
+
+
+class EquilibriumProblem(BranchProblem):
+    """Equilibria x of ``model`` as the parameter ``name`` varies: G = F(x, lambda)."""
+
+    kinds = ("H", "LP")
+
+    def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
+                 u: Any = None, param_scale: float = 1.0):
+        import casadi as ca
+
+        self.model, self.name = model, name
+        self.k = model.parameters.index(name)
+        self.pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+        self.u = model.u_vector(u)
+        n = model.nx
+        z = ca.SX.sym("z", n + 1)
+        psym = ca.SX(ca.DM(self.pv))
+        psym[self.k] = z[n]
+        Fz = model.vector_field(self.u)(z[:n], psym)
+        self._f = ca.Function("G", [z], [Fz, ca.jacobian(Fz, z)])
+        self.param_scale = param_scale
+
+    def _params(self, lam: float) -> np.ndarray:
+        pv = self.pv.copy()
+        pv[self.k] = lam
+        return pv
+
+    def residual(self, z):
+        return np.array(self._f(z)[0]).ravel()
+
+    def jacobian(self, z):
+        return sp.csc_matrix(np.array(self._f(z)[1]))
+
+    def weights(self, z):
+        n = self.model.nx
+        s = np.maximum(np.abs(z[:n]), 1.0)
+        return np.concatenate([1.0 / (n * s ** 2), [1.0 / self.param_scale ** 2]])
+
+    def accept(self, z):
+        pass
+
+    def record(self, z):
+        n = self.model.nx
+        lam = np.linalg.eigvals(jacobian(self.model, z[:n], self._params(z[n]), self.u))
+        sums = [lam[i] + lam[j] for i in range(n) for j in range(i + 1, n)]
+        return {self.name: float(z[n]), "x": z[:n].copy(), "eigenvalues": lam,
+                "stable": bool(np.all(lam.real < 0)), "n_unstable": int(np.sum(lam.real > 0)),
+                "tests": {"H": float(np.real(np.prod(sums))), "LP": float(np.real(np.prod(lam)))}}
+
+    def confirm(self, kind, row):
+        lam = row["eigenvalues"]
+        if kind == "H":  # exclude neutral saddles: need a complex pair on the axis
+            j = np.argmin(np.abs(lam.real))
+            return abs(lam[j].imag) > 1e-8
+        return True
+
+
+class CycleProblem(BranchProblem):
+    """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes)."""
+
+    kinds = ("LPC", "BPC", "PD", "NS")
+
+    def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
+                 w0: np.ndarray, mesh: np.ndarray, opts: col.CollocationOptions,
+                 u: Any = None, param_scale: float = 1.0, record_states: tuple = (),
+                 adapt_every: int = 0):
+        self.model, self.name = model, name
+        self.k = model.parameters.index(name)
+        self.pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+        self.u = u
+        self.opts = opts
+        self.sys = col.system(model, opts.ntst, opts.degree, u)
+        self.mesh = np.asarray(mesh, dtype=float)
+        self.h = np.diff(self.mesh)
+        self.param_scale = param_scale
+        self.record_states = record_states or tuple(range(model.nx))
+        self.adapt_every = adapt_every
+        self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
+
+    def params(self, lam: float) -> np.ndarray:
+        pv = self.pv.copy()
+        pv[self.k] = lam
+        return pv
+
+    def set_reference(self, z: np.ndarray) -> None:
+        w, lam = z[:-1], z[-1]
+        self.xref, self.fref = self.sys.reference(w, self.params(lam), self.h)
+        X, T = self.sys.split(w)
+        span = np.ptp(X.reshape(-1, self.sys.n), axis=0)
+        self.scale = np.maximum(span, 1e-3 * max(span.max(), 1e-12))
+        self.Tscale = abs(T)
+
+    def _lin(self, z, a, zp) -> col.Linearisation:
+        return self.sys.linearise(z, self.pv, self.h, self.xref, self.fref, a, zp, self.k)
+
+    def residual(self, z):
+        return self._lin(z, np.zeros_like(z), z).residual[:-1]
+
+    def correct(self, zp, a, tol, max_iter, hint=None):
+        return self.sys.newton(zp, self.pv, self.h, self.xref, self.fref, a, zp, self.k, tol,
+                               max_iter)
+
+    def tangent_solve(self, z, a):
+        lin = self._lin(z, a, z)
+        rhs = np.zeros(z.size)
+        rhs[-1] = 1.0
+        return lin.solve(rhs), lin
+
+    def weights(self, z):
+        N, d, _n = self.sys.N, self.sys.d, self.sys.n
+        wx = np.tile(1.0 / (self.scale ** 2), N * (d + 1)) / (N * (d + 1))
+        return np.concatenate([wx, [1.0 / self.Tscale ** 2, 1.0 / self.param_scale ** 2]])
+
+    def accept(self, z):
+        self.set_reference(z)
+
+    def remesh(self, z: np.ndarray, t: np.ndarray, step: int):
+        """Every ``adapt_every`` steps: equidistribute the mesh, regrid z and t."""
+        if not self.adapt_every or step % self.adapt_every:
+            return z, t, False
+        new = col.equidistribute(self.sys, z[:-1], self.mesh)
+        zn = np.concatenate([col.regrid(self.sys, z[:-1], self.mesh, self.sys, new), z[-1:]])
+        tn = np.concatenate([col.regrid(self.sys, t[:-1], self.mesh, self.sys, new), t[-1:]])
+        self.mesh, self.h = new, np.diff(new)
+        self.set_reference(zn)
+        return zn, tn, True
+
+    def orbit(self, z, lin=None) -> col.OrbitResult:
+        if lin is None:
+            lin = self._lin(z, np.zeros_like(z), z)
+        rep = col.NewtonReport(True, 0, 0.0, z[:-1], lin)
+        return col.finish(self.sys, rep, self.params(z[-1]), self.mesh,
+                          self.opts.replace(recheck=False))
+
+    def record(self, z, lin=None):
+        o = self.orbit(z, lin)
+        mu = col.nontrivial(o.multipliers)
+        tau = np.linspace(0, 1, self.sys.N * 8 + 1)
+        xs = self.sys.evaluate(z[:-1], self.mesh, tau)
+        pairs = [mu[i] * mu[j] - 1 for i in range(len(mu)) for j in range(i + 1, len(mu))]
+        row = {self.name: float(z[-1]), "period": o.period, "multipliers": o.multipliers,
+               "stable": o.stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
+               "trivial_error": o.trivial_error,
+               "tests": {"BPC": float(np.real(np.prod(mu - 1))),
+                         "PD": float(np.real(np.prod(mu + 1))),
+                         "NS": float(np.real(np.prod(pairs))) if pairs else 1.0}}
+        for i in self.record_states:
+            s = self.model.states[i]
+            row[f"{s}_max"], row[f"{s}_min"] = float(xs[:, i].max()), float(xs[:, i].min())
+        return row
+
+    def confirm(self, kind, row):
+        mu = col.nontrivial(row["multipliers"])
+        if kind == "NS":
+            on = [m for m in mu if abs(abs(m) - 1) < 1e-4 and abs(m.imag) > 1e-6]
+            return bool(on)
+        return True
+
+
+# ----------------------------------------------------------------------- the driver
+def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndarray,
+               opts: ContinuationOptions, lu=None) -> col.NewtonReport:
+    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse)."""
+    return problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
+
+
+def tangent(problem: BranchProblem, z: np.ndarray, t_old: np.ndarray,
+            W: np.ndarray, with_lu: bool = False):
+    """Tangent at z oriented like ``t_old`` and normalised in the W-norm.
+
+    Solves [G_z; (W t_old)^T] t = e_last.  With ``with_lu`` also returns the
+    factorisation, which is the chord matrix of the next corrector."""
+    t, lu = problem.tangent_solve(z, W * t_old)
+    t /= np.sqrt(np.sum(W * t * t))
+    t = t if np.sum(W * t * t_old) >= 0 else -t
+    return (t, lu) if with_lu else t
+
+
+def _signs_changed(a: dict, b: dict) -> list[str]:
+    return [k for k in a if k in b and np.sign(a[k]) * np.sign(b[k]) < 0]
+
+
+def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
+                    options: ContinuationOptions | None = None, progress=None,
+                    first_row: dict | None = None) -> BranchResult:
+    """Continue a branch from (z0, t0) with pseudo-arclength (module notes).
+
+    Returns a :class:`BranchResult` whose status is 'success' when the branch reached a
+    bound or ``max_steps``, and 'step_failed' when the corrector failed at ds_min (the
+    points computed so far are kept).
+    """
+    opts = options or ContinuationOptions()
+    say = progress or (lambda m: None)
+    z = np.array(z0, dtype=float)
+    W = problem.weights(z)
+    t = np.array(t0, dtype=float) / np.sqrt(np.sum(W * np.asarray(t0) ** 2))
+    rows, sols, specials = [], [], []
+    if first_row is not None:
+        rows.append(first_row)
+        sols.append(None)
+        if first_row.get("special"):
+            specials.append(SpecialPoint(first_row["special"], 0, first_row[problem.name],
+                                         first_row.get("note", "")))
+    problem.accept(z)
+    rec = problem.record(z)
+    rec["tests"].update(_extra_tests(problem, z, t, opts))
+    rows.append(rec)
+    sols.append(z.copy())
+    ds = opts.ds
+    lu = None
+    status, msg = "success", f"max_steps = {opts.max_steps} reached"
+    for step in range(opts.max_steps):
+        while True:
+            zpred = z + ds * t
+            rep = _corrector(problem, zpred, t, W, opts, lu)
+            if rep.converged:
+                break
+            ds *= opts.shrink
+            if ds < opts.ds_min:
+                status = "step_failed"
+                msg = (f"corrector failed at ds < ds_min = {opts.ds_min:g} after "
+                       f"{len(rows)} points (last {problem.name} = {z[-1]:.8g}); try a "
+                       "smaller ContinuationOptions.ds_min, a finer mesh or tol")
+                break
+        if status != "success":
+            break
+        znew = rep.w
+        bound = None
+        if not opts.p_min <= znew[-1] <= opts.p_max:
+            # the step overshoots a bound: end the branch exactly on it (after the usual
+            # event detection over the shortened step)
+            bound = opts.p_max if znew[-1] > opts.p_max else opts.p_min
+            zb = _locate(problem, z, t, ds, W, opts, lambda zz: zz[-1] - bound, lu=lu)
+            if zb is None:
+                msg = f"could not land on the bound {problem.name} = {bound:g}"
+                break
+            znew = zb
+            rep = col.NewtonReport(True, 0, 0.0, zb)   # no linearisation at zb to reuse
+        if opts.predictor == "tangent":
+            tnew, lu = tangent(problem, znew, t, W, with_lu=True)
+        else:  # secant; the corrector's last factorisation is the next chord matrix
+            tnew = znew - z
+            tnew /= np.sqrt(np.sum(W * tnew * tnew))
+            lu = rep.lu
+        rec = problem.record(znew, rep.lu) if isinstance(problem, CycleProblem) else \
+            problem.record(znew)
+        rec["tests"].update(_extra_tests(problem, znew, tnew, opts))
+        if opts.detect:
+            for kind in _signs_changed(rows[-1]["tests"], rec["tests"]):
+                pt = _locate_event(problem, z, t, ds, W, opts, kind, lu)
+                if pt is None:
+                    continue
+                zk, rk = pt
+                label = _classify(kind, rows[-1]["tests"], rec["tests"])
+                if label and (label.startswith("USER") or problem.confirm(label, rk)):
+                    rk["special"] = label
+                    rows.append(rk)
+                    sols.append(zk)
+                    specials.append(SpecialPoint(label.split(":")[0], len(rows) - 1,
+                                                 float(zk[-1]), label))
+        problem.accept(znew)
+        rows.append(rec)
+        sols.append(znew.copy())
+        if bound is not None:
+            rec["special"] = "BOUND"
+            specials.append(SpecialPoint("BOUND", len(rows) - 1, float(znew[-1]),
+                                         "parameter bound"))
+            msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
+            break
+        z, t = znew, tnew
+        if hasattr(problem, "remesh"):
+            z, t, changed = problem.remesh(z, t, step + 1)
+            if changed:
+                lu = None
+        W = problem.weights(z)
+        t = t / np.sqrt(np.sum(W * t * t))
+        # the chord matrix of the next corrector differs from the factorised one only by
+        # O(ds) and in the border row; the chord iteration refactorises when it stalls
+        err = float(np.sqrt(np.sum(W * (znew - zpred) ** 2)))
+        factor = opts.grow if err == 0 else np.sqrt(opts.target_error / err)
+        ds = float(np.clip(ds * np.clip(factor, opts.shrink, opts.grow), opts.ds_min,
+                           opts.ds_max))
+        if step % 10 == 0:
+            say(f"{problem.name} = {z[-1]:.6g} ({len(rows)} points)")
+    return BranchResult(status, msg, opts, problem.name, rows, specials, sols, problem)
+
+
+def _extra_tests(problem, z, t, opts) -> dict:
+    tests = {f"USER:{v:g}": z[-1] - v for v in opts.stops}
+    if isinstance(problem, CycleProblem):
+        tests["LPC"] = float(t[-1])
+    return tests
+
+
+def _classify(kind: str, before: dict, after: dict) -> str | None:
+    if kind == "BPC" and "LPC" in before and np.sign(before["LPC"]) != np.sign(after["LPC"]):
+        return None  # a fold of cycles, reported as LPC
+    return kind
+
+
+def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None
+            ) -> np.ndarray | None:
+    """Root of g along the arclength s in (0, ds) from (z, t): Illinois secant.
+
+    Stops when the secant step is below ``locate_tol * ds`` or |g| <= ``gtol``."""
+    a, b = 0.0, ds
+    ga = g(z)
+    rep_b = _corrector(problem, z + b * t, t, W, opts, lu)
+    if not rep_b.converged:
+        return None
+    gb, zb = g(rep_b.w), rep_b.w
+    zs = zb
+    side = 0
+    s_prev = b
+    for _ in range(60):
+        s = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+        if not (min(a, b) < s < max(a, b)):
+            s = 0.5 * (a + b)
+        rep = _corrector(problem, z + s * t, t, W, opts, lu)
+        if not rep.converged:
+            return None
+        zs, gs = rep.w, g(rep.w)
+        if abs(s - s_prev) < opts.locate_tol * ds or abs(gs) <= gtol:
+            break
+        s_prev = s
+        if np.sign(gs) == np.sign(gb):
+            b, gb = s, gs
+            if side == -1:
+                ga /= 2
+            side = -1
+        else:
+            a, ga = s, gs
+            if side == +1:
+                gb /= 2
+            side = +1
+    return zs
+
+
+def _locate_event(problem, z, t, ds, W, opts, kind, lu=None):
+    def g(zz):
+        if kind.startswith("USER:"):
+            return zz[-1] - float(kind.split(":")[1])
+        if kind == "LPC":
+            return float(tangent(problem, zz, t, W)[-1])
+        return problem.record(zz)["tests"][kind]
+
+    gtol = 4e-16 * max(1.0, abs(float(kind.split(":")[1]))) if kind.startswith("USER:") else 0.0
+    zk = _locate(problem, z, t, ds, W, opts, g, gtol, lu)
+    if zk is None:
+        return None
+    rk = problem.record(zk)
+    return zk, rk
+
+
+# ----------------------------------------------------------------------- entry points
+def equilibrium_branch(model: Model, name: str, x0: Any, p: Mapping[str, float], *,
+                       u: Any = None, direction: int = 1,
+                       options: ContinuationOptions | None = None,
+                       progress=None) -> BranchResult:
+    """Continue the equilibrium through ``x0`` in parameter ``name`` (Hopf/fold detection).
+
+    ``direction`` = +1 starts towards increasing ``name``, -1 towards decreasing.
+    """
+    if direction not in (-1, 1):
+        raise bad("direction", direction, "+1 or -1")
+    prob = EquilibriumProblem(model, name, p, u, (options or ContinuationOptions()).param_scale)
+    z0 = np.concatenate([np.asarray(x0, float), [prob.pv[prob.k]]])
+    t0 = np.zeros_like(z0)
+    t0[-1] = float(direction)
+    t0 = tangent(prob, z0, t0, prob.weights(z0))
+    return continue_branch(prob, z0, t0, options, progress)
+
+
+def hopf_predictor(model: Model, hopf: HopfPoint, p: Mapping[str, float], amplitude: float,
+                   u: Any = None) -> dict[str, Any]:
+    """Cycle predictor near a Hopf point from the normal form: x = x0 + 2 Re(z q e^{it}),
+    |z| = amplitude, and the parameter offset d_lambda = -Re(c1) |z|^2 / Re(lambda')."""
+    pv = model.p_vector(p)
+    k = model.parameters.index(hopf.parameter)
+    pv[k] = hopf.value
+    l1 = first_lyapunov(model, hopf.x, pv, u)
+    dlam = -np.real(l1["c1"]) * amplitude ** 2 / hopf.dmu
+    return {"q": l1["q"], "omega": l1["omega"], "dlam": float(dlam), "c1": l1["c1"],
+            "l1_kuznetsov": l1["l1_kuznetsov"]}
+
+
+def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float], *,
+                           amplitude: float = 1e-2, dlam: float | None = None,
+                           u: Any = None,
+                           collocation: col.CollocationOptions | None = None,
+                           options: ContinuationOptions | None = None,
+                           adapt_every: int = 0, progress=None) -> BranchResult:
+    """Branch switching at a Hopf point onto the bifurcating cycles, then continuation.
+
+    The first orbit is corrected at lambda_H + d_lambda with the amplitude predicted from
+    the first Lyapunov coefficient (:func:`hopf_predictor`); the branch then continues by
+    pseudo-arclength.  Row 0 is the Hopf point itself (zero amplitude, T = 2 pi / omega).
+    Give either ``amplitude`` (|z| with |q| = 1, scale dependent) or ``dlam`` (the first
+    parameter offset, scale free; its sign is taken from the normal form).
+    """
+    copts = collocation or col.CollocationOptions()
+    opts = options or ContinuationOptions()
+    if hopf.l1_kuznetsov == 0 or not np.isfinite(hopf.dmu) or hopf.dmu == 0:
+        raise bad("hopf", hopf.value, "a non-degenerate Hopf point (l1 != 0, transversal)")
+    pred = hopf_predictor(model, hopf, p, 1.0, u)
+    if dlam is not None:
+        amplitude = float(np.sqrt(abs(dlam) / abs(pred["dlam"])))
+    pred["dlam"] *= amplitude ** 2
+    sysm = col.system(model, copts.ntst, copts.degree, u)
+    mesh = np.linspace(0, 1, copts.ntst + 1)
+    s = sysm.gauss["s"]
+    tau = (mesh[:-1, None] + s[None, :] * np.diff(mesh)[:, None]).ravel()
+    X = hopf.x[None, :] + 2 * amplitude * np.real(pred["q"][None, :] *
+                                                  np.exp(2j * np.pi * tau)[:, None])
+    T0 = 2 * np.pi / pred["omega"]
+    w0 = sysm.pack(X.reshape(copts.ntst, copts.degree + 1, model.nx), T0)
+    prob = CycleProblem(model, hopf.parameter, p, w0, mesh, copts, u, opts.param_scale,
+                        adapt_every=adapt_every)
+    lam1 = hopf.value + pred["dlam"]
+    pv1 = prob.params(lam1)
+    rep = sysm.solve_fixed(w0, pv1, mesh, copts.tol, copts.max_iter, k=prob.k)
+    hb_row = {hopf.parameter: hopf.value, "period": 2 * np.pi / hopf.omega,
+              "multipliers": np.exp(hopf.eigenvalues * 2 * np.pi / hopf.omega),
+              "stable": None, "special": "HB", "note": "Hopf point (branch start)",
+              "tests": {}}
+    for i, sname in enumerate(model.states):
+        hb_row[f"{sname}_max"] = hb_row[f"{sname}_min"] = float(hopf.x[i])
+    if not rep.converged:
+        return BranchResult("start_failed",
+                            f"first orbit near the Hopf point did not converge (residual "
+                            f"{rep.residual:.1e}); try a smaller amplitude", opts,
+                            hopf.parameter, [hb_row], [SpecialPoint("HB", 0, hopf.value)],
+                            [None], prob)
+    z1 = np.concatenate([rep.w, [lam1]])
+    prob.set_reference(z1)
+    t0 = np.zeros_like(z1)
+    t0[-1] = np.sign(pred["dlam"]) or 1.0
+    t1 = tangent(prob, z1, t0, prob.weights(z1))
+    return continue_branch(prob, z1, t1, opts, progress, first_row=hb_row)

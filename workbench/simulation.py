@@ -1,0 +1,227 @@
+"""Simulation on CasADi integrators, and the simulation-based bifurcation diagram.
+
+:func:`simulate` integrates ``model`` on a time grid in one CVODES call (inputs piecewise
+constant on the grid).  :func:`flow` is the time-T map with its sensitivities, which
+shooting and the recheck of collocated orbits use.  :func:`simulation_diagram` is the
+paper's route to a bifurcation diagram (simulate long, read off the maximum); it is the
+baseline against which continuation is measured.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any, Mapping, Sequence
+
+import casadi as ca
+import numpy as np
+
+from .core import Options, Result, bad
+from .models.base import Model
+
+
+@dataclass(frozen=True)
+class SimOptions(Options):
+    """Integrator settings.
+
+    Attributes
+    ----------
+    method : str
+        'cvodes' (BDF/Adams, adaptive; default) or 'rk' (fixed-step RK4 between grid points).
+    rtol, atol : float
+        Tolerances of the adaptive method. Defaults 1e-10, 1e-12.
+    max_num_steps : int
+        CVODES step limit per output interval. Default 100000.
+    stiff : bool
+        CVODES with BDF (stiff) instead of Adams-Moulton (non-stiff, the default: about 3x
+        fewer steps on the IWP closed loops, whose fastest rates are ~10 1/s).
+    """
+
+    method: str = "cvodes"
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    max_num_steps: int = 100000
+    stiff: bool = False
+
+    def validate(self) -> None:
+        self.choice("method", ("cvodes", "rk"))
+        self.positive("rtol", "atol")
+        self.integer("max_num_steps", 1)
+
+
+@dataclass(frozen=True, eq=False)
+class SimResult(Result):
+    """A trajectory: ``t`` (m,), ``x`` (m, n), the inputs used and the wall time."""
+
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    x: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    u: np.ndarray | None = field(default=None, repr=False)
+    wall_time: float = 0.0
+
+
+def _inputs(model: Model, u: Any, m: int) -> np.ndarray:
+    """Inputs as an (nu, m-1) array, piecewise constant on the m-point grid."""
+    if u is None:
+        return np.zeros((model.nu, m - 1))
+    arr = np.asarray(u, dtype=float)
+    if arr.ndim == 1 and arr.size == model.nu:
+        return np.repeat(arr[:, None], m - 1, axis=1)
+    if arr.shape == (m - 1, model.nu):
+        return arr.T.copy()
+    raise bad("u", f"array of shape {arr.shape}",
+              f"({model.nu},) constant or ({m - 1}, {model.nu}) piecewise constant")
+
+
+def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] | np.ndarray,
+             *, u: Any = None, options: SimOptions | None = None) -> SimResult:
+    """Integrate ``model`` from ``x0`` on the grid ``t`` (strictly increasing).
+
+    Parameters
+    ----------
+    model : Model
+    x0 : array_like, shape (n,)
+    t : array_like, shape (m,)
+        Output grid; t[0] is the initial time.
+    p : dict or ndarray
+    u : array_like, optional
+        Constant inputs (nu,) or piecewise-constant (m-1, nu) on the grid.
+    options : SimOptions
+
+    Returns
+    -------
+    SimResult
+        Status 'success', or 'integrator_failed' with the trajectory up to the failure.
+    """
+    opts = options or SimOptions()
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0):
+        raise bad("t", f"array of shape {t.shape}", "a strictly increasing grid of >= 2 times")
+    x0 = np.asarray(x0, dtype=float)
+    if x0.shape != (model.nx,):
+        raise bad("x0", x0.tolist(), f"{model.nx} states ({', '.join(model.states)})")
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    U = _inputs(model, u, t.size)
+    t0 = time.perf_counter()
+    if opts.method == "rk":
+        X = _rk4_grid(model, x0, t, pv, U)
+        status = "success" if np.all(np.isfinite(X)) else "integrator_failed"
+        msg = "fixed-step RK4 on the grid"
+    else:
+        # Piecewise-constant inputs make CVODES restart at every grid point; constant ones
+        # are substituted into the right-hand side so that it integrates straight through.
+        constant = U.size == 0 or bool(np.all(U == U[:, :1]))
+        if constant:
+            u0 = U[:, 0] if U.size else np.zeros(model.nu)
+            dae = {"x": model.x, "p": model.p,
+                   "ode": ca.substitute(model.rhs, model.u, ca.DM(u0))}
+        else:
+            dae = {"x": model.x, "u": model.u, "p": model.p, "ode": model.rhs}
+        I = ca.integrator("sim", "cvodes", dae, float(t[0]), list(t[1:]),
+                          cvodes_options(opts.rtol, opts.atol, opts.stiff, opts.max_num_steps))
+        try:
+            X = (I(x0=x0, p=pv) if constant else I(x0=x0, p=pv, u=U))["xf"].full().T
+            status, msg = "success", f"CVODES (rtol {opts.rtol:g}, atol {opts.atol:g})"
+        except RuntimeError as e:
+            X = np.full((t.size - 1, model.nx), np.nan)
+            status = "integrator_failed"
+            msg = (f"CVODES failed ({str(e).splitlines()[0][:120]}); try looser tolerances, "
+                   "a larger max_num_steps or method='rk'")
+    X = np.vstack([x0, X])
+    return SimResult(status, msg, opts, t, X, U, time.perf_counter() - t0)
+
+
+@lru_cache(maxsize=16)
+def _rk4_step(model: Model, substeps: int) -> ca.Function:
+    x, u, p, h = model.x, model.u, model.p, ca.SX.sym("h")
+    f = model.f
+    xs = x
+    dt = h / substeps
+    for _ in range(substeps):
+        k1 = f(xs, u, p)
+        k2 = f(xs + dt / 2 * k1, u, p)
+        k3 = f(xs + dt / 2 * k2, u, p)
+        k4 = f(xs + dt * k3, u, p)
+        xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("rk4", [x, u, p, h], [xs])
+
+
+def _rk4_grid(model: Model, x0, t, pv, U) -> np.ndarray:
+    step = _rk4_step(model, 1)
+    acc = step.mapaccum(t.size - 1)
+    # mapaccum over (x, u_k, p, h_k): the grid may be non-uniform
+    X = acc(x0, U, np.repeat(pv[:, None], t.size - 1, 1), np.diff(t)[None, :])
+    return np.array(X).T
+
+
+def cvodes_options(rtol: float, atol: float, stiff: bool = False,
+                   max_num_steps: int = 100000) -> dict:
+    """CasADi CVODES options: tolerances and the multistep method (Adams unless stiff)."""
+    return {"abstol": atol, "reltol": rtol, "max_num_steps": max_num_steps,
+            "linear_multistep_method": "bdf" if stiff else "adams"}
+
+
+# ---------------------------------------------------------------- flow with sensitivity
+@lru_cache(maxsize=32)
+def flow(model: Model, u: tuple = (), tol: float = 1e-12) -> ca.Function:
+    """Time-T map ``(x0, T, p) -> x(T)`` with CVODES (time-scaled to [0, 1]).
+
+    CasADi differentiates it by forward sensitivities, so ``ca.jacobian`` of its output
+    gives the monodromy matrix dx(T)/dx0 and dx(T)/dT.
+    """
+    F = model.vector_field(np.array(u) if u else None)
+    x = ca.SX.sym("x", model.nx)
+    T = ca.SX.sym("T")
+    p = ca.SX.sym("p", model.p.numel())
+    I = ca.integrator("flow", "cvodes", {"x": x, "p": ca.vertcat(T, p), "ode": T * F(x, p)},
+                      0, 1, cvodes_options(tol, tol, max_num_steps=200000))
+    x0, Tm, pm = ca.MX.sym("x0", model.nx), ca.MX.sym("T"), ca.MX.sym("p", model.p.numel())
+    return ca.Function("flowT", [x0, Tm, pm], [I(x0=x0, p=ca.vertcat(Tm, pm))["xf"]],
+                       ["x0", "T", "p"], ["xT"])
+
+
+@lru_cache(maxsize=32)
+def flow_sensitivities(model: Model, u: tuple = (), tol: float = 1e-12) -> ca.Function:
+    """``(x0, T, p) -> (x(T), dx(T)/dx0, dx(T)/dT)`` by CVODES forward sensitivities."""
+    fl = flow(model, u, tol)
+    x0, Tm, pm = ca.MX.sym("x0", model.nx), ca.MX.sym("T"), ca.MX.sym("p", model.p.numel())
+    xT = fl(x0, Tm, pm)
+    return ca.Function("flow_sens", [x0, Tm, pm],
+                       [xT, ca.jacobian(xT, x0), ca.jacobian(xT, Tm)])
+
+
+# ------------------------------------------------------------- simulation diagram
+@dataclass(frozen=True, eq=False)
+class DiagramResult(Result):
+    """Simulation-based bifurcation diagram: per parameter value the max and min of one
+    state over the recording window after a transient."""
+
+    parameter: str = ""
+    values: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    maxima: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    minima: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    wall_time: float = 0.0
+
+
+def simulation_diagram(model: Model, name: str, values: Sequence[float], x0: Any,
+                       p: Mapping[str, float], state: int, *, t_transient: float,
+                       t_record: float, dt: float = 1e-3,
+                       options: SimOptions | None = None) -> DiagramResult:
+    """For each value of parameter ``name``: simulate ``t_transient + t_record`` from
+    ``x0`` and record max/min of ``state`` over the last ``t_record`` seconds."""
+    opts = options or SimOptions(rtol=1e-8, atol=1e-10)
+    pv = model.p_vector(p)
+    k = model.parameters.index(name)
+    rec = np.arange(t_transient, t_transient + t_record + dt / 2, dt)
+    t = rec if t_transient <= 0 else np.concatenate([[0.0], rec])
+    maxima, minima = [], []
+    t0 = time.perf_counter()
+    for v in values:
+        pp = pv.copy()
+        pp[k] = v
+        r = simulate(model, x0, t, pp, options=opts)
+        maxima.append(float(np.max(r.x[1:, state])))
+        minima.append(float(np.min(r.x[1:, state])))
+    return DiagramResult("success", f"{len(values)} simulations", opts, name,
+                         np.asarray(values, float), np.array(maxima), np.array(minima),
+                         time.perf_counter() - t0)
