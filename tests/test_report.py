@@ -44,3 +44,12 @@ def test_atomic_folder_keeps_previous_results_on_failure(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["res"]  # no half-written sibling
     atomic_folder(target, lambda d: (d / "b.txt").write_text("second"))
     assert sorted(p.name for p in target.iterdir()) == ["b.txt"]
+
+
+def test_figure_names_with_dots_keep_their_digits(tmp_path):
+    from workbench.plotting import figure, save_figure
+
+    fig, _ = figure()
+    paths = save_figure(fig, tmp_path / "fig11_disturbance_0.5")
+    assert [p.name for p in paths] == ["fig11_disturbance_0.5.pdf", "fig11_disturbance_0.5.png"]
+    assert all(p.exists() for p in paths)

@@ -26,7 +26,8 @@ UNSTABLE = dict(color="tab:red", lw=1.2, ls="--")
 def save_figure(fig, stem: Path) -> list[Path]:
     """Save ``fig`` as ``stem.pdf`` and ``stem.png`` and close it."""
     stem = Path(stem)
-    paths = [stem.with_suffix(".pdf"), stem.with_suffix(".png")]
+    # append, not with_suffix: names such as "fig11_disturbance_0.5" contain dots
+    paths = [stem.parent / f"{stem.name}.pdf", stem.parent / f"{stem.name}.png"]
     for p in paths:
         fig.savefig(p)
     plt.close(fig)

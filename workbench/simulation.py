@@ -36,6 +36,10 @@ class SimOptions(Options):
     stiff : bool
         CVODES with BDF (stiff) instead of Adams-Moulton (non-stiff, the default: about 3x
         fewer steps on the IWP closed loops, whose fastest rates are ~10 1/s).
+    max_order : int or None
+        Maximum multistep order (CVODES default 5 for BDF, 12 for Adams).  BDF above order
+        2 is not A-stable; on the saturated high-gain tracking loops order 5 fails at the
+        saturation kinks where order 3 succeeds at the same tolerance (measured).
     """
 
     method: str = "cvodes"
@@ -43,9 +47,12 @@ class SimOptions(Options):
     atol: float = 1e-12
     max_num_steps: int = 100000
     stiff: bool = False
+    max_order: int | None = None
 
     def validate(self) -> None:
         self.choice("method", ("cvodes", "rk"))
+        if self.max_order is not None:
+            self.integer("max_order", 1, 12)
         self.positive("rtol", "atol")
         self.integer("max_num_steps", 1)
 
@@ -118,7 +125,8 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
         else:
             dae = {"x": model.x, "u": model.u, "p": model.p, "ode": model.rhs}
         I = ca.integrator("sim", "cvodes", dae, float(t[0]), list(t[1:]),
-                          cvodes_options(opts.rtol, opts.atol, opts.stiff, opts.max_num_steps))
+                          cvodes_options(opts.rtol, opts.atol, opts.stiff, opts.max_num_steps,
+                                         opts.max_order))
         try:
             X = (I(x0=x0, p=pv) if constant else I(x0=x0, p=pv, u=U))["xf"].full().T
             status, msg = "success", f"CVODES (rtol {opts.rtol:g}, atol {opts.atol:g})"
@@ -155,10 +163,13 @@ def _rk4_grid(model: Model, x0, t, pv, U) -> np.ndarray:
 
 
 def cvodes_options(rtol: float, atol: float, stiff: bool = False,
-                   max_num_steps: int = 100000) -> dict:
+                   max_num_steps: int = 100000, max_order: int | None = None) -> dict:
     """CasADi CVODES options: tolerances and the multistep method (Adams unless stiff)."""
-    return {"abstol": atol, "reltol": rtol, "max_num_steps": max_num_steps,
-            "linear_multistep_method": "bdf" if stiff else "adams"}
+    out = {"abstol": atol, "reltol": rtol, "max_num_steps": max_num_steps,
+           "linear_multistep_method": "bdf" if stiff else "adams"}
+    if max_order is not None:
+        out["max_order"] = max_order
+    return out
 
 
 # ---------------------------------------------------------------- flow with sensitivity
@@ -225,3 +236,178 @@ def simulation_diagram(model: Model, name: str, values: Sequence[float], x0: Any
     return DiagramResult("success", f"{len(values)} simulations", opts, name,
                          np.asarray(values, float), np.array(maxima), np.array(minima),
                          time.perf_counter() - t0)
+
+
+# ------------------------------------------------------------------- event-driven
+@dataclass(frozen=True)
+class Event:
+    """A state event: ``guard(X)`` maps states (m, n) to values (m,); the event fires when
+    the guard crosses zero in ``direction`` (+1 upwards, -1 downwards, 0 either way), and
+    ``reset(x, t)`` returns the state after it.  Discrete modes are extra states with zero
+    derivative that the reset changes (relay signs, a stuck/free flag).  A ``terminal``
+    event ends the run (status 'terminated', later states nan)."""
+
+    name: str
+    guard: Any
+    reset: Any = None
+    direction: int = 0
+    terminal: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class EventSimResult(SimResult):
+    """A trajectory with its located events: list of (time, name, x_before, x_after)."""
+
+    events: list = field(default_factory=list, repr=False)
+
+
+@lru_cache(maxsize=32)
+def _chunk_integrator(model: Model, m: int, dt: float, rtol: float, atol: float,
+                      stiff: bool, max_order: int | None) -> ca.Function:
+    dae = {"x": model.x, "u": model.u, "p": model.p, "ode": model.rhs}
+    return ca.integrator("chunk", "cvodes", dae, 0.0, [dt * (k + 1) for k in range(m)],
+                         cvodes_options(rtol, atol, stiff, max_order=max_order))
+
+
+@lru_cache(maxsize=32)
+def _step(model: Model, rtol: float, atol: float, stiff: bool,
+          max_order: int | None = None) -> ca.Function:
+    """One integration step of variable length h with constant input (time-scaled)."""
+    h = ca.SX.sym("h")
+    dae = {"x": model.x, "p": ca.vertcat(model.p, model.u, h), "ode": h * model.rhs}
+    return ca.integrator("step", "cvodes", dae, 0.0, 1.0,
+                         cvodes_options(rtol, atol, stiff, max_order=max_order))
+
+
+def simulate_events(model: Model, x0: Any, t: Sequence[float],
+                    p: Mapping[str, float] | np.ndarray, events: Sequence[Event], *,
+                    u: Any = None, options: SimOptions | None = None, chunk: int = 200,
+                    max_events: int = 10000) -> EventSimResult:
+    """Integrate with state events on a uniform grid ``t`` (outputs on the grid).
+
+    The grid is integrated in chunks of ``chunk`` steps (one CVODES call each) and the
+    guards are evaluated on the outputs.  A grid step with a sign change is redone event
+    by event: the first crossing in the step is bracketed on 16 sub-steps and located by
+    the secant (Illinois) method to 1e-12 s, the reset is applied and the rest of the step
+    is checked again, with the guard that just fired taken on its post-reset side (so a
+    sequence of impacts inside one step is resolved one by one).  Events piling up faster
+    than 1e-12 s apart end the run with status 'zeno'.
+    """
+    opts = options or SimOptions()
+    t = np.asarray(t, dtype=float)
+    dt = float(t[1] - t[0])
+    if t.ndim != 1 or t.size < 2 or not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+        raise bad("t", f"grid of {t.size} points", "a uniform, increasing grid")
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    U = _inputs(model, u, t.size)
+    X = np.zeros((t.size, model.nx))
+    X[0] = np.asarray(x0, dtype=float)
+    log: list = []
+    step = _step(model, opts.rtol, opts.atol, opts.stiff, opts.max_order)
+
+    def advance(x, h, uk):
+        if h <= 0:
+            return x
+        return np.array(step(x0=x, p=np.concatenate([pv, uk, [h]]))["xf"]).ravel()
+
+    def g(ev, x):
+        return float(np.asarray(ev.guard(x[None, :]), dtype=float)[0])
+
+    def crossed(g0, g1, d):
+        return (g0 < 0 <= g1) if d > 0 else (g0 > 0 >= g1) if d < 0 else (g0 * g1 < 0)
+
+    def first_crossing(x, h, uk, fired):
+        """Earliest (s, event, x_s) in (0, h] from state x, or None."""
+        g0 = {}
+        for ev in events:
+            v0 = g(ev, x)
+            if ev is fired:          # at the boundary after its reset: post-reset side
+                v0 = -ev.direction if ev.direction else v0
+            g0[id(ev)] = v0
+        xe = advance(x, h, uk)
+        hits = [ev for ev in events if crossed(g0[id(ev)], g(ev, xe), ev.direction)]
+        if not hits:
+            return None, xe
+        # bracket on sub-steps, then secant on the earliest bracket
+        subs = np.linspace(0, h, 17)
+        xs_prev, best = x, None
+        for a_, b_ in zip(subs[:-1], subs[1:]):
+            xb = advance(x, b_, uk)
+            for ev in hits:
+                ga = g0[id(ev)] if a_ == 0 else g(ev, xs_prev)
+                if crossed(ga, g(ev, xb), ev.direction):
+                    best = (a_, b_, ev, ga)
+                    break
+            if best:
+                break
+            xs_prev = xb
+        if best is None:
+            return None, xe
+        a, b, ev, ga = best
+        gb = g(ev, advance(x, b, uk))
+        s = b
+        for _ in range(80):
+            s = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+            if not a < s < b:
+                s = 0.5 * (a + b)
+            gs = g(ev, advance(x, s, uk))
+            if crossed(ga, gs, ev.direction):
+                b, gb = s, gs
+                ga *= 0.5
+            else:
+                a, ga = s, gs
+                gb *= 0.5
+            if b - a < 1e-12:
+                break
+        return (b, ev, advance(x, b, uk)), xe
+
+    k = 0
+    status, msg = "success", "integrated with event location"
+    t0 = time.perf_counter()
+    while k < t.size - 1 and status == "success":
+        m = min(chunk, t.size - 1 - k)
+        I = _chunk_integrator(model, m, dt, opts.rtol, opts.atol, opts.stiff, opts.max_order)
+        try:
+            out = I(x0=X[k], p=pv, u=U[:, k:k + m])["xf"].full().T
+        except RuntimeError as e:
+            status = "integrator_failed"
+            msg = (f"CVODES failed in [{t[k]:.6g}, {t[k + m]:.6g}] s "
+                   f"({str(e).splitlines()[-1][:100]}); states after t = {t[k]:.6g} are nan")
+            X[k + 1:] = np.nan
+            break
+        seg = np.vstack([X[k], out])
+        jmin = m
+        for ev in events:
+            gv = np.asarray(ev.guard(seg), dtype=float)
+            idx = [j for j in range(m) if crossed(gv[j], gv[j + 1], ev.direction)]
+            if idx:
+                jmin = min(jmin, idx[0])
+        X[k + 1:k + jmin + 1] = out[:jmin]
+        k += jmin
+        if jmin == m:
+            continue
+        # redo step k event by event
+        x, tcur, fired, uk = X[k].copy(), t[k], None, U[:, k]
+        while True:
+            hit, xe = first_crossing(x, t[k + 1] - tcur, uk, fired)
+            if hit is None:
+                X[k + 1] = xe
+                break
+            s, ev, xs = hit
+            tcur += s
+            if ev.terminal:
+                log.append((tcur, ev.name, xs, xs))
+                status, msg = "terminated", f"terminal event {ev.name!r} at t = {tcur:.6g} s"
+                X[k + 1:] = np.nan
+                break
+            x = np.asarray(ev.reset(xs, tcur), dtype=float)
+            log.append((tcur, ev.name, xs, x))
+            fired = ev
+            if len(log) >= max_events or (len(log) > 3 and log[-1][0] - log[-4][0] < 1e-12):
+                status = "zeno" if len(log) < max_events else "max_events"
+                msg = (f"{len(log)} events, the last at t = {tcur:.9g} ({ev.name}); events "
+                       "accumulate: add a sticking mode or raise max_events")
+                X[k + 1:] = np.nan
+                break
+        k += 1
+    return EventSimResult(status, msg, opts, t, X, U, time.perf_counter() - t0, log)

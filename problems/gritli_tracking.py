@@ -1,0 +1,363 @@
+"""gritli-tracking: LMI tracking of the self-generated limit cycle (Gritli 2017, Sect. 3-5).
+
+* Table 2 analog: Theorem 2 (71a)-(71d), corrected (errata), for eps in Table 2, solved
+  with cvxpy and verified a posteriori (every block, Theorem 1's (29a)/(29b), Hurwitz);
+  beside each gain the paper's K with its own closed-loop eigenvalues.
+* LMI modes (feasibility with margin, feasp, normalised) and the robust variant of
+  Appendix 2 (95), linearised like Sect. 4.3 (see workbench/lmi.py), with the largest
+  disturbance bound it certifies.
+* The scenarios of Sect. 5 and Remark 6 (Fig. 6-12) with the saturated law (72)-(73),
+  the dead zone (22) on and off, random friction and disturbances (seeded), the largest
+  recoverable constant disturbance, and the mechanical stops the paper ignores.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench import lmi
+from workbench import tracking as T
+from workbench.core import complex_pairs
+from workbench.models import gritli
+from workbench.models.base import positive
+from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.report import Column
+
+NAME = "gritli-tracking"
+DESCRIPTION = "Gritli 2017 Sect. 4-5: LMI tracking gains (Table 2), robust LMI, Fig. 6-12"
+EPSILONS = (0.1, 0.05, 0.01, 0.005, 0.001, 0.0005)
+PARAMETERS = (T.reference_parameters() + gritli.design_parameters()[:1]
+              + [gritli.design_parameters()[2],
+                 positive("t_final", 10.0, "s", "Gritli 2017, Fig. 6-12", "simulated time"),
+                 positive("friction_bound", 1e-3, "N m s", "Gritli 2017, Sect. 5.2",
+                          "bound on delta1, delta2 (random friction, robust LMI)")])
+DEFAULT_SEED = 2017
+
+
+def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
+    say = progress or (lambda msg: None)
+    timer = Timer()
+    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
+    cl = gritli.closed_loop()
+    values = cl.param_values({k: allv[k] for k in cl.parameters.names})
+    sigma = allv["sigma"]
+    topts = T.TrackingOptions(t_final=allv["t_final"], vmax=allv["vmax"], sigma_deg=sigma)
+    checks: list[Check] = []
+
+    # -- Table 2 analog ----------------------------------------------------------------
+    with timer("lmi"):
+        say("LMI designs (Theorem 2) for Table 2's epsilons")
+        designs = {e: lmi.design(values, e, sigma) for e in EPSILONS}
+        modes = {e: {m: lmi.design(values, e, sigma, options=lmi.LMIOptions(mode=m))
+                     for m in ("feasp", "normalized")} for e in EPSILONS}
+    for e, d in designs.items():
+        checks.append(Check(f"eps={e:g}: LMI solution verified a posteriori", d.verified,
+                            min(d.relative_margins.values()) if d.relative_margins else None,
+                            0.0, None, d.message))
+    norms = [np.linalg.norm(designs[e].K) for e in EPSILONS]
+    checks.append(Check("gain grows as eps shrinks (Table 2's trend)",
+                        bool(np.all(np.diff(norms) > 0)), norms))
+    # A itself is Hurwitz at k4 = 27.201 (v = -k2 e2 + w removes the k2 coupling that makes
+    # the 4-D origin unstable), so K = 0 passes; a destabilising gain must be rejected:
+    bad_K = -designs[0.1].K
+    bad_v = lmi.verify(values, 0.1, sigma, {"K": bad_K})
+    checks.append(Check("destabilising gain (-K) rejected: A + Bbar K not Hurwitz",
+                        not bad_v.verified and bad_v.closed_loop_eigenvalues.real.max() > 0,
+                        float(bad_v.closed_loop_eigenvalues.real.max()), 0.0))
+
+    t2 = new_table("table2", "Table 2 analog: LMI gains K of (22) for each epsilon (sigma = "
+                   f"{sigma:g} deg), verified a posteriori, beside the paper's K",
+                   [Column("epsilon", "", ".4g"), Column("K1", "", ".4f"), Column("K2", "", ".4f"),
+                    Column("K3", "", ".4f"), Column("slowest eig A+BK", "1/s", ".4g"),
+                    Column("fastest eig A+BK", "1/s", ".4g"),
+                    Column("min rel. margin", "", ".2e"), Column("verified"),
+                    Column("solve time", "s", ".3f"), Column("paper K1", "", ".4f"),
+                    Column("paper K2", "", ".4f"), Column("paper K3", "", ".4f"),
+                    Column("paper slowest eig", "1/s", ".4g")],
+                   notes=("K is not unique: the paper's feasp minimises a margin, cvxpy/Clarabel "
+                          "returns another interior point; the trend, not the digits, is the "
+                          "target (errata). Table 2's text is garbled (two vectors in the 0.01 "
+                          "row, a '0.000' row); they are read in order as 0.01, 0.005, 0.001."))
+    lmi_rows = []
+    for e in EPSILONS:
+        d = designs[e]
+        Kp = lmi.PAPER_TABLE2[e]
+        pe = lmi.verify(values, e, sigma, {"K": Kp}).closed_loop_eigenvalues
+        ev = d.closed_loop_eigenvalues
+        t2.add(e, *d.K, float(ev.real.max()), float(ev.real.min()),
+               min(d.relative_margins.values()), d.verified, d.solve_time, *Kp,
+               float(pe.real.max()))
+        lmi_rows.append({"epsilon": e, "K": d.K, "closed_loop_eigenvalues": complex_pairs(ev),
+                         "verified": d.verified, "margin": min(d.margins.values()),
+                         "relative_margin": min(d.relative_margins.values()),
+                         "solve_time_s": d.solve_time, "paper_K": Kp,
+                         "paper_closed_loop_eigenvalues": complex_pairs(pe)})
+    mt = new_table("lmi_modes", "The same LMIs in three modes: K depends on the mode",
+                   [Column("epsilon", "", ".4g"), Column("mode")]
+                   + [Column(f"K{i}", "", ".4g") for i in (1, 2, 3)]
+                   + [Column("verified"), Column("solve time", "s", ".3f")])
+    for e in EPSILONS:
+        for m, d in (("feasible", designs[e]), *modes[e].items()):
+            mt.add(e, m, *d.K, d.verified, d.solve_time)
+
+    # -- robust variant (Appendix 2) ------------------------------------------------------
+    with timer("robust"):
+        say("robust LMI (95), linearised; largest certified disturbance bound")
+        ref = T.run(T.Scenario("reference"), [0, 0, 0], values, options=topts)
+        bounds = lmi.RobustBounds(d1=allv["friction_bound"], d2=allv["friction_bound"],
+                                  x3=1.1 * float(np.max(np.abs(ref.xr[:, 2]))),
+                                  x4=1.1 * float(np.max(np.abs(ref.xr[:, 3]))), rho=0.0)
+        frontier = {e: lmi.robust_frontier(values, e, sigma, bounds, rho_hi=5.0,
+                                           tol=0.05 if fast else 0.01)
+                    for e in (0.1, 0.005)}
+        rob = frontier[0.1]["design"]
+        too_big = lmi.design(values, 0.005, sigma, robust=lmi.RobustBounds(
+            **{**bounds.__dict__, "rho": 2 * (frontier[0.005]["rho_max"] or 0.1) + 0.5}),
+            options=lmi.LMIOptions(mode="normalized"))
+    checks.append(Check("robust LMI verified against (95) at its largest certified rho",
+                        bool(rob.verified), frontier[0.1]["rho_max"]))
+    checks.append(Check("robust LMI beyond its frontier is rejected (not verified)",
+                        not too_big.verified, too_big.status, "rejected", None,
+                        too_big.message[:200]))
+    rt = new_table("robust", "Robust LMI of Appendix 2 vs the nominal design: largest certified "
+                   "constant disturbance bound rho",
+                   [Column("epsilon", "", ".4g"), Column("design"), Column("rho certified"),
+                    Column("K1", "", ".4g"), Column("K2", "", ".4g"), Column("K3", "", ".4g"),
+                    Column("slowest eig A+BK", "1/s", ".4g"), Column("verified")],
+                   notes=(f"Bounds: |delta_i| <= {bounds.d1:g}, |x3| < {bounds.x3:.4g}, "
+                          f"|x4| < {bounds.x4:.4g} (1.1 x the reference cycle). The nominal "
+                          "Theorem 2 certifies nothing about disturbances (rho = 0)."))
+    robust_rows = []
+    for e, f in frontier.items():
+        for name, d, rho in (("nominal (71)", designs[e], 0.0),
+                             ("robust (95)", f["design"], f["rho_max"])):
+            rt.add(e, name, rho, *d.K, float(d.closed_loop_eigenvalues.real.max())
+                   if d.closed_loop_eigenvalues.size else None, d.verified)
+        robust_rows.append({"epsilon": e, "rho_max": f["rho_max"], "K": f["design"].K,
+                            "verified": f["design"].verified, "bounds": bounds.__dict__})
+
+    # -- scenarios ----------------------------------------------------------------------
+    scns = T.paper_scenarios()
+    if fast:
+        scns = [s for s in scns if s.name not in ("nominal_90deg", "nominal_180deg",
+                                                  "disturbance_sin", "disturbance_exp")]
+    runs = []
+    with timer("scenarios"):
+        for i, scn in enumerate(scns):
+            say(f"scenario {scn.name}")
+            s_seed = seed + i if scn.random else None
+            runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values, seed=s_seed,
+                                      options=topts)))
+        say("dead zone (22) on")
+        for scn in (s for s in scns if s.name in ("nominal_10deg", "friction_const")):
+            runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values,
+                                      options=topts.replace(deadzone=True))))
+        say("the paper's gain (Table 2, eps = 0.1) in the nominal case")
+        paper_nom = T.run(scns[0], lmi.PAPER_TABLE2[0.1], values, options=topts)
+        paper_nom_dz = T.run(scns[0], lmi.PAPER_TABLE2[0.1], values,
+                             options=topts.replace(deadzone=True))
+        say("robust gain under a constant disturbance")
+        frontier[0.1]["rho_max"] or 0.0
+        robust_run = T.run(T.Scenario("disturbance_const_robust_gain", epsilon=0.1,
+                                      disturbance=T.Disturbance("constant", 0.5)),
+                           rob.K, values, options=topts)
+        say("mechanical stops at +-sigma (the paper ignores them)")
+        stops = [T.run(s, designs[s.epsilon].K, values, options=topts.replace(stops=True))
+                 for s in scns if s.name in ("nominal_10deg", "disturbance_const_1.5")]
+    with timer("rho_search"):
+        say("largest recoverable constant disturbance (bisection)")
+        rho_ours = T.largest_recoverable_rho(designs[0.005].K, values,
+                                             options=topts.replace(t_final=12.0),
+                                             tol=0.2 if fast else 0.05)
+        rho_paper = T.largest_recoverable_rho(lmi.PAPER_TABLE2[0.005], values,
+                                              options=topts.replace(t_final=12.0),
+                                              tol=0.2 if fast else 0.05)
+
+    period = 0.59
+    e1p = np.rad2deg(np.abs(paper_nom.e[:, 0]))
+    after4 = paper_nom.t >= 4 * period
+    checks.append(Check("paper's K, no dead zone: |e1| < 0.02 deg after four periods (errata)",
+                        bool(e1p[after4].max() < 0.02), float(e1p[after4].max()), 0.02))
+    checks.append(close("paper's K, no dead zone: final v ~ -0.060 (errata; paper -0.0614)",
+                        paper_nom.v[-1], -0.060, 0.02, note="relative"))
+    e1dz = np.rad2deg(np.abs(paper_nom_dz.e[:, 0]))
+    checks.append(Check("dead zone on: |e1| stays at degrees after four periods (errata)",
+                        bool(e1dz[after4].max() > 1.0), float(e1dz[after4].max()), 1.0))
+    byname = {r.scenario.name + ("_deadzone" if r.options.deadzone else ""): r
+              for _, r in runs}
+    nom = byname["nominal_10deg"]
+    checks.append(Check("our K tracks in the nominal case (settles, |v| <= vmax)",
+                        bool(np.isfinite(nom.metrics["settle_time_s"])
+                             and nom.metrics["settle_time_s"] < 5 * period
+                             and nom.metrics["peak_abs_v"] <= allv["vmax"] + 1e-9),
+                        nom.metrics["settle_time_s"], 5 * period))
+    for nm in ("disturbance_const_0.5", "disturbance_const_1.5", "disturbance_random_5",
+               "friction_const", "friction_random"):
+        if nm in byname:
+            checks.append(Check(f"{nm}: tracking recovered (paper, Sect. 5.2-5.3)",
+                                bool(np.isfinite(byname[nm].metrics["settle_time_s"])),
+                                byname[nm].metrics["settle_time_s"]))
+    if rho_ours["rho_max"] is not None:
+        checks.append(close("largest recoverable rho ~ 2 (paper: 'for rho > 2 diverges')",
+                            rho_ours["rho_max"], 2.0, 0.25,
+                            note="the paper gives 'about 2' for its own gain"))
+
+    # -- tables -------------------------------------------------------------------------
+    st = new_table("scenarios", "Tracking scenarios of Sect. 5 (LMI gain: eps = 0.1 nominal, "
+                   "0.005 otherwise; v saturated at vmax)",
+                   [Column("scenario"), Column("dead zone"), Column("stops"),
+                    Column("settle time", "s", ".3f"), Column("max |e1| after", "deg", ".4f"),
+                    Column("max |e4| after", "N m s", ".3g"),
+                    Column("max |dq2 error| after", "rad/s", ".3g"),
+                    Column("peak |v|", "N m", ".3f"), Column("final v", "N m", ".4f"),
+                    Column("saturated", "fraction", ".3f"), Column("seed"), Column("status")],
+                   notes=("settle time: |e1| < 0.1 deg from then on (-- : not recovered within "
+                          "t_final). e4 is the wheel-momentum error; dq2 = e4 / I2 is the wheel "
+                          "speed error the paper plots. With the dead zone (22) the law is "
+                          "evaluated at 1 kHz (the discontinuity makes a continuous-time "
+                          "integration chatter)."))
+    I2 = values["I2"]
+    scen_rows = []
+    for r in [r for _, r in runs] + [robust_run] + stops:
+        m = r.metrics
+        dq2 = m["max_abs_e4_after"] / I2 if np.isfinite(m["max_abs_e4_after"]) else None
+        st.add(r.scenario.name, r.options.deadzone, r.options.stops, m["settle_time_s"],
+               m["max_abs_e1_deg_after"], m["max_abs_e4_after"], dq2, m["peak_abs_v"],
+               m["final_v"], m["saturated_fraction"], r.seed, r.status)
+        scen_rows.append({"name": r.scenario.name, "deadzone": r.options.deadzone,
+                          "stops": r.options.stops, "seed": r.seed, "status": r.status,
+                          "message": r.message, **{k: m[k] for k in (
+                              "settle_time_s", "max_abs_e1_deg_after", "max_abs_e4_after",
+                              "peak_abs_v", "final_v", "saturated_fraction", "iae", "ise",
+                              "energy", "recovery_s", "impacts")},
+                          "gain": "robust" if r is robust_run else "lmi",
+                          "description": r.scenario.description})
+    pt = new_table("paper_checks", "Against the paper and the errata (the paper's own gain)",
+                   [Column("quantity"), Column("workbench", "", ".4g"), Column("paper", "", ".4g"),
+                    Column("note")])
+    pt.add("final v, nominal, paper's K, no dead zone", float(paper_nom.v[-1]), -0.0614,
+           "errata: -0.060 (paper prints -0.0614)")
+    pt.add("max |e1| after 4 periods, no dead zone [deg]", float(e1p[after4].max()), 0.02,
+           "errata: below 0.02 deg within four periods")
+    pt.add("max |e1| after 4 periods, dead zone on [deg]", float(e1dz[after4].max()), None,
+           "errata: several degrees (the dead zone admits e1 up to 0.1 rad)")
+    pt.add("largest recoverable rho, our K", rho_ours["rho_max"], 2.0,
+           "paper: 'for rho > 2 the motion diverges'")
+    pt.add("largest recoverable rho, paper's K (0.005 row)", rho_paper["rho_max"], 2.0, "")
+    fr = byname.get("friction_const")
+    if fr is not None:
+        tail = fr.t >= fr.t[-1] - 2.0
+        pt.add("|e1| in the last 2 s, friction 1e-3 [deg]",
+               float(np.rad2deg(np.abs(fr.e[tail, 0]).max())), 0.04,
+               "paper's gain differs; Fig. 10: |e1| < 0.04 deg")
+        pt.add("|dq2 error| in the last 2 s, friction 1e-3 [rad/s]",
+               float(np.abs(fr.e[tail, 3]).max() / I2), 2.0, "Fig. 10: |e4| < 2 rad/s")
+    stop_msg = "; ".join(f"{r.scenario.name}: {r.status} ({r.message})" for r in stops)
+    pt.add("mechanical stops enforced", None, None, stop_msg[:300])
+
+    summary = {"lmi": lmi_rows, "scenarios": scen_rows, "robust": robust_rows,
+               "rho_search": {"ours": rho_ours, "paper_K": rho_paper},
+               "paper_gain_nominal": {"final_v": float(paper_nom.v[-1]),
+                                      "max_e1_deg_after_4_periods": float(e1p[after4].max()),
+                                      "deadzone_max_e1_deg_after_4_periods":
+                                          float(e1dz[after4].max())},
+               "seed": seed}
+    status, msg = standard_checks_message(checks)
+    figs = _figures(byname, paper_nom, paper_nom_dz, stops, values)
+    return ProblemResult(
+        status, msg, None, NAME, summary, [t2, mt, rt, st, pt], figs, checks,
+        {**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
+        {"epsilons": EPSILONS, "tracking": topts.to_dict()},
+        {"error_state": "e_bar = (e1, e3, e4) = (q1, p1, p2) errors, (21) corrected",
+         "law": "v = sat(-k2 e2 + K e_bar) = sat(K_hat e), (20), (72), (73)",
+         "gamma_lmi": "2 (sigma - sin sigma), the second gamma of (29b)",
+         "reference": "model (16) from the reference IC of Sect. 3 (theta coordinates)",
+         "deadzone": "(22), norm 2, law sampled at 1/dt when on",
+         "stops": "impact p1 -> -e p1 (e = 0.5), sticking below 0.01 rad/s",
+         "random": "uniform draws held for random_dt = 0.01 s; scenario seed = seed + index"},
+        {"lmi_verify_rel": lmi.LMIOptions().verify_tol, "cvodes_rtol": topts.rtol,
+         "settle_threshold_deg": topts.settle_tol_deg},
+        timer.total(), seed,
+        {"designs": designs, "runs": runs, "frontier": frontier,
+         "options": {"tracking": topts, "lmi": lmi.LMIOptions()}})
+
+
+def _figures(byname, paper_nom, paper_nom_dz, stops, values):
+    from workbench.plotting import figure
+
+    I2 = values["I2"]
+    deg = np.rad2deg
+
+    def states(r, title, name):
+        fig, ax = figure(2, 2, 9.0, 5.5)
+        th = gritli.x_to_theta(r.x.T, values)
+        thr = gritli.x_to_theta(r.xr.T, values)
+        for a, (y, yr, lab) in zip(ax.ravel()[:3], ((deg(th[0]), deg(thr[0]), "theta1 [deg]"),
+                                                    (th[2], thr[2], "dtheta1/dt [rad/s]"),
+                                                    (th[3], thr[3], "dtheta2/dt [rad/s]"))):
+            a.plot(r.t, yr, label="reference")
+            a.plot(r.t, y, "--", label="IWIP")
+            a.set_xlabel("t [s]")
+            a.set_ylabel(lab)
+        ax[0, 0].legend()
+        ax[1, 1].plot(deg(thr[0]), thr[2], label="reference")
+        ax[1, 1].plot(deg(th[0]), th[2], "--", label="IWIP")
+        ax[1, 1].set_xlabel("theta1 [deg]")
+        ax[1, 1].set_ylabel("dtheta1/dt [rad/s]")
+        fig.suptitle(f"{title} ({name})")
+        return fig
+
+    def control(runs, title):
+        fig, ax = figure(1, 1, 6.0, 3.0)
+        for lab, r in runs:
+            ax[0, 0].plot(r.t, r.v, label=lab)
+        ax[0, 0].set_xlabel("t [s]")
+        ax[0, 0].set_ylabel("v [N m]")
+        ax[0, 0].set_title(title)
+        ax[0, 0].legend()
+        return fig
+
+    def errors(runs, title):
+        fig, ax = figure(1, 3, 11.0, 3.2)
+        for lab, r in runs:
+            ax[0, 0].plot(r.t, deg(r.e[:, 0]), label=lab)
+            ax[0, 1].plot(r.t, r.e[:, 3] / I2, label=lab)
+            ax[0, 2].plot(r.t, r.v, label=lab)
+        for a, yl in zip(ax[0], ("e1 [deg]", "e4 / I2 [rad/s]", "v [N m]")):
+            a.set_xlabel("t [s]")
+            a.set_ylabel(yl)
+        ax[0, 0].legend()
+        fig.suptitle(title)
+        return fig
+
+    figs = {}
+    if "nominal_10deg" in byname:
+        figs["fig6_nominal_10deg"] = lambda: states(byname["nominal_10deg"],
+                                                    "Fig. 6 analog", "IC (10 deg, 0, 0, 0)")
+        figs["fig7_control"] = lambda: control(
+            [("our K", byname["nominal_10deg"]), ("paper's K", paper_nom)],
+            "Fig. 7 analog: tracking law v, nominal")
+    if "nominal_0deg" in byname:
+        figs["fig8_nominal_0deg"] = lambda: states(byname["nominal_0deg"], "Fig. 8 analog",
+                                                   "IC (0, 0, 0, 0)")
+    for nm, f in (("nominal_90deg", "fig9_nominal_90deg"), ("nominal_180deg",
+                                                            "fig9_nominal_180deg")):
+        if nm in byname:
+            figs[f] = (lambda nm=nm: states(byname[nm], "Fig. 9 analog", nm))
+    fr = [(n, byname[n]) for n in ("friction_const", "friction_random") if n in byname]
+    if fr:
+        figs["fig10_friction"] = lambda: errors(fr, "Fig. 10 analog: uncertain friction")
+    for nm, f in (("disturbance_const_0.5", "fig11_disturbance_0.5"),
+                  ("disturbance_const_1.5", "fig11_disturbance_1.5"),
+                  ("disturbance_random_5", "fig12_disturbance_random")):
+        if nm in byname:
+            figs[f] = (lambda nm=nm: states(byname[nm], "Fig. 11-12 analog", nm))
+    figs["deadzone_on_off"] = lambda: errors(
+        [("paper's K, no dead zone", paper_nom), ("paper's K, dead zone (22)", paper_nom_dz)]
+        + ([("our K, dead zone (22)", byname["nominal_10deg_deadzone"])]
+           if "nominal_10deg_deadzone" in byname else []),
+        "Dead zone (22) on and off, nominal from (10 deg, 0, 0, 0)")
+    if stops:
+        figs["stops"] = lambda: errors([(r.scenario.name + " (stops)", r) for r in stops],
+                                       "Mechanical stops at +-sigma enforced")
+    return figs
