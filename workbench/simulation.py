@@ -166,7 +166,8 @@ def cvodes_options(rtol: float, atol: float, stiff: bool = False,
                    max_num_steps: int = 100000, max_order: int | None = None) -> dict:
     """CasADi CVODES options: tolerances and the multistep method (Adams unless stiff)."""
     out = {"abstol": atol, "reltol": rtol, "max_num_steps": max_num_steps,
-           "linear_multistep_method": "bdf" if stiff else "adams"}
+           "linear_multistep_method": "bdf" if stiff else "adams",
+           "disable_internal_warnings": True}   # failures surface as statuses instead
     if max_order is not None:
         out["max_order"] = max_order
     return out
@@ -411,3 +412,44 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
                 break
         k += 1
     return EventSimResult(status, msg, opts, t, X, U, time.perf_counter() - t0, log)
+
+
+def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
+                     p: Mapping[str, float] | np.ndarray, controller, *, u: Any = None,
+                     input_index: int = 0, options: SimOptions | None = None) -> SimResult:
+    """Sampled-data simulation: ``controller(k, t_k, x_k)`` sets input ``input_index`` at
+    each grid instant, held constant (zero-order hold) until the next one; the other
+    inputs follow ``u`` (piecewise constant on the grid)."""
+    opts = options or SimOptions()
+    t = np.asarray(t, dtype=float)
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    U = _inputs(model, u, t.size)
+    X = np.zeros((t.size, model.nx))
+    X[0] = np.asarray(x0, dtype=float)
+    step = _step(model, opts.rtol, opts.atol, opts.stiff, opts.max_order)
+    t0 = time.perf_counter()
+    status, msg = "success", "sampled-data controller (zero-order hold)"
+    for k in range(t.size - 1):
+        U[input_index, k] = controller(k, t[k], X[k])
+        try:
+            X[k + 1] = np.array(step(x0=X[k], p=np.concatenate(
+                [pv, U[:, k], [t[k + 1] - t[k]]]))["xf"]).ravel()
+        except RuntimeError as e:
+            X[k + 1:] = np.nan
+            status, msg = "integrator_failed", f"CVODES failed at t = {t[k]:.6g}: {e}"
+            break
+    return SimResult(status, msg, opts, t, X, U, time.perf_counter() - t0)
+
+
+def oscillation(t: np.ndarray, y: np.ndarray, t_from: float) -> dict[str, float]:
+    """Frequency (mean period between upward zero crossings) and amplitude (half the
+    peak-to-peak) of a signal after ``t_from``."""
+    m = (t >= t_from) & np.isfinite(y)
+    tt, yy = t[m], y[m]
+    i = np.nonzero((yy[:-1] < 0) & (yy[1:] >= 0))[0]
+    if i.size < 2:
+        return {"omega": np.nan, "amplitude": np.nan, "periods": 0}
+    tc = tt[i] - yy[i] * (tt[i + 1] - tt[i]) / (yy[i + 1] - yy[i])
+    T = float(np.mean(np.diff(tc)))
+    return {"omega": 2 * np.pi / T, "amplitude": float((yy.max() - yy.min()) / 2),
+            "periods": int(i.size - 1)}

@@ -29,7 +29,7 @@ import numpy as np
 from .core import Options, Result, bad
 from .models import gritli
 from .models.base import Model, Parameter, free, sym
-from .simulation import Event, SimOptions, simulate, simulate_events
+from .simulation import Event, SimOptions, simulate, simulate_events, simulate_sampled
 
 #: extra parameters of the loop model (after the closed-loop ones)
 LAW = ("K1", "K2", "K3", "epsilon", "vmax", "deadzone", "feedback")
@@ -333,14 +333,10 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
     sopt = SimOptions(rtol=opts.rtol, atol=opts.atol, stiff=True, max_order=3)
     events = []
     if sampled is not None:
-        X = np.zeros((t.size, model.nx))
-        X[0] = X0
-        step = _held_step(model, opts)
-        for k in range(t.size - 1):
-            U[k, 0] = sampled(k, t[k], X[k, :4], X[k, 4:8])
-            X[k + 1] = np.array(step(x0=X[k], p=np.concatenate([pv, U[k], [opts.dt]]))["xf"]
-                                ).ravel()
-        status, msg = "success", "sampled-data controller"
+        res = simulate_sampled(model, X0, t, pv, lambda k, tk, x: sampled(k, tk, x[:4], x[4:8]),
+                               u=U, options=sopt)
+        X, status, msg = res.x, res.status, res.message
+        U = res.u.T
     elif opts.stops:
         res = simulate_events(model, X0, t, pv, _stop_events(model, pv, opts, U), u=U,
                               options=sopt)
@@ -370,12 +366,6 @@ def deadzone_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingO
         return float(np.clip(-k2 * e[1] + w, -opts.vmax, opts.vmax))
 
     return law
-
-
-def _held_step(model: Model, opts: TrackingOptions) -> ca.Function:
-    from .simulation import _step
-
-    return _step(model, opts.rtol, opts.atol, True, 3)
 
 
 def _stop_events(model: Model, pv: np.ndarray, opts: TrackingOptions, U: np.ndarray):

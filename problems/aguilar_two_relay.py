@@ -1,0 +1,327 @@
+"""aguilar-two-relay: two-relay oscillations of the Quanser IWP (Aguilar et al.).
+
+* DF design (13)-(16) with quadrant identification and the stability condition (17)/(23),
+  cross-checked by python-control's ``describing_function_response``;
+* the exact periodic orbit of the relay loop (switching-time BVP, matrix exponentials),
+  its Floquet multipliers (saltation matrices) and a sliding check, which make the DF
+  error a measured number;
+* the nonlinear pendulum (1) under (3), (5) and the relays from q(0) = (3.1, 0.1),
+  event-driven and at the experiment's 400 Hz, with the pendulum amplitude estimate A^r.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench import relay as R
+from workbench.core import complex_pairs
+from workbench.models import aguilar
+from workbench.models.base import positive
+from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.report import Column
+
+NAME = "aguilar-two-relay"
+DESCRIPTION = "Aguilar et al.: two-relay DF design, exact relay orbits, nonlinear IWP loop"
+PARAMETERS = aguilar.parameters() + [
+    positive("Omega", 12.0, "rad/s", "Aguilar et al., Sect. IV-B", "experiment frequency"),
+    positive("A1", 0.005, "rad", "Aguilar et al., Sect. IV-B", "experiment amplitude of y"),
+    positive("t_final", 10.0, "s", "Aguilar et al., Fig. 5-6", "simulated time"),
+]
+DEFAULT_SEED = None
+GRID = [(w, a) for w in (5.0, 8.0, 12.0, 15.0, 20.0) for a in (0.002, 0.005, 0.01)]
+#: Table I as printed (Omega, A1, quadrant, c1, c2, measured Omega^r, A1^r).
+PAPER_TABLE1 = [(1.0, 0.3, "Q3", -0.333, 0.333, 1.04, 0.28),
+                (2.0, 0.2, "Q2", 0.0444, 0.3110, 1.79, 0.04),
+                (2.5, 0.1, "Q1", 0.211, -0.741, 2.2, 0.1)]
+#: Checked values for Omega = 12, A1 = 0.005 (../shared/seeds/README.md).
+ERRATA = {"xi": -0.0468, "c1": 11.07, "c2": -0.518, "slope": -1.28, "omega": 11.83,
+          "amplitude": 0.00512}
+PAPER_PRINTED = {"slope": -0.1070, "rhs": 0.0039}
+IC = [3.1, 0.1, 0.0, 0.0]
+
+
+def _row(values, omega, A1, t_final, fast):
+    d = R.design(values, omega, A1)
+    o = R.exact_orbit(values, d.c1, d.c2, omega, A1)
+    nl = R.simulate(values, d.c1, d.c2, IC, nonlinear=True, t_final=t_final)
+    cc = R.df_crosscheck(values, d)
+    return {"design": d, "orbit": o, "sim": nl, "crosscheck": cc}
+
+
+def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
+    say = progress or (lambda msg: None)
+    timer = Timer()
+    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
+    model = aguilar.linearised_loop()
+    values = model.param_values({k: allv[k] for k in model.parameters.names})
+    Om, A1, tf_ = allv["Omega"], allv["A1"], allv["t_final"]
+    checks: list[Check] = []
+    grid = GRID if not fast else [(12.0, 0.005), (5.0, 0.01), (20.0, 0.002)]
+    if (Om, A1) not in grid:
+        grid = [(Om, A1)] + grid
+    points = [(w, a) for w, a, *_ in PAPER_TABLE1] + grid
+
+    rows = {}
+    with timer("designs"):
+        for w, a in points:
+            say(f"Omega = {w:g}, A1 = {a:g}: DF design, exact orbit, nonlinear loop")
+            rows[(w, a)] = _row(values, w, a, tf_, fast)
+
+    # -- checks: design against harmonic balance, python-control, errata --------------
+    hb = max(r["design"].hb_residual for r in rows.values())
+    checks.append(Check("DF design satisfies the harmonic balance (10) at every point",
+                        hb < 1e-12, hb, 0.0, 1e-12, "|1 + W(j Omega) N(A1)|"))
+    worst_cc = max(max(r["crosscheck"].get("rel_error_A", 1), r["crosscheck"].get(
+        "rel_error_omega", 1)) for r in rows.values())
+    checks.append(Check("python-control describing_function_response finds the design point",
+                        worst_cc < 1e-4, worst_cc, 0.0, 1e-4,
+                        "relative distance of the nearest intersection (grid estimate)"))
+    e = rows[(12.0, 0.005)]
+    d, o, nl = e["design"], e["orbit"], e["sim"]
+    checks.append(Check("Omega = 12 lies in Q3 (errata)", d.quadrant == "Q3", d.quadrant, "Q3"))
+    checks.append(close("xi at Omega = 12 (errata -0.0468)", d.xi, ERRATA["xi"], 2e-3,
+                        relative=False))
+    checks.append(close("c1 (errata 11.07)", d.c1, ERRATA["c1"], 0.01, relative=False))
+    checks.append(close("c2 (errata -0.518)", d.c2, ERRATA["c2"], 1e-3, relative=False))
+    checks.append(close("d arg W / d ln omega at 12 (errata -1.28)", d.stability_lhs,
+                        ERRATA["slope"], 0.005, relative=False))
+    checks.append(close("exact orbit frequency (errata 11.83)", o.omega, ERRATA["omega"],
+                        0.005, relative=False))
+    checks.append(close("exact orbit amplitude (errata 0.00512)", o.amplitude,
+                        ERRATA["amplitude"], 5e-6, relative=False))
+    with timer("linear_check"):
+        say("exact orbit vs event-driven simulation of the linear loop")
+        lin = R.simulate(values, d.c1, d.c2, o.x0 * 1.3, nonlinear=False, t_final=6.0,
+                         t_from=3.0)
+    checks.append(close("exact orbit vs event-driven linear loop: frequency", lin.omega,
+                        o.omega, 1e-6))
+    checks.append(close("exact orbit vs event-driven linear loop: amplitude", lin.amplitude,
+                        o.amplitude, 1e-5, note="1 ms output grid"))
+    checks.append(close("nonlinear pendulum: y oscillates on the exact orbit (exact "
+                        "linearisation)", nl.omega, o.omega, 1e-6))
+    checks.append(Check("exact orbit stable (multipliers) and DF condition (23) agree",
+                        o.stable == d.df_stable, f"{o.stable}/{d.df_stable}"))
+    checks.append(Check("no sliding on the design orbit (transversal switches)",
+                        not o.sliding, o.transversality))
+    q1 = rows[(1.0, 0.3)]["design"].quadrant
+    checks.append(Check("Table I's Omega = 1 lies in Q4 for this W (errata; the paper says Q3)",
+                        q1 == "Q4", q1, "Q4"))
+
+    # -- the experiment: 400 Hz, pendulum amplitude ---------------------------------------
+    with timer("experiment"):
+        say("experiment: 400 Hz sampled relays, pendulum amplitude")
+        s400 = R.simulate(values, d.c1, d.c2, IC, nonlinear=True, t_final=tf_, sampled_hz=400)
+        outside = R.simulate(values, d.c1, d.c2, [np.pi + 0.35, 0.0, 0.0, 0.0],
+                             nonlinear=True, t_final=tf_)
+    Ar_printed = aguilar.pendulum_amplitude_printed(Om, A1, values)
+    Ar_fh = aguilar.pendulum_amplitude_first_harmonic(Om, A1, values)
+    Ar_exact = aguilar.pendulum_amplitude_first_harmonic(o.omega, o.amplitude, values)
+    checks.append(Check("400 Hz sampled loop oscillates within 5 % of the exact orbit",
+                        abs(s400.omega / o.omega - 1) < 0.05 and s400.success,
+                        s400.omega, o.omega, 0.05))
+
+    # -- tables -------------------------------------------------------------------------
+    dt = new_table("designs", "Table I analog: DF design, exact relay orbit and nonlinear "
+                   "loop (q(0) = (3.1, 0.1), event-driven)",
+                   [Column("Omega", "rad/s", ".4g"), Column("A1", "rad", ".4g"),
+                    Column("quadrant"), Column("c1", "", ".5g"), Column("c2", "", ".5g"),
+                    Column("dargW/dlnw", "", ".4f"), Column("-xi/(xi^2+1)", "", ".4f"),
+                    Column("DF stable"), Column("orbit Omega", "rad/s", ".6g"),
+                    Column("orbit A", "rad", ".5g"), Column("max |mu| nontrivial", "", ".4f"),
+                    Column("orbit stable"), Column("sim Omega", "rad/s", ".6g"),
+                    Column("sim A", "rad", ".5g"), Column("DF error Omega", "%", ".2f"),
+                    Column("DF error A", "%", ".2f"), Column("orbit status")],
+                   notes=("DF error = (orbit - design) / design. The first three rows are the "
+                          "(Omega, A1) of the paper's Table I; for this W they lie in Q4 (c1 < "
+                          "0) and no symmetric four-switch orbit exists there (status). The "
+                          "simulated y of the nonlinear loop equals the orbit of the linear "
+                          "loop (6): (3), (5) linearise exactly."))
+    designs = []
+    for (w, a), r in rows.items():
+        d_, o_, s_ = r["design"], r["orbit"], r["sim"]
+        nt = np.delete(o_.multipliers, int(np.argmin(np.abs(o_.multipliers - 1)))) \
+            if o_.multipliers.size else np.array([np.nan])
+        ok = o_.success
+        dt.add(w, a, d_.quadrant, d_.c1, d_.c2, d_.stability_lhs, d_.stability_rhs,
+               d_.df_stable, o_.omega if ok else None, o_.amplitude if ok else None,
+               float(np.max(np.abs(nt))) if ok else None, o_.stable if ok else None,
+               s_.omega, s_.amplitude, 100 * (o_.omega / w - 1) if ok else None,
+               100 * (o_.amplitude / a - 1) if ok else None, o_.status)
+        designs.append({"omega": w, "A1": a, "quadrant": d_.quadrant, "c1": d_.c1,
+                        "c2": d_.c2, "stability_lhs": d_.stability_lhs,
+                        "stability_rhs": d_.stability_rhs, "df_stable": d_.df_stable,
+                        "orbit_status": o_.status,
+                        "orbit_omega": o_.omega if ok else None,
+                        "orbit_amplitude": o_.amplitude if ok else None,
+                        "orbit_multipliers": complex_pairs(o_.multipliers) if ok else None,
+                        "orbit_sliding": len(o_.sliding) if ok else None,
+                        "sim_status": s_.status, "sim_omega": s_.omega,
+                        "sim_amplitude": s_.amplitude,
+                        "sim_pendulum_amplitude": s_.pendulum_amplitude,
+                        "python_control": {k: v for k, v in r["crosscheck"].items()
+                                           if k != "intersections"}})
+    pt = new_table("paper_table1", "Table I of Aguilar et al. as printed, beside the design "
+                   "rules applied to the stated W(s)",
+                   [Column("Omega", "rad/s", ".3g"), Column("A1", "rad", ".3g"),
+                    Column("paper quadrant"), Column("paper c1", "", ".4g"),
+                    Column("paper c2", "", ".4g"), Column("paper Omega^r", "rad/s", ".3g"),
+                    Column("paper A1^r", "rad", ".3g"), Column("our quadrant"),
+                    Column("our c1", "", ".4g"), Column("our c2", "", ".4g")],
+                   notes=("Table I was made with a plant or gains the paper does not state "
+                          "(errata): W(j1) lies in Q4, not Q3."))
+    for w, a, q, c1p, c2p, wr, ar in PAPER_TABLE1:
+        d_ = rows[(w, a)]["design"]
+        pt.add(w, a, q, c1p, c2p, wr, ar, d_.quadrant, d_.c1, d_.c2)
+    xt = new_table("experiment", f"The experiment Omega = {Om:g} rad/s, A1 = {A1:g}: design, "
+                   "exact orbit, simulations and the pendulum amplitude",
+                   [Column("quantity"), Column("value", "", ".6g"), Column("paper", "", ".4g"),
+                    Column("note")])
+    for q, v_, pv_, note in (
+            ("quadrant", d.quadrant, None, ""),
+            ("xi", d.xi, None, "errata -0.0468"),
+            ("c1", d.c1, None, "errata 11.07"), ("c2", d.c2, None, "errata -0.518"),
+            ("d arg W / d ln omega", d.stability_lhs, PAPER_PRINTED["slope"],
+             "(23); the printed -0.1070 does not follow from W"),
+            ("-xi / (xi^2 + 1)", d.stability_rhs, PAPER_PRINTED["rhs"],
+             "(23); the printed 0.0039 does not follow from W"),
+            ("exact orbit Omega [rad/s]", o.omega, None, "errata 11.83"),
+            ("exact orbit amplitude of y", o.amplitude, None, "errata 0.00512"),
+            ("Floquet multipliers |mu|", ", ".join(f"{abs(m):.5f}" for m in o.multipliers),
+             None, "one is 1 (trivial); 0.988 is the slow p1 mode exp(-K T / J1)"),
+            ("event-driven nonlinear loop Omega", nl.omega, None, "same y as the linear loop"),
+            ("400 Hz sampled loop Omega", s400.omega, None, "sampling delay lowers Omega"),
+            ("400 Hz sampled loop amplitude of y", s400.amplitude, None, ""),
+            ("pendulum amplitude, simulated (event-driven)", nl.pendulum_amplitude, None,
+             "max - min of q1 over 2, steady state"),
+            ("pendulum amplitude, simulated (400 Hz)", s400.pendulum_amplitude, None, ""),
+            ("A^r as printed (end of Sect. IV)", Ar_printed, None,
+             "dimensionally inconsistent: the K of K p1' is missing"),
+            ("A^r first harmonic, design (Omega, A1)", Ar_fh, None,
+             "(Omega A1 / h) J1 Omega / sqrt(J1^2 Omega^2 + K^2)"),
+            ("A^r first harmonic, exact orbit", Ar_exact, None,
+             "the gap to the simulation: harmonics of the relay orbit, sin(q1) ~ q1")):
+        xt.add(q, v_, pv_, note)
+    summary = {"designs": designs,
+               "experiment": next(dd for dd in designs if dd["omega"] == Om and dd["A1"] == A1)
+               | {"sampled_400hz": {"omega": s400.omega, "amplitude": s400.amplitude,
+                                    "pendulum_amplitude": s400.pendulum_amplitude,
+                                    "status": s400.status},
+                  "pendulum_amplitude_sim": nl.pendulum_amplitude,
+                  "Ar_printed": Ar_printed, "Ar_first_harmonic": Ar_fh,
+                  "Ar_first_harmonic_exact_orbit": Ar_exact},
+               "paper_table1": [dict(zip(("omega", "A1", "quadrant", "c1", "c2", "omega_r",
+                                          "A1_r"), r)) for r in PAPER_TABLE1]}
+    status, msg = standard_checks_message(checks)
+    figures = {"fig4_nyquist": lambda: _nyquist(values, d),
+               "fig5_output": lambda: _output(nl, s400, o),
+               "fig6_joints": lambda: _joints(nl, s400),
+               "fig7_phase_pendulum": lambda: _phase(nl, outside),
+               "fig8_q1_q2": lambda: _q1q2(nl)}
+    return ProblemResult(
+        status, msg, None, NAME, summary, [dt, pt, xt], figures, checks,
+        {**values, "Omega": Om, "A1": A1, "t_final": tf_}, {"grid": grid, "ic": IC},
+        {"W": "C (sI - A)^-1 B of (6)", "N": "4 (c1 + j c2) / (pi A1), (9)",
+         "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
+         "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
+         "normal_form": "eta', eta'', R, H derived from (1) (see workbench/models/aguilar.py)",
+         "amplitudes": "half the peak-to-peak over the second half of the run"},
+        {"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
+        timer.total(), seed, {"rows": rows, "sampled": s400})
+
+
+def _nyquist(values, d):
+    from workbench.plotting import figure
+
+    _, tf = R.plant(values)
+    w = np.logspace(-1, 2.5, 3000)
+    W = np.array([complex(tf(1j * x)) for x in w])
+    fig, ax = figure(1, 2, 10.0, 4.4)
+    for a, lim in zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(d.W))):
+        a.plot(W.real, W.imag, lw=1.5, label="W(j omega), omega > 0")
+        a.axhline(0, color="k", lw=0.7)
+        a.axvline(0, color="k", lw=0.7)
+        for (x, y), q in zip(((0.6, 0.6), (-0.6, 0.6), (-0.6, -0.6), (0.6, -0.6)),
+                             ("Q1", "Q2", "Q3", "Q4")):
+            a.text(x * lim, y * lim, q, ha="center", color="gray")
+        amps = np.linspace(0, 3 * d.A1, 50)
+        line = -np.pi * amps / (4 * (d.c1 + 1j * d.c2))                    # (12)
+        a.plot(line.real, line.imag, "r--", label="-1/N(A), (12)")
+        a.plot(d.W.real, d.W.imag, "ko", label=f"design Omega = {d.omega:g}, A1 = {d.A1:g}")
+        for wm in (5, 8, 12, 15, 20):
+            Wm = complex(tf(1j * wm))
+            if abs(Wm) < lim:
+                a.annotate(f"{wm}", (Wm.real, Wm.imag), fontsize=7, color="tab:blue")
+        a.set_xlim(-lim, lim)
+        a.set_ylim(-lim, lim)
+        a.ticklabel_format(style="sci", scilimits=(-2, 2))
+        a.locator_params(nbins=5)
+        a.set_xlabel("Re W")
+        a.set_ylabel("Im W")
+    ax[0, 0].set_title("Fig. 4 analog: Nyquist plot and quadrants")
+    ax[0, 1].set_title("near the design point (omega labels in rad/s)")
+    ax[0, 1].legend(loc="upper right", fontsize=7)
+    return fig
+
+
+def _output(nl, s400, o):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 2, 10.0, 3.3)
+    ax[0, 0].plot(nl.t, nl.y[:, 0], label="event-driven")
+    ax[0, 0].plot(s400.t, s400.y[:, 0], "--", label="400 Hz")
+    ax[0, 0].set_xlabel("t [s]")
+    ax[0, 0].set_ylabel("y = eta")
+    ax[0, 0].set_title("Fig. 5 analog: output y(t)")
+    ax[0, 0].legend()
+    t, x = o.states()
+    ax[0, 1].plot(t, x[:, 0], "k", label="exact orbit")
+    m = nl.t >= nl.t[-1] - 3 * o.period
+    tt, yy = nl.t[m], nl.y[m, 0]
+    up = np.nonzero((yy[:-1] < 0) & (yy[1:] >= 0))[0][0]     # start at an upward crossing
+    sel = (tt >= tt[up]) & (tt <= tt[up] + 2 * o.period)
+    ax[0, 1].plot(tt[sel] - tt[up], yy[sel], "--", label="simulation (2 late periods)")
+    ax[0, 1].set_xlabel("t [s]")
+    ax[0, 1].set_title("exact relay orbit vs simulation")
+    ax[0, 1].legend()
+    return fig
+
+
+def _joints(nl, s400):
+    from workbench.plotting import figure
+
+    fig, ax = figure(2, 1, 7.0, 4.5, sharex=True)
+    ax[0, 0].plot(nl.t, nl.x[:, 0], label="event-driven")
+    ax[0, 0].plot(s400.t, s400.x[:, 0], "--", label="400 Hz")
+    ax[0, 0].axhline(np.pi, color="k", lw=0.6)
+    ax[0, 0].set_ylabel("q1 [rad]")
+    ax[0, 0].legend()
+    ax[1, 0].plot(nl.t, nl.x[:, 1])
+    ax[1, 0].plot(s400.t, s400.x[:, 1], "--")
+    ax[1, 0].set_ylabel("q2 [rad]")
+    ax[1, 0].set_xlabel("t [s]")
+    ax[0, 0].set_title("Fig. 6 analog: joint positions")
+    return fig
+
+
+def _phase(nl, outside):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 1, 5.0, 4.0)
+    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 2], lw=0.8, label="q(0) = (3.1, 0.1) (inside)")
+    ax[0, 0].plot(outside.x[:, 0], outside.x[:, 2], lw=0.8, label="q1(0) = pi + 0.35 (outside)")
+    ax[0, 0].set_xlabel("q1 [rad]")
+    ax[0, 0].set_ylabel("dq1/dt [rad/s]")
+    ax[0, 0].set_title("Fig. 7 analog: pendulum phase portrait")
+    ax[0, 0].legend(fontsize=7)
+    return fig
+
+
+def _q1q2(nl):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 1, 5.0, 4.0)
+    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 1], lw=0.8)
+    ax[0, 0].set_xlabel("q1 [rad]")
+    ax[0, 0].set_ylabel("q2 [rad]")
+    ax[0, 0].set_title("Fig. 8 analog: q1 vs q2")
+    return fig
