@@ -43,6 +43,7 @@ from scipy.linalg import expm
 
 from .core import Options, Result, bad
 from .models import aguilar
+from .models.base import Model, free
 
 
 # ---------------------------------------------------------------- the linear plant
@@ -354,8 +355,6 @@ def loop_model(nonlinear: bool) -> "Model":
     Parameters: those of the Aguilar model, then c1, c2.
     """
     import casadi as ca
-
-    from .models.base import Model, free
 
     base = aguilar.linearised_loop()
     params = list(base.parameters) + [free("c1", 0.0, "-", "Aguilar (7)", "relay gain c1"),
