@@ -1,3 +1,68 @@
-"""Sub-commands beyond list/solve/show/export, registered by :mod:`workbench.cli`."""
+"""Sub-commands beyond list/solve/show/export, registered by :mod:`workbench.cli`.
 
-COMMANDS: list = []
+    workbench identify FILE.csv [--model alonso] [--validate FILE.csv ...] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from .core import bad
+
+MODELS = ("alonso",)
+
+
+def cmd_identify(args) -> int:
+    """LS (13) and the IPOPT output-error fit on a measured CSV (t, q1, q2, u)."""
+    from . import identification as I
+    from . import problem as P
+    from .plotting import plot_identification
+
+    if args.model not in MODELS:
+        raise bad("--model", args.model, "one of " + ", ".join(MODELS))
+    t0 = time.perf_counter()
+    e = I.load_csv(args.file)
+    vals = [I.load_csv(v) for v in args.validate or []]
+    say = (lambda m: None) if args.quiet else (
+        lambda m: print(f"[identify {time.perf_counter() - t0:6.1f}s] {m}", file=sys.stderr))
+    say(f"{e.name}: {e.kind} experiment, {e.t.size} samples, Ts = {e.Ts * 1e3:g} ms")
+    res = I.identify(e, vals)
+    say(res.message)
+    out = Path(args.out) if args.out else Path("results") / f"identify-{Path(args.file).stem}"
+    pres = P.ProblemResult(
+        res.status, res.message, res.options, name=f"identify-{e.name}",
+        summary={"kind": e.kind, "ipopt": res.oe.params, "se": res.oe.se,
+                 "ci95": res.oe.ci95, "ls": {k: r.theta | r.derived for k, r in res.ls.items()},
+                 "fit_percent": res.fit_percent,
+                 "validation_fit_percent": {v.name: f for v, _, f in res.validation},
+                 "ipopt_iterations": res.oe.iterations, "residual_std": res.oe.sigma},
+        tables=I.identify_tables(res), figures=plot_identification(res),
+        params=res.fixed,
+        settings={"file": str(args.file), "validate": list(args.validate or []),
+                  "model": args.model, "samples": int(e.t.size), "Ts": e.Ts},
+        conventions={"units": "SI (t in s, angles in rad); u is the input of the "
+                     "compensated model (9)", "differentiator": "Savitzky-Golay 21/3",
+                     "parameters": "identified: see summary; others fixed at the values "
+                     "recorded here (Table 1)"},
+        tolerances={"ipopt_tol": res.options.tol},
+        timings={"total": time.perf_counter() - t0}, data={"options": {"fit": res.options}})
+    folder = P.write(pres, out, None, {}, False, sys.argv)
+    print(f"identify {e.name}: {res.status} - {res.message} -> {folder}")
+    return 0 if res.success else 1
+
+
+def _add_identify(sub) -> None:
+    p = sub.add_parser("identify", help="identify model parameters from a measured CSV "
+                       "(columns t, q1, q2, u)")
+    p.add_argument("file", help="CSV with columns t, q1, q2, u (SI units)")
+    p.add_argument("--model", default="alonso", help="model family (alonso)")
+    p.add_argument("--validate", action="append", metavar="FILE.csv",
+                   help="held-out record of the same kind (repeatable)")
+    p.add_argument("--out", help="results folder (default results/identify-STEM)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=cmd_identify)
+
+
+COMMANDS: list = [_add_identify]

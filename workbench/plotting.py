@@ -66,3 +66,39 @@ def plot_branch(ax, x, y, stable, label: str = "", **kw):
                     label=lab, **style)
             start = i
     return ax
+
+
+def plot_fit(panels, title: str = "", width_per_panel: float = 5.0):
+    """Measured against predicted signals, with the error below each panel.
+
+    ``panels``: sequence of (t, measured, predicted, ylabel, panel title)."""
+    fig, ax = figure(2, len(panels), max(width_per_panel * len(panels), 6.0), 4.6,
+                     sharex="col")
+    for j, (t, y, yhat, ylabel, ptitle) in enumerate(panels):
+        ax[0, j].plot(t, y, lw=0.7, label="measurement")
+        ax[0, j].plot(t, yhat, "--", lw=0.7, label="identified model")
+        ax[0, j].set_ylabel(ylabel)
+        ax[0, j].set_title(ptitle)
+        ax[1, j].plot(t, y - yhat, lw=0.6)
+        ax[1, j].set_ylabel("error")
+        ax[1, j].set_xlabel("t [s]")
+    ax[0, 0].legend()
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def plot_identification(res):
+    """Figures of :func:`workbench.identification.identify`: one per experiment."""
+    from workbench.identification import PIPELINE, measured_signal
+
+    outputs = PIPELINE[res.experiment.kind][3]
+    unit = {"q1": "q1 [rad]", "q2": "q2 [rad]", "q4": "q4 [rad/s]"}
+    figs = {}
+    for i, (e, pred) in enumerate([(res.experiment, res.prediction)]
+                                  + [(v, p) for v, p, _ in res.validation]):
+        role = "estimation" if i == 0 else "validation"
+        figs[f"fit_{role}_{e.name}"] = lambda e=e, pred=pred, role=role: plot_fit(
+            [(e.t, measured_signal(e, s), pred[:, k], unit[s], f"{e.name}: {s}")
+             for s, k in outputs.items()], f"Identified model on {role} data")
+    return figs

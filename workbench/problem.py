@@ -204,16 +204,22 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
     return res
 
 
-def manifest(res: ProblemResult, spec: ProblemSpec, overrides: Mapping[str, Any],
+def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[str, Any],
              fast: bool, argv: list[str] | None = None) -> dict[str, Any]:
-    """Provenance of a result: parameters, options, conventions, versions, commit, times."""
+    """Provenance of a result: parameters, options, conventions, versions, commit, times.
+
+    ``spec`` is None for results that are not a named problem (``workbench identify``):
+    the parameters are then the values in ``res.params``."""
     params = []
-    for p in spec.parameters:
+    for p in (spec.parameters if spec else []):
         params.append({"name": p.name, "value": res.params.get(p.name, p.default),
                        "default": p.default, "overridden": p.name in overrides,
                        "unit": p.unit, "source": p.source, "description": p.description})
+    if spec is None:
+        params = [{"name": k, "value": v} for k, v in res.params.items()]
     return {
-        "problem": res.name, "description": spec.description, "status": res.status,
+        "problem": res.name, "description": spec.description if spec else res.message,
+        "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,
         "options": {k: (v.to_dict() if hasattr(v, "to_dict") else v)
@@ -227,7 +233,7 @@ def manifest(res: ProblemResult, spec: ProblemSpec, overrides: Mapping[str, Any]
     }
 
 
-def write(res: ProblemResult, out: Path, spec: ProblemSpec, overrides: Mapping[str, Any],
+def write(res: ProblemResult, out: Path, spec: ProblemSpec | None, overrides: Mapping[str, Any],
           fast: bool, argv: list[str] | None = None, figures: bool = True) -> Path:
     """Write a problem result folder atomically (summary, tables, figures, manifest)."""
 

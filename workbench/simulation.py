@@ -36,6 +36,8 @@ class SimOptions(Options):
     stiff : bool
         CVODES with BDF (stiff) instead of Adams-Moulton (non-stiff, the default: about 3x
         fewer steps on the IWP closed loops, whose fastest rates are ~10 1/s).
+    rk_substeps : int
+        RK4 steps per output interval for method 'rk' (default 1).
     max_order : int or None
         Maximum multistep order (CVODES default 5 for BDF, 12 for Adams).  BDF above order
         2 is not A-stable; on the saturated high-gain tracking loops order 5 fails at the
@@ -48,6 +50,7 @@ class SimOptions(Options):
     max_num_steps: int = 100000
     stiff: bool = False
     max_order: int | None = None
+    rk_substeps: int = 1
 
     def validate(self) -> None:
         self.choice("method", ("cvodes", "rk"))
@@ -55,6 +58,7 @@ class SimOptions(Options):
             self.integer("max_order", 1, 12)
         self.positive("rtol", "atol")
         self.integer("max_num_steps", 1)
+        self.integer("rk_substeps", 1, 1000)
 
 
 @dataclass(frozen=True, eq=False)
@@ -111,7 +115,7 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
     U = _inputs(model, u, t.size)
     t0 = time.perf_counter()
     if opts.method == "rk":
-        X = _rk4_grid(model, x0, t, pv, U)
+        X = _rk4_grid(model, x0, t, pv, U, opts.rk_substeps)
         status = "success" if np.all(np.isfinite(X)) else "integrator_failed"
         msg = "fixed-step RK4 on the grid"
     else:
@@ -154,8 +158,8 @@ def _rk4_step(model: Model, substeps: int) -> ca.Function:
     return ca.Function("rk4", [x, u, p, h], [xs])
 
 
-def _rk4_grid(model: Model, x0, t, pv, U) -> np.ndarray:
-    step = _rk4_step(model, 1)
+def _rk4_grid(model: Model, x0, t, pv, U, substeps: int = 1) -> np.ndarray:
+    step = _rk4_step(model, substeps)
     acc = step.mapaccum(t.size - 1)
     # mapaccum over (x, u_k, p, h_k): the grid may be non-uniform
     X = acc(x0, U, np.repeat(pv[:, None], t.size - 1, 1), np.diff(t)[None, :])

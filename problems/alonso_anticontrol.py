@@ -1,0 +1,177 @@
+"""alonso-anticontrol: Hopf anticontrol of the compensated IWP (Alonso et al., Sect. 5.3).
+
+The feedback u = k1 q3 + k2 q3^3 on model (9).  The disk angle q2 is cyclic, so the
+analysis runs on (q1, q3, q4).  The Hopf point in k1 comes from the general tools
+(Hurwitz scan + Newton on the defining system) and is checked against the closed form of
+the cubic: with c = sigma_a1 + sigma_v1 the characteristic polynomial has
+a1 = c + p3 k1 + p2 (1 + rho), a2 = p1 + p2 rho c, a3 = p1 p2 rho, so a1 a2 = a3 gives
+k1_H = (p1 p2 rho / (p1 + p2 rho c) - c - p2 (1 + rho)) / p3 and omega^2 = a2.
+The cycle branch is continued from there to k1 = -10 (collocation), and the amplitude at
+(k1, k2) = (-10, 0.1) is compared with the paper (~2.58 rad) and the errata (~2.568 rad),
+with a simulation overlay (Fig. 10 analog).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench import collocation as col
+from workbench import continuation as cn
+from workbench import simulation as sim
+from workbench import stability as st
+from workbench.core import complex_pairs
+from workbench.models import alonso
+from workbench.models.base import free
+from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.report import Column
+
+NAME = "alonso-anticontrol"
+DESCRIPTION = "Alonso et al. Sect. 5.3: Hopf anticontrol u = k1 q3 + k2 q3^3, cycle branch in k1"
+PARAMETERS = alonso.parameters() + alonso.anticontrol_parameters() + [
+    free("k1_end", -10.0, "s", "Alonso et al., Sect. 5.3", "end of the cycle branch in k1"),
+]
+DEFAULT_SEED = None
+PAPER_AMPLITUDE = 2.58        # Sect. 5.3, "q1max ~ 2.58 rad"
+ERRATA_AMPLITUDE = 2.568      # ../shared/seeds/README.md
+
+
+def hopf_closed_form(v) -> dict:
+    c = v["sigma_a1"] + v["sigma_v1"]
+    p1, p2, p3, rho = v["p1"], v["p2"], v["p3"], v["rho"]
+    a2 = p1 + p2 * rho * c
+    k1 = (p1 * p2 * rho / a2 - c - p2 * (1 + rho)) / p3
+    return {"k1": k1, "omega": float(np.sqrt(a2))}
+
+
+def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
+    say = progress or (lambda msg: None)
+    timer = Timer()
+    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
+    full = alonso.anticontrol()
+    values = full.param_values({k: allv[k] for k in full.parameters.names})
+    model = full.restrict(("q1", "q3", "q4"))
+    k1_end = allv["k1_end"]
+    checks: list[Check] = []
+
+    with timer("hopf"):
+        say("Hopf point in k1 (general method)")
+        res = st.hopf_points(model, "k1", (min(k1_end, -5.0) * 2, 0.0), values, np.zeros(3))
+        cf = hopf_closed_form(values)
+    checks.append(Check("one Hopf point found in k1", len(res.points) == 1, len(res.points), 1))
+    h = res.points[0]
+    checks.append(close("Hopf k1: general method vs closed form", h.value, cf["k1"], 1e-10))
+    checks.append(close("Hopf omega: general method vs closed form", h.omega, cf["omega"],
+                        1e-10))
+
+    with timer("branch"):
+        say(f"cycle branch from k1 = {h.value:.5g} to {k1_end:g}")
+        copts = col.CollocationOptions(ntst=40 if not fast else 30, degree=4)
+        br = cn.cycle_branch_from_hopf(
+            model, h, values, dlam=-1e-4 if h.dmu > 0 else 1e-4, collocation=copts,
+            options=cn.ContinuationOptions(ds=0.05, ds_max=0.3, p_min=k1_end, p_max=0.0,
+                                           param_scale=1.0, stops=(k1_end,)),
+            adapt_every=5, progress=say)
+    checks.append(Check("branch reached k1_end", abs(br.rows[-1]["k1"] - k1_end) < 1e-9,
+                        br.rows[-1]["k1"], k1_end))
+    zend = br.solutions[-1]
+    sysm, mesh = br.problem.sys, br.problem.mesh
+    tg = np.linspace(0, 1, 400) * zend[-2]
+    xg = sysm.evaluate(zend[:-1], mesh, np.linspace(0, 1, 400))
+    with timer("orbit"):
+        say("the orbit at k1_end, refined")
+        v_end = dict(values, k1=k1_end)
+        orb = col.solve_orbit(model, (tg, xg, zend[-2]), v_end,
+                              options=col.CollocationOptions(ntst=60, degree=4, adapt=2))
+    amp = orb.extreme(0)[1]
+    checks.append(Check("orbit at k1_end converged and re-integrates", orb.success and
+                        orb.closing_error < 1e-6, orb.closing_error, 0.0, 1e-6))
+    checks.append(close("amplitude at (k1, k2) = (-10, 0.1) vs errata (2.568)", amp,
+                        ERRATA_AMPLITUDE, 5e-4, relative=False,
+                        note="errata value printed to 3 decimals"))
+
+    with timer("simulation"):
+        say("simulation overlay (Fig. 10 analog)")
+        # the growth from small amplitudes is slow: from q1(0) = 1 rad, 150 s suffice
+        t_end = 150.0
+        t = np.arange(0, t_end + 1e-9, 2e-3)
+        run = sim.simulate(full, [1.0, 0.0, 0.0, 0.0], t, v_end,
+                           options=sim.SimOptions(rtol=1e-10, atol=1e-12))
+        late = run.t >= t_end - 10.0
+        sim_amp = float(np.max(run.x[late, 0]))
+    checks.append(close("simulated steady amplitude vs the collocated cycle", sim_amp, amp,
+                        1e-5, note="simulation from q1(0) = 1 rad, last 10 s"))
+
+    rows = []
+    bt = new_table("branch", "Cycle branch of the anticontrolled IWP in k1 (k2 = "
+                   f"{values['k2']:g})",
+                   [Column("k1", "s", ".6g"), Column("period", "s", ".6f"),
+                    Column("max q1", "rad", ".6f"), Column("max q4", "rad/s", ".5g"),
+                    Column("stable"), Column("special")])
+    for r in br.rows:
+        bt.add(r["k1"], r["period"], r["q1_max"], r["q4_max"], r["stable"],
+               r.get("special", ""))
+        rows.append({"k1": r["k1"], "period": r["period"], "amplitude_rad": r["q1_max"],
+                     "stable": r["stable"], "special": r.get("special", "")})
+    ct = new_table("comparison", "Hopf anticontrol: workbench against the paper and the errata",
+                   [Column("quantity"), Column("workbench", "", ".6g"), Column("reference", "",
+                                                                             ".6g"),
+                    Column("source")],
+                   notes=("The paper's 2.58 rad is read off an experiment plot; the errata's "
+                          "2.568 rad is an independent simulation of (9) with Table 1."))
+    ct.add("Hopf point k1", h.value, cf["k1"], "closed form (cubic, module doc)")
+    ct.add("Hopf omega [rad/s]", h.omega, cf["omega"], "closed form")
+    ct.add("criticality (l1 Kuznetsov)", h.l1_kuznetsov, None, h.criticality)
+    ct.add("amplitude at (-10, 0.1) [rad]", amp, PAPER_AMPLITUDE, "paper, Sect. 5.3")
+    ct.add("amplitude at (-10, 0.1) [rad]", amp, ERRATA_AMPLITUDE, "errata")
+    ct.add("amplitude by simulation [rad]", sim_amp, amp, "collocation")
+    ct.add("period at (-10, 0.1) [s]", orb.period, None, "")
+    summary = {"amplitude_rad": amp, "period": orb.period, "hopf_k1": h.value,
+               "hopf_omega": h.omega, "hopf_criticality": h.criticality,
+               "hopf_k1_closed_form": cf["k1"], "branch": rows,
+               "special_points": [{"kind": s_.kind, "k1": s_.parameter} for s_ in
+                                  br.special_points],
+               "floquet_multipliers": complex_pairs(orb.multipliers), "stable": orb.stable,
+               "simulated_amplitude_rad": sim_amp, "paper_amplitude_rad": PAPER_AMPLITUDE}
+    status, msg = standard_checks_message(checks)
+    figures = {"branch": lambda: _branch(br, h),
+               "fig10_overlay": lambda: _overlay(run, orb)}
+    return ProblemResult(
+        status, msg, None, NAME, summary, [ct, bt], figures, checks,
+        {**values, "k1_end": k1_end}, {},
+        {"reduced_state": "(q1, q3, q4): q2 is cyclic", "amplitude": "max q1 on the cycle"},
+        {"collocation": copts.tol, "cvodes": 1e-10}, timer.total(), seed,
+        {"hopf": res, "branch": br, "orbit": orb})
+
+
+def _branch(br, h):
+    from workbench.plotting import figure, plot_branch
+
+    fig, ax = figure(1, 2, 9.0, 3.5)
+    k1 = [r["k1"] for r in br.rows]
+    plot_branch(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
+                "cycle")
+    ax[0, 0].plot(h.value, 0, "o", mfc="w", mec="tab:red", label="Hopf")
+    ax[0, 0].axhline(np.pi / 2, color="gray", lw=0.6, ls=":")
+    ax[0, 0].set_xlabel("k1 [s]")
+    ax[0, 0].set_ylabel("max q1 [rad]")
+    ax[0, 0].legend()
+    ax[0, 1].plot(k1, [r["period"] for r in br.rows])
+    ax[0, 1].set_xlabel("k1 [s]")
+    ax[0, 1].set_ylabel("period [s]")
+    fig.suptitle("Hopf anticontrol: cycle branch in k1")
+    return fig
+
+
+def _overlay(run, orb):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 1, 7.0, 3.2)
+    ax[0, 0].plot(run.t, run.x[:, 0], lw=0.8, label="simulation of (9)")
+    lo, hi = orb.extreme(0)
+    ax[0, 0].axhline(hi, color="k", ls="--", lw=0.8, label=f"cycle max {hi:.4f} rad")
+    ax[0, 0].axhline(lo, color="k", ls="--", lw=0.8)
+    ax[0, 0].set_xlabel("t [s]")
+    ax[0, 0].set_ylabel("q1 [rad]")
+    ax[0, 0].set_title("Fig. 10 analog: large oscillation, k1 = -10, k2 = 0.1")
+    ax[0, 0].legend(loc="lower right")
+    return fig
