@@ -143,9 +143,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                                   "disturbance_sin", "disturbance_exp")]
     runs = []
     with timer("scenarios"):
-        for i, scn in enumerate(scns):
+        for scn in scns:
             say(f"scenario {scn.name}")
-            s_seed = seed + i if scn.random else None
+            s_seed = T.scenario_seed(seed, scn)
             runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values, seed=s_seed,
                                       options=topts)))
         say("dead zone (22) on")

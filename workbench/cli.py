@@ -55,12 +55,17 @@ def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) 
     res = P.solve(name, overrides, fast=fast, seed=seed, progress=rep)
     rep("writing results")
     folder = P.write(res, out, spec, overrides, fast, argv)
+    _report(res, folder)
+    return res.success
+
+
+def _report(res, folder: Path) -> None:
+    """The checks and the one-line status of a written result."""
     for c in res.checks:
         mark = "ok  " if c.passed else "FAIL"
         print(f"  [{mark}] {c.name}" + (f": {c.note}" if c.note and not c.passed else ""))
-    print(f"{name}: {res.status} - {res.message} "
+    print(f"{res.name}: {res.status} - {res.message} "
           f"({res.timings.get('total', 0):.1f} s) -> {folder}")
-    return res.success
 
 
 def cmd_solve(args) -> int:

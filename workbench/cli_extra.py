@@ -1,6 +1,7 @@
 """Sub-commands beyond list/solve/show/export, registered by :mod:`workbench.cli`.
 
     workbench identify FILE.csv [--model alonso] [--validate FILE.csv ...] [--out DIR]
+    workbench compare tracking [--controllers lmi,lqr,nmpc] [--scenarios a,b] [--seed N]
 """
 
 from __future__ import annotations
@@ -65,4 +66,56 @@ def _add_identify(sub) -> None:
     p.set_defaults(func=cmd_identify)
 
 
-COMMANDS: list = [_add_identify]
+COMPARISONS = {"tracking": "tracking-comparison"}
+
+
+def _names(arg: str, value: str | None, valid: tuple) -> tuple | None:
+    if value is None:
+        return None
+    items = tuple(x.strip() for x in value.split(",") if x.strip())
+    wrong = [x for x in items if x not in valid]
+    if wrong or not items:
+        raise bad(arg, value, "comma-separated names from " + ", ".join(valid))
+    return items
+
+
+def cmd_compare(args) -> int:
+    """Every controller on every scenario (the problem tracking-comparison, with choices)."""
+    from . import problem as P
+    from .cli import _progress, _report
+
+    if args.what not in COMPARISONS:
+        raise bad("comparison", args.what, "one of " + ", ".join(COMPARISONS))
+    name = COMPARISONS[args.what]
+    spec = P.get(name)
+    mod = spec.module
+    controllers = _names("--controllers", args.controllers, mod.O.CONTROLLERS)
+    scenarios = _names("--scenarios", args.scenarios, mod.SCENARIOS)
+    overrides = P.parse_sets(args.set, spec)
+    rep = _progress(f"compare {args.what}", args.quiet)
+    res = P.solve(name, overrides, fast=args.fast, seed=args.seed, progress=rep,
+                  controllers=controllers, scenarios=scenarios)
+    out = Path(args.out) if args.out else Path("results") / f"compare-{args.what}"
+    folder = P.write(res, out, spec, overrides, args.fast, sys.argv)
+    _report(res, folder)
+    return 0 if res.success else 1
+
+
+def _add_compare(sub) -> None:
+    from .optimal import CONTROLLERS
+
+    p = sub.add_parser("compare", help="compare controllers on the tracking scenarios")
+    p.add_argument("what", help="what to compare: tracking")
+    p.add_argument("--controllers", help="comma-separated, from " + ", ".join(CONTROLLERS))
+    p.add_argument("--scenarios", help="comma-separated gritli-tracking scenario names "
+                   "(default: all)")
+    p.add_argument("--seed", type=int, help="seed of the random scenarios (recorded)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override a parameter of tracking-comparison (repeatable)")
+    p.add_argument("--out", help="results folder (default results/compare-WHAT)")
+    p.add_argument("--fast", action="store_true", help="fast mode (shorter runs)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=cmd_compare)
+
+
+COMMANDS: list = [_add_identify, _add_compare]

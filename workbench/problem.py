@@ -190,8 +190,12 @@ def parse_sets(items: list[str] | None, spec: ProblemSpec) -> dict[str, float]:
 
 
 def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool = False,
-          seed: int | None = None, progress: Progress | None = None) -> ProblemResult:
-    """Run a named problem with parameter overrides; validates every override first."""
+          seed: int | None = None, progress: Progress | None = None,
+          **choices: Any) -> ProblemResult:
+    """Run a named problem with parameter overrides; validates every override first.
+
+    ``choices`` are non-numeric selections that a problem's ``main`` accepts as keywords
+    (e.g. ``controllers`` and ``scenarios`` of tracking-comparison)."""
     spec = get(name)
     spec.parameters.values(overrides)  # validates names and ranges before any work
     if seed is not None:
@@ -199,7 +203,7 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
     seed = spec.default_seed if seed is None else seed
     t0 = time.perf_counter()
     res: ProblemResult = spec.module.main(dict(overrides or {}), fast=fast, seed=seed,
-                                          progress=progress)
+                                          progress=progress, **choices)
     res.timings.setdefault("total", time.perf_counter() - t0)
     return res
 

@@ -171,6 +171,16 @@ def paper_scenarios(rhos: Sequence[float] = (0.5, 1.5)) -> list[Scenario]:
     return out
 
 
+def scenario_seed(seed: int, scn: Scenario) -> int | None:
+    """The seed of a scenario's random signals: ``seed`` + its index among
+    :func:`paper_scenarios` (None for deterministic scenarios), so that a scenario sees the
+    same realisation in every problem and for every controller."""
+    if not scn.random:
+        return None
+    names = [s.name for s in paper_scenarios()]
+    return seed + (names.index(scn.name) if scn.name in names else len(names))
+
+
 @dataclass(frozen=True)
 class TrackingOptions(Options):
     """Simulation settings of :func:`run`.
@@ -315,7 +325,7 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
     if opts.deadzone and sampled is None:
         # (22) is discontinuous at |e_bar| = epsilon: a continuous-time integration chatters
         # there; the law is evaluated at the grid instants (a 1/dt Hz controller) instead
-        sampled = deadzone_law(K, scn.epsilon, values, opts)
+        sampled = sampled_law(K, scn.epsilon, values, opts)
     rng = np.random.default_rng(seed)
     model = _model(opts.norm, opts.stops)
     t = np.arange(0.0, opts.t_final + opts.dt / 2, opts.dt)
@@ -353,8 +363,9 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
                           events, controller)
 
 
-def deadzone_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingOptions):
-    """The law (20), (22), (73) evaluated at sampling instants (held in between)."""
+def sampled_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingOptions):
+    """The law (20), (73), with the dead zone (22) if ``opts.deadzone``, as a function
+    ``law(k, t, x, xr) -> v`` (sampled-data form; also used to time one control step)."""
     K = np.asarray(K, dtype=float)
     k2 = values["k2"]
     order = np.inf if opts.norm == "inf" else 2
@@ -362,7 +373,7 @@ def deadzone_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingO
     def law(k, t, x, xr):
         e = x - xr
         eb = e[[0, 2, 3]]
-        w = K @ eb if np.linalg.norm(eb, order) > epsilon else 0.0
+        w = K @ eb if not opts.deadzone or np.linalg.norm(eb, order) > epsilon else 0.0
         return float(np.clip(-k2 * e[1] + w, -opts.vmax, opts.vmax))
 
     return law

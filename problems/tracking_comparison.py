@@ -1,0 +1,260 @@
+"""tracking-comparison: the LMI law of Gritli et al. 2017 against optimal tracking.
+
+On the plant, reference, saturation, scenarios and seeds of gritli-tracking:
+
+* LMI (Theorem 2 gains, eps = 0.1 nominal, 0.005 otherwise) without and with the dead
+  zone (22); LQR on (A, Bbar) of (21) with Bryson weights, saturated like the LMI law;
+  NMPC on the nonlinear closed loop (8)/(15), horizon ~ one period, |v| <= vmax, SQP with
+  a QP solver, warm-started (workbench/optimal.py);
+* the open-loop optimal transfer from rest onto the cycle (minimum J, and minimum time),
+  the bound the feedback designs are measured against on the nominal scenario;
+* the same metrics for all (settle time, IAE, ISE, energy, peak |v|, saturated fraction,
+  recovery, cost J, time per control step).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench import optimal as O
+from workbench import tracking as T
+from workbench.core import bad, complex_pairs
+from workbench.models import gritli
+from workbench.models.base import positive
+from workbench.problem import Check, ProblemResult, Timer, new_table, standard_checks_message
+from workbench.report import Column
+
+NAME = "tracking-comparison"
+DESCRIPTION = "LMI tracking (Gritli 2017) vs LQR, NMPC and the optimal transfer, same scenarios"
+_W = O.CostWeights()
+_N = O.NMPCOptions()
+PARAMETERS = (T.reference_parameters() + [gritli.design_parameters()[0],
+                                          gritli.design_parameters()[2]]
+              + [positive("t_final", 10.0, "s", "Gritli 2017, Fig. 6-12", "simulated time"),
+                 positive("nmpc_Ts", _N.Ts, "s", "workbench", "NMPC sampling period"),
+                 positive("nmpc_horizon", _N.horizon, "s", "workbench",
+                          "NMPC horizon (about one period of the cycle)"),
+                 positive("cost_e1_deg", _W.e1_deg, "deg", "workbench (Bryson)",
+                          "scale of e1 in the cost J"),
+                 positive("cost_p1", _W.p1, "N m s", "workbench (Bryson)",
+                          "scale of e3 (10 % of the cycle's max |p1|)"),
+                 positive("cost_p2", _W.p2, "N m s", "workbench (Bryson)",
+                          "scale of e4 (10 % of the cycle's max |p2|)"),
+                 positive("cost_v", _W.v, "N m", "workbench (Bryson)", "scale of v")])
+DEFAULT_SEED = 2017
+SCENARIOS = tuple(s.name for s in T.paper_scenarios())
+FAST_SCENARIOS = ("nominal_10deg", "friction_random", "disturbance_random_5")
+
+
+def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controllers=None,
+         scenarios=None) -> ProblemResult:
+    say = progress or (lambda msg: None)
+    timer = Timer()
+    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
+    controllers = tuple(controllers or O.CONTROLLERS)
+    names = tuple(scenarios or (FAST_SCENARIOS if fast else SCENARIOS))
+    unknown = [n for n in names if n not in SCENARIOS]
+    if unknown:
+        raise bad("scenarios", ",".join(unknown), "names from " + ", ".join(SCENARIOS))
+    cl = gritli.closed_loop()
+    values = cl.param_values({k: allv[k] for k in cl.parameters.names})
+    t_final = allv["t_final"] if not fast else min(allv["t_final"], 4.0)
+    topts = T.TrackingOptions(t_final=t_final, vmax=allv["vmax"], sigma_deg=allv["sigma"])
+    w = O.CostWeights(allv["cost_e1_deg"], allv["cost_p1"], allv["cost_p2"], allv["cost_v"])
+    nopts = O.NMPCOptions(Ts=allv["nmpc_Ts"], horizon=allv["nmpc_horizon"])
+    scns = [s for s in T.paper_scenarios() if s.name in names]
+    checks: list[Check] = []
+
+    with timer("comparison"):
+        cmp_ = O.compare(values, scns, controllers=controllers, seed=seed, options=topts,
+                         nmpc=nopts, weights=w, sigma_deg=allv["sigma"], progress=say)
+    lq = cmp_.lqr
+    # -- LQR: Riccati residual and a second solver -------------------------------------
+    from scipy.linalg import solve_continuous_are
+
+    E = O.error_matrices(values)
+    P2 = solve_continuous_are(E["A"], E["Bbar"].reshape(3, 1), w.Q, np.array([[w.r]]))
+    K2 = -(E["Bbar"] @ P2) / w.r
+    checks.append(Check("LQR: Riccati residual |A'P + PA - PBR^-1B'P + Q| / |Q| < 1e-10",
+                        lq.riccati_residual < 1e-10, lq.riccati_residual, 1e-10))
+    checks.append(Check("LQR gain equals scipy's CARE solution (K = -R^-1 B' P)",
+                        bool(np.allclose(lq.K, K2, rtol=1e-8)), lq.K.tolist(), K2.tolist(),
+                        1e-8))
+
+    # -- same realisation for every controller -------------------------------------------
+    for scn in scns:
+        rs = [cmp_.runs[(c, scn.name)] for c in controllers]
+        same = all(np.array_equal(r.inputs[:, 1:], rs[0].inputs[:, 1:]) for r in rs)
+        if scn.random:
+            checks.append(Check(f"{scn.name}: every controller sees the same friction and "
+                                "disturbance realisation", same, rs[0].seed))
+
+    # -- the optimal transfer on the nominal scenario -------------------------------------
+    rows = cmp_.rows
+    nominal = next((s for s in scns if s.name == "nominal_10deg"), None)
+    transfer_rows, tr_cost, tr_time = [], None, None
+    if nominal is not None:
+        with timer("transfer"):
+            x0, xr0 = T.initial_state(nominal, values)
+            z0 = np.concatenate([x0, xr0])
+            say("optimal transfer: minimum J (one OCP)")
+            tr_cost = O.transfer(values, z0, t_final, topts.vmax, w,
+                                 O.TransferOptions(kind="cost", h=0.005))
+            sim_cost = T.run(nominal, [0.0, 0.0, 0.0], values, options=topts,
+                             sampled=tr_cost.schedule(topts.dt), controller="ocp")
+            say("optimal transfer: minimum time")
+            tr_time = O.transfer(values, z0, t_final, topts.vmax, w,
+                                 O.TransferOptions(kind="time"))
+            sim_time = T.run(nominal, [0.0, 0.0, 0.0], values,
+                             options=topts.replace(dt=tr_time.h, t_final=tr_time.T),
+                             sampled=tr_time.schedule(tr_time.h), controller="ocp-time")
+        J_ocp = O.tracking_cost(sim_cost, w)
+        eb = lambda e: float(np.sqrt(O.stage_cost(e, 0.0, w)))  # noqa: E731  Q-norm of e_bar
+        miss = eb(sim_time.e[-1]) / eb(sim_time.e[0])
+        checks.append(Check("optimal transfer (min J) solved", tr_cost.success,
+                            tr_cost.message))
+        checks.append(Check("min-time transfer solved and reaches e_bar(T) = 0 in an "
+                            "independent CVODES simulation (|e_bar(T)|_Q / |e_bar(0)|_Q < 1e-3)",
+                            tr_time.success and miss < 1e-3, miss, 1e-3, None,
+                            tr_time.message))
+        fb = {r["controller"]: r["cost"] for r in rows if r["scenario"] == "nominal_10deg"}
+        for c, J in fb.items():
+            checks.append(Check(f"nominal: optimal transfer J <= {c} J (the bound)",
+                                J_ocp <= J, J_ocp, J))
+        if "nmpc" in fb and "lmi" in fb:
+            checks.append(Check("nominal: NMPC cost <= LMI cost (the NMPC optimises it)",
+                                fb["nmpc"] <= fb["lmi"], fb["nmpc"], fb["lmi"]))
+        transfer_rows = [
+            {"design": "optimal transfer, min J (open loop, h = 5 ms)", "cost": J_ocp,
+             "cost_ocp": tr_cost.cost, "settle_time_s": sim_cost.metrics["settle_time_s"],
+             "T_s": None, "iterations": tr_cost.iterations, "wall_s": tr_cost.wall_time},
+            {"design": "optimal transfer, min time (e_bar(T) = 0)", "cost": None,
+             "cost_ocp": None, "settle_time_s": None, "T_s": tr_time.T,
+             "iterations": tr_time.iterations, "wall_s": tr_time.wall_time}]
+        transfer_rows += [{"design": c, "cost": J, "cost_ocp": None,
+                           "settle_time_s": next(r["settle_time_s"] for r in rows
+                                                 if r["controller"] == c
+                                                 and r["scenario"] == "nominal_10deg"),
+                           "T_s": None, "iterations": None, "wall_s": None}
+                          for c, J in fb.items()]
+    for r in rows:
+        if r["scenario"].startswith("nominal") and r["controller"] != "lmi-dz":
+            checks.append(Check(f"{r['scenario']}: {r['controller']} settles (|e1| < 0.1 deg)",
+                                bool(np.isfinite(r["settle_time_s"])), r["settle_time_s"]))
+
+    # -- tables -------------------------------------------------------------------------
+    ct = new_table("comparison", "Tracking the limit cycle: every controller on every "
+                   f"scenario (same plant, reference, |v| <= {topts.vmax:g}, signals, seeds)",
+                   [Column("scenario"), Column("controller"), Column("settle", "s", ".3f"),
+                    Column("IAE", "rad s", ".4g"), Column("ISE", "rad^2 s", ".3g"),
+                    Column("energy", "N^2 m^2 s", ".4g"), Column("peak |v|", "N m", ".3f"),
+                    Column("saturated", "fraction", ".3f"), Column("recovery", "s", ".3f"),
+                    Column("cost J", "", ".5g"), Column("step median", "ms", ".3g"),
+                    Column("step p95", "ms", ".3g")],
+                   notes=("settle: |e1| < 0.1 deg from then on (--: never). J = int(e_bar' Q "
+                          "e_bar + r v^2) dt with Bryson weights (1 deg, 10 % of the cycle's "
+                          "momenta, 1 N m). LMI and LQR act in continuous time (their step is "
+                          "one evaluation of the law); with the dead zone (lmi-dz) the law is "
+                          f"sampled at {1 / topts.dt:g} Hz; the NMPC solves an OCP every "
+                          f"{nopts.Ts * 1e3:g} ms (SQP, {nopts.qpsol})."))
+    for r in rows:
+        ct.add(r["scenario"], r["controller"], r["settle_time_s"], r["iae"], r["ise"],
+               r["energy"], r["peak_abs_v"], r["saturated_fraction"], r["recovery_s"],
+               r["cost"], r["step_ms_median"], r["step_ms_p95"])
+    dt_ = new_table("designs", "The feedback designs: gains of w = K e_bar and closed-loop "
+                    "eigenvalues of A + Bbar K (error model (21))",
+                    [Column("design"), Column("K1", "", ".5g"), Column("K2", "", ".5g"),
+                     Column("K3", "", ".5g"), Column("slowest eig", "1/s", ".4g"),
+                     Column("fastest eig", "1/s", ".4g"), Column("note")])
+    A, B = E["A"], E["Bbar"].reshape(3, 1)
+    for name, K, note in ([("LQR", lq.K, f"Riccati residual {lq.riccati_residual:.1e}")]
+                          + [(f"LMI eps = {e:g}", K, "Theorem 2 (gritli-tracking)")
+                             for e, K in cmp_.lmi_gains.items()]):
+        ev = np.linalg.eigvals(A + B @ np.asarray(K)[None, :])
+        dt_.add(name, *K, float(ev.real.max()), float(ev.real.min()), note)
+    tt = new_table("transfer", "Nominal scenario from (10 deg, 0, 0, 0): the optimal transfer "
+                   "(open loop) against the feedback designs",
+                   [Column("design"), Column("cost J", "", ".6g"),
+                    Column("J of the OCP", "", ".6g"), Column("settle", "s", ".3f"),
+                    Column("T", "s", ".4f"), Column("IPOPT iterations"),
+                    Column("solve", "s", ".2f")],
+                   notes=("J of every design is measured on the same CVODES simulation (1 kHz "
+                          "grid); 'J of the OCP' is the OCP's own RK4 value. The transfer "
+                          "holds v over 5 ms; the LMI/LQR laws are continuous, so the bound "
+                          "is for controls held over 5 ms (with 10 ms holds the OCP's J, "
+                          "78.87 over 5 s, exceeds the continuous LQR's 78.85). Near t_final "
+                          "the transfer lets e1 go: no terminal cost (finite-horizon end "
+                          "effect). The minimum time is bang-bang at |v| = vmax."))
+    for r in transfer_rows:
+        tt.add(r["design"], r["cost"], r["cost_ocp"], r["settle_time_s"], r["T_s"],
+               r["iterations"], r["wall_s"])
+
+    keys = ("controller", "scenario", "settle_time_s", "iae", "ise", "energy", "peak_abs_v",
+            "saturated_fraction", "step_ms_median", "step_ms_p95")
+    summary = {"rows": [{k: r[k] for k in keys} | {"cost": r["cost"],
+                                                    "recovery_s": r["recovery_s"],
+                                                    "seed": r["seed"], "status": r["status"]}
+                        for r in rows],
+               "lqr": {"K": lq.K, "eigenvalues": complex_pairs(lq.eigenvalues),
+                       "riccati_residual": lq.riccati_residual, "Q": w.Q, "r": w.r},
+               "lmi_gains": {str(e): K for e, K in cmp_.lmi_gains.items()},
+               "transfer": transfer_rows, "controllers": controllers, "scenarios": names,
+               "nmpc": nopts.to_dict(), "seed": seed}
+    status, msg = standard_checks_message(checks)
+    if not cmp_.success:
+        status, msg = cmp_.status, cmp_.message + "; " + msg
+    figs = _figures(cmp_, scns, controllers, tr_cost, sim_cost if nominal else None)
+    return ProblemResult(
+        status, msg, None, NAME, summary, [ct, dt_, tt], figs, checks,
+        {**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "nmpc_Ts",
+                                           "nmpc_horizon", "cost_e1_deg", "cost_p1",
+                                           "cost_p2", "cost_v")}},
+        {"tracking": topts.to_dict(), "nmpc": nopts.to_dict(), "weights": w.to_dict(),
+         "controllers": controllers, "scenarios": names},
+        {"cost": "J = int (e_bar' Q e_bar + r v^2) dt, e_bar = (e1, e3, e4), Bryson weights",
+         "lqr": "python-control lqr on (A, Bbar) of (21), w = -K_lqr e_bar, v = sat(-k2 e2 + w)",
+         "nmpc": "nominal model (no friction, no disturbance), multiple shooting RK4, "
+                 "terminal cost e_bar' P e_bar (LQR), warm start by shifting",
+         "random": "scenario seed = seed + its index among the gritli-tracking scenarios"},
+        {"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
+        timer.total(), seed, {"comparison": cmp_, "options": {"nmpc": nopts}})
+
+
+def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
+    from workbench.plotting import figure
+
+    def overlay(scn):
+        fig, ax = figure(2, 1, 8.0, 5.0, sharex=True)
+        for c in controllers:
+            r = cmp_.runs[(c, scn.name)]
+            ax[0, 0].plot(r.t, np.rad2deg(r.e[:, 0]), lw=0.8, label=c)
+            ax[1, 0].plot(r.t, r.v, lw=0.8, label=c)
+        if sim_cost is not None and scn.name == "nominal_10deg":
+            ax[0, 0].plot(sim_cost.t, np.rad2deg(sim_cost.e[:, 0]), "k:", lw=0.8,
+                          label="optimal transfer")
+            ax[1, 0].plot(sim_cost.t, sim_cost.v, "k:", lw=0.8, label="optimal transfer")
+        ax[0, 0].set_ylabel("e1 [deg]")
+        ax[1, 0].set_ylabel("v [N m]")
+        ax[1, 0].set_xlabel("t [s]")
+        ax[0, 0].set_yscale("symlog", linthresh=0.1)
+        ax[0, 0].legend(ncol=3)
+        ax[0, 0].set_title(f"{scn.name}: {scn.description}")
+        return fig
+
+    def costs():
+        fig, ax = figure(1, 1, 9.0, 3.6)
+        xs = np.arange(len(scns))
+        width = 0.8 / len(controllers)
+        for j, c in enumerate(controllers):
+            J = [next(r["cost"] for r in cmp_.rows if r["controller"] == c
+                      and r["scenario"] == s.name) for s in scns]
+            ax[0, 0].bar(xs + (j - (len(controllers) - 1) / 2) * width, J, width, label=c)
+        ax[0, 0].set_xticks(xs, [s.name for s in scns], rotation=30, ha="right")
+        ax[0, 0].set_yscale("log")
+        ax[0, 0].set_ylabel("cost J")
+        ax[0, 0].legend(ncol=4)
+        return fig
+
+    figs = {f"overlay_{s.name}": (lambda s=s: overlay(s)) for s in scns}
+    figs["costs"] = costs
+    return figs

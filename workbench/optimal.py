@@ -1,0 +1,525 @@
+"""Optimal tracking of the self-generated limit cycle (Gritli et al. 2017, Sect. 3-5).
+
+The same plant, reference, saturation and scenarios as :mod:`workbench.tracking`; the
+controllers differ only in how v is computed.
+
+Cost (one definition for every controller)
+------------------------------------------
+J = int_0^T (e_bar' Q e_bar + r v^2) dt with e_bar = (e1, e3, e4) the error of (21) and
+Bryson weights :class:`CostWeights`: Q = diag(1/e1s^2, 1/p1s^2, 1/p2s^2), r = 1/vs^2,
+e1s = 1 deg, p1s, p2s = 10 % of the reference cycle's max |p1|, |p2|, vs = 1 N m.
+
+Controllers
+-----------
+* LQR (:func:`lqr_design`): python-control's ``lqr`` on the error dynamics (A, Bbar) of
+  (21) with the weights above; w = K e_bar with K = -K_lqr, then the law (20), (73) of the
+  LMI design: v = sat(-k2 e2 + w).  Checked by its Riccati residual.
+* NMPC (:class:`NMPC`): on the nonlinear closed loop (8)/(15) (nominal: no friction, no
+  disturbance), horizon ~ one period, |v| <= vmax, v held over the sampling period Ts.
+  Multiple shooting with RK4 steps; the reference is predicted by the same model from its
+  current state; terminal cost e_bar' P e_bar with the LQR's Riccati solution P (the
+  cost-to-go of the linearisation), so the finite horizon approximates the infinite one.
+  Solved by IPOPT or by SQP (CasADi ``sqpmethod``) with a QP solver, warm-started from the
+  shifted previous solution.
+* Optimal transfer (:func:`transfer`): open loop from the scenario's initial state onto
+  the cycle, one OCP: minimum J over [0, T] (the bound the feedback designs are measured
+  against on the nominal scenario), or minimum time with e_bar(T) = 0.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import casadi as ca
+import numpy as np
+
+from .core import Options, Result, bad
+from .lmi import error_matrices
+from .models import gritli
+
+
+# ------------------------------------------------------------------------- cost
+@dataclass(frozen=True)
+class CostWeights(Options):
+    """Bryson scales of the tracking cost: e1 (deg), p1, p2 (N m s) and v (N m).
+
+    Defaults: 1 deg, and 10 % of the reference cycle's max |p1| = 0.0719 and
+    max |p2| = 0.1015 N m s (Table 1, k4 = 27.201); 1 N m (the IDA-PBC torque is ~3 N m).
+    """
+
+    e1_deg: float = 1.0
+    p1: float = 0.0072
+    p2: float = 0.0101
+    v: float = 1.0
+
+    def validate(self) -> None:
+        self.positive("e1_deg", "p1", "p2", "v")
+
+    @property
+    def Q(self) -> np.ndarray:
+        """Weight on e_bar = (e1, e3, e4)."""
+        return np.diag([1 / np.deg2rad(self.e1_deg) ** 2, 1 / self.p1 ** 2, 1 / self.p2 ** 2])
+
+    @property
+    def r(self) -> float:
+        return 1 / self.v ** 2
+
+
+def stage_cost(e: np.ndarray, v: np.ndarray, w: CostWeights) -> np.ndarray:
+    """e_bar' Q e_bar + r v^2 for rows e = (e1, e2, e3, e4)."""
+    eb = np.asarray(e)[..., [0, 2, 3]]
+    return np.einsum("...i,ij,...j->...", eb, w.Q, eb) + w.r * np.asarray(v) ** 2
+
+
+def tracking_cost(res, weights: CostWeights) -> float:
+    """J of a :class:`~workbench.tracking.TrackingResult` (trapezoidal rule on its grid)."""
+    c = stage_cost(res.e, res.v, weights)
+    return float(np.sum(0.5 * (c[1:] + c[:-1]) * np.diff(res.t)))
+
+
+# ------------------------------------------------------------------------- LQR
+@dataclass(frozen=True, eq=False)
+class LQRResult(Result):
+    """LQR on (A, Bbar): gain K of w = K e_bar, Riccati solution P, closed-loop
+    eigenvalues, and the relative Riccati residual."""
+
+    K: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    P: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+    eigenvalues: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    riccati_residual: float = np.nan
+    Q: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+    R: float = np.nan
+
+
+def riccati_residual(A, B, Q, R, P) -> float:
+    """|A'P + PA - P B R^-1 B' P + Q| / |Q| (Frobenius): zero for the CARE solution."""
+    B = np.asarray(B, float).reshape(A.shape[0], -1)
+    Rm = np.atleast_2d(R)
+    res = A.T @ P + P @ A - P @ B @ np.linalg.solve(Rm, B.T @ P) + Q
+    return float(np.linalg.norm(res) / np.linalg.norm(Q))
+
+
+def lqr_design(values: Mapping[str, float], weights: CostWeights | None = None) -> LQRResult:
+    """python-control ``lqr`` on the corrected error dynamics (21) (module notes)."""
+    import control
+
+    w = weights or CostWeights()
+    E = error_matrices(values)
+    A, B = E["A"], E["Bbar"].reshape(3, 1)
+    Klqr, P, ev = control.lqr(A, B, w.Q, np.array([[w.r]]))
+    K = -np.asarray(Klqr).ravel()
+    res = riccati_residual(A, B, w.Q, w.r, np.asarray(P))
+    return LQRResult("success", f"LQR: closed-loop eigenvalues {np.round(ev, 3)}", w, K,
+                     np.asarray(P), np.asarray(ev), res, w.Q, w.r)
+
+
+# ------------------------------------------------------------------------- OCP pieces
+def _augmented(values: Mapping[str, float], weights: CostWeights) -> ca.Function:
+    """F(z, v) of z = (x, x_r, c): the plant under (8) with v (nominal: no friction or
+    disturbance), the reference (16) and the running cost c' = e_bar' Q e_bar + r v^2."""
+    cl = gritli.closed_loop()
+    pv = cl.p_vector({**values, "delta1": 0.0, "delta2": 0.0})
+    z, v = ca.SX.sym("z", NZ + 1), ca.SX.sym("v")
+    eb = _ebar(z)
+    f = ca.vertcat(cl.f(z[:4], ca.vertcat(v, 0), pv), cl.f(z[4:8], ca.vertcat(0, 0), pv),
+                   ca.bilin(ca.DM(weights.Q), eb, eb) + weights.r * v ** 2)
+    return ca.Function("F", [z, v], [f])
+
+
+#: size of the augmented state (x, x_r); the OCPs carry the running cost as one more
+NZ = 8
+
+
+def _rk4(F: ca.Function, substeps: int) -> ca.Function:
+    """step(z, v, h) -> (z(h), cost over the step): RK4 with the running cost as a
+    quadrature state (so the OCP costs are integrals, not node sums)."""
+    z, v, h = ca.SX.sym("z", NZ), ca.SX.sym("v"), ca.SX.sym("h")
+    zk, dt = ca.vertcat(z, 0), h / substeps
+    for _ in range(substeps):
+        k1 = F(zk, v)
+        k2 = F(zk + dt / 2 * k1, v)
+        k3 = F(zk + dt / 2 * k2, v)
+        k4 = F(zk + dt * k3, v)
+        zk = zk + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("step", [z, v, h], [zk[:NZ], zk[NZ]])
+
+
+def _ebar(z):
+    return ca.vertcat(z[0] - z[4], z[2] - z[6], z[3] - z[7])
+
+
+# ------------------------------------------------------------------------- NMPC
+#: QP solvers of the SQP NMPC, with the options that keep them quiet and non-fatal
+QP_QUIET = {"qrqp": {"print_iter": False, "print_header": False, "error_on_fail": False},
+            "osqp": {"osqp": {"verbose": False}, "error_on_fail": False}}
+
+@dataclass(frozen=True)
+class NMPCOptions(Options):
+    """NMPC settings.
+
+    Attributes
+    ----------
+    Ts : float
+        Sampling period, s (0.01: 100 Hz).
+    horizon : float
+        Prediction horizon, s (0.6, about one period of the cycle).
+    substeps : int
+        RK4 steps per sampling period in the prediction (2).
+    solver : str
+        'sqp' (CasADi sqpmethod with ``qpsol``) or 'ipopt'.
+    qpsol : str
+        QP solver of the SQP: 'qrqp' (CasADi's active set; p95 ~5 ms here) or 'osqp'
+        (~17 ms).  qpOASES is not offered: on this OCP it stalled (minutes per QP).
+    max_iter : int
+        Iteration limit per sample (SQP: 1 is the real-time iteration).
+    tol : float
+        Optimality tolerance (IPOPT ``tol``; SQP ``tol_du``/``tol_pr``).
+    terminal : bool
+        Terminal cost e_bar' P e_bar with the LQR's Riccati matrix.
+    """
+
+    Ts: float = 0.01
+    horizon: float = 0.6
+    substeps: int = 2
+    solver: str = "sqp"
+    qpsol: str = "qrqp"
+    max_iter: int = 10
+    tol: float = 1e-6
+    terminal: bool = True
+
+    def validate(self) -> None:
+        self.positive("Ts", "horizon", "tol")
+        self.integer("substeps", 1, 50)
+        self.integer("max_iter", 1)
+        self.choice("solver", ("sqp", "ipopt"))
+        self.choice("qpsol", tuple(QP_QUIET))
+        if self.horizon < self.Ts:
+            raise bad("NMPCOptions.horizon", self.horizon, f">= Ts = {self.Ts}")
+
+
+class NMPC:
+    """Nonlinear MPC of the tracking error (module notes), a sampled-data controller.
+
+    Call ``ctrl(k, t, x, xr)`` on the simulation grid (``dt``): a new v is computed every
+    ``Ts / dt`` steps and held in between.  ``log`` holds per solve the wall time (s), the
+    solver status and the iteration count.
+    """
+
+    def __init__(self, values: Mapping[str, float], vmax: float = 10.0, dt: float = 1e-3,
+                 weights: CostWeights | None = None, options: NMPCOptions | None = None):
+        self.opts = o = options or NMPCOptions()
+        self.w = weights or CostWeights()
+        self.vmax = float(vmax)
+        self.every = int(round(o.Ts / dt))
+        if self.every < 1 or abs(self.every * dt - o.Ts) > 1e-9:
+            raise bad("NMPCOptions.Ts", o.Ts, f"a multiple of the simulation step {dt}")
+        self.N = N = max(1, int(round(o.horizon / o.Ts)))
+        nz = NZ
+        step = _rk4(_augmented(values, self.w), o.substeps)
+        Z = ca.SX.sym("Z", nz, N + 1)
+        V = ca.SX.sym("V", N)
+        z0 = ca.SX.sym("z0", nz)
+        J, g = 0, [Z[:, 0] - z0]
+        for k in range(N):
+            zn, c = step(Z[:, k], V[k], o.Ts)
+            J += c
+            g.append(zn - Z[:, k + 1])
+        if o.terminal:
+            P = ca.DM(lqr_design(values, self.w).P)
+            eN = _ebar(Z[:, N])
+            J += ca.bilin(P, eN, eN)
+        w = ca.veccat(Z, V)
+        nlp = {"x": w, "p": z0, "f": J, "g": ca.vertcat(*g)}
+        if o.solver == "ipopt":
+            sopts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                     "ipopt.tol": o.tol, "ipopt.max_iter": o.max_iter,
+                     "ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-3,
+                     "ipopt.warm_start_bound_push": 1e-6,
+                     "ipopt.warm_start_mult_bound_push": 1e-6}
+        else:
+            sopts = {"qpsol": o.qpsol, "print_header": False, "print_iteration": False,
+                     "print_time": False, "print_status": False, "max_iter": o.max_iter,
+                     "tol_du": o.tol, "tol_pr": o.tol, "hessian_approximation": "exact",
+                     "error_on_fail": False, "qpsol_options": QP_QUIET[o.qpsol]}
+        self.solver = ca.nlpsol("nmpc", {"sqp": "sqpmethod"}.get(o.solver, o.solver), nlp,
+                                sopts)
+        self.nz, self.nw = nz, w.numel()
+        self.lbx = np.concatenate([np.full(nz * (N + 1), -np.inf), np.full(N, -self.vmax)])
+        self.ubx = -self.lbx
+        self.ng = nz * (N + 1)
+        self._w = None
+        self._lam_g = np.zeros(self.ng)
+        self._lam_x = np.zeros(self.nw)
+        self._v = 0.0
+        self._step = step
+        self.log: list[tuple[float, str, int]] = []
+
+    def _guess(self, z0: np.ndarray) -> np.ndarray:
+        """Warm start: the previous solution shifted by one sample (the last control
+        repeated, the last state propagated); cold start: v = 0 rolled out."""
+        N, nz = self.N, self.nz
+        if self._w is None:
+            return _rollout_guess(self._step, z0, N, self.opts.Ts)
+        Z = self._w[:nz * (N + 1)].reshape(N + 1, nz)
+        V = self._w[nz * (N + 1):]
+        Vs = np.concatenate([V[1:], V[-1:]])
+        zl = np.array(self._step(Z[-1], Vs[-1], self.opts.Ts)[0]).ravel()
+        Zs = np.vstack([z0, Z[2:], zl])
+        return np.concatenate([Zs.ravel(), Vs])
+
+    def solve(self, z0: np.ndarray) -> tuple[float, str, int, float]:
+        """One NMPC solve from z0 = (x, x_r): (v0, status, iterations, wall time)."""
+        t0 = time.perf_counter()
+        sol = self.solver(x0=self._guess(z0), p=z0, lbx=self.lbx, ubx=self.ubx, lbg=0,
+                          ubg=0, lam_g0=self._lam_g, lam_x0=self._lam_x)
+        wall = time.perf_counter() - t0
+        st = self.solver.stats()
+        self._w = np.array(sol["x"]).ravel()
+        self._lam_g = np.array(sol["lam_g"]).ravel()
+        self._lam_x = np.array(sol["lam_x"]).ravel()
+        v0 = float(self._w[self.nz * (self.N + 1)])
+        return v0, str(st.get("return_status", "")), int(st.get("iter_count", 0)), wall
+
+    def __call__(self, k: int, t: float, x: np.ndarray, xr: np.ndarray) -> float:
+        if k % self.every == 0:
+            v, status, it, wall = self.solve(np.concatenate([x, xr]))
+            self.log.append((wall, status, it))
+            self._v = float(np.clip(v, -self.vmax, self.vmax))
+        return self._v
+
+    def step_times_ms(self) -> np.ndarray:
+        return 1e3 * np.array([w for w, _, _ in self.log])
+
+
+# ------------------------------------------------------------------------- transfer OCP
+@dataclass(frozen=True)
+class TransferOptions(Options):
+    """Open-loop optimal transfer onto the cycle.
+
+    Attributes
+    ----------
+    kind : str
+        'cost' (minimum J over [0, t_final]) or 'time' (minimum T with e_bar(T) = 0).
+    h : float
+        Control interval of the 'cost' OCP, s (0.01; v piecewise constant).
+    intervals : int
+        Number of intervals of the 'time' OCP (h = T / intervals). Default 100.
+    substeps : int
+        RK4 steps per interval (2 for 'cost', the same for 'time').
+    t_max : float
+        Upper bound on T of the 'time' OCP, s (5).
+    tol, max_iter : IPOPT tolerance (1e-8) and iteration limit (500).
+    """
+
+    kind: str = "cost"
+    h: float = 0.01
+    intervals: int = 100
+    substeps: int = 2
+    t_max: float = 5.0
+    tol: float = 1e-8
+    max_iter: int = 500
+
+    def validate(self) -> None:
+        self.choice("kind", ("cost", "time"))
+        self.positive("h", "t_max", "tol")
+        self.integer("intervals", 2)
+        self.integer("substeps", 1, 50)
+        self.integer("max_iter", 1)
+
+
+@dataclass(frozen=True, eq=False)
+class TransferResult(Result):
+    """An optimal transfer: the piecewise-constant v on ``t`` (interval starts), the
+    predicted states ``z`` = (x, x_r) at the interval ends, the optimal cost J (or time
+    T) and IPOPT's statistics."""
+
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    v: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    z: np.ndarray = field(default_factory=lambda: np.zeros((0, 8)), repr=False)
+    cost: float = np.nan
+    T: float = np.nan
+    h: float = np.nan
+    iterations: int = 0
+    wall_time: float = np.nan
+
+    def schedule(self, dt: float):
+        """The open-loop v as a sampled controller on a simulation grid of step ``dt``
+        (``h`` must be a multiple of it): for :func:`workbench.tracking.run`."""
+        m = int(round(self.h / dt))
+        if m < 1 or abs(m * dt - self.h) > 1e-9 * max(1.0, self.h):
+            raise bad("dt", dt, f"a divisor of the OCP interval h = {self.h:g}")
+        v = self.v
+
+        def law(k, t, x, xr):
+            return float(v[min(k // m, v.size - 1)])
+
+        return law
+
+
+def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
+             vmax: float = 10.0, weights: CostWeights | None = None,
+             options: TransferOptions | None = None) -> TransferResult:
+    """The open-loop optimal transfer from z0 = (x0, x_r0) onto the reference cycle.
+
+    'cost': min J = int (e_bar' Q e_bar + r v^2) dt over [0, t_final], |v| <= vmax (the
+    integral carried by RK4 as a quadrature state);
+    'time': min T subject to e_bar(T) = 0, |v| <= vmax (bang-bang; the wheel-angle error
+    e2 is free, as in the LMI law).  Multiple shooting with RK4, solved by IPOPT.
+    """
+    o = options or TransferOptions()
+    w = weights or CostWeights()
+    nz = NZ
+    step = _rk4(_augmented(values, w), o.substeps)
+    z0 = np.asarray(z0, dtype=float)
+    t0 = time.perf_counter()
+    if o.kind == "cost":
+        N = int(round(t_final / o.h))
+        if N < 1 or abs(N * o.h - t_final) > 1e-9 * t_final:
+            raise bad("t_final", t_final, f"a multiple of TransferOptions.h = {o.h:g}")
+        h = ca.DM(o.h)
+    else:
+        N = o.intervals
+        Tv = ca.MX.sym("T")
+        h = Tv / N
+    Z = ca.MX.sym("Z", nz, N + 1)
+    V = ca.MX.sym("V", N)
+    Zn, C = step.map(N)(Z[:, :N], V.T, h)
+    g = [ca.vec(Z[:, 0] - z0), ca.vec(Zn - Z[:, 1:])]
+    lbg = [np.zeros(nz), np.zeros(nz * N)]
+    if o.kind == "cost":
+        J = ca.sum2(C)
+        x = ca.veccat(Z, V)
+        lbx = np.concatenate([np.full(nz * (N + 1), -np.inf), np.full(N, -vmax)])
+        ubx = -lbx
+        guess = _rollout_guess(step, z0, N, o.h)
+    else:
+        J = Tv
+        g.append(_ebar(Z[:, N]))
+        lbg.append(np.zeros(3))
+        x = ca.veccat(Z, V, Tv)
+        lbx = np.concatenate([np.full(nz * (N + 1), -np.inf), np.full(N, -vmax), [1e-3]])
+        ubx = np.concatenate([np.full(nz * (N + 1), np.inf), np.full(N, vmax), [o.t_max]])
+        T0 = min(1.0, o.t_max)
+        guess = np.concatenate([_rollout_guess(step, z0, N, T0 / N), [T0]])
+    nlp = {"x": x, "f": J, "g": ca.vertcat(*g)}
+    solver = ca.nlpsol("transfer", "ipopt", nlp, {
+        "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": o.tol,
+        "ipopt.max_iter": o.max_iter})
+    lb = np.concatenate(lbg)
+    sol = solver(x0=guess, lbx=lbx, ubx=ubx, lbg=lb, ubg=lb)
+    st = solver.stats()
+    xs = np.array(sol["x"]).ravel()
+    Zs = xs[:nz * (N + 1)].reshape(N + 1, nz)
+    Vs = xs[nz * (N + 1):nz * (N + 1) + N]
+    T = float(xs[-1]) if o.kind == "time" else float(t_final)
+    hh = T / N
+    ok = bool(st["success"])
+    msg = (f"IPOPT {st['return_status']} in {st['iter_count']} iterations "
+           f"({N} intervals of {hh * 1e3:.3g} ms)")
+    return TransferResult("success" if ok else "not_converged",
+                          msg if ok else msg + "; try TransferOptions.max_iter or a coarser h",
+                          o, np.arange(N) * hh, Vs, Zs, float(sol["f"]) if o.kind == "cost"
+                          else np.nan, T, hh, int(st["iter_count"]),
+                          time.perf_counter() - t0)
+
+
+def _rollout_guess(step: ca.Function, z0: np.ndarray, N: int, h: float) -> np.ndarray:
+    """States of v = 0 rolled out (the reference stays on its cycle, the plant drifts)."""
+    Z = [np.asarray(z0, dtype=float)]
+    for _ in range(N):
+        Z.append(np.array(step(Z[-1], 0.0, h)[0]).ravel())
+    return np.concatenate([np.ravel(Z), np.zeros(N)])
+
+
+# ------------------------------------------------------------------------- comparison
+#: Controllers of the comparison (issue 7): the LMI law without and with the dead zone
+#: (22), the saturated LQR, and the NMPC.
+CONTROLLERS = ("lmi", "lmi-dz", "lqr", "nmpc")
+
+
+@dataclass(frozen=True, eq=False)
+class ComparisonResult(Result):
+    """Every controller on every scenario: ``rows`` (one dict per pair, the metrics of
+    :func:`workbench.tracking.metrics` plus the cost J and the step times), ``runs``
+    ({(controller, scenario): TrackingResult}), the LQR design and the LMI gains."""
+
+    rows: list = field(default_factory=list)
+    runs: dict = field(default_factory=dict, repr=False)
+    lqr: LQRResult | None = None
+    lmi_gains: dict = field(default_factory=dict)
+    weights: CostWeights | None = None
+
+
+def _step_times(law, r) -> np.ndarray:
+    """Wall time of one evaluation of a law at each recorded sample, ms."""
+    out = np.empty(r.t.size)
+    for k in range(r.t.size):
+        t0 = time.perf_counter()
+        law(k, r.t[k], r.x[k], r.xr[k])
+        out[k] = time.perf_counter() - t0
+    return 1e3 * out
+
+
+def compare(values: Mapping[str, float], scenarios: Sequence, *,
+            controllers: Sequence[str] = CONTROLLERS, seed: int = 0,
+            options=None, nmpc: NMPCOptions | None = None,
+            weights: CostWeights | None = None, sigma_deg: float = 10.0,
+            progress=None) -> ComparisonResult:
+    """Run every controller on every scenario with identical plant, reference, saturation,
+    signals and seeds (:func:`workbench.tracking.scenario_seed`).
+
+    The LMI gains are those of gritli-tracking (Theorem 2 for each scenario's epsilon);
+    the LMI and LQR laws act in continuous time (inside the model) except with the dead
+    zone, which is sampled at 1/dt like in gritli-tracking; their step time is one
+    evaluation of the law.  The NMPC runs at its own Ts (a new solve every Ts / dt steps).
+    """
+    from . import lmi
+    from . import tracking as T
+
+    bad_c = [c for c in controllers if c not in CONTROLLERS]
+    if bad_c or not controllers:
+        raise bad("controllers", ",".join(bad_c) or "(none)",
+                  "names from " + ", ".join(CONTROLLERS))
+    say = progress or (lambda m: None)
+    topts = options or T.TrackingOptions()
+    w = weights or CostWeights()
+    lq = lqr_design(values, w)
+    gains = {e: lmi.design(values, e, sigma_deg).K
+             for e in sorted({s.epsilon for s in scenarios})}
+    rows, runs = [], {}
+    for scn in scenarios:
+        s_seed = T.scenario_seed(seed, scn)
+        for c in controllers:
+            say(f"{scn.name}: {c}")
+            o = topts.replace(deadzone=(c == "lmi-dz"))
+            K = lq.K if c == "lqr" else gains[scn.epsilon]
+            extra = {}
+            if c == "nmpc":
+                ctrl = NMPC(values, o.vmax, o.dt, w, nmpc)
+                r = T.run(scn, [0.0, 0.0, 0.0], values, seed=s_seed, options=o,
+                          sampled=ctrl, controller=c)
+                st = ctrl.step_times_ms()
+                fails = sum(1 for _, s_, _ in ctrl.log
+                            if s_ not in ("Solve_Succeeded", "Maximum_Iterations_Exceeded"))
+                extra = {"sampling_s": ctrl.opts.Ts, "solver_failures": fails,
+                         "iterations_median": float(np.median([i_ for *_, i_ in ctrl.log]))}
+            else:
+                r = T.run(scn, K, values, seed=s_seed, options=o, controller=c)
+                st = _step_times(T.sampled_law(K, scn.epsilon, values, o), r)
+                extra = {"sampling_s": o.dt if c == "lmi-dz" else 0.0}
+            runs[(c, scn.name)] = r
+            m = r.metrics
+            rows.append({"controller": c, "scenario": scn.name, "seed": s_seed,
+                         "status": r.status, "cost": tracking_cost(r, w),
+                         **{k: m[k] for k in ("settle_time_s", "iae", "ise", "energy",
+                                              "peak_abs_v", "saturated_fraction",
+                                              "recovery_s", "final_v")},
+                         "step_ms_median": float(np.median(st)),
+                         "step_ms_p95": float(np.percentile(st, 95)), **extra})
+    ok = all(r["status"] == "success" for r in rows)
+    return ComparisonResult("success" if ok else "simulation_failed",
+                            f"{len(controllers)} controllers x {len(scenarios)} scenarios"
+                            + ("" if ok else ": some runs failed (see rows' status)"),
+                            topts, rows, runs, lq, gains, w)
