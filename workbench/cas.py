@@ -40,3 +40,19 @@ class FastFunction:
     def csc(self, i: int, data: np.ndarray) -> sp.csc_matrix:
         row, colind, shape = self._ccs[i]
         return sp.csc_matrix((data, row, colind), shape=shape)
+
+
+def rk4_step(f: ca.Function, substeps: int = 1) -> ca.Function:
+    """``step(x, u, p, h)``: ``substeps`` classical RK4 steps of x' = f(x, u, p) over h,
+    with u and p held (the one integrator of the fixed-step simulations, the
+    output-error fits and the OCP transcriptions)."""
+    x, u, p = (ca.SX.sym(n, f.sparsity_in(i)) for i, n in enumerate("xup"))
+    h = ca.SX.sym("h")
+    xs, dt = x, h / substeps
+    for _ in range(substeps):
+        k1 = f(xs, u, p)
+        k2 = f(xs + dt / 2 * k1, u, p)
+        k3 = f(xs + dt / 2 * k2, u, p)
+        k4 = f(xs + dt * k3, u, p)
+        xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("rk4", [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])

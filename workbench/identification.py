@@ -45,6 +45,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.signal import savgol_filter
 
+from .cas import rk4_step
 from .core import InputError, Options, Result, bad
 from .models import alonso
 from .simulation import SimOptions, simulate
@@ -429,15 +430,9 @@ def _model_rhs(kind: str, names: Sequence[str], fixed: Mapping[str, float]):
 
 
 def _rk4(x, u, th, rhs, h, substeps):
-    f = ca.Function("f", [x, u, th], [rhs])
-    xs, dt = x, h / substeps
-    for _ in range(substeps):
-        k1 = f(xs, u, th)
-        k2 = f(xs + dt / 2 * k1, u, th)
-        k3 = f(xs + dt / 2 * k2, u, th)
-        k4 = f(xs + dt * k3, u, th)
-        xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("step", [x, u, th], [xs])
+    """One sample of RK4 (``substeps`` steps) of the fit model: step(x, u, theta)."""
+    step = rk4_step(ca.Function("f", [x, u, th], [rhs]), substeps)
+    return ca.Function("step", [x, u, th], [step(x, u, th, h)])
 
 
 class _ShootingLS:

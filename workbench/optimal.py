@@ -35,6 +35,7 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
+from .cas import rk4_step
 from .core import Options, Result, bad
 from .lmi import error_matrices
 from .models import gritli
@@ -125,7 +126,7 @@ def _augmented(values: Mapping[str, float], weights: CostWeights) -> ca.Function
     eb = _ebar(z)
     f = ca.vertcat(cl.f(z[:4], ca.vertcat(v, 0), pv), cl.f(z[4:8], ca.vertcat(0, 0), pv),
                    ca.bilin(ca.DM(weights.Q), eb, eb) + weights.r * v ** 2)
-    return ca.Function("F", [z, v], [f])
+    return ca.Function("F", [z, v, ca.SX.sym("p", 0)], [f])
 
 
 #: size of the augmented state (x, x_r); the OCPs carry the running cost as one more
@@ -136,14 +137,8 @@ def _rk4(F: ca.Function, substeps: int) -> ca.Function:
     """step(z, v, h) -> (z(h), cost over the step): RK4 with the running cost as a
     quadrature state (so the OCP costs are integrals, not node sums)."""
     z, v, h = ca.SX.sym("z", NZ), ca.SX.sym("v"), ca.SX.sym("h")
-    zk, dt = ca.vertcat(z, 0), h / substeps
-    for _ in range(substeps):
-        k1 = F(zk, v)
-        k2 = F(zk + dt / 2 * k1, v)
-        k3 = F(zk + dt / 2 * k2, v)
-        k4 = F(zk + dt * k3, v)
-        zk = zk + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("step", [z, v, h], [zk[:NZ], zk[NZ]])
+    zf = rk4_step(F, substeps)(ca.vertcat(z, 0), v, ca.DM.zeros(0, 1), h)
+    return ca.Function("step", [z, v, h], [zf[:NZ], zf[NZ]])
 
 
 def _ebar(z):

@@ -17,6 +17,7 @@ from typing import Any, Mapping, Sequence
 import casadi as ca
 import numpy as np
 
+from .cas import rk4_step
 from .core import Options, Result, bad
 from .models.base import Model
 
@@ -145,17 +146,7 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
 
 @lru_cache(maxsize=16)
 def _rk4_step(model: Model, substeps: int) -> ca.Function:
-    x, u, p, h = model.x, model.u, model.p, ca.SX.sym("h")
-    f = model.f
-    xs = x
-    dt = h / substeps
-    for _ in range(substeps):
-        k1 = f(xs, u, p)
-        k2 = f(xs + dt / 2 * k1, u, p)
-        k3 = f(xs + dt / 2 * k2, u, p)
-        k4 = f(xs + dt * k3, u, p)
-        xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("rk4", [x, u, p, h], [xs])
+    return rk4_step(model.f, substeps)
 
 
 def _rk4_grid(model: Model, x0, t, pv, U, substeps: int = 1) -> np.ndarray:
