@@ -17,7 +17,15 @@ from workbench import relay as R
 from workbench.core import complex_pairs
 from workbench.models import aguilar
 from workbench.models.base import positive
-from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.problem import (
+    Check,
+    ProblemResult,
+    Timer,
+    close,
+    new_table,
+    problem_values,
+    standard_checks_message,
+)
 from workbench.report import Column
 
 NAME = "aguilar-two-relay"
@@ -51,9 +59,8 @@ def _row(values, omega, A1, t_final, fast):
 def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
-    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
     model = aguilar.linearised_loop()
-    values = model.param_values({k: allv[k] for k in model.parameters.names})
+    allv, values = problem_values(PARAMETERS, params, model)
     Om, A1, tf_ = allv["Omega"], allv["A1"], allv["t_final"]
     checks: list[Check] = []
     grid = GRID if not fast else [(12.0, 0.005), (5.0, 0.01), (20.0, 0.002)]

@@ -22,7 +22,15 @@ from workbench import stability as st
 from workbench.core import complex_pairs
 from workbench.models import alonso
 from workbench.models.base import free
-from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.problem import (
+    Check,
+    ProblemResult,
+    Timer,
+    close,
+    new_table,
+    problem_values,
+    standard_checks_message,
+)
 from workbench.report import Column
 
 NAME = "alonso-anticontrol"
@@ -46,9 +54,8 @@ def hopf_closed_form(v) -> dict:
 def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
-    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
     full = alonso.anticontrol()
-    values = full.param_values({k: allv[k] for k in full.parameters.names})
+    allv, values = problem_values(PARAMETERS, params, full)
     model = full.restrict(("q1", "q3", "q4"))
     k1_end = allv["k1_end"]
     checks: list[Check] = []

@@ -22,7 +22,15 @@ import numpy as np
 from workbench import identification as I
 from workbench.models import alonso
 from workbench.models.base import Parameter, nonnegative, positive
-from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.problem import (
+    Check,
+    ProblemResult,
+    Timer,
+    close,
+    new_table,
+    problem_values,
+    standard_checks_message,
+)
 from workbench.report import Column
 
 NAME = "alonso-identification"
@@ -53,9 +61,8 @@ PAPER = {"theta_a": {"p2(1+rho)": 2.930, "p3(1+rho)": 7.759},
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
-    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
     model = alonso.uncompensated()
-    truth = model.param_values({k: allv[k] for k in model.parameters.names})
+    allv, truth = problem_values(PARAMETERS, params, model)
     T = allv["t_chirp"] if not fast else 60.0
     opts = I.ExperimentOptions(noise_std=allv["noise_std"], belt=bool(allv["belt"]))
     rng = np.random.default_rng(seed)
@@ -133,7 +140,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                      "p3(1+rho)": oe.params["p3"] * (1 + oe.params["rho"])}}
         fits, preds = {}, {}
         for A, ev in vals.items():
-            meas = I.differentiate(ev.q2, ev.Ts)[0]
+            meas = I.measured_signal(ev, "q4")
             for name, pp in cands.items():
                 pr = I.predict(ev, pp)
                 preds[(A, name)] = pr
@@ -294,7 +301,7 @@ def _fig2(smap, smap_c, dz):
 def _fig_val(vals, preds, amps):
     from workbench.plotting import plot_fit
 
-    return plot_fit([(vals[A].t, I.differentiate(vals[A].q2, vals[A].Ts)[0],
+    return plot_fit([(vals[A].t, I.measured_signal(vals[A], "q4"),
                       preds[(A, "IPOPT OE (full)")][:, 1], "q4 [rad/s]", f"u = {A} sin(5t)")
                      for A in amps], "Fig. 3-4 analog: validation (pendulum fixed)")
 

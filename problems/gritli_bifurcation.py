@@ -23,7 +23,15 @@ from workbench import stability as st
 from workbench.core import complex_pairs
 from workbench.models import gritli
 from workbench.models.base import Parameter, positive
-from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.problem import (
+    Check,
+    ProblemResult,
+    Timer,
+    close,
+    new_table,
+    problem_values,
+    standard_checks_message,
+)
 from workbench.report import Column
 
 NAME = "gritli-bifurcation"
@@ -60,8 +68,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     say = progress or (lambda msg: None)
     timer = Timer()
     model = gritli.closed_loop()
-    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
-    values = model.param_values({k: allv[k] for k in model.parameters.names})
+    allv, values = problem_values(PARAMETERS, params, model)
     ntst, deg = int(allv["ntst"]), int(allv["degree"])
     t_fig5 = allv["t_fig5"] if not fast else 150.0
     t_trans = allv["t_transient"] if not fast else 30.0

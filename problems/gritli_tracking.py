@@ -20,7 +20,15 @@ from workbench import tracking as T
 from workbench.core import complex_pairs
 from workbench.models import gritli
 from workbench.models.base import positive
-from workbench.problem import Check, ProblemResult, Timer, close, new_table, standard_checks_message
+from workbench.problem import (
+    Check,
+    ProblemResult,
+    Timer,
+    close,
+    new_table,
+    problem_values,
+    standard_checks_message,
+)
 from workbench.report import Column
 
 NAME = "gritli-tracking"
@@ -37,9 +45,8 @@ DEFAULT_SEED = 2017
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
-    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
     cl = gritli.closed_loop()
-    values = cl.param_values({k: allv[k] for k in cl.parameters.names})
+    allv, values = problem_values(PARAMETERS, params, cl)
     sigma = allv["sigma"]
     topts = T.TrackingOptions(t_final=allv["t_final"], vmax=allv["vmax"], sigma_deg=sigma)
     checks: list[Check] = []
@@ -157,7 +164,6 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         paper_nom_dz = T.run(scns[0], lmi.PAPER_TABLE2[0.1], values,
                              options=topts.replace(deadzone=True))
         say("robust gain under a constant disturbance")
-        frontier[0.1]["rho_max"] or 0.0
         robust_run = T.run(T.Scenario("disturbance_const_robust_gain", epsilon=0.1,
                                       disturbance=T.Disturbance("constant", 0.5)),
                            rob.K, values, options=topts)

@@ -19,9 +19,17 @@ import numpy as np
 from workbench import optimal as O
 from workbench import tracking as T
 from workbench.core import bad, complex_pairs
+from workbench.lmi import error_matrices
 from workbench.models import gritli
 from workbench.models.base import positive
-from workbench.problem import Check, ProblemResult, Timer, new_table, standard_checks_message
+from workbench.problem import (
+    Check,
+    ProblemResult,
+    Timer,
+    new_table,
+    problem_values,
+    standard_checks_message,
+)
 from workbench.report import Column
 
 NAME = "tracking-comparison"
@@ -50,14 +58,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
          scenarios=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
-    allv = {p.name: p.default for p in PARAMETERS} | dict(params or {})
     controllers = tuple(controllers or O.CONTROLLERS)
     names = tuple(scenarios or (FAST_SCENARIOS if fast else SCENARIOS))
     unknown = [n for n in names if n not in SCENARIOS]
     if unknown:
         raise bad("scenarios", ",".join(unknown), "names from " + ", ".join(SCENARIOS))
     cl = gritli.closed_loop()
-    values = cl.param_values({k: allv[k] for k in cl.parameters.names})
+    allv, values = problem_values(PARAMETERS, params, cl)
     t_final = allv["t_final"] if not fast else min(allv["t_final"], 4.0)
     topts = T.TrackingOptions(t_final=t_final, vmax=allv["vmax"], sigma_deg=allv["sigma"])
     w = O.CostWeights(allv["cost_e1_deg"], allv["cost_p1"], allv["cost_p2"], allv["cost_v"])
@@ -72,7 +79,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
     # -- LQR: Riccati residual and a second solver -------------------------------------
     from scipy.linalg import solve_continuous_are
 
-    E = O.error_matrices(values)
+    E = error_matrices(values)
     P2 = solve_continuous_are(E["A"], E["Bbar"].reshape(3, 1), w.Q, np.array([[w.r]]))
     K2 = -(E["Bbar"] @ P2) / w.r
     checks.append(Check("LQR: Riccati residual |A'P + PA - PBR^-1B'P + Q| / |Q| < 1e-10",

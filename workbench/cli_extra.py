@@ -19,6 +19,7 @@ def cmd_identify(args) -> int:
     """LS (13) and the IPOPT output-error fit on a measured CSV (t, q1, q2, u)."""
     from . import identification as I
     from . import problem as P
+    from .cli import _progress
     from .plotting import plot_identification
 
     if args.model not in MODELS:
@@ -26,8 +27,7 @@ def cmd_identify(args) -> int:
     t0 = time.perf_counter()
     e = I.load_csv(args.file)
     vals = [I.load_csv(v) for v in args.validate or []]
-    say = (lambda m: None) if args.quiet else (
-        lambda m: print(f"[identify {time.perf_counter() - t0:6.1f}s] {m}", file=sys.stderr))
+    say = _progress("identify", args.quiet)
     say(f"{e.name}: {e.kind} experiment, {e.t.size} samples, Ts = {e.Ts * 1e3:g} ms")
     res = I.identify(e, vals)
     say(res.message)
@@ -83,13 +83,14 @@ def cmd_compare(args) -> int:
     """Every controller on every scenario (the problem tracking-comparison, with choices)."""
     from . import problem as P
     from .cli import _progress, _report
+    from .optimal import CONTROLLERS
 
     if args.what not in COMPARISONS:
         raise bad("comparison", args.what, "one of " + ", ".join(COMPARISONS))
     name = COMPARISONS[args.what]
     spec = P.get(name)
     mod = spec.module
-    controllers = _names("--controllers", args.controllers, mod.O.CONTROLLERS)
+    controllers = _names("--controllers", args.controllers, CONTROLLERS)
     scenarios = _names("--scenarios", args.scenarios, mod.SCENARIOS)
     overrides = P.parse_sets(args.set, spec)
     rep = _progress(f"compare {args.what}", args.quiet)

@@ -37,6 +37,7 @@ import csv
 import os
 import time
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -48,6 +49,7 @@ from scipy.signal import savgol_filter
 from .cas import rk4_step
 from .core import InputError, Options, Result, bad
 from .models import alonso
+from .models.base import Model, free
 from .simulation import SimOptions, simulate
 
 TS = 0.005          # sample time, s (Sect. 5)
@@ -153,44 +155,56 @@ def synthesize(name: str, kind: str, t_final: float, u_fun, truth: Mapping[str, 
     t = np.arange(0.0, t_final + opts.Ts / 2, opts.Ts)
     u = np.asarray(u_fun(t), dtype=float)
     v = _command(u, truth, opts)
-    sim_opts = _SAMPLED_RK
-    if kind == "fixed" and opts.belt:
-        m = alonso.belt_fixed_pendulum()
-        r = simulate(m, [0.0, 0.0, 0.0], t, m.param_values(), u=u[:-1, None],
-                     options=sim_opts)
-        X = np.column_stack([np.zeros(t.size), r.x[:, 0], np.zeros(t.size), r.x[:, 1]])
-    elif kind == "fixed":
-        m = _disk_model(truth)
-        r = simulate(m, [0.0, 0.0], t, _disk_params(truth), u=v[:-1, None],
-                     options=sim_opts)
+    if kind == "fixed":          # states (q2, q4[, qm]) of (14) or the belt model (15)
+        m = _model("belt" if opts.belt else "disk")
+        x0, pv, uin = (([0.0, 0.0, 0.0], m.p_vector(), u) if opts.belt
+                       else ([0.0, 0.0], _disk_params(truth), v))
+        r = simulate(m, x0, t, pv, u=uin[:-1, None], options=_SAMPLED_RK)
         X = np.column_stack([np.zeros(t.size), r.x[:, 0], np.zeros(t.size), r.x[:, 1]])
     else:
-        m = alonso.uncompensated()
-        r = simulate(m, list(q0), t, m.p_vector(truth), u=v[:-1, None], options=sim_opts)
+        m = _model("uncompensated")
+        r = simulate(m, list(q0), t, m.p_vector(truth), u=v[:-1, None], options=_SAMPLED_RK)
         X = r.x
     q1 = _measure(X[:, 0], opts, rng) if kind != "fixed" else np.zeros(t.size)
     q2 = _measure(X[:, 1], opts, rng)
     return Experiment(name, kind, t, u, v, q1, q2, X, description, seed)
 
 
-def _disk_model(truth: Mapping[str, float]):
-    """(14) with the dead zone and the optional Coulomb term: states (q2, q4), input v."""
-    from .models.base import Model, free
+@lru_cache(maxsize=None)
+def _model(name: str) -> Model:
+    """The truth and prediction models, built once: 'disk' (14), 'belt' (15),
+    'uncompensated' (6), 'compensated' (9).  (Building a Model derives its Jacobians, and
+    the cached RK4 integrator of :mod:`workbench.simulation` is keyed on the model.)"""
+    return {"disk": _disk_model, "belt": alonso.belt_fixed_pendulum,
+            "uncompensated": alonso.uncompensated, "compensated": alonso.compensated}[name]()
 
+
+@lru_cache(maxsize=16)
+def _fixed_fit_model(names: tuple[str, ...]) -> Model:
+    """The pendulum-fixed fit model of :func:`_model_rhs` in the parameters ``names``."""
+    x, u, th, rhs, _ = _model_rhs("fixed", names, {})
+    return Model("fixed_fit", x, u, th, rhs, ("q2", "q4"), ("u",),
+                 [free(k, 0.0, "", "fit", k) for k in names])
+
+
+#: parameters of the disk model (14), in order
+_DISK = ("p2", "p3", "rho", "vdz_plus", "vdz_minus", "sigma_c2")
+
+
+def _disk_model() -> Model:
+    """(14) with the dead zone and the optional Coulomb term: states (q2, q4), input v."""
     x, v = ca.SX.sym("x", 2), ca.SX.sym("v", 1)
-    names = ("p2", "p3", "rho", "vdz_plus", "vdz_minus", "sigma_c2")
-    p = ca.SX.sym("p", len(names))
-    s = dict(zip(names, [p[i] for i in range(len(names))]))
+    p = ca.SX.sym("p", len(_DISK))
+    s = dict(zip(_DISK, [p[i] for i in range(len(_DISK))]))
     drive = s["p3"] * (v[0] - alonso.dead_zone_map(v[0], s["vdz_plus"], s["vdz_minus"]))
     rhs = ca.vertcat(x[1], (1 + s["rho"]) * (-s["p2"] * x[1] + drive
                                              - s["sigma_c2"] * ca.sign(x[1])))
     return Model("alonso_disk", x, v, p, rhs, ("q2", "q4"), ("v",),
-                 [free(n, 0.0, "", "Alonso (14)", n) for n in names])
+                 [free(n, 0.0, "", "Alonso (14)", n) for n in _DISK])
 
 
 def _disk_params(truth: Mapping[str, float]) -> np.ndarray:
-    return np.array([truth[k] for k in ("p2", "p3", "rho", "vdz_plus", "vdz_minus",
-                                        "sigma_c2")])
+    return np.array([truth[k] for k in _DISK])
 
 
 def static_map(truth: Mapping[str, float], levels: np.ndarray,
@@ -296,6 +310,11 @@ class LSResult(Result):
     derived: dict = field(default_factory=dict)
 
 
+def _ci95(names, est, se) -> dict[str, tuple[float, float]]:
+    """Normal 95 % intervals est +- 1.96 se, by parameter name."""
+    return {k: (float(v - 1.96 * e), float(v + 1.96 * e)) for k, v, e in zip(names, est, se)}
+
+
 def regressors(setup: str, s: Signals, theta_c: Mapping[str, float] | None = None):
     """(phi, Phi, names) of the set-ups (10)-(12), a, b, c, d."""
     c1, q3 = np.cos(s.q1), s.q3
@@ -348,7 +367,7 @@ def least_squares(setup: str, s: Signals, theta_c: Mapping[str, float] | None = 
         derived["rho"] = 0.5 * (derived["rho1"] + derived["rho2"])
     return LSResult("success", f"{setup}: {phi.size} equations, {th.size} unknowns", None,
                     setup, theta, dict(zip(names, se.tolist())),
-                    {n: (t - 1.96 * e, t + 1.96 * e) for n, t, e in zip(names, th, se)},
+                    _ci95(names, th, se),
                     float(np.sqrt(sig2)), float(np.linalg.cond(Phi)), derived)
 
 
@@ -417,7 +436,7 @@ def _model_rhs(kind: str, names: Sequence[str], fixed: Mapping[str, float]):
         rhs = ca.vertcat(x[1], -s["p2(1+rho)"] * x[1] + s["p3(1+rho)"] * u[0]
                          - c * ca.tanh(x[1] / 0.05))   # smooth sign for the NLP
         return x, u, th, rhs, (0,)
-    m = alonso.compensated()
+    m = _model("compensated")
     x, u = m.x, m.u
     th = ca.SX.sym("th", len(names))
     pv = []
@@ -749,7 +768,7 @@ def fit_output_error(e: Experiment, names: Sequence[str], theta0: Mapping[str, f
                      msg if ok else msg + "; try a better initial guess or FitOptions.max_iter",
                      opts, e.kind, dict(zip(names, est.tolist())),
                      dict(zip(names, se.tolist())),
-                     {k: (v - 1.96 * s_, v + 1.96 * s_) for k, v, s_ in zip(names, est, se)},
+                     _ci95(names, est, se),
                      float(np.sqrt(sig2) * P.ys), int(stats["iter_count"]),
                      time.perf_counter() - t0, wopt[len(names):len(names) + P.nx], P.n_used)
 
@@ -792,7 +811,7 @@ def fit_equation_error(s: Signals, theta0: Mapping[str, float],
                      f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations",
                      opts, "equation_error", dict(zip(names, est.tolist())),
                      dict(zip(names, se.tolist())),
-                     {k: (v - 1.96 * e_, v + 1.96 * e_) for k, v, e_ in zip(names, est, se)},
+                     _ci95(names, est, se),
                      float(np.sqrt(sig2)), int(stats["iter_count"]),
                      time.perf_counter() - t0, np.zeros(0), s.t.size)
 
@@ -804,22 +823,17 @@ def predict(e: Experiment, params: Mapping[str, float], x0: np.ndarray | None = 
 
     Returns the predicted (q2, q4) for 'fixed' experiments and (q1, q2, q3, q4)
     otherwise, on the experiment's samples (ZOH input)."""
-    opts = _SAMPLED_RK
     if e.kind == "fixed":
-        x, u, th, rhs, _ = _model_rhs("fixed", tuple(params), {})
-        from .models.base import Model, free
-
-        m = Model("fixed_fit", x, u, th, rhs, ("q2", "q4"), ("u",),
-                  [free(k, 0.0, "", "fit", k) for k in params])
+        m = _fixed_fit_model(tuple(params))
         r = simulate(m, x0 if x0 is not None else [e.q2[0], 0.0], e.t,
-                     np.array(list(params.values())), u=e.u[:-1, None], options=opts)
+                     np.array(list(params.values())), u=e.u[:-1, None], options=_SAMPLED_RK)
         return r.x
-    m = alonso.compensated()
+    m = _model("compensated")
     full = m.param_values({k: v for k, v in params.items() if k in m.parameters})
     u = e.u if e.kind == "full" else np.zeros(e.t.size)
     q30 = differentiate(e.q1, e.Ts)[0][0]
     x0 = x0 if x0 is not None else [e.q1[0], e.q2[0], q30, 0.0]
-    return simulate(m, x0, e.t, full, u=u[:-1, None], options=opts).x
+    return simulate(m, x0, e.t, full, u=u[:-1, None], options=_SAMPLED_RK).x
 
 
 def nrmse_fit(y: np.ndarray, yhat: np.ndarray) -> float:
@@ -898,7 +912,7 @@ def identify(e: Experiment, validation: Sequence[Experiment] = (),
             raise bad(f"validation experiment {v.name!r} kind", v.kind,
                       f"{e.kind!r}, the kind of {e.name!r}")
     setups, names, from_prior, outputs = PIPELINE[e.kind]
-    fixed = {**alonso.compensated().param_values(), **dict(fixed or {})}
+    fixed = {**_model("compensated").param_values(), **dict(fixed or {})}
     s = signals(e)
     ls = {k: least_squares(k, s) for k in setups}
     first = ls[setups[0]]

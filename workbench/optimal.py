@@ -490,7 +490,6 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
             say(f"{scn.name}: {c}")
             o = topts.replace(deadzone=(c == "lmi-dz"))
             K = lq.K if c == "lqr" else gains[scn.epsilon]
-            extra = {}
             if c == "nmpc":
                 ctrl = NMPC(values, o.vmax, o.dt, w, nmpc)
                 r = T.run(scn, [0.0, 0.0, 0.0], values, seed=s_seed, options=o,

@@ -257,6 +257,14 @@ def write(res: ProblemResult, out: Path, spec: ProblemSpec | None, overrides: Ma
     return atomic_folder(Path(out), fill)
 
 
+def problem_values(parameters, params: Mapping[str, Any] | None, model
+                   ) -> tuple[dict[str, Any], dict[str, float]]:
+    """A problem's settings (its PARAMETERS' defaults with ``params``) and the validated
+    values of ``model``'s parameters among them: the first two lines of every ``main``."""
+    allv = {p.name: p.default for p in parameters} | dict(params or {})
+    return allv, model.param_values({k: allv[k] for k in model.parameters.names})
+
+
 def new_table(name: str, caption: str, columns, notes: str = "") -> Table:
     """Shorthand used by the problem scripts."""
     return Table(name, caption, columns, [], notes)

@@ -20,7 +20,7 @@ grid of ``random_dt`` and held constant in between.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping, Sequence
 
 import casadi as ca
@@ -356,11 +356,9 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
         X, status, msg = res.x, res.status, res.message
     Uo = np.vstack([U, U[-1]])
     v = np.array(model.functions["v"].map(t.size)(X.T, Uo.T, pv)).ravel()
-    res_ = TrackingResult(status, msg, opts, scn, t, X[:, :4], X[:, 4:8], v, Uo, {}, seed,
-                          events, controller)
-    met = metrics(res_)
-    return TrackingResult(status, msg, opts, scn, t, X[:, :4], X[:, 4:8], v, Uo, met, seed,
-                          events, controller)
+    res = TrackingResult(status, msg, opts, scn, t, X[:, :4], X[:, 4:8], v, Uo, {}, seed,
+                         events, controller)
+    return replace(res, metrics=metrics(res))
 
 
 def sampled_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingOptions):
