@@ -124,7 +124,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                             "independent CVODES simulation (|e_bar(T)|_Q / |e_bar(0)|_Q < 1e-3)",
                             tr_time.success and miss < 1e-3, miss, 1e-3, None,
                             tr_time.message))
-        fb = {r["controller"]: r["cost"] for r in rows if r["scenario"] == "nominal_10deg"}
+        nom_rows = [r for r in rows if r["scenario"] == "nominal_10deg"]
+        fb = {r["controller"]: r["cost"] for r in nom_rows}
         for c, J in fb.items():
             checks.append(Check(f"nominal: optimal transfer J <= {c} J (the bound)",
                                 J_ocp <= J, J_ocp, J))
@@ -138,12 +139,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
             {"design": "optimal transfer, min time (e_bar(T) = 0)", "cost": None,
              "cost_ocp": None, "settle_time_s": None, "T_s": tr_time.T,
              "iterations": tr_time.iterations, "wall_s": tr_time.wall_time}]
-        transfer_rows += [{"design": c, "cost": J, "cost_ocp": None,
-                           "settle_time_s": next(r["settle_time_s"] for r in rows
-                                                 if r["controller"] == c
-                                                 and r["scenario"] == "nominal_10deg"),
-                           "T_s": None, "iterations": None, "wall_s": None}
-                          for c, J in fb.items()]
+        transfer_rows += [{"design": r["controller"], "cost": r["cost"], "cost_ocp": None,
+                           "settle_time_s": r["settle_time_s"], "T_s": None,
+                           "iterations": None, "wall_s": None} for r in nom_rows]
     for r in rows:
         if r["scenario"].startswith("nominal") and r["controller"] != "lmi-dz":
             checks.append(Check(f"{r['scenario']}: {r['controller']} settles (|e1| < 0.1 deg)",

@@ -35,8 +35,10 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
+from . import tracking as T
 from .cas import rk4_step
 from .core import Options, Result, bad
+from .lmi import design as lmi_design
 from .lmi import error_matrices
 from .models import gritli
 
@@ -76,8 +78,7 @@ def stage_cost(e: np.ndarray, v: np.ndarray, w: CostWeights) -> np.ndarray:
 
 def tracking_cost(res, weights: CostWeights) -> float:
     """J of a :class:`~workbench.tracking.TrackingResult` (trapezoidal rule on its grid)."""
-    c = stage_cost(res.e, res.v, weights)
-    return float(np.sum(0.5 * (c[1:] + c[:-1]) * np.diff(res.t)))
+    return T.integral(res.t, stage_cost(res.e, res.v, weights))
 
 
 # ------------------------------------------------------------------------- LQR
@@ -243,9 +244,8 @@ class NMPC:
         self.nz, self.nw = nz, w.numel()
         self.lbx = np.concatenate([np.full(nz * (N + 1), -np.inf), np.full(N, -self.vmax)])
         self.ubx = -self.lbx
-        self.ng = nz * (N + 1)
         self._w = None
-        self._lam_g = np.zeros(self.ng)
+        self._lam_g = np.zeros(nz * (N + 1))
         self._lam_x = np.zeros(self.nw)
         self._v = 0.0
         self._step = step
@@ -470,9 +470,6 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
     zone, which is sampled at 1/dt like in gritli-tracking; their step time is one
     evaluation of the law.  The NMPC runs at its own Ts (a new solve every Ts / dt steps).
     """
-    from . import lmi
-    from . import tracking as T
-
     bad_c = [c for c in controllers if c not in CONTROLLERS]
     if bad_c or not controllers:
         raise bad("controllers", ",".join(bad_c) or "(none)",
@@ -481,7 +478,7 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
     topts = options or T.TrackingOptions()
     w = weights or CostWeights()
     lq = lqr_design(values, w)
-    gains = {e: lmi.design(values, e, sigma_deg).K
+    gains = {e: lmi_design(values, e, sigma_deg).K
              for e in sorted({s.epsilon for s in scenarios})}
     rows, runs = [], {}
     for scn in scenarios:

@@ -422,6 +422,11 @@ def _stop_events(model: Model, pv: np.ndarray, opts: TrackingOptions, U: np.ndar
 
 
 # ------------------------------------------------------------------------- metrics
+def integral(t: np.ndarray, y: np.ndarray) -> float:
+    """Trapezoidal rule of y on the grid t (the one quadrature of every metric and cost)."""
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+
+
 def metrics(r: TrackingResult, t_dist_end: float | None = None) -> dict[str, Any]:
     """Metrics of Sect. 5 and of the comparison (issue 7), the same for every controller.
 
@@ -447,8 +452,6 @@ def metrics(r: TrackingResult, t_dist_end: float | None = None) -> dict[str, Any
     dist = r.scenario.disturbance if r.scenario else None
     t_end = t_dist_end if t_dist_end is not None else (dist.t_off if dist else None)
     sat = np.abs(r.v) >= opts.vmax * (1 - 1e-9)
-    dt = np.diff(r.t)
-    trap = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * dt))  # noqa: E731
     return {
         "settle_time_s": ts,
         "max_abs_e1_deg_after": float(np.rad2deg(np.max(np.abs(e1[after])))) if after.any()
@@ -457,7 +460,8 @@ def metrics(r: TrackingResult, t_dist_end: float | None = None) -> dict[str, Any
         "peak_abs_v": float(np.max(np.abs(r.v))),
         "final_v": float(r.v[-1]),
         "saturated_fraction": float(np.mean(sat)),
-        "iae": trap(np.abs(e1)), "ise": trap(e1 ** 2), "energy": trap(r.v ** 2),
+        "iae": integral(r.t, np.abs(e1)), "ise": integral(r.t, e1 ** 2),
+        "energy": integral(r.t, r.v ** 2),
         "recovery_s": (ts - t_end) if (t_end is not None and np.isfinite(ts)) else np.nan,
         "impacts": sum(1 for ev in r.events if ev[1] == "impact"),
     }
