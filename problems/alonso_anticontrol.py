@@ -123,8 +123,10 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                    [Column("quantity"), Column("workbench", "", ".6g"), Column("reference", "",
                                                                              ".6g"),
                     Column("source")],
-                   notes=("The paper's 2.58 rad is read off an experiment plot; the errata's "
-                          "2.568 rad is an independent simulation of (9) with Table 1."))
+                   notes=("The paper's 2.58 rad is the amplitude of the actual system "
+                          "(Sect. 5.3, Fig. 10); the errata's 2.568 rad is a simulation of "
+                          "(9) with Table 1, which the workbench reproduces (0.5 % below the "
+                          "measurement)."))
     ct.add("Hopf point k1", h.value, cf["k1"], "closed form (cubic, module doc)")
     ct.add("Hopf omega [rad/s]", h.omega, cf["omega"], "closed form")
     ct.add("criticality (l1 Kuznetsov)", h.l1_kuznetsov, None, h.criticality)
