@@ -6,15 +6,15 @@ finite differences).  The baseline simulates with the same one-step-per-sample R
 compiled by CasADi (``mapaccum``), so the ratio measures the method, not Python loops.
 
 Both start from the same point (truth perturbed by a few %) and must reach the same
-estimate; the record holds both times, their ratio, iteration counts and the agreement.
+estimate; the record holds the median of three runs of each, their ratio, iteration counts
+and the agreement.
 """
 
 import sys
-import time
 
 import casadi as ca
 import numpy as np
-from _common import record
+from _common import record, timed
 from scipy.optimize import least_squares
 
 from workbench import identification as I
@@ -40,9 +40,8 @@ def baseline(e, names, theta0, fixed):
         return np.concatenate([X[0], X[1]]) - Y
 
     z0 = np.concatenate([np.ones(len(names)), [e.q1[0], e.q2[0], q30, q40]])
-    t = time.perf_counter()
     out = least_squares(res, z0, method="trf", x_scale="jac", xtol=1e-10, ftol=1e-10)
-    return time.perf_counter() - t, out, dict(zip(names, out.x[:len(names)] * scale))
+    return out, dict(zip(names, out.x[:len(names)] * scale))
 
 
 def main():
@@ -55,15 +54,16 @@ def main():
     pert = dict(zip(names, (1.02, 1.5, 0.7, 1.2, 0.97, 1.03, 0.98)))
     theta0 = {k: truth[k] * pert[k] for k in names}
 
-    t = time.perf_counter()
-    oe = I.fit_output_error(e, names, theta0, fixed=truth)
-    t_oe = time.perf_counter() - t
-    t_bl, out, est_bl = baseline(e, names, theta0, truth)
+    repeat = 1 if FAST else 3
+    t_oe, runs_oe, oe = timed(lambda: I.fit_output_error(e, names, theta0, fixed=truth),
+                              repeat)
+    t_bl, runs_bl, (out, est_bl) = timed(lambda: baseline(e, names, theta0, truth), repeat)
     agree = {k: abs(est_bl[k] - oe.params[k]) / oe.se[k] for k in names}
     record("identification", {
         "samples": int(e.t.size), "parameters": len(names),
-        "ipopt_oe_s": t_oe, "ipopt_status": oe.message, "ipopt_iterations": oe.iterations,
-        "scipy_single_shooting_s": t_bl, "scipy_status": out.message,
+        "ipopt_oe_s": t_oe, "ipopt_oe_runs_s": runs_oe, "ipopt_status": oe.message,
+        "ipopt_iterations": oe.iterations,
+        "scipy_single_shooting_s": t_bl, "scipy_runs_s": runs_bl, "scipy_status": out.message,
         "scipy_nfev": int(out.nfev), "ratio_scipy_over_ipopt": t_bl / t_oe,
         "estimates_differ_in_oe_standard_errors": agree,
         "target": "under 10 s and at least 5x faster", "fast": FAST})
