@@ -16,13 +16,15 @@ import numpy as np
 from workbench import relay as R
 from workbench.core import complex_pairs
 from workbench.models import aguilar
-from workbench.models.base import positive
+from workbench.models.base import Parameter
 from workbench.problem import (
     Check,
     ProblemResult,
     Timer,
     close,
     new_table,
+    paper_check,
+    paper_close,
     problem_values,
     standard_checks_message,
 )
@@ -31,9 +33,12 @@ from workbench.report import Column
 NAME = "aguilar-two-relay"
 DESCRIPTION = "Aguilar et al.: two-relay DF design, exact relay orbits, nonlinear IWP loop"
 PARAMETERS = aguilar.parameters() + [
-    positive("Omega", 12.0, "rad/s", "Aguilar et al., Sect. IV-B", "experiment frequency"),
-    positive("A1", 0.005, "rad", "Aguilar et al., Sect. IV-B", "experiment amplitude of y"),
-    positive("t_final", 10.0, "s", "Aguilar et al., Fig. 5-6", "simulated time"),
+    Parameter("Omega", 12.0, "rad/s", "Aguilar et al., Sect. IV-B", "experiment frequency",
+              lower=0.0, upper=1000.0),
+    Parameter("A1", 0.005, "rad", "Aguilar et al., Sect. IV-B", "experiment amplitude of y",
+              lower=0.0, upper=1.0),
+    Parameter("t_final", 10.0, "s", "Aguilar et al., Fig. 5-6", "simulated time",
+              lower=0.5, upper=200.0, lower_strict=False),
 ]
 DEFAULT_SEED = None
 GRID = [(w, a) for w in (5.0, 8.0, 12.0, 15.0, 20.0) for a in (0.002, 0.005, 0.01)]
@@ -41,7 +46,7 @@ GRID = [(w, a) for w in (5.0, 8.0, 12.0, 15.0, 20.0) for a in (0.002, 0.005, 0.0
 PAPER_TABLE1 = [(1.0, 0.3, "Q3", -0.333, 0.333, 1.04, 0.28),
                 (2.0, 0.2, "Q2", 0.0444, 0.3110, 1.79, 0.04),
                 (2.5, 0.1, "Q1", 0.211, -0.741, 2.2, 0.1)]
-#: Checked values for Omega = 12, A1 = 0.005 (../shared/seeds/README.md).
+#: Checked values for Omega = 12, A1 = 0.005 (docs/papers.md).
 ERRATA = {"xi": -0.0468, "c1": 11.07, "c2": -0.518, "slope": -1.28, "omega": 11.83,
           "amplitude": 0.00512}
 PAPER_PRINTED = {"slope": -0.1070, "rhs": 0.0039}
@@ -85,25 +90,34 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         "relative distance of the nearest intersection (grid estimate)"))
     e = rows[(12.0, 0.005)]
     d, o, nl = e["design"], e["orbit"], e["sim"]
-    checks.append(Check("Omega = 12 lies in Q3 (errata)", d.quadrant == "Q3", d.quadrant, "Q3"))
-    checks.append(close("xi at Omega = 12 (errata -0.0468)", d.xi, ERRATA["xi"], 2e-3,
-                        relative=False))
-    checks.append(close("c1 (errata 11.07)", d.c1, ERRATA["c1"], 0.01, relative=False))
-    checks.append(close("c2 (errata -0.518)", d.c2, ERRATA["c2"], 1e-3, relative=False))
-    checks.append(close("d arg W / d ln omega at 12 (errata -1.28)", d.stability_lhs,
-                        ERRATA["slope"], 0.005, relative=False))
-    checks.append(close("exact orbit frequency (errata 11.83)", o.omega, ERRATA["omega"],
-                        0.005, relative=False))
-    checks.append(close("exact orbit amplitude (errata 0.00512)", o.amplitude,
-                        ERRATA["amplitude"], 5e-6, relative=False))
+    # the errata's numbers are for the printed plant at (Omega, A1) = (12, 0.005), which
+    # is always in the grid: they depend on the model parameters only
+    MI = {"inputs": tuple(values)}
+    checks.append(paper_check("Omega = 12 lies in Q3 (errata)", d.quadrant == "Q3", d.quadrant,
+                              "Q3", **MI))
+    checks.append(paper_close("xi at Omega = 12 (errata -0.0468)", d.xi, ERRATA["xi"], 2e-3,
+                              relative=False, **MI))
+    checks.append(paper_close("c1 (errata 11.07)", d.c1, ERRATA["c1"], 0.01, relative=False,
+                              **MI))
+    checks.append(paper_close("c2 (errata -0.518)", d.c2, ERRATA["c2"], 1e-3, relative=False,
+                              **MI))
+    checks.append(paper_close("d arg W / d ln omega at 12 (errata -1.28)", d.stability_lhs,
+                              ERRATA["slope"], 0.005, relative=False, **MI))
+    checks.append(paper_close("exact orbit frequency (errata 11.83)", o.omega,
+                              ERRATA["omega"], 0.005, relative=False, **MI))
+    checks.append(paper_close("exact orbit amplitude (errata 0.00512)", o.amplitude,
+                              ERRATA["amplitude"], 5e-6, relative=False, **MI))
     with timer("linear_check"):
         say("exact orbit vs event-driven simulation of the linear loop")
-        lin = R.simulate(values, d.c1, d.c2, o.x0 * 1.3, nonlinear=False, t_final=6.0,
+        lin = R.simulate(values, d.c1, d.c2, o.x0, nonlinear=False, t_final=6.0,
                          t_from=3.0)
     checks.append(close("exact orbit vs event-driven linear loop: frequency", lin.omega,
                         o.omega, 1e-6))
+    # the simulated amplitude is read off a 1 ms output grid: a peak sampled off its
+    # instant is low by at most (omega dt)^2 / 8 of the amplitude (cosine expansion)
+    grid_tol = max(1e-5, (o.omega * 1e-3) ** 2 / 8)
     checks.append(close("exact orbit vs event-driven linear loop: amplitude", lin.amplitude,
-                        o.amplitude, 1e-5, note="1 ms output grid"))
+                        o.amplitude, grid_tol, note="1 ms output grid: (omega dt)^2/8"))
     checks.append(close("nonlinear pendulum: y oscillates on the exact orbit (exact "
                         "linearisation)", nl.omega, o.omega, 1e-6))
     checks.append(Check("exact orbit stable (multipliers) and DF condition (23) agree",
@@ -111,8 +125,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     checks.append(Check("no sliding on the design orbit (transversal switches)",
                         not o.sliding, o.transversality))
     q1 = rows[(1.0, 0.3)]["design"].quadrant
-    checks.append(Check("Table I's Omega = 1 lies in Q4 for this W (errata; the paper says Q3)",
-                        q1 == "Q4", q1, "Q4"))
+    checks.append(paper_check("Table I's Omega = 1 lies in Q4 for this W (errata; the paper "
+                              "says Q3)", q1 == "Q4", q1, "Q4", **MI))
 
     # -- the experiment: 400 Hz, pendulum amplitude ---------------------------------------
     with timer("experiment"):

@@ -21,13 +21,15 @@ from workbench import simulation as sim
 from workbench import stability as st
 from workbench.core import complex_pairs
 from workbench.models import alonso
-from workbench.models.base import free
+from workbench.models.base import Parameter
 from workbench.problem import (
     Check,
     ProblemResult,
+    Stop,
     Timer,
     close,
     new_table,
+    paper_close,
     problem_values,
     standard_checks_message,
 )
@@ -36,11 +38,14 @@ from workbench.report import Column
 NAME = "alonso-anticontrol"
 DESCRIPTION = "Alonso et al. Sect. 5.3: Hopf anticontrol u = k1 q3 + k2 q3^3, cycle branch in k1"
 PARAMETERS = alonso.parameters() + alonso.anticontrol_parameters() + [
-    free("k1_end", -10.0, "s", "Alonso et al., Sect. 5.3", "end of the cycle branch in k1"),
+    Parameter("k1_end", -10.0, "s", "Alonso et al., Sect. 5.3",
+              "end of the cycle branch in k1", lower=-200.0, upper=0.0, upper_strict=True),
 ]
+#: k1 is the continuation parameter: the branch runs from the Hopf point to k1_end.
+SWEPT = {"k1": "k1_end (the branch runs from the Hopf point to k1_end)"}
 DEFAULT_SEED = None
 PAPER_AMPLITUDE = 2.58        # Sect. 5.3, "q1max ~ 2.58 rad"
-ERRATA_AMPLITUDE = 2.568      # ../shared/seeds/README.md
+ERRATA_AMPLITUDE = 2.568      # docs/papers.md
 
 
 def hopf_closed_form(v) -> dict:
@@ -59,16 +64,34 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     model = full.restrict(("q1", "q3", "q4"))
     k1_end = allv["k1_end"]
     checks: list[Check] = []
+    if values["sigma_c2"] > 0:
+        raise Stop("nonsmooth_model", f"sigma_c2 = {values['sigma_c2']:g}: Coulomb friction "
+                   "makes (9) discontinuous at q4 = 0, which the anticontrol cycle crosses; "
+                   "the Hopf analysis and the collocated cycles need a smooth vector field "
+                   "(set sigma_c2 = 0)")
 
     with timer("hopf"):
         say("Hopf point in k1 (general method)")
         res = st.hopf_points(model, "k1", (min(k1_end, -5.0) * 2, 0.0), values, np.zeros(3))
         cf = hopf_closed_form(values)
-    checks.append(Check("one Hopf point found in k1", len(res.points) == 1, len(res.points), 1))
+    lo = min(k1_end, -5.0) * 2
+    checks.append(Check("Hopf points in k1: one, as the closed form says",
+                        len(res.points) == int(lo < cf["k1"] < 0), len(res.points),
+                        int(lo < cf["k1"] < 0), None, f"k1 in ({lo:g}, 0)"))
+    if not res.points:
+        raise Stop("no_hopf_point", f"no Hopf point in k1 in ({lo:g}, 0) for these "
+                   f"parameters (closed form: k1 = {cf['k1']:.6g}): the oscillation this "
+                   "problem studies does not arise", checks=checks,
+                   summary={"hopf_k1_closed_form": cf["k1"]})
     h = res.points[0]
     checks.append(close("Hopf k1: general method vs closed form", h.value, cf["k1"], 1e-10))
     checks.append(close("Hopf omega: general method vs closed form", h.omega, cf["omega"],
                         1e-10))
+    if not k1_end < h.value:
+        raise Stop("no_cycle", f"k1_end = {k1_end:g} is not beyond the Hopf point k1 = "
+                   f"{h.value:.6g}: no cycle there (the equilibrium is stable); set k1_end "
+                   f"below {h.value:.6g}", checks=checks,
+                   summary={"hopf_k1": h.value, "hopf_omega": h.omega})
 
     with timer("branch"):
         say(f"cycle branch from k1 = {h.value:.5g} to {k1_end:g}")
@@ -80,6 +103,12 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
             adapt_every=5, progress=say)
     checks.append(Check("branch reached k1_end", abs(br.rows[-1]["k1"] - k1_end) < 1e-9,
                         br.rows[-1]["k1"], k1_end))
+    if not br.success:
+        raise Stop(f"branch_{br.status}", f"cycle branch from the Hopf point k1 = "
+                   f"{h.value:.6g}: {br.message}{_end_diagnosis(br)}", checks=checks,
+                   summary={"hopf_k1": h.value, "hopf_omega": h.omega,
+                            "branch": [{"k1": r["k1"], "period": r["period"],
+                                        "amplitude_rad": r["q1_max"]} for r in br.rows]})
     zend = br.solutions[-1]
     sysm, mesh = br.problem.sys, br.problem.mesh
     tg = np.linspace(0, 1, 400) * zend[-2]
@@ -90,11 +119,16 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         orb = col.solve_orbit(model, (tg, xg, zend[-2]), v_end,
                               options=col.CollocationOptions(ntst=60, degree=4, adapt=2))
     amp = orb.extreme(0)[1]
+    # |cos q1| in the rolling friction has a kink at q1 = pi/2, which the large cycles
+    # cross: collocation and CVODES both lose order there, and the closing error of the
+    # re-integrated orbit is ~1e-7..1e-5 rad depending on where the kink falls in the
+    # mesh (measured over parameter draws); a wrong orbit closes to O(1)
     checks.append(Check("orbit at k1_end converged and re-integrates", orb.success and
-                        orb.closing_error < 1e-6, orb.closing_error, 0.0, 1e-6))
-    checks.append(close("amplitude at (k1, k2) = (-10, 0.1) vs errata (2.568)", amp,
-                        ERRATA_AMPLITUDE, 5e-4, relative=False,
-                        note="errata value printed to 3 decimals"))
+                        orb.closing_error < 2e-5, orb.closing_error, 0.0, 2e-5,
+                        "rad; order loss at the |cos q1| kink"))
+    checks.append(paper_close("amplitude at (k1, k2) = (-10, 0.1) vs errata (2.568)", amp,
+                              ERRATA_AMPLITUDE, 5e-4, relative=False,
+                              note="errata value printed to 3 decimals"))
 
     with timer("simulation"):
         say("simulation overlay (Fig. 10 analog)")
@@ -130,10 +164,13 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     ct.add("Hopf point k1", h.value, cf["k1"], "closed form (cubic, module doc)")
     ct.add("Hopf omega [rad/s]", h.omega, cf["omega"], "closed form")
     ct.add("criticality (l1 Kuznetsov)", h.l1_kuznetsov, None, h.criticality)
-    ct.add("amplitude at (-10, 0.1) [rad]", amp, PAPER_AMPLITUDE, "paper, Sect. 5.3")
-    ct.add("amplitude at (-10, 0.1) [rad]", amp, ERRATA_AMPLITUDE, "errata")
+    at = f"({k1_end:g}, {values['k2']:g})"
+    ct.add(f"amplitude at {at} [rad]", amp, PAPER_AMPLITUDE,
+           "paper, Sect. 5.3, at (-10, 0.1) with Table 1")
+    ct.add(f"amplitude at {at} [rad]", amp, ERRATA_AMPLITUDE,
+           "errata, at (-10, 0.1) with Table 1")
     ct.add("amplitude by simulation [rad]", sim_amp, amp, "collocation")
-    ct.add("period at (-10, 0.1) [s]", orb.period, None, "")
+    ct.add(f"period at {at} [s]", orb.period, None, "")
     summary = {"amplitude_rad": amp, "period": orb.period, "hopf_k1": h.value,
                "hopf_omega": h.omega, "hopf_criticality": h.criticality,
                "hopf_k1_closed_form": cf["k1"], "branch": rows,
@@ -142,6 +179,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                "floquet_multipliers": complex_pairs(orb.multipliers), "stable": orb.stable,
                "simulated_amplitude_rad": sim_amp, "paper_amplitude_rad": PAPER_AMPLITUDE}
     status, msg = standard_checks_message(checks)
+    if not br.success:
+        status, msg = f"branch_{br.status}", f"cycle branch: {br.message}"
     figures = {"branch": lambda: _branch(br, h),
                "fig10_overlay": lambda: _overlay(run, orb)}
     return ProblemResult(
@@ -150,6 +189,17 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         {"reduced_state": "(q1, q3, q4): q2 is cyclic", "amplitude": "max q1 on the cycle"},
         {"collocation": copts.tol, "cvodes": 1e-10}, timer.total(), seed,
         {"hopf": res, "branch": br, "orbit": orb})
+
+
+def _end_diagnosis(br) -> str:
+    """Why a cycle branch ended early, when the rows say it (period blow-up)."""
+    rows = [r for r in br.rows if r.get("period")]
+    if len(rows) > 2 and rows[-1]["period"] > 20 * rows[1]["period"]:
+        return (f"; the period grows without bound (T = {rows[-1]['period']:.4g} s, max q1 = "
+                f"{rows[-1]['q1_max']:.4f} rad): the cycle approaches a homoclinic orbit "
+                f"through the upright q1 = pi near k1 = {rows[-1]['k1']:.6g}, which ends the "
+                "branch; choose k1_end above that")
+    return ""
 
 
 def _branch(br, h):

@@ -22,13 +22,17 @@ from workbench import simulation as sim
 from workbench import stability as st
 from workbench.core import complex_pairs
 from workbench.models import gritli
-from workbench.models.base import Parameter, positive
+from workbench.models.base import Parameter, setting
 from workbench.problem import (
     Check,
     ProblemResult,
+    Stop,
     Timer,
     close,
+    fast_values,
     new_table,
+    paper_check,
+    paper_close,
     problem_values,
     standard_checks_message,
 )
@@ -39,23 +43,29 @@ DESCRIPTION = "Gritli 2017 Fig. 3-5: limit-cycle branch in k4 by collocation, sh
 CYCLE_K4 = (27.201, 27.21, 27.22, 27.25)
 PAPER = {27.201: {"period": 0.5900, "theta1_max_deg": 9.0},      # Sect. 2.4 "about"
          27.25: {"period": 0.5989, "theta1_max_deg": 30.0}}
-#: Independent reference values from ../shared/seeds/README.md (Newton shooting, Table 1).
+#: Independent reference values from docs/papers.md (Newton shooting, Table 1).
 ERRATA = {27.201: {"period": 0.58999, "theta1_max_deg": 7.24},
           27.25: {"period": 0.59832, "theta1_max_deg": 30.73, "period_I04373": 0.59888}}
 PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
-    positive("k4_end", 30.0, "1/s", "Gritli 2017, Fig. 3", "end of the cycle branch"),
-    Parameter("ntst", 40, "-", "workbench", "mesh intervals (branch and table orbits)",
-              lower=2),
-    Parameter("degree", 4, "-", "workbench", "collocation degree", lower=0, upper=7),
-    Parameter("adapt_every", 5, "-", "workbench", "mesh adaptation every N branch steps",
-              lower=0, lower_strict=False),
-    positive("t_fig5", 500.0, "s", "Gritli 2017, Fig. 5", "length of the Fig. 5 simulation"),
-    positive("t_transient", 100.0, "s", "workbench",
-             "transient of the simulation-based diagram (the paper's route)"),
-    positive("paper_I", gritli.PAPER["I_reproducing"], "kg m^2",
-             "../shared/seeds/README.md (errata)", "inertia I that reproduces the paper"),
+    Parameter("k4_end", 30.0, "1/s", "Gritli 2017, Fig. 3", "end of the cycle branch",
+              lower=0.0, upper=200.0),
+    setting("ntst", 40, "-", "workbench", "mesh intervals (branch and table orbits)",
+            4, 400, kind="int"),
+    setting("degree", 4, "-", "workbench", "collocation degree", 1, 7, kind="int"),
+    setting("adapt_every", 5, "-", "workbench",
+            "mesh adaptation every N branch steps (0: never)", 0, 1000, kind="int"),
+    Parameter("t_fig5", 500.0, "s", "Gritli 2017, Fig. 5", "length of the Fig. 5 simulation",
+              lower=10.0, upper=5000.0, lower_strict=False),
+    setting("t_transient", 100.0, "s", "workbench",
+            "transient of the simulation-based diagram (the paper's route)", 1.0, 5000.0),
+    Parameter("paper_I", gritli.PAPER["I_reproducing"], "kg m^2",
+              "docs/papers.md (errata)", "inertia I that reproduces the paper", lower=0.0),
 ]
+#: k4 is the continuation parameter: an override of it has no meaning here.
+SWEPT = {"k4": "k4_end (the branch runs from the Hopf point to k4_end)"}
 DEFAULT_SEED = 0
+#: Fast mode's shorter simulations, used unless the user sets them explicitly.
+FAST = {"t_fig5": 150.0, "t_transient": 30.0}
 SECTION = sh.Section((0.0, 0.0, 1.0, 0.0), 0.0, -1)   # (11): x3 = p1 = 0, x3' < 0
 SHOOT = sh.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
 
@@ -69,9 +79,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     timer = Timer()
     model = gritli.closed_loop()
     allv, values = problem_values(PARAMETERS, params, model)
-    ntst, deg = int(allv["ntst"]), int(allv["degree"])
-    t_fig5 = allv["t_fig5"] if not fast else 150.0
-    t_trans = allv["t_transient"] if not fast else 30.0
+    ntst, deg = allv["ntst"], allv["degree"]
+    allv |= fast_values(FAST, params, fast)
+    t_fig5, t_trans = allv["t_fig5"], allv["t_transient"]
+    model_inputs = tuple(values)          # the paper's numbers depend on these only
     checks: list[Check] = []
 
     # -- Hopf point and equilibrium branch ------------------------------------------------
@@ -83,12 +94,24 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                    options=cn.ContinuationOptions(
                                        ds=0.5, ds_max=2.0, p_max=allv["k4_end"]))
         hs = eq.specials("H")
-        checks.append(Check("equilibrium branch: two Hopf points detected by test function",
-                            len(hs) == 2, len(hs), 2))
-        for i, sp_ in enumerate(hs[:2], start=1):
-            checks.append(close(f"located H{i} vs closed form (84)", sp_.parameter,
-                                cf[f"k4_{i}"], 1e-8))
-    h2 = hopf.points[-1]
+        in_range = [cf[k] for k in ("k4_1", "k4_2")
+                    if k in cf and 0.05 < cf[k] < allv["k4_end"]]
+        checks.append(Check("equilibrium branch: the Hopf points of (84) detected by test "
+                            "function", len(hs) == len(in_range), len(hs), len(in_range)))
+        for i, sp_ in enumerate(hs, start=1):
+            ref = min(in_range, key=lambda v: abs(v - sp_.parameter), default=np.nan)
+            checks.append(close(f"located H{i} vs closed form (84)", sp_.parameter, ref,
+                                1e-8))
+    supers = [h for h in hopf.points if h.criticality == "supercritical"]
+    if not supers:
+        found = ", ".join(f"k4 = {h.value:.6g} ({h.criticality})" for h in hopf.points)
+        raise Stop("no_hopf_point", "no supercritical Hopf point in k4 in (0.05, "
+                   f"{allv['k4_end']:g}) for these parameters"
+                   + (f" (found {found})" if found else "") + "; the stable cycle this "
+                   "problem continues does not exist: raise k4_end or change the gains",
+                   checks=checks, summary={"hopf_points": [h.summary() for h in
+                                                           hopf.points]})
+    h2 = supers[-1]
 
     # -- the cycle branch -------------------------------------------------------------------
     with timer("branch"):
@@ -97,9 +120,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         branch = cn.cycle_branch_from_hopf(
             model, h2, values, amplitude=0.05, collocation=copts,
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
-                                           stops=CYCLE_K4),
-            adapt_every=int(allv["adapt_every"]), progress=say)
+                                           stops=CYCLE_K4, max_time=60.0),
+            adapt_every=allv["adapt_every"], progress=say)
     rows = [r for r in branch.rows]
+    if len(rows) < 2:
+        raise Stop(f"branch_{branch.status}", f"cycle branch from the Hopf point k4 = "
+                   f"{h2.value:.8g}: {branch.message}", checks=checks)
+    users = {s_.parameter: s_ for s_ in branch.special_points if s_.kind == "USER"}
+    on_branch = [k4 for k4 in CYCLE_K4 if any(abs(k4 - u) < 1e-9 for u in users)]
+    missing = [k4 for k4 in CYCLE_K4 if k4 not in on_branch]
     checks.append(Check("branch reached k4_end", branch.success and
                         abs(rows[-1]["k4"] - allv["k4_end"]) < 1e-9, rows[-1]["k4"],
                         allv["k4_end"]))
@@ -118,7 +147,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         say("cycles at k4 = 27.201 ... 27.25: collocation and Poincare shooting")
         cycles, orbits, shots = [], {}, {}
         fine = col.CollocationOptions(ntst=ntst, degree=deg, adapt=2)
-        for k4 in CYCLE_K4:
+        for k4 in on_branch:
             sp_ = [s for s in branch.special_points if s.kind == "USER" and
                    abs(s.parameter - k4) < 1e-9][0]
             z = branch.solutions[sp_.index]
@@ -161,20 +190,29 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                     s_.multipliers)))[-1], 1e-6, relative=False))
             checks.append(Check(f"k4={k4}: closing error of the re-integrated orbit < 1e-8",
                                 o.closing_error < 1e-8, o.closing_error, 0.0, 1e-8))
-            checks.append(Check(f"k4={k4}: cycle is stable (paper)", o.stable))
+            checks.append(paper_check(f"k4={k4}: cycle is stable (paper)", o.stable,
+                                      inputs=model_inputs))
         for k4, ref in ERRATA.items():
-            c = [c for c in cycles if c["k4"] == k4][0]
-            checks.append(close(f"k4={k4}: period vs errata reference", c["period"],
-                                ref["period"], 1e-5, relative=False, note="s, 5 digits"))
-            checks.append(close(f"k4={k4}: max theta1 vs errata reference",
-                                c["theta1_max_deg"], ref["theta1_max_deg"], 0.006,
-                                relative=False, note="deg, as printed to 2 decimals"))
+            c = [c for c in cycles if c["k4"] == k4]
+            if not c:
+                continue
+            checks.append(paper_close(f"k4={k4}: period vs errata reference", c[0]["period"],
+                                      ref["period"], 1e-5, relative=False,
+                                      note="s, 5 digits", inputs=model_inputs))
+            checks.append(paper_close(f"k4={k4}: max theta1 vs errata reference",
+                                      c[0]["theta1_max_deg"], ref["theta1_max_deg"], 0.006,
+                                      relative=False, note="deg, as printed to 2 decimals",
+                                      inputs=model_inputs))
 
     # -- loss of stability near k4 = 30: located BPC, confirmed by shooting on both sides -
     with timer("bpc"):
         bpcs = [s_ for s_ in branch.special_points if s_.kind in ("BPC", "LPC", "PD", "NS")]
         for s_ in bpcs:
             z = branch.solutions[s_.index]
+            if z[-2] > 3 * h2.period:
+                # near a homoclinic orbit (period far above the Hopf period) shooting
+                # is ill-conditioned; the special point is reported, not rechecked
+                continue
             sides = []
             for dk in (-2e-3, 2e-3):
                 v = dict(values, k4=s_.parameter + dk)
@@ -191,15 +229,20 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                 [1, 1], None, "max |mu| at k4 -/+ 0.002 by shooting"))
 
     # -- the paper's inertia: period at 27.25 with I = 0.04373 --------------------------
-    with timer("paper_override"):
-        d = gritli.derived(values)
-        vI = model.param_values({**values, "I1": allv["paper_I"] - (d["I"] - values["I1"]),
-                                 "k4": 27.25})
-        o = orbits[27.25]
-        tg, xg = o.states()
-        oI = col.solve_orbit(model, (tg, xg, o.period), vI, options=fine)
-        checks.append(close("k4=27.25, I = 0.04373: period vs errata (0.59888)", oI.period,
-                            ERRATA[27.25]["period_I04373"], 1e-5, relative=False))
+    oI = None
+    if 27.25 in orbits:
+        with timer("paper_override"):
+            d = gritli.derived(values)
+            vI = model.param_values({**values, "k4": 27.25,
+                                     "I1": allv["paper_I"] - (d["I"] - values["I1"])})
+            o = orbits[27.25]
+            tg, xg = o.states()
+            oI = col.solve_orbit(model, (tg, xg, o.period), vI, options=fine)
+            # recomputed at I = paper_I: I1 is replaced, every other input counts
+            checks.append(paper_close(
+                "k4=27.25, I = paper_I: period vs errata (0.59888)", oI.period,
+                ERRATA[27.25]["period_I04373"], 1e-5, relative=False,
+                inputs=tuple(n for n in model_inputs if n != "I1") + ("paper_I",)))
 
     # -- the simulation route (the paper's): long simulation, max theta1 ----------------
     with timer("simulation_diagram"):
@@ -209,30 +252,16 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                       t_transient=t_trans, t_record=2.0)
 
     # -- Fig. 5: 500 s from theta1(0) = -10 deg -----------------------------------------
-    with timer("fig5"):
-        say(f"Fig. 5: {t_fig5:g} s simulation from theta1(0) = -10 deg")
-        v5 = dict(values, k4=27.201)
-        dt = 2e-3
-        t = np.arange(0, t_fig5 + dt / 2, dt)
-        x_ic = gritli.theta_to_x([np.deg2rad(-10.0), 0, 0, 0], v5)
-        run = sim.simulate(model, x_ic, t, v5, options=sim.SimOptions(rtol=1e-10, atol=1e-12))
-        ref = sim.simulate(model, gritli.reference_ic(v5), t, v5,
-                           options=sim.SimOptions(rtol=1e-10, atol=1e-12))
-        c201 = [c for c in cycles if c["k4"] == 27.201][0]
-        qmax = np.deg2rad(c201["theta1_max_deg"])
-        tau_obs, peaks = _observed_time_constant(run.t, run.x[:, 0], qmax,
-                                                 t_fit=(0.2 * t_fig5, t_fig5))
-        # The run from -10 deg stays ~10 % above the cycle's amplitude for the whole 500 s,
-        # where the amplitude dynamics are nonlinear; -T/ln|mu| is the *linear* rate.  A run
-        # started 1 % off the cycle isolates it:
-        x_near = orbits[27.201].x0() * 1.01
-        near = sim.simulate(model, x_near, t, v5, options=sim.SimOptions(rtol=1e-10,
-                                                                        atol=1e-12))
-        tau_lin, _ = _observed_time_constant(near.t, near.x[:, 0], qmax,
-                                             t_fit=(0.2 * t_fig5, t_fig5))
-        checks.append(close("Fig. 5: time constant of a run 1 % off the cycle vs -T/ln|mu|",
-                            tau_lin, c201["time_constant_s"], 0.03,
-                            note="linear regime; envelope fit over the last 80 % of the run"))
+    f5 = None
+    if 27.201 in orbits:
+        with timer("fig5"):
+            say(f"Fig. 5: {t_fig5:g} s simulation from theta1(0) = -10 deg")
+            f5 = _fig5_study(model, values, orbits[27.201],
+                             [c for c in cycles if c["k4"] == 27.201][0], t_fig5)
+            checks.append(close("Fig. 5: time constant of a run 1 % off the cycle vs "
+                                "-T/ln|mu|", f5["tau_lin"], f5["c201"]["time_constant_s"],
+                                0.03, note="linear regime; envelope fit over the last 80 % "
+                                "of the run"))
 
     # -- tables -------------------------------------------------------------------------
     cyc_tab = new_table(
@@ -244,13 +273,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
          Column(f"max theta1 simulation ({t_trans:g} s)", "deg", ".3f"),
          Column("|mu| slowest", "", ".6f"), Column("-T/ln|mu|", "s", ".4g"),
          Column("stable")],
-        notes=("Table 1 values. The paper's 'about 9 deg' at 27.201 comes from a simulation "
-               "that had not converged: the slowest Floquet multiplier is close to 1 "
-               f"(time constant ~{c201['time_constant_s']:.0f} s), which is the effect of "
-               "Fig. 5; the simulation column shows the same bias after "
-               f"{t_trans:g} s. The paper's 0.5989 s at 27.25 corresponds to I ~ 0.04373 "
-               f"(workbench with that I: {oI.period:.5f} s; with Table 1: "
-               f"{orbits[27.25].period:.5f} s)."))
+        notes=_cycles_note(f5, oI, orbits, t_trans, missing))
     for c in cycles:
         k4 = c["k4"]
         simmax = float(np.rad2deg(diag.maxima[list(diag.values).index(k4)]))
@@ -271,23 +294,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         branch_rows.append({"k4": r["k4"], "period": r["period"],
                             "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
                             "stable": r["stable"], "special": r.get("special", "")})
-    fig5_tab = new_table("fig5_convergence",
-                         "Fig. 5: convergence to the cycle at k4 = 27.201 from theta1(0) = -10 deg",
-                         [Column("quantity"), Column("value", "", ".5g"), Column("unit")],
-                         notes=("-T/ln|mu| is the linear rate. The run from -10 deg is still "
-                                "about 10 % above the cycle's amplitude after 500 s; there the "
-                                "amplitude equation is nonlinear and the envelope decays "
-                                "faster. A run started 1 % off the cycle shows the linear "
-                                "rate."))
-    fig5_tab.add("slowest non-trivial multiplier |mu|", c201["slowest_multiplier"], "-")
-    fig5_tab.add("predicted time constant -T/ln|mu|", c201["time_constant_s"], "s")
-    fig5_tab.add("observed, run from theta1(0) = -10 deg (nonlinear regime)", tau_obs, "s")
-    fig5_tab.add("observed, run started 1 % off the cycle (linear regime)", tau_lin, "s")
-    fig5_tab.add("max theta1 of the exact cycle", c201["theta1_max_deg"], "deg")
-    fig5_tab.add("last peak of theta1 in the simulation", float(np.rad2deg(peaks[1][-1])),
-                 "deg")
-    fig5_tab.add("simulated time", t_fig5, "s")
-
+    tables = [cyc_tab, br_tab] + ([_fig5_table(f5, t_fig5)] if f5 else [])
     specials = [{"kind": s_.kind, "k4": s_.parameter, "index": s_.index, "note": s_.note}
                 for s_ in branch.special_points]
     specials += [{"kind": "H", "k4": s_.parameter, "branch": "equilibrium",
@@ -295,20 +302,30 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                  for s_ in eq.specials("H")]
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
                "hopf_points": [h.summary() for h in hopf.points],
-               "fig5": {"tau_predicted_s": c201["time_constant_s"], "tau_observed_s": tau_obs,
-                        "tau_observed_near_cycle_s": tau_lin},
+               "fig5": None if f5 is None else {
+                   "tau_predicted_s": f5["c201"]["time_constant_s"],
+                   "tau_observed_s": f5["tau_obs"], "tau_observed_near_cycle_s": f5["tau_lin"]},
+               "missing_user_points": missing,
                "simulation_diagram": {"k4": diag.values, "theta1_max_deg":
                                       np.rad2deg(diag.maxima), "t_transient_s": t_trans}}
     status, msg = standard_checks_message(checks)
-    figures = {
-        "fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch),
-        "fig4_cycles": lambda: _fig4(orbits, values),
-        "fig5_convergence": lambda: _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin),
-    }
+    if not branch.success:
+        status, msg = f"branch_{branch.status}", f"cycle branch: {branch.message}" + (
+            f"; not reached: k4 = {', '.join(f'{k:g}' for k in missing)}" if missing else "")
+    elif missing:
+        status = "user_points_missing"
+        msg = (f"k4 = {', '.join(f'{k:g}' for k in missing)} not on the cycle branch, which "
+               f"runs from the Hopf point k4 = {h2.value:.6g} to {rows[-1]['k4']:.6g}; "
+               "those cycles" + (" and Fig. 5" if f5 is None else "") + " are missing")
+    figures = {"fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch)}
+    if orbits:
+        figures["fig4_cycles"] = lambda: _fig4(orbits, values)
+    if f5:
+        figures["fig5_convergence"] = lambda: _fig5(**f5)
     return ProblemResult(
-        status, msg, None, NAME, summary, [cyc_tab, br_tab, fig5_tab], figures, checks,
-        {**values, **{k: allv[k] for k in ("k4_end", "ntst", "ntst", "degree", "t_fig5",
-                                           "t_transient", "paper_I")}},
+        status, msg, None, NAME, summary, tables, figures, checks,
+        {**values, **{k: allv[k] for k in ("k4_end", "ntst", "degree", "adapt_every",
+                                           "t_fig5", "t_transient", "paper_I")}},
         {"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans},
         {"section": "(11): x3 = p1 = 0 crossed with x3' < 0",
          "theta1_max": "max of q1 = theta1 over one period (32 samples per interval)",
@@ -321,6 +338,65 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         {"branch": branch, "equilibria": eq, "orbits": orbits, "shooting": shots,
          "diagram": diag,
          "options": {"collocation": copts, "collocation_fine": fine}})
+
+
+def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
+    """Fig. 5: runs from theta1(0) = -10 deg, from the paper's IC and 1 % off the cycle."""
+    v5 = dict(values, k4=27.201)
+    dt = 2e-3
+    t = np.arange(0, t_fig5 + dt / 2, dt)
+    so = sim.SimOptions(rtol=1e-10, atol=1e-12)
+    x_ic = gritli.theta_to_x([np.deg2rad(-10.0), 0, 0, 0], v5)
+    run = sim.simulate(model, x_ic, t, v5, options=so)
+    ref = sim.simulate(model, gritli.reference_ic(v5), t, v5, options=so)
+    qmax = np.deg2rad(c201["theta1_max_deg"])
+    tau_obs, peaks = _observed_time_constant(run.t, run.x[:, 0], qmax,
+                                             t_fit=(0.2 * t_fig5, t_fig5))
+    # The run from -10 deg stays ~10 % above the cycle's amplitude for the whole 500 s,
+    # where the amplitude dynamics are nonlinear; -T/ln|mu| is the *linear* rate.  A run
+    # started 1 % off the cycle isolates it:
+    near = sim.simulate(model, orbit.x0() * 1.01, t, v5, options=so)
+    tau_lin, _ = _observed_time_constant(near.t, near.x[:, 0], qmax,
+                                         t_fit=(0.2 * t_fig5, t_fig5))
+    return {"run": run, "ref": ref, "near": near, "c201": c201, "peaks": peaks,
+            "tau_obs": tau_obs, "tau_lin": tau_lin}
+
+
+def _fig5_table(f5, t_fig5):
+    c201, peaks = f5["c201"], f5["peaks"]
+    tab = new_table("fig5_convergence",
+                    "Fig. 5: convergence to the cycle at k4 = 27.201 from theta1(0) = -10 deg",
+                    [Column("quantity"), Column("value", "", ".5g"), Column("unit")],
+                    notes=("-T/ln|mu| is the linear rate. The run from -10 deg is still "
+                           "about 10 % above the cycle's amplitude after 500 s; there the "
+                           "amplitude equation is nonlinear and the envelope decays "
+                           "faster. A run started 1 % off the cycle shows the linear "
+                           "rate."))
+    tab.add("slowest non-trivial multiplier |mu|", c201["slowest_multiplier"], "-")
+    tab.add("predicted time constant -T/ln|mu|", c201["time_constant_s"], "s")
+    tab.add("observed, run from theta1(0) = -10 deg (nonlinear regime)", f5["tau_obs"], "s")
+    tab.add("observed, run started 1 % off the cycle (linear regime)", f5["tau_lin"], "s")
+    tab.add("max theta1 of the exact cycle", c201["theta1_max_deg"], "deg")
+    tab.add("last peak of theta1 in the simulation", float(np.rad2deg(peaks[1][-1])), "deg")
+    tab.add("simulated time", t_fig5, "s")
+    return tab
+
+
+def _cycles_note(f5, oI, orbits, t_trans, missing) -> str:
+    note = ""
+    if f5:
+        note += ("The paper's 'about 9 deg' at 27.201 comes from a simulation that had not "
+                 "converged: the slowest Floquet multiplier is close to 1 (time constant "
+                 f"~{f5['c201']['time_constant_s']:.0f} s), which is the effect of Fig. 5; "
+                 f"the simulation column shows the same bias after {t_trans:g} s. ")
+    if oI is not None:
+        note += ("The paper's 0.5989 s at 27.25 corresponds to I ~ 0.04373 (workbench with "
+                 f"that I: {oI.period:.5f} s; with the parameters used here: "
+                 f"{orbits[27.25].period:.5f} s).")
+    if missing:
+        note += (" Not on the branch for these parameters: k4 = "
+                 + ", ".join(f"{k:g}" for k in missing) + ".")
+    return note.strip()
 
 
 def _observed_time_constant(t, q1, qmax, t_fit):

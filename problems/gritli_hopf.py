@@ -8,7 +8,7 @@ Reproduces (74)-(91) and the first Lyapunov coefficients of Appendix 1.3:
   defining system) and by the closed form (81)-(84), with (83) and (85)-(86);
 * omega, the period (91), the transversality (88) and l1 in both conventions;
 * the comparison with the paper's printed numbers, with Table 1 and with the inertia
-  I = 0.04373 that reproduces them (``../shared/seeds/README.md``).
+  I = 0.04373 that reproduces them (``docs/papers.md``).
 """
 
 from __future__ import annotations
@@ -18,13 +18,16 @@ import numpy as np
 from workbench import stability as st
 from workbench.core import complex_pairs
 from workbench.models import gritli
-from workbench.models.base import Parameter, positive
+from workbench.models.base import positive, setting
 from workbench.problem import (
     Check,
     ProblemResult,
+    Stop,
     Timer,
     close,
     new_table,
+    paper_check,
+    paper_close,
     problem_values,
     standard_checks_message,
 )
@@ -33,13 +36,23 @@ from workbench.report import Column
 NAME = "gritli-hopf"
 DESCRIPTION = "Gritli 2017 App. 1: Routh-Hurwitz, Hopf points in k4, first Lyapunov coefficient"
 PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
-    Parameter("k4_min", 0.05, "1/s", "search interval", "lower end of the k4 search",
-              lower=None),
-    positive("k4_max", 60.0, "1/s", "search interval", "upper end of the k4 search"),
+    setting("k4_min", 0.05, "1/s", "search interval", "lower end of the k4 search",
+            -1e3, 1e3),
+    setting("k4_max", 60.0, "1/s", "search interval", "upper end of the k4 search",
+            -1e3, 1e3),
     positive("paper_I", gritli.PAPER["I_reproducing"], "kg m^2",
-             "../shared/seeds/README.md (errata)", "inertia I that reproduces the paper"),
+             "docs/papers.md (errata)", "inertia I that reproduces the paper"),
 ]
+#: k4 is the parameter searched for Hopf points: an override of it has no meaning here.
+SWEPT = {"k4": "k4_min and k4_max (the interval searched for Hopf points)"}
 DEFAULT_SEED = 0
+#: The paper-I checks recompute at I = paper_I: they do not depend on I1 (see main).
+PAPER_I_INPUTS = ("m1", "m2", "l1", "l2", "I2", "g", "delta1", "delta2", "gamma", "k1",
+                  "k2", "k3", "paper_I")
+
+
+#: The interval in which the paper's two Hopf points are recomputed at I = paper_I.
+PAPER_INTERVAL = (0.05, 60.0)
 
 
 def _hopf_rows(model, values, interval):
@@ -62,7 +75,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         cp = st.charpoly_function(model, np.zeros(4))
         worst = 0.0
         for _ in range(50 if not fast else 10):
-            draw = dict(values)
+            draw = dict(values, delta1=0.0, delta2=0.0)    # (74) is friction-free
             for k, (lo, hi) in {"gamma": (3, 10), "k1": (0.1, 5), "k2": (1e-4, 0.1),
                                 "k3": (1, 60), "k4": (0.1, 60), "I1": (0.01, 0.1)}.items():
                 draw[k] = rng.uniform(lo, hi)
@@ -89,7 +102,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             eig = np.linalg.eigvals(st.jacobian(model, np.zeros(4), v))
             c77 = gritli.routh_hurwitz_77(v)
             stable77 = c77["C1"] > 0 and c77["C2"] > 0
-            agree &= (ra.stable == bool(eig.real.max() < 0) == stable77)
+            if abs(eig.real.max()) > 1e-9:        # off the stability boundary
+                agree &= ra.stable == bool(eig.real.max() < 0)
+                if min(v["k2"], v["k3"], k4) > 0 and v["delta1"] == v["delta2"] == 0:
+                    # (77) is stated for k_i > 0 without friction
+                    agree &= ra.stable == stable77
             for i, fc in enumerate(ra.first_column):
                 routh_tab.add(k4, f"s^{4 - i}", float(fc), float(eig.real.max()) if i == 0
                               else None, ra.stable if i == 0 else None,
@@ -100,29 +117,64 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- Hopf points: general method vs closed form ------------------------------------
     with timer("hopf"):
         say("Hopf points in k4: general method and closed form (81)-(84)")
+        if not interval[0] < interval[1]:
+            raise Stop("bad_interval", f"k4_min = {interval[0]:g} is not below k4_max = "
+                       f"{interval[1]:g}: no interval to search", checks=checks,
+                       tables=[routh_tab])
         res, cf = _hopf_rows(model, values, interval)
         pts = res.points
-        checks.append(Check("two_hopf_points_found", len(pts) == 2 and cf["exists"],
-                            len(pts), 2, None, "condition (83) holds"))
-        for i, h in enumerate(pts[:2], start=1):
-            checks.append(close(f"k4_{i}: general vs closed form (84)", h.value,
-                                cf[f"k4_{i}"], 1e-11))
-            checks.append(close(f"omega_{i}: general vs closed form (81)", h.omega,
-                                cf[f"omega{i}"], 1e-11))
+        # the closed-form points (84) inside the searched interval, in increasing k4
+        expected = [(i, cf[f"k4_{i}"], cf[f"omega{i}"]) for i in (1, 2)
+                    if f"k4_{i}" in cf and interval[0] <= cf[f"k4_{i}"] <= interval[1]]
+        frictionless = values["delta1"] == 0 and values["delta2"] == 0
+        if frictionless:     # (74)-(88) are derived for delta1 = delta2 = 0
+            checks.append(Check("Hopf points: general method finds those of (83)-(84)",
+                                len(pts) == len(expected), len(pts), len(expected), None,
+                                f"in k4 in [{interval[0]:g}, {interval[1]:g}]"))
+        if not pts:
+            at = [f"{cf[k]:.6g}" for k in ("k4_1", "k4_2") if k in cf]
+            cause = ("(82) has no positive root omega^2 for these gains (condition (83)): "
+                     "the equilibrium has no Hopf point for any k4" if not at else
+                     f"the Hopf point(s) of (84), k4 = {' and '.join(at)}, lie outside the "
+                     "interval; widen k4_min/k4_max")
+            raise Stop("no_hopf_point", f"no Hopf point in k4 in [{interval[0]:g}, "
+                       f"{interval[1]:g}]: {cause}", checks=checks, tables=[routh_tab],
+                       summary={"hopf_points": [], "closed_form": cf})
+        for n, h in enumerate(pts, start=1):
+            i, k4_cf, w_cf = min(expected, key=lambda e: abs(e[1] - h.value),
+                                 default=(n, np.nan, np.nan))
+            if frictionless:
+                checks.append(close(f"k4_{i}: general vs closed form (84)", h.value, k4_cf,
+                                    1e-11))
+                checks.append(close(f"omega_{i}: general vs closed form (81)", h.omega,
+                                    w_cf, 1e-11))
+            else:   # with friction: the defining system's residual, checked directly
+                lam = np.linalg.eigvals(st.jacobian(model, np.zeros(4),
+                                                    dict(values, k4=h.value)))
+                gap = float(np.min(np.abs(lam - 1j * h.omega)))
+                checks.append(Check(f"k4_{i}: eigenvalue i omega of (10) at the Hopf point "
+                                    "(friction: (74)-(88) do not apply)", gap < 1e-9, gap,
+                                    0.0, 1e-9))
             checks.append(close(f"k4_{i}: Hurwitz root vs Newton", h.value_hurwitz,
                                 h.value, 1e-11))
             tr = gritli.transversality_88(values, h.value, h.omega)
-            checks.append(close(f"transversality_{i}: numeric vs (88) corrected", h.dmu,
-                                tr["corrected"], 1e-8))
-        if len(pts) >= 2:
-            checks.append(Check("criticality: sub at k4_1, super at k4_2 (paper)",
-                                pts[0].criticality == "subcritical"
-                                and pts[1].criticality == "supercritical"))
-            checks.append(Check("stable between the Hopf points (paper, Sect. 2.4)",
-                                bool(np.linalg.eigvals(st.jacobian(
-                                    model, np.zeros(4),
-                                    dict(values, k4=0.5 * (pts[0].value + pts[1].value))
-                                )).real.max() < 0)))
+            if frictionless and h.criticality == "degenerate":
+                # k2 = 0: a zero eigenvalue beside +-i omega (zero-Hopf); l1 and the
+                # equilibrium's derivative in k4 are undefined, (88) does not apply
+                lam0 = float(np.min(np.abs(h.eigenvalues)))
+                checks.append(Check(f"k4_{i}: zero eigenvalue beside +-i omega (zero-Hopf, "
+                                    "l1 undefined)", lam0 < 1e-8, lam0, 0.0, 1e-8))
+            elif frictionless:
+                checks.append(close(f"transversality_{i}: numeric vs (88) corrected",
+                                    h.dmu, tr["corrected"], 1e-8))
+        if len(pts) == 2:
+            checks.append(paper_check("criticality: sub at k4_1, super at k4_2 (paper)",
+                                      pts[0].criticality == "subcritical"
+                                      and pts[1].criticality == "supercritical"))
+            mid = dict(values, k4=0.5 * (pts[0].value + pts[1].value))
+            checks.append(paper_check(
+                "stable between the Hopf points (paper, Sect. 2.4)",
+                np.linalg.eigvals(st.jacobian(model, np.zeros(4), mid)).real.max() < 0))
 
     # -- the override that reproduces the paper's numbers ------------------------------
     with timer("paper_override"):
@@ -130,7 +182,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         d = gritli.derived(values)
         I1_paper = allv["paper_I"] - (d["I"] - values["I1"])
         vpaper = model.param_values({**values, "I1": I1_paper})
-        res_p, cf_p = _hopf_rows(model, vpaper, interval)
+        res_p, cf_p = _hopf_rows(model, vpaper, PAPER_INTERVAL)
 
     P = gritli.PAPER
     cmp_tab = new_table(
@@ -164,17 +216,21 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                     None if over is None else abs(over - paper) / abs(paper))
     # The paper's I is printed to 4 significant digits (0.04373); that alone moves k4 and
     # omega by ~1e-6 relative and l1 by ~1e-4 (the tolerances below).
-    if len(res_p.points) == 2:
-        for i, (key, tol) in enumerate((("k4_1", 2e-5), ("k4_2", 5e-6))):
-            checks.append(close(f"paper {key} reproduced with I override",
-                                res_p.points[i].value, P[key], tol,
-                                note="I = 0.04373 is given to 4 digits"))
-        checks.append(close("paper T_2 reproduced with I override", res_p.points[1].period,
-                            P["T2"], 1e-5))
-        checks.append(close("paper l1_1 (MATCONT) reproduced", res_p.points[0].l1_matcont,
-                            P["l1_matcont_1"], 1e-3, note="four digits, as in the errata"))
-        checks.append(close("paper l1_2 (MATCONT) reproduced", res_p.points[1].l1_matcont,
-                            P["l1_matcont_2"], 1e-3, note="four digits, as in the errata"))
+    # recomputed at the paper's inertia I = paper_I with every other input as given: they
+    # apply unless one of those inputs (not I1, which paper_I replaces) is overridden
+    pc = dict(inputs=PAPER_I_INPUTS)
+    for i, (key, tol) in enumerate((("k4_1", 2e-5), ("k4_2", 5e-6))):
+        checks.append(paper_close(f"paper {key} reproduced at I = paper_I",
+                                  q(res_p, i, "value") or np.nan, P[key], tol,
+                                  note="I = 0.04373 is given to 4 digits", **pc))
+    checks.append(paper_close("paper T_2 reproduced at I = paper_I",
+                              q(res_p, 1, "period") or np.nan, P["T2"], 1e-5, **pc))
+    checks.append(paper_close("paper l1_1 (MATCONT) reproduced at I = paper_I",
+                              q(res_p, 0, "l1_matcont") or np.nan, P["l1_matcont_1"], 1e-3,
+                              note="four digits, as in the errata", **pc))
+    checks.append(paper_close("paper l1_2 (MATCONT) reproduced at I = paper_I",
+                              q(res_p, 1, "l1_matcont") or np.nan, P["l1_matcont_2"], 1e-3,
+                              note="four digits, as in the errata", **pc))
 
     hopf_tab = new_table(
         "hopf_points", "Hopf points of (8) in k4 (Table 1 values, Appendix 1.2 gains)",
@@ -183,9 +239,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
          Column("Re dlambda/dk4", "", ".6g"), Column("(88) printed", "", ".6g"),
          Column("l1 Kuznetsov", "", ".6e"), Column("l1 MATCONT", "", ".6e"),
          Column("criticality")])
-    for i, h in enumerate(res.points):
+    for h in res.points:
         tr = gritli.transversality_88(values, h.value, h.omega)
-        hopf_tab.add(h.value, cf.get(f"k4_{i + 1}"), h.omega, h.period, h.dmu,
+        k4_cf = min((cf[k] for k in ("k4_1", "k4_2") if k in cf),
+                    key=lambda v: abs(v - h.value), default=None)
+        hopf_tab.add(h.value, k4_cf, h.omega, h.period, h.dmu,
                      tr["printed"], h.l1_kuznetsov, h.l1_matcont, h.criticality)
 
     # -- stability chart in (k3, k4) -----------------------------------------------------
@@ -226,16 +284,23 @@ def _stability_chart(model, values, n: int) -> dict:
     k3 = np.linspace(1.0, 60.0, n)
     k4 = np.linspace(0.05, 60.0, n)
     K3, K4 = np.meshgrid(k3, k4, indexing="ij")
-    mats = gritli.matrices(values)["J"]
-    J = np.broadcast_to(mats, (n, n, 4, 4)).copy()
-    J[..., 2, 2], J[..., 2, 3] = -K3, -K4
-    J[..., 3, 2], J[..., 3, 3] = K3, K4
+    # the Jacobian (10) is affine in (k3, k4) (they enter (7) linearly), friction included
+    def jac(a, b):
+        return st.jacobian(model, np.zeros(4), dict(values, k3=a, k4=b))
+
+    J0 = jac(0.0, 0.0)
+    J = (J0 + K3[..., None, None] * (jac(1.0, 0.0) - J0)
+         + K4[..., None, None] * (jac(0.0, 1.0) - J0))
     maxre = np.linalg.eigvals(J).real.max(axis=-1)
     c77 = np.empty_like(K3, dtype=bool)
+    use77 = values["k2"] > 0 and values["delta1"] == 0 and values["delta2"] == 0
     for i in range(n):
         for j in range(n):
-            c = gritli.routh_hurwitz_77(dict(values, k3=K3[i, j], k4=K4[i, j]))
-            c77[i, j] = c["C1"] > 0 and c["C2"] > 0
+            if use77:     # (77) is stated for k_i > 0 without friction; else Routh
+                c = gritli.routh_hurwitz_77(dict(values, k3=K3[i, j], k4=K4[i, j]))
+                c77[i, j] = c["C1"] > 0 and c["C2"] > 0
+            else:
+                c77[i, j] = st.routh_array(np.poly(J[i, j])).stable
     stable = maxre < 0
     # exclude cells adjacent to the boundary (grid resolution)
     edge = np.zeros_like(stable)
@@ -246,9 +311,9 @@ def _stability_chart(model, values, n: int) -> dict:
     agreement = float(np.mean((stable == c77)[~edge]))
     lines = {}
     cf = gritli.hopf_closed_form(values)
-    if cf["exists"]:
-        for i in (1, 2):
-            lines[f"k4_{i}"] = k3 * cf[f"k4_{i}"] / values["k3"]   # (80): k4 linear in k3
+    for key in ("k4_1", "k4_2"):
+        if key in cf and use77:
+            lines[key] = k3 * cf[key] / values["k3"]   # (80): k4 linear in k3
     numeric = []
     for k3v in k3[:: max(1, n // 12)]:
         r = st.hopf_points(model, "k4", (0.05, 60.0), dict(values, k3=k3v), np.zeros(4),

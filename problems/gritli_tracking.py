@@ -19,13 +19,14 @@ from workbench import lmi
 from workbench import tracking as T
 from workbench.core import complex_pairs
 from workbench.models import gritli
-from workbench.models.base import positive
+from workbench.models.base import Parameter
 from workbench.problem import (
     Check,
     ProblemResult,
     Timer,
-    close,
     new_table,
+    paper_check,
+    paper_close,
     problem_values,
     standard_checks_message,
 )
@@ -36,9 +37,11 @@ DESCRIPTION = "Gritli 2017 Sect. 4-5: LMI tracking gains (Table 2), robust LMI, 
 EPSILONS = (0.1, 0.05, 0.01, 0.005, 0.001, 0.0005)
 PARAMETERS = (T.reference_parameters() + gritli.design_parameters()[:1]
               + [gritli.design_parameters()[2],
-                 positive("t_final", 10.0, "s", "Gritli 2017, Fig. 6-12", "simulated time"),
-                 positive("friction_bound", 1e-3, "N m s", "Gritli 2017, Sect. 5.2",
-                          "bound on delta1, delta2 (random friction, robust LMI)")])
+                 Parameter("t_final", 10.0, "s", "Gritli 2017, Fig. 6-12", "simulated time",
+                           lower=0.5, upper=200.0, lower_strict=False),
+                 Parameter("friction_bound", 1e-3, "N m s", "Gritli 2017, Sect. 5.2",
+                           "bound on delta1, delta2 (random friction, robust LMI)",
+                           lower=0.0, upper=1.0)])
 DEFAULT_SEED = 2017
 
 
@@ -62,8 +65,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                             min(d.relative_margins.values()) if d.relative_margins else None,
                             0.0, None, d.message))
     norms = [np.linalg.norm(designs[e].K) for e in EPSILONS]
-    checks.append(Check("gain grows as eps shrinks (Table 2's trend)",
-                        bool(np.all(np.diff(norms) > 0)), norms))
+    checks.append(paper_check("gain grows as eps shrinks (Table 2's trend)",
+                              bool(np.all(np.diff(norms) > 0)), norms))
     # A itself is Hurwitz at k4 = 27.201 (v = -k2 e2 + w removes the k2 coupling that makes
     # the 4-D origin unstable), so K = 0 passes; a destabilising gain must be rejected:
     bad_K = -designs[0.1].K
@@ -182,31 +185,35 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     period = 0.59
     e1p = np.rad2deg(np.abs(paper_nom.e[:, 0]))
     after4 = paper_nom.t >= 4 * period
-    checks.append(Check("paper's K, no dead zone: |e1| < 0.02 deg after four periods (errata)",
-                        bool(e1p[after4].max() < 0.02), float(e1p[after4].max()), 0.02))
-    checks.append(close("paper's K, no dead zone: final v ~ -0.060 (errata; paper -0.0614)",
-                        paper_nom.v[-1], -0.060, 0.02, note="relative"))
+    checks.append(paper_check("paper's K, no dead zone: |e1| < 0.02 deg after four periods "
+                              "(errata)",
+                              bool(e1p[after4].max() < 0.02), float(e1p[after4].max()), 0.02))
+    checks.append(paper_close("paper's K, no dead zone: final v ~ -0.060 (errata; paper "
+                              "-0.0614)",
+                              paper_nom.v[-1], -0.060, 0.02, note="relative"))
     e1dz = np.rad2deg(np.abs(paper_nom_dz.e[:, 0]))
-    checks.append(Check("dead zone on: |e1| stays at degrees after four periods (errata)",
-                        bool(e1dz[after4].max() > 1.0), float(e1dz[after4].max()), 1.0))
+    checks.append(paper_check("dead zone on: |e1| stays at degrees after four periods "
+                              "(errata)",
+                              bool(e1dz[after4].max() > 1.0), float(e1dz[after4].max()), 1.0))
     byname = {r.scenario.name + ("_deadzone" if r.options.deadzone else ""): r
               for _, r in runs}
     nom = byname["nominal_10deg"]
-    checks.append(Check("our K tracks in the nominal case (settles, |v| <= vmax)",
-                        bool(np.isfinite(nom.metrics["settle_time_s"])
-                             and nom.metrics["settle_time_s"] < 5 * period
-                             and nom.metrics["peak_abs_v"] <= allv["vmax"] + 1e-9),
-                        nom.metrics["settle_time_s"], 5 * period))
+    checks.append(paper_check("our K tracks in the nominal case (settles, |v| <= vmax)",
+                              bool(np.isfinite(nom.metrics["settle_time_s"])
+                                   and nom.metrics["settle_time_s"] < 5 * period
+                                   and nom.metrics["peak_abs_v"] <= allv["vmax"] + 1e-9),
+                              nom.metrics["settle_time_s"], 5 * period))
     for nm in ("disturbance_const_0.5", "disturbance_const_1.5", "disturbance_random_5",
                "friction_const", "friction_random"):
         if nm in byname:
-            checks.append(Check(f"{nm}: tracking recovered (paper, Sect. 5.2-5.3)",
-                                bool(np.isfinite(byname[nm].metrics["settle_time_s"])),
-                                byname[nm].metrics["settle_time_s"]))
+            checks.append(paper_check(f"{nm}: tracking recovered (paper, Sect. 5.2-5.3)",
+                                      bool(np.isfinite(byname[nm].metrics["settle_time_s"])),
+                                      byname[nm].metrics["settle_time_s"]))
     if rho_ours["rho_max"] is not None:
-        checks.append(close("largest recoverable rho ~ 2 (paper: 'for rho > 2 diverges')",
-                            rho_ours["rho_max"], 2.0, 0.25,
-                            note="the paper gives 'about 2' for its own gain"))
+        checks.append(paper_close("largest recoverable rho ~ 2 (paper: 'for rho > 2 "
+                                  "diverges')",
+                                  rho_ours["rho_max"], 2.0, 0.25,
+                                  note="the paper gives 'about 2' for its own gain"))
 
     # -- tables -------------------------------------------------------------------------
     st = new_table("scenarios", "Tracking scenarios of Sect. 5 (LMI gain: eps = 0.1 nominal, "

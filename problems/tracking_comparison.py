@@ -21,12 +21,13 @@ from workbench import tracking as T
 from workbench.core import bad, complex_pairs
 from workbench.lmi import error_matrices
 from workbench.models import gritli
-from workbench.models.base import positive
+from workbench.models.base import Parameter, positive
 from workbench.problem import (
     Check,
     ProblemResult,
     Timer,
     new_table,
+    paper_check,
     problem_values,
     standard_checks_message,
 )
@@ -38,10 +39,13 @@ _W = O.CostWeights()
 _N = O.NMPCOptions()
 PARAMETERS = (T.reference_parameters() + [gritli.design_parameters()[0],
                                           gritli.design_parameters()[2]]
-              + [positive("t_final", 10.0, "s", "Gritli 2017, Fig. 6-12", "simulated time"),
-                 positive("nmpc_Ts", _N.Ts, "s", "workbench", "NMPC sampling period"),
-                 positive("nmpc_horizon", _N.horizon, "s", "workbench",
-                          "NMPC horizon (about one period of the cycle)"),
+              + [Parameter("t_final", 10.0, "s", "Gritli 2017, Fig. 6-12", "simulated time",
+                           lower=0.5, upper=200.0, lower_strict=False),
+                 Parameter("nmpc_Ts", _N.Ts, "s", "workbench", "NMPC sampling period",
+                           lower=1e-3, upper=0.1, lower_strict=False),
+                 Parameter("nmpc_horizon", _N.horizon, "s", "workbench",
+                           "NMPC horizon (about one period of the cycle)",
+                           lower=0.01, upper=3.0, lower_strict=False),
                  positive("cost_e1_deg", _W.e1_deg, "deg", "workbench (Bryson)",
                           "scale of e1 in the cost J"),
                  positive("cost_p1", _W.p1, "N m s", "workbench (Bryson)",
@@ -65,9 +69,14 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         raise bad("scenarios", ",".join(unknown), "names from " + ", ".join(SCENARIOS))
     cl = gritli.closed_loop()
     allv, values = problem_values(PARAMETERS, params, cl)
-    t_final = allv["t_final"] if not fast else min(allv["t_final"], 4.0)
+    t_final = allv["t_final"] if (not fast or "t_final" in (params or {})) else min(
+        allv["t_final"], 4.0)
     topts = T.TrackingOptions(t_final=t_final, vmax=allv["vmax"], sigma_deg=allv["sigma"])
     w = O.CostWeights(allv["cost_e1_deg"], allv["cost_p1"], allv["cost_p2"], allv["cost_v"])
+    if allv["nmpc_horizon"] / allv["nmpc_Ts"] > 600:
+        raise bad("parameter nmpc_horizon", allv["nmpc_horizon"],
+                  f"at most 600 NMPC intervals of nmpc_Ts = {allv['nmpc_Ts']:g} s "
+                  f"(<= {600 * allv['nmpc_Ts']:g} s)")
     nopts = O.NMPCOptions(Ts=allv["nmpc_Ts"], horizon=allv["nmpc_horizon"])
     scns = [s for s in T.paper_scenarios() if s.name in names]
     checks: list[Check] = []
@@ -144,8 +153,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                            "iterations": None, "wall_s": None} for r in nom_rows]
     for r in rows:
         if r["scenario"].startswith("nominal") and r["controller"] != "lmi-dz":
-            checks.append(Check(f"{r['scenario']}: {r['controller']} settles (|e1| < 0.1 deg)",
-                                bool(np.isfinite(r["settle_time_s"])), r["settle_time_s"]))
+            # the paper's claim (Sect. 5.1) that the cycle is tracked in the nominal case
+            checks.append(paper_check(f"{r['scenario']}: {r['controller']} settles (|e1| < "
+                                      "0.1 deg)", np.isfinite(r["settle_time_s"]),
+                                      r["settle_time_s"]))
 
     # -- tables -------------------------------------------------------------------------
     ct = new_table("comparison", "Tracking the limit cycle: every controller on every "
@@ -154,18 +165,18 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                     Column("IAE", "rad s", ".4g"), Column("ISE", "rad^2 s", ".3g"),
                     Column("energy", "N^2 m^2 s", ".4g"), Column("peak |v|", "N m", ".3f"),
                     Column("saturated", "fraction", ".3f"), Column("recovery", "s", ".3f"),
-                    Column("cost J", "", ".5g"), Column("step median", "ms", ".3g"),
-                    Column("step p95", "ms", ".3g")],
+                    Column("cost J", "", ".5g")],
                    notes=("settle: |e1| < 0.1 deg from then on (--: never). J = int(e_bar' Q "
                           "e_bar + r v^2) dt with Bryson weights (1 deg, 10 % of the cycle's "
                           "momenta, 1 N m). LMI and LQR act in continuous time (their step is "
                           "one evaluation of the law); with the dead zone (lmi-dz) the law is "
                           f"sampled at {1 / topts.dt:g} Hz; the NMPC solves an OCP every "
-                          f"{nopts.Ts * 1e3:g} ms (SQP, {nopts.qpsol})."))
+                          f"{nopts.Ts * 1e3:g} ms (SQP, {nopts.qpsol}). Step times are wall "
+                          "times: they are in the manifest (timings_s), not here."))
     for r in rows:
         ct.add(r["scenario"], r["controller"], r["settle_time_s"], r["iae"], r["ise"],
                r["energy"], r["peak_abs_v"], r["saturated_fraction"], r["recovery_s"],
-               r["cost"], r["step_ms_median"], r["step_ms_p95"])
+               r["cost"])
     dt_ = new_table("designs", "The feedback designs: gains of w = K e_bar and closed-loop "
                     "eigenvalues of A + Bbar K (error model (21))",
                     [Column("design"), Column("K1", "", ".5g"), Column("K2", "", ".5g"),
@@ -181,8 +192,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                    "(open loop) against the feedback designs",
                    [Column("design"), Column("cost J", "", ".6g"),
                     Column("J of the OCP", "", ".6g"), Column("settle", "s", ".3f"),
-                    Column("T", "s", ".4f"), Column("IPOPT iterations"),
-                    Column("solve", "s", ".2f")],
+                    Column("T", "s", ".4f"), Column("IPOPT iterations")],
                    notes=("J of every design is measured on the same CVODES simulation (1 kHz "
                           "grid); 'J of the OCP' is the OCP's own RK4 value. The transfer "
                           "holds v over 5 ms; the LMI/LQR laws are continuous, so the bound "
@@ -192,10 +202,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                           "effect). The minimum time is bang-bang at |v| = vmax."))
     for r in transfer_rows:
         tt.add(r["design"], r["cost"], r["cost_ocp"], r["settle_time_s"], r["T_s"],
-               r["iterations"], r["wall_s"])
+               r["iterations"])
 
     keys = ("controller", "scenario", "settle_time_s", "iae", "ise", "energy", "peak_abs_v",
-            "saturated_fraction", "step_ms_median", "step_ms_p95")
+            "saturated_fraction")
     summary = {"rows": [{k: r[k] for k in keys} | {"cost": r["cost"],
                                                     "recovery_s": r["recovery_s"],
                                                     "seed": r["seed"], "status": r["status"]}
@@ -203,7 +213,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                "lqr": {"K": lq.K, "eigenvalues": complex_pairs(lq.eigenvalues),
                        "riccati_residual": lq.riccati_residual, "Q": w.Q, "r": w.r},
                "lmi_gains": {str(e): K for e, K in cmp_.lmi_gains.items()},
-               "transfer": transfer_rows, "controllers": controllers, "scenarios": names,
+               "transfer": [{k: v for k, v in r.items() if k != "wall_s"}
+                            for r in transfer_rows],
+               "controllers": controllers, "scenarios": names,
                "nmpc": nopts.to_dict(), "seed": seed}
     status, msg = standard_checks_message(checks)
     if not cmp_.success:
@@ -222,7 +234,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                  "terminal cost e_bar' P e_bar (LQR), warm start by shifting",
          "random": "scenario seed = seed + its index among the gritli-tracking scenarios"},
         {"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
-        timer.total(), seed, {"comparison": cmp_, "options": {"nmpc": nopts}})
+        timer.total() | {"step_ms": {f"{r['scenario']}/{r['controller']}": {
+            "median": r["step_ms_median"], "p95": r["step_ms_p95"]} for r in rows},
+            "transfer_solve_s": {r["design"]: r["wall_s"] for r in transfer_rows
+                                 if r["wall_s"] is not None}},
+        seed, {"comparison": cmp_, "options": {"nmpc": nopts}})
 
 
 def _figures(cmp_, scns, controllers, tr_cost, sim_cost):

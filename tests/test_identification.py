@@ -5,6 +5,7 @@ al.) and closed forms (polynomials for the differentiator, the compensation iden
 """
 
 import json
+import time
 
 import numpy as np
 import pytest
@@ -240,3 +241,60 @@ def test_identify_cli_bad_input(cli, tmp_path, args, needle):
     assert r.returncode == 2
     lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and needle in lines[0], r.stderr
+
+
+# ------------------------------------------------------------ files from the real world
+def test_a_utf8_bom_and_utf16_are_read(tmp_path):
+    text = "t,q1,q2,u\n" + "\n".join(",".join(str(x) for x in r) for r in _rows()) + "\n"
+    (tmp_path / "bom.csv").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    (tmp_path / "u16.csv").write_bytes(text.encode("utf-16"))
+    for name in ("bom.csv", "u16.csv"):
+        e = I.load_csv(tmp_path / name)
+        assert e.t.size == 200 and e.Ts == pytest.approx(0.005)
+
+
+@pytest.mark.parametrize("content,needle", [
+    (b"t,q1,q2,u\n0,1\xe9,0,0\n", "not UTF-8 text"),
+    (b"\x00\x01\x02" * 4000, "binary file"),
+])
+def test_undecodable_files_get_one_short_line(cli, tmp_path, content, needle):
+    (tmp_path / "bad.csv").write_bytes(content)
+    r = cli("identify", str(tmp_path / "bad.csv"), "--quiet")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and needle in lines[0] and len(lines[0]) < 200
+
+
+def test_implausible_magnitudes_are_refused(tmp_path):
+    rows = _rows()
+    rows[50][2] = 1e300
+    with pytest.raises(I.InputError, match="column 'q2'.*implausible"):
+        I.load_csv(_write(tmp_path / "big.csv", rows))
+
+
+def test_a_huge_file_is_refused_within_seconds_with_the_options_to_use(tmp_path):
+    path = tmp_path / "huge.csv"
+    with path.open("w") as fh:
+        fh.write("t,q1,q2,u\n")
+        fh.write("".join(f"{i * 0.005},0,0,1\n" for i in range(I.MAX_ROWS + 10)))
+    t0 = time.perf_counter()
+    with pytest.raises(I.InputError, match="--decimate"):
+        I.load_csv(path)
+    assert time.perf_counter() - t0 < 30
+
+
+def test_window_and_decimation(tmp_path):
+    path = _write(tmp_path / "w.csv", _rows(1000))
+    e = I.load_csv(path, t_start=1.0, t_end=3.0, decimate=2)
+    assert e.t[0] == pytest.approx(1.0) and e.t[-1] <= 3.0 and e.Ts == pytest.approx(0.01)
+
+
+def test_a_non_converged_fit_says_its_intervals_are_not_valid():
+    e = I.synthesize("est", "fixed", 20, _chirp_fixed, TRUTH,
+                     I.ExperimentOptions(noise_std=2e-3), seed=4)
+    res = I.identify(e, options=I.FitOptions(max_iter=1))
+    assert not res.oe.success
+    warns = I.fit_warnings(res)
+    assert warns and "not valid" in warns[0]
+    est = I.identify_tables(res)[0]
+    assert all(row[4] is None and row[5] is None for row in est.rows)

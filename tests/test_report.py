@@ -1,5 +1,7 @@
 """Tables and atomic result folders."""
 
+import json
+
 import pytest
 
 from workbench.report import Column, Table, atomic_folder
@@ -30,9 +32,16 @@ def test_row_length_is_checked():
         table().add(1.0)
 
 
+def _ours(d, name, text):
+    """Fill a results folder the way the workbench does: files plus a manifest."""
+    (d / name).write_text(text)
+    (d / "manifest.json").write_text(json.dumps({"written_by": "iwp-workbench",
+                                                 "files": [name]}))
+
+
 def test_atomic_folder_keeps_previous_results_on_failure(tmp_path):
     target = tmp_path / "res"
-    atomic_folder(target, lambda d: (d / "a.txt").write_text("first"))
+    atomic_folder(target, lambda d: _ours(d, "a.txt", "first"))
 
     def crash(d):
         (d / "a.txt").write_text("half")
@@ -42,8 +51,16 @@ def test_atomic_folder_keeps_previous_results_on_failure(tmp_path):
         atomic_folder(target, crash)
     assert (target / "a.txt").read_text() == "first"
     assert [p.name for p in tmp_path.iterdir()] == ["res"]  # no half-written sibling
-    atomic_folder(target, lambda d: (d / "b.txt").write_text("second"))
-    assert sorted(p.name for p in target.iterdir()) == ["b.txt"]
+    atomic_folder(target, lambda d: _ours(d, "b.txt", "second"))
+    assert sorted(p.name for p in target.iterdir()) == ["b.txt", "manifest.json"]
+
+
+def test_csv_cells_are_plain_numbers():
+    import numpy as np
+
+    t = Table("t", "c", [Column("x"), Column("y")])
+    t.add(np.float64(-77.28317927828415), np.int64(3))
+    assert t.to_csv().splitlines()[1] == "-77.28317927828415,3"
 
 
 def test_figure_names_with_dots_keep_their_digits(tmp_path):

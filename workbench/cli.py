@@ -12,13 +12,16 @@ whose solve or checks fail still writes its results and exits with status 1.
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import signal
 import sys
 import time
 from pathlib import Path
 
 from . import problem as P
-from .core import InputError, bad
-from .report import FORMATS, read_stored_tables
+from .core import InputError, bad, interrupt_signal, note_interrupt, raise_if_interrupted
+from .report import EXT, FORMATS, check_target, read_stored_tables
 
 RESULTS = Path("results")
 
@@ -32,6 +35,7 @@ def _progress(name: str, quiet: bool):
     t0 = time.perf_counter()
 
     def report(msg: str) -> None:
+        raise_if_interrupted()   # an interrupt a native solver swallowed ends the run here
         if not quiet:
             print(f"[{name} {time.perf_counter() - t0:6.1f}s] {msg}", file=sys.stderr,
                   flush=True)
@@ -50,6 +54,7 @@ def cmd_list(args) -> int:
 def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) -> bool:
     spec = P.get(name)
     overrides = P.parse_sets(sets, spec)
+    check_target(out)
     rep = _progress(name, quiet)
     rep("start" + (" (fast mode)" if fast else ""))
     res = P.solve(name, overrides, fast=fast, seed=seed, progress=rep)
@@ -62,8 +67,13 @@ def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) 
 def _report(res, folder: Path) -> None:
     """The checks and the one-line status of a written result."""
     for c in res.checks:
-        mark = "ok  " if c.passed else "FAIL"
-        print(f"  [{mark}] {c.name}" + (f": {c.note}" if c.note and not c.passed else ""))
+        mark = {"passed": "ok  ", "failed": "FAIL", "n/a": "n/a "}[c.outcome]
+        extra = ""
+        if c.outcome == "failed" and c.note:
+            extra = f": {c.note}"
+        elif c.outcome == "n/a":
+            extra = f" (paper check; overridden: {', '.join(c.overridden)})"
+        print(f"  [{mark}] {c.name}{extra}")
     print(f"{res.name}: {res.status} - {res.message} "
           f"({res.timings.get('total', 0):.1f} s) -> {folder}")
 
@@ -74,12 +84,12 @@ def cmd_solve(args) -> int:
         P.get(args.name)
     if args.name == "all" and args.set:
         raise bad("--set", args.set, "no overrides with 'solve all' (they are per problem)")
+    outs = {name: ((Path(args.out) if args.out else RESULTS) / name if args.name == "all"
+                   else Path(args.out) if args.out else RESULTS / name) for name in names}
+    for out in outs.values():
+        check_target(out)          # refuse a foreign --out before any work
     ok = True
-    for name in names:
-        if args.name == "all":
-            out = (Path(args.out) if args.out else RESULTS) / name
-        else:
-            out = Path(args.out) if args.out else RESULTS / name
+    for name, out in outs.items():
         ok &= _solve_one(name, args.set, out, args.fast, args.seed, args.quiet, sys.argv)
     return 0 if ok else 1
 
@@ -87,9 +97,14 @@ def cmd_solve(args) -> int:
 def _stored(name: str, results: str | None) -> Path:
     P.get(name)
     folder = Path(results) if results else RESULTS / name
-    if not (folder / "manifest.json").exists():
+    try:
+        man = json.loads((folder / "manifest.json").read_text())
+    except (OSError, ValueError, UnicodeDecodeError):
         raise bad("results folder", str(folder),
-                  f"a folder written by 'workbench solve {name}' (run that first)")
+                  f"a folder written by 'workbench solve {name}' (run that first)") from None
+    if man.get("problem") != name:
+        raise bad("results folder", str(folder),
+                  f"results of {name}; it holds results of {man.get('problem')!r}")
     return folder
 
 
@@ -99,18 +114,54 @@ def cmd_show(args) -> int:
     return 0
 
 
+def _write_export(path: Path, text: str, force: bool) -> None:
+    """Write one exported file; never overwrite a different file unless ``--force``."""
+    if path.is_dir():
+        raise bad("--out", str(path), "a file path (this is a folder; end it with '/' "
+                  "to write one file per table into it)")
+    if path.exists() and not force and path.read_bytes() != text.encode():
+        raise bad("--out", str(path), "a new file (it exists with other content; "
+                  "pass --force to replace it)")
+    check_parent(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def check_parent(path: Path) -> None:
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise bad("--out", str(path), f"a path inside folders ({parent} is a file)")
+            return
+
+
 def cmd_export(args) -> int:
-    tables = read_stored_tables(_stored(args.name, args.results), args.format)
+    fmt = "markdown" if args.format == "md" else args.format
+    tables = read_stored_tables(_stored(args.name, args.results), fmt)
     if args.table:
         if args.table not in tables:
             raise bad("--table", args.table, "one of " + ", ".join(tables))
         tables = {args.table: tables[args.table]}
-    text = "\n".join(tables.values())
-    if args.out:
-        Path(args.out).write_text(text)
-        print(f"wrote {len(tables)} table(s) to {args.out}")
+    if not args.out:
+        sys.stdout.write("\n".join(tables.values()))
+        return 0
+    out = Path(args.out)
+    if args.out.endswith(("/", os.sep)) or out.is_dir():
+        check_parent(out / "x")
+        files = {out / f"{name}.{EXT[fmt]}": text for name, text in tables.items()}
+    elif fmt == "csv" and len(tables) > 1:
+        raise bad("--out", args.out, f"a folder ending in '/' for {len(tables)} CSV tables "
+                  "(one file each), or --table NAME for one")
     else:
-        sys.stdout.write(text)
+        files = {out: "\n".join(tables.values())}
+    for path, text in files.items():      # refuse before writing anything
+        if path.exists() and not args.force and path.read_bytes() != text.encode():
+            _write_export(path, text, False)
+    for path, text in files.items():
+        _write_export(path, text, True)
+    print(f"wrote {len(tables)} table(s) to {args.out}")
     return 0
 
 
@@ -136,9 +187,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     ex = sub.add_parser("export", help="write stored tables in one format")
     ex.add_argument("name")
-    ex.add_argument("--format", required=True, choices=FORMATS)
+    ex.add_argument("--format", required=True, choices=FORMATS + ("md",))
     ex.add_argument("--table", help="one table by name (default: all)")
-    ex.add_argument("--out", help="file (default: standard output)")
+    ex.add_argument("--out", help="file, or folder ending in '/' for one file per table "
+                    "(default: standard output)")
+    ex.add_argument("--force", action="store_true",
+                    help="replace existing files with other content")
     ex.add_argument("--results", help="results folder (default results/NAME)")
     ex.set_defaults(func=cmd_export)
     for extra in _extensions():
@@ -153,16 +207,45 @@ def _extensions():
     return cli_extra.COMMANDS
 
 
+def _on_signal(signum, frame) -> None:
+    note_interrupt(signum)
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; returns the exit status.
+
+    0 success, 1 a failed solve or failed checks (results written), 2 bad input,
+    130/143 interrupted by SIGINT/SIGTERM (previous results left untouched), 141 a closed
+    output pipe, 3 an internal error (a bug: one line; WORKBENCH_TRACEBACK=1 shows it)."""
+    old = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         args = build_parser().parse_args(argv)
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()           # a closed pipe shows here, inside the handlers
+        raise_if_interrupted()
+        return code
     except InputError as e:
         print(f"workbench: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("workbench: interrupted (previous results left untouched)", file=sys.stderr)
-        return 130
+        sig = interrupt_signal() or signal.SIGINT
+        name = "terminated" if sig == signal.SIGTERM else "interrupted"
+        print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
+        return 128 + int(sig)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
+    except Exception as e:  # a bug, not bad input: one line unless asked for more
+        if os.environ.get("WORKBENCH_TRACEBACK"):
+            raise
+        print(f"workbench: internal error: {type(e).__name__}: {e} (a bug; rerun with "
+              "WORKBENCH_TRACEBACK=1 for the traceback)", file=sys.stderr)
+        return 3
+    finally:
+        for sig, h in old.items():
+            signal.signal(sig, h)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 from .core import bad
+from .report import check_target
 
 MODELS = ("alonso",)
 
@@ -25,24 +26,30 @@ def cmd_identify(args) -> int:
     if args.model not in MODELS:
         raise bad("--model", args.model, "one of " + ", ".join(MODELS))
     t0 = time.perf_counter()
-    e = I.load_csv(args.file)
-    vals = [I.load_csv(v) for v in args.validate or []]
+    out = Path(args.out) if args.out else Path("results") / f"identify-{Path(args.file).stem}"
+    check_target(out)
+    window = {"t_start": args.t_start, "t_end": args.t_end, "decimate": args.decimate}
+    e = I.load_csv(args.file, **window)
+    vals = [I.load_csv(v, **window) for v in args.validate or []]
     say = _progress("identify", args.quiet)
     say(f"{e.name}: {e.kind} experiment, {e.t.size} samples, Ts = {e.Ts * 1e3:g} ms")
     res = I.identify(e, vals)
     say(res.message)
-    out = Path(args.out) if args.out else Path("results") / f"identify-{Path(args.file).stem}"
+    warnings = I.fit_warnings(res)
+    for w in warnings:
+        print(f"warning: {w}", file=sys.stderr)
     pres = P.ProblemResult(
         res.status, res.message, res.options, name=f"identify-{e.name}",
         summary={"kind": e.kind, "ipopt": res.oe.params, "se": res.oe.se,
                  "ci95": res.oe.ci95, "ls": {k: r.theta | r.derived for k, r in res.ls.items()},
                  "fit_percent": res.fit_percent,
                  "validation_fit_percent": {v.name: f for v, _, f in res.validation},
-                 "ipopt_iterations": res.oe.iterations, "residual_std": res.oe.sigma},
+                 "ipopt_iterations": res.oe.iterations, "residual_std": res.oe.sigma,
+                 "warnings": warnings},
         tables=I.identify_tables(res), figures=plot_identification(res),
         params=res.fixed,
         settings={"file": str(args.file), "validate": list(args.validate or []),
-                  "model": args.model, "samples": int(e.t.size), "Ts": e.Ts},
+                  "model": args.model, "samples": int(e.t.size), "Ts": e.Ts, **window},
         conventions={"units": "SI (t in s, angles in rad); u is the input of the "
                      "compensated model (9)", "differentiator": "Savitzky-Golay 21/3",
                      "parameters": "identified: see summary; others fixed at the values "
@@ -62,6 +69,10 @@ def _add_identify(sub) -> None:
     p.add_argument("--validate", action="append", metavar="FILE.csv",
                    help="held-out record of the same kind (repeatable)")
     p.add_argument("--out", help="results folder (default results/identify-STEM)")
+    p.add_argument("--t-start", type=float, help="fit only samples with t >= this (s)")
+    p.add_argument("--t-end", type=float, help="fit only samples with t <= this (s)")
+    p.add_argument("--decimate", type=int, default=1, metavar="N",
+                   help="keep every N-th sample (long records)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=cmd_identify)
 
@@ -93,10 +104,11 @@ def cmd_compare(args) -> int:
     controllers = _names("--controllers", args.controllers, CONTROLLERS)
     scenarios = _names("--scenarios", args.scenarios, mod.SCENARIOS)
     overrides = P.parse_sets(args.set, spec)
+    out = Path(args.out) if args.out else Path("results") / f"compare-{args.what}"
+    check_target(out)
     rep = _progress(f"compare {args.what}", args.quiet)
     res = P.solve(name, overrides, fast=args.fast, seed=args.seed, progress=rep,
                   controllers=controllers, scenarios=scenarios)
-    out = Path(args.out) if args.out else Path("results") / f"compare-{args.what}"
     folder = P.write(res, out, spec, overrides, args.fast, sys.argv)
     _report(res, folder)
     return 0 if res.success else 1

@@ -34,6 +34,7 @@ user        lambda - value   for each requested value (``stops``)
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -80,6 +81,13 @@ class ContinuationOptions(Options):
     predictor : str
         'secant' (default: direction of the last step, no extra factorisation) or
         'tangent' (solve [G_z; t^T W] t = e at every point).
+    max_time : float
+        Wall-clock limit in seconds; a branch still running then ends with status
+        'time_limit' and keeps its points (a stalled branch never hangs). Default 120.
+    max_period_ratio : float
+        A cycle branch whose period exceeds this multiple of its first period ends with
+        status 'period_blowup': it approaches a homoclinic orbit (AUTO and MATCONT stop
+        there too). Default 50.
     """
 
     ds: float = 0.05
@@ -98,9 +106,12 @@ class ContinuationOptions(Options):
     stops: tuple = ()
     locate_tol: float = 1e-10
     predictor: str = "secant"
+    max_time: float = 120.0
+    max_period_ratio: float = 50.0
 
     def validate(self) -> None:
         self.choice("predictor", ("secant", "tangent"))
+        self.positive("max_time", "max_period_ratio")
         self.positive("ds", "ds_min", "ds_max", "tol", "param_scale", "locate_tol")
         if not self.ds_min <= self.ds <= self.ds_max:
             from .core import bad as _bad
@@ -377,8 +388,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     """Continue a branch from (z0, t0) with pseudo-arclength (module notes).
 
     Returns a :class:`BranchResult` whose status is 'success' when the branch reached a
-    bound or ``max_steps``, and 'step_failed' when the corrector failed at ds_min (the
-    points computed so far are kept).
+    parameter bound, 'max_steps' when it ran out of steps first, 'time_limit' when it
+    ran past ``options.max_time`` seconds, and 'step_failed' when the corrector failed
+    at ds_min.  In every case the points computed so far are kept.
     """
     opts = options or ContinuationOptions()
     say = progress or (lambda m: None)
@@ -399,8 +411,16 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     sols.append(z.copy())
     ds = opts.ds
     lu = None
-    status, msg = "success", f"max_steps = {opts.max_steps} reached"
+    status, msg = "max_steps", (f"max_steps = {opts.max_steps} reached before a parameter "
+                                f"bound; raise ContinuationOptions.max_steps or ds_max")
+    t_start, failed = time.perf_counter(), False
     for step in range(opts.max_steps):
+        if time.perf_counter() - t_start > opts.max_time:
+            status = "time_limit"
+            msg = (f"stopped after {opts.max_time:g} s at {problem.name} = {z[-1]:.8g} "
+                   f"({len(rows)} points, step {ds:.2g}): the branch stalls; try a finer "
+                   "mesh, a smaller ds_max or a shorter parameter range")
+            break
         while True:
             zpred = z + ds * t
             rep = _corrector(problem, zpred, t, W, opts, lu)
@@ -408,12 +428,13 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                 break
             ds *= opts.shrink
             if ds < opts.ds_min:
+                failed = True
                 status = "step_failed"
                 msg = (f"corrector failed at ds < ds_min = {opts.ds_min:g} after "
                        f"{len(rows)} points (last {problem.name} = {z[-1]:.8g}); try a "
                        "smaller ContinuationOptions.ds_min, a finer mesh or tol")
                 break
-        if status != "success":
+        if failed:
             break
         znew = rep.w
         bound = None
@@ -423,6 +444,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             bound = opts.p_max if znew[-1] > opts.p_max else opts.p_min
             zb = _locate(problem, z, t, ds, W, opts, lambda zz: zz[-1] - bound, lu=lu)
             if zb is None:
+                status = "step_failed"
                 msg = f"could not land on the bound {problem.name} = {bound:g}"
                 break
             znew = zb
@@ -452,10 +474,18 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         problem.accept(znew)
         rows.append(rec)
         sols.append(znew.copy())
+        periods = [r["period"] for r in rows if r.get("period")]
+        if periods and periods[-1] > opts.max_period_ratio * periods[0]:
+            status = "period_blowup"
+            msg = (f"the period grew to {periods[-1]:.4g} s ({periods[-1] / periods[0]:.0f} "
+                   f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
+                   "approach a homoclinic orbit, which ends the branch")
+            break
         if bound is not None:
             rec["special"] = "BOUND"
             specials.append(SpecialPoint("BOUND", len(rows) - 1, float(znew[-1]),
                                          "parameter bound"))
+            status = "success"
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
         z, t = znew, tnew

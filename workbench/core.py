@@ -21,9 +21,25 @@ class InputError(ValueError):
     """Bad user input: the message names the argument, its value and what is expected."""
 
 
+def plain(value: Any) -> Any:
+    """``value`` with numpy scalars and arrays turned into plain Python objects."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (list, tuple)):
+        return type(value)(plain(v) for v in value)
+    return value
+
+
+def show(value: Any) -> str:
+    """How a value is quoted in a message: ``2.5``, ``'abc'``, never ``np.float64(2.5)``."""
+    return repr(plain(value))
+
+
 def bad(name: str, value: Any, expected: str) -> InputError:
     """Build the one-line error used everywhere for bad input."""
-    return InputError(f"{name} = {value!r} is invalid: expected {expected}")
+    return InputError(f"{name} = {show(value)} is invalid: expected {expected}")
 
 
 def check_positive(name: str, value: float, strict: bool = True) -> float:
@@ -156,3 +172,27 @@ def jsonable(obj: Any) -> Any:
 def complex_pairs(values: Any) -> list[list[float]]:
     """Complex numbers as ``[re, im]`` pairs (the JSON convention for eigenvalues)."""
     return [[float(np.real(v)), float(np.imag(v))] for v in np.atleast_1d(values)]
+
+
+# ----------------------------------------------------------------------- interrupts
+_INTERRUPTS: list[int] = []
+
+
+def note_interrupt(signum: int) -> None:
+    """Record that SIGINT/SIGTERM arrived (called by the CLI's signal handler).
+
+    Native solvers (CasADi callbacks, IPOPT) may catch the ``KeyboardInterrupt`` that the
+    handler raises and report a failed step instead; the record survives that, and
+    :func:`raise_if_interrupted` stops the run before any result is written."""
+    _INTERRUPTS.append(int(signum))
+
+
+def raise_if_interrupted() -> None:
+    """Raise ``KeyboardInterrupt`` if an interrupt was recorded (see :func:`note_interrupt`)."""
+    if _INTERRUPTS:
+        raise KeyboardInterrupt(f"signal {_INTERRUPTS[0]}")
+
+
+def interrupt_signal() -> int | None:
+    """The first recorded signal number, or None."""
+    return _INTERRUPTS[0] if _INTERRUPTS else None

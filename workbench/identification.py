@@ -34,6 +34,7 @@ problem and is biased under measurement noise; the output-error fit is consisten
 from __future__ import annotations
 
 import csv
+import io
 import os
 import time
 from dataclasses import dataclass, field, replace
@@ -47,7 +48,7 @@ import scipy.sparse as sp
 from scipy.signal import savgol_filter
 
 from .cas import rk4_step
-from .core import InputError, Options, Result, bad
+from .core import InputError, Options, Result, bad, check_int, show
 from .models import alonso
 from .models.base import Model, free
 from .simulation import SimOptions, simulate
@@ -945,9 +946,13 @@ def identify_tables(res: IdentifyResult) -> list:
                 res.oe.message)
     first = next(iter(res.ls.values()))
     lsv = {**first.theta, **first.derived}
+    valid = res.oe.success      # intervals of a non-converged fit mean nothing
     for k in res.oe.params:
-        lo, hi = res.oe.ci95[k]
-        est.add(k, lsv.get(k), first.se.get(k), res.oe.params[k], res.oe.se[k], lo, hi)
+        lo, hi = res.oe.ci95[k] if valid else (None, None)
+        est.add(k, lsv.get(k), first.se.get(k), res.oe.params[k],
+                res.oe.se[k] if valid else None, lo, hi)
+    if fit_warnings(res):
+        est.notes = " ".join([est.notes] + fit_warnings(res))
     fit = Table("fit_percent", "NRMSE fit % of the identified model (estimation and "
                 "held-out data)", [Column("experiment"), Column("signal"),
                                    Column("fit", "%", ".2f"), Column("role")], [])
@@ -959,21 +964,72 @@ def identify_tables(res: IdentifyResult) -> list:
     return [est, fit]
 
 
+#: Parameters of (6)/(9) that are physical only when positive (the frictions may be 0).
+POSITIVE = ("p1", "p2", "p3", "rho")
+
+
+def fit_warnings(res: IdentifyResult) -> list[str]:
+    """What a reader of :func:`identify`'s estimates must know: a fit that did not
+    converge (its standard errors and intervals are not valid) and non-physical values."""
+    out = []
+    if not res.oe.success:
+        out.append(f"The output-error fit did not converge ({res.oe.message}): its standard "
+                   "errors and 95 % intervals are not valid and are not reported.")
+    for k, v in res.oe.params.items():
+        if (k in POSITIVE and v <= 0) or (k not in POSITIVE and v < 0):
+            out.append(f"The estimate {k} = {v:.4g} is non-physical "
+                       f"({'must be > 0' if k in POSITIVE else 'a friction must be >= 0'}).")
+    return out
+
+
 # ------------------------------------------------------------------ measured data
 REQUIRED = ("t", "q1", "q2", "u")
+#: Largest record accepted (rows); above it, use a time window or decimation.
+MAX_ROWS = 1_000_000
+#: Largest magnitude accepted in any column (SI units: s, rad, input units).
+MAX_ABS = 1e6
 
 
-def load_csv(path: str | Path, name: str | None = None) -> Experiment:
+def _text(path: Path) -> str:
+    """The file as text: UTF-8 (with or without the BOM spreadsheets write) or UTF-16
+    with a BOM; anything else (binary, Latin-1 with accents) is refused in one line."""
+    raw = path.read_bytes()
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        try:
+            return raw.decode("utf-16")
+        except UnicodeDecodeError:
+            raise InputError(f"{path.name}: not valid UTF-16 text") from None
+    if b"\x00" in raw[:65536]:
+        raise InputError(f"{path.name}: a binary file (NUL bytes), not a CSV text file")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise InputError(f"{path.name}: not UTF-8 text (byte 0x{raw[e.start]:02x} at offset "
+                         f"{e.start}); save the CSV as UTF-8") from None
+
+
+def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None = None,
+             t_end: float | None = None, decimate: int = 1) -> Experiment:
     """Read measured data (columns t, q1, q2, u; SI units) and check them.
 
-    Raises InputError naming the row and column of the first problem: missing columns,
-    non-numeric or NaN entries, non-increasing time, a non-uniform or implausible sample
-    time (outside 0.1 ms .. 1 s, or varying by more than 1 %).
+    ``t_start``/``t_end`` keep a time window and ``decimate`` every N-th sample (for
+    long records; the file may hold at most :data:`MAX_ROWS` rows).
+
+    Raises InputError naming the row and column of the first problem: a file that is not
+    UTF-8/UTF-16 text, missing columns, non-numeric, NaN or implausibly large entries,
+    non-increasing time, a non-uniform or implausible sample time (outside 0.1 ms .. 1 s,
+    or varying by more than 1 %).
     """
     path = Path(path)
     if not path.is_file():
         raise bad("FILE", str(path), "an existing CSV file")
-    with path.open(newline="") as fh:
+    text = _text(path)
+    nrows = text.count("\n")
+    if nrows > MAX_ROWS + 1:
+        raise InputError(f"{path.name}: {nrows} rows, more than the {MAX_ROWS} accepted; "
+                         "fit a time window (--t-start/--t-end) or decimate (--decimate N)")
+    window = (t_start, t_end)
+    with io.StringIO(text, newline="") as fh:
         reader = csv.reader(fh)
         try:
             header = [h.strip() for h in next(reader)]
@@ -999,15 +1055,28 @@ def load_csv(path: str | Path, name: str | None = None) -> Experiment:
                 if not np.isfinite(val):
                     raise InputError(f"{path.name}: row {rownum}, column {c!r}: {val} "
                                      "(NaN or infinite values are not accepted)")
+                if abs(val) > MAX_ABS:
+                    raise InputError(f"{path.name}: row {rownum}, column {c!r}: {val:g} is "
+                                     f"implausible (|value| > {MAX_ABS:g}; SI units: s, rad)")
                 data[c].append(val)
     t = np.array(data["t"])
+    keep = np.ones(t.size, dtype=bool)
+    if window[0] is not None:
+        keep &= t >= window[0]
+    if window[1] is not None:
+        keep &= t <= window[1]
+    step = check_int("--decimate", decimate, 1)
+    idx = np.nonzero(keep)[0][::step]
+    data = {c: np.asarray(v)[idx] for c, v in data.items()}
+    t = data["t"]
     if t.size < 100:
         raise InputError(f"{path.name}: {t.size} data rows; expected at least 100")
     dt = np.diff(t)
     bad_i = np.nonzero(dt <= 0)[0]
     if bad_i.size:
         raise InputError(f"{path.name}: row {bad_i[0] + 3}, column 't': time "
-                         f"{t[bad_i[0] + 1]!r} does not increase (previous {t[bad_i[0]]!r})")
+                         f"{show(t[bad_i[0] + 1])} does not increase "
+                         f"(previous {show(t[bad_i[0]])})")
     Ts = float(np.median(dt))
     if not 1e-4 <= Ts <= 1.0:
         raise InputError(f"{path.name}: column 't': sample time {Ts:g} s is implausible; "

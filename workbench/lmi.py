@@ -1,6 +1,6 @@
 """LMI design of the limit-cycle tracking law (Gritli et al. 2017, Sect. 4, Appendix 2).
 
-Error model (21), as corrected in ``../shared/seeds/README.md``::
+Error model (21), as corrected in ``docs/papers.md``::
 
     e' = A e + Dbar (f(x1) - f(x1r)) + Bbar w,   e = (e1, e3, e4),
     A = [[0, 1/I, 0], [bg - gamma - k1, -k3, -k4], [gamma + k1, k3, k4]],

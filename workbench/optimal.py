@@ -148,7 +148,8 @@ def _ebar(z):
 
 # ------------------------------------------------------------------------- NMPC
 #: QP solvers of the SQP NMPC, with the options that keep them quiet and non-fatal
-QP_QUIET = {"qrqp": {"print_iter": False, "print_header": False, "error_on_fail": False},
+QP_QUIET = {"qrqp": {"print_iter": False, "print_header": False, "error_on_fail": False,
+                     "max_iter": 200},   # a QP never runs unbounded (a stalled step fails)
             "osqp": {"osqp": {"verbose": False}, "error_on_fail": False}}
 
 @dataclass(frozen=True)

@@ -28,8 +28,12 @@ def save_figure(fig, stem: Path) -> list[Path]:
     stem = Path(stem)
     # append, not with_suffix: names such as "fig11_disturbance_0.5" contain dots
     paths = [stem.parent / f"{stem.name}.pdf", stem.parent / f"{stem.name}.png"]
+    # no creation date or version stamp: the same figure gives the same bytes, so
+    # re-solving on one commit leaves tracked results unchanged
+    meta = {"pdf": {"CreationDate": None, "Producer": None, "Creator": None},
+            "png": {"Software": None}}
     for p in paths:
-        fig.savefig(p)
+        fig.savefig(p, metadata=meta[p.suffix[1:]])
     plt.close(fig)
     return paths
 

@@ -18,14 +18,16 @@ import pkgutil
 import sys
 import time
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable, Iterator, Mapping
 
-from .core import InputError, Result, as_float, bad, check_int
+from .core import InputError, Result, as_float, bad, check_int, plain
 from .models.base import ParameterSet
 from .report import (
+    WRITER,
+    Column,
     Table,
     atomic_folder,
     git_commit,
@@ -38,12 +40,25 @@ from .report import (
 Progress = Callable[[str], None]
 
 
+CHECK_KINDS = ("method", "paper")
+
+
 @dataclass(frozen=True)
 class Check:
-    """One check of a problem against an independent reference.
+    """One check of a problem against a reference.
 
-    ``value`` is compared with ``reference`` to ``tolerance`` (relative if ``relative``);
-    for qualitative checks pass ``passed`` directly.
+    Two kinds, kept apart because they answer different questions:
+
+    * ``kind="method"``: an independent second method, a closed form, a re-integration or
+      a residual.  It applies to any parameter values and always counts.
+    * ``kind="paper"``: a number (or claim) printed in a paper or in its errata.  It holds
+      only for the paper's own inputs: ``inputs`` names the parameters it depends on
+      (``None``: every parameter of role ``"case"``).  When one of them is overridden
+      the check is recorded as *not applicable*, with the overridden names in
+      ``overridden``, and does not count.
+
+    ``value`` is compared with ``reference`` to ``tolerance``; for qualitative checks
+    ``passed`` is given directly.
     """
 
     name: str
@@ -52,15 +67,82 @@ class Check:
     reference: Any = None
     tolerance: float | None = None
     note: str = ""
+    kind: str = "method"
+    inputs: tuple[str, ...] | None = None
+    overridden: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.kind not in CHECK_KINDS:
+            raise ValueError(f"check {self.name!r}: kind {self.kind!r} not in {CHECK_KINDS}")
+
+    @property
+    def applicable(self) -> bool:
+        return not self.overridden
+
+    @property
+    def outcome(self) -> str:
+        """``'passed'``, ``'failed'`` or ``'n/a'`` (a paper check whose inputs changed)."""
+        if not self.applicable:
+            return "n/a"
+        return "passed" if self.passed else "failed"
+
+    def for_overrides(self, overrides: Mapping[str, Any],
+                      parameters: "ParameterSet") -> "Check":
+        """This check with its applicability decided by the user's ``overrides``."""
+        if self.kind != "paper":
+            return self
+        inputs = self.inputs if self.inputs is not None else tuple(
+            p.name for p in parameters if p.role == "case")
+        hit = tuple(n for n in inputs if n in overrides)
+        return replace(self, overridden=hit) if hit else self
+
+    def to_dict(self) -> dict[str, Any]:
+        """The manifest's and summary's record of this check."""
+        return {"name": self.name, "kind": self.kind, "outcome": self.outcome,
+                "passed": bool(self.passed), "value": self.value,
+                "reference": self.reference, "tolerance": self.tolerance,
+                "note": self.note, "overridden": list(self.overridden)}
 
 
 def close(name: str, value: float, reference: float, tol: float, relative: bool = True,
-          note: str = "") -> Check:
+          note: str = "", kind: str = "method",
+          inputs: tuple[str, ...] | None = None) -> Check:
     """A numeric check |value - reference| <= tol (times |reference| if relative)."""
     err = abs(value - reference)
     lim = tol * abs(reference) if relative else tol
     return Check(name, bool(err <= lim), float(value), float(reference), tol,
-                 note or f"{'relative' if relative else 'absolute'} tolerance")
+                 note or f"{'relative' if relative else 'absolute'} tolerance", kind,
+                 inputs)
+
+
+def paper_close(name: str, value: float, reference: float, tol: float,
+                relative: bool = True, note: str = "",
+                inputs: tuple[str, ...] | None = None) -> Check:
+    """:func:`close` against a number printed in a paper or its errata."""
+    return close(name, value, reference, tol, relative, note, "paper", inputs)
+
+
+def paper_check(name: str, passed: bool, value: Any = None, reference: Any = None,
+                note: str = "", inputs: tuple[str, ...] | None = None) -> Check:
+    """A qualitative check of a paper's claim (``passed`` given directly)."""
+    return Check(name, bool(passed), value, reference, None, note, "paper", inputs)
+
+
+class Stop(Exception):
+    """Raised by a problem's ``main`` when the user's parameters remove the phenomenon
+    it studies (no Hopf point for these gains, a branch that cannot reach its end).
+
+    :func:`solve` turns it into a :class:`ProblemResult` with ``status`` and ``message``
+    and whatever was computed before (``checks``, ``tables``, ``summary``), so the
+    results folder is written and the CLI exits with status 1, never a traceback.
+    """
+
+    def __init__(self, status: str, message: str, *, checks: list | None = None,
+                 tables: list | None = None, summary: dict | None = None) -> None:
+        super().__init__(message)
+        self.status, self.message = status, message
+        self.checks, self.tables = list(checks or []), list(tables or [])
+        self.summary = dict(summary or {})
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,7 +183,9 @@ class ProblemResult(Result):
 
     @property
     def checks_passed(self) -> bool:
-        return all(c.passed for c in self.checks)
+        """True when every *applicable* check passed (paper checks whose inputs were
+        overridden are not applicable and do not count)."""
+        return all(c.passed for c in self.checks if c.applicable)
 
     def table(self, name: str) -> Table:
         for t in self.tables:
@@ -137,6 +221,8 @@ class ProblemSpec:
     module: ModuleType
     parameters: ParameterSet
     default_seed: int | None
+    #: Parameters the problem sweeps or continues itself, with the settings to use instead.
+    swept: Mapping[str, str] = field(default_factory=dict)
 
 
 def _problems_package() -> ModuleType:
@@ -160,7 +246,8 @@ def registry() -> dict[str, ProblemSpec]:
         if name:
             out[name] = ProblemSpec(name, mod.DESCRIPTION, mod,
                                     ParameterSet(mod.PARAMETERS),
-                                    getattr(mod, "DEFAULT_SEED", None))
+                                    getattr(mod, "DEFAULT_SEED", None),
+                                    dict(getattr(mod, "SWEPT", {})))
     return out
 
 
@@ -185,7 +272,24 @@ def parse_sets(items: list[str] | None, spec: ProblemSpec) -> dict[str, float]:
             num = as_float(f"--set {k}", v)
         except InputError:
             raise bad(f"--set {k}", v, "a number") from None
-        out[k] = spec.parameters[k].validate(num)
+        out[k] = num
+    return validate_overrides(spec, out)
+
+
+def validate_overrides(spec: ProblemSpec, overrides: Mapping[str, Any] | None
+                       ) -> dict[str, Any]:
+    """Check every override of ``spec`` before any work: known name, number of the
+    parameter's kind inside its range, and not a parameter the problem sweeps itself
+    (those are refused with the name of the setting to use)."""
+    out: dict[str, Any] = {}
+    for k, v in (overrides or {}).items():
+        if k not in spec.parameters:
+            raise bad("parameter name", k, f"a parameter of {spec.name}: "
+                      + ", ".join(spec.parameters.names))
+        if k in spec.swept:
+            raise bad(f"parameter {k}", v, f"no override: {spec.name} varies {k} itself; "
+                      f"set {spec.swept[k]} instead")
+        out[k] = spec.parameters[k].validate(v)
     return out
 
 
@@ -195,15 +299,30 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
     """Run a named problem with parameter overrides; validates every override first.
 
     ``choices`` are non-numeric selections that a problem's ``main`` accepts as keywords
-    (e.g. ``controllers`` and ``scenarios`` of tracking-comparison)."""
+    (e.g. ``controllers`` and ``scenarios`` of tracking-comparison).
+
+    The checks of the result know what they check: paper checks whose inputs were
+    overridden are marked not applicable, and the status counts the applicable ones
+    only.  A :class:`Stop` raised by the problem (its phenomenon is absent for these
+    parameters) becomes a result with that status and the partial results."""
     spec = get(name)
-    spec.parameters.values(overrides)  # validates names and ranges before any work
+    overrides = validate_overrides(spec, overrides)
     if seed is not None:
         seed = check_int("seed", seed, 0, 2 ** 32 - 1)
     seed = spec.default_seed if seed is None else seed
     t0 = time.perf_counter()
-    res: ProblemResult = spec.module.main(dict(overrides or {}), fast=fast, seed=seed,
-                                          progress=progress, **choices)
+    try:
+        res: ProblemResult = spec.module.main(dict(overrides), fast=fast, seed=seed,
+                                              progress=progress, **choices)
+    except Stop as stop:
+        res = ProblemResult(stop.status, stop.message, None, name=name,
+                            summary=stop.summary, tables=stop.tables, checks=stop.checks,
+                            params=spec.parameters.values(overrides), seed=seed)
+    checks = [c.for_overrides(overrides, spec.parameters) for c in res.checks]
+    status, message = res.status, res.message
+    if status in ("success", "checks_failed"):
+        status, message = standard_checks_message(checks)
+    res = replace(res, status=status, message=message, checks=checks)
     res.timings.setdefault("total", time.perf_counter() - t0)
     return res
 
@@ -213,23 +332,28 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
     """Provenance of a result: parameters, options, conventions, versions, commit, times.
 
     ``spec`` is None for results that are not a named problem (``workbench identify``):
-    the parameters are then the values in ``res.params``."""
+    the parameters are then the values in ``res.params``.  The value recorded for a
+    parameter is the one the run used: the override, else what the problem reports in
+    ``res.params``, else the default."""
     params = []
     for p in (spec.parameters if spec else []):
-        params.append({"name": p.name, "value": res.params.get(p.name, p.default),
-                       "default": p.default, "overridden": p.name in overrides,
+        value = overrides[p.name] if p.name in overrides else res.params.get(p.name,
+                                                                            p.default)
+        params.append({"name": p.name, "value": value, "default": p.default,
+                       "overridden": p.name in overrides, "kind": p.kind, "role": p.role,
                        "unit": p.unit, "source": p.source, "description": p.description})
     if spec is None:
         params = [{"name": k, "value": v} for k, v in res.params.items()]
     return {
-        "problem": res.name, "description": spec.description if spec else res.message,
+        "written_by": WRITER, "problem": res.name,
+        "description": spec.description if spec else res.message,
         "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,
         "options": {k: (v.to_dict() if hasattr(v, "to_dict") else v)
                     for k, v in (res.data.get("options") or {}).items()},
         "conventions": res.conventions, "tolerances": res.tolerances,
-        "checks": [c.__dict__ for c in res.checks],
+        "checks": [c.to_dict() for c in res.checks],
         "tables": [t.name for t in res.tables], "figures": sorted(res.figures),
         "timings_s": res.timings, "packages": package_versions(), "git": git_commit(),
         "machine": machine(), "command": argv,
@@ -237,22 +361,55 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
     }
 
 
+def checks_table(res: ProblemResult) -> Table:
+    """Every check of a result with its kind and outcome (passed, failed, n/a)."""
+    t = Table("checks", f"Checks of {res.name}: method checks always apply; paper checks "
+              "apply only where none of their inputs were overridden",
+              [Column("check"), Column("kind"), Column("outcome"), Column("value"),
+               Column("reference"), Column("tolerance", "", ".3g"), Column("note")])
+    for c in res.checks:
+        note = c.note
+        if c.overridden:
+            note = "not applicable: overridden " + ", ".join(c.overridden)
+        t.add(c.name, c.kind, c.outcome, _cell(c.value), _cell(c.reference), c.tolerance,
+              note)
+    return t
+
+
+def _cell(v: Any) -> Any:
+    """A check value as a table cell: numbers stay numbers, anything else is text."""
+    v = plain(v)
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    return str(v)
+
+
 def write(res: ProblemResult, out: Path, spec: ProblemSpec | None, overrides: Mapping[str, Any],
           fast: bool, argv: list[str] | None = None, figures: bool = True) -> Path:
-    """Write a problem result folder atomically (summary, tables, figures, manifest)."""
+    """Write a problem result folder atomically (summary, tables, figures, manifest).
+
+    ``summary.json`` and the tables hold only numbers that the parameters and the seed
+    determine, so the same run gives the same bytes; wall times go to the manifest."""
 
     def fill(folder: Path) -> None:
         t = time.perf_counter()
-        write_tables(folder, res.tables)
+        tables = list(res.tables) + ([checks_table(res)] if res.checks else [])
+        write_tables(folder, tables)
         if figures and res.figures:
             from .plotting import save_figure  # plotting is imported only here
 
             for fname, build in res.figures.items():
                 save_figure(build(), folder / fname)
         res.timings["write"] = time.perf_counter() - t
-        write_json(folder / "summary.json", {"problem": res.name, "status": res.status,
-                                             **res.summary})
-        write_json(folder / "manifest.json", manifest(res, spec, overrides, fast, argv))
+        write_json(folder / "summary.json", {
+            "problem": res.name, "status": res.status, "message": res.message,
+            **res.summary,
+            "checks": [{"name": c.name, "kind": c.kind, "outcome": c.outcome,
+                        "overridden": list(c.overridden)} for c in res.checks]})
+        man = manifest(res, spec, overrides, fast, argv)
+        man["tables"] = [t.name for t in tables]
+        man["files"] = sorted([p.name for p in folder.iterdir()] + ["manifest.json"])
+        write_json(folder / "manifest.json", man)
 
     return atomic_folder(Path(out), fill)
 
@@ -265,14 +422,27 @@ def problem_values(parameters, params: Mapping[str, Any] | None, model
     return allv, model.param_values({k: allv[k] for k in model.parameters.names})
 
 
+def fast_values(fast_defaults: Mapping[str, Any], params: Mapping[str, Any] | None,
+                fast: bool) -> dict[str, Any]:
+    """Fast mode's values of the settings the user did not override.
+
+    Fast mode shortens runs by replacing some defaults (``fast_defaults``); a value the
+    user set explicitly is always honoured, so nothing the user typed is dropped."""
+    if not fast:
+        return {}
+    return {k: v for k, v in fast_defaults.items() if k not in (params or {})}
+
+
 def new_table(name: str, caption: str, columns, notes: str = "") -> Table:
     """Shorthand used by the problem scripts."""
     return Table(name, caption, columns, [], notes)
 
 
 def standard_checks_message(checks: list[Check]) -> tuple[str, str]:
-    """Status and message from a list of checks."""
-    failed = [c.name for c in checks if not c.passed]
+    """Status and message from a list of checks (only the applicable ones count)."""
+    failed = [c.name for c in checks if c.applicable and not c.passed]
+    na = sum(not c.applicable for c in checks)
+    extra = f"; {na} paper check(s) not applicable (inputs overridden)" if na else ""
     if failed:
-        return "checks_failed", "failed checks: " + ", ".join(failed)
-    return "success", f"all {len(checks)} checks passed"
+        return "checks_failed", "failed checks: " + ", ".join(failed) + extra
+    return "success", f"all {len(checks) - na} applicable checks passed{extra}"

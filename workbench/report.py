@@ -4,20 +4,22 @@ provenance manifests.  Reads result objects; never computes anything itself."""
 from __future__ import annotations
 
 import csv
+import fcntl
 import io
 import json
 import math
 import os
 import platform
+import re
 import shutil
 import subprocess
 import tempfile
-import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
-from .core import jsonable
+from .core import bad, jsonable, plain, raise_if_interrupted
 
 FORMATS = ("csv", "markdown", "latex")
 EXT = {"csv": "csv", "markdown": "md", "latex": "tex"}
@@ -81,8 +83,7 @@ class Table:
         w = csv.writer(buf, lineterminator="\n")
         w.writerow([c.header() for c in self.columns])
         for r in self.rows:
-            w.writerow(["" if v is None else (repr(v) if isinstance(v, float) else v)
-                        for v in r])
+            w.writerow([_csv_cell(v) for v in r])
         return buf.getvalue()
 
     def to_markdown(self) -> str:
@@ -114,6 +115,19 @@ class Table:
     def render(self, fmt: str) -> str:
         return {"csv": self.to_csv, "markdown": self.to_markdown,
                 "latex": self.to_latex}[fmt]()
+
+
+def _csv_cell(v: Any) -> Any:
+    """A CSV cell: plain numbers at full precision (``repr`` of a Python float), never
+    ``np.float64(...)``; empty for missing values."""
+    v = plain(v)
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, complex):
+        return repr(v).strip("()")
+    return v
 
 
 def _numeric(col: Column, rows: list, i: int) -> bool:
@@ -151,7 +165,9 @@ def git_commit(path: Path | None = None) -> dict[str, Any]:
     try:
         head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=where, capture_output=True,
                               text=True, timeout=10)
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+        # results/ is what the workbench writes: re-solving does not make the code dirty
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
+                                ":/", ":(top,exclude)results"],
                                cwd=where, capture_output=True, text=True, timeout=10)
         if head.returncode != 0:
             return {"commit": None, "dirty": None, "note": "not a git checkout"}
@@ -170,28 +186,137 @@ def write_json(path: Path, obj: Any) -> None:
     path.write_text(json.dumps(jsonable(obj), indent=2, sort_keys=False) + "\n")
 
 
-def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
-    """Create ``target`` atomically: ``fill`` writes into a hidden sibling, then swap.
+WRITER = "iwp-workbench"
+_SIDE = re.compile(r"^\.(?P<name>.+)\.(?:tmp|old)-(?P<pid>\d+)-[A-Za-z0-9_]+$")
 
-    If ``fill`` raises, the half-written sibling is removed and ``target`` (the previous
-    results) is untouched.  The swap renames the old folder aside, renames the new one in
-    place and only then deletes the old one, so a crash at any point leaves either the
-    old or the new complete folder (the old one possibly under ``.NAME.old-*``).
-    """
-    target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+
+def is_results_folder(folder: Path) -> bool:
+    """True if ``folder`` holds a ``manifest.json`` written by the workbench."""
     try:
+        man = json.loads((Path(folder) / "manifest.json").read_text())
+    except (OSError, ValueError, UnicodeDecodeError):
+        return False
+    return isinstance(man, dict) and (man.get("written_by") == WRITER
+                                      or {"problem", "timings_s", "packages"} <= set(man))
+
+
+def check_target(target: Path, arg: str = "--out") -> Path:
+    """Refuse an output path that would destroy what the workbench did not write.
+
+    The target may be absent, an empty folder, or a workbench results folder (its
+    ``manifest.json`` says so).  A file, or a folder with other content, is refused with
+    :class:`~workbench.core.InputError`."""
+    target = Path(target)
+    if target.is_symlink() or (target.exists() and not target.is_dir()):
+        raise bad(arg, str(target), "a folder (absent, empty or a workbench results "
+                  "folder); this path is a file")
+    if target.is_dir() and any(target.iterdir()) and not is_results_folder(target):
+        raise bad(arg, str(target), "an absent or empty folder, or a workbench results "
+                  "folder; this folder holds other files, which the workbench will not "
+                  "replace (choose another --out)")
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise bad(arg, str(target), f"a path inside folders ({parent} is a file)")
+            break
+    return target
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _clean_stale(parent: Path, name: str) -> None:
+    """Remove ``.NAME.tmp-PID-*`` / ``.NAME.old-PID-*`` folders left by dead writers.
+
+    A writer killed between its two renames leaves the previous results in
+    ``.NAME.old-PID-*/prev`` and no ``NAME``: those are put back, not removed."""
+    for p in sorted(parent.iterdir()):
+        m = _SIDE.match(p.name)
+        if m and m["name"] == name and p.is_dir() and not _alive(int(m["pid"])):
+            prev, target = p / "prev", parent / name
+            if prev.is_dir() and not target.exists():
+                os.rename(prev, target)
+            shutil.rmtree(p, ignore_errors=True)
+
+
+@contextmanager
+def _locked(folder: Path):
+    """An exclusive lock on a folder (flock on its descriptor): one swap at a time."""
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+def _ours(folder: Path) -> set[str]:
+    """The files of a results folder that the workbench wrote (from its manifest)."""
+    try:
+        man = json.loads((folder / "manifest.json").read_text())
+    except (OSError, ValueError, UnicodeDecodeError):
+        return set()
+    if "files" in man:
+        return set(man["files"]) | {"manifest.json"}
+    out = {"manifest.json", "summary.json"}
+    out |= {f"{t}.{e}" for t in man.get("tables", []) for e in EXT.values()}
+    out |= {f"{f}.{e}" for f in man.get("figures", []) for e in ("pdf", "png")}
+    return out
+
+
+def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
+    """Create the results folder ``target`` atomically, never destroying foreign files.
+
+    ``fill`` writes into a hidden sibling ``.NAME.tmp-PID-*``; then, under a lock on the
+    parent folder, the previous folder is renamed aside, the new one renamed in place,
+    and the previous one removed.  Guarantees:
+
+    * ``target`` must be absent, empty or a workbench results folder
+      (:func:`check_target`); files in it that the workbench did not write are moved
+      into the new folder, not deleted;
+    * if ``fill`` raises, or an interrupt was recorded (Ctrl-C swallowed by a native
+      solver), the sibling is removed and the previous results are untouched;
+    * siblings left by killed writers (``kill -9``) are removed by the next write;
+      concurrent writers to one folder are serialised (the last one wins);
+    * the folder gets the user's normal permissions (``0777 & ~umask``).
+    """
+    target = check_target(Path(target))
+    parent = target.parent
+    parent.mkdir(parents=True, exist_ok=True)
+    with _locked(parent):
+        _clean_stale(parent, target.name)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-{os.getpid()}-",
+                                dir=parent))
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)
         fill(tmp)
+        raise_if_interrupted()
+        with _locked(parent):
+            check_target(target)
+            old = None
+            if target.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-{os.getpid()}-",
+                                            dir=parent))
+                os.rename(target, old / "prev")
+            os.rename(tmp, target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    old = None
-    if target.exists():
-        old = target.parent / f".{target.name}.old-{os.getpid()}-{int(time.time() * 1e3)}"
-        os.rename(target, old)
-    os.rename(tmp, target)
     if old is not None:
+        prev = old / "prev"
+        ours = _ours(prev)
+        for p in prev.iterdir():
+            if p.name not in ours and not (target / p.name).exists():
+                os.rename(p, target / p.name)    # a file of the user's: keep it
         shutil.rmtree(old, ignore_errors=True)
     return target
 

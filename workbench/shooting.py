@@ -13,6 +13,7 @@ with the Jacobian [[M - I, f(phi_T(x0))], [c^T, 0]] from CVODES forward sensitiv
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -44,15 +45,19 @@ class ShootingOptions(Options):
     """Attributes: ``tol`` Newton tolerance, relative to max(1, |x0|_inf) (1e-10),
     ``max_iter`` (30), ``integrator_tol``
     CVODES tolerance (1e-12), ``check_samples`` grid points per period for the
-    first-return check and the extrema (2000)."""
+    first-return check and the extrema (2000), ``max_time`` wall-clock limit in seconds
+    (60; the best iterate is returned as 'not_converged'), ``period_range`` the factor
+    by which an iterate's return time may differ from the guess (10)."""
 
     tol: float = 1e-10
     max_iter: int = 30
     integrator_tol: float = 1e-12
     check_samples: int = 2000
+    max_time: float = 60.0
+    period_range: float = 10.0
 
     def validate(self) -> None:
-        self.positive("tol", "integrator_tol")
+        self.positive("tol", "integrator_tol", "max_time", "period_range")
         self.integer("max_iter", 1)
         self.integer("check_samples", 10)
 
@@ -124,9 +129,26 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     F = model.vector_field(np.array(uu) if uu else None)
     n = model.nx
     best = (np.inf, x0.copy(), T, None)
-    it = 0
+    it, failure = 0, ""
+
+    def flow(x, T_):
+        """The flow and its sensitivities, or None where CVODES fails (a diverging
+        iterate, a far too long return time): the step is then rejected."""
+        try:
+            return [np.array(v, dtype=float) for v in sens(x, T_, pv)]
+        except RuntimeError as e:
+            return str(e).strip().splitlines()[-1][-160:]
+
+    t_start, T_lo, T_hi = time.perf_counter(), T / opts.period_range, T * opts.period_range
     for it in range(opts.max_iter + 1):
-        xT, M, dT = (np.array(v, dtype=float) for v in sens(x0, T, pv))
+        if time.perf_counter() - t_start > opts.max_time:
+            failure = f"; stopped after ShootingOptions.max_time = {opts.max_time:g} s"
+            break
+        out = flow(x0, T)
+        if isinstance(out, str):
+            failure = f"; the integration failed at iterate {it} (T = {T:.4g} s: {out})"
+            break
+        xT, M, dT = out
         xT = xT.ravel()
         r = np.concatenate([xT - x0, [c @ x0 - section.offset]])
         nrm = float(np.max(np.abs(r)))
@@ -144,23 +166,27 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
             break
         lam = 1.0   # backtracking on the residual norm (damped Newton)
         for _ in range(12):
+            if time.perf_counter() - t_start > opts.max_time:
+                break
             xt, Tt = x0 + lam * dy[:n], T + lam * dy[n]
-            if Tt > 0:
-                rt = np.concatenate([np.array(sens(xt, Tt, pv)[0]).ravel() - xt,
-                                     [c @ xt - section.offset]])
-                if np.max(np.abs(rt)) < nrm:
+            if T_lo < Tt < T_hi:     # a return time far from the guess: reject the step
+                out = flow(xt, Tt)
+                if not isinstance(out, str) and np.max(np.abs(np.concatenate(
+                        [out[0].ravel() - xt, [c @ xt - section.offset]]))) < nrm:
                     break
             lam *= 0.5
-        x0, T = xt, Tt
-        if not T > 0:
+        if not T_lo < Tt < T_hi:
+            failure = f"; the return time left [{T_lo:.3g}, {T_hi:.3g}] s"
             break
+        x0, T = xt, Tt
     nrm, x0, T, M = best
-    converged = nrm <= opts.tol * max(1.0, float(np.max(np.abs(x0))))
+    converged = M is not None and nrm <= opts.tol * max(1.0, float(np.max(np.abs(x0))))
     if not converged:
         return ShootingResult("not_converged",
-                              f"shooting Newton did not converge (best residual {nrm:.2e}); "
-                              "try a closer guess or a larger ShootingOptions.max_iter",
-                              opts, x0, T, residual=nrm, iterations=it)
+                              f"shooting Newton did not converge (best residual {nrm:.2e})"
+                              f"{failure}; try a closer guess or a larger "
+                              "ShootingOptions.max_iter", opts, x0, T, residual=nrm,
+                              iterations=it)
     mu, triv, stable = floquet(M)
     if np.linalg.norm(np.array(F(x0, pv)).ravel()) < 1e-8 * max(1.0, np.linalg.norm(x0)):
         return ShootingResult("equilibrium", "Newton converged to an equilibrium (a trivial "

@@ -431,7 +431,8 @@ def _refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarr
     ph = _with_param(pv, k, ah)
     l1 = first_lyapunov(model, xh, ph, u)
     dmu = eigenvalue_derivative(model, xh, ph, k, l1["q"], l1["p"], u)
-    crit = "subcritical" if l1["l1_kuznetsov"] > 0 else "supercritical"
+    crit = ("subcritical" if l1["l1_kuznetsov"] > 0 else "supercritical"
+            if l1["l1_kuznetsov"] < 0 else "degenerate")
     status = "success" if ok else "not_converged"
     msg = (f"Hopf point {model.parameters.names[k]} = {ah:.12g}, omega = {omega:.10g}"
            if ok else f"Newton on the Hopf system did not converge (residual {resid:.1e})")
@@ -498,6 +499,11 @@ def first_lyapunov(model: Model, x: Any, p: Mapping[str, float] | np.ndarray,
     Bqq = _complex_multilinear(Bf, x, pv, q, q)
     Bqqb = _complex_multilinear(Bf, x, pv, q, qb)
     Cqqqb = _complex_multilinear(Cf, x, pv, q, q, qb)
+    if np.linalg.cond(A) > 1e14:
+        # a zero eigenvalue beside +-i omega (zero-Hopf, codimension 2): the centre
+        # manifold is 3-dimensional and l1 of the Hopf normal form is not defined
+        return {"l1_kuznetsov": float("nan"), "l1_matcont": float("nan"), "omega": omega,
+                "q": q, "p": pvec, "c1": complex("nan")}
     h11 = np.linalg.solve(A, Bqqb)
     h20 = np.linalg.solve(2j * omega * np.eye(len(x)) - A, Bqq)
     g = (np.vdot(pvec, Cqqqb) - 2 * np.vdot(pvec, _complex_multilinear(Bf, x, pv, q, h11))
@@ -516,6 +522,8 @@ def eigenvalue_derivative(model: Model, x: Any, pv: np.ndarray, k: int, q: np.nd
     _, F = _setup(model, pv, u)
     fx = jacobian(model, x, pv, u)
     fa = np.array(model.jac_p(x, model.u_vector(u), pv), dtype=float)[:, k]
+    if np.linalg.cond(fx) > 1e14:       # zero eigenvalue: the equilibrium does not move
+        return float("nan")             # smoothly with the parameter (zero-Hopf point)
     dxda = -np.linalg.solve(fx, fa)
     xa = ca.SX.sym("xa", model.nx)
     dJq_dp = ca.Function("dJq", [model.x, model.p, xa],

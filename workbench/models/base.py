@@ -18,6 +18,9 @@ import numpy as np
 
 from ..core import InputError, as_float, bad
 
+KINDS = ("real", "int", "flag")
+ROLES = ("case", "numerics")
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -37,6 +40,14 @@ class Parameter:
         One line.
     lower, upper : float or None
         Admissible range; ``lower_strict``/``upper_strict`` make the bound exclusive.
+    kind : {"real", "int", "flag"}
+        ``"int"`` accepts whole numbers only (``40``, ``40.0``; not ``40.5``); ``"flag"``
+        accepts 0 or 1 only.
+    role : {"case", "numerics"}
+        ``"case"``: an input of the case a paper computes (a mass, a gain, the simulated
+        time); overriding it makes the checks against that paper's printed numbers not
+        applicable.  ``"numerics"``: a discretisation or search setting (mesh size, search
+        interval) that does not change the case, so paper checks still apply.
     """
 
     name: str
@@ -48,6 +59,13 @@ class Parameter:
     upper: float | None = None
     lower_strict: bool = True
     upper_strict: bool = False
+    kind: str = "real"
+    role: str = "case"
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS or self.role not in ROLES:
+            raise ValueError(f"parameter {self.name}: kind {self.kind!r} / role "
+                             f"{self.role!r} not in {KINDS} / {ROLES}")
 
     def expected(self) -> str:
         parts = []
@@ -56,21 +74,43 @@ class Parameter:
         if self.upper is not None:
             parts.append(("< " if self.upper_strict else "<= ") + f"{self.upper:g}")
         rng = " and ".join(parts) if parts else "a finite number"
+        what = {"real": "", "int": "an integer ", "flag": "0 or 1 "}[self.kind]
+        if self.kind == "flag":
+            rng = ""
         unit = f" {self.unit}" if self.unit not in ("", "-") else ""
-        return f"{rng}{unit} ({self.description}; {self.source})"
+        return f"{what}{rng}{unit} ({self.description}; {self.source})".replace("  ", " ")
 
     def validate(self, value: Any) -> float:
-        """Return ``value`` as a float inside the physical range, or raise InputError."""
+        """Return ``value`` as a number of this parameter's kind inside its range.
+
+        Raises
+        ------
+        InputError
+            Naming the parameter, the value and the admissible range, for a non-number,
+            a fraction given to an integer or flag setting, or a value out of range.
+        """
         try:
             v = as_float(f"parameter {self.name}", value)
         except InputError:
             raise bad(f"parameter {self.name}", value, "a finite number: " + self.expected())
+        if self.kind != "real":
+            if not v.is_integer() or (self.kind == "flag" and v not in (0.0, 1.0)):
+                raise bad(f"parameter {self.name}", value, self.expected())
+            v = int(v)
         lo, hi = self.lower, self.upper
         if lo is not None and (v < lo or (self.lower_strict and v == lo)):
             raise bad(f"parameter {self.name}", value, self.expected())
         if hi is not None and (v > hi or (self.upper_strict and v == hi)):
             raise bad(f"parameter {self.name}", value, self.expected())
         return v
+
+
+def setting(name: str, default: float, unit: str, source: str, description: str,
+            lower: float | None = None, upper: float | None = None, *, kind: str = "real",
+            role: str = "numerics", lower_strict: bool = False) -> Parameter:
+    """A problem setting (mesh size, search interval, flag), by default a numerics one."""
+    return Parameter(name, default, unit, source, description, lower, upper,
+                     lower_strict=lower_strict, kind=kind, role=role)
 
 
 def positive(name: str, default: float, unit: str, source: str, description: str) -> Parameter:
@@ -121,7 +161,8 @@ class ParameterSet:
             raise bad("parameter name", name, "one of " + ", ".join(self.names)) from None
 
     def defaults(self) -> dict[str, float]:
-        return {p.name: float(p.default) for p in self._params}
+        return {p.name: (float(p.default) if p.kind == "real" else int(p.default))
+                for p in self._params}
 
     def values(self, overrides: Mapping[str, Any] | None = None) -> dict[str, float]:
         """Defaults with ``overrides`` applied; every value validated against its range."""

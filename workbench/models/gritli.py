@@ -26,7 +26,7 @@ Equations implemented here
 Defaults: Table 1 masses and inertias, g = 9.81, and the Appendix 1.2 gains
 (gamma = 6.1284, k1 = 1.036692, k2 = 0.0011, k3 = 38.4; k4 = 27.201 is the value used for
 the reference limit cycle in Sect. 3).  Sect. 2.3 quotes different stabilising gains
-(k3 = 16.62, k4 = 3.4640); see ``../shared/seeds/README.md``.
+(k3 = 16.62, k4 = 3.4640); see ``docs/papers.md``.
 """
 
 from __future__ import annotations
@@ -266,27 +266,46 @@ def routh_hurwitz_77(values: Mapping[str, float]) -> dict[str, float]:
 def hopf_closed_form(values: Mapping[str, float]) -> dict[str, float | bool]:
     """Hopf points in k4 from (81)-(86), with condition (83) and the collision case.
 
-    Returns ``exists`` ((83) strict), ``collision`` ((85) within round-off), ``omega1``,
-    ``omega2`` (81), ``k4_1``, ``k4_2`` (84), ``k4_star``, ``omega_star`` (86), and
-    ``k1_threshold`` (right-hand side of (83)).
+    Returns ``exists`` ((83) strict: two Hopf points), ``collision`` ((85) within
+    round-off), ``count`` (the number of Hopf points), ``omega1``, ``k4_1`` and
+    ``omega2``, ``k4_2`` for those that exist ((81), (84)), ``k4_star``, ``omega_star``
+    (86), and ``k1_threshold`` (right-hand side of (83)).
+
+    Notes
+    -----
+    The paper derives (81)-(86) for k2 > 0.  The same algebra holds for any k2: the
+    roots of omega^4 - s2 omega^2 + a b c k2 = 0 (82) that are positive give the Hopf
+    frequencies, and (84) k4 = k3 omega^2 / (omega^2 + a b) the points.  For k2 < 0
+    only omega2 is real (one Hopf point, on an equilibrium that has a positive real
+    eigenvalue since a b c k2 < 0), for k2 = 0 omega1 = 0 is a zero eigenvalue, not a
+    Hopf point; (83) and (85)-(86) are then undefined (NaN).
     """
     a, B, c, s2 = _abc(values)
     gam, k1, k2, k3 = (values[k] for k in ("gamma", "k1", "k2", "k3"))
-    thr = B - gam + c / a * k2 + 2 * np.sqrt(B * c / a) * np.sqrt(k2)      # (83)
     disc = s2 ** 2 - 4 * a * B * c * k2                                     # (82a)
-    out: dict[str, float | bool] = {"k1_threshold": float(thr), "disc": float(disc)}
-    out["collision"] = bool(abs(k1 - thr) <= 1e-12 * max(1.0, abs(thr)))
-    out["exists"] = bool(k1 > thr and disc > 0 and not out["collision"])
-    w_star = np.sqrt(np.sqrt(a * B * c) * np.sqrt(k2))                      # (85)-(86)
+    out: dict[str, float | bool] = {"disc": float(disc)}
+    if k2 > 0:
+        thr = B - gam + c / a * k2 + 2 * np.sqrt(B * c / a) * np.sqrt(k2)  # (83)
+        w_star = np.sqrt(np.sqrt(a * B * c) * np.sqrt(k2))                  # (85)-(86)
+        k4_star = k3 * np.sqrt(c * k2) / (np.sqrt(a * B) + np.sqrt(c * k2))
+    else:
+        thr = w_star = k4_star = np.nan
+    out["k1_threshold"] = float(thr)
+    out["collision"] = bool(k2 > 0 and abs(k1 - thr) <= 1e-12 * max(1.0, abs(thr)))
+    out["exists"] = bool(k2 > 0 and k1 > thr and disc > 0 and not out["collision"])
     out["omega_star"] = float(w_star)
-    out["k4_star"] = float(k3 * np.sqrt(c * k2) / (np.sqrt(a * B) + np.sqrt(c * k2)))
-    if out["exists"]:
+    out["k4_star"] = float(k4_star)
+    count = 0
+    if disc > 0 and not out["collision"]:
         r = np.sqrt(disc)
-        out["omega1"] = float(np.sqrt((s2 - r) / 2))                        # (81a)
-        out["omega2"] = float(np.sqrt((s2 + r) / 2))                        # (81b)
         den = a * (gam + B + k1) - c * k2                                   # "gamma + b", errata
-        out["k4_1"] = float(k3 * (s2 - r) / (den - r))                      # (84a)
-        out["k4_2"] = float(k3 * (s2 + r) / (den + r))                      # (84b)
+        for i, sgn in ((1, -1.0), (2, 1.0)):
+            w2 = (s2 + sgn * r) / 2                                         # (81a)/(81b)
+            if w2 > 0:
+                out[f"omega{i}"] = float(np.sqrt(w2))
+                out[f"k4_{i}"] = float(k3 * (s2 + sgn * r) / (den + sgn * r))   # (84a)/(84b)
+                count += 1
+    out["count"] = count
     return out
 
 
@@ -306,7 +325,7 @@ def transversality_88(values: Mapping[str, float], k4: float, omega: float) -> d
 
 
 #: Numbers printed in Gritli et al. 2017 (Sect. 2.4, Appendix 1.2-1.3), for comparison
-#: only; they correspond to I ~ 0.04373 (see ``../shared/seeds/README.md``).
+#: only; they correspond to I ~ 0.04373 (see ``docs/papers.md``).
 PAPER = {
     "k4_1": 0.87159917, "k4_2": 27.19772529, "omega1": 1.04160466, "omega2": 10.64970853,
     "T2": 0.5899866, "l1_matcont_1": 3.121836e-9, "l1_matcont_2": -1.081602e-5,
