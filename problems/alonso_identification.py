@@ -21,7 +21,7 @@ import numpy as np
 
 from workbench import identification as I
 from workbench.models import alonso
-from workbench.models.base import Parameter, nonnegative, positive
+from workbench.models.base import Parameter, nonnegative
 from workbench.problem import (
     Check,
     ProblemResult,
@@ -37,12 +37,12 @@ NAME = "alonso-identification"
 DESCRIPTION = "Alonso et al.: dead zone, LS set-ups (10)-(13), IPOPT output-error fit, validation"
 PARAMETERS = alonso.parameters() + [
     nonnegative("noise_std", 2e-3, "rad", "workbench", "position noise before quantisation"),
-    positive("t_chirp", 300.0, "s", "Alonso et al., Sect. 5.1-5.2", "length of the chirps"),
-    Parameter("belt", 0.0, "-", "Alonso et al., eq. (15)",
-              "1: flexible belt as truth for the pendulum-fixed experiments", lower=0,
-              lower_strict=False, upper=1),
+    Parameter("t_chirp", 300.0, "s", "Alonso et al., Sect. 5.1-5.2", "length of the chirps",
+              lower=20.0, upper=3600.0, lower_strict=False),
+    Parameter("belt", 0, "-", "Alonso et al., eq. (15)",
+              "1: flexible belt as truth for the pendulum-fixed experiments", kind="flag"),
     Parameter("replications", 20, "-", "workbench", "noisy replications for the coverage",
-              lower=0, lower_strict=False),
+              lower=0, upper=1000, lower_strict=False, kind="int", role="numerics"),
 ]
 DEFAULT_SEED = 7
 #: Numbers printed by the paper (measured on the real benchmark, not a target here).
@@ -63,7 +63,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     timer = Timer()
     model = alonso.uncompensated()
     allv, truth = problem_values(PARAMETERS, params, model)
-    T = allv["t_chirp"] if not fast else 60.0
+    T = allv["t_chirp"] if not fast or "t_chirp" in (params or {}) else 60.0
     opts = I.ExperimentOptions(noise_std=allv["noise_std"], belt=bool(allv["belt"]))
     rng = np.random.default_rng(seed)
     seeds = [int(s) for s in rng.integers(0, 2 ** 31, 8)]
@@ -155,7 +155,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                             worst, 99))
 
     # -- coverage of the intervals (noisy replications) -------------------------------------
-    nrep = int(allv["replications"]) if not fast else 6
+    nrep = allv["replications"] if not fast or "replications" in (params or {}) else 6
     with timer("coverage"):
         say(f"coverage of the 95 % intervals over {nrep} replications")
         cov = _coverage(truth, nrep, seeds[6], allv["noise_std"] or 2e-3)

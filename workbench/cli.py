@@ -207,6 +207,13 @@ def _extensions():
     return cli_extra.COMMANDS
 
 
+def _interrupted() -> int:
+    sig = interrupt_signal() or signal.SIGINT
+    name = "terminated" if sig == signal.SIGTERM else "interrupted"
+    print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
+    return 128 + int(sig)
+
+
 def _on_signal(signum, frame) -> None:
     note_interrupt(signum)
     raise KeyboardInterrupt
@@ -229,15 +236,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"workbench: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        sig = interrupt_signal() or signal.SIGINT
-        name = "terminated" if sig == signal.SIGTERM else "interrupted"
-        print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
-        return 128 + int(sig)
+        return _interrupted()
     except BrokenPipeError:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 141
     except Exception as e:  # a bug, not bad input: one line unless asked for more
+        if interrupt_signal() is not None:
+            # the interrupt surfaced inside a native call as another error (CasADi:
+            # "SystemError: ... returned a result with an exception set")
+            return _interrupted()
         if os.environ.get("WORKBENCH_TRACEBACK"):
             raise
         print(f"workbench: internal error: {type(e).__name__}: {e} (a bug; rerun with "
