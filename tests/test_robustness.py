@@ -274,3 +274,16 @@ def test_show_refuses_another_problems_folder(tmp_path, cli):
     r = cli("export", "gritli-hopf", "--results", str(out), "--format", "csv", "--out",
             str(tmp_path / "csv") + "/")
     assert r.returncode == 0 and (tmp_path / "csv" / "hopf_points.csv").exists()
+
+
+def test_the_same_run_gives_the_same_bytes(tmp_path):
+    """summary.json, every table and every figure are byte-identical across two runs with
+    the same seed (wall times live in the manifest only)."""
+    spec = P.get("gritli-hopf")
+    folders = [P.write(P.solve("gritli-hopf", {"k3": 35.0}, fast=True, seed=3),
+                       tmp_path / f"run{i}", spec, {"k3": 35.0}, True) for i in range(2)]
+    names = sorted(p.name for p in folders[0].iterdir() if p.name != "manifest.json")
+    assert names and names == sorted(p.name for p in folders[1].iterdir()
+                                     if p.name != "manifest.json")
+    for n in names:
+        assert (folders[0] / n).read_bytes() == (folders[1] / n).read_bytes(), n
