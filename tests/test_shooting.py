@@ -45,3 +45,14 @@ def test_agrees_with_collocation_on_the_gritli_cycle():
     assert np.rad2deg(o.extreme(0)[1]) == pytest.approx(np.rad2deg(sh.x0[0]), abs=1e-6)
     np.testing.assert_allclose(np.sort(np.abs(o.multipliers)), np.sort(np.abs(sh.multipliers)),
                                atol=1e-6)
+
+
+def test_limits_end_shooting_with_a_status_and_the_best_iterate():
+    m, ref = circle()
+    r = S.poincare_orbit(m, [1.5, 0.0], ref["T"] * 0.9, {}, SEC,
+                         options=S.ShootingOptions(max_time=1e-9))
+    assert r.status == "not_converged" and "max_time" in r.message
+    r = S.poincare_orbit(m, [1.5, 0.0], ref["T"] * 0.9, {}, SEC,
+                         options=S.ShootingOptions(period_range=1.0001))
+    assert r.status == "not_converged" and "return time left" in r.message
+    np.testing.assert_allclose(r.x0, [1.5, 0.0])     # the best iterate: the start

@@ -132,8 +132,8 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     it, failure = 0, ""
 
     def flow(x, T_):
-        """The flow and its sensitivities, or None where CVODES fails (a diverging
-        iterate, a far too long return time): the step is then rejected."""
+        """The flow and its sensitivities, or CVODES's error message (a string) where it
+        fails (a diverging iterate, a far too long return time): the step is rejected."""
         try:
             return [np.array(v, dtype=float) for v in sens(x, T_, pv)]
         except RuntimeError as e:
@@ -166,9 +166,9 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
             break
         lam = 1.0   # backtracking on the residual norm (damped Newton)
         for _ in range(12):
-            if time.perf_counter() - t_start > opts.max_time:
-                break
             xt, Tt = x0 + lam * dy[:n], T + lam * dy[n]
+            if time.perf_counter() - t_start > opts.max_time:
+                break       # the outer loop reports the time limit
             if T_lo < Tt < T_hi:     # a return time far from the guess: reject the step
                 out = flow(xt, Tt)
                 if not isinstance(out, str) and np.max(np.abs(np.concatenate(
