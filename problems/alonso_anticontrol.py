@@ -105,7 +105,9 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         br.rows[-1]["k1"], k1_end))
     if not br.success:
         raise Stop(f"branch_{br.status}", f"cycle branch from the Hopf point k1 = "
-                   f"{h.value:.6g}: {br.message}{_end_diagnosis(br)}", checks=checks,
+                   f"{h.value:.6g}: {br.message}"
+                   + ("; choose k1_end above that" if br.status == "period_blowup" else ""),
+                   checks=checks,
                    summary={"hopf_k1": h.value, "hopf_omega": h.omega,
                             "branch": [{"k1": r["k1"], "period": r["period"],
                                         "amplitude_rad": r["q1_max"]} for r in br.rows]})
@@ -189,17 +191,6 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         {"reduced_state": "(q1, q3, q4): q2 is cyclic", "amplitude": "max q1 on the cycle"},
         {"collocation": copts.tol, "cvodes": 1e-10}, timer.total(), seed,
         {"hopf": res, "branch": br, "orbit": orb})
-
-
-def _end_diagnosis(br) -> str:
-    """Why a cycle branch ended early, when the rows say it (period blow-up)."""
-    rows = [r for r in br.rows if r.get("period")]
-    if len(rows) > 2 and rows[-1]["period"] > 20 * rows[1]["period"]:
-        return (f"; the period grows without bound (T = {rows[-1]['period']:.4g} s, max q1 = "
-                f"{rows[-1]['q1_max']:.4f} rad): the cycle approaches a homoclinic orbit "
-                f"through the upright q1 = pi near k1 = {rows[-1]['k1']:.6g}, which ends the "
-                "branch; choose k1_end above that")
-    return ""
 
 
 def _branch(br, h):

@@ -104,7 +104,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             stable77 = c77["C1"] > 0 and c77["C2"] > 0
             if abs(eig.real.max()) > 1e-9:        # off the stability boundary
                 agree &= ra.stable == bool(eig.real.max() < 0)
-                if min(v["k2"], v["k3"], k4) > 0 and v["delta1"] == v["delta2"] == 0:
+                if min(v["k2"], v["k3"], k4) > 0 and gritli.frictionless(v):
                     # (77) is stated for k_i > 0 without friction
                     agree &= ra.stable == stable77
             for i, fc in enumerate(ra.first_column):
@@ -126,7 +126,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         # the closed-form points (84) inside the searched interval, in increasing k4
         expected = [(i, cf[f"k4_{i}"], cf[f"omega{i}"]) for i in (1, 2)
                     if f"k4_{i}" in cf and interval[0] <= cf[f"k4_{i}"] <= interval[1]]
-        frictionless = values["delta1"] == 0 and values["delta2"] == 0
+        frictionless = gritli.frictionless(values)
         if frictionless:     # (74)-(88) are derived for delta1 = delta2 = 0
             checks.append(Check("Hopf points: general method finds those of (83)-(84)",
                                 len(pts) == len(expected), len(pts), len(expected), None,
@@ -293,7 +293,7 @@ def _stability_chart(model, values, n: int) -> dict:
          + K4[..., None, None] * (jac(0.0, 1.0) - J0))
     maxre = np.linalg.eigvals(J).real.max(axis=-1)
     c77 = np.empty_like(K3, dtype=bool)
-    use77 = values["k2"] > 0 and values["delta1"] == 0 and values["delta2"] == 0
+    use77 = values["k2"] > 0 and gritli.frictionless(values)
     for i in range(n):
         for j in range(n):
             if use77:     # (77) is stated for k_i > 0 without friction; else Routh

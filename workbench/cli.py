@@ -12,7 +12,6 @@ whose solve or checks fail still writes its results and exits with status 1.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import signal
 import sys
@@ -21,7 +20,7 @@ from pathlib import Path
 
 from . import problem as P
 from .core import InputError, bad, interrupt_signal, note_interrupt, raise_if_interrupted
-from .report import EXT, FORMATS, check_target, read_stored_tables
+from .report import EXT, FORMATS, check_parent, check_target, read_manifest, read_stored_tables
 
 RESULTS = Path("results")
 
@@ -54,7 +53,6 @@ def cmd_list(args) -> int:
 def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) -> bool:
     spec = P.get(name)
     overrides = P.parse_sets(sets, spec)
-    check_target(out)
     rep = _progress(name, quiet)
     rep("start" + (" (fast mode)" if fast else ""))
     res = P.solve(name, overrides, fast=fast, seed=seed, progress=rep)
@@ -84,8 +82,9 @@ def cmd_solve(args) -> int:
         P.get(args.name)
     if args.name == "all" and args.set:
         raise bad("--set", args.set, "no overrides with 'solve all' (they are per problem)")
-    outs = {name: ((Path(args.out) if args.out else RESULTS) / name if args.name == "all"
-                   else Path(args.out) if args.out else RESULTS / name) for name in names}
+    base = Path(args.out) if args.out else RESULTS
+    outs = ({name: base / name for name in names} if args.name == "all"
+            else {args.name: Path(args.out) if args.out else RESULTS / args.name})
     for out in outs.values():
         check_target(out)          # refuse a foreign --out before any work
     ok = True
@@ -97,11 +96,10 @@ def cmd_solve(args) -> int:
 def _stored(name: str, results: str | None) -> Path:
     P.get(name)
     folder = Path(results) if results else RESULTS / name
-    try:
-        man = json.loads((folder / "manifest.json").read_text())
-    except (OSError, ValueError, UnicodeDecodeError):
+    man = read_manifest(folder)
+    if man is None:
         raise bad("results folder", str(folder),
-                  f"a folder written by 'workbench solve {name}' (run that first)") from None
+                  f"a folder written by 'workbench solve {name}' (run that first)")
     if man.get("problem") != name:
         raise bad("results folder", str(folder),
                   f"results of {name}; it holds results of {man.get('problem')!r}")
@@ -114,8 +112,9 @@ def cmd_show(args) -> int:
     return 0
 
 
-def _write_export(path: Path, text: str, force: bool) -> None:
-    """Write one exported file; never overwrite a different file unless ``--force``."""
+def _check_export(path: Path, text: str, force: bool) -> None:
+    """Refuse an export path that is a folder, lies below a file, or holds a different
+    file (unless ``--force``)."""
     if path.is_dir():
         raise bad("--out", str(path), "a file path (this is a folder; end it with '/' "
                   "to write one file per table into it)")
@@ -123,18 +122,13 @@ def _write_export(path: Path, text: str, force: bool) -> None:
         raise bad("--out", str(path), "a new file (it exists with other content; "
                   "pass --force to replace it)")
     check_parent(path)
+
+
+def _write_atomic(path: Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     tmp.write_text(text)
     os.replace(tmp, path)
-
-
-def check_parent(path: Path) -> None:
-    for parent in path.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                raise bad("--out", str(path), f"a path inside folders ({parent} is a file)")
-            return
 
 
 def cmd_export(args) -> int:
@@ -149,7 +143,6 @@ def cmd_export(args) -> int:
         return 0
     out = Path(args.out)
     if args.out.endswith(("/", os.sep)) or out.is_dir():
-        check_parent(out / "x")
         files = {out / f"{name}.{EXT[fmt]}": text for name, text in tables.items()}
     elif fmt == "csv" and len(tables) > 1:
         raise bad("--out", args.out, f"a folder ending in '/' for {len(tables)} CSV tables "
@@ -157,10 +150,9 @@ def cmd_export(args) -> int:
     else:
         files = {out: "\n".join(tables.values())}
     for path, text in files.items():      # refuse before writing anything
-        if path.exists() and not args.force and path.read_bytes() != text.encode():
-            _write_export(path, text, False)
+        _check_export(path, text, args.force)
     for path, text in files.items():
-        _write_export(path, text, True)
+        _write_atomic(path, text)
     print(f"wrote {len(tables)} table(s) to {args.out}")
     return 0
 

@@ -414,6 +414,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     status, msg = "max_steps", (f"max_steps = {opts.max_steps} reached before a parameter "
                                 f"bound; raise ContinuationOptions.max_steps or ds_max")
     t_start, failed = time.perf_counter(), False
+    period0 = next((r["period"] for r in rows if r.get("period")), None)
     for step in range(opts.max_steps):
         if time.perf_counter() - t_start > opts.max_time:
             status = "time_limit"
@@ -474,10 +475,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         problem.accept(znew)
         rows.append(rec)
         sols.append(znew.copy())
-        periods = [r["period"] for r in rows if r.get("period")]
-        if periods and periods[-1] > opts.max_period_ratio * periods[0]:
+        if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
             status = "period_blowup"
-            msg = (f"the period grew to {periods[-1]:.4g} s ({periods[-1] / periods[0]:.0f} "
+            msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
                    f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
                    "approach a homoclinic orbit, which ends the branch")
             break

@@ -951,8 +951,9 @@ def identify_tables(res: IdentifyResult) -> list:
         lo, hi = res.oe.ci95[k] if valid else (None, None)
         est.add(k, lsv.get(k), first.se.get(k), res.oe.params[k],
                 res.oe.se[k] if valid else None, lo, hi)
-    if fit_warnings(res):
-        est.notes = " ".join([est.notes] + fit_warnings(res))
+    warnings = fit_warnings(res)
+    if warnings:
+        est.notes = " ".join([est.notes] + warnings)
     fit = Table("fit_percent", "NRMSE fit % of the identified model (estimation and "
                 "held-out data)", [Column("experiment"), Column("signal"),
                                    Column("fit", "%", ".2f"), Column("role")], [])
@@ -1028,7 +1029,6 @@ def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None
     if nrows > MAX_ROWS + 1:
         raise InputError(f"{path.name}: {nrows} rows, more than the {MAX_ROWS} accepted; "
                          "fit a time window (--t-start/--t-end) or decimate (--decimate N)")
-    window = (t_start, t_end)
     with io.StringIO(text, newline="") as fh:
         reader = csv.reader(fh)
         try:
@@ -1061,10 +1061,10 @@ def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None
                 data[c].append(val)
     t = np.array(data["t"])
     keep = np.ones(t.size, dtype=bool)
-    if window[0] is not None:
-        keep &= t >= window[0]
-    if window[1] is not None:
-        keep &= t <= window[1]
+    if t_start is not None:
+        keep &= t >= t_start
+    if t_end is not None:
+        keep &= t <= t_end
     step = check_int("--decimate", decimate, 1)
     idx = np.nonzero(keep)[0][::step]
     data = {c: np.asarray(v)[idx] for c, v in data.items()}

@@ -190,14 +190,29 @@ WRITER = "iwp-workbench"
 _SIDE = re.compile(r"^\.(?P<name>.+)\.(?:tmp|old)-(?P<pid>\d+)-[A-Za-z0-9_]+$")
 
 
-def is_results_folder(folder: Path) -> bool:
-    """True if ``folder`` holds a ``manifest.json`` written by the workbench."""
+def read_manifest(folder: Path) -> dict | None:
+    """The ``manifest.json`` of a folder as a dict, or None (absent, unreadable, not JSON)."""
     try:
         man = json.loads((Path(folder) / "manifest.json").read_text())
     except (OSError, ValueError, UnicodeDecodeError):
-        return False
-    return isinstance(man, dict) and (man.get("written_by") == WRITER
-                                      or {"problem", "timings_s", "packages"} <= set(man))
+        return None
+    return man if isinstance(man, dict) else None
+
+
+def is_results_folder(folder: Path) -> bool:
+    """True if ``folder`` holds a ``manifest.json`` written by the workbench."""
+    man = read_manifest(folder)
+    return man is not None and (man.get("written_by") == WRITER
+                                or {"problem", "timings_s", "packages"} <= set(man))
+
+
+def check_parent(path: Path, arg: str = "--out") -> None:
+    """Refuse a path whose nearest existing ancestor is a file, not a folder."""
+    for parent in Path(path).parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise bad(arg, str(path), f"a path inside folders ({parent} is a file)")
+            return
 
 
 def check_target(target: Path, arg: str = "--out") -> Path:
@@ -214,11 +229,7 @@ def check_target(target: Path, arg: str = "--out") -> Path:
         raise bad(arg, str(target), "an absent or empty folder, or a workbench results "
                   "folder; this folder holds other files, which the workbench will not "
                   "replace (choose another --out)")
-    for parent in target.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                raise bad(arg, str(target), f"a path inside folders ({parent} is a file)")
-            break
+    check_parent(target, arg)
     return target
 
 
@@ -259,10 +270,7 @@ def _locked(folder: Path):
 
 def _ours(folder: Path) -> set[str]:
     """The files of a results folder that the workbench wrote (from its manifest)."""
-    try:
-        man = json.loads((folder / "manifest.json").read_text())
-    except (OSError, ValueError, UnicodeDecodeError):
-        return set()
+    man = read_manifest(folder) or {}
     if "files" in man:
         return set(man["files"]) | {"manifest.json"}
     out = {"manifest.json", "summary.json"}

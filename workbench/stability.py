@@ -494,16 +494,16 @@ def first_lyapunov(model: Model, x: Any, p: Mapping[str, float] | np.ndarray,
     i = int(np.argmin(np.abs(lamT - (-1j * omega))))
     pvec = W[:, i]
     pvec = pvec / np.conj(np.vdot(pvec, q))  # <p, q> = conj(p)^T q = 1
-    Bf, Cf = multilinear_forms(model, u)
-    qb = q.conj()
-    Bqq = _complex_multilinear(Bf, x, pv, q, q)
-    Bqqb = _complex_multilinear(Bf, x, pv, q, qb)
-    Cqqqb = _complex_multilinear(Cf, x, pv, q, q, qb)
     if np.linalg.cond(A) > 1e14:
         # a zero eigenvalue beside +-i omega (zero-Hopf, codimension 2): the centre
         # manifold is 3-dimensional and l1 of the Hopf normal form is not defined
         return {"l1_kuznetsov": float("nan"), "l1_matcont": float("nan"), "omega": omega,
                 "q": q, "p": pvec, "c1": complex("nan")}
+    Bf, Cf = multilinear_forms(model, u)
+    qb = q.conj()
+    Bqq = _complex_multilinear(Bf, x, pv, q, q)
+    Bqqb = _complex_multilinear(Bf, x, pv, q, qb)
+    Cqqqb = _complex_multilinear(Cf, x, pv, q, q, qb)
     h11 = np.linalg.solve(A, Bqqb)
     h20 = np.linalg.solve(2j * omega * np.eye(len(x)) - A, Bqq)
     g = (np.vdot(pvec, Cqqqb) - 2 * np.vdot(pvec, _complex_multilinear(Bf, x, pv, q, h11))

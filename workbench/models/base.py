@@ -74,11 +74,9 @@ class Parameter:
         if self.upper is not None:
             parts.append(("< " if self.upper_strict else "<= ") + f"{self.upper:g}")
         rng = " and ".join(parts) if parts else "a finite number"
-        what = {"real": "", "int": "an integer ", "flag": "0 or 1 "}[self.kind]
-        if self.kind == "flag":
-            rng = ""
+        what = {"real": rng, "int": f"an integer {rng}", "flag": "0 or 1"}[self.kind]
         unit = f" {self.unit}" if self.unit not in ("", "-") else ""
-        return f"{what}{rng}{unit} ({self.description}; {self.source})".replace("  ", " ")
+        return f"{what}{unit} ({self.description}; {self.source})"
 
     def validate(self, value: Any) -> float:
         """Return ``value`` as a number of this parameter's kind inside its range.

@@ -252,6 +252,11 @@ def charpoly_74(values: Mapping[str, float]) -> np.ndarray:
                      a * B * c * values["k2"]])
 
 
+def frictionless(values: Mapping[str, float]) -> bool:
+    """True without joint friction: (74)-(91) are derived for delta1 = delta2 = 0."""
+    return values["delta1"] == 0 and values["delta2"] == 0
+
+
 def routh_hurwitz_77(values: Mapping[str, float]) -> dict[str, float]:
     """Stability conditions (77a) C1 = k3 - k4 > 0 and (77b) C2 > 0 (for k_i > 0)."""
     a, B, c, s2 = _abc(values)
