@@ -168,7 +168,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     ct.add("criticality (l1 Kuznetsov)", h.l1_kuznetsov, None, h.criticality)
     at = f"({k1_end:g}, {values['k2']:g})"
     ct.add(f"amplitude at {at} [rad]", amp, PAPER_AMPLITUDE,
-           "paper, Sect. 5.3, at (-10, 0.1) with Table 1")
+           "paper, Sect. 5.3: measured on the real system at (-10, 0.1)")
     ct.add(f"amplitude at {at} [rad]", amp, ERRATA_AMPLITUDE,
            "errata, at (-10, 0.1) with Table 1")
     ct.add("amplitude by simulation [rad]", sim_amp, amp, "collocation")

@@ -132,8 +132,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     checks.append(Check("branch reached k4_end", branch.success and
                         abs(rows[-1]["k4"] - allv["k4_end"]) < 1e-9, rows[-1]["k4"],
                         allv["k4_end"]))
-    checks.append(Check("branch has >= 50 orbits with multipliers", len(rows) >= 51,
-                        len(rows) - 1, 50))
+    # a resolution target for Fig. 3's range (Hopf point to k4 = 30): a shorter range the
+    # user asks for (k4_end) legitimately has fewer points
+    checks.append(paper_check("Fig. 3 branch has >= 50 orbits with multipliers",
+                              len(rows) >= 51, len(rows) - 1, 50))
     checks.append(close("branch starts at the Hopf point of gritli-hopf (84)", rows[0]["k4"],
                         cf["k4_2"], 1e-11))
     checks.append(close("first orbit: period -> 2 pi / omega at the Hopf point",
