@@ -229,8 +229,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                "ipopt_fixed_pendulum": oe_a.params,
                "se": oe.se, "ci95": oe.ci95, "dead_zone": dz, "fit_percent": fits,
                "fit_percent_full_model": fits_full, "coverage": cov,
-               "ipopt_status": {"oe": oe.message, "oe_seconds": oe.wall_time,
-                                "ee": ee.message},
+               "ipopt_status": {"oe": oe.message, "ee": ee.message},
                "seeds": seeds, "paper": PAPER}
     status, msg = standard_checks_message(checks)
     figures = {"fig2_dead_zone": lambda: _fig2(smap, smap_c, dz),
@@ -246,7 +245,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         {"experiment": xopts.to_dict(), "fit": I.FitOptions().to_dict()},
         {"units": "SI; commands in driver units", "differentiator": "Savitzky-Golay 21/3",
          "compensation": "(7)-(8) with the dead zone identified from the static map"},
-        {"ipopt_tol": I.FitOptions().tol}, timer.total(), seed,
+        {"ipopt_tol": I.FitOptions().tol},
+        timer.total() | {"oe_fit_s": oe.wall_time}, seed,
         {"ls": ls, "oe": oe, "ee": ee})
 
 

@@ -81,13 +81,14 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                     Column("K3", "", ".4f"), Column("slowest eig A+BK", "1/s", ".4g"),
                     Column("fastest eig A+BK", "1/s", ".4g"),
                     Column("min rel. margin", "", ".2e"), Column("verified"),
-                    Column("solve time", "s", ".3f"), Column("paper K1", "", ".4f"),
+                    Column("paper K1", "", ".4f"),
                     Column("paper K2", "", ".4f"), Column("paper K3", "", ".4f"),
                     Column("paper slowest eig", "1/s", ".4g")],
                    notes=("K is not unique: the paper's feasp minimises a margin, cvxpy/Clarabel "
                           "returns another interior point; the trend, not the digits, is the "
                           "target (errata). Table 2's text is garbled (two vectors in the 0.01 "
-                          "row, a '0.000' row); they are read in order as 0.01, 0.005, 0.001."))
+                          "row, a '0.000' row); they are read in order as 0.01, 0.005, 0.001. "
+                          "Solve times are wall times: they are in the manifest (timings_s)."))
     lmi_rows = []
     for e in EPSILONS:
         d = designs[e]
@@ -95,20 +96,22 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         pe = lmi.verify(values, e, sigma, {"K": Kp}).closed_loop_eigenvalues
         ev = d.closed_loop_eigenvalues
         t2.add(e, *d.K, float(ev.real.max()), float(ev.real.min()),
-               min(d.relative_margins.values()), d.verified, d.solve_time, *Kp,
+               min(d.relative_margins.values()), d.verified, *Kp,
                float(pe.real.max()))
         lmi_rows.append({"epsilon": e, "K": d.K, "closed_loop_eigenvalues": complex_pairs(ev),
                          "verified": d.verified, "margin": min(d.margins.values()),
                          "relative_margin": min(d.relative_margins.values()),
-                         "solve_time_s": d.solve_time, "paper_K": Kp,
+                         "paper_K": Kp,
                          "paper_closed_loop_eigenvalues": complex_pairs(pe)})
     mt = new_table("lmi_modes", "The same LMIs in three modes: K depends on the mode",
                    [Column("epsilon", "", ".4g"), Column("mode")]
                    + [Column(f"K{i}", "", ".4g") for i in (1, 2, 3)]
-                   + [Column("verified"), Column("solve time", "s", ".3f")])
+                   + [Column("verified")])
+    lmi_solve_s = {}
     for e in EPSILONS:
         for m, d in (("feasible", designs[e]), *modes[e].items()):
-            mt.add(e, m, *d.K, d.verified, d.solve_time)
+            mt.add(e, m, *d.K, d.verified)
+            lmi_solve_s[f"{e:g}/{m}"] = d.solve_time
 
     # -- robust variant (Appendix 2) ------------------------------------------------------
     with timer("robust"):
@@ -290,7 +293,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
          "random": "uniform draws held for random_dt = 0.01 s; scenario seed = seed + index"},
         {"lmi_verify_rel": lmi.LMIOptions().verify_tol, "cvodes_rtol": topts.rtol,
          "settle_threshold_deg": topts.settle_tol_deg},
-        timer.total(), seed,
+        timer.total() | {"lmi_solve_s": lmi_solve_s}, seed,
         {"designs": designs, "runs": runs, "frontier": frontier,
          "options": {"tracking": topts, "lmi": lmi.LMIOptions()}})
 

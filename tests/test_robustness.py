@@ -276,12 +276,17 @@ def test_show_refuses_another_problems_folder(tmp_path, cli):
     assert r.returncode == 0 and (tmp_path / "csv" / "hopf_points.csv").exists()
 
 
-def test_the_same_run_gives_the_same_bytes(tmp_path):
+@pytest.mark.parametrize("name,ov", [
+    ("gritli-hopf", {"k3": 35.0}),
+    pytest.param("gritli-tracking", {}, marks=pytest.mark.slow),
+    pytest.param("alonso-identification", {}, marks=pytest.mark.slow),
+    pytest.param("tracking-comparison", {}, marks=pytest.mark.slow)])
+def test_the_same_run_gives_the_same_bytes(tmp_path, name, ov):
     """summary.json, every table and every figure are byte-identical across two runs with
-    the same seed (wall times live in the manifest only)."""
-    spec = P.get("gritli-hopf")
-    folders = [P.write(P.solve("gritli-hopf", {"k3": 35.0}, fast=True, seed=3),
-                       tmp_path / f"run{i}", spec, {"k3": 35.0}, True) for i in range(2)]
+    the same seed (wall times, solver times among them, live in the manifest only)."""
+    spec = P.get(name)
+    folders = [P.write(P.solve(name, ov, fast=True, seed=3), tmp_path / f"run{i}", spec, ov,
+                       True) for i in range(2)]
     names = sorted(p.name for p in folders[0].iterdir() if p.name != "manifest.json")
     assert names and names == sorted(p.name for p in folders[1].iterdir()
                                      if p.name != "manifest.json")

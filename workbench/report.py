@@ -220,8 +220,17 @@ def check_target(target: Path, arg: str = "--out") -> Path:
 
     The target may be absent, an empty folder, or a workbench results folder (its
     ``manifest.json`` says so).  A file, or a folder with other content, is refused with
-    :class:`~workbench.core.InputError`."""
+    :class:`~workbench.core.InputError`.  The look is taken under the lock that
+    :func:`atomic_folder` swaps under, so a concurrent writer's swap is never seen
+    half-way (a folder listed, then renamed away before its manifest is read)."""
     target = Path(target)
+    if target.parent.is_dir():
+        with _locked(target.parent):
+            return _check_target(target, arg)
+    return _check_target(target, arg)
+
+
+def _check_target(target: Path, arg: str) -> Path:
     if target.is_symlink() or (target.exists() and not target.is_dir()):
         raise bad(arg, str(target), "a folder (absent, empty or a workbench results "
                   "folder); this path is a file")
@@ -295,10 +304,12 @@ def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
       concurrent writers to one folder are serialised (the last one wins);
     * the folder gets the user's normal permissions (``0777 & ~umask``).
     """
-    target = check_target(Path(target))
+    target = Path(target)
     parent = target.parent
+    check_parent(target)
     parent.mkdir(parents=True, exist_ok=True)
     with _locked(parent):
+        _check_target(target, "--out")
         _clean_stale(parent, target.name)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-{os.getpid()}-",
                                 dir=parent))
@@ -309,7 +320,7 @@ def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
         fill(tmp)
         raise_if_interrupted()
         with _locked(parent):
-            check_target(target)
+            _check_target(target, "--out")
             old = None
             if target.exists():
                 old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-{os.getpid()}-",
