@@ -73,6 +73,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         allv["t_final"], 4.0)
     topts = T.TrackingOptions(t_final=t_final, vmax=allv["vmax"], sigma_deg=allv["sigma"])
     w = O.CostWeights(allv["cost_e1_deg"], allv["cost_p1"], allv["cost_p2"], allv["cost_v"])
+    hold = 0.005         # s: the optimal transfer holds its controls over 5 ms
+    if abs(t_final / hold - round(t_final / hold)) > 1e-9 * t_final / hold:
+        raise bad("parameter t_final", t_final, f"a multiple of {hold * 1e3:g} ms (the hold "
+                  "of the optimal transfer's controls)")
+    steps = allv["nmpc_Ts"] / topts.dt
+    if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+        raise bad("parameter nmpc_Ts", allv["nmpc_Ts"],
+                  f"a multiple of the simulation step {topts.dt:g} s (the NMPC acts on its "
+                  "grid)")
     if allv["nmpc_horizon"] / allv["nmpc_Ts"] > 600:
         raise bad("parameter nmpc_horizon", allv["nmpc_horizon"],
                   f"at most 600 NMPC intervals of nmpc_Ts = {allv['nmpc_Ts']:g} s "
@@ -115,7 +124,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
             z0 = np.concatenate([x0, xr0])
             say("optimal transfer: minimum J (one OCP)")
             tr_cost = O.transfer(values, z0, t_final, topts.vmax, w,
-                                 O.TransferOptions(kind="cost", h=0.005))
+                                 O.TransferOptions(kind="cost", h=hold))
             sim_cost = T.run(nominal, [0.0, 0.0, 0.0], values, options=topts,
                              sampled=tr_cost.schedule(topts.dt), controller="ocp")
             say("optimal transfer: minimum time")
@@ -165,18 +174,22 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                     Column("IAE", "rad s", ".4g"), Column("ISE", "rad^2 s", ".3g"),
                     Column("energy", "N^2 m^2 s", ".4g"), Column("peak |v|", "N m", ".3f"),
                     Column("saturated", "fraction", ".3f"), Column("recovery", "s", ".3f"),
-                    Column("cost J", "", ".5g")],
+                    Column("cost J", "", ".5g"), Column("failed OCPs")],
                    notes=("settle: |e1| < 0.1 deg from then on (--: never). J = int(e_bar' Q "
                           "e_bar + r v^2) dt with Bryson weights (1 deg, 10 % of the cycle's "
                           "momenta, 1 N m). LMI and LQR act in continuous time (their step is "
                           "one evaluation of the law); with the dead zone (lmi-dz) the law is "
                           f"sampled at {1 / topts.dt:g} Hz; the NMPC solves an OCP every "
-                          f"{nopts.Ts * 1e3:g} ms (SQP, {nopts.qpsol}). Step times are wall "
-                          "times: they are in the manifest (timings_s), not here."))
+                          f"{nopts.Ts * 1e3:g} ms (SQP, {nopts.qpsol}, at most "
+                          f"{nopts.max_iter} SQP iterations, each QP bounded in iterations); "
+                          "failed OCPs: NMPC solves that ended in neither success nor the "
+                          "iteration limit (the first control of the best iterate is then "
+                          "applied). Step times are wall times: they are in the manifest "
+                          "(timings_s), not here."))
     for r in rows:
         ct.add(r["scenario"], r["controller"], r["settle_time_s"], r["iae"], r["ise"],
                r["energy"], r["peak_abs_v"], r["saturated_fraction"], r["recovery_s"],
-               r["cost"])
+               r["cost"], r.get("solver_failures"))
     dt_ = new_table("designs", "The feedback designs: gains of w = K e_bar and closed-loop "
                     "eigenvalues of A + Bbar K (error model (21))",
                     [Column("design"), Column("K1", "", ".5g"), Column("K2", "", ".5g"),
@@ -209,6 +222,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
     summary = {"rows": [{k: r[k] for k in keys} | {"cost": r["cost"],
                                                     "recovery_s": r["recovery_s"],
                                                     "seed": r["seed"], "status": r["status"]}
+                        | ({"solver_failures": r["solver_failures"]}
+                           if "solver_failures" in r else {})
                         for r in rows],
                "lqr": {"K": lq.K, "eigenvalues": complex_pairs(lq.eigenvalues),
                        "riccati_residual": lq.riccati_residual, "Q": w.Q, "r": w.r},

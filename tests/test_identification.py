@@ -273,6 +273,7 @@ def test_implausible_magnitudes_are_refused(tmp_path):
 
 
 def test_a_huge_file_is_refused_within_seconds_with_the_options_to_use(tmp_path):
+    assert I.MAX_ROWS >= 400_000       # the documented limit (33 min of data at 5 ms)
     path = tmp_path / "huge.csv"
     with path.open("w") as fh:
         fh.write("t,q1,q2,u\n")

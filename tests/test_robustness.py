@@ -120,8 +120,29 @@ def _solve(name, ov):
 def test_random_legitimate_overrides_never_raise(name, data, tmp_path):
     """Property: any legitimate override runs to a named status and writes its results;
     paper checks whose inputs changed are not applicable."""
+    _check_random_override(name, data.draw(st.integers(0, 2 ** 31 - 1)), tmp_path)
+
+
+@pytest.mark.parametrize("name", ["gritli-tracking", "tracking-comparison"])
+@settings(max_examples=1, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_random_legitimate_overrides_never_raise_tracking(name, data, tmp_path):
+    """The same property for the two tracking problems (about 20 s a run in fast mode)."""
+    _check_random_override(name, data.draw(st.integers(0, 2 ** 31 - 1)), tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NAMES)
+@settings(max_examples=6, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_random_legitimate_overrides_never_raise_many(name, data, tmp_path):
+    _check_random_override(name, data.draw(st.integers(0, 2 ** 31 - 1)), tmp_path)
+
+
+def _check_random_override(name, seed, tmp_path):
     spec = P.get(name)
-    seed = data.draw(st.integers(0, 2 ** 31 - 1))
     ov = random_overrides(spec, np.random.default_rng(seed))
     res = _solve(name, ov)
     if res is None:
@@ -133,21 +154,6 @@ def test_random_legitimate_overrides_never_raise(name, data, tmp_path):
             assert (c.outcome == "n/a") == bool(case), (c, ov)
     folder = P.write(res, tmp_path / name, spec, ov, True, figures=False)
     assert (folder / "summary.json").exists() and (folder / "manifest.json").exists()
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", NAMES)
-@settings(max_examples=6, deadline=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(data=st.data())
-def test_random_legitimate_overrides_never_raise_many(name, data, tmp_path):
-    spec = P.get(name)
-    ov = random_overrides(spec, np.random.default_rng(data.draw(st.integers(0, 2 ** 31))))
-    res = _solve(name, ov)
-    if res is None:
-        return
-    assert res.status in NAMED or res.status.startswith("branch_"), (ov, res.message)
-    P.write(res, tmp_path / name, spec, ov, True, figures=False)
 
 
 @given(u=st.floats(0, 1, exclude_max=True), v=st.floats(0, 1, exclude_max=True))

@@ -207,8 +207,12 @@ def _interrupted() -> int:
 
 
 def _on_signal(signum, frame) -> None:
+    # raise once: a second delivery (CasADi re-raises a pending SIGINT, or a second
+    # Ctrl-C) while the first unwinds must not escape main's handlers
+    first = interrupt_signal() is None
     note_interrupt(signum)
-    raise KeyboardInterrupt
+    if first:
+        raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -244,8 +248,9 @@ def main(argv: list[str] | None = None) -> int:
               "WORKBENCH_TRACEBACK=1 for the traceback)", file=sys.stderr)
         return 3
     finally:
-        for sig, h in old.items():
-            signal.signal(sig, h)
+        if interrupt_signal() is None:   # after an interrupt keep ours: a late second
+            for sig, h in old.items():   # delivery must not kill the exit with a signal
+                signal.signal(sig, h)
 
 
 if __name__ == "__main__":  # pragma: no cover
