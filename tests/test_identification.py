@@ -273,7 +273,7 @@ def test_implausible_magnitudes_are_refused(tmp_path):
 
 
 def test_a_huge_file_is_refused_within_seconds_with_the_options_to_use(tmp_path):
-    assert I.MAX_ROWS >= 400_000       # the documented limit (33 min of data at 5 ms)
+    assert I.MAX_ROWS >= 1_000_000     # the documented limit (83 min of data at 5 ms)
     path = tmp_path / "huge.csv"
     with path.open("w") as fh:
         fh.write("t,q1,q2,u\n")
@@ -299,3 +299,65 @@ def test_a_non_converged_fit_says_its_intervals_are_not_valid():
     assert warns and "not valid" in warns[0]
     est = I.identify_tables(res)[0]
     assert all(row[4] is None and row[5] is None for row in est.rows)
+
+
+def test_a_window_of_a_file_longer_than_the_limit_is_fitted(tmp_path, monkeypatch):
+    """The limit applies to the rows fitted, so the window the refusal suggests works."""
+    monkeypatch.setattr(I, "MAX_ROWS", 300)
+    path = _write(tmp_path / "long.csv", _rows(1000))
+    with pytest.raises(I.InputError, match="more than 300 rows"):
+        I.load_csv(path)
+    assert I.load_csv(path, t_end=1.0).t.size == 201
+    assert I.load_csv(path, decimate=4).t.size == 250
+
+
+def test_errors_name_the_file_row_inside_a_window(tmp_path):
+    rows = _rows(1000)
+    rows[600][0] = rows[599][0]                  # file row 602 (header is row 1)
+    path = _write(tmp_path / "dup.csv", rows)
+    with pytest.raises(I.InputError, match="row 602, column 't'"):
+        I.load_csv(path, t_start=2.0)
+
+
+def test_the_chunked_gradient_and_hessian_equal_a_finite_difference(monkeypatch):
+    """J_r' r and J_r' J_r reduced chunk by chunk (CHUNK = 7, a ragged last chunk) agree
+    with central differences of the residual vector (a second method)."""
+    monkeypatch.setattr(I, "CHUNK", 7)
+    e = I.synthesize("g", "full", 1.0, _chirp_full, TRUTH, I.ExperimentOptions(), seed=2)
+    names = I.FULL_PARAMS
+    th0 = {k: TRUTH[k] * 1.1 for k in names}
+    scale = np.array([abs(th0[k]) for k in names])
+    P = I._ShootingLS("full", names, TRUTH, e, 20, 1, scale)
+    assert P.N % P.chunk and P.N > P.chunk
+    rng = np.random.default_rng(0)
+    w = np.concatenate([np.ones(len(names)), I._node_guess(e, P.N, P.M, P.nx).T.ravel()])
+    w = w + 1e-3 * rng.standard_normal(w.size)
+    J = P.jacobians(w)
+    h = 1e-6
+    cols = [0, 3, len(names) + 1, len(names) + P.nx * 9 + 2, P.nw - 3]
+    Jr = np.column_stack([(P.values(w + h * np.eye(P.nw)[c])[0]
+                           - P.values(w - h * np.eye(P.nw)[c])[0]) / (2 * h) for c in cols])
+    r = P.values(w)[0]
+    assert np.allclose(J["grad"][cols], Jr.T @ r, rtol=1e-6, atol=1e-8)
+    H = I.ca.DM(P._h["sparsity"], J["h"][P._h["order"]]).full()
+    H = np.triu(H) + np.triu(H, 1).T
+    assert np.allclose(H[np.ix_(cols, cols)], Jr.T @ Jr, rtol=1e-6, atol=1e-8)
+
+
+@pytest.mark.slow
+def test_a_million_rows_fit_in_under_two_gib(tmp_path):
+    """Issue 10: a 1e6-row record (83 min at 5 ms) fits end to end in under 2 GiB."""
+    import resource
+    import subprocess
+    import sys
+
+    e = I.synthesize("big", "full", 5000.0, _chirp_full, TRUTH,
+                     I.ExperimentOptions(noise_std=2e-3), seed=1)
+    I.write_csv(e, tmp_path / "big.csv")
+    assert e.t.size >= 999_999
+    r = subprocess.run([sys.executable, "-m", "workbench", "identify",
+                        str(tmp_path / "big.csv"), "--out", str(tmp_path / "o"), "--quiet"],
+                       capture_output=True, text=True, timeout=1200)
+    assert r.returncode == 0, r.stderr
+    peak_kib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    assert peak_kib < 2 * 1024 ** 2

@@ -33,8 +33,9 @@ problem and is biased under measurement noise; the output-error fit is consisten
 
 from __future__ import annotations
 
+import array
 import csv
-import io
+import math
 import os
 import time
 from dataclasses import dataclass, field, replace
@@ -44,7 +45,6 @@ from typing import Mapping, Sequence
 
 import casadi as ca
 import numpy as np
-import scipy.sparse as sp
 from scipy.signal import savgol_filter
 
 from .cas import rk4_step
@@ -449,6 +449,10 @@ def _model_rhs(kind: str, names: Sequence[str], fixed: Mapping[str, float]):
     return x, u, th, rhs, (0, 1)
 
 
+#: Shooting intervals whose Jacobian blocks are evaluated at once (a few MB).
+CHUNK = 2048
+
+
 def _rk4(x, u, th, rhs, h, substeps):
     """One sample of RK4 (``substeps`` steps) of the fit model: step(x, u, theta)."""
     step = rk4_step(ca.Function("f", [x, u, th], [rhs]), substeps)
@@ -461,9 +465,11 @@ class _ShootingLS:
     Decision variables w = (xi, S): scaled parameters theta = xi * scale and the node
     states S (nx x (N + 1)).  Residuals r = (Yhat - Y) / ys per sample; constraints
     g_j = x_end(s_j, u_j, theta) - s_{j+1}.  One mapped SX function gives, per interval,
-    the outputs, the end state and their dense Jacobians in (s_j, theta); the sparse J_r,
-    J_g and the Gauss-Newton Hessian J_r' J_r are assembled from these blocks (patterns
-    fixed once), and every quantity at a point w comes from one cached evaluation.
+    the outputs, the end state and their dense Jacobians in (s_j, theta).  IPOPT needs
+    the gradient J_r' r, the sparse J_g and the Gauss-Newton Hessian J_r' J_r; all three
+    are reduced interval by interval from those blocks, evaluated in chunks of
+    :data:`CHUNK` intervals, so the memory is O(N (nx + np)^2) and J_r (samples x
+    unknowns) is never formed (1e6 samples fit in well under 2 GiB).
     """
 
     def __init__(self, kind, names, fixed, e, M, substeps, scale):
@@ -494,11 +500,12 @@ class _ShootingLS:
                            [out, ca.densify(ca.jacobian(out, ca.vertcat(xs, ths)))])
         from .cas import FastFunction
 
-        # the intervals are independent: evaluate them on all cores
+        # the intervals are independent: evaluate them on all cores, a chunk at a time
         threads = max(1, min(os.cpu_count() or 1, 8))
         mode = ("thread", threads) if threads > 1 else ("serial",)
         self._val = FastFunction(val.map(N, *mode))
-        self._sens = FastFunction(sens.map(N, *mode))
+        self.chunk = min(N, CHUNK)
+        self._sens = FastFunction(sens.map(self.chunk, *mode))
         self.nw = self.np_ + self.nx * (N + 1)
         self.nr = self.ny * (self.n_used)
         self.ng = self.nx * N
@@ -507,22 +514,8 @@ class _ShootingLS:
 
     # -- sparsity patterns (fixed) -------------------------------------------------------
     def _patterns(self):
-        N, M, nx, npp, ny = self.N, self.M, self.nx, self.np_, self.ny
-        nyM = ny * M
+        N, nx, npp = self.N, self.nx, self.np_
         col_s = npp + nx * np.arange(N + 1)
-        # J_r: interval j rows [j nyM, (j+1) nyM): theta cols and s_j cols; final rows
-        rj = np.arange(nyM)
-        r_th = (np.arange(N)[:, None, None] * nyM + rj[None, :, None]
-                + 0 * np.arange(npp)[None, None, :])
-        c_th = np.broadcast_to(np.arange(npp), r_th.shape)
-        r_s = (np.arange(N)[:, None, None] * nyM + rj[None, :, None]
-               + 0 * np.arange(nx)[None, None, :])
-        c_s = col_s[:N, None, None] + np.arange(nx)[None, None, :] + 0 * rj[None, :, None]
-        r_f = N * nyM + np.arange(ny)
-        c_f = col_s[N] + np.array(self.meas)
-        self._jr = self._csc_plan(np.concatenate([r_th.ravel(), r_s.ravel(), r_f]),
-                                  np.concatenate([c_th.ravel(), c_s.ravel(), c_f]),
-                                  (self.nr, self.nw))
         # J_g: interval j rows [j nx, (j+1) nx): theta, s_j, -I on s_{j+1}
         ri = np.arange(nx)
         g_th = np.arange(N)[:, None, None] * nx + ri[None, :, None] + 0 * np.arange(npp)
@@ -551,13 +544,7 @@ class _ShootingLS:
         r, c = rows[order], cols[order]
         indptr = np.searchsorted(c, np.arange(shape[1] + 1))
         sparsity = ca.Sparsity(shape[0], shape[1], indptr.tolist(), r.tolist())
-        return {"order": order, "indices": r, "indptr": indptr, "shape": shape,
-                "sparsity": sparsity}
-
-    @staticmethod
-    def csc(plan, data) -> sp.csc_matrix:
-        return sp.csc_matrix((data[plan["order"]], plan["indices"], plan["indptr"]),
-                             shape=plan["shape"])
+        return {"order": order, "sparsity": sparsity}
 
     # -- evaluations ---------------------------------------------------------------------
     def _split(self, w):
@@ -581,46 +568,60 @@ class _ShootingLS:
         g = (Xe.reshape(self.N, self.nx).T - S[:, 1:]).T.ravel()
         return r, g
 
-    def _sens_blocks(self, S, th):
-        """Values and Jacobian blocks of every interval from one mapped evaluation."""
-        N, nx, npp, ny, M = self.N, self.nx, self.np_, self.ny, self.M
+    def _blocks(self, S, th):
+        """Per chunk of intervals [a, b): (a, b, Yv, Xe, dYs, dYt, dXs, dXt), the values
+        and scaled Jacobian blocks from one mapped evaluation (the last chunk is padded
+        with copies of its last interval, whose results are dropped)."""
+        N, nx, npp, ny, M, C = self.N, self.nx, self.np_, self.ny, self.M, self.chunk
         nyM = ny * M
-        out, J = self._sens(S[:, :N], self.U, np.tile(th[:, None], N))
-        out = out.reshape(N, nyM + nx)
-        J = J.reshape(N, nx + npp, nyM + nx).transpose(0, 2, 1)   # (N, nyM + nx, nx + np)
-        Yv, Xe = out[:, :nyM].ravel(), out[:, nyM:].ravel()
-        dYs = J[:, :nyM, :nx] / self.ys
-        dYt = J[:, :nyM, nx:] * self.scale / self.ys
-        dXs = J[:, nyM:, :nx]
-        dXt = J[:, nyM:, nx:] * self.scale
-        return Yv, Xe, dYs, dYt, dXs, dXt
+        thc = np.tile(th[:, None], C)
+        for a in range(0, N, C):
+            b = min(a + C, N)
+            idx = np.minimum(np.arange(a, a + C), N - 1)
+            out, J = self._sens(S[:, idx], self.U[:, idx], thc)
+            m = b - a
+            out = out.reshape(C, nyM + nx)[:m]
+            J = J.reshape(C, nx + npp, nyM + nx)[:m].transpose(0, 2, 1)
+            yield (a, b, out[:, :nyM].ravel(), out[:, nyM:].ravel(),
+                   J[:, :nyM, :nx] / self.ys, J[:, :nyM, nx:] * self.scale / self.ys,
+                   J[:, nyM:, :nx], J[:, nyM:, nx:] * self.scale)
 
     def jacobians(self, w):
+        """Residuals, constraints, gradient J_r' r, J_g and the Gauss-Newton Hessian
+        (upper triangle) at w, reduced chunk by chunk (cached for the newest w)."""
         key = ("j", w.tobytes())
         if key not in self._cache:
-            # IPOPT asks for the Jacobian blocks at one iterate at a time: keep only the
-            # newest (each holds O(samples x parameters) floats, ~200 MB at 1e6 samples)
+            # IPOPT asks for the derivatives at one iterate at a time: keep the newest
             stale = list(self._cache) if len(self._cache) > 8 else [
                 k for k in self._cache if k[0] == "j"]
             for k in stale:
                 del self._cache[k]
             th, S = self._split(w)
-            N, nx, ny = self.N, self.nx, self.ny
-            Yv, Xe, dYs, dYt, dXs, dXt = self._sens_blocks(S, th)
+            N, nx, npp, ny, M = self.N, self.nx, self.np_, self.ny, self.M
+            Yv, Xe = np.empty(N * M * ny), np.empty(N * nx)
+            jth, js = np.empty((N, nx, npp)), np.empty((N, nx, nx))
+            Hts, Hss = np.empty((N, npp, nx)), np.empty((N, len(self._su[0])))
+            Htt, grad = np.zeros((npp, npp)), np.zeros(self.nw)
+            Ymeas = self.Ymeas.ravel()
+            for a, b, yv, xe, dYs, dYt, dXs, dXt in self._blocks(S, th):
+                Yv[a * M * ny:b * M * ny], Xe[a * nx:b * nx] = yv, xe
+                jth[a:b], js[a:b] = dXt, dXs
+                rc = ((yv - Ymeas[a * M * ny:b * M * ny]) / self.ys).reshape(b - a, -1)
+                grad[:npp] += np.einsum("nri,nr->i", dYt, rc)
+                grad[npp + nx * a:npp + nx * b] = np.einsum("nri,nr->ni", dYs, rc).ravel()
+                Htt += np.einsum("nri,nrj->ij", dYt, dYt)
+                Hts[a:b] = np.einsum("nri,nrj->nij", dYt, dYs)
+                Hss[a:b] = np.einsum("nri,nrj->nij", dYs, dYs)[:, self._su[0], self._su[1]]
             r, g = self._assemble_values(Yv, Xe, S)
-            jr = np.concatenate([dYt.ravel(), dYs.ravel(), np.full(ny, 1 / self.ys)])
-            jg = np.concatenate([dXt.ravel(), dXs.ravel(), -np.ones(N * nx)])
-            Htt = np.einsum("nri,nrj->ij", dYt, dYt)[self._iu]
-            Hts = np.einsum("nri,nrj->nij", dYt, dYs).ravel()
-            Hss = np.einsum("nri,nrj->nij", dYs, dYs)[:, self._su[0], self._su[1]].ravel()
+            grad[npp + nx * N + np.array(self.meas)] += r[-ny:] / self.ys
+            jg = np.concatenate([jth.ravel(), js.ravel(), -np.ones(N * nx)])
             fin = np.zeros((nx, nx))
             for i in self.meas:
                 fin[i, i] = 1 / self.ys ** 2
-            h = np.concatenate([Htt, Hts, Hss, fin[self._su]])
-            self._cache[key] = {"r": r, "g": g, "jr": jr, "jg": jg, "h": h}
+            h = np.concatenate([Htt[self._iu], Hts.ravel(), Hss.ravel(), fin[self._su]])
+            self._cache[key] = {"r": r, "g": g, "grad": grad, "jg": jg, "h": h}
             self._cache[("v", w.tobytes())] = (r, g)
         return self._cache[key]
-
 
     def condensed_covariance(self, w):
         """Residuals and (J_red' J_red)^-1 in (xi, s_0) at a point satisfying the
@@ -628,17 +629,17 @@ class _ShootingLS:
         D_{j+1} = dX/ds_j D_j + [dX/dxi, 0], dY_j = dY/ds_j D_j + [dY/dxi, 0].  This is the
         theta block of the inverse KKT matrix of the constrained Gauss-Newton problem."""
         th, S = self._split(w)
-        N, nx, npp = self.N, self.nx, self.np_
-        Yv, Xe, dYs, dYt, dXs, dXt = self._sens_blocks(S, th)
-        r, _ = self._assemble_values(Yv, Xe, S)
+        nx, npp = self.nx, self.np_
+        r, _ = self.values(w)
         D = np.hstack([np.zeros((nx, npp)), np.eye(nx)])           # d s_0 / d(xi, s_0)
         A = np.zeros((npp + nx, npp + nx))
-        for j in range(N):
-            Jy = dYs[j] @ D
-            Jy[:, :npp] += dYt[j]
-            A += Jy.T @ Jy
-            D = dXs[j] @ D
-            D[:, :npp] += dXt[j]
+        for _a, _b, _yv, _xe, dYs, dYt, dXs, dXt in self._blocks(S, th):
+            for j in range(dYs.shape[0]):
+                Jy = dYs[j] @ D
+                Jy[:, :npp] += dYt[j]
+                A += Jy.T @ Jy
+                D = dXs[j] @ D
+                D[:, :npp] += dXt[j]
         Jf = D[self.meas] / self.ys
         A += Jf.T @ Jf
         return r, np.linalg.inv(A)
@@ -693,8 +694,7 @@ class _CB(ca.Callback):
             return [P.values(w)[1]]
         J = P.jacobians(w)
         if self.what == "jf":
-            jr = _ShootingLS.csc(P._jr, J["jr"])
-            return [ca.DM((jr.T @ J["r"])[None, :])]
+            return [ca.DM(J["grad"][None, :])]
         if self.what == "jg":
             return [ca.DM(P._jg["sparsity"], J["jg"][P._jg["order"]])]
         lam = float(arg[2])
@@ -989,38 +989,97 @@ def fit_warnings(res: IdentifyResult) -> list[str]:
 
 # ------------------------------------------------------------------ measured data
 REQUIRED = ("t", "q1", "q2", "u")
-#: Largest record accepted (rows); above it, use a time window or decimation.  Measured
-#: end to end (``workbench identify``, complete system, Ts = 5 ms): 400 000 rows peak at
-#: 1.65 GiB in about a minute; 1 000 000 rows need 3.8 GiB and four minutes.
-MAX_ROWS = 400_000
+#: Largest record fitted (rows after the time window and decimation); a longer one is
+#: refused as soon as the reader passes this many rows, with the options to use.
+#: Measured end to end (``workbench identify``, complete system, Ts = 5 ms, 2 cores):
+#: 1 000 000 rows (83 min of data) peak at 1.4 GiB and take about 2.5 minutes.
+MAX_ROWS = 1_000_000
 #: Largest magnitude accepted in any column (SI units: s, rad, input units).
 MAX_ABS = 1e6
 
 
-def _text(path: Path) -> str:
-    """The file as text: UTF-8 (with or without the BOM spreadsheets write) or UTF-16
-    with a BOM; anything else (binary, Latin-1 with accents) is refused in one line."""
-    raw = path.read_bytes()
-    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
-        try:
-            return raw.decode("utf-16")
-        except UnicodeDecodeError:
-            raise InputError(f"{path.name}: not valid UTF-16 text") from None
-    if b"\x00" in raw[:65536]:
+def _open_text(path: Path):
+    """The file as a text stream: UTF-8 (with or without the BOM spreadsheets write) or
+    UTF-16 with a BOM; a binary file is refused in one line."""
+    with path.open("rb") as fh:
+        head = fh.read(65536)
+    if head.startswith((b"\xff\xfe", b"\xfe\xff")):
+        encoding = "utf-16"
+    elif b"\x00" in head:
         raise InputError(f"{path.name}: a binary file (NUL bytes), not a CSV text file")
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise InputError(f"{path.name}: not UTF-8 text (byte 0x{raw[e.start]:02x} at offset "
-                         f"{e.start}); save the CSV as UTF-8") from None
+    else:
+        encoding = "utf-8-sig"
+    return path.open("r", encoding=encoding, newline="")
+
+
+def _read_rows(path: Path, t_start, t_end, step: int):
+    """Parse the rows of the time window, every ``step``-th, as an (n, 4) array in the
+    order of REQUIRED (stops reading past ``t_end``; refuses more than MAX_ROWS)."""
+    out, rows = array.array("d"), array.array("q")
+    kept = seen = 0
+    encoding = "UTF-8"
+    with _open_text(path) as fh:
+        encoding = "UTF-16" if fh.encoding == "utf-16" else "UTF-8"
+        reader = csv.reader(fh)
+        rownum = 1
+        try:
+            try:
+                header = [h.strip() for h in next(reader)]
+            except StopIteration:
+                raise bad("FILE", str(path), "a CSV file with a header row t,q1,q2,u") from None
+            missing = [c for c in REQUIRED if c not in header]
+            if missing:
+                raise InputError(f"{path.name}: missing column(s) {', '.join(missing)}; "
+                                 f"expected columns {', '.join(REQUIRED)} (found "
+                                 f"{', '.join(header)})")
+            cols = [(c, header.index(c)) for c in REQUIRED]
+            for rownum, row in enumerate(reader, start=2):
+                if not row or all(not x.strip() for x in row):
+                    continue
+                vals = []
+                for c, i in cols:
+                    try:
+                        val = float(row[i])
+                    except (ValueError, IndexError):
+                        raise InputError(f"{path.name}: row {rownum}, column {c!r}: "
+                                         f"{row[i] if i < len(row) else '(missing)'!r} is "
+                                         "not a number") from None
+                    if not math.isfinite(val):
+                        raise InputError(f"{path.name}: row {rownum}, column {c!r}: {val} "
+                                         "(NaN or infinite values are not accepted)")
+                    if abs(val) > MAX_ABS:
+                        raise InputError(f"{path.name}: row {rownum}, column {c!r}: "
+                                         f"{val:g} is implausible (|value| > {MAX_ABS:g}; "
+                                         "SI units: s, rad)")
+                    vals.append(val)
+                t = vals[0]
+                if t_start is not None and t < t_start:
+                    continue
+                if t_end is not None and t > t_end:
+                    break
+                seen += 1
+                if (seen - 1) % step:
+                    continue
+                kept += 1
+                if kept > MAX_ROWS:
+                    raise InputError(
+                        f"{path.name}: more than {MAX_ROWS} rows to fit (the limit); fit a "
+                        "time window (--t-start/--t-end) or decimate (--decimate N)")
+                out.extend(vals)
+                rows.append(rownum)
+        except UnicodeDecodeError:
+            raise InputError(f"{path.name}: not {encoding} text (near row {rownum + 1}); "
+                             "save the CSV as UTF-8") from None
+    return np.frombuffer(out, dtype=float).reshape(-1, len(REQUIRED)), np.frombuffer(rows,
+                                                                                    "q")
 
 
 def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None = None,
              t_end: float | None = None, decimate: int = 1) -> Experiment:
     """Read measured data (columns t, q1, q2, u; SI units) and check them.
 
-    ``t_start``/``t_end`` keep a time window and ``decimate`` every N-th sample (for
-    long records; the file may hold at most :data:`MAX_ROWS` rows).
+    ``t_start``/``t_end`` keep a time window and ``decimate`` every N-th sample of it
+    (the rows kept may be at most :data:`MAX_ROWS`; the file itself may be longer).
 
     Raises InputError naming the row and column of the first problem: a file that is not
     UTF-8/UTF-16 text, missing columns, non-numeric, NaN or implausibly large entries,
@@ -1030,57 +1089,15 @@ def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None
     path = Path(path)
     if not path.is_file():
         raise bad("FILE", str(path), "an existing CSV file")
-    text = _text(path)
-    nrows = text.count("\n")
-    if nrows > MAX_ROWS + 1:
-        raise InputError(f"{path.name}: {nrows} rows, more than the {MAX_ROWS} accepted; "
-                         "fit a time window (--t-start/--t-end) or decimate (--decimate N)")
-    with io.StringIO(text, newline="") as fh:
-        reader = csv.reader(fh)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise bad("FILE", str(path), "a CSV file with a header row t,q1,q2,u") from None
-        missing = [c for c in REQUIRED if c not in header]
-        if missing:
-            raise InputError(f"{path.name}: missing column(s) {', '.join(missing)}; "
-                             f"expected columns {', '.join(REQUIRED)} (found "
-                             f"{', '.join(header)})")
-        idx = {c: header.index(c) for c in REQUIRED}
-        data = {c: [] for c in REQUIRED}
-        for rownum, row in enumerate(reader, start=2):
-            if not row or all(not x.strip() for x in row):
-                continue
-            for c, i in idx.items():
-                try:
-                    val = float(row[i])
-                except (ValueError, IndexError):
-                    raise InputError(f"{path.name}: row {rownum}, column {c!r}: "
-                                     f"{row[i] if i < len(row) else '(missing)'!r} is not a "
-                                     "number") from None
-                if not np.isfinite(val):
-                    raise InputError(f"{path.name}: row {rownum}, column {c!r}: {val} "
-                                     "(NaN or infinite values are not accepted)")
-                if abs(val) > MAX_ABS:
-                    raise InputError(f"{path.name}: row {rownum}, column {c!r}: {val:g} is "
-                                     f"implausible (|value| > {MAX_ABS:g}; SI units: s, rad)")
-                data[c].append(val)
-    t = np.array(data["t"])
-    keep = np.ones(t.size, dtype=bool)
-    if t_start is not None:
-        keep &= t >= t_start
-    if t_end is not None:
-        keep &= t <= t_end
     step = check_int("--decimate", decimate, 1)
-    idx = np.nonzero(keep)[0][::step]
-    data = {c: np.asarray(v)[idx] for c, v in data.items()}
-    t = data["t"]
+    data, rownum = _read_rows(path, t_start, t_end, step)
+    t = data[:, 0]
     if t.size < 100:
         raise InputError(f"{path.name}: {t.size} data rows; expected at least 100")
     dt = np.diff(t)
     bad_i = np.nonzero(dt <= 0)[0]
     if bad_i.size:
-        raise InputError(f"{path.name}: row {bad_i[0] + 3}, column 't': time "
+        raise InputError(f"{path.name}: row {rownum[bad_i[0] + 1]}, column 't': time "
                          f"{show(t[bad_i[0] + 1])} does not increase "
                          f"(previous {show(t[bad_i[0]])})")
     Ts = float(np.median(dt))
@@ -1089,11 +1106,12 @@ def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None
                          "expected 0.1 ms to 1 s (t in seconds)")
     off = np.nonzero(np.abs(dt - Ts) > 0.01 * Ts)[0]
     if off.size:
-        raise InputError(f"{path.name}: row {off[0] + 3}, column 't': step {dt[off[0]]:g} s "
+        raise InputError(f"{path.name}: row {rownum[off[0] + 1]}, column 't': step "
+                         f"{dt[off[0]]:g} s "
                          f"differs from the sample time {Ts:g} s by more than 1 %")
-    q1, u = np.array(data["q1"]), np.array(data["u"])
+    q1, u = data[:, 1].copy(), data[:, 3].copy()
     kind = "fixed" if np.ptp(q1) < 1e-9 else ("free" if not np.any(u) else "full")
-    return Experiment(name or path.stem, kind, t, u, u, q1, np.array(data["q2"]), None,
+    return Experiment(name or path.stem, kind, t.copy(), u, u, q1, data[:, 2].copy(), None,
                       f"measured data from {path.name}")
 
 
