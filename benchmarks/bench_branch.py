@@ -129,14 +129,14 @@ def main():
     print("projected equal-accuracy simulation route:",
           out["simulation_route_equal_accuracy_projected"], flush=True)
 
-    sysm, mesh = br.problem.sys, br.problem.mesh
     guesses = []
     tau_s = np.linspace(0, 1, 4001)
-    for z in br.solutions[1:]:
-        xs = sysm.evaluate(z[:-1], mesh, tau_s)
+    for i in range(1, len(br.rows)):
+        o = br.orbit(i)
+        xs = o.sample(tau_s)[1]
         x0 = xs[np.argmax(xs[:, 0])].copy()
         x0[2] = 0.0
-        guesses.append((x0, z[-2]))
+        guesses.append((x0, o.period))
     t_sh, _, shots = timed(lambda: scipy_shooting(values, k4s[sel], guesses[sel]), 1)
     err_T = np.abs(np.array([s_["period"] for s_ in shots]) - ref_T[sel])
     n_sh = len(shots)

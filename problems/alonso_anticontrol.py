@@ -111,14 +111,12 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                    summary={"hopf_k1": h.value, "hopf_omega": h.omega,
                             "branch": [{"k1": r["k1"], "period": r["period"],
                                         "amplitude_rad": r["q1_max"]} for r in br.rows]})
-    zend = br.solutions[-1]
-    sysm, mesh = br.problem.sys, br.problem.mesh
-    tg = np.linspace(0, 1, 400) * zend[-2]
-    xg = sysm.evaluate(zend[:-1], mesh, np.linspace(0, 1, 400))
+    last = br.orbit(-1)
+    tg, xg = last.sample(np.linspace(0, 1, 400))
     with timer("orbit"):
         say("the orbit at k1_end, refined")
         v_end = dict(values, k1=k1_end)
-        orb = col.solve_orbit(model, (tg, xg, zend[-2]), v_end,
+        orb = col.solve_orbit(model, (tg, xg, last.period), v_end,
                               options=col.CollocationOptions(ntst=60, degree=4, adapt=2))
     amp = orb.extreme(0)[1]
     # |cos q1| in the rolling friction has a kink at q1 = pi/2, which the large cycles
@@ -194,11 +192,11 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
 
 
 def _branch(br, h):
-    from workbench.plotting import figure, plot_branch
+    from workbench.plotting import figure, plot_segments
 
     fig, ax = figure(1, 2, 9.0, 3.5)
     k1 = [r["k1"] for r in br.rows]
-    plot_branch(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
+    plot_segments(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
                 "cycle")
     ax[0, 0].plot(h.value, 0, "o", mfc="w", mec="tab:red", label="Hopf")
     ax[0, 0].axhline(np.pi / 2, color="gray", lw=0.6, ls=":")

@@ -93,7 +93,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         eq = cn.equilibrium_branch(model, "k4", np.zeros(4), dict(values, k4=0.05),
                                    options=cn.ContinuationOptions(
                                        ds=0.5, ds_max=2.0, p_max=allv["k4_end"]))
-        hs = eq.specials("H")
+        hs = eq.specials("HB")
         in_range = [cf[k] for k in ("k4_1", "k4_2")
                     if k in cf and 0.05 < cf[k] < allv["k4_end"]]
         checks.append(Check("equilibrium branch: the Hopf points of (84) detected by test "
@@ -152,13 +152,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         for k4 in on_branch:
             sp_ = [s for s in branch.special_points if s.kind == "USER" and
                    abs(s.parameter - k4) < 1e-9][0]
-            z = branch.solutions[sp_.index]
-            coarse = branch.problem
-            tg, xg = (np.linspace(0, 1, 400) * z[-2],
-                      coarse.sys.evaluate(z[:-1], coarse.mesh, np.linspace(0, 1, 400)))
+            coarse = branch.orbit(sp_.index)
+            tg, xg = coarse.sample(np.linspace(0, 1, 400))
             v = dict(values, k4=k4)
-            o = col.solve_orbit(model, (tg, xg, z[-2]), v, options=fine)
-            xs0, Ts0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + z[-2]],
+            o = col.solve_orbit(model, (tg, xg, coarse.period), v, options=fine)
+            xs0, Ts0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + coarse.period],
                                                 np.vstack([xg, xg[1:]]), SECTION)
             # near the Hopf point the shooting Newton matrix M - I has condition ~ 1/(1-|mu|)
             # ~ 1e3: CVODES error is amplified by that much, hence the tight tolerance
@@ -210,18 +208,16 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     with timer("bpc"):
         bpcs = [s_ for s_ in branch.special_points if s_.kind in ("BPC", "LPC", "PD", "NS")]
         for s_ in bpcs:
-            z = branch.solutions[s_.index]
-            if z[-2] > 3 * h2.period:
+            near = branch.orbit(s_.index)
+            if near.period > 3 * h2.period:
                 # near a homoclinic orbit (period far above the Hopf period) shooting
                 # is ill-conditioned; the special point is reported, not rechecked
                 continue
             sides = []
             for dk in (-2e-3, 2e-3):
                 v = dict(values, k4=s_.parameter + dk)
-                tg = np.linspace(0, 1, 400) * z[-2]
-                xg = branch.problem.sys.evaluate(z[:-1], branch.problem.mesh,
-                                                 np.linspace(0, 1, 400))
-                g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + z[-2]],
+                tg, xg = near.sample(np.linspace(0, 1, 400))
+                g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + near.period],
                                                   np.vstack([xg, xg[1:]]), SECTION)
                 r_ = sh.poincare_orbit(model, g0, T0, v, SECTION, options=SHOOT)
                 sides.append(float(np.max(np.abs(col.nontrivial(r_.multipliers))))
@@ -299,7 +295,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     tables = [cyc_tab, br_tab] + ([_fig5_table(f5, t_fig5)] if f5 else [])
     specials = [{"kind": s_.kind, "k4": s_.parameter, "index": s_.index, "note": s_.note}
                 for s_ in branch.special_points]
-    specials += [{"kind": "H", "k4": s_.parameter, "branch": "equilibrium",
+    specials += [{"kind": "HB", "k4": s_.parameter, "branch": "equilibrium",
                   "note": "Hopf point of the equilibrium (test function)"}
                  for s_ in eq.specials("H")]
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
@@ -416,13 +412,13 @@ def _observed_time_constant(t, q1, qmax, t_fit):
 
 
 def _fig3(rows, eq, diag, hopf, branch):
-    from workbench.plotting import figure, plot_branch
+    from workbench.plotting import figure, plot_segments
 
     fig, ax = figure(1, 2, 9.0, 3.6)
     for a, xlim in zip(ax[0], (None, (27.195, 27.26))):
-        plot_branch(a, [r["k4"] for r in rows], [np.rad2deg(r["q1_max"]) for r in rows],
+        plot_segments(a, [r["k4"] for r in rows], [np.rad2deg(r["q1_max"]) for r in rows],
                     [r["stable"] for r in rows], "limit cycle")
-        plot_branch(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
+        plot_segments(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
                     "equilibrium", color="k")
         for h in hopf.points:
             a.plot(h.value, 0, "o", mfc="w", mec="tab:red", ms=6)

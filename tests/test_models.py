@@ -49,7 +49,7 @@ def test_plant_14_under_ida_pbc_is_closed_loop_17(th, vz, d1, d2):
     th = np.array(th)
     x = gritli.theta_to_x(th, vals)
     u = float(cl.functions["ida_pbc"](x, cl.p_vector(vals)))
-    dth = pl.rhs_numeric(th, [u, vz[0], vz[1]], vals)
+    dth = pl.rhs_numeric(th, [u, vz[0], vz[1]], pl.subset(vals))
     dx_from_theta = gritli.theta_to_x(np.r_[th[2:], dth[2:]], vals)  # linear map on rates
     np.testing.assert_allclose(cl.rhs_numeric(x, vz, vals), dx_from_theta, rtol=1e-10,
                                atol=1e-12)
@@ -111,8 +111,8 @@ def test_dead_zone_compensation_recovers_model_9(u, xs):
     vals = m6.param_values()
     x = np.array([xs[0], 0.0, xs[1], 30 * xs[2]])
     v = float(alonso.compensation(u, vals["vdz_plus"], vals["vdz_minus"]))
-    np.testing.assert_allclose(m6.rhs_numeric(x, [v], vals), m9.rhs_numeric(x, [u], vals),
-                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(m6.rhs_numeric(x, [v], vals),
+                               m9.rhs_numeric(x, [u], m9.subset(vals)), rtol=1e-12, atol=1e-12)
 
 
 def test_dead_zone_blocks_small_commands():

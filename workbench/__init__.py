@@ -1,5 +1,50 @@
 """iwp-workbench: analysis, continuation, identification and control of the inertia wheel
-(inverted) pendulum, built on CasADi.  Start with :mod:`workbench.models` and
-:func:`workbench.problem.solve`."""
+(inverted) pendulum, built on CasADi -- and of any model a user brings.
+
+The public API (imported lazily, so ``import workbench`` is cheap)::
+
+    Model, Parameter, load_model          build or load a model
+    equilibria, hopf_points               points of a model
+    continue_equilibria, continue_cycles  branches (BranchResult)
+    analyse                               a whole one-parameter analysis
+    solve, list_problems                  the named problems of the papers
+    ContinuationOptions, CollocationOptions, NewtonOptions
+    Status                                the result statuses
+
+See ``examples/`` for a model file and the README for the command line.
+"""
+
+from importlib import import_module
 
 __version__ = "0.1.0"
+
+_API = {
+    "Model": "workbench.models.base", "Parameter": "workbench.models.base",
+    "load_model": "workbench.models.base",
+    "equilibria": "workbench.analysis", "hopf_points": "workbench.analysis",
+    "continue_equilibria": "workbench.analysis", "continue_cycles": "workbench.analysis",
+    "analyse": "workbench.analysis", "AnalysisResult": "workbench.analysis",
+    "BranchResult": "workbench.continuation", "SpecialPoint": "workbench.continuation",
+    "BranchPoint": "workbench.continuation",
+    "ContinuationOptions": "workbench.continuation",
+    "CollocationOptions": "workbench.collocation", "OrbitResult": "workbench.collocation",
+    "solve_orbit": "workbench.collocation",
+    "NewtonOptions": "workbench.stability", "HopfPoint": "workbench.stability",
+    "simulate": "workbench.simulation",
+    "solve": "workbench.problem", "list_problems": "workbench.problem",
+    "InputError": "workbench.core", "Status": "workbench.core",
+}
+
+__all__ = sorted(_API) + ["__version__"]
+
+
+def __getattr__(name: str):
+    if name in _API:
+        value = getattr(import_module(_API[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'workbench' has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

@@ -149,7 +149,8 @@ class Collocation:
             X = ca.SX.sym("X", n, d + 1)
             T, lam, h = ca.SX.sym("T"), ca.SX.sym("lam"), ca.SX.sym("h")
             p = ca.SX.sym("p", self.np)
-            pk = ca.vertcat(p[:k], lam, p[k + 1:])
+            # element-wise: slicing a 1x1 SX (a one-parameter model) gives 1x0 pieces
+            pk = ca.vertcat(*[lam if i == k else p[i] for i in range(self.np)])
             fX = ca.horzcat(*[self.F(X[:, j + 1], pk) for j in range(d)])
             r = ca.vec(ca.mtimes(X, ca.DM(self.gauss["D"].T)) - h * T * fX)
             Xv = ca.vec(X)
@@ -466,15 +467,30 @@ class OrbitResult(Result):
     iterations: int = 0
     error_estimate: float = np.nan
     model: Model | None = field(default=None, repr=False)
+    #: The inputs the orbit was computed at (held constant along it).
+    u: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def system(self) -> Collocation:
-        return system(self.model, len(self.mesh) - 1, self.options.degree)
+        """The collocation system of this orbit (its model, mesh size, degree and u)."""
+        return system(self.model, len(self.mesh) - 1, self.options.degree, self.u)
 
     def states(self, n_per_interval: int = 8) -> tuple[np.ndarray, np.ndarray]:
         """(t, x) sampled along one period, t in [0, T], x of shape (len(t), n)."""
-        tau = np.linspace(0, 1, (len(self.mesh) - 1) * n_per_interval + 1)
+        return self.sample(np.linspace(0, 1, (len(self.mesh) - 1) * n_per_interval + 1))
+
+    def sample(self, tau: Any) -> tuple[np.ndarray, np.ndarray]:
+        """(t, x) at the phases ``tau`` in [0, 1] (t = tau T) of the collocation
+        polynomial: the guess for another solver (shooting, a finer mesh)."""
+        tau = np.asarray(tau, dtype=float)
         return tau * self.period, self.system.evaluate(self.w, self.mesh, tau)
+
+    def plot(self, x: str | int = 0, y: str | int | None = None, ax=None, **kwargs):
+        """Phase portrait (x vs y) or, with ``y=None``, x against time over one period
+        (see :func:`workbench.plotting.plot_orbit`)."""
+        from .plotting import plot_orbit
+
+        return plot_orbit(self, x=x, y=y, ax=ax, **kwargs)
 
     def x0(self) -> np.ndarray:
         return self.system.split(self.w)[0][0, 0]
@@ -582,7 +598,7 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
         return OrbitResult("equilibrium", "Newton converged to an equilibrium (a trivial "
                            "solution of the collocation equations); start from a guess with "
                            "the orbit's amplitude", opts, T, pv, w, mesh, residual=rep.residual,
-                           iterations=rep.iterations, model=sysm.model)
+                           iterations=rep.iterations, model=sysm.model, u=sysm.u)
     if ok:
         M = (rep.lu.monodromy() if isinstance(rep.lu, Linearisation)
              else sysm.monodromy(w, pv, np.diff(mesh)))
@@ -599,7 +615,8 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
                f"{rep.iterations} steps); try a better guess, a larger ntst or "
                "CollocationOptions.max_iter")
     return OrbitResult("success" if ok else "not_converged", msg, opts, T, pv, w, mesh, mu,
-                       triv, stable, closing, rep.residual, rep.iterations, err, sysm.model)
+                       triv, stable, closing, rep.residual, rep.iterations, err, sysm.model,
+                       sysm.u)
 
 
 def recheck(sysm: Collocation, w: np.ndarray, pv: np.ndarray, tol: float) -> float:

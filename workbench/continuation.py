@@ -84,6 +84,10 @@ class ContinuationOptions(Options):
     max_time : float
         Wall-clock limit in seconds; a branch still running then ends with status
         'time_limit' and keeps its points (a stalled branch never hangs). Default 120.
+    max_correction : float
+        A corrector that converges farther than this multiple of ds from its predictor
+        has jumped to another branch (for instance onto the zero-amplitude orbit past a
+        fold of cycles): the step is rejected and halved. Default 1.
     max_period_ratio : float
         A cycle branch whose period exceeds this multiple of its first period ends with
         status 'period_blowup': it approaches a homoclinic orbit (AUTO and MATCONT stop
@@ -108,10 +112,11 @@ class ContinuationOptions(Options):
     predictor: str = "secant"
     max_time: float = 120.0
     max_period_ratio: float = 50.0
+    max_correction: float = 1.0
 
     def validate(self) -> None:
         self.choice("predictor", ("secant", "tangent"))
-        self.positive("max_time", "max_period_ratio")
+        self.positive("max_time", "max_period_ratio", "max_correction")
         self.positive("ds", "ds_min", "ds_max", "tol", "param_scale", "locate_tol")
         if not self.ds_min <= self.ds <= self.ds_max:
             from .core import bad as _bad
@@ -127,42 +132,208 @@ class ContinuationOptions(Options):
                       "grow >= 1 and 0 < shrink < 1")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
+class BranchPoint:
+    """One stored point of a branch, self-contained: its unknowns ``z`` = (w, lambda),
+    the model, the full parameter vector, the inputs, and for a cycle the mesh it lives
+    on and the collocation options.  :meth:`orbit` / :meth:`equilibrium` rebuild the
+    solution (a later remesh of the branch cannot change it)."""
+
+    kind: str
+    z: np.ndarray = field(repr=False)
+    model: Model = field(repr=False)
+    parameter: str
+    parameters: np.ndarray = field(repr=False)
+    u: np.ndarray = field(repr=False)
+    mesh: np.ndarray | None = field(default=None, repr=False)
+    collocation: col.CollocationOptions | None = field(default=None, repr=False)
+
+    @property
+    def value(self) -> float:
+        """The continuation parameter at this point."""
+        return float(self.z[-1])
+
+    def orbit(self) -> col.OrbitResult:
+        """The periodic orbit of this point (multipliers recomputed on its own mesh)."""
+        if self.kind != "cycle":
+            raise bad("BranchPoint.orbit()", self.kind, "a point of a cycle branch")
+        sysm = col.system(self.model, len(self.mesh) - 1, self.collocation.degree, self.u)
+        rep = col.NewtonReport(True, 0, np.nan, self.z[:-1])
+        return col.finish(sysm, rep, self.parameters, self.mesh,
+                          self.collocation.replace(recheck=False))
+
+    def equilibrium(self):
+        """The equilibrium of this point, with its Jacobian and eigenvalues."""
+        from .stability import EquilibriumResult
+
+        if self.kind != "equilibrium":
+            raise bad("BranchPoint.equilibrium()", self.kind, "a point of an equilibrium "
+                      "branch")
+        x = self.z[:-1]
+        J = jacobian(self.model, x, self.parameters, self.u)
+        res = float(np.max(np.abs(self.model.rhs_numeric(x, self.u, self.parameters))))
+        return EquilibriumResult(status="success", message=f"equilibrium at {self.parameter}"
+                                 f" = {self.value:.10g}", x=x.copy(), jacobian=J,
+                                 eigenvalues=np.linalg.eigvals(J), residual=res)
+
+
+@dataclass(frozen=True, eq=False)
 class SpecialPoint:
-    """A located special point: ``kind`` (H, LP, LPC, BPC, PD, NS, USER, BOUND, HB start),
-    ``index`` of its row in the branch, parameter value and a short description."""
+    """A located special point.
+
+    ``kind`` is one of HB (Hopf), LP (fold), BP (branch point) on equilibria; LPC, BPC,
+    PD, NS on cycles; USER (a requested parameter value), BOUND (the parameter bound).
+    ``index`` is its row in the branch, ``parameter`` its parameter value, ``label`` its
+    name in an analysis (``HB1``, ``LPC1``; set by :func:`workbench.analysis.analyse`),
+    ``point`` the solution there and ``data`` extra facts (omega and l1 at HB points).
+    """
 
     kind: str
     index: int
     parameter: float
     note: str = ""
     data: dict = field(default_factory=dict, repr=False)
+    point: BranchPoint | None = field(default=None, repr=False)
+    label: str = ""
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class BranchResult(Result):
-    """A continued branch: one row per point (dict), special points into it, and the
-    solution vectors (``solutions[i]`` = z of row i)."""
+    """A continued branch.
 
+    Attributes
+    ----------
+    kind : {"equilibrium", "cycle"}
+    parameter : str
+        The continuation parameter.
+    rows : list of dict
+        One per point: the parameter value under its own name, ``stable``, and for cycles
+        ``period``, ``<state>_max``/``<state>_min`` and ``multipliers``.
+    special_points : list of SpecialPoint
+    points : list of BranchPoint or None
+        The solution of each row (None for the Hopf point that starts a cycle branch).
+
+    Use :meth:`column` or :attr:`columns` for arrays, :meth:`orbit` / :meth:`point` for
+    the solution at a row, :meth:`to_rows` for plain rows, :meth:`plot` for a figure.
+    """
+
+    kind: str = ""
     parameter: str = ""
     rows: list = field(default_factory=list)
     special_points: list = field(default_factory=list)
-    solutions: list = field(default_factory=list, repr=False)
+    points: list = field(default_factory=list, repr=False)
     problem: Any = field(default=None, repr=False)
 
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def __repr__(self) -> str:
+        lo, hi = (np.nanmin(self.column(self.parameter)), np.nanmax(self.column(
+            self.parameter))) if self.rows else (np.nan, np.nan)
+        sp = ", ".join(f"{s.label or s.kind} {s.parameter:.6g}" for s in self.special_points
+                       if s.kind not in ("USER", "BOUND"))
+        return (f"<BranchResult {self.kind} in {self.parameter}: {len(self.rows)} points, "
+                f"{self.parameter} in [{lo:.6g}, {hi:.6g}], status {self.status!s}"
+                + (f"; {sp}" if sp else "") + ">")
+
+    def _repr_html_(self) -> str:
+        from html import escape
+
+        head = escape(repr(self))
+        rows = "".join(f"<tr><td>{escape(s.label or s.kind)}</td><td>{s.parameter:.8g}</td>"
+                       f"<td>{escape(s.note)}</td></tr>" for s in self.special_points)
+        return (f"<p>{head}</p><p>{escape(self.message)}</p>"
+                + (f"<table><tr><th>point</th><th>{escape(self.parameter)}</th><th>note</th>"
+                   f"</tr>{rows}</table>" if rows else ""))
+
     def column(self, key: str) -> np.ndarray:
-        return np.array([r.get(key, np.nan) for r in self.rows])
+        """One column as an array (NaN where a row lacks it)."""
+        return np.array([r.get(key, np.nan) if r.get(key) is not None else np.nan
+                         for r in self.rows], dtype=float)
+
+    @property
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every scalar column as an array, by name."""
+        keys = [k for k, v in (self.rows[-1].items() if self.rows else ())
+                if isinstance(v, (int, float, bool, np.floating, np.bool_))]
+        return {k: self.column(k) for k in keys}
 
     def specials(self, kind: str) -> list[SpecialPoint]:
+        """The special points of one kind, in the order found."""
         return [s for s in self.special_points if s.kind == kind]
+
+    @property
+    def solutions(self) -> list:
+        """The unknowns z = (w, lambda) of each row (None for a start row)."""
+        return [None if p is None else p.z for p in self.points]
+
+    def orbit(self, i: int) -> col.OrbitResult:
+        """The periodic orbit at row ``i`` of a cycle branch (its own mesh)."""
+        return self._point(i).orbit()
+
+    def point(self, i: int):
+        """The equilibrium (EquilibriumResult) at row ``i`` of an equilibrium branch."""
+        return self._point(i).equilibrium()
+
+    def _point(self, i: int) -> BranchPoint:
+        n = len(self.points)
+        if not -n <= i < n:
+            raise bad("row", i, f"an index into the branch's {n} rows")
+        if self.points[i] is None:
+            raise bad("row", i, "a computed point (row 0 of a cycle branch is the Hopf "
+                      "point itself, of zero amplitude; use row 1)")
+        return self.points[i]
+
+    def to_rows(self) -> list[dict]:
+        """Plain rows (numbers, booleans, and multipliers as [re, im] pairs)."""
+        from .core import jsonable
+
+        out = []
+        for r in self.rows:
+            row = {k: v for k, v in r.items() if k not in ("tests", "x", "eigenvalues",
+                                                            "multipliers")}
+            if "x" in r:
+                row.update({f"{n}": float(v) for n, v in zip(self.problem.model.states,
+                                                             r["x"])})
+            for key in ("multipliers", "eigenvalues"):
+                if key in r:
+                    row[key] = [[float(np.real(m)), float(np.imag(m))] for m in r[key]]
+            out.append(jsonable(row))
+        return out
+
+    def to_pandas(self):
+        """The rows as a pandas DataFrame (pandas is optional)."""
+        try:
+            import pandas as pd
+        except ImportError:  # pragma: no cover - optional dependency
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from None
+        return pd.DataFrame(self.to_rows())
+
+    def plot(self, y: str | None = None, ax=None, **kwargs):
+        """The branch in (parameter, y): stable solid, unstable dashed, special points
+        marked (see :func:`workbench.plotting.plot_branch`)."""
+        from .plotting import plot_branch
+
+        return plot_branch(self, y=y, ax=ax, **kwargs)
 
 
 # ------------------------------------------------------------------ branch problems
 class BranchProblem:
-    """Interface of a branch problem (see the module notes)."""
+    """Interface of a branch problem (see the module notes).
+
+    A problem supplies ``residual``, ``jacobian``, ``weights``, ``record(z, lin=None)``
+    (a row with its ``tests``), ``extra_tests(z, t)`` (test functions that need the
+    tangent), ``snapshot(z)`` (a :class:`BranchPoint`), and may override ``correct``,
+    ``tangent_solve``, ``accept``, ``remesh`` and ``confirm``.
+    """
 
     name: str = ""
+    kind: str = ""
     kinds: tuple = ()
+    #: tests that are the tangent itself (re-solved at each trial point when located);
+    #: the other ``extra_tests`` keep the step's tangent (at a branch point the bordered
+    #: matrix that gives the tangent is singular)
+    tangent_tests: tuple = ()
 
     def residual(self, z: np.ndarray) -> np.ndarray: ...
     def jacobian(self, z: np.ndarray): ...
@@ -196,7 +367,15 @@ class BranchProblem:
         lu = spla.splu(A)
         return lu.solve(rhs), lu
 
-    def record(self, z: np.ndarray) -> dict: ...
+    def record(self, z: np.ndarray, lin=None) -> dict: ...
+    def snapshot(self, z: np.ndarray) -> BranchPoint: ...
+
+    def extra_tests(self, z: np.ndarray, t: np.ndarray) -> dict:
+        return {}
+
+    def remesh(self, z: np.ndarray, t: np.ndarray, step: int):
+        return z, t, False
+
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
@@ -204,7 +383,9 @@ class BranchProblem:
 class EquilibriumProblem(BranchProblem):
     """Equilibria x of ``model`` as the parameter ``name`` varies: G = F(x, lambda)."""
 
-    kinds = ("H", "LP")
+    kind = "equilibrium"
+    kinds = ("HB", "LP", "BP")
+    tangent_tests = ("LP",)
 
     def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
                  u: Any = None, param_scale: float = 1.0):
@@ -241,17 +422,28 @@ class EquilibriumProblem(BranchProblem):
     def accept(self, z):
         pass
 
-    def record(self, z):
+    def record(self, z, lin=None):
         n = self.model.nx
         lam = np.linalg.eigvals(jacobian(self.model, z[:n], self._params(z[n]), self.u))
         sums = [lam[i] + lam[j] for i in range(n) for j in range(i + 1, n)]
         return {self.name: float(z[n]), "x": z[:n].copy(), "eigenvalues": lam,
                 "stable": bool(np.all(lam.real < 0)), "n_unstable": int(np.sum(lam.real > 0)),
-                "tests": {"H": float(np.real(np.prod(sums))), "LP": float(np.real(np.prod(lam)))}}
+                "tests": {"HB": float(np.real(np.prod(sums))) if sums else 1.0}}
+
+    def extra_tests(self, z, t):
+        """LP: the tangent's parameter component; BP: det [G_z; t^T] (Kuznetsov 2004,
+        Sect. 10.2.2; MATCONT's test functions), which changes sign at a simple branch
+        point but not at a fold."""
+        A = np.vstack([self.jacobian(z).toarray(), t[None, :]])
+        return {"LP": float(t[-1]), "BP": float(np.linalg.det(A))}
+
+    def snapshot(self, z):
+        return BranchPoint("equilibrium", z.copy(), self.model, self.name,
+                           self._params(z[-1]), self.u.copy())
 
     def confirm(self, kind, row):
         lam = row["eigenvalues"]
-        if kind == "H":  # exclude neutral saddles: need a complex pair on the axis
+        if kind == "HB":  # exclude neutral saddles: need a complex pair on the axis
             j = np.argmin(np.abs(lam.real))
             return abs(lam[j].imag) > 1e-8
         return True
@@ -260,7 +452,9 @@ class EquilibriumProblem(BranchProblem):
 class CycleProblem(BranchProblem):
     """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes)."""
 
+    kind = "cycle"
     kinds = ("LPC", "BPC", "PD", "NS")
+    tangent_tests = ("LPC",)
 
     def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
                  w0: np.ndarray, mesh: np.ndarray, opts: col.CollocationOptions,
@@ -269,9 +463,9 @@ class CycleProblem(BranchProblem):
         self.model, self.name = model, name
         self.k = model.parameters.index(name)
         self.pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
-        self.u = u
+        self.u = model.u_vector(u)
         self.opts = opts
-        self.sys = col.system(model, opts.ntst, opts.degree, u)
+        self.sys = col.system(model, opts.ntst, opts.degree, self.u)
         self.mesh = np.asarray(mesh, dtype=float)
         self.h = np.diff(self.mesh)
         self.param_scale = param_scale
@@ -327,10 +521,17 @@ class CycleProblem(BranchProblem):
         self.set_reference(zn)
         return zn, tn, True
 
+    def extra_tests(self, z, t):
+        return {"LPC": float(t[-1])}
+
+    def snapshot(self, z):
+        return BranchPoint("cycle", z.copy(), self.model, self.name, self.params(z[-1]),
+                           self.u.copy(), self.mesh.copy(), self.opts)
+
     def orbit(self, z, lin=None) -> col.OrbitResult:
         if lin is None:
             lin = self._lin(z, np.zeros_like(z), z)
-        rep = col.NewtonReport(True, 0, 0.0, z[:-1], lin)
+        rep = col.NewtonReport(True, 0, np.nan, z[:-1], lin)
         return col.finish(self.sys, rep, self.params(z[-1]), self.mesh,
                           self.opts.replace(recheck=False))
 
@@ -389,26 +590,33 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
 
     Returns a :class:`BranchResult` whose status is 'success' when the branch reached a
     parameter bound, 'max_steps' when it ran out of steps first, 'time_limit' when it
-    ran past ``options.max_time`` seconds, and 'step_failed' when the corrector failed
-    at ds_min.  In every case the points computed so far are kept.
+    ran past ``options.max_time`` seconds, 'period_blowup' when a cycle's period grew
+    past ``max_period_ratio`` times the first, and 'step_failed' when the corrector
+    failed at ds_min.  In every case the points computed so far are kept.
     """
     opts = options or ContinuationOptions()
     say = progress or (lambda m: None)
     z = np.array(z0, dtype=float)
     W = problem.weights(z)
     t = np.array(t0, dtype=float) / np.sqrt(np.sum(W * np.asarray(t0) ** 2))
-    rows, sols, specials = [], [], []
+    rows, points, specials = [], [], []
+
+    def tests(zz, tt, rec):
+        rec["tests"].update(problem.extra_tests(zz, tt))
+        rec["tests"].update({("USER", float(v)): zz[-1] - v for v in opts.stops})
+        return rec
+
+    def add(rec, zz, kind=None, note=""):
+        rows.append(rec)
+        points.append(None if zz is None else problem.snapshot(zz))
+        if kind:
+            specials.append(SpecialPoint(kind, len(rows) - 1, float(rec[problem.name]),
+                                         note, point=points[-1]))
+
     if first_row is not None:
-        rows.append(first_row)
-        sols.append(None)
-        if first_row.get("special"):
-            specials.append(SpecialPoint(first_row["special"], 0, first_row[problem.name],
-                                         first_row.get("note", "")))
+        add(first_row, None, first_row.get("special"), first_row.get("note", ""))
     problem.accept(z)
-    rec = problem.record(z)
-    rec["tests"].update(_extra_tests(problem, z, t, opts))
-    rows.append(rec)
-    sols.append(z.copy())
+    add(tests(z, t, problem.record(z)), z)
     ds = opts.ds
     lu = None
     status, msg = "max_steps", (f"max_steps = {opts.max_steps} reached before a parameter "
@@ -425,7 +633,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         while True:
             zpred = z + ds * t
             rep = _corrector(problem, zpred, t, W, opts, lu)
-            if rep.converged:
+            if rep.converged and np.sqrt(np.sum(W * (rep.w - zpred) ** 2)) <= \
+                    opts.max_correction * ds:
                 break
             ds *= opts.shrink
             if ds < opts.ds_min:
@@ -456,25 +665,22 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             tnew = znew - z
             tnew /= np.sqrt(np.sum(W * tnew * tnew))
             lu = rep.lu
-        rec = problem.record(znew, rep.lu) if isinstance(problem, CycleProblem) else \
-            problem.record(znew)
-        rec["tests"].update(_extra_tests(problem, znew, tnew, opts))
+        rec = tests(znew, tnew, problem.record(znew, rep.lu))
         if opts.detect:
             for kind in _signs_changed(rows[-1]["tests"], rec["tests"]):
+                if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
+                    continue
                 pt = _locate_event(problem, z, t, ds, W, opts, kind, lu)
                 if pt is None:
                     continue
                 zk, rk = pt
-                label = _classify(kind, rows[-1]["tests"], rec["tests"])
-                if label and (label.startswith("USER") or problem.confirm(label, rk)):
+                user = isinstance(kind, tuple)
+                if user or problem.confirm(kind, rk):
+                    label = "USER" if user else kind
                     rk["special"] = label
-                    rows.append(rk)
-                    sols.append(zk)
-                    specials.append(SpecialPoint(label.split(":")[0], len(rows) - 1,
-                                                 float(zk[-1]), label))
+                    add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "")
         problem.accept(znew)
-        rows.append(rec)
-        sols.append(znew.copy())
+        add(rec, znew)
         if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
             status = "period_blowup"
             msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
@@ -484,15 +690,14 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         if bound is not None:
             rec["special"] = "BOUND"
             specials.append(SpecialPoint("BOUND", len(rows) - 1, float(znew[-1]),
-                                         "parameter bound"))
+                                         "parameter bound", point=points[-1]))
             status = "success"
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
         z, t = znew, tnew
-        if hasattr(problem, "remesh"):
-            z, t, changed = problem.remesh(z, t, step + 1)
-            if changed:
-                lu = None
+        z, t, changed = problem.remesh(z, t, step + 1)
+        if changed:
+            lu = None
         W = problem.weights(z)
         t = t / np.sqrt(np.sum(W * t * t))
         # the chord matrix of the next corrector differs from the factorised one only by
@@ -503,20 +708,16 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                            opts.ds_max))
         if step % 10 == 0:
             say(f"{problem.name} = {z[-1]:.6g} ({len(rows)} points)")
-    return BranchResult(status, msg, opts, problem.name, rows, specials, sols, problem)
+    return BranchResult(status=status, message=msg, options=opts, kind=problem.kind,
+                        parameter=problem.name, rows=rows, special_points=specials,
+                        points=points, problem=problem)
 
 
-def _extra_tests(problem, z, t, opts) -> dict:
-    tests = {f"USER:{v:g}": z[-1] - v for v in opts.stops}
-    if isinstance(problem, CycleProblem):
-        tests["LPC"] = float(t[-1])
-    return tests
-
-
-def _classify(kind: str, before: dict, after: dict) -> str | None:
-    if kind == "BPC" and "LPC" in before and np.sign(before["LPC"]) != np.sign(after["LPC"]):
-        return None  # a fold of cycles, reported as LPC
-    return kind
+def _fold_not_branch(kind, before: dict, after: dict) -> bool:
+    """A BPC test changes sign at a fold of cycles too (a multiplier passes 1): there it
+    is reported as the LPC, not as a BPC."""
+    return (kind == "BPC" and "LPC" in before
+            and np.sign(before["LPC"]) != np.sign(after["LPC"]))
 
 
 def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None
@@ -558,19 +759,31 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None
 
 
 def _locate_event(problem, z, t, ds, W, opts, kind, lu=None):
-    def g(zz):
-        if kind.startswith("USER:"):
-            return zz[-1] - float(kind.split(":")[1])
-        if kind == "LPC":
-            return float(tangent(problem, zz, t, W)[-1])
-        return problem.record(zz)["tests"][kind]
+    """Locate the zero of test ``kind`` (a name, or ("USER", value)) between z and the
+    next point; returns (z_k, row_k) or None."""
+    if isinstance(kind, tuple):
+        value = kind[1]
 
-    gtol = 4e-16 * max(1.0, abs(float(kind.split(":")[1]))) if kind.startswith("USER:") else 0.0
-    zk = _locate(problem, z, t, ds, W, opts, g, gtol, lu)
+        def g(zz):
+            return zz[-1] - value
+        gtol = 4e-16 * max(1.0, abs(value))
+    else:
+        extra = set(problem.extra_tests(z, t))
+
+        def g(zz):
+            if kind in problem.tangent_tests:
+                return problem.extra_tests(zz, tangent(problem, zz, t, W))[kind]
+            if kind in extra:
+                return problem.extra_tests(zz, t)[kind]
+            return problem.record(zz)["tests"][kind]
+        gtol = 0.0
+    try:
+        zk = _locate(problem, z, t, ds, W, opts, g, gtol, lu)
+    except (RuntimeError, np.linalg.LinAlgError):   # singular exactly at the point
+        zk = None
     if zk is None:
         return None
-    rk = problem.record(zk)
-    return zk, rk
+    return zk, problem.record(zk)
 
 
 # ----------------------------------------------------------------------- entry points
@@ -647,11 +860,12 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
     for i, sname in enumerate(model.states):
         hb_row[f"{sname}_max"] = hb_row[f"{sname}_min"] = float(hopf.x[i])
     if not rep.converged:
-        return BranchResult("start_failed",
-                            f"first orbit near the Hopf point did not converge (residual "
-                            f"{rep.residual:.1e}); try a smaller amplitude", opts,
-                            hopf.parameter, [hb_row], [SpecialPoint("HB", 0, hopf.value)],
-                            [None], prob)
+        return BranchResult(status="start_failed",
+                            message=f"first orbit near the Hopf point did not converge "
+                            f"(residual {rep.residual:.1e}); try a smaller amplitude",
+                            options=opts, kind="cycle", parameter=hopf.parameter,
+                            rows=[hb_row], special_points=[SpecialPoint("HB", 0, hopf.value)],
+                            points=[None], problem=prob)
     z1 = np.concatenate([rep.w, [lam1]])
     prob.set_reference(z1)
     t0 = np.zeros_like(z1)

@@ -396,10 +396,11 @@ def write(res: ProblemResult, out: Path, spec: ProblemSpec | None, overrides: Ma
         tables = list(res.tables) + ([checks_table(res)] if res.checks else [])
         write_tables(folder, tables)
         if figures and res.figures:
-            from .plotting import save_figure  # plotting is imported only here
+            from .plotting import save_figure, style  # plotting is imported only here
 
             for fname, build in res.figures.items():
-                save_figure(build(), folder / fname)
+                with style():
+                    save_figure(build(), folder / fname)
         res.timings["write"] = time.perf_counter() - t
         write_json(folder / "summary.json", {
             "problem": res.name, "status": res.status, "message": res.message,

@@ -391,7 +391,7 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
                             grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps,
                             maxiter=200))
     for a_h in sorted(roots):
-        hp = _refine_hopf(model, k, a_h, pv, x_eq, u, opts.newton)
+        hp = refine_hopf(model, k, a_h, pv, x_eq, u, opts.newton)
         if hp is not None:
             points.append(hp)
     points.sort(key=lambda h: h.value)
@@ -400,8 +400,12 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
                             {"grid": grid, "hurwitz": dvals})
 
 
-def _refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarray,
-                 u: Any, nopts: NewtonOptions) -> HopfPoint | None:
+def refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarray,
+                u: Any = None, nopts: NewtonOptions | None = None) -> HopfPoint | None:
+    """The Hopf point near parameter ``p[k] = a0`` and equilibrium ``x_eq``, by Newton on
+    the defining system F = 0, J v = i omega v (normalised); None at a neutral saddle.
+    First Lyapunov coefficient and transversality at the solution."""
+    nopts = nopts or NewtonOptions()
     n = model.nx
     _, F = _setup(model, pv, u)
     J0 = jacobian(model, x_eq, _with_param(pv, k, a0), u)

@@ -9,8 +9,12 @@ and the paper equation or table it comes from.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import re
+import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 import casadi as ca
@@ -200,12 +204,133 @@ class Model:
 
     _frozen = False
 
+    @classmethod
+    def from_expressions(cls, name: str, states: Mapping[str, ca.SX],
+                         parameters: Mapping[str, tuple], rhs: Any,
+                         inputs: Mapping[str, tuple] | None = None, *,
+                         units: Mapping[str, str] | None = None, reference: str = "",
+                         description: str = "",
+                         functions: Mapping[str, ca.Function] | None = None,
+                         constraints: Iterable[Any] = ()) -> "Model":
+        """Build a model from scalar CasADi symbols and right-hand-side expressions.
+
+        Parameters
+        ----------
+        name : str
+            Identifier of the model (used in manifests and file names).
+        states : dict of str to casadi.SX
+            State name to its scalar symbol, in state order.
+        parameters : dict of str to tuple
+            Parameter name to ``(symbol, default)``, ``(symbol, default, extras)`` with
+            ``extras`` a dict of optional ``unit``, ``description``, ``source``,
+            ``lower``, ``upper``, ``kind``, ``role``, or ``(symbol, Parameter)``.
+        rhs : sequence of casadi.SX or casadi.SX
+            dx/dt, one expression per state, in the symbols above only.
+        inputs : dict of str to (symbol, default), optional
+            Inputs held at their defaults unless a computation is given ``u``.
+        units : dict of str to str, optional
+            Units of the states.
+        reference, description : str
+            Where the model comes from (paper and equation numbers) and one line.
+        functions : dict of str to casadi.Function, optional
+            Extra maps that belong to the model (control laws, coordinate changes).
+        constraints : sequence of callables
+            Cross-parameter rules ``rule(values) -> message or None``.
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        InputError
+            For a symbol that is not a scalar SX symbol, duplicated names, a right-hand
+            side of the wrong length or in undeclared symbols, or a bad default.
+
+        Examples
+        --------
+        >>> import casadi as ca
+        >>> x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+        >>> m = Model.from_expressions(
+        ...     name="hopf", states={"x": x, "y": y}, parameters={"mu": (mu, -0.5)},
+        ...     rhs=[mu*x - y - x*(x**2 + y**2), x + mu*y - y*(x**2 + y**2)])
+        >>> m.parameters.names
+        ('mu',)
+        """
+        where = f"model {name!r}"
+        if not isinstance(name, str) or not name.strip():
+            raise bad("model name", name, "a non-empty string")
+
+        def scalar(kind: str, key: str, symbol: Any) -> ca.SX:
+            if not (isinstance(symbol, ca.SX) and symbol.numel() == 1
+                    and symbol.is_symbolic()):
+                raise InputError(f"{where}: {kind} {key!r} must be a scalar casadi.SX symbol "
+                                 f"(ca.SX.sym({key!r})), got {type(symbol).__name__}")
+            return symbol
+
+        if not isinstance(states, Mapping) or not states:
+            raise bad(f"{where}: states", states, "a dict of state name to SX symbol")
+        xs = [scalar("state", k, v) for k, v in states.items()]
+        params, ps = [], []
+        for k, spec in (parameters or {}).items():
+            if not isinstance(spec, tuple) or len(spec) not in (2, 3):
+                raise bad(f"{where}: parameter {k}", spec,
+                          "(symbol, default) or (symbol, default, {unit, description, ...})")
+            ps.append(scalar("parameter", k, spec[0]))
+            if isinstance(spec[1], Parameter):
+                par = spec[1]
+                if par.name != k:
+                    raise bad(f"{where}: parameter {k}", par.name, f"a Parameter named {k}")
+            else:
+                extras = dict(spec[2]) if len(spec) == 3 else {}
+                known = {"unit", "description", "source", "lower", "upper", "kind", "role",
+                         "lower_strict", "upper_strict"}
+                if set(extras) - known:
+                    raise bad(f"{where}: parameter {k} extras", sorted(set(extras) - known),
+                              "keys among " + ", ".join(sorted(known)))
+                default = as_float(f"{where}: default of parameter {k}", spec[1])
+                par = Parameter(k, default, extras.pop("unit", "-"),
+                                extras.pop("source", name), extras.pop("description", ""),
+                                **extras)
+            par.validate(par.default)
+            params.append(par)
+        us, udef = [], []
+        for k, spec in (inputs or {}).items():
+            if not isinstance(spec, tuple) or len(spec) != 2:
+                raise bad(f"{where}: input {k}", spec, "(symbol, default value)")
+            us.append(scalar("input", k, spec[0]))
+            udef.append(as_float(f"{where}: default of input {k}", spec[1]))
+        names = list(states) + list(parameters or {}) + list(inputs or {})
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise bad(f"{where}: names", dup, "distinct state, parameter and input names")
+        syms = xs + ps + us
+        if len({str(s_) for s_ in syms}) < len(syms):
+            raise InputError(f"{where}: the same symbol (or two symbols with one name) is "
+                             "used twice; give every state, parameter and input its own")
+        f = ca.vertcat(*rhs) if isinstance(rhs, (list, tuple)) else ca.SX(rhs)
+        if f.numel() != len(xs) or f.size2() != 1:
+            raise bad(f"{where}: rhs", f"{f.numel()} expressions",
+                      f"{len(xs)} (one per state: {', '.join(states)})")
+        declared = {str(s_) for s_ in syms}
+        stray = sorted({str(v) for v in ca.symvar(f)} - declared)
+        if stray:
+            raise InputError(f"{where}: rhs uses undeclared symbol(s) {', '.join(stray)}; "
+                             "declare them as states, parameters or inputs")
+        x = ca.vertcat(*xs)
+        u = ca.vertcat(*us) if us else ca.SX(0, 1)
+        p = ca.vertcat(*ps) if ps else ca.SX(0, 1)
+        unit = dict(units or {})
+        return cls(name, x, u, p, f, list(states), list(inputs or {}), params, reference,
+                   functions, [unit.get(k, "") for k in states], description, constraints,
+                   udef)
+
     def __init__(self, name: str, x: ca.SX, u: ca.SX, p: ca.SX, rhs: ca.SX,
                  states: Iterable[str], inputs: Iterable[str],
                  parameters: Iterable[Parameter], reference: str = "",
                  functions: Mapping[str, ca.Function] | None = None,
                  state_units: Iterable[str] | None = None, description: str = "",
-                 constraints: Iterable[Any] = ()):
+                 constraints: Iterable[Any] = (), input_defaults: Iterable[float] | None = None):
         self.name = name
         self.x, self.u, self.p, self.rhs = x, u, p, rhs
         self.states = tuple(states)
@@ -218,12 +343,15 @@ class Model:
                 x.numel(), u.numel(), p.numel()):
             raise ValueError(f"model {name}: names do not match symbol sizes")
         args, names = [x, u, p], ["x", "u", "p"]
-        self.f = ca.Function(f"{name}_f", args, [rhs], names, ["xdot"])
-        self.jac_x = ca.Function(f"{name}_jac_x", args, [ca.jacobian(rhs, x)], names, ["A"])
-        self.jac_u = ca.Function(f"{name}_jac_u", args, [ca.jacobian(rhs, u)], names, ["B"])
-        self.jac_p = ca.Function(f"{name}_jac_p", args, [ca.jacobian(rhs, p)], names, ["Fp"])
+        fn = self._fname = "m_" + re.sub(r"\W", "_", name)   # CasADi wants identifiers
+        self.f = ca.Function(f"{fn}_f", args, [rhs], names, ["xdot"])
+        self.jac_x = ca.Function(f"{fn}_jac_x", args, [ca.jacobian(rhs, x)], names, ["A"])
+        self.jac_u = ca.Function(f"{fn}_jac_u", args, [ca.jacobian(rhs, u)], names, ["B"])
+        self.jac_p = ca.Function(f"{fn}_jac_p", args, [ca.jacobian(rhs, p)], names, ["Fp"])
         self.functions = dict(functions or {})
         self.constraints = tuple(constraints)
+        self.input_defaults = (np.zeros(self.nu) if input_defaults is None else
+                               np.asarray(list(input_defaults), dtype=float))
         self._frozen = True
 
     def __setattr__(self, key: str, value: Any) -> None:
@@ -262,16 +390,27 @@ class Model:
                 raise InputError(msg)
         return vals
 
+    def subset(self, values: Mapping[str, Any] | None) -> dict[str, Any]:
+        """The entries of ``values`` that are parameters of this model (for a dict that
+        deliberately holds more, such as a problem's settings or a larger model's)."""
+        return {k: v for k, v in (values or {}).items() if k in self.parameters}
+
     def p_vector(self, values: Mapping[str, Any] | None = None) -> np.ndarray:
-        """Parameter vector in model order from a (partial) dict of values."""
-        vals = self.param_values(
-            {k: v for k, v in (values or {}).items() if k in self.parameters})
+        """Parameter vector in model order from a (partial) dict of values.
+
+        Raises
+        ------
+        InputError
+            For a name that is not a parameter of the model (naming the valid ones) or
+            a value out of its range.
+        """
+        vals = self.param_values(values)
         return np.array([vals[n] for n in self.parameters.names], dtype=float)
 
     def u_vector(self, u: Any = None) -> np.ndarray:
-        """Input vector (zeros if ``u`` is None)."""
+        """Input vector (the inputs' default values if ``u`` is None)."""
         if u is None:
-            return np.zeros(self.nu)
+            return self.input_defaults.copy()
         arr = np.atleast_1d(np.asarray(u, dtype=float))
         if arr.shape != (self.nu,):
             raise bad("u", u, f"{self.nu} input values ({', '.join(self.inputs)})")
@@ -285,7 +424,7 @@ class Model:
     def vector_field(self, u: Any = None) -> ca.Function:
         """Autonomous field ``F(x, p) = f(x, u0, p)`` with the inputs held at ``u0``."""
         u0 = self.u_vector(u)
-        return ca.Function(f"{self.name}_F", [self.x, self.p],
+        return ca.Function(f"{self._fname}_F", [self.x, self.p],
                            [ca.substitute(self.rhs, self.u, ca.DM(u0))], ["x", "p"], ["xdot"])
 
     def restrict(self, keep: Iterable[str], name: str | None = None) -> "Model":
@@ -307,6 +446,56 @@ class Model:
         return Model(name or f"{self.name}_reduced", xr, self.u, self.p, rhs, keep,
                      self.inputs, list(self.parameters), self.reference, self.functions,
                      [self.state_units[i] for i in idx], self.description, self.constraints)
+
+
+def load_model(path: str | Path, **kwargs: Any) -> Model:
+    """Import a Python file and return the :class:`Model` its ``model(**kwargs)`` builds.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.py`` file defining ``model()`` (see :meth:`Model.from_expressions`).
+    **kwargs
+        Passed to ``model()``.
+
+    Raises
+    ------
+    InputError
+        For a missing file, a file without ``model()``, an error while importing it or
+        building the model (one line naming the file, the error and its line), or a
+        ``model()`` that does not return a Model.
+    """
+    path = Path(path)
+    if not path.is_file() or path.suffix != ".py":
+        raise bad("model file", str(path), "an existing .py file defining model()")
+    modname = f"workbench_user_model_{abs(hash(str(path.resolve())))}"
+    spec = importlib.util.spec_from_file_location(modname, path)
+    mod = importlib.util.module_from_spec(spec)
+    try:
+        sys.modules[modname] = mod
+        spec.loader.exec_module(mod)
+        build = getattr(mod, "model", None)
+        if not callable(build):
+            raise InputError(f"model file {path.name}: defines no function model()")
+        m = build(**kwargs)
+    except InputError:
+        sys.modules.pop(modname, None)
+        raise
+    except Exception as exc:  # the user's code: report it in one line
+        sys.modules.pop(modname, None)
+        tb = exc.__traceback__
+        line = None
+        while tb is not None:
+            if tb.tb_frame.f_code.co_filename == str(path):
+                line = tb.tb_lineno
+            tb = tb.tb_next
+        at = f" (line {line})" if line else ""
+        raise InputError(f"model file {path.name}{at}: {type(exc).__name__}: "
+                         f"{str(exc).splitlines()[0] if str(exc) else ''}") from None
+    if not isinstance(m, Model):
+        raise InputError(f"model file {path.name}: model() returned "
+                         f"{type(m).__name__}, expected a workbench Model")
+    return m
 
 
 def numeric(f: ca.Function, *args: Any) -> np.ndarray:

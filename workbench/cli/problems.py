@@ -1,45 +1,15 @@
-"""Command-line interface: a thin layer over :mod:`workbench.problem` and friends.
-
-    workbench list
-    workbench solve NAME|all [--set name=value ...] [--out DIR] [--fast] [--seed N]
-    workbench show NAME [--results DIR]
-    workbench export NAME --format latex|markdown|csv [--table T] [--out FILE]
-
-Bad input prints one line ``workbench: error: ...`` and exits with status 2.  A problem
-whose solve or checks fail still writes its results and exits with status 1.
-"""
+"""Sub-commands on the named problems: list, solve, show, export, compare."""
 
 from __future__ import annotations
 
-import argparse
 import os
-import signal
 import sys
-import time
 from pathlib import Path
 
-from . import problem as P
-from .core import InputError, bad, interrupt_signal, note_interrupt, raise_if_interrupted
-from .report import EXT, FORMATS, check_parent, check_target, read_manifest, read_stored_tables
-
-RESULTS = Path("results")
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, no usage dump
-        raise InputError(message)
-
-
-def _progress(name: str, quiet: bool):
-    t0 = time.perf_counter()
-
-    def report(msg: str) -> None:
-        raise_if_interrupted()   # an interrupt a native solver swallowed ends the run here
-        if not quiet:
-            print(f"[{name} {time.perf_counter() - t0:6.1f}s] {msg}", file=sys.stderr,
-                  flush=True)
-
-    return report
+from .. import problem as P
+from ..core import bad
+from ..report import EXT, FORMATS, check_parent, check_target, read_manifest, read_stored_tables
+from .common import RESULTS, progress, report
 
 
 def cmd_list(args) -> int:
@@ -53,27 +23,13 @@ def cmd_list(args) -> int:
 def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) -> bool:
     spec = P.get(name)
     overrides = P.parse_sets(sets, spec)
-    rep = _progress(name, quiet)
+    rep = progress(name, quiet)
     rep("start" + (" (fast mode)" if fast else ""))
     res = P.solve(name, overrides, fast=fast, seed=seed, progress=rep)
     rep("writing results")
     folder = P.write(res, out, spec, overrides, fast, argv)
-    _report(res, folder)
+    report(res, folder)
     return res.success
-
-
-def _report(res, folder: Path) -> None:
-    """The checks and the one-line status of a written result."""
-    for c in res.checks:
-        mark = {"passed": "ok  ", "failed": "FAIL", "n/a": "n/a "}[c.outcome]
-        extra = ""
-        if c.outcome == "failed" and c.note:
-            extra = f": {c.note}"
-        elif c.outcome == "n/a":
-            extra = f" (paper check; overridden: {', '.join(c.overridden)})"
-        print(f"  [{mark}] {c.name}{extra}")
-    print(f"{res.name}: {res.status} - {res.message} "
-          f"({res.timings.get('total', 0):.1f} s) -> {folder}")
 
 
 def cmd_solve(args) -> int:
@@ -157,9 +113,59 @@ def cmd_export(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="workbench", description="iwp-workbench: named IWP problems")
-    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+COMPARISONS = {"tracking": "tracking-comparison"}
+
+
+def _names(arg: str, value: str | None, valid: tuple) -> tuple | None:
+    if value is None:
+        return None
+    items = tuple(x.strip() for x in value.split(",") if x.strip())
+    wrong = [x for x in items if x not in valid]
+    if wrong or not items:
+        raise bad(arg, value, "comma-separated names from " + ", ".join(valid))
+    return items
+
+
+def cmd_compare(args) -> int:
+    """Every controller on every scenario (the problem tracking-comparison, with choices)."""
+    from ..optimal import CONTROLLERS
+
+    if args.what not in COMPARISONS:
+        raise bad("comparison", args.what, "one of " + ", ".join(COMPARISONS))
+    name = COMPARISONS[args.what]
+    spec = P.get(name)
+    mod = spec.module
+    controllers = _names("--controllers", args.controllers, CONTROLLERS)
+    scenarios = _names("--scenarios", args.scenarios, mod.SCENARIOS)
+    overrides = P.parse_sets(args.set, spec)
+    out = Path(args.out) if args.out else Path("results") / f"compare-{args.what}"
+    check_target(out)
+    rep = progress(f"compare {args.what}", args.quiet)
+    res = P.solve(name, overrides, fast=args.fast, seed=args.seed, progress=rep,
+                  controllers=controllers, scenarios=scenarios)
+    folder = P.write(res, out, spec, overrides, args.fast, sys.argv)
+    report(res, folder)
+    return 0 if res.success else 1
+
+
+def add_compare(sub) -> None:
+    p = sub.add_parser("compare", help="compare controllers on the tracking scenarios")
+    p.add_argument("what", help="what to compare: tracking")
+    p.add_argument("--controllers", help="comma-separated controller names (lmi, lqr, "
+                   "nmpc, ...; default: all)")
+    p.add_argument("--scenarios", help="comma-separated gritli-tracking scenario names "
+                   "(default: all)")
+    p.add_argument("--seed", type=int, help="seed of the random scenarios (recorded)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override a parameter of tracking-comparison (repeatable)")
+    p.add_argument("--out", help="results folder (default results/compare-WHAT)")
+    p.add_argument("--fast", action="store_true", help="fast mode (shorter runs)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=cmd_compare)
+
+
+def add(sub) -> None:
+    """Register list, solve, show, export and compare."""
     sub.add_parser("list", help="list the named problems").set_defaults(func=cmd_list)
 
     s = sub.add_parser("solve", help="solve a named problem (or 'all') into results/")
@@ -187,71 +193,4 @@ def build_parser() -> argparse.ArgumentParser:
                     help="replace existing files with other content")
     ex.add_argument("--results", help="results folder (default results/NAME)")
     ex.set_defaults(func=cmd_export)
-    for extra in _extensions():
-        extra(sub)
-    return ap
-
-
-def _extensions():
-    """Sub-commands contributed by other modules (compare, identify)."""
-    from . import cli_extra
-
-    return cli_extra.COMMANDS
-
-
-def _interrupted() -> int:
-    sig = interrupt_signal() or signal.SIGINT
-    name = "terminated" if sig == signal.SIGTERM else "interrupted"
-    print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
-    return 128 + int(sig)
-
-
-def _on_signal(signum, frame) -> None:
-    # raise once: a second delivery (CasADi re-raises a pending SIGINT, or a second
-    # Ctrl-C) while the first unwinds must not escape main's handlers
-    first = interrupt_signal() is None
-    note_interrupt(signum)
-    if first:
-        raise KeyboardInterrupt
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; returns the exit status.
-
-    0 success, 1 a failed solve or failed checks (results written), 2 bad input,
-    130/143 interrupted by SIGINT/SIGTERM (previous results left untouched), 141 a closed
-    output pipe, 3 an internal error (a bug: one line; WORKBENCH_TRACEBACK=1 shows it)."""
-    old = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        args = build_parser().parse_args(argv)
-        code = int(args.func(args) or 0)
-        sys.stdout.flush()           # a closed pipe shows here, inside the handlers
-        raise_if_interrupted()
-        return code
-    except InputError as e:
-        print(f"workbench: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        return _interrupted()
-    except BrokenPipeError:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 141
-    except Exception as e:  # a bug, not bad input: one line unless asked for more
-        if interrupt_signal() is not None:
-            # the interrupt surfaced inside a native call as another error (CasADi:
-            # "SystemError: ... returned a result with an exception set")
-            return _interrupted()
-        if os.environ.get("WORKBENCH_TRACEBACK"):
-            raise
-        print(f"workbench: internal error: {type(e).__name__}: {e} (a bug; rerun with "
-              "WORKBENCH_TRACEBACK=1 for the traceback)", file=sys.stderr)
-        return 3
-    finally:
-        if interrupt_signal() is None:   # after an interrupt keep ours: a late second
-            for sig, h in old.items():   # delivery must not kill the exit with a signal
-                signal.signal(sig, h)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    add_compare(sub)

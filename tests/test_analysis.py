@@ -1,0 +1,262 @@
+"""The public library API on a user's model: Model.from_expressions, load_model, the
+four analysis calls, self-describing branches, and `workbench continue`.
+
+References are closed forms: the Bautin normal form r' = r (mu + beta r^2 - r^4),
+phi' = 1 (examples/bautin.py) has its Hopf point at mu = 0 (omega = 1, l1 = 2 beta with
+|q| = 1), cycles r^2 = (beta +- sqrt(beta^2 + 4 mu)) / 2 of period 2 pi, a fold of cycles
+at mu = -beta^2 / 4, and the non-trivial multiplier exp(2 pi (mu + 3 beta r^2 - 5 r^4)).
+"""
+
+import json
+import textwrap
+
+import casadi as ca
+import numpy as np
+import pytest
+from conftest import ROOT
+
+import workbench as wb
+from workbench.core import InputError
+from workbench.models import gritli
+
+EXAMPLE = ROOT / "examples" / "bautin.py"
+
+
+@pytest.fixture(scope="module")
+def bautin():
+    return wb.load_model(EXAMPLE)
+
+
+@pytest.fixture(scope="module")
+def analysis(bautin):
+    return wb.analyse(bautin, "mu", (-0.5, 0.5), {}, [0.0, 0.0])
+
+
+def test_the_readme_model_builds_and_evaluates():
+    x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+    m = wb.Model.from_expressions(
+        name="hopf-normal-form", states={"x": x, "y": y}, parameters={"mu": (mu, -0.5)},
+        rhs=[mu * x - y - x * (x ** 2 + y ** 2), x + mu * y - y * (x ** 2 + y ** 2)],
+        inputs=None)
+    np.testing.assert_allclose(m.rhs_numeric([1.0, 0.0], None, {"mu": 0.1}), [-0.9, 1.0])
+    h = wb.hopf_points(m, "mu", (-0.5, 0.5), {}, [0.0, 0.0]).points
+    assert len(h) == 1 and abs(h[0].value) < 1e-12 and h[0].omega == pytest.approx(1.0)
+    assert h[0].criticality == "supercritical"
+
+
+@pytest.mark.parametrize("kwargs,needle", [
+    ({"states": {"x": 1.0}}, "scalar casadi.SX symbol"),
+    ({"rhs": [1.0, 2.0]}, "one per state"),
+    ({"parameters": {"mu": (ca.SX.sym("mu"), "big")}}, "default of parameter mu"),
+    ({"rhs": [ca.SX.sym("k") * ca.SX.sym("x")]}, "undeclared symbol"),
+    ({"parameters": {"x": (ca.SX.sym("x2"), 1.0)}}, "distinct state, parameter"),
+])
+def test_from_expressions_refuses_bad_models_by_name(kwargs, needle):
+    x, mu = ca.SX.sym("x"), ca.SX.sym("mu")
+    args = {"name": "m", "states": {"x": x}, "parameters": {"mu": (mu, 0.0)},
+            "rhs": [mu * x], **kwargs}
+    with pytest.raises(InputError, match=needle):
+        wb.Model.from_expressions(**args)
+
+
+def test_unknown_parameter_names_are_refused():
+    m = gritli.closed_loop()
+    with pytest.raises(InputError, match="'K4'.*one of .*k4"):
+        m.p_vector({"K4": 3})
+
+
+def test_a_one_parameter_model_continues_its_cycles():
+    """Defect: CasADi sliced the 1x1 parameter into 1x0 pieces."""
+    x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+    m = wb.Model.from_expressions(name="one", states={"x": x, "y": y},
+                                  parameters={"mu": (mu, 0.0)},
+                                  rhs=[mu * x - y - x * (x * x + y * y),
+                                       x + mu * y - y * (x * x + y * y)])
+    h = wb.hopf_points(m, "mu", (-0.5, 0.5)).points[0]
+    br = wb.continue_cycles(m, "mu", h, (-0.5, 0.5))
+    assert br.success and br.rows[-1]["mu"] == pytest.approx(0.5)
+    np.testing.assert_allclose(br.column("x_max")[2:], np.sqrt(br.column("mu")[2:]),
+                               rtol=1e-6)
+
+
+def test_an_orbit_keeps_its_inputs():
+    """Defect: OrbitResult.system dropped u, so adapt() re-solved at u = 0 (period pi
+    became 2 pi).  x' = -u y + x g, y' = u x + y g rotates at rate u: T = 2 pi / u."""
+    x, y, u, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("u"), ca.SX.sym("mu")
+    g = mu - x * x - y * y
+    m = wb.Model.from_expressions(name="spin", states={"x": x, "y": y},
+                                  parameters={"mu": (mu, 1.0)}, inputs={"u": (u, 2.0)},
+                                  rhs=[-u * y + x * g, u * x + y * g])
+    t = np.linspace(0, np.pi, 50)
+    guess = (t, np.column_stack([np.cos(2 * t), np.sin(2 * t)]), np.pi)
+    o = wb.solve_orbit(m, guess, {}, options=wb.CollocationOptions(ntst=10, adapt=1))
+    assert o.success and o.period == pytest.approx(np.pi, rel=1e-9)
+    from workbench.collocation import adapt
+
+    a = adapt(o)
+    assert a.success and a.period == pytest.approx(np.pi, rel=1e-9)
+
+
+# ------------------------------------------------------------- the Bautin example
+def test_the_example_matches_its_closed_form(analysis):
+    assert analysis.success, analysis.message
+    sp = {d["label"]: d for d in analysis.special_points()}
+    assert set(sp) == {"HB1", "LPC1"}
+    hb, lpc = sp["HB1"], sp["LPC1"]
+    assert abs(hb["mu"]) < 1e-12 and hb["omega"] == pytest.approx(1.0, rel=1e-12)
+    assert hb["l1_kuznetsov"] == pytest.approx(2.0, rel=1e-9)
+    assert hb["criticality"] == "subcritical"
+    # the fold of cycles: mu = -1/4 within the collocation and location tolerance
+    assert lpc["mu"] == pytest.approx(-0.25, abs=1e-8)
+    assert lpc["period"] == pytest.approx(2 * np.pi, rel=1e-9)
+    cy = analysis.branch("CY1")
+    mu, r = cy.column("mu")[1:], cy.column("x_max")[1:]
+    # on the cycles mu = r^4 - beta r^2 (smooth in r, also at the fold where r(mu) is not)
+    np.testing.assert_allclose(mu, r ** 4 - r ** 2, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(cy.column("period")[1:], 2 * np.pi, rtol=1e-9)
+    mult = np.array([max(np.abs(wb.continuation.col.nontrivial(row["multipliers"])))
+                     for row in cy.rows[1:]])
+    # Floquet exponents log|mu| / T (multipliers reach 1e-13, so compare exponents);
+    # rtol: discretisation error of the collocated variational equation at ntst = 20,
+    # which grows with |exponent| T (up to 30 on the large cycles: 1.6e-5 measured)
+    far = np.abs(r ** 2 - 0.5) > 0.05            # the multiplier is 1 at the fold itself
+    np.testing.assert_allclose(np.log(mult[far]) / (2 * np.pi),
+                               (mu + 3 * r ** 2 - 5 * r ** 4)[far], rtol=5e-5, atol=1e-6)
+    st = cy.column("stable")[1:].astype(bool)
+    assert np.all(st[far] == (r[far] ** 2 > 0.5))
+
+
+def test_a_branch_describes_itself(analysis):
+    cy = analysis.branch("CY1")
+    assert cy.kind == "cycle" and "CY" not in repr(cy) and "points" in repr(cy)
+    assert "<table>" in cy._repr_html_()
+    assert set(cy.columns) >= {"mu", "period", "x_max", "y_min"}
+    o = cy.orbit(5)
+    assert isinstance(o, wb.OrbitResult) and o.period == pytest.approx(2 * np.pi)
+    t, X = o.sample(np.linspace(0, 1, 9))
+    np.testing.assert_allclose(np.hypot(X[:, 0], X[:, 1]), cy.rows[5]["x_max"], rtol=1e-6)
+    with pytest.raises(InputError, match="row 0 of a cycle branch is the Hopf point"):
+        cy.orbit(0)
+    eq = analysis.branch("EQ1")
+    p = eq.point(3)
+    np.testing.assert_allclose(p.eigenvalues.real, eq.rows[3]["mu"], atol=1e-12)
+    rows = cy.to_rows()
+    assert rows[3]["mu"] == cy.rows[3]["mu"] and isinstance(rows[3]["multipliers"][0], list)
+    ax = cy.plot()
+    assert ax.get_xlabel() == "mu"
+
+
+def test_a_remeshed_branch_keeps_each_point_on_its_own_mesh(bautin, analysis):
+    hb = analysis.branch("EQ1").specials("HB")[0]
+    br = wb.continue_cycles(bautin, "mu", hb, (-0.5, 0.5), adapt_every=3)
+    meshes = {p.mesh.tobytes() for p in br.points[1:]}
+    assert br.success and len(meshes) > 1
+    for i in (2, len(br.rows) // 2, len(br.rows) - 1):
+        t, X = br.orbit(i).sample(np.linspace(0, 1, 7))
+        np.testing.assert_allclose(np.hypot(X[:, 0], X[:, 1]), br.rows[i]["x_max"],
+                                   rtol=1e-6)
+
+
+def test_cycles_continue_from_an_orbit_in_both_directions(bautin, analysis):
+    cy = analysis.branch("CY1")
+    i = next(i for i, r in enumerate(cy.rows) if r["x_max"] ** 2 > 0.6 and r["mu"] < -0.15)
+    o = cy.orbit(i)
+    with pytest.raises(InputError, match="inside the interval"):
+        wb.continue_cycles(bautin, "mu", o, (0.0, 0.5))
+    up = wb.continue_cycles(bautin, "mu", o, (-0.5, 0.5), direction=1)
+    down = wb.continue_cycles(bautin, "mu", o, (-0.5, -0.1), direction=-1)
+    assert up.success and up.rows[-1]["mu"] == pytest.approx(0.5)
+    # down: through the fold of cycles onto the small cycles, ending at mu = -0.1
+    assert [s.kind for s in down.special_points if s.kind == "LPC"] == ["LPC"]
+    assert down.success and down.rows[-1]["mu"] == pytest.approx(-0.1)
+    assert down.rows[-1]["x_max"] ** 2 == pytest.approx((1 - np.sqrt(0.6)) / 2, rel=1e-6)
+
+
+def test_equilibria_finds_distinct_points():
+    x, lam = ca.SX.sym("x"), ca.SX.sym("lam")
+    m = wb.Model.from_expressions(name="fold", states={"x": x},
+                                  parameters={"lam": (lam, 1.0)}, rhs=[lam - x ** 2])
+    r = wb.equilibria(m, [[2.0], [-3.0], [1.5]])
+    assert sorted(float(p.x[0]) for p in r.points) == pytest.approx([-1.0, 1.0])
+    br = wb.continue_equilibria(m, "lam", [1.0], (-1.0, 1.0), {"lam": 1.0},
+                                wb.ContinuationOptions(ds=0.05, ds_max=0.1))
+    # from lam = -1 there is no equilibrium: a status, not an exception
+    assert br.status == "start_failed"
+    br = wb.continue_equilibria(m, "lam", [-1.0], (0.5, 2.0))
+    assert br.success and not br.specials("LP")
+
+
+def test_a_branch_point_is_told_from_a_fold():
+    """Transcritical x' = lam x - x^2: BP at lam = 0 (det [G_z; t] changes sign); the
+    fold x' = lam - x^2 gives LP only."""
+    x, lam = ca.SX.sym("x"), ca.SX.sym("lam")
+    tc = wb.Model.from_expressions(name="tc", states={"x": x},
+                                   parameters={"lam": (lam, 0.0)}, rhs=[lam * x - x ** 2])
+    br = wb.continue_equilibria(tc, "lam", [0.0], (-1.0, 1.0))
+    assert [s.kind for s in br.special_points if s.kind in ("BP", "LP")] == ["BP"]
+    assert abs(br.specials("BP")[0].parameter) < 1e-9
+
+
+def test_the_paper_model_goes_through_the_same_calls():
+    """Gritli's closed loop: the Hopf points of wb.hopf_points (on the continued
+    equilibrium) are the closed form (84) of gritli.hopf_closed_form."""
+    m = gritli.closed_loop()
+    vals = m.param_values()
+    cf = gritli.hopf_closed_form(vals)
+    h = wb.hopf_points(m, "k4", (0.05, 30.0), vals, np.zeros(4),
+                       options=wb.ContinuationOptions(ds=0.5, ds_max=2.0))
+    got = sorted(p.value for p in h.points)
+    ref = sorted(cf[k] for k in ("k4_1", "k4_2") if k in cf and 0.05 < cf[k] < 30)
+    np.testing.assert_allclose(got, ref, rtol=1e-10)
+
+
+# -------------------------------------------------------------- the command line
+def test_continue_runs_on_a_model_file_outside_the_repository(cli, tmp_path):
+    (tmp_path / "mymodel.py").write_text(EXAMPLE.read_text())
+    out = tmp_path / "out"
+    r = cli("continue", str(tmp_path / "mymodel.py"), "--param", "mu", "--range", "-0.5",
+            "0.5", "--x0", "0,0", "--set", "beta=1", "--out", str(out), "--quiet",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    kinds = [(d["label"], d["kind"]) for d in s["special_points"]]
+    assert kinds == [("HB1", "HB"), ("LPC1", "LPC")]
+    assert s["special_points"][1]["mu"] == pytest.approx(-0.25, abs=1e-8)
+    cy = [b for b in s["branches"] if b["kind"] == "cycle"][0]
+    assert cy["from"] == "HB1" and cy["rows"][3]["max"]["x"] > 0
+    assert isinstance(cy["rows"][3]["multipliers"][0], list)
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["settings"]["param"] == "mu" and man["written_by"]
+    assert (out / "bifurcation_diagram.pdf").is_file() and (out / "special_points.tex").is_file()
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--param", "nu"], "parameter name = 'nu'"),
+    (["--param", "mu", "--range", "0.5", "-0.5"], "LO < HI"),
+    (["--param", "mu", "--range", "-0.5", "0.5", "--set", "mu=0"], "continued parameter"),
+    (["--param", "mu", "--range", "-0.5", "0.5", "--set", "beta=-1"], "parameter beta"),
+    (["--param", "mu", "--range", "-0.5", "0.5", "--x0", "0"], "--x0"),
+    (["--param", "mu", "--range", "-0.5", "0.5", "--ntst", "4.5"], "invalid int"),
+])
+def test_continue_refuses_bad_input_in_one_line(cli, tmp_path, extra, needle):
+    args = extra if "--range" in extra else extra + ["--range", "-0.5", "0.5"]
+    r = cli("continue", str(EXAMPLE), *args, "--out", str(tmp_path / "o"), cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and needle in lines[0], r.stderr
+
+
+def test_a_broken_model_file_is_one_line(cli, tmp_path):
+    (tmp_path / "broken.py").write_text(textwrap.dedent("""
+        import casadi as ca
+        import workbench as wb
+
+        def model():
+            x = ca.SX.sym("x")
+            return wb.Model.from_expressions(name="b", states={"x": x},
+                                             parameters={}, rhs=[undefined_name * x])
+        """))
+    r = cli("continue", str(tmp_path / "broken.py"), "--param", "mu", "--range", "0", "1",
+            cwd=tmp_path)
+    assert r.returncode == 2 and "NameError" in r.stderr and "line 8" in r.stderr
+    assert "Traceback" not in r.stderr
