@@ -66,3 +66,43 @@ def test_readme_quick_start_has_exactly_two_commands_and_ci_runs_the_second():
     assert "workbench solve all" in cmds[0] and "pytest" in cmds[1]
     ci = (root / ".ci" / "run").read_text()
     assert "sed -n 2p" in ci and "bash -c" in ci
+
+
+def test_list_imports_no_problem_script_and_no_solver(tmp_path):
+    """`workbench list` reads NAME/DESCRIPTION without importing the scripts (fast)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, io, contextlib; from workbench.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()): main(['list'])\n"
+            "print(sorted(m for m in sys.modules if m.startswith('workbench_problem_')"
+            " or m in ('cvxpy', 'control', 'matplotlib')))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=tmp_path, timeout=60)
+    assert r.returncode == 0 and r.stdout.strip() == "[]", r.stdout + r.stderr
+
+
+def test_user_problems_register_by_path(cli, tmp_path, monkeypatch):
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "toy.py").write_text(
+        'NAME = "toy-problem"\nDESCRIPTION = "a user problem"\n'
+        "from workbench.models.base import setting\n"
+        'PARAMETERS = [setting("a", 1.0, "-", "user", "a number", 0.0, 10.0)]\n'
+        "def main(params=None, *, fast=False, seed=None, progress=None):\n"
+        "    from workbench.problem import ProblemResult, close\n"
+        "    a = (params or {}).get('a', 1.0)\n"
+        "    return ProblemResult('success', 'ok', name=NAME, params={'a': a},\n"
+        "                         checks=[close('a * 2 / 2 == a', a * 2 / 2, a, 1e-15)])\n")
+    import os
+    env_cli = dict(os.environ, WORKBENCH_PROBLEMS=str(folder))
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-m", "workbench", "list"], capture_output=True,
+                       text=True, env=env_cli, cwd=tmp_path, timeout=60)
+    assert "toy-problem" in r.stdout and "a user problem" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "workbench", "solve", "toy-problem", "--set",
+                        "a=3", "--out", str(tmp_path / "o"), "--quiet"], capture_output=True,
+                       text=True, env=env_cli, cwd=tmp_path, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["status"] == "success"

@@ -95,7 +95,7 @@ def test_the_manifest_records_the_values_used(tmp_path):
 
 
 def test_fast_mode_honours_explicit_overrides():
-    from problems import gritli_bifurcation as GB
+    GB = P.get("gritli-bifurcation").module
 
     assert P.fast_values(GB.FAST, {"t_fig5": 300.0}, True) == {"t_transient": 30.0}
     assert P.fast_values(GB.FAST, {}, False) == {}

@@ -13,8 +13,8 @@ From a notebook, :func:`solve` is one call::
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
+import importlib.util
+import os
 import sys
 import time
 from contextlib import contextmanager
@@ -214,47 +214,117 @@ class Timer:
 
 
 # ----------------------------------------------------------------------- registry
-@dataclass(frozen=True)
+#: The repository's problem scripts (present in a clone and an editable install).
+PROBLEMS_DIR = Path(__file__).resolve().parent.parent / "problems"
+#: More folders of problem scripts, separated by the path separator.
+PROBLEMS_ENV = "WORKBENCH_PROBLEMS"
+#: Entry-point group under which installed packages register problems (name = problem
+#: name, value = module path).
+ENTRY_POINTS = "iwp_workbench.problems"
+
+
 class ProblemSpec:
-    name: str
-    description: str
-    module: ModuleType
-    parameters: ParameterSet
-    default_seed: int | None
-    #: Parameters the problem sweeps or continues itself, with the settings to use instead.
-    swept: Mapping[str, str] = field(default_factory=dict)
+    """A named problem: its name and one-line description are read from the script
+    without importing it (``workbench list`` stays fast); the module, its PARAMETERS,
+    DEFAULT_SEED and SWEPT load on first use."""
+
+    def __init__(self, name: str, description: str, path: Path | None = None,
+                 entry_point: Any = None) -> None:
+        self.name, self.description = name, description
+        self.path, self._entry_point = path, entry_point
+        self._module: ModuleType | None = None
+
+    def __repr__(self) -> str:
+        return f"ProblemSpec({self.name!r}, {self.path or self._entry_point})"
+
+    @property
+    def module(self) -> ModuleType:
+        """The problem's module (imported by path or entry point on first use)."""
+        if self._module is None:
+            if self.path is not None:
+                modname = f"workbench_problem_{self.path.stem}"
+                spec = importlib.util.spec_from_file_location(modname, self.path)
+                mod = importlib.util.module_from_spec(spec)
+                sys.modules[modname] = mod       # dataclasses in the script need it
+                try:
+                    spec.loader.exec_module(mod)
+                except BaseException:
+                    sys.modules.pop(modname, None)
+                    raise
+                self._module = mod
+            else:
+                self._module = self._entry_point.load()
+        return self._module
+
+    @property
+    def parameters(self) -> ParameterSet:
+        return ParameterSet(self.module.PARAMETERS)
+
+    @property
+    def default_seed(self) -> int | None:
+        return getattr(self.module, "DEFAULT_SEED", None)
+
+    @property
+    def swept(self) -> Mapping[str, str]:
+        """Parameters the problem sweeps or continues itself, with the settings to use."""
+        return dict(getattr(self.module, "SWEPT", {}))
 
 
-def _problems_package() -> ModuleType:
-    try:
-        return importlib.import_module("problems")
-    except ImportError:  # pragma: no cover - only outside the repository
-        root = Path(__file__).resolve().parent.parent
-        sys.path.insert(0, str(root))
-        return importlib.import_module("problems")
+def _literal(path: Path, names: tuple[str, ...]) -> dict[str, Any]:
+    """Module-level string constants of a script, read with ``ast`` (no import)."""
+    import ast
+
+    out: dict[str, Any] = {}
+    tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(
+                node.targets[0], ast.Name) and node.targets[0].id in names:
+            try:
+                out[node.targets[0].id] = ast.literal_eval(node.value)
+            except ValueError:
+                pass
+    return out
+
+
+def problem_dirs() -> list[Path]:
+    """Folders searched for problem scripts: the repository's ``problems/`` and those in
+    the ``WORKBENCH_PROBLEMS`` environment variable."""
+    extra = [Path(p) for p in os.environ.get(PROBLEMS_ENV, "").split(os.pathsep) if p]
+    return [d for d in [PROBLEMS_DIR, *extra] if d.is_dir()]
 
 
 def registry() -> dict[str, ProblemSpec]:
-    """All named problems, discovered from the modules of ``problems/``."""
-    pkg = _problems_package()
+    """All named problems: scripts (``NAME``, ``DESCRIPTION``, ``PARAMETERS``, ``main``)
+    in :func:`problem_dirs`, then entry points of the group :data:`ENTRY_POINTS`."""
     out: dict[str, ProblemSpec] = {}
-    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda i: i.name):
-        if info.name.startswith("_"):
-            continue
-        mod = importlib.import_module(f"problems.{info.name}")
-        name = getattr(mod, "NAME", None)
-        if name:
-            out[name] = ProblemSpec(name, mod.DESCRIPTION, mod,
-                                    ParameterSet(mod.PARAMETERS),
-                                    getattr(mod, "DEFAULT_SEED", None),
-                                    dict(getattr(mod, "SWEPT", {})))
-    return out
+    for folder in problem_dirs():
+        for path in sorted(folder.glob("*.py")):
+            if path.name.startswith("_"):
+                continue
+            meta = _literal(path, ("NAME", "DESCRIPTION"))
+            if isinstance(meta.get("NAME"), str) and meta["NAME"] not in out:
+                out[meta["NAME"]] = ProblemSpec(meta["NAME"], str(meta.get("DESCRIPTION",
+                                                                           "")), path)
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINTS):
+        if ep.name not in out:
+            out[ep.name] = ProblemSpec(ep.name, f"(from {ep.value})", entry_point=ep)
+    return dict(sorted(out.items()))
+
+
+def list_problems() -> list[tuple[str, str]]:
+    """(name, description) of every named problem, without importing any of them."""
+    return [(name, spec.description) for name, spec in registry().items()]
 
 
 def get(name: str) -> ProblemSpec:
     reg = registry()
     if name not in reg:
-        raise bad("problem", name, "one of " + ", ".join(reg))
+        where = ", ".join(map(str, problem_dirs())) or "none found"
+        raise bad("problem", name, ("one of " + ", ".join(reg)) if reg else
+                  f"a named problem; none found (searched: {where}; the scripts live in "
+                  f"the repository's problems/ folder, or set {PROBLEMS_ENV})")
     return reg[name]
 
 
