@@ -17,16 +17,16 @@ import numpy as np
 from _common import record, timed
 from scipy.optimize import least_squares
 
-from workbench import identification as I
 from workbench.models import alonso
+from workbench.papers.alonso import identification as I
 
 FAST = "--fast" in sys.argv
 
 
 def baseline(e, names, theta0, fixed):
     """scipy least_squares on the simulation error, single shooting, FD Jacobian."""
-    x, u, th, rhs, meas = I._model_rhs("full", names, fixed)
-    step = I._rk4(x, u, th, rhs, e.Ts, 1)
+    x, u, th, rhs, meas = I.models._model_rhs("full", names, fixed)
+    step = I.fits._rk4(x, u, th, rhs, e.Ts, 1)
     n = e.t.size
     sim = step.mapaccum("sim", n - 1)
     U = ca.DM(e.u[:-1][None, :])

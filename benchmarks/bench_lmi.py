@@ -7,8 +7,8 @@ import sys
 import numpy as np
 from _common import record, timed
 
-from workbench import lmi
 from workbench.models import gritli
+from workbench.papers.gritli import lmi
 
 FAST = "--fast" in sys.argv
 

@@ -13,9 +13,9 @@ import sys
 import numpy as np
 from _common import record
 
-from workbench import optimal as O
-from workbench import tracking as T
 from workbench.models import gritli
+from workbench.papers.gritli import optimal as O
+from workbench.papers.gritli import tracking as T
 
 FAST = "--fast" in sys.argv
 

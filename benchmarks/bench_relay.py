@@ -7,8 +7,8 @@ import sys
 
 from _common import record, timed
 
-from workbench import relay as R
 from workbench.models import aguilar
+from workbench.papers.aguilar import relay as R
 
 FAST = "--fast" in sys.argv
 

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import relay as R
 from workbench.core import complex_pairs
 from workbench.models import aguilar
 from workbench.models.base import Parameter
+from workbench.papers.aguilar import relay as R
 from workbench.problem import (
     Check,
     ProblemResult,

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import identification as I
 from workbench.models import alonso
 from workbench.models.base import Parameter, nonnegative
+from workbench.papers.alonso import identification as I
 from workbench.problem import (
     Check,
     ProblemResult,

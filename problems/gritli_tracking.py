@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import lmi
-from workbench import tracking as T
 from workbench.core import complex_pairs
 from workbench.models import gritli
 from workbench.models.base import Parameter
+from workbench.papers.gritli import lmi
+from workbench.papers.gritli import tracking as T
 from workbench.problem import (
     Check,
     ProblemResult,

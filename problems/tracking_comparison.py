@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import optimal as O
-from workbench import tracking as T
 from workbench.core import bad, complex_pairs
-from workbench.lmi import error_matrices
 from workbench.models import gritli
 from workbench.models.base import Parameter, positive
+from workbench.papers.gritli import optimal as O
+from workbench.papers.gritli import tracking as T
+from workbench.papers.gritli.lmi import error_matrices
 from workbench.problem import (
     Check,
     ProblemResult,

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from scipy.stats import binom
 
-from workbench import identification as I
 from workbench.core import InputError
 from workbench.models import alonso
+from workbench.papers.alonso import identification as I
 
 TRUTH = alonso.uncompensated().param_values({})
 THETA = alonso.theta_true(TRUTH)
@@ -303,7 +303,7 @@ def test_a_non_converged_fit_says_its_intervals_are_not_valid():
 
 def test_a_window_of_a_file_longer_than_the_limit_is_fitted(tmp_path, monkeypatch):
     """The limit applies to the rows fitted, so the window the refusal suggests works."""
-    monkeypatch.setattr(I, "MAX_ROWS", 300)
+    monkeypatch.setattr(I.data, "MAX_ROWS", 300)
     path = _write(tmp_path / "long.csv", _rows(1000))
     with pytest.raises(I.InputError, match="more than 300 rows"):
         I.load_csv(path)
@@ -322,15 +322,15 @@ def test_errors_name_the_file_row_inside_a_window(tmp_path):
 def test_the_chunked_gradient_and_hessian_equal_a_finite_difference(monkeypatch):
     """J_r' r and J_r' J_r reduced chunk by chunk (CHUNK = 7, a ragged last chunk) agree
     with central differences of the residual vector (a second method)."""
-    monkeypatch.setattr(I, "CHUNK", 7)
+    monkeypatch.setattr(I.fits, "CHUNK", 7)
     e = I.synthesize("g", "full", 1.0, _chirp_full, TRUTH, I.ExperimentOptions(), seed=2)
     names = I.FULL_PARAMS
     th0 = {k: TRUTH[k] * 1.1 for k in names}
     scale = np.array([abs(th0[k]) for k in names])
-    P = I._ShootingLS("full", names, TRUTH, e, 20, 1, scale)
+    P = I.fits._ShootingLS("full", names, TRUTH, e, 20, 1, scale)
     assert P.N % P.chunk and P.N > P.chunk
     rng = np.random.default_rng(0)
-    w = np.concatenate([np.ones(len(names)), I._node_guess(e, P.N, P.M, P.nx).T.ravel()])
+    w = np.concatenate([np.ones(len(names)), I.fits._node_guess(e, P.N, P.M, P.nx).T.ravel()])
     w = w + 1e-3 * rng.standard_normal(w.size)
     J = P.jacobians(w)
     h = 1e-6
@@ -339,7 +339,7 @@ def test_the_chunked_gradient_and_hessian_equal_a_finite_difference(monkeypatch)
                            - P.values(w - h * np.eye(P.nw)[c])[0]) / (2 * h) for c in cols])
     r = P.values(w)[0]
     assert np.allclose(J["grad"][cols], Jr.T @ r, rtol=1e-6, atol=1e-8)
-    H = I.ca.DM(P._h["sparsity"], J["h"][P._h["order"]]).full()
+    H = I.fits.ca.DM(P._h["sparsity"], J["h"][P._h["order"]]).full()
     H = np.triu(H) + np.triu(H, 1).T
     assert np.allclose(H[np.ix_(cols, cols)], Jr.T @ Jr, rtol=1e-6, atol=1e-8)
 

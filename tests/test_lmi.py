@@ -4,9 +4,9 @@ infeasible set-ups and of solver answers that do not verify."""
 import numpy as np
 import pytest
 
-from workbench import lmi
 from workbench.core import InputError
 from workbench.models import gritli
+from workbench.papers.gritli import lmi
 
 V = gritli.closed_loop().param_values()
 SIGMA = 10.0

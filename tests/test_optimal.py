@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_are
 
-from workbench import optimal as O
-from workbench import tracking as T
 from workbench.core import InputError
 from workbench.models import gritli
+from workbench.papers.gritli import optimal as O
+from workbench.papers.gritli import tracking as T
 
 VALUES = gritli.closed_loop().param_values({})
 W = O.CostWeights()

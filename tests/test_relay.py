@@ -7,9 +7,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-from workbench import relay as R
 from workbench.core import InputError
 from workbench.models import aguilar
+from workbench.papers.aguilar import relay as R
 
 V = aguilar.plant().param_values()
 

@@ -4,10 +4,10 @@ seeds reproduce disturbances, metrics and stops behave as defined."""
 import numpy as np
 import pytest
 
-from workbench import lmi
-from workbench import tracking as T
 from workbench.core import InputError
 from workbench.models import gritli
+from workbench.papers.gritli import lmi
+from workbench.papers.gritli import tracking as T
 
 V = gritli.closed_loop().param_values()
 

@@ -101,8 +101,8 @@ def plot_fit(panels, title: str = "", width_per_panel: float = 5.0):
 
 
 def plot_identification(res):
-    """Figures of :func:`workbench.identification.identify`: one per experiment."""
-    from workbench.identification import PIPELINE, measured_signal
+    """Figures of :func:`workbench.papers.alonso.identification.identify`: one per experiment."""
+    from workbench.papers.alonso.identification import PIPELINE, measured_signal
 
     outputs = PIPELINE[res.experiment.kind][3]
     unit = {"q1": "q1 [rad]", "q2": "q2 [rad]", "q4": "q4 [rad/s]"}

@@ -15,8 +15,8 @@ MODELS = ("alonso",)
 
 def cmd_identify(args) -> int:
     """LS (13) and the IPOPT output-error fit on a measured CSV (t, q1, q2, u)."""
-    from .. import identification as I
     from .. import problem as P
+    from ..papers.alonso import identification as I
     from ..plotting import plot_identification
 
     if args.model not in MODELS:

@@ -128,7 +128,7 @@ def _names(arg: str, value: str | None, valid: tuple) -> tuple | None:
 
 def cmd_compare(args) -> int:
     """Every controller on every scenario (the problem tracking-comparison, with choices)."""
-    from ..optimal import CONTROLLERS
+    from ..papers.gritli.optimal import CONTROLLERS
 
     if args.what not in COMPARISONS:
         raise bad("comparison", args.what, "one of " + ", ".join(COMPARISONS))

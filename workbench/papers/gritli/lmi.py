@@ -57,8 +57,8 @@ from typing import Mapping
 import cvxpy as cp
 import numpy as np
 
-from .core import Options, Result, bad
-from .models import gritli
+from ...core import Options, Result, bad
+from ...models import gritli
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """Optimal tracking of the self-generated limit cycle (Gritli et al. 2017, Sect. 3-5).
 
-The same plant, reference, saturation and scenarios as :mod:`workbench.tracking`; the
+The same plant, reference, saturation and scenarios as :mod:`workbench.papers.gritli.tracking`; the
 controllers differ only in how v is computed.
 
 Cost (one definition for every controller)
@@ -35,12 +35,12 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
+from ...cas import rk4_step
+from ...core import Options, Result, bad
+from ...models import gritli
 from . import tracking as T
-from .cas import rk4_step
-from .core import Options, Result, bad
 from .lmi import design as lmi_design
 from .lmi import error_matrices
-from .models import gritli
 
 
 # ------------------------------------------------------------------------- cost
@@ -77,7 +77,8 @@ def stage_cost(e: np.ndarray, v: np.ndarray, w: CostWeights) -> np.ndarray:
 
 
 def tracking_cost(res, weights: CostWeights) -> float:
-    """J of a :class:`~workbench.tracking.TrackingResult` (trapezoidal rule on its grid)."""
+    """J of a :class:`~workbench.papers.gritli.tracking.TrackingResult` (trapezoidal rule
+    on its grid)."""
     return T.integral(res.t, stage_cost(res.e, res.v, weights))
 
 
@@ -342,7 +343,7 @@ class TransferResult(Result):
 
     def schedule(self, dt: float):
         """The open-loop v as a sampled controller on a simulation grid of step ``dt``
-        (``h`` must be a multiple of it): for :func:`workbench.tracking.run`."""
+        (``h`` must be a multiple of it): for :func:`workbench.papers.gritli.tracking.run`."""
         m = int(round(self.h / dt))
         if m < 1 or abs(m * dt - self.h) > 1e-9 * max(1.0, self.h):
             raise bad("dt", dt, f"a divisor of the OCP interval h = {self.h:g}")
@@ -438,7 +439,7 @@ CONTROLLERS = ("lmi", "lmi-dz", "lqr", "nmpc")
 @dataclass(frozen=True, eq=False)
 class ComparisonResult(Result):
     """Every controller on every scenario: ``rows`` (one dict per pair, the metrics of
-    :func:`workbench.tracking.metrics` plus the cost J and the step times), ``runs``
+    :func:`workbench.papers.gritli.tracking.metrics` plus the cost J and the step times), ``runs``
     ({(controller, scenario): TrackingResult}), the LQR design and the LMI gains."""
 
     rows: list = field(default_factory=list)
@@ -464,7 +465,7 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
             weights: CostWeights | None = None, sigma_deg: float = 10.0,
             progress=None) -> ComparisonResult:
     """Run every controller on every scenario with identical plant, reference, saturation,
-    signals and seeds (:func:`workbench.tracking.scenario_seed`).
+    signals and seeds (:func:`workbench.papers.gritli.tracking.scenario_seed`).
 
     The LMI gains are those of gritli-tracking (Theorem 2 for each scenario's epsilon);
     the LMI and LQR laws act in continuous time (inside the model) except with the dead

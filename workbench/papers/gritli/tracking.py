@@ -26,10 +26,10 @@ from typing import Any, Callable, Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from .core import Options, Result, bad
-from .models import gritli
-from .models.base import Model, Parameter, free, sym
-from .simulation import Event, SimOptions, simulate, simulate_events, simulate_sampled
+from ...core import Options, Result, bad
+from ...models import gritli
+from ...models.base import Model, Parameter, free, sym
+from ...simulation import Event, SimOptions, simulate, simulate_events, simulate_sampled
 
 #: extra parameters of the loop model (after the closed-loop ones)
 LAW = ("K1", "K2", "K3", "epsilon", "vmax", "deadzone", "feedback")

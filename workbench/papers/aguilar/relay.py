@@ -41,9 +41,9 @@ import control as ct
 import numpy as np
 from scipy.linalg import expm
 
-from .core import Options, Result, bad
-from .models import aguilar
-from .models.base import Model, free
+from ...core import Options, Result, bad
+from ...models import aguilar
+from ...models.base import Model, free
 
 
 # ---------------------------------------------------------------- the linear plant
@@ -417,7 +417,7 @@ def simulate(values: Mapping[str, float], c1: float, c2: float, x0, *, nonlinear
     400 Hz implementation).  For the pendulum the run ends (status 'terminated') when q1
     leaves (pi - 1.5, pi + 1.5), where H(q) of (5) would vanish.
     """
-    from .simulation import Event, SimOptions, oscillation, simulate_events
+    from ...simulation import Event, SimOptions, oscillation, simulate_events
 
     m = _loop(nonlinear)
     pv = np.array([values[k] for k in aguilar.linearised_loop().parameters.names] + [c1, c2])
@@ -471,7 +471,7 @@ def simulate(values: Mapping[str, float], c1: float, c2: float, x0, *, nonlinear
 
 def _sampled_relay(m, X0, t, pv, yfun, opts, nonlinear):
     """Relays evaluated at the grid instants: the sign states are reset before each step."""
-    from .simulation import SimResult, _step
+    from ...simulation import SimResult, _step
 
     step = _step(m, opts.rtol, opts.atol, opts.stiff, opts.max_order)
     X = np.zeros((t.size, m.nx))

@@ -1,0 +1,1 @@
+"""Aguilar et al.: two-relay describing-function design and exact relay orbits."""
