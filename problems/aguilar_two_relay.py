@@ -239,15 +239,27 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                "fig7_phase_pendulum": lambda: _phase(nl, outside),
                "fig8_q1_q2": lambda: _q1q2(nl)}
     return ProblemResult(
-        status, msg, None, NAME, summary, [dt, pt, xt], figures, checks,
-        {**values, "Omega": Om, "A1": A1, "t_final": tf_}, {"grid": grid, "ic": IC},
-        {"W": "C (sI - A)^-1 B of (6)", "N": "4 (c1 + j c2) / (pi A1), (9)",
-         "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
-         "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
-         "normal_form": "eta', eta'', R, H derived from (1) (see workbench/models/aguilar.py)",
-         "amplitudes": "half the peak-to-peak over the second half of the run"},
-        {"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
-        timer.total(), seed, {"rows": rows, "sampled": s400})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=[dt, pt, xt],
+        figures=figures,
+        checks=checks,
+        params={**values, "Omega": Om, "A1": A1, "t_final": tf_},
+        settings={"grid": grid, "ic": IC},
+        conventions={"W": "C (sI - A)^-1 B of (6)", "N": "4 (c1 + j c2) / (pi A1), (9)",
+                     "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
+                     "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
+                     "normal_form": "eta', eta'', R, H derived from (1) (see "
+                                    "workbench/models/aguilar.py)",
+                     "amplitudes": "half the peak-to-peak over the second half of the run"},
+        tolerances={"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
+        timings=timer.total(),
+        seed=seed,
+        data={"rows": rows, "sampled": s400},
+    )
 
 
 def _nyquist(values, d):

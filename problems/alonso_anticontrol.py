@@ -184,11 +184,23 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     figures = {"branch": lambda: _branch(br, h),
                "fig10_overlay": lambda: _overlay(run, orb)}
     return ProblemResult(
-        status, msg, None, NAME, summary, [ct, bt], figures, checks,
-        {**values, "k1_end": k1_end}, {},
-        {"reduced_state": "(q1, q3, q4): q2 is cyclic", "amplitude": "max q1 on the cycle"},
-        {"collocation": copts.tol, "cvodes": 1e-10}, timer.total(), seed,
-        {"hopf": res, "branch": br, "orbit": orb})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=[ct, bt],
+        figures=figures,
+        checks=checks,
+        params={**values, "k1_end": k1_end},
+        settings={},
+        conventions={"reduced_state": "(q1, q3, q4): q2 is cyclic",
+                     "amplitude": "max q1 on the cycle"},
+        tolerances={"collocation": copts.tol, "cvodes": 1e-10},
+        timings=timer.total(),
+        seed=seed,
+        data={"hopf": res, "branch": br, "orbit": orb},
+    )
 
 
 def _branch(br, h):

@@ -240,14 +240,24 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                "fig9_full_chirp": lambda: _fig_traj(ef, full_pred,
                                                     "Fig. 9 analog: complete system chirp")}
     return ProblemResult(
-        status, msg, None, NAME, summary, [et, st, ft, ct], figures, checks,
-        {**truth, **{k: allv[k] for k in ("noise_std", "t_chirp", "belt", "replications")}},
-        {"experiment": xopts.to_dict(), "fit": I.FitOptions().to_dict()},
-        {"units": "SI; commands in driver units", "differentiator": "Savitzky-Golay 21/3",
-         "compensation": "(7)-(8) with the dead zone identified from the static map"},
-        {"ipopt_tol": I.FitOptions().tol},
-        timer.total() | {"oe_fit_s": oe.wall_time}, seed,
-        {"ls": ls, "oe": oe, "ee": ee})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=[et, st, ft, ct],
+        figures=figures,
+        checks=checks,
+        params={**truth, **{k: allv[k] for k in ("noise_std", "t_chirp", "belt", "replications")}},
+        settings={"experiment": xopts.to_dict(), "fit": I.FitOptions().to_dict()},
+        conventions={"units": "SI; commands in driver units",
+                     "differentiator": "Savitzky-Golay 21/3",
+                     "compensation": "(7)-(8) with the dead zone identified from the static map"},
+        tolerances={"ipopt_tol": I.FitOptions().tol},
+        timings=timer.total() | {"oe_fit_s": oe.wall_time},
+        seed=seed,
+        data={"ls": ls, "oe": oe, "ee": ee},
+    )
 
 
 def _binomial_lower(n: int, p: float) -> float:

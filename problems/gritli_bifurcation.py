@@ -321,21 +321,31 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     if f5:
         figures["fig5_convergence"] = lambda: _fig5(**f5)
     return ProblemResult(
-        status, msg, None, NAME, summary, tables, figures, checks,
-        {**values, **{k: allv[k] for k in ("k4_end", "ntst", "degree", "adapt_every",
-                                           "t_fig5", "t_transient", "paper_I")}},
-        {"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans},
-        {"section": "(11): x3 = p1 = 0 crossed with x3' < 0",
-         "theta1_max": "max of q1 = theta1 over one period (32 samples per interval)",
-         "multipliers": "eigenvalues of the monodromy matrix, sorted by modulus",
-         "time_constant": "-T / ln|mu| of the non-trivial multiplier closest to the circle"},
-        {"collocation_newton": copts.tol, "shooting_newton": SHOOT.tol,
-         "shooting_cvodes": SHOOT.integrator_tol, "cvodes": 1e-12,
-         "continuation_corrector": 1e-10},
-        timer.total(), seed,
-        {"branch": branch, "equilibria": eq, "orbits": orbits, "shooting": shots,
-         "diagram": diag,
-         "options": {"collocation": copts, "collocation_fine": fine}})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=tables,
+        figures=figures,
+        checks=checks,
+        params={**values, **{k: allv[k] for k in ("k4_end", "ntst", "degree", "adapt_every",
+                "t_fig5", "t_transient", "paper_I")}},
+        settings={"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans},
+        conventions={"section": "(11): x3 = p1 = 0 crossed with x3' < 0",
+                     "theta1_max": "max of q1 = theta1 over one period (32 samples per interval)",
+                     "multipliers": "eigenvalues of the monodromy matrix, sorted by modulus",
+                     "time_constant": "-T / ln|mu| of the non-trivial multiplier closest to the "
+                                      "circle"},
+        tolerances={"collocation_newton": copts.tol, "shooting_newton": SHOOT.tol,
+                    "shooting_cvodes": SHOOT.integrator_tol, "cvodes": 1e-12,
+                    "continuation_corrector": 1e-10},
+        timings=timer.total(),
+        seed=seed,
+        data={"branch": branch, "equilibria": eq, "orbits": orbits, "shooting": shots,
+              "diagram": diag,
+              "options": {"collocation": copts, "collocation_fine": fine}},
+    )
 
 
 def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:

@@ -269,15 +269,25 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     figures = {"stability_chart": lambda: _plot_chart(chart, res, values),
                "eigenvalue_loci": lambda: _plot_loci(model, values, res)}
     return ProblemResult(
-        status, msg, None, NAME, summary, [hopf_tab, cmp_tab, routh_tab], figures, checks,
-        {**values, **{k: allv[k] for k in ("k4_min", "k4_max", "paper_I")}},
-        {"chart_grid": chart["n"]},
-        {"l1_kuznetsov": "Re[...]/(2 omega), |q| = 1, <p, q> = 1 (Kuznetsov 2004)",
-         "l1_matcont": "omega * l1_kuznetsov (MATCONT, as printed by the paper)",
-         "coordinates": "x = (q1, q2, p1, p2), (4)-(6)",
-         "b": "the paper's Appendix writes b for b g; the workbench writes bg"},
-        {"newton_tol": 1e-12, "charpoly_check": 1e-12, "closed_form_vs_numeric": 1e-11},
-        timer.total(), seed, {"hopf": res, "hopf_paper_I": res_p, "closed_form": cf})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=[hopf_tab, cmp_tab, routh_tab],
+        figures=figures,
+        checks=checks,
+        params={**values, **{k: allv[k] for k in ("k4_min", "k4_max", "paper_I")}},
+        settings={"chart_grid": chart["n"]},
+        conventions={"l1_kuznetsov": "Re[...]/(2 omega), |q| = 1, <p, q> = 1 (Kuznetsov 2004)",
+                     "l1_matcont": "omega * l1_kuznetsov (MATCONT, as printed by the paper)",
+                     "coordinates": "x = (q1, q2, p1, p2), (4)-(6)",
+                     "b": "the paper's Appendix writes b for b g; the workbench writes bg"},
+        tolerances={"newton_tol": 1e-12, "charpoly_check": 1e-12, "closed_form_vs_numeric": 1e-11},
+        timings=timer.total(),
+        seed=seed,
+        data={"hopf": res, "hopf_paper_I": res_p, "closed_form": cf},
+    )
 
 
 def _stability_chart(model, values, n: int) -> dict:

@@ -281,21 +281,31 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     status, msg = standard_checks_message(checks)
     figs = _figures(byname, paper_nom, paper_nom_dz, stops, values)
     return ProblemResult(
-        status, msg, None, NAME, summary, [t2, mt, rt, st, pt], figs, checks,
-        {**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
-        {"epsilons": EPSILONS, "tracking": topts.to_dict()},
-        {"error_state": "e_bar = (e1, e3, e4) = (q1, p1, p2) errors, (21) corrected",
-         "law": "v = sat(-k2 e2 + K e_bar) = sat(K_hat e), (20), (72), (73)",
-         "gamma_lmi": "2 (sigma - sin sigma), the second gamma of (29b)",
-         "reference": "model (16) from the reference IC of Sect. 3 (theta coordinates)",
-         "deadzone": "(22), norm 2, law sampled at 1/dt when on",
-         "stops": "impact p1 -> -e p1 (e = 0.5), sticking below 0.01 rad/s",
-         "random": "uniform draws held for random_dt = 0.01 s; scenario seed = seed + index"},
-        {"lmi_verify_rel": lmi.LMIOptions().verify_tol, "cvodes_rtol": topts.rtol,
-         "settle_threshold_deg": topts.settle_tol_deg},
-        timer.total() | {"lmi_solve_s": lmi_solve_s}, seed,
-        {"designs": designs, "runs": runs, "frontier": frontier,
-         "options": {"tracking": topts, "lmi": lmi.LMIOptions()}})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=[t2, mt, rt, st, pt],
+        figures=figs,
+        checks=checks,
+        params={**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
+        settings={"epsilons": EPSILONS, "tracking": topts.to_dict()},
+        conventions={"error_state": "e_bar = (e1, e3, e4) = (q1, p1, p2) errors, (21) corrected",
+                     "law": "v = sat(-k2 e2 + K e_bar) = sat(K_hat e), (20), (72), (73)",
+                     "gamma_lmi": "2 (sigma - sin sigma), the second gamma of (29b)",
+                     "reference": "model (16) from the reference IC of Sect. 3 (theta coordinates)",
+                     "deadzone": "(22), norm 2, law sampled at 1/dt when on",
+                     "stops": "impact p1 -> -e p1 (e = 0.5), sticking below 0.01 rad/s",
+                     "random": "uniform draws held for random_dt = 0.01 s; scenario seed = seed "
+                               "+ index"},
+        tolerances={"lmi_verify_rel": lmi.LMIOptions().verify_tol, "cvodes_rtol": topts.rtol,
+                    "settle_threshold_deg": topts.settle_tol_deg},
+        timings=timer.total() | {"lmi_solve_s": lmi_solve_s},
+        seed=seed,
+        data={"designs": designs, "runs": runs, "frontier": frontier,
+              "options": {"tracking": topts, "lmi": lmi.LMIOptions()}},
+    )
 
 
 def _figures(byname, paper_nom, paper_nom_dz, stops, values):

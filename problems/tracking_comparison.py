@@ -237,23 +237,35 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         status, msg = cmp_.status, cmp_.message + "; " + msg
     figs = _figures(cmp_, scns, controllers, tr_cost, sim_cost if nominal else None)
     return ProblemResult(
-        status, msg, None, NAME, summary, [ct, dt_, tt], figs, checks,
-        {**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "nmpc_Ts",
-                                           "nmpc_horizon", "cost_e1_deg", "cost_p1",
-                                           "cost_p2", "cost_v")}},
-        {"tracking": topts.to_dict(), "nmpc": nopts.to_dict(), "weights": w.to_dict(),
-         "controllers": controllers, "scenarios": names},
-        {"cost": "J = int (e_bar' Q e_bar + r v^2) dt, e_bar = (e1, e3, e4), Bryson weights",
-         "lqr": "python-control lqr on (A, Bbar) of (21), w = -K_lqr e_bar, v = sat(-k2 e2 + w)",
-         "nmpc": "nominal model (no friction, no disturbance), multiple shooting RK4, "
-                 "terminal cost e_bar' P e_bar (LQR), warm start by shifting",
-         "random": "scenario seed = seed + its index among the gritli-tracking scenarios"},
-        {"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
-        timer.total() | {"step_ms": {f"{r['scenario']}/{r['controller']}": {
-            "median": r["step_ms_median"], "p95": r["step_ms_p95"]} for r in rows},
-            "transfer_solve_s": {r["design"]: r["wall_s"] for r in transfer_rows
-                                 if r["wall_s"] is not None}},
-        seed, {"comparison": cmp_, "options": {"nmpc": nopts}})
+        status=status,
+        message=msg,
+        options=None,
+        name=NAME,
+        summary=summary,
+        tables=[ct, dt_, tt],
+        figures=figs,
+        checks=checks,
+        params={**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "nmpc_Ts",
+                "nmpc_horizon", "cost_e1_deg", "cost_p1",
+                "cost_p2", "cost_v")}},
+        settings={"tracking": topts.to_dict(), "nmpc": nopts.to_dict(), "weights": w.to_dict(),
+                  "controllers": controllers, "scenarios": names},
+        conventions={"cost": "J = int (e_bar' Q e_bar + r v^2) dt, e_bar = (e1, e3, e4), Bryson "
+                             "weights",
+                     "lqr": "python-control lqr on (A, Bbar) of (21), w = -K_lqr e_bar, v = "
+                            "sat(-k2 e2 + w)",
+                     "nmpc": "nominal model (no friction, no disturbance), multiple shooting RK4, "
+                             "terminal cost e_bar' P e_bar (LQR), warm start by shifting",
+                     "random": "scenario seed = seed + its index among the gritli-tracking "
+                               "scenarios"},
+        tolerances={"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
+        timings=timer.total() | {"step_ms": {f"{r['scenario']}/{r['controller']}": {
+                "median": r["step_ms_median"], "p95": r["step_ms_p95"]} for r in rows},
+                "transfer_solve_s": {r["design"]: r["wall_s"] for r in transfer_rows
+                                     if r["wall_s"] is not None}},
+        seed=seed,
+        data={"comparison": cmp_, "options": {"nmpc": nopts}},
+    )
 
 
 def _figures(cmp_, scns, controllers, tr_cost, sim_cost):

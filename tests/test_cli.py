@@ -92,7 +92,7 @@ def test_user_problems_register_by_path(cli, tmp_path, monkeypatch):
         "def main(params=None, *, fast=False, seed=None, progress=None):\n"
         "    from workbench.problem import ProblemResult, close\n"
         "    a = (params or {}).get('a', 1.0)\n"
-        "    return ProblemResult('success', 'ok', name=NAME, params={'a': a},\n"
+        "    return ProblemResult(status='success', message='ok', name=NAME, params={'a': a},\n"
         "                         checks=[close('a * 2 / 2 == a', a * 2 / 2, a, 1e-15)])\n")
     import os
     env_cli = dict(os.environ, WORKBENCH_PROBLEMS=str(folder))

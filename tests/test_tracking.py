@@ -53,8 +53,9 @@ def test_metrics_on_a_known_signal():
     e1 = np.deg2rad(0.5) * np.exp(-t)                 # crosses 0.1 deg at t = ln 5
     x = np.zeros((t.size, 4))
     x[:, 0] = e1
-    r = T.TrackingResult("success", "", T.TrackingOptions(), T.Scenario("s"), t, x,
-                         np.zeros_like(x), np.full(t.size, 10.0), np.zeros((t.size, 4)))
+    r = T.TrackingResult(status="success", message="", options=T.TrackingOptions(),
+                         scenario=T.Scenario("s"), t=t, x=x,
+                         xr=np.zeros_like(x), v=np.full(t.size, 10.0), inputs=np.zeros((t.size, 4)))
     m = T.metrics(r)
     assert m["settle_time_s"] == pytest.approx(np.log(5), abs=2e-3)
     assert m["saturated_fraction"] == 1.0 and m["energy"] == pytest.approx(1000.0)

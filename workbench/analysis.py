@@ -144,9 +144,10 @@ def hopf_points(model: Model, parameter: str, interval: Any,
     br = continue_equilibria(model, parameter, x0, interval, params, options, u=u)
     pts = [sp.data["hopf"] for sp in br.specials("HB") if "hopf" in sp.data]
     status = "success" if br.success else br.status
-    return st.HopfSearchResult(status, f"{len(pts)} Hopf point(s) of {parameter} on the "
-                               f"equilibrium branch ({br.message})", options, pts,
-                               {"branch": br})
+    return st.HopfSearchResult(status=status,
+                               message=f"{len(pts)} Hopf point(s) of {parameter} on the "
+                               f"equilibrium branch ({br.message})", options=options, points=pts,
+                               scan={"branch": br})
 
 
 def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,

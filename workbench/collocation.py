@@ -429,7 +429,7 @@ def sparse_newton(fun_jac, w0: np.ndarray, tol: float, max_iter: int,
 
 
 # ------------------------------------------------------------------------- the result
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class OrbitResult(Result):
     """A periodic orbit.
 
@@ -595,9 +595,11 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
     ok = rep.converged and T > 0
     X, _ = sysm.split(w)
     if ok and np.ptp(X.reshape(-1, sysm.n), axis=0).max() <= 1e-8 * max(1.0, np.abs(X).max()):
-        return OrbitResult("equilibrium", "Newton converged to an equilibrium (a trivial "
+        return OrbitResult(status="equilibrium",
+                           message="Newton converged to an equilibrium (a trivial "
                            "solution of the collocation equations); start from a guess with "
-                           "the orbit's amplitude", opts, T, pv, w, mesh, residual=rep.residual,
+                           "the orbit's amplitude", options=opts, period=T, parameters=pv, w=w,
+                           mesh=mesh, residual=rep.residual,
                            iterations=rep.iterations, model=sysm.model, u=sysm.u)
     if ok:
         M = (rep.lu.monodromy() if isinstance(rep.lu, Linearisation)
@@ -614,9 +616,12 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
         msg = (f"Newton did not converge (best residual {rep.residual:.2e} after "
                f"{rep.iterations} steps); try a better guess, a larger ntst or "
                "CollocationOptions.max_iter")
-    return OrbitResult("success" if ok else "not_converged", msg, opts, T, pv, w, mesh, mu,
-                       triv, stable, closing, rep.residual, rep.iterations, err, sysm.model,
-                       sysm.u)
+    return OrbitResult(status="success" if ok else "not_converged", message=msg, options=opts,
+                       period=T, parameters=pv, w=w, mesh=mesh, multipliers=mu,
+                       trivial_error=triv, stable=stable, closing_error=closing,
+                       residual=rep.residual, iterations=rep.iterations, error_estimate=err,
+                       model=sysm.model,
+                       u=sysm.u)
 
 
 def recheck(sysm: Collocation, w: np.ndarray, pv: np.ndarray, tol: float) -> float:

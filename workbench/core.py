@@ -10,6 +10,7 @@ the argument, the value received and what was expected; the CLI prints it as one
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -127,21 +128,83 @@ class Options:
         return {k: jsonable(v) for k, v in dataclasses.asdict(self).items()}
 
 
-@dataclass(frozen=True, eq=False)
+class Status(enum.StrEnum):
+    """Every status a result can carry (one enumeration, as scipy's ``solve_bvp`` and
+    diffrax's ``RESULTS``).  A member compares equal to its string (``"success"``);
+    :attr:`meaning` says what it means.  ``Status.of(x)`` accepts a member or its string
+    and refuses anything else."""
+
+    def __new__(cls, value: str, meaning: str):
+        obj = str.__new__(cls, value)
+        obj._value_ = value
+        obj.meaning = meaning
+        return obj
+
+    SUCCESS = "success", "solved, and every applicable check passed"
+    CHECKS_FAILED = "checks_failed", "solved, but an applicable check failed"
+    NOT_CONVERGED = "not_converged", "the iteration did not converge (best iterate kept)"
+    EQUILIBRIUM = "equilibrium", "an orbit solve converged to an equilibrium"
+    START_FAILED = "start_failed", "a branch could not start (no first point)"
+    STEP_FAILED = "step_failed", "a branch's corrector failed at the smallest step"
+    MAX_STEPS = "max_steps", "a branch used its steps before the parameter bound"
+    TIME_LIMIT = "time_limit", "a solver ran past its wall-clock limit"
+    PERIOD_BLOWUP = "period_blowup", "cycles approach a homoclinic orbit (period grows)"
+    NOT_FIRST_RETURN = "not_first_return", "the shooting orbit is not the first return"
+    PERIOD_RANGE = "period_range", "the return time left its allowed range"
+    INTEGRATOR_FAILED = "integrator_failed", "the ODE integrator failed"
+    SIMULATION_FAILED = "simulation_failed", "a closed-loop simulation failed"
+    MAX_EVENTS = "max_events", "a hybrid simulation hit its event limit"
+    ZENO = "zeno", "events accumulate (Zeno behaviour)"
+    TERMINATED = "terminated", "a terminal event ended the simulation (later states NaN)"
+    WRONG_DIRECTION = "wrong_direction", "the orbit crosses the section the other way"
+    STRUCTURE_MISMATCH = "structure_mismatch", "the switching structure is not the assumed one"
+    INVALID = "invalid", "the solution violates a constraint (e.g. a negative duration)"
+    INACCURATE = "inaccurate", "the solver finished with reduced accuracy"
+    INFEASIBLE = "infeasible", "the optimisation problem is infeasible"
+    SOLVER_ERROR = "solver_error", "the solver stopped with an error"
+    ERROR = "error", "a step failed (see the message)"
+    NO_HOPF_POINT = "no_hopf_point", "the parameters leave no Hopf point in the range"
+    NO_CYCLE = "no_cycle", "the parameters leave no limit cycle"
+    NONSMOOTH_MODEL = "nonsmooth_model", "the model is not smooth where it must be"
+    BAD_INTERVAL = "bad_interval", "the requested interval holds no solution"
+    USER_POINTS_MISSING = "user_points_missing", "requested parameter values not reached"
+    BRANCH_START_FAILED = "branch_start_failed", "a branch of the run could not start"
+    BRANCH_STEP_FAILED = "branch_step_failed", "a branch of the run ended on a failed step"
+    BRANCH_MAX_STEPS = "branch_max_steps", "a branch of the run used its steps"
+    BRANCH_TIME_LIMIT = "branch_time_limit", "a branch of the run hit its time limit"
+    BRANCH_PERIOD_BLOWUP = "branch_period_blowup", "a branch of the run went homoclinic"
+    BRANCH_NOT_CONVERGED = "branch_not_converged", "a branch of the run did not converge"
+
+    def __repr__(self) -> str:
+        return repr(self.value)
+
+    @classmethod
+    def of(cls, value: Any) -> "Status":
+        try:
+            return cls(value)
+        except ValueError:
+            raise ValueError(f"status {value!r} is not a workbench Status; one of "
+                             + ", ".join(m.value for m in cls)) from None
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Result:
-    """Base of all results: ``status`` ('success' or a failure code), ``message``, options.
+    """Base of all results: ``status`` (a :class:`Status`), ``message``, options.
 
     ``success`` is true only for status ``'success'``.  A failure keeps the best iterate
     in the subclass's data fields and says in ``message`` what failed and what to try.
     """
 
-    status: str
+    status: Status
     message: str
     options: Options | None = field(default=None, repr=False)
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", Status.of(self.status))
+
     @property
     def success(self) -> bool:
-        return self.status == "success"
+        return self.status == Status.SUCCESS
 
 
 def jsonable(obj: Any) -> Any:

@@ -145,7 +145,7 @@ class Stop(Exception):
         self.summary = dict(summary or {})
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ProblemResult(Result):
     """What a named problem returns.
 
@@ -385,7 +385,7 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
         res: ProblemResult = spec.module.main(dict(overrides), fast=fast, seed=seed,
                                               progress=progress, **choices)
     except Stop as stop:
-        res = ProblemResult(stop.status, stop.message, None, name=name,
+        res = ProblemResult(status=stop.status, message=stop.message, options=None, name=name,
                             summary=stop.summary, tables=stop.tables, checks=stop.checks,
                             params=spec.parameters.values(overrides), seed=seed)
     checks = [c.for_overrides(overrides, spec.parameters) for c in res.checks]

@@ -62,7 +62,7 @@ class ShootingOptions(Options):
         self.integer("check_samples", 10)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ShootingResult(Result):
     """Fixed point ``x0`` on the section, return time ``period``, ``multipliers`` (eig of
     the monodromy matrix), ``stable``, and samples ``t``, ``x`` over one period."""
@@ -182,16 +182,20 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     nrm, x0, T, M = best
     converged = M is not None and nrm <= opts.tol * max(1.0, float(np.max(np.abs(x0))))
     if not converged:
-        return ShootingResult("not_converged",
-                              f"shooting Newton did not converge (best residual {nrm:.2e})"
+        return ShootingResult(status="not_converged",
+                              message=f"shooting Newton did not converge (best residual {nrm:.2e})"
                               f"{failure}; try a closer guess or a larger "
-                              "ShootingOptions.max_iter", opts, x0, T, residual=nrm,
+                              "ShootingOptions.max_iter", options=opts, x0=x0, period=T,
+                              residual=nrm,
                               iterations=it)
     mu, triv, stable = floquet(M)
     if np.linalg.norm(np.array(F(x0, pv)).ravel()) < 1e-8 * max(1.0, np.linalg.norm(x0)):
-        return ShootingResult("equilibrium", "Newton converged to an equilibrium (a trivial "
+        return ShootingResult(status="equilibrium",
+                              message="Newton converged to an equilibrium (a trivial "
                               "fixed point of phi_T); start from a point on the cycle, e.g. "
-                              "guess_from_trajectory", opts, x0, T, mu, triv, False, nrm, it)
+                              "guess_from_trajectory", options=opts, x0=x0, period=T,
+                              multipliers=mu, trivial_error=triv, stable=False, residual=nrm,
+                              iterations=it)
     t = np.linspace(0, T, opts.check_samples + 1)
     sim = simulate(model, x0, t, pv, u=np.array(uu) if uu else None,
                    options=SimOptions(rtol=opts.integrator_tol, atol=opts.integrator_tol))
@@ -206,4 +210,6 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     else:
         status, msg = "success", (f"converged in {it} Newton steps, T = {T:.10g}, "
                                   f"trivial multiplier error {triv:.1e}")
-    return ShootingResult(status, msg, opts, x0, T, mu, triv, stable, nrm, it, sim.t, sim.x)
+    return ShootingResult(status=status, message=msg, options=opts, x0=x0, period=T,
+                          multipliers=mu, trivial_error=triv, stable=stable, residual=nrm,
+                          iterations=it, t=sim.t, x=sim.x)

@@ -62,7 +62,7 @@ class SimOptions(Options):
         self.integer("rk_substeps", 1, 1000)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class SimResult(Result):
     """A trajectory: ``t`` (m,), ``x`` (m, n), the inputs used and the wall time."""
 
@@ -141,7 +141,8 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
             msg = (f"CVODES failed ({str(e).splitlines()[0][:120]}); try looser tolerances, "
                    "a larger max_num_steps or method='rk'")
     X = np.vstack([x0, X])
-    return SimResult(status, msg, opts, t, X, U, time.perf_counter() - t0)
+    return SimResult(status=status, message=msg, options=opts, t=t, x=X, u=U,
+                     wall_time=time.perf_counter() - t0)
 
 
 @lru_cache(maxsize=16)
@@ -198,7 +199,7 @@ def flow_sensitivities(model: Model, u: tuple = (), tol: float = 1e-12) -> ca.Fu
 
 
 # ------------------------------------------------------------- simulation diagram
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class DiagramResult(Result):
     """Simulation-based bifurcation diagram: per parameter value the max and min of one
     state over the recording window after a transient."""
@@ -229,9 +230,11 @@ def simulation_diagram(model: Model, name: str, values: Sequence[float], x0: Any
         r = simulate(model, x0, t, pp, options=opts)
         maxima.append(float(np.max(r.x[1:, state])))
         minima.append(float(np.min(r.x[1:, state])))
-    return DiagramResult("success", f"{len(values)} simulations", opts, name,
-                         np.asarray(values, float), np.array(maxima), np.array(minima),
-                         time.perf_counter() - t0)
+    return DiagramResult(status="success", message=f"{len(values)} simulations", options=opts,
+                         parameter=name,
+                         values=np.asarray(values, float), maxima=np.array(maxima),
+                         minima=np.array(minima),
+                         wall_time=time.perf_counter() - t0)
 
 
 # ------------------------------------------------------------------- event-driven
@@ -250,7 +253,7 @@ class Event:
     terminal: bool = False
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class EventSimResult(SimResult):
     """A trajectory with its located events: list of (time, name, x_before, x_after)."""
 
@@ -406,7 +409,8 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
                 X[k + 1:] = np.nan
                 break
         k += 1
-    return EventSimResult(status, msg, opts, t, X, U, time.perf_counter() - t0, log)
+    return EventSimResult(status=status, message=msg, options=opts, t=t, x=X, u=U,
+                          wall_time=time.perf_counter() - t0, events=log)
 
 
 def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
@@ -433,7 +437,8 @@ def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
             X[k + 1:] = np.nan
             status, msg = "integrator_failed", f"CVODES failed at t = {t[k]:.6g}: {e}"
             break
-    return SimResult(status, msg, opts, t, X, U, time.perf_counter() - t0)
+    return SimResult(status=status, message=msg, options=opts, t=t, x=X, u=U,
+                     wall_time=time.perf_counter() - t0)
 
 
 def oscillation(t: np.ndarray, y: np.ndarray, t_from: float) -> dict[str, float]:

@@ -77,7 +77,7 @@ def charpoly_function(model: Model, x_eq: Any, u: Any = None) -> ca.Function:
                        ["p"], ["coeffs"])
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class RouthResult(Result):
     """Routh array of a real polynomial.
 
@@ -131,8 +131,9 @@ def routh_array(coeffs, rtol: float = 1e-12) -> RouthResult:
     msg = ("all roots in the open left half-plane" if stable else
            f"{changes} root(s) in the right half-plane" +
            (" (degenerate: zero pivot, epsilon method used)" if degenerate else ""))
-    return RouthResult("success", msg, None, [list(r) for r in rows[: n + 1]], first,
-                       changes, stable, degenerate)
+    return RouthResult(status="success", message=msg, options=None,
+                       table=[list(r) for r in rows[: n + 1]], first_column=first,
+                       sign_changes=changes, stable=stable, degenerate=degenerate)
 
 
 def hurwitz_determinants(coeffs) -> np.ndarray:
@@ -189,7 +190,7 @@ class NewtonOptions(Options):
         self.integer("max_iter", 1)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class EquilibriumResult(Result):
     """An equilibrium with its Jacobian and eigenvalues."""
 
@@ -253,7 +254,8 @@ def equilibrium(model: Model, x_guess: Any, p: Mapping[str, float] | np.ndarray,
     msg = (f"converged in {it} Newton steps" if ok else
            f"Newton did not converge (residual {res:.2e}); try a closer x_guess or raise "
            "NewtonOptions.max_iter")
-    return EquilibriumResult(status, msg, opts, x, J, np.linalg.eigvals(J), res)
+    return EquilibriumResult(status=status, message=msg, options=opts, x=x, jacobian=J,
+                             eigenvalues=np.linalg.eigvals(J), residual=res)
 
 
 # ------------------------------------------------------------------------- Hopf points
@@ -276,7 +278,7 @@ class HopfOptions(Options):
         self.integer("n_scan", 3)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class HopfPoint(Result):
     """A located Hopf point of an equilibrium branch.
 
@@ -326,7 +328,7 @@ class HopfPoint(Result):
                 "criticality": self.criticality}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class HopfSearchResult(Result):
     """All Hopf points found in a parameter interval (sorted by the parameter)."""
 
@@ -396,8 +398,8 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
             points.append(hp)
     points.sort(key=lambda h: h.value)
     msg = f"{len(points)} Hopf point(s) of {parameter} in [{lo:g}, {hi:g}]"
-    return HopfSearchResult("success", msg, opts, points,
-                            {"grid": grid, "hurwitz": dvals})
+    return HopfSearchResult(status="success", message=msg, options=opts, points=points,
+                            scan={"grid": grid, "hurwitz": dvals})
 
 
 def refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarray,
@@ -440,10 +442,14 @@ def refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarra
     status = "success" if ok else "not_converged"
     msg = (f"Hopf point {model.parameters.names[k]} = {ah:.12g}, omega = {omega:.10g}"
            if ok else f"Newton on the Hopf system did not converge (residual {resid:.1e})")
-    return HopfPoint(status, msg, nopts, model.parameters.names[k], ah, a0, xh, abs(omega),
-                     2 * np.pi / abs(omega), dmu, l1["l1_kuznetsov"], l1["l1_matcont"],
-                     crit, l1["q"], l1["p"], np.linalg.eigvals(jacobian(model, xh, ph, u)),
-                     resid)
+    return HopfPoint(status=status, message=msg, options=nopts,
+                     parameter=model.parameters.names[k], value=ah, value_hurwitz=a0, x=xh,
+                     omega=abs(omega),
+                     period=2 * np.pi / abs(omega), dmu=dmu, l1_kuznetsov=l1["l1_kuznetsov"],
+                     l1_matcont=l1["l1_matcont"],
+                     criticality=crit, q=l1["q"], p=l1["p"],
+                     eigenvalues=np.linalg.eigvals(jacobian(model, xh, ph, u)),
+                     residual=resid)
 
 
 # -------------------------------------------------------- multilinear forms and l1

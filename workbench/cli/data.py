@@ -35,7 +35,7 @@ def cmd_identify(args) -> int:
     for w in warnings:
         print(f"warning: {w}", file=sys.stderr)
     pres = P.ProblemResult(
-        res.status, res.message, res.options, name=f"identify-{e.name}",
+        status=res.status, message=res.message, options=res.options, name=f"identify-{e.name}",
         summary={"kind": e.kind, "ipopt": res.oe.params, "se": res.oe.se,
                  "ci95": res.oe.ci95, "ls": {k: r.theta | r.derived for k, r in res.ls.items()},
                  "fit_percent": res.fit_percent,

@@ -75,7 +75,7 @@ def log_phase_slope(tf: ct.TransferFunction, omega: float) -> float:
     return float(omega * dlnW.real)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class RelayDesign(Result):
     """DF design for (Omega, A1): W(j Omega), quadrant, xi, c1, c2, the stability test
     (lhs < rhs) and the harmonic-balance residual |1 + W N|."""
@@ -109,8 +109,10 @@ def design(values: Mapping[str, float], omega: float, A1: float) -> RelayDesign:
     N = 4 * (c1 + 1j * c2) / (np.pi * A1)                                   # (9)
     lhs = log_phase_slope(tf, omega)                                        # (23)
     rhs = -xi / (xi ** 2 + 1)
-    return RelayDesign("success", f"{q}: c1 = {c1:.6g}, c2 = {c2:.6g}", None, omega, A1, W, q,
-                       xi, c1, c2, lhs, rhs, bool(lhs < rhs), float(abs(1 + W * N)))
+    return RelayDesign(status="success", message=f"{q}: c1 = {c1:.6g}, c2 = {c2:.6g}",
+                       options=None, omega=omega, A1=A1, W=W, quadrant=q,
+                       xi=xi, c1=c1, c2=c2, stability_lhs=lhs, stability_rhs=rhs,
+                       df_stable=bool(lhs < rhs), hb_residual=float(abs(1 + W * N)))
 
 
 class TwoRelay(ct.DescribingFunctionNonlinearity):
@@ -175,7 +177,7 @@ class RelayOrbitOptions(Options):
         self.integer("check_samples", 2)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class RelayOrbit(Result):
     """Exact symmetric relay orbit.
 
@@ -289,11 +291,13 @@ def exact_orbit(values: Mapping[str, float], c1: float, c2: float, omega_guess: 
     tau = (z[3], z[4], z[3], z[4])
     base = dict(c1=c1, c2=c2, A=A, B=B, x0=x0, tau=tau, residual=nrm)
     if nrm > opts.tol * scale * 1e3:
-        return RelayOrbit("not_converged", f"Newton on the switching-time BVP did not "
+        return RelayOrbit(status="not_converged",
+                          message=f"Newton on the switching-time BVP did not "
                           f"converge (residual {nrm:.1e}); the DF guess may be too far, or "
-                          "no symmetric two-switch orbit exists", opts, **base)
+                          "no symmetric two-switch orbit exists", options=opts, **base)
     if min(tau) <= 0:
-        return RelayOrbit("invalid", "a segment duration is not positive", opts, **base)
+        return RelayOrbit(status="invalid", message="a segment duration is not positive",
+                          options=opts, **base)
     return _analyse(A, B, c1, c2, x0, tau, nrm, opts)
 
 
@@ -336,13 +340,14 @@ def _analyse(A, B, c1, c2, x0, tau, nrm, opts) -> RelayOrbit:
                 stable=bool(np.all(np.abs(nontriv) < 1)), transversality=float(min(trans)),
                 sliding=sliding, residual=nrm, A=A, B=B)
     if not structure_ok:
-        return RelayOrbit("structure_mismatch", "y or y' changes sign inside a segment: the "
-                          "orbit has more than four switches per period", opts, **base)
+        return RelayOrbit(status="structure_mismatch",
+                          message="y or y' changes sign inside a segment: the "
+                          "orbit has more than four switches per period", options=opts, **base)
     msg = (f"Omega = {base['omega']:.8g} rad/s, amplitude {amp:.6g}, multipliers "
            f"{np.round(np.abs(nontriv), 6).tolist()}, "
            + ("no sliding (all switches transversal)" if not sliding else
               f"sliding at {len(sliding)} switch(es)"))
-    return RelayOrbit("success", msg, opts, **base)
+    return RelayOrbit(status="success", message=msg, options=opts, **base)
 
 
 # ------------------------------------------------------- closed-loop relay simulations
@@ -391,7 +396,7 @@ def _loop(nonlinear: bool):
     return _LOOPS[nonlinear]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class RelaySim(Result):
     """A relay-loop simulation: t, states, y and y', u, the switch log, and the measured
     oscillation of y (and of q1 around pi for the pendulum) after ``t_from``."""
@@ -465,8 +470,9 @@ def simulate(values: Mapping[str, float], c1: float, c2: float, x0, *, nonlinear
     if nonlinear:
         q = X[(t >= t_from) & ok, 0]
         pend = float((q.max() - q.min()) / 2) if q.size else np.nan
-    return RelaySim(res.status, res.message, None, t, X, Y, U, log, osc["omega"],
-                    osc["amplitude"], pend, sampled_hz)
+    return RelaySim(status=res.status, message=res.message, options=None, t=t, x=X, y=Y, u=U,
+                    switches=log, omega=osc["omega"],
+                    amplitude=osc["amplitude"], pendulum_amplitude=pend, sampled_hz=sampled_hz)
 
 
 def _sampled_relay(m, X0, t, pv, yfun, opts, nonlinear):
@@ -486,4 +492,4 @@ def _sampled_relay(m, X0, t, pv, yfun, opts, nonlinear):
             X[k + 2:] = np.nan
             status, msg = "terminated", f"q1 left (pi - 1.5, pi + 1.5) at t = {t[k + 1]:.4g}"
             break
-    return SimResult(status, msg, opts, t, X, None, 0.0)
+    return SimResult(status=status, message=msg, options=opts, t=t, x=X, u=None, wall_time=0.0)

@@ -118,7 +118,7 @@ class RobustBounds:
                 raise bad(f"RobustBounds.{k}", getattr(self, k), "a number >= 0")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class LMIResult(Result):
     """An LMI design: ``K`` (3,), the decision variables, the closed-loop eigenvalues of
     A + Bbar K, per-block ``margins`` (min eigenvalue, sign-adjusted: > 0 is satisfied)
@@ -276,14 +276,17 @@ def design(values: Mapping[str, float], epsilon: float, sigma_deg: float, *,
             warnings.simplefilter("ignore", UserWarning)
             prob.solve(solver=opts.solver)
     except cp.error.SolverError as e:
-        return LMIResult("solver_error", f"{opts.solver} failed: {e}; try another solver",
-                         opts, epsilon, solver_status="error",
+        return LMIResult(status="solver_error",
+                         message=f"{opts.solver} failed: {e}; try another solver",
+                         options=opts, epsilon=epsilon, solver_status="error",
                          solve_time=time.perf_counter() - t0, robust=robust)
     elapsed = time.perf_counter() - t0
     if S.value is None:
-        return LMIResult("infeasible", f"{opts.solver} status '{prob.status}': no point "
+        return LMIResult(status="infeasible",
+                         message=f"{opts.solver} status '{prob.status}': no point "
                          "returned; the LMIs are infeasible for these data (try a larger "
-                         "epsilon or sigma)", opts, epsilon, solver_status=prob.status,
+                         "epsilon or sigma)", options=opts, epsilon=epsilon,
+                         solver_status=prob.status,
                          solve_time=elapsed, robust=robust)
     var = {"S": S.value, "R": R.value, "M": [Mi.value for Mi in Ms],
            "alpha1": a1.value, "alpha2": a2.value, "beta1": b1.value, "beta2": b2.value,
@@ -362,8 +365,11 @@ def verify(values: Mapping[str, float], epsilon: float, sigma_deg: float, var: d
         status = "inaccurate"
         msg = (f"solver status '{solver_status}'; violated: " + ", ".join(
             f"{k} (margin {margins[k]:.2e})" for k in violated))
-    return LMIResult(status, msg, opts, epsilon, K, var, eig, margins, relative, verified,
-                     violated, solver_status, solve_time, robust)
+    return LMIResult(status=status, message=msg, options=opts, epsilon=epsilon, K=K, variables=var,
+                     closed_loop_eigenvalues=eig, margins=margins, relative_margins=relative,
+                     verified=verified,
+                     violated=violated, solver_status=solver_status, solve_time=solve_time,
+                     robust=robust)
 
 
 def _margin(X: np.ndarray) -> float:

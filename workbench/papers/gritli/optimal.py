@@ -83,7 +83,7 @@ def tracking_cost(res, weights: CostWeights) -> float:
 
 
 # ------------------------------------------------------------------------- LQR
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class LQRResult(Result):
     """LQR on (A, Bbar): gain K of w = K e_bar, Riccati solution P, closed-loop
     eigenvalues, and the relative Riccati residual."""
@@ -114,8 +114,10 @@ def lqr_design(values: Mapping[str, float], weights: CostWeights | None = None) 
     Klqr, P, ev = control.lqr(A, B, w.Q, np.array([[w.r]]))
     K = -np.asarray(Klqr).ravel()
     res = riccati_residual(A, B, w.Q, w.r, np.asarray(P))
-    return LQRResult("success", f"LQR: closed-loop eigenvalues {np.round(ev, 3)}", w, K,
-                     np.asarray(P), np.asarray(ev), res, w.Q, w.r)
+    return LQRResult(status="success", message=f"LQR: closed-loop eigenvalues {np.round(ev, 3)}",
+                     options=w, K=K,
+                     P=np.asarray(P), eigenvalues=np.asarray(ev), riccati_residual=res, Q=w.Q,
+                     R=w.r)
 
 
 # ------------------------------------------------------------------------- OCP pieces
@@ -326,7 +328,7 @@ class TransferOptions(Options):
         self.integer("max_iter", 1)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class TransferResult(Result):
     """An optimal transfer: the piecewise-constant v on ``t`` (interval starts), the
     predicted states ``z`` = (x, x_r) at the interval ends, the optimal cost J (or time
@@ -415,11 +417,13 @@ def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
     ok = bool(st["success"])
     msg = (f"IPOPT {st['return_status']} in {st['iter_count']} iterations "
            f"({N} intervals of {hh * 1e3:.3g} ms)")
-    return TransferResult("success" if ok else "not_converged",
-                          msg if ok else msg + "; try TransferOptions.max_iter or a coarser h",
-                          o, np.arange(N) * hh, Vs, Zs, float(sol["f"]) if o.kind == "cost"
-                          else np.nan, T, hh, int(st["iter_count"]),
-                          time.perf_counter() - t0)
+    return TransferResult(status="success" if ok else "not_converged",
+                          message=msg if ok else msg + "; try TransferOptions.max_iter or a "
+                                                       "coarser h",
+                          options=o, t=np.arange(N) * hh, v=Vs, z=Zs,
+                          cost=float(sol["f"]) if o.kind == "cost"
+                          else np.nan, T=T, h=hh, iterations=int(st["iter_count"]),
+                          wall_time=time.perf_counter() - t0)
 
 
 def _rollout_guess(step: ca.Function, z0: np.ndarray, N: int, h: float) -> np.ndarray:
@@ -436,7 +440,7 @@ def _rollout_guess(step: ca.Function, z0: np.ndarray, N: int, h: float) -> np.nd
 CONTROLLERS = ("lmi", "lmi-dz", "lqr", "nmpc")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ComparisonResult(Result):
     """Every controller on every scenario: ``rows`` (one dict per pair, the metrics of
     :func:`workbench.papers.gritli.tracking.metrics` plus the cost J and the step times), ``runs``
@@ -512,7 +516,7 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
                          "step_ms_median": float(np.median(st)),
                          "step_ms_p95": float(np.percentile(st, 95)), **extra})
     ok = all(r["status"] == "success" for r in rows)
-    return ComparisonResult("success" if ok else "simulation_failed",
-                            f"{len(controllers)} controllers x {len(scenarios)} scenarios"
+    return ComparisonResult(status="success" if ok else "simulation_failed",
+                            message=f"{len(controllers)} controllers x {len(scenarios)} scenarios"
                             + ("" if ok else ": some runs failed (see rows' status)"),
-                            topts, rows, runs, lq, gains, w)
+                            options=topts, rows=rows, runs=runs, lqr=lq, lmi_gains=gains, weights=w)

@@ -237,7 +237,7 @@ class TrackingOptions(Options):
             raise bad("TrackingOptions.dt", self.dt, f"<= random_dt = {self.random_dt}")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class TrackingResult(Result):
     """A tracking run: time, plant and reference states, e, v, inputs and the metrics."""
 
@@ -356,8 +356,9 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
         X, status, msg = res.x, res.status, res.message
     Uo = np.vstack([U, U[-1]])
     v = np.array(model.functions["v"].map(t.size)(X.T, Uo.T, pv)).ravel()
-    res = TrackingResult(status, msg, opts, scn, t, X[:, :4], X[:, 4:8], v, Uo, {}, seed,
-                         events, controller)
+    res = TrackingResult(status=status, message=msg, options=opts, scenario=scn, t=t, x=X[:, :4],
+                         xr=X[:, 4:8], v=v, inputs=Uo, metrics={}, seed=seed,
+                         events=events, controller=controller)
     return replace(res, metrics=metrics(res))
 
 

@@ -59,7 +59,7 @@ def ipopt_options(opts: FitOptions) -> dict:
             "show_eval_warnings": False}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class FitResult(Result):
     """An IPOPT fit: parameters, standard errors, 95 % intervals, residual std, the
     IPOPT status and iterations, the wall time and the estimated initial state."""
@@ -395,13 +395,15 @@ def fit_output_error(e: Experiment, names: Sequence[str], theta0: Mapping[str, f
     ok = bool(stats["success"])
     msg = (f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations "
            f"({P.N} shooting intervals of {P.M} samples, {P.n_used} samples)")
-    return FitResult("success" if ok else "not_converged",
-                     msg if ok else msg + "; try a better initial guess or FitOptions.max_iter",
-                     opts, e.kind, dict(zip(names, est.tolist())),
-                     dict(zip(names, se.tolist())),
-                     _ci95(names, est, se),
-                     float(np.sqrt(sig2) * P.ys), int(stats["iter_count"]),
-                     time.perf_counter() - t0, wopt[len(names):len(names) + P.nx], P.n_used)
+    return FitResult(status="success" if ok else "not_converged",
+                     message=msg if ok else msg + "; try a better initial guess or "
+                                                  "FitOptions.max_iter",
+                     options=opts, kind=e.kind, params=dict(zip(names, est.tolist())),
+                     se=dict(zip(names, se.tolist())),
+                     ci95=_ci95(names, est, se),
+                     sigma=float(np.sqrt(sig2) * P.ys), iterations=int(stats["iter_count"]),
+                     wall_time=time.perf_counter() - t0, x0=wopt[len(names):len(names) + P.nx],
+                     n_samples=P.n_used)
 
 
 def _node_guess(e: Experiment, N: int, M: int, nx: int) -> np.ndarray:
@@ -438,13 +440,13 @@ def fit_equation_error(s: Signals, theta0: Mapping[str, float],
     sig2 = float(rv @ rv / max(rv.size - len(names), 1))
     se = np.sqrt(np.diag(sig2 * np.linalg.inv(J.T @ J))) * scale
     est = wopt * scale
-    return FitResult("success" if stats["success"] else "not_converged",
-                     f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations",
-                     opts, "equation_error", dict(zip(names, est.tolist())),
-                     dict(zip(names, se.tolist())),
-                     _ci95(names, est, se),
-                     float(np.sqrt(sig2)), int(stats["iter_count"]),
-                     time.perf_counter() - t0, np.zeros(0), s.t.size)
+    return FitResult(status="success" if stats["success"] else "not_converged",
+                     message=f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations",
+                     options=opts, kind="equation_error", params=dict(zip(names, est.tolist())),
+                     se=dict(zip(names, se.tolist())),
+                     ci95=_ci95(names, est, se),
+                     sigma=float(np.sqrt(sig2)), iterations=int(stats["iter_count"]),
+                     wall_time=time.perf_counter() - t0, x0=np.zeros(0), n_samples=s.t.size)
 
 
 # ------------------------------------------------------------------ validation

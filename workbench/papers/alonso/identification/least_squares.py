@@ -17,7 +17,7 @@ from .signals import Signals
 SETUPS = ("theta", "theta_a", "theta_b", "theta_c", "theta_d")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class LSResult(Result):
     """Linear least squares: ``theta`` (dict), ``se``, ``ci95``, residual std,
     condition number of Phi, and derived quantities (rho both ways)."""
@@ -86,10 +86,11 @@ def least_squares(setup: str, s: Signals, theta_c: Mapping[str, float] | None = 
         derived = {"rho1": th[2] / th[0] - 1, "rho2": th[3] / th[1] - 1}
     if derived:
         derived["rho"] = 0.5 * (derived["rho1"] + derived["rho2"])
-    return LSResult("success", f"{setup}: {phi.size} equations, {th.size} unknowns", None,
-                    setup, theta, dict(zip(names, se.tolist())),
-                    _ci95(names, th, se),
-                    float(np.sqrt(sig2)), float(np.linalg.cond(Phi)), derived)
+    return LSResult(status="success", message=f"{setup}: {phi.size} equations, {th.size} unknowns",
+                    options=None,
+                    setup=setup, theta=theta, se=dict(zip(names, se.tolist())),
+                    ci95=_ci95(names, th, se),
+                    sigma=float(np.sqrt(sig2)), cond=float(np.linalg.cond(Phi)), derived=derived)
 
 
 # ------------------------------------------------------------------ IPOPT fits

@@ -29,7 +29,7 @@ def start_values(estimates: Mapping[str, float], names: Sequence[str]) -> dict[s
     return {k: max(float(estimates[k]), FLOORS.get(k, 1e-6)) for k in names}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class IdentifyResult(Result):
     """The identification pipeline on one experiment (:func:`identify`).
 
@@ -102,9 +102,11 @@ def identify(e: Experiment, validation: Sequence[Experiment] = (),
         pv = predict(v, params if e.kind != "fixed" else oe.params)
         val.append((v, pv, {sig: nrmse_fit(measured_signal(v, sig), pv[:, i])
                             for sig, i in outputs.items()}))
-    return IdentifyResult(oe.status, f"{e.name} ({e.kind}, {e.t.size} samples): {oe.message}",
-                          oe.options, e, ls, oe, pred, fits, val,
-                          {} if e.kind == "fixed" else
+    return IdentifyResult(status=oe.status,
+                          message=f"{e.name} ({e.kind}, {e.t.size} samples): {oe.message}",
+                          options=oe.options, experiment=e, ls=ls, oe=oe, prediction=pred,
+                          fit_percent=fits, validation=val,
+                          fixed={} if e.kind == "fixed" else
                           {k: v for k, v in fixed.items() if k not in names})
 
 

@@ -1,0 +1,209 @@
+"""One damped Newton iteration with a pluggable linear solve, and one bisection.
+
+Every Newton solve of the workbench (equilibria and Hopf points, collocation, the
+continuation corrector, Poincare shooting, relay switching times) is :func:`newton` with
+its own residual and linear solve:
+
+    r_k, J_k = fun(x_k)          stop when |r_k|_inf <= tol (converged) or k = max_iter
+    dx_k     = solve(J_k, -r_k)  (dense LU, least squares, sparse LU, a chord method
+                                  reusing a factorisation, condensed collocation algebra)
+    x_{k+1}  = x_k + lam dx_k    lam = 1, halved while ``accept(x, |r_k|)`` fails
+                                  (``backtrack`` trials, stopping below ``min_step``)
+
+The best iterate (smallest residual) is returned when the iteration fails; a callback
+may end it with :class:`NewtonStop` and a message (a failed integration, a time limit).
+:func:`bisect_threshold` is the bisection for the largest parameter at which a monotone
+property holds (a disturbance bound the LMI verifies, a recoverable disturbance).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+
+class NewtonStop(Exception):
+    """Raised by a callback of :func:`newton` to end the iteration with a message."""
+
+
+@dataclass
+class NewtonReport:
+    """Outcome of :func:`newton`: ``w`` the solution (or the best iterate), ``lu`` the
+    linear solver's state at it (a factorisation or linearisation to reuse), and
+    ``message`` why a failed iteration stopped."""
+
+    converged: bool
+    iterations: int
+    residual: float
+    w: np.ndarray
+    lu: Any = None
+    factorizations: int = 0
+    message: str = ""
+    #: index of the last iteration performed (``iterations`` is the best iterate's)
+    steps: int = 0
+
+
+# --------------------------------------------------------------- linear solves
+class DenseSolve:
+    """dx = J^-1 b by LU (numpy); ``lstsq=True`` for a least-squares step."""
+
+    needs_jacobian = True
+    state = None
+    factorizations = 0
+
+    def __init__(self, lstsq: bool = False):
+        self.lstsq = lstsq
+
+    def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        A = np.asarray(J, dtype=float)
+        return np.linalg.lstsq(A, -r, rcond=None)[0] if self.lstsq else np.linalg.solve(A, -r)
+
+    def keep(self, J):
+        return None
+
+
+class OperatorSolve:
+    """dx = J.solve(b) for a Jacobian object that solves itself (the condensed
+    collocation linearisation); the state kept is that object."""
+
+    needs_jacobian = True
+    factorizations = 0
+
+    def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        return J.solve(-r)
+
+    def keep(self, J):
+        return J
+
+
+class ChordSolve:
+    """Sparse LU (SuperLU) Newton; given a factorisation ``lu`` of a nearby Jacobian it
+    starts as a chord method and refactorises only when the residual falls by less than
+    ``refactor`` per step."""
+
+    def __init__(self, lu: Any = None, refactor: float = 0.95):
+        self.lu, self.refactor = lu, refactor
+        self.chord = lu is not None
+        self.prev = np.inf
+        self.factorizations = 0
+
+    @property
+    def needs_jacobian(self) -> bool:
+        return self.lu is None or not self.chord
+
+    @property
+    def state(self):
+        return self.lu
+
+    def keep(self, J):
+        return self.lu
+
+    def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        if self.lu is None or not self.chord or nrm > self.refactor * self.prev:
+            if J is None:
+                J = fun(x, True)[1]
+            self.lu = spla.splu(J)
+            self.factorizations += 1
+        self.prev = nrm
+        return self.lu.solve(-r)
+
+
+# ---------------------------------------------------------------------- Newton
+def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_iter: int,
+           backtrack: int = 0, min_step: float = 0.0,
+           accept: Callable[[np.ndarray, float], bool] | None = None,
+           check_step: Callable[[np.ndarray], None] | None = None) -> NewtonReport:
+    """Damped Newton on ``fun(x, jac) -> (r, J or None) = 0`` (module notes).
+
+    Parameters
+    ----------
+    fun : callable
+        ``fun(x, jac)``: the residual and, when ``jac`` is true, the Jacobian in the form
+        ``solve`` understands (``jac`` is false when the solve reuses a factorisation).
+    x0 : array_like
+    solve : DenseSolve, OperatorSolve, ChordSolve or alike
+        ``solve(x, r, J, |r|, fun) -> dx``; LinAlgError/RuntimeError end the iteration.
+    tol, max_iter : float or callable, int
+        Convergence when max|r| <= tol (``tol(x)`` for a tolerance relative to the
+        iterate); at most ``max_iter`` steps.
+    backtrack : int
+        Trials of the step halving (0: full steps).  The trial is taken when
+        ``accept(x_trial, |r|)`` holds, when lam < ``min_step``, or after the last trial.
+    accept : callable, optional
+        Default: max|r(x_trial)| < |r|.
+    check_step : callable, optional
+        Called with the new iterate; may raise :class:`NewtonStop`.
+
+    Returns
+    -------
+    NewtonReport
+    """
+    x = np.array(x0, dtype=float)
+    best = NewtonReport(False, 0, np.inf, x.copy())
+    limit = tol if callable(tol) else (lambda _x: tol)
+    it = 0
+    if accept is None:
+        def accept(xt, nrm):
+            return float(np.max(np.abs(fun(xt, False)[0]))) < nrm
+    try:
+        for it in range(max_iter + 1):
+            r, J = fun(x, solve.needs_jacobian)
+            nrm = float(np.max(np.abs(r))) if np.size(r) else 0.0
+            if not np.isfinite(nrm):
+                break
+            if nrm < best.residual:
+                best = NewtonReport(False, it, nrm, x.copy(), solve.keep(J),
+                                    solve.factorizations)
+            if nrm <= limit(x):
+                return NewtonReport(True, it, nrm, x, solve.keep(J), solve.factorizations,
+                                    steps=it)
+            if it == max_iter:
+                break
+            try:
+                dx = solve(x, r, J, nrm, fun)
+            except (np.linalg.LinAlgError, RuntimeError):
+                break
+            if not np.all(np.isfinite(dx)):
+                break
+            if backtrack:
+                lam = 1.0
+                for _ in range(backtrack):
+                    trial = x + lam * dx
+                    if accept(trial, nrm) or lam < min_step:
+                        break
+                    lam *= 0.5
+                x = trial
+            else:
+                x = x + dx
+            if check_step is not None:
+                check_step(x)
+    except NewtonStop as stop:
+        best.message = str(stop)
+    best.factorizations = solve.factorizations
+    best.steps = it
+    return best
+
+
+# -------------------------------------------------------------------- bisection
+def bisect_threshold(holds: Callable[[float], bool], lo: float, hi: float, *, tol: float,
+                     relative: bool = False) -> float | None:
+    """The largest x in [lo, hi] at which a monotone property holds (true below a
+    threshold, false above it), to ``tol`` (times max(hi, 1e-3) when ``relative``).
+
+    Returns None when it fails at ``lo`` and ``hi`` when it holds there; ``holds`` is
+    called at lo, hi and the midpoints, in that order.
+    """
+    if not holds(lo):
+        return None
+    if holds(hi):
+        return hi
+    while hi - lo > (tol * max(hi, 1e-3) if relative else tol):
+        mid = 0.5 * (lo + hi)
+        if holds(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo
