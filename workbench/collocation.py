@@ -48,7 +48,9 @@ import scipy.sparse.linalg as spla
 
 from .cas import FastFunction
 from .core import Options, Result, bad
+from .floquet import floquet, nontrivial, product  # noqa: F401 (re-exported)
 from .models.base import Model
+from .newton import ChordSolve, NewtonReport, OperatorSolve, newton
 
 
 # ----------------------------------------------------------------- Gauss-Legendre data
@@ -212,7 +214,7 @@ class Collocation:
         """Monodromy matrix M = Phi_{N-1} ... Phi_0 (class notes)."""
         z = np.concatenate([w, [p[k]]])
         _, J, _, _ = self.blocks(z, p, h, k)
-        return _product(self._transitions(J))
+        return product(self._transitions(J))
 
     @lru_cache(maxsize=1)
     def reduced_pattern(self) -> tuple[np.ndarray, np.ndarray]:
@@ -247,29 +249,14 @@ class Collocation:
         return np.einsum("kj,kjn->kn", L, X[i])
 
     def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int
-               ) -> "NewtonReport":
-        """Full Newton on the bordered system (condensed linear algebra)."""
-        z = np.array(z0, dtype=float)
-        best = NewtonReport(False, 0, np.inf, z.copy())
-        for it in range(max_iter + 1):
+               ) -> NewtonReport:
+        """Full Newton on the bordered system (condensed linear algebra: the
+        linearisation solves itself, :class:`workbench.newton.OperatorSolve`)."""
+        def fun(z, jac=True):
             lin = self.linearise(z, pv, h, xref, fref, a, zp, k)
-            nrm = float(np.max(np.abs(lin.residual)))
-            if not np.isfinite(nrm):
-                break
-            if nrm < best.residual:
-                best = NewtonReport(False, it, nrm, z.copy(), lin)
-            if nrm <= tol:
-                return NewtonReport(True, it, nrm, z, lin)
-            if it == max_iter:
-                break
-            try:
-                dz = lin.solve(-lin.residual)
-            except (np.linalg.LinAlgError, RuntimeError):
-                break
-            if not np.all(np.isfinite(dz)):
-                break
-            z = z + dz
-        return best
+            return lin.residual, lin
+
+        return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
 
     def solve_fixed(self, w0: np.ndarray, pv: np.ndarray, mesh: np.ndarray, tol: float,
                     max_iter: int, ref: tuple | None = None, k: int = 0) -> "NewtonReport":
@@ -282,13 +269,6 @@ class Collocation:
         rep = self.newton(z0, pv, h, xref, fref, a, z0, k, tol, max_iter)
         rep.w = rep.w[:-1]
         return rep
-
-
-def _product(Phi: np.ndarray) -> np.ndarray:
-    M = np.eye(Phi.shape[1])
-    for P in Phi:
-        M = P @ M
-    return M
 
 
 class Linearisation:
@@ -359,7 +339,7 @@ class Linearisation:
 
     def monodromy(self) -> np.ndarray:
         """Monodromy matrix at this linearisation point (fixed T and lambda)."""
-        return _product(self.Phi)
+        return product(self.Phi)
 
 
 @lru_cache(maxsize=32)
@@ -374,58 +354,16 @@ def system(model: Model, ntst: int, degree: int, u: Any = None) -> Collocation:
 
 
 # ---------------------------------------------------------------------- sparse Newton
-@dataclass
-class NewtonReport:
-    """Outcome of :func:`sparse_newton`; ``lu`` is the last factorisation (for reuse)."""
-
-    converged: bool
-    iterations: int
-    residual: float
-    w: np.ndarray
-    lu: Any = None
-    factorizations: int = 0
-
-
 def sparse_newton(fun_jac, w0: np.ndarray, tol: float, max_iter: int,
                   lu: Any = None, refactor: float = 0.95) -> NewtonReport:
     """Newton (chord when ``lu`` is given) with a sparse LU; best iterate on failure.
 
     ``fun_jac(w, jac)`` returns (residual, CSC Jacobian or None when ``jac`` is False).
     With a factorisation ``lu`` of a nearby Jacobian the iteration starts as a chord method
-    and refactorises only when the residual falls by less than ``refactor`` per step.
+    and refactorises only when the residual falls by less than ``refactor`` per step
+    (:class:`workbench.newton.ChordSolve`).
     """
-    w = np.array(w0, dtype=float)
-    best = NewtonReport(False, 0, np.inf, w.copy())
-    prev = np.inf
-    nfac = 0
-    chord = lu is not None            # without a factorisation to start from: full Newton
-    for it in range(max_iter + 1):
-        need = lu is None or not chord
-        r, J = fun_jac(w, need)
-        nrm = float(np.max(np.abs(r))) if r.size else 0.0
-        if not np.isfinite(nrm):
-            break
-        if nrm < best.residual:
-            best = NewtonReport(False, it, nrm, w.copy(), lu, nfac)
-        if nrm <= tol:
-            return NewtonReport(True, it, nrm, w, lu, nfac)
-        if it == max_iter:
-            break
-        if lu is None or not chord or nrm > refactor * prev:
-            if J is None:
-                J = fun_jac(w, True)[1]
-            try:
-                lu = spla.splu(J)
-                nfac += 1
-            except RuntimeError:
-                break
-        prev = nrm
-        dw = lu.solve(-r)
-        if not np.all(np.isfinite(dw)):
-            break
-        w = w + dw
-    best.factorizations = nfac
-    return best
+    return newton(fun_jac, w0, ChordSolve(lu, refactor), tol=tol, max_iter=max_iter)
 
 
 # ------------------------------------------------------------------------- the result
@@ -511,20 +449,6 @@ class OrbitResult(Result):
                                 options={"xatol": 1e-12})
             out.append(sign * min(r.fun, sign * x[i]))
         return float(out[0]), float(out[1])
-
-
-def nontrivial(multipliers: np.ndarray) -> np.ndarray:
-    """Multipliers without the one closest to 1."""
-    mu = np.asarray(multipliers)
-    return np.delete(mu, int(np.argmin(np.abs(mu - 1)))) if mu.size else mu
-
-
-def floquet(M: np.ndarray) -> tuple[np.ndarray, float, bool]:
-    """Multipliers (sorted by modulus), trivial-multiplier error and stability."""
-    mu = np.linalg.eigvals(M)
-    mu = mu[np.argsort(-np.abs(mu))]
-    triv = float(np.min(np.abs(mu - 1)))
-    return mu, triv, bool(np.all(np.abs(nontrivial(mu)) < 1))
 
 
 # -------------------------------------------------------------------- public solve

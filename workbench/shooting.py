@@ -19,10 +19,21 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .collocation import floquet
 from .core import Options, Result, bad
+from .floquet import floquet
 from .models.base import Model
+from .newton import DenseSolve, NewtonStop, newton
 from .simulation import SimOptions, flow_sensitivities, simulate
+
+
+class _MonodromySolve(DenseSolve):
+    """Dense Newton step on ((Jacobian), M); keeps the monodromy matrix M."""
+
+    def __call__(self, x, r, J, nrm, fun):
+        return np.linalg.solve(J[0], -r)
+
+    def keep(self, J):
+        return None if J is None else J[1]
 
 
 @dataclass(frozen=True)
@@ -128,8 +139,6 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     sens = flow_sensitivities(model, uu, opts.integrator_tol)
     F = model.vector_field(np.array(uu) if uu else None)
     n = model.nx
-    best = (np.inf, x0.copy(), T, None)
-    it, failure = 0, ""
 
     def flow(x, T_):
         """The flow and its sensitivities, or CVODES's error message (a string) where it
@@ -139,47 +148,49 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
         except RuntimeError as e:
             return str(e).strip().splitlines()[-1][-160:]
 
+    def gap(x, xT):
+        return np.concatenate([xT.ravel() - x, [c @ x - section.offset]])
+
     t_start, T_lo, T_hi = time.perf_counter(), T / opts.period_range, T * opts.period_range
-    for it in range(opts.max_iter + 1):
+    count = [0]
+
+    def fun(y, jac=True):
+        """Residual (phi_T(x0) - x0, c^T x0 - offset) and ((Jacobian), M)."""
+        it = count[0]
+        count[0] += 1
         if time.perf_counter() - t_start > opts.max_time:
-            failure = f"; stopped after ShootingOptions.max_time = {opts.max_time:g} s"
-            break
-        out = flow(x0, T)
+            raise NewtonStop(f"; stopped after ShootingOptions.max_time = {opts.max_time:g} s")
+        out = flow(y[:n], y[n])
         if isinstance(out, str):
-            failure = f"; the integration failed at iterate {it} (T = {T:.4g} s: {out})"
-            break
+            raise NewtonStop(f"; the integration failed at iterate {it} (T = {y[n]:.4g} s: "
+                             f"{out})")
         xT, M, dT = out
-        xT = xT.ravel()
-        r = np.concatenate([xT - x0, [c @ x0 - section.offset]])
-        nrm = float(np.max(np.abs(r)))
-        if nrm < best[0]:
-            best = (nrm, x0.copy(), T, M)
-        if nrm <= opts.tol * max(1.0, float(np.max(np.abs(x0)))) or it == opts.max_iter:
-            break
         Jm = np.zeros((n + 1, n + 1))
         Jm[:n, :n] = M - np.eye(n)
         Jm[:n, n] = dT.ravel()
         Jm[n, :n] = c
-        try:
-            dy = np.linalg.solve(Jm, -r)
-        except np.linalg.LinAlgError:
-            break
-        lam = 1.0   # backtracking on the residual norm (damped Newton)
-        for _ in range(12):
-            xt, Tt = x0 + lam * dy[:n], T + lam * dy[n]
-            if time.perf_counter() - t_start > opts.max_time:
-                break       # the outer loop reports the time limit
-            if T_lo < Tt < T_hi:     # a return time far from the guess: reject the step
-                out = flow(xt, Tt)
-                if not isinstance(out, str) and np.max(np.abs(np.concatenate(
-                        [out[0].ravel() - xt, [c @ xt - section.offset]]))) < nrm:
-                    break
-            lam *= 0.5
-        if not T_lo < Tt < T_hi:
-            failure = f"; the return time left [{T_lo:.3g}, {T_hi:.3g}] s"
-            break
-        x0, T = xt, Tt
-    nrm, x0, T, M = best
+        return gap(y[:n], xT), (Jm, M)
+
+    def accept(yt, nrm):
+        """Backtracking on the residual norm; a return time far from the guess is
+        rejected (the step halves); past the time limit the trial is taken and the next
+        iteration reports it."""
+        if time.perf_counter() - t_start > opts.max_time:
+            return True
+        if not T_lo < yt[n] < T_hi:
+            return False
+        out = flow(yt[:n], yt[n])
+        return not isinstance(out, str) and np.max(np.abs(gap(yt[:n], out[0]))) < nrm
+
+    def in_range(y):
+        if not T_lo < y[n] < T_hi:
+            raise NewtonStop(f"; the return time left [{T_lo:.3g}, {T_hi:.3g}] s")
+
+    rep = newton(fun, np.concatenate([x0, [T]]), _MonodromySolve(),
+                 tol=lambda y: opts.tol * max(1.0, float(np.max(np.abs(y[:n])))),
+                 max_iter=opts.max_iter, backtrack=12, accept=accept, check_step=in_range)
+    nrm, x0, T, M, it, failure = (rep.residual, rep.w[:n], float(rep.w[n]), rep.lu,
+                                  rep.steps, rep.message)
     converged = M is not None and nrm <= opts.tol * max(1.0, float(np.max(np.abs(x0))))
     if not converged:
         return ShootingResult(status="not_converged",

@@ -33,6 +33,8 @@ from scipy.optimize import brentq
 
 from .core import Options, Result, bad, check_int
 from .models.base import Model
+from .newton import DenseSolve
+from .newton import newton as _newton
 
 
 # --------------------------------------------------------------------------- helpers
@@ -205,7 +207,8 @@ class EquilibriumResult(Result):
 
 
 def newton(G: ca.Function, w0, args: tuple = (), options: NewtonOptions | None = None):
-    """Damped Newton on ``G(w, *args) = 0`` with its exact CasADi Jacobian.
+    """Damped Newton on ``G(w, *args) = 0`` with its exact CasADi Jacobian (dense LU,
+    step halved while the residual does not fall; :func:`workbench.newton.newton`).
 
     Returns ``(w, residual_norm, iterations, converged)``; the best iterate is returned
     on failure.
@@ -215,31 +218,15 @@ def newton(G: ca.Function, w0, args: tuple = (), options: NewtonOptions | None =
     sym_args = [ca.SX.sym(f"a{i}", G.sparsity_in(i + 1)) for i in range(len(args))]
     r = G(w, *sym_args)
     RJ = ca.Function("RJ", [w, *sym_args], [r, ca.jacobian(r, w)])
-    x = np.asarray(w0, dtype=float).copy()
-    best = (np.inf, x.copy())
-    for it in range(opts.max_iter + 1):
-        res, jac = RJ(x, *args)
-        res = np.array(res, dtype=float).ravel()
-        nrm = float(np.max(np.abs(res))) if res.size else 0.0
-        if nrm < best[0]:
-            best = (nrm, x.copy())
-        if nrm <= opts.tol:
-            return x, nrm, it, True
-        if it == opts.max_iter or not np.isfinite(nrm):
-            break
-        try:
-            dx = np.linalg.solve(np.array(jac, dtype=float), -res)
-        except np.linalg.LinAlgError:
-            break
-        lam = 1.0
-        for _ in range(20):  # backtracking on the residual norm
-            trial = x + lam * dx
-            rt = np.array(RJ(trial, *args)[0], dtype=float).ravel()
-            if np.max(np.abs(rt)) < nrm or lam < 1e-4:
-                break
-            lam *= 0.5
-        x = trial
-    return best[1], best[0], opts.max_iter, False
+
+    def fun(x, jac=True):
+        res, J = RJ(x, *args)
+        return np.array(res, dtype=float).ravel(), np.array(J, dtype=float)
+
+    rep = _newton(fun, w0, DenseSolve(), tol=opts.tol, max_iter=opts.max_iter,
+                  backtrack=20, min_step=1e-4)
+    return rep.w, rep.residual, (rep.iterations if rep.converged else opts.max_iter), \
+        rep.converged
 
 
 def equilibrium(model: Model, x_guess: Any, p: Mapping[str, float] | np.ndarray, *,

@@ -42,8 +42,10 @@ import numpy as np
 from scipy.linalg import expm
 
 from ...core import Options, Result, bad
+from ...floquet import floquet, nontrivial
 from ...models import aguilar
 from ...models.base import Model, free
+from ...newton import DenseSolve, newton
 
 
 # ---------------------------------------------------------------- the linear plant
@@ -267,26 +269,12 @@ def exact_orbit(values: Mapping[str, float], c1: float, c2: float, omega_guess: 
         J[1:, 4] = A @ x2 + B.ravel() * u2
         return r, J
 
-    best = (np.inf, z.copy())
-    for it in range(opts.max_iter + 1):
-        r, J = residual(z)
-        nrm = float(np.max(np.abs(r)))
-        if nrm < best[0]:
-            best = (nrm, z.copy())
-        if nrm <= opts.tol * scale or it == opts.max_iter:
-            break
-        try:
-            dz = np.linalg.lstsq(J, -r, rcond=None)[0]
-        except np.linalg.LinAlgError:
-            break
-        lam = 1.0
-        for _ in range(30):        # damped: keep the segment durations positive
-            zt = z + lam * dz
-            if zt[3] > 0 and zt[4] > 0 and np.max(np.abs(residual(zt)[0])) < nrm:
-                break
-            lam *= 0.5
-        z = zt
-    nrm, z = best
+    def accept(zt, nrm):           # damped: keep the segment durations positive
+        return zt[3] > 0 and zt[4] > 0 and np.max(np.abs(residual(zt)[0])) < nrm
+
+    rep = newton(lambda zz, jac=True: residual(zz), z, DenseSolve(lstsq=True),
+                 tol=opts.tol * scale, max_iter=opts.max_iter, backtrack=30, accept=accept)
+    nrm, z = rep.residual, rep.w
     x0 = np.concatenate([[0.0], z[:3]])
     tau = (z[3], z[4], z[3], z[4])
     base = dict(c1=c1, c2=c2, A=A, B=B, x0=x0, tau=tau, residual=nrm)
@@ -330,9 +318,8 @@ def _analyse(A, B, c1, c2, x0, tau, nrm, opts) -> RelayOrbit:
         M = S @ E @ M
         switches.append(x_end)
         x = x_end
-    mu = np.linalg.eigvals(M)
-    mu = mu[np.argsort(-np.abs(mu))]
-    nontriv = np.delete(mu, int(np.argmin(np.abs(mu - 1))))
+    mu, _triv, _stable = floquet(M)
+    nontriv = nontrivial(mu)
     period = float(sum(tau))
     amp = float(switches[0][0])
     base = dict(c1=c1, c2=c2, omega=2 * np.pi / period, period=period, amplitude=amp,

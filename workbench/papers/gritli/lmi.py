@@ -59,6 +59,7 @@ import numpy as np
 
 from ...core import Options, Result, bad
 from ...models import gritli
+from ...newton import bisect_threshold
 
 
 @dataclass(frozen=True)
@@ -406,18 +407,12 @@ def robust_frontier(values: Mapping[str, float], epsilon: float, sigma_deg: floa
         trials.append((rho, r.verified))
         return r
 
-    lo, hi = 0.0, rho_hi
-    best = ok(lo)
-    if not best.verified:
-        return {"rho_max": None, "design": best, "trials": trials}
-    top = ok(hi)
-    if top.verified:
-        return {"rho_max": hi, "design": top, "trials": trials}
-    while hi - lo > tol * max(hi, 1e-3):
-        mid = 0.5 * (lo + hi)
-        r = ok(mid)
-        if r.verified:
-            lo, best = mid, r
-        else:
-            hi = mid
-    return {"rho_max": lo, "design": best, "trials": trials}
+    designs = {}
+
+    def holds(rho):
+        designs[rho] = ok(rho)
+        return designs[rho].verified
+
+    rho_max = bisect_threshold(holds, 0.0, rho_hi, tol=tol, relative=True)
+    return {"rho_max": rho_max, "design": designs[0.0 if rho_max is None else rho_max],
+            "trials": trials}

@@ -29,6 +29,7 @@ import numpy as np
 from ...core import Options, Result, bad
 from ...models import gritli
 from ...models.base import Model, Parameter, free, sym
+from ...newton import bisect_threshold
 from ...simulation import Event, SimOptions, simulate, simulate_events, simulate_sampled
 
 #: extra parameters of the loop model (after the closed-loop ones)
@@ -485,17 +486,7 @@ def largest_recoverable_rho(K, values, *, seed=None, options: TrackingOptions | 
                        "settle_time_s": r.metrics["settle_time_s"]})
         return good
 
-    if not ok(lo):
-        return {"rho_max": None, "trials": trials}
-    if ok(hi):
-        return {"rho_max": hi, "trials": trials}
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        if ok(mid):
-            lo = mid
-        else:
-            hi = mid
-    return {"rho_max": lo, "trials": trials}
+    return {"rho_max": bisect_threshold(ok, lo, hi, tol=tol), "trials": trials}
 
 
 def reference_parameters() -> list[Parameter]:
