@@ -48,14 +48,6 @@ PAPER_AMPLITUDE = 2.58        # Sect. 5.3, "q1max ~ 2.58 rad"
 ERRATA_AMPLITUDE = 2.568      # docs/papers.md
 
 
-def hopf_closed_form(v) -> dict:
-    c = v["sigma_a1"] + v["sigma_v1"]
-    p1, p2, p3, rho = v["p1"], v["p2"], v["p3"], v["rho"]
-    a2 = p1 + p2 * rho * c
-    k1 = (p1 * p2 * rho / a2 - c - p2 * (1 + rho)) / p3
-    return {"k1": k1, "omega": float(np.sqrt(a2))}
-
-
 def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
@@ -73,7 +65,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     with timer("hopf"):
         say("Hopf point in k1 (general method)")
         res = st.hopf_points(model, "k1", (min(k1_end, -5.0) * 2, 0.0), values, np.zeros(3))
-        cf = hopf_closed_form(values)
+        cf = alonso.hopf_closed_form(values)
     lo = min(k1_end, -5.0) * 2
     checks.append(Check("Hopf points in k1: one, as the closed form says",
                         len(res.points) == int(lo < cf["k1"] < 0), len(res.points),

@@ -358,13 +358,13 @@ def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
     run = sim.simulate(model, x_ic, t, v5, options=so)
     ref = sim.simulate(model, gritli.reference_ic(v5), t, v5, options=so)
     qmax = np.deg2rad(c201["theta1_max_deg"])
-    tau_obs, peaks = _observed_time_constant(run.t, run.x[:, 0], qmax,
+    tau_obs, peaks = sim.envelope_time_constant(run.t, run.x[:, 0], qmax,
                                              t_fit=(0.2 * t_fig5, t_fig5))
     # The run from -10 deg stays ~10 % above the cycle's amplitude for the whole 500 s,
     # where the amplitude dynamics are nonlinear; -T/ln|mu| is the *linear* rate.  A run
     # started 1 % off the cycle isolates it:
     near = sim.simulate(model, orbit.x0() * 1.01, t, v5, options=so)
-    tau_lin, _ = _observed_time_constant(near.t, near.x[:, 0], qmax,
+    tau_lin, _ = sim.envelope_time_constant(near.t, near.x[:, 0], qmax,
                                          t_fit=(0.2 * t_fig5, t_fig5))
     return {"run": run, "ref": ref, "near": near, "c201": c201, "peaks": peaks,
             "tau_obs": tau_obs, "tau_lin": tau_lin}
@@ -405,20 +405,6 @@ def _cycles_note(f5, oI, orbits, t_trans, missing) -> str:
         note += (" Not on the branch for these parameters: k4 = "
                  + ", ".join(f"{k:g}" for k in missing) + ".")
     return note.strip()
-
-
-def _observed_time_constant(t, q1, qmax, t_fit):
-    """Fit log|peak_k - qmax| = a - t_k / tau over the peaks of q1 in the window."""
-    i = np.nonzero((q1[1:-1] > q1[:-2]) & (q1[1:-1] >= q1[2:]))[0] + 1
-    # parabolic refinement of each sampled peak
-    y0, y1, y2 = q1[i - 1], q1[i], q1[i + 1]
-    den = y0 - 2 * y1 + y2
-    off = np.where(den != 0, 0.5 * (y0 - y2) / den, 0.0)
-    tp = t[i] + off * (t[1] - t[0])
-    yp = y1 - 0.25 * (y0 - y2) * off
-    sel = (tp >= t_fit[0]) & (tp <= t_fit[1]) & (np.abs(yp - qmax) > 0)
-    slope = np.polyfit(tp[sel], np.log(np.abs(yp[sel] - qmax)), 1)[0]
-    return float(-1.0 / slope), (tp, yp)
 
 
 def _fig3(rows, eq, diag, hopf, branch):
@@ -487,7 +473,7 @@ def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
     ax[0, 0].legend(loc="lower right")
     tau = c201["time_constant_s"]
     for (tp, yp), lab in ((peaks, f"from -10 deg (fit {tau_obs:.0f} s)"),
-                          (_observed_time_constant(near.t, near.x[:, 0],
+                          (sim.envelope_time_constant(near.t, near.x[:, 0],
                                                    np.deg2rad(c201["theta1_max_deg"]),
                                                    (0, near.t[-1]))[1],
                            f"1 % off the cycle (fit {tau_lin:.0f} s)")):

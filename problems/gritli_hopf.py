@@ -294,14 +294,8 @@ def _stability_chart(model, values, n: int) -> dict:
     k3 = np.linspace(1.0, 60.0, n)
     k4 = np.linspace(0.05, 60.0, n)
     K3, K4 = np.meshgrid(k3, k4, indexing="ij")
-    # the Jacobian (10) is affine in (k3, k4) (they enter (7) linearly), friction included
-    def jac(a, b):
-        return st.jacobian(model, np.zeros(4), dict(values, k3=a, k4=b))
-
-    J0 = jac(0.0, 0.0)
-    J = (J0 + K3[..., None, None] * (jac(1.0, 0.0) - J0)
-         + K4[..., None, None] * (jac(0.0, 1.0) - J0))
-    maxre = np.linalg.eigvals(J).real.max(axis=-1)
+    ch = st.stability_chart(model, ("k3", k3), ("k4", k4), values, np.zeros(4))
+    J, maxre = ch.jacobians, ch.max_real
     c77 = np.empty_like(K3, dtype=bool)
     use77 = values["k2"] > 0 and gritli.frictionless(values)
     for i in range(n):

@@ -19,6 +19,7 @@ from workbench.core import complex_pairs
 from workbench.models import gritli
 from workbench.models.base import Parameter
 from workbench.papers.gritli import lmi
+from workbench.papers.gritli import reference as paper
 from workbench.papers.gritli import tracking as T
 from workbench.problem import (
     Check,
@@ -92,7 +93,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     lmi_rows = []
     for e in EPSILONS:
         d = designs[e]
-        Kp = lmi.PAPER_TABLE2[e]
+        Kp = paper.PAPER_TABLE2[e]
         pe = lmi.verify(values, e, sigma, {"K": Kp}).closed_loop_eigenvalues
         ev = d.closed_loop_eigenvalues
         t2.add(e, *d.K, float(ev.real.max()), float(ev.real.min()),
@@ -166,8 +167,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values,
                                       options=topts.replace(deadzone=True))))
         say("the paper's gain (Table 2, eps = 0.1) in the nominal case")
-        paper_nom = T.run(scns[0], lmi.PAPER_TABLE2[0.1], values, options=topts)
-        paper_nom_dz = T.run(scns[0], lmi.PAPER_TABLE2[0.1], values,
+        paper_nom = T.run(scns[0], paper.PAPER_TABLE2[0.1], values, options=topts)
+        paper_nom_dz = T.run(scns[0], paper.PAPER_TABLE2[0.1], values,
                              options=topts.replace(deadzone=True))
         say("robust gain under a constant disturbance")
         robust_run = T.run(T.Scenario("disturbance_const_robust_gain", epsilon=0.1,
@@ -181,11 +182,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         rho_ours = T.largest_recoverable_rho(designs[0.005].K, values,
                                              options=topts.replace(t_final=12.0),
                                              tol=0.2 if fast else 0.05)
-        rho_paper = T.largest_recoverable_rho(lmi.PAPER_TABLE2[0.005], values,
+        rho_paper = T.largest_recoverable_rho(paper.PAPER_TABLE2[0.005], values,
                                               options=topts.replace(t_final=12.0),
                                               tol=0.2 if fast else 0.05)
 
-    period = 0.59
+    period = paper.REFERENCE_PERIOD_S
     e1p = np.rad2deg(np.abs(paper_nom.e[:, 0]))
     after4 = paper_nom.t >= 4 * period
     checks.append(paper_check("paper's K, no dead zone: |e1| < 0.02 deg after four periods "

@@ -166,3 +166,16 @@ def test_aguilar_printed_R_H_have_the_opposite_gravity_sign():
     assert R == pytest.approx(Rp, rel=1e-12) and H == pytest.approx(Hp, rel=1e-12)
     Rt = float(m.functions["R"](z, m.p_vector(vals)))
     assert abs(Rt - Rp) > 1e-3 * abs(Rp)
+
+
+def test_alonso_anticontrol_hopf_closed_form_is_the_general_one():
+    """alonso.hopf_closed_form against the Hopf points on the continued equilibrium."""
+    import workbench as wb
+
+    m = alonso.anticontrol().restrict(("q1", "q3", "q4"))
+    vals = m.param_values({"sigma_c2": 0.0})
+    cf = alonso.hopf_closed_form(vals)
+    h = wb.hopf_points(m, "k1", (-20.0, 0.0), vals, np.zeros(3)).points
+    assert len(h) == 1
+    assert h[0].value == pytest.approx(cf["k1"], rel=1e-10)
+    assert h[0].omega == pytest.approx(cf["omega"], rel=1e-10)

@@ -43,3 +43,13 @@ def test_bad_inputs_are_rejected():
         S.simulate(m, [1, 0, 0], [0, 1], {})
     with pytest.raises(InputError, match="SimOptions.method"):
         S.SimOptions(method="euler")
+
+
+def test_the_envelope_time_constant_of_a_decaying_oscillation():
+    """y = 1 + 0.2 exp(-t / 7) cos(2 pi t): the fitted envelope constant is 7."""
+    from workbench.simulation import envelope_time_constant
+
+    t = np.linspace(0, 30, 30001)
+    y = 1.0 + 0.2 * np.exp(-t / 7.0) * np.cos(2 * np.pi * t)
+    tau, (tp, yp) = envelope_time_constant(t, y, 1.0, (2.0, 28.0))
+    assert tau == pytest.approx(7.0, rel=1e-4) and len(tp) >= 28

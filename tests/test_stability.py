@@ -162,3 +162,20 @@ def test_equilibrium_newton():
     m = gritli.closed_loop()
     r = S.equilibrium(m, [0.01, -0.02, 0.001, 0.0], m.param_values({"k4": 10.0}))
     assert r.success and np.allclose(r.x, 0, atol=1e-12) and r.stable
+
+
+def test_a_stability_chart_agrees_with_the_jacobian_at_each_point():
+    """Gritli's loop over (k3, k4): the chart's max Re equals the eigenvalues of the
+    Jacobian evaluated one point at a time, and its boundary is the Hopf curve (84)."""
+    from workbench.models import gritli
+
+    m = gritli.closed_loop()
+    v = m.param_values()
+    k3, k4 = np.linspace(5, 50, 7), np.linspace(1, 40, 9)
+    ch = S.stability_chart(m, ("k3", k3), ("k4", k4), v, np.zeros(4))
+    for i, j in ((0, 0), (3, 4), (6, 8)):
+        J = S.jacobian(m, np.zeros(4), dict(v, k3=k3[i], k4=k4[j]))
+        assert ch.max_real[i, j] == pytest.approx(np.linalg.eigvals(J).real.max(), abs=1e-12)
+    cf = gritli.hopf_closed_form(dict(v, k3=k3[3]))
+    inside = (k4 > cf["k4_1"]) & (k4 < cf["k4_2"])
+    assert np.array_equal(ch.stable[3], inside)

@@ -7,6 +7,7 @@ import pytest
 from workbench.core import InputError
 from workbench.models import gritli
 from workbench.papers.gritli import lmi
+from workbench.papers.gritli import reference as paper
 from workbench.papers.gritli import tracking as T
 
 V = gritli.closed_loop().param_values()
@@ -74,6 +75,6 @@ def test_stops_keep_the_pendulum_inside(K01):
 
 
 def test_deadzone_keeps_degrees_of_error(K01):
-    r = T.run(T.Scenario("nominal_10deg"), lmi.PAPER_TABLE2[0.1], V,
+    r = T.run(T.Scenario("nominal_10deg"), paper.PAPER_TABLE2[0.1], V,
               options=T.TrackingOptions(deadzone=True, t_final=4.0))
     assert np.rad2deg(np.abs(r.e[r.t > 2.4, 0])).max() > 1.0   # errata

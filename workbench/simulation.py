@@ -453,3 +453,23 @@ def oscillation(t: np.ndarray, y: np.ndarray, t_from: float) -> dict[str, float]
     T = float(np.mean(np.diff(tc)))
     return {"omega": 2 * np.pi / T, "amplitude": float((yy.max() - yy.min()) / 2),
             "periods": int(i.size - 1)}
+
+
+def envelope_time_constant(t: np.ndarray, y: np.ndarray, level: float,
+                           window: tuple[float, float]) -> tuple[float, tuple]:
+    """Time constant tau of a decaying oscillation's envelope: the least-squares fit of
+    log|peak_k - level| = a - t_k / tau over the peaks of ``y`` inside ``window``
+    (peaks refined by a parabola through the three samples around each).
+
+    Returns ``(tau, (t_peaks, y_peaks))``; ``level`` is what the peaks approach (the
+    limit cycle's maximum).
+    """
+    i = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
+    y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+    den = y0 - 2 * y1 + y2
+    off = np.where(den != 0, 0.5 * (y0 - y2) / den, 0.0)
+    tp = t[i] + off * (t[1] - t[0])
+    yp = y1 - 0.25 * (y0 - y2) * off
+    sel = (tp >= window[0]) & (tp <= window[1]) & (np.abs(yp - level) > 0)
+    slope = np.polyfit(tp[sel], np.log(np.abs(yp[sel] - level)), 1)[0]
+    return float(-1.0 / slope), (tp, yp)

@@ -530,3 +530,58 @@ def eigenvalue_derivative(model: Model, x: Any, pv: np.ndarray, k: int, q: np.nd
            + 1j * np.array(dJq_dp(x, pv, q.imag), dtype=float)[:, k]
            + _complex_multilinear(Bf, x, pv, q, dxda.astype(complex)))
     return float(np.vdot(pl, dJq).real)
+
+
+# ------------------------------------------------------------------ stability charts
+@dataclass(frozen=True, eq=False, kw_only=True)
+class ChartResult(Result):
+    """Stability of an equilibrium over a grid of two parameters.
+
+    ``names`` the two parameters, ``grids`` their values, ``max_real`` (na, nb) the
+    largest real part of the Jacobian's eigenvalues, ``stable`` = max_real < 0,
+    ``jacobians`` (na, nb, n, n)."""
+
+    names: tuple = ()
+    grids: tuple = ()
+    max_real: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    stable: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=bool))
+    jacobians: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+
+
+def stability_chart(model: Model, a: tuple[str, Any], b: tuple[str, Any],
+                    p: Mapping[str, float] | np.ndarray, x_eq: Any, *, u: Any = None
+                    ) -> ChartResult:
+    """Linear stability of the equilibrium ``x_eq`` over the grid ``a`` x ``b``.
+
+    Parameters
+    ----------
+    a, b : (str, array_like)
+        Parameter names and their grid values.
+    p : dict or ndarray
+        The other parameters.
+    x_eq : array_like
+        The equilibrium (one that does not move with a and b, such as the origin of a
+        feedback loop).
+
+    Returns
+    -------
+    ChartResult
+        The Jacobian at every grid point (one mapped CasADi evaluation) and the largest
+        real part of its eigenvalues.
+    """
+    (na, ga), (nb, gb) = a, b
+    ka, kb = model.parameters.index(na), model.parameters.index(nb)
+    ga, gb = np.asarray(ga, dtype=float), np.asarray(gb, dtype=float)
+    pv, _F = _setup(model, p, u)
+    A, B = np.meshgrid(ga, gb, indexing="ij")
+    P = np.repeat(pv[:, None], A.size, axis=1)
+    P[ka], P[kb] = A.ravel(), B.ravel()
+    n = model.nx
+    Jf = model.jac_x.map(A.size)
+    J = np.array(Jf(np.tile(np.asarray(x_eq, float)[:, None], A.size),
+                    np.tile(model.u_vector(u)[:, None], A.size), P), dtype=float)
+    J = J.reshape(n, A.size, n).transpose(1, 0, 2).reshape(*A.shape, n, n)
+    maxre = np.linalg.eigvals(J).real.max(axis=-1)
+    return ChartResult(status="success", message=f"{A.size} grid points in ({na}, {nb})",
+                       names=(na, nb), grids=(ga, gb), max_real=maxre, stable=maxre < 0,
+                       jacobians=J)

@@ -181,6 +181,22 @@ def belt_fixed_pendulum() -> Model:
                  description="motor-disk subsystem with a flexible belt, pendulum fixed")
 
 
+def hopf_closed_form(values: Mapping[str, float]) -> dict[str, float]:
+    """The Hopf point in k1 of the anticontrol loop :func:`anticontrol` (Sect. 5.3) in
+    closed form: the linearisation at the origin of (9) with u = k1 q3 on (q1, q3, q4)
+    has the characteristic polynomial s^3 + a1 s^2 + a2 s + a0, and a pair +-i omega
+    crosses where the Hurwitz determinant a1 a2 - a0 vanishes; with
+    c = sigma_a1 + sigma_v1 this gives omega^2 = a2 = p1 + p2 rho c and
+    k1 = (p1 p2 rho / a2 - c - p2 (1 + rho)) / p3 (checked against the general Hopf
+    search of :func:`workbench.stability.hopf_points` in alonso-anticontrol).
+    """
+    c = values["sigma_a1"] + values["sigma_v1"]
+    p1, p2, p3, rho = values["p1"], values["p2"], values["p3"], values["rho"]
+    a2 = p1 + p2 * rho * c
+    k1 = (p1 * p2 * rho / a2 - c - p2 * (1 + rho)) / p3
+    return {"k1": float(k1), "omega": float(np.sqrt(a2))}
+
+
 def theta_true(values: Mapping[str, float]) -> dict[str, float]:
     """The vector theta of (12) implied by physical parameter values."""
     r1 = 1 + values["rho"]

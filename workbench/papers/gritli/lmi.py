@@ -378,20 +378,6 @@ def _margin(X: np.ndarray) -> float:
     return float(np.linalg.eigvalsh(X).min())
 
 
-#: Table 2 of Gritli 2017 as printed.  The text is garbled (errata): the eps = 0.01 row
-#: holds two vectors and a row reads "0.000"; the reading below assigns them in order
-#: (0.01 -> first vector, 0.005 -> second, "0.000" -> 0.001).  K is not unique (feasp
-#: minimises a margin), so these digits are shown beside ours, not used as targets.
-PAPER_TABLE2 = {
-    0.1: [48.5437, 66.7622, 20.9706],
-    0.05: [304.4274, 603.7444, 298.4429],
-    0.01: [239.0992, 500.4151, 196.2109],
-    0.005: [343.4758, 786.0560, 290.5334],
-    0.001: [4768.16, 10418.68, 4837.79],
-    0.0005: [3230.59, 7633.10, 2909.52],
-}
-
-
 def robust_frontier(values: Mapping[str, float], epsilon: float, sigma_deg: float,
                     bounds: RobustBounds, rho_hi: float = 5.0, tol: float = 0.01,
                     options: LMIOptions | None = None) -> dict:
