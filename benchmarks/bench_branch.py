@@ -60,10 +60,10 @@ def scipy_shooting(values, k4s, guesses, tol=1e-10):
         return solve_ivp(f, (0, T), xs, args=(k4,), method="DOP853", rtol=tol,
                          atol=tol * 1e-2).y[:, -1]
 
-    for k4, (x0, T0) in zip(k4s, guesses):
+    for k4, (x0, T0) in zip(k4s, guesses, strict=False):
         def res(yy):
             xs = np.insert(yy[:3], 2, 0.0)
-            xT = flow(xs, yy[3], k4)
+            xT = flow(xs, yy[3], k4)  # noqa: B023 (res is used inside this iteration)
             return np.r_[np.delete(xT - xs, 2), xT[2]]
         sol = root(res, np.r_[np.delete(x0, 2), T0], method="hybr", options={"xtol": 1e-12})
         xs, T = np.insert(sol.x[:3], 2, 0.0), sol.x[3]
@@ -99,7 +99,7 @@ def main():
            "branch_cold_s": cold, "fast": FAST}
     for t_trans, every in ((100.0, 1), (500.0, 5)):
         pick = slice(None, None, every if not FAST else 12)
-        t_sim, _, diag = timed(lambda: sim.simulation_diagram(
+        t_sim, _, diag = timed(lambda: sim.simulation_diagram(  # noqa: B023 (called at once)
             model, "k4", k4s[pick], ic, values, 0, t_transient=t_trans, t_record=2.0), 1)
         per_point = t_sim / len(k4s[pick])
         err = np.rad2deg(np.abs(diag.maxima - ref_max[pick]))

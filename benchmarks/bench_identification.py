@@ -41,7 +41,7 @@ def baseline(e, names, theta0, fixed):
 
     z0 = np.concatenate([np.ones(len(names)), [e.q1[0], e.q2[0], q30, q40]])
     out = least_squares(res, z0, method="trf", x_scale="jac", xtol=1e-10, ftol=1e-10)
-    return out, dict(zip(names, out.x[:len(names)] * scale))
+    return out, dict(zip(names, out.x[:len(names)] * scale, strict=False))
 
 
 def main():
@@ -51,7 +51,7 @@ def main():
     e = I.synthesize("chirp_full", "full", T, lambda t: I.chirp(t, 60, 3.0, 1 / 100), truth,
                      opts, seed=3)
     names = I.FULL_PARAMS
-    pert = dict(zip(names, (1.02, 1.5, 0.7, 1.2, 0.97, 1.03, 0.98)))
+    pert = dict(zip(names, (1.02, 1.5, 0.7, 1.2, 0.97, 1.03, 0.98), strict=False))
     theta0 = {k: truth[k] * pert[k] for k in names}
 
     repeat = 1 if FAST else 3

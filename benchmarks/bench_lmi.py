@@ -20,7 +20,7 @@ def main():
         row = {}
         for solver in ("CLARABEL", "SCS"):
             opts = lmi.LMIOptions(solver=solver)
-            med, runs, r = timed(lambda: lmi.design(v, eps, 10.0, options=opts),
+            med, runs, r = timed(lambda: lmi.design(v, eps, 10.0, options=opts),  # noqa: B023
                                  3 if FAST else 7)
             row[solver] = {"median_s": med, "runs_s": runs, "verified": r.verified,
                            "solver_status": r.solver_status}

@@ -24,8 +24,8 @@ def main():
         3 if FAST else 7)
     t_sim, _, sims = timed(
         lambda: [R.simulate(v, d.c1, d.c2, o.x0 * 1.3, nonlinear=False, t_final=10.0)
-                 for d, o in zip(designs, orbits)], 1)
-    err = max(abs(s.omega / o.omega - 1) for s, o in zip(sims, orbits))
+                 for d, o in zip(designs, orbits, strict=False)], 1)
+    err = max(abs(s.omega / o.omega - 1) for s, o in zip(sims, orbits, strict=False))
     per = t_orbit / len(grid)
     record("relay", {"points": len(grid), "orbit_solve_ms_per_point": 1e3 * per,
                      "orbit_runs_s": runs, "all_success": all(o.success for o in orbits),

@@ -231,7 +231,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                   "Ar_printed": Ar_printed, "Ar_first_harmonic": Ar_fh,
                   "Ar_first_harmonic_exact_orbit": Ar_exact},
                "paper_table1": [dict(zip(("omega", "A1", "quadrant", "c1", "c2", "omega_r",
-                                          "A1_r"), r)) for r in PAPER_TABLE1]}
+                                          "A1_r"), r, strict=False)) for r in PAPER_TABLE1]}
     status, msg = standard_checks_message(checks)
     figures = {"fig4_nyquist": lambda: _nyquist(values, d),
                "fig5_output": lambda: _output(nl, s400, o),
@@ -269,12 +269,12 @@ def _nyquist(values, d):
     w = np.logspace(-1, 2.5, 3000)
     W = np.array([complex(tf(1j * x)) for x in w])
     fig, ax = figure(1, 2, 10.0, 4.4)
-    for a, lim in zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(d.W))):
+    for a, lim in zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(d.W)), strict=False):
         a.plot(W.real, W.imag, lw=1.5, label="W(j omega), omega > 0")
         a.axhline(0, color="k", lw=0.7)
         a.axvline(0, color="k", lw=0.7)
         for (x, y), q in zip(((0.6, 0.6), (-0.6, 0.6), (-0.6, -0.6), (0.6, -0.6)),
-                             ("Q1", "Q2", "Q3", "Q4")):
+                             ("Q1", "Q2", "Q3", "Q4"), strict=False):
             a.text(x * lim, y * lim, q, ha="center", color="gray")
         amps = np.linspace(0, 3 * d.A1, 50)
         line = -np.pi * amps / (4 * (d.c1 + 1j * d.c2))                    # (12)

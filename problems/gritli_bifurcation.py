@@ -359,13 +359,13 @@ def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
     ref = sim.simulate(model, gritli.reference_ic(v5), t, v5, options=so)
     qmax = np.deg2rad(c201["theta1_max_deg"])
     tau_obs, peaks = sim.envelope_time_constant(run.t, run.x[:, 0], qmax,
-                                             t_fit=(0.2 * t_fig5, t_fig5))
+                                             window=(0.2 * t_fig5, t_fig5))
     # The run from -10 deg stays ~10 % above the cycle's amplitude for the whole 500 s,
     # where the amplitude dynamics are nonlinear; -T/ln|mu| is the *linear* rate.  A run
     # started 1 % off the cycle isolates it:
     near = sim.simulate(model, orbit.x0() * 1.01, t, v5, options=so)
     tau_lin, _ = sim.envelope_time_constant(near.t, near.x[:, 0], qmax,
-                                         t_fit=(0.2 * t_fig5, t_fig5))
+                                         window=(0.2 * t_fig5, t_fig5))
     return {"run": run, "ref": ref, "near": near, "c201": c201, "peaks": peaks,
             "tau_obs": tau_obs, "tau_lin": tau_lin}
 
@@ -411,7 +411,7 @@ def _fig3(rows, eq, diag, hopf, branch):
     from workbench.plotting import figure, plot_segments
 
     fig, ax = figure(1, 2, 9.0, 3.6)
-    for a, xlim in zip(ax[0], (None, (27.195, 27.26))):
+    for a, xlim in zip(ax[0], (None, (27.195, 27.26)), strict=False):
         plot_segments(a, [r["k4"] for r in rows], [np.rad2deg(r["q1_max"]) for r in rows],
                     [r["stable"] for r in rows], "limit cycle")
         plot_segments(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
@@ -462,7 +462,7 @@ def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
     fig, ax = figure(1, 3, 11.0, 3.4)
     T = run.t[-1]
     for a, (lo, hi), title in zip(ax[0, :2], ((0, 3), (T - 3, T)),
-                                  ("Fig. 5(a): first 3 s", "Fig. 5(b): last 3 s")):
+                                  ("Fig. 5(a): first 3 s", "Fig. 5(b): last 3 s"), strict=False):
         m = (run.t >= lo) & (run.t <= hi)
         a.plot(ref.t[m], np.rad2deg(ref.x[m, 0]), label="reference (paper's IC)")
         a.plot(run.t[m], np.rad2deg(run.x[m, 0]), "--", label="theta1(0) = -10 deg")

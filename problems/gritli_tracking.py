@@ -321,7 +321,8 @@ def _figures(byname, paper_nom, paper_nom_dz, stops, values):
         thr = gritli.x_to_theta(r.xr.T, values)
         for a, (y, yr, lab) in zip(ax.ravel()[:3], ((deg(th[0]), deg(thr[0]), "theta1 [deg]"),
                                                     (th[2], thr[2], "dtheta1/dt [rad/s]"),
-                                                    (th[3], thr[3], "dtheta2/dt [rad/s]"))):
+                                                    (th[3], thr[3], "dtheta2/dt [rad/s]")),
+                                                    strict=False):
             a.plot(r.t, yr, label="reference")
             a.plot(r.t, y, "--", label="IWIP")
             a.set_xlabel("t [s]")
@@ -350,7 +351,7 @@ def _figures(byname, paper_nom, paper_nom_dz, stops, values):
             ax[0, 0].plot(r.t, deg(r.e[:, 0]), label=lab)
             ax[0, 1].plot(r.t, r.e[:, 3] / I2, label=lab)
             ax[0, 2].plot(r.t, r.v, label=lab)
-        for a, yl in zip(ax[0], ("e1 [deg]", "e4 / I2 [rad/s]", "v [N m]")):
+        for a, yl in zip(ax[0], ("e1 [deg]", "e4 / I2 [rad/s]", "v [N m]"), strict=False):
             a.set_xlabel("t [s]")
             a.set_ylabel(yl)
         ax[0, 0].legend()

@@ -1,5 +1,7 @@
-"""iwp-workbench: analysis, continuation, identification and control of the inertia wheel
-(inverted) pendulum, built on CasADi -- and of any model a user brings.
+"""iwp-workbench: analysis, continuation and control of the inertia wheel pendulum.
+
+It is built on CasADi, identifies and controls the inertia wheel (inverted) pendulum of
+three papers, and analyses any model a user brings.
 
 The public API (imported lazily, so ``import workbench`` is cheap)::
 

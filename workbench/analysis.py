@@ -131,8 +131,10 @@ def continue_equilibria(model: Model, parameter: str, x0: Any, interval: Any,
 def hopf_points(model: Model, parameter: str, interval: Any,
                 params: Mapping[str, Any] | None = None, x0: Any = None, *, u: Any = None,
                 options: cn.ContinuationOptions | None = None) -> st.HopfSearchResult:
-    """Every Hopf point on the equilibrium branch through ``x0`` for ``parameter`` in
-    ``interval`` (the equilibrium may move with the parameter).
+    """Locate every Hopf point on the equilibrium branch through ``x0``.
+
+    The branch is continued in ``parameter`` over ``interval``, so the equilibrium may
+    move with the parameter.
 
     Returns
     -------
@@ -219,11 +221,14 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
 # ----------------------------------------------------------------- a whole analysis
 @dataclass(frozen=True, eq=False, kw_only=True)
 class AnalysisResult(Result):
-    """The equilibrium branch from x0, the cycle branches from its Hopf points, and
-    their special points labelled by kind and number in the order found (HB1, LPC1).
+    """A one-parameter analysis: branches and their labelled special points.
+
+    It holds the equilibrium branch from x0, the cycle branches from its Hopf points,
+    and their special points labelled by kind and number in the order found (HB1, LPC1).
 
     ``branches`` is a list of (label, from, BranchResult); :meth:`summary` gives the
-    plain ``special_points`` and ``branches`` lists of ``summary.json``."""
+    plain ``special_points`` and ``branches`` lists of ``summary.json``.
+    """
 
     model: Model | None = field(default=None, repr=False)
     parameter: str = ""
@@ -232,14 +237,19 @@ class AnalysisResult(Result):
     branches: list = field(default_factory=list, repr=False)
 
     def branch(self, label: str) -> cn.BranchResult:
+        """Return the branch with this label (``EQ1``, ``CY2``, ...)."""
         for lab, _frm, br in self.branches:
             if lab == label:
                 return br
         raise bad("branch label", label, "one of " + ", ".join(b[0] for b in self.branches))
 
     def special_points(self) -> list[dict]:
-        """Plain special points: kind, label, parameter value (under its own name),
-        branch, and omega/l1/criticality at HB points, the period at cycle points."""
+        """Return the special points as plain dicts.
+
+        Each has its kind, label, parameter value (under the parameter's own name) and
+        branch, plus omega, l1 and the criticality at HB points and the period at cycle
+        points.
+        """
         out = []
         for lab, _frm, br in self.branches:
             for sp in br.special_points:
@@ -252,7 +262,7 @@ class AnalysisResult(Result):
                     d.update({k: sp.data.get(k) for k in ("omega", "period", "l1_kuznetsov",
                                                           "l1_matcont", "criticality")})
                 if br.kind == "equilibrium":
-                    d["x"] = dict(zip(self.model.states, map(float, row["x"])))
+                    d["x"] = dict(zip(self.model.states, map(float, row["x"]), strict=False))
                 else:
                     d["period"] = row.get("period")
                     d["multipliers"] = [[float(np.real(m)), float(np.imag(m))]
@@ -275,7 +285,7 @@ class AnalysisResult(Result):
                     row["multipliers"] = [[float(np.real(m)), float(np.imag(m))]
                                           for m in r.get("multipliers", [])]
                 else:
-                    row["x"] = dict(zip(states, map(float, r["x"])))
+                    row["x"] = dict(zip(states, map(float, r["x"]), strict=False))
                     row["eigenvalues"] = [[float(e.real), float(e.imag)]
                                           for e in r["eigenvalues"]]
                 if r.get("special") in REPORTED:
@@ -287,7 +297,7 @@ class AnalysisResult(Result):
         return jsonable({"special_points": self.special_points(), "branches": branches})
 
     def plot(self, y: str | None = None, ax=None):
-        """The bifurcation diagram: every branch in (parameter, y)."""
+        """Plot the bifurcation diagram: every branch in (parameter, y)."""
         from .plotting import plot_analysis
 
         return plot_analysis(self, y=y, ax=ax)
@@ -298,9 +308,11 @@ def analyse(model: Model, parameter: str, interval: Any,
             options: cn.ContinuationOptions | None = None,
             collocation: col.CollocationOptions | None = None,
             progress=None) -> AnalysisResult:
-    """Continue the equilibrium from ``x0`` at ``lo``, locate its HB, LP and BP points,
+    """Run a whole one-parameter analysis (what ``workbench continue`` does).
+
+    Continue the equilibrium from ``x0`` at ``lo``, locate its HB, LP and BP points,
     continue the cycles from every Hopf point inside the interval, and label every
-    special point (what ``workbench continue`` does).
+    special point.
 
     The status is 'success' when every branch ended on the interval's bound or, for
     cycles, at a homoclinic approach (status 'period_blowup'); otherwise the status of

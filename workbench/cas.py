@@ -32,7 +32,7 @@ class FastFunction:
             self._ccs[i] = (np.array(row), np.array(colind), (s.size1(), s.size2()))
 
     def __call__(self, *args) -> list[np.ndarray]:
-        for dst, a in zip(self._in, args):
+        for dst, a in zip(self._in, args, strict=False):
             dst[:] = np.ravel(np.asarray(a, dtype=float), order="F")
         self._eval()
         return [o.copy() for o in self._out]

@@ -216,7 +216,7 @@ class Collocation:
         _, J, _, _ = self.blocks(z, p, h, k)
         return product(self._transitions(J))
 
-    @lru_cache(maxsize=1)
+    @lru_cache(maxsize=1)  # noqa: B019 (systems live in the module cache anyway)
     def reduced_pattern(self) -> tuple[np.ndarray, np.ndarray]:
         """Row and column indices of the reduced system's non-zeros (constant): identity
         blocks, -Phi_i blocks, -Psi_i columns, then the phase and border rows."""

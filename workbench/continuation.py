@@ -294,7 +294,7 @@ class BranchResult(Result):
                                                             "multipliers")}
             if "x" in r:
                 row.update({f"{n}": float(v) for n, v in zip(self.problem.model.states,
-                                                             r["x"])})
+                                                             r["x"], strict=False)})
             for key in ("multipliers", "eigenvalues"):
                 if key in r:
                     row[key] = [[float(np.real(m)), float(np.imag(m))] for m in r[key]]
@@ -652,7 +652,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             # the step overshoots a bound: end the branch exactly on it (after the usual
             # event detection over the shortened step)
             bound = opts.p_max if znew[-1] > opts.p_max else opts.p_min
-            zb = _locate(problem, z, t, ds, W, opts, lambda zz: zz[-1] - bound, lu=lu)
+            zb = _locate(problem, z, t, ds, W, opts, lambda zz, b=bound: zz[-1] - b, lu=lu)
             if zb is None:
                 status = "step_failed"
                 msg = f"could not land on the bound {problem.name} = {bound:g}"

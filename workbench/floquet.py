@@ -14,7 +14,7 @@ import numpy as np
 
 
 def product(Phi: np.ndarray) -> np.ndarray:
-    """M = Phi_{N-1} ... Phi_1 Phi_0 from transition matrices Phi (N, n, n)."""
+    """Return M = Phi_{N-1} ... Phi_1 Phi_0 from transition matrices Phi (N, n, n)."""
     M = np.eye(Phi.shape[1])
     for P in Phi:
         M = P @ M
@@ -22,14 +22,18 @@ def product(Phi: np.ndarray) -> np.ndarray:
 
 
 def nontrivial(multipliers: np.ndarray) -> np.ndarray:
-    """Multipliers without the one closest to 1."""
+    """Return the multipliers without the one closest to 1."""
     mu = np.asarray(multipliers)
     return np.delete(mu, int(np.argmin(np.abs(mu - 1)))) if mu.size else mu
 
 
 def floquet(M: np.ndarray) -> tuple[np.ndarray, float, bool]:
-    """Multipliers (sorted by modulus, descending), the trivial multiplier's distance
-    from 1 (an accuracy check) and stability (every non-trivial |mu| < 1)."""
+    """Return the multipliers, the trivial one's error and stability.
+
+    The multipliers are sorted by modulus (descending); the error is the distance of the
+    multiplier closest to 1 from 1 (an accuracy check); stable means every non-trivial
+    |mu| < 1.
+    """
     mu = np.linalg.eigvals(M)
     mu = mu[np.argsort(-np.abs(mu))]
     triv = float(np.min(np.abs(mu - 1)))

@@ -31,9 +31,12 @@ class NewtonStop(Exception):
 
 @dataclass
 class NewtonReport:
-    """Outcome of :func:`newton`: ``w`` the solution (or the best iterate), ``lu`` the
-    linear solver's state at it (a factorisation or linearisation to reuse), and
-    ``message`` why a failed iteration stopped."""
+    """Outcome of :func:`newton`.
+
+    ``w`` is the solution (or the best iterate), ``lu`` the linear solver's state at it
+    (a factorisation or linearisation to reuse), and ``message`` why a failed iteration
+    stopped.
+    """
 
     converged: bool
     iterations: int
@@ -58,31 +61,40 @@ class DenseSolve:
         self.lstsq = lstsq
 
     def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        """Return the Newton step for residual ``r`` and Jacobian ``J``."""
         A = np.asarray(J, dtype=float)
         return np.linalg.lstsq(A, -r, rcond=None)[0] if self.lstsq else np.linalg.solve(A, -r)
 
     def keep(self, J):
+        """Return what the report keeps of the Jacobian (nothing)."""
         return None
 
 
 class OperatorSolve:
-    """dx = J.solve(b) for a Jacobian object that solves itself (the condensed
-    collocation linearisation); the state kept is that object."""
+    """Solve with the Jacobian object itself: dx = J.solve(b).
+
+    For the condensed collocation linearisation; the state kept is that object.
+    """
 
     needs_jacobian = True
     factorizations = 0
 
     def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        """Return the Newton step ``J.solve(-r)``."""
         return J.solve(-r)
 
     def keep(self, J):
+        """Return the linearisation (to reuse)."""
         return J
 
 
 class ChordSolve:
-    """Sparse LU (SuperLU) Newton; given a factorisation ``lu`` of a nearby Jacobian it
-    starts as a chord method and refactorises only when the residual falls by less than
-    ``refactor`` per step."""
+    """Solve with a sparse LU (SuperLU), reused as a chord method.
+
+    Given a factorisation ``lu`` of a nearby Jacobian the iteration starts as a chord
+    method and refactorises only when the residual falls by less than ``refactor`` per
+    step.
+    """
 
     def __init__(self, lu: Any = None, refactor: float = 0.95):
         self.lu, self.refactor = lu, refactor
@@ -92,16 +104,20 @@ class ChordSolve:
 
     @property
     def needs_jacobian(self) -> bool:
+        """Whether the next step needs a new Jacobian."""
         return self.lu is None or not self.chord
 
     @property
     def state(self):
+        """The current factorisation."""
         return self.lu
 
     def keep(self, J):
+        """Return the current factorisation (to reuse)."""
         return self.lu
 
     def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        """Return the step, refactorising when the chord iteration stalls."""
         if self.lu is None or not self.chord or nrm > self.refactor * self.prev:
             if J is None:
                 J = fun(x, True)[1]
@@ -190,8 +206,10 @@ def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_ite
 # -------------------------------------------------------------------- bisection
 def bisect_threshold(holds: Callable[[float], bool], lo: float, hi: float, *, tol: float,
                      relative: bool = False) -> float | None:
-    """The largest x in [lo, hi] at which a monotone property holds (true below a
-    threshold, false above it), to ``tol`` (times max(hi, 1e-3) when ``relative``).
+    """Return the largest x in [lo, hi] at which a monotone property holds.
+
+    The property is true below a threshold and false above it; the bisection stops at
+    ``tol`` (times max(hi, 1e-3) when ``relative``).
 
     Returns None when it fails at ``lo`` and ``hi`` when it holds there; ``holds`` is
     called at lo, hi and the midpoints, in that order.

@@ -76,7 +76,7 @@ class Table:
         self.rows.append(list(row))
 
     def _cells(self) -> list[list[str]]:
-        return [[c.format(v) for c, v in zip(self.columns, r)] for r in self.rows]
+        return [[c.format(v) for c, v in zip(self.columns, r, strict=False)] for r in self.rows]
 
     def to_csv(self) -> str:
         buf = io.StringIO()

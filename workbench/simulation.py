@@ -330,7 +330,7 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
         # bracket on sub-steps, then secant on the earliest bracket
         subs = np.linspace(0, h, 17)
         xs_prev, best = x, None
-        for a_, b_ in zip(subs[:-1], subs[1:]):
+        for a_, b_ in zip(subs[:-1], subs[1:], strict=False):
             xb = advance(x, b_, uk)
             for ev in hits:
                 ga = g0[id(ev)] if a_ == 0 else g(ev, xs_prev)

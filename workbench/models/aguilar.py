@@ -31,7 +31,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, positive, sym
+from .base import Model, Parameter, free, from_symbols, positive, sym
 
 SA = "Aguilar et al., Sect. IV-A"
 SB = "Aguilar et al., Sect. IV-B"
@@ -107,10 +107,12 @@ def plant() -> Model:
     J1, J2, h = s["J1"], s["J2"], s["h"]
     Mm = ca.vertcat(ca.horzcat(J1, J2), ca.horzcat(J2, J2))
     acc = ca.solve(Mm, ca.vertcat(-h * ca.sin(z[0]), tau[0]))
-    return Model("aguilar_plant", z, tau, p, ca.vertcat(z[2], z[3], acc),
-                 ("q1", "q2", "dq1", "dq2"), ("tau",), params, "Aguilar et al., eq. (1)",
-                 fns, ("rad", "rad", "rad/s", "rad/s"), "Quanser inertia wheel pendulum",
-                 (_mass_matrix_pd,))
+    return from_symbols("aguilar_plant", z, ("q1", "q2", "dq1", "dq2"), tau, ("tau",), p,
+                        params, ca.vertcat(z[2], z[3], acc),
+                        units=("rad", "rad", "rad/s", "rad/s"),
+                        reference="Aguilar et al., eq. (1)", functions=fns,
+                        description="Quanser inertia wheel pendulum",
+                        constraints=(_mass_matrix_pd,))
 
 
 def linearised_loop() -> Model:
@@ -120,11 +122,12 @@ def linearised_loop() -> Model:
     tau = ca.substitute(tau_v, v, v_u)
     Mm = ca.vertcat(ca.horzcat(J1, J2), ca.horzcat(J2, J2))
     acc = ca.solve(Mm, ca.vertcat(-h * ca.sin(z[0]), tau))
-    return Model("aguilar_linearised_loop", z, u, p, ca.vertcat(z[2], z[3], acc),
-                 ("q1", "q2", "dq1", "dq2"), ("u",), params,
-                 "Aguilar et al., eq. (1), (3), (5)", fns,
-                 ("rad", "rad", "rad/s", "rad/s"), "IWP exactly linearised by (3), (5)",
-                 (_mass_matrix_pd,))
+    return from_symbols("aguilar_linearised_loop", z, ("q1", "q2", "dq1", "dq2"), u, ("u",),
+                        p, params, ca.vertcat(z[2], z[3], acc),
+                        units=("rad", "rad", "rad/s", "rad/s"),
+                        reference="Aguilar et al., eq. (1), (3), (5)", functions=fns,
+                        description="IWP exactly linearised by (3), (5)",
+                        constraints=(_mass_matrix_pd,))
 
 
 def linear_plant(values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

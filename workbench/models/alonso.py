@@ -30,7 +30,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, nonnegative, positive, sym
+from .base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
 
 T1 = "Alonso et al., Table 1"
 
@@ -114,9 +114,10 @@ def uncompensated() -> Model:
     x, v = sym("x", 4), sym("v", 1)
     drive = s["p3"] * (v[0] - dead_zone_map(v[0], s["vdz_plus"], s["vdz_minus"]))
     coul = s["sigma_c2"] * ca.sign(x[3])
-    return Model("alonso_uncompensated", x, v, p, _rhs(x, drive, coul, s), STATES, ("v",),
-                 params, "Alonso et al., eq. (4)-(6)", state_units=UNITS,
-                 description="IWP with dead zone and friction")
+    return from_symbols("alonso_uncompensated", x, STATES, v, ("v",), p, params,
+                        _rhs(x, drive, coul, s), units=UNITS,
+                        reference="Alonso et al., eq. (4)-(6)",
+                        description="IWP with dead zone and friction")
 
 
 def compensated() -> Model:
@@ -125,9 +126,10 @@ def compensated() -> Model:
     p, s = _s(params)
     x, u = sym("x", 4), sym("u", 1)
     coul = s["sigma_c2"] * ca.sign(x[3])
-    return Model("alonso_compensated", x, u, p, _rhs(x, s["p3"] * u[0], coul, s), STATES,
-                 ("u",), params, "Alonso et al., eq. (9)", state_units=UNITS,
-                 description="IWP with the dead zone compensated")
+    return from_symbols("alonso_compensated", x, STATES, u, ("u",), p, params,
+                        _rhs(x, s["p3"] * u[0], coul, s), units=UNITS,
+                        reference="Alonso et al., eq. (9)",
+                        description="IWP with the dead zone compensated")
 
 
 def anticontrol() -> Model:
@@ -141,9 +143,10 @@ def anticontrol() -> Model:
     x, w = sym("x", 4), sym("w", 1)
     u = s["k1"] * x[2] + s["k2"] * x[2] ** 3 + w[0]
     coul = s["sigma_c2"] * ca.sign(x[3])
-    return Model("alonso_anticontrol", x, w, p, _rhs(x, s["p3"] * u, coul, s), STATES,
-                 ("w",), params, "Alonso et al., eq. (9) and Sect. 5.3", state_units=UNITS,
-                 description="IWP under Hopf anticontrol")
+    return from_symbols("alonso_anticontrol", x, STATES, w, ("w",), p, params,
+                        _rhs(x, s["p3"] * u, coul, s), units=UNITS,
+                        reference="Alonso et al., eq. (9) and Sect. 5.3",
+                        description="IWP under Hopf anticontrol")
 
 
 def belt_parameters() -> list[Parameter]:
@@ -176,9 +179,10 @@ def belt_fixed_pendulum() -> Model:
     dz = ca.if_else(delta > d, delta - d, ca.if_else(delta < -d, delta + d, 0))
     rhs = ca.vertcat(x[1], -s["b2_I2"] * x[1] - s["k_I2"] * dz,
                      s["k_gamma"] * dz / s["N"] + s["kTbeta_Rgamma"] * u[0])
-    return Model("alonso_belt", x, u, p, rhs, ("q2", "q4", "qm"), ("u",), params,
-                 "Alonso et al., eq. (15)", state_units=("rad", "rad/s", "rad"),
-                 description="motor-disk subsystem with a flexible belt, pendulum fixed")
+    return from_symbols("alonso_belt", x, ("q2", "q4", "qm"), u, ("u",), p, params, rhs,
+                        units=("rad", "rad/s", "rad"), reference="Alonso et al., eq. (15)",
+                        description="motor-disk subsystem with a flexible belt, pendulum "
+                        "fixed")
 
 
 def hopf_closed_form(values: Mapping[str, float]) -> dict[str, float]:

@@ -72,6 +72,7 @@ class Parameter:
                              f"{self.role!r} not in {KINDS} / {ROLES}")
 
     def expected(self) -> str:
+        """Describe the admissible values (for error messages)."""
         parts = []
         if self.lower is not None:
             parts.append(("> " if self.lower_strict else ">= ") + f"{self.lower:g}")
@@ -94,7 +95,8 @@ class Parameter:
         try:
             v = as_float(f"parameter {self.name}", value)
         except InputError:
-            raise bad(f"parameter {self.name}", value, "a finite number: " + self.expected())
+            raise bad(f"parameter {self.name}", value,
+                      "a finite number: " + self.expected()) from None
         if self.kind != "real":
             if not v.is_integer() or (self.kind == "flag" and v not in (0.0, 1.0)):
                 raise bad(f"parameter {self.name}", value, self.expected())
@@ -110,24 +112,24 @@ class Parameter:
 def setting(name: str, default: float, unit: str, source: str, description: str,
             lower: float | None = None, upper: float | None = None, *, kind: str = "real",
             role: str = "numerics", lower_strict: bool = False) -> Parameter:
-    """A problem setting (mesh size, search interval, flag), by default a numerics one."""
+    """Return a problem setting (mesh size, search interval, flag), by default numerics."""
     return Parameter(name, default, unit, source, description, lower, upper,
                      lower_strict=lower_strict, kind=kind, role=role)
 
 
 def positive(name: str, default: float, unit: str, source: str, description: str) -> Parameter:
-    """A strictly positive physical parameter (mass, inertia, length, ...)."""
+    """Return a strictly positive physical parameter (mass, inertia, length, ...)."""
     return Parameter(name, default, unit, source, description, lower=0.0)
 
 
 def nonnegative(name: str, default: float, unit: str, source: str,
                 description: str) -> Parameter:
-    """A parameter that may be zero but not negative (friction, disturbance bound, ...)."""
+    """Return a parameter that may be zero but not negative (friction, bound, ...)."""
     return Parameter(name, default, unit, source, description, lower=0.0, lower_strict=False)
 
 
 def free(name: str, default: float, unit: str, source: str, description: str) -> Parameter:
-    """A parameter with no physical range (a gain that may take either sign)."""
+    """Return a parameter with no physical range (a gain that may take either sign)."""
     return Parameter(name, default, unit, source, description)
 
 
@@ -154,15 +156,18 @@ class ParameterSet:
 
     @property
     def names(self) -> tuple[str, ...]:
+        """The parameter names, in order."""
         return tuple(p.name for p in self._params)
 
     def index(self, name: str) -> int:
+        """Return the position of parameter ``name`` (InputError naming the valid ones)."""
         try:
             return self._index[name]
         except KeyError:
             raise bad("parameter name", name, "one of " + ", ".join(self.names)) from None
 
     def defaults(self) -> dict[str, float]:
+        """Return the default values by name."""
         return {p.name: (float(p.default) if p.kind == "real" else int(p.default))
                 for p in self._params}
 
@@ -365,20 +370,25 @@ class Model:
 
     @property
     def nx(self) -> int:
+        """The number of states."""
         return len(self.states)
 
     @property
     def nu(self) -> int:
+        """The number of inputs."""
         return len(self.inputs)
 
     def state_index(self, name: str) -> int:
+        """Return the position of state ``name`` (InputError naming the valid ones)."""
         try:
             return self.states.index(name)
         except ValueError:
             raise bad("state name", name, "one of " + ", ".join(self.states)) from None
 
     def param_values(self, overrides: Mapping[str, Any] | None = None) -> dict[str, float]:
-        """Validated parameter dict: defaults with ``overrides`` (unknown names rejected).
+        """Return the validated parameter dict: defaults with ``overrides``.
+
+        Unknown names are rejected.
 
         Cross-parameter constraints (callables returning an error message or None, e.g.
         a positive-definite mass matrix) are checked after the single-parameter ranges.
@@ -391,8 +401,11 @@ class Model:
         return vals
 
     def subset(self, values: Mapping[str, Any] | None) -> dict[str, Any]:
-        """The entries of ``values`` that are parameters of this model (for a dict that
-        deliberately holds more, such as a problem's settings or a larger model's)."""
+        """Return the entries of ``values`` that are parameters of this model.
+
+        For a dict that deliberately holds more, such as a problem's settings or a larger
+        model's values.
+        """
         return {k: v for k, v in (values or {}).items() if k in self.parameters}
 
     def p_vector(self, values: Mapping[str, Any] | None = None) -> np.ndarray:
@@ -428,7 +441,7 @@ class Model:
                            [ca.substitute(self.rhs, self.u, ca.DM(u0))], ["x", "p"], ["xdot"])
 
     def restrict(self, keep: Iterable[str], name: str | None = None) -> "Model":
-        """The model on a subset of states, dropping cyclic states.
+        """Return the model on a subset of states, dropping cyclic states.
 
         A dropped state must not appear in any kept right-hand side (a cyclic coordinate,
         such as the disk angle of an inertia wheel pendulum when the feedback does not
@@ -446,6 +459,23 @@ class Model:
         return Model(name or f"{self.name}_reduced", xr, self.u, self.p, rhs, keep,
                      self.inputs, list(self.parameters), self.reference, self.functions,
                      [self.state_units[i] for i in idx], self.description, self.constraints)
+
+
+def from_symbols(name: str, x: ca.SX, states: Iterable[str], u: ca.SX, inputs: Iterable[str],
+                 p: ca.SX, parameters: Iterable[Parameter], rhs: ca.SX, *,
+                 units: Iterable[str] | None = None, **kwargs: Any) -> Model:
+    """Build a model from vector symbols through :meth:`Model.from_expressions`.
+
+    The paper models are written with vector symbols (``x = SX.sym("x", 4)``); this
+    names their entries and goes through the same constructor and checks as a user's
+    model.  ``kwargs`` are passed on (reference, description, functions, constraints).
+    """
+    states, inputs, parameters = tuple(states), tuple(inputs), list(parameters)
+    return Model.from_expressions(
+        name=name, states={s: x[i] for i, s in enumerate(states)},
+        parameters={q.name: (p[i], q) for i, q in enumerate(parameters)}, rhs=rhs,
+        inputs={n: (u[i], 0.0) for i, n in enumerate(inputs)},
+        units=dict(zip(states, units, strict=True)) if units else None, **kwargs)
 
 
 def load_model(path: str | Path, **kwargs: Any) -> Model:
@@ -505,7 +535,7 @@ def numeric(f: ca.Function, *args: Any) -> np.ndarray:
 
 
 def sym(name: str, n: int = 1) -> ca.SX:
-    """A column SX symbol."""
+    """Return a column SX symbol."""
     return ca.SX.sym(name, n)
 
 

@@ -36,7 +36,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, nonnegative, positive, sym
+from .base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
 
 T1 = "Gritli 2017, Table 1"
 A12 = "Gritli 2017, Appendix 1.2 / Sect. 3"
@@ -142,10 +142,12 @@ def plant() -> Model:
                        -s["delta2"] * th[3] + u[0] + u[1])
     acc = ca.solve(Mm, rhs_f)
     rhs = ca.vertcat(th[2], th[3], acc)
-    return Model("gritli_plant", th, u, p, rhs, ("theta1", "theta2", "dtheta1", "dtheta2"),
-                 ("u", "v", "zeta"), params, "Gritli 2017, eq. (2)/(14)",
-                 _conversions(params, p, s), ("rad", "rad", "rad/s", "rad/s"),
-                 "IWIP plant in joint coordinates")
+    return from_symbols("gritli_plant", th, ("theta1", "theta2", "dtheta1", "dtheta2"), u,
+                        ("u", "v", "zeta"), p, params, rhs,
+                        units=("rad", "rad", "rad/s", "rad/s"),
+                        reference="Gritli 2017, eq. (2)/(14)",
+                        functions=_conversions(params, p, s),
+                        description="IWIP plant in joint coordinates")
 
 
 def hamiltonian() -> Model:
@@ -155,9 +157,10 @@ def hamiltonian() -> Model:
     x = sym("x", 4)
     u = sym("u", 3)
     rhs = _hamiltonian_rhs(x, u[0] + u[1], u[2], s)
-    return Model("gritli_hamiltonian", x, u, p, rhs, STATES_X, ("u", "v", "zeta"), params,
-                 "Gritli 2017, eq. (4)-(6), (14)", _conversions(params, p, s), UNITS_X,
-                 "IWIP in Hamiltonian coordinates")
+    return from_symbols("gritli_hamiltonian", x, STATES_X, u, ("u", "v", "zeta"), p, params,
+                        rhs, units=UNITS_X, reference="Gritli 2017, eq. (4)-(6), (14)",
+                        functions=_conversions(params, p, s),
+                        description="IWIP in Hamiltonian coordinates")
 
 
 def closed_loop() -> Model:
@@ -174,9 +177,10 @@ def closed_loop() -> Model:
     rhs = _hamiltonian_rhs(x, ida + u[0], u[1], s)
     fns = _conversions(params, p, s)
     fns["ida_pbc"] = ca.Function("ida_pbc", [x, p], [ida], ["x", "p"], ["u"])
-    return Model("gritli_closed_loop", x, u, p, rhs, STATES_X, ("v", "zeta"), params,
-                 "Gritli 2017, eq. (7), (8), (15), (17)", fns, UNITS_X,
-                 "IWIP under IDA-PBC with tracking input v and disturbance zeta")
+    return from_symbols("gritli_closed_loop", x, STATES_X, u, ("v", "zeta"), p, params, rhs,
+                        units=UNITS_X, reference="Gritli 2017, eq. (7), (8), (15), (17)",
+                        functions=fns, description="IWIP under IDA-PBC with tracking input "
+                        "v and disturbance zeta")
 
 
 def derived(values: Mapping[str, float]) -> dict[str, float]:

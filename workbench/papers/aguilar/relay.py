@@ -211,7 +211,7 @@ class RelayOrbit(Result):
         ts, xs, t0 = [], [], 0.0
         levels = _levels(self.c1, self.c2)
         x = self.x0.copy()
-        for tau, u in zip(self.tau, levels):
+        for tau, u in zip(self.tau, levels, strict=False):
             for s in np.linspace(0, tau, n, endpoint=False):
                 ts.append(t0 + s)
                 xs.append(_segment(self.A, self.B, u, x, s)[0])

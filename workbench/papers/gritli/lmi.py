@@ -338,7 +338,7 @@ def verify(values: Mapping[str, float], epsilon: float, sigma_deg: float, var: d
                    [gL * E["Dbar"], robust.d1 * robust.x3 * E["D2"],
                     robust.d2 * robust.x3 * E["D3"], robust.d2 * robust.x4 * E["D4"],
                     robust.rho * E["D5"]])
-        dMd = sum(float(D @ np.linalg.solve(Mi, D)) for D, Mi in zip(blocksD, Ms))
+        dMd = sum(float(D @ np.linalg.solve(Mi, D)) for D, Mi in zip(blocksD, Ms, strict=False))
         PA = P @ A + P @ _col(Bb) @ K[None, :]
         m29b = np.block([[PA + PA.T + PMP + eta3 * np.eye(3), -(eta1 - eta2) * Cc],
                          [-(eta1 - eta2) * Cc.T,

@@ -381,7 +381,7 @@ def sampled_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingOp
 
 def _stop_events(model: Model, pv: np.ndarray, opts: TrackingOptions, U: np.ndarray):
     sig = np.deg2rad(opts.sigma_deg)
-    I = gritli.derived(dict(zip(gritli.closed_loop().parameters.names, pv)))["I"]
+    I = gritli.derived(dict(zip(gritli.closed_loop().parameters.names, pv, strict=False)))["I"]
     e_rest, vstick = opts.restitution, opts.stick_speed
     p1dot = model.functions["p1dot_free"]
 

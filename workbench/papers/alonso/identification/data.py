@@ -148,5 +148,5 @@ def write_csv(e: Experiment, path: str | Path) -> None:
     with Path(path).open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(REQUIRED)
-        for row in zip(e.t, e.q1, e.q2, e.u):
+        for row in zip(e.t, e.q1, e.q2, e.u, strict=False):
             w.writerow([repr(float(x)) for x in row])

@@ -30,7 +30,7 @@ def static_map(truth: Mapping[str, float], levels: np.ndarray,
     speeds = []
     for lev in levels:
         u_const = float(lev)
-        e = synthesize("static", "fixed", settle + record, lambda t: np.full(t.size, u_const),
+        e = synthesize("static", "fixed", settle + record, lambda t, c=u_const: np.full(t.size, c),
                        truth, replace(opts, compensation=opts.compensation if compensated
                                      else "none"),
                        seed=int(rng.integers(2 ** 31)))

@@ -380,9 +380,11 @@ def fit_output_error(e: Experiment, names: Sequence[str], theta0: Mapping[str, f
     solver = ca.nlpsol("oe", "ipopt", nlp, {**ipopt_options(opts), "hess_lag": hcb})
     bnd = bounds or {}
     lbx = np.concatenate([[bnd.get(k, (0.0, 100 * abs(theta0[k])))[0] / s_
-                           for k, s_ in zip(names, scale)], np.full(P.nw - len(names), -np.inf)])
+                           for k, s_ in zip(names, scale, strict=False)],
+                           np.full(P.nw - len(names), -np.inf)])
     ubx = np.concatenate([[bnd.get(k, (0.0, 100 * abs(theta0[k])))[1] / s_
-                           for k, s_ in zip(names, scale)], np.full(P.nw - len(names), np.inf)])
+                           for k, s_ in zip(names, scale, strict=False)],
+                           np.full(P.nw - len(names), np.inf)])
     nodes = _node_guess(e, P.N, P.M, P.nx)                          # (nx, N + 1)
     x_init = np.concatenate([np.array([theta0[k] for k in names]) / scale, nodes.T.ravel()])
     sol = solver(x0=x_init, lbx=lbx, ubx=ubx, lbg=0, ubg=0)
@@ -398,8 +400,8 @@ def fit_output_error(e: Experiment, names: Sequence[str], theta0: Mapping[str, f
     return FitResult(status="success" if ok else "not_converged",
                      message=msg if ok else msg + "; try a better initial guess or "
                                                   "FitOptions.max_iter",
-                     options=opts, kind=e.kind, params=dict(zip(names, est.tolist())),
-                     se=dict(zip(names, se.tolist())),
+                     options=opts, kind=e.kind, params=dict(zip(names, est.tolist(), strict=False)),
+                     se=dict(zip(names, se.tolist(), strict=False)),
                      ci95=_ci95(names, est, se),
                      sigma=float(np.sqrt(sig2) * P.ys), iterations=int(stats["iter_count"]),
                      wall_time=time.perf_counter() - t0, x0=wopt[len(names):len(names) + P.nx],
@@ -424,7 +426,7 @@ def fit_equation_error(s: Signals, theta0: Mapping[str, float],
     names = FULL_PARAMS
     scale = np.array([abs(theta0[k]) for k in names])
     w = ca.MX.sym("w", len(names))
-    th = dict(zip(names, [w[i] * scale[i] for i in range(len(names))]))
+    th = dict(zip(names, [w[i] * scale[i] for i in range(len(names))], strict=False))
     phi, Phi, tn = regressors("theta", s)
     lin = ca.vertcat(th["p1"], th["sigma_a1"], th["sigma_v1"], th["sigma_b1"], th["p2"],
                      th["p3"], th["p2"] * (1 + th["rho"]), th["p3"] * (1 + th["rho"]))
@@ -442,8 +444,9 @@ def fit_equation_error(s: Signals, theta0: Mapping[str, float],
     est = wopt * scale
     return FitResult(status="success" if stats["success"] else "not_converged",
                      message=f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations",
-                     options=opts, kind="equation_error", params=dict(zip(names, est.tolist())),
-                     se=dict(zip(names, se.tolist())),
+                     options=opts, kind="equation_error", params=dict(zip(names, est.tolist(),
+                                                                          strict=False)),
+                     se=dict(zip(names, se.tolist(), strict=False)),
                      ci95=_ci95(names, est, se),
                      sigma=float(np.sqrt(sig2)), iterations=int(stats["iter_count"]),
                      wall_time=time.perf_counter() - t0, x0=np.zeros(0), n_samples=s.t.size)

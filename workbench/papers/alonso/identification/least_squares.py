@@ -33,7 +33,8 @@ class LSResult(Result):
 
 def _ci95(names, est, se) -> dict[str, tuple[float, float]]:
     """Normal 95 % intervals est +- 1.96 se, by parameter name."""
-    return {k: (float(v - 1.96 * e), float(v + 1.96 * e)) for k, v, e in zip(names, est, se)}
+    return {k: (float(v - 1.96 * e), float(v + 1.96 * e)) for k, v, e in zip(names, est, se,
+                                                                             strict=False)}
 
 
 def regressors(setup: str, s: Signals, theta_c: Mapping[str, float] | None = None):
@@ -77,7 +78,7 @@ def least_squares(setup: str, s: Signals, theta_c: Mapping[str, float] | None = 
     sig2 = float(r @ r / dof)
     cov = sig2 * np.linalg.inv(Phi.T @ Phi)
     se = np.sqrt(np.diag(cov))
-    theta = dict(zip(names, th.tolist()))
+    theta = dict(zip(names, th.tolist(), strict=False))
     derived = {}
     if setup == "theta":
         derived = {"rho1": theta["p2(1+rho)"] / theta["p2"] - 1,
@@ -88,7 +89,7 @@ def least_squares(setup: str, s: Signals, theta_c: Mapping[str, float] | None = 
         derived["rho"] = 0.5 * (derived["rho1"] + derived["rho2"])
     return LSResult(status="success", message=f"{setup}: {phi.size} equations, {th.size} unknowns",
                     options=None,
-                    setup=setup, theta=theta, se=dict(zip(names, se.tolist())),
+                    setup=setup, theta=theta, se=dict(zip(names, se.tolist(), strict=False)),
                     ci95=_ci95(names, th, se),
                     sigma=float(np.sqrt(sig2)), cond=float(np.linalg.cond(Phi)), derived=derived)
 

@@ -41,7 +41,7 @@ def _disk_model() -> Model:
     """(14) with the dead zone and the optional Coulomb term: states (q2, q4), input v."""
     x, v = ca.SX.sym("x", 2), ca.SX.sym("v", 1)
     p = ca.SX.sym("p", len(_DISK))
-    s = dict(zip(_DISK, [p[i] for i in range(len(_DISK))]))
+    s = dict(zip(_DISK, [p[i] for i in range(len(_DISK))], strict=False))
     drive = s["p3"] * (v[0] - alonso.dead_zone_map(v[0], s["vdz_plus"], s["vdz_minus"]))
     rhs = ca.vertcat(x[1], (1 + s["rho"]) * (-s["p2"] * x[1] + drive
                                              - s["sigma_c2"] * ca.sign(x[1])))
@@ -59,7 +59,7 @@ def _model_rhs(kind: str, names: Sequence[str], fixed: Mapping[str, float]):
     if kind == "fixed":
         x, u = ca.SX.sym("x", 2), ca.SX.sym("u", 1)
         th = ca.SX.sym("th", len(names))
-        s = dict(zip(names, [th[i] for i in range(len(names))]))
+        s = dict(zip(names, [th[i] for i in range(len(names))], strict=False))
         c = s.get("sigma_c2(1+rho)", fixed.get("sigma_c2(1+rho)", 0.0))
         rhs = ca.vertcat(x[1], -s["p2(1+rho)"] * x[1] + s["p3(1+rho)"] * u[0]
                          - c * ca.tanh(x[1] / 0.05))   # smooth sign for the NLP
