@@ -260,3 +260,21 @@ def test_a_broken_model_file_is_one_line(cli, tmp_path):
             cwd=tmp_path)
     assert r.returncode == 2 and "NameError" in r.stderr and "line 8" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_the_aguilar_pendulum_goes_through_equilibria():
+    """Aguilar's plant (1) without input, on (q1, dq1) (neither the wheel angle q2 nor its
+    rate enters them): equilibria at sin q1 = 0, one a saddle, the other a centre."""
+    from workbench.models import aguilar
+
+    m = aguilar.plant().restrict(("q1", "dq1"))
+    r = wb.equilibria(m, [[0.2, 0.0], [np.pi - 0.2, 0.0]])
+    q1 = sorted(float(np.mod(p.x[0] + 0.1, 2 * np.pi) - 0.1) for p in r.points)
+    np.testing.assert_allclose(q1, [0.0, np.pi], atol=1e-12)
+    ev = [p.eigenvalues for p in r.points]
+    saddle = [e for e in ev if np.sum(e.real > 1e-9) == 1]
+    centre = [e for e in ev if np.all(np.abs(e.real) < 1e-9) and np.all(np.abs(e.imag) > 0)]
+    assert len(saddle) == 1 and len(centre) == 1
+    # the same |lambda|: q1'' = -c sin q1 linearised at 0 and at pi gives +-i w and +-w
+    assert np.abs(saddle[0]).max() == pytest.approx(np.abs(centre[0]).max(), rel=1e-12)
+    assert "<b>EquilibriaResult</b>" in r._repr_html_()

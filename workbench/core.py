@@ -206,6 +206,18 @@ class Result:
     def success(self) -> bool:
         return self.status == Status.SUCCESS
 
+    def _repr_html_(self) -> str:
+        """A short HTML card for notebooks: the type, status, message and scalar fields."""
+        from html import escape
+
+        rows = "".join(
+            f"<tr><td>{escape(f.name)}</td><td>{escape(show(getattr(self, f.name)))}</td></tr>"
+            for f in dataclasses.fields(self)
+            if f.repr and f.name not in ("status", "message")
+            and isinstance(getattr(self, f.name), (int, float, str, bool, np.floating)))
+        return (f"<p><b>{escape(type(self).__name__)}</b> {escape(str(self.status))}: "
+                f"{escape(self.message)}</p>" + (f"<table>{rows}</table>" if rows else ""))
+
 
 def jsonable(obj: Any) -> Any:
     """Convert numpy / dataclass / complex values into JSON-serialisable Python objects."""
