@@ -297,7 +297,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 for s_ in branch.special_points]
     specials += [{"kind": "HB", "k4": s_.parameter, "branch": "equilibrium",
                   "note": "Hopf point of the equilibrium (test function)"}
-                 for s_ in eq.specials("H")]
+                 for s_ in eq.specials("HB")]
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
                "hopf_points": [h.summary() for h in hopf.points],
                "fig5": None if f5 is None else {
