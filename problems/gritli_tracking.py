@@ -4,7 +4,7 @@
   with cvxpy and verified a posteriori (every block, Theorem 1's (29a)/(29b), Hurwitz);
   beside each gain the paper's K with its own closed-loop eigenvalues.
 * LMI modes (feasibility with margin, feasp, normalised) and the robust variant of
-  Appendix 2 (95), linearised like Sect. 4.3 (see workbench/lmi.py), with the largest
+  Appendix 2 (95), linearised like Sect. 4.3 (see workbench/papers/gritli/lmi.py), with the largest
   disturbance bound it certifies.
 * The scenarios of Sect. 5 and Remark 6 (Fig. 6-12) with the saturated law (72)-(73),
   the dead zone (22) on and off, random friction and disturbances (seeded), the largest

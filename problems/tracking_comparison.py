@@ -5,7 +5,7 @@ On the plant, reference, saturation, scenarios and seeds of gritli-tracking:
 * LMI (Theorem 2 gains, eps = 0.1 nominal, 0.005 otherwise) without and with the dead
   zone (22); LQR on (A, Bbar) of (21) with Bryson weights, saturated like the LMI law;
   NMPC on the nonlinear closed loop (8)/(15), horizon ~ one period, |v| <= vmax, SQP with
-  a QP solver, warm-started (workbench/optimal.py);
+  a QP solver, warm-started (workbench/papers/gritli/optimal.py);
 * the open-loop optimal transfer from rest onto the cycle (minimum J, and minimum time),
   the bound the feedback designs are measured against on the nominal scenario;
 * the same metrics for all (settle time, IAE, ISE, energy, peak |v|, saturated fraction,

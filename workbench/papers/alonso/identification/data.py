@@ -20,7 +20,7 @@ REQUIRED = ("t", "q1", "q2", "u")
 #: Largest record fitted (rows after the time window and decimation); a longer one is
 #: refused as soon as the reader passes this many rows, with the options to use.
 #: Measured end to end (``workbench identify``, complete system, Ts = 5 ms, 2 cores):
-#: 1 000 000 rows (83 min of data) peak at 1.4 GiB and take about 2.5 minutes.
+#: 1 000 000 rows (83 min of data) peak at 1.5 GiB and take about 2.5 minutes.
 MAX_ROWS = 1_000_000
 #: Largest magnitude accepted in any column (SI units: s, rad, input units).
 MAX_ABS = 1e6

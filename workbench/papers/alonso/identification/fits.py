@@ -95,7 +95,7 @@ class _ShootingLS:
     the gradient J_r' r, the sparse J_g and the Gauss-Newton Hessian J_r' J_r; all three
     are reduced interval by interval from those blocks, evaluated in chunks of
     :data:`CHUNK` intervals, so the memory is O(N (nx + np)^2) and J_r (samples x
-    unknowns) is never formed (1e6 samples fit in well under 2 GiB).
+    unknowns) is never formed (1e6 samples fit in 1.5 GiB end to end).
     """
 
     def __init__(self, kind, names, fixed, e, M, substeps, scale):
