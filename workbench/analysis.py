@@ -335,11 +335,14 @@ def analyse(model: Model, parameter: str, interval: Any,
                 object.__setattr__(sp, "label", f"{sp.kind}{counts[sp.kind]}")
 
     label(eq)
+    skipped = []
     for sp in eq.specials("HB"):
         if "hopf" not in sp.data or not lo < sp.parameter < hi:
             continue
         if not np.isfinite(sp.data["hopf"].l1_kuznetsov) or sp.data["hopf"].l1_kuznetsov == 0:
             say(f"{sp.label}: degenerate Hopf point (l1 = 0), no cycle branch started")
+            skipped.append(f"{sp.label} is degenerate (l1 = 0): no cycle branch started "
+                           "(the normal form predicts no first orbit)")
             continue
         say(f"cycle branch from {sp.label} ({parameter} = {sp.parameter:.8g})")
         try:
@@ -347,6 +350,7 @@ def analyse(model: Model, parameter: str, interval: Any,
                                  collocation=collocation, u=u, progress=say)
         except InputError as e:   # e.g. not transversal: reported, not raised
             say(f"{sp.label}: {e}")
+            skipped.append(f"{sp.label}: no cycle branch ({e})")
             continue
         label(cy)
         branches.append((f"CY{len(branches)}", sp.label, cy))
@@ -359,6 +363,8 @@ def analyse(model: Model, parameter: str, interval: Any,
         kinds = ", ".join(f"{c} {k}" for k, c in counts.items()) or "no special points"
         status, msg = "success", (f"{n} branch(es) in {parameter} in [{lo:g}, {hi:g}]: "
                                   f"{kinds}")
+    if skipped:
+        msg += "; " + "; ".join(skipped)
     return AnalysisResult(status=status, message=msg, options=options, model=model,
                           parameter=parameter, interval=(lo, hi), params=vals,
                           branches=branches)

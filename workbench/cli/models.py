@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..core import as_float, bad, check_int
+from ..core import InputError, as_float, bad, check_int
 from ..report import check_target
 from .common import RESULTS, progress, report
 
@@ -42,7 +42,11 @@ def parse_model_sets(items, model, continued: str) -> dict[str, float]:
         if k == continued:
             raise bad(f"--set {k}", v, f"no value: {k} is the continued parameter; give "
                       "its interval with --range LO HI")
-        out[k] = model.parameters[k].validate(v)
+        try:
+            num = as_float(f"--set {k}", v)
+        except InputError:
+            raise bad(f"--set {k}", v, "a number") from None
+        out[k] = model.parameters[k].validate(num)
     return out
 
 
