@@ -328,22 +328,32 @@ def get(name: str) -> ProblemSpec:
     return reg[name]
 
 
-def parse_sets(items: list[str] | None, spec: ProblemSpec) -> dict[str, float]:
-    """Parse ``--set name=value`` items against a problem's parameters."""
+def parse_set_items(items: list[str] | None, parameters: ParameterSet, owner: str,
+                    refused: Mapping[str, str] | None = None) -> dict[str, float]:
+    """Parse ``--set name=value`` items into numbers, by the names of ``parameters``.
+
+    ``refused`` maps names that may not be set to the reason (shown in the error).
+    The values are not yet range-checked (the caller validates them).
+    """
     out: dict[str, float] = {}
     for item in items or []:
         if "=" not in item:
             raise bad("--set", item, "name=value")
-        k, v = (s.strip() for s in item.split("=", 1))
-        if k not in spec.parameters:
-            raise bad("--set name", k, f"a parameter of {spec.name}: "
-                      + ", ".join(spec.parameters.names))
+        k, v = (s_.strip() for s_ in item.split("=", 1))
+        if k not in parameters:
+            raise bad("--set name", k, f"a parameter of {owner}: " + ", ".join(parameters.names))
+        if k in (refused or {}):
+            raise bad(f"--set {k}", v, refused[k])
         try:
-            num = as_float(f"--set {k}", v)
+            out[k] = as_float(f"--set {k}", v)
         except InputError:
             raise bad(f"--set {k}", v, "a number") from None
-        out[k] = num
-    return validate_overrides(spec, out)
+    return out
+
+
+def parse_sets(items: list[str] | None, spec: ProblemSpec) -> dict[str, float]:
+    """Parse ``--set name=value`` items against a problem's parameters."""
+    return validate_overrides(spec, parse_set_items(items, spec.parameters, spec.name))
 
 
 def validate_overrides(spec: ProblemSpec, overrides: Mapping[str, Any] | None

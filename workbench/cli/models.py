@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..core import InputError, as_float, bad, check_int
+from ..core import as_float, bad, check_int
 from ..report import check_target
 from .common import RESULTS, progress, report
 
@@ -31,23 +31,12 @@ def _floats(arg: str, text: str, n: int, names) -> list[float]:
 
 def parse_model_sets(items, model, continued: str) -> dict[str, float]:
     """``--set name=value`` against a model's parameters (the continued one refused)."""
-    out: dict[str, float] = {}
-    for item in items or []:
-        if "=" not in item:
-            raise bad("--set", item, "name=value")
-        k, v = (s.strip() for s in item.split("=", 1))
-        if k not in model.parameters:
-            raise bad("--set name", k, f"a parameter of {model.name}: "
-                      + ", ".join(model.parameters.names))
-        if k == continued:
-            raise bad(f"--set {k}", v, f"no value: {k} is the continued parameter; give "
-                      "its interval with --range LO HI")
-        try:
-            num = as_float(f"--set {k}", v)
-        except InputError:
-            raise bad(f"--set {k}", v, "a number") from None
-        out[k] = model.parameters[k].validate(num)
-    return out
+    from ..problem import parse_set_items
+
+    raw = parse_set_items(items, model.parameters, model.name, {
+        continued: f"no value: {continued} is the continued parameter; give its interval "
+        "with --range LO HI"})
+    return {k: model.parameters[k].validate(v) for k, v in raw.items()}
 
 
 def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | None = None,
