@@ -14,6 +14,8 @@ import casadi as ca
 import numpy as np
 import pytest
 from conftest import ROOT
+from hypothesis import given, settings
+from hypothesis import strategies as hst
 
 import workbench as wb
 from workbench.core import InputError
@@ -278,3 +280,16 @@ def test_the_aguilar_pendulum_goes_through_equilibria():
     # the same |lambda|: q1'' = -c sin q1 linearised at 0 and at pi gives +-i w and +-w
     assert np.abs(saddle[0]).max() == pytest.approx(np.abs(centre[0]).max(), rel=1e-12)
     assert "<b>EquilibriaResult</b>" in r._repr_html_()
+
+
+@settings(max_examples=5, deadline=None)
+@given(beta=hst.floats(0.3, 2.0), lo=hst.floats(-1.5, -0.3))
+def test_the_example_off_its_defaults(bautin, beta, lo):
+    """Random legitimate beta and range: HB at 0 with l1 = 2 beta, LPC at -beta^2 / 4
+    when it lies inside the range (a closed form that holds for every beta > 0)."""
+    a = wb.analyse(bautin, "mu", (lo, 0.5), {"beta": beta}, [0.0, 0.0])
+    sp = {d["kind"]: d for d in a.special_points()}
+    assert abs(sp["HB"]["mu"]) < 1e-12
+    assert sp["HB"]["l1_kuznetsov"] == pytest.approx(2 * beta, rel=1e-9)
+    if -beta ** 2 / 4 > lo + 0.01:
+        assert sp["LPC"]["mu"] == pytest.approx(-beta ** 2 / 4, abs=1e-7)

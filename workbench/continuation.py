@@ -373,6 +373,11 @@ class BranchProblem:
     def extra_tests(self, z: np.ndarray, t: np.ndarray) -> dict:
         return {}
 
+    def tangent_at(self, z: np.ndarray, t_old: np.ndarray, W: np.ndarray, rep) -> np.ndarray:
+        """The tangent at an accepted point z (oriented like ``t_old``); ``rep`` is the
+        corrector's report, whose last linear system a problem may reuse."""
+        return tangent(self, z, t_old, W)
+
     def remesh(self, z: np.ndarray, t: np.ndarray, step: int):
         return z, t, False
 
@@ -524,6 +529,18 @@ class CycleProblem(BranchProblem):
     def extra_tests(self, z, t):
         return {"LPC": float(t[-1])}
 
+    def tangent_at(self, z, t_old, W, rep):
+        """Reuse the corrector's last condensed linearisation (its border row is
+        (W t_old)^T, as in :func:`tangent`): one back-substitution instead of a new
+        linearisation; exact to the corrector's last step, ample for a sign test."""
+        if not isinstance(rep.lu, col.Linearisation):
+            return tangent(self, z, t_old, W)
+        e = np.zeros(z.size)
+        e[-1] = 1.0
+        tt = rep.lu.solve(e)
+        tt /= np.sqrt(np.sum(W * tt * tt))
+        return tt if np.sum(W * tt * t_old) >= 0 else -tt
+
     def snapshot(self, z):
         return BranchPoint("cycle", z.copy(), self.model, self.name, self.params(z[-1]),
                            self.u.copy(), self.mesh.copy(), self.opts)
@@ -665,9 +682,19 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             tnew = znew - z
             tnew /= np.sqrt(np.sum(W * tnew * tnew))
             lu = rep.lu
-        rec = tests(znew, tnew, problem.record(znew, rep.lu))
+        # the tangent tests (LP, LPC) need the true tangent at znew: the secant lags a
+        # fold by one step (it still points back across it), so a fold would be missed
+        # and then mislocated on the next step
+        ttrue = (problem.tangent_at(znew, t, W, rep) if opts.detect and problem.tangent_tests
+                 and opts.predictor != "tangent" else tnew)
+        rec = tests(znew, ttrue, problem.record(znew, rep.lu))
+        changed = _signs_changed(rows[-1]["tests"], rec["tests"])
+        if any(k in problem.tangent_tests for k in changed):
+            # a fold was passed: the secant spans the turn and may point at a large
+            # angle from the branch; go on from the true tangent
+            tnew = ttrue
         if opts.detect:
-            for kind in _signs_changed(rows[-1]["tests"], rec["tests"]):
+            for kind in changed:
                 if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
                     continue
                 pt = _locate_event(problem, z, t, ds, W, opts, kind, lu)
