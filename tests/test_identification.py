@@ -351,10 +351,10 @@ def test_a_million_rows_fit_in_under_two_gib(tmp_path):
     import subprocess
     import sys
 
-    e = I.synthesize("big", "full", 5000.0, _chirp_full, TRUTH,
+    e = I.synthesize("big", "full", 4999.99, _chirp_full, TRUTH,
                      I.ExperimentOptions(noise_std=2e-3), seed=1)
     I.write_csv(e, tmp_path / "big.csv")
-    assert e.t.size >= 999_999
+    assert 999_999 <= e.t.size <= I.MAX_ROWS
     r = subprocess.run([sys.executable, "-m", "workbench", "identify",
                         str(tmp_path / "big.csv"), "--out", str(tmp_path / "o"), "--quiet"],
                        capture_output=True, text=True, timeout=1200)
