@@ -462,7 +462,8 @@ def envelope_time_constant(t: np.ndarray, y: np.ndarray, level: float,
     (peaks refined by a parabola through the three samples around each).
 
     Returns ``(tau, (t_peaks, y_peaks))``; ``level`` is what the peaks approach (the
-    limit cycle's maximum).
+    limit cycle's maximum).  ``tau`` is NaN when fewer than three peaks lie inside the
+    window (no oscillation there to fit, e.g. a run that left the cycle).
     """
     i = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
     y0, y1, y2 = y[i - 1], y[i], y[i + 1]
@@ -471,5 +472,7 @@ def envelope_time_constant(t: np.ndarray, y: np.ndarray, level: float,
     tp = t[i] + off * (t[1] - t[0])
     yp = y1 - 0.25 * (y0 - y2) * off
     sel = (tp >= window[0]) & (tp <= window[1]) & (np.abs(yp - level) > 0)
+    if np.count_nonzero(sel) < 3:
+        return float("nan"), (tp, yp)
     slope = np.polyfit(tp[sel], np.log(np.abs(yp[sel] - level)), 1)[0]
     return float(-1.0 / slope), (tp, yp)
