@@ -165,6 +165,8 @@ def test_cycles_continue_from_an_orbit_in_both_directions(bautin, analysis):
     o = cy.orbit(i)
     with pytest.raises(InputError, match="inside the interval"):
         wb.continue_cycles(bautin, "mu", o, (0.0, 0.5))
+    with pytest.raises(InputError, match="params.*beta = 1"):      # never ignored
+        wb.continue_cycles(bautin, "mu", o, (-0.5, 0.5), {"beta": 2.0})
     up = wb.continue_cycles(bautin, "mu", o, (-0.5, 0.5), direction=1)
     down = wb.continue_cycles(bautin, "mu", o, (-0.5, -0.1), direction=-1)
     assert up.success and up.rows[-1]["mu"] == pytest.approx(0.5)

@@ -194,6 +194,8 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
     if isinstance(start, st.HopfPoint):
         if start.parameter != parameter:
             raise bad("start", start.parameter, f"a Hopf point in {parameter}")
+        if params is not None and start.parameters.size:
+            _same_parameters(model, params, parameter, start.parameters, "Hopf point")
         step = dlam if dlam is not None else 1e-4 * (hi - lo)
         return cn.cycle_branch_from_hopf(model, start, _values(model, params), dlam=step,
                                          u=u, collocation=copts, options=opts,
@@ -204,6 +206,8 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
         if not start.success:
             raise bad("start", start.status, "a converged orbit")
         k = model.parameters.index(parameter)
+        if params is not None:
+            _same_parameters(model, params, parameter, start.parameters, "orbit")
         ocopts = start.options if isinstance(start.options, col.CollocationOptions) \
             else copts
         prob = cn.CycleProblem(model, parameter, start.parameters, start.w, start.mesh,
@@ -216,6 +220,23 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
         return cn.continue_branch(prob, z0, t0, opts, progress)
     raise bad("start", type(start).__name__,
               "a HopfPoint, an HB or cycle SpecialPoint, a BranchPoint or an OrbitResult")
+
+
+def _same_parameters(model: Model, params: Mapping[str, Any], parameter: str,
+                     carried: np.ndarray, what: str) -> None:
+    """Refuse ``params`` that differ from the values a start carries.
+
+    The continued ``parameter`` is exempt; other values are refused by name, never
+    ignored.
+    """
+    k = model.parameters.index(parameter)
+    asked = model.p_vector(_values(model, params, **{parameter: float(carried[k])}))
+    diff = [n for n, a, b in zip(model.parameters.names, asked, carried, strict=True)
+            if not np.isclose(a, b, rtol=1e-12, atol=0.0)]
+    if diff:
+        raise bad("params", {n: params.get(n) for n in diff},
+                  f"the values the {what} was computed at (or params=None): "
+                  + ", ".join(f"{n} = {carried[model.parameters.index(n)]:g}" for n in diff))
 
 
 # ----------------------------------------------------------------- a whole analysis

@@ -308,6 +308,8 @@ class HopfPoint(Result):
     p: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     eigenvalues: np.ndarray = field(default_factory=lambda: np.zeros(0))
     residual: float = np.inf
+    #: the full parameter vector at the Hopf point (the bifurcation parameter included)
+    parameters: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
 
     def summary(self) -> dict:
         return {self.parameter: self.value, "omega": self.omega, "period": self.period,
@@ -436,7 +438,7 @@ def refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarra
                      l1_matcont=l1["l1_matcont"],
                      criticality=crit, q=l1["q"], p=l1["p"],
                      eigenvalues=np.linalg.eigvals(jacobian(model, xh, ph, u)),
-                     residual=resid)
+                     residual=resid, parameters=ph)
 
 
 # -------------------------------------------------------- multilinear forms and l1
