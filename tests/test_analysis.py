@@ -295,3 +295,12 @@ def test_the_example_off_its_defaults(bautin, beta, lo):
     assert sp["HB"]["l1_kuznetsov"] == pytest.approx(2 * beta, rel=1e-9)
     if -beta ** 2 / 4 > lo + 0.01:
         assert sp["LPC"]["mu"] == pytest.approx(-beta ** 2 / 4, abs=1e-7)
+
+
+def test_a_start_refuses_other_parameter_values(bautin):
+    """A Hopf point carries the parameters it was found at: other values are refused by
+    name, not silently used or ignored."""
+    h = wb.hopf_points(bautin, "mu", (-0.5, 0.5), {"beta": 1.0}, [0, 0]).points[0]
+    with pytest.raises(InputError, match="params.*Hopf point.*beta = 1"):
+        wb.continue_cycles(bautin, "mu", h, (-0.5, 0.5), {"beta": 2.0})
+    assert wb.continue_cycles(bautin, "mu", h, (-0.5, 0.5), {"beta": 1.0}).success
