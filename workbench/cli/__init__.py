@@ -91,5 +91,21 @@ def main(argv: list[str] | None = None) -> int:
                 signal.signal(sig, h)
 
 
+def run() -> None:
+    """The console entry point: :func:`main`, then exit with its status.
+
+    After an interrupt the process blocks SIGINT/SIGTERM and leaves at once
+    (``os._exit``): a late second delivery, or one that a native library re-raises from
+    a destructor during interpreter shutdown, would otherwise kill the exit with the
+    signal (status -2) after the results were already safe."""
+    code = main()
+    if interrupt_signal() is not None:
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()
