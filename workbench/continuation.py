@@ -537,9 +537,7 @@ class CycleProblem(BranchProblem):
             return tangent(self, z, t_old, W)
         e = np.zeros(z.size)
         e[-1] = 1.0
-        tt = rep.lu.solve(e)
-        tt /= np.sqrt(np.sum(W * tt * tt))
-        return tt if np.sum(W * tt * t_old) >= 0 else -tt
+        return _unit_like(rep.lu.solve(e), t_old, W)
 
     def snapshot(self, z):
         return BranchPoint("cycle", z.copy(), self.model, self.name, self.params(z[-1]),
@@ -591,9 +589,14 @@ def tangent(problem: BranchProblem, z: np.ndarray, t_old: np.ndarray,
     Solves [G_z; (W t_old)^T] t = e_last.  With ``with_lu`` also returns the
     factorisation, which is the chord matrix of the next corrector."""
     t, lu = problem.tangent_solve(z, W * t_old)
-    t /= np.sqrt(np.sum(W * t * t))
-    t = t if np.sum(W * t * t_old) >= 0 else -t
+    t = _unit_like(t, t_old, W)
     return (t, lu) if with_lu else t
+
+
+def _unit_like(t: np.ndarray, t_old: np.ndarray, W: np.ndarray) -> np.ndarray:
+    """``t`` normalised in the W-norm and oriented like ``t_old``."""
+    t = t / np.sqrt(np.sum(W * t * t))
+    return t if np.sum(W * t * t_old) >= 0 else -t
 
 
 def _signs_changed(a: dict, b: dict) -> list[str]:
