@@ -25,6 +25,7 @@ from workbench.problem import (
     Stop,
     Timer,
     close,
+    inputs_phrase,
     new_table,
     paper_check,
     paper_close,
@@ -50,6 +51,10 @@ DEFAULT_SEED = 0
 PAPER_I_INPUTS = ("m1", "m2", "l1", "l2", "I2", "g", "delta1", "delta2", "gamma", "k1",
                   "k2", "k3", "paper_I")
 
+
+#: What the tables' numbers are for on the defaults, and the inputs that phrase names.
+DEFAULTS = "Table 1 values, Appendix 1.2 gains"
+MODEL_NAMES = tuple(p.name for p in gritli.physical_parameters() + gritli.gain_parameters())
 
 #: The interval in which the paper's two Hopf points are recomputed at I = paper_I.
 PAPER_INTERVAL = (0.05, 60.0)
@@ -88,12 +93,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- Routh arrays at two k4 values, against eigenvalues ----------------------------
     with timer("routh"):
         routh_tab = new_table("routh",
-                              "Routh arrays of (74) (first column) and eigenvalues of (10)",
+                              "Routh arrays of (74) (first column) and eigenvalues of (10) "
+                              f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
                               [Column("k4", "1/s", ".6g"), Column("row", "", "s"),
                                Column("first column", "", ".6e"),
-                               Column("max Re eig", "1/s", ".4e"), Column("stable (RH)", ""),
-                               Column("stable (eig)", ""), Column("C1 (77a)", "", ".4g"),
-                               Column("C2 (77b)", "", ".4g")])
+                               Column("max Re eig", "1/s", ".4e",
+                                      tex=r"$\max\,\mathrm{Re}\,\lambda$"),
+                               Column("stable (RH)", ""), Column("stable (eig)", ""),
+                               Column("C1 (77a)", "", ".4g", tex="$C_1$ (77a)"),
+                               Column("C2 (77b)", "", ".4g", tex="$C_2$ (77b)")])
         agree = True
         for k4 in (10.0, values["k4"]):
             v = dict(values, k4=k4)
@@ -187,10 +195,14 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     P = gritli.PAPER
     cmp_tab = new_table(
         "paper_comparison",
-        "Hopf points of Gritli 2017 App. 1: paper, workbench (Table 1), workbench (I = 0.04373)",
-        [Column("quantity"), Column("paper", "", ".10g"), Column("Table 1", "", ".10g"),
-         Column("I = %.5g" % allv["paper_I"], "", ".10g"),
-         Column("gap Table 1", "rel", ".2e"), Column("gap I-override", "rel", ".2e")],
+        "Hopf points of Gritli 2017 App. 1: the paper, the workbench "
+        f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)}) and the workbench at the paper's "
+        "inertia $I = %.5g$" % allv["paper_I"],
+        [Column("quantity", symbols=True), Column("paper", "", ".10g", uniform=False),
+         Column("workbench", "", ".10g", uniform=False),
+         Column("at paper I", "", ".10g", uniform=False, tex="at paper $I$"),
+         Column("gap workbench", "rel", ".2e"), Column("gap at paper I", "rel", ".2e",
+                                                       tex="gap at paper $I$")],
         notes=("Table 1 gives I = %.8f kg m^2; the paper's digits follow from I ~ 0.04373 "
                "with everything else kept (errata). l1 is in MATCONT's convention "
                "(w * Kuznetsov's l1), as the paper prints it. The printed (87)-(88) lack a "
@@ -205,10 +217,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             ("k4_2", P["k4_2"], q(res, 1, "value"), q(res_p, 1, "value")),
             ("omega_1", P["omega1"], q(res, 0, "omega"), q(res_p, 0, "omega")),
             ("omega_2", P["omega2"], q(res, 1, "omega"), q(res_p, 1, "omega")),
-            ("T_2 (91)", P["T2"], q(res, 1, "period"), q(res_p, 1, "period")),
-            ("l1_1 (MATCONT)", P["l1_matcont_1"], q(res, 0, "l1_matcont"),
+            ("$T_2$ (91)", P["T2"], q(res, 1, "period"), q(res_p, 1, "period")),
+            (r"$\ell_{1,1}$ (MATCONT)", P["l1_matcont_1"], q(res, 0, "l1_matcont"),
              q(res_p, 0, "l1_matcont")),
-            ("l1_2 (MATCONT)", P["l1_matcont_2"], q(res, 1, "l1_matcont"),
+            (r"$\ell_{1,2}$ (MATCONT)", P["l1_matcont_2"], q(res, 1, "l1_matcont"),
              q(res_p, 1, "l1_matcont"))]
     for name, paper, ours, over in rows:
         cmp_tab.add(name, paper, ours, over,
@@ -233,11 +245,16 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                               note="four digits, as in the errata", **pc))
 
     hopf_tab = new_table(
-        "hopf_points", "Hopf points of (8) in k4 (Table 1 values, Appendix 1.2 gains)",
-        [Column("k4", "1/s", ".10g"), Column("k4 closed form (84)", "1/s", ".10g"),
+        "hopf_points", "Hopf points of (8) in $k_4$ "
+        f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
+        [Column("k4", "1/s", ".10g"),
+         Column("k4 closed form (84)", "1/s", ".10g", tex="$k_4$ closed form (84)"),
          Column("omega", "rad/s", ".10g"), Column("period (91)", "s", ".8g"),
-         Column("Re dlambda/dk4", "", ".6g"), Column("(88) printed", "", ".6g"),
-         Column("l1 Kuznetsov", "", ".6e"), Column("l1 MATCONT", "", ".6e"),
+         Column("Re dlambda/dk4", "", ".6g",
+                tex=r"$\mathrm{Re}\,\mathrm{d}\lambda/\mathrm{d}k_4$"),
+         Column("(88) printed", "", ".6g"),
+         Column("l1 Kuznetsov", "", ".6e", tex=r"$\ell_1$ Kuznetsov"),
+         Column("l1 MATCONT", "", ".6e", tex=r"$\ell_1$ MATCONT"),
          Column("criticality")])
     for h in res.points:
         tr = gritli.transversality_88(values, h.value, h.omega)

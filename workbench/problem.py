@@ -445,8 +445,9 @@ def checks_table(res: ProblemResult) -> Table:
     """Every check of a result with its kind and outcome (passed, failed, n/a)."""
     t = Table("checks", f"Checks of {res.name}: method checks always apply; paper checks "
               "apply only where none of their inputs were overridden",
-              [Column("check"), Column("kind"), Column("outcome"), Column("value"),
-               Column("reference"), Column("tolerance", "", ".3g"), Column("note")])
+              [Column("check"), Column("kind"), Column("outcome"),
+               Column("value", uniform=False), Column("reference", uniform=False),
+               Column("tolerance", "", ".3g", uniform=False), Column("note")])
     for c in res.checks:
         note = c.note
         if c.overridden:
@@ -474,7 +475,7 @@ def write(res: ProblemResult, out: Path, spec: ProblemSpec | None, overrides: Ma
     def fill(folder: Path) -> None:
         t = time.perf_counter()
         tables = list(res.tables) + ([checks_table(res)] if res.checks else [])
-        write_tables(folder, tables)
+        write_tables(folder, tables, res.name)
         if figures and res.figures:
             from .plotting import save_figure, style  # plotting is imported only here
 
@@ -514,9 +515,26 @@ def fast_values(fast_defaults: Mapping[str, Any], params: Mapping[str, Any] | No
     return {k: v for k, v in fast_defaults.items() if k not in (params or {})}
 
 
-def new_table(name: str, caption: str, columns, notes: str = "") -> Table:
-    """Shorthand used by the problem scripts."""
-    return Table(name, caption, columns, [], notes)
+def new_table(name: str, caption: str, columns, notes: str = "", key: int = 1) -> Table:
+    """Shorthand used by the problem scripts (``key``: leading columns repeated when
+    the LaTeX table is split for width)."""
+    return Table(name, caption, columns, [], notes, key=key)
+
+
+def inputs_phrase(params: Mapping[str, Any] | None, default: str,
+                  names: tuple[str, ...] | None = None) -> str:
+    """What a caption says the numbers are for: ``default`` (``"Table 1 values"``) when
+    none of ``names`` (None: any parameter) is overridden, else the values as set.
+
+    A caption must not claim the paper's values for a run with ``--set I1=0.0315``."""
+    from .notation import math
+
+    over = {k: v for k, v in (params or {}).items() if names is None or k in names}
+    if not over:
+        return default
+    return ("with " + ", ".join(f"{math(k)} = {v:g}" if isinstance(v, (int, float))
+                                else f"{math(k)} = {v}" for k, v in sorted(over.items()))
+            + f"; otherwise {default}")
 
 
 def standard_checks_message(checks: list[Check]) -> tuple[str, str]:

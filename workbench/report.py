@@ -1,13 +1,10 @@
-"""Reporting: paper-ready tables (CSV, Markdown, booktabs LaTeX), atomic result folders and
-provenance manifests.  Reads result objects; never computes anything itself."""
+"""Reporting: atomic result folders and provenance manifests.  The tables themselves are
+:mod:`workbench.tables` (re-exported here).  Reads result objects; never computes."""
 
 from __future__ import annotations
 
-import csv
 import fcntl
-import io
 import json
-import math
 import os
 import platform
 import re
@@ -15,134 +12,14 @@ import shutil
 import subprocess
 import tempfile
 from contextlib import contextmanager
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Callable, Iterable
 
-from .core import bad, jsonable, plain, raise_if_interrupted
+from .core import bad, jsonable, raise_if_interrupted
+from .tables import EXT, FORMATS, Column, Table
 
-FORMATS = ("csv", "markdown", "latex")
-EXT = {"csv": "csv", "markdown": "md", "latex": "tex"}
-
-
-@dataclass(frozen=True)
-class Column:
-    """A table column: header, unit (shown in the header) and number format."""
-
-    name: str
-    unit: str = ""
-    fmt: str = ".6g"
-    latex: str | None = None
-
-    def header(self, latex: bool = False) -> str:
-        name = self.latex if (latex and self.latex) else (
-            _tex_escape(self.name) if latex else self.name)
-        if not self.unit or self.unit == "-":
-            return name
-        unit = _tex_escape(self.unit) if latex else self.unit
-        return f"{name} ({unit})" if latex else f"{name} [{unit}]"
-
-    def format(self, v: Any) -> str:
-        if v is None or (isinstance(v, float) and math.isnan(v)):
-            return "--"
-        if isinstance(v, bool):
-            return "yes" if v else "no"
-        if isinstance(v, (int, float)) and not isinstance(v, bool):
-            return format(v, self.fmt)
-        if isinstance(v, complex):
-            sign = "+" if v.imag >= 0 else "-"
-            return f"{format(v.real, self.fmt)}{sign}{format(abs(v.imag), self.fmt)}j"
-        return str(v)
-
-
-@dataclass
-class Table:
-    """A paper table: name (file stem), caption, label, columns, rows and notes."""
-
-    name: str
-    caption: str
-    columns: Sequence[Column]
-    rows: list[list[Any]] = field(default_factory=list)
-    notes: str = ""
-
-    @property
-    def label(self) -> str:
-        return f"tab:{self.name}"
-
-    def add(self, *row: Any) -> None:
-        if len(row) != len(self.columns):
-            raise ValueError(f"table {self.name}: row has {len(row)} cells, "
-                             f"expected {len(self.columns)}")
-        self.rows.append(list(row))
-
-    def _cells(self) -> list[list[str]]:
-        return [[c.format(v) for c, v in zip(self.columns, r, strict=False)] for r in self.rows]
-
-    def to_csv(self) -> str:
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow([c.header() for c in self.columns])
-        for r in self.rows:
-            w.writerow([_csv_cell(v) for v in r])
-        return buf.getvalue()
-
-    def to_markdown(self) -> str:
-        head = [c.header() for c in self.columns]
-        out = [f"**Table: {self.caption}**", "",
-               "| " + " | ".join(head) + " |",
-               "|" + "|".join("---:" if _numeric(c, self.rows, i) else ":---"
-                              for i, c in enumerate(self.columns)) + "|"]
-        out += ["| " + " | ".join(r) + " |" for r in self._cells()]
-        if self.notes:
-            out += ["", self.notes]
-        return "\n".join(out) + "\n"
-
-    def to_latex(self) -> str:
-        align = "".join("r" if _numeric(c, self.rows, i) else "l"
-                        for i, c in enumerate(self.columns))
-        lines = [r"\begin{table}[htbp]", r"\centering",
-                 rf"\caption{{{_tex_escape(self.caption)}}}", rf"\label{{{self.label}}}",
-                 rf"\begin{{tabular}}{{{align}}}", r"\toprule",
-                 " & ".join(c.header(latex=True) for c in self.columns) + r" \\",
-                 r"\midrule"]
-        lines += [" & ".join(_tex_escape(x) for x in r) + r" \\" for r in self._cells()]
-        lines += [r"\bottomrule", r"\end{tabular}"]
-        if self.notes:
-            lines += [rf"\par\smallskip\footnotesize {_tex_escape(self.notes)}"]
-        lines += [r"\end{table}"]
-        return "\n".join(lines) + "\n"
-
-    def render(self, fmt: str) -> str:
-        return {"csv": self.to_csv, "markdown": self.to_markdown,
-                "latex": self.to_latex}[fmt]()
-
-
-def _csv_cell(v: Any) -> Any:
-    """A CSV cell: plain numbers at full precision (``repr`` of a Python float), never
-    ``np.float64(...)``; empty for missing values."""
-    v = plain(v)
-    if v is None or (isinstance(v, float) and math.isnan(v)):
-        return ""
-    if isinstance(v, float):
-        return repr(v)
-    if isinstance(v, complex):
-        return repr(v).strip("()")
-    return v
-
-
-def _numeric(col: Column, rows: list, i: int) -> bool:
-    vals = [r[i] for r in rows if r[i] is not None]
-    return bool(vals) and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                              for v in vals)
-
-
-_TEX = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
-        "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\^{}"}
-
-
-def _tex_escape(s: str) -> str:
-    return "".join(_TEX.get(ch, ch) for ch in str(s))
-
+__all__ = ["EXT", "FORMATS", "Column", "Table", "atomic_folder", "check_target",
+           "write_tables", "read_stored_tables", "read_manifest", "is_results_folder"]
 
 # ------------------------------------------------------------------------ provenance
 def package_versions() -> dict[str, str]:
@@ -340,22 +217,50 @@ def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
     return target
 
 
-def write_tables(folder: Path, tables: Iterable[Table]) -> list[str]:
-    """Write every table in all three formats; return the file names."""
-    names = []
+def write_tables(folder: Path, tables: Iterable[Table], problem: str = "") -> list[str]:
+    """Write every table in all three formats, and all of them to ``tables.json`` (what
+    ``export`` and the report render again); return the file names.
+
+    ``problem`` names the tables' LaTeX labels (``tab:PROBLEM:TABLE``)."""
+    names, stored = [], []
     for t in tables:
+        if problem:
+            t.problem = problem
         for fmt in FORMATS:
             fn = f"{t.name}.{EXT[fmt]}"
             (folder / fn).write_text(t.render(fmt))
             names.append(fn)
-    return names
+        stored.append(t.to_dict())
+    write_json(folder / TABLES_JSON, {"tables": stored})
+    return names + [TABLES_JSON]
 
 
-def read_stored_tables(folder: Path, fmt: str = "markdown") -> dict[str, str]:
-    """The stored tables of a results folder, by name, in one format."""
+TABLES_JSON = "tables.json"
+
+
+def stored_tables(folder: Path) -> list[Table] | None:
+    """The tables of a results folder as :class:`Table` objects (from ``tables.json``),
+    or None for a folder written before it existed."""
+    try:
+        data = json.loads((Path(folder) / TABLES_JSON).read_text())
+        return [Table.from_dict(d) for d in data["tables"]]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def read_stored_tables(folder: Path, fmt: str = "markdown", tabular_only: bool = False
+                       ) -> dict[str, str]:
+    """The tables of a results folder, by name, in one format: rendered again from
+    ``tables.json`` where it exists, else the stored files."""
     folder = Path(folder)
+    tables = stored_tables(folder)
+    if tables is not None:
+        return {t.name: t.render(fmt, tabular_only) for t in tables}
+    if tabular_only:
+        raise bad("--tabular-only", "given", f"a results folder with {TABLES_JSON}; "
+                  f"{folder} was written by an older workbench (solve it again)")
     out = {}
-    manifest = json.loads((folder / "manifest.json").read_text())
+    manifest = read_manifest(folder) or {}
     for name in manifest.get("tables", []):
         p = folder / f"{name}.{EXT[fmt]}"
         if p.exists():

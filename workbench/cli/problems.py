@@ -8,7 +8,15 @@ from pathlib import Path
 
 from .. import problem as P
 from ..core import bad
-from ..report import EXT, FORMATS, check_parent, check_target, read_manifest, read_stored_tables
+from ..report import (
+    EXT,
+    FORMATS,
+    check_parent,
+    check_target,
+    is_results_folder,
+    read_manifest,
+    read_stored_tables,
+)
 from .common import RESULTS, progress, report
 
 
@@ -50,15 +58,27 @@ def cmd_solve(args) -> int:
 
 
 def _stored(name: str, results: str | None) -> Path:
-    P.get(name)
-    folder = Path(results) if results else RESULTS / name
-    man = read_manifest(folder)
-    if man is None:
-        raise bad("results folder", str(folder),
-                  f"a folder written by 'workbench solve {name}' (run that first)")
-    if man.get("problem") != name:
-        raise bad("results folder", str(folder),
-                  f"results of {name}; it holds results of {man.get('problem')!r}")
+    """The results folder of ``name``: a named problem's (``results/NAME`` or
+    ``--results``), or any workbench results folder by name under ``results/``
+    (``compare-tracking``, ``identify-STEM``) or by path."""
+    reg = P.registry()
+    if name in reg:
+        folder = Path(results) if results else RESULTS / name
+        man = read_manifest(folder)
+        if man is None:
+            raise bad("results folder", str(folder),
+                      f"a folder written by 'workbench solve {name}' (run that first)")
+        if man.get("problem") != name:
+            raise bad("results folder", str(folder),
+                      f"results of {name}; it holds results of {man.get('problem')!r}")
+        return folder
+    folder = Path(results) if results else next(
+        (f for f in (RESULTS / name, Path(name)) if f.is_dir()), RESULTS / name)
+    if not is_results_folder(folder):
+        have = sorted(f.name for f in RESULTS.iterdir() if is_results_folder(f)) \
+            if RESULTS.is_dir() else []
+        raise bad("name", name, "a named problem or a results folder ("
+                  + (", ".join(have) if have else "none under results/ yet") + ")")
     return folder
 
 
@@ -89,7 +109,10 @@ def _write_atomic(path: Path, text: str) -> None:
 
 def cmd_export(args) -> int:
     fmt = "markdown" if args.format == "md" else args.format
-    tables = read_stored_tables(_stored(args.name, args.results), fmt)
+    if args.tabular_only and fmt != "latex":
+        raise bad("--tabular-only", args.format, "--format latex (only LaTeX has a float "
+                  "to leave out)")
+    tables = read_stored_tables(_stored(args.name, args.results), fmt, args.tabular_only)
     if args.table:
         if args.table not in tables:
             raise bad("--table", args.table, "one of " + ", ".join(tables))
@@ -178,17 +201,23 @@ def add(sub) -> None:
     s.add_argument("--quiet", action="store_true", help="no progress lines")
     s.set_defaults(func=cmd_solve)
 
-    sh = sub.add_parser("show", help="print the stored tables of a problem")
-    sh.add_argument("name")
+    sh = sub.add_parser("show", help="print the stored tables of a problem or results "
+                        "folder")
+    sh.add_argument("name", help="problem name, or a results folder (compare-tracking, "
+                    "identify-STEM, or a path)")
     sh.add_argument("--results", help="results folder (default results/NAME)")
     sh.set_defaults(func=cmd_show)
 
     ex = sub.add_parser("export", help="write stored tables in one format")
-    ex.add_argument("name")
+    ex.add_argument("name", help="problem name, or a results folder (compare-tracking, "
+                    "identify-STEM, or a path)")
     ex.add_argument("--format", required=True, choices=FORMATS + ("md",))
     ex.add_argument("--table", help="one table by name (default: all)")
     ex.add_argument("--out", help="file, or folder ending in '/' for one file per table "
                     "(default: standard output)")
+    ex.add_argument("--tabular-only", action="store_true",
+                    help="LaTeX: the tabular without the table float (write your own "
+                    "caption)")
     ex.add_argument("--force", action="store_true",
                     help="replace existing files with other content")
     ex.add_argument("--results", help="results folder (default results/NAME)")

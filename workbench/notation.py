@@ -1,0 +1,154 @@
+"""One notation for every output: LaTeX math between ``$...$``.
+
+Captions, table headers and figure labels are written once, with symbols in LaTeX math
+(``$k_{4,1}$``, ``$\\sigma_{a1}$``, ``$\\theta_1^{\\max}$``).  LaTeX typesets them,
+matplotlib's mathtext draws them, and :func:`to_text` turns them into Unicode text for
+Markdown, the terminal and HTML.  :func:`symbol` typesets a parameter or state name
+(``k4_1``, ``sigma_a1``, ``theta1``) and :func:`si` a unit (``rad/s`` ->
+``\\si{\\radian\\per\\second}``).
+"""
+
+from __future__ import annotations
+
+import html as _html
+import re
+
+GREEK = ("alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi pi rho "
+         "sigma tau upsilon phi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Upsilon "
+         "Phi Psi Omega").split()
+_UNI = dict(zip(GREEK, "αβγδεζηθικλμνξπρστυφχψωΓΔΘΛΞΠΣΥΦΨΩ", strict=True))
+_TEX_GREEK = {g: ("\\varepsilon" if g == "epsilon" else "\\" + g) for g in GREEK}
+_IDENT = re.compile(r"^(?P<base>[A-Za-z]+?)(?P<digits>\d*)(?:_(?P<sub>[A-Za-z0-9]{1,3}))?$")
+
+
+def symbol(name: str) -> str | None:
+    """LaTeX math (without ``$``) for a symbol-like name, or None for words.
+
+    A symbol is a Greek letter's name or one letter, then digits, then an
+    optional ``_suffix``: ``k4`` -> ``k_{4}``, ``k4_1`` -> ``k_{4,1}``, ``sigma_a1`` ->
+    ``\\sigma_{a1}``, ``Omega`` -> ``\\Omega``, ``I1`` -> ``I_{1}``.
+    """
+    m = _IDENT.match(str(name))
+    if not m or not (m["base"] in _TEX_GREEK or len(m["base"]) == 1):
+        return None
+    base = _TEX_GREEK.get(m["base"], m["base"])
+    subs = [s for s in (m["digits"], m["sub"]) if s]
+    return base + (f"_{{{','.join(subs)}}}" if subs else "")
+
+
+def math(name: str) -> str:
+    """``$symbol(name)$`` for a symbol-like name, else the name unchanged."""
+    s = symbol(name)
+    return f"${s}$" if s else name
+
+
+# ------------------------------------------------------------------------------ units
+_SI = {"s": r"\second", "ms": r"\milli\second", "rad": r"\radian", "deg": r"\degree",
+       "N": r"\newton", "m": r"\metre", "kg": r"\kilogram", "Hz": r"\hertz", "V": r"\volt",
+       "A": r"\ampere", "%": r"\percent", "J": r"\joule", "W": r"\watt"}
+_POW = {"2": r"\squared", "3": r"\cubed"}
+NO_UNIT = ("", "-", "rel", "fraction", "1")
+
+
+def si(unit: str) -> str:
+    """A unit as ``\\si{...}`` (``1/s`` -> ``\\si{\\per\\second}``, ``kg m^2`` ->
+    ``\\si{\\kilogram\\metre\\squared}``); unknown units as escaped text."""
+    unit = str(unit).strip()
+    if unit in NO_UNIT:
+        return ""
+    num, _, den = unit.partition("/")
+    out = []
+    for part, per in ((num, ""), (den, r"\per")):
+        for tok in part.split():
+            if tok == "1" and not per:
+                continue
+            base, _, power = tok.partition("^")
+            if base not in _SI or (power and power not in _POW):
+                return tex_text(unit)
+            out.append(per + _SI[base] + (_POW[power] if power else ""))
+    return rf"\si{{{''.join(out)}}}" if out else ""
+
+
+# --------------------------------------------------------------------------- escaping
+_TEX = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
+        "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\^{}",
+        # OT1 has no <, > or |: they print as inverted marks in text mode
+        "<": r"\ensuremath{<}", ">": r"\ensuremath{>}", "|": r"\ensuremath{|}"}
+
+
+def tex_text(s: str) -> str:
+    """Text for LaTeX: special characters escaped outside ``$...$``; math kept."""
+    parts = str(s).split("$")
+    if len(parts) % 2 == 0:          # an unmatched $: all of it is text
+        parts = [str(s)]
+    return "".join(f"${p}$" if i % 2 else "".join(_TEX.get(ch, ch) for ch in p)
+                   for i, p in enumerate(parts))
+
+
+_CMD = re.compile(r"\\([A-Za-z]+)|\\([,;:! ])")
+_WORDS = {"max": "max", "min": "min", "ln": "ln", "log": "log", "Re": "Re", "Im": "Im",
+          "arg": "arg", "cdot": "·", "times": "×", "pm": "±", "le": "≤", "leq": "≤",
+          "ge": "≥", "geq": "≥", "approx": "≈", "infty": "∞", "partial": "∂",
+          "varepsilon": "ε", "to": "→", "circ": "°", "ell": "ℓ", "lVert": "‖", "rVert": "‖",
+          "Vert": "‖", "lvert": "|", "rvert": "|", "left": "", "right": "", "mathrm": "",
+          "text": "", "mathit": "", "bar": "", "dot": "", "hat": "", "tilde": "",
+          "operatorname": "", "quad": " "}
+_ACCENT = {"dot": "\u0307", "bar": "\u0304", "hat": "\u0302", "tilde": "\u0303"}
+
+
+def _group(s: str, i: int) -> tuple[str, int]:
+    """The brace group or single character at ``s[i]`` and the index after it."""
+    if i < len(s) and s[i] == "{":
+        depth, j = 0, i
+        while j < len(s):
+            depth += {"{": 1, "}": -1}.get(s[j], 0)
+            if depth == 0:
+                return s[i + 1:j], j + 1
+            j += 1
+        return s[i + 1:], len(s)
+    return (s[i], i + 1) if i < len(s) else ("", i)
+
+
+def _math_text(s: str, html: bool) -> str:
+    out, i = [], 0
+    while i < len(s):
+        ch = s[i]
+        if ch in "_^":
+            g, i = _group(s, i + 1)
+            g = _math_text(g, html)
+            out.append((f"<sub>{g}</sub>" if ch == "_" else f"<sup>{g}</sup>") if html
+                       else (g if ch == "_" else "^" + g))
+            continue
+        if ch == "\\":
+            m = _CMD.match(s, i)
+            if m is None:
+                out.append(_html.escape(s[i + 1:i + 2]) if html else s[i + 1:i + 2])
+                i += 2
+                continue
+            name, i = m[1], m.end()
+            if name is None:
+                out.append(" " if m[2] in ", ;:" else "")
+            elif name in _ACCENT:
+                g, i = _group(s, i)
+                out.append(_math_text(g, html) + _ACCENT[name])
+            elif name in _UNI:
+                out.append(_UNI[name])
+            else:
+                out.append(_WORDS.get(name, name))
+            continue
+        if ch in "{}":
+            i += 1
+            continue
+        out.append(_html.escape(ch) if html else ch)
+        i += 1
+    return "".join(out)
+
+
+def to_text(s: str, html: bool = False) -> str:
+    """Unicode text of a string with ``$...$`` math (``$\\theta_1^{\\max}$`` -> ``θ1^max``;
+    with ``html=True``, escaped HTML with ``<sub>``/``<sup>``)."""
+    parts = str(s).split("$")
+    if len(parts) % 2 == 0:
+        parts = [str(s)]
+    return "".join(_math_text(p, html) if i % 2 else (_html.escape(p) if html else p)
+                   for i, p in enumerate(parts))

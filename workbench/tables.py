@@ -1,0 +1,455 @@
+"""Paper tables: one :class:`Table`, written as CSV, Markdown, LaTeX and HTML.
+
+* **CSV** holds plain numbers at full precision (``repr`` of a float), so pandas and
+  pgfplots read every numeric column as numbers; a missing value is an empty cell.
+* **Markdown** has the header's column count in every row (``|`` escaped) and math
+  turned into Unicode text.
+* **LaTeX** uses booktabs and siunitx (the preamble is :data:`PREAMBLE`): math headers,
+  units with ``\\si``, numbers with ``\\num`` and the same decimals down a column.  A
+  table that is wider than a column of a two-column journal page becomes a ``table*``;
+  long text columns wrap, and a table wider than the page is split into stacked parts
+  that repeat its key columns.  The label is ``tab:PROBLEM:TABLE``.
+* **HTML** for the browsable report and for notebooks (``_repr_html_``).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import html
+import io
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from .core import plain
+from .notation import NO_UNIT, si, symbol, tex_text, to_text
+
+FORMATS = ("csv", "markdown", "latex")
+EXT = {"csv": "csv", "markdown": "md", "latex": "tex"}
+
+#: The LaTeX preamble the exported tables need (documented in the README).
+PREAMBLE = r"""\usepackage{booktabs}
+\usepackage{siunitx}
+\usepackage{array}
+\sisetup{group-digits=none}"""
+
+#: A one-page two-column document that the exported tables compile in: the
+#: page of IEEE and Elsevier journals (7.16 in text, 3.5 in columns).  ``%s`` is the
+#: table.  The tests compile every exported table in it with pdflatex.
+DOCUMENT = r"""\documentclass[10pt,twocolumn]{article}
+\usepackage[letterpaper,textwidth=7.16in,textheight=9.5in,columnsep=0.16in]{geometry}
+\usepackage{amsmath}
+%s
+\begin{document}
+%%s
+\end{document}
+""" % PREAMBLE.replace("%", "%%")
+
+#: Widths the LaTeX layout plans for (pt): a column and the text of a two-column page
+#: (IEEE and Elsevier journals: 3.5 in and 7.16 in, less a margin).
+COLUMN_PT, TEXT_PT = 238.0, 496.0
+_CHAR_PT = 3.9         # a digit at \footnotesize is 4 pt; numbers have narrow . and -
+_TEXT_CHAR_PT = 4.4    # an average text character, generous (capitals, m, w)
+_SEP_PT = 8.0          # 2 x \tabcolsep (4 pt)
+_WRAP_MIN_PT = 90.0    # a wrapped text column is never narrower
+
+
+@dataclass(frozen=True)
+class Column:
+    """A table column.
+
+    Parameters
+    ----------
+    name : str
+        Plain header (CSV, Markdown, HTML), e.g. ``"max theta1"``.
+    unit : str
+        Unit in the plain notation (``"rad/s"``, ``"kg m^2"``, ``"1/s"``); typeset with
+        siunitx in LaTeX.
+    fmt : str
+        Number format (Python format spec).  LaTeX and Markdown use the same decimals
+        down a column (see :func:`column_format`); CSV keeps full precision.
+    tex : str, optional
+        LaTeX header (math between ``$``).  Default: the name as a symbol when it is one
+        (``k4`` -> ``$k_{4}$``), else the name as text.
+    symbols : bool
+        String cells are symbol names (``sigma_a1``): typeset in math.
+    uniform : bool
+        Same decimals down the column (False: each number by ``fmt`` alone, for columns
+        whose rows measure different things, such as a checks table's values).
+    """
+
+    name: str
+    unit: str = ""
+    fmt: str = ".6g"
+    tex: str | None = None
+    symbols: bool = False
+    uniform: bool = True
+
+    def header(self) -> str:
+        """The plain header, ``name [unit]``."""
+        return self.name if self.unit in NO_UNIT else f"{self.name} [{self.unit}]"
+
+    def tex_header(self) -> tuple[str, str]:
+        """LaTeX header and unit (the unit may be empty)."""
+        sym = symbol(self.name)
+        head = self.tex or (f"${sym}$" if sym else tex_text(self.name))
+        return head, si(self.unit) if self.unit not in NO_UNIT else ""
+
+    def text_header(self, html_: bool = False) -> str:
+        """The header in Unicode text (math of ``tex`` converted)."""
+        name = to_text(self.tex, html_) if self.tex else (
+            html.escape(self.name) if html_ else self.name)
+        if self.unit in NO_UNIT:
+            return name
+        return f"{name} [{html.escape(self.unit) if html_ else self.unit}]"
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def column_format(col: Column, values: Sequence[Any]) -> str:
+    """The format spec that gives a column the same decimals in every row.
+
+    ``f`` and ``e`` specs are kept.  A ``g`` spec of precision p becomes fixed point
+    with the decimals that give the largest value p significant digits (at least two
+    for the smallest), or scientific with p - 1 mantissa decimals when the values span
+    too many decades for that (or are very large or small).  Integers stay integers."""
+    nums = [float(v) for v in values if _number(v) and math.isfinite(float(v))]
+    m = re.fullmatch(r"(?P<head>[^.]*)\.(?P<p>\d+)(?P<t>[a-zA-Z%])", col.fmt)
+    if not nums or m is None or m["t"] not in "gG":
+        return col.fmt
+    if all(isinstance(v, int) for v in values if _number(v)):
+        return "d"
+    p = max(int(m["p"]), 1)
+    mags = [abs(v) for v in nums if v != 0.0]
+    if not mags:
+        return ".0f"
+    emax, emin = (math.floor(math.log10(x)) for x in (max(mags), min(mags)))
+    d0 = max(0, p - 1 - emax)
+    d = max(d0, 1 - emin)
+    if emax >= 7 or emin < -4 or d - d0 > 3:
+        return f".{p - 1}e"
+    return f".{d}f"
+
+
+def _fmt_number(v: Any, spec: str) -> str:
+    if spec == "d":
+        return str(int(v))
+    return format(v, spec)
+
+
+def _cell_text(v: Any, spec: str, col: Column | None = None, html_: bool = False) -> str:
+    """A cell as Unicode text (Markdown, CSV) or escaped HTML; math converted."""
+    v = plain(v)
+    if isinstance(v, str):
+        sym = symbol(v) if col is not None and col.symbols else None
+        return to_text(f"${sym}$" if sym else v, html_)
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "--"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if _number(v):
+        return _fmt_number(v, spec)
+    if isinstance(v, complex):
+        sign = "+" if v.imag >= 0 else "-"
+        return f"{_fmt_number(v.real, spec)}{sign}{_fmt_number(abs(v.imag), spec)}j"
+    return html.escape(str(v)) if html_ else str(v)
+
+
+def _num(s: str) -> str:
+    return rf"\num{{{s}}}" if s not in ("inf", "-inf", "nan") else (
+        {"inf": r"$\infty$", "-inf": r"$-\infty$"}.get(s, "--"))
+
+
+def _cell_tex(v: Any, spec: str, col: Column, wrap: bool) -> str:
+    v = plain(v)
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "--"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if _number(v):
+        return _num(_fmt_number(v, spec))
+    if isinstance(v, complex):
+        sign = "+" if v.imag >= 0 else "-"
+        return (rf"${_num(_fmt_number(v.real, spec))} {sign} "
+                rf"{_num(_fmt_number(abs(v.imag), spec))}\,\mathrm{{j}}$")
+    s = str(v)
+    sym = symbol(s) if col.symbols else None
+    if sym:
+        return f"${sym}$"
+    out = tex_text(s)
+    if wrap:                      # let long tokens break after , / = _ in a p column
+        out = re.sub(r"(,|/|=|\\_)(?=\S)", r"\1\\allowbreak{}", out)
+    return out
+
+
+def _visible(tex: str) -> float:
+    """Characters a LaTeX cell shows (for the width estimate; ``\\num{1.5e-09}`` shows
+    as 1.5x10 and a small exponent)."""
+    s = re.sub(r"\\num\{([^}e]*)e?([+-]?)0*([^}]*)\}", lambda m: m[1] + (
+        "x10^" + m[2].strip("+") + m[3] if m[3] else ""), tex)
+    s = re.sub(r"\\si\{([^}]*)\}", lambda m: "x" * (1 + 2 * m[1].count("\\")), s)
+    s = re.sub(r"\\[A-Za-z]+", "x", s)
+    s = re.sub(r"\\allowbreak|\\[,;:!]|[{}$_]", "", s)
+    return len(s) + 0.2 * s.count("^")        # "x10^" is wider than four digits
+
+
+@dataclass
+class Table:
+    """A paper table: name (file stem), caption, columns, rows and notes.
+
+    ``caption`` and ``notes`` may hold math between ``$``.  ``problem`` (set by the
+    results writer) makes the label ``tab:PROBLEM:NAME``; ``key`` leading columns are
+    repeated in every part of a table split for width."""
+
+    name: str
+    caption: str
+    columns: Sequence[Column]
+    rows: list[list[Any]] = field(default_factory=list)
+    notes: str = ""
+    problem: str = ""
+    key: int = 1
+
+    @property
+    def label(self) -> str:
+        """``tab:PROBLEM:NAME`` (``tab:NAME`` outside a problem)."""
+        return f"tab:{self.problem}:{self.name}" if self.problem else f"tab:{self.name}"
+
+    def add(self, *row: Any) -> None:
+        if len(row) != len(self.columns):
+            raise ValueError(f"table {self.name}: row has {len(row)} cells, "
+                             f"expected {len(self.columns)}")
+        self.rows.append(list(row))
+
+    def _specs(self) -> list[str]:
+        return [column_format(c, [r[i] for r in self.rows]) if c.uniform else c.fmt
+                for i, c in enumerate(self.columns)]
+
+    def _numeric(self, i: int) -> bool:
+        vals = [plain(r[i]) for r in self.rows if plain(r[i]) is not None]
+        return bool(vals) and all(_number(v) for v in vals)
+
+    # ---------------------------------------------------------------------- CSV
+    def to_csv(self) -> str:
+        """CSV: header ``name [unit]``, numbers at full precision, missing empty."""
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow([c.header() for c in self.columns])
+        for r in self.rows:
+            w.writerow([_csv_cell(v) for v in r])
+        return buf.getvalue()
+
+    # ----------------------------------------------------------------- Markdown
+    def to_markdown(self) -> str:
+        """GitHub Markdown: escaped ``|``, one cell per column in every row."""
+        def md(s: str) -> str:
+            return s.replace("|", "\\|").replace("\n", " ")
+
+        specs = self._specs()
+        head = [md(c.text_header()) for c in self.columns]
+        out = [f"**Table: {md(to_text(self.caption))}**", "",
+               "| " + " | ".join(head) + " |",
+               "|" + "|".join("---:" if self._numeric(i) else ":---"
+                              for i in range(len(self.columns))) + "|"]
+        out += ["| " + " | ".join(md(_cell_text(v, s, c)) for v, s, c in
+                                  zip(r, specs, self.columns, strict=True)) + " |"
+                for r in self.rows]
+        if self.notes:
+            out += ["", md(to_text(self.notes))]
+        return "\n".join(out) + "\n"
+
+    # --------------------------------------------------------------------- HTML
+    def to_html(self) -> str:
+        """An HTML ``<table>`` with its caption (for the report and notebooks)."""
+        specs = self._specs()
+        num = [self._numeric(i) for i in range(len(self.columns))]
+        head = "".join(f"<th>{c.text_header(True)}</th>" for c in self.columns)
+        body = "".join(
+            "<tr>" + "".join(f'<td class="{"num" if n else "txt"}">'
+                             f"{_cell_text(v, s, c, True)}</td>"
+                             for v, s, n, c in zip(r, specs, num, self.columns, strict=True))
+            + "</tr>"
+            for r in self.rows)
+        notes = f"<p class='notes'>{to_text(self.notes, True)}</p>" if self.notes else ""
+        return (f"<table class='wb' id='{html.escape(self.label)}'><caption>"
+                f"{to_text(self.caption, True)}</caption><thead><tr>{head}</tr></thead>"
+                f"<tbody>{body}</tbody></table>{notes}")
+
+    def _repr_html_(self) -> str:
+        return self.to_html()
+
+    def to_pandas(self):
+        """A pandas DataFrame (columns ``name [unit]``, numbers as numbers)."""
+        import pandas as pd
+
+        return pd.DataFrame([[_frame_cell(v) for v in r] for r in self.rows],
+                            columns=[c.header() for c in self.columns])
+
+    # -------------------------------------------------------------------- LaTeX
+    def _layout(self) -> tuple[list[list[int]], list[str | None], list[str], list[float]]:
+        """The LaTeX plan: parts (column indices per stacked tabular), wrap widths of
+        text columns, heads, and the estimated width of every column (pt)."""
+        specs = self._specs()
+        heads, ones, width = [], [], []
+        for i, c in enumerate(self.columns):
+            head, unit = c.tex_header()
+            cells = [_cell_tex(r[i], specs[i], c, False) for r in self.rows]
+            room = max([_visible(x) for x in cells] + [10])
+            one = f"{head} ({unit})" if unit else head
+            ones.append(one)
+            if _visible(one) <= room:
+                lines = [one]
+            else:
+                lines = ([head] if _visible(head) <= room or " " not in head
+                         else _split_head(head, room)) + ([f"({unit})"] if unit else [])
+            heads.append(lines[0] if len(lines) == 1 else
+                         r"\begin{tabular}[b]{@{}c@{}}" + r"\\".join(lines)
+                         + r"\end{tabular}")
+            cpt = _CHAR_PT if self._numeric(i) else _TEXT_CHAR_PT
+            width.append(max(_visible(x) for x in [*cells, *lines]) * cpt + _SEP_PT)
+        for limit in (COLUMN_PT, TEXT_PT):   # a column if wrapping text gets there
+            wrap, w_, h_ = self._wrap(width, heads, ones, limit)
+            if sum(w_) <= limit:
+                return [list(range(len(width)))], wrap, h_, w_
+        width, heads = w_, h_
+        key = list(range(min(self.key, len(width))))
+        rest = list(range(len(key), len(width)))
+        room = TEXT_PT - sum(width[i] for i in key)
+        n = math.ceil(sum(width[i] for i in rest) / room)
+        target = sum(width[i] for i in rest) / n
+        parts, cur, cw = [], [], 0.0
+        for i in rest:                 # n parts of about equal width, none over the page
+            if cur and (cw + width[i] > room or (cw + width[i] / 2 > target
+                                                 and len(parts) < n - 1)):
+                parts.append(key + cur)
+                cur, cw = [], 0.0
+            cur.append(i)
+            cw += width[i]
+        return parts + [key + cur], wrap, heads, width
+
+    def _wrap(self, width: list[float], heads: list[str], ones: list[str], limit: float
+              ) -> tuple[list[str | None], list[float], list[str]]:
+        """Wrap the longest text columns (p columns) until the table fits ``limit``."""
+        wrap: list[str | None] = [None] * len(width)
+        width, heads = list(width), list(heads)
+        total = sum(width)
+        text = [i for i in range(len(width)) if not self._numeric(i)]
+        for i in sorted(text, key=lambda j: -width[j]):
+            if total <= limit:
+                break
+            w = max(_WRAP_MIN_PT, limit - (total - width[i]))
+            if w < width[i]:
+                wrap[i] = f"{w - _SEP_PT:.0f}pt"
+                heads[i] = ones[i]                   # a p column wraps its head too
+                total, width[i] = total - width[i] + w, w
+        return wrap, width, heads
+
+    def wide(self) -> bool:
+        """True when the table needs the page width (a ``table*``)."""
+        parts, _, _, width = self._layout()
+        return len(parts) > 1 or sum(width[i] for i in parts[0]) > COLUMN_PT
+
+    def to_latex(self, tabular_only: bool = False) -> str:
+        """booktabs/siunitx LaTeX (preamble: :data:`PREAMBLE`).
+
+        A float (``table``, or ``table*`` when wider than a column) with caption and
+        label, or with ``tabular_only`` only the tabular(s) for the user's own float."""
+        specs = self._specs()
+        parts, wrap, heads, width = self._layout()
+        blocks = []
+        for part in parts:
+            align = "".join(
+                (rf">{{\raggedright\arraybackslash}}p{{{wrap[i]}}}" if wrap[i] else
+                 "r" if self._numeric(i) else "l") for i in part)
+            lines = [rf"\begin{{tabular}}{{@{{}}{align}@{{}}}}", r"\toprule",
+                     " & ".join(heads[i] for i in part) + r" \\", r"\midrule"]
+            lines += [" & ".join(_cell_tex(r[i], specs[i], self.columns[i], bool(wrap[i]))
+                                 for i in part) + r" \\" for r in self.rows]
+            lines += [r"\bottomrule", r"\end{tabular}"]
+            blocks.append("\n".join(lines))
+        body = "\n\\par\\medskip\n".join(blocks)
+        size = [r"\footnotesize", r"\setlength{\tabcolsep}{4pt}"]
+        if tabular_only:
+            return "{" + "\n".join(size) + "\n" + body + "}\n"
+        env = "table*" if len(parts) > 1 or sum(width[i] for i in parts[0]) > COLUMN_PT \
+            else "table"
+        lines = [rf"\begin{{{env}}}[htbp]", r"\centering",
+                 rf"\caption{{{tex_text(self.caption)}}}", rf"\label{{{self.label}}}",
+                 *size, body]
+        if self.notes:
+            lines += [rf"\par\smallskip{{\raggedright {tex_text(self.notes)}\par}}"]
+        lines += [rf"\end{{{env}}}"]
+        return "\n".join(lines) + "\n"
+
+    # ---------------------------------------------------------------- storage
+    def to_dict(self) -> dict[str, Any]:
+        """Everything needed to render the table again (``tables.json``)."""
+        return {"name": self.name, "caption": self.caption, "notes": self.notes,
+                "problem": self.problem, "key": self.key,
+                "columns": [dataclasses.asdict(c) for c in self.columns],
+                "rows": [[_cell_json(v) for v in r] for r in self.rows]}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "Table":
+        """The table of :meth:`to_dict`."""
+        return cls(d["name"], d["caption"], [Column(**c) for c in d["columns"]],
+                   [[_cell_from_json(v) for v in r] for r in d["rows"]], d.get("notes", ""),
+                   d.get("problem", ""), d.get("key", 1))
+
+    def render(self, fmt: str, tabular_only: bool = False) -> str:
+        """The table in ``fmt`` (``csv``, ``markdown`` or ``latex``)."""
+        if fmt == "latex":
+            return self.to_latex(tabular_only)
+        return {"csv": self.to_csv, "markdown": self.to_markdown}[fmt]()
+
+
+def _split_head(head: str, width: int) -> list[str]:
+    """A header over lines of about ``width`` characters (breaks at spaces outside math)."""
+    words, out, cur = re.findall(r"(?:\$[^$]*\$|\S)+", head), [], ""
+    for w in words:
+        if cur and _visible(cur) + 1 + _visible(w) > width:
+            out.append(cur)
+            cur = w
+        else:
+            cur = f"{cur} {w}" if cur else w
+    return out + [cur]
+
+
+def _csv_cell(v: Any) -> Any:
+    """A CSV cell: plain numbers at full precision (``repr`` of a Python float), never
+    ``np.float64(...)``; empty for missing values."""
+    v = plain(v)
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, complex):
+        return repr(v).strip("()")
+    if isinstance(v, str):
+        return to_text(v)
+    return v
+
+
+def _cell_json(v: Any) -> Any:
+    v = plain(v)
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if math.isnan(v) else {"float": repr(v)}
+    if isinstance(v, complex):
+        return {"re": _cell_json(v.real), "im": _cell_json(v.imag)}
+    return v
+
+
+def _cell_from_json(v: Any) -> Any:
+    if isinstance(v, dict):
+        if "float" in v:
+            return float(v["float"])
+        return complex(_cell_from_json(v["re"]) or 0.0, _cell_from_json(v["im"]) or 0.0)
+    return v
+
+
+def _frame_cell(v: Any) -> Any:
+    v = plain(v)
+    return float("nan") if v is None else v
