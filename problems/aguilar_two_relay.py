@@ -22,6 +22,7 @@ from workbench.problem import (
     ProblemResult,
     Timer,
     close,
+    inputs_phrase,
     new_table,
     paper_check,
     paper_close,
@@ -142,21 +143,29 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         s400.omega, o.omega, 0.05))
 
     # -- tables -------------------------------------------------------------------------
-    dt = new_table("designs", "Table I analog: DF design, exact relay orbit and nonlinear "
-                   "loop (q(0) = (3.1, 0.1), event-driven)",
+    dt = new_table("designs", "The designs of Table I: describing-function design, exact "
+                   "relay orbit and nonlinear loop from $q(0) = (3.1, 0.1)$, event-driven "
+                   f"({inputs_phrase(params, 'the plant and gains of Sect. IV')})",
                    [Column("Omega", "rad/s", ".4g"), Column("A1", "rad", ".4g"),
                     Column("quadrant"), Column("c1", "", ".5g"), Column("c2", "", ".5g"),
-                    Column("dargW/dlnw", "", ".4f"), Column("-xi/(xi^2+1)", "", ".4f"),
-                    Column("DF stable"), Column("orbit Omega", "rad/s", ".6g"),
-                    Column("orbit A", "rad", ".5g"), Column("max |mu| nontrivial", "", ".4f"),
-                    Column("orbit stable"), Column("sim Omega", "rad/s", ".6g"),
-                    Column("sim A", "rad", ".5g"), Column("DF error Omega", "%", ".2f"),
-                    Column("DF error A", "%", ".2f"), Column("orbit status")],
+                    Column("dargW/dlnw", "", ".4f",
+                           tex=r"$\frac{\mathrm{d}\arg W}{\mathrm{d}\ln\omega}$"),
+                    Column("-xi/(xi^2+1)", "", ".4f", tex=r"$\frac{-\xi}{\xi^2+1}$"),
+                    Column("DF stable"), Column("orbit Omega", "rad/s", ".6g",
+                                                tex=r"orbit $\Omega$"),
+                    Column("orbit A", "rad", ".5g", tex="orbit $A$"),
+                    Column("max |mu| nontrivial", "", ".4f", tex=r"$\max|\mu|$ nontrivial"),
+                    Column("orbit stable"),
+                    Column("sim Omega", "rad/s", ".6g", tex=r"sim.\ $\Omega$"),
+                    Column("sim A", "rad", ".5g", tex=r"sim.\ $A$"),
+                    Column("DF error Omega", "%", ".2f", tex=r"DF error $\Omega$"),
+                    Column("DF error A", "%", ".2f", tex="DF error $A$"),
+                    Column("orbit status")],
                    notes=("DF error = (orbit - design) / design. The first three rows are the "
-                          "(Omega, A1) of the paper's Table I; for this W they lie in Q4 (c1 < "
-                          "0) and no symmetric four-switch orbit exists there (status). The "
-                          "simulated y of the nonlinear loop equals the orbit of the linear "
-                          "loop (6): (3), (5) linearise exactly."))
+                          "$(\\Omega, A_1)$ of the paper's Table I; for this $W$ they lie in "
+                          "Q4 ($c_1 < 0$) and no symmetric four-switch orbit exists there "
+                          "(status). The simulated $y$ of the nonlinear loop equals the orbit "
+                          "of the linear loop (6): (3), (5) linearise exactly."), key=2)
     designs = []
     for (w, a), r in rows.items():
         d_, o_, s_ = r["design"], r["orbit"], r["sim"]
@@ -182,45 +191,51 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         "python_control": {k: v for k, v in r["crosscheck"].items()
                                            if k != "intersections"}})
     pt = new_table("paper_table1", "Table I of Aguilar et al. as printed, beside the design "
-                   "rules applied to the stated W(s)",
+                   f"rules applied to the stated $W(s)$ ({inputs_phrase(params, 'the plant and gains of Sect. IV')})",
                    [Column("Omega", "rad/s", ".3g"), Column("A1", "rad", ".3g"),
-                    Column("paper quadrant"), Column("paper c1", "", ".4g"),
-                    Column("paper c2", "", ".4g"), Column("paper Omega^r", "rad/s", ".3g"),
-                    Column("paper A1^r", "rad", ".3g"), Column("our quadrant"),
-                    Column("our c1", "", ".4g"), Column("our c2", "", ".4g")],
+                    Column("paper quadrant"), Column("paper c1", "", ".4g", tex="paper $c_1$"),
+                    Column("paper c2", "", ".4g", tex="paper $c_2$"),
+                    Column("paper Omega^r", "rad/s", ".3g", tex=r"paper $\Omega^r$"),
+                    Column("paper A1^r", "rad", ".3g", tex="paper $A_1^r$"),
+                    Column("our quadrant"), Column("our c1", "", ".4g", tex="our $c_1$"),
+                    Column("our c2", "", ".4g", tex="our $c_2$")],
                    notes=("Table I was made with a plant or gains the paper does not state "
-                          "(errata): W(j1) lies in Q4, not Q3."))
+                          "(errata): $W(j1)$ lies in Q4, not Q3."), key=2)
     for w, a, q, c1p, c2p, wr, ar in PAPER_TABLE1:
         d_ = rows[(w, a)]["design"]
         pt.add(w, a, q, c1p, c2p, wr, ar, d_.quadrant, d_.c1, d_.c2)
-    xt = new_table("experiment", f"The experiment Omega = {Om:g} rad/s, A1 = {A1:g}: design, "
-                   "exact orbit, simulations and the pendulum amplitude",
-                   [Column("quantity"), Column("value", "", ".6g"), Column("paper", "", ".4g"),
-                    Column("note")])
+    xt = new_table("experiment", f"The experiment $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
+                   f"({inputs_phrase(params, 'the plant and gains of Sect. IV')}): design, exact orbit, simulations "
+                   "and the pendulum amplitude",
+                   [Column("quantity"), Column("value", "", ".6g", uniform=False),
+                    Column("paper", "", ".4g", uniform=False), Column("note")])
     for q, v_, pv_, note in (
             ("quadrant", d.quadrant, None, ""),
-            ("xi", d.xi, None, "errata -0.0468"),
-            ("c1", d.c1, None, "errata 11.07"), ("c2", d.c2, None, "errata -0.518"),
-            ("d arg W / d ln omega", d.stability_lhs, PAPER_PRINTED["slope"],
-             "(23); the printed -0.1070 does not follow from W"),
-            ("-xi / (xi^2 + 1)", d.stability_rhs, PAPER_PRINTED["rhs"],
-             "(23); the printed 0.0039 does not follow from W"),
-            ("exact orbit Omega [rad/s]", o.omega, None, "errata 11.83"),
-            ("exact orbit amplitude of y", o.amplitude, None, "errata 0.00512"),
-            ("Floquet multipliers |mu|", ", ".join(f"{abs(m):.5f}" for m in o.multipliers),
-             None, "one is 1 (trivial); 0.988 is the slow p1 mode exp(-K T / J1)"),
-            ("event-driven nonlinear loop Omega", nl.omega, None, "same y as the linear loop"),
-            ("400 Hz sampled loop Omega", s400.omega, None, "sampling delay lowers Omega"),
-            ("400 Hz sampled loop amplitude of y", s400.amplitude, None, ""),
-            ("pendulum amplitude, simulated (event-driven)", nl.pendulum_amplitude, None,
-             "max - min of q1 over 2, steady state"),
-            ("pendulum amplitude, simulated (400 Hz)", s400.pendulum_amplitude, None, ""),
-            ("A^r as printed (end of Sect. IV)", Ar_printed, None,
-             "dimensionally inconsistent: the K of K p1' is missing"),
-            ("A^r first harmonic, design (Omega, A1)", Ar_fh, None,
-             "(Omega A1 / h) J1 Omega / sqrt(J1^2 Omega^2 + K^2)"),
-            ("A^r first harmonic, exact orbit", Ar_exact, None,
-             "the gap to the simulation: harmonics of the relay orbit, sin(q1) ~ q1")):
+            (r"$\xi$", d.xi, None, "errata -0.0468"),
+            ("$c_1$", d.c1, None, "errata 11.07"), ("$c_2$", d.c2, None, "errata -0.518"),
+            (r"$\mathrm{d}\arg W / \mathrm{d}\ln\omega$", d.stability_lhs,
+             PAPER_PRINTED["slope"], "(23); the printed -0.1070 does not follow from $W$"),
+            (r"$-\xi / (\xi^2 + 1)$", d.stability_rhs, PAPER_PRINTED["rhs"],
+             "(23); the printed 0.0039 does not follow from $W$"),
+            (r"exact orbit $\Omega$ [rad/s]", o.omega, None, "errata 11.83"),
+            ("exact orbit amplitude of $y$ [rad]", o.amplitude, None, "errata 0.00512"),
+            (r"Floquet multipliers $|\mu|$", ", ".join(f"{abs(m):.5f}" for m in o.multipliers),
+             None, r"one is 1 (trivial); 0.988 is the slow $p_1$ mode $e^{-KT/J_1}$"),
+            (r"event-driven nonlinear loop $\Omega$ [rad/s]", nl.omega, None,
+             "same $y$ as the linear loop"),
+            (r"400 Hz sampled loop $\Omega$ [rad/s]", s400.omega, None,
+             r"sampling delay lowers $\Omega$"),
+            ("400 Hz sampled loop amplitude of $y$ [rad]", s400.amplitude, None, ""),
+            ("pendulum amplitude, simulated (event-driven) [rad]", nl.pendulum_amplitude,
+             None, "(max - min of $q_1$) / 2, steady state"),
+            ("pendulum amplitude, simulated (400 Hz) [rad]", s400.pendulum_amplitude, None, ""),
+            ("$A^r$ as printed (end of Sect. IV)", Ar_printed, None,
+             "dimensionally inconsistent: the $K$ of $K p_1'$ is missing"),
+            (r"$A^r$ first harmonic, design $(\Omega, A_1)$", Ar_fh, None,
+             r"$(\Omega A_1 / h) J_1 \Omega / \sqrt{J_1^2 \Omega^2 + K^2}$"),
+            ("$A^r$ first harmonic, exact orbit", Ar_exact, None,
+             r"the gap to the simulation: harmonics of the relay orbit, "
+             r"$\sin q_1 \approx q_1$")):
         xt.add(q, v_, pv_, note)
     summary = {"designs": designs,
                "experiment": next(dd for dd in designs if dd["omega"] == Om and dd["A1"] == A1)

@@ -28,6 +28,7 @@ from workbench.problem import (
     Stop,
     Timer,
     close,
+    inputs_phrase,
     new_table,
     paper_close,
     problem_values,
@@ -135,27 +136,29 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         1e-5, note="simulation from q1(0) = 1 rad, last 10 s"))
 
     rows = []
-    bt = new_table("branch", "Cycle branch of the anticontrolled IWP in k1 (k2 = "
-                   f"{values['k2']:g})",
-                   [Column("k1", "s", ".6g"), Column("period", "s", ".6f"),
-                    Column("max q1", "rad", ".6f"), Column("max q4", "rad/s", ".5g"),
+    bt = new_table("branch", "Cycle branch of the anticontrolled IWP in $k_1$ "
+                   f"($k_2 = {values['k2']:g}$; {inputs_phrase(params, 'Table 1 values')})",
+                   [Column("k1", "s", ".6g"), Column("period", "s", ".6f", tex="period $T$"),
+                    Column("max q1", "rad", ".6f", tex=r"$q_1^{\max}$"),
+                    Column("max q4", "rad/s", ".5g", tex=r"$q_4^{\max}$"),
                     Column("stable"), Column("special")])
     for r in br.rows:
         bt.add(r["k1"], r["period"], r["q1_max"], r["q4_max"], r["stable"],
                r.get("special", ""))
         rows.append({"k1": r["k1"], "period": r["period"], "amplitude_rad": r["q1_max"],
                      "stable": r["stable"], "special": r.get("special", "")})
-    ct = new_table("comparison", "Hopf anticontrol: workbench against the paper and the errata",
-                   [Column("quantity"), Column("workbench", "", ".6g"), Column("reference", "",
-                                                                             ".6g"),
-                    Column("source")],
+    ct = new_table("comparison", "Hopf anticontrol: the workbench "
+                   f"({inputs_phrase(params, 'Table 1 values')}) against the paper and the "
+                   "errata",
+                   [Column("quantity"), Column("workbench", "", ".6g", uniform=False),
+                    Column("reference", "", ".6g", uniform=False), Column("source")],
                    notes=("The paper's 2.58 rad is the amplitude of the actual system "
                           "(Sect. 5.3, Fig. 10); the errata's 2.568 rad is a simulation of "
                           "(9) with Table 1, which the workbench reproduces (0.5 % below the "
                           "measurement)."))
-    ct.add("Hopf point k1", h.value, cf["k1"], "closed form (cubic, module doc)")
-    ct.add("Hopf omega [rad/s]", h.omega, cf["omega"], "closed form")
-    ct.add("criticality (l1 Kuznetsov)", h.l1_kuznetsov, None, h.criticality)
+    ct.add("Hopf point $k_1$ [s]", h.value, cf["k1"], "closed form (cubic, module doc)")
+    ct.add(r"Hopf $\omega$ [rad/s]", h.omega, cf["omega"], "closed form")
+    ct.add(r"criticality ($\ell_1$ Kuznetsov)", h.l1_kuznetsov, None, h.criticality)
     at = f"({k1_end:g}, {values['k2']:g})"
     ct.add(f"amplitude at {at} [rad]", amp, PAPER_AMPLITUDE,
            "paper, Sect. 5.3: measured on the real system at (-10, 0.1)")

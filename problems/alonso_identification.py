@@ -27,6 +27,7 @@ from workbench.problem import (
     ProblemResult,
     Timer,
     close,
+    inputs_phrase,
     new_table,
     problem_values,
     standard_checks_message,
@@ -167,12 +168,18 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                             "binomial bound of a 95 % coverage"))
 
     # -- tables -------------------------------------------------------------------------
-    et = new_table("estimates", "Parameters of model (9): truth, least squares (13), IPOPT "
+    et = new_table("estimates", "Parameters of model (9): truth "
+                   f"({inputs_phrase(params, 'Table 1 values')}), least squares (13), IPOPT "
                    "(95 % intervals) and the paper's Table 1",
-                   [Column("parameter"), Column("true", "", ".6g"), Column("Table 1", "", ".6g"),
-                    Column("LS theta", "", ".5g"), Column("LS theta^c / theta^d", "", ".5g"),
-                    Column("IPOPT EE", "", ".5g"), Column("IPOPT OE", "", ".6g"),
-                    Column("OE 95 % low", "", ".6g"), Column("OE 95 % high", "", ".6g"),
+                   [Column("parameter", symbols=True), Column("true", "", ".6g", uniform=False),
+                    Column("Table 1", "", ".6g", uniform=False),
+                    Column("LS theta", "", ".5g", uniform=False, tex=r"LS $\theta$"),
+                    Column("LS theta^c / theta^d", "", ".5g", uniform=False,
+                           tex=r"LS $\theta^c$ / $\theta^d$"),
+                    Column("IPOPT EE", "", ".5g", uniform=False),
+                    Column("IPOPT OE", "", ".6g", uniform=False),
+                    Column("OE 95 % low", "", ".6g", uniform=False),
+                    Column("OE 95 % high", "", ".6g", uniform=False),
                     Column("true in CI")],
                    notes=("Synthetic data from Table 1 (asymmetric dead zone 31.8 / 30.4, "
                           f"noise {allv['noise_std']:g} rad, 2000 counts/rev, Ts = 5 ms). The "
@@ -195,9 +202,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
            None, None, None)
     st = new_table("setups", "The least-squares set-ups of Sect. 4-5: estimates, truth and the "
                    "paper's (measured) values",
-                   [Column("set-up"), Column("parameter"), Column("LS", "", ".5g"),
-                    Column("std error", "", ".2g"), Column("true", "", ".5g"),
-                    Column("paper", "", ".5g")])
+                   [Column("set-up", symbols=True), Column("parameter", symbols=True),
+                    Column("LS", "", ".5g", uniform=False),
+                    Column("std error", "", ".2g", uniform=False),
+                    Column("true", "", ".5g", uniform=False),
+                    Column("paper", "", ".5g", uniform=False)], key=2)
     th_true = alonso.theta_true(truth)
     th_true["sigma_c2(1+rho)"] = truth["sigma_c2"] * (1 + truth["rho"])
     for name, r in ls.items():
@@ -206,9 +215,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         for k, v in r.derived.items():
             st.add(name, k, v, None, truth["rho"], PAPER["rho"].get(k) if name == "theta_d"
                    else None)
-    ft = new_table("fit_percent", "NRMSE fit % of the disk velocity on held-out data "
-                   "(u = A sin 5t, pendulum fixed)",
-                   [Column("model")] + [Column(f"A = {A}", "%", ".2f") for A in (60, 40, 20)])
+    ft = new_table("fit_percent", "NRMSE fit of the disk velocity on held-out data "
+                   "($u = A \\sin 5t$, pendulum fixed)",
+                   [Column("model")] + [Column(f"A = {A}", "%", ".2f", tex=f"$A = {A}$")
+                                        for A in (60, 40, 20)])
     for name, d in fits.items():
         ft.add(name, *[d[f"A={A}"] for A in (60, 40, 20)])
     ct = new_table("coverage", f"Empirical coverage of the 95 % intervals ({nrep} noisy "
@@ -220,7 +230,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                           "bias, so they miss the truth; the output-error intervals have the "
                           "stated coverage."))
     for k in ("oe", "ls"):
-        ct.add({"oe": "IPOPT output error", "ls": "LS theta^a"}[k], cov[k]["n"],
+        ct.add({"oe": "IPOPT output error", "ls": r"LS $\theta^a$"}[k], cov[k]["n"],
                cov[k]["hits"], cov[k]["rate"])
 
     summary = {"true": {k: truth[k] for k in I.FULL_PARAMS + ("vdz_plus", "vdz_minus")},

@@ -30,6 +30,7 @@ from workbench.problem import (
     Timer,
     close,
     fast_values,
+    inputs_phrase,
     new_table,
     paper_check,
     paper_close,
@@ -63,6 +64,9 @@ PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
 ]
 #: k4 is the continuation parameter: an override of it has no meaning here.
 SWEPT = {"k4": "k4_end (the branch runs from the Hopf point to k4_end)"}
+#: What the numbers are for on the defaults; the model inputs a caption names if set.
+DEFAULTS = "Table 1 values, Appendix 1.2 gains"
+MODEL_NAMES = tuple(p.name for p in gritli.physical_parameters() + gritli.gain_parameters())
 DEFAULT_SEED = 0
 #: Fast mode's shorter simulations, used unless the user sets them explicitly.
 FAST = {"t_fig5": 150.0, "t_transient": 30.0}
@@ -271,13 +275,20 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
 
     # -- tables -------------------------------------------------------------------------
     cyc_tab = new_table(
-        "cycles", "Limit cycles of (8) at the k4 values of Fig. 4: collocation, shooting, paper",
-        [Column("k4", "1/s", ".6g"), Column("T collocation", "s", ".9f"),
-         Column("T shooting", "s", ".9f"), Column("T paper", "s", ".4f"),
-         Column("max theta1 collocation", "deg", ".5f"),
-         Column("max theta1 shooting", "deg", ".5f"), Column("max theta1 paper", "deg", ".1f"),
-         Column(f"max theta1 simulation ({t_trans:g} s)", "deg", ".3f"),
-         Column("|mu| slowest", "", ".6f"), Column("-T/ln|mu|", "s", ".4g"),
+        "cycles", "Limit cycles of (8) at the $k_4$ values of Fig. 4 "
+        f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)}): "
+        "collocation and shooting, beside the values the paper prints",
+        [Column("k4", "1/s", ".6g"), Column("T collocation", "s", ".9f",
+                                            tex="$T$ collocation"),
+         Column("T shooting", "s", ".9f", tex="$T$ shooting"),
+         Column("T paper", "s", ".4f", tex="$T$ paper"),
+         Column("max theta1 collocation", "deg", ".5f", tex=r"$\theta_1^{\max}$ collocation"),
+         Column("max theta1 shooting", "deg", ".5f", tex=r"$\theta_1^{\max}$ shooting"),
+         Column("max theta1 paper", "deg", ".1f", tex=r"$\theta_1^{\max}$ paper"),
+         Column(f"max theta1 simulation ({t_trans:g} s)", "deg", ".3f",
+                tex=rf"$\theta_1^{{\max}}$ simulation ({t_trans:g} s)"),
+         Column("|mu| slowest", "", ".6f", tex=r"slowest $|\mu|$"),
+         Column("-T/ln|mu|", "s", ".4g", tex=r"$-T/\ln|\mu|$"),
          Column("stable")],
         notes=_cycles_note(f5, oI, orbits, t_trans, missing))
     for c in cycles:
@@ -287,9 +298,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                     c["theta1_max_deg"], c["shooting_theta1_max_deg"],
                     PAPER.get(k4, {}).get("theta1_max_deg"), simmax, c["slowest_multiplier"],
                     c["time_constant_s"], c["stable"])
-    br_tab = new_table("branch", "Cycle branch from the Hopf point (every point computed)",
-                       [Column("k4", "1/s", ".8f"), Column("period", "s", ".8f"),
-                        Column("max theta1", "deg", ".5f"), Column("|mu| slowest", "", ".6f"),
+    br_tab = new_table("branch", "Cycle branch from the Hopf point $k_{4,2}$, every "
+                       "continuation step ("
+                       f"{inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
+                       [Column("k4", "1/s", ".8f"), Column("period", "s", ".8f",
+                                                           tex="period $T$"),
+                        Column("max theta1", "deg", ".5f", tex=r"$\theta_1^{\max}$"),
+                        Column("|mu| slowest", "", ".6f", tex=r"slowest $|\mu|$"),
                         Column("stable"), Column("special")])
     branch_rows = []
     for r in rows:
@@ -382,19 +397,23 @@ def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
 def _fig5_table(f5, t_fig5):
     c201, peaks = f5["c201"], f5["peaks"]
     tab = new_table("fig5_convergence",
-                    "Fig. 5: convergence to the cycle at k4 = 27.201 from theta1(0) = -10 deg",
-                    [Column("quantity"), Column("value", "", ".5g"), Column("unit")],
-                    notes=("-T/ln|mu| is the linear rate. The run from -10 deg is still "
+                    "Fig. 5: convergence to the cycle at $k_4 = 27.201$ from "
+                    r"$\theta_1(0) = -10^\circ$",
+                    [Column("quantity"), Column("value", "", ".5g", uniform=False),
+                     Column("unit")],
+                    notes=(r"$-T/\ln|\mu|$ is the linear rate. The run from "
+                           r"$-10^\circ$ is still "
                            "about 10 % above the cycle's amplitude after 500 s; there the "
                            "amplitude equation is nonlinear and the envelope decays "
                            "faster. A run started 1 % off the cycle shows the linear "
                            "rate."))
-    tab.add("slowest non-trivial multiplier |mu|", c201["slowest_multiplier"], "-")
-    tab.add("predicted time constant -T/ln|mu|", c201["time_constant_s"], "s")
-    tab.add("observed, run from theta1(0) = -10 deg (nonlinear regime)", f5["tau_obs"], "s")
+    tab.add(r"slowest non-trivial multiplier $|\mu|$", c201["slowest_multiplier"], "-")
+    tab.add(r"predicted time constant $-T/\ln|\mu|$", c201["time_constant_s"], "s")
+    tab.add(r"observed, run from $\theta_1(0) = -10^\circ$ (nonlinear regime)",
+            f5["tau_obs"], "s")
     tab.add("observed, run started 1 % off the cycle (linear regime)", f5["tau_lin"], "s")
-    tab.add("max theta1 of the exact cycle", c201["theta1_max_deg"], "deg")
-    tab.add("last peak of theta1 in the simulation",
+    tab.add(r"$\theta_1^{\max}$ of the exact cycle", c201["theta1_max_deg"], "deg")
+    tab.add(r"last peak of $\theta_1$ in the simulation",
             float(np.rad2deg(peaks[1][-1])) if len(peaks[1]) else None, "deg")
     tab.add("simulated time", t_fig5, "s")
     return tab

@@ -25,6 +25,7 @@ from workbench.problem import (
     Check,
     ProblemResult,
     Timer,
+    inputs_phrase,
     new_table,
     paper_check,
     paper_close,
@@ -44,6 +45,10 @@ PARAMETERS = (T.reference_parameters() + gritli.design_parameters()[:1]
                            "bound on delta1, delta2 (random friction, robust LMI)",
                            lower=0.0, upper=1.0)])
 DEFAULT_SEED = 2017
+#: What the numbers are for on the defaults (captions name overridden inputs instead).
+DEFAULTS = "Table 1 values, $k_4 = 27.201$"
+SLOWEST = r"slowest $\mathrm{Re}\,\lambda(A + \bar BK)$"
+FASTEST = r"fastest $\mathrm{Re}\,\lambda(A + \bar BK)$"
 
 
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
@@ -76,15 +81,18 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                         not bad_v.verified and bad_v.closed_loop_eigenvalues.real.max() > 0,
                         float(bad_v.closed_loop_eigenvalues.real.max()), 0.0))
 
-    t2 = new_table("table2", "Table 2 analog: LMI gains K of (22) for each epsilon (sigma = "
-                   f"{sigma:g} deg), verified a posteriori, beside the paper's K",
+    t2 = new_table("table2", "LMI gains $K$ of (22) for each $\\varepsilon$ of Table 2 "
+                   f"($\\sigma = {sigma:g}^\\circ$; {inputs_phrase(params, DEFAULTS)}), "
+                   "verified a posteriori, beside the paper's $K$",
                    [Column("epsilon", "", ".4g"), Column("K1", "", ".4f"), Column("K2", "", ".4f"),
-                    Column("K3", "", ".4f"), Column("slowest eig A+BK", "1/s", ".4g"),
-                    Column("fastest eig A+BK", "1/s", ".4g"),
+                    Column("K3", "", ".4f"),
+                    Column("slowest eig A+BK", "1/s", ".4g", tex=SLOWEST),
+                    Column("fastest eig A+BK", "1/s", ".4g", tex=FASTEST),
                     Column("min rel. margin", "", ".2e"), Column("verified"),
-                    Column("paper K1", "", ".4f"),
-                    Column("paper K2", "", ".4f"), Column("paper K3", "", ".4f"),
-                    Column("paper slowest eig", "1/s", ".4g")],
+                    Column("paper K1", "", ".4f", tex="paper $K_1$"),
+                    Column("paper K2", "", ".4f", tex="paper $K_2$"),
+                    Column("paper K3", "", ".4f", tex="paper $K_3$"),
+                    Column("paper slowest eig", "1/s", ".4g", tex="paper " + SLOWEST)],
                    notes=("K is not unique: the paper's feasp minimises a margin, cvxpy/Clarabel "
                           "returns another interior point; the trend, not the digits, is the "
                           "target (errata). Table 2's text is garbled (two vectors in the 0.01 "
@@ -104,7 +112,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                          "relative_margin": min(d.relative_margins.values()),
                          "paper_K": Kp,
                          "paper_closed_loop_eigenvalues": complex_pairs(pe)})
-    mt = new_table("lmi_modes", "The same LMIs in three modes: K depends on the mode",
+    mt = new_table("lmi_modes", "The same LMIs in three modes: $K$ depends on the mode",
                    [Column("epsilon", "", ".4g"), Column("mode")]
                    + [Column(f"K{i}", "", ".4g") for i in (1, 2, 3)]
                    + [Column("verified")])
@@ -133,14 +141,16 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     checks.append(Check("robust LMI beyond its frontier is rejected (not verified)",
                         not too_big.verified, too_big.status, "rejected", None,
                         too_big.message[:200]))
-    rt = new_table("robust", "Robust LMI of Appendix 2 vs the nominal design: largest certified "
-                   "constant disturbance bound rho",
-                   [Column("epsilon", "", ".4g"), Column("design"), Column("rho certified"),
+    rt = new_table("robust", "Robust LMI of Appendix 2 against the nominal design: the largest "
+                   "certified constant disturbance bound $\\rho$",
+                   [Column("epsilon", "", ".4g"), Column("design"),
+                    Column("rho certified", tex=r"certified $\rho$"),
                     Column("K1", "", ".4g"), Column("K2", "", ".4g"), Column("K3", "", ".4g"),
-                    Column("slowest eig A+BK", "1/s", ".4g"), Column("verified")],
-                   notes=(f"Bounds: |delta_i| <= {bounds.d1:g}, |x3| < {bounds.x3:.4g}, "
-                          f"|x4| < {bounds.x4:.4g} (1.1 x the reference cycle). The nominal "
-                          "Theorem 2 certifies nothing about disturbances (rho = 0)."))
+                    Column("slowest eig A+BK", "1/s", ".4g", tex=SLOWEST), Column("verified")],
+                   notes=(f"Bounds: $|\\delta_i| \\le {bounds.d1:g}$, "
+                          f"$|x_3| < {bounds.x3:.4g}$, $|x_4| < {bounds.x4:.4g}$ (1.1 times "
+                          "the reference cycle). The nominal Theorem 2 certifies nothing "
+                          "about disturbances ($\\rho = 0$)."))
     robust_rows = []
     for e, f in frontier.items():
         for name, d, rho in (("nominal (71)", designs[e], 0.0),
@@ -220,19 +230,25 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                   note="the paper gives 'about 2' for its own gain"))
 
     # -- tables -------------------------------------------------------------------------
-    st = new_table("scenarios", "Tracking scenarios of Sect. 5 (LMI gain: eps = 0.1 nominal, "
-                   "0.005 otherwise; v saturated at vmax)",
+    st = new_table("scenarios", "Tracking scenarios of Sect. 5 "
+                   f"({inputs_phrase(params, DEFAULTS)}; LMI gain: $\\varepsilon = 0.1$ "
+                   "nominal, 0.005 otherwise; $v$ saturated at $v_{\\max}$ = "
+                   f"{allv['vmax']:g} N m)",
                    [Column("scenario"), Column("dead zone"), Column("stops"),
-                    Column("settle time", "s", ".3f"), Column("max |e1| after", "deg", ".4f"),
-                    Column("max |e4| after", "N m s", ".3g"),
-                    Column("max |dq2 error| after", "rad/s", ".3g"),
-                    Column("peak |v|", "N m", ".3f"), Column("final v", "N m", ".4f"),
+                    Column("settle time", "s", ".3f"),
+                    Column("max |e1| after", "deg", ".4f", tex=r"$\max|e_1|$ after"),
+                    Column("max |e4| after", "N m s", ".3g", tex=r"$\max|e_4|$ after"),
+                    Column("max |dq2 error| after", "rad/s", ".3g",
+                           tex=r"$\max|\dot q_2 - \dot q_2^r|$ after"),
+                    Column("peak |v|", "N m", ".3f", tex=r"peak $|v|$"),
+                    Column("final v", "N m", ".4f", tex="final $v$"),
                     Column("saturated", "fraction", ".3f"), Column("seed"), Column("status")],
-                   notes=("settle time: |e1| < 0.1 deg from then on (-- : not recovered within "
-                          "t_final). e4 is the wheel-momentum error; dq2 = e4 / I2 is the wheel "
-                          "speed error the paper plots. With the dead zone (22) the law is "
-                          "evaluated at 1 kHz (the discontinuity makes a continuous-time "
-                          "integration chatter)."))
+                   notes=("Settle time: $|e_1| < 0.1^\\circ$ from then on (--: not recovered "
+                          "within $t_{\\mathrm{final}}$). $e_4$ is the wheel-momentum error; "
+                          "$\\dot q_2 - \\dot q_2^r = e_4 / I_2$ is the wheel-speed error "
+                          "the paper plots. With the dead zone (22) the law is evaluated at "
+                          "1 kHz (the discontinuity makes a continuous-time integration "
+                          "chatter)."))
     I2 = values["I2"]
     scen_rows = []
     for r in [r for _, r in runs] + [robust_run] + stops:
@@ -249,26 +265,29 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                               "energy", "recovery_s", "impacts")},
                           "gain": "robust" if r is robust_run else "lmi",
                           "description": r.scenario.description})
-    pt = new_table("paper_checks", "Against the paper and the errata (the paper's own gain)",
-                   [Column("quantity"), Column("workbench", "", ".4g"), Column("paper", "", ".4g"),
-                    Column("note")])
-    pt.add("final v, nominal, paper's K, no dead zone", float(paper_nom.v[-1]), -0.0614,
-           "errata: -0.060 (paper prints -0.0614)")
-    pt.add("max |e1| after 4 periods, no dead zone [deg]", float(e1p[after4].max()), 0.02,
-           "errata: below 0.02 deg within four periods")
-    pt.add("max |e1| after 4 periods, dead zone on [deg]", float(e1dz[after4].max()), None,
-           "errata: several degrees (the dead zone admits e1 up to 0.1 rad)")
-    pt.add("largest recoverable rho, our K", rho_ours["rho_max"], 2.0,
-           "paper: 'for rho > 2 the motion diverges'")
-    pt.add("largest recoverable rho, paper's K (0.005 row)", rho_paper["rho_max"], 2.0, "")
+    pt = new_table("paper_checks", "Against the paper and the errata (the paper's own gain; "
+                   f"{inputs_phrase(params, DEFAULTS)})",
+                   [Column("quantity"), Column("workbench", "", ".4g", uniform=False),
+                    Column("paper", "", ".4g", uniform=False), Column("note")])
+    pt.add("final $v$, nominal, paper's $K$, no dead zone [N m]", float(paper_nom.v[-1]),
+           -0.0614, "errata: -0.060 (paper prints -0.0614)")
+    pt.add(r"$\max|e_1|$ after 4 periods, no dead zone [deg]", float(e1p[after4].max()),
+           0.02, "errata: below 0.02 deg within four periods")
+    pt.add(r"$\max|e_1|$ after 4 periods, dead zone on [deg]", float(e1dz[after4].max()),
+           None, "errata: several degrees (the dead zone admits $e_1$ up to 0.1 rad)")
+    pt.add(r"largest recoverable $\rho$, our $K$", rho_ours["rho_max"], 2.0,
+           "paper: 'for $\\rho > 2$ the motion diverges'")
+    pt.add(r"largest recoverable $\rho$, paper's $K$ (0.005 row)", rho_paper["rho_max"], 2.0,
+           "")
     fr = byname.get("friction_const")
     if fr is not None:
         tail = fr.t >= fr.t[-1] - 2.0
-        pt.add("|e1| in the last 2 s, friction 1e-3 [deg]",
+        pt.add(r"$\max|e_1|$ in the last 2 s, friction $10^{-3}$ [deg]",
                float(np.rad2deg(np.abs(fr.e[tail, 0]).max())), 0.04,
-               "paper's gain differs; Fig. 10: |e1| < 0.04 deg")
-        pt.add("|dq2 error| in the last 2 s, friction 1e-3 [rad/s]",
-               float(np.abs(fr.e[tail, 3]).max() / I2), 2.0, "Fig. 10: |e4| < 2 rad/s")
+               "paper's gain differs; Fig. 10: $|e_1| < 0.04^\\circ$")
+        pt.add(r"$\max|\dot q_2 - \dot q_2^r|$ in the last 2 s, friction $10^{-3}$ [rad/s]",
+               float(np.abs(fr.e[tail, 3]).max() / I2), 2.0,
+               "Fig. 10 plots it below 2 rad/s")
     stop_msg = "; ".join(f"{r.scenario.name}: {r.status} ({r.message})" for r in stops)
     pt.add("mechanical stops enforced", None, None, stop_msg[:300])
 

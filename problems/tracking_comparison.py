@@ -26,6 +26,7 @@ from workbench.problem import (
     Check,
     ProblemResult,
     Timer,
+    inputs_phrase,
     new_table,
     paper_check,
     problem_values,
@@ -54,6 +55,8 @@ PARAMETERS = (T.reference_parameters() + [gritli.design_parameters()[0],
                           "scale of e4 (10 % of the cycle's max |p2|)"),
                  positive("cost_v", _W.v, "N m", "workbench (Bryson)", "scale of v")])
 DEFAULT_SEED = 2017
+#: What the numbers are for on the defaults (captions name overridden inputs instead).
+DEFAULTS = "Table 1 values, $k_4 = 27.201$"
 SCENARIOS = tuple(s.name for s in T.paper_scenarios())
 FAST_SCENARIOS = ("nominal_10deg", "friction_random", "disturbance_random_5")
 
@@ -169,14 +172,17 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
 
     # -- tables -------------------------------------------------------------------------
     ct = new_table("comparison", "Tracking the limit cycle: every controller on every "
-                   f"scenario (same plant, reference, |v| <= {topts.vmax:g}, signals, seeds)",
+                   f"scenario (same plant, reference, $|v| \\le {topts.vmax:g}$ N m, "
+                   f"signals and seeds; {inputs_phrase(params, DEFAULTS)})",
                    [Column("scenario"), Column("controller"), Column("settle", "s", ".3f"),
                     Column("IAE", "rad s", ".4g"), Column("ISE", "rad^2 s", ".3g"),
-                    Column("energy", "N^2 m^2 s", ".4g"), Column("peak |v|", "N m", ".3f"),
+                    Column("energy", "N^2 m^2 s", ".4g"),
+                    Column("peak |v|", "N m", ".3f", tex="peak $|v|$"),
                     Column("saturated", "fraction", ".3f"), Column("recovery", "s", ".3f"),
-                    Column("cost J", "", ".5g"), Column("failed OCPs")],
-                   notes=("settle: |e1| < 0.1 deg from then on (--: never). J = int(e_bar' Q "
-                          "e_bar + r v^2) dt with Bryson weights (1 deg, 10 % of the cycle's "
+                    Column("cost J", "s", ".5g", tex="cost $J$"), Column("failed OCPs")],
+                   notes=("Settle: $|e_1| < 0.1^\\circ$ from then on (--: never). "
+                          "$J = \\int (\\bar e^\\top Q \\bar e + r v^2)\\,\\mathrm{d}t$ "
+                          "with Bryson weights (1 deg, 10 % of the cycle's "
                           "momenta, 1 N m). LMI and LQR act in continuous time (their step is "
                           "one evaluation of the law); with the dead zone (lmi-dz) the law is "
                           f"sampled at {1 / topts.dt:g} Hz; the NMPC solves an OCP every "
@@ -190,29 +196,33 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         ct.add(r["scenario"], r["controller"], r["settle_time_s"], r["iae"], r["ise"],
                r["energy"], r["peak_abs_v"], r["saturated_fraction"], r["recovery_s"],
                r["cost"], r.get("solver_failures"))
-    dt_ = new_table("designs", "The feedback designs: gains of w = K e_bar and closed-loop "
-                    "eigenvalues of A + Bbar K (error model (21))",
+    dt_ = new_table("designs", "The feedback designs: gains of $w = K \\bar e$ and the "
+                    "closed-loop eigenvalues of $A + \\bar B K$ (error model (21))",
                     [Column("design"), Column("K1", "", ".5g"), Column("K2", "", ".5g"),
-                     Column("K3", "", ".5g"), Column("slowest eig", "1/s", ".4g"),
-                     Column("fastest eig", "1/s", ".4g"), Column("note")])
+                     Column("K3", "", ".5g"),
+                     Column("slowest eig", "1/s", ".4g", tex=r"slowest $\mathrm{Re}\,\lambda$"),
+                     Column("fastest eig", "1/s", ".4g", tex=r"fastest $\mathrm{Re}\,\lambda$"),
+                     Column("note")])
     A, B = E["A"], E["Bbar"].reshape(3, 1)
     for name, K, note in ([("LQR", lq.K, f"Riccati residual {lq.riccati_residual:.1e}")]
-                          + [(f"LMI eps = {e:g}", K, "Theorem 2 (gritli-tracking)")
+                          + [(f"LMI $\\varepsilon = {e:g}$", K, "Theorem 2 (gritli-tracking)")
                              for e, K in cmp_.lmi_gains.items()]):
         ev = np.linalg.eigvals(A + B @ np.asarray(K)[None, :])
         dt_.add(name, *K, float(ev.real.max()), float(ev.real.min()), note)
-    tt = new_table("transfer", "Nominal scenario from (10 deg, 0, 0, 0): the optimal transfer "
-                   "(open loop) against the feedback designs",
-                   [Column("design"), Column("cost J", "", ".6g"),
-                    Column("J of the OCP", "", ".6g"), Column("settle", "s", ".3f"),
+    tt = new_table("transfer", "Nominal scenario from $(10^\\circ, 0, 0, 0)$: the optimal "
+                   "transfer (open loop) against the feedback designs",
+                   [Column("design"), Column("cost J", "s", ".6g", tex="cost $J$"),
+                    Column("J of the OCP", "s", ".6g", tex="$J$ of the OCP"),
+                    Column("settle", "s", ".3f"),
                     Column("T", "s", ".4f"), Column("IPOPT iterations")],
                    notes=("J of every design is measured on the same CVODES simulation (1 kHz "
                           "grid); 'J of the OCP' is the OCP's own RK4 value. The transfer "
                           "holds v over 5 ms; the LMI/LQR laws are continuous, so the bound "
                           "is for controls held over 5 ms (with 10 ms holds the OCP's J, "
-                          "78.87 over 5 s, exceeds the continuous LQR's 78.85). Near t_final "
-                          "the transfer lets e1 go: no terminal cost (finite-horizon end "
-                          "effect). The minimum time is bang-bang at |v| = vmax."))
+                          "78.87 over 5 s, exceeds the continuous LQR's 78.85). Near "
+                          "$t_{\\mathrm{final}}$ the transfer lets $e_1$ go: no terminal cost "
+                          "(finite-horizon end effect). The minimum time is bang-bang at "
+                          "$|v| = v_{\\max}$."))
     for r in transfer_rows:
         tt.add(r["design"], r["cost"], r["cost_ocp"], r["settle_time_s"], r["T_s"],
                r["iterations"])

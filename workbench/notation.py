@@ -18,6 +18,8 @@ GREEK = ("alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu 
          "Phi Psi Omega").split()
 _UNI = dict(zip(GREEK, "αβγδεζηθικλμνξπρστυφχψωΓΔΘΛΞΠΣΥΦΨΩ", strict=True))
 _TEX_GREEK = {g: ("\\varepsilon" if g == "epsilon" else "\\" + g) for g in GREEK}
+_EXPR = re.compile(r"^(?P<head>[A-Za-z]\w*)\((?P<inner>[\w+\-*/. ]+)\)$")
+_SPECIAL = {"vdz_plus": r"v_{\mathrm{dz}}^{+}", "vdz_minus": r"v_{\mathrm{dz}}^{-}"}
 _IDENT = re.compile(r"^(?P<base>[A-Za-z]+?)(?P<digits>\d*)(?:_(?P<sub>[A-Za-z0-9]{1,3}))?$")
 
 
@@ -28,7 +30,16 @@ def symbol(name: str) -> str | None:
     optional ``_suffix``: ``k4`` -> ``k_{4}``, ``k4_1`` -> ``k_{4,1}``, ``sigma_a1`` ->
     ``\\sigma_{a1}``, ``Omega`` -> ``\\Omega``, ``I1`` -> ``I_{1}``.
     """
-    m = _IDENT.match(str(name))
+    name = str(name)
+    if name in _SPECIAL:
+        return _SPECIAL[name]
+    e = _EXPR.match(name)
+    if e:                               # p2(1+rho) -> p_{2}(1+\rho)
+        inner = [symbol(t) or (t if re.fullmatch(r"[\d.+\-*/ ]+", t) else None)
+                 for t in re.split(r"([+\-*/])", e["inner"])]
+        head = symbol(e["head"])
+        return None if head is None or None in inner else f"{head}({''.join(inner)})"
+    m = _IDENT.match(name)
     if not m or not (m["base"] in _TEX_GREEK or len(m["base"]) == 1):
         return None
     base = _TEX_GREEK.get(m["base"], m["base"])
@@ -89,7 +100,7 @@ _CMD = re.compile(r"\\([A-Za-z]+)|\\([,;:! ])")
 _WORDS = {"max": "max", "min": "min", "ln": "ln", "log": "log", "Re": "Re", "Im": "Im",
           "arg": "arg", "cdot": "·", "times": "×", "pm": "±", "le": "≤", "leq": "≤",
           "ge": "≥", "geq": "≥", "approx": "≈", "infty": "∞", "partial": "∂",
-          "varepsilon": "ε", "to": "→", "circ": "°", "ell": "ℓ", "lVert": "‖", "rVert": "‖",
+          "varepsilon": "ε", "to": "→", "circ": "°", "top": "⊤", "prime": "′", "ell": "ℓ", "lVert": "‖", "rVert": "‖",
           "Vert": "‖", "lvert": "|", "rvert": "|", "left": "", "right": "", "mathrm": "",
           "text": "", "mathit": "", "bar": "", "dot": "", "hat": "", "tilde": "",
           "operatorname": "", "quad": " "}
@@ -97,7 +108,13 @@ _ACCENT = {"dot": "\u0307", "bar": "\u0304", "hat": "\u0302", "tilde": "\u0303"}
 
 
 def _group(s: str, i: int) -> tuple[str, int]:
-    """The brace group or single character at ``s[i]`` and the index after it."""
+    """The brace group, command or character at ``s[i]`` and the index after it."""
+    while i < len(s) and s[i] == " ":
+        i += 1
+    if i < len(s) and s[i] == "\\":
+        m = _CMD.match(s, i)
+        if m:
+            return m[0], m.end()
     if i < len(s) and s[i] == "{":
         depth, j = 0, i
         while j < len(s):
@@ -116,6 +133,9 @@ def _math_text(s: str, html: bool) -> str:
         if ch in "_^":
             g, i = _group(s, i + 1)
             g = _math_text(g, html)
+            if g in ("°", "′", "⊤"):
+                out.append(g)
+                continue
             out.append((f"<sub>{g}</sub>" if ch == "_" else f"<sup>{g}</sup>") if html
                        else (g if ch == "_" else "^" + g))
             continue
@@ -128,6 +148,14 @@ def _math_text(s: str, html: bool) -> str:
             name, i = m[1], m.end()
             if name is None:
                 out.append(" " if m[2] in ", ;:" else "")
+            elif name == "frac":
+                a, i = _group(s, i)
+                b, i = _group(s, i)
+                a, b = _math_text(a, html), _math_text(b, html)
+                out.append(f"{a}/{b}" if len(b) == 1 or b.isalnum() else f"{a}/({b})")
+            elif name == "sqrt":
+                g, i = _group(s, i)
+                out.append(f"√({_math_text(g, html)})")
             elif name in _ACCENT:
                 g, i = _group(s, i)
                 out.append(_math_text(g, html) + _ACCENT[name])

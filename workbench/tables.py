@@ -293,7 +293,7 @@ class Table:
         """The LaTeX plan: parts (column indices per stacked tabular), wrap widths of
         text columns, heads, and the estimated width of every column (pt)."""
         specs = self._specs()
-        heads, ones, width = [], [], []
+        heads, ones, width, unbroken = [], [], [], []
         for i, c in enumerate(self.columns):
             head, unit = c.tex_header()
             cells = [_cell_tex(r[i], specs[i], c, False) for r in self.rows]
@@ -310,8 +310,11 @@ class Table:
                          + r"\end{tabular}")
             cpt = _CHAR_PT if self._numeric(i) else _TEXT_CHAR_PT
             width.append(max(_visible(x) for x in [*cells, *lines]) * cpt + _SEP_PT)
+            # a wrapped column is never narrower than its longest word or formula
+            unbroken.append(max([_visible(w) for x in [*cells, one] for w in _words(x)]
+                                + [0]) * cpt + _SEP_PT)
         for limit in (COLUMN_PT, TEXT_PT):   # a column if wrapping text gets there
-            wrap, w_, h_ = self._wrap(width, heads, ones, limit)
+            wrap, w_, h_ = self._wrap(width, heads, ones, unbroken, limit)
             if sum(w_) <= limit:
                 return [list(range(len(width)))], wrap, h_, w_
         width, heads = w_, h_
@@ -330,7 +333,8 @@ class Table:
             cw += width[i]
         return parts + [key + cur], wrap, heads, width
 
-    def _wrap(self, width: list[float], heads: list[str], ones: list[str], limit: float
+    def _wrap(self, width: list[float], heads: list[str], ones: list[str],
+              unbroken: list[float], limit: float
               ) -> tuple[list[str | None], list[float], list[str]]:
         """Wrap the longest text columns (p columns) until the table fits ``limit``."""
         wrap: list[str | None] = [None] * len(width)
@@ -340,7 +344,7 @@ class Table:
         for i in sorted(text, key=lambda j: -width[j]):
             if total <= limit:
                 break
-            w = max(_WRAP_MIN_PT, limit - (total - width[i]))
+            w = max(_WRAP_MIN_PT, unbroken[i], limit - (total - width[i]))
             if w < width[i]:
                 wrap[i] = f"{w - _SEP_PT:.0f}pt"
                 heads[i] = ones[i]                   # a p column wraps its head too
@@ -404,6 +408,14 @@ class Table:
         if fmt == "latex":
             return self.to_latex(tabular_only)
         return {"csv": self.to_csv, "markdown": self.to_markdown}[fmt]()
+
+
+def _words(tex: str) -> list[str]:
+    """The pieces a paragraph can break between: words, with math kept whole."""
+    out: list[str] = []
+    for tok in re.findall(r"(?:\$[^$]*\$|[^\s$])+", tex or ""):
+        out += tok.split(r"\allowbreak{}")
+    return out
 
 
 def _split_head(head: str, width: int) -> list[str]:

@@ -45,26 +45,38 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
     branch tables, the bifurcation diagram, summary and method checks."""
     import numpy as np
 
+    from ..notation import math, symbol
     from ..problem import ProblemResult, standard_checks_message
     from ..report import Column, Table
 
     par = analysis.parameter
     model = analysis.model
+    unit = {s: u for s, u in zip(model.states, model.state_units, strict=True)}
+    punit = model.parameters[par].unit if par in model.parameters else ""
+
+    def env(s: str, e: str) -> Column:      # the max or min of a state over a cycle
+        sym = symbol(s)
+        return Column(f"{s} {e}", unit.get(s, ""), ".8g",
+                      tex=f"${sym}^{{\\{e}}}$" if sym else None)
+
     checks = list(checks or []) + method_checks(analysis)
-    sp = Table("special_points", f"Special points of {model.name} in {par}",
-               [Column("label"), Column("kind"), Column("branch"), Column(par, "", ".10g"),
+    sp = Table("special_points", f"Special points of {model.name} in {math(par)}",
+               [Column("label"), Column("kind"), Column("branch"), Column(par, punit, ".10g"),
                 Column("omega", "", ".10g"), Column("period", "", ".10g"),
-                Column("l1 (Kuznetsov)", "", ".6g"), Column("criticality")],
-               notes="l1 in Kuznetsov's convention (|q| = 1); MATCONT's is omega times it")
+                Column("l1 (Kuznetsov)", "", ".6g", tex=r"$\ell_1$ (Kuznetsov)"),
+                Column("criticality")],
+               notes=r"$\ell_1$ in Kuznetsov's convention ($\|q\| = 1$); MATCONT's is "
+                     r"$\omega$ times it")
     for d in analysis.special_points():
         sp.add(d["label"], d["kind"], d["branch"], d[par], d.get("omega"), d.get("period"),
                d.get("l1_kuznetsov"), d.get("criticality"))
     tables = [sp]
     for lab, frm, br in analysis.branches:
         if br.kind == "cycle":
-            cols = [Column(par, "", ".10g"), Column("period", "", ".10g")] + [
-                Column(f"{s} {e}", "", ".8g") for s in model.states for e in ("max", "min")
-            ] + [Column("max |mu|", "", ".6g"), Column("stable"), Column("point")]
+            cols = [Column(par, punit, ".10g"), Column("period", "", ".10g")] + [
+                env(s, e) for s in model.states for e in ("max", "min")
+            ] + [Column("max |mu|", "", ".6g", tex=r"$\max|\mu|$"), Column("stable"),
+                 Column("point")]
             t = Table(f"branch_{lab}", f"Cycle branch {lab} of {model.name} (from {frm})",
                       cols)
             for r in br.rows:
@@ -77,8 +89,10 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                       float(np.max(np.abs(nt))) if nt.size else None, r.get("stable"),
                       r.get("special", ""))
         else:
-            cols = [Column(par, "", ".10g")] + [Column(s, "", ".8g") for s in model.states] \
-                + [Column("max Re lambda", "", ".6g"), Column("stable"), Column("point")]
+            cols = [Column(par, punit, ".10g")] + [Column(s, unit.get(s, ""), ".8g")
+                                                   for s in model.states] \
+                + [Column("max Re lambda", "", ".6g", tex=r"$\max\,\mathrm{Re}\,\lambda$"),
+                   Column("stable"), Column("point")]
             t = Table(f"branch_{lab}", f"Equilibrium branch {lab} of {model.name}", cols)
             for r in br.rows:
                 t.add(r[par], *map(float, r["x"]), float(np.max(r["eigenvalues"].real)),

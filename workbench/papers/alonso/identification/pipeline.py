@@ -117,10 +117,11 @@ def identify_tables(res: IdentifyResult) -> list:
     est = Table("estimates", f"Identification of {res.experiment.name} "
                 f"({res.experiment.kind} experiment): least squares (13) and IPOPT output "
                 "error with 95 % intervals",
-                [Column("parameter"), Column("LS", "", ".6g"), Column("LS std error", "", ".2g"),
-                 Column("IPOPT OE", "", ".6g"), Column("OE std error", "", ".2g"),
-                 Column("OE 95 % low", "", ".6g"), Column("OE 95 % high", "", ".6g")], [],
-                res.oe.message)
+                [Column("parameter", symbols=True)] + [
+                    Column(n, "", f, uniform=False) for n, f in (
+                        ("LS", ".6g"), ("LS std error", ".2g"), ("IPOPT OE", ".6g"),
+                        ("OE std error", ".2g"), ("OE 95 % low", ".6g"),
+                        ("OE 95 % high", ".6g"))], [], res.oe.message)
     first = next(iter(res.ls.values()))
     lsv = {**first.theta, **first.derived}
     valid = res.oe.success      # intervals of a non-converged fit mean nothing
@@ -131,8 +132,8 @@ def identify_tables(res: IdentifyResult) -> list:
     warnings = fit_warnings(res)
     if warnings:
         est.notes = " ".join([est.notes] + warnings)
-    fit = Table("fit_percent", "NRMSE fit % of the identified model (estimation and "
-                "held-out data)", [Column("experiment"), Column("signal"),
+    fit = Table("fit_percent", "NRMSE fit of the identified model (estimation and "
+                "held-out data)", [Column("experiment"), Column("signal", symbols=True),
                                    Column("fit", "%", ".2f"), Column("role")], [])
     for sig, f in res.fit_percent.items():
         fit.add(res.experiment.name, sig, f, "estimation")
