@@ -42,6 +42,8 @@ PARAMETERS = aguilar.parameters() + [
               lower=0.5, upper=200.0, lower_strict=False),
 ]
 DEFAULT_SEED = None
+#: What the numbers are for on the defaults (captions name overridden inputs instead).
+SECT4 = "the plant and gains of Sect. IV"
 GRID = [(w, a) for w in (5.0, 8.0, 12.0, 15.0, 20.0) for a in (0.002, 0.005, 0.01)]
 #: Table I as printed (Omega, A1, quadrant, c1, c2, measured Omega^r, A1^r).
 PAPER_TABLE1 = [(1.0, 0.3, "Q3", -0.333, 0.333, 1.04, 0.28),
@@ -145,7 +147,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     # -- tables -------------------------------------------------------------------------
     dt = new_table("designs", "The designs of Table I: describing-function design, exact "
                    "relay orbit and nonlinear loop from $q(0) = (3.1, 0.1)$, event-driven "
-                   f"({inputs_phrase(params, 'the plant and gains of Sect. IV')})",
+                   f"({inputs_phrase(params, SECT4)})",
                    [Column("Omega", "rad/s", ".4g"), Column("A1", "rad", ".4g"),
                     Column("quadrant"), Column("c1", "", ".5g"), Column("c2", "", ".5g"),
                     Column("dargW/dlnw", "", ".4f",
@@ -191,7 +193,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         "python_control": {k: v for k, v in r["crosscheck"].items()
                                            if k != "intersections"}})
     pt = new_table("paper_table1", "Table I of Aguilar et al. as printed, beside the design "
-                   f"rules applied to the stated $W(s)$ ({inputs_phrase(params, 'the plant and gains of Sect. IV')})",
+                   f"rules applied to the stated $W(s)$ ({inputs_phrase(params, SECT4)})",
                    [Column("Omega", "rad/s", ".3g"), Column("A1", "rad", ".3g"),
                     Column("paper quadrant"), Column("paper c1", "", ".4g", tex="paper $c_1$"),
                     Column("paper c2", "", ".4g", tex="paper $c_2$"),
@@ -205,8 +207,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         d_ = rows[(w, a)]["design"]
         pt.add(w, a, q, c1p, c2p, wr, ar, d_.quadrant, d_.c1, d_.c2)
     xt = new_table("experiment", f"The experiment $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
-                   f"({inputs_phrase(params, 'the plant and gains of Sect. IV')}): design, exact orbit, simulations "
-                   "and the pendulum amplitude",
+                   f"({inputs_phrase(params, SECT4)}): design, exact orbit, "
+                   "simulations and the pendulum amplitude",
                    [Column("quantity"), Column("value", "", ".6g", uniform=False),
                     Column("paper", "", ".4g", uniform=False), Column("note")])
     for q, v_, pv_, note in (
@@ -253,6 +255,21 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                "fig6_joints": lambda: _joints(nl, s400),
                "fig7_phase_pendulum": lambda: _phase(nl, outside),
                "fig8_q1_q2": lambda: _q1q2(nl)}
+    design = rf"$\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ rad"
+    captions = {
+        "fig4_nyquist": ("Nyquist plot of $W(j\\omega)$ with the quadrants of Sect. III-A "
+                         "and the line $-1/N(A)$ of (12) through the design point "
+                         f"({design}; Fig. 4): (a) the whole curve, (b) near the design "
+                         "point, with $\\omega$ marked in rad/s."),
+        "fig5_output": ("The output $y = \\eta$ of the two-relay loop (Fig. 5): (a) the "
+                        "event-driven and 400 Hz sampled loops from $q(0) = (3.1, 0.1)$, "
+                        "(b) the exact relay orbit against two late periods of the "
+                        f"simulation ({design})."),
+        "fig6_joints": ("Joint positions $q_1$, $q_2$ of the two-relay loop (Fig. 6), "
+                        "event-driven and sampled at 400 Hz."),
+        "fig7_phase_pendulum": ("Phase portrait of the pendulum (Fig. 7) from inside and "
+                                "outside the region the relay orbit attracts."),
+        "fig8_q1_q2": "The pendulum angle $q_1$ against the wheel angle $q_2$ (Fig. 8)."}
     return ProblemResult(
         status=status,
         message=msg,
@@ -261,6 +278,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         summary=summary,
         tables=[dt, pt, xt],
         figures=figures,
+        captions=captions,
         checks=checks,
         params={**values, "Omega": Om, "A1": A1, "t_final": tf_},
         settings={"grid": grid, "ic": IC},
@@ -278,98 +296,108 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
 
 
 def _nyquist(values, d):
-    from workbench.plotting import figure
+    from workbench.plotting import PALETTE, figure
 
     _, tf = R.plant(values)
     w = np.logspace(-1, 2.5, 3000)
     W = np.array([complex(tf(1j * x)) for x in w])
-    fig, ax = figure(1, 2, 10.0, 4.4)
-    for a, lim in zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(d.W)), strict=False):
-        a.plot(W.real, W.imag, lw=1.5, label="W(j omega), omega > 0")
-        a.axhline(0, color="k", lw=0.7)
-        a.axvline(0, color="k", lw=0.7)
-        for (x, y), q in zip(((0.6, 0.6), (-0.6, 0.6), (-0.6, -0.6), (0.6, -0.6)),
-                             ("Q1", "Q2", "Q3", "Q4"), strict=False):
-            a.text(x * lim, y * lim, q, ha="center", color="gray")
+    fig, ax = figure(1, 2, "page", 3.0)
+    for j, (a, lim) in enumerate(zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(d.W)),
+                                     strict=True)):
+        a.plot(W.real, W.imag, color=PALETTE[0], label=r"$W(j\omega)$, $\omega > 0$")
+        a.axhline(0, color="k", lw=0.6)
+        a.axvline(0, color="k", lw=0.6)
+        for (x, y), q in zip(((0.75, 0.85), (-0.75, 0.85), (-0.75, -0.85), (0.75, -0.85)),
+                             ("Q1", "Q2", "Q3", "Q4"), strict=True):
+            a.text(x * lim, y * lim, q, ha="center", va="center", color="0.4")
         amps = np.linspace(0, 3 * d.A1, 50)
         line = -np.pi * amps / (4 * (d.c1 + 1j * d.c2))                    # (12)
-        a.plot(line.real, line.imag, "r--", label="-1/N(A), (12)")
-        a.plot(d.W.real, d.W.imag, "ko", label=f"design Omega = {d.omega:g}, A1 = {d.A1:g}")
-        for wm in (5, 8, 12, 15, 20):
+        a.plot(line.real, line.imag, color=PALETTE[1], ls="--", label="$-1/N(A)$, (12)")
+        a.plot(d.W.real, d.W.imag, "o", color="k", mfc="white", ms=5, zorder=5,
+               label=rf"design $\Omega = {d.omega:g}$, $A_1 = {d.A1:g}$")
+        # omega labels on the curve, placed away from each other and from the design point
+        shown = [complex(d.W)]
+        for wm in (5, 8, 12, 15, 20, 30):
             Wm = complex(tf(1j * wm))
-            if abs(Wm) < lim:
-                a.annotate(f"{wm}", (Wm.real, Wm.imag), fontsize=7, color="tab:blue")
+            if abs(Wm) < lim and all(abs(Wm - q) > 0.12 * lim for q in shown):
+                shown.append(Wm)
+                a.plot(Wm.real, Wm.imag, ".", color=PALETTE[0], ms=3)
+                a.annotate(f"{wm}", (Wm.real, Wm.imag), xytext=(3, -8),
+                           textcoords="offset points", fontsize=6, color=PALETTE[0])
         a.set_xlim(-lim, lim)
         a.set_ylim(-lim, lim)
         a.ticklabel_format(style="sci", scilimits=(-2, 2))
         a.locator_params(nbins=5)
-        a.set_xlabel("Re W")
-        a.set_ylabel("Im W")
-    ax[0, 0].set_title("Fig. 4 analog: Nyquist plot and quadrants")
-    ax[0, 1].set_title("near the design point (omega labels in rad/s)")
-    ax[0, 1].legend(loc="upper right", fontsize=7)
+        a.set_xlabel(r"$\mathrm{Re}\,W$")
+        a.set_ylabel(r"$\mathrm{Im}\,W$")
+        a.set_title("(a) Nyquist plot and quadrants" if j == 0 else
+                    r"(b) near the design point ($\omega$ in rad/s)")
+    fig.legend(*ax[0, 1].get_legend_handles_labels(), loc="outside lower center", ncols=3)
     return fig
 
 
 def _output(nl, s400, o):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 2, 10.0, 3.3)
+    fig, ax = figure(1, 2, "page", 2.4)
     ax[0, 0].plot(nl.t, nl.y[:, 0], label="event-driven")
-    ax[0, 0].plot(s400.t, s400.y[:, 0], "--", label="400 Hz")
-    ax[0, 0].set_xlabel("t [s]")
-    ax[0, 0].set_ylabel("y = eta")
-    ax[0, 0].set_title("Fig. 5 analog: output y(t)")
-    ax[0, 0].legend()
+    ax[0, 0].plot(s400.t, s400.y[:, 0], label="sampled at 400 Hz")
+    ax[0, 0].set_xlabel("$t$ [s]")
+    ax[0, 0].set_ylabel(r"$y = \eta$ [rad]")
+    ax[0, 0].set_title("(a) output of the loop")
+    ax[0, 0].margins(y=0.3)
+    ax[0, 0].legend(loc="upper center", ncols=2)
     t, x = o.states()
-    ax[0, 1].plot(t, x[:, 0], "k", label="exact orbit")
+    ax[0, 1].plot(t, x[:, 0], "k", label="exact relay orbit")
     m = nl.t >= nl.t[-1] - 3 * o.period
     tt, yy = nl.t[m], nl.y[m, 0]
     up = np.nonzero((yy[:-1] < 0) & (yy[1:] >= 0))[0][0]     # start at an upward crossing
     sel = (tt >= tt[up]) & (tt <= tt[up] + 2 * o.period)
-    ax[0, 1].plot(tt[sel] - tt[up], yy[sel], "--", label="simulation (2 late periods)")
-    ax[0, 1].set_xlabel("t [s]")
-    ax[0, 1].set_title("exact relay orbit vs simulation")
-    ax[0, 1].legend()
+    ax[0, 1].plot(tt[sel] - tt[up], yy[sel], "--",
+                  label="simulation, 2 late periods (on the orbit)")
+    ax[0, 1].set_xlabel("$t$ from an upward zero crossing [s]")
+    ax[0, 1].set_ylabel(r"$y = \eta$ [rad]")
+    ax[0, 1].set_title("(b) exact orbit and simulation")
+    ax[0, 1].margins(y=0.3)
+    ax[0, 1].legend(loc="upper center", ncols=2, fontsize=6)
     return fig
 
 
 def _joints(nl, s400):
     from workbench.plotting import figure
 
-    fig, ax = figure(2, 1, 7.0, 4.5, sharex=True)
+    fig, ax = figure(2, 1, "column", 3.0, sharex=True)
     ax[0, 0].plot(nl.t, nl.x[:, 0], label="event-driven")
-    ax[0, 0].plot(s400.t, s400.x[:, 0], "--", label="400 Hz")
-    ax[0, 0].axhline(np.pi, color="k", lw=0.6)
-    ax[0, 0].set_ylabel("q1 [rad]")
-    ax[0, 0].legend()
+    ax[0, 0].plot(s400.t, s400.x[:, 0], label="400 Hz")
+    ax[0, 0].axhline(np.pi, color="k", lw=0.6, ls=":", label=r"$q_1 = \pi$ (upright)")
+    ax[0, 0].set_ylabel("$q_1$ [rad]")
+    ax[0, 0].legend(loc="lower right", ncols=3, fontsize=6)
+    ax[0, 0].margins(y=0.35)
     ax[1, 0].plot(nl.t, nl.x[:, 1])
-    ax[1, 0].plot(s400.t, s400.x[:, 1], "--")
-    ax[1, 0].set_ylabel("q2 [rad]")
-    ax[1, 0].set_xlabel("t [s]")
-    ax[0, 0].set_title("Fig. 6 analog: joint positions")
+    ax[1, 0].plot(s400.t, s400.x[:, 1])
+    ax[1, 0].set_ylabel("$q_2$ [rad]")
+    ax[1, 0].set_xlabel("$t$ [s]")
     return fig
 
 
 def _phase(nl, outside):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 1, 5.0, 4.0)
-    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 2], lw=0.8, label="q(0) = (3.1, 0.1) (inside)")
-    ax[0, 0].plot(outside.x[:, 0], outside.x[:, 2], lw=0.8, label="q1(0) = pi + 0.35 (outside)")
-    ax[0, 0].set_xlabel("q1 [rad]")
-    ax[0, 0].set_ylabel("dq1/dt [rad/s]")
-    ax[0, 0].set_title("Fig. 7 analog: pendulum phase portrait")
-    ax[0, 0].legend(fontsize=7)
+    fig, ax = figure(1, 1, "column", 2.6)
+    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 2], lw=0.7, label="$q(0) = (3.1, 0.1)$, inside")
+    ax[0, 0].plot(outside.x[:, 0], outside.x[:, 2], lw=0.7,
+                  label=r"$q_1(0) = \pi + 0.35$, outside")
+    ax[0, 0].set_xlabel("$q_1$ [rad]")
+    ax[0, 0].set_ylabel(r"$\dot q_1$ [rad/s]")
+    ax[0, 0].legend(loc="best", fontsize=6)
     return fig
 
 
 def _q1q2(nl):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 1, 5.0, 4.0)
-    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 1], lw=0.8)
-    ax[0, 0].set_xlabel("q1 [rad]")
-    ax[0, 0].set_ylabel("q2 [rad]")
-    ax[0, 0].set_title("Fig. 8 analog: q1 vs q2")
+    fig, ax = figure(1, 1, "column", 2.6)
+    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 1], lw=0.7)
+    ax[0, 0].set_xlabel("$q_1$ [rad]")
+    ax[0, 0].set_ylabel("$q_2$ [rad]")
     return fig

@@ -178,6 +178,13 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         status, msg = f"branch_{br.status}", f"cycle branch: {br.message}"
     figures = {"branch": lambda: _branch(br, h),
                "fig10_overlay": lambda: _overlay(run, orb)}
+    captions = {
+        "branch": ("Hopf anticontrol $u = k_1 q_3 + k_2 q_3^3$: the cycle branch in $k_1$ "
+                   f"from the Hopf point ($k_2 = {values['k2']:g}$), (a) the amplitude "
+                   "$q_1^{\\max}$ and (b) the period."),
+        "fig10_overlay": (f"The large oscillation at $k_1 = {k1_end:g}$, "
+                          f"$k_2 = {values['k2']:g}$ (Fig. 10): a simulation of (9) against "
+                          "the extremes of the collocated cycle.")}
     return ProblemResult(
         status=status,
         message=msg,
@@ -186,6 +193,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         summary=summary,
         tables=[ct, bt],
         figures=figures,
+        captions=captions,
         checks=checks,
         params={**values, "k1_end": k1_end},
         settings={},
@@ -199,34 +207,37 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
 
 
 def _branch(br, h):
-    from workbench.plotting import figure, plot_segments
+    from workbench.plotting import figure, mark_point, plot_segments
 
-    fig, ax = figure(1, 2, 9.0, 3.5)
+    fig, ax = figure(1, 2, "page", 2.4)
     k1 = [r["k1"] for r in br.rows]
     plot_segments(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
-                "cycle")
-    ax[0, 0].plot(h.value, 0, "o", mfc="w", mec="tab:red", label="Hopf")
-    ax[0, 0].axhline(np.pi / 2, color="gray", lw=0.6, ls=":")
-    ax[0, 0].set_xlabel("k1 [s]")
-    ax[0, 0].set_ylabel("max q1 [rad]")
-    ax[0, 0].legend()
-    ax[0, 1].plot(k1, [r["period"] for r in br.rows])
-    ax[0, 1].set_xlabel("k1 [s]")
-    ax[0, 1].set_ylabel("period [s]")
-    fig.suptitle("Hopf anticontrol: cycle branch in k1")
+                  "cycles")
+    mark_point(ax[0, 0], h.value, 0.0, "HB", f"HB $k_1$ = {h.value:.4f}")
+    ax[0, 0].axhline(np.pi / 2, color="0.4", lw=0.6, ls=":",
+                     label=r"$q_1 = \pi/2$ (pendulum horizontal)")
+    ax[0, 0].set_xlabel("$k_1$ [s]")
+    ax[0, 0].set_ylabel(r"$q_1^{\max}$ [rad]")
+    ax[0, 0].legend(loc="best")
+    ax[0, 0].set_title("(a) amplitude")
+    plot_segments(ax[0, 1], k1, [r["period"] for r in br.rows], [r["stable"] for r in br.rows])
+    ax[0, 1].set_xlabel("$k_1$ [s]")
+    ax[0, 1].set_ylabel("period $T$ [s]")
+    ax[0, 1].set_title("(b) period")
     return fig
 
 
 def _overlay(run, orb):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 1, 7.0, 3.2)
-    ax[0, 0].plot(run.t, run.x[:, 0], lw=0.8, label="simulation of (9)")
+    fig, ax = figure(1, 1, "page", 2.2)
+    ax[0, 0].plot(run.t, run.x[:, 0], lw=0.7, label="simulation of (9)")
     lo, hi = orb.extreme(0)
-    ax[0, 0].axhline(hi, color="k", ls="--", lw=0.8, label=f"cycle max {hi:.4f} rad")
+    ax[0, 0].axhline(hi, color="k", ls="--", lw=0.8,
+                     label=f"extremes of the cycle ({lo:.4f}, {hi:.4f} rad)")
     ax[0, 0].axhline(lo, color="k", ls="--", lw=0.8)
-    ax[0, 0].set_xlabel("t [s]")
-    ax[0, 0].set_ylabel("q1 [rad]")
-    ax[0, 0].set_title("Fig. 10 analog: large oscillation, k1 = -10, k2 = 0.1")
-    ax[0, 0].legend(loc="lower right")
+    ax[0, 0].set_xlabel("$t$ [s]")
+    ax[0, 0].set_ylabel("$q_1$ [rad]")
+    ax[0, 0].margins(y=0.25)
+    fig.legend(loc="outside lower center", ncols=2)
     return fig

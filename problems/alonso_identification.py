@@ -245,10 +245,22 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     figures = {"fig2_dead_zone": lambda: _fig2(smap, smap_c, dz),
                "fig3_validation": lambda: _fig_val(vals, preds, (60, 40)),
                "fig4_validation_20": lambda: _fig_val(vals, preds, (20,)),
-               "fig8_free_pendulum": lambda: _fig_traj(efree, free_pred,
-                                                       "Fig. 8 analog: free pendulum"),
-               "fig9_full_chirp": lambda: _fig_traj(ef, full_pred,
-                                                    "Fig. 9 analog: complete system chirp")}
+               "fig8_free_pendulum": lambda: _fig_traj(efree, free_pred),
+               "fig9_full_chirp": lambda: _fig_traj(ef, full_pred)}
+    captions = {
+        "fig2_dead_zone": ("Dead zone of the motor-disk subsystem (Fig. 2): the steady disk "
+                           "speed against the command (a) without and (b) with the "
+                           "compensation (7)-(8); dashed: the fitted slopes."),
+        "fig3_validation": ("Validation with the pendulum fixed (Fig. 3): disk speed $q_4$ "
+                            "measured and simulated with the IPOPT output-error model for "
+                            "$u = A \\sin 5t$; the differentiator's 10 end samples are "
+                            "left out."),
+        "fig4_validation_20": ("The same validation at $A = 20$ (Fig. 4), where the dead "
+                               "zone matters most."),
+        "fig8_free_pendulum": ("Free release of the pendulum (Fig. 8): $q_1$ measured and "
+                               "simulated with the IPOPT output-error model."),
+        "fig9_full_chirp": ("The complete system under the chirp (Fig. 9): $q_1$ measured "
+                            "and simulated with the IPOPT output-error model.")}
     return ProblemResult(
         status=status,
         message=msg,
@@ -257,6 +269,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         summary=summary,
         tables=[et, st, ft, ct],
         figures=figures,
+        captions=captions,
         checks=checks,
         params={**truth, **{k: allv[k] for k in ("noise_std", "t_chirp", "belt", "replications")}},
         settings={"experiment": xopts.to_dict(), "fit": I.FitOptions().to_dict()},
@@ -301,20 +314,21 @@ def _coverage(truth, nrep: int, seed: int, noise: float) -> dict:
 def _fig2(smap, smap_c, dz):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 2, 9.0, 3.4)
+    fig, ax = figure(1, 2, "page", 2.4)
     ax[0, 0].plot(smap["levels"], smap["speed"], "o", ms=3, label="steady disk speed")
     for side, sgn in (("plus", 1), ("minus", -1)):
         v = np.linspace(sgn * dz[f"vdz_{side}"], sgn * 100, 10)
-        ax[0, 0].plot(v, dz[f"slope_{side}"] * (v - sgn * dz[f"vdz_{side}"]), "k--", lw=0.8)
-    ax[0, 0].set_xlabel("v (command units)")
-    ax[0, 0].set_ylabel("q4 [rad/s]")
-    ax[0, 0].set_title(f"(a) uncompensated: v+ = {dz['vdz_plus']:.2f}, "
-                       f"v- = {dz['vdz_minus']:.2f}")
+        ax[0, 0].plot(v, dz[f"slope_{side}"] * (v - sgn * dz[f"vdz_{side}"]), "k--", lw=0.7,
+                      label="fitted slope" if sgn > 0 else None)
+    ax[0, 0].set_xlabel("$v$ [command units]")
+    ax[0, 0].set_ylabel("$q_4$ [rad/s]")
+    ax[0, 0].set_title(rf"(a) uncompensated: $v_{{\mathrm{{dz}}}}^+ = {dz['vdz_plus']:.2f}$, "
+                       rf"$v_{{\mathrm{{dz}}}}^- = {dz['vdz_minus']:.2f}$")
+    ax[0, 0].legend(loc="upper left")
     ax[0, 1].plot(smap_c["levels"], smap_c["speed"], "o", ms=3)
-    ax[0, 1].set_xlabel("u (command units)")
-    ax[0, 1].set_ylabel("q4 [rad/s]")
+    ax[0, 1].set_xlabel("$u$ [command units]")
+    ax[0, 1].set_ylabel("$q_4$ [rad/s]")
     ax[0, 1].set_title("(b) with the compensation (7)-(8)")
-    fig.suptitle("Fig. 2 analog: dead zone of the motor-disk subsystem")
     return fig
 
 
@@ -322,11 +336,13 @@ def _fig_val(vals, preds, amps):
     from workbench.plotting import plot_fit
 
     return plot_fit([(vals[A].t, I.measured_signal(vals[A], "q4"),
-                      preds[(A, "IPOPT OE (full)")][:, 1], "q4 [rad/s]", f"u = {A} sin(5t)")
-                     for A in amps], "Fig. 3-4 analog: validation (pendulum fixed)")
+                      preds[(A, "IPOPT OE (full)")][:, 1], "$q_4$", "rad/s",
+                      rf"$u = {A} \sin 5t$") for A in amps],
+                    "IPOPT output-error model", trim=10)
 
 
-def _fig_traj(e, pred, title):
+def _fig_traj(e, pred):
     from workbench.plotting import plot_fit
 
-    return plot_fit([(e.t, e.q1, pred[:, 0], "q1 [rad]", e.name)], title, 8.0)
+    return plot_fit([(e.t, e.q1, pred[:, 0], "$q_1$", "rad", "")],
+                    "IPOPT output-error model")

@@ -64,6 +64,8 @@ PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
 ]
 #: k4 is the continuation parameter: an override of it has no meaning here.
 SWEPT = {"k4": "k4_end (the branch runs from the Hopf point to k4_end)"}
+#: Width in k4 of the zoom on the Hopf point (Fig. 3(b)).
+NEAR_HOPF = 0.062
 #: What the numbers are for on the defaults; the model inputs a caption names if set.
 DEFAULTS = "Table 1 values, Appendix 1.2 gains"
 MODEL_NAMES = tuple(p.name for p in gritli.physical_parameters() + gritli.gain_parameters())
@@ -126,6 +128,12 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
                                            stops=CYCLE_K4, max_time=60.0),
             adapt_every=allv["adapt_every"], progress=say)
+        # Fig. 3(b) zooms on the square-root rise: a short branch with small steps
+        near_hopf = cn.cycle_branch_from_hopf(
+            model, h2, values, amplitude=0.05, collocation=copts,
+            options=cn.ContinuationOptions(ds=0.05, ds_max=0.05,
+                                           p_max=min(h2.value + NEAR_HOPF, allv["k4_end"]),
+                                           max_time=20.0))
     rows = [r for r in branch.rows]
     if len(rows) < 2:
         raise Stop(f"branch_{branch.status}", f"cycle branch from the Hopf point k4 = "
@@ -339,11 +347,26 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         msg = (f"k4 = {', '.join(f'{k:g}' for k in missing)} not on the cycle branch, which "
                f"runs from the Hopf point k4 = {h2.value:.6g} to {rows[-1]['k4']:.6g}; "
                "those cycles" + (" and Fig. 5" if f5 is None else "") + " are missing")
-    figures = {"fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch)}
+    tau_max = max((c["time_constant_s"] for c in cycles), default=None)
+    figures = {"fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch, near_hopf,
+                                                 h2, tau_max, t_trans)}
+    captions = {"fig3_bifurcation": (
+        "Bifurcation diagram of (8) in $k_4$ (Fig. 3 of Gritli et al.): "
+        r"$\theta_1^{\max}$ of the equilibrium and of the cycle branch from the Hopf point "
+        f"$k_{{4,2}} = {h2.value:.4f}$, stable solid, unstable dashed, special points "
+        "labelled; crosses: the simulation route (maxima after "
+        f"{t_trans:g} s transients). (b) the square-root rise near the Hopf point.")}
     if orbits:
         figures["fig4_cycles"] = lambda: _fig4(orbits, values)
+        captions["fig4_cycles"] = ("The limit cycles at the $k_4$ values of Fig. 4 in the "
+                                   "planes of (a) the pendulum and (b) the inertia wheel.")
     if f5:
         figures["fig5_convergence"] = lambda: _fig5(**f5)
+        captions["fig5_convergence"] = (
+            r"Convergence to the cycle at $k_4 = 27.201$ from $\theta_1(0) = -10^\circ$ "
+            "(Fig. 5): (a) the first and (b) the last 3 s against the paper's reference "
+            "run; (c) the distance of the peaks from the cycle's maximum against the decay "
+            r"$e^{-t/\tau}$ that the slowest Floquet multiplier predicts.")
     return ProblemResult(
         status=status,
         message=msg,
@@ -352,6 +375,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         summary=summary,
         tables=tables,
         figures=figures,
+        captions=captions,
         checks=checks,
         params={**values, **{k: allv[k] for k in ("k4_end", "ntst", "degree", "adapt_every",
                 "t_fig5", "t_transient", "paper_I")}},
@@ -436,85 +460,110 @@ def _cycles_note(f5, oI, orbits, t_trans, missing) -> str:
     return note.strip()
 
 
-def _fig3(rows, eq, diag, hopf, branch):
-    from workbench.plotting import figure, plot_segments
+def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans):
+    from workbench.plotting import PALETTE, figure, mark_point, plot_segments
 
-    fig, ax = figure(1, 2, 9.0, 3.6)
-    for a, xlim in zip(ax[0], (None, (27.195, 27.26)), strict=False):
-        plot_segments(a, [r["k4"] for r in rows], [np.rad2deg(r["q1_max"]) for r in rows],
-                    [r["stable"] for r in rows], "limit cycle")
+    fig, ax = figure(1, 2, "page", 2.6)
+    k4 = np.array([r["k4"] for r in rows])
+    th = np.rad2deg([r["q1_max"] for r in rows])
+    unstable = [i for i, r in enumerate(rows) if r["stable"] is not None and not r["stable"]]
+    for j, a in enumerate(ax[0]):
+        br = rows if j == 0 else near_hopf.rows
+        plot_segments(a, [r["k4"] for r in br], np.rad2deg([r["q1_max"] for r in br]),
+                      [r["stable"] for r in br], "cycles" if j == 0 else "")
+        # the equilibrium on top of the cycles' start, in its own colour
         plot_segments(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
-                    "equilibrium", color="k")
-        for h in hopf.points:
-            a.plot(h.value, 0, "o", mfc="w", mec="tab:red", ms=6)
-        for s_ in branch.special_points:
-            if s_.kind in ("BPC", "LPC", "PD", "NS"):
-                a.plot(s_.parameter, np.rad2deg(rows[s_.index]["q1_max"]), "s", mfc="w",
-                       mec="tab:purple", ms=6, label=f"{s_.kind} (k4 = {s_.parameter:.4f})")
-        a.plot(diag.values, np.rad2deg(diag.maxima), "x", color="tab:green",
-               label="simulation route")
-        a.set_xlabel("k4 [1/s]")
-        a.set_ylabel("max theta1 [deg]")
-        if xlim:
-            a.set_xlim(*xlim)
-            a.set_ylim(-1, 35)
-            a.set_title("near the Hopf point")
-        else:
-            a.set_xlim(0, rows[-1]["k4"] + 0.5)
-            a.set_title("Fig. 3: bifurcation diagram (HB: open circles)")
-            a.legend(loc="upper left")
+                      "equilibrium" if j == 0 else "", color=PALETTE[6], zorder=3)
+        a.plot(diag.values, np.rad2deg(diag.maxima), "x", color=PALETTE[1], ms=3.5, mew=0.8,
+               zorder=2, label=(f"simulation, {t_trans:g} s transient"
+                                + (f" ($\\tau$ up to {tau_max:.0f} s)" if tau_max else ""))
+               if j == 0 else None)
+        a.set_xlabel(r"$k_4$ [1/s]")
+        a.set_ylabel(r"$\theta_1^{\max}$ [deg]")
+    a0, a1 = ax[0]
+    for i, h in enumerate(hopf.points, start=1):
+        for a in (a0, a1):
+            mark_point(a, h.value, 0.0, "HB", f"HB{i} $k_4$ = {h.value:.4f}",
+                       xytext=(4, 6) if h.value > 1 else (6, 10))
+    for s_ in branch.special_points:
+        if s_.kind in ("BPC", "LPC", "PD", "NS"):
+            mark_point(a0, s_.parameter, th[s_.index], s_.kind,
+                       f"{s_.kind} $k_4$ = {s_.parameter:.4f}", xytext=(-70, -4))
+    lo = [h.value for h in hopf.points if h.value < h2.value]
+    if lo and not eq.column("stable")[0]:
+        a0.annotate(f"unstable for $k_4 < {lo[0]:.3f}$", (lo[0] / 2, 0), xytext=(10, 30),
+                    textcoords="offset points", fontsize=6.5,
+                    arrowprops=dict(arrowstyle="->", lw=0.6))
+    a0.set_xlim(0, k4[-1] + 0.5)
+    a0.set_title("(a)")
+    if unstable:      # the dashed piece past the BPC is short: say where it is
+        a0.plot([], [], color=PALETTE[0], ls="--", lw=1.0,
+                label=f"cycles (unstable, $k_4$ from {k4[unstable[0] - 1]:.4f} to "
+                      f"{k4[unstable[-1]]:.4f})")
+    handles, labels = a0.get_legend_handles_labels()
+    keep = [(h_, l_) for h_, l_ in zip(handles, labels, strict=True)
+            if l_ != "cycles (unstable)"]
+    a0.legend(*zip(*keep, strict=True), loc="upper left")
+    a1.set_xlim(h2.value - 0.004, h2.value + NEAR_HOPF)
+    top = max([np.rad2deg(r["q1_max"]) for r in near_hopf.rows] + [1.0])
+    a1.set_ylim(-0.05 * top, 1.1 * top)
+    a1.set_title("(b) near the Hopf point")
     return fig
 
 
 def _fig4(orbits, values):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 2, 9.0, 3.6)
+    fig, ax = figure(1, 2, "page", 2.6)
     for k4, o in orbits.items():
         _, x = o.states(16)
         th = gritli.x_to_theta(x.T, values | {"k4": k4})
-        ax[0, 0].plot(np.rad2deg(th[0]), th[2], label=f"k4 = {k4}")
-        ax[0, 1].plot(th[1], th[3], label=f"k4 = {k4}")
-    ax[0, 0].set_xlabel("theta1 [deg]")
-    ax[0, 0].set_ylabel("dtheta1/dt [rad/s]")
-    ax[0, 0].set_title("Fig. 4(a): pendulum")
-    ax[0, 1].set_xlabel("theta2 [rad]")
-    ax[0, 1].set_ylabel("dtheta2/dt [rad/s]")
-    ax[0, 1].set_title("Fig. 4(b): inertia wheel")
-    ax[0, 0].legend()
+        ax[0, 0].plot(np.rad2deg(th[0]), np.rad2deg(th[2]), label=f"$k_4$ = {k4}")
+        ax[0, 1].plot(th[1], th[3])
+    ax[0, 0].set_xlabel(r"$\theta_1$ [deg]")
+    ax[0, 0].set_ylabel(r"$\dot\theta_1$ [deg/s]")
+    ax[0, 0].set_title("(a) pendulum")
+    ax[0, 1].set_xlabel(r"$\theta_2$ [rad]")
+    ax[0, 1].set_ylabel(r"$\dot\theta_2$ [rad/s]")
+    ax[0, 1].set_title("(b) inertia wheel")
+    fig.legend(loc="outside right center")
     return fig
 
 
 def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
     from workbench.plotting import figure
 
-    fig, ax = figure(1, 3, 11.0, 3.4)
+    fig, ax = figure(1, 3, "page", 2.4)
     T = run.t[-1]
     for a, (lo, hi), title in zip(ax[0, :2], ((0, 3), (T - 3, T)),
-                                  ("Fig. 5(a): first 3 s", "Fig. 5(b): last 3 s"), strict=False):
+                                  ("(a) first 3 s", "(b) last 3 s"), strict=True):
         m = (run.t >= lo) & (run.t <= hi)
-        a.plot(ref.t[m], np.rad2deg(ref.x[m, 0]), label="reference (paper's IC)")
-        a.plot(run.t[m], np.rad2deg(run.x[m, 0]), "--", label="theta1(0) = -10 deg")
-        a.axhline(c201["theta1_max_deg"], color="k", lw=0.7, ls=":")
-        a.set_xlabel("t [s]")
-        a.set_ylabel("theta1 [deg]")
+        a.plot(ref.t[m], np.rad2deg(ref.x[m, 0]), label="reference run (paper's initial "
+               "state)")
+        a.plot(run.t[m], np.rad2deg(run.x[m, 0]), label=r"from $\theta_1(0) = -10^\circ$")
+        a.axhline(c201["theta1_max_deg"], color="k", lw=0.7, ls=":",
+                  label=r"$\theta_1^{\max}$ of the cycle")
+        a.set_xlabel("$t$ [s]")
+        a.set_ylabel(r"$\theta_1$ [deg]")
         a.set_title(title)
-    ax[0, 0].legend(loc="lower right")
     tau = c201["time_constant_s"]
-    for (tp, yp), lab in ((peaks, f"from -10 deg (fit {tau_obs:.0f} s)"),
-                          (sim.envelope_time_constant(near.t, near.x[:, 0],
-                                                   np.deg2rad(c201["theta1_max_deg"]),
-                                                   (0, near.t[-1]))[1],
-                           f"1 % off the cycle (fit {tau_lin:.0f} s)")):
+    for (tp, yp), lab, mk in ((peaks, rf"peaks from $-10^\circ$ (fit {tau_obs:.0f} s)", "."),
+                              (sim.envelope_time_constant(near.t, near.x[:, 0],
+                                                          np.deg2rad(c201["theta1_max_deg"]),
+                                                          (0, near.t[-1]))[1],
+                               f"peaks from 1 % off the cycle (fit {tau_lin:.0f} s)", "+")):
         if not len(tp):
             continue
         dev = np.abs(np.rad2deg(yp) - c201["theta1_max_deg"])
-        ax[0, 2].semilogy(tp, dev, ".", ms=2, label=lab)
+        ax[0, 2].semilogy(tp, dev, mk, ms=2, label=lab)
         k = len(tp) // 2
-        ax[0, 2].semilogy(tp, dev[k] * np.exp(-(tp - tp[k]) / tau), "k--", lw=0.8)
-    ax[0, 2].plot([], [], "k--", lw=0.8, label=f"exp(-t/{tau:.0f} s), -T/ln|mu|")
-    ax[0, 2].set_xlabel("t [s]")
-    ax[0, 2].set_ylabel("|peak theta1 - max of cycle| [deg]")
-    ax[0, 2].set_title("convergence of the peaks")
-    ax[0, 2].legend(fontsize=7)
+        ax[0, 2].semilogy(tp, dev[k] * np.exp(-(tp - tp[k]) / tau), "k--", lw=0.7)
+    ax[0, 2].plot([], [], "k--", lw=0.7, label=rf"$e^{{-t/\tau}}$, $\tau = -T/\ln|\mu|$ = "
+                  f"{tau:.0f} s")
+    ax[0, 2].set_xlabel("$t$ [s]")
+    ax[0, 2].set_ylabel(r"$|\theta_1^{\mathrm{peak}} - \theta_1^{\max}|$ [deg]")
+    ax[0, 2].set_title("(c) convergence of the peaks")
+    h0, l0 = ax[0, 0].get_legend_handles_labels()
+    h2_, l2 = ax[0, 2].get_legend_handles_labels()
+    fig.legend(h0 + h2_, l0 + l2, loc="outside lower center", ncols=3)
     return fig

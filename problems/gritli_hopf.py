@@ -285,6 +285,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     status, msg = standard_checks_message(checks)
     figures = {"stability_chart": lambda: _plot_chart(chart, res, values),
                "eigenvalue_loci": lambda: _plot_loci(model, values, res)}
+    captions = {
+        "stability_chart": ("Stability chart of the upright equilibrium of (8) in "
+                            "$(k_3, k_4)$ (Routh-Hurwitz (77) and the eigenvalues of (10)): "
+                            "the two Hopf curves of (80)-(84), the Hopf points found by the "
+                            "eigenvalue method, and the two at the chosen $k_3$; $k_4$ on a "
+                            "log axis."),
+        "eigenvalue_loci": ("Real parts of the eigenvalues of the Jacobian (10) along $k_4$ "
+                            "with the Hopf points: the pair that crosses zero at HB1 and "
+                            "HB2.")}
     return ProblemResult(
         status=status,
         message=msg,
@@ -293,6 +302,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         summary=summary,
         tables=[hopf_tab, cmp_tab, routh_tab],
         figures=figures,
+        captions=captions,
         checks=checks,
         params={**values, **{k: allv[k] for k in ("k4_min", "k4_max", "paper_I")}},
         settings={"chart_grid": chart["n"]},
@@ -309,7 +319,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
 
 def _stability_chart(model, values, n: int) -> dict:
     k3 = np.linspace(1.0, 60.0, n)
-    k4 = np.linspace(0.05, 60.0, n)
+    k4 = np.geomspace(0.05, 60.0, n)     # even on the chart's log axis
     K3, K4 = np.meshgrid(k3, k4, indexing="ij")
     ch = st.stability_chart(model, ("k3", k3), ("k4", k4), values, np.zeros(4))
     J, maxre = ch.jacobians, ch.max_real
@@ -345,44 +355,51 @@ def _stability_chart(model, values, n: int) -> dict:
 
 
 def _plot_chart(chart, res, values):
-    from workbench.plotting import figure
+    from workbench.plotting import PALETTE, figure
 
-    fig, ax = figure(1, 1, 5.2, 4.0)
+    fig, ax = figure(1, 1, "column", 2.6)
     ax = ax[0, 0]
     ax.contourf(chart["k3"], chart["k4"], chart["stable"].T.astype(float), levels=[0.5, 1.5],
-                colors=["#cfe3f5"])
-    for name, ln in chart["lines"].items():
-        ax.plot(chart["k3"], ln, lw=1.4, label=f"Hopf curve {name} (80)-(84)")
+                colors=["#d6e6f4"])
+    ax.plot([], [], "s", color="#d6e6f4", ms=6, label="upright equilibrium stable")
+    tops = [float(np.max(ln)) for ln in chart["lines"].values()]
+    for (name, ln), c in zip(chart["lines"].items(), PALETTE, strict=False):
+        sub = name.split("_")[1]
+        ax.plot(chart["k3"], ln, color=c, label=f"$k_{{4,{sub}}}(k_3)$, (80)-(84)")
     if chart["numeric"]:
         a = np.array(chart["numeric"])
-        ax.plot(a[:, 0], a[:, 1], "k.", ms=4, label="Hopf points (general method)")
-    ax.plot([values["k3"]] * len(res.points), [h.value for h in res.points], "r*", ms=9,
-            label=f"Hopf points at k3 = {values['k3']:g}")
-    ax.set_xlabel("k3 [1/s]")
-    ax.set_ylabel("k4 [1/s]")
-    ax.set_ylim(0, 60)
-    ax.set_title("Stability region of the upright equilibrium (shaded)")
-    ax.legend(loc="upper left")
+        ax.plot(a[:, 0], a[:, 1], "k.", ms=3, label="Hopf points, eigenvalue method")
+        tops.append(float(a[:, 1].max()))
+    ax.plot([values["k3"]] * len(res.points), [h.value for h in res.points], "*",
+            color=PALETTE[1], ms=7, label=f"Hopf points at $k_3 = {values['k3']:g}$")
+    ax.set_yscale("log")       # k4,1 is about 1/30 of k4,2: a linear axis hides it
+    ax.set_xlabel("$k_3$ [1/s]")
+    ax.set_ylabel("$k_4$ [1/s]")
+    ax.set_ylim(chart["k4"][0], 1.5 * max(tops + [float(h.value) for h in res.points] + [1.0]))
+    ax.set_xlim(chart["k3"][0], chart["k3"][-1])
+    ax.legend(loc="lower right", fontsize=6)
     return fig
 
 
 def _plot_loci(model, values, res):
-    from workbench.plotting import figure
+    from workbench.plotting import figure, mark_point
 
     k4 = np.linspace(0.05, 40, 800)
     re = np.array([np.sort(np.linalg.eigvals(st.jacobian(model, np.zeros(4),
                                                          dict(values, k4=k)))).real
                    for k in k4])
-    fig, ax = figure(1, 1, 5.6, 3.4)
+    fig, ax = figure(1, 1, "column", 2.4)
     ax = ax[0, 0]
-    ax.plot(k4, re, color="tab:blue", lw=1)
-    ax.axhline(0, color="k", lw=0.8)
-    for h in res.points:
-        ax.axvline(h.value, color="tab:red", ls="--", lw=0.8)
-        ax.annotate(f"HB {h.criticality[:3]}.\nk4={h.value:.5f}", (h.value, 0),
-                    xytext=(5, 12), textcoords="offset points", fontsize=7)
+    for i in range(re.shape[1]):
+        ax.plot(k4, re[:, i], label=rf"$\mathrm{{Re}}\,\lambda_{i + 1}$")
+    ax.axhline(0, color="k", lw=0.6)
+    for i, h in enumerate(res.points, start=1):
+        mark_point(ax, h.value, 0.0, "HB", f"HB{i} {h.criticality[:3]}., $k_4$ = "
+                   f"{h.value:.4f}", xytext=(4, 8 if i % 2 else -14))
     ax.set_ylim(-5, 5)
-    ax.set_xlabel("k4 [1/s]")
-    ax.set_ylabel("Re(lambda) [1/s]")
-    ax.set_title("Real parts of the eigenvalues of (10)")
+    ax.set_xlabel("$k_4$ [1/s]")
+    ax.set_ylabel(r"$\mathrm{Re}\,\lambda$ [1/s]")
+    ax.legend(loc="lower left", ncols=2, fontsize=6,
+              title="sorted by real part; a complex pair's two curves coincide",
+              title_fontsize=6)
     return fig

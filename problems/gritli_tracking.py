@@ -299,7 +299,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                           float(e1dz[after4].max())},
                "seed": seed}
     status, msg = standard_checks_message(checks)
-    figs = _figures(byname, paper_nom, paper_nom_dz, stops, values)
+    figs, captions = _figures(byname, paper_nom, paper_nom_dz, stops, values)
     return ProblemResult(
         status=status,
         message=msg,
@@ -308,6 +308,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         summary=summary,
         tables=[t2, mt, rt, st, pt],
         figures=figs,
+        captions=captions,
         checks=checks,
         params={**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
         settings={"epsilons": EPSILONS, "tracking": topts.to_dict()},
@@ -329,82 +330,117 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
 
 
 def _figures(byname, paper_nom, paper_nom_dz, stops, values):
-    from workbench.plotting import figure
+    """Figure builders and their captions."""
+    from workbench.plotting import PALETTE, figure
 
     I2 = values["I2"]
     deg = np.rad2deg
+    wheel = r"$\dot q_2 - \dot q_2^r = e_4/I_2$ [rad/s]"
 
-    def states(r, title, name):
-        fig, ax = figure(2, 2, 9.0, 5.5)
+    def valid(r):            # a terminated run has nan states after its end
+        return np.isfinite(r.x).all(axis=1)
+
+    def states(r):
+        fig, ax = figure(2, 2, "page", 4.0)
         th = gritli.x_to_theta(r.x.T, values)
         thr = gritli.x_to_theta(r.xr.T, values)
-        for a, (y, yr, lab) in zip(ax.ravel()[:3], ((deg(th[0]), deg(thr[0]), "theta1 [deg]"),
-                                                    (th[2], thr[2], "dtheta1/dt [rad/s]"),
-                                                    (th[3], thr[3], "dtheta2/dt [rad/s]")),
-                                                    strict=False):
-            a.plot(r.t, yr, label="reference")
-            a.plot(r.t, y, "--", label="IWIP")
-            a.set_xlabel("t [s]")
+        panels = ((deg(th[0]), deg(thr[0]), r"$\theta_1$ [deg]"),
+                  (th[2], thr[2], r"$\dot\theta_1$ [rad/s]"),
+                  (th[3], thr[3], r"$\dot\theta_2$ [rad/s]"))
+        for a, (y, yr, lab) in zip(ax.ravel()[:3], panels, strict=True):
+            # the response wide and light, the reference thin and dashed on top of it
+            a.plot(r.t, y, color=PALETTE[5], lw=2.0, ls="-", label="IWIP")
+            a.plot(r.t, yr, color=PALETTE[6], lw=0.8, ls="--", label="reference (on top)")
+            a.set_xlabel("$t$ [s]")
             a.set_ylabel(lab)
-        ax[0, 0].legend()
-        ax[1, 1].plot(deg(thr[0]), thr[2], label="reference")
-        ax[1, 1].plot(deg(th[0]), th[2], "--", label="IWIP")
-        ax[1, 1].set_xlabel("theta1 [deg]")
-        ax[1, 1].set_ylabel("dtheta1/dt [rad/s]")
-        fig.suptitle(f"{title} ({name})")
+        ax[1, 1].plot(deg(th[0]), th[2], color=PALETTE[5], lw=2.0, ls="-", label="IWIP")
+        ax[1, 1].plot(deg(thr[0]), thr[2], color=PALETTE[6], lw=0.8, ls="--",
+                      label="reference (on top)")
+        ax[1, 1].set_xlabel(r"$\theta_1$ [deg]")
+        ax[1, 1].set_ylabel(r"$\dot\theta_1$ [rad/s]")
+        ax[1, 1].legend(loc="upper right", fontsize=6)
+        fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside lower center",
+                   ncols=2)
         return fig
 
-    def control(runs, title):
-        fig, ax = figure(1, 1, 6.0, 3.0)
+    def control(runs):
+        fig, ax = figure(1, 2, "page", 2.3)
         for lab, r in runs:
-            ax[0, 0].plot(r.t, r.v, label=lab)
-        ax[0, 0].set_xlabel("t [s]")
-        ax[0, 0].set_ylabel("v [N m]")
-        ax[0, 0].set_title(title)
-        ax[0, 0].legend()
+            for a in ax[0]:
+                a.plot(r.t, r.v, label=lab)
+        ax[0, 1].set_xlim(0, 0.3)
+        for a, title in zip(ax[0], ("(a) the whole run", "(b) the first 0.3 s"),
+                            strict=True):
+            a.set_xlabel("$t$ [s]")
+            a.set_ylabel("$v$ [N m]")
+            a.set_title(title)
+        ax[0, 0].legend(loc="upper right")
         return fig
 
-    def errors(runs, title):
-        fig, ax = figure(1, 3, 11.0, 3.2)
-        for lab, r in runs:
-            ax[0, 0].plot(r.t, deg(r.e[:, 0]), label=lab)
-            ax[0, 1].plot(r.t, r.e[:, 3] / I2, label=lab)
-            ax[0, 2].plot(r.t, r.v, label=lab)
-        for a, yl in zip(ax[0], ("e1 [deg]", "e4 / I2 [rad/s]", "v [N m]"), strict=False):
-            a.set_xlabel("t [s]")
+    def errors(runs):
+        fig, ax = figure(1, 3, "page", 2.3)
+        ends = []
+        for (lab, r), lw in zip(runs, (1.8, 1.1, 0.7), strict=False):
+            ok = valid(r)
+            for a, y in zip(ax[0], (deg(r.e[:, 0]), r.e[:, 3] / I2, r.v), strict=True):
+                a.plot(r.t[ok], y[ok], lw=lw, label=lab)
+            if not ok.all():
+                ends.append(r.t[ok][-1])
+        for a, yl in zip(ax[0], ("$e_1$ [deg]", wheel, "$v$ [N m]"), strict=True):
+            a.set_xlabel("$t$ [s]")
             a.set_ylabel(yl)
-        ax[0, 0].legend()
-        fig.suptitle(title)
+            for i, te in enumerate(ends):
+                a.axvline(te, color="k", lw=0.6, ls=":",
+                          label="run ended (wheel-speed limit)" if i == 0 else None)
+        fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
+                   ncols=min(4, len(runs) + bool(ends)))
         return fig
 
-    figs = {}
+    figs, caps = {}, {}
+
+    def add(key, build, caption):
+        figs[key], caps[key] = build, caption
+
+    ref = "the reference cycle (16) at $k_4 = 27.201$"
     if "nominal_10deg" in byname:
-        figs["fig6_nominal_10deg"] = lambda: states(byname["nominal_10deg"],
-                                                    "Fig. 6 analog", "IC (10 deg, 0, 0, 0)")
-        figs["fig7_control"] = lambda: control(
-            [("our K", byname["nominal_10deg"]), ("paper's K", paper_nom)],
-            "Fig. 7 analog: tracking law v, nominal")
+        add("fig6_nominal_10deg", lambda: states(byname["nominal_10deg"]),
+            f"Tracking {ref} from $(10^\\circ, 0, 0, 0)$ with the LMI gain (Fig. 6): "
+            "states and the pendulum's phase plane.")
+        add("fig7_control", lambda: control([("our $K$", byname["nominal_10deg"]),
+                                             ("paper's $K$", paper_nom)]),
+            "The tracking law $v$ in the nominal run (Fig. 7) with our LMI gain and the "
+            "paper's, (b) its first 0.3 s.")
     if "nominal_0deg" in byname:
-        figs["fig8_nominal_0deg"] = lambda: states(byname["nominal_0deg"], "Fig. 8 analog",
-                                                   "IC (0, 0, 0, 0)")
-    for nm, f in (("nominal_90deg", "fig9_nominal_90deg"), ("nominal_180deg",
-                                                            "fig9_nominal_180deg")):
+        add("fig8_nominal_0deg", lambda: states(byname["nominal_0deg"]),
+            f"Tracking {ref} from the upright equilibrium $(0, 0, 0, 0)$ (Fig. 8).")
+    for nm, f, ic in (("nominal_90deg", "fig9_nominal_90deg", "90"),
+                      ("nominal_180deg", "fig9_nominal_180deg", "180")):
         if nm in byname:
-            figs[f] = (lambda nm=nm: states(byname[nm], "Fig. 9 analog", nm))
-    fr = [(n, byname[n]) for n in ("friction_const", "friction_random") if n in byname]
+            add(f, (lambda nm=nm: states(byname[nm])),
+                f"Tracking {ref} from $\\theta_1(0) = {ic}^\\circ$ (Fig. 9).")
+    fr = [(n.replace("_", " "), byname[n]) for n in ("friction_const", "friction_random")
+          if n in byname]
     if fr:
-        figs["fig10_friction"] = lambda: errors(fr, "Fig. 10 analog: uncertain friction")
+        add("fig10_friction", lambda: errors(fr),
+            "Tracking errors and control under uncertain friction (Fig. 10), constant and "
+            "random.")
     for nm, f in (("disturbance_const_0.5", "fig11_disturbance_0.5"),
                   ("disturbance_const_1.5", "fig11_disturbance_1.5"),
                   ("disturbance_random_5", "fig12_disturbance_random")):
         if nm in byname:
-            figs[f] = (lambda nm=nm: states(byname[nm], "Fig. 11-12 analog", nm))
-    figs["deadzone_on_off"] = lambda: errors(
-        [("paper's K, no dead zone", paper_nom), ("paper's K, dead zone (22)", paper_nom_dz)]
-        + ([("our K, dead zone (22)", byname["nominal_10deg_deadzone"])]
-           if "nominal_10deg_deadzone" in byname else []),
-        "Dead zone (22) on and off, nominal from (10 deg, 0, 0, 0)")
+            add(f, (lambda nm=nm: states(byname[nm])),
+                f"Tracking under the disturbance '{nm}' (Fig. 11-12): "
+                + byname[nm].scenario.description + ".")
+    add("deadzone_on_off", lambda: errors(
+        [("paper's $K$, no dead zone", paper_nom), ("paper's $K$, dead zone (22)",
+                                                    paper_nom_dz)]
+        + ([("our $K$, dead zone (22)", byname["nominal_10deg_deadzone"])]
+           if "nominal_10deg_deadzone" in byname else [])),
+        "The dead zone (22) on and off, nominal run from $(10^\\circ, 0, 0, 0)$: with it "
+        "the error stays inside the dead zone instead of converging.")
     if stops:
-        figs["stops"] = lambda: errors([(r.scenario.name + " (stops)", r) for r in stops],
-                                       "Mechanical stops at +-sigma enforced")
-    return figs
+        add("stops", lambda: errors([(r.scenario.name.replace("_", " ") + " (stops)", r)
+                                     for r in stops]),
+            "Mechanical stops at $\\pm\\sigma$ enforced: a run that hits the "
+            "wheel-speed limit ends there (dotted line).")
+    return figs, caps

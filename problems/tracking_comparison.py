@@ -245,7 +245,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
     status, msg = standard_checks_message(checks)
     if not cmp_.success:
         status, msg = cmp_.status, cmp_.message + "; " + msg
-    figs = _figures(cmp_, scns, controllers, tr_cost, sim_cost if nominal else None)
+    figs, captions = _figures(cmp_, scns, controllers, tr_cost, sim_cost if nominal else None)
     return ProblemResult(
         status=status,
         message=msg,
@@ -254,6 +254,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         summary=summary,
         tables=[ct, dt_, tt],
         figures=figs,
+        captions=captions,
         checks=checks,
         params={**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "nmpc_Ts",
                 "nmpc_horizon", "cost_e1_deg", "cost_p1",
@@ -279,40 +280,72 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
 
 
 def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
-    from workbench.plotting import figure
+    """Figure builders and their captions."""
+    from workbench.plotting import PALETTE, figure
+
+    widths = dict(zip(controllers, (2.0, 1.4, 1.0, 0.7, 0.6), strict=False))
+
+    def envelope(t, v, window):          # min and max of v over windows of ``window`` s
+        n = max(1, int(round(window / max(t[1] - t[0], 1e-12))))
+        m = len(v) // n * n
+        tt = t[:m].reshape(-1, n).mean(axis=1)
+        vv = v[:m].reshape(-1, n)
+        return tt, vv.min(axis=1), vv.max(axis=1)
 
     def overlay(scn):
-        fig, ax = figure(2, 1, 8.0, 5.0, sharex=True)
-        for c in controllers:
+        fig, ax = figure(3, 1, "column", 4.6, sharex=True)
+        for c, color, ls in zip(controllers, PALETTE, ("-", "--", "-.", ":", "-"),
+                                strict=False):
             r = cmp_.runs[(c, scn.name)]
-            ax[0, 0].plot(r.t, np.rad2deg(r.e[:, 0]), lw=0.8, label=c)
-            ax[1, 0].plot(r.t, r.v, lw=0.8, label=c)
+            e1 = np.rad2deg(r.e[:, 0])
+            kw = dict(color=color, ls=ls, lw=widths.get(c, 0.8))
+            ax[0, 0].plot(r.t, e1, label=c, **kw)
+            ax[1, 0].semilogy(r.t, np.abs(e1), **kw)
+            if c.endswith("-dz"):      # the sampled dead-zone law chatters: its range
+                tt, lo, hi = envelope(r.t, r.v, 0.02)
+                ax[2, 0].fill_between(tt, lo, hi, color=color, alpha=0.35, lw=0)
+                ax[2, 0].plot([], [], color=color, lw=4, alpha=0.35,
+                              label=f"{c}: range over 20 ms (chattering)")
+            else:
+                ax[2, 0].plot(r.t, r.v, **kw)
         if sim_cost is not None and scn.name == "nominal_10deg":
-            ax[0, 0].plot(sim_cost.t, np.rad2deg(sim_cost.e[:, 0]), "k:", lw=0.8,
-                          label="optimal transfer")
-            ax[1, 0].plot(sim_cost.t, sim_cost.v, "k:", lw=0.8, label="optimal transfer")
-        ax[0, 0].set_ylabel("e1 [deg]")
-        ax[1, 0].set_ylabel("v [N m]")
-        ax[1, 0].set_xlabel("t [s]")
-        ax[0, 0].set_yscale("symlog", linthresh=0.1)
-        ax[0, 0].legend(ncol=3)
-        ax[0, 0].set_title(f"{scn.name}: {scn.description}")
+            e1 = np.rad2deg(sim_cost.e[:, 0])
+            lab = "optimal transfer (no terminal cost: it leaves the cycle at the end)"
+            ax[0, 0].plot(sim_cost.t, e1, color="k", ls=(0, (1, 1)), lw=0.9, label=lab)
+            ax[1, 0].semilogy(sim_cost.t, np.abs(e1), color="k", ls=(0, (1, 1)), lw=0.9)
+            ax[2, 0].plot(sim_cost.t, sim_cost.v, color="k", ls=(0, (1, 1)), lw=0.9)
+        ax[0, 0].set_ylabel("$e_1$ [deg]")
+        ax[1, 0].set_ylabel("$|e_1|$ [deg]")
+        ax[1, 0].set_ylim(bottom=1e-4)
+        ax[2, 0].set_ylabel("$v$ [N m]")
+        ax[2, 0].set_xlabel("$t$ [s]")
+        h0, l0 = ax[0, 0].get_legend_handles_labels()
+        h2, l2 = ax[2, 0].get_legend_handles_labels()
+        fig.legend(h0 + h2, l0 + l2, loc="outside lower center", ncols=2, fontsize=6)
         return fig
 
     def costs():
-        fig, ax = figure(1, 1, 9.0, 3.6)
-        xs = np.arange(len(scns))
-        width = 0.8 / len(controllers)
-        for j, c in enumerate(controllers):
+        fig, ax = figure(1, 1, "column", 0.9 + 0.22 * len(scns))
+        ys = np.arange(len(scns))
+        for j, (c, mk) in enumerate(zip(controllers, "osD^vP", strict=False)):
             J = [next(r["cost"] for r in cmp_.rows if r["controller"] == c
                       and r["scenario"] == s.name) for s in scns]
-            ax[0, 0].bar(xs + (j - (len(controllers) - 1) / 2) * width, J, width, label=c)
-        ax[0, 0].set_xticks(xs, [s.name for s in scns], rotation=30, ha="right")
-        ax[0, 0].set_yscale("log")
-        ax[0, 0].set_ylabel("cost J")
-        ax[0, 0].legend(ncol=4)
+            ax[0, 0].plot(J, ys + (j - (len(controllers) - 1) / 2) * 0.12, mk, ls="none",
+                          color=PALETTE[j % len(PALETTE)], ms=4, mfc="none", label=c)
+        ax[0, 0].set_yticks(ys, [s.name.replace("_", " ") for s in scns])
+        ax[0, 0].invert_yaxis()
+        ax[0, 0].set_xscale("log")
+        ax[0, 0].set_xlabel("cost $J$ [s]")
+        fig.legend(loc="outside lower center", ncols=min(4, len(controllers)), fontsize=6)
         return fig
 
     figs = {f"overlay_{s.name}": (lambda s=s: overlay(s)) for s in scns}
+    caps = {f"overlay_{s.name}": (
+        f"Every controller on the scenario {s.name.replace('_', ' ')} ({s.description}): "
+        "the tracking error $e_1$ on a linear and on a log scale, and the control $v$.")
+        for s in scns}
     figs["costs"] = costs
-    return figs
+    caps["costs"] = ("The cost $J = \\int (\\bar e^\\top Q \\bar e + r v^2)\\,"
+                     "\\mathrm{d}t$ (Bryson weights, so $J$ is in seconds) of every "
+                     "controller on every scenario, on a log axis.")
+    return figs, caps

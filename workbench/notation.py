@@ -100,7 +100,8 @@ _CMD = re.compile(r"\\([A-Za-z]+)|\\([,;:! ])")
 _WORDS = {"max": "max", "min": "min", "ln": "ln", "log": "log", "Re": "Re", "Im": "Im",
           "arg": "arg", "cdot": "·", "times": "×", "pm": "±", "le": "≤", "leq": "≤",
           "ge": "≥", "geq": "≥", "approx": "≈", "infty": "∞", "partial": "∂",
-          "varepsilon": "ε", "to": "→", "circ": "°", "top": "⊤", "prime": "′", "ell": "ℓ", "lVert": "‖", "rVert": "‖",
+          "varepsilon": "ε", "to": "→", "circ": "°", "top": "⊤", "prime": "′", "ell": "ℓ",
+          "lVert": "‖", "rVert": "‖",
           "Vert": "‖", "lvert": "|", "rvert": "|", "left": "", "right": "", "mathrm": "",
           "text": "", "mathit": "", "bar": "", "dot": "", "hat": "", "tilde": "",
           "operatorname": "", "quad": " "}

@@ -157,6 +157,9 @@ class ProblemResult(Result):
     tables : list of Table
     figures : dict of str to callable
         Figure builders returning a matplotlib figure (called only when writing).
+    captions : dict of str to str
+        A caption per figure (math between ``$``): written to the manifest and shown
+        beside the figure in the report, never inside it.
     checks : list of Check
     params : dict
         Parameter values used (defaults with overrides).
@@ -172,6 +175,7 @@ class ProblemResult(Result):
     summary: dict = field(default_factory=dict)
     tables: list = field(default_factory=list)
     figures: dict = field(default_factory=dict, repr=False)
+    captions: dict = field(default_factory=dict, repr=False)
     checks: list = field(default_factory=list)
     params: dict = field(default_factory=dict)
     settings: dict = field(default_factory=dict)
@@ -435,6 +439,7 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
         "conventions": res.conventions, "tolerances": res.tolerances,
         "checks": [c.to_dict() for c in res.checks],
         "tables": [t.name for t in res.tables], "figures": sorted(res.figures),
+        "captions": {f: res.captions.get(f, "") for f in sorted(res.figures)},
         "timings_s": res.timings, "packages": package_versions(), "git": git_commit(),
         "machine": machine(), "command": argv,
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),

@@ -17,7 +17,7 @@ def cmd_identify(args) -> int:
     """LS (13) and the IPOPT output-error fit on a measured CSV (t, q1, q2, u)."""
     from .. import problem as P
     from ..papers.alonso import identification as I
-    from ..plotting import plot_identification
+    from ..plotting import identification_captions, plot_identification
 
     if args.model not in MODELS:
         raise bad("--model", args.model, "one of " + ", ".join(MODELS))
@@ -43,6 +43,7 @@ def cmd_identify(args) -> int:
                  "ipopt_iterations": res.oe.iterations, "residual_std": res.oe.sigma,
                  "warnings": warnings},
         tables=I.identify_tables(res), figures=plot_identification(res),
+        captions=identification_captions(res),
         params=res.fixed,
         settings={"file": str(args.file), "validate": list(args.validate or []),
                   "model": args.model, "samples": int(e.t.size), "Ts": e.Ts, **window},

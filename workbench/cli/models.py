@@ -109,6 +109,10 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
     return ProblemResult(
         status=status, message=message, name=f"continue-{model.name}", summary=summary,
         tables=tables, figures={"bifurcation_diagram": lambda: analysis.plot().figure},
+        captions={"bifurcation_diagram": (
+            f"Bifurcation diagram of {model.name} in {math(par)}: equilibria and cycle "
+            "branches (for cycles the maximum and minimum of the first state), stable solid, "
+            "unstable dashed, special points labelled with their kind and value.")},
         checks=checks,
         params=dict(analysis.params), settings=dict(settings or {}),
         conventions={"l1": "Kuznetsov (|q| = 1, <p, q> = 1); l1_matcont = omega * l1",
