@@ -33,6 +33,8 @@ from workbench.report import Column
 
 NAME = "aguilar-two-relay"
 DESCRIPTION = "Aguilar et al.: two-relay DF design, exact relay orbits, nonlinear IWP loop"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "aguilar"
 PARAMETERS = aguilar.parameters() + [
     Parameter("Omega", 12.0, "rad/s", "Aguilar et al., Sect. IV-B", "experiment frequency",
               lower=0.0, upper=1000.0),

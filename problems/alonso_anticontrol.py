@@ -38,6 +38,8 @@ from workbench.report import Column
 
 NAME = "alonso-anticontrol"
 DESCRIPTION = "Alonso et al. Sect. 5.3: Hopf anticontrol u = k1 q3 + k2 q3^3, cycle branch in k1"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "alonso"
 PARAMETERS = alonso.parameters() + alonso.anticontrol_parameters() + [
     Parameter("k1_end", -10.0, "s", "Alonso et al., Sect. 5.3",
               "end of the cycle branch in k1", lower=-200.0, upper=0.0, upper_strict=True),

@@ -36,6 +36,8 @@ from workbench.report import Column
 
 NAME = "alonso-identification"
 DESCRIPTION = "Alonso et al.: dead zone, LS set-ups (10)-(13), IPOPT output-error fit, validation"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "alonso"
 PARAMETERS = alonso.parameters() + [
     nonnegative("noise_std", 2e-3, "rad", "workbench", "position noise before quantisation"),
     Parameter("t_chirp", 300.0, "s", "Alonso et al., Sect. 5.1-5.2", "length of the chirps",

@@ -41,6 +41,8 @@ from workbench.report import Column
 
 NAME = "gritli-bifurcation"
 DESCRIPTION = "Gritli 2017 Fig. 3-5: limit-cycle branch in k4 by collocation, shooting, Floquet"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "gritli2017"
 CYCLE_K4 = (27.201, 27.21, 27.22, 27.25)
 PAPER = {27.201: {"period": 0.5900, "theta1_max_deg": 9.0},      # Sect. 2.4 "about"
          27.25: {"period": 0.5989, "theta1_max_deg": 30.0}}

@@ -36,6 +36,8 @@ from workbench.report import Column
 
 NAME = "gritli-hopf"
 DESCRIPTION = "Gritli 2017 App. 1: Routh-Hurwitz, Hopf points in k4, first Lyapunov coefficient"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "gritli2017"
 PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
     setting("k4_min", 0.05, "1/s", "search interval", "lower end of the k4 search",
             -1e3, 1e3),

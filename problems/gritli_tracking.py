@@ -36,6 +36,8 @@ from workbench.report import Column
 
 NAME = "gritli-tracking"
 DESCRIPTION = "Gritli 2017 Sect. 4-5: LMI tracking gains (Table 2), robust LMI, Fig. 6-12"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "gritli2017"
 EPSILONS = (0.1, 0.05, 0.01, 0.005, 0.001, 0.0005)
 PARAMETERS = (T.reference_parameters() + gritli.design_parameters()[:1]
               + [gritli.design_parameters()[2],

@@ -36,6 +36,8 @@ from workbench.report import Column
 
 NAME = "tracking-comparison"
 DESCRIPTION = "LMI tracking (Gritli 2017) vs LQR, NMPC and the optimal transfer, same scenarios"
+#: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
+REFERENCE = "gritli2017"
 _W = O.CostWeights()
 _N = O.NMPCOptions()
 PARAMETERS = (T.reference_parameters() + [gritli.design_parameters()[0],

@@ -191,6 +191,16 @@ class ProblemResult(Result):
         overridden are not applicable and do not count)."""
         return all(c.passed for c in self.checks if c.applicable)
 
+    def _repr_html_(self) -> str:
+        """Status, every check and every table (notebooks)."""
+        from html import escape
+
+        from .browse import checks_html
+
+        return (f"<p><b>{escape(self.name)}</b>: {escape(str(self.status))} - "
+                f"{escape(self.message)}</p>" + checks_html([c.to_dict() for c in self.checks])
+                + "".join(t.to_html() for t in self.tables))
+
     def table(self, name: str) -> Table:
         for t in self.tables:
             if t.name == name:
@@ -428,9 +438,13 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
                        "unit": p.unit, "source": p.source, "description": p.description})
     if spec is None:
         params = [{"name": k, "value": v} for k, v in res.params.items()]
+    from .papers import REFERENCES
+
+    ref = getattr(spec.module, "REFERENCE", None) if spec else res.settings.get("reference")
     return {
         "written_by": WRITER, "problem": res.name,
         "description": spec.description if spec else res.message,
+        "reference": REFERENCES.get(ref, ref),
         "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,

@@ -45,8 +45,9 @@ def cmd_identify(args) -> int:
         tables=I.identify_tables(res), figures=plot_identification(res),
         captions=identification_captions(res),
         params=res.fixed,
-        settings={"file": str(args.file), "validate": list(args.validate or []),
-                  "model": args.model, "samples": int(e.t.size), "Ts": e.Ts, **window},
+        settings={"reference": "alonso", "file": str(args.file),
+                  "validate": list(args.validate or []), "model": args.model,
+                  "samples": int(e.t.size), "Ts": e.Ts, **window},
         conventions={"units": "SI (t in s, angles in rad); u is the input of the "
                      "compensated model (9)", "differentiator": "Savitzky-Golay 21/3",
                      "parameters": "identified: see summary; others fixed at the values "

@@ -28,7 +28,7 @@ def cmd_list(args) -> int:
     return 0
 
 
-def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) -> bool:
+def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv):
     spec = P.get(name)
     overrides = P.parse_sets(sets, spec)
     rep = progress(name, quiet)
@@ -37,7 +37,7 @@ def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv) 
     rep("writing results")
     folder = P.write(res, out, spec, overrides, fast, argv)
     report(res, folder)
-    return res.success
+    return res
 
 
 def cmd_solve(args) -> int:
@@ -51,10 +51,30 @@ def cmd_solve(args) -> int:
             else {args.name: Path(args.out) if args.out else RESULTS / args.name})
     for out in outs.values():
         check_target(out)          # refuse a foreign --out before any work
-    ok = True
+    ok, checks = True, [0, 0]
     for name, out in outs.items():
-        ok &= _solve_one(name, args.set, out, args.fast, args.seed, args.quiet, sys.argv)
+        res = _solve_one(name, args.set, out, args.fast, args.seed, args.quiet, sys.argv)
+        ok &= res.success
+        checks[0] += sum(c.outcome == "passed" for c in res.checks)
+        checks[1] += sum(c.applicable for c in res.checks)
+    if args.name == "all":
+        from ..browse import write_report
+
+        rep = write_report(base)
+        solved = sum(1 for n in outs if (read_manifest(outs[n]) or {}).get("status")
+                     == "success")
+        print(f"solved {solved} of {len(outs)} problems, {checks[0]} of {checks[1]} "
+              f"applicable checks passed; report: {rep.index}")
     return 0 if ok else 1
+
+
+def cmd_report(args) -> int:
+    """The browsable HTML report of a results folder (index.html and a page each)."""
+    from ..browse import write_report
+
+    rep = write_report(Path(args.results) if args.results else RESULTS)
+    print(f"{rep.message}; open {rep.index}")
+    return 0
 
 
 def _stored(name: str, results: str | None) -> Path:
@@ -223,3 +243,8 @@ def add(sub) -> None:
     ex.add_argument("--results", help="results folder (default results/NAME)")
     ex.set_defaults(func=cmd_export)
     add_compare(sub)
+    rp = sub.add_parser("report", help="write the browsable HTML report of the results "
+                        "(results/index.html and a page per results folder)")
+    rp.add_argument("--results", help="folder holding the results folders (default "
+                    "results/)")
+    rp.set_defaults(func=cmd_report)

@@ -1,0 +1,283 @@
+"""The browsable report: static HTML pages over the results folders.
+
+:func:`write_report` reads every workbench results folder under ``results/`` (named
+problems, ``compare-*`` and ``identify-*`` folders alike) and writes ``results/index.html``
+and one page ``results/NAME.html`` per folder: status and every check, the headline
+numbers, every table, every figure with its caption, the manifest (parameters with the
+overrides highlighted, versions, commit, seed, wall times) and the paper it reproduces.
+The pages need no server, no network and no script; they link the folders' own PNG and
+PDF files.  Reads what the solvers wrote; computes nothing.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from .core import Result, bad
+from .notation import to_text
+from .report import is_results_folder, read_manifest, stored_tables
+
+GENERATOR = '<meta name="generator" content="iwp-workbench report">'
+
+CSS = """
+body{font-family:Georgia,'Times New Roman',serif;max-width:1100px;margin:1.5em auto;
+padding:0 1em;color:#222;line-height:1.4}
+h1{font-size:1.6em;margin-bottom:.2em}h2{font-size:1.2em;border-bottom:1px solid #ccc;
+margin-top:1.6em}
+table.wb{border-collapse:collapse;margin:.8em 0;font-size:.85em}
+table.wb caption{caption-side:top;text-align:left;font-style:italic;padding:.3em 0}
+table.wb th,table.wb td{padding:.2em .6em;border-bottom:1px solid #ddd;vertical-align:top}
+table.wb thead th{border-bottom:2px solid #555;text-align:left}
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+p.notes{font-size:.8em;color:#444;max-width:60em}
+.status{display:inline-block;padding:.1em .5em;border-radius:.3em;color:#fff}
+.success,.passed{background:#1b7837}.failed,.checks_failed{background:#b2182b}
+.na{background:#777}.other{background:#b35806}
+tr.outcome-failed td{background:#fbe3e3}tr.outcome-n\\/a td{color:#666}
+tr.override td{background:#fff3c4;font-weight:bold}
+figure{margin:1em 0;page-break-inside:avoid}figure img{max-width:100%;height:auto;
+border:1px solid #eee}figcaption{font-size:.85em;max-width:60em}
+.ref{font-size:.9em;background:#f6f6f6;padding:.5em .8em;border-left:3px solid #0072B2}
+code{font-size:.9em}details{margin:.5em 0}
+"""
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class ReportResult(Result):
+    """What :func:`write_report` wrote: ``index`` and one page per folder in ``pages``;
+    ``folders`` holds per-folder status and check counts."""
+
+    index: Path | None = None
+    pages: list = field(default_factory=list)
+    folders: list = field(default_factory=list)
+
+
+def _e(s: Any) -> str:
+    return html.escape(str(s))
+
+
+def _status_class(status: str) -> str:
+    return {"success": "success", "checks_failed": "failed", "passed": "passed",
+            "failed": "failed", "n/a": "na"}.get(status, "other")
+
+
+def _value(v: Any) -> str:
+    if v is None:
+        return "&ndash;"
+    if isinstance(v, float):
+        return f"{v:.10g}"
+    if isinstance(v, (list, tuple)) and len(v) > 8:
+        return _e(json.dumps(v[:8])[:-1] + ", ...]")
+    return _e(json.dumps(v) if isinstance(v, (list, tuple, dict)) else v)
+
+
+def checks_html(checks: list[dict]) -> str:
+    """Every check (passed, failed, not applicable) as an HTML table."""
+    rows = "".join(
+        f"<tr class='outcome-{_e(c.get('outcome'))}'><td>{to_text(c.get('name', ''), True)}"
+        f"</td><td>{_e(c.get('kind', ''))}</td><td><span class='status "
+        f"{_status_class(c.get('outcome', ''))}'>{_e(c.get('outcome'))}</span></td>"
+        f"<td class='num'>{_value(c.get('value'))}</td><td class='num'>"
+        f"{_value(c.get('reference'))}</td><td class='num'>{_value(c.get('tolerance'))}</td>"
+        f"<td>{to_text(_note(c), True)}</td></tr>" for c in checks)
+    return ("<table class='wb' id='checks'><thead><tr><th>check</th><th>kind</th>"
+            "<th>outcome</th><th>value</th><th>reference</th><th>tolerance</th>"
+            f"<th>note</th></tr></thead><tbody>{rows}</tbody></table>")
+
+
+def _note(c: dict) -> str:
+    if c.get("overridden"):
+        return "not applicable: overridden " + ", ".join(c["overridden"])
+    return c.get("note") or ""
+
+
+def _headline(summary: dict) -> str:
+    """The summary's scalar numbers (and those one level down) as a table."""
+    rows = []
+    for k, v in summary.items():
+        if k in ("problem", "status", "message", "checks"):
+            continue
+        if isinstance(v, (int, float, str, bool)):
+            rows.append((k, v))
+        elif isinstance(v, dict):
+            rows += [(f"{k}.{k2}", v2) for k2, v2 in v.items()
+                     if isinstance(v2, (int, float, str, bool))]
+    body = "".join(f"<tr><td><code>{_e(k)}</code></td><td class='num' data-key='{_e(k)}'>"
+                   f"{_value(v)}</td></tr>" for k, v in rows)
+    return ("<table class='wb' id='headline'><thead><tr><th>quantity</th><th>value</th>"
+            f"</tr></thead><tbody>{body}</tbody></table>") if rows else \
+        "<p>No scalar headline numbers (see the tables).</p>"
+
+
+def _parameters(man: dict) -> str:
+    rows = []
+    for p in man.get("parameters", []):
+        cls = " class='override'" if p.get("overridden") else ""
+        rows.append(f"<tr{cls}><td><code>{_e(p.get('name'))}</code></td><td class='num'>"
+                    f"{_value(p.get('value'))}</td><td class='num'>"
+                    f"{_value(p.get('default', ''))}</td><td>{_e(p.get('unit', ''))}</td>"
+                    f"<td>{_e(p.get('description', ''))}</td><td>{_e(p.get('source', ''))}"
+                    "</td></tr>")
+    return ("<table class='wb' id='parameters'><caption>Parameters (overridden values "
+            "highlighted)</caption><thead><tr><th>name</th><th>value</th><th>default</th>"
+            "<th>unit</th><th>meaning</th><th>source</th></tr></thead><tbody>"
+            + "".join(rows) + "</tbody></table>")
+
+
+def _kv(title: str, d: dict, ident: str) -> str:
+    rows = "".join(f"<tr><td><code>{_e(k)}</code></td><td>{_value(v)}</td></tr>"
+                   for k, v in d.items())
+    return (f"<table class='wb' id='{ident}'><caption>{_e(title)}</caption><tbody>{rows}"
+            "</tbody></table>")
+
+
+def _page(title: str, body: str, up: str = "") -> str:
+    nav = f"<p><a href='{up}'>&larr; all results</a></p>" if up else ""
+    return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
+            f"{GENERATOR}<title>{_e(title)}</title><style>{CSS}</style></head><body>"
+            f"{nav}{body}</body></html>\n")
+
+
+def _counts(checks: list[dict]) -> dict[str, int]:
+    out = {"passed": 0, "failed": 0, "n/a": 0}
+    for c in checks:
+        out[c.get("outcome", "failed")] = out.get(c.get("outcome", "failed"), 0) + 1
+    return out
+
+
+def folder_page(folder: Path) -> tuple[str, dict]:
+    """The HTML page of one results folder and its entry for the index."""
+    folder = Path(folder)
+    man = read_manifest(folder) or {}
+    try:
+        summary = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        summary = {}
+    name = folder.name
+    status = man.get("status", summary.get("status", "unknown"))
+    checks = man.get("checks", [])
+    n = _counts(checks)
+    total = man.get("timings_s", {}).get("total")
+    parts = [f"<h1>{_e(name)}</h1>",
+             f"<p>{_e(man.get('description', ''))}</p>",
+             f"<p>Status: <span class='status {_status_class(status)}' id='status'>"
+             f"{_e(status)}</span> {_e(man.get('message', ''))}</p>",
+             f"<p>Checks: <b id='checks-passed'>{n['passed']}</b> passed, "
+             f"<b id='checks-failed'>{n['failed']}</b> failed, {n['n/a']} not applicable"
+             + (f"; wall time {total:.1f} s" if isinstance(total, (int, float)) else "")
+             + ("; <b>fast mode</b>" if man.get("fast") else "") + ".</p>"]
+    if man.get("reference"):
+        parts.append(f"<p class='ref'>Reproduces: {_e(man['reference'])}</p>")
+    parts += ["<h2>Checks</h2>", checks_html(checks),
+              "<h2>Headline numbers</h2>", _headline(summary), "<h2>Tables</h2>"]
+    tables = stored_tables(folder)
+    if tables is not None:
+        parts += [t.to_html() for t in tables]
+    else:
+        for t in man.get("tables", []):
+            p = folder / f"{t}.md"
+            if p.exists():
+                parts.append(f"<pre>{_e(p.read_text())}</pre>")
+    figs = man.get("figures", [])
+    caps = man.get("captions", {})
+    if figs:
+        parts.append("<h2>Figures</h2>")
+    for f in figs:
+        cap = caps.get(f, "")
+        src = f"{name}/{f}.png"
+        parts.append(f"<figure id='fig-{_e(f)}'><img src='{_e(src)}' alt='{_e(to_text(cap))}'"
+                     f"><figcaption><b>{_e(f)}</b>. {to_text(cap, True)} "
+                     f"(<a href='{_e(name)}/{_e(f)}.pdf'>PDF</a>)</figcaption></figure>")
+    git = man.get("git", {})
+    parts += ["<h2>Provenance</h2>",
+              f"<p>Seed: <code>{_e(man.get('seed'))}</code>; commit <code>"
+              f"{_e(git.get('commit'))}</code>" + (" (uncommitted changes)" if git.get("dirty")
+                                                   else "")
+              + f"; written {_e(man.get('created', ''))}; command <code>"
+              f"{_e(' '.join(man.get('command') or []))}</code>.</p>",
+              _parameters(man),
+              _kv("Wall times (s)", {k: (round(v, 3) if isinstance(v, float) else v)
+                                     for k, v in man.get("timings_s", {}).items()}, "timings"),
+              _kv("Package versions", man.get("packages", {}), "packages"),
+              "<details><summary>Options, conventions and tolerances</summary>",
+              _kv("Options", man.get("options", {}), "options"),
+              _kv("Conventions", man.get("conventions", {}), "conventions"),
+              _kv("Tolerances", man.get("tolerances", {}), "tolerances"),
+              _kv("Settings", man.get("settings", {}), "settings"), "</details>"]
+    entry = {"name": name, "status": status, "checks": n, "total_s": total,
+             "description": man.get("description", ""), "page": f"{name}.html"}
+    return _page(f"{name}: iwp-workbench results", "\n".join(parts), "index.html"), entry
+
+
+def _ours(path: Path) -> bool:
+    """True if ``path`` is absent or a page this module wrote."""
+    if not path.exists():
+        return True
+    try:
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            return GENERATOR in fh.read(4096)
+    except OSError:
+        return False
+
+
+def _write(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def write_report(results: Path | str = "results",
+                 progress: Callable[[str], None] | None = None) -> ReportResult:
+    """Write ``results/index.html`` and a page per results folder.
+
+    A page is only replaced if the workbench wrote it (its generator tag says so); a
+    user's file of the same name is refused with :class:`~workbench.core.InputError`
+    before anything is written.  Each page is written atomically."""
+    say = progress or (lambda m: None)
+    results = Path(results)
+    if not results.is_dir():
+        raise bad("--results", str(results), "a folder of results (run 'workbench solve "
+                  "all' first)")
+    folders = sorted(f for f in results.iterdir() if f.is_dir() and is_results_folder(f)
+                     and not f.name.startswith("."))
+    targets = [results / f"{f.name}.html" for f in folders] + [results / "index.html"]
+    foreign = [p for p in targets if not _ours(p)]
+    if foreign:
+        raise bad("--results", str(results), f"a folder whose {foreign[0].name} the "
+                  "workbench wrote; that file is someone else's (move it, or write the "
+                  "report elsewhere)")
+    entries, pages = [], []
+    for f in folders:
+        say(f"page for {f.name}")
+        text, entry = folder_page(f)
+        _write(results / entry["page"], text)
+        entries.append(entry)
+        pages.append(results / entry["page"])
+    rows = "".join(
+        f"<tr><td><a href='{_e(e['page'])}'>{_e(e['name'])}</a></td><td><span class='status "
+        f"{_status_class(e['status'])}'>{_e(e['status'])}</span></td><td class='num'>"
+        f"{e['checks']['passed']}</td><td class='num'>{e['checks']['failed']}</td>"
+        f"<td class='num'>{e['checks']['n/a']}</td><td class='num'>"
+        + (f"{e['total_s']:.1f}" if isinstance(e["total_s"], (int, float)) else "")
+        + f"</td><td>{_e(e['description'])}</td></tr>" for e in entries)
+    solved = sum(e["status"] == "success" for e in entries)
+    passed = sum(e["checks"]["passed"] for e in entries)
+    applicable = sum(e["checks"]["passed"] + e["checks"]["failed"] for e in entries)
+    body = ("<h1>iwp-workbench results</h1>"
+            f"<p id='totals'>{solved} of {len(entries)} results folders succeeded; "
+            f"{passed} of {applicable} applicable checks passed.</p>"
+            "<table class='wb' id='index'><thead><tr><th>results</th><th>status</th>"
+            "<th>passed</th><th>failed</th><th>n/a</th><th>wall time (s)</th>"
+            f"<th>what</th></tr></thead><tbody>{rows}</tbody></table>"
+            "<p class='notes'>The papers, and the errata the workbench relies on, are in "
+            "the repository's docs/papers.md.</p>")
+    _write(results / "index.html", _page("iwp-workbench results", body))
+    return ReportResult(status="success", message=f"{len(entries)} pages; {solved} of "
+                        f"{len(entries)} folders succeeded, {passed} of {applicable} "
+                        "applicable checks passed", options=None,
+                        index=results / "index.html", pages=pages, folders=entries)
