@@ -145,7 +145,7 @@ def test_a_branch_describes_itself(analysis):
     rows = cy.to_rows()
     assert rows[3]["mu"] == cy.rows[3]["mu"] and isinstance(rows[3]["multipliers"][0], list)
     ax = cy.plot()
-    assert ax.get_xlabel() == "mu"
+    assert ax.get_xlabel() == r"$\mu$"          # the parameter as a math label
 
 
 def test_a_remeshed_branch_keeps_each_point_on_its_own_mesh(bautin, analysis):

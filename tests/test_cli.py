@@ -48,12 +48,32 @@ def test_solve_show_export_and_override(cli, tmp_path):
         assert (out / f"stability_chart.{ext}").stat().st_size > 1000
     r = cli("show", "gritli-hopf", "--results", str(out))
     assert r.returncode == 0 and "Hopf points" in r.stdout
+    # the caption says what the numbers are for: not "Table 1 values" under an override
+    assert "with I1 = 0.04; otherwise Table 1 values" in r.stdout
     tex = tmp_path / "t.tex"
     r = cli("export", "gritli-hopf", "--format", "latex", "--table", "hopf_points",
             "--results", str(out), "--out", str(tex))
     assert r.returncode == 0
     body = tex.read_text()
-    assert r"\toprule" in body and r"\label{tab:hopf_points}" in body and "(1/s)" in body
+    assert r"\toprule" in body and r"\label{tab:gritli-hopf:hopf_points}" in body
+    assert r"\si{\per\second}" in body and r"\num{" in body
+    # one file per table into a folder; Markdown by its short name; tabular only
+    r = cli("export", "gritli-hopf", "--format", "md", "--results", str(out),
+            "--out", str(tmp_path / "md") + "/")
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in (tmp_path / "md").iterdir()) == [
+        "checks.md", "hopf_points.md", "paper_comparison.md", "routh.md"]
+    r = cli("export", "gritli-hopf", "--format", "latex", "--tabular-only", "--table",
+            "routh", "--results", str(out))
+    assert r.returncode == 0 and r"\begin{tabular}" in r.stdout
+    assert r"\begin{table" not in r.stdout and r"\caption" not in r.stdout
+    r = cli("export", "gritli-hopf", "--format", "csv", "--results", str(out),
+            "--out", str(tmp_path / "all.csv"))
+    assert r.returncode == 2 and "a folder ending in '/'" in r.stderr
+    assert not (tmp_path / "all.csv").exists()
+    r = cli("export", "gritli-hopf", "--format", "csv", "--tabular-only",
+            "--results", str(out))
+    assert r.returncode == 2 and "--tabular-only" in r.stderr
 
 
 def test_readme_quick_start_has_exactly_two_commands_and_ci_runs_the_second():
@@ -106,3 +126,23 @@ def test_user_problems_register_by_path(cli, tmp_path, monkeypatch):
                        text=True, env=env_cli, cwd=tmp_path, timeout=120)
     assert r.returncode == 0, r.stderr
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["status"] == "success"
+
+
+def test_show_and_export_read_any_results_folder(cli, tmp_path):
+    """compare-* and identify-* folders are not named problems: show and export find them
+    under results/ by name, or by path."""
+    from workbench import problem as P
+    from workbench.report import Column, Table
+
+    t = Table("fit_percent", "Fit", [Column("signal", symbols=True),
+                                     Column("fit", "%", ".2f")])
+    t.add("q1", 97.5)
+    res = P.ProblemResult(status="success", message="ok", name="identify-run", tables=[t],
+                          timings={"total": 0.1})
+    P.write(res, tmp_path / "results" / "identify-run", None, {}, False)
+    r = cli("show", "identify-run", cwd=tmp_path)
+    assert r.returncode == 0 and "97.50" in r.stdout, r.stderr
+    r = cli("export", str(tmp_path / "results" / "identify-run"), "--format", "latex")
+    assert r.returncode == 0 and r"\label{tab:identify-run:fit_percent}" in r.stdout
+    r = cli("show", "compare-nothing", cwd=tmp_path)
+    assert r.returncode == 2 and "identify-run" in r.stderr    # says what there is

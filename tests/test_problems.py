@@ -1,9 +1,12 @@
-"""Every named problem, in fast mode, end to end: it runs, its checks pass, it writes."""
+"""Every named problem, in fast mode, end to end: it runs, its checks pass, it writes
+tables that parse and compile, and figures with captions."""
 
 import json
 
 import pytest
 
+from latex import assert_compiles
+from test_tables import md_cells
 from workbench import problem as P
 
 NAMES = sorted(P.registry())
@@ -26,3 +29,30 @@ def test_problem_fast_mode(name, tmp_path):
             assert (folder / f"{t.name}.{ext}").exists()
     for f in res.figures:
         assert (folder / f"{f}.pdf").exists() and (folder / f"{f}.png").exists()
+        assert len(man["captions"][f]) > 20, f"{f} has no caption"
+    assert man["reference"], "the paper the problem reproduces"
+    check_exported_tables(folder, name, tmp_path)
+
+
+def check_exported_tables(folder, name, tmp_path):
+    """CSVs parse as numbers, Markdown rows have the header's count, labels are
+    tab:PROBLEM:TABLE, and every .tex compiles in the documented page without overflow."""
+    pd = pytest.importorskip("pandas")
+    from workbench.report import stored_tables
+
+    for t in stored_tables(folder):
+        df = pd.read_csv(folder / f"{t.name}.csv")
+        assert "np.float" not in (folder / f"{t.name}.csv").read_text()
+        assert len(df) == len(t.rows)
+        for i, c in enumerate(t.columns):   # a column of numbers (and blanks) reads as numbers
+            vals = [r[i] for r in t.rows if r[i] is not None]
+            if vals and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                            for v in vals):
+                assert df[c.header()].dtype.kind in "fi", (t.name, c.name, df[c.header()])
+    for md in sorted(folder.glob("*.md")):
+        rows = [ln for ln in md.read_text().splitlines() if ln.startswith("|")]
+        assert all(len(md_cells(r)) == len(md_cells(rows[0])) for r in rows), md
+    for tex in sorted(folder.glob("*.tex")):
+        body = tex.read_text()
+        assert f"\\label{{tab:{name}:{tex.stem}}}" in body
+        assert_compiles(body, tmp_path / "tex" / tex.stem, str(tex))

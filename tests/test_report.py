@@ -20,7 +20,8 @@ def test_formats_have_units_caption_label_and_booktabs():
     tex = t.to_latex()
     assert r"\toprule" in tex and r"\midrule" in tex and r"\bottomrule" in tex
     assert r"\caption{A demo\_table \& 50\% caption}" in tex and r"\label{tab:demo}" in tex
-    assert "k4 (1/s)" in tex and "27.2000" in tex and r"a\_b" in tex
+    assert r"$k_{4}$ (\si{\per\second})" in tex and r"\num{27.2000}" in tex
+    assert r"a\_b" in tex
     md = t.to_markdown()
     assert "| k4 [1/s] | name | ok |" in md and "| -- | c | no |" in md
     csv = t.to_csv()

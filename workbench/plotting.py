@@ -178,7 +178,7 @@ MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "
 
 
 def _axis_label(name: str) -> str:
-    """A column name as a math axis label: ``x_max`` -> ``$x^{\max}$``, ``k4`` ->
+    r"""A column name as a math axis label: ``x_max`` -> ``$x^{\max}$``, ``k4`` ->
     ``$k_{4}$``."""
     from .notation import math, symbol
 
