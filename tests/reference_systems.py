@@ -53,3 +53,27 @@ def linear(A):
     p = ca.SX.sym("p", 1)
     return Model("linear", x, ca.SX.sym("u", 0), p, ca.mtimes(ca.DM(A), x),
                  tuple(f"x{i}" for i in range(n)), (), [free("dummy", 0.0, "", "test", "")])
+
+
+def pitchfork():
+    """x' = mu x - x^3, y' = -y: a pitchfork of equilibria at mu = 0, x = +-sqrt(mu)."""
+    x = ca.SX.sym("x", 2)
+    p = ca.SX.sym("p", 1)
+    rhs = ca.vertcat(p[0] * x[0] - x[0] ** 3, -x[1])
+    return Model("pitchfork", x, ca.SX.sym("u", 0), p, rhs, ("x", "y"), (),
+                 [free("mu", -0.5, "", "test", "")])
+
+
+def cycle_pitchfork():
+    """The stable unit circle in (x, y), period 2 pi, times w' = mu w - w^3 (coupled to the
+    circle's speed by w^2): the cycle w = 0 has the multiplier exp(2 pi mu), a pitchfork
+    of cycles (BPC) at mu = 0, and beyond it the cycles w = +-sqrt(mu) with the period
+    2 pi / (1 + mu) (the speed is 1 + w^2)."""
+    x = ca.SX.sym("x", 3)
+    p = ca.SX.sym("p", 1)
+    X, Y, w = x[0], x[1], x[2]
+    r2 = X * X + Y * Y
+    om = 1 + w * w
+    rhs = ca.vertcat(X * (1 - r2) - om * Y, Y * (1 - r2) + om * X, p[0] * w - w ** 3)
+    return Model("cycle_pitchfork", x, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w"), (),
+                 [free("mu", -0.3, "", "test", "")])

@@ -91,3 +91,53 @@ def test_gritli_branch_starts_at_the_hopf_point_and_loses_stability_at_a_bpc():
     bpc = br.specials("BPC")
     assert len(bpc) == 1 and 29.9 < bpc[0].parameter < 30.0
     assert br.rows[-1]["stable"] is False and br.rows[-3]["stable"] is True
+
+
+def test_switching_at_a_pitchfork_of_equilibria_follows_x_squared_equals_mu():
+    from reference_systems import pitchfork
+
+    m = pitchfork()
+    br = K.equilibrium_branch(m, "mu", [0.0, 0.0], {"mu": -0.5},
+                               options=K.ContinuationOptions(ds=0.05, ds_max=0.1,
+                                                              p_max=0.5))
+    bp = br.specials("BP")
+    assert len(bp) == 1 and abs(bp[0].parameter) < 1e-8
+    for d in (1, -1):
+        new = K.switch_branch(bp[0], K.ContinuationOptions(ds=0.02, ds_max=0.1,
+                                                             p_min=-0.5, p_max=0.5),
+                               direction=d)
+        assert new.success, new.message
+        rows = new.rows[1:]
+        x = np.array([r["x"][0] for r in rows])
+        mu = np.array([r["mu"] for r in rows])
+        np.testing.assert_allclose(x ** 2, mu, atol=1e-9)     # the new branch, exactly
+        assert np.all(np.sign(x[1:]) == d) and mu[-1] == pytest.approx(0.5)
+        assert all(r["stable"] for r in rows[1:])               # supercritical: stable
+
+
+def test_switching_at_a_pitchfork_of_cycles_follows_the_closed_form():
+    from reference_systems import cycle_pitchfork
+
+    m = cycle_pitchfork()
+    copts = C.CollocationOptions(ntst=20, degree=4)
+    tau = np.linspace(0, 1, 201)
+    X = np.c_[np.cos(2 * np.pi * tau), np.sin(2 * np.pi * tau), 0 * tau]
+    o = C.solve_orbit(m, (tau * 2 * np.pi, X, 2 * np.pi), {"mu": -0.3}, options=copts)
+    assert o.success
+    import workbench as wb
+
+    br = wb.continue_cycles(m, "mu", o, (-0.3, 0.4), collocation=copts)
+    bpc = br.specials("BPC")
+    assert len(bpc) == 1 and abs(bpc[0].parameter) < 1e-7      # exp(2 pi mu) = 1
+    new = K.switch_branch(bpc[0], K.ContinuationOptions(ds=0.02, ds_max=0.1, p_min=-0.3,
+                                                          p_max=0.4, stops=(0.25,)))
+    assert new.success, new.message
+    rows = new.rows[1:]
+    mu = np.array([r["mu"] for r in rows])
+    np.testing.assert_allclose(np.square([r["w_max"] for r in rows]), mu, atol=1e-8)
+    np.testing.assert_allclose([r["period"] for r in rows], 2 * np.pi / (1 + mu),
+                               rtol=1e-8)
+    user = new.specials("USER")[0]
+    assert new.rows[user.index]["w_min"] == pytest.approx(0.5, rel=1e-6)   # w = sqrt(mu)
+    with pytest.raises(InputError, match="BP or BPC"):
+        K.switch_branch(br.special_points[-1])

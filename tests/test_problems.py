@@ -4,9 +4,9 @@ tables that parse and compile, and figures with captions."""
 import json
 
 import pytest
-
 from latex import assert_compiles
 from test_tables import md_cells
+
 from workbench import problem as P
 
 NAMES = sorted(P.registry())

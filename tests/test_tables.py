@@ -5,8 +5,8 @@ import re
 
 import numpy as np
 import pytest
-
 from latex import assert_compiles
+
 from workbench.notation import si, symbol, tex_text, to_text
 from workbench.tables import Column, Table, column_format
 

@@ -8,6 +8,7 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     Model, Parameter, load_model          build or load a model
     equilibria, hopf_points               points of a model
     continue_equilibria, continue_cycles  branches (BranchResult)
+    switch_branch                         the other branch at a BP or BPC
     analyse                               a whole one-parameter analysis
     solve, list_problems                  the named problems of the papers
     ContinuationOptions, CollocationOptions, NewtonOptions
@@ -27,7 +28,7 @@ _API = {
     "continue_equilibria": "workbench.analysis", "continue_cycles": "workbench.analysis",
     "analyse": "workbench.analysis", "AnalysisResult": "workbench.analysis",
     "BranchResult": "workbench.continuation", "SpecialPoint": "workbench.continuation",
-    "BranchPoint": "workbench.continuation",
+    "BranchPoint": "workbench.continuation", "switch_branch": "workbench.continuation",
     "ContinuationOptions": "workbench.continuation",
     "CollocationOptions": "workbench.collocation", "OrbitResult": "workbench.collocation",
     "solve_orbit": "workbench.collocation",

@@ -367,6 +367,10 @@ class BranchProblem:
         lu = spla.splu(A)
         return lu.solve(rhs), lu
 
+    def bordered_solve(self, z: np.ndarray, a: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """Solve [G_z; a^T] v = rhs at z."""
+        return spla.splu(self.bordered(z, a, z)[1]).solve(rhs)
+
     def record(self, z: np.ndarray, lin=None) -> dict: ...
     def snapshot(self, z: np.ndarray) -> BranchPoint: ...
 
@@ -487,7 +491,10 @@ class CycleProblem(BranchProblem):
         w, lam = z[:-1], z[-1]
         self.xref, self.fref = self.sys.reference(w, self.params(lam), self.h)
         X, T = self.sys.split(w)
-        span = np.ptp(X.reshape(-1, self.sys.n), axis=0)
+        Xf = X.reshape(-1, self.sys.n)
+        # a state's span over the orbit, or its size where it hardly moves (a state that
+        # is constant on the cycles, as past a pitchfork, must not freeze the steps)
+        span = np.maximum(np.ptp(Xf, axis=0), np.sqrt(np.mean(Xf ** 2, axis=0)))
         self.scale = np.maximum(span, 1e-3 * max(span.max(), 1e-12))
         self.Tscale = abs(T)
 
@@ -506,6 +513,9 @@ class CycleProblem(BranchProblem):
         rhs = np.zeros(z.size)
         rhs[-1] = 1.0
         return lin.solve(rhs), lin
+
+    def bordered_solve(self, z, a, rhs):
+        return self._lin(z, a, z).solve(rhs)
 
     def weights(self, z):
         N, d, _n = self.sys.N, self.sys.d, self.sys.n
@@ -626,12 +636,13 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         rec["tests"].update({("USER", float(v)): zz[-1] - v for v in opts.stops})
         return rec
 
-    def add(rec, zz, kind=None, note=""):
+    def add(rec, zz, kind=None, note="", tt=None):
         rows.append(rec)
         points.append(None if zz is None else problem.snapshot(zz))
         if kind:
             specials.append(SpecialPoint(kind, len(rows) - 1, float(rec[problem.name]),
-                                         note, point=points[-1]))
+                                         note, data={} if tt is None else
+                                         {"tangent": tt.copy()}, point=points[-1]))
 
     if first_row is not None:
         add(first_row, None, first_row.get("special"), first_row.get("note", ""))
@@ -708,7 +719,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                 if user or problem.confirm(kind, rk):
                     label = "USER" if user else kind
                     rk["special"] = label
-                    add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "")
+                    add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
         problem.accept(znew)
         add(rec, znew)
         if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
@@ -741,6 +752,77 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     return BranchResult(status=status, message=msg, options=opts, kind=problem.kind,
                         parameter=problem.name, rows=rows, special_points=specials,
                         points=points, problem=problem)
+
+
+def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.ndarray,
+                   iterations: int = 4, seed: int = 0) -> np.ndarray:
+    """The second branch's direction at a simple branch point.
+
+    There G_z has the two-dimensional kernel span(t, phi), so the bordered matrix
+    [G_z; (W t)^T] is singular with kernel phi (Kuznetsov 2004, Sect. 10.2.2; AUTO's and
+    BifurcationKit's branch switching).  Inverse iteration with that matrix, W-orthogonal
+    to t, gives phi; a few solves suffice because the located point is close to
+    singular."""
+    v = np.random.default_rng(seed).standard_normal(z.size)
+    at = z
+    for _ in range(iterations):
+        try:
+            u = problem.bordered_solve(at, W * t, v)
+        except (RuntimeError, np.linalg.LinAlgError):
+            u = np.full_like(v, np.nan)
+        if not np.all(np.isfinite(u)):
+            # located exactly (the matrix is singular to working precision): iterate with
+            # the matrix a hair along the branch, nonsingular but as close to singular
+            at = z + 1e-6 * t / np.sqrt(np.sum(W * t * t))
+            u = problem.bordered_solve(at, W * t, v)
+        v = u - np.sum(W * u * t) / np.sum(W * t * t) * t
+        v = v / np.sqrt(np.sum(W * v * v))
+    return v
+
+
+def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, *,
+                  direction: int = 1, ds: float | None = None, adapt_every: int = 0,
+                  progress=None) -> BranchResult:
+    """Switch onto the other branch at a branch point and continue it.
+
+    ``sp`` is a located BP (equilibria) or BPC (cycles: a pitchfork or transcritical
+    branch point of cycles).  The new direction is :func:`null_direction`; ``direction``
+    (+1 or -1) chooses between its two senses (the mirror images at a symmetry-breaking
+    pitchfork).  Row 0 of the result is the branch point itself."""
+    if sp.kind not in ("BP", "BPC") or sp.point is None or "tangent" not in sp.data:
+        raise bad("start", sp.kind, "a BP or BPC point located on a branch (switching at "
+                  "PD is not implemented)")
+    if direction not in (-1, 1):
+        raise bad("direction", direction, "+1 or -1")
+    opts = options or ContinuationOptions()
+    pt, t = sp.point, np.asarray(sp.data["tangent"], dtype=float)
+    z = pt.z.copy()
+    if pt.kind == "equilibrium":
+        problem: BranchProblem = EquilibriumProblem(pt.model, pt.parameter, pt.parameters,
+                                                    pt.u, opts.param_scale)
+    else:
+        copts = pt.collocation.replace(ntst=len(pt.mesh) - 1)
+        mesh, w = pt.mesh, z[:-1]
+        problem = CycleProblem(pt.model, pt.parameter, pt.parameters, w, mesh, copts, pt.u,
+                               opts.param_scale, adapt_every=adapt_every)
+    W = problem.weights(z)
+    t = t / np.sqrt(np.sum(W * t * t))
+    phi = null_direction(problem, z, t, W)
+    lead = phi[-1] if abs(phi[-1]) > 1e-6 else phi[np.argmax(np.abs(phi[:-1]))]
+    phi = direction * np.sign(lead or 1.0) * phi
+    step = ds if ds is not None else opts.ds
+    rep = _corrector(problem, z + step * phi, phi, W, opts)
+    if not rep.converged:
+        return BranchResult(status="start_failed", message=f"no point on the new branch "
+                            f"at distance {step:g} from the {sp.kind}; try a smaller ds",
+                            options=opts, kind=problem.kind, parameter=pt.parameter,
+                            rows=[], special_points=[], points=[], problem=problem)
+    z1 = rep.w
+    problem.accept(z1)
+    t1 = tangent(problem, z1, phi, W)
+    first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
+    first["tests"] = {}
+    return continue_branch(problem, z1, t1, opts, progress, first_row=first)
 
 
 def _fold_not_branch(kind, before: dict, after: dict) -> bool:

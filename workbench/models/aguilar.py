@@ -13,8 +13,9 @@ Equations implemented here
 (6) x = (eta, eta', eta'', p1):  x' = A x + B u,  y = C x.
 
 The Lie derivatives eta', eta'', R and H are computed here exactly (CasADi) from (1).
-Finding (not among the errata of docs/papers.md): the printed (2) has zeta' = +h sin q1 and the printed
-R and H correspond to that sign, whereas (1) and (3) give zeta' = -h sin q1; with (1) the
+Finding (not among the errata of docs/papers.md): the printed (2) has zeta' = +h sin q1
+and the printed R and H correspond to that sign, whereas (1) and (3) give
+zeta' = -h sin q1; with (1) the
 derived R and H are the printed ones with h replaced by -h (``printed_R_H`` keeps the
 printed formulas so that a test can show this).  The workbench follows (1) and (3), which
 place the inverted equilibrium at q1 = pi as the experiment does.
