@@ -44,6 +44,8 @@ DESCRIPTION = "Gritli 2017 Fig. 3-5: limit-cycle branch in k4 by collocation, sh
 #: The paper this problem reproduces (a key of workbench.papers.REFERENCES).
 REFERENCE = "gritli2017"
 CYCLE_K4 = (27.201, 27.21, 27.22, 27.25)
+#: User point on the asymmetric branch beyond the BPC.
+ASYM_K4 = (30.0,)
 PAPER = {27.201: {"period": 0.5900, "theta1_max_deg": 9.0},      # Sect. 2.4 "about"
          27.25: {"period": 0.5989, "theta1_max_deg": 30.0}}
 #: Independent reference values from docs/papers.md (Newton shooting, Table 1).
@@ -240,6 +242,43 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                 "cross the unit circle", sides[0] < 1 < sides[1], sides,
                                 [1, 1], None, "max |mu| at k4 -/+ 0.002 by shooting"))
 
+    # -- the other Hopf point (subcritical) and the branch beyond the BPC ------------------
+    with timer("branch_hb1"):
+        subs = [h_ for h_ in hopf.points if h_.criticality == "subcritical"]
+        hb1 = None
+        if subs:
+            say("unstable cycles from the subcritical Hopf point")
+            # l1 is tiny (3e-9): the amplitude rises steeply, so the first orbit is placed
+            # by amplitude, and the steps adapt
+            hb1 = cn.cycle_branch_from_hopf(
+                model, subs[0], values, amplitude=0.2, collocation=copts,
+                options=cn.ContinuationOptions(ds=0.05, ds_max=0.5, p_min=0.05,
+                                               p_max=allv["k4_end"], max_steps=300,
+                                               max_time=60.0, max_period_ratio=10.0),
+                adapt_every=allv["adapt_every"], progress=say)
+            if len(hb1.rows) > 1:
+                checks.append(close("HB1 branch: first orbit period -> 2 pi / omega_1",
+                                    hb1.rows[1]["period"], 2 * np.pi / subs[0].omega, 1e-6))
+                near1 = [r for r in hb1.rows[1:6] if r["stable"] is not None]
+                checks.append(paper_check("HB1 is subcritical: the cycles born there are "
+                                          "unstable", bool(near1) and not any(
+                                              r["stable"] for r in near1),
+                                          inputs=model_inputs))
+                for s_ in hb1.special_points:
+                    if s_.kind == "LPC":
+                        checks.append(_lpc_by_shooting(model, values, s_))
+    with timer("branch_bpc"):
+        first_bpc = next((s_ for s_ in branch.special_points if s_.kind == "BPC"), None)
+        asym = None
+        if first_bpc is not None:
+            say(f"branch switching at the BPC k4 = {first_bpc.parameter:.6f}")
+            asym = cn.switch_branch(
+                first_bpc, cn.ContinuationOptions(
+                    ds=0.02, ds_max=0.2, p_min=0.05, p_max=allv["k4_end"] + 1.0,
+                    stops=ASYM_K4, max_steps=200, max_time=60.0, max_period_ratio=10.0),
+                adapt_every=allv["adapt_every"], progress=say)
+            checks += _asymmetric_checks(model, values, asym)
+
     # -- the paper's inertia: period at 27.25 with I = 0.04373 --------------------------
     oI = None
     if 27.25 in orbits:
@@ -326,12 +365,23 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                             "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
                             "stable": r["stable"], "special": r.get("special", "")})
     tables = [cyc_tab, br_tab] + ([_fig5_table(f5, t_fig5)] if f5 else [])
-    specials = [{"kind": s_.kind, "k4": s_.parameter, "index": s_.index, "note": s_.note}
-                for s_ in branch.special_points]
-    specials += [{"kind": "HB", "k4": s_.parameter, "branch": "equilibrium",
-                  "note": "Hopf point of the equilibrium (test function)"}
-                 for s_ in eq.specials("HB")]
+    branches, specials = _label_branches(eq, hopf, h2, branch, hb1, first_bpc, asym)
+    sp_tab = new_table("special_points", "Special points of every branch (HB: Hopf, LPC: "
+                       "fold of cycles, BPC: branch point of cycles, PD: period doubling, "
+                       f"USER: a requested $k_4$; {inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
+                       [Column("label"), Column("kind"), Column("branch"),
+                        Column("k4", "1/s", ".8f"), Column("period", "s", ".6g",
+                                                           uniform=False, tex="period $T$"),
+                        Column("max theta1", "deg", ".6g", uniform=False,
+                               tex=r"$\theta_1^{\max}$"),
+                        Column("min theta1", "deg", ".6g", uniform=False,
+                               tex=r"$\theta_1^{\min}$"), Column("note")])
+    for d_ in specials:
+        sp_tab.add(d_["label"], d_["kind"], d_["branch"], d_["k4"], d_.get("period"),
+                   d_.get("theta1_max_deg"), d_.get("theta1_min_deg"), d_.get("note", ""))
+    tables.append(sp_tab)
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
+               "branches": branches,
                "hopf_points": [h.summary() for h in hopf.points],
                "fig5": None if f5 is None else {
                    "tau_predicted_s": f5["c201"]["time_constant_s"],
@@ -351,13 +401,16 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                "those cycles" + (" and Fig. 5" if f5 is None else "") + " are missing")
     tau_max = max((c["time_constant_s"] for c in cycles), default=None)
     figures = {"fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch, near_hopf,
-                                                 h2, tau_max, t_trans)}
+                                                 h2, tau_max, t_trans, hb1, asym, specials)}
     captions = {"fig3_bifurcation": (
         "Bifurcation diagram of (8) in $k_4$ (Fig. 3 of Gritli et al.): "
         r"$\theta_1^{\max}$ of the equilibrium and of the cycle branch from the Hopf point "
-        f"$k_{{4,2}} = {h2.value:.4f}$, stable solid, unstable dashed, special points "
-        "labelled; crosses: the simulation route (maxima after "
-        f"{t_trans:g} s transients). (b) the square-root rise near the Hopf point.")}
+        f"$k_{{4,2}} = {h2.value:.4f}$ (HB2), the unstable cycles from the subcritical HB1 "
+        "up to their fold, and the asymmetric cycles switched onto at the branch point "
+        "BPC1; stable solid, unstable dashed, special points labelled; crosses: the "
+        f"simulation route (maxima after {t_trans:g} s transients). (b) the square-root "
+        "rise near HB2; (c) the symmetry-breaking pitchfork at BPC1 (an asymmetric cycle "
+        r"and its mirror image: $\theta_1^{\max}$ and $-\theta_1^{\min}$).")}
     if orbits:
         figures["fig4_cycles"] = lambda: _fig4(orbits, values)
         captions["fig4_cycles"] = ("The limit cycles at the $k_4$ values of Fig. 4 in the "
@@ -396,6 +449,104 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
               "diagram": diag,
               "options": {"collocation": copts, "collocation_fine": fine}},
     )
+
+
+def _lpc_by_shooting(model, values, s_) -> Check:
+    """An LPC re-checked by Poincare shooting: its orbit's non-trivial multiplier nearest
+    1 is 1 (the fold's double multiplier)."""
+    o = s_.point.orbit()
+    tg, xg = o.sample(np.linspace(0, 1, 400))
+    g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + o.period], np.vstack([xg, xg[1:]]),
+                                      SECTION)
+    r_ = sh.poincare_orbit(model, g0, T0, dict(values, k4=s_.parameter), SECTION,
+                           options=SHOOT)
+    mu = col.nontrivial(r_.multipliers) if r_.success else np.array([np.nan])
+    gap = float(np.min(np.abs(mu - 1)))
+    return Check(f"LPC at k4 = {s_.parameter:.6f}: a shooting multiplier is 1", gap < 1e-3,
+                 gap, 0.0, 1e-3, "|mu - 1| of the non-trivial shooting multiplier nearest 1")
+
+
+def _asymmetric_checks(model, values, asym) -> list[Check]:
+    """The branch switched onto at the BPC: it starts, its cycles are asymmetric, and the
+    cycle at k4 = 30 agrees with Poincare shooting."""
+    out = [Check("BPC branch switching: the new branch leaves the BPC", len(asym.rows) > 2,
+                 len(asym.rows), None, None, asym.message[:200])]
+    for u in asym.specials("USER"):
+        r = asym.rows[u.index]
+        lo, hi = np.rad2deg(r["q1_min"]), np.rad2deg(r["q1_max"])
+        out.append(Check(f"k4 = {u.parameter:g} on the switched branch: the cycle is "
+                         "asymmetric (max theta1 != -min theta1)", abs(hi + lo) > 1.0,
+                         float(hi + lo), 0.0, None, "deg; symmetric cycles have 0"))
+        o = u.point.orbit()
+        tg, xg = o.sample(np.linspace(0, 1, 400))
+        g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + o.period],
+                                          np.vstack([xg, xg[1:]]), SECTION)
+        r_ = sh.poincare_orbit(model, g0, T0, dict(values, k4=u.parameter), SECTION,
+                               options=SHOOT)
+        out.append(close(f"k4 = {u.parameter:g} on the switched branch: period, collocation "
+                         "vs shooting", r["period"], r_.period if r_.success else np.nan,
+                         1e-8))
+    return out
+
+
+def _label_branches(eq, hopf, h2, branch, hb1, bpc, asym):
+    """Branches and special points labelled as ``workbench continue`` labels them: a
+    kind and a number in the order found (HB1, HB2, BPC1, LPC1, ...); a branch's
+    ``from`` is the label of the point it starts at."""
+    count: dict[str, int] = {}
+    specials: list[dict] = []
+
+    def label(kind: str) -> str:
+        count[kind] = count.get(kind, 0) + 1
+        return f"{kind}{count[kind]}"
+
+    hb = {}
+    for h_ in sorted(hopf.points, key=lambda h: h.value):
+        hb[h_.value] = label("HB")
+        specials.append({"label": hb[h_.value], "kind": "HB", "branch": "EQ1",
+                         "k4": h_.value, "period": h_.period, "theta1_max_deg": 0.0,
+                         "theta1_min_deg": 0.0, "note": f"{h_.criticality}; l1 (MATCONT) = "
+                         f"{h_.l1_matcont:.6g}"})
+    eq_rows = [{"k4": r["k4"], "stable": r["stable"],
+                "eigenvalues": complex_pairs(r["eigenvalues"])} for r in eq.rows]
+    out = [{"label": "EQ1", "kind": "equilibrium", "from": "", "rows": eq_rows}]
+    bpc_label = None
+    for name, frm, br in (("CY1", hb.get(h2.value, "HB"), branch),
+                          ("CY2", next((hb[v] for v in hb if v != h2.value), ""), hb1),
+                          ("CY3", "BPC1", asym)):
+        if br is None:
+            continue
+        if name == "CY3":
+            frm = bpc_label or frm
+        for s_ in br.special_points:
+            if s_.kind in ("HB", "BOUND") or s_.index == 0:
+                continue
+            r = br.rows[s_.index]
+            lab = label(s_.kind)
+            if s_ is bpc:
+                bpc_label = lab
+            specials.append({"label": lab, "kind": s_.kind, "branch": name,
+                             "k4": s_.parameter, "period": r.get("period"),
+                             "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
+                             "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
+                             "note": s_.note})
+        out.append({"label": name, "kind": "cycle", "from": frm, "status": br.status,
+                    "message": br.message, "rows": _branch_rows(br)})
+    return out, specials
+
+
+def _branch_rows(br) -> list[dict]:
+    """A branch's rows in the format of ``workbench continue`` (degrees for theta1)."""
+    out = []
+    for r in br.rows:
+        out.append({"k4": r["k4"], "period": r.get("period"),
+                    "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
+                    "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
+                    "stable": r.get("stable"),
+                    "multipliers": complex_pairs(r["multipliers"])
+                    if r.get("multipliers") is not None else None,
+                    "special": r.get("special", "")})
+    return out
 
 
 def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
@@ -462,17 +613,31 @@ def _cycles_note(f5, oI, orbits, t_trans, missing) -> str:
     return note.strip()
 
 
-def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans):
+def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=None,
+          asym=None, specials=()):
     from workbench.plotting import PALETTE, figure, mark_point, plot_segments
 
-    fig, ax = figure(1, 2, "page", 2.6)
+    fig, ax = figure(1, 3, "page", 3.2)
+    a0, a1, a2 = ax[0]
     k4 = np.array([r["k4"] for r in rows])
-    th = np.rad2deg([r["q1_max"] for r in rows])
     unstable = [i for i, r in enumerate(rows) if r["stable"] is not None and not r["stable"]]
+
+    def seg(a, br_rows, label="", color=PALETTE[0], key="q1_max", sign=1.0):
+        # at a located LPC/BPC/PD a multiplier is on the circle: stability is neither
+        plot_segments(a, [r["k4"] for r in br_rows],
+                      sign * np.rad2deg([r[key] for r in br_rows]),
+                      [None if r.get("special") in ("LPC", "BPC", "PD", "NS") else
+                       r["stable"] for r in br_rows], label, color=color)
+
     for j, a in enumerate(ax[0]):
-        br = rows if j == 0 else near_hopf.rows
-        plot_segments(a, [r["k4"] for r in br], np.rad2deg([r["q1_max"] for r in br]),
-                      [r["stable"] for r in br], "cycles" if j == 0 else "")
+        seg(a, rows if j != 1 else near_hopf.rows, "cycles from HB2" if j == 0 else "")
+        if hb1 is not None and j == 0:
+            seg(a, hb1.rows, "cycles from HB1", PALETTE[2])
+        if asym is not None and j != 1:
+            seg(a, asym.rows, r"asymmetric cycles from BPC1: $\theta_1^{\max}$"
+                if j == 2 else "", PALETTE[3])
+            seg(a, asym.rows, r"and $-\theta_1^{\min}$" if j == 2 else "", PALETTE[4],
+                "q1_min", -1.0)
         # the equilibrium on top of the cycles' start, in its own colour
         plot_segments(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
                       "equilibrium" if j == 0 else "", color=PALETTE[6], zorder=3)
@@ -482,34 +647,49 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans):
                if j == 0 else None)
         a.set_xlabel(r"$k_4$ [1/s]")
         a.set_ylabel(r"$\theta_1^{\max}$ [deg]")
-    a0, a1 = ax[0]
-    for i, h in enumerate(hopf.points, start=1):
-        for a in (a0, a1):
-            mark_point(a, h.value, 0.0, "HB", f"HB{i} $k_4$ = {h.value:.4f}",
-                       xytext=(4, 6) if h.value > 1 else (6, 10))
-    for s_ in branch.special_points:
-        if s_.kind in ("BPC", "LPC", "PD", "NS"):
-            mark_point(a0, s_.parameter, th[s_.index], s_.kind,
-                       f"{s_.kind} $k_4$ = {s_.parameter:.4f}", xytext=(-70, -4))
+    for d_ in specials:                   # every special point, labelled, on its panel
+        y = d_["theta1_max_deg"] if d_["kind"] != "HB" else 0.0
+        text = f"{d_['label']} $k_4$ = {d_['k4']:.4f}"
+        if d_["kind"] == "HB":
+            for a in (a0, a1):
+                mark_point(a, d_["k4"], 0.0, "HB", text,
+                           xytext=(4, 6) if d_["k4"] > 1 else (6, 10))
+        elif d_["kind"] in ("LPC", "BPC", "PD") and d_["k4"] > 29.5:
+            mark_point(a2, d_["k4"], y, d_["kind"], text,
+                       xytext=(-30, 16) if d_["kind"] == "BPC" else (4, -10))
+        elif d_["kind"] in ("LPC", "BPC", "PD"):
+            mark_point(a0, d_["k4"], y, d_["kind"], text, xytext=(6, -2))
+        elif d_["kind"] == "USER" and d_["branch"] == "CY3":
+            mark_point(a2, d_["k4"], y, "USER", f"$k_4$ = {d_['k4']:g}", xytext=(4, 4))
     lo = [h.value for h in hopf.points if h.value < h2.value]
     if lo and not eq.column("stable")[0]:
-        a0.annotate(f"unstable for $k_4 < {lo[0]:.3f}$", (lo[0] / 2, 0), xytext=(10, 30),
-                    textcoords="offset points", fontsize=6.5,
+        a0.annotate(f"equilibrium unstable\nfor $k_4 < {lo[0]:.3f}$", (lo[0] / 2, 0),
+                    xytext=(40, 40), textcoords="offset points", fontsize=6.5,
                     arrowprops=dict(arrowstyle="->", lw=0.6))
     a0.set_xlim(0, k4[-1] + 0.5)
-    a0.set_title("(a)")
-    if unstable:      # the dashed piece past the BPC is short: say where it is
-        a0.plot([], [], color=PALETTE[0], ls="--", lw=1.0,
-                label=f"cycles (unstable, $k_4$ from {k4[unstable[0] - 1]:.4f} to "
-                      f"{k4[unstable[-1]]:.4f})")
-    handles, labels = a0.get_legend_handles_labels()
-    keep = [(h_, l_) for h_, l_ in zip(handles, labels, strict=True)
-            if l_ != "cycles (unstable)"]
-    a0.legend(*zip(*keep, strict=True), loc="upper left")
+    a0.set_title("(a) both Hopf branches")
+    legend = {}
+    for a in (a0, a2):
+        for h_, l_ in zip(*a.get_legend_handles_labels(), strict=True):
+            legend.setdefault(l_, h_)
     a1.set_xlim(h2.value - 0.004, h2.value + NEAR_HOPF)
     top = max([np.rad2deg(r["q1_max"]) for r in near_hopf.rows] + [1.0])
     a1.set_ylim(-0.05 * top, 1.1 * top)
-    a1.set_title("(b) near the Hopf point")
+    a1.set_title("(b) near HB2")
+    if asym is not None and len(asym.rows) > 1:
+        ks = [r["k4"] for r in asym.rows]
+        a2.set_xlim(min(ks) - 0.05, max(ks) + 0.02)
+        ys = np.rad2deg([r["q1_max"] for r in asym.rows] + [-r["q1_min"] for r in asym.rows])
+        a2.set_ylim(ys.min() - 10, ys.max() + 10)
+    else:
+        a2.set_xlim(k4[-1] - 0.5, k4[-1] + 0.1)
+    if unstable:
+        legend["cycles from HB2 (unstable past BPC1)"] = a2.plot(
+            [], [], color=PALETTE[0], ls="--", lw=1.0)[0]
+    legend.pop("cycles from HB2 (unstable)", None)
+    fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=3,
+               fontsize=6)
+    a2.set_title("(c) beyond the branch point BPC1")
     return fig
 
 
