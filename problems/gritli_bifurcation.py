@@ -279,6 +279,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 adapt_every=allv["adapt_every"], progress=say)
             checks += _asymmetric_checks(model, values, asym)
 
+    # -- two-parameter curves: the Hopf points in (k3, k4) and (k1, k4) -------------------
+    with timer("curves"):
+        say("Hopf curves in (k3, k4) and (k1, k4)")
+        curves, curve_checks = _hopf_curves(model, values, hopf, say)
+        checks += curve_checks
+        k4_grid = np.geomspace(0.05, 100.0, 80)
+        charts = {o: st.stability_chart(model, (o, np.linspace(lo, hi, 60)), ("k4", k4_grid),
+                                        values, np.zeros(4)) for o, (lo, hi) in CURVES.items()}
+
     # -- the paper's inertia: period at 27.25 with I = 0.04373 --------------------------
     oI = None
     if 27.25 in orbits:
@@ -381,7 +390,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                    d_.get("theta1_max_deg"), d_.get("theta1_min_deg"), d_.get("note", ""))
     tables.append(sp_tab)
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
-               "branches": branches,
+               "branches": branches, "curves": curves,
                "hopf_points": [h.summary() for h in hopf.points],
                "fig5": None if f5 is None else {
                    "tau_predicted_s": f5["c201"]["time_constant_s"],
@@ -411,6 +420,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         f"simulation route (maxima after {t_trans:g} s transients). (b) the square-root "
         "rise near HB2; (c) the symmetry-breaking pitchfork at BPC1 (an asymmetric cycle "
         r"and its mirror image: $\theta_1^{\max}$ and $-\theta_1^{\min}$).")}
+    figures["hopf_curves"] = lambda: _fig_curves(curves, charts, values)
+    captions["hopf_curves"] = (
+        "Two-parameter continuation: the curves of Hopf points HB1 and HB2 of (8) in "
+        "(a) $(k_3, k_4)$ and (b) $(k_1, k_4)$, over the region where the upright "
+        "equilibrium is stable (shaded, eigenvalues of (10) on a grid); GH: a generalised "
+        "Hopf point ($\\ell_1 = 0$), where the Hopf bifurcation changes criticality; "
+        "the dot is the paper's gain.")
     if orbits:
         figures["fig4_cycles"] = lambda: _fig4(orbits, values)
         captions["fig4_cycles"] = ("The limit cycles at the $k_4$ values of Fig. 4 in the "
@@ -487,6 +503,61 @@ def _asymmetric_checks(model, values, asym) -> list[Check]:
                          "vs shooting", r["period"], r_.period if r_.success else np.nan,
                          1e-8))
     return out
+
+
+#: The other parameter of each two-parameter curve and its range.
+CURVES = {"k3": (1.0, 60.0), "k1": (0.05, 5.0)}
+
+
+def _hopf_curves(model, values, hopf, say):
+    """Each Hopf point continued in (k3, k4) and (k1, k4), both ways, with GH, BT and ZH
+    points; checks: the (k3, k4) curves are the lines (80) of the closed form, and every
+    GH point is re-checked by the criticality of the Hopf points on either side."""
+    curves, checks = [], []
+    opts = dict(ds=0.1, ds_max=2.0, max_steps=400, max_time=30.0)
+    for i, h in enumerate(sorted(hopf.points, key=lambda h_: h_.value), start=1):
+        for other, (lo, hi) in CURVES.items():
+            rows, specials = [], []
+            for d in (-1, 1):
+                c = cn.hopf_curve(model, h, other, values, bounds=(0.0, 200.0), direction=d,
+                                  options=cn.ContinuationOptions(p_min=lo, p_max=hi, **opts))
+                part = c.rows if d == 1 else c.rows[::-1]
+                base = len(rows)
+                rows += part if d == -1 else part[1:]
+                for s_ in c.special_points:
+                    if s_.kind in ("GH", "BT", "ZH"):
+                        r = c.rows[s_.index]
+                        specials.append({"kind": s_.kind, "k4": r["k4"], other: r[other],
+                                         "omega": r["omega"]})
+                del base
+            out = [{"k4": r["k4"], other: r[other], "omega": r["omega"],
+                    "l1_kuznetsov": r["l1_kuznetsov"]} for r in rows]
+            curves.append({"kind": "HB", "from": f"HB{i}", "parameters": [other, "k4"],
+                           "rows": out, "special_points": specials})
+            if other == "k3" and gritli.frictionless(values) and values["k2"] > 0:
+                err = max(abs(r["k4"] - r["k3"] * h.value / values["k3"]) for r in out)
+                checks.append(Check(f"HB{i} curve in (k3, k4) is the line (80) of the closed "
+                                    "form", err < 1e-9 * max(1.0, h.value), err, 0.0, 1e-9))
+            for sp_ in specials:
+                if sp_["kind"] == "GH":
+                    checks.append(_gh_by_criticality(model, values, other, sp_))
+    return curves, checks
+
+
+def _gh_by_criticality(model, values, other, gh) -> Check:
+    """A GH point re-checked independently: the Hopf points in k4 just beside it (in the
+    other parameter) have opposite criticality."""
+    crit = []
+    for dv in (-0.02, 0.02):
+        v = dict(values, **{other: gh[other] * (1 + dv)})
+        r = st.hopf_points(model, "k4", (max(0.05, gh["k4"] * 0.8), gh["k4"] * 1.2), v,
+                           np.zeros(4))
+        near = min(r.points, key=lambda h: abs(h.value - gh["k4"]), default=None)
+        crit.append(near.criticality if near is not None else "none")
+    return Check(f"GH on the HB curve at {other} = {gh[other]:.6g}, k4 = {gh['k4']:.6g}: "
+                 "the criticality changes across it", crit[0] != crit[1] and "none" not in
+                 crit, " / ".join(crit), "sub/super", None,
+                 f"Hopf points in k4 at {other} -/+ 2 %")
 
 
 def _label_branches(eq, hopf, h2, branch, hb1, bpc, asym):
@@ -690,6 +761,33 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=Non
     fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=3,
                fontsize=6)
     a2.set_title("(c) beyond the branch point BPC1")
+    return fig
+
+
+def _fig_curves(curves, charts, values):
+    from workbench.plotting import PALETTE, figure, mark_point
+
+    fig, ax = figure(1, 2, "page", 2.6)
+    for a, (other, ch) in zip(ax[0], charts.items(), strict=True):
+        ga, gb = ch.grids
+        a.contourf(ga, gb, ch.stable.T.astype(float), levels=[0.5, 1.5], colors=["#d6e6f4"])
+        for c, color in zip([c for c in curves if c["parameters"][0] == other], PALETTE,
+                            strict=False):
+            a.plot([r[other] for r in c["rows"]], [r["k4"] for r in c["rows"]], color=color,
+                   label=f"Hopf curve of {c['from']}")
+            for sp_ in c["special_points"]:
+                mark_point(a, sp_[other], sp_["k4"], "LPC" if sp_["kind"] == "GH" else "BP",
+                           f"{sp_['kind']} (${other[0]}_{other[1:]}$ = {sp_[other]:.4f}, "
+                           f"$k_4$ = {sp_['k4']:.3f})", xytext=(6, -12))
+        a.plot(values[other], values["k4"], "o", color="k", ms=3, zorder=5,
+               label="the paper's gains")
+        a.set_yscale("log")
+        a.set_xlabel(f"${other[0]}_{other[1:]}$")
+        a.set_ylabel("$k_4$ [1/s]")
+        a.set_xlim(ga[0], ga[-1])
+        a.set_title(f"({'ab'[list(charts).index(other)]}) in $({other[0]}_{other[1:]}, k_4)$")
+    ax[0, 0].plot([], [], "s", color="#d6e6f4", ms=6, label="equilibrium stable")
+    fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside lower center", ncols=4)
     return fig
 
 

@@ -141,3 +141,27 @@ def test_switching_at_a_pitchfork_of_cycles_follows_the_closed_form():
     assert new.rows[user.index]["w_min"] == pytest.approx(0.5, rel=1e-6)   # w = sqrt(mu)
     with pytest.raises(InputError, match="BP or BPC"):
         K.switch_branch(br.special_points[-1])
+
+
+def test_hopf_curve_of_the_bautin_normal_form_finds_its_generalised_hopf_point():
+    """Bautin: Hopf points at mu = 0 for every beta, omega = 1, l1 = 2 beta (|q| = 1):
+    the curve in (mu, beta) is mu = 0 and its GH point is beta = 0."""
+    import workbench as wb
+
+    from pathlib import Path
+
+    m = wb.load_model(Path(__file__).resolve().parent.parent / "examples" / "bautin.py")
+    h = wb.hopf_points(m, "mu", (-0.5, 0.5), {"beta": 1.0}, [0, 0]).points[0]
+    c = K.hopf_curve(m, h, "beta", {"beta": 1.0}, direction=-1,
+                     options=K.ContinuationOptions(ds=0.05, ds_max=0.2, p_min=-1.0,
+                                                   p_max=1.5))
+    assert c.success, c.message
+    rows = c.rows
+    np.testing.assert_allclose([r["mu"] for r in rows], 0.0, atol=1e-12)
+    np.testing.assert_allclose([r["omega"] for r in rows], 1.0, rtol=1e-12)
+    ok = [r for r in rows if abs(r["beta"]) > 1e-6]
+    np.testing.assert_allclose([r["l1_kuznetsov"] for r in ok],
+                               [2 * r["beta"] for r in ok], rtol=1e-8)
+    gh = c.specials("GH")
+    assert len(gh) == 1 and abs(gh[0].parameter) < 1e-8
+    assert rows[-1]["beta"] == pytest.approx(-1.0)

@@ -9,6 +9,7 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     equilibria, hopf_points               points of a model
     continue_equilibria, continue_cycles  branches (BranchResult)
     switch_branch                         the other branch at a BP or BPC
+    hopf_curve                            Hopf points in two parameters (GH, BT, ZH)
     analyse                               a whole one-parameter analysis
     solve, list_problems                  the named problems of the papers
     ContinuationOptions, CollocationOptions, NewtonOptions
@@ -29,6 +30,7 @@ _API = {
     "analyse": "workbench.analysis", "AnalysisResult": "workbench.analysis",
     "BranchResult": "workbench.continuation", "SpecialPoint": "workbench.continuation",
     "BranchPoint": "workbench.continuation", "switch_branch": "workbench.continuation",
+    "hopf_curve": "workbench.continuation",
     "ContinuationOptions": "workbench.continuation",
     "CollocationOptions": "workbench.collocation", "OrbitResult": "workbench.collocation",
     "solve_orbit": "workbench.collocation",

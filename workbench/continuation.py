@@ -385,6 +385,10 @@ class BranchProblem:
     def remesh(self, z: np.ndarray, t: np.ndarray, step: int):
         return z, t, False
 
+    def inside(self, z: np.ndarray) -> bool:
+        """False ends the branch (a bound on an unknown other than the parameter)."""
+        return True
+
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
@@ -585,6 +589,124 @@ class CycleProblem(BranchProblem):
         return True
 
 
+class HopfCurveProblem(BranchProblem):
+    """A curve of Hopf points in two parameters (``names`` = (a, b); ``b`` is the one the
+    options' bounds apply to).
+
+    Unknowns z = (x, v_re, v_im, omega, a, b); equations F(x) = 0, J v = i omega v
+    (real and imaginary parts), <c, v_re> = 1, <c, v_im> = 0 with c the first
+    eigenvector (Kuznetsov 2004, Sect. 10.2.3, the standard augmented system).  The
+    test functions along the curve find the codimension-two points: GH (generalised
+    Hopf, l1 = 0), BT (Bogdanov-Takens, omega = 0) and ZH (zero-Hopf, a real eigenvalue
+    through 0).  ``bounds_a`` ends the curve when ``a`` leaves it."""
+
+    kind = "hopf_curve"
+    kinds = ("GH", "BT", "ZH")
+    tangent_tests = ()
+
+    def __init__(self, model: Model, names: tuple[str, str], p: np.ndarray, c: np.ndarray,
+                 u: Any = None, bounds_a: tuple[float, float] = (-np.inf, np.inf),
+                 param_scale: float = 1.0):
+        import casadi as ca
+
+        self.model, self.names = model, tuple(names)
+        self.name = self.names[1]
+        self.ka, self.kb = (model.parameters.index(n) for n in self.names)
+        self.pv = np.asarray(p, dtype=float).copy()
+        self.u = model.u_vector(u)
+        self.bounds_a = bounds_a
+        self.param_scale = param_scale
+        n = model.nx
+        z = ca.SX.sym("z", 3 * n + 3)
+        x, vr, vi, om = z[:n], z[n:2 * n], z[2 * n:3 * n], z[3 * n]
+        psym = ca.SX(ca.DM(self.pv))
+        psym[self.ka], psym[self.kb] = z[3 * n + 1], z[3 * n + 2]
+        F = model.vector_field(self.u)(x, psym)
+        J = ca.jacobian(F, x)
+        cc = ca.DM(np.asarray(c, dtype=float))
+        G = ca.vertcat(F, ca.mtimes(J, vr) + om * vi, ca.mtimes(J, vi) - om * vr,
+                       ca.dot(cc, vr) - 1, ca.dot(cc, vi))
+        self._f = ca.Function("HBcurve", [z], [G, ca.jacobian(G, z)])
+
+    def params(self, z: np.ndarray) -> np.ndarray:
+        pv = self.pv.copy()
+        pv[self.ka], pv[self.kb] = z[-2], z[-1]
+        return pv
+
+    def residual(self, z):
+        return np.array(self._f(z)[0]).ravel()
+
+    def jacobian(self, z):
+        return sp.csc_matrix(np.array(self._f(z)[1]))
+
+    def weights(self, z):
+        n = self.model.nx
+        s = np.maximum(np.abs(z[:n]), 1.0)
+        return np.concatenate([1.0 / (n * s ** 2), np.full(2 * n, 1e-3 / n), [1e-3, 1.0,
+                               1.0 / self.param_scale ** 2]])
+
+    def accept(self, z):
+        pass
+
+    def inside(self, z) -> bool:
+        return bool(self.bounds_a[0] <= z[-2] <= self.bounds_a[1])
+
+    def record(self, z, lin=None):
+        n = self.model.nx
+        x, om = z[:n], float(z[3 * n])
+        pv = self.params(z)
+        lam = np.linalg.eigvals(jacobian(self.model, x, pv, self.u))
+        others = np.delete(lam, np.argsort(np.abs(lam - 1j * om))[:1])
+        others = np.delete(others, np.argsort(np.abs(others + 1j * om))[:1])
+        l1 = first_lyapunov(self.model, x, pv, self.u)["l1_kuznetsov"] if abs(om) > 1e-8 \
+            else float("nan")
+        return {self.names[0]: float(z[-2]), self.names[1]: float(z[-1]), "omega": om,
+                "x": x.copy(), "eigenvalues": lam, "l1_kuznetsov": float(l1),
+                "tests": {"GH": float(l1) if np.isfinite(l1) else 0.0, "BT": om,
+                          "ZH": float(np.real(np.prod(others))) if others.size else 1.0}}
+
+    def snapshot(self, z):
+        return BranchPoint("hopf_curve", z.copy(), self.model, self.name, self.params(z),
+                           self.u.copy())
+
+
+def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float] | None = None,
+               *, bounds: tuple[float, float] = (-np.inf, np.inf),
+               options: ContinuationOptions | None = None, direction: int = 1,
+               u: Any = None, progress=None) -> BranchResult:
+    """Continue a Hopf point in two parameters: ``hopf.parameter`` and ``other``.
+
+    The curve is parametrised by arclength; ``options.p_min``/``p_max`` bound ``other``
+    and ``bounds`` bound ``hopf.parameter``.  Rows hold both parameters, omega, the
+    equilibrium, the eigenvalues and l1 (Kuznetsov); GH, BT and ZH points are located
+    (see :class:`HopfCurveProblem`).  Row ``i`` of the result is a Hopf point of the
+    model at ``(rows[i][hopf.parameter], rows[i][other])``."""
+    opts = options or ContinuationOptions()
+    pv = model.p_vector(p or {})
+    if hopf.parameters is not None and np.size(hopf.parameters):
+        pv = np.asarray(hopf.parameters, dtype=float).copy()
+    ka = model.parameters.index(hopf.parameter)
+    kb = model.parameters.index(other)
+    pv[ka] = hopf.value
+    q = np.asarray(hopf.q, dtype=complex)
+    q = q / q[np.argmax(np.abs(q))]            # real and large in one component
+    c = np.real(q) / np.dot(np.real(q), np.real(q))
+    n = model.nx
+    prob = HopfCurveProblem(model, (hopf.parameter, other), pv, c, u, bounds,
+                            opts.param_scale)
+    z0 = np.concatenate([hopf.x, np.real(q), np.imag(q), [hopf.omega, hopf.value,
+                                                            pv[kb]]])
+    rep = prob.correct(z0, np.eye(z0.size)[-1], opts.tol, opts.max_newton)
+    if not rep.converged:
+        raise bad("hopf", hopf.value, "a Hopf point the augmented system converges from")
+    z0 = rep.w
+    t0 = np.zeros_like(z0)
+    t0[-1] = float(direction)
+    t0 = tangent(prob, z0, t0, prob.weights(z0))
+    del n
+    return continue_branch(prob, z0, t0, opts, progress)
+
+
 # ----------------------------------------------------------------------- the driver
 def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndarray,
                opts: ContinuationOptions, lu=None) -> col.NewtonReport:
@@ -727,6 +849,10 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
                    f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
                    "approach a homoclinic orbit, which ends the branch")
+            break
+        if bound is None and not problem.inside(znew):
+            status, msg = "success", (f"left the region of the other parameter after "
+                                      f"{len(rows)} points")
             break
         if bound is not None:
             rec["special"] = "BOUND"
