@@ -252,9 +252,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             # by amplitude, and the steps adapt
             hb1 = cn.cycle_branch_from_hopf(
                 model, subs[0], values, amplitude=0.2, collocation=copts,
-                options=cn.ContinuationOptions(ds=0.05, ds_max=0.5, p_min=0.05,
-                                               p_max=allv["k4_end"], max_steps=300,
-                                               max_time=60.0, max_period_ratio=10.0),
+                options=cn.ContinuationOptions(ds=0.05, ds_max=1.0 if fast else 0.5,
+                                               p_min=0.05, p_max=allv["k4_end"],
+                                               max_steps=150 if fast else 300,
+                                               max_time=10.0 if fast else 60.0,
+                                               max_period_ratio=10.0),
                 adapt_every=allv["adapt_every"], progress=say)
             if len(hb1.rows) > 1:
                 checks.append(close("HB1 branch: first orbit period -> 2 pi / omega_1",
@@ -264,9 +266,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                           "unstable", bool(near1) and not any(
                                               r["stable"] for r in near1),
                                           inputs=model_inputs))
-                for s_ in hb1.special_points:
-                    if s_.kind == "LPC":
-                        checks.append(_lpc_by_shooting(model, values, s_))
+                # near a homoclinic orbit (period far above the Hopf period) shooting is
+                # ill-conditioned and slow: the first fold is re-checked, if not there
+                lpc = next((s_ for s_ in hb1.special_points if s_.kind == "LPC"), None)
+                if lpc is not None and hb1.rows[lpc.index]["period"] < 3 * subs[0].period:
+                    checks.append(_lpc_by_shooting(model, values, lpc))
     with timer("branch_bpc"):
         first_bpc = next((s_ for s_ in branch.special_points if s_.kind == "BPC"), None)
         asym = None
@@ -274,18 +278,21 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             say(f"branch switching at the BPC k4 = {first_bpc.parameter:.6f}")
             asym = cn.switch_branch(
                 first_bpc, cn.ContinuationOptions(
-                    ds=0.02, ds_max=0.2, p_min=0.05, p_max=allv["k4_end"] + 1.0,
-                    stops=ASYM_K4, max_steps=200, max_time=60.0, max_period_ratio=10.0),
+                    ds=0.02, ds_max=0.5 if fast else 0.2, p_min=0.05,
+                    p_max=allv["k4_end"] + 1.0, stops=ASYM_K4,
+                    max_steps=100 if fast else 200, max_time=10.0 if fast else 60.0,
+                    max_period_ratio=4.0 if fast else 10.0),
                 adapt_every=allv["adapt_every"], progress=say)
             checks += _asymmetric_checks(model, values, asym)
 
     # -- two-parameter curves: the Hopf points in (k3, k4) and (k1, k4) -------------------
     with timer("curves"):
         say("Hopf curves in (k3, k4) and (k1, k4)")
-        curves, curve_checks = _hopf_curves(model, values, hopf, say)
+        curves, curve_checks = _hopf_curves(model, values, hopf, say, fast)
         checks += curve_checks
-        k4_grid = np.geomspace(0.05, 100.0, 80)
-        charts = {o: st.stability_chart(model, (o, np.linspace(lo, hi, 60)), ("k4", k4_grid),
+        k4_grid = np.geomspace(0.05, 100.0, 40 if fast else 80)
+        charts = {o: st.stability_chart(model, (o, np.linspace(lo, hi, 30 if fast else 60)),
+                                        ("k4", k4_grid),
                                         values, np.zeros(4)) for o, (lo, hi) in CURVES.items()}
 
     # -- the paper's inertia: period at 27.25 with I = 0.04373 --------------------------
@@ -509,12 +516,13 @@ def _asymmetric_checks(model, values, asym) -> list[Check]:
 CURVES = {"k3": (1.0, 60.0), "k1": (0.05, 5.0)}
 
 
-def _hopf_curves(model, values, hopf, say):
+def _hopf_curves(model, values, hopf, say, fast=False):
     """Each Hopf point continued in (k3, k4) and (k1, k4), both ways, with GH, BT and ZH
     points; checks: the (k3, k4) curves are the lines (80) of the closed form, and every
     GH point is re-checked by the criticality of the Hopf points on either side."""
     curves, checks = [], []
-    opts = dict(ds=0.1, ds_max=2.0, max_steps=400, max_time=30.0)
+    opts = dict(ds=0.1, ds_max=4.0 if fast else 2.0, max_steps=200 if fast else 400,
+                max_time=5.0 if fast else 30.0)
     for i, h in enumerate(sorted(hopf.points, key=lambda h_: h_.value), start=1):
         for other, (lo, hi) in CURVES.items():
             rows, specials = [], []

@@ -146,9 +146,9 @@ def test_switching_at_a_pitchfork_of_cycles_follows_the_closed_form():
 def test_hopf_curve_of_the_bautin_normal_form_finds_its_generalised_hopf_point():
     """Bautin: Hopf points at mu = 0 for every beta, omega = 1, l1 = 2 beta (|q| = 1):
     the curve in (mu, beta) is mu = 0 and its GH point is beta = 0."""
-    import workbench as wb
-
     from pathlib import Path
+
+    import workbench as wb
 
     m = wb.load_model(Path(__file__).resolve().parent.parent / "examples" / "bautin.py")
     h = wb.hopf_points(m, "mu", (-0.5, 0.5), {"beta": 1.0}, [0, 0]).points[0]
