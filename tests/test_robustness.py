@@ -6,6 +6,7 @@ a workbench owes its user, not a number.
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -108,7 +109,7 @@ def _solve(name, ov):
     try:
         return P.solve(name, ov, fast=True)
     except InputError as e:
-        assert any(f"parameter {k}" in str(e) for k in ov), (ov, str(e))
+        assert any(re.search(rf"\b{k} = ", str(e)) for k in ov), (ov, str(e))
         return None
 
 

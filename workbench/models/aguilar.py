@@ -53,8 +53,9 @@ def parameters() -> list[Parameter]:
 
 def _mass_matrix_pd(v: Mapping[str, float]) -> str | None:
     if v["J1"] <= v["J2"]:
-        return (f"parameter J1 = {v['J1']!r} is invalid: expected J1 > J2 = {v['J2']!r} "
-                "(the mass matrix of (1) must be positive definite)")
+        # both are named: either may be the one the user set
+        return (f"parameters J1 = {v['J1']!r} and J2 = {v['J2']!r} are invalid together: "
+                "expected J1 > J2 (the mass matrix of (1) must be positive definite)")
     return None
 
 
