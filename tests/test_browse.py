@@ -54,6 +54,7 @@ def test_report_refuses_a_page_it_did_not_write(results, tmp_path):
         write_report(own)
     assert (own / "index.html").read_text() == "<html>my notes</html>"
     assert not (own / "identify-demo.html").exists()      # refused before any write
+    assert not (own / "report.css").exists()
 
 
 def test_report_cli(cli, results, tmp_path):
@@ -95,6 +96,10 @@ def test_pages_render_in_headless_chromium(results, tmp_path):
             passed = sum(c["outcome"] == "passed" for c in man["checks"])
             assert int(page.inner_text("#checks-passed")) == passed
             assert page.inner_text("#status") == man["status"]
+            # the style sheet beside the pages is applied (no network, no script)
+            colour = page.evaluate("getComputedStyle(document.querySelector('#status'))"
+                                   ".backgroundColor")
+            assert colour == "rgb(27, 120, 55)", colour
             assert page.locator("table.wb caption").count() >= len(man["tables"])
             assert page.locator("figure img").count() == len(man["figures"])
         # the numbers as rendered, read back from the DOM

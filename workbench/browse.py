@@ -136,11 +136,16 @@ def _kv(title: str, d: dict, ident: str) -> str:
             "</tbody></table>")
 
 
+#: The style sheet every page links (written once beside the pages).
+STYLESHEET = "report.css"
+_CSS_TAG = "/* iwp-workbench report */"
+
+
 def _page(title: str, body: str, up: str = "") -> str:
     nav = f"<p><a href='{up}'>&larr; all results</a></p>" if up else ""
     return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
-            f"{GENERATOR}<title>{_e(title)}</title><style>{CSS}</style></head><body>"
-            f"{nav}{body}</body></html>\n")
+            f"{GENERATOR}<title>{_e(title)}</title><link rel='stylesheet' "
+            f"href='{STYLESHEET}'></head><body>{nav}{body}</body></html>\n")
 
 
 def _counts(checks: list[dict]) -> dict[str, int]:
@@ -215,12 +220,13 @@ def folder_page(folder: Path) -> tuple[str, dict]:
 
 
 def _ours(path: Path) -> bool:
-    """True if ``path`` is absent or a page this module wrote."""
+    """True if ``path`` is absent or a page (or the style sheet) this module wrote."""
     if not path.exists():
         return True
     try:
         with open(path, encoding="utf-8", errors="replace") as fh:
-            return GENERATOR in fh.read(4096)
+            head = fh.read(4096)
+            return GENERATOR in head or head.startswith(_CSS_TAG)
     except OSError:
         return False
 
@@ -245,12 +251,14 @@ def write_report(results: Path | str = "results",
                   "all' first)")
     folders = sorted(f for f in results.iterdir() if f.is_dir() and is_results_folder(f)
                      and not f.name.startswith("."))
-    targets = [results / f"{f.name}.html" for f in folders] + [results / "index.html"]
+    targets = [results / f"{f.name}.html" for f in folders] + [results / "index.html",
+                                                                results / STYLESHEET]
     foreign = [p for p in targets if not _ours(p)]
     if foreign:
         raise bad("--results", str(results), f"a folder whose {foreign[0].name} the "
                   "workbench wrote; that file is someone else's (move it, or write the "
                   "report elsewhere)")
+    _write(results / STYLESHEET, _CSS_TAG + CSS)
     entries, pages = [], []
     for f in folders:
         say(f"page for {f.name}")
