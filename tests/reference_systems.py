@@ -77,3 +77,27 @@ def cycle_pitchfork():
     rhs = ca.vertcat(X * (1 - r2) - om * Y, Y * (1 - r2) + om * X, p[0] * w - w ** 3)
     return Model("cycle_pitchfork", x, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w"), (),
                  [free("mu", -0.3, "", "test", "")])
+
+
+def period_doubling():
+    """The stable unit circle in (x, y) (theta' = 1) with a transverse plane w that
+    turns by half a revolution per period (a Moebius band).  In the frame turning with
+    theta / 2, w = a e + b e_perp with a' = mu a - a^3, b' = -b, e = (cos theta/2,
+    sin theta/2); the field only involves e e^T, so it is single-valued.  The cycle
+    w = 0 has the multipliers -exp(2 pi mu) and -exp(-2 pi): a period doubling at
+    mu = 0; beyond it the doubled cycle w = sqrt(mu) e(theta) has period 4 pi and
+    max w1 = sqrt(mu)."""
+    z = ca.SX.sym("z", 4)
+    p = ca.SX.sym("p", 1)
+    X, Y, w = z[0], z[1], z[2:4]
+    r2 = X * X + Y * Y
+    r = ca.sqrt(r2)
+    c, s = X / r, Y / r                                  # cos theta, sin theta
+    P = ca.vertcat(ca.horzcat(1 + c, s), ca.horzcat(s, 1 - c)) / 2    # e e^T
+    Q = ca.SX.eye(2) - P                                 # e_perp e_perp^T
+    Jm = ca.vertcat(ca.horzcat(0, -1), ca.horzcat(1, 0)) / 2          # theta' / 2 turn
+    a2 = ca.mtimes(w.T, ca.mtimes(P, w))                 # (e . w)^2
+    wdot = ca.mtimes(p[0] * P - Q + Jm, w) - a2 * ca.mtimes(P, w)
+    rhs = ca.vertcat(X * (1 - r2) - Y, Y * (1 - r2) + X, wdot)
+    return Model("period_doubling", z, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w1", "w2"),
+                 (), [free("mu", -0.3, "", "test", "")])

@@ -139,7 +139,7 @@ def test_switching_at_a_pitchfork_of_cycles_follows_the_closed_form():
                                rtol=1e-8)
     user = new.specials("USER")[0]
     assert new.rows[user.index]["w_min"] == pytest.approx(0.5, rel=1e-6)   # w = sqrt(mu)
-    with pytest.raises(InputError, match="BP or BPC"):
+    with pytest.raises(InputError, match="BP, BPC or PD"):
         K.switch_branch(br.special_points[-1])
 
 
@@ -165,3 +165,38 @@ def test_hopf_curve_of_the_bautin_normal_form_finds_its_generalised_hopf_point()
     gh = c.specials("GH")
     assert len(gh) == 1 and abs(gh[0].parameter) < 1e-8
     assert rows[-1]["beta"] == pytest.approx(-1.0)
+
+
+def test_switching_at_a_period_doubling_follows_the_doubled_closed_form():
+    from reference_systems import period_doubling
+
+    import workbench as wb
+
+    m = period_doubling()
+    copts = C.CollocationOptions(ntst=20, degree=4)
+    tau = np.linspace(0, 1, 201)
+    X = np.c_[np.cos(2 * np.pi * tau), np.sin(2 * np.pi * tau), 0 * tau, 0 * tau]
+    o = C.solve_orbit(m, (tau * 2 * np.pi, X, 2 * np.pi), {"mu": -0.3}, options=copts)
+    assert o.success
+    # the Moebius twist: multipliers -exp(2 pi mu) and -exp(-2 pi), the radial exp(-4 pi)
+    mu_nt = np.sort(C.nontrivial(o.multipliers).real)
+    np.testing.assert_allclose(mu_nt, [-np.exp(-0.6 * np.pi), -np.exp(-2 * np.pi),
+                                       np.exp(-4 * np.pi)], rtol=1e-6, atol=1e-9)
+    br = wb.continue_cycles(m, "mu", o, (-0.3, 0.3), collocation=copts)
+    pd = br.specials("PD")
+    assert len(pd) == 1 and abs(pd[0].parameter) < 1e-7
+    new = K.switch_branch(pd[0], K.ContinuationOptions(ds=0.02, ds_max=0.1, p_min=-0.3,
+                                                       p_max=0.3))
+    assert new.success, new.message
+    rows = new.rows[1:]
+    np.testing.assert_allclose([r["period"] for r in rows], 4 * np.pi, rtol=1e-9)
+    # the amplitude equation a' = mu a - a^3 has the rate 2 mu: next to the bifurcation a
+    # is fixed only to the corrector's tolerance over mu, so compare away from it
+    away = [r for r in rows if r["mu"] > 1e-3]
+    assert len(away) > 5
+    np.testing.assert_allclose([r["w1_max"] for r in away],
+                               np.sqrt([r["mu"] for r in away]), rtol=1e-6)
+    assert rows[-1]["mu"] == pytest.approx(0.3) and rows[-1]["stable"]
+    via = wb.continue_cycles(m, "mu", pd[0], (-0.3, 0.3),        # the same from the API
+                             K.ContinuationOptions(ds=0.02, ds_max=0.1))
+    assert via.success and via.rows[-1]["period"] == pytest.approx(4 * np.pi, rel=1e-9)

@@ -8,7 +8,7 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     Model, Parameter, load_model          build or load a model
     equilibria, hopf_points               points of a model
     continue_equilibria, continue_cycles  branches (BranchResult)
-    switch_branch                         the other branch at a BP or BPC
+    switch_branch                         the other branch at a BP, BPC or PD
     hopf_curve                            Hopf points in two parameters (GH, BT, ZH)
     analyse                               a whole one-parameter analysis
     solve, list_problems                  the named problems of the papers

@@ -164,20 +164,20 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
     ----------
     start : HopfPoint, SpecialPoint, BranchPoint or OrbitResult
         A Hopf point (branch switching onto the bifurcating cycles, the first orbit
-        predicted from the normal form), a BPC point (branch switching onto the other
-        cycles there, :func:`~workbench.continuation.switch_branch`), or an orbit to
-        continue from.
+        predicted from the normal form), a BPC or PD point (branch switching onto the
+        other cycles there, or the doubled ones,
+        :func:`~workbench.continuation.switch_branch`), or an orbit to continue from.
     dlam : float, optional
         First parameter offset from a Hopf point (default 1e-4 times the interval, its
         sign from the first Lyapunov coefficient).
     direction : {1, -1}
         From an orbit: start towards increasing (1) or decreasing (-1) ``parameter``;
-        from a BPC: which of the two senses of the new branch.
+        from a BPC or PD: which of the two senses of the new branch.
     """
     lo, hi = _interval(interval)
     opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
     copts = collocation or col.CollocationOptions()
-    if isinstance(start, cn.SpecialPoint) and start.kind == "BPC":
+    if isinstance(start, cn.SpecialPoint) and start.kind in ("BPC", "PD"):
         if not lo <= start.parameter <= hi:
             raise bad(f"start {parameter}", start.parameter,
                       f"inside the interval [{lo:g}, {hi:g}]")

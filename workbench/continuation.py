@@ -911,13 +911,14 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
                   progress=None) -> BranchResult:
     """Switch onto the other branch at a branch point and continue it.
 
-    ``sp`` is a located BP (equilibria) or BPC (cycles: a pitchfork or transcritical
-    branch point of cycles).  The new direction is :func:`null_direction`; ``direction``
+    ``sp`` is a located BP (equilibria), BPC (cycles: a pitchfork or transcritical
+    branch point of cycles) or PD (period doubling: the switch is made on the orbit
+    traversed twice, where the doubled branch meets the old one at a simple branch
+    point).  The new direction is :func:`null_direction`; ``direction``
     (+1 or -1) chooses between its two senses (the mirror images at a symmetry-breaking
     pitchfork).  Row 0 of the result is the branch point itself."""
-    if sp.kind not in ("BP", "BPC") or sp.point is None or "tangent" not in sp.data:
-        raise bad("start", sp.kind, "a BP or BPC point located on a branch (switching at "
-                  "PD is not implemented)")
+    if sp.kind not in ("BP", "BPC", "PD") or sp.point is None or "tangent" not in sp.data:
+        raise bad("start", sp.kind, "a BP, BPC or PD point located on a branch")
     if direction not in (-1, 1):
         raise bad("direction", direction, "+1 or -1")
     opts = options or ContinuationOptions()
@@ -929,6 +930,17 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
     else:
         copts = pt.collocation.replace(ntst=len(pt.mesh) - 1)
         mesh, w = pt.mesh, z[:-1]
+        if sp.kind == "PD":        # the orbit traversed twice, on a mesh twice the size:
+            # there the doubled branch meets the old one at a simple branch point
+            sysm = col.system(pt.model, copts.ntst, copts.degree, pt.u)
+            X, T = sysm.split(w)
+            tX, tT = sysm.split(t[:-1])
+            mesh = np.concatenate([mesh / 2, 0.5 + mesh[1:] / 2])
+            copts = copts.replace(ntst=2 * copts.ntst)
+            sys2 = col.system(pt.model, copts.ntst, copts.degree, pt.u)
+            w = sys2.pack(np.concatenate([X, X]), 2 * T)
+            t = np.concatenate([sys2.pack(np.concatenate([tX, tX]), 2 * tT), t[-1:]])
+            z = np.concatenate([w, z[-1:]])
         problem = CycleProblem(pt.model, pt.parameter, pt.parameters, w, mesh, copts, pt.u,
                                opts.param_scale, adapt_every=adapt_every)
     W = problem.weights(z)
