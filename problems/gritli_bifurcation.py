@@ -172,11 +172,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             tg, xg = coarse.sample(np.linspace(0, 1, 400))
             v = dict(values, k4=k4)
             o = col.solve_orbit(model, (tg, xg, coarse.period), v, options=fine)
-            xs0, Ts0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + coarse.period],
-                                                np.vstack([xg, xg[1:]]), SECTION)
             # near the Hopf point the shooting Newton matrix M - I has condition ~ 1/(1-|mu|)
             # ~ 1e3: CVODES error is amplified by that much, hence the tight tolerance
-            s_ = sh.poincare_orbit(model, xs0, Ts0, v, SECTION, options=SHOOT)
+            s_ = _shoot(model, coarse, v)
             orbits[k4], shots[k4] = o, s_
             mu = col.nontrivial(o.multipliers)
             mu_slow = mu[np.argmax(np.abs(mu))]
@@ -231,11 +229,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 continue
             sides = []
             for dk in (-2e-3, 2e-3):
-                v = dict(values, k4=s_.parameter + dk)
-                tg, xg = near.sample(np.linspace(0, 1, 400))
-                g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + near.period],
-                                                  np.vstack([xg, xg[1:]]), SECTION)
-                r_ = sh.poincare_orbit(model, g0, T0, v, SECTION, options=SHOOT)
+                r_ = _shoot(model, near, dict(values, k4=s_.parameter + dk))
                 sides.append(float(np.max(np.abs(col.nontrivial(r_.multipliers))))
                              if r_.success else np.nan)
             checks.append(Check(f"{s_.kind} at k4 = {s_.parameter:.6f}: shooting multipliers "
@@ -474,15 +468,19 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     )
 
 
+def _shoot(model, orbit, v):
+    """The independent re-check of a collocated orbit: Poincare shooting on the section
+    (11) at the parameter values ``v``, started from two periods of the orbit."""
+    tg, xg = orbit.sample(np.linspace(0, 1, 400))
+    g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + orbit.period],
+                                      np.vstack([xg, xg[1:]]), SECTION)
+    return sh.poincare_orbit(model, g0, T0, v, SECTION, options=SHOOT)
+
+
 def _lpc_by_shooting(model, values, s_) -> Check:
     """An LPC re-checked by Poincare shooting: its orbit's non-trivial multiplier nearest
     1 is 1 (the fold's double multiplier)."""
-    o = s_.point.orbit()
-    tg, xg = o.sample(np.linspace(0, 1, 400))
-    g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + o.period], np.vstack([xg, xg[1:]]),
-                                      SECTION)
-    r_ = sh.poincare_orbit(model, g0, T0, dict(values, k4=s_.parameter), SECTION,
-                           options=SHOOT)
+    r_ = _shoot(model, s_.point.orbit(), dict(values, k4=s_.parameter))
     mu = col.nontrivial(r_.multipliers) if r_.success else np.array([np.nan])
     gap = float(np.min(np.abs(mu - 1)))
     return Check(f"LPC at k4 = {s_.parameter:.6f}: a shooting multiplier is 1", gap < 1e-3,
@@ -500,12 +498,7 @@ def _asymmetric_checks(model, values, asym) -> list[Check]:
         out.append(Check(f"k4 = {u.parameter:g} on the switched branch: the cycle is "
                          "asymmetric (max theta1 != -min theta1)", abs(hi + lo) > 1.0,
                          float(hi + lo), 0.0, None, "deg; symmetric cycles have 0"))
-        o = u.point.orbit()
-        tg, xg = o.sample(np.linspace(0, 1, 400))
-        g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + o.period],
-                                          np.vstack([xg, xg[1:]]), SECTION)
-        r_ = sh.poincare_orbit(model, g0, T0, dict(values, k4=u.parameter), SECTION,
-                               options=SHOOT)
+        r_ = _shoot(model, u.point.orbit(), dict(values, k4=u.parameter))
         out.append(close(f"k4 = {u.parameter:g} on the switched branch: period, collocation "
                          "vs shooting", r["period"], r_.period if r_.success else np.nan,
                          1e-8))
@@ -530,14 +523,12 @@ def _hopf_curves(model, values, hopf, say, fast=False):
                 c = cn.hopf_curve(model, h, other, values, bounds=(0.0, 200.0), direction=d,
                                   options=cn.ContinuationOptions(p_min=lo, p_max=hi, **opts))
                 part = c.rows if d == 1 else c.rows[::-1]
-                base = len(rows)
                 rows += part if d == -1 else part[1:]
                 for s_ in c.special_points:
                     if s_.kind in ("GH", "BT", "ZH"):
                         r = c.rows[s_.index]
                         specials.append({"kind": s_.kind, "k4": r["k4"], other: r[other],
                                          "omega": r["omega"]})
-                del base
             out = [{"k4": r["k4"], other: r[other], "omega": r["omega"],
                     "l1_kuznetsov": r["l1_kuznetsov"]} for r in rows]
             curves.append({"kind": "HB", "from": f"HB{i}", "parameters": [other, "k4"],

@@ -393,7 +393,21 @@ class BranchProblem:
         return True
 
 
-class EquilibriumProblem(BranchProblem):
+class _CasadiProblem(BranchProblem):
+    """A problem whose G and G_z come from one CasADi function ``self._f`` (dense, small
+    systems: equilibria and Hopf curves); nothing to update on acceptance."""
+
+    def residual(self, z):
+        return np.array(self._f(z)[0]).ravel()
+
+    def jacobian(self, z):
+        return sp.csc_matrix(np.array(self._f(z)[1]))
+
+    def accept(self, z):
+        pass
+
+
+class EquilibriumProblem(_CasadiProblem):
     """Equilibria x of ``model`` as the parameter ``name`` varies: G = F(x, lambda)."""
 
     kind = "equilibrium"
@@ -421,19 +435,10 @@ class EquilibriumProblem(BranchProblem):
         pv[self.k] = lam
         return pv
 
-    def residual(self, z):
-        return np.array(self._f(z)[0]).ravel()
-
-    def jacobian(self, z):
-        return sp.csc_matrix(np.array(self._f(z)[1]))
-
     def weights(self, z):
         n = self.model.nx
         s = np.maximum(np.abs(z[:n]), 1.0)
         return np.concatenate([1.0 / (n * s ** 2), [1.0 / self.param_scale ** 2]])
-
-    def accept(self, z):
-        pass
 
     def record(self, z, lin=None):
         n = self.model.nx
@@ -589,7 +594,7 @@ class CycleProblem(BranchProblem):
         return True
 
 
-class HopfCurveProblem(BranchProblem):
+class HopfCurveProblem(_CasadiProblem):
     """A curve of Hopf points in two parameters (``names`` = (a, b); ``b`` is the one the
     options' bounds apply to).
 
@@ -633,20 +638,11 @@ class HopfCurveProblem(BranchProblem):
         pv[self.ka], pv[self.kb] = z[-2], z[-1]
         return pv
 
-    def residual(self, z):
-        return np.array(self._f(z)[0]).ravel()
-
-    def jacobian(self, z):
-        return sp.csc_matrix(np.array(self._f(z)[1]))
-
     def weights(self, z):
         n = self.model.nx
         s = np.maximum(np.abs(z[:n]), 1.0)
         return np.concatenate([1.0 / (n * s ** 2), np.full(2 * n, 1e-3 / n), [1e-3, 1.0,
                                1.0 / self.param_scale ** 2]])
-
-    def accept(self, z):
-        pass
 
     def inside(self, z) -> bool:
         return bool(self.bounds_a[0] <= z[-2] <= self.bounds_a[1])
@@ -691,7 +687,6 @@ def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float]
     q = np.asarray(hopf.q, dtype=complex)
     q = q / q[np.argmax(np.abs(q))]            # real and large in one component
     c = np.real(q) / np.dot(np.real(q), np.real(q))
-    n = model.nx
     prob = HopfCurveProblem(model, (hopf.parameter, other), pv, c, u, bounds,
                             opts.param_scale)
     z0 = np.concatenate([hopf.x, np.real(q), np.imag(q), [hopf.omega, hopf.value,
@@ -703,7 +698,6 @@ def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float]
     t0 = np.zeros_like(z0)
     t0[-1] = float(direction)
     t0 = tangent(prob, z0, t0, prob.weights(z0))
-    del n
     return continue_branch(prob, z0, t0, opts, progress)
 
 

@@ -354,7 +354,7 @@ class Table:
     def wide(self) -> bool:
         """True when the table needs the page width (a ``table*``)."""
         parts, _, _, width = self._layout()
-        return len(parts) > 1 or sum(width[i] for i in parts[0]) > COLUMN_PT
+        return _wide(parts, width)
 
     def to_latex(self, tabular_only: bool = False) -> str:
         """booktabs/siunitx LaTeX (preamble: :data:`PREAMBLE`).
@@ -378,8 +378,7 @@ class Table:
         size = [r"\footnotesize", r"\setlength{\tabcolsep}{4pt}"]
         if tabular_only:
             return "{" + "\n".join(size) + "\n" + body + "}\n"
-        env = "table*" if len(parts) > 1 or sum(width[i] for i in parts[0]) > COLUMN_PT \
-            else "table"
+        env = "table*" if _wide(parts, width) else "table"
         lines = [rf"\begin{{{env}}}[htbp]", r"\centering",
                  rf"\caption{{{tex_text(self.caption)}}}", rf"\label{{{self.label}}}",
                  *size, body]
@@ -408,6 +407,11 @@ class Table:
         if fmt == "latex":
             return self.to_latex(tabular_only)
         return {"csv": self.to_csv, "markdown": self.to_markdown}[fmt]()
+
+
+def _wide(parts: list[list[int]], width: list[float]) -> bool:
+    """A layout needs the page: it is split, or its one part is wider than a column."""
+    return len(parts) > 1 or sum(width[i] for i in parts[0]) > COLUMN_PT
 
 
 def _words(tex: str) -> list[str]:
