@@ -186,10 +186,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                    notes=("Synthetic data from Table 1 (asymmetric dead zone 31.8 / 30.4, "
                           f"noise {allv['noise_std']:g} rad, 2000 counts/rev, Ts = 5 ms). The "
                           "LS (equation-error) estimates carry the differentiator's bias (about "
-                          "-1 % on p2(1+rho), p3(1+rho); the friction of the pendulum is "
+                          "-1 % on $p_2(1+\\rho)$, $p_3(1+\\rho)$; the friction of the pendulum is "
                           "barely excited by the chirp); the output-error fit is consistent. "
                           "The rolling/viscous friction pair is nearly collinear for small "
-                          "swings (|cos q1| ~ 1), hence their wide intervals."))
+                          "swings ($|\\cos q_1| \\approx 1$), hence their wide intervals."))
     lsf, lsc, lsd = ls["theta"].theta, ls["theta_c"].theta, ls["theta_d"]
     reduced = {**lsc, "p2": lsd.theta["p2"], "p3": lsd.theta["p3"], "rho": lsd.derived["rho"]}
     full_ls = {**{k: lsf[k] for k in ("p1", "sigma_a1", "sigma_v1", "sigma_b1", "p2", "p3")},

@@ -205,12 +205,14 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
          Column("at paper I", "", ".10g", uniform=False, tex="at paper $I$"),
          Column("gap workbench", "rel", ".2e"), Column("gap at paper I", "rel", ".2e",
                                                        tex="gap at paper $I$")],
-        notes=("Table 1 gives I = %.8f kg m^2; the paper's digits follow from I ~ 0.04373 "
-               "with everything else kept (errata). l1 is in MATCONT's convention "
-               "(w * Kuznetsov's l1), as the paper prints it. The printed (87)-(88) lack a "
-               "minus sign: the workbench's Re dlambda/dk4 is negative at k4_1 and positive "
-               "at k4_2, the opposite of (90a)-(90b) but what the paper's own stability "
-               "statement requires." % d["I"]))
+        notes=("The parameters used give $I = %.8f$ kg m$^2$ (Table 1: 0.04366125); the "
+               "paper's digits follow from $I \\approx 0.04373$ with everything else kept "
+               "(errata). $\\ell_1$ is in MATCONT's convention ($\\omega$ times "
+               "Kuznetsov's $\\ell_1$), as the paper prints it. The printed (87)-(88) lack "
+               "a minus sign: the workbench's $\\mathrm{Re}\\,\\mathrm{d}\\lambda/"
+               "\\mathrm{d}k_4$ is negative at $k_{4,1}$ and positive at $k_{4,2}$, the "
+               "opposite of (90a)-(90b) but what the paper's own stability statement "
+               "requires." % d["I"]))
 
     def q(r, i, attr):
         return getattr(r.points[i], attr) if len(r.points) > i else None
