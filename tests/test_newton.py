@@ -56,3 +56,25 @@ def test_bisection_finds_the_threshold(threshold):
     assert got <= threshold < got + 1e-6 + 1e-15 and calls[:2] == [0.0, 5.0]
     assert bisect_threshold(lambda x: False, 0.0, 5.0, tol=1e-3) is None
     assert bisect_threshold(lambda x: True, 0.0, 5.0, tol=1e-3) == 5.0
+
+
+def test_broyden_on_a_stale_factorisation_beats_the_chord_method():
+    """Good Broyden (Kelley's brsol) on the Jacobian at a distant point converges
+    superlinearly where the chord method on the same matrix is linear."""
+    from workbench.newton import BroydenSolve
+
+    def fun(x, jac=True):
+        r, J = _circle(x)
+        return r, (sp.csc_matrix(J) if jac else None)
+
+    stale = fun(np.array([2.2, 0.9]))[1]
+    import scipy.sparse.linalg as spla
+
+    runs = {}
+    for name, cls in (("chord", ChordSolve), ("broyden", BroydenSolve)):
+        runs[name] = newton(fun, [1.6, 1.3], cls(spla.splu(stale), refactor=10.0),
+                            tol=1e-13, max_iter=60)
+    assert runs["broyden"].converged and runs["chord"].converged
+    np.testing.assert_allclose(runs["broyden"].w, [np.sqrt(2)] * 2, rtol=1e-13)
+    assert runs["broyden"].factorizations == 0
+    assert runs["broyden"].steps < runs["chord"].steps

@@ -46,11 +46,12 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from . import condensed
 from .cas import FastFunction
 from .core import Options, Result, bad
 from .floquet import floquet, nontrivial, product  # noqa: F401 (re-exported)
 from .models.base import Model
-from .newton import ChordSolve, NewtonReport, OperatorSolve, newton
+from .newton import BroydenSolve, ChordSolve, NewtonReport, OperatorSolve, newton
 
 
 # ----------------------------------------------------------------- Gauss-Legendre data
@@ -71,7 +72,9 @@ def gauss_data(d: int) -> dict[str, np.ndarray]:
     D = np.array([[polys[j].deriv()(ck) for j in range(d + 1)] for ck in c])
     E = np.array([polys[j](1.0) for j in range(d + 1)])
     Dd = np.array([polys[j].deriv(d)(0.0) for j in range(d + 1)])
-    return {"s": s, "c": c, "b": b, "D": D, "E": E, "Dd": Dd, "polys": polys}
+    coef = np.array([p.coeffs if p.order == d else np.r_[np.zeros(d - p.order), p.coeffs]
+                     for p in polys]).T               # vander(s, d+1) @ coef = [L_j(s)]
+    return {"s": s, "c": c, "b": b, "D": D, "E": E, "Dd": Dd, "polys": polys, "coef": coef}
 
 
 # ------------------------------------------------------------------------- options
@@ -141,55 +144,101 @@ class Collocation:
         self.nw = ntst * (degree + 1) * model.nx + 1
         self.np = model.p.numel()
         self.F_map = self.F.map(ntst * degree)
+        # the same map with p shared (not repeated), into preallocated buffers: the
+        # residual alone, for chord steps
+        self._F_shared = FastFunction(_expanded(self.F.map(ntst * degree, [False, True],
+                                                            [False])))
+        self.Ec = np.kron(self.gauss["E"][1:][None, :], np.eye(self.n))   # (n, dn)
         self._blocks: dict[int, FastFunction] = {}
+        #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
+        #: False: the numpy/SuperLU implementation of the same algebra
+        self.compiled = condensed.AVAILABLE
+        self._pc = None
 
     # -- per-interval blocks -------------------------------------------------------------
-    def _interval(self, k: int) -> FastFunction:
-        """Mapped (over intervals) residual and Jacobian blocks for lambda = p[k]."""
+    def _point_jacobians(self, k: int) -> FastFunction:
+        """Mapped over the N d collocation points: f, df/dx and df/dp[k] (expanded)."""
         if k not in self._blocks:
-            n, d = self.n, self.d
-            X = ca.SX.sym("X", n, d + 1)
-            T, lam, h = ca.SX.sym("T"), ca.SX.sym("lam"), ca.SX.sym("h")
-            p = ca.SX.sym("p", self.np)
-            # element-wise: slicing a 1x1 SX (a one-parameter model) gives 1x0 pieces
-            pk = ca.vertcat(*[lam if i == k else p[i] for i in range(self.np)])
-            fX = ca.horzcat(*[self.F(X[:, j + 1], pk) for j in range(d)])
-            r = ca.vec(ca.mtimes(X, ca.DM(self.gauss["D"].T)) - h * T * fX)
-            Xv = ca.vec(X)
-            fn = ca.Function("interval", [Xv, T, lam, p, h],
-                             [r, ca.densify(ca.jacobian(r, Xv)), ca.densify(ca.jacobian(r, T)),
-                              ca.densify(ca.jacobian(r, lam))])
-            self._blocks[k] = FastFunction(fn.map(self.N))
+            x, p = ca.SX.sym("x", self.n), ca.SX.sym("p", self.np)
+            f = self.F(x, p)
+            fn = ca.Function("point", [x, p], [f, ca.densify(ca.jacobian(f, x)),
+                                               ca.densify(ca.jacobian(f, p)[:, k])])
+            self._blocks[k] = FastFunction(_expanded(fn.map(self.N * self.d, [False, True],
+                                                            [False, False, False])))
         return self._blocks[k]
 
     def blocks(self, z: np.ndarray, pv: np.ndarray, h: np.ndarray, k: int):
-        """(r (N, dn), J (N, dn, (d+1)n), JT (N, dn), Jl (N, dn)) at z = (w, lambda)."""
+        """(r (N, dn), J (N, dn, (d+1)n), JT (N, dn), Jl (N, dn)) at z = (w, lambda):
+        the collocation residual r_i = D X_i - h_i T f(X_i,c) of each interval and its
+        derivatives, J_i = D (x) I - h_i T blockdiag(f_x) over the interior nodes,
+        JT = -h f, Jl = -h T f_lambda."""
         N, d, n = self.N, self.d, self.n
         X, T = self.split(z[:-1])
-        dn = d * n
-        r, J, JT, Jl = self._interval(k)(X.reshape(N, -1).T, np.full(N, T),
-                                         np.full(N, z[-1]), np.tile(pv[:, None], N), h)
+        p = np.array(pv, dtype=float)
+        p[k] = z[-1]
+        f, A, fl = self._point_jacobians(k)(X[:, 1:, :].reshape(-1, n).T, p)
         # mapped outputs are horizontally concatenated, column-major
-        return (r.reshape(N, dn), J.reshape(N, (d + 1) * n, dn).transpose(0, 2, 1),
-                JT.reshape(N, dn), Jl.reshape(N, dn))
+        f, fl = f.reshape(N, d, n), fl.reshape(N, d, n)
+        A = A.reshape(N, d, n, n).transpose(0, 1, 3, 2)          # A[i, j] = f_x at (i, j)
+        r = self.gauss["D"] @ X - (h * T)[:, None, None] * f
+        if self.compiled:
+            J, JT, Jl = condensed.interval_jacobians(np.ascontiguousarray(A), f, fl, h,
+                                                     T, self.gauss["D"])
+            return r.reshape(N, d * n), J, JT, Jl
+        hT = (h * T)[:, None, None]
+        J = np.empty((N, d * n, (d + 1) * n))
+        J[:] = np.kron(self.gauss["D"], np.eye(n))
+        J5 = J.reshape(N, d, n, d + 1, n)
+        for j in range(d):
+            J5[:, j, :, j + 1, :] -= hT * A[:, j]
+        return (r.reshape(N, d * n), J, (-h[:, None, None] * f).reshape(N, d * n),
+                (-hT * fl).reshape(N, d * n))
 
     # -- the bordered Newton system ------------------------------------------------------
     def linearise(self, z, pv, h, xref, fref, a, zp, k: int) -> "Linearisation":
         """Residual and condensed factorisation of the bordered system at z."""
-        N, d, n = self.N, self.d, self.n
-        G = self.gauss
-        X, T = self.split(z[:-1])
         r, J, JT, Jl = self.blocks(z, pv, h, k)
-        E = G["E"]
-        cont = np.roll(X[:, 0, :], -1, axis=0) - np.einsum("j,ijn->in", E, X)   # (N, n)
-        fr = fref.reshape(N, d, n)
-        pc = (h[:, None, None] * G["b"][None, :, None] * fr).reshape(N, d * n)  # d phase/dXc
-        phase = float(np.sum(pc * (X[:, 1:, :] - xref.reshape(N, d, n)).reshape(N, d * n)))
-        border = float(a @ (z - zp))
-        lin = Linearisation(self, J, JT, Jl, pc, a)
-        lin.residual = np.concatenate([r.reshape(-1), cont.reshape(-1), [phase, border]])
-        lin.parts = (r, cont, phase, border)
+        lin = Linearisation(self, J, JT, Jl, self._phase_weights(h, fref), a)
+        lin.residual = self._assemble(r, z, h, xref, fref, a, zp)
+        lin.at = z
         return lin
+
+    def residual(self, z, pv, h, xref, fref, a, zp, k: int) -> np.ndarray:
+        """Residual of the bordered system at z without the Jacobian (a chord step):
+        the vector field at the N d collocation points in one mapped call."""
+        N, d, n = self.N, self.d, self.n
+        X, T = self.split(z[:-1])
+        p = np.array(pv, dtype=float)
+        p[k] = z[-1]
+        f = self._F_shared(X[:, 1:, :].reshape(-1, n).T, p)[0].reshape(N, d, n)
+        r = self.gauss["D"] @ X - (h * T)[:, None, None] * f       # (N, d, n)
+        return self._assemble(r.reshape(N, d * n), z, h, xref, fref, a, zp)
+
+    def _phase_weights(self, h, fref):
+        """d phase / d X_c per interval, (N, d n): h_i b_k Fref_{i,k} (kept for the last
+        (h, fref) pair: a branch reuses one reference for all its Newton steps)."""
+        cached = self._pc
+        if cached is not None and cached[0] is h and cached[1] is fref:
+            return cached[2]
+        N, d, n = self.N, self.d, self.n
+        pc = (h[:, None, None] * self.gauss["b"][None, :, None]
+              * fref.reshape(N, d, n)).reshape(N, d * n)
+        self._pc = (h, fref, pc)
+        return pc
+
+    def _assemble(self, r, z, h, xref, fref, a, zp) -> np.ndarray:
+        """Collocation (given), continuity, phase and border residuals, flat."""
+        N, d, n = self.N, self.d, self.n
+        X, _ = self.split(z[:-1])
+        out = np.empty(N * (d + 1) * n + 2)
+        m = N * d * n
+        out[:m] = r.reshape(-1)
+        cont = out[m:m + N * n].reshape(N, n)
+        np.subtract(X[1:, 0, :], self.gauss["E"] @ X[:-1], out=cont[:-1])
+        np.subtract(X[0, 0, :], self.gauss["E"] @ X[-1], out=cont[-1])
+        out[-2] = np.vdot(self._phase_weights(h, fref), X[:, 1:, :] - xref.reshape(N, d, n))
+        out[-1] = a @ (z - zp)
+        return out
 
     # -- helpers -----------------------------------------------------------------------
     def split(self, w: np.ndarray) -> tuple[np.ndarray, float]:
@@ -201,9 +250,8 @@ class Collocation:
         """(xref, fref) at the collocation points: the orbit and dx/dtau there, flat."""
         X, T = self.split(w)
         Xc = X[:, 1:, :]                                       # N, d, n
-        f = np.array(self.F_map(Xc.reshape(-1, self.n).T, p))
-        f = (f * T).T.reshape(Xc.shape)                        # dx/dtau = T f
-        return Xc.reshape(-1), f.reshape(-1)
+        f = self._F_shared(Xc.reshape(-1, self.n).T, p)[0]     # column-major (n, N d)
+        return Xc.reshape(-1), T * f                           # dx/dtau = T f
 
     def pack(self, X: np.ndarray, T: float) -> np.ndarray:
         """Inverse of :meth:`split` (X of shape (N, d+1, n))."""
@@ -217,20 +265,26 @@ class Collocation:
         return product(self._transitions(J))
 
     @lru_cache(maxsize=1)  # noqa: B019 (systems live in the module cache anyway)
-    def reduced_pattern(self) -> tuple[np.ndarray, np.ndarray]:
-        """Row and column indices of the reduced system's non-zeros (constant): identity
-        blocks, -Phi_i blocks, -Psi_i columns, then the phase and border rows."""
+    def reduced_pattern(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """CSC structure of the reduced system (constant): (order, indices, indptr), where
+        ``order`` sorts the values listed as identity blocks, -Phi_i blocks, -Psi_i
+        columns, phase row, border row into CSC order.  Block row i (the continuity
+        equation of interval i) is stored at position (i + 1) mod N, which puts its
+        identity block on the diagonal."""
         N, n = self.N, self.n
         i_, r_, c_ = np.meshgrid(np.arange(N), np.arange(n), np.arange(n), indexing="ij")
         ig, rg, cg = np.meshgrid(np.arange(N), np.arange(n), np.arange(2), indexing="ij")
-        ii = np.arange(N)[:, None] * n + np.arange(n)[None, :]
+        at = (np.arange(N) + 1) % N                               # stored row block of i
+        ii = at[:, None] * n + np.arange(n)[None, :]
         full = np.arange(N * n + 2)
-        rows = np.concatenate([ii.ravel(), (i_ * n + r_).ravel(), (ig * n + rg).ravel(),
+        rows = np.concatenate([ii.ravel(), (at[i_] * n + r_).ravel(), (at[ig] * n + rg).ravel(),
                                np.full(full.size, N * n), np.full(full.size, N * n + 1)])
-        cols = np.concatenate([((np.arange(N)[:, None] + 1) % N * n
-                                + np.arange(n)[None, :]).ravel(),
+        cols = np.concatenate([(at[:, None] * n + np.arange(n)[None, :]).ravel(),
                                (i_ * n + c_).ravel(), (N * n + cg).ravel(), full, full])
-        return rows, cols
+        m = N * n + 2
+        order = np.lexsort((rows, cols))
+        indptr = np.searchsorted(cols[order], np.arange(m + 1))
+        return order, rows[order].astype(np.int32), indptr.astype(np.int32)
 
     def _transitions(self, J: np.ndarray) -> np.ndarray:
         n, d = self.n, self.d
@@ -245,18 +299,48 @@ class Collocation:
         tau = np.mod(np.asarray(tau, dtype=float), 1.0)
         i = np.clip(np.searchsorted(mesh, tau, side="right") - 1, 0, self.N - 1)
         s = (tau - mesh[i]) / (mesh[i + 1] - mesh[i])
-        L = np.stack([pj(s) for pj in self.gauss["polys"]], axis=1)     # len, d+1
+        L = np.vander(s, self.d + 1) @ self.gauss["coef"]                # len, d+1
         return np.einsum("kj,kjn->kn", L, X[i])
 
-    def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int
-               ) -> NewtonReport:
-        """Full Newton on the bordered system (condensed linear algebra: the
-        linearisation solves itself, :class:`workbench.newton.OperatorSolve`)."""
-        def fun(z, jac=True):
-            lin = self.linearise(z, pv, h, xref, fref, a, zp, k)
-            return lin.residual, lin
+    def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int,
+               lin: "Linearisation | None" = None, quasi: bool = False,
+               refactor: float = 0.9) -> NewtonReport:
+        """Newton on the bordered system (condensed linear algebra: the linearisation
+        solves itself, :class:`workbench.newton.OperatorSolve`).
 
-        return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
+        With ``quasi``, the iteration is good Broyden
+        (:class:`workbench.newton.BroydenSolve`: residuals only, :meth:`residual`) on
+        ``lin``, a linearisation at a nearby point (the previous point of a branch; its
+        phase and border rows replaced by this system's, :class:`RowUpdate`), or on the
+        linearisation at z0; it re-linearises when the residual falls by less than
+        ``refactor`` per step and falls back to full Newton if it fails.  The report's
+        ``lu`` is then a linearisation at the solution (its monodromy matrix gives the
+        multipliers, its last column the tangent)."""
+        def fun(z, jac=True):
+            if not jac:
+                return self.residual(z, pv, h, xref, fref, a, zp, k), None
+            ln = self.linearise(z, pv, h, xref, fref, a, zp, k)
+            return ln.residual, ln
+
+        if not quasi:
+            return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
+        chord = (lin.updated(self._phase_weights(h, fref), a)
+                 if isinstance(lin, Linearisation) and lin.sys is self else None)
+        rep = newton(fun, z0, BroydenSolve(chord, refactor, factor=lambda J: J), tol=tol,
+                     max_iter=max_iter)
+        if not rep.converged:
+            return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
+        # one Newton step from the converged iterate, as full Newton would end: near a
+        # branch point the system is ill-conditioned and a residual just below tol
+        # leaves the parameter inaccurate; the step's linearisation (within tol of the
+        # solution) is the one reported
+        ln = self.linearise(rep.w, pv, h, xref, fref, a, zp, k)
+        w = rep.w + ln.solve(-ln.residual)
+        r = float(np.max(np.abs(self.residual(w, pv, h, xref, fref, a, zp, k))))
+        if r <= rep.residual:
+            rep.w, rep.residual, ln.at = w, r, w
+        rep.lu = ln
+        return rep
 
     def solve_fixed(self, w0: np.ndarray, pv: np.ndarray, mesh: np.ndarray, tol: float,
                     max_iter: int, ref: tuple | None = None, k: int = 0) -> "NewtonReport":
@@ -275,71 +359,140 @@ class Linearisation:
     """The Jacobian of the bordered collocation system at one point, condensed.
 
     ``solve(b)`` solves J dz = b for a right-hand side ordered like ``residual``:
-    collocation (N d n), continuity (N n), phase (1), border (1).
+    collocation (N d n), continuity (N n), phase (1), border (1).  ``at`` is the point.
     """
 
     def __init__(self, sysm: Collocation, J, JT, Jl, pc, a):
         N, d, n = sysm.N, sysm.d, sysm.n
         self.sys = sysm
-        Cc = J[:, :, n:]
-        C0 = J[:, :, :n]
-        g = np.stack([JT, Jl], axis=2)                          # (N, dn, 2)
-        self.Cc_inv = np.linalg.inv(Cc)                         # (N, dn, dn)
-        self.B = -self.Cc_inv @ C0                              # (N, dn, n)
-        self.Gam = -self.Cc_inv @ g                             # (N, dn, 2)
-        E = sysm.gauss["E"]
-        Ec = np.kron(E[1:][None, :], np.eye(n))                 # (n, dn)
-        self.Ec = Ec
-        self.Phi = E[0] * np.eye(n) + Ec @ self.B               # (N, n, n)
-        self.Psi = Ec @ self.Gam                                # (N, n, 2)
         nX = N * (d + 1) * n
         aX = a[:nX].reshape(N, d + 1, n)
-        self.a0 = aX[:, 0, :]                                   # (N, n)
-        self.ac = aX[:, 1:, :].reshape(N, d * n)                # (N, dn)
+        self.a0 = np.ascontiguousarray(aX[:, 0, :])                     # (N, n)
+        self.ac = np.ascontiguousarray(aX[:, 1:, :].reshape(N, d * n))  # (N, dn)
         self.aG = a[nX:]                                        # (T, lambda)
-        self.pc = pc
-        # reduced unknowns y = (dX_00 .. dX_{N-1,0}, dT, dlambda); block row i reads
-        # dX_{i+1,0} - Phi_i dX_{i,0} - Psi_i dG = bS_i + Ec Cc_i^-1 bR_i
-        m = N * n + 2
-        rows, cols = sysm.reduced_pattern()
-        vals = [np.ones(N * n), -self.Phi.ravel(), -self.Psi.ravel()]
-        # phase row: sum_i pc_i (B_i dX_i0 + Gam_i dG)
-        ph_x = np.einsum("ik,ikn->in", pc, self.B).reshape(-1)
-        ph_g = np.einsum("ik,ikg->g", pc, self.Gam)
-        # border row: sum_i (a0_i + ac_i B_i) dX_i0 + (aG + sum ac_i Gam_i) dG
-        bo_x = (self.a0 + np.einsum("ik,ikn->in", self.ac, self.B)).reshape(-1)
-        bo_g = self.aG + np.einsum("ik,ikg->g", self.ac, self.Gam)
-        vals += [ph_x, ph_g, bo_x, bo_g]
-        self._A = sp.csc_matrix((np.concatenate(vals), (rows, cols)), shape=(m, m))
-        self._lu = None
+        self.pc, self.a = pc, a
+        self._lu = self._last = self._kernel = None
         self.residual: np.ndarray | None = None
+        self.at: np.ndarray | None = None
+        if sysm.compiled:
+            f = condensed.factor(J, JT, Jl, pc, self.a0, self.ac, self.aG, sysm.gauss["E"])
+            LUc, pivc, BG, self.Phi, self.Psi, S, pivs, Wb, F, pivf = f
+            self._kernel = (LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, self.ac,
+                            sysm.gauss["E"])
+            return
+        self.Cc_inv = np.linalg.inv(J[:, :, n:])                # (N, dn, dn)
+        # B = -Cc^-1 C0 (N, dn, n) and Gam = -Cc^-1 [g_T g_lambda] (N, dn, 2) in one product
+        BG = -(self.Cc_inv @ np.concatenate([J[:, :, :n], JT[:, :, None], Jl[:, :, None]],
+                                            axis=2))
+        self.B, self.Gam = BG[:, :, :n], BG[:, :, n:]
+        # (N, n, n+2): Ec @ BG
+        PP = np.tensordot(BG.reshape(N, d, n, n + 2), sysm.gauss["E"][1:], axes=([1], [0]))
+        self.Phi = sysm.gauss["E"][0] * np.eye(n) + PP[:, :, :n]
+        self.Psi = PP[:, :, n:]
+        # phase and border rows: sum_i w_i (B_i dX_i0 + Gam_i dG) (+ a0_i dX_i0 + aG dG)
+        rows = np.einsum("iwk,ikm->iwm", np.stack([pc, self.ac], axis=1), BG)   # (N, 2, n+2)
+        rows[:, 1, :n] += self.a0
+        gG = rows[:, :, n:].sum(axis=0)
+        gG[1] += self.aG
+        vals = np.concatenate([np.ones(N * n), -self.Phi.ravel(), -self.Psi.ravel(),
+                               rows[:, 0, :n].ravel(), gG[0], rows[:, 1, :n].ravel(), gG[1]])
+        order, indices, indptr = sysm.reduced_pattern()
+        m = N * n + 2
+        self._A = sp.csc_matrix((vals[order], indices, indptr), shape=(m, m))
 
     @property
     def lu(self):
-        """Sparse LU of the reduced (N n + 2)-square system, computed on first use."""
+        """Sparse LU of the reduced (N n + 2)-square system, computed on first use
+        (natural column order and partial pivoting: the stored order puts the identity
+        blocks on the diagonal, and the phase and border rows and (T, lambda) columns
+        last)."""
         if self._lu is None:
-            self._lu = spla.splu(self._A)
+            self._lu = spla.splu(self._A, permc_spec="NATURAL")
         return self._lu
 
     def solve(self, b: np.ndarray) -> np.ndarray:
+        if self._kernel is not None:
+            return condensed.solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
         sysm = self.sys
         N, d, n = sysm.N, sysm.d, sysm.n
-        bR = b[:N * d * n].reshape(N, d * n)
+        bR = b[:N * d * n].reshape(N, d * n, 1)
         bS = b[N * d * n:N * (d + 1) * n].reshape(N, n)
-        bphi, bbo = b[-2], b[-1]
-        aa = np.einsum("ikl,il->ik", self.Cc_inv, bR)          # Cc^-1 bR: (N, dn)
-        rhs = np.concatenate([(bS + aa @ self.Ec.T).reshape(-1),
-                              [bphi - np.sum(self.pc * aa), bbo - np.sum(self.ac * aa)]])
+        aa = (self.Cc_inv @ bR)[:, :, 0]                        # Cc^-1 bR: (N, dn)
+        rhs = np.empty(N * n + 2)
+        rhs[:N * n] = np.roll(bS + aa @ sysm.Ec.T, 1, axis=0).ravel()   # stored order
+        rhs[-2] = b[-2] - np.vdot(self.pc, aa)
+        rhs[-1] = b[-1] - np.vdot(self.ac, aa)
         y = self.lu.solve(rhs)
         dX0 = y[:N * n].reshape(N, n)
         dG = y[N * n:]
-        dXc = aa + np.einsum("ikn,in->ik", self.B, dX0) + self.Gam @ dG
-        X = np.concatenate([dX0[:, None, :], dXc.reshape(N, d, n)], axis=1)
-        return np.concatenate([X.reshape(-1), dG])
+        dXc = aa + (self.B @ dX0[:, :, None])[:, :, 0] + self.Gam @ dG
+        out = np.empty(b.size)
+        X = out[:N * (d + 1) * n].reshape(N, d + 1, n)
+        X[:, 0, :] = dX0
+        X[:, 1:, :] = dXc.reshape(N, d, n)
+        out[N * (d + 1) * n:] = dG
+        return out
 
     def monodromy(self) -> np.ndarray:
         """Monodromy matrix at this linearisation point (fixed T and lambda)."""
         return product(self.Phi)
+
+    def last_column(self) -> np.ndarray:
+        """J^-1 e_last (the tangent when the border row is (W t_old)^T), computed once."""
+        return self._row_columns()[:, 1]
+
+    def _row_columns(self) -> np.ndarray:
+        """J^-1 [e_phase, e_border], computed once (columns of the row updates)."""
+        if self._last is None:
+            E = np.zeros((self.a.size, 2))
+            E[-2, 0] = E[-1, 1] = 1.0
+            self._last = np.stack([self.solve(E[:, 0]), self.solve(E[:, 1])], axis=1)
+        return self._last
+
+    def updated(self, pc: np.ndarray, a: np.ndarray) -> "Linearisation | RowUpdate":
+        """This linearisation with the phase row of weights ``pc`` (a new reference
+        orbit) and the border row a^T instead of its own (:class:`RowUpdate`)."""
+        if np.array_equal(pc, self.pc) and np.array_equal(a, self.a):
+            return self
+        return RowUpdate(self, pc, a)
+
+
+class RowUpdate:
+    """A :class:`Linearisation` whose phase and border rows are replaced: a rank-two
+    change of the last two rows, J' = J + E D^T with E = [e_phase, e_border], solved
+    exactly by the Woodbury formula
+
+        J'^-1 b = x - U (I + D^T U)^-1 D^T x,   x = J^-1 b,  U = J^-1 E.
+
+    A chord iteration on the previous point's linearisation then sees the new phase
+    condition and arclength condition: the reference orbit and the weights change at
+    every point of a branch, and the phase row, which alone fixes the time shift (the
+    direction of the trivial multiplier), would otherwise slow the chord iteration to a
+    rate of order one."""
+
+    def __init__(self, lin: Linearisation, pc: np.ndarray, a: np.ndarray):
+        sysm = lin.sys
+        N, d, n = sysm.N, sysm.d, sysm.n
+        self.lin, self.sys, self.at = lin, sysm, None
+        D = np.zeros((a.size, 2))
+        Xc = D[:N * (d + 1) * n, 0].reshape(N, d + 1, n)
+        Xc[:, 1:, :] = (pc - lin.pc).reshape(N, d, n)
+        D[:, 1] = a - lin.a
+        self.U, self.D = lin._row_columns(), D
+        self.K = np.linalg.inv(np.eye(2) + D.T @ self.U)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        x = self.lin.solve(b)
+        return x - self.U @ (self.K @ (self.D.T @ x))
+
+
+def _expanded(fn: ca.Function) -> ca.Function:
+    """``fn`` expanded to scalar operations (a map of an SX function evaluates 2-3 times
+    faster so); as it is when it holds operations that only MX has."""
+    try:
+        return fn.expand()
+    except RuntimeError:
+        return fn
 
 
 @lru_cache(maxsize=32)

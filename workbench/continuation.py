@@ -334,6 +334,8 @@ class BranchProblem:
     #: the other ``extra_tests`` keep the step's tangent (at a branch point the bordered
     #: matrix that gives the tangent is singular)
     tangent_tests: tuple = ()
+    #: tests with a rounding floor well above machine precision (from multipliers)
+    noisy_tests: tuple = ()
 
     def residual(self, z: np.ndarray) -> np.ndarray: ...
     def jacobian(self, z: np.ndarray): ...
@@ -473,6 +475,7 @@ class CycleProblem(BranchProblem):
     kind = "cycle"
     kinds = ("LPC", "BPC", "PD", "NS")
     tangent_tests = ("LPC",)
+    noisy_tests = ("BPC", "PD", "NS")
 
     def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
                  w0: np.ndarray, mesh: np.ndarray, opts: col.CollocationOptions,
@@ -514,8 +517,10 @@ class CycleProblem(BranchProblem):
         return self._lin(z, np.zeros_like(z), z).residual[:-1]
 
     def correct(self, zp, a, tol, max_iter, hint=None):
+        """Good Broyden from zp on ``hint`` (the linearisation at the previous point)
+        or on the linearisation at zp (:meth:`Collocation.newton`)."""
         return self.sys.newton(zp, self.pv, self.h, self.xref, self.fref, a, zp, self.k, tol,
-                               max_iter)
+                               max_iter, hint, quasi=True)
 
     def tangent_solve(self, z, a):
         lin = self._lin(z, a, z)
@@ -554,9 +559,7 @@ class CycleProblem(BranchProblem):
         linearisation; exact to the corrector's last step, ample for a sign test."""
         if not isinstance(rep.lu, col.Linearisation):
             return tangent(self, z, t_old, W)
-        e = np.zeros(z.size)
-        e[-1] = 1.0
-        return _unit_like(rep.lu.solve(e), t_old, W)
+        return _unit_like(rep.lu.last_column(), t_old, W)
 
     def snapshot(self, z):
         return BranchPoint("cycle", z.copy(), self.model, self.name, self.params(z[-1]),
@@ -570,14 +573,16 @@ class CycleProblem(BranchProblem):
                           self.opts.replace(recheck=False))
 
     def record(self, z, lin=None):
-        o = self.orbit(z, lin)
-        mu = col.nontrivial(o.multipliers)
+        if lin is None or getattr(lin, "at", None) is not z:
+            lin = self._lin(z, np.zeros_like(z), z)
+        multipliers, triv, stable = col.floquet(lin.monodromy())
+        mu = col.nontrivial(multipliers)
         tau = np.linspace(0, 1, self.sys.N * 8 + 1)
         xs = self.sys.evaluate(z[:-1], self.mesh, tau)
         pairs = [mu[i] * mu[j] - 1 for i in range(len(mu)) for j in range(i + 1, len(mu))]
-        row = {self.name: float(z[-1]), "period": o.period, "multipliers": o.multipliers,
-               "stable": o.stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
-               "trivial_error": o.trivial_error,
+        row = {self.name: float(z[-1]), "period": float(z[-2]), "multipliers": multipliers,
+               "stable": stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
+               "trivial_error": triv,
                "tests": {"BPC": float(np.real(np.prod(mu - 1))),
                          "PD": float(np.real(np.prod(mu + 1))),
                          "NS": float(np.real(np.prod(pairs))) if pairs else 1.0}}
@@ -793,19 +798,19 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                 break
         if failed:
             break
-        znew = rep.w
+        znew, rep_step = rep.w, rep
         bound = None
         if not opts.p_min <= znew[-1] <= opts.p_max:
             # the step overshoots a bound: end the branch exactly on it (after the usual
             # event detection over the shortened step)
             bound = opts.p_max if znew[-1] > opts.p_max else opts.p_min
-            zb = _locate(problem, z, t, ds, W, opts, lambda zz, b=bound: zz[-1] - b, lu=lu)
-            if zb is None:
+            found = _locate(problem, z, t, ds, W, opts, lambda zz, _r, b=bound: zz[-1] - b,
+                            4e-16 * max(1.0, abs(bound)), lu=lu, end=rep)
+            if found is None:
                 status = "step_failed"
                 msg = f"could not land on the bound {problem.name} = {bound:g}"
                 break
-            znew = zb
-            rep = col.NewtonReport(True, 0, 0.0, zb)   # no linearisation at zb to reuse
+            znew, rep = found
         if opts.predictor == "tangent":
             tnew, lu = tangent(problem, znew, t, W, with_lu=True)
         else:  # secant; the corrector's last factorisation is the next chord matrix
@@ -827,7 +832,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             for kind in changed:
                 if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
                     continue
-                pt = _locate_event(problem, z, t, ds, W, opts, kind, lu)
+                pt = _locate_event(problem, z, t, ds, W, opts, kind, lu, rep_step)
                 if pt is None:
                     continue
                 zk, rk = pt
@@ -964,70 +969,94 @@ def _fold_not_branch(kind, before: dict, after: dict) -> bool:
             and np.sign(before["LPC"]) != np.sign(after["LPC"]))
 
 
-def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None
-            ) -> np.ndarray | None:
-    """Root of g along the arclength s in (0, ds) from (z, t): Illinois secant.
+class _Found(Exception):
+    """Ends the root search of :func:`_locate` at an evaluated point."""
 
-    Stops when the secant step is below ``locate_tol * ds`` or |g| <= ``gtol``."""
-    a, b = 0.0, ds
-    ga = g(z)
-    rep_b = _corrector(problem, z + b * t, t, W, opts, lu)
+
+def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bool = False,
+            end: col.NewtonReport | None = None
+            ) -> tuple[np.ndarray, col.NewtonReport] | None:
+    """Root of g along the arclength s in (0, ds) from (z, t): Brent's method
+    (scipy.optimize.brentq) on s -> g(corrected point at z + s t).
+
+    ``g(z, report)`` sees the corrector's report (its linearisation at z); ``end`` is
+    the report at s = ds when the caller has it (the step's own corrector).  Stops when
+    the bracket is below ``locate_tol * ds``, when |g| <= ``gtol``, or, for a ``noisy``
+    test, when two successive |g| lie below 1e-8 of g's change over the step: the
+    rounding floor of a test function computed from multipliers (accurate to about
+    1e-10), where the bracket would only shrink in noise.  Each corrector starts from
+    the linearisation of the last one.  A test with ``gtol`` > 0 is located until
+    |g| <= gtol.  Returns the root and its report, or None."""
+    from scipy.optimize import brentq
+
+    ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
+    rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu)
     if not rep_b.converged:
         return None
-    gb, zb = g(rep_b.w), rep_b.w
-    zs = zb
-    side = 0
-    s_prev = b
-    for _ in range(60):
-        s = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
-        if not (min(a, b) < s < max(a, b)):
-            s = 0.5 * (a + b)
-        rep = _corrector(problem, z + s * t, t, W, opts, lu)
+    gb = g(rep_b.w, rep_b)
+    if abs(gb) <= gtol:
+        return rep_b.w, rep_b
+    floor = 1e-8 * abs(gb - ga) if noisy else -1.0
+    reps = {ds: rep_b}
+    state = {"lu": rep_b.lu if rep_b.lu is not None else lu, "small": 0}
+
+    def f(s):
+        if s == 0.0:
+            return ga
+        if s in reps:
+            return gb
+        rep = _corrector(problem, z + s * t, t, W, opts, state["lu"])
         if not rep.converged:
-            return None
-        zs, gs = rep.w, g(rep.w)
-        if abs(s - s_prev) < opts.locate_tol * ds or abs(gs) <= gtol:
-            break
-        s_prev = s
-        if np.sign(gs) == np.sign(gb):
-            b, gb = s, gs
-            if side == -1:
-                ga /= 2
-            side = -1
-        else:
-            a, ga = s, gs
-            if side == +1:
-                gb /= 2
-            side = +1
-    return zs
+            raise np.linalg.LinAlgError("corrector failed")
+        reps[s], state["lu"] = rep, rep.lu
+        gs = g(rep.w, rep)
+        state["small"] = state["small"] + 1 if abs(gs) <= floor else 0
+        if abs(gs) <= gtol or state["small"] == 2:
+            raise _Found(s)
+        return gs
+
+    try:
+        # a test with a tolerance on g (user points, bounds) is located to it
+        xtol = (opts.locate_tol if gtol <= 0 else 1e-15) * ds
+        s = brentq(f, 0.0, ds, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=60)
+    except _Found as hit:
+        s = hit.args[0]
+    except (ValueError, RuntimeError, np.linalg.LinAlgError):
+        return None
+    if s not in reps:
+        reps[s] = _corrector(problem, z + s * t, t, W, opts, state["lu"])
+    rep = reps[s]
+    return (rep.w, rep) if rep.converged else None
 
 
-def _locate_event(problem, z, t, ds, W, opts, kind, lu=None):
+def _locate_event(problem, z, t, ds, W, opts, kind, lu=None, end=None):
     """Locate the zero of test ``kind`` (a name, or ("USER", value)) between z and the
     next point; returns (z_k, row_k) or None."""
     if isinstance(kind, tuple):
         value = kind[1]
 
-        def g(zz):
+        def g(zz, _rep):
             return zz[-1] - value
         gtol = 4e-16 * max(1.0, abs(value))
     else:
         extra = set(problem.extra_tests(z, t))
 
-        def g(zz):
+        def g(zz, rep):
             if kind in problem.tangent_tests:
                 return problem.extra_tests(zz, tangent(problem, zz, t, W))[kind]
             if kind in extra:
                 return problem.extra_tests(zz, t)[kind]
-            return problem.record(zz)["tests"][kind]
+            return problem.record(zz, None if rep is None else rep.lu)["tests"][kind]
         gtol = 0.0
     try:
-        zk = _locate(problem, z, t, ds, W, opts, g, gtol, lu)
+        found = _locate(problem, z, t, ds, W, opts, g, gtol, lu,
+                        noisy=kind in problem.noisy_tests, end=end)
     except (RuntimeError, np.linalg.LinAlgError):   # singular exactly at the point
-        zk = None
-    if zk is None:
+        found = None
+    if found is None:
         return None
-    return zk, problem.record(zk)
+    zk, rep = found
+    return zk, problem.record(zk, rep.lu)
 
 
 # ----------------------------------------------------------------------- entry points

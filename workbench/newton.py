@@ -89,15 +89,18 @@ class OperatorSolve:
 
 
 class ChordSolve:
-    """Solve with a sparse LU (SuperLU), reused as a chord method.
+    """Solve with a factorisation reused as a chord method.
 
     Given a factorisation ``lu`` of a nearby Jacobian the iteration starts as a chord
     method and refactorises only when the residual falls by less than ``refactor`` per
-    step.
+    step.  ``factor(J)`` factorises a Jacobian into an object with ``solve`` (default
+    a sparse LU, SuperLU; the identity for a Jacobian that solves itself, such as the
+    condensed collocation linearisation).
     """
 
-    def __init__(self, lu: Any = None, refactor: float = 0.95):
-        self.lu, self.refactor = lu, refactor
+    def __init__(self, lu: Any = None, refactor: float = 0.95,
+                 factor: Callable[[Any], Any] = spla.splu):
+        self.lu, self.refactor, self.factor = lu, refactor, factor
         self.chord = lu is not None
         self.prev = np.inf
         self.factorizations = 0
@@ -121,10 +124,54 @@ class ChordSolve:
         if self.lu is None or not self.chord or nrm > self.refactor * self.prev:
             if J is None:
                 J = fun(x, True)[1]
-            self.lu = spla.splu(J)
+            self.lu = self.factor(J)
             self.factorizations += 1
         self.prev = nrm
         return self.lu.solve(-r)
+
+
+class BroydenSolve(ChordSolve):
+    """Good Broyden on a reused factorisation (Kelley 1995, Alg. brsol).
+
+    The steps are those of the chord method on ``lu`` corrected by the rank-one updates
+    of the previous steps, kept as vectors,
+
+        z = -B0^-1 r,  z += s_{j+1} (s_j . z) / |s_j|^2  (j < m-1),
+        s_m = z / (1 - s_{m-1} . z / |s_{m-1}|^2),
+
+    superlinear where the chord method is linear at the rate of the Jacobian's change
+    (along a branch: of order the step).  Refactorises (and forgets the updates) when
+    the residual falls by less than ``refactor`` per step, and gives up (a LinAlgError,
+    which ends :func:`newton` unconverged) at the ``max_factor``-th refactorisation:
+    the caller then falls back to full Newton.
+    """
+
+    def __init__(self, lu: Any = None, refactor: float = 0.95,
+                 factor: Callable[[Any], Any] = spla.splu, max_factor: int = 3):
+        super().__init__(lu, refactor, factor)
+        self.steps: list[np.ndarray] = []
+        self.max_factor = max_factor
+
+    def __call__(self, x, r, J, nrm, fun) -> np.ndarray:
+        """Return the Broyden step."""
+        if self.lu is None or not self.chord or nrm > self.refactor * self.prev:
+            if self.factorizations >= self.max_factor:
+                raise np.linalg.LinAlgError("Broyden stalls")
+            if J is None:
+                J = fun(x, True)[1]
+            self.lu = self.factor(J)
+            self.factorizations += 1
+            self.steps = []
+            self.chord = True
+        self.prev = nrm
+        z = self.lu.solve(-r)
+        s = self.steps
+        for j in range(len(s) - 1):
+            z = z + s[j + 1] * (np.dot(s[j], z) / np.dot(s[j], s[j]))
+        if s:
+            z = z / (1.0 - np.dot(s[-1], z) / np.dot(s[-1], s[-1]))
+        s.append(z)
+        return z
 
 
 # ---------------------------------------------------------------------- Newton
