@@ -371,12 +371,12 @@ class Linearisation:
         self.ac = np.ascontiguousarray(aX[:, 1:, :].reshape(N, d * n))  # (N, dn)
         self.aG = a[nX:]                                        # (T, lambda)
         self.pc, self.a = pc, a
-        self._lu = self._last = self._kernel = None
+        self._lu = self._last = self._kernel = self._M = None
         self.residual: np.ndarray | None = None
         self.at: np.ndarray | None = None
         if sysm.compiled:
             f = condensed.factor(J, JT, Jl, pc, self.a0, self.ac, self.aG, sysm.gauss["E"])
-            LUc, pivc, BG, self.Phi, self.Psi, S, pivs, Wb, F, pivf = f
+            LUc, pivc, BG, self.Phi, self.Psi, S, pivs, Wb, F, pivf, self._M = f
             self._kernel = (LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, self.ac,
                             sysm.gauss["E"])
             return
@@ -435,7 +435,9 @@ class Linearisation:
 
     def monodromy(self) -> np.ndarray:
         """Monodromy matrix at this linearisation point (fixed T and lambda)."""
-        return product(self.Phi)
+        if self._M is None:
+            self._M = product(self.Phi)
+        return self._M
 
     def last_column(self) -> np.ndarray:
         """J^-1 e_last (the tangent when the border row is (W t_old)^T), computed once."""

@@ -114,7 +114,8 @@ def factor(J, JT, Jl, pc, a0, ac, aG, E):
     """Factorise the condensed system.
 
     J (N, dn, (d+1)n), JT, Jl, pc, ac (N, dn), a0 (N, n), aG (2,), E (d+1,) the end
-    weights.  Returns the arrays that :func:`solve` needs and Phi (N, n, n).
+    weights.  Returns the arrays that :func:`solve` needs, Phi (N, n, n), Psi and the
+    monodromy matrix M = Phi_{N-1} ... Phi_0.
     """
     N, dn, m = J.shape
     n = m - dn
@@ -127,15 +128,41 @@ def factor(J, JT, Jl, pc, a0, ac, aG, E):
     P = np.zeros((N, 2, n))
     Pg = np.zeros((2, 2))
     Pg[1, 0], Pg[1, 1] = aG[0], aG[1]
-    col = np.empty(dn)
+    wa = dn + n + 2
+    aug = np.empty((dn, wa))             # [Cc | -C0 | -JT | -Jl], eliminated in place
     for i in range(N):
-        LUc[i] = J[i, :, n:]
-        _lu(LUc[i], pivc[i])
-        for c in range(n + 2):
-            for r in range(dn):
-                col[r] = -(J[i, r, c] if c < n else (JT[i, r] if c == n else Jl[i, r]))
-            _lu_solve(LUc[i], pivc[i], col)
-            BG[i, :, c] = col
+        for r in range(dn):
+            for c in range(dn):
+                aug[r, c] = J[i, r, n + c]
+            for c in range(n):
+                aug[r, dn + c] = -J[i, r, c]
+            aug[r, dn + n] = -JT[i, r]
+            aug[r, dn + n + 1] = -Jl[i, r]
+        for k in range(dn):              # LU with partial pivoting, the rows carried along
+            p = k
+            big = abs(aug[k, k])
+            for r in range(k + 1, dn):
+                if abs(aug[r, k]) > big:
+                    big, p = abs(aug[r, k]), r
+            pivc[i, k] = p
+            if p != k:
+                for c in range(wa):
+                    aug[k, c], aug[p, c] = aug[p, c], aug[k, c]
+            inv = 1.0 / aug[k, k]
+            for r in range(k + 1, dn):
+                aug[r, k] *= inv
+                lrk = aug[r, k]
+                if lrk != 0.0:
+                    for c in range(k + 1, wa):
+                        aug[r, c] -= lrk * aug[k, c]
+        for r in range(dn - 1, -1, -1):  # back-substitution: BG = -Cc^-1 [C0 JT Jl]
+            inv = 1.0 / aug[r, r]
+            for c in range(n + 2):
+                s = aug[r, dn + c]
+                for q in range(r + 1, dn):
+                    s -= aug[r, q] * BG[i, q, c]
+                BG[i, r, c] = s * inv
+        LUc[i] = aug[:, :dn]
         for r in range(n):
             for c in range(n + 2):
                 s = 0.0
@@ -228,7 +255,10 @@ def factor(J, JT, Jl, pc, a0, ac, aG, E):
     F[n:, n:] = Qg
     pivf = np.empty(n + 2, dtype=np.int64)
     _lu(F, pivf)
-    return LUc, pivc, BG, Phi, Psi, S, pivs, Wb, F, pivf
+    M = np.eye(n)                        # monodromy matrix Phi_{N-1} ... Phi_0
+    for i in range(N):
+        M = Phi[i] @ M
+    return LUc, pivc, BG, Phi, Psi, S, pivs, Wb, F, pivf, M
 
 
 @njit(cache=True)
