@@ -65,18 +65,34 @@ def pitchfork():
 
 
 def cycle_pitchfork():
-    """The stable unit circle in (x, y), period 2 pi, times w' = mu w - w^3 (coupled to the
-    circle's speed by w^2): the cycle w = 0 has the multiplier exp(2 pi mu), a pitchfork
-    of cycles (BPC) at mu = 0, and beyond it the cycles w = +-sqrt(mu) with the period
-    2 pi / (1 + mu) (the speed is 1 + w^2)."""
+    """The stable unit circle in (x, y), period 2 pi, times w' = (mu - nu^2) w - w^3
+    (coupled to the circle's speed by w^2; nu = 0 by default): the cycle w = 0 has the
+    multiplier exp(2 pi (mu - nu^2)), a symmetric pitchfork of cycles (BPC, w -> -w) on
+    the curve mu = nu^2, and beyond it the cycles w = +-sqrt(mu - nu^2) with the period
+    2 pi / (1 + mu - nu^2) (the speed is 1 + w^2)."""
     x = ca.SX.sym("x", 3)
-    p = ca.SX.sym("p", 1)
+    p = ca.SX.sym("p", 2)
     X, Y, w = x[0], x[1], x[2]
     r2 = X * X + Y * Y
     om = 1 + w * w
-    rhs = ca.vertcat(X * (1 - r2) - om * Y, Y * (1 - r2) + om * X, p[0] * w - w ** 3)
+    rhs = ca.vertcat(X * (1 - r2) - om * Y, Y * (1 - r2) + om * X,
+                     (p[0] - p[1] ** 2) * w - w ** 3)
     return Model("cycle_pitchfork", x, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w"), (),
-                 [free("mu", -0.3, "", "test", "")])
+                 [free("mu", -0.3, "", "test", ""), free("nu", 0.0, "", "test", "")])
+
+
+def cusp_of_cycles():
+    """r' = r R(r^2), phi' = 1 with R(u) = b1 + b2 (u - 1) - (u - 1)^3 (in x, y): the
+    cycles are the circles r^2 = u with R(u) = 0, period 2 pi; their folds (LPC) lie on
+    the curve b2 = 3 s^2, b1 = -2 s^3 (s = u - 1), which has a cusp of cycles (CPC) at
+    b1 = b2 = 0 on the unit circle."""
+    x = ca.SX.sym("x", 2)
+    p = ca.SX.sym("p", 2)
+    s = x[0] ** 2 + x[1] ** 2 - 1
+    R = p[0] + p[1] * s - s ** 3
+    rhs = ca.vertcat(x[0] * R - x[1], x[1] * R + x[0])
+    return Model("cusp_of_cycles", x, ca.SX.sym("u", 0), p, rhs, ("x", "y"), (),
+                 [free("b1", 0.0, "", "test", ""), free("b2", 0.3, "", "test", "")])
 
 
 def period_doubling():

@@ -10,6 +10,8 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     continue_equilibria, continue_cycles  branches (BranchResult)
     switch_branch                         the other branch at a BP, BPC or PD
     hopf_curve                            Hopf points in two parameters (GH, BT, ZH)
+    cycle_curve                           folds (LPC, with CPC) or symmetric branch
+                                          points (BPC) of cycles in two parameters
     analyse                               a whole one-parameter analysis
     solve, list_problems                  the named problems of the papers
     ContinuationOptions, CollocationOptions, NewtonOptions
@@ -30,7 +32,7 @@ _API = {
     "analyse": "workbench.analysis", "AnalysisResult": "workbench.analysis",
     "BranchResult": "workbench.continuation", "SpecialPoint": "workbench.continuation",
     "BranchPoint": "workbench.continuation", "switch_branch": "workbench.continuation",
-    "hopf_curve": "workbench.continuation",
+    "hopf_curve": "workbench.continuation", "cycle_curve": "workbench.cycle_curves",
     "ContinuationOptions": "workbench.continuation",
     "CollocationOptions": "workbench.collocation", "OrbitResult": "workbench.collocation",
     "solve_orbit": "workbench.collocation",

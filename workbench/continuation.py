@@ -391,6 +391,10 @@ class BranchProblem:
         """False ends the branch (a bound on an unknown other than the parameter)."""
         return True
 
+    def exit_message(self, z: np.ndarray) -> str:
+        """Why the branch ended where :meth:`inside` became false."""
+        return "left the region of the other parameter"
+
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
@@ -850,7 +854,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                    "approach a homoclinic orbit, which ends the branch")
             break
         if bound is None and not problem.inside(znew):
-            status, msg = "success", (f"left the region of the other parameter after "
+            status, msg = "success", (f"{problem.exit_message(znew)} after "
                                       f"{len(rows)} points")
             break
         if bound is not None:

@@ -1,0 +1,121 @@
+"""Two-parameter curves of cycle bifurcations against closed forms: the fold curve of
+the Bautin normal form (and its end at the generalised Hopf point), the cusp of cycles
+of a cubic radial law, the symmetric branch-point curve of a pitchfork of cycles."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from reference_systems import cusp_of_cycles, cycle_pitchfork
+
+import workbench as wb
+from workbench import collocation as C
+from workbench import continuation as K
+from workbench.core import InputError
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+import bautin  # noqa: E402
+
+COPTS = C.CollocationOptions(ntst=20, degree=4)
+
+
+def _radii(c):
+    """Radius of each row's orbit in (x, y), from the collocation polynomial (the
+    sampled x_max of a row depends on the orbit's phase)."""
+    return np.array([np.hypot(*c.orbit(i).states()[1][:, :2].T).mean()
+                     for i in range(len(c.rows))])
+
+
+def _circle_orbit(m, p, n_states=2):
+    tau = np.linspace(0, 1, 201)
+    X = np.c_[np.cos(2 * np.pi * tau), np.sin(2 * np.pi * tau), np.zeros((201, n_states - 2))]
+    o = C.solve_orbit(m, (2 * np.pi * tau, X, 2 * np.pi), p, options=COPTS)
+    assert o.success
+    return o
+
+
+@pytest.fixture(scope="module")
+def bautin_lpc():
+    an = wb.analyse(bautin.model(), "mu", (-0.5, 0.5), {}, [0.0, 0.0])
+    return an.branch("CY1").specials("LPC")[0]
+
+
+def test_the_fold_curve_of_the_bautin_form_is_mu_minus_beta_squared_over_4(bautin_lpc):
+    """r' = r (mu + beta r^2 - r^4): folds of cycles at mu = -beta^2 / 4, r^2 = beta / 2,
+    period 2 pi; towards beta = 0 the curve ends at the generalised Hopf point."""
+    up = wb.cycle_curve(bautin_lpc, "beta",
+                        options=K.ContinuationOptions(p_min=-1.0, p_max=2.0, ds_max=0.2,
+                                                      tol=1e-12))
+    assert up.success and "bound beta = 2" in up.message
+    down = wb.cycle_curve(bautin_lpc, "beta", direction=-1,
+                          options=K.ContinuationOptions(p_min=-1.0, p_max=2.0, ds_max=0.2,
+                                                      tol=1e-12))
+    assert down.success and "generalised Hopf point" in down.message, down.message
+    for c in (up, down):
+        beta, mu, r = c.column("beta"), c.column("mu"), _radii(c)
+        np.testing.assert_allclose(mu, -beta ** 2 / 4, atol=1e-9)
+        # the fold condition's terms are O(r^4) against an absolute corrector tolerance
+        # of 1e-12: below r = 0.1 the radius loses digits (2.3e-5 measured at r = 0.01)
+        big = r > 0.1
+        np.testing.assert_allclose(r[big], np.sqrt(beta[big] / 2), rtol=1e-6)
+        np.testing.assert_allclose(r, np.sqrt(beta / 2), rtol=1e-4)
+        np.testing.assert_allclose(c.column("period"), 2 * np.pi, rtol=1e-10)
+        assert not c.specials("CPC")                     # no cusp on this curve
+    assert down.column("beta")[-1] < 2e-4 and down.column("x_max")[-1] < 0.02
+    o = up.orbit(3)                                      # each row is an orbit
+    assert o.period == pytest.approx(2 * np.pi) and o.parameters[1] == up.rows[3]["beta"]
+
+
+def test_a_cusp_of_cycles_is_located_on_the_fold_curve():
+    """R(u) = b1 + b2 (u - 1) - (u - 1)^3: folds on b2 = 3 s^2, b1 = -2 s^3 (s = r^2 - 1),
+    the cusp of cycles at b1 = b2 = 0 on the unit circle, where the fold's quadratic
+    coefficient changes sign; the curve passes it onto the other fold."""
+    m = cusp_of_cycles()
+    br = wb.continue_cycles(m, "b1", _circle_orbit(m, {"b1": 0.0, "b2": 0.3}), (-0.3, 0.3),
+                            collocation=COPTS)
+    lpc = br.specials("LPC")[0]
+    assert lpc.parameter == pytest.approx(2 * 0.1 ** 1.5, abs=1e-9)     # s = -sqrt(0.1)
+    c = wb.cycle_curve(lpc, "b2", direction=-1,
+                       options=K.ContinuationOptions(p_min=-1.0, p_max=0.3, ds_max=0.1))
+    assert c.success, c.message
+    s = _radii(c) ** 2 - 1
+    np.testing.assert_allclose(c.column("b2"), 3 * s ** 2, atol=1e-8)
+    np.testing.assert_allclose(c.column("b1"), -2 * s ** 3, atol=1e-8)
+    cpc = c.specials("CPC")
+    assert len(cpc) == 1
+    row = c.rows[cpc[0].index]
+    assert abs(row["b1"]) < 1e-8 and abs(row["b2"]) < 1e-8
+    assert _radii(c)[cpc[0].index] == pytest.approx(1.0, abs=1e-8)
+    assert c.column("b1")[-1] == pytest.approx(-2 * 0.1 ** 1.5, abs=1e-8)   # the other fold
+
+
+def test_the_branch_point_curve_of_a_symmetric_pitchfork_of_cycles():
+    """w' = (mu - nu^2) w - w^3 on the unit circle: the symmetric BPC on mu = nu^2."""
+    m = cycle_pitchfork()
+    o = _circle_orbit(m, {"mu": -0.3, "nu": 0.5}, n_states=3)
+    br = wb.continue_cycles(m, "mu", o, (-0.3, 0.4), {"nu": 0.5}, collocation=COPTS)
+    bpc = br.specials("BPC")[0]
+    assert bpc.parameter == pytest.approx(0.25, abs=1e-8)
+    rows = []
+    for d in (-1, 1):
+        c = wb.cycle_curve(bpc, "nu", direction=d,
+                           options=K.ContinuationOptions(p_min=-0.8, p_max=0.8, ds_max=0.1,
+                                                         tol=1e-12))
+        assert c.success and "bound nu" in c.message, c.message
+        rows += c.rows
+    nu, mu = np.array([r["nu"] for r in rows]), np.array([r["mu"] for r in rows])
+    assert nu.min() == pytest.approx(-0.8) and nu.max() == pytest.approx(0.8)
+    np.testing.assert_allclose(mu, nu ** 2, atol=1e-9)
+    np.testing.assert_allclose([r["period"] for r in rows], 2 * np.pi, rtol=1e-9)
+    assert max(abs(r["w_max"]) for r in rows) < 1e-9       # the symmetric cycle, w = 0
+
+
+def test_bad_starts_are_refused(bautin_lpc):
+    with pytest.raises(InputError, match="other"):
+        wb.cycle_curve(bautin_lpc, "mu")
+    hb = K.SpecialPoint("HB", 0, 0.0)
+    with pytest.raises(InputError, match="an LPC or BPC point"):
+        wb.cycle_curve(hb, "beta")
+    with pytest.raises(InputError, match="direction"):
+        wb.cycle_curve(bautin_lpc, "beta", direction=0)
