@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from workbench import analysis
 from workbench import collocation as col
 from workbench import continuation as cn
+from workbench import cycle_curves as cyc
 from workbench import shooting as sh
 from workbench import simulation as sim
 from workbench import stability as st
@@ -239,7 +241,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- the other Hopf point (subcritical) and the branch beyond the BPC ------------------
     with timer("branch_hb1"):
         subs = [h_ for h_ in hopf.points if h_.criticality == "subcritical"]
-        hb1 = None
+        hb1 = lpc = None
         if subs:
             say("unstable cycles from the subcritical Hopf point")
             # l1 is tiny (3e-9): the amplitude rises steeply, so the first orbit is placed
@@ -264,7 +266,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 # ill-conditioned and slow: the first fold is re-checked, if not there
                 lpc = next((s_ for s_ in hb1.special_points if s_.kind == "LPC"), None)
                 if lpc is not None and hb1.rows[lpc.index]["period"] < 3 * subs[0].period:
-                    checks.append(_lpc_by_shooting(model, values, lpc))
+                    checks.append(_one_by_shooting(model, dict(values, k4=lpc.parameter),
+                                                   lpc.point.orbit(),
+                                                   f"LPC at k4 = {lpc.parameter:.6f}"))
     with timer("branch_bpc"):
         first_bpc = next((s_ for s_ in branch.special_points if s_.kind == "BPC"), None)
         asym = None
@@ -284,6 +288,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         say("Hopf curves in (k3, k4) and (k1, k4)")
         curves, curve_checks = _hopf_curves(model, values, hopf, say, fast)
         checks += curve_checks
+        say("BPC and LPC curves of cycles in (k3, k4)")
+        sources = [("BPC", first_bpc)] + ([("LPC", lpc)] if hb1 is not None and lpc else [])
+        cyc_curves, cyc_checks = _cycle_curves(model, values, sources, fast)
+        curves += cyc_curves
+        checks += cyc_checks
         k4_grid = np.geomspace(0.05, 100.0, 40 if fast else 80)
         charts = {o: st.stability_chart(model, (o, np.linspace(lo, hi, 30 if fast else 60)),
                                         ("k4", k4_grid),
@@ -376,6 +385,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                             "stable": r["stable"], "special": r.get("special", "")})
     tables = [cyc_tab, br_tab] + ([_fig5_table(f5, t_fig5)] if f5 else [])
     branches, specials = _label_branches(eq, hopf, h2, branch, hb1, first_bpc, asym)
+    for c in curves:       # a cycle curve is "from" the label of its special point
+        if "start_k4" in c:
+            c["from"] = next((d_["label"] for d_ in specials if d_["kind"] == c["kind"]
+                              and d_["k4"] == c["start_k4"]), c["from"])
     sp_tab = new_table("special_points", "Special points of every branch (HB: Hopf, LPC: "
                        "fold of cycles, BPC: branch point of cycles, PD: period doubling, "
                        f"USER: a requested $k_4$; {inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
@@ -390,6 +403,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         sp_tab.add(d_["label"], d_["kind"], d_["branch"], d_["k4"], d_.get("period"),
                    d_.get("theta1_max_deg"), d_.get("theta1_min_deg"), d_.get("note", ""))
     tables.append(sp_tab)
+    tables.append(_curve_points_table(curves, params))
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
                "branches": branches, "curves": curves,
                "hopf_points": [h.summary() for h in hopf.points],
@@ -425,9 +439,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     captions["hopf_curves"] = (
         "Two-parameter continuation: the curves of Hopf points HB1 and HB2 of (8) in "
         "(a) $(k_3, k_4)$ and (b) $(k_1, k_4)$, over the region where the upright "
-        "equilibrium is stable (shaded, eigenvalues of (10) on a grid); GH: a generalised "
-        "Hopf point ($\\ell_1 = 0$), where the Hopf bifurcation changes criticality; "
-        "the dot is the paper's gain.")
+        "equilibrium is stable (shaded, eigenvalues of (10) on a grid), and in (a) the "
+        "curves of the symmetry-breaking branch point of cycles BPC1 (where the symmetric "
+        "cycles lose stability) and of the fold of the unstable cycles LPC1; GH: a "
+        "generalised Hopf point ($\\ell_1 = 0$), where the Hopf bifurcation changes "
+        "criticality, CPC: a cusp of cycles; the dot is the paper's gain.")
     if orbits:
         figures["fig4_cycles"] = lambda: _fig4(orbits, values)
         captions["fig4_cycles"] = ("The limit cycles at the $k_4$ values of Fig. 4 in the "
@@ -477,14 +493,68 @@ def _shoot(model, orbit, v):
     return sh.poincare_orbit(model, g0, T0, v, SECTION, options=SHOOT)
 
 
-def _lpc_by_shooting(model, values, s_) -> Check:
-    """An LPC re-checked by Poincare shooting: its orbit's non-trivial multiplier nearest
-    1 is 1 (the fold's double multiplier)."""
-    r_ = _shoot(model, s_.point.orbit(), dict(values, k4=s_.parameter))
+def _one_by_shooting(model, v, orbit, what: str) -> Check:
+    """An LPC re-checked by Poincare shooting at the parameters ``v``: the orbit's
+    non-trivial multiplier nearest 1 is 1 (the fold's double multiplier)."""
+    r_ = _shoot(model, orbit, v)
     mu = col.nontrivial(r_.multipliers) if r_.success else np.array([np.nan])
     gap = float(np.min(np.abs(mu - 1)))
-    return Check(f"LPC at k4 = {s_.parameter:.6f}: a shooting multiplier is 1", gap < 1e-3,
-                 gap, 0.0, 1e-3, "|mu - 1| of the non-trivial shooting multiplier nearest 1")
+    return Check(f"{what}: a shooting multiplier is 1", gap < 1e-3, gap, 0.0, 1e-3,
+                 "|mu - 1| of the non-trivial shooting multiplier nearest 1")
+
+
+def _fold_by_one_parameter_branch(model, v, orbit, what: str) -> Check:
+    """A point of a fold curve re-located by a second method: the one-parameter cycle
+    branch in k4 through its orbit (pseudo-arclength, regular at a fold; the tangent
+    from a bordered solve with a random border), on which the fold is located by its
+    test function (the tangent's k4 component) instead of the extended system.  (Fixed-k4
+    solves, as on a finer mesh, are singular at a fold.)"""
+    k4 = v["k4"]
+    prob = cn.CycleProblem(model, "k4", v, orbit.w, orbit.mesh, orbit.options, orbit.u)
+    z0 = np.r_[orbit.w, k4]
+    W = prob.weights(z0)
+    t = prob.tangent_solve(z0, np.random.default_rng(0).standard_normal(z0.size))[0]
+    t /= np.sqrt(np.sum(W * t * t))
+    opts = cn.ContinuationOptions(ds=0.01, ds_max=0.02, max_steps=60, p_min=0.9 * k4,
+                                  p_max=1.1 * k4)
+    found = []
+    rep = prob.correct(z0 + 0.01 * t, W * t, opts.tol, opts.max_newton)
+    if rep.converged:                 # a regular point beside the fold, then both ways
+        prob.accept(rep.w)
+        for d in (-1, 1):
+            br = cn.continue_branch(prob, rep.w, d * t, opts)
+            found += [s_.parameter for s_ in br.specials("LPC")]
+    near = min(found, key=lambda a: abs(a - k4), default=np.nan)
+    err = abs(near - k4) / abs(k4)
+    return Check(f"{what}: re-located at k4 = {near:.9g} on the one-parameter branch",
+                 bool(err < 1e-7), float(err), 0.0, 1e-7,
+                 "relative k4 difference; LPC located by the tangent test")
+
+
+def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str) -> Check:
+    """A point of an LPC or BPC curve re-located by a second method: one-parameter
+    continuation in k4 at the same other gains on a mesh twice as fine (the orbit's
+    intervals halved, then adapted), from orbits at k4 (1 -+ 1e-3), with the fold or
+    branch point located by its test function; the nearest one is compared with the
+    curve's k4."""
+    k4 = v["k4"]
+    found, ntst = [], 2 * (len(orbit.mesh) - 1)
+    for side in (-1, 1):
+        o = col.refine(orbit, dict(v, k4=k4 * (1 + side * 1e-3)), 2, adapt_passes=1)
+        if not o.success:
+            continue                  # at a fold, one side has no cycle
+        fine = o.options.replace(ntst=len(o.mesh) - 1)
+        for d in (-1, 1):
+            br = analysis.continue_cycles(model, "k4", o, (k4 * 0.99, k4 * 1.01), v,
+                                          cn.ContinuationOptions(ds=0.02, ds_max=0.05,
+                                                                 max_steps=80),
+                                          collocation=fine, direction=d)
+            found += [s_.parameter for s_ in br.specials(kind)]
+    near = min(found, key=lambda a: abs(a - k4), default=np.nan)
+    err = abs(near - k4) / abs(k4)
+    return Check(f"{what}: re-located at k4 = {near:.9g} on a twice finer mesh",
+                 bool(err < 1e-5), float(err), 0.0, 1e-5,
+                 f"relative k4 difference; ntst {ntst}, one-parameter {kind} location")
 
 
 def _asymmetric_checks(model, values, asym) -> list[Check]:
@@ -541,6 +611,80 @@ def _hopf_curves(model, values, hopf, say, fast=False):
                 if sp_["kind"] == "GH":
                     checks.append(_gh_by_criticality(model, values, other, sp_))
     return curves, checks
+
+
+def _cycle_curves(model, values, sources, fast=False):
+    """The BPC and LPC points of the cycle branches continued in (k3, k4), both ways
+    (:func:`workbench.cycle_curves.cycle_curve`), with the cusps of cycles on the fold
+    curve and the reason each end ends; checks at a point half way along each half, by
+    a second method: a BPC point re-located on a twice finer mesh, an LPC point on the
+    one-parameter branch.  (Poincare shooting re-checks the points on the branches;
+    along the BPC curve, near its turn in k3, several symmetric cycles lie close
+    together and shooting from the curve's orbit converges to another one.)"""
+    lo, hi = CURVES["k3"]
+    opts = cn.ContinuationOptions(p_min=lo, p_max=hi, ds=0.05, ds_max=1.0 if fast else 0.5,
+                                  max_steps=60 if fast else 300,
+                                  max_time=10.0 if fast else 60.0, max_period_ratio=4.0)
+    curves, checks, count = [], [], {}
+    for kind, sp_ in sources:
+        if sp_ is None:
+            continue
+        count[kind] = count.get(kind, 0) + 1
+        label = f"{kind}{count[kind]}"
+        rows, specials, ends = [], [], []
+        for d in (-1, 1):
+            c = cyc.cycle_curve(sp_, "k3", options=opts, bounds=(0.0, 200.0), direction=d)
+            if not c.rows:
+                ends.append({"status": c.status, "message": c.message})
+                continue
+            part = [{"k3": r["k3"], "k4": r["k4"], "period": r["period"],
+                     "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
+                     "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
+                     **({"normal_form_b": r["normal_form_b"]} if kind == "LPC" else {})}
+                    for r in c.rows]
+            rows = part[::-1] + rows if d == -1 else rows + part[1:]
+            for s_ in c.special_points:
+                if s_.kind == "CPC":
+                    r = c.rows[s_.index]
+                    specials.append({"kind": "CPC", "k3": r["k3"], "k4": r["k4"],
+                                     "period": r["period"]})
+            end = c.rows[-1]
+            ends.append({"k3": end["k3"], "k4": end["k4"], "status": c.status,
+                         "message": c.message})
+            if len(c.rows) > 3:
+                i = len(c.rows) // 2             # the re-check point: half way
+                r = c.rows[i]
+                vi, oi = dict(values, k3=r["k3"], k4=r["k4"]), c.orbit(i)
+                what = f"{label} curve at k3 = {r['k3']:.4f}, k4 = {r['k4']:.6f}"
+                if kind == "BPC":
+                    checks.append(_relocated_on_finer_mesh(model, vi, oi, kind, what))
+                else:
+                    checks.append(_fold_by_one_parameter_branch(model, vi, oi, what))
+        curves.append({"kind": kind, "from": label, "parameters": ["k3", "k4"],
+                       "start_k4": sp_.parameter, "rows": rows, "special_points": specials,
+                       "ends": ends})
+    return curves, checks
+
+
+def _curve_points_table(curves, params):
+    """The codimension-two points of the two-parameter curves and where each curve of
+    cycles ends."""
+    tab = new_table("curve_points", "Two-parameter curves: their codimension-two points "
+                    "(GH: generalised Hopf, BT: Bogdanov-Takens, ZH: zero-Hopf, CPC: cusp "
+                    "of cycles) and the ends of the curves of cycle bifurcations ("
+                    f"{inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
+                    [Column("curve"), Column("plane"), Column("point"),
+                     Column("other gain", "", ".6g", uniform=False),
+                     Column("k4", "1/s", ".6g", uniform=False), Column("note")])
+    for c in curves:
+        other = c["parameters"][0]
+        plane = f"({other}, k4)"
+        name = f"{c['kind']} curve of {c['from']}"
+        for sp_ in c["special_points"]:
+            tab.add(name, plane, sp_["kind"], sp_[other], sp_["k4"], "")
+        for e in c.get("ends", []):
+            tab.add(name, plane, "end", e.get(other), e.get("k4"), e["message"])
+    return tab
 
 
 def _gh_by_criticality(model, values, other, gh) -> Check:
@@ -764,18 +908,19 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=Non
 
 
 def _fig_curves(curves, charts, values):
-    from workbench.plotting import PALETTE, figure, mark_point
+    from workbench.plotting import LINESTYLES, PALETTE, figure, mark_point
 
     fig, ax = figure(1, 2, "page", 2.6)
     for a, (other, ch) in zip(ax[0], charts.items(), strict=True):
         ga, gb = ch.grids
         a.contourf(ga, gb, ch.stable.T.astype(float), levels=[0.5, 1.5], colors=["#d6e6f4"])
-        for c, color in zip([c for c in curves if c["parameters"][0] == other], PALETTE,
-                            strict=False):
+        names = {"HB": "Hopf", "BPC": "branch-point-of-cycles", "LPC": "fold-of-cycles"}
+        for c, color, ls in zip([c for c in curves if c["parameters"][0] == other], PALETTE,
+                                LINESTYLES, strict=False):
             a.plot([r[other] for r in c["rows"]], [r["k4"] for r in c["rows"]], color=color,
-                   label=f"Hopf curve of {c['from']}")
+                   ls=ls, label=f"{names[c['kind']]} curve of {c['from']}")
             for sp_ in c["special_points"]:
-                mark_point(a, sp_[other], sp_["k4"], "LPC" if sp_["kind"] == "GH" else "BP",
+                mark_point(a, sp_[other], sp_["k4"], "BP" if sp_["kind"] == "ZH" else "LPC",
                            f"{sp_['kind']} (${other[0]}_{other[1:]}$ = {sp_[other]:.4f}, "
                            f"$k_4$ = {sp_['k4']:.3f})", xytext=(6, -12))
         a.plot(values[other], values["k4"], "o", color="k", ms=3, zorder=5,

@@ -117,3 +117,29 @@ def period_doubling():
     rhs = ca.vertcat(X * (1 - r2) - Y, Y * (1 - r2) + X, wdot)
     return Model("period_doubling", z, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w1", "w2"),
                  (), [free("mu", -0.3, "", "test", "")])
+
+
+def bogdanov_takens():
+    """x' = y, y' = b1 + b2 x + x^2 - x y (the Bogdanov-Takens normal form): the
+    equilibrium at x = 0 (b1 = 0) has trace 0 and determinant -b2, so the Hopf curve is
+    b1 = 0, b2 < 0 with omega = sqrt(-b2), ending at the Bogdanov-Takens point
+    b1 = b2 = 0 (omega = 0)."""
+    x = ca.SX.sym("x", 2)
+    p = ca.SX.sym("p", 2)
+    rhs = ca.vertcat(x[1], p[0] + p[1] * x[0] + x[0] ** 2 - x[0] * x[1])
+    return Model("bogdanov_takens", x, ca.SX.sym("u", 0), p, rhs, ("x", "y"), (),
+                 [free("b1", 0.0, "", "test", ""), free("b2", -0.5, "", "test", "")])
+
+
+def zero_hopf():
+    """u' = b1 + u^2 + v^2 + w^2, (v, w)' = (b2 + u) (v, w) + (-w, v) (a zero-Hopf normal
+    form): the equilibria (u0, 0, 0) with u0^2 = -b1 have the eigenvalues 2 u0 and
+    b2 + u0 +- i, so the Hopf curve is b1 = -b2^2 (u0 = -b2), with the zero-Hopf point at
+    b1 = b2 = 0 where the real eigenvalue 2 u0 passes through 0."""
+    x = ca.SX.sym("x", 3)
+    p = ca.SX.sym("p", 2)
+    u, v, w = x[0], x[1], x[2]
+    g = p[1] + u
+    rhs = ca.vertcat(p[0] + u ** 2 + v ** 2 + w ** 2, g * v - w, g * w + v)
+    return Model("zero_hopf", x, ca.SX.sym("u", 0), p, rhs, ("u", "v", "w"), (),
+                 [free("b1", -0.04, "", "test", ""), free("b2", -0.2, "", "test", "")])

@@ -167,6 +167,51 @@ def test_hopf_curve_of_the_bautin_normal_form_finds_its_generalised_hopf_point()
     assert rows[-1]["beta"] == pytest.approx(-1.0)
 
 
+def test_a_hopf_curve_ends_at_a_bogdanov_takens_point():
+    """BT normal form: the Hopf curve b1 = 0, omega = sqrt(-b2) ends at b1 = b2 = 0."""
+    from reference_systems import bogdanov_takens
+
+    import workbench as wb
+
+    m = bogdanov_takens()
+    hp = wb.hopf_points(m, "b1", (-0.3, 0.3), {"b2": -0.5}, [0.0, 0.0])
+    assert len(hp.points) == 1 and hp.points[0].value == pytest.approx(0.0, abs=1e-14)
+    c = K.hopf_curve(m, hp.points[0], "b2", {"b2": -0.5},
+                     options=K.ContinuationOptions(p_min=-1.0, p_max=0.5, ds_max=0.1))
+    assert c.success and "Bogdanov-Takens" in c.message, c.message
+    inside = c.rows[:-1]                  # the last row is the first past the BT point
+    np.testing.assert_allclose([r["b1"] for r in inside], 0.0, atol=1e-12)
+    np.testing.assert_allclose([r["omega"] for r in inside],
+                               np.sqrt(np.maximum(-np.array([r["b2"] for r in inside]),
+                                                  0.0)), atol=1e-8)
+    bt = c.specials("BT")
+    assert len(bt) == 1
+    row = c.rows[bt[0].index]
+    assert abs(row["b2"]) < 1e-9 and abs(row["omega"]) < 1e-8
+
+
+def test_a_hopf_curve_passes_a_zero_hopf_point_and_no_false_gh():
+    """Zero-Hopf normal form: the Hopf curve b1 = -b2^2 through the ZH point b = 0, where
+    l1 has a pole (its sign changes through infinity): a ZH, and no GH."""
+    from reference_systems import zero_hopf
+
+    import workbench as wb
+
+    m = zero_hopf()
+    hp = wb.hopf_points(m, "b2", (-0.5, 0.0), {"b1": -0.04}, [0.2, 0.0, 0.0])
+    c = K.hopf_curve(m, hp.points[0], "b1", {"b1": -0.04},
+                     options=K.ContinuationOptions(p_min=-0.2, p_max=0.0, ds_max=0.05))
+    assert c.success, c.message
+    b1, b2 = c.column("b1"), c.column("b2")
+    np.testing.assert_allclose(b1, -b2 ** 2, atol=1e-9)
+    assert b2.min() < -0.2 and b2.max() > 0.2               # through the ZH point
+    zh = c.specials("ZH")
+    assert len(zh) == 1 and not c.specials("GH")
+    row = c.rows[zh[0].index]
+    assert abs(row["b1"]) < 1e-9 and abs(row["b2"]) < 1e-9
+    np.testing.assert_allclose(row["x"], 0.0, atol=1e-8)     # u0 = -b2 = 0
+
+
 def test_switching_at_a_period_doubling_follows_the_doubled_closed_form():
     from reference_systems import period_doubling
 

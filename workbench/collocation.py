@@ -759,6 +759,31 @@ def regrid(sysm_old: Collocation, w: np.ndarray, mesh_old: np.ndarray,
     return sysm_new.pack(X.reshape(sysm_new.N, sysm_new.d + 1, sysm_new.n), float(w[-1]))
 
 
+def refine(orbit: OrbitResult, p: Mapping[str, float] | np.ndarray | None = None,
+           factor: int = 2, adapt_passes: int = 0) -> OrbitResult:
+    """The orbit solved again on its mesh with every interval split in ``factor``
+    (optionally at other parameters ``p``, then ``adapt_passes`` adaptations): the
+    collocation polynomial is carried over exactly, so the first residual is the finer
+    discretisation's difference only (a second discretisation of the same orbit)."""
+    if int(factor) != factor or factor < 1:
+        raise bad("factor", factor, "a positive integer")
+    factor = int(factor)
+    sysm = orbit.system
+    s_ = np.linspace(0, 1, factor + 1)[:-1]
+    mesh = np.r_[(orbit.mesh[:-1, None] + s_[None, :] * np.diff(orbit.mesh)[:, None])
+                 .ravel(), 1.0]
+    opts = orbit.options.replace(ntst=factor * (len(orbit.mesh) - 1))
+    fine = system(orbit.model, opts.ntst, opts.degree, orbit.u)
+    pv = orbit.parameters if p is None else (
+        p if isinstance(p, np.ndarray) else orbit.model.p_vector(p))
+    res = _solve_fixed(fine, regrid(sysm, orbit.w, orbit.mesh, fine, mesh), pv, mesh, opts)
+    for _ in range(adapt_passes):
+        if not res.success:
+            break
+        res = adapt(res)
+    return res
+
+
 def adapt(orbit: OrbitResult) -> OrbitResult:
     """One pass of mesh adaptation: equidistribute, interpolate, re-solve."""
     sysm = orbit.system

@@ -630,6 +630,7 @@ class HopfCurveProblem(_CasadiProblem):
         self.u = model.u_vector(u)
         self.bounds_a = bounds_a
         self.param_scale = param_scale
+        self.omega_sign = 1.0
         n = model.nx
         z = ca.SX.sym("z", 3 * n + 3)
         x, vr, vi, om = z[:n], z[n:2 * n], z[2 * n:3 * n], z[3 * n]
@@ -654,7 +655,15 @@ class HopfCurveProblem(_CasadiProblem):
                                1.0 / self.param_scale ** 2]])
 
     def inside(self, z) -> bool:
-        return bool(self.bounds_a[0] <= z[-2] <= self.bounds_a[1])
+        n = self.model.nx
+        return bool(self.bounds_a[0] <= z[-2] <= self.bounds_a[1]
+                    and z[3 * n] * self.omega_sign > 0)
+
+    def exit_message(self, z) -> str:
+        if z[3 * self.model.nx] * self.omega_sign <= 0:
+            return ("omega reached 0: the Hopf curve ends at a Bogdanov-Takens point (a "
+                    "neutral saddle beyond it)")
+        return super().exit_message(z)
 
     def record(self, z, lin=None):
         n = self.model.nx
@@ -704,6 +713,7 @@ def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float]
     if not rep.converged:
         raise bad("hopf", hopf.value, "a Hopf point the augmented system converges from")
     z0 = rep.w
+    prob.omega_sign = float(np.sign(z0[3 * model.nx]) or 1.0)
     t0 = np.zeros_like(z0)
     t0[-1] = float(direction)
     t0 = tangent(prob, z0, t0, prob.weights(z0))
@@ -1030,7 +1040,11 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     if s not in reps:
         reps[s] = _corrector(problem, z + s * t, t, W, opts, state["lu"])
     rep = reps[s]
-    return (rep.w, rep) if rep.converged else None
+    if not rep.converged:
+        return None
+    if gtol <= 0 and abs(g(rep.w, rep)) > max(abs(ga), abs(gb)):
+        return None      # the sign changed through a pole (l1 at a zero-Hopf point)
+    return rep.w, rep
 
 
 def _locate_event(problem, z, t, ds, W, opts, kind, lu=None, end=None):

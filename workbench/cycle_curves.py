@@ -29,6 +29,7 @@ uses a sparse LU (the generic :class:`~workbench.continuation.BranchProblem` pat
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import casadi as ca
@@ -48,6 +49,7 @@ from .continuation import (
     tangent,
 )
 from .core import bad
+from .newton import BroydenSolve, newton
 
 
 class CycleCurveProblem(BranchProblem):
@@ -83,45 +85,29 @@ class CycleCurveProblem(BranchProblem):
 
     # -- the extended system -------------------------------------------------------------
     def _build(self) -> None:
-        sysm, N, d, n, nw = self.sys, self.sys.N, self.sys.d, self.sys.n, self.nw
-        G = sysm.gauss
-        z = ca.SX.sym("z", 2 * nw + 2)
-        h, xref, fref = ca.SX.sym("h", N), ca.SX.sym("xref", N * d * n), ca.SX.sym(
-            "fref", N * d * n)
-        c = ca.SX.sym("c", nw)
-        w, v = z[:nw], z[nw:2 * nw]
-        p = ca.SX(ca.DM(self.pv))
-        p[self.ka], p[self.kb] = z[-2], z[-1]
-        T = w[nw - 1]
-
-        def node(i, j):
-            return w[(i * (d + 1) + j) * n:(i * (d + 1) + j + 1) * n]
-
-        coll, cont, phase = [], [], 0
-        for i in range(N):
-            X = ca.horzcat(*[node(i, j) for j in range(d + 1)])        # n x (d+1)
-            for k in range(d):
-                dx = ca.mtimes(X, ca.DM(G["D"][k]))
-                coll.append(dx - h[i] * T * self.sys.F(node(i, k + 1), p))
-                off = (i * d + k) * n
-                phase += h[i] * G["b"][k] * ca.dot(node(i, k + 1) - xref[off:off + n],
-                                                   fref[off:off + n])
-            cont.append(node((i + 1) % N, 0) - ca.mtimes(X, ca.DM(G["E"])))
-        Gw = ca.vertcat(*coll, *cont, phase)
-        Gv = ca.jtimes(Gw, w, v)
-        H = ca.vertcat(Gw, Gv, ca.dot(c, v) - 1)
-        f = ca.Function("cycle_curve", [z, h, xref, fref, c],
-                        [H, ca.jacobian(H, z), ca.jtimes(Gv, w, v)])
-        self._f = FastFunction(f)
+        self._f = _extended_system(self.model, self.sys.N, self.sys.d,
+                                   tuple(self.u.tolist()), self.ka, self.kb)
 
     def _eval(self, z):
-        return self._f(z, self.h, self.xref, self.fref, self.c)
+        return self._f(z, self.pv, self.h, self.xref, self.fref, self.c)
 
     def residual(self, z):
         return self._eval(z)[0]
 
     def jacobian(self, z):
         return self._f.csc(1, self._eval(z)[1])
+
+    def correct(self, zp, a, tol, max_iter, hint=None):
+        """Good Broyden on the Jacobian at zp, full Newton if that fails.  (Not on the
+        previous point's factorisation: its phase, normalisation and arclength rows
+        change from point to point.)"""
+        def fj(z, jac=True):
+            return self.bordered(z, a, zp, jacobian=jac)
+
+        rep = newton(fj, zp, BroydenSolve(None, 0.9), tol=tol, max_iter=max_iter)
+        if not rep.converged:
+            rep = col.sparse_newton(fj, zp, tol, max_iter)
+        return rep
 
     # -- branch-problem interface ----------------------------------------------------------
     def params(self, z: np.ndarray) -> np.ndarray:
@@ -251,8 +237,9 @@ def cycle_curve(sp_: SpecialPoint, other: str, *,
     decreasing ``other``.  The curve ends when the cycles shrink below ``amplitude_min``
     (default 1 % of the first amplitude): a fold curve ends at a generalised Hopf
     point, and below that amplitude the fold's parameter offset (of the order of the
-    amplitude to the fourth) falls under the corrector's tolerance.  Rows hold both parameters, the period, the multipliers, the state extremes
-    and, on fold curves, the normal-form coefficient whose zero is the cusp of cycles
+    amplitude to the fourth) falls under the corrector's tolerance.  Rows hold both
+    parameters, the period, the multipliers, the state extremes and, on fold curves,
+    the normal-form coefficient whose zero is the cusp of cycles
     (CPC, located); row ``i`` is a cycle of the model with that fold or branch point at
     ``(rows[i][parameter], rows[i][other])``, and ``result.orbit(i)`` is the orbit."""
     if sp_.kind not in ("LPC", "BPC") or sp_.point is None or sp_.point.kind != "cycle":
@@ -290,3 +277,41 @@ def cycle_curve(sp_: SpecialPoint, other: str, *,
     t0[-1] = float(direction)
     t0 = tangent(prob, z0, t0, prob.weights(z0))
     return continue_branch(prob, z0, t0, opts, progress)
+
+
+@lru_cache(maxsize=8)
+def _extended_system(model, N: int, d: int, u: tuple, ka: int, kb: int) -> FastFunction:
+    """The extended system of the module notes and its sparse Jacobian, as one CasADi
+    function (z, p, h, xref, fref, c) -> (H, dH/dz, G_ww[v, v]); built once per model,
+    mesh size, degree and pair of parameters (the build dominates a short curve)."""
+    sysm = col.system(model, N, d, np.array(u) if u else None)
+    n, nw = sysm.n, sysm.nw
+    G = sysm.gauss
+    z = ca.SX.sym("z", 2 * nw + 2)
+    pin = ca.SX.sym("p", model.p.numel())
+    h, xref, fref = ca.SX.sym("h", N), ca.SX.sym("xref", N * d * n), ca.SX.sym(
+        "fref", N * d * n)
+    c = ca.SX.sym("c", nw)
+    w, v = z[:nw], z[nw:2 * nw]
+    p = ca.vertcat(*[z[-2] if i == ka else (z[-1] if i == kb else pin[i])
+                     for i in range(model.p.numel())])
+    T = w[nw - 1]
+
+    def node(i, j):
+        return w[(i * (d + 1) + j) * n:(i * (d + 1) + j + 1) * n]
+
+    coll, cont, phase = [], [], 0
+    for i in range(N):
+        X = ca.horzcat(*[node(i, j) for j in range(d + 1)])        # n x (d+1)
+        for k in range(d):
+            dx = ca.mtimes(X, ca.DM(G["D"][k]))
+            coll.append(dx - h[i] * T * sysm.F(node(i, k + 1), p))
+            off = (i * d + k) * n
+            phase += h[i] * G["b"][k] * ca.dot(node(i, k + 1) - xref[off:off + n],
+                                               fref[off:off + n])
+        cont.append(node((i + 1) % N, 0) - ca.mtimes(X, ca.DM(G["E"])))
+    Gw = ca.vertcat(*coll, *cont, phase)
+    Gv = ca.jtimes(Gw, w, v)
+    H = ca.vertcat(Gw, Gv, ca.dot(c, v) - 1)
+    return FastFunction(ca.Function("cycle_curve", [z, pin, h, xref, fref, c],
+                                    [H, ca.jacobian(H, z), ca.jtimes(Gv, w, v)]))

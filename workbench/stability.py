@@ -383,7 +383,11 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
                             maxiter=200))
     for a_h in sorted(roots):
         hp = refine_hopf(model, k, a_h, pv, x_eq, u, opts.newton)
-        if hp is not None:
+        # one point once: where the determinant vanishes identically at x_eq (the
+        # equilibrium moves with the parameter) every grid root refines to it
+        if hp is not None and not any(
+                abs(q.value - hp.value) <= 1e-9 * max(1.0, abs(hp.value))
+                and np.allclose(q.x, hp.x, atol=1e-8) for q in points):
             points.append(hp)
     points.sort(key=lambda h: h.value)
     msg = f"{len(points)} Hopf point(s) of {parameter} in [{lo:g}, {hi:g}]"
