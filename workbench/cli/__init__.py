@@ -7,6 +7,7 @@
     workbench compare tracking [--controllers ...] [--scenarios ...]
     workbench identify FILE.csv [--validate FILE.csv ...]
     workbench continue MODEL.py --param NAME --range LO HI [--x0 ...] [--set ...]
+    workbench sweep NAME [--grid p=LO:HI:N ...] [--samples N --seed S] [--resume] ...
 
 The commands live by concept: :mod:`.problems` (the named problems), :mod:`.data`
 (identification from measured files), :mod:`.models` (a user's model file);
@@ -24,7 +25,7 @@ import signal
 import sys
 
 from ..core import InputError, interrupt_signal, note_interrupt, raise_if_interrupted
-from . import data, models, problems
+from . import data, models, problems, sweeps
 from .common import Parser
 
 
@@ -32,7 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap = Parser(prog="workbench", description="iwp-workbench: named IWP problems, "
                 "identification and continuation of any model")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for module in (problems, data, models):
+    for module in (problems, data, models, sweeps):
         module.add(sub)
     return ap
 
