@@ -703,6 +703,16 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
                        u=sysm.u)
 
 
+def orbit_scales(sysm: Collocation, w: np.ndarray) -> tuple[np.ndarray, float]:
+    """The states' scales along an orbit and its period, for arclength weights: a state's
+    span, or its size where it hardly moves (a state that is constant on the cycles, as
+    past a pitchfork, must not freeze the steps), floored at 1e-3 of the largest."""
+    X, T = sysm.split(w)
+    Xf = X.reshape(-1, sysm.n)
+    span = np.maximum(np.ptp(Xf, axis=0), np.sqrt(np.mean(Xf ** 2, axis=0)))
+    return np.maximum(span, 1e-3 * max(span.max(), 1e-12)), abs(T)
+
+
 def recheck(sysm: Collocation, w: np.ndarray, pv: np.ndarray, tol: float) -> float:
     """Closing error of a CVODES integration over one period from the orbit's x(0)."""
     from .simulation import flow

@@ -39,28 +39,39 @@ except ImportError:  # pragma: no cover - numba is a dependency; this is the fal
 
 
 @njit(cache=True)
-def _lu(A, piv):
-    """In-place LU with partial pivoting of the square A; row swaps in piv."""
-    m = A.shape[0]
-    for k in range(m):
+def _eliminate(A, piv, rows, cols):
+    """Eliminate the first ``cols`` columns of A in place, with partial pivoting.
+
+    The pivots are sought over the first ``rows`` rows and the whole rows are carried
+    along (swaps in ``piv``, multipliers stored below the diagonal): the LU of a square A
+    with rows = cols = m, or the elimination of a panel with more rows than pivots.
+    """
+    w = A.shape[1]
+    for k in range(cols):
         p = k
         big = abs(A[k, k])
-        for r in range(k + 1, m):
+        for r in range(k + 1, rows):
             if abs(A[r, k]) > big:
                 big, p = abs(A[r, k]), r
         piv[k] = p
         if p != k:
-            for c in range(m):
+            for c in range(w):
                 A[k, c], A[p, c] = A[p, c], A[k, c]
         if A[k, k] == 0.0:
             continue
         inv = 1.0 / A[k, k]
-        for r in range(k + 1, m):
+        for r in range(k + 1, rows):
             A[r, k] *= inv
             lrk = A[r, k]
             if lrk != 0.0:
-                for c in range(k + 1, m):
+                for c in range(k + 1, w):
                     A[r, c] -= lrk * A[k, c]
+
+
+@njit(cache=True)
+def _lu(A, piv):
+    """In-place LU with partial pivoting of the square A; row swaps in piv."""
+    _eliminate(A, piv, A.shape[0], A.shape[0])
 
 
 @njit(cache=True)
@@ -138,23 +149,7 @@ def factor(J, JT, Jl, pc, a0, ac, aG, E):
                 aug[r, dn + c] = -J[i, r, c]
             aug[r, dn + n] = -JT[i, r]
             aug[r, dn + n + 1] = -Jl[i, r]
-        for k in range(dn):              # LU with partial pivoting, the rows carried along
-            p = k
-            big = abs(aug[k, k])
-            for r in range(k + 1, dn):
-                if abs(aug[r, k]) > big:
-                    big, p = abs(aug[r, k]), r
-            pivc[i, k] = p
-            if p != k:
-                for c in range(wa):
-                    aug[k, c], aug[p, c] = aug[p, c], aug[k, c]
-            inv = 1.0 / aug[k, k]
-            for r in range(k + 1, dn):
-                aug[r, k] *= inv
-                lrk = aug[r, k]
-                if lrk != 0.0:
-                    for c in range(k + 1, wa):
-                        aug[r, c] -= lrk * aug[k, c]
+        _eliminate(aug, pivc[i], dn, dn)     # LU of Cc, the right-hand sides carried along
         for r in range(dn - 1, -1, -1):  # back-substitution: BG = -Cc^-1 [C0 JT Jl]
             inv = 1.0 / aug[r, r]
             for c in range(n + 2):
@@ -204,23 +199,7 @@ def factor(J, JT, Jl, pc, a0, ac, aG, E):
         for r in range(n):
             St[n + r, 2 * n + r] = 1.0
         St[n:, 3 * n:] = -Psi[i]
-        for k in range(n):               # partial pivoting over the 2n rows
-            p = k
-            big = abs(St[k, k])
-            for r in range(k + 1, 2 * n):
-                if abs(St[r, k]) > big:
-                    big, p = abs(St[r, k]), r
-            pivs[i, k] = p
-            if p != k:
-                for c in range(w):
-                    St[k, c], St[p, c] = St[p, c], St[k, c]
-            inv = 1.0 / St[k, k]
-            for r in range(k + 1, 2 * n):
-                St[r, k] *= inv
-                lrk = St[r, k]
-                if lrk != 0.0:
-                    for c in range(k + 1, w):
-                        St[r, c] -= lrk * St[k, c]
+        _eliminate(St, pivs[i], 2 * n, n)    # y_i eliminated over the 2n stacked rows
         A = St[n:, n:2 * n].copy()
         B = St[n:, 2 * n:3 * n].copy()
         C = St[n:, 3 * n:].copy()

@@ -506,13 +506,7 @@ class CycleProblem(BranchProblem):
     def set_reference(self, z: np.ndarray) -> None:
         w, lam = z[:-1], z[-1]
         self.xref, self.fref = self.sys.reference(w, self.params(lam), self.h)
-        X, T = self.sys.split(w)
-        Xf = X.reshape(-1, self.sys.n)
-        # a state's span over the orbit, or its size where it hardly moves (a state that
-        # is constant on the cycles, as past a pitchfork, must not freeze the steps)
-        span = np.maximum(np.ptp(Xf, axis=0), np.sqrt(np.mean(Xf ** 2, axis=0)))
-        self.scale = np.maximum(span, 1e-3 * max(span.max(), 1e-12))
-        self.Tscale = abs(T)
+        self.scale, self.Tscale = col.orbit_scales(self.sys, w)
 
     def _lin(self, z, a, zp) -> col.Linearisation:
         return self.sys.linearise(z, self.pv, self.h, self.xref, self.fref, a, zp, self.k)

@@ -118,11 +118,7 @@ class CycleCurveProblem(BranchProblem):
     def _set_reference(self, z: np.ndarray) -> None:
         w = z[:self.nw]
         self.xref, self.fref = self.sys.reference(w, self.params(z), self.h)
-        X, T = self.sys.split(w)
-        Xf = X.reshape(-1, self.sys.n)
-        span = np.maximum(np.ptp(Xf, axis=0), np.sqrt(np.mean(Xf ** 2, axis=0)))
-        self.scale = np.maximum(span, 1e-3 * max(span.max(), 1e-12))
-        self.Tscale = abs(T)
+        self.scale, self.Tscale = col.orbit_scales(self.sys, w)
         vv = z[self.nw:2 * self.nw]
         if np.any(vv):
             self.c = vv / float(vv @ vv)
