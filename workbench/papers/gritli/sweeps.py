@@ -13,8 +13,11 @@
   of the upright equilibrium; the figure draws it.
 * ``tracking-monte-carlo``: the tracking laws (LMI, LMI with dead zone, LQR, NMPC) on
   sampled plants (masses, inertias and lengths within +-spread), random joint friction
-  and a random disturbance on [2, 5) s; the gains, the NMPC's model and the reference's
-  parameters stay nominal, as a controller designed on the paper's model would.
+  and a random disturbance on [2, 5) s.  The LMI and LQR gains and the NMPC's internal
+  model are the nominal ones, as for a controller designed on the paper's model; the
+  reference (16) is the closed loop (8) with the sampled plant's parameters (the loop
+  model of :mod:`.tracking` gives plant and reference one parameter set), so the law
+  tracks the cycle the realised loop generates.
 """
 
 from __future__ import annotations
