@@ -222,21 +222,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
 
     # -- loss of stability near k4 = 30: located BPC, confirmed by shooting on both sides -
     with timer("bpc"):
-        bpcs = [s_ for s_ in branch.special_points if s_.kind in ("BPC", "LPC", "PD", "NS")]
-        for s_ in bpcs:
-            near = branch.orbit(s_.index)
-            if near.period > 3 * h2.period:
-                # near a homoclinic orbit (period far above the Hopf period) shooting
-                # is ill-conditioned; the special point is reported, not rechecked
-                continue
-            sides = []
-            for dk in (-2e-3, 2e-3):
-                r_ = _shoot(model, near, dict(values, k4=s_.parameter + dk))
-                sides.append(float(np.max(np.abs(col.nontrivial(r_.multipliers))))
-                             if r_.success else np.nan)
-            checks.append(Check(f"{s_.kind} at k4 = {s_.parameter:.6f}: shooting multipliers "
-                                "cross the unit circle", sides[0] < 1 < sides[1], sides,
-                                [1, 1], None, "max |mu| at k4 -/+ 0.002 by shooting"))
+        checks += _crossings_by_shooting(model, values, branch, 3 * h2.period)
 
     # -- the other Hopf point (subcritical) and the branch beyond the BPC ------------------
     with timer("branch_hb1"):
@@ -282,6 +268,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                     max_period_ratio=4.0 if fast else 10.0),
                 adapt_every=allv["adapt_every"], progress=say)
             checks += _asymmetric_checks(model, values, asym)
+            checks += _crossings_by_shooting(model, values, asym, 3 * h2.period, skip=(0,))
 
     # -- two-parameter curves: the Hopf points in (k3, k4) and (k1, k4) -------------------
     with timer("curves"):
@@ -484,13 +471,48 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     )
 
 
-def _shoot(model, orbit, v):
+def _shoot(model, orbit, v, options=SHOOT):
     """The independent re-check of a collocated orbit: Poincare shooting on the section
     (11) at the parameter values ``v``, started from two periods of the orbit."""
     tg, xg = orbit.sample(np.linspace(0, 1, 400))
     g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + orbit.period],
                                       np.vstack([xg, xg[1:]]), SECTION)
-    return sh.poincare_orbit(model, g0, T0, v, SECTION, options=SHOOT)
+    return sh.poincare_orbit(model, g0, T0, v, SECTION, options=options)
+
+
+def _crossings_by_shooting(model, values, br, period_max: float, skip=()) -> list[Check]:
+    """The BPC, LPC, PD and NS points of a cycle branch re-checked by Poincare shooting:
+    the largest non-trivial multiplier is inside the unit circle at k4 - 0.002 and
+    outside at k4 + 0.002 (the branches lose stability as k4 grows).  Near a homoclinic
+    orbit (period above ``period_max``) shooting is ill-conditioned: such a point is
+    reported, not re-checked."""
+    out = []
+    for s_ in br.special_points:
+        if s_.kind not in ("BPC", "LPC", "PD", "NS") or s_.index in skip:
+            continue
+        near = br.orbit(s_.index)
+        if near.period > period_max:
+            continue
+        def largest(orbit, k4, opts=SHOOT):
+            r_ = _shoot(model, orbit, dict(values, k4=k4), opts)
+            return (float(np.max(np.abs(col.nontrivial(r_.multipliers))))
+                    if r_.success else np.nan)
+
+        sides = [largest(near, s_.parameter + dk) for dk in (-2e-3, 2e-3)]
+        how = "max |mu| at k4 -/+ 0.002 by shooting"
+        if not np.all(np.isfinite(sides)) and 0 < s_.index < len(br.rows) - 1:
+            # where the branch is steep the located orbit is no guess 0.002 away: the
+            # neighbouring points of the branch, each at its own k4
+            ks = [br.rows[s_.index + j][br.parameter] for j in (-1, 1)]
+            # (shooting converges slowly there: up to 60 Newton steps)
+            sides = [largest(br.orbit(s_.index + j), k, SHOOT.replace(max_iter=60))
+                     for j, k in zip((-1, 1), ks, strict=True)]
+            how = (f"max |mu| by shooting at the branch's neighbouring points, k4 = "
+                   f"{ks[0]:.6f} and {ks[1]:.6f}")
+        out.append(Check(f"{s_.kind} at k4 = {s_.parameter:.6f}: shooting multipliers "
+                         "cross the unit circle", sides[0] < 1 < sides[1], sides, [1, 1],
+                         None, how))
+    return out
 
 
 def _one_by_shooting(model, v, orbit, what: str) -> Check:
