@@ -352,7 +352,7 @@ def _client(scheduler: str | None, workers: int):
         except (OSError, TimeoutError) as e:
             raise bad("--scheduler", scheduler, f"a reachable Dask scheduler ({e})") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 
