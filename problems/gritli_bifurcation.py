@@ -892,7 +892,7 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=Non
                            xytext=(4, 6) if d_["k4"] > 1 else (6, 10))
         elif d_["kind"] in ("LPC", "BPC", "PD") and d_["k4"] > 29.5:
             mark_point(a2, d_["k4"], y, d_["kind"], text,
-                       xytext=(-30, 16) if d_["kind"] == "BPC" else (4, -10))
+                       xytext=(-4, 12) if d_["kind"] == "BPC" else (4, -10))
         elif d_["kind"] in ("LPC", "BPC", "PD"):
             mark_point(a0, d_["k4"], y, d_["kind"], text, xytext=(6, -2))
         elif d_["kind"] == "USER" and d_["branch"] == "CY3":

@@ -53,6 +53,15 @@ SLOWEST = r"slowest $\mathrm{Re}\,\lambda(A + \bar BK)$"
 FASTEST = r"fastest $\mathrm{Re}\,\lambda(A + \bar BK)$"
 
 
+def _max_real(ev, lowest: bool = False) -> float | None:
+    """The largest (or, with ``lowest``, the smallest) real part of some eigenvalues;
+    None when there are none (a design that failed has no closed loop to report)."""
+    ev = np.asarray(ev)
+    if not ev.size:
+        return None
+    return float(ev.real.min() if lowest else ev.real.max())
+
+
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
     say = progress or (lambda msg: None)
     timer = Timer()
@@ -80,8 +89,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     bad_K = -designs[0.1].K
     bad_v = lmi.verify(values, 0.1, sigma, {"K": bad_K})
     checks.append(Check("destabilising gain (-K) rejected: A + Bbar K not Hurwitz",
-                        not bad_v.verified and bad_v.closed_loop_eigenvalues.real.max() > 0,
-                        float(bad_v.closed_loop_eigenvalues.real.max()), 0.0))
+                        not bad_v.verified and (_max_real(bad_v.closed_loop_eigenvalues)
+                                                or 0.0) > 0,
+                        _max_real(bad_v.closed_loop_eigenvalues), 0.0))
 
     t2 = new_table("table2", "LMI gains $K$ of (22) for each $\\varepsilon$ of Table 2 "
                    f"($\\sigma = {sigma:g}^\\circ$; {inputs_phrase(params, DEFAULTS)}), "
@@ -106,12 +116,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         Kp = paper.PAPER_TABLE2[e]
         pe = lmi.verify(values, e, sigma, {"K": Kp}).closed_loop_eigenvalues
         ev = d.closed_loop_eigenvalues
-        t2.add(e, *d.K, float(ev.real.max()), float(ev.real.min()),
-               min(d.relative_margins.values()), d.verified, *Kp,
-               float(pe.real.max()))
+        t2.add(e, *d.K, _max_real(ev), _max_real(ev, lowest=True),
+               min(d.relative_margins.values(), default=None), d.verified, *Kp,
+               _max_real(pe))
         lmi_rows.append({"epsilon": e, "K": d.K, "closed_loop_eigenvalues": complex_pairs(ev),
-                         "verified": d.verified, "margin": min(d.margins.values()),
-                         "relative_margin": min(d.relative_margins.values()),
+                         "verified": d.verified, "margin": min(d.margins.values(),
+                                                               default=None),
+                         "relative_margin": min(d.relative_margins.values(), default=None),
                          "paper_K": Kp,
                          "paper_closed_loop_eigenvalues": complex_pairs(pe)})
     mt = new_table("lmi_modes", "The same LMIs in three modes: $K$ depends on the mode",
@@ -157,8 +168,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     for e, f in frontier.items():
         for name, d, rho in (("nominal (71)", designs[e], 0.0),
                              ("robust (95)", f["design"], f["rho_max"])):
-            rt.add(e, name, rho, *d.K, float(d.closed_loop_eigenvalues.real.max())
-                   if d.closed_loop_eigenvalues.size else None, d.verified)
+            rt.add(e, name, rho, *d.K, _max_real(d.closed_loop_eigenvalues), d.verified)
         robust_rows.append({"epsilon": e, "rho_max": f["rho_max"], "K": f["design"].K,
                             "verified": f["design"].verified, "bounds": bounds.__dict__})
 
