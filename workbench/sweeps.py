@@ -454,16 +454,13 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
         df.reindex(columns=cols).to_csv(tmp / "points.csv", index=False)
         R.write_json(tmp / "summary.json", summary)
         names = []
-        for name, make in figs.items():
-            fig = make()
-            for ext in ("pdf", "png"):
-                fig.savefig(tmp / f"{name}.{ext}", dpi=200 if ext == "png" else None,
-                            **({"metadata": {"CreationDate": None}} if ext == "pdf"
-                               else {}))
-            names.append(name)
-            import matplotlib.pyplot as plt
+        if figs:
+            from .plotting import save_figure, style
 
-            plt.close(fig)
+            with style():
+                for name, make in figs.items():
+                    save_figure(make(), tmp / name)
+                    names.append(name)
         files = (["sweep.json", "points.csv", "summary.json"] + chunk_files
                  + [f"{n}.{e}" for n in names for e in ("pdf", "png")])
         R.write_json(tmp / "manifest.json", {**manifest, "figures": names, "files": files})
