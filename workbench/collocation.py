@@ -143,7 +143,6 @@ class Collocation:
         self.F = model.vector_field(self.u)
         self.nw = ntst * (degree + 1) * model.nx + 1
         self.np = model.p.numel()
-        self.F_map = self.F.map(ntst * degree)
         # the same map with p shared (not repeated), into preallocated buffers: the
         # residual alone, for chord steps
         self._F_shared = FastFunction(_expanded(self.F.map(ntst * degree, [False, True],

@@ -38,8 +38,23 @@ from ...sweeps import SweepDefinition
 from . import tracking as T
 
 
+@lru_cache(maxsize=1)
+def _loop():
+    """The closed loop (8), built once per process: every chunk a worker runs reuses it
+    (and the collocation systems cached for it)."""
+    return gritli.closed_loop()
+
+
+def _values(settings: Mapping[str, Any], **extra: float) -> dict[str, float]:
+    """The loop's parameter values: its defaults, the sweep's settings that are
+    parameters of (8), then ``extra``."""
+    cl = _loop()
+    return cl.param_values({**{k: v for k, v in settings.items() if k in cl.parameters},
+                            **extra})
+
+
 def _model_settings() -> dict[str, float]:
-    return dict(gritli.closed_loop().param_values())
+    return dict(_loop().param_values())
 
 
 def _check_axes(names: Sequence[str], allowed: Sequence[str], sweep: str) -> None:
@@ -56,23 +71,20 @@ MAP_COLUMNS = ("max_real_eig", "stable", "cycle", "period", "theta1_max_deg",
 def _map_check(settings: Mapping[str, Any], axes) -> None:
     if len(axes) != 2:
         raise bad("--grid", len(axes), "two axes (NAME=LO:HI:N twice)")
-    _check_axes([a[0] for a in axes], gritli.closed_loop().parameters.names,
-                "gritli-stability-map")
-    gritli.closed_loop().param_values({k: v for k, v in settings.items()
-                                        if k in gritli.closed_loop().parameters})
+    _check_axes([a[0] for a in axes], _loop().parameters.names, "gritli-stability-map")
+    _values(settings)
 
 
 def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                   ) -> list[dict]:
-    model = gritli.closed_loop()
+    model = _loop()
     names = [k for k in pts[0] if k in model.parameters]
     a, b = names
     out: list[dict] = []
     for av in sorted({p[a] for p in pts}):
         line = [p for p in pts if p[a] == av]
         bs = np.array([p[b] for p in line])
-        vals = model.param_values({**{k: v for k, v in settings.items()
-                                      if k in model.parameters}, a: av})
+        vals = _values(settings, **{a: av})
         ch = st.stability_chart(model, (a, [av]), (b, bs), vals, np.zeros(4))
         res = {float(bv): {"max_real_eig": float(m), "stable": bool(m < 0), "cycle": False}
                for bv, m in zip(bs, ch.max_real[0], strict=True)}
@@ -154,10 +166,8 @@ def _map_figures(rows: list[dict], settings, spec) -> dict:
 def _hopf_curves(settings, a, b, arange, brange) -> list[tuple[np.ndarray, np.ndarray]]:
     """The Hopf curves of the continuation in (a, b): the Hopf points in b at the middle
     of the a-range, continued in a both ways."""
-    model = gritli.closed_loop()
-    mid = 0.5 * (arange[0] + arange[1])
-    vals = model.param_values({**{k: v for k, v in settings.items()
-                                  if k in model.parameters}, a: mid})
+    model = _loop()
+    vals = _values(settings, **{a: 0.5 * (arange[0] + arange[1])})
     out = []
     for h in st.hopf_points(model, b, brange, vals, np.zeros(4)).points:
         xs, ys = [], []
@@ -209,10 +219,11 @@ def _basin_check(settings: Mapping[str, Any], axes) -> None:
 
 @lru_cache(maxsize=8)
 def _integrator(law: str, n_steps_a: int, n_steps_b: int, n_points: int) -> ca.Function:
-    """(X0 (n, m), p, h) -> (X(T) (n, m), max |theta1| over the last part (1, m)):
-    RK4 with step h, n_steps_a steps then n_steps_b recorded steps, mapped over m."""
+    """(X0 (n, m), p, h) -> (X(T) (n, m), max |theta1| over the third and over the last
+    recorded part (1, m) each): RK4 with step h, n_steps_a steps then twice n_steps_b
+    recorded steps, mapped over m."""
     if law == "ida-pbc":
-        model = gritli.closed_loop()
+        model = _loop()
         n = 4
     else:
         model = T.loop_model("2")
@@ -235,8 +246,8 @@ def _integrator(law: str, n_steps_a: int, n_steps_b: int, n_points: int) -> ca.F
 def _basin_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                     ) -> list[dict]:
     law = settings["law"]
-    cl = gritli.closed_loop()
-    vals = cl.param_values({k: v for k, v in settings.items() if k in cl.parameters})
+    cl = _loop()
+    vals = _values(settings)
     m = len(pts)
     th = np.array([[np.deg2rad(p["theta1_deg"]), 0.0, p["dtheta1"], 0.0] for p in pts])
     X0 = np.array([gritli.theta_to_x(t, vals) for t in th]).T          # (4, m)
@@ -330,8 +341,8 @@ def _basin_cycle(settings) -> tuple | None:
     subcritical HB1, the basin's boundary), projected on (theta1, theta1')."""
     if settings["law"] != "ida-pbc":
         return None
-    cl = gritli.closed_loop()
-    vals = cl.param_values({k: v for k, v in settings.items() if k in cl.parameters})
+    cl = _loop()
+    vals = _values(settings)
     k4 = vals["k4"]
     hop = st.hopf_points(cl, "k4", (0.05, 40.0), vals, np.zeros(4))
     for h in sorted(hop.points, key=lambda h_: h_.criticality != "subcritical"):
@@ -404,8 +415,7 @@ def _mc_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                  ) -> list[dict]:
     from .optimal import NMPC, CostWeights, tracking_cost
 
-    cl = gritli.closed_loop()
-    nominal = cl.param_values({k: v for k, v in settings.items() if k in cl.parameters})
+    nominal = _values(settings)
     cs = [c for c in str(settings["controllers"]).split(",") if c]
     K_lmi, K_lqr = _designs(tuple(sorted(nominal.items())), float(settings["epsilon"]))
     w = CostWeights()
