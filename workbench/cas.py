@@ -56,3 +56,23 @@ def rk4_step(f: ca.Function, substeps: int = 1) -> ca.Function:
         k4 = f(xs + dt * k3, u, p)
         xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     return ca.Function("rk4", [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])
+
+
+def rk8_step(f: ca.Function, substeps: int = 1) -> ca.Function:
+    """``step(x, u, p, h)`` like :func:`rk4_step` with the 12-stage, 8th-order
+    Dormand-Prince formula (the propagating method of DOP853, Hairer, Norsett & Wanner,
+    *Solving ODEs I*, Sect. II.10; scipy's tableau), used at a fixed step: no error
+    estimate, so its accuracy is measured, not controlled."""
+    from scipy.integrate._ivp import dop853_coefficients as D
+
+    A, b = D.A[:12, :12], D.B
+    x, u, p = (ca.SX.sym(n, f.sparsity_in(i)) for i, n in enumerate("xup"))
+    h = ca.SX.sym("h")
+    xs, dt = x, h / substeps
+    for _ in range(substeps):
+        K: list = []
+        for i in range(12):
+            K.append(f(xs + dt * sum(A[i, j] * K[j] for j in range(i) if A[i, j]), u, p)
+                     if i else f(xs, u, p))
+        xs = xs + dt * sum(b[i] * K[i] for i in range(12) if b[i])
+    return ca.Function("rk8", [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])

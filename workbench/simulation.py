@@ -17,7 +17,7 @@ from typing import Any, Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from .cas import rk4_step
+from .cas import rk4_step, rk8_step
 from .core import Options, Result, bad
 from .models.base import Model
 
@@ -29,7 +29,12 @@ class SimOptions(Options):
     Attributes
     ----------
     method : str
-        'cvodes' (BDF/Adams, adaptive; default) or 'rk' (fixed-step RK4 between grid points).
+        'cvodes' (BDF/Adams, adaptive; default), or a fixed step per grid interval, iterated
+        in compiled C (:class:`workbench.compiled.Loop`; CasADi's ``mapaccum`` without a
+        C compiler): 'rk' (classical RK4) or 'rk8' (the 8th-order Dormand-Prince formula
+        of DOP853).  The fixed-step methods ignore rtol/atol: their accuracy follows from
+        the grid and ``rk_substeps`` and is to be measured (on the 500 s run of Fig. 5 on a
+        2 ms grid, 'rk8' is within 1.2e-12 rad of DOP853 at rtol 1e-13).
     rtol, atol : float
         Tolerances of the adaptive method. Defaults 1e-10, 1e-12.
     max_num_steps : int
@@ -38,7 +43,7 @@ class SimOptions(Options):
         CVODES with BDF (stiff) instead of Adams-Moulton (non-stiff, the default: about 3x
         fewer steps on the IWP closed loops, whose fastest rates are ~10 1/s).
     rk_substeps : int
-        RK4 steps per output interval for method 'rk' (default 1).
+        Steps per output interval of the fixed-step methods (default 1).
     max_order : int or None
         Maximum multistep order (CVODES default 5 for BDF, 12 for Adams).  BDF above order
         2 is not A-stable; on the saturated high-gain tracking loops order 5 fails at the
@@ -54,7 +59,7 @@ class SimOptions(Options):
     rk_substeps: int = 1
 
     def validate(self) -> None:
-        self.choice("method", ("cvodes", "rk"))
+        self.choice("method", ("cvodes", "rk", "rk8"))
         if self.max_order is not None:
             self.integer("max_order", 1, 12)
         self.positive("rtol", "atol")
@@ -115,10 +120,16 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
     pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
     U = _inputs(model, u, t.size)
     t0 = time.perf_counter()
-    if opts.method == "rk":
-        X = _rk4_grid(model, x0, t, pv, U, opts.rk_substeps)
-        status = "success" if np.all(np.isfinite(X)) else "integrator_failed"
-        msg = "fixed-step RK4 on the grid"
+    if opts.method in ("rk", "rk8"):
+        loop = _fixed_step_loop(model, opts.method, opts.rk_substeps)
+        X, k = loop(x0, U.T, pv, np.diff(t))
+        status = "success" if k == X.shape[0] else "integrator_failed"
+        msg = (f"fixed-step {dict(rk='RK4', rk8='RK8')[opts.method]} "
+               f"({opts.rk_substeps} per grid interval; "
+               + ("compiled C" if loop.is_compiled else loop.message) + ")")
+        if k < X.shape[0]:
+            X[k:] = np.nan
+            msg += f": non-finite state at t = {t[k + 1]:.6g}; try more rk_substeps"
     else:
         # Piecewise-constant inputs make CVODES restart at every grid point; constant ones
         # are substituted into the right-hand side so that it integrates straight through.
@@ -146,16 +157,10 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
 
 
 @lru_cache(maxsize=16)
-def _rk4_step(model: Model, substeps: int) -> ca.Function:
-    return rk4_step(model.f, substeps)
+def _fixed_step_loop(model: Model, method: str, substeps: int):
+    from .compiled import Loop
 
-
-def _rk4_grid(model: Model, x0, t, pv, U, substeps: int = 1) -> np.ndarray:
-    step = _rk4_step(model, substeps)
-    acc = step.mapaccum(t.size - 1)
-    # mapaccum over (x, u_k, p, h_k): the grid may be non-uniform
-    X = acc(x0, U, np.repeat(pv[:, None], t.size - 1, 1), np.diff(t)[None, :])
-    return np.array(X).T
+    return Loop((rk4_step if method == "rk" else rk8_step)(model.f, substeps))
 
 
 def cvodes_options(rtol: float, atol: float, stiff: bool = False,
