@@ -1,11 +1,20 @@
-"""NMPC step time (one OCP solve per sample) in closed loop on the nominal scenario of
-tracking-comparison, against IPOPT on the same OCP as the in-run baseline.
+"""NMPC compute time per sample in closed loop on the nominal scenario of
+tracking-comparison (5 s), each configuration against IPOPT fully converged on the same
+OCP (same horizon, intervals, cost, saturation) as the in-run baseline.
 
-Configurations: 100 Hz with a one-period horizon (the default: SQP + qrqp, and IPOPT),
-and the 400 Hz of the Aguilar experiment, with the same one-period horizon (4x the
-intervals) and with the same 60 intervals (a 0.15 s horizon), plus the real-time
-iteration (one SQP step per sample).  The target is p95 <= 10 ms at 100 Hz; at 400 Hz the
-budget is 2.5 ms.  The closed-loop cost J is recorded beside the times.
+Configurations (``O.NMPCOptions``):
+
+* 100 Hz, one-period horizon (0.6 s, 60 intervals): the real-time iteration on HPIPM
+  (the default), CasADi's SQP with qrqp (the previous default), IPOPT converged;
+* 400 Hz (Aguilar's experiment), the same horizon in 240 intervals of 2.5 ms: the
+  real-time iteration on HPIPM, the Gauss-Newton SQP on HPIPM converged (tol 1e-10),
+  FATROP, CasADi's SQP with qrqp, IPOPT converged (the baseline);
+* 400 Hz with 60 intervals of 10 ms over the same horizon (``interval_ms`` 10).
+
+Times are the controller's compute per sample (for the real-time iteration: the feedback
+QP plus the preparation of the next sample; ``feedback_*`` alone), including the first
+sample's cold start.  Target at 400 Hz: p95 <= 2.5 ms with the closed-loop cost J within
+0.5 % of IPOPT's on the same OCP.
 """
 
 import sys
@@ -18,14 +27,27 @@ from workbench.papers.gritli import optimal as O
 from workbench.papers.gritli import tracking as T
 
 FAST = "--fast" in sys.argv
+CONV = dict(max_iter=200, tol=1e-10)
 
 CONFIGS = {
-    "100Hz_N60_sqp": O.NMPCOptions(),
-    "100Hz_N60_ipopt": O.NMPCOptions(solver="ipopt", max_iter=50),
-    "400Hz_N240_sqp": O.NMPCOptions(Ts=0.0025, horizon=0.6),
-    "400Hz_N60_sqp": O.NMPCOptions(Ts=0.0025, horizon=0.15),
-    "400Hz_N60_rti": O.NMPCOptions(Ts=0.0025, horizon=0.15, max_iter=1),
+    "100Hz_N60_hpipm_rti": O.NMPCOptions(),
+    "100Hz_N60_sqp_qrqp": O.NMPCOptions(solver="sqp", max_iter=10),
+    "100Hz_N60_ipopt": O.NMPCOptions(solver="ipopt", **CONV),
+    "400Hz_N240_hpipm_rti": O.NMPCOptions(**O.RT400),
+    "400Hz_N240_hpipm_converged": O.NMPCOptions(**{**O.RT400, "max_iter": 30, "tol": 1e-10}),
+    "400Hz_N240_fatrop": O.NMPCOptions(Ts=0.0025, solver="fatrop", **CONV),
+    "400Hz_N240_sqp_qrqp": O.NMPCOptions(Ts=0.0025, solver="sqp", max_iter=10),
+    "400Hz_N240_ipopt": O.NMPCOptions(Ts=0.0025, solver="ipopt", **CONV),
+    "400Hz_N60_i10ms_hpipm_rti": O.NMPCOptions(Ts=0.0025, interval=0.01),
+    "400Hz_N60_i10ms_ipopt": O.NMPCOptions(Ts=0.0025, interval=0.01, solver="ipopt", **CONV),
 }
+BASELINE = {"100Hz_N60": "100Hz_N60_ipopt", "400Hz_N240": "400Hz_N240_ipopt",
+            "400Hz_N60_i10ms": "400Hz_N60_i10ms_ipopt"}
+
+
+def _summary(ms):
+    return {"median_ms": float(np.median(ms)), "p95_ms": float(np.percentile(ms, 95)),
+            "max_ms": float(ms.max())}
 
 
 def main():
@@ -34,26 +56,37 @@ def main():
     opts = T.TrackingOptions(t_final=1.0 if FAST else 5.0)
     out = {}
     for name, no in CONFIGS.items():
-        if FAST and "N240" in name:
+        if FAST and ("ipopt" in name or "sqp" in name or "fatrop" in name) and "100Hz" not in name:
             continue
         o = opts.replace(dt=0.001 if no.Ts >= 0.01 else 0.0005)     # grid divides Ts
         ctrl = O.NMPC(values, o.vmax, o.dt, options=no)
-        r = T.run(scn, [0.0, 0.0, 0.0], values, options=o, sampled=ctrl,
-                  controller="nmpc")
+        r = T.run(scn, [0.0, 0.0, 0.0], values, options=o, sampled=ctrl, controller="nmpc")
         st = ctrl.step_times_ms()
-        out[name] = {"Ts_ms": 1e3 * no.Ts, "intervals": ctrl.N, "solves": int(st.size),
-                     "median_ms": float(np.median(st)), "p95_ms": float(np.percentile(st, 95)),
-                     "max_ms": float(st.max()), "p95_within_Ts": bool(np.percentile(st, 95)
-                                                                       <= 1e3 * no.Ts),
-                     "cost_J": O.tracking_cost(r, O.CostWeights()),
-                     "iterations_median": float(np.median([i for *_, i in ctrl.log]))}
-        print(name, {k: round(v, 4) if isinstance(v, float) else v
-                     for k, v in out[name].items()}, flush=True)
-    base, ipo = out["100Hz_N60_sqp"], out["100Hz_N60_ipopt"]
-    record("nmpc", {"configs": out, "target": "p95 <= 10 ms at 100 Hz",
-                    "ratio_ipopt_over_sqp_p95": ipo["p95_ms"] / base["p95_ms"],
-                    "ratio_ipopt_over_sqp_median": ipo["median_ms"] / base["median_ms"],
-                    "fast": FAST})
+        fb = 1e3 * np.array(ctrl.feedback_log)
+        row = {"Ts_ms": 1e3 * no.Ts, "intervals": ctrl.N, "solver": no.solver,
+               "max_iter": no.max_iter, "solves": int(st.size), **_summary(st),
+               "feedback": _summary(fb), "p95_within_Ts": bool(np.percentile(st, 95)
+                                                                <= 1e3 * no.Ts),
+               "cost_J": O.tracking_cost(r, O.CostWeights()), "status": r.status,
+               "solver_statuses": sorted({s for _, s, _ in ctrl.log}),
+               "iterations_median": float(np.median([i for *_, i in ctrl.log]))}
+        if no.h > no.Ts:
+            row["interval_ms"] = 1e3 * no.h
+        out[name] = row
+        print(name, {k: round(v, 4) if isinstance(v, float) else v for k, v in row.items()
+                     if k not in ("feedback",)}, flush=True)
+    for name, row in out.items():
+        base = next((out.get(b) for k, b in BASELINE.items() if name.startswith(k + "_")), None)
+        if base is not None and base is not row:
+            row["cost_rel_to_ipopt"] = row["cost_J"] / base["cost_J"] - 1
+            row["ratio_ipopt_over_this_p95"] = base["p95_ms"] / row["p95_ms"]
+            row["ratio_ipopt_over_this_median"] = base["median_ms"] / row["median_ms"]
+    met = {n: r for n, r in out.items() if r["Ts_ms"] == 2.5 and r["p95_ms"] <= 2.5
+           and abs(r.get("cost_rel_to_ipopt", np.inf)) <= 0.005}
+    best = min(met, key=lambda n: out[n]["p95_ms"]) if met else None
+    record("nmpc", {"configs": out, "target": "400 Hz: p95 <= 2.5 ms, |J / J_ipopt - 1| <= 0.5 %",
+                    "met_by": sorted(met), "fastest_meeting_target": best,
+                    "t_final_s": opts.t_final, "fast": FAST})
 
 
 if __name__ == "__main__":

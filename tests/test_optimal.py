@@ -39,17 +39,39 @@ def test_tracking_cost_of_constant_signals_is_closed_form():
                                                   rel=1e-12)
 
 
-def test_nmpc_sqp_agrees_with_ipopt_on_the_same_ocp():
-    """Two solvers, one OCP: the first move and the optimal cost agree."""
+@pytest.mark.parametrize("solver", ["hpipm", "sqp", "fatrop"])
+def test_nmpc_solvers_agree_with_ipopt_on_the_same_ocp(solver):
+    """Four solvers, one OCP (400 Hz, one-period horizon): the first move and the optimal
+    cost agree with IPOPT's (bound_relax_factor 0, so that the bound |v| <= vmax, active
+    at the first move, is the same bound)."""
     x0, xr0 = T.initial_state(SCN["nominal_10deg"], VALUES)
     z0 = np.concatenate([x0, xr0])
-    sqp = O.NMPC(VALUES, options=O.NMPCOptions(solver="sqp", max_iter=50, tol=1e-10))
-    ip = O.NMPC(VALUES, options=O.NMPCOptions(solver="ipopt", max_iter=200, tol=1e-10))
-    v_s, st_s, *_ = sqp.solve(z0)
+    o = O.NMPCOptions(Ts=0.0025, horizon=0.3, solver=solver, max_iter=60, tol=1e-10)
+    ctrl = O.NMPC(VALUES, dt=0.0005, options=o)
+    ip = O.NMPC(VALUES, dt=0.0005, options=o.replace(solver="ipopt", max_iter=200))
+    v_s, st_s, *_ = ctrl.solve(z0)
     v_i, st_i, *_ = ip.solve(z0)
     assert st_s == "Solve_Succeeded" and st_i == "Solve_Succeeded"
     assert abs(v_s - v_i) < 1e-5
-    assert -10 - 1e-9 <= v_s <= 10 + 1e-9
+    # FATROP relaxes bounds by ~1e-8 relative, as IPOPT does by default (not settable)
+    slack = 2e-7 if solver == "fatrop" else 1e-9
+    assert -10 - slack <= v_s <= 10 + slack
+    np.testing.assert_allclose(ctrl._U, ip._U, atol=1e-4)
+
+
+def test_real_time_iteration_reaches_the_converged_closed_loop_cost():
+    """The issue's criterion at 100 Hz over 1.5 s: the real-time iteration (one
+    Gauss-Newton step per sample) within 0.5 % of IPOPT converged at every sample."""
+    opts = T.TrackingOptions(t_final=1.5)
+    J = {}
+    for name, no in (("rti", O.NMPCOptions()),
+                     ("ipopt", O.NMPCOptions(solver="ipopt", max_iter=200, tol=1e-10))):
+        ctrl = O.NMPC(VALUES, opts.vmax, opts.dt, options=no)
+        r = T.run(SCN["nominal_10deg"], [0.0, 0.0, 0.0], VALUES, options=opts, sampled=ctrl,
+                  controller="nmpc")
+        assert r.success
+        J[name] = O.tracking_cost(r, W)
+    assert abs(J["rti"] / J["ipopt"] - 1) < 0.005
 
 
 def test_nmpc_cost_is_at_most_the_lmi_cost_on_the_nominal_scenario():

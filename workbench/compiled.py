@@ -80,14 +80,14 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
     """
     src = _source(fn) + extra
     key = hashlib.sha256((src + " ".join(FLAGS)).encode()).hexdigest()[:20]
-    if key in _LOADED:
-        return _LOADED[key]
     cc = compiler()
     if cc is None:
         out = Compiled(fn, False, "", FALLBACK.format(name=repr(fn.name())))
         if say:
             say(out.message)
         return out
+    if key in _LOADED:
+        return _LOADED[key]
     lib = cache_dir() / f"{fn.name()}_{key}.so"
     if not lib.exists():
         lib.parent.mkdir(parents=True, exist_ok=True)

@@ -35,8 +35,10 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from ...cas import rk4_step
+from ...cas import FastFunction, rk4_step
+from ...compiled import compiled
 from ...core import Options, Result, bad
+from ...ocp import GaussNewtonOCP, GNOptions, shifted
 from ...models import gritli
 from . import tracking as T
 from .lmi import design as lmi_design
@@ -145,15 +147,20 @@ def _rk4(F: ca.Function, substeps: int) -> ca.Function:
     return ca.Function("step", [z, v, h], [zf[:NZ], zf[NZ]])
 
 
-def _ebar(z):
-    return ca.vertcat(z[0] - z[4], z[2] - z[6], z[3] - z[7])
-
-
 # ------------------------------------------------------------------------- NMPC
 #: QP solvers of the SQP NMPC, with the options that keep them quiet and non-fatal
 QP_QUIET = {"qrqp": {"print_iter": False, "print_header": False, "error_on_fail": False,
                      "max_iter": 200},   # a QP never runs unbounded (a stalled step fails)
             "osqp": {"osqp": {"verbose": False}, "error_on_fail": False}}
+
+#: NMPC solvers: the structure-exploiting Gauss-Newton SQP on HPIPM (workbench.ocp), and
+#: CasADi's sqpmethod, IPOPT and FATROP on the same NLP
+SOLVERS = ("hpipm", "sqp", "ipopt", "fatrop")
+
+#: the 400 Hz configuration of the benchmark that met the target (benchmarks/bench_nmpc.py):
+#: one-period horizon in 240 intervals of 2.5 ms, one Gauss-Newton iteration per sample
+RT400 = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
+
 
 @dataclass(frozen=True)
 class NMPCOptions(Options):
@@ -162,30 +169,40 @@ class NMPCOptions(Options):
     Attributes
     ----------
     Ts : float
-        Sampling period, s (0.01: 100 Hz).
+        Sampling period, s (0.01: 100 Hz; 0.0025 is the 400 Hz of Aguilar et al.).
     horizon : float
         Prediction horizon, s (0.6, about one period of the cycle).
+    interval : float or None
+        Length of the OCP's intervals, s (v is constant on each): a multiple of Ts;
+        None: Ts.  Longer intervals make a coarser OCP over the same horizon.
     substeps : int
-        RK4 steps per sampling period in the prediction (2).
+        RK4 steps per interval in the prediction (2).
     solver : str
-        'sqp' (CasADi sqpmethod with ``qpsol``) or 'ipopt'.
+        'hpipm' (default: Gauss-Newton SQP with HPIPM's Riccati interior point,
+        :mod:`workbench.ocp`, the stage functions compiled to C; ``max_iter`` 1 is the
+        real-time iteration, with the linearisation for the next sample done after the
+        input is applied), 'sqp' (CasADi sqpmethod with ``qpsol``, exact Hessian),
+        'ipopt' or 'fatrop' (interior point on the whole NLP; FATROP exploits the stage
+        structure).
     qpsol : str
-        QP solver of the SQP: 'qrqp' (CasADi's active set; p95 ~5 ms here) or 'osqp'
-        (~17 ms).  qpOASES is not offered: on this OCP it stalled (minutes per QP).
+        QP solver of 'sqp': 'qrqp' (CasADi's active set) or 'osqp'.  qpOASES is not
+        offered: on this OCP it stalled (minutes per QP).
     max_iter : int
-        Iteration limit per sample (SQP: 1 is the real-time iteration).
+        Iteration limit per sample.
     tol : float
-        Optimality tolerance (IPOPT ``tol``; SQP ``tol_du``/``tol_pr``).
+        Optimality tolerance (IPOPT/FATROP ``tol``; SQP ``tol_du``/``tol_pr``; 'hpipm':
+        the largest step component).
     terminal : bool
         Terminal cost e_bar' P e_bar with the LQR's Riccati matrix.
     """
 
     Ts: float = 0.01
     horizon: float = 0.6
+    interval: float | None = None
     substeps: int = 2
-    solver: str = "sqp"
+    solver: str = "hpipm"
     qpsol: str = "qrqp"
-    max_iter: int = 10
+    max_iter: int = 1
     tol: float = 1e-6
     terminal: bool = True
 
@@ -193,98 +210,274 @@ class NMPCOptions(Options):
         self.positive("Ts", "horizon", "tol")
         self.integer("substeps", 1, 50)
         self.integer("max_iter", 1)
-        self.choice("solver", ("sqp", "ipopt"))
+        self.choice("solver", SOLVERS)
         self.choice("qpsol", tuple(QP_QUIET))
-        if self.horizon < self.Ts:
-            raise bad("NMPCOptions.horizon", self.horizon, f">= Ts = {self.Ts}")
+        if self.interval is not None:
+            self.positive("interval")
+            m = self.interval / self.Ts
+            if m < 1 - 1e-9 or abs(m - round(m)) > 1e-9 * m:
+                raise bad("NMPCOptions.interval", self.interval,
+                          f"a multiple of Ts = {self.Ts:g} s")
+        if self.horizon < self.h:
+            raise bad("NMPCOptions.horizon", self.horizon, f">= the interval {self.h:g} s")
+
+    @property
+    def h(self) -> float:
+        """The OCP's interval length, s."""
+        return self.Ts if self.interval is None else self.interval
+
+    @property
+    def intervals(self) -> int:
+        return max(1, int(round(self.horizon / self.h)))
+
+
+def ocp_functions(values: Mapping[str, float], weights: CostWeights, h: float,
+                  substeps: int, terminal: bool = True) -> dict[str, ca.Function]:
+    """The NMPC's OCP in least-squares form (module notes; the cost of
+    :func:`stage_cost` integrated by the RK4 of the prediction).
+
+    ``stage(x, v, R) -> (x+, r)``: ``substeps`` RK4 steps of the plant (8) over h with v
+    held, and the residual r whose |r|^2 is the RK4 quadrature of e_bar' Q e_bar + r v^2
+    (weights h/6 (1, 2, 2, 1) at the stage points), given the reference's RK4 stage
+    states R (4, 4 substeps).  ``reference(xr) -> (xr+, R)``: the reference (16) over one
+    interval.  ``terminal(x, xr) -> L' e_bar`` with P = L L' (zero without a terminal
+    cost).  Integrating the reference with the plant (as the augmented state of
+    :func:`transfer` does) gives the same numbers: the plant's RK4 stages do not depend
+    on it.
+    """
+    cl = gritli.closed_loop()
+    pv = cl.p_vector({**values, "delta1": 0.0, "delta2": 0.0})
+    x, v, xr = ca.SX.sym("x", 4), ca.SX.sym("v"), ca.SX.sym("xr", 4)
+    R = ca.SX.sym("R", 4, 4 * substeps)
+    qh = np.sqrt(np.diag(weights.Q))
+    dt = h / substeps
+
+    def rk4_points(x0, u):
+        k1 = cl.f(x0, ca.vertcat(u, 0), pv)
+        x2 = x0 + dt / 2 * k1
+        k2 = cl.f(x2, ca.vertcat(u, 0), pv)
+        x3 = x0 + dt / 2 * k2
+        k3 = cl.f(x3, ca.vertcat(u, 0), pv)
+        x4 = x0 + dt * k3
+        k4 = cl.f(x4, ca.vertcat(u, 0), pv)
+        return (x0, x2, x3, x4), x0 + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    xs, res = x, []
+    for s in range(substeps):
+        pts, xs_next = rk4_points(xs, v)
+        for j, (xp, c) in enumerate(zip(pts, (1, 2, 2, 1), strict=True)):
+            res.append(np.sqrt(c * dt / 6) * qh * _ebar(ca.vertcat(xp, R[:, 4 * s + j])))
+        xs = xs_next
+    res.append(np.sqrt(weights.r * h) * v)
+    xrs, Rs = xr, []
+    for _ in range(substeps):
+        pts, xrs = rk4_points(xrs, 0)
+        Rs += list(pts)
+    L = np.linalg.cholesky(lqr_design(values, weights).P) if terminal else np.zeros((3, 3))
+    return {"stage": ca.Function("iwp_stage", [x, v, R], [xs, ca.vertcat(*res)]),
+            "reference": ca.Function("iwp_reference", [xr], [xrs, ca.horzcat(*Rs)]),
+            "terminal": ca.Function("iwp_terminal", [x, xr],
+                                    [ca.DM(L.T) @ _ebar(ca.vertcat(x, xr))])}
+
+
+def _ebar(z):
+    return ca.vertcat(z[0] - z[4], z[2] - z[6], z[3] - z[7])
 
 
 class NMPC:
     """Nonlinear MPC of the tracking error (module notes), a sampled-data controller.
 
     Call ``ctrl(k, t, x, xr)`` on the simulation grid (``dt``): a new v is computed every
-    ``Ts / dt`` steps and held in between.  ``log`` holds per solve the wall time (s), the
-    solver status and the iteration count.
+    ``Ts / dt`` steps and held in between.  ``log`` holds per sample the compute time
+    (s; for 'hpipm' the feedback QP plus the preparation of the next sample), the solver
+    status and the iteration count; ``feedback_log`` the feedback part alone.
     """
 
     def __init__(self, values: Mapping[str, float], vmax: float = 10.0, dt: float = 1e-3,
-                 weights: CostWeights | None = None, options: NMPCOptions | None = None):
+                 weights: CostWeights | None = None, options: NMPCOptions | None = None,
+                 say=None):
+
         self.opts = o = options or NMPCOptions()
         self.w = weights or CostWeights()
         self.vmax = float(vmax)
         self.every = int(round(o.Ts / dt))
         if self.every < 1 or abs(self.every * dt - o.Ts) > 1e-9:
             raise bad("NMPCOptions.Ts", o.Ts, f"a multiple of the simulation step {dt}")
-        self.N = N = max(1, int(round(o.horizon / o.Ts)))
-        nz = NZ
-        step = _rk4(_augmented(values, self.w), o.substeps)
-        Z = ca.SX.sym("Z", nz, N + 1)
-        V = ca.SX.sym("V", N)
-        z0 = ca.SX.sym("z0", nz)
-        J, g = 0, [Z[:, 0] - z0]
-        for k in range(N):
-            zn, c = step(Z[:, k], V[k], o.Ts)
-            J += c
-            g.append(zn - Z[:, k + 1])
-        if o.terminal:
-            P = ca.DM(lqr_design(values, self.w).P)
-            eN = _ebar(Z[:, N])
-            J += ca.bilin(P, eN, eN)
-        w = ca.veccat(Z, V)
-        nlp = {"x": w, "p": z0, "f": J, "g": ca.vertcat(*g)}
-        if o.solver == "ipopt":
-            sopts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                     "ipopt.tol": o.tol, "ipopt.max_iter": o.max_iter,
-                     "ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-3,
-                     "ipopt.warm_start_bound_push": 1e-6,
-                     "ipopt.warm_start_mult_bound_push": 1e-6}
+        self.N = N = o.intervals
+        self.fraction = o.Ts / o.h          # of an interval per sample (the warm-start shift)
+        fns = ocp_functions(values, self.w, o.h, o.substeps, o.terminal)
+        self._stage = fns["stage"]
+        self._roll = FastFunction(compiled(fns["reference"].mapaccum("iwp_reference_roll",
+                                                                     N), say=say).function)
+        self._Rshape = (4, 4 * o.substeps * N)
+        self._ref_Ts = ocp_functions(values, self.w, o.Ts, o.substeps, False)["reference"]
+        self.ocp = None
+        if o.solver == "hpipm":
+            self.ocp = GaussNewtonOCP(fns["stage"], fns["terminal"], N, -self.vmax, self.vmax,
+                                      GNOptions(max_iter=o.max_iter, tol=o.tol,
+                                                qp_tol=min(1e-6, 10 * o.tol)), say=say,
+                                      inputs=self._inputs(fns))
         else:
-            sopts = {"qpsol": o.qpsol, "print_header": False, "print_iteration": False,
-                     "print_time": False, "print_status": False, "max_iter": o.max_iter,
+            self._nlp_solver(fns)
+        self._X = None                      # last solution: states (N+1, 4), inputs (N,)
+        self._U = None
+        self._wdm = None                    # 'hpipm': the last solution (a CasADi DM)
+        self._v = 0.0
+        self.log: list[tuple[float, str, int]] = []
+        self.feedback_log: list[float] = []
+
+    def _inputs(self, fns) -> ca.Function:
+        """(w_prev, xr, shift) -> (w, R, xr_N) of the Gauss-Newton OCP: the reference
+        rolled out from xr, and w_prev shifted by one sample (``shift`` = 1, as
+        :func:`workbench.ocp.shifted`) or taken as it is (0)."""
+        N, m = self.N, fns["stage"].size2_in(2)
+        w, xr, flag = ca.MX.sym("w", 5 * N + 4), ca.MX.sym("xr", 4), ca.MX.sym("shift")
+        Xr, R = fns["reference"].mapaccum(N)(xr)
+        Z = ca.reshape(ca.vertcat(w, 0), 5, N + 1)
+        X, U = Z[:4, :], Z[4, :N]
+        xe = fns["stage"](X[:, N], U[N - 1], R[:, m * (N - 1):])[0]
+        Xe, Ue = ca.horzcat(X, xe), ca.horzcat(U, U[N - 1])
+        s_ = np.arange(N + 1) + self.fraction
+        i = np.minimum(np.floor(s_ + 1e-9).astype(int), N)
+        a = np.clip(s_ - i, 0.0, 1.0)
+        Xs = (Xe[:, list(i)] @ ca.diag(ca.DM(1 - a))
+              + Xe[:, list(np.minimum(i + 1, N + 1))] @ ca.diag(ca.DM(a)))
+        Us = Ue[list(i[:-1])]
+        ws = ca.vec(ca.vertcat(Xs, ca.horzcat(Us, 0)))[:5 * N + 4]
+        return ca.Function(f"iwp_nmpc_inputs_{N}", [w, xr, flag],
+                           [ca.if_else(flag, ws, w), R, Xr[:, N - 1]])
+
+    # ------------------------------------------------------------ NLP solvers
+    def _nlp_solver(self, fns) -> None:
+        o, N = self.opts, self.N
+        X = [ca.MX.sym(f"x{k}", 4) for k in range(N + 1)]
+        V = [ca.MX.sym(f"v{k}") for k in range(N)]
+        R = ca.MX.sym("R", 4, fns["stage"].size2_in(2) * N)
+        xrN, x0 = ca.MX.sym("xrN", 4), ca.MX.sym("x0", 4)
+        m = fns["stage"].size2_in(2)
+        J, g, w = 0, [X[0] - x0], []
+        for k in range(N):
+            xn, r = fns["stage"](X[k], V[k], R[:, m * k:m * (k + 1)])
+            J += ca.sumsqr(r)
+            g.append(X[k + 1] - xn)          # FATROP's form: x_{k+1} - F(x_k, u_k)
+            w += [X[k], V[k]]
+        w.append(X[N])
+        J += ca.sumsqr(fns["terminal"](X[N], xrN))
+        nlp = {"x": ca.vertcat(*w), "p": ca.vertcat(ca.vec(R), xrN, x0), "f": J,
+               "g": ca.vertcat(*g)}
+        common = {"expand": True, "print_time": False}
+        if o.solver == "ipopt":
+            sopts = {**common, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": o.tol,
+                     "ipopt.bound_relax_factor": 0,     # the same bound as the others
+                     "ipopt.max_iter": o.max_iter, "ipopt.warm_start_init_point": "yes",
+                     "ipopt.mu_init": 1e-3, "ipopt.warm_start_bound_push": 1e-6,
+                     "ipopt.warm_start_mult_bound_push": 1e-6}
+        elif o.solver == "fatrop":
+            sopts = {**common, "structure_detection": "auto",
+                     "equality": [True] * (4 * (N + 1)),
+                     "fatrop": {"print_level": 0, "tol": o.tol, "max_iter": o.max_iter}}
+        else:
+            sopts = {**common, "qpsol": o.qpsol, "print_header": False,
+                     "print_iteration": False, "print_status": False, "max_iter": o.max_iter,
                      "tol_du": o.tol, "tol_pr": o.tol, "hessian_approximation": "exact",
                      "error_on_fail": False, "qpsol_options": QP_QUIET[o.qpsol]}
         self.solver = ca.nlpsol("nmpc", {"sqp": "sqpmethod"}.get(o.solver, o.solver), nlp,
                                 sopts)
-        self.nz, self.nw = nz, w.numel()
-        self.lbx = np.concatenate([np.full(nz * (N + 1), -np.inf), np.full(N, -self.vmax)])
+        nw = 5 * N + 4
+        self._iu = np.arange(4, 5 * N, 5)
+        self.lbx = np.full(nw, -np.inf)
+        self.lbx[self._iu] = -self.vmax
         self.ubx = -self.lbx
-        self._w = None
-        self._lam_g = np.zeros(nz * (N + 1))
-        self._lam_x = np.zeros(self.nw)
-        self._v = 0.0
-        self._step = step
-        self.log: list[tuple[float, str, int]] = []
+        self._lam = (np.zeros(4 * (N + 1)), np.zeros(nw))
 
-    def _guess(self, z0: np.ndarray) -> np.ndarray:
-        """Warm start: the previous solution shifted by one sample (the last control
-        repeated, the last state propagated); cold start: v = 0 rolled out."""
-        N, nz = self.N, self.nz
-        if self._w is None:
-            return _rollout_guess(self._step, z0, N, self.opts.Ts)
-        Z = self._w[:nz * (N + 1)].reshape(N + 1, nz)
-        V = self._w[nz * (N + 1):]
-        Vs = np.concatenate([V[1:], V[-1:]])
-        zl = np.array(self._step(Z[-1], Vs[-1], self.opts.Ts)[0]).ravel()
-        Zs = np.vstack([z0, Z[2:], zl])
-        return np.concatenate([Zs.ravel(), Vs])
+    # ------------------------------------------------------------ helpers
+    def _reference(self, xr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Stage parameters (4, 4 substeps N) and the reference at the horizon's end."""
+        Xr, R = self._roll(xr)
+        return R.reshape(self._Rshape, order="F"), Xr[-4:]
 
-    def solve(self, z0: np.ndarray) -> tuple[float, str, int, float]:
+    def _guess(self, x: np.ndarray | None, R: np.ndarray) -> np.ndarray:
+        """Warm start (stage order): the previous solution shifted by one sample (the last
+        input repeated, the last state propagated), its first state replaced by ``x``
+        unless None; cold start: v = 0 rolled out from x."""
+        N = self.N
+        if self._X is None:
+            X, U = [np.asarray(x, float)], np.zeros(N)
+            m = R.shape[1] // N
+            for k in range(N):
+                X.append(np.array(self._stage(X[-1], 0.0, R[:, m * k:m * (k + 1)])[0]).ravel())
+            X = np.array(X)
+        else:
+            m = R.shape[1] // N
+            xe = np.array(self._stage(self._X[-1], self._U[-1], R[:, -m:])[0]).ravel()
+            X, U = shifted(self._X, self._U[:, None], xe, self.fraction)
+            U = U.ravel()
+        X = X.copy()
+        if x is not None:
+            X[0] = x
+        return np.column_stack([X, np.append(U, 0.0)]).ravel()[:5 * N + 4]
+
+    def _keep(self, w: np.ndarray) -> float:
+        Z = np.append(w, 0.0).reshape(self.N + 1, 5)
+        self._X, self._U = Z[:, :4].copy(), Z[:-1, 4].copy()
+        return float(self._U[0])
+
+    # ------------------------------------------------------------ solves
+    def solve(self, z0: np.ndarray, max_iter: int | None = None) -> tuple[float, str, int, float]:
         """One NMPC solve from z0 = (x, x_r): (v0, status, iterations, wall time)."""
         t0 = time.perf_counter()
-        sol = self.solver(x0=self._guess(z0), p=z0, lbx=self.lbx, ubx=self.ubx, lbg=0,
-                          ubg=0, lam_g0=self._lam_g, lam_x0=self._lam_x)
-        wall = time.perf_counter() - t0
+        x, xr = np.asarray(z0[:4], float), np.asarray(z0[4:8], float)
+        if self.ocp is not None:
+            if self._wdm is None:
+                w0, shift = self._guess(x, self._reference(xr)[0]), 0
+            else:
+                w0, shift = self._wdm, 1
+            sol = self.ocp.solve(x, w0, xr, shift, max_iter=max_iter)
+            self._wdm = self.ocp.point
+            status = {"success": "Solve_Succeeded",
+                      "not_converged": "Maximum_Iterations_Exceeded"}.get(sol.status,
+                                                                          sol.status)
+            return self._keep(sol.w), status, sol.iterations, time.perf_counter() - t0
+        R, xrN = self._reference(xr)
+        w0 = self._guess(x, R)
+        sol = self.solver(x0=w0, p=np.concatenate([R.ravel(order="F"), xrN, x]), lbx=self.lbx,
+                          ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
+                          lam_x0=self._lam[1])
         st = self.solver.stats()
-        self._w = np.array(sol["x"]).ravel()
-        self._lam_g = np.array(sol["lam_g"]).ravel()
-        self._lam_x = np.array(sol["lam_x"]).ravel()
-        v0 = float(self._w[self.nz * (self.N + 1)])
-        return v0, str(st.get("return_status", "")), int(st.get("iter_count", 0)), wall
+        self._lam = (np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel())
+        v0 = self._keep(np.array(sol["x"]).ravel())
+        status = str(st.get("return_status", ""))
+        if self.opts.solver == "fatrop":        # FATROP returns 0 on success
+            status = {"0": "Solve_Succeeded"}.get(status, status)
+            if not st.get("success", False) and status == "Solve_Succeeded":
+                status = "Maximum_Iterations_Exceeded"
+        return v0, status, int(st.get("iter_count", 0)), time.perf_counter() - t0
+
+    def _rti(self, x: np.ndarray, xr: np.ndarray) -> tuple[float, str, int, float, float]:
+        """The real-time iteration: feedback on the prepared QP, then the preparation of
+        the next sample (the solution shifted, the reference predicted one sample on)."""
+        t0 = time.perf_counter()
+        if self._wdm is None:                # first sample: converge from a cold start
+            v, status, it, _ = self.solve(np.concatenate([x, xr]), max_iter=30)
+            w = self._wdm
+        else:
+            w, status, _ = self.ocp.feedback(x)
+            status, it = ("Maximum_Iterations_Exceeded" if status == "success" else status), 1
+            v = float(w[4])
+        t_fb = time.perf_counter() - t0
+        self._wdm = w
+        self.ocp.prepare(w, self._ref_Ts(xr)[0], 1)
+        return v, status, it, time.perf_counter() - t0, t_fb
 
     def __call__(self, k: int, t: float, x: np.ndarray, xr: np.ndarray) -> float:
         if k % self.every == 0:
-            v, status, it, wall = self.solve(np.concatenate([x, xr]))
+            if self.ocp is not None and self.opts.max_iter == 1:
+                v, status, it, wall, t_fb = self._rti(x, xr)
+            else:
+                v, status, it, wall = self.solve(np.concatenate([x, xr]))
+                t_fb = wall
             self.log.append((wall, status, it))
+            self.feedback_log.append(t_fb)
             self._v = float(np.clip(v, -self.vmax, self.vmax))
         return self._v
 
