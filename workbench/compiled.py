@@ -35,8 +35,11 @@ def cache_dir() -> Path:
 
 
 def compiler() -> str | None:
-    """The C compiler: ``$CC`` if set (an empty value disables compilation), else ``cc``
-    or ``gcc`` on the PATH; None when there is none."""
+    """Return the C compiler, or None when there is none.
+
+    ``$CC`` if set (an empty value disables compilation), else ``cc`` or ``gcc`` on the
+    PATH.
+    """
     cc = os.environ.get("CC")
     if cc is not None:
         return shutil.which(cc) if cc else None
@@ -45,8 +48,11 @@ def compiler() -> str | None:
 
 @dataclass(frozen=True)
 class Compiled:
-    """What :func:`compiled` did: the function to call, whether it is compiled C, the
-    library's path and a one-line message (the reason when it fell back)."""
+    """What :func:`compiled` did.
+
+    The function to call, whether it is compiled C, the library's path and a one-line
+    message (the reason when it fell back).
+    """
 
     function: ca.Function
     is_compiled: bool
@@ -164,6 +170,7 @@ class Loop:
             self._fn = fn
 
     def __call__(self, x0, U, p, hs):
+        """Iterate from ``x0`` with inputs ``U`` (n, nu), parameters ``p`` and steps ``hs``."""
         import numpy as np
 
         x0 = np.ascontiguousarray(x0, dtype=float)

@@ -66,6 +66,7 @@ class GNOptions(Options):
     compile: bool = True
 
     def validate(self) -> None:
+        """Check the settings."""
         self.integer("max_iter", 1)
         self.positive("tol", "qp_tol")
         self.choice("qp_mode", ("speed_abs", "speed", "balance", "robust"))
@@ -74,8 +75,11 @@ class GNOptions(Options):
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class GNSolution(Result):
-    """One solve: the iterate ``w`` (stage order x0 u0 x1 ... xN), the cost at it, the
-    SQP iterations and the last step's size."""
+    """One solve.
+
+    The iterate ``w`` (stage order x0 u0 x1 ... xN), the cost at it, the SQP iterations
+    and the last step's size.
+    """
 
     w: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     cost: float = np.nan
@@ -187,9 +191,11 @@ class GaussNewtonOCP:
 
     # ---------------------------------------------------------------- phases
     def prepare(self, *args) -> None:
-        """Linearise: at ``(w, P, pN)`` (stage k's parameters in columns k m .. (k+1) m - 1
-        of P for a stage parameter of m columns), or at what the ``inputs`` function
-        makes of ``args``."""
+        """Linearise at ``(w, P, pN)``, or at what the ``inputs`` function makes of ``args``.
+
+        Stage k's parameters are the columns k m .. (k+1) m - 1 of P for a stage parameter
+        of m columns.
+        """
         w, P, pN = self._pre(*args) if self._pre is not None else args
         self._linearise(w, P, pN)
 
@@ -208,10 +214,12 @@ class GaussNewtonOCP:
         return self._lin[0]
 
     def feedback(self, x0) -> tuple[ca.DM, str, float]:
-        """Solve the QP of the last preparation for the initial state ``x0``: the new
-        iterate (a DM; inputs clipped to their bounds), 'success' or 'step_failed' (a
-        step that is not finite or does not satisfy the linearised dynamics), and the
-        step's largest component."""
+        """Solve the QP of the last preparation for the initial state ``x0``.
+
+        Returns the new iterate (a DM; inputs clipped to their bounds), 'success' or
+        'step_failed' (a step that is not finite or does not satisfy the linearised
+        dynamics), and the step's largest component.
+        """
         if self._lin is None:
             raise RuntimeError("GaussNewtonOCP.feedback before prepare")
         w, H, g, A, b = self._lin[:5]
@@ -223,14 +231,17 @@ class GaussNewtonOCP:
         return w_new, "success" if ok else "step_failed", step
 
     def solve(self, x0, *args, max_iter: int | None = None) -> GNSolution:
-        """Prepare from ``args`` (as :meth:`prepare`), then iterate feedback and
-        linearisation until the step is below ``tol`` or ``max_iter`` iterations."""
+        """Prepare from ``args``, then iterate until the step is below ``tol``.
+
+        As :meth:`prepare`, then feedback and linearisation at most ``max_iter`` times.
+        """
         t0 = time.perf_counter()
         self.prepare(*args)
         P, pN = self._lin[6], self._lin[7]
         n = max_iter or self.opts.max_iter
         status, step = "not_converged", np.nan
-        for i in range(n):
+        i = 0
+        for i in range(n):  # noqa: B007 (i counts the iterations for the message)
             w, st, step = self.feedback(x0)
             self._linearise(w, P, pN)
             if st != "success":
@@ -252,10 +263,12 @@ class GaussNewtonOCP:
 
 def shifted(X: np.ndarray, U: np.ndarray, x_end: np.ndarray,
             fraction: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """A solution (states (N+1, nx), inputs (N, nu)) advanced by ``fraction`` of an
-    interval, the warm start of the next sample: states interpolated linearly, inputs
-    held; past the horizon the last input is repeated and the state ``x_end`` (the last
-    state propagated by it) is appended."""
+    """Advance a solution by ``fraction`` of an interval (the next sample's warm start).
+
+    States (N+1, nx) are interpolated linearly, inputs (N, nu) held; past the horizon
+    the last input is repeated and the state ``x_end`` (the last state propagated by it)
+    is appended.
+    """
     N = U.shape[0]
     Xe, Ue = np.vstack([X, x_end]), np.vstack([U, U[-1:]])
     s = np.arange(N + 1) + fraction

@@ -38,8 +38,8 @@ import numpy as np
 from ...cas import FastFunction, rk4_step
 from ...compiled import compiled
 from ...core import Options, Result, bad
-from ...ocp import GaussNewtonOCP, GNOptions, shifted
 from ...models import gritli
+from ...ocp import GaussNewtonOCP, GNOptions, shifted
 from . import tracking as T
 from .lmi import design as lmi_design
 from .lmi import error_matrices
