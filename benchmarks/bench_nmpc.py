@@ -9,7 +9,11 @@ Configurations (``O.NMPCOptions``):
 * 400 Hz (Aguilar's experiment), the same horizon in 240 intervals of 2.5 ms: the
   real-time iteration on HPIPM, the Gauss-Newton SQP on HPIPM converged (tol 1e-10),
   FATROP, CasADi's SQP with qrqp, IPOPT converged (the baseline);
-* 400 Hz with 60 intervals of 10 ms over the same horizon (``interval_ms`` 10).
+* 400 Hz with 60 intervals of 10 ms over the same horizon (``interval_ms`` 10; the
+  default of ``NMPCOptions`` at 400 Hz, ``O.RT400``): RTI on HPIPM and IPOPT converged.
+
+Each configuration's J is compared with IPOPT on its own OCP (``cost_rel_to_ipopt``) and
+with IPOPT on the finest OCP, 240 intervals of 2.5 ms (``cost_rel_to_ipopt_N240``).
 
 Times are the controller's compute per sample (for the real-time iteration: the feedback
 QP plus the preparation of the next sample; ``feedback_*`` alone), including the first
@@ -30,16 +34,18 @@ FAST = "--fast" in sys.argv
 CONV = dict(max_iter=200, tol=1e-10)
 
 CONFIGS = {
-    "100Hz_N60_hpipm_rti": O.NMPCOptions(),
+    "100Hz_N60_hpipm_rti": O.NMPCOptions(),                     # the default
     "100Hz_N60_sqp_qrqp": O.NMPCOptions(solver="sqp", max_iter=10),
     "100Hz_N60_ipopt": O.NMPCOptions(solver="ipopt", **CONV),
-    "400Hz_N240_hpipm_rti": O.NMPCOptions(**O.RT400),
-    "400Hz_N240_hpipm_converged": O.NMPCOptions(**{**O.RT400, "max_iter": 30, "tol": 1e-10}),
-    "400Hz_N240_fatrop": O.NMPCOptions(Ts=0.0025, solver="fatrop", **CONV),
-    "400Hz_N240_sqp_qrqp": O.NMPCOptions(Ts=0.0025, solver="sqp", max_iter=10),
-    "400Hz_N240_ipopt": O.NMPCOptions(Ts=0.0025, solver="ipopt", **CONV),
-    "400Hz_N60_i10ms_hpipm_rti": O.NMPCOptions(Ts=0.0025, interval=0.01),
-    "400Hz_N60_i10ms_ipopt": O.NMPCOptions(Ts=0.0025, interval=0.01, solver="ipopt", **CONV),
+    "400Hz_N240_hpipm_rti": O.NMPCOptions(**{**O.RT400, "interval": 0.0025}),
+    "400Hz_N240_hpipm_converged": O.NMPCOptions(**{**O.RT400, "interval": 0.0025,
+                                                   "max_iter": 30, "tol": 1e-10}),
+    "400Hz_N240_fatrop": O.NMPCOptions(Ts=0.0025, interval=0.0025, solver="fatrop", **CONV),
+    "400Hz_N240_sqp_qrqp": O.NMPCOptions(Ts=0.0025, interval=0.0025, solver="sqp",
+                                         max_iter=10),
+    "400Hz_N240_ipopt": O.NMPCOptions(Ts=0.0025, interval=0.0025, solver="ipopt", **CONV),
+    "400Hz_N60_i10ms_hpipm_rti": O.NMPCOptions(**O.RT400),      # the default at 400 Hz
+    "400Hz_N60_i10ms_ipopt": O.NMPCOptions(**{**O.RT400, "solver": "ipopt", **CONV}),
 }
 BASELINE = {"100Hz_N60": "100Hz_N60_ipopt", "400Hz_N240": "400Hz_N240_ipopt",
             "400Hz_N60_i10ms": "400Hz_N60_i10ms_ipopt"}
@@ -81,8 +87,11 @@ def main():
             row["cost_rel_to_ipopt"] = row["cost_J"] / base["cost_J"] - 1
             row["ratio_ipopt_over_this_p95"] = base["p95_ms"] / row["p95_ms"]
             row["ratio_ipopt_over_this_median"] = base["median_ms"] / row["median_ms"]
+        if "400Hz_N240_ipopt" in out and row["Ts_ms"] == 2.5:
+            row["cost_rel_to_ipopt_N240"] = row["cost_J"] / out["400Hz_N240_ipopt"]["cost_J"] - 1
     met = {n: r for n, r in out.items() if r["Ts_ms"] == 2.5 and r["p95_ms"] <= 2.5
-           and abs(r.get("cost_rel_to_ipopt", np.inf)) <= 0.005}
+           and abs(r.get("cost_rel_to_ipopt", np.inf)) <= 0.005
+           and abs(r.get("cost_rel_to_ipopt_N240", 0.0)) <= 0.005}
     best = min(met, key=lambda n: out[n]["p95_ms"]) if met else None
     record("nmpc", {"configs": out, "target": "400 Hz: p95 <= 2.5 ms, |J / J_ipopt - 1| <= 0.5 %",
                     "met_by": sorted(met), "fastest_meeting_target": best,

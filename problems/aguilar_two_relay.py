@@ -16,6 +16,7 @@ import numpy as np
 from workbench.core import complex_pairs
 from workbench.models import aguilar
 from workbench.models.base import Parameter
+from workbench.papers.aguilar import nmpc as AN
 from workbench.papers.aguilar import relay as R
 from workbench.problem import (
     Check,
@@ -146,7 +147,41 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         abs(s400.omega / o.omega - 1) < 0.05 and s400.success,
                         s400.omega, o.omega, 0.05))
 
+    # -- the same oscillation by NMPC at 400 Hz on (1) (issue 15) ------------------------
+    with timer("nmpc_vs_relay"):
+        say("NMPC at 400 Hz tracking the design's oscillation, beside the relay loop")
+        cmp_nm = AN.compare_with_relay(values, Om, A1, d.c1, d.c2, IC,
+                                       t_final=min(tf_, 4.0) if fast else tf_)
+    rl, nm = cmp_nm["rows"]
+    checks.append(Check("NMPC on (1) at 400 Hz reaches the prescribed frequency (within 1 %)",
+                        nm["status"] == "success" and abs(nm["omega"] / Om - 1) < 0.01,
+                        nm["omega"], Om, 0.01))
+    checks.append(Check("NMPC on (1) at 400 Hz reaches the prescribed amplitude of y "
+                        "(within 5 %)", abs(nm["amplitude"] / A1 - 1) < 0.05,
+                        nm["amplitude"], A1, 0.05))
+    checks.append(Check("NMPC torque within its bound", nm["tau_peak"] <= AN.
+                        OscillationNMPCOptions().tau_max + 1e-9, nm["tau_peak"],
+                        AN.OscillationNMPCOptions().tau_max))
+
     # -- tables -------------------------------------------------------------------------
+    mt = new_table("nmpc_vs_relay", f"The oscillation $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
+                   "by the two-relay loop and by NMPC on the pendulum (1), both at 400 Hz "
+                   f"from $q(0) = (3.1, 0.1)$ ({inputs_phrase(params, SECT4)})",
+                   [Column("loop"), Column("Omega reached", "rad/s", ".4f",
+                                           tex="$\\Omega$ reached"),
+                    Column("amplitude of y", "rad", ".5f", tex="amplitude of $y$"),
+                    Column("RMS tau", "N m", ".4f", tex="RMS $\\tau$"),
+                    Column("peak tau", "N m", ".4f", tex="peak $|\\tau|$"),
+                    Column("chattering", "N m/s", ".4g")],
+                   notes=("Over the second half of the run. Chattering: total variation of "
+                          "the wheel torque per second. The NMPC prescribes "
+                          "$y_r = A_1 \\sin \\Omega t$ and computes $\\tau$ of (1) "
+                          "directly (real-time iteration on HPIPM, horizon one period, "
+                          f"$|\\tau| \\le {AN.OscillationNMPCOptions().tau_max:g}$ N m); "
+                          "the relay loop reaches its own orbit's frequency and amplitude."))
+    for r in (rl, nm):
+        mt.add(r["loop"], r["omega"], r["amplitude"], r["tau_rms"], r["tau_peak"],
+               r["total_variation_per_s"])
     dt = new_table("designs", "The designs of Table I: describing-function design, exact "
                    "relay orbit and nonlinear loop from $q(0) = (3.1, 0.1)$, event-driven "
                    f"({inputs_phrase(params, SECT4)})",
@@ -249,6 +284,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                   "pendulum_amplitude_sim": nl.pendulum_amplitude,
                   "Ar_printed": Ar_printed, "Ar_first_harmonic": Ar_fh,
                   "Ar_first_harmonic_exact_orbit": Ar_exact},
+               "nmpc_vs_relay": {"rows": [{k: v for k, v in r.items() if k != "step_ms_p95"}
+                                          for r in (rl, nm)]},
                "paper_table1": [dict(zip(("omega", "A1", "quadrant", "c1", "c2", "omega_r",
                                           "A1_r"), r, strict=False)) for r in PAPER_TABLE1]}
     status, msg = standard_checks_message(checks)
@@ -278,7 +315,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         options=None,
         name=NAME,
         summary=summary,
-        tables=[dt, pt, xt],
+        tables=[dt, pt, xt, mt],
         figures=figures,
         captions=captions,
         checks=checks,

@@ -4,8 +4,10 @@ On the plant, reference, saturation, scenarios and seeds of gritli-tracking:
 
 * LMI (Theorem 2 gains, eps = 0.1 nominal, 0.005 otherwise) without and with the dead
   zone (22); LQR on (A, Bbar) of (21) with Bryson weights, saturated like the LMI law;
-  NMPC on the nonlinear closed loop (8)/(15), horizon ~ one period, |v| <= vmax, SQP with
-  a QP solver, warm-started (workbench/papers/gritli/optimal.py);
+  NMPC on the nonlinear closed loop (8)/(15), horizon ~ one period, |v| <= vmax, the
+  real-time iteration (one Gauss-Newton step on HPIPM per sample, workbench/ocp.py), at
+  nmpc_Ts and at 400 Hz (nmpc-400: 240 intervals of 2.5 ms; the configuration of
+  benchmarks/bench_nmpc.py that met p95 <= 2.5 ms) (workbench/papers/gritli/optimal.py);
 * the open-loop optimal transfer from rest onto the cycle (minimum J, and minimum time),
   the bound the feedback designs are measured against on the nominal scenario;
 * the same metrics for all (settle time, IAE, ISE, energy, peak |v|, saturated fraction,
@@ -87,11 +89,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         raise bad("parameter nmpc_Ts", allv["nmpc_Ts"],
                   f"a multiple of the simulation step {topts.dt:g} s (the NMPC acts on its "
                   "grid)")
-    if allv["nmpc_horizon"] / allv["nmpc_Ts"] > 600:
-        raise bad("parameter nmpc_horizon", allv["nmpc_horizon"],
-                  f"at most 600 NMPC intervals of nmpc_Ts = {allv['nmpc_Ts']:g} s "
-                  f"(<= {600 * allv['nmpc_Ts']:g} s)")
     nopts = O.NMPCOptions(Ts=allv["nmpc_Ts"], horizon=allv["nmpc_horizon"])
+    if nopts.intervals > 600:
+        raise bad("parameter nmpc_horizon", allv["nmpc_horizon"],
+                  f"at most 600 NMPC intervals of {nopts.h:g} s (<= {600 * nopts.h:g} s)")
     scns = [s for s in T.paper_scenarios() if s.name in names]
     checks: list[Check] = []
 
@@ -114,7 +115,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
     # -- same realisation for every controller -------------------------------------------
     for scn in scns:
         rs = [cmp_.runs[(c, scn.name)] for c in controllers]
-        same = all(np.array_equal(r.inputs[:, 1:], rs[0].inputs[:, 1:]) for r in rs)
+        tc = rs[0].t[:-1]        # nmpc-400 runs on a finer grid: compare the held signals
+        same = all(np.array_equal(T.held_inputs(r, tc), T.held_inputs(rs[0], tc)) for r in rs)
         if scn.random:
             checks.append(Check(f"{scn.name}: every controller sees the same friction and "
                                 "disturbance realisation", same, rs[0].seed))
@@ -152,9 +154,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         for c, J in fb.items():
             checks.append(Check(f"nominal: optimal transfer J <= {c} J (the bound)",
                                 J_ocp <= J, J_ocp, J))
-        if "nmpc" in fb and "lmi" in fb:
-            checks.append(Check("nominal: NMPC cost <= LMI cost (the NMPC optimises it)",
-                                fb["nmpc"] <= fb["lmi"], fb["nmpc"], fb["lmi"]))
+        for c in ("nmpc", "nmpc-400"):
+            if c in fb and "lmi" in fb:
+                checks.append(Check(f"nominal: {c} cost <= LMI cost (the NMPC optimises it)",
+                                    fb[c] <= fb["lmi"], fb[c], fb["lmi"]))
         transfer_rows = [
             {"design": "optimal transfer, min J (open loop, h = 5 ms)", "cost": J_ocp,
              "cost_ocp": tr_cost.cost, "settle_time_s": sim_cost.metrics["settle_time_s"],
@@ -188,8 +191,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                           "momenta, 1 N m). LMI and LQR act in continuous time (their step is "
                           "one evaluation of the law); with the dead zone (lmi-dz) the law is "
                           f"sampled at {1 / topts.dt:g} Hz; the NMPC solves an OCP every "
-                          f"{nopts.Ts * 1e3:g} ms (SQP, {nopts.qpsol}, at most "
-                          f"{nopts.max_iter} SQP iterations, each QP bounded in iterations); "
+                          f"{nopts.Ts * 1e3:g} ms ({_solver_phrase(nopts)}), nmpc-400 every "
+                          "2.5 ms (the same OCP on 2.5 ms intervals, simulated on a 0.5 ms "
+                          "grid); "
                           "failed OCPs: NMPC solves that ended in neither success nor the "
                           "iteration limit (the first control of the best iterate is then "
                           "applied). Step times are wall times: they are in the manifest "
@@ -268,7 +272,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                      "lqr": "python-control lqr on (A, Bbar) of (21), w = -K_lqr e_bar, v = "
                             "sat(-k2 e2 + w)",
                      "nmpc": "nominal model (no friction, no disturbance), multiple shooting RK4, "
-                             "terminal cost e_bar' P e_bar (LQR), warm start by shifting",
+                             "terminal cost e_bar' P e_bar (LQR), warm start by shifting; "
+                             "nmpc-400 at Ts = 2.5 ms on a 0.5 ms simulation grid",
                      "random": "scenario seed = seed + its index among the gritli-tracking "
                                "scenarios"},
         tolerances={"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
@@ -279,6 +284,17 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
         seed=seed,
         data={"comparison": cmp_, "options": {"nmpc": nopts}},
     )
+
+
+def _solver_phrase(no) -> str:
+    if no.solver == "hpipm":
+        return ("real-time iteration: one Gauss-Newton step on HPIPM per sample"
+                if no.max_iter == 1 else f"Gauss-Newton SQP on HPIPM, <= {no.max_iter} "
+                "iterations")
+    if no.solver == "sqp":
+        return (f"SQP, {no.qpsol}, at most {no.max_iter} SQP iterations, each QP bounded in "
+                "iterations")
+    return f"{no.solver}, at most {no.max_iter} iterations"
 
 
 def _figures(cmp_, scns, controllers, tr_cost, sim_cost):

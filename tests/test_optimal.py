@@ -89,7 +89,8 @@ def test_every_controller_sees_the_same_realisation():
     scns = [SCN["friction_random"], SCN["disturbance_random_5"]]
     res = O.compare(VALUES, scns, controllers=O.CONTROLLERS, seed=11, options=opts)
     for s in scns:
-        ins = [res.runs[(c, s.name)].inputs[:, 1:] for c in O.CONTROLLERS]
+        tc = res.runs[("lmi", s.name)].t[:-1]
+        ins = [T.held_inputs(res.runs[(c, s.name)], tc) for c in O.CONTROLLERS]
         assert np.ptp(ins[0]) > 0                      # really random
         for other in ins[1:]:
             np.testing.assert_array_equal(other, ins[0])

@@ -91,3 +91,28 @@ def test_failures_are_statuses_not_exceptions():
     assert o.status in ("not_converged", "structure_mismatch", "invalid")
     with pytest.raises(InputError, match="Omega"):
         R.design(V, -1.0, 0.01)
+
+
+def test_effort_of_a_sampled_sine_is_its_closed_form():
+    from workbench.papers.aguilar.nmpc import effort
+
+    a, w = 0.3, 12.0
+    t = np.linspace(0.0, 20 * 2 * np.pi / w, 4001)           # 20 whole periods
+    e = effort(t, a * np.sin(w * t[:-1]), 0.0)
+    assert e["tau_rms"] == pytest.approx(a / np.sqrt(2), rel=1e-3)
+    assert e["tau_peak"] == pytest.approx(a, rel=1e-3)
+    assert e["total_variation_per_s"] == pytest.approx(2 * a * w / np.pi, rel=2e-3)
+
+
+def test_nmpc_on_the_pendulum_reaches_the_prescribed_oscillation():
+    """400 Hz NMPC on (1) tracking y_r = A1 sin(Omega t) from the relay experiment's
+    state: the frequency is the prescribed one, the amplitude within 5 %, |tau| bounded."""
+    from workbench.papers.aguilar.nmpc import OscillationNMPCOptions, track
+
+    o = OscillationNMPCOptions()
+    r = track(V, 12.0, 0.005, [3.1, 0.1, 0.0, 0.0], t_final=3.0, t_from=1.5, options=o)
+    assert r.success, r.message
+    assert r.omega == pytest.approx(12.0, rel=1e-3)
+    assert r.amplitude == pytest.approx(0.005, rel=0.05)
+    assert np.max(np.abs(r.tau)) <= o.tau_max + 1e-9
+    assert r.step_ms.size == r.t.size - 1

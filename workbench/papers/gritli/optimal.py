@@ -157,9 +157,13 @@ QP_QUIET = {"qrqp": {"print_iter": False, "print_header": False, "error_on_fail"
 #: CasADi's sqpmethod, IPOPT and FATROP on the same NLP
 SOLVERS = ("hpipm", "sqp", "ipopt", "fatrop")
 
-#: the 400 Hz configuration of the benchmark that met the target (benchmarks/bench_nmpc.py):
-#: one-period horizon in 240 intervals of 2.5 ms, one Gauss-Newton iteration per sample
+#: the 400 Hz configuration, the fastest of benchmarks/bench_nmpc.py that met the target
+#: (p95 <= 2.5 ms, J within 0.5 % of IPOPT): one Gauss-Newton iteration per sample on the
+#: default intervals (10 ms: 60 over the one-period horizon)
 RT400 = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
+
+#: the default OCP interval, s (NMPCOptions.interval None: the multiple of Ts nearest it)
+DEFAULT_INTERVAL = 0.01
 
 
 @dataclass(frozen=True)
@@ -173,8 +177,11 @@ class NMPCOptions(Options):
     horizon : float
         Prediction horizon, s (0.6, about one period of the cycle).
     interval : float or None
-        Length of the OCP's intervals, s (v is constant on each): a multiple of Ts;
-        None: Ts.  Longer intervals make a coarser OCP over the same horizon.
+        Length of the OCP's intervals, s (v is constant on each; the first is applied for
+        Ts only, then the OCP is solved again): a multiple of Ts.  None (default): the
+        multiple of Ts nearest 10 ms (Ts itself from 100 Hz down).  At 400 Hz the 10 ms
+        intervals (60 over 0.6 s) cost 0.37 % more J than 240 intervals of 2.5 ms with
+        IPOPT, at half the p95 time (benchmarks/bench_nmpc.py).
     substeps : int
         RK4 steps per interval in the prediction (2).
     solver : str
@@ -224,7 +231,10 @@ class NMPCOptions(Options):
     @property
     def h(self) -> float:
         """The OCP's interval length, s."""
-        return self.Ts if self.interval is None else self.interval
+        if self.interval is None:     # nearest 10 ms, at most the horizon
+            return self.Ts * max(1, min(round(DEFAULT_INTERVAL / self.Ts),
+                                        int(self.horizon / self.Ts + 1e-9)))
+        return self.interval
 
     @property
     def intervals(self) -> int:
@@ -462,6 +472,8 @@ class NMPC:
             w = self._wdm
         else:
             w, status, _ = self.ocp.feedback(x)
+            if status != "success":          # apply the prepared (shifted) plan instead
+                w = self.ocp.point
             status, it = ("Maximum_Iterations_Exceeded" if status == "success" else status), 1
             v = float(w[4])
         t_fb = time.perf_counter() - t0
@@ -629,8 +641,9 @@ def _rollout_guess(step: ca.Function, z0: np.ndarray, N: int, h: float) -> np.nd
 
 # ------------------------------------------------------------------------- comparison
 #: Controllers of the comparison (issue 7): the LMI law without and with the dead zone
-#: (22), the saturated LQR, and the NMPC.
-CONTROLLERS = ("lmi", "lmi-dz", "lqr", "nmpc")
+#: (22), the saturated LQR, the NMPC at its Ts, and the NMPC at 400 Hz (Aguilar's
+#: experimental rate; :data:`RT400`, simulated on a 0.5 ms grid).
+CONTROLLERS = ("lmi", "lmi-dz", "lqr", "nmpc", "nmpc-400")
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -667,7 +680,9 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
     The LMI gains are those of gritli-tracking (Theorem 2 for each scenario's epsilon);
     the LMI and LQR laws act in continuous time (inside the model) except with the dead
     zone, which is sampled at 1/dt like in gritli-tracking; their step time is one
-    evaluation of the law.  The NMPC runs at its own Ts (a new solve every Ts / dt steps).
+    evaluation of the law.  The NMPC runs at its own Ts (a new solve every Ts / dt steps);
+    'nmpc-400' is the NMPC of :data:`RT400` (Ts = 2.5 ms, the horizon and weights of
+    ``nmpc``), on a 0.5 ms simulation grid.
     """
     bad_c = [c for c in controllers if c not in CONTROLLERS]
     if bad_c or not controllers:
@@ -686,8 +701,13 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
             say(f"{scn.name}: {c}")
             o = topts.replace(deadzone=(c == "lmi-dz"))
             K = lq.K if c == "lqr" else gains[scn.epsilon]
-            if c == "nmpc":
-                ctrl = NMPC(values, o.vmax, o.dt, w, nmpc)
+            if c.startswith("nmpc"):
+                no = nmpc or NMPCOptions()
+                if c == "nmpc-400":
+                    no = no.replace(Ts=RT400["Ts"], interval=None, solver=RT400["solver"],
+                                    max_iter=RT400["max_iter"])
+                    o = o.replace(dt=RT400["Ts"] / 5)
+                ctrl = NMPC(values, o.vmax, o.dt, w, no)
                 r = T.run(scn, [0.0, 0.0, 0.0], values, seed=s_seed, options=o,
                           sampled=ctrl, controller=c)
                 st = ctrl.step_times_ms()

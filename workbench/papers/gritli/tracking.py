@@ -285,6 +285,13 @@ def signals(scn: Scenario, t: np.ndarray, opts: TrackingOptions,
     return out
 
 
+def held_inputs(res, t: np.ndarray) -> np.ndarray:
+    """The piecewise-constant (delta1, delta2, zeta) of a run at the times ``t`` (runs on
+    different grids compare on one)."""
+    k = np.clip(np.searchsorted(res.t, t, side="right") - 1, 0, res.inputs.shape[0] - 1)
+    return res.inputs[k, 1:]
+
+
 def law_vector(K: Sequence[float], epsilon: float, opts: TrackingOptions,
                feedback: bool = True) -> list[float]:
     return [float(K[0]), float(K[1]), float(K[2]), float(epsilon), float(opts.vmax),
