@@ -4,7 +4,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from workbench.ocp import GaussNewtonOCP, GNOptions, shifted
+from workbench.ocp import GaussNewtonOCP, GNOptions, pack, unpack, warm_start_inputs
 
 
 def _pendulum(h=0.05):
@@ -89,12 +89,22 @@ def test_iteration_limit_and_bad_bounds_are_reported():
         GaussNewtonOCP(stage, terminal, 0, -1.0, 1.0)
 
 
-def test_shift_by_one_interval_and_by_a_fraction():
-    X = np.arange(8.0).reshape(4, 2)          # N = 3
-    U = np.array([[10.0], [11.0], [12.0]])
-    Xs, Us = shifted(X, U, np.array([8.0, 9.0]), 1.0)
-    np.testing.assert_array_equal(Xs, np.vstack([X[1:], [8.0, 9.0]]))
+def test_warm_start_shifts_by_one_interval_and_by_a_fraction():
+    x, u, p = ca.SX.sym("x", 2), ca.SX.sym("u"), ca.SX.sym("p")
+    stage = ca.Function("lin_stage", [x, u, p], [x + u + p, x])
+    q = ca.MX.sym("q")
+    params = ca.Function("ps", [q], [q * ca.DM.ones(1, 3), q])
+    X = np.arange(8.0).reshape(4, 2).T          # N = 3: states (2, 4)
+    U = np.array([[10.0, 11.0, 12.0]])
+    w = np.array(pack(ca.DM(X), ca.DM(U))).ravel()
+    one = warm_start_inputs(stage, 3, params, 1.0)
+    ws, P, pN = one(w, 0.5, 1)
+    Xs, Us = (np.array(a) for a in unpack(ws, 3, 2, 1))
+    np.testing.assert_array_equal(Xs[:, :3], X[:, 1:])
+    np.testing.assert_array_equal(Xs[:, 3], X[:, 3] + 12.0 + 0.5)   # propagated by stage
     np.testing.assert_array_equal(Us.ravel(), [11.0, 12.0, 12.0])
-    Xh, Uh = shifted(X, U, np.array([8.0, 9.0]), 0.25)
-    np.testing.assert_allclose(Xh[0], 0.75 * X[0] + 0.25 * X[1])
-    np.testing.assert_array_equal(Uh.ravel(), [10.0, 11.0, 12.0])
+    np.testing.assert_array_equal(np.array(one(w, 0.5, 0)[0]).ravel(), w)   # no shift
+    quarter = warm_start_inputs(stage, 3, params, 0.25)
+    Xq, Uq = (np.array(a) for a in unpack(quarter(w, 0.5, 1)[0], 3, 2, 1))
+    np.testing.assert_allclose(Xq[:, 0], 0.75 * X[:, 0] + 0.25 * X[:, 1])
+    np.testing.assert_array_equal(Uq.ravel(), [10.0, 11.0, 12.0])

@@ -50,12 +50,26 @@ def rk4_step(f: ca.Function, substeps: int = 1) -> ca.Function:
     h = ca.SX.sym("h")
     xs, dt = x, h / substeps
     for _ in range(substeps):
-        k1 = f(xs, u, p)
-        k2 = f(xs + dt / 2 * k1, u, p)
-        k3 = f(xs + dt / 2 * k2, u, p)
-        k4 = f(xs + dt * k3, u, p)
-        xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        xs = rk4_stages(lambda z: f(z, u, p), xs, dt)[1]
     return ca.Function("rk4", [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])
+
+
+#: weights of the classical RK4 stages (times dt / 6): also the quadrature of a running
+#: cost carried along, as the OCPs do
+RK4_WEIGHTS = (1.0, 2.0, 2.0, 1.0)
+
+
+def rk4_stages(f, x, dt):
+    """One classical RK4 step of x' = f(x): the four stage points (x, x + dt/2 k1,
+    x + dt/2 k2, x + dt k3) and the new state."""
+    k1 = f(x)
+    x2 = x + dt / 2 * k1
+    k2 = f(x2)
+    x3 = x + dt / 2 * k2
+    k3 = f(x3)
+    x4 = x + dt * k3
+    k4 = f(x4)
+    return (x, x2, x3, x4), x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 def rk8_step(f: ca.Function, substeps: int = 1) -> ca.Function:

@@ -261,17 +261,43 @@ class GaussNewtonOCP:
                           step=step, wall_time=time.perf_counter() - t0)
 
 
-def shifted(X: np.ndarray, U: np.ndarray, x_end: np.ndarray,
-            fraction: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Advance a solution by ``fraction`` of an interval (the next sample's warm start).
+def unpack(w, N: int, nx: int, nu: int):
+    """Split an iterate in stage order into states (nx, N+1) and inputs (nu, N)."""
+    Z = ca.reshape(ca.vertcat(w, ca.DM.zeros(nu)), nx + nu, N + 1)
+    return Z[:nx, :], Z[nx:, :N]
 
-    States (N+1, nx) are interpolated linearly, inputs (N, nu) held; past the horizon
-    the last input is repeated and the state ``x_end`` (the last state propagated by it)
-    is appended.
+
+def pack(X, U):
+    """Join states (nx, N+1) and inputs (nu, N) into an iterate (x0 u0 x1 ... xN)."""
+    nx, nu = X.size1(), U.size1()
+    return ca.vec(ca.vertcat(X, ca.horzcat(U, ca.DM.zeros(nu, 1))))[:X.size2() * (nx + nu)
+                                                                     - nu]
+
+
+def warm_start_inputs(stage: ca.Function, N: int, params: ca.Function,
+                      fraction: float = 1.0, name: str = "gn_inputs") -> ca.Function:
+    """Build the ``inputs`` of :class:`GaussNewtonOCP` for MPC.
+
+    ``(w_prev, q, shift) -> (w, P, pN)`` with ``(P, pN) = params(q)``.
+
+    ``shift`` = 1: w_prev advanced by ``fraction`` of an interval (one sample), states
+    interpolated linearly and inputs held; past the horizon the last input is repeated
+    and the last state propagated by ``stage`` with the last stage's parameters.
+    ``shift`` = 0: w_prev as it is (a cold start's guess).
     """
-    N = U.shape[0]
-    Xe, Ue = np.vstack([X, x_end]), np.vstack([U, U[-1:]])
+    nx, nu = stage.nnz_in(0), stage.nnz_in(1)
+    m = stage.size2_in(2)
+    w = ca.MX.sym("w", (nx + nu) * N + nx)
+    q = ca.MX.sym("q", params.sparsity_in(0))
+    flag = ca.MX.sym("shift")
+    P, pN = params(q)
+    X, U = unpack(w, N, nx, nu)
+    xe = stage(X[:, N], U[:, N - 1], P[:, m * (N - 1):])[0]
+    Xe, Ue = ca.horzcat(X, xe), ca.horzcat(U, U[:, N - 1])
     s = np.arange(N + 1) + fraction
     i = np.minimum(np.floor(s + 1e-9).astype(int), N)
-    a = np.clip(s - i, 0.0, 1.0)[:, None]
-    return (1 - a) * Xe[i] + a * Xe[np.minimum(i + 1, N + 1)], Ue[i[:-1]]
+    a = np.clip(s - i, 0.0, 1.0)
+    Xs = (Xe[:, list(i)] @ ca.diag(ca.DM(1 - a))
+          + Xe[:, list(np.minimum(i + 1, N + 1))] @ ca.diag(ca.DM(a)))
+    ws = pack(Xs, Ue[:, list(i[:-1])])
+    return ca.Function(name, [w, q, flag], [ca.if_else(flag, ws, w), P, pN])

@@ -28,9 +28,10 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
+from ...cas import RK4_WEIGHTS, rk4_stages
 from ...core import Options, Result
 from ...models import aguilar
-from ...ocp import GaussNewtonOCP, GNOptions
+from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
 
 
 @dataclass(frozen=True)
@@ -94,31 +95,18 @@ def _functions(values: Mapping[str, float], omega: float, A1: float,
     h, dt = o.Ts, o.Ts / o.substeps
     xs, res = x, []
     for s in range(o.substeps):
-        t0 = t + s * dt
-        k1 = model.f(xs, tau, pv)
-        k2 = model.f(xs + dt / 2 * k1, tau, pv)
-        k3 = model.f(xs + dt / 2 * k2, tau, pv)
-        k4 = model.f(xs + dt * k3, tau, pv)
-        for xp, tp, c in ((xs, t0, 1), (xs + dt / 2 * k1, t0 + dt / 2, 2),
-                          (xs + dt / 2 * k2, t0 + dt / 2, 2), (xs + dt * k3, t0 + dt, 1)):
-            res.append(np.sqrt(c * dt / 6) * err(xp, tp))
-        xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        pts, xs_next = rk4_stages(lambda z: model.f(z, tau, pv), xs, dt)
+        for xp, tp, c in zip(pts, (0, dt / 2, dt / 2, dt), RK4_WEIGHTS, strict=True):
+            res.append(np.sqrt(c * dt / 6) * err(xp, t + s * dt + tp))
+        xs = xs_next
     res.append(np.sqrt(h) * tau / o.tau_scale)
     stage = ca.Function("iwp1_stage", [x, tau, t], [xs, ca.vertcat(*res)])
     tN = ca.SX.sym("tN")
     terminal = ca.Function("iwp1_terminal", [x, tN], [np.sqrt(0.1) * err(x, tN)])
-    # (w_prev, t, shift) -> (w, stage start times, t_N): the previous solution shifted by
-    # one interval (or not), the reference's times from the sample time t
-    w, tm, flag = ca.MX.sym("w", 5 * N + 4), ca.MX.sym("t"), ca.MX.sym("shift")
-    Z = ca.reshape(ca.vertcat(w, 0), 5, N + 1)
-    X, U = Z[:4, :], Z[4, :N]
-    xe = stage(X[:, N], U[N - 1], tm + N * h)[0]
-    Xs = ca.horzcat(X[:, 1:], xe)
-    Us = ca.horzcat(U[1:], U[N - 1])
-    ws = ca.vec(ca.vertcat(Xs, ca.horzcat(Us, 0)))[:5 * N + 4]
-    inputs = ca.Function(f"iwp1_inputs_{N}", [w, tm, flag],
-                         [ca.if_else(flag, ws, w), tm + h * ca.DM(np.arange(N)).T,
-                          tm + N * h])
+    # the reference's times of the stages from the sample time t, and the warm start
+    tm = ca.MX.sym("t")
+    times = ca.Function("iwp1_times", [tm], [tm + h * ca.DM(np.arange(N)).T, tm + N * h])
+    inputs = warm_start_inputs(stage, N, times, 1.0, f"iwp1_inputs_{N}")
     return {"stage": stage, "terminal": terminal, "inputs": inputs, "model": model, "pv": pv}
 
 

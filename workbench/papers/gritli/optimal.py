@@ -35,11 +35,10 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from ...cas import FastFunction, rk4_step
-from ...compiled import compiled
+from ...cas import RK4_WEIGHTS, rk4_stages, rk4_step
 from ...core import Options, Result, bad
 from ...models import gritli
-from ...ocp import GaussNewtonOCP, GNOptions, shifted
+from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
 from . import tracking as T
 from .lmi import design as lmi_design
 from .lmi import error_matrices
@@ -263,19 +262,12 @@ def ocp_functions(values: Mapping[str, float], weights: CostWeights, h: float,
     dt = h / substeps
 
     def rk4_points(x0, u):
-        k1 = cl.f(x0, ca.vertcat(u, 0), pv)
-        x2 = x0 + dt / 2 * k1
-        k2 = cl.f(x2, ca.vertcat(u, 0), pv)
-        x3 = x0 + dt / 2 * k2
-        k3 = cl.f(x3, ca.vertcat(u, 0), pv)
-        x4 = x0 + dt * k3
-        k4 = cl.f(x4, ca.vertcat(u, 0), pv)
-        return (x0, x2, x3, x4), x0 + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return rk4_stages(lambda z: cl.f(z, ca.vertcat(u, 0), pv), x0, dt)
 
     xs, res = x, []
     for s in range(substeps):
         pts, xs_next = rk4_points(xs, v)
-        for j, (xp, c) in enumerate(zip(pts, (1, 2, 2, 1), strict=True)):
+        for j, (xp, c) in enumerate(zip(pts, RK4_WEIGHTS, strict=True)):
             res.append(np.sqrt(c * dt / 6) * qh * _ebar(ca.vertcat(xp, R[:, 4 * s + j])))
         xs = xs_next
     res.append(np.sqrt(weights.r * h) * v)
@@ -317,45 +309,28 @@ class NMPC:
         self.fraction = o.Ts / o.h          # of an interval per sample (the warm-start shift)
         fns = ocp_functions(values, self.w, o.h, o.substeps, o.terminal)
         self._stage = fns["stage"]
-        self._roll = FastFunction(compiled(fns["reference"].mapaccum("iwp_reference_roll",
-                                                                     N), say=say).function)
-        self._Rshape = (4, 4 * o.substeps * N)
+        xr = ca.MX.sym("xr", 4)
+        Xr, R = fns["reference"].mapaccum(N)(xr)
+        # (w_prev, xr, shift) -> (w, R, xr_N): the warm start and the reference rolled out
+        self._inputs = warm_start_inputs(fns["stage"], N, ca.Function(
+            "iwp_reference_roll", [xr], [R, Xr[:, N - 1]]), self.fraction,
+            f"iwp_nmpc_inputs_{N}")
         self._ref_Ts = ocp_functions(values, self.w, o.Ts, o.substeps, False)["reference"]
         self.ocp = None
         if o.solver == "hpipm":
             self.ocp = GaussNewtonOCP(fns["stage"], fns["terminal"], N, -self.vmax, self.vmax,
                                       GNOptions(max_iter=o.max_iter, tol=o.tol,
                                                 qp_tol=min(1e-6, 10 * o.tol)), say=say,
-                                      inputs=self._inputs(fns))
+                                      inputs=self._inputs)
         else:
             self._nlp_solver(fns)
         self._X = None                      # last solution: states (N+1, 4), inputs (N,)
         self._U = None
         self._wdm = None                    # 'hpipm': the last solution (a CasADi DM)
+        self._w = None                      # the NLP solvers' last solution
         self._v = 0.0
         self.log: list[tuple[float, str, int]] = []
         self.feedback_log: list[float] = []
-
-    def _inputs(self, fns) -> ca.Function:
-        """(w_prev, xr, shift) -> (w, R, xr_N) of the Gauss-Newton OCP: the reference
-        rolled out from xr, and w_prev shifted by one sample (``shift`` = 1, as
-        :func:`workbench.ocp.shifted`) or taken as it is (0)."""
-        N, m = self.N, fns["stage"].size2_in(2)
-        w, xr, flag = ca.MX.sym("w", 5 * N + 4), ca.MX.sym("xr", 4), ca.MX.sym("shift")
-        Xr, R = fns["reference"].mapaccum(N)(xr)
-        Z = ca.reshape(ca.vertcat(w, 0), 5, N + 1)
-        X, U = Z[:4, :], Z[4, :N]
-        xe = fns["stage"](X[:, N], U[N - 1], R[:, m * (N - 1):])[0]
-        Xe, Ue = ca.horzcat(X, xe), ca.horzcat(U, U[N - 1])
-        s_ = np.arange(N + 1) + self.fraction
-        i = np.minimum(np.floor(s_ + 1e-9).astype(int), N)
-        a = np.clip(s_ - i, 0.0, 1.0)
-        Xs = (Xe[:, list(i)] @ ca.diag(ca.DM(1 - a))
-              + Xe[:, list(np.minimum(i + 1, N + 1))] @ ca.diag(ca.DM(a)))
-        Us = Ue[list(i[:-1])]
-        ws = ca.vec(ca.vertcat(Xs, ca.horzcat(Us, 0)))[:5 * N + 4]
-        return ca.Function(f"iwp_nmpc_inputs_{N}", [w, xr, flag],
-                           [ca.if_else(flag, ws, w), R, Xr[:, N - 1]])
 
     # ------------------------------------------------------------ NLP solvers
     def _nlp_solver(self, fns) -> None:
@@ -401,31 +376,16 @@ class NMPC:
         self._lam = (np.zeros(4 * (N + 1)), np.zeros(nw))
 
     # ------------------------------------------------------------ helpers
-    def _reference(self, xr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Stage parameters (4, 4 substeps N) and the reference at the horizon's end."""
-        Xr, R = self._roll(xr)
-        return R.reshape(self._Rshape, order="F"), Xr[-4:]
-
-    def _guess(self, x: np.ndarray | None, R: np.ndarray) -> np.ndarray:
-        """Warm start (stage order): the previous solution shifted by one sample (the last
-        input repeated, the last state propagated), its first state replaced by ``x``
-        unless None; cold start: v = 0 rolled out from x."""
-        N = self.N
-        if self._X is None:
-            X, U = [np.asarray(x, float)], np.zeros(N)
-            m = R.shape[1] // N
-            for k in range(N):
-                X.append(np.array(self._stage(X[-1], 0.0, R[:, m * k:m * (k + 1)])[0]).ravel())
-            X = np.array(X)
-        else:
-            m = R.shape[1] // N
-            xe = np.array(self._stage(self._X[-1], self._U[-1], R[:, -m:])[0]).ravel()
-            X, U = shifted(self._X, self._U[:, None], xe, self.fraction)
-            U = U.ravel()
-        X = X.copy()
-        if x is not None:
-            X[0] = x
-        return np.column_stack([X, np.append(U, 0.0)]).ravel()[:5 * N + 4]
+    def _cold(self, x: np.ndarray, xr: np.ndarray) -> np.ndarray:
+        """Cold start (stage order): v = 0 rolled out from x."""
+        w = np.zeros(5 * self.N + 4)
+        w[:4] = x
+        R = np.array(self._inputs(w, xr, 0)[1])
+        m = R.shape[1] // self.N
+        for k in range(self.N):
+            w[5 * k + 5:5 * k + 9] = np.array(self._stage(w[5 * k:5 * k + 4], 0.0,
+                                                          R[:, m * k:m * (k + 1)])[0]).ravel()
+        return w
 
     def _keep(self, w: np.ndarray) -> float:
         Z = np.append(w, 0.0).reshape(self.N + 1, 5)
@@ -438,24 +398,24 @@ class NMPC:
         t0 = time.perf_counter()
         x, xr = np.asarray(z0[:4], float), np.asarray(z0[4:8], float)
         if self.ocp is not None:
-            if self._wdm is None:
-                w0, shift = self._guess(x, self._reference(xr)[0]), 0
-            else:
-                w0, shift = self._wdm, 1
+            w0, shift = (self._cold(x, xr), 0) if self._wdm is None else (self._wdm, 1)
             sol = self.ocp.solve(x, w0, xr, shift, max_iter=max_iter)
             self._wdm = self.ocp.point
             status = {"success": "Solve_Succeeded",
                       "not_converged": "Maximum_Iterations_Exceeded"}.get(sol.status,
                                                                           sol.status)
             return self._keep(sol.w), status, sol.iterations, time.perf_counter() - t0
-        R, xrN = self._reference(xr)
-        w0 = self._guess(x, R)
-        sol = self.solver(x0=w0, p=np.concatenate([R.ravel(order="F"), xrN, x]), lbx=self.lbx,
+        w_prev = self._cold(x, xr) if self._w is None else self._w
+        w0, R, xrN = (np.array(a_).ravel(order="F")
+                      for a_ in self._inputs(w_prev, xr, self._w is not None))
+        w0[:4] = x
+        sol = self.solver(x0=w0, p=np.concatenate([R, xrN, x]), lbx=self.lbx,
                           ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
                           lam_x0=self._lam[1])
         st = self.solver.stats()
         self._lam = (np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel())
-        v0 = self._keep(np.array(sol["x"]).ravel())
+        self._w = np.array(sol["x"]).ravel()
+        v0 = self._keep(self._w)
         status = str(st.get("return_status", ""))
         if self.opts.solver == "fatrop":        # FATROP returns 0 on success
             status = {"0": "Solve_Succeeded"}.get(status, status)
