@@ -148,20 +148,28 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         s400.omega, o.omega, 0.05))
 
     # -- the same oscillation by NMPC at 400 Hz on (1) (issue 15) ------------------------
+    t_nm = min(tf_, 4.0) if fast else tf_
     with timer("nmpc_vs_relay"):
         say("NMPC at 400 Hz tracking the design's oscillation, beside the relay loop")
-        cmp_nm = AN.compare_with_relay(values, Om, A1, d.c1, d.c2, IC,
-                                       t_final=min(tf_, 4.0) if fast else tf_)
+        cmp_nm = AN.compare_with_relay(values, Om, A1, d.c1, d.c2, IC, t_final=t_nm)
     rl, nm = cmp_nm["rows"]
+    nopt = AN.OscillationNMPCOptions()
+    # the oscillation is measured over the run's second half: with fewer than two periods
+    # there the checks cannot be evaluated (not applicable, because of t_final)
+    short = ("t_final",) if t_nm / 2 * Om / (2 * np.pi) < 2 else ()
+    why = ("fewer than two periods of Omega in the second half of the run" if short else
+           f"Omega Ts = {Om * nopt.Ts:.3g} rad: too few samples per period"
+           if Om * nopt.Ts > 0.5 else
+           "the torque bound is active: raise tau_max or lower A1"
+           if nm["tau_peak"] >= 0.999 * nopt.tau_max else "")
     checks.append(Check("NMPC on (1) at 400 Hz reaches the prescribed frequency (within 1 %)",
                         nm["status"] == "success" and abs(nm["omega"] / Om - 1) < 0.01,
-                        nm["omega"], Om, 0.01))
+                        nm["omega"], Om, 0.01, note=why, overridden=short))
     checks.append(Check("NMPC on (1) at 400 Hz reaches the prescribed amplitude of y "
                         "(within 5 %)", abs(nm["amplitude"] / A1 - 1) < 0.05,
-                        nm["amplitude"], A1, 0.05))
-    checks.append(Check("NMPC torque within its bound", nm["tau_peak"] <= AN.
-                        OscillationNMPCOptions().tau_max + 1e-9, nm["tau_peak"],
-                        AN.OscillationNMPCOptions().tau_max))
+                        nm["amplitude"], A1, 0.05, note=why, overridden=short))
+    checks.append(Check("NMPC torque within its bound", nm["tau_peak"] <= nopt.tau_max + 1e-9,
+                        nm["tau_peak"], nopt.tau_max))
 
     # -- tables -------------------------------------------------------------------------
     mt = new_table("nmpc_vs_relay", f"The oscillation $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "

@@ -560,7 +560,9 @@ def standard_checks_message(checks: list[Check]) -> tuple[str, str]:
     """Status and message from a list of checks (only the applicable ones count)."""
     failed = [c.name for c in checks if c.applicable and not c.passed]
     na = sum(not c.applicable for c in checks)
-    extra = f"; {na} paper check(s) not applicable (inputs overridden)" if na else ""
+    names = sorted({n for c in checks if not c.applicable for n in c.overridden})
+    extra = (f"; {na} check(s) not applicable (they depend on {', '.join(names)})"
+             if na else "")
     if failed:
         return "checks_failed", "failed checks: " + ", ".join(failed) + extra
     return "success", f"all {len(checks) - na} applicable checks passed{extra}"
