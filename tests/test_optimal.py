@@ -59,13 +59,16 @@ def test_nmpc_solvers_agree_with_ipopt_on_the_same_ocp(solver):
     np.testing.assert_allclose(ctrl._U, ip._U, atol=1e-4)
 
 
-def test_real_time_iteration_reaches_the_converged_closed_loop_cost():
-    """The issue's criterion at 100 Hz over 1.5 s: the real-time iteration (one
-    Gauss-Newton step per sample) within 0.5 % of IPOPT converged at every sample."""
-    opts = T.TrackingOptions(t_final=1.5)
+@pytest.mark.parametrize("base,dt", [({}, 1e-3), (O.RT400, 5e-4)])
+def test_real_time_iteration_reaches_the_converged_closed_loop_cost(base, dt):
+    """The issue's criterion over 1.5 s, at 100 Hz and with the 400 Hz default: the
+    real-time iteration (one Gauss-Newton step per sample) within 0.5 % of IPOPT
+    converged at every sample on the same OCP."""
+    opts = T.TrackingOptions(t_final=1.5, dt=dt)
     J = {}
-    for name, no in (("rti", O.NMPCOptions()),
-                     ("ipopt", O.NMPCOptions(solver="ipopt", max_iter=200, tol=1e-10))):
+    for name, no in (("rti", O.NMPCOptions(**base)),
+                     ("ipopt", O.NMPCOptions(**{**base, "solver": "ipopt", "max_iter": 200,
+                                                "tol": 1e-10}))):
         ctrl = O.NMPC(VALUES, opts.vmax, opts.dt, options=no)
         r = T.run(SCN["nominal_10deg"], [0.0, 0.0, 0.0], VALUES, options=opts, sampled=ctrl,
                   controller="nmpc")
