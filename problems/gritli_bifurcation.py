@@ -462,6 +462,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                       "circle"},
         tolerances={"collocation_newton": copts.tol, "shooting_newton": SHOOT.tol,
                     "shooting_cvodes": SHOOT.integrator_tol, "cvodes": 1e-12,
+                    "fig5_rk8_step_s": 2e-3,
                     "continuation_corrector": 1e-10},
         timings=timer.total(),
         seed=seed,
@@ -790,7 +791,9 @@ def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
     v5 = dict(values, k4=27.201)
     dt = 2e-3
     t = np.arange(0, t_fig5 + dt / 2, dt)
-    so = sim.SimOptions(rtol=1e-10, atol=1e-12)
+    # the compiled fixed-step RK8, one step per 2 ms: within 4e-12 rad of DOP853 at rtol
+    # 1e-13 over the 500 s (benchmarks/bench_simulation.py), CVODES at 1e-10 within 3e-8
+    so = sim.SimOptions(method="rk8")
     x_ic = gritli.theta_to_x([np.deg2rad(-10.0), 0, 0, 0], v5)
     run = sim.simulate(model, x_ic, t, v5, options=so)
     ref = sim.simulate(model, gritli.reference_ic(v5), t, v5, options=so)
