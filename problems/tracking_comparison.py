@@ -84,11 +84,6 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
     if abs(t_final / hold - round(t_final / hold)) > 1e-9 * t_final / hold:
         raise bad("parameter t_final", t_final, f"a multiple of {hold * 1e3:g} ms (the hold "
                   "of the optimal transfer's controls)")
-    steps = allv["nmpc_Ts"] / topts.dt
-    if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
-        raise bad("parameter nmpc_Ts", allv["nmpc_Ts"],
-                  f"a multiple of the simulation step {topts.dt:g} s (the NMPC acts on its "
-                  "grid)")
     nopts = O.NMPCOptions(Ts=allv["nmpc_Ts"], horizon=allv["nmpc_horizon"])
     if nopts.intervals > 600:
         raise bad("parameter nmpc_horizon", allv["nmpc_horizon"],

@@ -619,6 +619,15 @@ class ComparisonResult(Result):
     weights: CostWeights | None = None
 
 
+def sampling_grid(Ts: float, dt: float) -> float:
+    """The simulation step for a controller sampled every ``Ts``: ``dt`` when it divides
+    Ts, else the largest step below it that does (Ts / ceil(Ts / dt))."""
+    m = Ts / dt
+    if abs(m - round(m)) <= 1e-9 * max(1.0, m) and round(m) >= 1:
+        return dt
+    return Ts / np.ceil(m)
+
+
 def _step_times(law, r) -> np.ndarray:
     """Wall time of one evaluation of a law at each recorded sample, ms."""
     out = np.empty(r.t.size)
@@ -640,7 +649,9 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
     The LMI gains are those of gritli-tracking (Theorem 2 for each scenario's epsilon);
     the LMI and LQR laws act in continuous time (inside the model) except with the dead
     zone, which is sampled at 1/dt like in gritli-tracking; their step time is one
-    evaluation of the law.  The NMPC runs at its own Ts (a new solve every Ts / dt steps);
+    evaluation of the law.  The NMPC runs at its own Ts (a new solve every Ts / dt steps;
+    the NMPC's runs use a finer simulation step where dt does not divide Ts,
+    :func:`sampling_grid`);
     'nmpc-400' is the NMPC of :data:`RT400` (Ts = 2.5 ms, the horizon and weights of
     ``nmpc``), on a 0.5 ms simulation grid.
     """
@@ -667,6 +678,7 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
                     no = no.replace(Ts=RT400["Ts"], interval=None, solver=RT400["solver"],
                                     max_iter=RT400["max_iter"])
                     o = o.replace(dt=RT400["Ts"] / 5)
+                o = o.replace(dt=sampling_grid(no.Ts, o.dt))
                 ctrl = NMPC(values, o.vmax, o.dt, w, no)
                 r = T.run(scn, [0.0, 0.0, 0.0], values, seed=s_seed, options=o,
                           sampled=ctrl, controller=c)
