@@ -301,7 +301,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                "fig5_output": lambda: _output(nl, s400, o),
                "fig6_joints": lambda: _joints(nl, s400),
                "fig7_phase_pendulum": lambda: _phase(nl, outside),
-               "fig8_q1_q2": lambda: _q1q2(nl)}
+               "fig8_q1_q2": lambda: _q1q2(nl),
+               "fig9_nmpc_vs_relay": lambda: _nmpc_vs_relay(cmp_nm, Om, A1)}
     design = rf"$\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ rad"
     captions = {
         "fig4_nyquist": ("Nyquist plot of $W(j\\omega)$ with the quadrants of Sect. III-A "
@@ -316,7 +317,11 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                         "event-driven and sampled at 400 Hz."),
         "fig7_phase_pendulum": ("Phase portrait of the pendulum (Fig. 7) from inside and "
                                 "outside the region the relay orbit attracts."),
-        "fig8_q1_q2": "The pendulum angle $q_1$ against the wheel angle $q_2$ (Fig. 8)."}
+        "fig8_q1_q2": "The pendulum angle $q_1$ against the wheel angle $q_2$ (Fig. 8).",
+        "fig9_nmpc_vs_relay": ("The same oscillation by the two-relay loop and by NMPC on "
+                               f"(1), both at 400 Hz ({design}): (a) the output $y = \\eta$ "
+                               "over the last two periods with the prescribed "
+                               "$A_1 \\sin \\Omega t$, (b) the wheel torque $\\tau$.")}
     return ProblemResult(
         status=status,
         message=msg,
@@ -405,6 +410,32 @@ def _output(nl, s400, o):
     ax[0, 1].set_xlabel("$t$ from an upward zero crossing [s]")
     ax[0, 1].set_ylabel(r"$y = \eta$ [rad]")
     ax[0, 1].set_title("(b) exact orbit and simulation")
+    ax[0, 1].margins(y=0.3)
+    ax[0, 1].legend(loc="upper center", ncols=2, fontsize=6)
+    return fig
+
+
+def _nmpc_vs_relay(cmp_nm, Om, A1):
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 2, "page", 2.4)
+    rel, nm = cmp_nm["relay"], cmp_nm["nmpc"]
+    t0 = nm.t[-1] - 2 * 2 * np.pi / Om
+    for t, y, tau, label in ((rel.t, rel.y[:, 0], cmp_nm["relay_tau"], "two relays"),
+                             (nm.t, nm.eta, np.append(nm.tau, np.nan), "NMPC on (1)")):
+        m = t >= t0
+        ax[0, 0].plot(t[m], y[m], label=label)
+        ax[0, 1].step(t[m], tau[m], where="post", label=label)
+    tt = np.linspace(t0, nm.t[-1], 400)
+    ax[0, 0].plot(tt, A1 * np.sin(Om * tt), "k:", label=r"$A_1 \sin \Omega t$")
+    ax[0, 0].set_xlabel("$t$ [s]")
+    ax[0, 0].set_ylabel(r"$y = \eta$ [rad]")
+    ax[0, 0].set_title("(a) output")
+    ax[0, 0].margins(y=0.3)
+    ax[0, 0].legend(loc="upper center", ncols=3, fontsize=6)
+    ax[0, 1].set_xlabel("$t$ [s]")
+    ax[0, 1].set_ylabel(r"$\tau$ [N m]")
+    ax[0, 1].set_title("(b) wheel torque")
     ax[0, 1].margins(y=0.3)
     ax[0, 1].legend(loc="upper center", ncols=2, fontsize=6)
     return fig
