@@ -65,3 +65,16 @@ def test_loop_iterates_the_step_and_stops_at_a_non_finite_state(tmp_path, monkey
     np.testing.assert_allclose(X, ref, rtol=1e-15)
     _, k = loop([1.0, np.inf], U, [1.5], hs)
     assert k == 0
+
+
+def test_the_fallback_warns_once_without_a_receiver(monkeypatch, tmp_path):
+    monkeypatch.setenv("IWP_CACHE", str(tmp_path))
+    monkeypatch.setenv("CC", "")
+    monkeypatch.setattr(C, "_WARNED", set())
+    with pytest.warns(RuntimeWarning, match="no C compiler found"):
+        C.compiled(_fn("wb_test_w1"))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        C.compiled(_fn("wb_test_w2"))            # the same reason: said once already

@@ -55,6 +55,7 @@ def test_the_envelope_time_constant_of_a_decaying_oscillation():
     assert tau == pytest.approx(7.0, rel=1e-4) and len(tp) >= 28
 
 
+@pytest.mark.filterwarnings("ignore:no C compiler found:RuntimeWarning")
 def test_rk8_is_eighth_order_and_the_fallback_gives_the_same_numbers(monkeypatch):
     """The compiled fixed-step RK8: halving the step divides the error by ~2^8 (closed
     form expm), and without a C compiler CasADi's mapaccum gives the same states."""

@@ -8,8 +8,8 @@ test, a benchmark, a sweep worker) loads it without compiling again.  The cache 
 only files it names there, each by an atomic rename.
 
 Without a C compiler (``$CC``, else ``cc``, else ``gcc``) the function is returned as it
-is, evaluated by CasADi's virtual machine, and :data:`FALLBACK` says why, once per
-process, to whoever asked (``say``): the results are the same numbers, only slower.
+is, evaluated by CasADi's virtual machine, and :data:`FALLBACK` says why: to ``say`` when
+given, else as one ``RuntimeWarning`` per process.  The numbers are the same, only slower.
 """
 
 from __future__ import annotations
@@ -89,8 +89,7 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
     cc = compiler()
     if cc is None:
         out = Compiled(fn, False, "", FALLBACK.format(name=repr(fn.name())))
-        if say:
-            say(out.message)
+        _tell(out.message, say)
         return out
     if key in _LOADED:
         return _LOADED[key]
@@ -107,14 +106,29 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
                 out = Compiled(fn, False, "", f"{cc} failed on {fn.name()!r} "
                                f"({r.stderr.strip().splitlines()[-1:]}); CasADi's virtual "
                                "machine evaluates it instead")
-                if say:
-                    say(out.message)
+                _tell(out.message, say)
                 return out
             os.replace(tmp, lib)
     out = Compiled(ca.external(fn.name(), str(lib)), True, str(lib),
                    f"{fn.name()} compiled by {Path(cc).name} ({' '.join(FLAGS[:1])})")
     _LOADED[key] = out
     return out
+
+
+_WARNED: set[str] = set()
+
+
+def _tell(message: str, say) -> None:
+    """The fallback's message: to ``say``, else one RuntimeWarning per kind per process."""
+    if say:
+        say(message)
+        return
+    kind = message.split(":")[0].split(" failed")[0]
+    if kind not in _WARNED:
+        import warnings
+
+        _WARNED.add(kind)
+        warnings.warn(message, RuntimeWarning, stacklevel=3)
 
 
 def _source(fn: ca.Function) -> str:
