@@ -46,7 +46,9 @@ def test_without_a_compiler_the_function_falls_back_with_a_message(monkeypatch, 
 def test_a_failing_compiler_falls_back(monkeypatch, tmp_path):
     monkeypatch.setenv("IWP_CACHE", str(tmp_path))
     monkeypatch.setenv("CC", "false")            # exits 1: a compiler that fails
-    c = C.compiled(_fn("wb_test_h"))
+    monkeypatch.setattr(C, "_WARNED", set())
+    with pytest.warns(RuntimeWarning, match="false failed on 'wb_test_h'"):
+        c = C.compiled(_fn("wb_test_h"))
     assert not c.is_compiled and "failed" in c.message
     assert [p for p in (tmp_path / "compiled").iterdir() if not p.name.startswith(".")] == []
 

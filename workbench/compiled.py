@@ -119,7 +119,7 @@ _WARNED: set[str] = set()
 
 
 def _tell(message: str, say) -> None:
-    """The fallback's message: to ``say``, else one RuntimeWarning per kind per process."""
+    """Pass the fallback's message to ``say``, else warn once per kind per process."""
     if say:
         say(message)
         return
