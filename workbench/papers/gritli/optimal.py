@@ -16,11 +16,13 @@ Controllers
   LMI design: v = sat(-k2 e2 + w).  Checked by its Riccati residual.
 * NMPC (:class:`NMPC`): on the nonlinear closed loop (8)/(15) (nominal: no friction, no
   disturbance), horizon ~ one period, |v| <= vmax, v held over the sampling period Ts.
-  Multiple shooting with RK4 steps; the reference is predicted by the same model from its
-  current state; terminal cost e_bar' P e_bar with the LQR's Riccati solution P (the
-  cost-to-go of the linearisation), so the finite horizon approximates the infinite one.
-  Solved by IPOPT or by SQP (CasADi ``sqpmethod``) with a QP solver, warm-started from the
-  shifted previous solution.
+  Multiple shooting with RK4 steps (intervals of ~10 ms, :class:`NMPCOptions`); the
+  reference is predicted by the same model from its current state and enters the stages
+  as parameters (:func:`ocp_functions`); terminal cost e_bar' P e_bar with the LQR's
+  Riccati solution P (the cost-to-go of the linearisation), so the finite horizon
+  approximates the infinite one.  Solved by the real-time iteration on HPIPM (default,
+  :mod:`workbench.ocp`), or by CasADi's SQP, IPOPT or FATROP on the same NLP, each
+  warm-started from the shifted previous solution.
 * Optimal transfer (:func:`transfer`): open loop from the scenario's initial state onto
   the cycle, one OCP: minimum J over [0, T] (the bound the feedback designs are measured
   against on the nominal scenario), or minimum time with e_bar(T) = 0.
@@ -298,7 +300,7 @@ class NMPC:
     def __init__(self, values: Mapping[str, float], vmax: float = 10.0, dt: float = 1e-3,
                  weights: CostWeights | None = None, options: NMPCOptions | None = None,
                  say=None):
-
+        # say: receives the message when the stage functions cannot be compiled
         self.opts = o = options or NMPCOptions()
         self.w = weights or CostWeights()
         self.vmax = float(vmax)
