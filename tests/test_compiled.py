@@ -80,3 +80,16 @@ def test_the_fallback_warns_once_without_a_receiver(monkeypatch, tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         C.compiled(_fn("wb_test_w2"))            # the same reason: said once already
+
+
+def test_an_unwritable_cache_builds_in_the_temporary_folder(monkeypatch, tmp_path):
+    if C.compiler() is None:
+        pytest.skip("no C compiler on this machine")
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")       # the cache cannot be made under a file
+    monkeypatch.setenv("IWP_CACHE", str(blocker / "cache"))
+    said = []
+    c = C.compiled(_fn("wb_test_ro"), say=said.append)
+    assert len(said) == 1 and "not writable" in said[0] and "IWP_CACHE" in said[0]
+    assert c.is_compiled and "iwp-workbench-compiled" in c.library
+    assert blocker.read_text() == "not a folder"

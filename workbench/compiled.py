@@ -95,8 +95,17 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
         return _LOADED[key]
     lib = cache_dir() / f"{fn.name()}_{key}.so"
     if not lib.exists():
-        lib.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-") as d:
+        try:
+            lib.parent.mkdir(parents=True, exist_ok=True)
+            probe = tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-")
+        except OSError as e:      # an unwritable cache: build in the system's temp folder
+            _tell(f"compile cache {lib.parent} not writable ({e.strerror}); set IWP_CACHE "
+                  "to a writable folder (building in the system's temporary folder)", say)
+            lib = Path(tempfile.gettempdir()) / "iwp-workbench-compiled" / lib.name
+            lib.parent.mkdir(parents=True, exist_ok=True)
+            probe = tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-")
+    if not lib.exists():
+        with probe as d:
             c = Path(d) / f"{fn.name()}.c"
             c.write_text(src)
             tmp = Path(d) / "lib.so"
