@@ -407,12 +407,18 @@ def _output(nl, s400, o):
     sel = (tt >= tt[up]) & (tt <= tt[up] + 2 * o.period)
     ax[0, 1].plot(tt[sel] - tt[up], yy[sel], "--",
                   label="simulation, 2 late periods (on the orbit)")
-    ax[0, 1].set_xlabel("$t$ from an upward zero crossing [s]")
-    ax[0, 1].set_ylabel(r"$y = \eta$ [rad]")
-    ax[0, 1].set_title("(b) exact orbit and simulation")
-    ax[0, 1].margins(y=0.3)
-    ax[0, 1].legend(loc="upper center", ncols=2, fontsize=6)
+    _panel(ax[0, 1], "$t$ from an upward zero crossing [s]", r"$y = \eta$ [rad]",
+           "(b) exact orbit and simulation", 2)
     return fig
+
+
+def _panel(ax, xlabel: str, ylabel: str, title: str, ncols: int) -> None:
+    """Labels, title, vertical room and a small top legend of one panel."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.margins(y=0.3)
+    ax.legend(loc="upper center", ncols=ncols, fontsize=6)
 
 
 def _nmpc_vs_relay(cmp_nm, Om, A1):
@@ -428,16 +434,8 @@ def _nmpc_vs_relay(cmp_nm, Om, A1):
         ax[0, 1].step(t[m], tau[m], where="post", label=label)
     tt = np.linspace(t0, nm.t[-1], 400)
     ax[0, 0].plot(tt, A1 * np.sin(Om * tt), "k:", label=r"$A_1 \sin \Omega t$")
-    ax[0, 0].set_xlabel("$t$ [s]")
-    ax[0, 0].set_ylabel(r"$y = \eta$ [rad]")
-    ax[0, 0].set_title("(a) output")
-    ax[0, 0].margins(y=0.3)
-    ax[0, 0].legend(loc="upper center", ncols=3, fontsize=6)
-    ax[0, 1].set_xlabel("$t$ [s]")
-    ax[0, 1].set_ylabel(r"$\tau$ [N m]")
-    ax[0, 1].set_title("(b) wheel torque")
-    ax[0, 1].margins(y=0.3)
-    ax[0, 1].legend(loc="upper center", ncols=2, fontsize=6)
+    _panel(ax[0, 0], "$t$ [s]", r"$y = \eta$ [rad]", "(a) output", 3)
+    _panel(ax[0, 1], "$t$ [s]", r"$\tau$ [N m]", "(b) wheel torque", 2)
     return fig
 
 
