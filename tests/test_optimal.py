@@ -56,7 +56,7 @@ def test_nmpc_solvers_agree_with_ipopt_on_the_same_ocp(solver):
     # FATROP relaxes bounds by ~1e-8 relative, as IPOPT does by default (not settable)
     slack = 2e-7 if solver == "fatrop" else 1e-9
     assert -10 - slack <= v_s <= 10 + slack
-    np.testing.assert_allclose(ctrl._U, ip._U, atol=1e-4)
+    np.testing.assert_allclose(ctrl.planned_inputs, ip.planned_inputs, atol=1e-4)
 
 
 @pytest.mark.parametrize("base,dt", [({}, 1e-3), (O.RT400, 5e-4)])

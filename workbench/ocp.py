@@ -118,9 +118,7 @@ class GaussNewtonOCP:
         if int(N) != N or N < 1:
             raise bad("N", N, "a positive integer number of intervals")
         self.N = N = int(N)
-        self.nx, self.nu, self.np = (stage.nnz_in(i) for i in range(3))
-        self.npN = terminal.nnz_in(1)
-        nx, nu = self.nx, self.nu
+        self.nx, self.nu = nx, nu = stage.nnz_in(0), stage.nnz_in(1)
         self.nw = nw = (nx + nu) * N + nx
         self.lbu = np.broadcast_to(np.asarray(lbu, float), (nu,)).copy()
         self.ubu = np.broadcast_to(np.asarray(ubu, float), (nu,)).copy()
@@ -139,7 +137,8 @@ class GaussNewtonOCP:
         lin_N = ca.Function("gn_terminal", [x, pN], [2 * JN.T @ JN, 2 * JN.T @ rN,
                                                     ca.sumsqr(rN)])
         pr, pc = stage.size_in(2)
-        W, P, PN = ca.MX.sym("w", nw), ca.MX.sym("p", pr, pc * N), ca.MX.sym("pN", self.npN)
+        W, P = ca.MX.sym("w", nw), ca.MX.sym("p", pr, pc * N)
+        PN = ca.MX.sym("pN", terminal.nnz_in(1))
         Wk = ca.reshape(W[:(nx + nu) * N], nx + nu, N)
         Xn, A, B, H, g, c = lin.map(N, "serial")(Wk[:nx, :], Wk[nx:, :], P)
         xN = W[(nx + nu) * N:]
@@ -188,6 +187,7 @@ class GaussNewtonOCP:
                                   ca.mmax(ca.fabs(dw))])
         self._qp = qp
         self._lin = None          # (w, H, g, A, b, cost, P, pN) of the last preparation
+        self.feedback_time = np.nan
 
     # ---------------------------------------------------------------- phases
     def prepare(self, *args) -> None:
@@ -229,6 +229,34 @@ class GaussNewtonOCP:
         res, step = float(res), float(step)
         ok = np.isfinite(step) and res <= 1e-6 * (1 + float(bmax))
         return w_new, "success" if ok else "step_failed", step
+
+    def realtime_iteration(self, x0, q, q_next, cold) -> tuple[ca.DM, str, int]:
+        """Run one sample of the real-time iteration.
+
+        For ``inputs`` made by :func:`warm_start_inputs` (arguments ``(w, q, shift)``).
+        The first call (nothing prepared yet) converges from the guess ``cold()`` with the
+        parameters of ``q`` (at most 30 iterations); later calls solve the QP prepared at
+        the previous call for ``x0`` (and apply the prepared, shifted plan itself when it
+        fails).  Then the next sample's QP is prepared from this solution shifted and the
+        parameters of ``q_next``.  Returns the solution, its status ('success' or
+        'not_converged' from the first call; 'not_converged', one step, or 'step_failed'
+        afterwards) and the Gauss-Newton iterations; ``feedback_time`` is the wall time
+        until the solution was known (s).
+        """
+        t0 = time.perf_counter()
+        if self._lin is None:
+            sol = self.solve(x0, cold(), q, 0, max_iter=30)
+            w, status, it = self.point, sol.status, sol.iterations
+        else:
+            w, status, _ = self.feedback(x0)
+            if status == "success":
+                status = "not_converged"
+            else:
+                w = self.point
+            it = 1
+        self.feedback_time = time.perf_counter() - t0
+        self.prepare(w, q_next, 1)
+        return w, status, it
 
     def solve(self, x0, *args, max_iter: int | None = None) -> GNSolution:
         """Prepare from ``args``, then iterate until the step is below ``tol``.

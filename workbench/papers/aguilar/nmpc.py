@@ -51,8 +51,6 @@ class OscillationNMPCOptions(Options):
         the design point).
     tau_scale : float
         Bryson scale of the torque, N m (0.05).
-    max_iter : int
-        Gauss-Newton iterations per sample (1: the real-time iteration).
     max_intervals : int
         Cap on the horizon's intervals (400: 1 s at 400 Hz), for slow oscillations.
     """
@@ -62,14 +60,12 @@ class OscillationNMPCOptions(Options):
     substeps: int = 2
     tau_max: float = 0.5
     tau_scale: float = 0.05
-    max_iter: int = 1
     max_intervals: int = 400
 
     def validate(self) -> None:
         """Check the settings."""
         self.positive("Ts", "periods", "tau_max", "tau_scale")
         self.integer("substeps", 1, 50)
-        self.integer("max_iter", 1)
         self.integer("max_intervals", 1, 5000)
 
     def intervals(self, omega: float) -> int:
@@ -134,25 +130,17 @@ def track(values: Mapping[str, float], omega: float, A1: float, x0: Sequence[flo
     N = o.intervals(omega)
     fns = _functions(values, omega, A1, o, N)
     ocp = GaussNewtonOCP(fns["stage"], fns["terminal"], N, -o.tau_max, o.tau_max,
-                         GNOptions(max_iter=o.max_iter), say=say, inputs=fns["inputs"])
-    times, state, failed = [], {"w": None}, []
+                         GNOptions(), say=say, inputs=fns["inputs"])
+    times, failed = [], []
 
     def law(k, tk, xk):
         t0 = time.perf_counter()
-        if state["w"] is None:       # first sample: converge from holding tau = 0
-            w0 = np.concatenate([np.tile(np.r_[xk, 0.0], N), xk])
-            ocp.solve(xk, w0, tk, 0, max_iter=30)
-            w = ocp.point
-        else:
-            w, st, _ = ocp.feedback(xk)
-            if st != "success":              # apply the prepared (shifted) plan instead
-                failed.append(tk)
-                w = ocp.point
-        tau = float(np.clip(float(w[4]), -o.tau_max, o.tau_max))
-        ocp.prepare(w, tk + o.Ts, 1)            # the next sample, between samples
-        state["w"] = w
-        times.append(time.perf_counter() - t0)
-        return tau
+        w, st, _ = ocp.realtime_iteration(           # first sample: from holding tau = 0
+            xk, tk, tk + o.Ts, lambda: np.concatenate([np.tile(np.r_[xk, 0.0], N), xk]))
+        if st == "step_failed":                      # the prepared plan was applied
+            failed.append(tk)
+        times.append(time.perf_counter() - t0)        # feedback and preparation
+        return float(np.clip(float(w[4]), -o.tau_max, o.tau_max))
 
     t = np.arange(0.0, t_final + o.Ts / 2, o.Ts)
     r = simulate_sampled(fns["model"], x0, t, fns["pv"], law,
@@ -161,7 +149,7 @@ def track(values: Mapping[str, float], omega: float, A1: float, x0: Sequence[flo
     osc = oscillation(t, eta, t_final / 2 if t_from is None else t_from)
     msg = r.message + "; " + ocp.message + (
         f"; {len(failed)} QPs failed (first at t = {failed[0]:.4g} s; the previous iterate "
-        "was applied): try a larger tau_max or amplitude scale" if failed else "")
+        "was applied): try a larger tau_max or a smaller A1" if failed else "")
     return OscillationRun(status=r.status, message=msg,
                           options=o, t=t, x=r.x, tau=r.u[0], eta=eta,
                           step_ms=1e3 * np.array(times), omega=osc["omega"],

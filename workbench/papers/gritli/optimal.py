@@ -163,6 +163,9 @@ SOLVERS = ("hpipm", "sqp", "ipopt", "fatrop")
 #: default intervals (10 ms: 60 over the one-period horizon)
 RT400 = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
 
+#: the Gauss-Newton statuses in the words of CasADi's nlpsol (one log for every solver)
+GN_STATUS = {"success": "Solve_Succeeded", "not_converged": "Maximum_Iterations_Exceeded"}
+
 #: the default OCP interval, s (NMPCOptions.interval None: the multiple of Ts nearest it)
 DEFAULT_INTERVAL = 0.01
 
@@ -326,10 +329,7 @@ class NMPC:
                                       inputs=self._inputs)
         else:
             self._nlp_solver(fns)
-        self._X = None                      # last solution: states (N+1, 4), inputs (N,)
-        self._U = None
-        self._wdm = None                    # 'hpipm': the last solution (a CasADi DM)
-        self._w = None                      # the NLP solvers' last solution
+        self._w = None                      # the last solution (stage order; a DM for hpipm)
         self._v = 0.0
         self.log: list[tuple[float, str, int]] = []
         self.feedback_log: list[float] = []
@@ -389,27 +389,27 @@ class NMPC:
                                                           R[:, m * k:m * (k + 1)])[0]).ravel()
         return w
 
-    def _keep(self, w: np.ndarray) -> float:
-        Z = np.append(w, 0.0).reshape(self.N + 1, 5)
-        self._X, self._U = Z[:, :4].copy(), Z[:-1, 4].copy()
-        return float(self._U[0])
+    @property
+    def planned_inputs(self) -> np.ndarray:
+        """The inputs of the last solution over the horizon (N,)."""
+        return np.array(self._w).ravel()[4::5]
+
+    def _start(self, x: np.ndarray, xr: np.ndarray) -> tuple[np.ndarray, int]:
+        """The previous solution to shift (shift 1), or the cold start (shift 0)."""
+        return (self._cold(x, xr), 0) if self._w is None else (self._w, 1)
 
     # ------------------------------------------------------------ solves
     def solve(self, z0: np.ndarray, max_iter: int | None = None) -> tuple[float, str, int, float]:
         """One NMPC solve from z0 = (x, x_r): (v0, status, iterations, wall time)."""
         t0 = time.perf_counter()
         x, xr = np.asarray(z0[:4], float), np.asarray(z0[4:8], float)
+        w_prev, shift = self._start(x, xr)
         if self.ocp is not None:
-            w0, shift = (self._cold(x, xr), 0) if self._wdm is None else (self._wdm, 1)
-            sol = self.ocp.solve(x, w0, xr, shift, max_iter=max_iter)
-            self._wdm = self.ocp.point
-            status = {"success": "Solve_Succeeded",
-                      "not_converged": "Maximum_Iterations_Exceeded"}.get(sol.status,
-                                                                          sol.status)
-            return self._keep(sol.w), status, sol.iterations, time.perf_counter() - t0
-        w_prev = self._cold(x, xr) if self._w is None else self._w
-        w0, R, xrN = (np.array(a_).ravel(order="F")
-                      for a_ in self._inputs(w_prev, xr, self._w is not None))
+            sol = self.ocp.solve(x, w_prev, xr, shift, max_iter=max_iter)
+            self._w = self.ocp.point
+            return (float(sol.w[4]), GN_STATUS.get(sol.status, sol.status), sol.iterations,
+                    time.perf_counter() - t0)
+        w0, R, xrN = (np.array(a_).ravel(order="F") for a_ in self._inputs(w_prev, xr, shift))
         w0[:4] = x
         sol = self.solver(x0=w0, p=np.concatenate([R, xrN, x]), lbx=self.lbx,
                           ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
@@ -417,7 +417,7 @@ class NMPC:
         st = self.solver.stats()
         self._lam = (np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel())
         self._w = np.array(sol["x"]).ravel()
-        v0 = self._keep(self._w)
+        v0 = float(self._w[4])
         status = str(st.get("return_status", ""))
         if self.opts.solver == "fatrop":        # FATROP returns 0 on success
             status = {"0": "Solve_Succeeded"}.get(status, status)
@@ -426,22 +426,13 @@ class NMPC:
         return v0, status, int(st.get("iter_count", 0)), time.perf_counter() - t0
 
     def _rti(self, x: np.ndarray, xr: np.ndarray) -> tuple[float, str, int, float, float]:
-        """The real-time iteration: feedback on the prepared QP, then the preparation of
-        the next sample (the solution shifted, the reference predicted one sample on)."""
+        """The real-time iteration (:meth:`workbench.ocp.GaussNewtonOCP.realtime_iteration`),
+        the next sample's reference predicted one sample on."""
         t0 = time.perf_counter()
-        if self._wdm is None:                # first sample: converge from a cold start
-            v, status, it, _ = self.solve(np.concatenate([x, xr]), max_iter=30)
-            w = self._wdm
-        else:
-            w, status, _ = self.ocp.feedback(x)
-            if status != "success":          # apply the prepared (shifted) plan instead
-                w = self.ocp.point
-            status, it = ("Maximum_Iterations_Exceeded" if status == "success" else status), 1
-            v = float(w[4])
-        t_fb = time.perf_counter() - t0
-        self._wdm = w
-        self.ocp.prepare(w, self._ref_Ts(xr)[0], 1)
-        return v, status, it, time.perf_counter() - t0, t_fb
+        self._w, status, it = self.ocp.realtime_iteration(
+            x, xr, self._ref_Ts(xr)[0], lambda: self._cold(x, xr))
+        return (float(self._w[4]), GN_STATUS.get(status, status), it,
+                time.perf_counter() - t0, self.ocp.feedback_time)
 
     def __call__(self, k: int, t: float, x: np.ndarray, xr: np.ndarray) -> float:
         if k % self.every == 0:
