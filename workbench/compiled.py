@@ -89,23 +89,13 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
     cc = compiler()
     if cc is None:
         out = Compiled(fn, False, "", FALLBACK.format(name=repr(fn.name())))
-        _tell(out.message, say)
+        _tell(out.message, say, "no compiler")
         return out
     if key in _LOADED:
         return _LOADED[key]
-    lib = cache_dir() / f"{fn.name()}_{key}.so"
+    lib = _library(f"{fn.name()}_{key}.so", say)
     if not lib.exists():
-        try:
-            lib.parent.mkdir(parents=True, exist_ok=True)
-            probe = tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-")
-        except OSError as e:      # an unwritable cache: build in the system's temp folder
-            _tell(f"compile cache {lib.parent} not writable ({e.strerror}); set IWP_CACHE "
-                  "to a writable folder (building in the system's temporary folder)", say)
-            lib = Path(tempfile.gettempdir()) / "iwp-workbench-compiled" / lib.name
-            lib.parent.mkdir(parents=True, exist_ok=True)
-            probe = tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-")
-    if not lib.exists():
-        with probe as d:
+        with tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-") as d:
             c = Path(d) / f"{fn.name()}.c"
             c.write_text(src)
             tmp = Path(d) / "lib.so"
@@ -115,7 +105,7 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
                 out = Compiled(fn, False, "", f"{cc} failed on {fn.name()!r} "
                                f"({r.stderr.strip().splitlines()[-1:]}); CasADi's virtual "
                                "machine evaluates it instead")
-                _tell(out.message, say)
+                _tell(out.message, say, "compiler failed")
                 return out
             os.replace(tmp, lib)
     out = Compiled(ca.external(fn.name(), str(lib)), True, str(lib),
@@ -124,15 +114,34 @@ def compiled(fn: ca.Function, *, say=None, extra: str = "") -> Compiled:
     return out
 
 
+def _library(name: str, say) -> Path:
+    """Return where the library ``name`` is kept.
+
+    The cache, or the system's temporary folder when the cache cannot be written (said).
+    """
+    folder = cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        if os.access(folder, os.W_OK):
+            return folder / name
+        reason = "permission denied"
+    except OSError as e:
+        reason = e.strerror
+    _tell(f"compile cache {folder} not writable ({reason}); set IWP_CACHE to a writable "
+          "folder (building in the system's temporary folder)", say, "cache")
+    folder = Path(tempfile.gettempdir()) / "iwp-workbench-compiled"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder / name
+
+
 _WARNED: set[str] = set()
 
 
-def _tell(message: str, say) -> None:
-    """Pass the fallback's message to ``say``, else warn once per kind per process."""
+def _tell(message: str, say, kind: str) -> None:
+    """Pass the fallback's message to ``say``, else warn once per ``kind`` per process."""
     if say:
         say(message)
         return
-    kind = message.split(":")[0].split(" failed")[0]
     if kind not in _WARNED:
         import warnings
 
