@@ -46,12 +46,18 @@ def rk4_step(f: ca.Function, substeps: int = 1) -> ca.Function:
     """``step(x, u, p, h)``: ``substeps`` classical RK4 steps of x' = f(x, u, p) over h,
     with u and p held (the one integrator of the fixed-step simulations, the
     output-error fits and the OCP transcriptions)."""
+    return _fixed_step(f, substeps, "rk4", lambda g, x, dt: rk4_stages(g, x, dt)[1])
+
+
+def _fixed_step(f: ca.Function, substeps: int, name: str, advance) -> ca.Function:
+    """``step(x, u, p, h)``: ``substeps`` steps ``advance(g, x, dt)`` of x' = g(x) =
+    f(x, u, p) over h, with u and p held."""
     x, u, p = (ca.SX.sym(n, f.sparsity_in(i)) for i, n in enumerate("xup"))
     h = ca.SX.sym("h")
     xs, dt = x, h / substeps
     for _ in range(substeps):
-        xs = rk4_stages(lambda z: f(z, u, p), xs, dt)[1]
-    return ca.Function("rk4", [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])
+        xs = advance(lambda z: f(z, u, p), xs, dt)
+    return ca.Function(name, [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])
 
 
 #: weights of the classical RK4 stages (times dt / 6): also the quadrature of a running
@@ -80,13 +86,12 @@ def rk8_step(f: ca.Function, substeps: int = 1) -> ca.Function:
     from scipy.integrate._ivp import dop853_coefficients as D
 
     A, b = D.A[:12, :12], D.B
-    x, u, p = (ca.SX.sym(n, f.sparsity_in(i)) for i, n in enumerate("xup"))
-    h = ca.SX.sym("h")
-    xs, dt = x, h / substeps
-    for _ in range(substeps):
+
+    def advance(g, xs, dt):
         K: list = []
         for i in range(12):
-            K.append(f(xs + dt * sum(A[i, j] * K[j] for j in range(i) if A[i, j]), u, p)
-                     if i else f(xs, u, p))
-        xs = xs + dt * sum(b[i] * K[i] for i in range(12) if b[i])
-    return ca.Function("rk8", [x, u, p, h], [xs], ["x", "u", "p", "h"], ["xf"])
+            K.append(g(xs + dt * sum(A[i, j] * K[j] for j in range(i) if A[i, j])) if i
+                     else g(xs))
+        return xs + dt * sum(b[i] * K[i] for i in range(12) if b[i])
+
+    return _fixed_step(f, substeps, "rk8", advance)
