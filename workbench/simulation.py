@@ -34,7 +34,7 @@ class SimOptions(Options):
         C compiler): 'rk' (classical RK4) or 'rk8' (the 8th-order Dormand-Prince formula
         of DOP853).  The fixed-step methods ignore rtol/atol: their accuracy follows from
         the grid and ``rk_substeps`` and is to be measured (on the 500 s run of Fig. 5 on a
-        2 ms grid, 'rk8' is within 1.2e-12 rad of DOP853 at rtol 1e-13).
+        2 ms grid, 'rk8' is within 4e-12 rad of DOP853 at rtol 1e-13).
     rtol, atol : float
         Tolerances of the adaptive method. Defaults 1e-10, 1e-12.
     max_num_steps : int
