@@ -148,11 +148,21 @@ def test_points_are_row_major_with_the_samples_inside():
     (("tracking-monte-carlo", "--set", "controllers=pid"), "subset"),
     (("nosuch",), "one of gritli-stability-map"),
     (("gritli-basin", "--workers", "0"), "positive integer"),
+    # issue 23: refused up front, before any folder or chunk
+    (("tracking-monte-carlo", "--samples", "0"), "a positive integer"),
+    (("gritli-stability-map", "--grid", "k3=1:60:1000000000"), "N at most 1000000"),
+    (("gritli-stability-map", "--grid", "m1=-1:0.2:3", "--grid", "k4=1:2:3"),
+     "--grid m1=-1:0.2:3: parameter m1"),
+    (("gritli-basin", "--set", "m1=-1"), "parameter m1"),
+    (("gritli-basin", "--scheduler", "inproc://x"), "--scheduler"),
+    (("gritli-basin", "--scheduler", "tls://127.0.0.1:8786"), "security context"),
+    (("gritli-stability-map", "--grid", "-1:1:5"), "NAME=LO:HI:N"),    # a value, parsed
 ])
 def test_bad_input_is_one_line_and_exit_2(args, match, tmp_path):
     r = _cli(*args, "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and match in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
 
 
 def test_a_folder_of_other_files_is_refused_and_kept(tmp_path):
@@ -162,3 +172,227 @@ def test_a_folder_of_other_files_is_refused_and_kept(tmp_path):
     r = _cli(*BASIN, "--out", str(out))
     assert r.returncode == 2 and "other files" in r.stderr
     assert (out / "notes.txt").read_text() == "mine" and len(list(out.iterdir())) == 1
+
+
+# ------------------------------------------------------------------ issue 23 (input side)
+def _points_of(x: float) -> dict:
+    return {"y": 2.0 * x}
+
+
+def _failing_evaluate(pts, settings, rngs, fast):
+    """y = 2x; x = 0.5 does not converge (a status), x = 1 raises in the definition."""
+    if any(p["x"] == 1.0 for p in pts):
+        raise ZeroDivisionError("x = 1")
+    return [_points_of(p["x"]) if p["x"] != 0.5 else
+            {"status": "not_converged", "message": "no convergence at x = 0.5"}
+            for p in pts]
+
+
+def _failing_check(settings, axes):
+    from workbench.core import bad
+
+    if axes[0][2] > 10:
+        raise bad("--grid x", axes[0][2], "HI <= 10")
+
+
+FAILING = S.SweepDefinition(name="test-failing", description="a sweep with failing points",
+                            axes=(("x", 0.0, 1.0, 5),), columns=("y",),
+                            evaluate=_failing_evaluate, parameter_check=_failing_check,
+                            chunk=1)
+
+
+@pytest.fixture(scope="module")
+def threads_cluster():
+    """A Dask cluster inside the test process (one worker thread): the workers see the
+    test's registry and the in-process caches, and it starts in about a second."""
+    import logging
+
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
+                      host="127.0.0.1", dashboard_address=None,
+                      silence_logs=logging.CRITICAL) as c:
+        yield c.scheduler_address
+
+
+@pytest.fixture
+def failing(monkeypatch):
+    monkeypatch.setitem(S.REGISTRY, "test-failing", f"{__name__}:FAILING")
+    return "test-failing"
+
+
+def test_failed_points_are_rows_and_the_run_exits_1(threads_cluster, failing, tmp_path,
+                                                     capsys):
+    import pandas as pd
+
+    from workbench.cli import main
+
+    out = tmp_path / "f"
+    code = main(["sweep", failing, "--scheduler", threads_cluster, "--quiet",
+                 "--out", str(out)])
+    std = capsys.readouterr()
+    assert code == 1, std.err
+    assert "points_failed" in std.out and "internal error" not in std.err
+    df = pd.read_csv(out / "points.csv")
+    assert list(df["x"]) == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert list(df["status"]) == ["success", "success", "not_converged", "success",
+                                  "error"]
+    ok = df["status"] == "success"
+    np.testing.assert_array_equal(df.loc[ok, "y"], 2 * df.loc[ok, "x"])
+    assert "ZeroDivisionError: x = 1" in df["message"].iloc[4]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["points_failed"] == 2 and summary["points_total"] == 5
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["status"] == "points_failed"
+
+
+def test_a_refused_definition_leaves_no_folder_and_resume_behaves(threads_cluster, failing,
+                                                                   tmp_path, capsys):
+    from workbench.cli import main
+
+    out = tmp_path / "r"
+    for extra in ([], ["--resume"]):              # refused before any work, both ways
+        code = main(["sweep", failing, "--grid", "x=0:11:5", "--scheduler",
+                     threads_cluster, "--quiet", "--out", str(out), *extra])
+        assert code == 2 and "HI <= 10" in capsys.readouterr().err
+        assert not out.exists()
+    code = main(["sweep", failing, "--scheduler", threads_cluster, "--quiet", "--resume",
+                 "--out", str(out)])
+    assert code == 1 and (out / "points.csv").is_file()
+    assert json.loads((out / "manifest.json").read_text())["status"] == "points_failed"
+
+
+def test_a_symlink_out_is_refused_before_any_work(tmp_path):
+    real = tmp_path / "real"
+    real.mkdir()
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    t0 = time.perf_counter()
+    r = _cli(*BASIN, "--out", str(link))
+    assert r.returncode == 2 and "symbolic link" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert list(real.iterdir()) == [] and link.is_symlink()
+    assert time.perf_counter() - t0 < 60          # refused up front, no cluster started
+
+
+def test_points_are_built_per_chunk_in_the_stable_order():
+    spec = S.make_spec("tracking-monte-carlo", samples=3)
+    assert [p["sample"] for p in S.points(spec)] == [0, 1, 2]
+    spec = S.make_spec("gritli-basin", [("theta1_deg", -10, 10, 3), ("dtheta1", 0, 1, 4)])
+    every = S.points(spec)
+    assert len(every) == S.n_points(spec) == 12 and S.line_length(spec) == 4
+    assert S.points(spec, 5, 7) == every[5:7]
+    assert every[5] == {"theta1_deg": 0.0, "dtheta1": 1 / 3}
+
+
+def test_the_grid_size_is_bounded_up_front():
+    from workbench.core import InputError
+
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match=f"at most {S.MAX_POINTS}"):
+        S.make_spec("gritli-stability-map", [("k3", 1, 60, 10 ** 9), ("k4", 1, 2, 3)])
+    with pytest.raises(InputError, match="points in all"):
+        S.make_spec("gritli-stability-map", [("k3", 1, 60, 2000), ("k4", 1, 2, 2000)])
+    with pytest.raises(InputError, match="--samples"):
+        S.make_spec("tracking-monte-carlo", samples=S.MAX_POINTS + 1)
+    assert time.perf_counter() - t0 < 5           # nothing was allocated
+
+
+def test_chunk_sizes_give_the_same_points(threads_cluster, tmp_path):
+    """Issue 23: with --chunk 3 the cycle at (k3, k4) = (40, 32) was lost (each chunk
+    searched its own three k4 values for the Hopf point); a line is now one unit."""
+    grid = [("k3", 30.0, 50.0, 3), ("k4", 20.0, 40.0, 6)]
+    csv = {}
+    for chunk in (None, 3, 1):
+        S._line_results.cache_clear()           # every chunking computes its lines
+        spec = S.make_spec("gritli-stability-map", grid, fast=True, chunk=chunk)
+        res = S.run_sweep(spec, tmp_path / f"c{chunk}", scheduler=threads_cluster,
+                          quiet=True, make_figures=False)
+        assert res.success, res.message
+        csv[chunk] = (tmp_path / f"c{chunk}" / "points.csv").read_bytes()
+    assert csv[3] == csv[None] and csv[1] == csv[None]
+    import pandas as pd
+
+    df = pd.read_csv(tmp_path / "cNone" / "points.csv")
+    cyc = df[df["cycle"]]
+    assert len(cyc) == 3                           # one on each line (the fast map's)
+    row = df[(df["k3"] == 40.0) & (df["k4"] == 32.0)].iloc[0]
+    # the values the issue reports for the default chunking
+    assert row["cycle"] and row["period"] == pytest.approx(1.0887, abs=1e-4)
+    assert row["theta1_max_deg"] == pytest.approx(173.5, abs=0.05)
+
+
+# ------------------------------------------------------------------ --scheduler
+@pytest.mark.parametrize("address, needle", [
+    ("foo", "tcp://HOST:PORT"), ("http://127.0.0.1:8786", "not the scheme http://"),
+    ("inproc://x", "not the scheme inproc://"), ("tls://127.0.0.1:8786", "security context"),
+    ("tcp://127.0.0.1:99999", "PORT 1..65535"), ("tcp://:8786", "tcp://HOST:PORT"),
+])
+def test_malformed_scheduler_addresses_are_refused(address, needle):
+    from workbench.core import InputError
+
+    with pytest.raises(InputError, match="--scheduler") as ei:
+        S.scheduler_address(address)
+    assert needle in str(ei.value) and "\n" not in str(ei.value)
+
+
+@pytest.fixture
+def not_dask():
+    """Services on 127.0.0.1 that are not Dask: an HTTP server, a socket that accepts
+    and never answers, and a port nobody listens on."""
+    import http.server
+    import threading
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *a):
+            pass
+
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    silent = socket.socket()
+    silent.bind(("127.0.0.1", 0))
+    silent.listen(8)
+    held = []
+    stop = threading.Event()
+
+    def accept():
+        silent.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                held.append(silent.accept()[0])
+            except OSError:
+                pass
+
+    threading.Thread(target=accept, daemon=True).start()
+    yield {"http": f"tcp://127.0.0.1:{httpd.server_address[1]}",
+           "silent": f"127.0.0.1:{silent.getsockname()[1]}",
+           "refused": f"tcp://127.0.0.1:{_free_port()}"}
+    stop.set()
+    httpd.shutdown()
+    for s in held + [silent]:
+        s.close()
+
+
+def test_a_service_that_is_not_dask_is_refused_within_seconds(not_dask):
+    from workbench.core import InputError
+
+    for kind, addr in not_dask.items():
+        t0 = time.perf_counter()
+        with pytest.raises(InputError, match="a running Dask scheduler") as ei:
+            S.probe_scheduler(addr, timeout=2.0)
+        assert time.perf_counter() - t0 < 5, kind
+        assert "\n" not in str(ei.value)
+
+
+def test_a_refused_scheduler_is_one_line_and_leaves_no_folder(not_dask, tmp_path):
+    out = tmp_path / "o"
+    t0 = time.perf_counter()
+    r = _cli(*BASIN, "--scheduler", not_dask["silent"], "--out", str(out), timeout=120)
+    assert r.returncode == 2 and "--scheduler" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert not out.exists()                        # the retry without it is not blocked
+    assert time.perf_counter() - t0 < 60
+
+
+def test_the_probe_accepts_a_real_scheduler(threads_cluster):
+    assert S.probe_scheduler(threads_cluster) == threads_cluster

@@ -174,6 +174,7 @@ class Status(enum.StrEnum):
     BRANCH_TIME_LIMIT = "branch_time_limit", "a branch of the run hit its time limit"
     BRANCH_PERIOD_BLOWUP = "branch_period_blowup", "a branch of the run went homoclinic"
     BRANCH_NOT_CONVERGED = "branch_not_converged", "a branch of the run did not converge"
+    POINTS_FAILED = "points_failed", "points of a sweep failed (each is a row with its status)"
 
     def __repr__(self) -> str:
         return repr(self.value)

@@ -21,18 +21,21 @@ point is a row with its status and message, never the end of the sweep.
 from __future__ import annotations
 
 import importlib
-import itertools
 import json
+import math
 import os
+import re
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from .core import Options, Result, bad, jsonable
+from .core import Options, Result, Status, bad, jsonable
 
 #: name -> "module:attribute" of the definitions (importable on every worker)
 REGISTRY = {
@@ -41,6 +44,10 @@ REGISTRY = {
     "gritli-basin": "workbench.papers.gritli.sweeps:BASIN",
 }
 KIND = "sweep"
+#: Largest number of points of one sweep (grid points times samples), refused up front:
+#: the driver keeps one row per point in memory (a few hundred bytes each) and the
+#: cheapest point (a basin run) takes about 0.1 s, so 10**6 points is days of work.
+MAX_POINTS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -54,7 +61,11 @@ class SweepDefinition:
     one dict per point (``rngs`` a Generator per point, None in grid sweeps);
     ``summarize(rows, settings)`` the headline statistics; ``figures(rows, settings,
     spec)`` a dict of figure makers; ``chunk``: the default chunk size (None: one grid
-    line of the last axis).
+    line of the last axis).  ``unit``: ``"point"`` (each point's result depends on that
+    point only, so ``evaluate`` may get any run of points) or ``"line"`` (a point's
+    result is computed with its grid line, as by a continuation along the last axis:
+    ``evaluate`` always gets whole lines, whatever the chunk size, and a chunk keeps its
+    own points of them; so a result never depends on how the work is cut).
     """
 
     name: str
@@ -71,6 +82,7 @@ class SweepDefinition:
     fast_axes: tuple = ()
     fast_samples: int = 0
     parameter_check: Callable | None = None
+    unit: str = "point"
 
 
 @dataclass(frozen=True)
@@ -111,10 +123,20 @@ class SweepSpec(Options):
             if not (np.isfinite(ax[1]) and np.isfinite(ax[2])) or (ax[3] > 1
                                                                    and not ax[1] < ax[2]):
                 raise bad(f"--grid {ax[0]}", f"{ax[1]}:{ax[2]}", "finite LO < HI")
+            if ax[3] > MAX_POINTS:
+                raise bad(f"--grid {ax[0]}", int(ax[3]), f"N at most {MAX_POINTS} (the "
+                          "limit on the points of a sweep)")
         if len({ax[0] for ax in self.axes}) != len(self.axes):
             raise bad("--grid", ",".join(ax[0] for ax in self.axes), "distinct names")
-        self.integer("samples", 0, 10 ** 7)
+        self.integer("samples", 0, MAX_POINTS)
         self.integer("chunk", 1, 10 ** 7)
+        total = n_points(self)
+        if total > MAX_POINTS:
+            what = " x ".join([str(int(ax[3])) for ax in self.axes]
+                              + ([f"{self.samples} samples"] if self.samples else []))
+            raise bad("--grid" if self.axes else "--samples", what,
+                      f"at most {MAX_POINTS} points in all (this sweep has {total}); "
+                      "use coarser axes or fewer samples")
         if not (isinstance(self.seed, (int, np.integer)) and self.seed >= 0):
             raise bad("--seed", self.seed, "a non-negative integer")
 
@@ -162,6 +184,9 @@ def make_spec(name: str, grid: Sequence[tuple] | None = None, samples: int | Non
         if samples is None else samples
     if d.samples == 0 and n_samples:
         raise bad("--samples", n_samples, f"none: {name} is a grid sweep")
+    if d.samples and not (isinstance(n_samples, (int, np.integer)) and n_samples >= 1):
+        raise bad("--samples", n_samples, f"a positive integer: {name} is a Monte-Carlo "
+                  "sweep (every point is a sample with its own generator)")
     st = dict(d.settings)
     for k, v in (settings or {}).items():
         if k not in st and not any(k == a[0] for a in axes):
@@ -185,19 +210,36 @@ def make_spec(name: str, grid: Sequence[tuple] | None = None, samples: int | Non
     return spec
 
 
-def points(spec: SweepSpec) -> list[dict]:
-    """The points of a sweep in their stable order: the grid row-major (last axis
-    fastest), and within each grid point the samples 0..S-1 (``sample`` column)."""
-    grids = [np.linspace(lo, hi, int(n)) if n > 1 else np.array([lo])
-             for _, lo, hi, n in spec.axes]
+def n_points(spec: SweepSpec) -> int:
+    """The number of points of a sweep: grid points times samples (at least one each)."""
+    return math.prod(int(a[3]) for a in spec.axes) * max(1, int(spec.samples))
+
+
+def line_length(spec: SweepSpec) -> int:
+    """Points per grid line: the last axis's points times the samples (consecutive
+    indices; the points of a line share every axis value but the last)."""
+    return (int(spec.axes[-1][3]) if spec.axes else 1) * max(1, int(spec.samples))
+
+
+def points(spec: SweepSpec, lo: int = 0, hi: int | None = None) -> list[dict]:
+    """The points ``lo <= index < hi`` (default all) of a sweep in their stable order:
+    the grid row-major (last axis fastest), and within each grid point the samples
+    0..S-1 (``sample`` column).  Only the requested points are built."""
+    grids = [np.linspace(a_lo, a_hi, int(n)) if n > 1 else np.array([a_lo])
+             for _, a_lo, a_hi, n in spec.axes]
     names = [a[0] for a in spec.axes]
+    per = max(1, int(spec.samples))
+    total = n_points(spec)
+    hi = total if hi is None else min(int(hi), total)
     out = []
-    for vals in itertools.product(*grids) if grids else [()]:
-        base = {k: float(v) for k, v in zip(names, vals, strict=True)}
-        if spec.samples:
-            out += [dict(base, sample=s) for s in range(spec.samples)]
-        else:
-            out.append(base)
+    for i in range(max(0, int(lo)), hi):
+        g, s = divmod(i, per)
+        vals = []
+        for grid in reversed(grids):          # row-major: the last axis varies fastest
+            g, k = divmod(g, grid.size)
+            vals.append(float(grid[k]))
+        base = dict(zip(names, reversed(vals), strict=True))
+        out.append(dict(base, sample=s) if spec.samples else base)
     return out
 
 
@@ -206,21 +248,54 @@ def sample_rng(seed: int, index: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
 
 
+def _evaluate(spec: SweepSpec, lo: int, hi: int) -> list[dict]:
+    """The definition's results for the points ``lo..hi-1``: one dict per point; an
+    exception in the definition (or a wrong number of results) fails these points
+    with its message instead of the task."""
+    d = definition(spec.name)
+    sub = points(spec, lo, hi)
+    rngs = [sample_rng(spec.seed, i) for i in range(lo, hi)] if spec.samples else None
+    try:
+        res = list(d.evaluate(sub, dict(spec.settings), rngs, spec.fast))
+        if len(res) != len(sub) or not all(isinstance(r, Mapping) for r in res):
+            raise RuntimeError(f"the definition gave {len(res)} results for {len(sub)} "
+                               "points")
+    except Exception as e:   # the definition's failure: recorded per point
+        res = [{"status": "error", "message": f"{type(e).__name__}: {e}"}] * len(sub)
+    return res
+
+
+@lru_cache(maxsize=4)
+def _line_results(spec_json: str, line: int) -> tuple[dict, ...]:
+    """The results of grid line ``line`` computed whole (``unit = "line"``), cached in
+    the worker process: the chunks that share a line compute it once per process.
+    ``spec_json`` has no chunk size, so the key and the numbers do not depend on it."""
+    spec = spec_from_dict({**json.loads(spec_json), "chunk": 1})
+    n = line_length(spec)
+    return tuple(_evaluate(spec, line * n, (line + 1) * n))
+
+
 def run_chunk(spec_json: str, chunk: int) -> tuple[int, list[dict], float]:
     """Evaluate one chunk (on a worker): (chunk index, rows, seconds).  Every point gets
     its parameters, its index, and a status and message; an exception in the
-    definition fails the chunk's points with its message instead of the task."""
+    definition fails the chunk's points with its message instead of the task.  With
+    ``unit = "line"`` the grid lines the chunk touches are computed whole and the
+    chunk keeps its points of them."""
     spec = spec_from_dict(json.loads(spec_json))
     d = definition(spec.name)
-    pts = points(spec)
-    lo, hi = chunk * spec.chunk, min(len(pts), (chunk + 1) * spec.chunk)
-    sub = pts[lo:hi]
-    rngs = [sample_rng(spec.seed, i) for i in range(lo, hi)] if spec.samples else None
+    lo, hi = chunk * spec.chunk, min(n_points(spec), (chunk + 1) * spec.chunk)
+    sub = points(spec, lo, hi)
     t0 = time.perf_counter()
-    try:
-        res = d.evaluate(sub, dict(spec.settings), rngs, spec.fast)
-    except Exception as e:   # the definition's failure: recorded per point
-        res = [{"status": "error", "message": f"{type(e).__name__}: {e}"}] * len(sub)
+    if d.unit == "line":
+        n = line_length(spec)
+        key = json.dumps({k: v for k, v in json.loads(spec_json).items() if k != "chunk"},
+                         sort_keys=True)
+        res = []
+        for line in range(lo // n, (hi - 1) // n + 1):
+            whole = _line_results(key, line)
+            res += whole[max(lo, line * n) - line * n:min(hi, (line + 1) * n) - line * n]
+    else:
+        res = _evaluate(spec, lo, hi)
     rows = []
     for i, (p, r) in enumerate(zip(sub, res, strict=True)):
         row = {"index": lo + i, **p}
@@ -271,11 +346,15 @@ def _read_chunk(folder: Path, c: int) -> list[dict] | None:
              for k, v in r.items()} for r in df.to_dict("records")]
 
 
-def _prepare(folder: Path, spec: SweepSpec, resume: bool) -> None:
-    """Create or reopen the sweep folder: absent or empty, or (with ``resume``) a sweep
-    folder of the same definition."""
+def _check_folder(folder: Path, spec: SweepSpec, resume: bool) -> None:
+    """Refuse an output folder before any work: a symbolic link, a file, a folder of
+    other files, or one of another sweep (or, without ``resume``, of a sweep)."""
     from .report import WRITER, check_parent, read_manifest
 
+    if folder.is_symlink():
+        raise bad("--out", str(folder), "a folder (absent, empty or a sweep folder of "
+                  "the workbench); this path is a symbolic link, which the workbench "
+                  "does not follow")
     check_parent(folder)
     stored = folder / "sweep.json"
     if folder.is_dir() and any(folder.iterdir()):
@@ -297,13 +376,40 @@ def _prepare(folder: Path, spec: SweepSpec, resume: bool) -> None:
                       f"{json.dumps(jsonable(spec.to_dict()))}")
     elif folder.exists() and not folder.is_dir():
         raise bad("--out", str(folder), "a folder; this path is a file")
+
+
+def _prepare(folder: Path, spec: SweepSpec, resume: bool) -> list[Path]:
+    """Create or reopen the sweep folder (checked by :func:`_check_folder`); returns
+    what this call created (removed again if the run ends before its first chunk)."""
+    from .report import WRITER
+
+    _check_folder(folder, spec, resume)
+    stored = folder / "sweep.json"
+    made = [q for q in (folder, folder / "chunks") if not q.exists()]
     (folder / "chunks").mkdir(parents=True, exist_ok=True)
     if not stored.exists():
         stored.write_text(json.dumps(jsonable(spec.to_dict()), indent=2) + "\n")
+        made.append(stored)
     if not (folder / "manifest.json").exists():
         (folder / "manifest.json").write_text(json.dumps(
             {"written_by": WRITER, "kind": KIND, "sweep": spec.name, "status": "running",
              "files": ["sweep.json"]}, indent=2) + "\n")
+        made.append(folder / "manifest.json")
+    return made
+
+
+def _unmake(made: list[Path]) -> None:
+    """Remove what :func:`_prepare` created, newest first, only while it is unchanged
+    (a file it wrote; a folder left empty): a refused or failed start leaves nothing
+    that would block the retry."""
+    for q in reversed(made):
+        try:
+            if q.is_dir() and not q.is_symlink():
+                q.rmdir()                 # only if empty
+            elif q.is_file():
+                q.unlink()
+        except OSError:
+            pass
 
 
 class _Progress:
@@ -339,16 +445,89 @@ class _Progress:
             print(file=self.stream, flush=True)
 
 
+#: Wall-clock bound (s) on reaching a scheduler given by address: the connection, the
+#: Dask handshake and its answer to an ``identity`` request.
+SCHEDULER_TIMEOUT = 5.0
+_ADDRESS = re.compile(r"(?:(?P<scheme>[A-Za-z][A-Za-z0-9+.-]*)://)?"
+                      r"(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(?P<port>\d{1,5})")
+
+
+def scheduler_address(address: str) -> str:
+    """``address`` as ``tcp://HOST:PORT`` (``HOST:PORT`` means tcp), or InputError: the
+    other schemes of Dask (``tls`` needs a security context, ``inproc`` lives inside
+    one process, ``ws``/``ucx`` need extras) are not what a command line can use."""
+    expected = "tcp://HOST:PORT, the address of a running Dask scheduler (PORT 1..65535)"
+    text = str(address).strip()
+    m = _ADDRESS.fullmatch(text)
+    scheme = ((m["scheme"] or "tcp") if m
+              else text.split("://", 1)[0] if "://" in text else "tcp")
+    if scheme.lower() == "tls":
+        raise bad("--scheduler", address, expected + "; tls:// needs a security context "
+                  "(certificates), which the command line does not take")
+    if scheme.lower() != "tcp":
+        raise bad("--scheduler", address, expected + f"; not the scheme {scheme}://")
+    if not m or not 1 <= int(m["port"]) <= 65535:
+        raise bad("--scheduler", address, expected)
+    return f"tcp://{m['host']}:{int(m['port'])}"
+
+
+def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
+    """Check that a Dask scheduler answers at ``address`` within ``timeout`` seconds
+    (connection, handshake and an ``identity`` request, all bounded); returns the
+    address as ``tcp://HOST:PORT``.  Anything else (refused, unreachable, a service
+    that is not Dask, or one that never answers) is an InputError with the reason."""
+    import asyncio
+
+    addr = scheduler_address(address)
+    box: dict[str, Any] = {}
+
+    async def ask():
+        from distributed.comm import connect
+
+        comm = await connect(addr, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    def run() -> None:
+        try:
+            box["answer"] = asyncio.run(asyncio.wait_for(ask(), timeout))
+        except BaseException as e:       # reported by the caller, never raised here
+            box["error"] = e
+
+    th = threading.Thread(target=run, name="workbench-probe-scheduler", daemon=True)
+    th.start()
+    th.join(timeout + 2.0)
+    why = None
+    if th.is_alive():
+        why = f"no answer within {timeout:g} s"
+    elif "error" in box:
+        e = box["error"]
+        why = (f"no answer within {timeout:g} s" if isinstance(e, (TimeoutError,
+               asyncio.TimeoutError)) else f"{type(e).__name__}: {e}")
+    elif not (isinstance(box.get("answer"), dict)
+              and box["answer"].get("type") == "Scheduler"):
+        why = "the service there is not a Dask scheduler"
+    if why:
+        why = " ".join(why.split())[:160]
+        raise bad("--scheduler", address, f"a running Dask scheduler, reached within "
+                  f"{timeout:g} s ({why})")
+    return addr
+
+
 def _client(scheduler: str | None, workers: int):
-    """A Dask client: on ``scheduler`` (an address), or on a local cluster of
-    ``workers`` single-threaded worker processes (closed with the client)."""
+    """A Dask client: on ``scheduler`` (an address checked by :func:`probe_scheduler`),
+    or on a local cluster of ``workers`` single-threaded worker processes (closed with
+    the client)."""
     import logging
 
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
         try:
-            return Client(scheduler, timeout="20s"), None
+            return Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT:g}s"), None
         except (OSError, TimeoutError) as e:
             raise bad("--scheduler", scheduler, f"a reachable Dask scheduler ({e})") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
@@ -388,21 +567,32 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
     workers = int(workers or os.cpu_count() or 1)
     if workers < 1:
         raise bad("--workers", workers, "a positive integer")
-    _prepare(folder, spec, resume)
-    pts = points(spec)
-    n_chunks = (len(pts) + spec.chunk - 1) // spec.chunk
+    # everything is checked before the folder is touched and before the first chunk
+    SweepSpec.validate(spec)
+    if d.parameter_check is not None:
+        d.parameter_check(dict(spec.settings), list(spec.axes))
+    _check_folder(folder, spec, resume)
+    if scheduler is not None:
+        scheduler = probe_scheduler(scheduler)
+    made = _prepare(folder, spec, resume)
+    n_total = n_points(spec)
+    n_chunks = (n_total + spec.chunk - 1) // spec.chunk
     rows: dict[int, list[dict]] = {}
     for c in range(n_chunks):
         got = _read_chunk(folder, c)
         if got is not None:
             rows[c] = got
     todo = [c for c in range(n_chunks) if c not in rows]
-    prog = _Progress(len(pts), sum(len(r) for r in rows.values()), quiet=quiet)
+    prog = _Progress(n_total, sum(len(r) for r in rows.values()), quiet=quiet)
     t0 = time.perf_counter()
     computed, chunk_s = 0, []
     spec_json = json.dumps(jsonable(spec.to_dict()))
     if todo:
-        client, cluster = _client(scheduler, workers)
+        try:
+            client, cluster = _client(scheduler, workers)
+        except BaseException:
+            _unmake(made)                 # nothing computed: leave no folder behind
+            raise
         try:
             futs = [client.submit(run_chunk, spec_json, c, pure=False,
                                   key=f"{spec.name}-chunk-{c}-{os.getpid()}-{t0}")
@@ -414,6 +604,10 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
                 computed += len(rr)
                 chunk_s.append(sec)
                 prog.update(len(rr), sum(r["status"] != "success" for r in rr))
+        except BaseException:
+            if not computed:
+                _unmake(made)
+            raise
         finally:
             client.close()
             if cluster is not None:
@@ -431,8 +625,8 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
             + list(d.columns) + ["status", "message"])
     chunk_files = [f"chunks/{_chunk_path(folder, c).name}" for c in range(n_chunks)]
     manifest = {"written_by": R.WRITER, "kind": KIND, "sweep": spec.name,
-                "description": d.description, "status": "success" if not failed
-                else "points_failed", "definition": spec.to_dict(),
+                "description": d.description, "status": Status.SUCCESS if not failed
+                else Status.POINTS_FAILED, "definition": spec.to_dict(),
                 "scheduler": scheduler or f"local ({workers} worker processes)",
                 "workers": workers if not scheduler else None,
                 "seeds": {"seed": spec.seed, "rule": "numpy.random.SeedSequence(seed), "
@@ -466,7 +660,7 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
         R.write_json(tmp / "manifest.json", {**manifest, "figures": names, "files": files})
 
     R.atomic_folder(folder, fill)
-    return SweepResult(status="success" if not failed else "points_failed",
+    return SweepResult(status=Status.SUCCESS if not failed else Status.POINTS_FAILED,
                        message=f"{len(allrows)} points ({computed} computed in this run, "
                        f"{failed} failed) in {wall:.1f} s", options=spec, spec=spec,
                        rows=allrows, summary=summary, folder=folder,

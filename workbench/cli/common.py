@@ -4,6 +4,7 @@ report and the default results folder."""
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
 from pathlib import Path
@@ -13,8 +14,38 @@ from ..core import InputError, raise_if_interrupted
 RESULTS = Path("results")
 
 
+class _FullMatch:
+    """A pattern whose ``match`` matches the whole string (argparse calls ``match``)."""
+
+    def __init__(self, pattern: re.Pattern):
+        self.pattern = pattern
+
+    def match(self, text: str):
+        return self.pattern.fullmatch(text)
+
+
+#: One unsigned number in any notation Python's float() reads (``1``, ``.5``, ``1e-3``,
+#: ``1E+06``, ``1_000``, ``inf``, ``nan``).
+_UNSIGNED = (r"(?:(?:\d(?:_?\d)*(?:\.(?:\d(?:_?\d)*)?)?|\.\d(?:_?\d)*)"
+             r"(?:[eE][+-]?\d(?:_?\d)*)?|inf(?:inity)?|nan)")
+#: An argument that starts with ``-`` but is a value, not an option: a negative number,
+#: or a list of numbers that starts with one (``-1e-3,0``, ``-1:1:5``).
+NEGATIVE_VALUE = re.compile(rf"-{_UNSIGNED}(?:\s*[,:;]\s*[+-]?{_UNSIGNED})*",
+                            re.IGNORECASE)
+
+
 class Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one-line InputErrors (exit 2, no usage dump)."""
+    """An argument parser whose errors are one-line InputErrors (exit 2, no usage dump).
+
+    A value that starts with ``-`` is read as a value, not as an option, when it is a
+    negative number in any notation or a list of numbers (:data:`NEGATIVE_VALUE`):
+    ``--range -1e6 1e6``, ``--x0 -1e-3,0``.  (argparse's own test, its
+    ``_negative_number_matcher``, knows only ``-1`` and ``-1.5``.)  No option of the
+    workbench looks like a number, so none is shadowed."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _FullMatch(NEGATIVE_VALUE)
 
     def error(self, message: str):
         raise InputError(message)

@@ -32,7 +32,7 @@ from ... import collocation as col
 from ... import continuation as cn
 from ... import stability as st
 from ...cas import rk4_step
-from ...core import bad
+from ...core import InputError, bad
 from ...models import gritli
 from ...sweeps import SweepDefinition
 from . import tracking as T
@@ -73,6 +73,26 @@ def _map_check(settings: Mapping[str, Any], axes) -> None:
         raise bad("--grid", len(axes), "two axes (NAME=LO:HI:N twice)")
     _check_axes([a[0] for a in axes], _loop().parameters.names, "gritli-stability-map")
     _values(settings)
+    # every grid value within its parameter's range, checked before any work: the ranges
+    # are intervals, so the ends of the axes (and the corners, for the constraints that
+    # couple parameters) stand for the whole grid
+    def grid(ax) -> str:
+        return f"--grid {ax[0]}={ax[1]:g}:{ax[2]:g}:{ax[3]}"
+
+    for ax in axes:
+        for v in (ax[1], ax[2]):
+            try:
+                _values(settings, **{ax[0]: v})
+            except InputError as e:
+                raise InputError(f"{grid(ax)}: {e}") from None
+    (a, alo, ahi, _), (b, blo, bhi, _) = axes
+    for av in (alo, ahi):
+        for bv in (blo, bhi):
+            try:
+                _values(settings, **{a: av, b: bv})
+            except InputError as e:
+                raise InputError(f"{grid(axes[0])} with {grid(axes[1])}: at ({a} = "
+                                 f"{av:g}, {b} = {bv:g}): {e}") from None
 
 
 def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
@@ -193,7 +213,7 @@ STABILITY_MAP = SweepDefinition(
     fast_axes=(("k3", 10.0, 60.0, 6), ("k4", 20.0, 40.0, 6)),
     settings=_model_settings(),
     columns=MAP_COLUMNS, evaluate=_map_evaluate, summarize=_map_summary,
-    figures=_map_figures, parameter_check=_map_check)
+    figures=_map_figures, parameter_check=_map_check, unit="line")
 
 
 # ----------------------------------------------------------------------- basin
@@ -215,6 +235,7 @@ def _basin_check(settings: Mapping[str, Any], axes) -> None:
             raise bad(f"--set {k}", settings[k], "a positive number")
     if settings["t_final"] / settings["dt"] > 2e6:
         raise bad("--set dt", settings["dt"], "at most 2e6 steps over t_final")
+    _values(settings)
 
 
 @lru_cache(maxsize=8)
@@ -400,6 +421,7 @@ def _mc_check(settings, axes) -> None:
     if not settings["t_final"] > 2:
         raise bad("--set t_final", settings["t_final"], "> 2 s (the disturbance is on "
                   "[2, 5) s)")
+    _values(settings)
 
 
 @lru_cache(maxsize=4)
