@@ -361,3 +361,101 @@ def test_a_million_rows_fit_in_under_two_gib(tmp_path):
     assert r.returncode == 0, r.stderr
     peak_kib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     assert peak_kib < 2 * 1024 ** 2
+
+
+# ------------------------------------------------------------ issue 23 (hostile-but-fair)
+@pytest.mark.parametrize("row, needle", [
+    (lambda i: [0.0, 0.0, 0.0], "no excitation"),                     # all zeros
+    (lambda i: [0.1, 0.2, 1.0], "no excitation"),                     # constant q1/q2/u
+    (lambda i: [0.0, 0.2, 40 * np.sin(0.05 * i)], "does not excite p2(1+rho)"),  # q2 stuck
+])
+def test_a_record_without_excitation_is_refused_in_one_line(tmp_path, row, needle):
+    """(Phi'Phi) of (13) is singular on such a record: refused, never LinAlgError."""
+    path = _write(tmp_path / "flat.csv", [[i * 0.005, *row(i)] for i in range(400)])
+    with pytest.raises(InputError) as ei:
+        I.identify(I.load_csv(path))
+    assert needle in str(ei.value) and "\n" not in str(ei.value)
+
+
+def test_identify_cli_without_excitation_is_exit_2(cli, tmp_path):
+    path = _write(tmp_path / "zeros.csv", [[i * 0.005, 0.0, 0.0, 0.0] for i in range(400)])
+    r = cli("identify", str(path), "--out", str(tmp_path / "o"), "--quiet")
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2 and len(lines) == 1 and "no excitation" in lines[0], r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_very_long_line_is_refused_without_holding_it(tmp_path):
+    """A 20 MB line of 10 M fields: refused at MAX_LINE characters; the reader's peak
+    (tracemalloc, Python allocations) stays far below the line's size."""
+    import tracemalloc
+
+    path = tmp_path / "wide.csv"
+    with path.open("w") as fh:
+        fh.write("t,q1,q2,u\n0,0,0,0\n")
+        for _ in range(100):
+            fh.write("1," * 100_000)
+        fh.write("1\n")
+    assert path.stat().st_size > 20e6
+    tracemalloc.start()
+    try:
+        with pytest.raises(InputError, match=f"line 3 is longer than {I.data.MAX_LINE}"):
+            I.load_csv(path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 5e6
+
+
+def test_a_line_at_the_limit_is_read(tmp_path, monkeypatch):
+    monkeypatch.setattr(I.data, "MAX_LINE", 40)
+    rows = [[f"{i * 0.005:.3f}", "0", f"{0.01 * i:.2f}", "1"] for i in range(200)]
+    rest = len(f"{rows[10][0]},,{rows[10][2]},{rows[10][3]}")      # all but q1
+    rows[10] = [rows[10][0], "0." + "0" * (40 - rest - 2), rows[10][2], rows[10][3]]
+    path = _write(tmp_path / "ok.csv", rows)
+    assert len(path.read_text().splitlines()[11]) == 40      # exactly at the limit: read
+    assert I.load_csv(path).t.size == 200
+    path.write_bytes(path.read_bytes().replace(b"\n", b"\r\n"))      # with \r\n ends
+    assert I.load_csv(path).t.size == 200
+    rows[10][1] += "0"                               # one more character: refused
+    with pytest.raises(InputError, match="line 12 is longer than 40"):
+        I.load_csv(_write(tmp_path / "long.csv", rows))
+
+
+@pytest.mark.parametrize("codec", ["utf-32", "utf-32-le", "utf-32-be"])
+def test_utf32_is_read_as_utf32(tmp_path, codec):
+    text = "t,q1,q2,u\n" + "\n".join(",".join(str(x) for x in r) for r in _rows()) + "\n"
+    data = text.encode(codec)
+    if codec != "utf-32":                            # the BOM of that byte order
+        data = "\ufeff".encode(codec) + data
+    (tmp_path / "u32.csv").write_bytes(data)
+    e = I.load_csv(tmp_path / "u32.csv")
+    ref = I.load_csv(_write(tmp_path / "u8.csv", _rows()))
+    for a in ("t", "q1", "q2", "u"):
+        np.testing.assert_array_equal(getattr(e, a), getattr(ref, a))
+
+
+@pytest.mark.parametrize("window, needle", [
+    ({"t_start": float("nan")}, "--t-start = nan"),
+    ({"t_start": float("inf")}, "--t-start = inf"),
+    ({"t_end": float("-inf")}, "--t-end = -inf"),
+    ({"t_start": 0.5, "t_end": 0.5}, "before --t-end = 0.5"),
+    ({"t_start": 0.6, "t_end": 0.2}, "before --t-end = 0.2"),
+])
+def test_a_window_that_is_not_finite_or_empty_is_refused(tmp_path, window, needle):
+    path = _write(tmp_path / "ok.csv", _rows())
+    with pytest.raises(InputError) as ei:
+        I.load_csv(path, **window)
+    assert needle in str(ei.value)
+
+
+def test_identify_cli_refuses_t_start_nan_and_reads_negative_times(cli, tmp_path):
+    path = _write(tmp_path / "ok.csv", _rows())
+    r = cli("identify", str(path), "--t-start", "nan", "--quiet", "--out",
+            str(tmp_path / "o"))
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2 and len(lines) == 1 and "--t-start = nan" in lines[0]
+    # a negative time in scientific notation is a value, not an option
+    r = cli("identify", str(path), "--t-start", "-1e-3", "--t-end", "-1E-4", "--quiet",
+            "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "expected at least 100" in r.stderr, r.stderr

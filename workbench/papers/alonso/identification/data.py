@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ....core import InputError, bad, check_int, show
+from ....core import InputError, as_float, bad, check_int, show
 from .experiments import Experiment
 
 REQUIRED = ("t", "q1", "q2", "u")
@@ -24,20 +24,52 @@ REQUIRED = ("t", "q1", "q2", "u")
 MAX_ROWS = 1_000_000
 #: Largest magnitude accepted in any column (SI units: s, rad, input units).
 MAX_ABS = 1e6
+#: Longest line read (characters, without its end): a row of a few numbers is under
+#: 200; a longer line is refused as soon as the reader passes this, so memory does not
+#: grow with the length of a line (a 30 MB line of 10 M fields peaked at 881 MB).
+MAX_LINE = 65536
 
 
 def _open_text(path: Path):
-    """The file as a text stream: UTF-8 (with or without the BOM spreadsheets write) or
-    UTF-16 with a BOM; a binary file is refused in one line."""
+    """The file as a text stream: UTF-8 (with or without the BOM spreadsheets write),
+    UTF-16 or UTF-32 with a BOM; a binary file is refused in one line."""
     with path.open("rb") as fh:
         head = fh.read(65536)
-    if head.startswith((b"\xff\xfe", b"\xfe\xff")):
+    if head.startswith((b"\xff\xfe\x00\x00", b"\x00\x00\xfe\xff")):
+        encoding = "utf-32"            # before UTF-16: its BOM starts with UTF-16's
+    elif head.startswith((b"\xff\xfe", b"\xfe\xff")):
         encoding = "utf-16"
     elif b"\x00" in head:
         raise InputError(f"{path.name}: a binary file (NUL bytes), not a CSV text file")
     else:
         encoding = "utf-8-sig"
     return path.open("r", encoding=encoding, newline="")
+
+
+def _lines(fh, path: Path):
+    """The lines of a text stream with a bounded length (:data:`MAX_LINE`), read in
+    blocks of 1 MiB: a longer line is refused in one line before it is held whole."""
+    carry, n = "", 0
+
+    def too_long(k: int) -> InputError:
+        return InputError(f"{path.name}: line {k} is longer than {MAX_LINE} characters "
+                          "(the limit); expected rows of a few numbers (t, q1, q2, u)")
+
+    while True:
+        block = fh.read(1 << 20)
+        if not block:
+            if carry:
+                yield carry
+            return
+        parts = (carry + block).splitlines(keepends=True)
+        carry = "" if parts[-1].endswith(("\n", "\r")) else parts.pop()
+        for i, line in enumerate(parts):
+            if len(line) > MAX_LINE and len(line.rstrip("\r\n")) > MAX_LINE:
+                raise too_long(n + i + 1)
+        if len(carry) > MAX_LINE:
+            raise too_long(n + len(parts) + 1)
+        n += len(parts)
+        yield from parts
 
 
 def _read_rows(path: Path, t_start, t_end, step: int):
@@ -47,8 +79,8 @@ def _read_rows(path: Path, t_start, t_end, step: int):
     kept = seen = 0
     encoding = "UTF-8"
     with _open_text(path) as fh:
-        encoding = "UTF-16" if fh.encoding == "utf-16" else "UTF-8"
-        reader = csv.reader(fh)
+        encoding = {"utf-16": "UTF-16", "utf-32": "UTF-32"}.get(fh.encoding, "UTF-8")
+        reader = csv.reader(_lines(fh, path))
         rownum = 1
         try:
             try:
@@ -98,6 +130,9 @@ def _read_rows(path: Path, t_start, t_end, step: int):
         except UnicodeDecodeError:
             raise InputError(f"{path.name}: not {encoding} text (near row {rownum + 1}); "
                              "save the CSV as UTF-8") from None
+        except csv.Error as e:            # e.g. a NUL byte in a line
+            raise InputError(f"{path.name}: row {rownum + 1} is not CSV text ({e}); save "
+                             "the CSV as UTF-8") from None
     return np.frombuffer(out, dtype=float).reshape(-1, len(REQUIRED)), np.frombuffer(rows,
                                                                                     "q")
 
@@ -110,14 +145,20 @@ def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None
     (the rows kept may be at most :data:`MAX_ROWS`; the file itself may be longer).
 
     Raises InputError naming the row and column of the first problem: a file that is not
-    UTF-8/UTF-16 text, missing columns, non-numeric, NaN or implausibly large entries,
-    non-increasing time, a non-uniform or implausible sample time (outside 0.1 ms .. 1 s,
-    or varying by more than 1 %).
+    UTF-8/UTF-16/UTF-32 text, a line longer than :data:`MAX_LINE`, missing columns,
+    non-numeric, NaN or implausibly large entries, non-increasing time, a non-uniform or
+    implausible sample time (outside 0.1 ms .. 1 s, or varying by more than 1 %), a
+    record without excitation (every signal constant); and a window that is not finite
+    or not ``t_start < t_end``.
     """
     path = Path(path)
     if not path.is_file():
         raise bad("FILE", str(path), "an existing CSV file")
     step = check_int("--decimate", decimate, 1)
+    t_start = None if t_start is None else as_float("--t-start", t_start)
+    t_end = None if t_end is None else as_float("--t-end", t_end)
+    if t_start is not None and t_end is not None and not t_start < t_end:
+        raise bad("--t-start", t_start, f"a time before --t-end = {show(t_end)}")
     data, rownum = _read_rows(path, t_start, t_end, step)
     t = data[:, 0]
     if t.size < 100:
@@ -138,6 +179,9 @@ def load_csv(path: str | Path, name: str | None = None, *, t_start: float | None
                          f"{dt[off[0]]:g} s "
                          f"differs from the sample time {Ts:g} s by more than 1 %")
     q1, u = data[:, 1].copy(), data[:, 3].copy()
+    if np.ptp(q1) < 1e-9 and np.ptp(data[:, 2]) < 1e-9 and np.ptp(u) < 1e-9:
+        raise InputError(f"{path.name}: no excitation (q1, q2 and u are constant over the "
+                         f"{t.size} rows fitted); expected a record of a moving system")
     kind = "fixed" if np.ptp(q1) < 1e-9 else ("free" if not np.any(u) else "full")
     return Experiment(name or path.stem, kind, t.copy(), u, u, q1, data[:, 2].copy(), None,
                       f"measured data from {path.name}")

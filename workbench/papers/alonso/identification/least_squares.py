@@ -10,7 +10,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ....core import Result, bad
+from ....core import InputError, Result, bad
 from ....models import alonso
 from .signals import Signals
 
@@ -72,6 +72,16 @@ def least_squares(setup: str, s: Signals, theta_c: Mapping[str, float] | None = 
                   ) -> LSResult:
     """Least squares (13) for one set-up, with standard errors sigma^2 (Phi'Phi)^-1."""
     phi, Phi, names = regressors(setup, s, theta_c)
+    # a record that does not excite a parameter leaves its column of Phi zero, or
+    # collinear with others: (Phi'Phi) is singular and (13) has no unique solution
+    # (a column at rounding level, as the smoothed derivative of a constant angle, is zero)
+    norms = np.linalg.norm(Phi, axis=0)
+    flat = [n for n, c in zip(names, norms, strict=True) if not c > 1e-9 * norms.max()]
+    if flat or np.linalg.cond(Phi / norms) > 1e10:
+        raise InputError(f"the record does not excite {', '.join(flat or names)} (set-up "
+                         f"{setup}: the regressors of (13) are "
+                         + ("zero" if flat else "collinear")
+                         + "); expected a record in which the input and the angles vary")
     th, *_ = np.linalg.lstsq(Phi, phi, rcond=None)
     r = phi - Phi @ th
     dof = max(phi.size - th.size, 1)
