@@ -146,3 +146,61 @@ def test_show_and_export_read_any_results_folder(cli, tmp_path):
     assert r.returncode == 0 and r"\label{tab:identify-run:fit_percent}" in r.stdout
     r = cli("show", "compare-nothing", cwd=tmp_path)
     assert r.returncode == 2 and "identify-run" in r.stderr    # says what there is
+
+
+# ------------------------------------------------ issue 23: negative numbers are values
+@pytest.mark.parametrize("argv, dest, value", [
+    (["continue", "m.py", "--param", "p", "--range", "-1e6", "1e6"], "range", ["-1e6", "1e6"]),
+    (["continue", "m.py", "--param", "p", "--range", "-1E+06", "-.5"], "range",
+     ["-1E+06", "-.5"]),
+    (["continue", "m.py", "--param", "p", "--range", "-inf", "-1_000"], "range",
+     ["-inf", "-1_000"]),
+    (["continue", "m.py", "--param", "p", "--range", "0", "1", "--x0", "-1e-3,0"], "x0",
+     "-1e-3,0"),
+    (["continue", "m.py", "--param", "p", "--range", "0", "1", "--x0", "-1.,-2e-1"], "x0",
+     "-1.,-2e-1"),
+    (["continue", "m.py", "--param", "p", "--range", "0", "1", "--set", "a=-1"], "set",
+     ["a=-1"]),
+    (["continue", "m.py", "--param", "p", "--range", "0", "1", "--ds-max", "-1e-2"],
+     "ds_max", -0.01),
+    (["sweep", "s", "--grid", "k=-1:1:5"], "grid", ["k=-1:1:5"]),
+    (["sweep", "s", "--grid", "-1e-3:1:5"], "grid", ["-1e-3:1:5"]),
+    (["sweep", "s", "--set", "k4=-1e-3"], "set", ["k4=-1e-3"]),
+    (["identify", "f.csv", "--t-start", "-2.5e-1"], "t_start", -0.25),
+])
+def test_negative_numbers_in_any_notation_are_values(argv, dest, value):
+    from workbench.cli import build_parser
+
+    assert getattr(build_parser().parse_args(argv), dest) == value
+
+
+def test_options_are_still_options():
+    from workbench.cli import build_parser
+    from workbench.core import InputError
+
+    with pytest.raises(InputError, match="expected 2 arguments"):
+        build_parser().parse_args(["continue", "m.py", "--param", "p", "--range", "-1e6",
+                                   "--quiet"])
+    with pytest.raises(InputError, match="unrecognized arguments: -x"):
+        build_parser().parse_args(["sweep", "s", "-x"])
+
+
+@pytest.mark.parametrize("args, needle", [
+    # --range and --x0 parsed: the run reaches the check of x0's length
+    (["continue", "examples/bautin.py", "--param", "mu", "--range", "-1e6", "-1e5",
+      "--x0", "-1e-3,0,5", "--quiet"], "--x0"),
+    (["continue", "examples/bautin.py", "--param", "mu", "--range", "1e6", "-1e6",
+      "--quiet"], "LO < HI"),
+    (["sweep", "gritli-stability-map", "--grid", "m1=-1e-3:1:5", "--grid", "k4=1:2:3",
+      "--quiet"], "--grid m1=-0.001:1:5: parameter m1"),
+])
+def test_negative_numbers_reach_the_commands(cli, tmp_path, args, needle):
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    args = [str(root / a) if a.startswith("examples/") else a for a in args]
+    r = cli(*args, "--out", str(tmp_path / "o"), cwd=tmp_path)
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
+    assert "expected one argument" not in r.stderr
+    assert "expected 2 arguments" not in r.stderr

@@ -177,7 +177,8 @@ def _map_figures(rows: list[dict], settings, spec) -> dict:
         ax.set_ylabel(f"${b[0]}_{{{b[1:]}}}$" if len(b) > 1 else b)
         if np.isfinite(P).any():
             ax.plot([], [], color="k", lw=0.5, label="period of the cycle from HB")
-        ax.legend(loc="upper left", fontsize=6)
+        if ax.get_legend_handles_labels()[0]:       # nothing to label on a bare map
+            ax.legend(loc="upper left", fontsize=6)
         return f
 
     return {"stability_map": fig}
@@ -525,7 +526,8 @@ def _mc_figures(rows: list[dict], settings, spec) -> dict:
         a1.set_xlabel("cost $J$")
         a1.set_ylabel("empirical CDF")
         a1.set_title(f"(b) {len(rows)} realisations")
-        a1.legend(fontsize=6)
+        if a1.get_legend_handles_labels()[0]:       # every run may have failed
+            a1.legend(fontsize=6)
         return f
 
     return {"tracking_monte_carlo": fig}
