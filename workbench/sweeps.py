@@ -35,7 +35,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from .core import Options, Result, Status, bad, jsonable
+from .core import Options, Result, Status, bad, check_int, jsonable
 
 #: name -> "module:attribute" of the definitions (importable on every worker)
 REGISTRY = {
@@ -128,8 +128,8 @@ class SweepSpec(Options):
                           "limit on the points of a sweep)")
         if len({ax[0] for ax in self.axes}) != len(self.axes):
             raise bad("--grid", ",".join(ax[0] for ax in self.axes), "distinct names")
-        self.integer("samples", 0, MAX_POINTS)
-        self.integer("chunk", 1, 10 ** 7)
+        check_int("--samples", self.samples, 0, MAX_POINTS)
+        check_int("--chunk", self.chunk, 1, 10 ** 7)
         total = n_points(self)
         if total > MAX_POINTS:
             what = " x ".join([str(int(ax[3])) for ax in self.axes]
@@ -201,12 +201,12 @@ def make_spec(name: str, grid: Sequence[tuple] | None = None, samples: int | Non
             if not np.isfinite(v):
                 raise bad(f"--set {k}", v, "a finite number")
         st[k] = v
-    if d.parameter_check is not None:
-        d.parameter_check(st, axes)
     n_line = axes[-1][3] if axes else 1
     spec = SweepSpec(name=name, axes=tuple(axes), samples=int(n_samples), seed=int(seed),
                      settings=tuple(sorted(st.items())), fast=bool(fast),
                      chunk=int(chunk or d.chunk or n_line))
+    if d.parameter_check is not None:       # on axes the spec has checked (finite, sizes)
+        d.parameter_check(st, axes)
     return spec
 
 

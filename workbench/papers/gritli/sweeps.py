@@ -236,6 +236,9 @@ def _basin_check(settings: Mapping[str, Any], axes) -> None:
             raise bad(f"--set {k}", settings[k], "a positive number")
     if settings["t_final"] / settings["dt"] > 2e6:
         raise bad("--set dt", settings["dt"], "at most 2e6 steps over t_final")
+    if not settings["epsilon"] > 0:
+        raise bad("--set epsilon", settings["epsilon"], "a number > 0 (the dead-zone "
+                  "radius of (22) the LMI gain is designed for)")
     _values(settings)
 
 
@@ -351,7 +354,8 @@ def _basin_figures(rows: list[dict], settings, spec) -> dict:
         ax.set_ylim(blo, bhi)
         ax.set_xlabel(r"$\theta_1(0)$ [deg]")
         ax.set_ylabel(r"$\dot\theta_1(0)$ [rad/s]")
-        ax.legend(loc="upper right", fontsize=6)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right", fontsize=6)
         return f
 
     return {"basin": fig}
@@ -422,6 +426,11 @@ def _mc_check(settings, axes) -> None:
     if not settings["t_final"] > 2:
         raise bad("--set t_final", settings["t_final"], "> 2 s (the disturbance is on "
                   "[2, 5) s)")
+    if not settings["epsilon"] > 0:
+        raise bad("--set epsilon", settings["epsilon"], "a number > 0 (the dead-zone "
+                  "radius of (22) the LMI gain is designed for)")
+    if not settings["friction_max"] >= 0:
+        raise bad("--set friction_max", settings["friction_max"], "a number >= 0")
     _values(settings)
 
 
