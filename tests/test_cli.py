@@ -194,13 +194,15 @@ def test_options_are_still_options():
     (["sweep", "gritli-stability-map", "--grid", "m1=-1e-3:1:5", "--grid", "k4=1:2:3",
       "--quiet"], "--grid m1=-0.001:1:5: parameter m1"),
 ])
-def test_negative_numbers_reach_the_commands(cli, tmp_path, args, needle):
+def test_negative_numbers_reach_the_commands(tmp_path, args, needle, capsys):
     from pathlib import Path
+
+    from workbench.cli import main
 
     root = Path(__file__).resolve().parent.parent
     args = [str(root / a) if a.startswith("examples/") else a for a in args]
-    r = cli(*args, "--out", str(tmp_path / "o"), cwd=tmp_path)
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
-    assert "expected one argument" not in r.stderr
-    assert "expected 2 arguments" not in r.stderr
+    code = main([*args, "--out", str(tmp_path / "o")])
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1 and needle in lines[0], lines
+    assert "expected one argument" not in lines[0]
+    assert "expected 2 arguments" not in lines[0]

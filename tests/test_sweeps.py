@@ -148,20 +148,41 @@ def test_points_are_row_major_with_the_samples_inside():
     (("tracking-monte-carlo", "--set", "controllers=pid"), "subset"),
     (("nosuch",), "one of gritli-stability-map"),
     (("gritli-basin", "--workers", "0"), "positive integer"),
-    # issue 23: refused up front, before any folder or chunk
-    (("tracking-monte-carlo", "--samples", "0"), "a positive integer"),
-    (("gritli-stability-map", "--grid", "k3=1:60:1000000000"), "N at most 1000000"),
-    (("gritli-stability-map", "--grid", "m1=-1:0.2:3", "--grid", "k4=1:2:3"),
-     "--grid m1=-1:0.2:3: parameter m1"),
-    (("gritli-basin", "--set", "m1=-1"), "parameter m1"),
-    (("gritli-basin", "--scheduler", "inproc://x"), "--scheduler"),
-    (("gritli-basin", "--scheduler", "tls://127.0.0.1:8786"), "security context"),
-    (("gritli-stability-map", "--grid", "-1:1:5"), "NAME=LO:HI:N"),    # a value, parsed
 ])
 def test_bad_input_is_one_line_and_exit_2(args, match, tmp_path):
     r = _cli(*args, "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and match in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("args, match", [
+    # issue 23: refused up front, before any folder or chunk (in-process: quick)
+    (("tracking-monte-carlo", "--samples", "0"), "--samples = 0 is invalid: expected a "
+     "positive integer"),
+    (("tracking-monte-carlo", "--samples", "2000000"), "--samples = 2000000"),
+    (("gritli-stability-map", "--grid", "k3=1:60:1000000000"), "N at most 1000000"),
+    (("gritli-stability-map", "--grid", "k3=1:60:2000", "--grid", "k4=1:60:2000"),
+     "at most 1000000 points in all (this sweep has 4000000)"),
+    (("gritli-stability-map", "--grid", "m1=-1:0.2:3", "--grid", "k4=1:2:3"),
+     "--grid m1=-1:0.2:3: parameter m1"),
+    (("gritli-stability-map", "--grid", "k3=nan:1:5", "--grid", "k4=1:2:3"), "finite LO"),
+    (("gritli-basin", "--set", "m1=-1"), "parameter m1"),
+    (("gritli-basin", "--set", "law=lmi", "--set", "epsilon=-1"), "--set epsilon"),
+    (("tracking-monte-carlo", "--set", "friction_max=-1e-3"), "--set friction_max"),
+    (("gritli-basin", "--chunk", "100000000"), "--chunk = 100000000"),
+    (("gritli-basin", "--scheduler", "inproc://x"), "--scheduler"),
+    (("gritli-basin", "--scheduler", "tls://127.0.0.1:8786"), "security context"),
+    (("gritli-basin", "--scheduler", "http://127.0.0.1:8786"), "not the scheme http://"),
+    (("gritli-basin", "--scheduler", "foo"), "tcp://HOST:PORT"),
+    (("gritli-stability-map", "--grid", "-1:1:5"), "NAME=LO:HI:N"),    # a value, parsed
+])
+def test_bad_input_is_refused_before_any_folder(args, match, tmp_path, capsys):
+    from workbench.cli import main
+
+    code = main(["sweep", *args, "--out", str(tmp_path / "o"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and match in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "o").exists()
 
 
