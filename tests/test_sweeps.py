@@ -232,7 +232,7 @@ def threads_cluster():
 
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
                       host="127.0.0.1", dashboard_address=None,
-                      silence_logs=logging.CRITICAL) as c:
+                      worker_dashboard_address=None, silence_logs=logging.CRITICAL) as c:
         yield c.scheduler_address
 
 
@@ -417,3 +417,28 @@ def test_a_refused_scheduler_is_one_line_and_leaves_no_folder(not_dask, tmp_path
 
 def test_the_probe_accepts_a_real_scheduler(threads_cluster):
     assert S.probe_scheduler(threads_cluster) == threads_cluster
+
+
+def test_a_scheduler_without_workers_is_named(capsys, tmp_path, failing):
+    """The chunks wait for workers that may join later; the run says so (one line)."""
+    import logging
+    import threading
+
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=0, processes=False, protocol="tcp", host="127.0.0.1",
+                      dashboard_address=None, worker_dashboard_address=None,
+                      silence_logs=logging.CRITICAL) as c:
+        box = {}
+        th = threading.Thread(target=lambda: box.update(res=S.run_sweep(
+            S.make_spec(failing), tmp_path / "w", scheduler=c.scheduler_address,
+            make_figures=False)))
+        th.start()
+        err, deadline = "", time.time() + 30
+        while "has no workers yet" not in err and time.time() < deadline:
+            time.sleep(0.1)
+            err += capsys.readouterr().err
+        assert "has no workers yet" in err and "dask worker tcp://127.0.0.1:" in err
+        c.scale(1)                                    # a worker joins: the run ends
+        th.join(60)
+    assert box["res"].status == "points_failed" and len(box["res"].rows) == 5

@@ -476,6 +476,11 @@ def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
     (connection, handshake and an ``identity`` request, all bounded); returns the
     address as ``tcp://HOST:PORT``.  Anything else (refused, unreachable, a service
     that is not Dask, or one that never answers) is an InputError with the reason."""
+    return _probe(address, timeout)[0]
+
+
+def _probe(address: str, timeout: float) -> tuple[str, dict]:
+    """:func:`probe_scheduler`, with the scheduler's ``identity`` answer."""
     import asyncio
 
     addr = scheduler_address(address)
@@ -514,7 +519,7 @@ def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
         why = " ".join(why.split())[:160]
         raise bad("--scheduler", address, f"a running Dask scheduler, reached within "
                   f"{timeout:g} s ({why})")
-    return addr
+    return addr, box["answer"]
 
 
 def _client(scheduler: str | None, workers: int):
@@ -573,7 +578,10 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
         d.parameter_check(dict(spec.settings), list(spec.axes))
     _check_folder(folder, spec, resume)
     if scheduler is not None:
-        scheduler = probe_scheduler(scheduler)
+        scheduler, ident = _probe(scheduler, SCHEDULER_TIMEOUT)
+        if not ident.get("workers") and not quiet:
+            print(f"sweep: the scheduler at {scheduler} has no workers yet; the chunks "
+                  f"wait for one (dask worker {scheduler})", file=sys.stderr, flush=True)
     made = _prepare(folder, spec, resume)
     n_total = n_points(spec)
     n_chunks = (n_total + spec.chunk - 1) // spec.chunk
