@@ -45,8 +45,9 @@ REGISTRY = {
 }
 KIND = "sweep"
 #: Largest number of points of one sweep (grid points times samples), refused up front:
-#: the driver keeps one row per point in memory (a few hundred bytes each) and the
-#: cheapest point (a basin run) takes about 0.1 s, so 10**6 points is days of work.
+#: the driver keeps one row per point in memory (a few hundred bytes each), and the
+#: cheapest point, a default basin run, takes about 0.1 s (measured in a chunk of 100),
+#: so 10**6 points is more than a day of work on one core.
 MAX_POINTS = 1_000_000
 
 
@@ -399,9 +400,9 @@ def _prepare(folder: Path, spec: SweepSpec, resume: bool) -> list[Path]:
 
 
 def _unmake(made: list[Path]) -> None:
-    """Remove what :func:`_prepare` created, newest first, only while it is unchanged
-    (a file it wrote; a folder left empty): a refused or failed start leaves nothing
-    that would block the retry."""
+    """Remove what :func:`_prepare` created, newest first (the files it wrote; its
+    folders only if they are empty): a start refused or failed before the first chunk
+    leaves nothing that would block the retry."""
     for q in reversed(made):
         try:
             if q.is_dir() and not q.is_symlink():
