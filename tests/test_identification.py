@@ -449,13 +449,17 @@ def test_a_window_that_is_not_finite_or_empty_is_refused(tmp_path, window, needl
     assert needle in str(ei.value)
 
 
-def test_identify_cli_refuses_t_start_nan_and_reads_negative_times(cli, tmp_path):
+def test_identify_cli_refuses_t_start_nan_and_reads_negative_times(tmp_path, capsys):
+    from workbench.cli import main
+
     path = _write(tmp_path / "ok.csv", _rows())
-    r = cli("identify", str(path), "--t-start", "nan", "--quiet", "--out",
-            str(tmp_path / "o"))
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert r.returncode == 2 and len(lines) == 1 and "--t-start = nan" in lines[0]
+    code = main(["identify", str(path), "--t-start", "nan", "--quiet", "--out",
+                 str(tmp_path / "o")])
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1 and "--t-start = nan" in lines[0]
     # a negative time in scientific notation is a value, not an option
-    r = cli("identify", str(path), "--t-start", "-1e-3", "--t-end", "-1E-4", "--quiet",
-            "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and "expected at least 100" in r.stderr, r.stderr
+    code = main(["identify", str(path), "--t-start", "-1e-3", "--t-end", "-1E-4", "--quiet",
+                 "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2 and "expected at least 100" in err, err
+    assert not (tmp_path / "o").exists()
