@@ -442,3 +442,20 @@ def test_a_scheduler_without_workers_is_named(capsys, tmp_path, failing):
         c.scale(1)                                    # a worker joins: the run ends
         th.join(60)
     assert box["res"].status == "points_failed" and len(box["res"].rows) == 5
+
+
+def test_workers_that_cannot_run_the_workbench_are_one_line(threads_cluster, failing,
+                                                           tmp_path, monkeypatch):
+    """A worker started from another environment fails the task itself (outside the
+    definition, whose failures are rows): simulated by a task that cannot import."""
+    from workbench.core import InputError
+
+    def foreign(spec_json, chunk):
+        raise ModuleNotFoundError("No module named 'workbench'")
+
+    monkeypatch.setattr(S, "run_chunk", foreign)
+    with pytest.raises(InputError, match="start the workers from this environment") as ei:
+        S.run_sweep(S.make_spec(failing), tmp_path / "x", scheduler=threads_cluster,
+                    quiet=True, make_figures=False)
+    assert "No module named 'workbench'" in str(ei.value) and "\n" not in str(ei.value)
+    assert not (tmp_path / "x").exists()        # nothing was computed: nothing is left

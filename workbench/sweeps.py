@@ -607,7 +607,19 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
                                   key=f"{spec.name}-chunk-{c}-{os.getpid()}-{t0}")
                     for c in todo]
             for fut in as_completed(futs):
-                c, rr, sec = fut.result()
+                try:
+                    c, rr, sec = fut.result()
+                except Exception as e:
+                    if scheduler is None:
+                        raise                 # our own local workers: a bug
+                    # run_chunk records the definition's failures; a task that fails
+                    # is a worker that cannot run the workbench (or that died)
+                    why = " ".join(f"{type(e).__name__}: {e}".split())[:200]
+                    raise bad("--scheduler", scheduler, "workers that run the "
+                              f"workbench's chunks; a chunk failed on a worker ({why}); "
+                              "start the workers from this environment (they import "
+                              "workbench); the chunks done are kept for --resume"
+                              ) from None
                 _write_chunk(folder, c, rr)
                 rows[c] = _read_chunk(folder, c)    # as a resumed run will read it
                 computed += len(rr)
