@@ -32,7 +32,7 @@ from ... import collocation as col
 from ... import continuation as cn
 from ... import stability as st
 from ...cas import rk4_step
-from ...core import bad
+from ...core import InputError, bad
 from ...models import gritli
 from ...sweeps import SweepDefinition
 from . import tracking as T
@@ -73,6 +73,26 @@ def _map_check(settings: Mapping[str, Any], axes) -> None:
         raise bad("--grid", len(axes), "two axes (NAME=LO:HI:N twice)")
     _check_axes([a[0] for a in axes], _loop().parameters.names, "gritli-stability-map")
     _values(settings)
+    # every grid value within its parameter's range, checked before any work: the ranges
+    # are intervals, so the ends of the axes (and the corners, for the constraints that
+    # couple parameters) stand for the whole grid
+    def grid(ax) -> str:
+        return f"--grid {ax[0]}={ax[1]:g}:{ax[2]:g}:{ax[3]}"
+
+    for ax in axes:
+        for v in (ax[1], ax[2]):
+            try:
+                _values(settings, **{ax[0]: v})
+            except InputError as e:
+                raise InputError(f"{grid(ax)}: {e}") from None
+    (a, alo, ahi, _), (b, blo, bhi, _) = axes
+    for av in (alo, ahi):
+        for bv in (blo, bhi):
+            try:
+                _values(settings, **{a: av, b: bv})
+            except InputError as e:
+                raise InputError(f"{grid(axes[0])} with {grid(axes[1])}: at ({a} = "
+                                 f"{av:g}, {b} = {bv:g}): {e}") from None
 
 
 def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
@@ -157,7 +177,8 @@ def _map_figures(rows: list[dict], settings, spec) -> dict:
         ax.set_ylabel(f"${b[0]}_{{{b[1:]}}}$" if len(b) > 1 else b)
         if np.isfinite(P).any():
             ax.plot([], [], color="k", lw=0.5, label="period of the cycle from HB")
-        ax.legend(loc="upper left", fontsize=6)
+        if ax.get_legend_handles_labels()[0]:       # nothing to label on a bare map
+            ax.legend(loc="upper left", fontsize=6)
         return f
 
     return {"stability_map": fig}
@@ -193,7 +214,7 @@ STABILITY_MAP = SweepDefinition(
     fast_axes=(("k3", 10.0, 60.0, 6), ("k4", 20.0, 40.0, 6)),
     settings=_model_settings(),
     columns=MAP_COLUMNS, evaluate=_map_evaluate, summarize=_map_summary,
-    figures=_map_figures, parameter_check=_map_check)
+    figures=_map_figures, parameter_check=_map_check, unit="line")
 
 
 # ----------------------------------------------------------------------- basin
@@ -215,6 +236,10 @@ def _basin_check(settings: Mapping[str, Any], axes) -> None:
             raise bad(f"--set {k}", settings[k], "a positive number")
     if settings["t_final"] / settings["dt"] > 2e6:
         raise bad("--set dt", settings["dt"], "at most 2e6 steps over t_final")
+    if not settings["epsilon"] > 0:
+        raise bad("--set epsilon", settings["epsilon"], "a number > 0 (the dead-zone "
+                  "radius of (22) the LMI gain is designed for)")
+    _values(settings)
 
 
 @lru_cache(maxsize=8)
@@ -329,7 +354,8 @@ def _basin_figures(rows: list[dict], settings, spec) -> dict:
         ax.set_ylim(blo, bhi)
         ax.set_xlabel(r"$\theta_1(0)$ [deg]")
         ax.set_ylabel(r"$\dot\theta_1(0)$ [rad/s]")
-        ax.legend(loc="upper right", fontsize=6)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right", fontsize=6)
         return f
 
     return {"basin": fig}
@@ -400,6 +426,12 @@ def _mc_check(settings, axes) -> None:
     if not settings["t_final"] > 2:
         raise bad("--set t_final", settings["t_final"], "> 2 s (the disturbance is on "
                   "[2, 5) s)")
+    if not settings["epsilon"] > 0:
+        raise bad("--set epsilon", settings["epsilon"], "a number > 0 (the dead-zone "
+                  "radius of (22) the LMI gain is designed for)")
+    if not settings["friction_max"] >= 0:
+        raise bad("--set friction_max", settings["friction_max"], "a number >= 0")
+    _values(settings)
 
 
 @lru_cache(maxsize=4)
@@ -503,7 +535,8 @@ def _mc_figures(rows: list[dict], settings, spec) -> dict:
         a1.set_xlabel("cost $J$")
         a1.set_ylabel("empirical CDF")
         a1.set_title(f"(b) {len(rows)} realisations")
-        a1.legend(fontsize=6)
+        if a1.get_legend_handles_labels()[0]:       # every run may have failed
+            a1.legend(fontsize=6)
         return f
 
     return {"tracking_monte_carlo": fig}
