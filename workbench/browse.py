@@ -11,16 +11,18 @@ PDF files.  Reads what the solvers wrote; computes nothing.
 
 from __future__ import annotations
 
+import hashlib
 import html
 import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
+from urllib.parse import quote
 
-from .core import Result, bad
+from .core import InputError, Result, Status, bad
 from .notation import to_text
-from .report import is_results_folder, read_manifest, stored_tables
+from .report import is_results_folder, plain_name, read_manifest, stored_tables
 
 GENERATOR = '<meta name="generator" content="iwp-workbench report">'
 
@@ -50,15 +52,56 @@ code{font-size:.9em}details{margin:.5em 0}
 @dataclass(frozen=True, eq=False, kw_only=True)
 class ReportResult(Result):
     """What :func:`write_report` wrote: ``index`` and one page per folder in ``pages``;
-    ``folders`` holds per-folder status and check counts."""
+    ``folders`` holds per-folder status and check counts, ``skipped`` the folders left
+    out, each with the reason (a structurally wrong ``summary.json`` or manifest)."""
 
     index: Path | None = None
     pages: list = field(default_factory=list)
     folders: list = field(default_factory=list)
+    skipped: list = field(default_factory=list)
 
 
 def _e(s: Any) -> str:
     return html.escape(str(s))
+
+
+def _href(*parts: str) -> str:
+    """A relative link to ``parts`` (a folder, a file in it): every part URL-encoded
+    (``#``, ``?``, ``%`` and spaces in folder names), then escaped for the attribute."""
+    return html.escape("/".join(quote(p, safe="") for p in parts))
+
+
+_DICTS = ("captions", "git", "timings_s", "packages", "options", "conventions",
+          "tolerances", "settings", "overrides")
+_LISTS = ("checks", "parameters", "figures", "tables")
+
+
+def _checked(folder: Path, man: dict, summary: Any) -> None:
+    """Refuse (:class:`~workbench.core.InputError`) a results folder whose manifest or
+    summary does not have the shape the workbench writes: the report skips it."""
+    where = f"{folder.name}/"
+    if not isinstance(summary, dict):
+        raise bad(where + "summary.json", summary, "a JSON object")
+    for key in _DICTS:
+        if key in man and not isinstance(man[key], dict):
+            raise bad(f"{where}manifest.json: {key}", man[key], "a JSON object")
+    for key in _LISTS:
+        if key in man and not isinstance(man[key], list):
+            raise bad(f"{where}manifest.json: {key}", man[key], "a JSON list")
+    for key in ("checks", "parameters"):
+        for item in man.get(key, []):
+            if not isinstance(item, dict) or not isinstance(item.get("overridden", []),
+                                                            (list, bool)):
+                raise bad(f"{where}manifest.json: {key}", item, "a list of JSON objects")
+    for c in summary.get("checks", []) if isinstance(summary.get("checks"), list) else []:
+        if not isinstance(c, dict):
+            raise bad(where + "summary.json: checks", c, "a list of JSON objects")
+    for f in man.get("figures", []):
+        plain_name(f, "figure name", folder / "manifest.json")
+    for key in ("command",):
+        if man.get(key) is not None and not (isinstance(man[key], list)
+                                             and all(isinstance(a, str) for a in man[key])):
+            raise bad(f"{where}manifest.json: {key}", man[key], "a list of strings")
 
 
 def _status_class(status: str) -> str:
@@ -155,14 +198,18 @@ def _counts(checks: list[dict]) -> dict[str, int]:
     return out
 
 
-def folder_page(folder: Path) -> tuple[str, dict]:
-    """The HTML page of one results folder and its entry for the index."""
+def folder_page(folder: Path, page: str | None = None) -> tuple[str, dict]:
+    """The HTML page of one results folder and its entry for the index (``page``: the
+    page's file name, default ``NAME.html``).  A folder whose manifest or summary has
+    the wrong shape, or names a file outside itself, is refused with
+    :class:`~workbench.core.InputError`."""
     folder = Path(folder)
     man = read_manifest(folder) or {}
     try:
         summary = json.loads((folder / "summary.json").read_text())
     except (OSError, ValueError):
         summary = {}
+    _checked(folder, man, summary)
     name = folder.name
     status = man.get("status", summary.get("status", "unknown"))
     checks = man.get("checks", [])
@@ -185,7 +232,7 @@ def folder_page(folder: Path) -> tuple[str, dict]:
         parts += [t.to_html() for t in tables]
     else:
         for t in man.get("tables", []):
-            p = folder / f"{t}.md"
+            p = folder / f"{plain_name(t, 'table name', folder / 'manifest.json')}.md"
             if p.exists():
                 parts.append(f"<pre>{_e(p.read_text())}</pre>")
     figs = man.get("figures", [])
@@ -194,10 +241,10 @@ def folder_page(folder: Path) -> tuple[str, dict]:
         parts.append("<h2>Figures</h2>")
     for f in figs:
         cap = caps.get(f, "")
-        src = f"{name}/{f}.png"
-        parts.append(f"<figure id='fig-{_e(f)}'><img src='{_e(src)}' alt='{_e(to_text(cap))}'"
-                     f"><figcaption><b>{_e(f)}</b>. {to_text(cap, True)} "
-                     f"(<a href='{_e(name)}/{_e(f)}.pdf'>PDF</a>)</figcaption></figure>")
+        parts.append(f"<figure id='fig-{_e(f)}'><img src='{_href(name, f + '.png')}' "
+                     f"alt='{_e(to_text(cap))}'><figcaption><b>{_e(f)}</b>. "
+                     f"{to_text(cap, True)} (<a href='{_href(name, f + '.pdf')}'>PDF</a>)"
+                     "</figcaption></figure>")
     git = man.get("git", {})
     parts += ["<h2>Provenance</h2>",
               f"<p>Seed: <code>{_e(man.get('seed'))}</code>; commit <code>"
@@ -215,7 +262,7 @@ def folder_page(folder: Path) -> tuple[str, dict]:
               _kv("Tolerances", man.get("tolerances", {}), "tolerances"),
               _kv("Settings", man.get("settings", {}), "settings"), "</details>"]
     entry = {"name": name, "status": status, "checks": n, "total_s": total,
-             "description": man.get("description", ""), "page": f"{name}.html"}
+             "description": man.get("description", ""), "page": page or f"{name}.html"}
     return _page(f"{name}: iwp-workbench results", "\n".join(parts), "index.html"), entry
 
 
@@ -237,13 +284,35 @@ def _write(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+def _page_names(names: list[str]) -> dict[str, str]:
+    """The page file of each results folder: ``NAME.html``, unless that is the index's
+    (a folder named ``index``) or another folder's, or too long for the OS: then
+    ``NAME-2.html`` (and on), or a cut name with a hash."""
+    used, out = {"index.html"}, {}
+    for name in names:
+        stem = name
+        if len(name.encode("utf-8", "surrogateescape")) > 200:
+            tag = hashlib.sha256(name.encode("utf-8", "surrogateescape")).hexdigest()[:8]
+            stem = name.encode("utf-8", "surrogateescape")[:180].decode("utf-8", "ignore")
+            stem = f"{stem}-{tag}"
+        page, k = f"{stem}.html", 2
+        while page in used:
+            page, k = f"{stem}-{k}.html", k + 1
+        used.add(page)
+        out[name] = page
+    return out
+
+
 def write_report(results: Path | str = "results",
                  progress: Callable[[str], None] | None = None) -> ReportResult:
     """Write ``results/index.html`` and a page per results folder.
 
     A page is only replaced if the workbench wrote it (its generator tag says so); a
     user's file of the same name is refused with :class:`~workbench.core.InputError`
-    before anything is written.  Each page is written atomically."""
+    before anything is written.  Each page is written atomically.  A folder whose
+    ``summary.json`` or manifest has the wrong shape (``[1, 2]``, ``null``, a string
+    for a list) or names a file outside itself is skipped, with the reason in
+    ``skipped`` (status ``error``); the others are written, and the index last."""
     say = progress or (lambda m: None)
     results = Path(results)
     if not results.is_dir():
@@ -251,26 +320,33 @@ def write_report(results: Path | str = "results",
                   "all' first)")
     folders = sorted(f for f in results.iterdir() if f.is_dir() and is_results_folder(f)
                      and not f.name.startswith("."))
-    targets = [results / f"{f.name}.html" for f in folders] + [results / "index.html",
-                                                                results / STYLESHEET]
+    names = _page_names([f.name for f in folders])
+    targets = [results / names[f.name] for f in folders] + [results / "index.html",
+                                                             results / STYLESHEET]
     foreign = [p for p in targets if not _ours(p)]
     if foreign:
         raise bad("--results", str(results), f"a folder whose {foreign[0].name} the "
                   "workbench wrote; that file is someone else's (move it, or write the "
                   "report elsewhere)")
     _write(results / STYLESHEET, _CSS_TAG + CSS)
-    entries, pages = [], []
+    entries, pages, skipped = [], [], []
     for f in folders:
         say(f"page for {f.name}")
-        text, entry = folder_page(f)
+        try:
+            text, entry = folder_page(f, names[f.name])
+        except (InputError, TypeError, ValueError, AttributeError, KeyError) as e:
+            why = str(e) if isinstance(e, InputError) else f"{type(e).__name__}: {e}"
+            skipped.append((f, why))
+            continue
         _write(results / entry["page"], text)
         entries.append(entry)
         pages.append(results / entry["page"])
     rows = "".join(
-        f"<tr><td><a href='{_e(e['page'])}'>{_e(e['name'])}</a></td><td><span class='status "
-        f"{_status_class(e['status'])}'>{_e(e['status'])}</span></td><td class='num'>"
-        f"{e['checks']['passed']}</td><td class='num'>{e['checks']['failed']}</td>"
-        f"<td class='num'>{e['checks']['n/a']}</td><td class='num'>"
+        f"<tr><td><a href='{_href(e['page'])}'>{_e(e['name'])}</a></td><td><span "
+        f"class='status {_status_class(e['status'])}'>{_e(e['status'])}</span></td>"
+        f"<td class='num'>{e['checks']['passed']}</td><td class='num'>"
+        f"{e['checks']['failed']}</td><td class='num'>{e['checks']['n/a']}</td>"
+        "<td class='num'>"
         + (f"{e['total_s']:.1f}" if isinstance(e["total_s"], (int, float)) else "")
         + f"</td><td>{_e(e['description'])}</td></tr>" for e in entries)
     solved = sum(e["status"] == "success" for e in entries)
@@ -285,7 +361,10 @@ def write_report(results: Path | str = "results",
             "<p class='notes'>The papers, and the errata the workbench relies on, are in "
             "the repository's docs/papers.md.</p>")
     _write(results / "index.html", _page("iwp-workbench results", body))
-    return ReportResult(status="success", message=f"{len(entries)} pages; {solved} of "
-                        f"{len(entries)} folders succeeded, {passed} of {applicable} "
-                        "applicable checks passed", options=None,
-                        index=results / "index.html", pages=pages, folders=entries)
+    message = (f"{len(entries)} pages; {solved} of {len(entries)} folders succeeded, "
+               f"{passed} of {applicable} applicable checks passed")
+    if skipped:
+        message += f"; {len(skipped)} folder(s) skipped"
+    return ReportResult(status=Status.ERROR if skipped else Status.SUCCESS,
+                        message=message, options=None, index=results / "index.html",
+                        pages=pages, folders=entries, skipped=skipped)

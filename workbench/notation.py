@@ -12,15 +12,17 @@ from __future__ import annotations
 
 import html as _html
 import re
+import unicodedata
 
 GREEK = ("alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi pi rho "
          "sigma tau upsilon phi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Upsilon "
          "Phi Psi Omega").split()
 _UNI = dict(zip(GREEK, "αβγδεζηθικλμνξπρστυφχψωΓΔΘΛΞΠΣΥΦΨΩ", strict=True))
 _TEX_GREEK = {g: ("\\varepsilon" if g == "epsilon" else "\\" + g) for g in GREEK}
-_EXPR = re.compile(r"^(?P<head>[A-Za-z]\w*)\((?P<inner>[\w+\-*/. ]+)\)$")
+_EXPR = re.compile(r"^(?P<head>[A-Za-z]\w*)\((?P<inner>[\w+\-*/. ]+)\)$", re.ASCII)
 _SPECIAL = {"vdz_plus": r"v_{\mathrm{dz}}^{+}", "vdz_minus": r"v_{\mathrm{dz}}^{-}"}
-_IDENT = re.compile(r"^(?P<base>[A-Za-z]+?)(?P<digits>\d*)(?:_(?P<sub>[A-Za-z0-9]{1,3}))?$")
+_IDENT = re.compile(r"^(?P<base>[A-Za-z]+?)(?P<digits>\d*)(?:_(?P<sub>[A-Za-z0-9]{1,3}))?$",
+                    re.ASCII)
 
 
 def symbol(name: str) -> str | None:
@@ -48,9 +50,28 @@ def symbol(name: str) -> str | None:
 
 
 def math(name: str) -> str:
-    """``$symbol(name)$`` for a symbol-like name, else the name unchanged."""
+    """``$symbol(name)$`` for a symbol-like name, else the name as :func:`literal` text
+    (a user's name with a ``$`` is not math)."""
     s = symbol(name)
-    return f"${s}$" if s else name
+    return f"${s}$" if s else literal(name)
+
+
+#: Stands for a literal ``$`` inside strings of this notation (a user's name put in a
+#: caption): :func:`tex_text` writes ``\$``, :func:`to_text` a ``$``.
+DOLLAR = "\ue024"
+
+
+def literal(name: str) -> str:
+    """A user's name (a model's, a state's) to put into a caption or header of this
+    notation: its ``$`` are dollars, not math, so no name can open math mode (every
+    other character is escaped or mapped by :func:`tex_text`)."""
+    return str(name).replace("$", DOLLAR)
+
+
+def tex_label(text: str) -> str:
+    """A LaTeX ``\\label`` key from any text: ASCII letters, digits and ``:._-`` kept,
+    anything else (spaces, ``#``, ``%``, braces, non-ASCII) becomes ``-``."""
+    return re.sub(r"[^A-Za-z0-9:._-]", "-", str(text))
 
 
 # ------------------------------------------------------------------------------ units
@@ -87,12 +108,65 @@ _TEX = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#
         "<": r"\ensuremath{<}", ">": r"\ensuremath{>}", "|": r"\ensuremath{|}"}
 
 
-def tex_text(s: str) -> str:
-    """Text for LaTeX: special characters escaped outside ``$...$``; math kept."""
-    parts = str(s).split("$")
+# Characters pdflatex (OT1/T1, utf8 input) does not know, mapped to commands that every
+# LaTeX kernel since 2018 has; anything else is written as its code point, [U+XXXX].
+_UNICODE_TEXT = {
+    "ß": r"\ss{}", "æ": r"\ae{}", "Æ": r"\AE{}", "ø": r"\o{}", "Ø": r"\O{}",
+    "œ": r"\oe{}", "Œ": r"\OE{}", "ł": r"\l{}", "Ł": r"\L{}", "ı": r"\i{}",
+    "–": "--", "—": "---", "‘": "`", "’": "'", "“": "``", "”": "''", "…": r"\ldots{}",
+    "§": r"\S{}", "¶": r"\P{}", "©": r"\copyright{}", "£": r"\pounds{}",
+    "\u00a0": "~", DOLLAR: r"\$"}
+_UNICODE_MATH = {"°": r"^\circ", "µ": r"\mu", "×": r"\times", "±": r"\pm",
+                 "·": r"\cdot", "−": "-", "≤": r"\leq", "≥": r"\geq", "≈": r"\approx",
+                 "∞": r"\infty", "→": r"\to", "′": "'", "√": r"\surd", "∂": r"\partial",
+                 "ℓ": r"\ell", "‖": r"\|"}
+_UNICODE_MATH.update({u: _TEX_GREEK[g] for g, u in _UNI.items()})
+_ACCENT_TEX = {"\u0301": "'", "\u0300": "`", "\u0302": "^", "\u0308": '"', "\u0303": "~",
+               "\u0304": "=", "\u0307": ".", "\u0306": "u", "\u030a": "r", "\u030b": "H",
+               "\u030c": "v", "\u0327": "c", "\u0328": "k"}
+
+
+def _unicode_tex(ch: str) -> str:
+    """A character outside ASCII (or a control character) as LaTeX text."""
+    if ch in _UNICODE_TEXT:
+        return _UNICODE_TEXT[ch]
+    if ch in _UNICODE_MATH:
+        return rf"\ensuremath{{{_UNICODE_MATH[ch]}}}"
+    if ch in "\t\n\r\v\f":
+        return " "
+    base, *marks = unicodedata.normalize("NFD", ch)
+    if marks and base.isascii() and base.isalpha() and all(m in _ACCENT_TEX for m in marks):
+        out = base
+        for m in marks:
+            out = rf"\{_ACCENT_TEX[m]}{{{out}}}"
+        return out
+    return f"[U+{ord(ch):04X}]"
+
+
+def _tex_char(ch: str) -> str:
+    if ch.isascii() and ch.isprintable():
+        return _TEX.get(ch, ch)
+    return _unicode_tex(ch)
+
+
+def _tex_math(p: str) -> str:
+    """Math as written, with any character LaTeX's math mode lacks mapped."""
+    if p.isascii():
+        return p
+    return "".join(ch if ch.isascii() else (
+        "{" + _UNICODE_MATH[ch] + "}" if ch in _UNICODE_MATH else
+        r"\mbox{" + _unicode_tex(ch) + "}") for ch in p)
+
+
+def tex_text(s: str, math: bool = True) -> str:
+    """Text for LaTeX: special characters escaped outside ``$...$``, math kept
+    (``math=False``: every ``$`` is a dollar).  Characters LaTeX does not know are
+    mapped (Greek letters, accented letters, symbols) or written as ``[U+XXXX]``, so
+    no name (a user's state ``y θ``) can break the document."""
+    parts = str(s).split("$") if math else [str(s)]
     if len(parts) % 2 == 0:          # an unmatched $: all of it is text
         parts = [str(s)]
-    return "".join(f"${p}$" if i % 2 else "".join(_TEX.get(ch, ch) for ch in p)
+    return "".join(f"${_tex_math(p)}$" if i % 2 else "".join(_tex_char(ch) for ch in p)
                    for i, p in enumerate(parts))
 
 
@@ -180,4 +254,4 @@ def to_text(s: str, html: bool = False) -> str:
     if len(parts) % 2 == 0:
         parts = [str(s)]
     return "".join(_math_text(p, html) if i % 2 else (_html.escape(p) if html else p)
-                   for i, p in enumerate(parts))
+                   for i, p in enumerate(parts)).replace(DOLLAR, "$")

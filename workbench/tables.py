@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from .core import plain
-from .notation import NO_UNIT, si, symbol, tex_text, to_text
+from .notation import NO_UNIT, si, symbol, tex_label, tex_text, to_text
 
 FORMATS = ("csv", "markdown", "latex")
 EXT = {"csv": "csv", "markdown": "md", "latex": "tex"}
@@ -94,7 +94,7 @@ class Column:
     def tex_header(self) -> tuple[str, str]:
         """LaTeX header and unit (the unit may be empty)."""
         sym = symbol(self.name)
-        head = self.tex or (f"${sym}$" if sym else tex_text(self.name))
+        head = self.tex or (f"${sym}$" if sym else tex_text(self.name, math=False))
         return head, si(self.unit) if self.unit not in NO_UNIT else ""
 
     def text_header(self, html_: bool = False) -> str:
@@ -216,7 +216,8 @@ class Table:
     @property
     def label(self) -> str:
         """``tab:PROBLEM:NAME`` (``tab:NAME`` outside a problem)."""
-        return f"tab:{self.problem}:{self.name}" if self.problem else f"tab:{self.name}"
+        return tex_label(f"tab:{self.problem}:{self.name}" if self.problem
+                         else f"tab:{self.name}")
 
     def add(self, *row: Any) -> None:
         if len(row) != len(self.columns):

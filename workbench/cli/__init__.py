@@ -24,12 +24,14 @@ import os
 import signal
 import sys
 
-from ..core import InputError, interrupt_signal, note_interrupt, raise_if_interrupted
-from . import data, models, problems, sweeps
-from .common import Parser
+# Only the standard library above: the console entry point (run) installs its signal
+# handlers before the numerical stack is imported, so an early Ctrl-C is not a traceback.
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import data, models, problems, sweeps
+    from .common import Parser
+
     ap = Parser(prog="workbench", description="iwp-workbench: named IWP problems, "
                 "identification and continuation of any model")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -38,14 +40,39 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def _interrupted() -> int:
+def _interrupted(args=None) -> int:
+    """The line and the exit status of an interrupted run: what is on disk decides.
+
+    No results folder written yet: 130/143, "previous results left untouched".  The
+    command's results folder already in place (the interrupt came during or after the
+    swap): the status of those results (0 or 1) and a line that says they are in
+    place.  ``solve all`` interrupted after some problems: 130/143 and the folders
+    written."""
+    from ..core import interrupt_signal
+    from ..report import committed
+
     sig = interrupt_signal() or signal.SIGINT
     name = "terminated" if sig == signal.SIGTERM else "interrupted"
-    print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
+    done = committed()
+    if not done:
+        print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
+        return 128 + int(sig)
+    several = getattr(args, "command", None) == "solve" and getattr(args, "name",
+                                                                     None) == "all"
+    if not several:
+        folder, status = done[-1]
+        print(f"workbench: {name} after the new results were written: {folder} holds "
+              f"them (status {status})", file=sys.stderr)
+        return 0 if status == "success" else 1
+    print(f"workbench: {name}; new results written before it: "
+          + ", ".join(str(f) for f, _ in done) + "; the others left untouched",
+          file=sys.stderr)
     return 128 + int(sig)
 
 
 def _on_signal(signum, frame) -> None:
+    from ..core import interrupt_signal, note_interrupt
+
     # raise once: a second delivery (CasADi re-raises a pending SIGINT, or a second
     # Ctrl-C) while the first unwinds must not escape main's handlers
     first = interrupt_signal() is None
@@ -54,24 +81,68 @@ def _on_signal(signum, frame) -> None:
         raise KeyboardInterrupt
 
 
-def main(argv: list[str] | None = None) -> int:
+def _reader_gone(stream) -> bool:
+    """True if ``stream`` is a pipe whose reader closed before reading all we wrote
+    (``workbench export | head -c 10``: the output fitted in the pipe, so no write
+    failed).  Waits at most a second for the reader to drain the pipe or close."""
+    import fcntl
+    import select
+    import stat
+    import struct
+    import termios
+    import time
+
+    try:
+        fd = stream.fileno()
+        if not stat.S_ISFIFO(os.fstat(fd).st_mode):
+            return False
+        poll = select.poll()
+        poll.register(fd, select.POLLOUT)
+        end = time.monotonic() + 1.0
+        while True:
+            if any(ev & select.POLLERR for _, ev in poll.poll(0)):
+                left = struct.unpack("i", fcntl.ioctl(fd, termios.FIONREAD,
+                                                      b"\0\0\0\0"))[0]
+                return left > 0
+            left = struct.unpack("i", fcntl.ioctl(fd, termios.FIONREAD, b"\0\0\0\0"))[0]
+            if left == 0 or time.monotonic() > end:
+                return False
+            time.sleep(0.01)
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def main(argv: list[str] | None = None, _early: list[int] | None = None) -> int:
     """Run the CLI; returns the exit status.
 
     0 success, 1 a failed solve or failed checks (results written), 2 bad input,
-    130/143 interrupted by SIGINT/SIGTERM (previous results left untouched), 141 a closed
-    output pipe, 3 an internal error (a bug: one line; WORKBENCH_TRACEBACK=1 shows it)."""
-    old = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    130/143 interrupted by SIGINT/SIGTERM (previous results left untouched; if the new
+    results were already in place, their status 0 or 1 and a line saying so), 141 a
+    closed output pipe, 3 an internal error (a bug: one line; WORKBENCH_TRACEBACK=1
+    shows it).  ``_early`` holds signals :func:`run` recorded before the handlers were
+    installed (during the imports)."""
+    from ..core import InputError, interrupt_signal, note_interrupt, raise_if_interrupted
+
+    old: dict = {}
+    args = None
     try:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            old[sig] = signal.signal(sig, _on_signal)
+        if _early:
+            note_interrupt(_early[0])
+            raise KeyboardInterrupt
         args = build_parser().parse_args(argv)
         code = int(args.func(args) or 0)
         sys.stdout.flush()           # a closed pipe shows here, inside the handlers
+        if _reader_gone(sys.stdout):
+            raise BrokenPipeError
         raise_if_interrupted()
         return code
     except InputError as e:
         print(f"workbench: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        return _interrupted()
+        return _interrupted(args)
     except BrokenPipeError:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
@@ -80,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
         if interrupt_signal() is not None:
             # the interrupt surfaced inside a native call as another error (CasADi:
             # "SystemError: ... returned a result with an exception set")
-            return _interrupted()
+            return _interrupted(args)
         if os.environ.get("WORKBENCH_TRACEBACK"):
             raise
         print(f"workbench: internal error: {type(e).__name__}: {e} (a bug; rerun with "
@@ -95,11 +166,20 @@ def main(argv: list[str] | None = None) -> int:
 def run() -> None:
     """The console entry point: :func:`main`, then exit with its status.
 
-    After an interrupt the process blocks SIGINT/SIGTERM and leaves at once
-    (``os._exit``): a late second delivery, or one that a native library re-raises from
-    a destructor during interpreter shutdown, would otherwise kill the exit with the
-    signal (status -2) after the results were already safe."""
-    code = main()
+    The signal handlers come first: a Ctrl-C while the numerical stack is imported is
+    recorded (no traceback) and ends the run with 130 as soon as the imports are done.
+    Once :func:`main` returned (its status line printed, the results safe), SIGINT and
+    SIGTERM are ignored: a late delivery, or one that a native library re-raises from a
+    destructor during interpreter shutdown, must not kill the exit with the signal.
+    After an interrupt the process leaves at once (``os._exit``)."""
+    early: list[int] = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, frame: early.append(signum))
+    code = main(None, early)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_IGN)
+    from ..core import interrupt_signal
+
     if interrupt_signal() is not None:
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
         sys.stdout.flush()

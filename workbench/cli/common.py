@@ -33,8 +33,15 @@ def progress(name: str, quiet: bool):
     return report
 
 
-def report(res, folder: Path) -> None:
-    """The checks and the one-line status of a written result."""
+def printable(text) -> str:
+    """``text`` on one line: newlines, NUL and other control characters escaped (a
+    user's model name in a status line)."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
+def report(res, folder: Path, note: str = "") -> None:
+    """The checks and the one-line status of a written result (``note``: appended,
+    e.g. how the folder's name was derived)."""
     for c in res.checks:
         mark = {"passed": "ok  ", "failed": "FAIL", "n/a": "n/a "}[c.outcome]
         extra = ""
@@ -42,6 +49,7 @@ def report(res, folder: Path) -> None:
             extra = f": {c.note}"
         elif c.outcome == "n/a":
             extra = f" (paper check; overridden: {', '.join(c.overridden)})"
-        print(f"  [{mark}] {c.name}{extra}")
-    print(f"{res.name}: {res.status} - {res.message} "
-          f"({res.timings.get('total', 0):.1f} s) -> {folder}")
+        print(f"  [{mark}] {printable(c.name)}{printable(extra)}")
+    print(f"{printable(res.name)}: {res.status} - {printable(res.message)} "
+          f"({res.timings.get('total', 0):.1f} s) -> {printable(folder)}"
+          + (f" ({printable(note)})" if note else ""))

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..core import as_float, bad, check_int
-from ..report import check_target
+from ..report import check_target, safe_name
 from .common import RESULTS, progress, report
 
 
@@ -45,12 +45,13 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
     branch tables, the bifurcation diagram, summary and method checks."""
     import numpy as np
 
-    from ..notation import math, symbol
+    from ..notation import literal, math, symbol
     from ..problem import ProblemResult, standard_checks_message
     from ..report import Column, Table
 
     par = analysis.parameter
     model = analysis.model
+    mname = literal(model.name)        # a user's name: its $ are not math
     unit = {s: u for s, u in zip(model.states, model.state_units, strict=True)}
     punit = model.parameters[par].unit if par in model.parameters else ""
 
@@ -60,7 +61,7 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                       tex=f"${sym}^{{\\{e}}}$" if sym else None)
 
     checks = list(checks or []) + method_checks(analysis)
-    sp = Table("special_points", f"Special points of {model.name} in {math(par)}",
+    sp = Table("special_points", f"Special points of {mname} in {math(par)}",
                [Column("label"), Column("kind"), Column("branch"), Column(par, punit, ".10g"),
                 Column("omega", "", ".10g"), Column("period", "", ".10g"),
                 Column("l1 (Kuznetsov)", "", ".6g", tex=r"$\ell_1$ (Kuznetsov)"),
@@ -77,7 +78,7 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                 env(s, e) for s in model.states for e in ("max", "min")
             ] + [Column("max |mu|", "", ".6g", tex=r"$\max|\mu|$"), Column("stable"),
                  Column("point")]
-            t = Table(f"branch_{lab}", f"Cycle branch {lab} of {model.name} (from {frm})",
+            t = Table(f"branch_{lab}", f"Cycle branch {lab} of {mname} (from {frm})",
                       cols)
             for r in br.rows:
                 mu = np.asarray(r.get("multipliers", []))
@@ -93,7 +94,7 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                                                    for s in model.states] \
                 + [Column("max Re lambda", "", ".6g", tex=r"$\max\,\mathrm{Re}\,\lambda$"),
                    Column("stable"), Column("point")]
-            t = Table(f"branch_{lab}", f"Equilibrium branch {lab} of {model.name}", cols)
+            t = Table(f"branch_{lab}", f"Equilibrium branch {lab} of {mname}", cols)
             for r in br.rows:
                 t.add(r[par], *map(float, r["x"]), float(np.max(r["eigenvalues"].real)),
                       r.get("stable"), r.get("special", ""))
@@ -110,7 +111,7 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
         status=status, message=message, name=f"continue-{model.name}", summary=summary,
         tables=tables, figures={"bifurcation_diagram": lambda: analysis.plot().figure},
         captions={"bifurcation_diagram": (
-            f"Bifurcation diagram of {model.name} in {math(par)}: equilibria and cycle "
+            f"Bifurcation diagram of {mname} in {math(par)}: equilibria and cycle "
             "branches (for cycles the maximum and minimum of the first state), stable solid, "
             "unstable dashed, special points labelled with their kind and value.")},
         checks=checks,
@@ -180,7 +181,10 @@ def cmd_continue(args) -> int:
     opts = ContinuationOptions(ds=min(0.01, args.ds_max), ds_max=as_float("--ds-max",
                                                                           args.ds_max),
                                max_steps=check_int("--max-steps", args.max_steps, 1, 10000))
-    out = Path(args.out) if args.out else RESULTS / f"continue-{model.name}"
+    folder_name = safe_name(f"continue-{model.name}")
+    out = Path(args.out) if args.out else RESULTS / folder_name
+    derived = "" if args.out or folder_name == f"continue-{model.name}" else (
+        f"folder name derived from the model name {model.name!r}")
     check_target(out)
     say = progress(f"continue {model.name}", args.quiet)
     vals = model.param_values(sets)
@@ -193,7 +197,7 @@ def cmd_continue(args) -> int:
     res = continuation_result(an, settings=settings,
                               timings={"total": time.perf_counter() - t0})
     folder = write(res, out, None, sets, False, sys.argv)
-    report(res, folder)
+    report(res, folder, derived)
     return 0 if res.success else 1
 
 

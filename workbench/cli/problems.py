@@ -17,7 +17,7 @@ from ..report import (
     read_manifest,
     read_stored_tables,
 )
-from .common import RESULTS, progress, report
+from .common import RESULTS, printable, progress, report
 
 
 def cmd_list(args) -> int:
@@ -61,6 +61,8 @@ def cmd_solve(args) -> int:
         from ..browse import write_report
 
         rep = write_report(base)
+        _skipped(rep)
+        ok &= not rep.skipped
         solved = sum(1 for n in outs if (read_manifest(outs[n]) or {}).get("status")
                      == "success")
         print(f"solved {solved} of {len(outs)} problems, {checks[0]} of {checks[1]} "
@@ -73,8 +75,15 @@ def cmd_report(args) -> int:
     from ..browse import write_report
 
     rep = write_report(Path(args.results) if args.results else RESULTS)
+    _skipped(rep)
     print(f"{rep.message}; open {rep.index}")
-    return 0
+    return 0 if not rep.skipped else 1
+
+
+def _skipped(rep) -> None:
+    """One line per results folder the report left out, with the reason."""
+    for folder, why in rep.skipped:
+        print(f"workbench: skipped {printable(folder)}: {printable(why)}", file=sys.stderr)
 
 
 def _stored(name: str, results: str | None) -> Path:
