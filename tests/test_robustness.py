@@ -299,3 +299,192 @@ def test_the_same_run_gives_the_same_bytes(tmp_path, name, ov):
                                      if p.name != "manifest.json")
     for n in names:
         assert (folders[0] / n).read_bytes() == (folders[1] / n).read_bytes(), n
+
+
+# ------------------------------------------------------------------ hostile but fair (issue 23)
+#: A CLI run of ``solve gritli-hopf`` whose solve is replaced by an instant fake result
+#: (tables from $WB_TABLES, status $WB_STATUS): the real parser, writer, signal handling
+#: and exit, in about a second.  argv[1] is a mode: "plain", "hook-STAGE-SIG" (the
+#: writer's test hook sends SIG at STAGE of the swap), "atexit-SIG" (SIG during shutdown,
+#: after the status line).
+FAKE_SOLVE = """
+import atexit, os, signal, sys
+from workbench import problem as P, report as R
+from workbench.report import Column, Table
+mode, out = sys.argv[1], sys.argv[2]
+
+def fake_solve(name, overrides=None, **kw):
+    tables = []
+    for tname in os.environ.get("WB_TABLES", "a").split(","):
+        t = Table(tname, "fake", [Column("x")])
+        t.add(float(os.environ.get("WB_VALUE", "1")))
+        tables.append(t)
+    return P.ProblemResult(status=os.environ.get("WB_STATUS", "success"), message="fake",
+                           name=name, tables=tables, timings={"total": 0.0})
+
+P.solve = fake_solve
+if mode.startswith("hook-"):
+    stage, sig = mode.split("-")[1:]
+    R._stage_hook = lambda s: os.kill(os.getpid(), getattr(signal, sig)) if s == stage else None
+if mode.startswith("atexit-"):
+    sig = getattr(signal, mode.split("-")[1])
+    atexit.register(lambda: os.kill(os.getpid(), sig))
+sys.argv = ["workbench", "solve", "gritli-hopf", "--quiet", "--out", out]
+from workbench.cli import run
+run()
+"""
+
+
+def _fake_cli(mode, out, **env):
+    e = dict(os.environ, PYTHONPATH=str(ROOT), **env)
+    return subprocess.run([sys.executable, "-c", FAKE_SOLVE, mode, str(out)], env=e,
+                          capture_output=True, text=True, timeout=300)
+
+
+def _user_files(out, n=300):
+    """A user's folder of n files and a notes file inside a results folder."""
+    (out / "mine").mkdir()
+    for i in range(n):
+        (out / "mine" / f"f{i}.txt").write_text(str(i))
+    (out / "notes.txt").write_text("my notes")
+
+
+def _assert_user_files(out, n=300):
+    assert (out / "notes.txt").read_text() == "my notes"
+    assert sorted(int(p.stem[1:]) for p in (out / "mine").iterdir()) == list(range(n))
+    assert all((out / "mine" / f"f{i}.txt").read_text() == str(i) for i in range(n))
+
+
+@pytest.mark.parametrize("stage,sig,status,code", [
+    ("swapped", "SIGINT", "success", 0), ("carried", "SIGTERM", "checks_failed", 1)])
+def test_hostile_a_signal_at_the_swap_keeps_the_users_files_and_says_what_is_on_disk(
+        tmp_path, stage, sig, status, code):
+    out = tmp_path / "res"
+    r = _fake_cli("plain", out, WB_VALUE="1")
+    assert r.returncode == 0, r.stderr
+    _user_files(out)
+    r = _fake_cli(f"hook-{stage}-{sig}", out, WB_VALUE="2", WB_STATUS=status)
+    assert "Traceback" not in r.stderr and "left untouched" not in r.stderr, r.stderr
+    assert r.returncode == code, r.stderr          # the new results' status, not 130
+    assert "new results were written" in r.stderr and str(out) in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["status"] == status and "2" in (out / "a.csv").read_text()
+    _assert_user_files(out)
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]       # nothing left aside
+    r = _fake_cli("plain", out, WB_VALUE="3")                    # the next run keeps them
+    assert r.returncode == 0 and "3" in (out / "a.csv").read_text()
+    _assert_user_files(out)
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_hostile_a_signal_during_shutdown_does_not_kill_the_exit(tmp_path, sig):
+    r = _fake_cli(f"atexit-{sig}", tmp_path / "res")
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert "gritli-hopf: success" in r.stdout and "Traceback" not in r.stderr
+
+
+def test_hostile_an_interrupt_before_the_swap_leaves_the_previous_results(tmp_path):
+    out = tmp_path / "res"
+    assert _fake_cli("plain", out, WB_VALUE="1").returncode == 0
+    # the fill's last step, before the swap: the interrupt is recorded by the handler
+    code = FAKE_SOLVE.replace("P.solve = fake_solve", "P.solve = fake_solve\n"
+                              "_w = R.write_json\n"
+                              "def write_json(path, obj):\n"
+                              "    _w(path, obj)\n"
+                              "    if path.name == 'manifest.json':\n"
+                              "        os.kill(os.getpid(), signal.SIGINT)\n"
+                              "R.write_json = write_json\nP.write_json = write_json")
+    env = dict(os.environ, PYTHONPATH=str(ROOT), WB_VALUE="2")
+    r = subprocess.run([sys.executable, "-c", code, "plain", str(out)], env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 130 and "left untouched" in r.stderr, r.stderr
+    assert "1" in (out / "a.csv").read_text()
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]
+
+
+def test_hostile_a_user_file_with_a_name_the_run_writes_is_refused(tmp_path):
+    out = tmp_path / "res"
+    assert _fake_cli("plain", out, WB_TABLES="a").returncode == 0
+    (out / "b.csv").write_text("my own b")          # a later run writes b.csv
+    before = (out / "manifest.json").read_bytes()
+    r = _fake_cli("plain", out, WB_TABLES="a,b")
+    assert r.returncode == 2 and "b.csv" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert (out / "b.csv").read_text() == "my own b"
+    assert (out / "manifest.json").read_bytes() == before      # previous results kept
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]
+
+
+def _dead_pid():
+    return subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()
+
+
+def _results(d, name="summary.json", text="1"):
+    (d / name).write_text(text)
+    (d / "manifest.json").write_text(json.dumps({"written_by": "iwp-workbench",
+                                                 "files": [name]}))
+
+
+def test_hostile_the_stale_cleanup_never_deletes_the_users_files(tmp_path):
+    """A writer killed (kill -9) after its swap left the previous folder, with the
+    user's files in it, aside: the next write carries them over, and never deletes a
+    folder that still holds anything the workbench did not write."""
+    target = tmp_path / "res"
+    atomic_folder(target, _results)
+    dead = _dead_pid()
+    old = tmp_path / f".res.old-{dead}-abc"
+    (old / "prev").mkdir(parents=True)
+    _results(old / "prev")
+    _user_files(old / "prev")
+    clash = tmp_path / f".res.old-{dead}-def"         # a user file whose name is taken
+    (clash / "prev").mkdir(parents=True)
+    _results(clash / "prev")
+    (clash / "prev" / "notes.txt").write_text("older notes")
+    unknown = tmp_path / f".res.old-{dead}-ghi"       # no prev, something else
+    unknown.mkdir()
+    (unknown / "thesis.tex").write_text("mine")
+    atomic_folder(target, lambda d: _results(d, text="2"))
+    assert (target / "summary.json").read_text() == "2"
+    _assert_user_files(target)
+    assert not old.exists()
+    assert (clash / "prev" / "notes.txt").read_text() == "older notes"
+    assert (unknown / "thesis.tex").read_text() == "mine"
+
+
+def test_hostile_early_ctrl_c_during_the_imports_is_one_line(tmp_path):
+    """SIGINT while the numerical stack is imported (deterministically: when
+    workbench.core is looked up), before main's handlers exist."""
+    code = ("import os, signal, sys\n"
+            "class Hit:\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name == 'workbench.core':\n"
+            "            os.kill(os.getpid(), signal.SIGINT)\n"
+            "        return None\n"
+            "sys.meta_path.insert(0, Hit())\n"
+            "sys.argv = ['workbench', 'list']\n"
+            "from workbench.cli import run\nrun()\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 130, r.stderr
+    assert "Traceback" not in r.stderr and "KeyboardInterrupt" not in r.stderr
+    assert r.stderr.strip().splitlines() == ["workbench: interrupted (previous results "
+                                             "left untouched)"]
+    assert r.stdout == ""                        # stopped before the command ran
+
+
+def test_hostile_export_into_a_pipe_closed_early_exits_141(tmp_path):
+    out = tmp_path / "res"
+    assert _fake_cli("plain", out, WB_TABLES="a,b,c").returncode == 0
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    cmd = (f"{sys.executable} -m workbench export gritli-hopf --results {out} --format "
+           "latex | head -c 10 >/dev/null; echo ${PIPESTATUS[0]}")
+    r = subprocess.run(["bash", "-c", cmd], env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert r.stdout.strip() == "141" and "Traceback" not in r.stderr, r.stderr
+    cmd = cmd.replace("head -c 10", "cat")       # a reader that reads it all: 0
+    r = subprocess.run(["bash", "-c", cmd], env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert r.stdout.strip() == "0", r.stderr
