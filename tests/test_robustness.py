@@ -488,3 +488,111 @@ def test_hostile_export_into_a_pipe_closed_early_exits_141(tmp_path):
     r = subprocess.run(["bash", "-c", cmd], env=env, capture_output=True, text=True,
                        timeout=120)
     assert r.stdout.strip() == "0", r.stderr
+
+
+def _fake_folder(folder, tables=("a",)):
+    """A small results folder written by the workbench's own writer (no solve)."""
+    from workbench.report import Column, Table
+
+    ts = []
+    for name in tables:
+        t = Table(name, "fake", [Column("x")])
+        t.add(1.0)
+        ts.append(t)
+    res = P.ProblemResult(status="success", message="fake", name="fake", tables=ts,
+                          timings={"total": 0.0})
+    return P.write(res, folder, None, {}, False)
+
+
+def _main(capsys, *argv):
+    from workbench.cli import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("evil", ["ABS", "../../../../escaped/x", "sub/../../x", "..",
+                                  ".hidden", "a\nb"])
+def test_hostile_export_never_writes_outside_out(tmp_path, capsys, evil):
+    folder = _fake_folder(tmp_path / "res")
+    evil = str(tmp_path / "escaped" / "x") if evil == "ABS" else evil
+    data = json.loads((folder / "tables.json").read_text())
+    data["tables"][0]["name"] = evil
+    (folder / "tables.json").write_text(json.dumps(data))
+    out = tmp_path / "deep" / "er" / "out"
+    for fmt in ("md", "latex", "csv"):
+        code, _, err = _main(capsys, "export", str(folder), "--format", fmt, "--out",
+                             f"{out}/")
+        assert code == 2 and "table name" in err and len(err.strip().splitlines()) == 1
+    code, _, err = _main(capsys, "show", str(folder))
+    assert code == 2 and "table name" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["res"]     # nothing made
+    assert not (tmp_path.parent / "escaped").exists()
+
+
+@pytest.mark.parametrize("where", ["/proc/wb-x", "/sys/wb-x", "LONG"])
+def test_hostile_output_paths_the_os_refuses_are_bad_input(tmp_path, capsys, where):
+    """continue, sweep and export (and every command that writes) refuse an output path
+    the OS will not create, before any work: exit 2 naming the path and the reason."""
+    if where == "LONG":
+        where = str(tmp_path / ("y" * 300))
+        reason = "File name too long"
+    else:
+        reason = "No such file or directory" if where.startswith("/proc") else \
+            "Operation not permitted"
+        probe = os.path.join(os.path.dirname(where), ".wb-probe-test")
+        try:                                   # the OS's own answer, as the reference
+            os.mkdir(probe)
+            os.rmdir(probe)
+            pytest.skip(f"this OS lets us create folders in {os.path.dirname(where)}")
+        except OSError as e:
+            reason = os.strerror(e.errno)
+    folder = _fake_folder(tmp_path / "res")
+    runs = [("continue", str(ROOT / "examples" / "bautin.py"), "--param", "mu", "--range",
+             "-0.5", "0.5", "--quiet", "--out", where),
+            ("sweep", "gritli-stability-map", "--fast", "--quiet", "--out", where),
+            ("export", str(folder), "--format", "md", "--out", where + ".md"),
+            ("export", str(folder), "--format", "md", "--out", where + "/"),
+            ("solve", "gritli-hopf", "--fast", "--quiet", "--out", where)]
+    for argv in runs:
+        code, _, err = _main(capsys, *argv)
+        assert code == 2, (argv, err)
+        assert where[:60] in err and reason in err, (argv, err)
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_hostile_model_names_become_safe_folder_names(tmp_path):
+    """A model named with a slash, a newline, a NUL and 300 characters: the default
+    folder is one safe name under results/, said in one status line."""
+    name = "a/b\nc\x00d" + "x" * 300
+    (tmp_path / "m.py").write_text(
+        "import casadi as ca\nimport workbench as wb\n\n\ndef model():\n"
+        "    x, y, mu = ca.SX.sym('x'), ca.SX.sym('y'), ca.SX.sym('mu')\n"
+        f"    return wb.Model.from_expressions(name={name!r}, states={{'x': x, 'y': y}},\n"
+        "        parameters={'mu': (mu, -0.5)},\n"
+        "        rhs=[mu * x - y - x * (x**2 + y**2), x + mu * y - y * (x**2 + y**2)])\n")
+    r = run_cli("continue", "m.py", "--param", "mu", "--range", "-0.5", "0.5", "--quiet",
+                "--max-steps", "15", cwd=tmp_path)
+    assert r.returncode in (0, 1) and "Traceback" not in r.stderr, r.stderr
+    made = list((tmp_path / "results").iterdir())
+    assert len(made) == 1 and made[0].is_dir()
+    folder = made[0].name
+    assert folder.startswith("continue-a-b-c-d-xxx") and len(folder.encode()) <= 120
+    assert json.loads((made[0] / "manifest.json").read_text())["problem"] == \
+        f"continue-{name}"                            # the name itself is recorded
+    last = r.stdout.strip().splitlines()[-1]
+    assert f"-> results/{folder}" in last and "derived from the model name" in last
+    assert "\\n" in last and "\x00" not in r.stdout     # one line, escaped
+
+
+def test_safe_name_keeps_plain_names_and_separates_long_ones():
+    from workbench.report import safe_name
+
+    assert safe_name("continue-bautin-normal-form") == "continue-bautin-normal-form"
+    assert safe_name("continue-y θ") == "continue-y-θ"
+    assert safe_name("../..") == "unnamed" and safe_name(".hidden") == "hidden"
+    a, b = safe_name("x" * 300 + "1"), safe_name("x" * 300 + "2")
+    assert a != b and len(a.encode()) <= 120 and len(b.encode()) <= 120
+    assert "/" not in safe_name("a/b") and "\n" not in safe_name("a\nb")
+    assert "\x00" not in safe_name("a\x00b")

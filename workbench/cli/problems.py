@@ -119,14 +119,14 @@ def cmd_show(args) -> int:
 
 def _check_export(path: Path, text: str, force: bool) -> None:
     """Refuse an export path that is a folder, lies below a file, or holds a different
-    file (unless ``--force``)."""
+    file (unless ``--force``), or that the OS would refuse (:func:`check_parent`)."""
+    check_parent(path)
     if path.is_dir():
         raise bad("--out", str(path), "a file path (this is a folder; end it with '/' "
                   "to write one file per table into it)")
     if path.exists() and not force and path.read_bytes() != text.encode():
         raise bad("--out", str(path), "a new file (it exists with other content; "
                   "pass --force to replace it)")
-    check_parent(path)
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -150,6 +150,7 @@ def cmd_export(args) -> int:
         sys.stdout.write("\n".join(tables.values()))
         return 0
     out = Path(args.out)
+    check_parent(out)
     if args.out.endswith(("/", os.sep)) or out.is_dir():
         files = {out / f"{name}.{EXT[fmt]}": text for name, text in tables.items()}
     elif fmt == "csv" and len(tables) > 1:
