@@ -111,3 +111,98 @@ def test_pages_render_in_headless_chromium(results, tmp_path):
         page.screenshot(path=str(shot), full_page=True)
         browser.close()
     assert shot.stat().st_size > 20_000
+
+
+# ------------------------------------------------------------------ hostile folders (issue 23)
+def _small(folder, figure=False):
+    """A small results folder from the workbench's writer (no solve); with ``figure`` a
+    figure entry whose PNG and PDF exist (stand-ins: the links are what is checked)."""
+    t = Table("a", "fake", [Column("x")])
+    t.add(1.0)
+    res = P.ProblemResult(status="success", message="fake", name=folder.name, tables=[t],
+                          timings={"total": 0.0})
+    P.write(res, folder, None, {}, False)
+    if figure:
+        man = json.loads((folder / "manifest.json").read_text())
+        man["figures"], man["captions"] = ["fig"], {"fig": "a figure"}
+        (folder / "manifest.json").write_text(json.dumps(man))
+        (folder / "fig.png").write_bytes(b"\x89PNG\r\n")
+        (folder / "fig.pdf").write_bytes(b"%PDF-1.4\n")
+    return folder
+
+
+def _spoil(folder, file, key, value):
+    path = folder / file
+    if key is None:
+        path.write_text(json.dumps(value))
+        return
+    data = json.loads(path.read_text())
+    data[key] = value
+    path.write_text(json.dumps(data))
+
+
+#: Structurally wrong files, each in its own folder: (file, key or None for the whole
+#: file, value).
+SPOILED = {"summary-list": ("summary.json", None, [1, 2]),
+           "summary-null": ("summary.json", None, None),
+           "checks-string": ("manifest.json", "checks", "all passed"),
+           "captions-string": ("manifest.json", "captions", "a caption"),
+           "parameters-string": ("manifest.json", "parameters", "I1=0.04"),
+           "git-null": ("manifest.json", "git", None),
+           "timings-list": ("manifest.json", "timings_s", [1.0, 2.0]),
+           "figure-escape": ("manifest.json", "figures", ["../../../../../etc/passwd"]),
+           "table-escape": ("tables.json", "tables", [{"name": "../../x", "caption": "c",
+                                                       "columns": [], "rows": []}])}
+GOOD = ["good", "a#b", "c?d", "e%41f g", "index"]
+
+
+@pytest.fixture
+def hostile(tmp_path):
+    root = tmp_path / "results"
+    for name in GOOD:
+        _small(root / name, figure=True)
+    for name, (file, key, value) in SPOILED.items():
+        _spoil(_small(root / name, figure=True), file, key, value)
+    return root
+
+
+def _links(html_text):
+    import re
+
+    return re.findall(r"(?:href|src)='([^']*)'", html_text)
+
+
+def test_hostile_report_skips_wrong_folders_and_finishes_the_others(hostile):
+    rep = write_report(hostile)
+    assert sorted(f.name for f, _ in rep.skipped) == sorted(SPOILED)
+    assert not rep.success and "9 folder(s) skipped" in rep.message
+    assert sorted(e["name"] for e in rep.folders) == sorted(GOOD)
+    index = (hostile / "index.html").read_text()
+    assert "id='totals'" in index and "5 of 5 results folders succeeded" in index
+    for name in SPOILED:                          # no page, no link for a skipped folder
+        assert not (hostile / f"{name}.html").exists() and name not in index
+    for page in [hostile / "index.html"] + rep.pages:
+        text = page.read_text()
+        assert "passwd" not in text and "../" not in text.replace("&larr;", "")
+        for link in _links(text):
+            target = hostile / unquote(link)
+            assert target.exists(), (page.name, link)
+            assert target.resolve().is_relative_to(hostile.resolve()), link
+    # the folder named index has its own page, and the index is still the index
+    page = {e["name"]: e["page"] for e in rep.folders}["index"]
+    assert page != "index.html" and f"href='{page}'" in index
+    assert "<h1>index</h1>" in (hostile / page).read_text()
+    # '#', '?' and '%' are encoded in hrefs and image sources
+    assert "href='a%23b.html'" in index and "href='c%3Fd.html'" in index
+    assert "href='e%2541f%20g.html'" in index
+    assert "src='a%23b/fig.png'" in (hostile / "a#b.html").read_text()
+
+
+def test_hostile_report_cli_names_each_skipped_folder_in_one_line(hostile, cli):
+    r = cli("report", "--results", str(hostile))
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == len(SPOILED)
+    for name in SPOILED:
+        assert sum(f"skipped {hostile / name}:" in ln for ln in lines) == 1, lines
+    assert "5 pages" in r.stdout and (hostile / "index.html").exists()

@@ -71,3 +71,35 @@ def test_figure_names_with_dots_keep_their_digits(tmp_path):
     paths = save_figure(fig, tmp_path / "fig11_disturbance_0.5")
     assert [p.name for p in paths] == ["fig11_disturbance_0.5.pdf", "fig11_disturbance_0.5.png"]
     assert all(p.exists() for p in paths)
+
+
+# ------------------------------------------------------------------ user names in LaTeX (issue 23)
+NASTY = ["y θ", "z_ü", "a#b & 50% ~^", "$\\oops$", "Ω·µ ≤ 3°", "tab\tnew\nline", "☃",
+         "naïve Łódź straße", "x\x00y", "{}\\"]
+
+
+def test_hostile_user_names_never_break_the_latex(tmp_path):
+    """Every user name (column headers, a model name in the caption, string cells, the
+    problem in the label) compiles with pdflatex; a name's $ never opens math.  Headers
+    are names; captions, notes and cells are the notation (math between $), into which
+    a user's name goes as notation.literal."""
+    from latex import assert_compiles
+
+    from workbench.notation import literal, math, tex_text, to_text
+
+    cols = [Column(n, "rad" if i % 2 else "") for i, n in enumerate(NASTY[:4])]
+    t = Table("nasty", f"Branch of {literal(NASTY[3])} in {math('y θ')} and {math('mu')}",
+              cols, notes=f"state {literal('y θ')}: {literal('$x$ costs 5$')}")
+    t.problem = "continue-y θ #1 {x}"
+    for i in range(0, len(NASTY), 4):
+        t.add(*(list(map(literal, NASTY[i:i + 4])) + ["", "", ""])[:4])
+    for tabular_only in (False, True):
+        tex = t.render("latex", tabular_only)
+        assert "\\oops" not in tex.replace("\\textbackslash{}oops", "")
+        assert_compiles(tex, tmp_path / f"t{tabular_only}", "nasty names")
+    import re
+
+    assert re.search(r"\\label\{tab:continue-y[A-Za-z0-9._-]*x-:nasty\}", t.to_latex())
+    # the same names stay themselves in Markdown, HTML and the terminal
+    assert to_text(literal(NASTY[3])) == NASTY[3] and "$" in t.to_markdown()
+    assert tex_text(literal("$5")) == "\\$5" and tex_text("$\\theta$") == "$\\theta$"

@@ -563,27 +563,33 @@ def test_hostile_output_paths_the_os_refuses_are_bad_input(tmp_path, capsys, whe
 
 
 def test_hostile_model_names_become_safe_folder_names(tmp_path):
-    """A model named with a slash, a newline, a NUL and 300 characters: the default
-    folder is one safe name under results/, said in one status line."""
+    """A model named with a slash, a newline, a NUL and 300 characters, with a state
+    ``y θ`` and a parameter ``μ_ü #1``: the default folder is one safe name under
+    results/, said in one status line, and every exported LaTeX table compiles."""
+    from latex import assert_compiles
+
     name = "a/b\nc\x00d" + "x" * 300
     (tmp_path / "m.py").write_text(
         "import casadi as ca\nimport workbench as wb\n\n\ndef model():\n"
-        "    x, y, mu = ca.SX.sym('x'), ca.SX.sym('y'), ca.SX.sym('mu')\n"
-        f"    return wb.Model.from_expressions(name={name!r}, states={{'x': x, 'y': y}},\n"
-        "        parameters={'mu': (mu, -0.5)},\n"
+        "    x, y, mu = ca.SX.sym('x'), ca.SX.sym('y θ'), ca.SX.sym('μ_ü #1')\n"
+        f"    return wb.Model.from_expressions(name={name!r}, states={{'x': x, 'y θ': y}},\n"
+        "        parameters={'μ_ü #1': (mu, -0.5)},\n"
         "        rhs=[mu * x - y - x * (x**2 + y**2), x + mu * y - y * (x**2 + y**2)])\n")
-    r = run_cli("continue", "m.py", "--param", "mu", "--range", "-0.5", "0.5", "--quiet",
-                "--max-steps", "15", cwd=tmp_path)
+    r = run_cli("continue", "m.py", "--param", "μ_ü #1", "--range", "-0.5", "0.5",
+                "--quiet", "--max-steps", "15", cwd=tmp_path)
     assert r.returncode in (0, 1) and "Traceback" not in r.stderr, r.stderr
     made = list((tmp_path / "results").iterdir())
     assert len(made) == 1 and made[0].is_dir()
     folder = made[0].name
-    assert folder.startswith("continue-a-b-c-d-xxx") and len(folder.encode()) <= 120
+    assert folder.startswith("continue-a-b-c-dxxx") and len(folder.encode()) <= 120
     assert json.loads((made[0] / "manifest.json").read_text())["problem"] == \
         f"continue-{name}"                            # the name itself is recorded
     last = r.stdout.strip().splitlines()[-1]
     assert f"-> results/{folder}" in last and "derived from the model name" in last
     assert "\\n" in last and "\x00" not in r.stdout     # one line, escaped
+    r = run_cli("export", str(made[0]), "--format", "latex", cwd=tmp_path)
+    assert r.returncode == 0 and "y \\ensuremath{\\theta} max" in r.stdout, r.stderr
+    assert_compiles(r.stdout, tmp_path / "tex", "continue tables with Unicode names")
 
 
 def test_safe_name_keeps_plain_names_and_separates_long_ones():

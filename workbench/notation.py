@@ -166,8 +166,23 @@ def tex_text(s: str, math: bool = True) -> str:
     parts = str(s).split("$") if math else [str(s)]
     if len(parts) % 2 == 0:          # an unmatched $: all of it is text
         parts = [str(s)]
-    return "".join(f"${_tex_math(p)}$" if i % 2 else "".join(_tex_char(ch) for ch in p)
+    return "".join(f"${_tex_math(p)}$" if i % 2 else _tex_words(p)
                    for i, p in enumerate(parts))
+
+
+_LONG_WORD = 30
+
+
+def _tex_words(p: str) -> str:
+    """Text escaped character by character; a word longer than 30 characters (a long
+    name, a path) may break every 15, so it never runs out of its column."""
+    out = []
+    for w in re.split(r"(\s+)", p):
+        pieces = [w[i:i + 15] for i in range(0, len(w), 15)] if len(w) > _LONG_WORD \
+            else [w]
+        out.append(r"\allowbreak{}".join("".join(_tex_char(ch) for ch in q)
+                                         for q in pieces))
+    return "".join(out)
 
 
 _CMD = re.compile(r"\\([A-Za-z]+)|\\([,;:! ])")
