@@ -84,7 +84,7 @@ def _on_signal(signum, frame) -> None:
 def _reader_gone(stream) -> bool:
     """True if ``stream`` is a pipe whose reader closed before reading all we wrote
     (``workbench export | head -c 10``: the output fitted in the pipe, so no write
-    failed).  Waits at most a second for the reader to drain the pipe or close."""
+    failed).  Waits at most two seconds for the reader to drain the pipe or close."""
     import fcntl
     import select
     import stat
@@ -98,7 +98,7 @@ def _reader_gone(stream) -> bool:
             return False
         poll = select.poll()
         poll.register(fd, select.POLLOUT)
-        end = time.monotonic() + 1.0
+        end = time.monotonic() + 2.0
         while True:
             if any(ev & select.POLLERR for _, ev in poll.poll(0)):
                 left = struct.unpack("i", fcntl.ioctl(fd, termios.FIONREAD,
