@@ -152,7 +152,14 @@ SPOILED = {"summary-list": ("summary.json", None, [1, 2]),
            "timings-list": ("manifest.json", "timings_s", [1.0, 2.0]),
            "figure-escape": ("manifest.json", "figures", ["../../../../../etc/passwd"]),
            "table-escape": ("tables.json", "tables", [{"name": "../../x", "caption": "c",
-                                                       "columns": [], "rows": []}])}
+                                                       "columns": [], "rows": []}]),
+           "table-absolute": ("tables.json", "tables", [{"name": "/tmp/x", "caption": "c",
+                                                         "columns": [], "rows": []}]),
+           "checks-items": ("manifest.json", "checks", [["passed"]]),
+           "figures-number": ("manifest.json", "figures", [3]),
+           "figures-hidden": ("manifest.json", "figures", [".x"]),
+           "packages-list": ("manifest.json", "packages", ["numpy"]),
+           "command-string": ("manifest.json", "command", "rm -rf /")}
 GOOD = ["good", "a#b", "c?d", "e%41f g", "index"]
 
 
@@ -175,7 +182,7 @@ def _links(html_text):
 def test_hostile_report_skips_wrong_folders_and_finishes_the_others(hostile):
     rep = write_report(hostile)
     assert sorted(f.name for f, _ in rep.skipped) == sorted(SPOILED)
-    assert not rep.success and "9 folder(s) skipped" in rep.message
+    assert not rep.success and f"{len(SPOILED)} folder(s) skipped" in rep.message
     assert sorted(e["name"] for e in rep.folders) == sorted(GOOD)
     index = (hostile / "index.html").read_text()
     assert "id='totals'" in index and "5 of 5 results folders succeeded" in index

@@ -238,9 +238,13 @@ def _listed(folder: Path) -> set[str] | None:
     return out | {"manifest.json"}
 
 
-def _foreign(folder: Path) -> list[str]:
+def _foreign(folder: Path, new: Path | None = None) -> list[str]:
     """Top-level entries of a results folder that hold anything the workbench did not
-    write (its manifest lists what it wrote): the user's files and folders."""
+    write (its manifest lists what it wrote): the user's files and folders.
+
+    With ``new`` (the folder about to replace it), a folder whose every file is also in
+    ``new``, as the same file (a sweep's chunks, hard-linked into the new results), is
+    not counted: nothing in it is lost."""
     listed = _listed(folder)
     if listed is None:
         return sorted(p.name for p in folder.iterdir())
@@ -248,10 +252,31 @@ def _foreign(folder: Path) -> list[str]:
     for p in folder.iterdir():
         if p.name in listed and not p.is_dir():
             continue
-        if p.is_dir() and not p.is_symlink() and _only_listed(p, p.name, listed):
+        if p.is_dir() and not p.is_symlink() and (
+                _only_listed(p, p.name, listed)
+                or (new is not None and _carried(p, new / p.name))):
             continue
         out.append(p.name)
     return sorted(out)
+
+
+def _carried(folder: Path, other: Path) -> bool:
+    """True if every file under ``folder`` is the same file at the same place under
+    ``other`` (no symlinks)."""
+    if not other.is_dir() or other.is_symlink():
+        return False
+    for root, dirs, files in os.walk(folder):
+        rel = os.path.relpath(root, folder)
+        for f in files:
+            mine, theirs = os.path.join(root, f), os.path.join(other, rel, f)
+            try:
+                if os.path.islink(mine) or not os.path.samefile(mine, theirs):
+                    return False
+            except OSError:
+                return False
+        if any(os.path.islink(os.path.join(root, d)) for d in dirs):
+            return False
+    return True
 
 
 def _only_listed(folder: Path, rel: str, listed: set[str]) -> bool:
@@ -405,7 +430,7 @@ def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
         status = str((read_manifest(tmp) or {}).get("status", "unknown"))
         with _signals_held(), _locked(parent):
             _check_target(target, "--out")
-            carry = _foreign(target) if target.exists() else []
+            carry = _foreign(target, tmp) if target.exists() else []
             clash = [f for f in carry if os.path.lexists(tmp / f)]
             if clash:
                 raise bad("--out", str(target), f"a results folder without files of "
