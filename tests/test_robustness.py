@@ -304,9 +304,9 @@ def test_the_same_run_gives_the_same_bytes(tmp_path, name, ov):
 # ------------------------------------------------------------------ hostile but fair (issue 23)
 #: A CLI run of ``solve gritli-hopf`` whose solve is replaced by an instant fake result
 #: (tables from $WB_TABLES, status $WB_STATUS): the real parser, writer, signal handling
-#: and exit, in about a second.  argv[1] is a mode: "plain", "hook-STAGE-SIG" (the
-#: writer's test hook sends SIG at STAGE of the swap), "atexit-SIG" (SIG during shutdown,
-#: after the status line).
+#: and exit, in about a second.  argv[1] is a mode: "plain", "hookN-STAGE-SIG" (the
+#: writer's test hook sends SIG at STAGE of the N-th swap, default the first),
+#: "atexit-SIG" (SIG during shutdown, after the status line).
 FAKE_SOLVE = """
 import atexit, os, signal, sys
 from workbench import problem as P, report as R
@@ -323,13 +323,22 @@ def fake_solve(name, overrides=None, **kw):
                            name=name, tables=tables, timings={"total": 0.0})
 
 P.solve = fake_solve
-if mode.startswith("hook-"):
+if mode.startswith("hook"):
     stage, sig = mode.split("-")[1:]
-    R._stage_hook = lambda s: os.kill(os.getpid(), getattr(signal, sig)) if s == stage else None
+    nth = [int(mode[4:mode.index("-")] or 1)]
+
+    def hook(s):
+        if s == stage:
+            nth[0] -= 1
+            if nth[0] == 0:
+                os.kill(os.getpid(), getattr(signal, sig))
+
+    R._stage_hook = hook
 if mode.startswith("atexit-"):
     sig = getattr(signal, mode.split("-")[1])
     atexit.register(lambda: os.kill(os.getpid(), sig))
-sys.argv = ["workbench", "solve", "gritli-hopf", "--quiet", "--out", out]
+what = os.environ.get("WB_PROBLEM", "gritli-hopf")
+sys.argv = ["workbench", "solve", what, "--quiet", "--out", out]
 from workbench.cli import run
 run()
 """
@@ -375,6 +384,17 @@ def test_hostile_a_signal_at_the_swap_keeps_the_users_files_and_says_what_is_on_
     r = _fake_cli("plain", out, WB_VALUE="3")                    # the next run keeps them
     assert r.returncode == 0 and "3" in (out / "a.csv").read_text()
     _assert_user_files(out)
+
+
+def test_hostile_solve_all_interrupted_after_two_problems_names_what_it_wrote(tmp_path):
+    r = _fake_cli("hook2-carried-SIGINT", tmp_path / "all", WB_PROBLEM="all")
+    assert r.returncode == 130 and "Traceback" not in r.stderr, r.stderr
+    names = sorted(P.registry())
+    written = sorted(p.name for p in (tmp_path / "all").iterdir())
+    assert written == names[:2]                      # the third was never started
+    line = r.stderr.strip().splitlines()[-1]
+    assert all(str(tmp_path / "all" / n) in line for n in names[:2]), line
+    assert "the others left untouched" in line
 
 
 @pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from ..core import bad
-from ..report import check_target
+from ..report import check_target, safe_name
 from .common import progress
 
 MODELS = ("alonso",)
@@ -22,7 +22,8 @@ def cmd_identify(args) -> int:
     if args.model not in MODELS:
         raise bad("--model", args.model, "one of " + ", ".join(MODELS))
     t0 = time.perf_counter()
-    out = Path(args.out) if args.out else Path("results") / f"identify-{Path(args.file).stem}"
+    out = Path(args.out) if args.out else Path("results") / safe_name(
+        f"identify-{Path(args.file).stem}")
     check_target(out)
     window = {"t_start": args.t_start, "t_end": args.t_end, "decimate": args.decimate}
     e = I.load_csv(args.file, **window)
