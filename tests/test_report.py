@@ -103,3 +103,28 @@ def test_hostile_user_names_never_break_the_latex(tmp_path):
     # the same names stay themselves in Markdown, HTML and the terminal
     assert to_text(literal(NASTY[3])) == NASTY[3] and "$" in t.to_markdown()
     assert tex_text(literal("$5")) == "\\$5" and tex_text("$\\theta$") == "$\\theta$"
+
+
+def test_hostile_ctrl_c_at_the_swap_from_python_takes_effect_after_it(tmp_path, monkeypatch):
+    """From Python (Python's own SIGINT handler): a Ctrl-C at the swap raises
+    KeyboardInterrupt once the new folder is in place with the user's files."""
+    import os
+    import signal
+
+    from workbench import report as R
+
+    target = tmp_path / "res"
+    atomic_folder(target, lambda d: _ours(d, "a.txt", "first"))
+    (target / "mine.txt").write_text("mine")
+    monkeypatch.setattr(R, "_stage_hook", lambda s: os.kill(os.getpid(), signal.SIGINT)
+                        if s == "swapped" else None)
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            atomic_folder(target, lambda d: _ours(d, "a.txt", "second"))
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert (target / "a.txt").read_text() == "second"
+    assert (target / "mine.txt").read_text() == "mine"
+    assert R.committed()[-1] == (target, "unknown")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["res"]

@@ -363,12 +363,13 @@ def _signals_held():
     carrying-over of the user's files are one step that an interrupt cannot split.  A
     signal that arrived is then handed to the handler that was installed (the CLI's
     raises ``KeyboardInterrupt``; the default one kills as usual)."""
-    if threading.current_thread() is not threading.main_thread():
+    sigs = (signal.SIGINT, signal.SIGTERM)
+    old = ({sig: signal.getsignal(sig) for sig in sigs}
+           if threading.current_thread() is threading.main_thread() else {})
+    if not old or any(h is None for h in old.values()):   # not ours to replace
         yield
         return
     got: list[int] = []
-    sigs = (signal.SIGINT, signal.SIGTERM)
-    old = {sig: signal.getsignal(sig) for sig in sigs}
     for sig in sigs:
         signal.signal(sig, lambda signum, frame: got.append(signum))
     try:
