@@ -27,8 +27,8 @@ def progress(name: str, quiet: bool):
     def report(msg: str) -> None:
         raise_if_interrupted()   # an interrupt a native solver swallowed ends the run here
         if not quiet:
-            print(f"[{name} {time.perf_counter() - t0:6.1f}s] {msg}", file=sys.stderr,
-                  flush=True)
+            print(f"[{printable(name)} {time.perf_counter() - t0:6.1f}s] {printable(msg)}",
+                  file=sys.stderr, flush=True)
 
     return report
 
