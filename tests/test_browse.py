@@ -213,3 +213,45 @@ def test_hostile_report_cli_names_each_skipped_folder_in_one_line(hostile, cli):
     for name in SPOILED:
         assert sum(f"skipped {hostile / name}:" in ln for ln in lines) == 1, lines
     assert "5 pages" in r.stdout and (hostile / "index.html").exists()
+
+
+def _png(path):
+    """A valid 1 x 1 PNG (so a browser can load it)."""
+    import struct
+    import zlib
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2,
+                                                                      0, 0, 0))
+                     + chunk(b"IDAT", zlib.compress(b"\x00\xff\x00\x00"))
+                     + chunk(b"IEND", b""))
+
+
+def test_hostile_folder_names_resolve_in_headless_chromium(hostile):
+    """Folder names with #, ?, % and a space, and one named index: in a real browser
+    every link of the index and of their pages resolves and every image loads."""
+    exe, sync = _browser()
+    for name in GOOD:
+        _png(hostile / name / "fig.png")
+    rep = write_report(hostile)
+    with sync.sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
+        page = browser.new_page()
+        for html in [hostile / "index.html"] + rep.pages:
+            page.goto(html.as_uri())
+            page.wait_for_load_state("load")
+            broken = page.evaluate("Array.from(document.images).filter(i => !(i.complete "
+                                   "&& i.naturalWidth > 0)).map(i => i.src)")
+            assert not broken, (html.name, broken)
+            hrefs = page.evaluate("Array.from(document.links).map(a => a.href)")
+            assert hrefs
+            for href in hrefs:
+                assert Path(unquote(urlparse(href).path)).exists(), (html.name, href)
+        page.goto((hostile / "index.html").as_uri())
+        names = page.evaluate("Array.from(document.querySelectorAll('#index a'))"
+                              ".map(a => a.textContent)")
+        assert sorted(names) == sorted(GOOD)
+        browser.close()
