@@ -40,20 +40,21 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def _interrupted(args=None) -> int:
+def _interrupted(args=None, since: int = 0) -> int:
     """The line and the exit status of an interrupted run: what is on disk decides.
 
     No results folder written yet: 130/143, "previous results left untouched".  The
     command's results folder already in place (the interrupt came during or after the
     swap): the status of those results (0 or 1) and a line that says they are in
     place.  ``solve all`` interrupted after some problems: 130/143 and the folders
-    written."""
+    written.  ``since``: folders committed before this run (in-process calls) are not
+    this run's."""
     from ..core import interrupt_signal
     from ..report import committed
 
     sig = interrupt_signal() or signal.SIGINT
     name = "terminated" if sig == signal.SIGTERM else "interrupted"
-    done = committed()
+    done = committed()[since:]
     if not done:
         print(f"workbench: {name} (previous results left untouched)", file=sys.stderr)
         return 128 + int(sig)
@@ -122,8 +123,10 @@ def main(argv: list[str] | None = None, _early: list[int] | None = None) -> int:
     shows it).  ``_early`` holds signals :func:`run` recorded before the handlers were
     installed (during the imports)."""
     from ..core import InputError, interrupt_signal, note_interrupt, raise_if_interrupted
+    from ..report import committed
 
     old: dict = {}
+    since = len(committed())
     args = None
     try:
         for sig in (signal.SIGINT, signal.SIGTERM):
@@ -142,7 +145,7 @@ def main(argv: list[str] | None = None, _early: list[int] | None = None) -> int:
         print(f"workbench: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        return _interrupted(args)
+        return _interrupted(args, since)
     except BrokenPipeError:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
@@ -151,7 +154,7 @@ def main(argv: list[str] | None = None, _early: list[int] | None = None) -> int:
         if interrupt_signal() is not None:
             # the interrupt surfaced inside a native call as another error (CasADi:
             # "SystemError: ... returned a result with an exception set")
-            return _interrupted(args)
+            return _interrupted(args, since)
         if os.environ.get("WORKBENCH_TRACEBACK"):
             raise
         print(f"workbench: internal error: {type(e).__name__}: {e} (a bug; rerun with "
