@@ -299,3 +299,326 @@ def test_the_same_run_gives_the_same_bytes(tmp_path, name, ov):
                                      if p.name != "manifest.json")
     for n in names:
         assert (folders[0] / n).read_bytes() == (folders[1] / n).read_bytes(), n
+
+
+# ------------------------------------------------------------------ hostile but fair (issue 23)
+#: A CLI run of ``solve gritli-hopf`` whose solve is replaced by an instant fake result
+#: (tables from $WB_TABLES, status $WB_STATUS): the real parser, writer, signal handling
+#: and exit, in about a second.  argv[1] is a mode: "plain", "hookN-STAGE-SIG" (the
+#: writer's test hook sends SIG at STAGE of the N-th swap, default the first),
+#: "atexit-SIG" (SIG during shutdown, after the status line).
+FAKE_SOLVE = """
+import atexit, os, signal, sys
+from workbench import problem as P, report as R
+from workbench.report import Column, Table
+mode, out = sys.argv[1], sys.argv[2]
+
+def fake_solve(name, overrides=None, **kw):
+    tables = []
+    for tname in os.environ.get("WB_TABLES", "a").split(","):
+        t = Table(tname, "fake", [Column("x")])
+        t.add(float(os.environ.get("WB_VALUE", "1")))
+        tables.append(t)
+    return P.ProblemResult(status=os.environ.get("WB_STATUS", "success"), message="fake",
+                           name=name, tables=tables, timings={"total": 0.0})
+
+P.solve = fake_solve
+if mode.startswith("hook"):
+    stage, sig = mode.split("-")[1:]
+    nth = [int(mode[4:mode.index("-")] or 1)]
+
+    def hook(s):
+        if s == stage:
+            nth[0] -= 1
+            if nth[0] == 0:
+                os.kill(os.getpid(), getattr(signal, sig))
+
+    R._stage_hook = hook
+if mode.startswith("atexit-"):
+    sig = getattr(signal, mode.split("-")[1])
+    atexit.register(lambda: os.kill(os.getpid(), sig))
+what = os.environ.get("WB_PROBLEM", "gritli-hopf")
+sys.argv = ["workbench", "solve", what, "--quiet", "--out", out]
+from workbench.cli import run
+run()
+"""
+
+
+def _fake_cli(mode, out, **env):
+    e = dict(os.environ, PYTHONPATH=str(ROOT), **env)
+    return subprocess.run([sys.executable, "-c", FAKE_SOLVE, mode, str(out)], env=e,
+                          capture_output=True, text=True, timeout=300)
+
+
+def _user_files(out, n=300):
+    """A user's folder of n files and a notes file inside a results folder."""
+    (out / "mine").mkdir()
+    for i in range(n):
+        (out / "mine" / f"f{i}.txt").write_text(str(i))
+    (out / "notes.txt").write_text("my notes")
+
+
+def _assert_user_files(out, n=300):
+    assert (out / "notes.txt").read_text() == "my notes"
+    assert sorted(int(p.stem[1:]) for p in (out / "mine").iterdir()) == list(range(n))
+    assert all((out / "mine" / f"f{i}.txt").read_text() == str(i) for i in range(n))
+
+
+@pytest.mark.parametrize("stage,sig,status,code", [
+    ("swapped", "SIGINT", "success", 0), ("carried", "SIGTERM", "checks_failed", 1)])
+def test_hostile_a_signal_at_the_swap_keeps_the_users_files_and_says_what_is_on_disk(
+        tmp_path, stage, sig, status, code):
+    out = tmp_path / "res"
+    r = _fake_cli("plain", out, WB_VALUE="1")
+    assert r.returncode == 0, r.stderr
+    _user_files(out)
+    r = _fake_cli(f"hook-{stage}-{sig}", out, WB_VALUE="2", WB_STATUS=status)
+    assert "Traceback" not in r.stderr and "left untouched" not in r.stderr, r.stderr
+    assert r.returncode == code, r.stderr          # the new results' status, not 130
+    assert "new results were written" in r.stderr and str(out) in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["status"] == status and "2" in (out / "a.csv").read_text()
+    _assert_user_files(out)
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]       # nothing left aside
+    r = _fake_cli("plain", out, WB_VALUE="3")                    # the next run keeps them
+    assert r.returncode == 0 and "3" in (out / "a.csv").read_text()
+    _assert_user_files(out)
+
+
+def test_hostile_solve_all_interrupted_after_two_problems_names_what_it_wrote(tmp_path):
+    r = _fake_cli("hook2-carried-SIGINT", tmp_path / "all", WB_PROBLEM="all")
+    assert r.returncode == 130 and "Traceback" not in r.stderr, r.stderr
+    names = sorted(P.registry())
+    written = sorted(p.name for p in (tmp_path / "all").iterdir())
+    assert written == names[:2]                      # the third was never started
+    line = r.stderr.strip().splitlines()[-1]
+    assert all(str(tmp_path / "all" / n) in line for n in names[:2]), line
+    assert "the others left untouched" in line
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_hostile_a_signal_during_shutdown_does_not_kill_the_exit(tmp_path, sig):
+    r = _fake_cli(f"atexit-{sig}", tmp_path / "res")
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert "gritli-hopf: success" in r.stdout and "Traceback" not in r.stderr
+
+
+def test_hostile_an_interrupt_before_the_swap_leaves_the_previous_results(tmp_path):
+    out = tmp_path / "res"
+    assert _fake_cli("plain", out, WB_VALUE="1").returncode == 0
+    # the fill's last step, before the swap: the interrupt is recorded by the handler
+    code = FAKE_SOLVE.replace("P.solve = fake_solve", "P.solve = fake_solve\n"
+                              "_w = R.write_json\n"
+                              "def write_json(path, obj):\n"
+                              "    _w(path, obj)\n"
+                              "    if path.name == 'manifest.json':\n"
+                              "        os.kill(os.getpid(), signal.SIGINT)\n"
+                              "R.write_json = write_json\nP.write_json = write_json")
+    env = dict(os.environ, PYTHONPATH=str(ROOT), WB_VALUE="2")
+    r = subprocess.run([sys.executable, "-c", code, "plain", str(out)], env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 130 and "left untouched" in r.stderr, r.stderr
+    assert "1" in (out / "a.csv").read_text()
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]
+
+
+def test_hostile_a_user_file_with_a_name_the_run_writes_is_refused(tmp_path):
+    out = tmp_path / "res"
+    assert _fake_cli("plain", out, WB_TABLES="a").returncode == 0
+    (out / "b.csv").write_text("my own b")          # a later run writes b.csv
+    before = (out / "manifest.json").read_bytes()
+    r = _fake_cli("plain", out, WB_TABLES="a,b")
+    assert r.returncode == 2 and "b.csv" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert (out / "b.csv").read_text() == "my own b"
+    assert (out / "manifest.json").read_bytes() == before      # previous results kept
+    assert [p.name for p in tmp_path.iterdir()] == ["res"]
+
+
+def _dead_pid():
+    return subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()
+
+
+def _results(d, name="summary.json", text="1"):
+    (d / name).write_text(text)
+    (d / "manifest.json").write_text(json.dumps({"written_by": "iwp-workbench",
+                                                 "files": [name]}))
+
+
+def test_hostile_the_stale_cleanup_never_deletes_the_users_files(tmp_path):
+    """A writer killed (kill -9) after its swap left the previous folder, with the
+    user's files in it, aside: the next write carries them over, and never deletes a
+    folder that still holds anything the workbench did not write."""
+    target = tmp_path / "res"
+    atomic_folder(target, _results)
+    dead = _dead_pid()
+    old = tmp_path / f".res.old-{dead}-abc"
+    (old / "prev").mkdir(parents=True)
+    _results(old / "prev")
+    _user_files(old / "prev")
+    clash = tmp_path / f".res.old-{dead}-def"         # a user file whose name is taken
+    (clash / "prev").mkdir(parents=True)
+    _results(clash / "prev")
+    (clash / "prev" / "notes.txt").write_text("older notes")
+    unknown = tmp_path / f".res.old-{dead}-ghi"       # no prev, something else
+    unknown.mkdir()
+    (unknown / "thesis.tex").write_text("mine")
+    atomic_folder(target, lambda d: _results(d, text="2"))
+    assert (target / "summary.json").read_text() == "2"
+    _assert_user_files(target)
+    assert not old.exists()
+    assert (clash / "prev" / "notes.txt").read_text() == "older notes"
+    assert (unknown / "thesis.tex").read_text() == "mine"
+
+
+def test_hostile_early_ctrl_c_during_the_imports_is_one_line(tmp_path):
+    """SIGINT while the numerical stack is imported (deterministically: when
+    workbench.core is looked up), before main's handlers exist."""
+    code = ("import os, signal, sys\n"
+            "class Hit:\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name == 'workbench.core':\n"
+            "            os.kill(os.getpid(), signal.SIGINT)\n"
+            "        return None\n"
+            "sys.meta_path.insert(0, Hit())\n"
+            "sys.argv = ['workbench', 'list']\n"
+            "from workbench.cli import run\nrun()\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 130, r.stderr
+    assert "Traceback" not in r.stderr and "KeyboardInterrupt" not in r.stderr
+    assert r.stderr.strip().splitlines() == ["workbench: interrupted (previous results "
+                                             "left untouched)"]
+    assert r.stdout == ""                        # stopped before the command ran
+
+
+def test_hostile_export_into_a_pipe_closed_early_exits_141(tmp_path):
+    out = tmp_path / "res"
+    assert _fake_cli("plain", out, WB_TABLES="a,b,c").returncode == 0
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    cmd = (f"{sys.executable} -m workbench export gritli-hopf --results {out} --format "
+           "latex | head -c 10 >/dev/null; echo ${PIPESTATUS[0]}")
+    r = subprocess.run(["bash", "-c", cmd], env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert r.stdout.strip() == "141" and "Traceback" not in r.stderr, r.stderr
+    cmd = cmd.replace("head -c 10", "cat")       # a reader that reads it all: 0
+    r = subprocess.run(["bash", "-c", cmd], env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert r.stdout.strip() == "0", r.stderr
+
+
+def _fake_folder(folder, tables=("a",)):
+    """A small results folder written by the workbench's own writer (no solve)."""
+    from workbench.report import Column, Table
+
+    ts = []
+    for name in tables:
+        t = Table(name, "fake", [Column("x")])
+        t.add(1.0)
+        ts.append(t)
+    res = P.ProblemResult(status="success", message="fake", name="fake", tables=ts,
+                          timings={"total": 0.0})
+    return P.write(res, folder, None, {}, False)
+
+
+def _main(capsys, *argv):
+    from workbench.cli import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("evil", ["ABS", "../../../../escaped/x", "sub/../../x", "..",
+                                  ".hidden", "a\nb"])
+def test_hostile_export_never_writes_outside_out(tmp_path, capsys, evil):
+    folder = _fake_folder(tmp_path / "res")
+    evil = str(tmp_path / "escaped" / "x") if evil == "ABS" else evil
+    data = json.loads((folder / "tables.json").read_text())
+    data["tables"][0]["name"] = evil
+    (folder / "tables.json").write_text(json.dumps(data))
+    out = tmp_path / "deep" / "er" / "out"
+    for fmt in ("md", "latex", "csv"):
+        code, _, err = _main(capsys, "export", str(folder), "--format", fmt, "--out",
+                             f"{out}/")
+        assert code == 2 and "table name" in err and len(err.strip().splitlines()) == 1
+    code, _, err = _main(capsys, "show", str(folder))
+    assert code == 2 and "table name" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["res"]     # nothing made
+    assert not (tmp_path.parent / "escaped").exists()
+
+
+@pytest.mark.parametrize("where", ["/proc/wb-x", "/sys/wb-x", "LONG"])
+def test_hostile_output_paths_the_os_refuses_are_bad_input(tmp_path, capsys, where):
+    """continue, sweep and export (and every command that writes) refuse an output path
+    the OS will not create, before any work: exit 2 naming the path and the reason."""
+    if where == "LONG":
+        where = str(tmp_path / ("y" * 300))
+        reason = "File name too long"
+    else:
+        reason = "No such file or directory" if where.startswith("/proc") else \
+            "Operation not permitted"
+        probe = os.path.join(os.path.dirname(where), ".wb-probe-test")
+        try:                                   # the OS's own answer, as the reference
+            os.mkdir(probe)
+            os.rmdir(probe)
+            pytest.skip(f"this OS lets us create folders in {os.path.dirname(where)}")
+        except OSError as e:
+            reason = os.strerror(e.errno)
+    folder = _fake_folder(tmp_path / "res")
+    runs = [("continue", str(ROOT / "examples" / "bautin.py"), "--param", "mu", "--range",
+             "-0.5", "0.5", "--quiet", "--out", where),
+            ("sweep", "gritli-stability-map", "--fast", "--quiet", "--out", where),
+            ("export", str(folder), "--format", "md", "--out", where + ".md"),
+            ("export", str(folder), "--format", "md", "--out", where + "/"),
+            ("solve", "gritli-hopf", "--fast", "--quiet", "--out", where)]
+    for argv in runs:
+        code, _, err = _main(capsys, *argv)
+        assert code == 2, (argv, err)
+        assert where[:60] in err and reason in err, (argv, err)
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_hostile_model_names_become_safe_folder_names(tmp_path):
+    """A model named with a slash, a newline, a NUL and 300 characters, with a state
+    ``y θ`` and a parameter ``μ_ü #1``: the default folder is one safe name under
+    results/, said in one status line, and every exported LaTeX table compiles."""
+    from latex import assert_compiles
+
+    name = "a/b\nc\x00d" + "x" * 300
+    (tmp_path / "m.py").write_text(
+        "import casadi as ca\nimport workbench as wb\n\n\ndef model():\n"
+        "    x, y, mu = ca.SX.sym('x'), ca.SX.sym('y θ'), ca.SX.sym('μ_ü #1')\n"
+        f"    return wb.Model.from_expressions(name={name!r}, states={{'x': x, 'y θ': y}},\n"
+        "        parameters={'μ_ü #1': (mu, -0.5)},\n"
+        "        rhs=[mu * x - y - x * (x**2 + y**2), x + mu * y - y * (x**2 + y**2)])\n")
+    r = run_cli("continue", "m.py", "--param", "μ_ü #1", "--range", "-0.5", "0.5",
+                "--quiet", "--max-steps", "15", cwd=tmp_path)
+    assert r.returncode in (0, 1) and "Traceback" not in r.stderr, r.stderr
+    made = list((tmp_path / "results").iterdir())
+    assert len(made) == 1 and made[0].is_dir()
+    folder = made[0].name
+    assert folder.startswith("continue-a-b-c-dxxx") and len(folder.encode()) <= 120
+    assert json.loads((made[0] / "manifest.json").read_text())["problem"] == \
+        f"continue-{name}"                            # the name itself is recorded
+    last = r.stdout.strip().splitlines()[-1]
+    assert f"-> results/{folder}" in last and "derived from the model name" in last
+    assert "\\n" in last and "\x00" not in r.stdout     # one line, escaped
+    r = run_cli("export", str(made[0]), "--format", "latex", cwd=tmp_path)
+    assert r.returncode == 0 and "y \\ensuremath{\\theta} max" in r.stdout, r.stderr
+    assert_compiles(r.stdout, tmp_path / "tex", "continue tables with Unicode names")
+
+
+def test_safe_name_keeps_plain_names_and_separates_long_ones():
+    from workbench.report import safe_name
+
+    assert safe_name("continue-bautin-normal-form") == "continue-bautin-normal-form"
+    assert safe_name("continue-y θ") == "continue-y-θ"
+    assert safe_name("../..") == "unnamed" and safe_name(".hidden") == "hidden"
+    a, b = safe_name("x" * 300 + "1"), safe_name("x" * 300 + "2")
+    assert a != b and len(a.encode()) <= 120 and len(b.encode()) <= 120
+    assert "/" not in safe_name("a/b") and "\n" not in safe_name("a\nb")
+    assert "\x00" not in safe_name("a\x00b")

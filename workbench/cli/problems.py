@@ -17,7 +17,7 @@ from ..report import (
     read_manifest,
     read_stored_tables,
 )
-from .common import RESULTS, progress, report
+from .common import RESULTS, printable, progress, report
 
 
 def cmd_list(args) -> int:
@@ -61,6 +61,8 @@ def cmd_solve(args) -> int:
         from ..browse import write_report
 
         rep = write_report(base)
+        _skipped(rep)
+        ok &= not rep.skipped
         solved = sum(1 for n in outs if (read_manifest(outs[n]) or {}).get("status")
                      == "success")
         print(f"solved {solved} of {len(outs)} problems, {checks[0]} of {checks[1]} "
@@ -73,8 +75,15 @@ def cmd_report(args) -> int:
     from ..browse import write_report
 
     rep = write_report(Path(args.results) if args.results else RESULTS)
+    _skipped(rep)
     print(f"{rep.message}; open {rep.index}")
-    return 0
+    return 0 if not rep.skipped else 1
+
+
+def _skipped(rep) -> None:
+    """One line per results folder the report left out, with the reason."""
+    for folder, why in rep.skipped:
+        print(f"workbench: skipped {printable(folder)}: {printable(why)}", file=sys.stderr)
 
 
 def _stored(name: str, results: str | None) -> Path:
@@ -110,14 +119,14 @@ def cmd_show(args) -> int:
 
 def _check_export(path: Path, text: str, force: bool) -> None:
     """Refuse an export path that is a folder, lies below a file, or holds a different
-    file (unless ``--force``)."""
+    file (unless ``--force``), or that the OS would refuse (:func:`check_parent`)."""
+    check_parent(path)
     if path.is_dir():
         raise bad("--out", str(path), "a file path (this is a folder; end it with '/' "
                   "to write one file per table into it)")
     if path.exists() and not force and path.read_bytes() != text.encode():
         raise bad("--out", str(path), "a new file (it exists with other content; "
                   "pass --force to replace it)")
-    check_parent(path)
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -141,6 +150,7 @@ def cmd_export(args) -> int:
         sys.stdout.write("\n".join(tables.values()))
         return 0
     out = Path(args.out)
+    check_parent(out)
     if args.out.endswith(("/", os.sep)) or out.is_dir():
         files = {out / f"{name}.{EXT[fmt]}": text for name, text in tables.items()}
     elif fmt == "csv" and len(tables) > 1:
