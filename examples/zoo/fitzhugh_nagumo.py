@@ -1,0 +1,53 @@
+"""FitzHugh-Nagumo, a = 0.7, b = 0.8, eps = 0.08, continued in the current I.
+
+    v' = v - v^3/3 - w + I,     w' = eps (v + a - b w)
+
+For b < 1 the equilibrium is unique (dI/dv = v^2 - 1 + 1/b > 0 along the curve
+I = v^3/3 - v + (v + a)/b).  Jacobian [[1 - v^2, -1], [eps, -eps b]]: determinant
+eps (1 - b (1 - v^2)), trace 1 - v^2 - eps b, so two Hopf points (HB) at
+
+    v = -+sqrt(1 - eps b),   I = v^3/3 - v + (v + a)/b,   omega^2 = eps (1 - eps^2 b^2)
+                                                                   ... = det at trace 0,
+
+I = 0.33128133745474575 and 1.4187186625452541 (the second is 2a/b minus the first: symmetry
+v -> -v).  One family of cycles joins them; criticalities and the folds of cycles from
+docs/zoo_refs.py.  FitzHugh 1961; Kuznetsov 2004, Example 8.?; MATCONT tutorial.
+"""
+
+import math
+
+import casadi as ca
+
+import workbench as wb
+
+A, B, EPS = 0.7, 0.8, 0.08
+
+
+def i_hopf(v):
+    return v ** 3 / 3 - v + (v + A) / B
+
+
+V_H = math.sqrt(1 - EPS * B)
+
+
+def model():
+    v, w = ca.SX.sym("v"), ca.SX.sym("w")
+    i, a, b, eps = (ca.SX.sym(n) for n in ("I", "a", "b", "eps"))
+    return wb.Model.from_expressions(
+        name="zoo-fitzhugh-nagumo",
+        states={"v": v, "w": w},
+        parameters={"I": (i, 0.0, {"description": "applied current"}),
+                    "a": (a, A), "b": (b, B), "eps": (eps, EPS)},
+        rhs=[v - v ** 3 / 3 - w + i, eps * (v + a - b * w)],
+        description="FitzHugh-Nagumo neuron",
+        reference="FitzHugh 1961; Nagumo, Arimoto & Yoshizawa 1962")
+
+
+CONTINUE = {"param": "I", "range": (0.0, 2.0), "x0": [-1.199408035244035, -0.6242600440550439]}
+
+REFERENCE = [
+    {"kind": "HB", "value": i_hopf(-V_H), "criticality": None,
+     "source": "closed form v = -sqrt(1 - eps b), I = v^3/3 - v + (v + a)/b"},
+    {"kind": "HB", "value": i_hopf(V_H), "criticality": None,
+     "source": "closed form v = +sqrt(1 - eps b)"},
+]
