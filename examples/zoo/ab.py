@@ -54,12 +54,12 @@ def model():
 CONTINUE = {"param": "D", "range": (0.0, 0.25), "x0": [0.0, 0.0]}
 
 REFERENCE = [
-    {"kind": "HB", "value": d_of((11 - math.sqrt(31)) / 4), "criticality": None,
-     "source": "closed form u2 = (11 - sqrt 31)/4"},
+    {"kind": "HB", "value": d_of((11 - math.sqrt(31)) / 4), "criticality": "subcritical",
+     "source": "closed form u2 = (11 - sqrt 31)/4; l1 = 13.45 (docs/zoo_refs.py)"},
     {"kind": "LP", "value": math.exp(-1.5) / 2, "criticality": None,
      "source": "closed form u2 = 3/2, D = exp(-3/2)/2"},
     {"kind": "LP", "value": 2 * math.exp(-3), "criticality": None,
      "source": "closed form u2 = 3, D = 2 exp(-3)"},
-    {"kind": "HB", "value": d_of((11 + math.sqrt(31)) / 4), "criticality": None,
-     "source": "closed form u2 = (11 + sqrt 31)/4"},
+    {"kind": "HB", "value": d_of((11 + math.sqrt(31)) / 4), "criticality": "supercritical",
+     "source": "closed form u2 = (11 + sqrt 31)/4; l1 = -0.4135 (docs/zoo_refs.py)"},
 ]

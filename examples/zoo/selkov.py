@@ -37,7 +37,11 @@ CONTINUE = {"param": "b", "range": (0.2, 1.2), "x0": [0.2, 0.2 / (A + 0.04)]}
 
 REFERENCE = [
     {"kind": "HB", "value": math.sqrt((1 - 2 * A - math.sqrt(1 - 8 * A)) / 2),
-     "criticality": None, "source": "closed form b^2 = (1 - 2a - sqrt(1 - 8a))/2"},
+     "criticality": "supercritical", "period": 2 * math.pi / math.sqrt(A + 0.12),
+     "source": "closed form b^2 = (1 - 2a - sqrt(1 - 8a))/2, omega^2 = a + b^2; "
+               "l1 = -1.054 (docs/zoo_refs.py)"},
     {"kind": "HB", "value": math.sqrt((1 - 2 * A + math.sqrt(1 - 8 * A)) / 2),
-     "criticality": None, "source": "closed form b^2 = (1 - 2a + sqrt(1 - 8a))/2"},
+     "criticality": "supercritical", "period": 2 * math.pi / math.sqrt(A + 0.72),
+     "source": "closed form b^2 = (1 - 2a + sqrt(1 - 8a))/2, omega^2 = a + b^2; "
+               "l1 = -0.2838 (docs/zoo_refs.py)"},
 ]

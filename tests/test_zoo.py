@@ -1,0 +1,108 @@
+"""The model zoo as tests: ``workbench continue`` on its defaults against independent
+references.
+
+Every file ``examples/zoo/NAME.py`` defines ``model()``, ``CONTINUE`` (the only CLI
+arguments: ``--param``, ``--range``, ``--x0``) and ``REFERENCE``: every special point
+(HB, LP, BP, LPC, BPC, PD, NS) of the diagram within the range up to depth 2, each with
+its source (closed form, AUTO-07p, shooting; docs/zoo.md).  For each model the command
+runs in a subprocess with everything else on its defaults, and the test asserts:
+
+* exit code 0 and no traceback;
+* every reference point is reported, same kind, within 1e-6 relative (1e-8 absolute
+  near zero), with the reference's criticality at HB points and, where the reference
+  gives one, the period within 1e-6 relative;
+* no reported point of those kinds that the reference does not list.
+"""
+
+import json
+import runpy
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+ZOO = ROOT / "examples" / "zoo"
+KINDS = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
+RTOL, ATOL = 1e-6, 1e-8
+#: models whose run takes long (several cycle families, depth 2)
+SLOW = {"rossler", "lorenz", "van_der_pol"}
+
+
+def _models():
+    out = []
+    for p in sorted(ZOO.glob("*.py")):
+        marks = [pytest.mark.slow] if p.stem in SLOW else []
+        out.append(pytest.param(p, id=p.stem, marks=marks))
+    return out
+
+
+def _close(a: float, b: float) -> bool:
+    return abs(a - b) <= max(RTOL * abs(b), ATOL)
+
+
+def _match(refs: list[dict], found: list[dict], par: str):
+    """Pair each reference point with the nearest unused reported point of its kind.
+
+    Returns (pairs, missing refs, unmatched found)."""
+    left = list(found)
+    pairs, missing = [], []
+    for ref in sorted(refs, key=lambda r: r["value"]):
+        cand = [f for f in left if f["kind"] == ref["kind"] and f.get(par) is not None]
+        if not cand:
+            missing.append(ref)
+            continue
+        best = min(cand, key=lambda f: abs(f[par] - ref["value"]))
+        if not _close(best[par], ref["value"]):
+            missing.append(ref)
+            continue
+        left.remove(best)
+        pairs.append((ref, best))
+    return pairs, missing, left
+
+
+def test_zoo_files_are_complete():
+    """Every zoo file has the three names of the contract and a source per value."""
+    files = sorted(ZOO.glob("*.py"))
+    assert len(files) >= 10
+    for p in files:
+        d = runpy.run_path(str(p))
+        assert callable(d["model"]), p.stem
+        c = d["CONTINUE"]
+        assert set(c) == {"param", "range", "x0"}, p.stem
+        m = d["model"]()
+        assert len(c["x0"]) == m.nx and c["param"] in m.parameters, p.stem
+        for r in d["REFERENCE"]:
+            assert r["kind"] in KINDS and r.get("source"), (p.stem, r)
+            assert c["range"][0] < r["value"] < c["range"][1], (p.stem, r)
+            if r["kind"] == "HB":
+                assert r["criticality"] in ("subcritical", "supercritical"), (p.stem, r)
+
+
+@pytest.mark.parametrize("path", _models())
+def test_zoo_model(path, cli, tmp_path):
+    d = runpy.run_path(str(path))
+    c = d["CONTINUE"]
+    par = c["param"]
+    lo, hi = c["range"]
+    out = tmp_path / "out"
+    r = cli("continue", str(path), "--param", par, "--range", repr(float(lo)),
+            repr(float(hi)), "--x0=" + ",".join(repr(float(v)) for v in c["x0"]),
+            "--out", str(out), "--quiet")
+    assert "Traceback" not in r.stderr, r.stderr[-3000:]
+    assert r.returncode == 0, (r.returncode, r.stderr[-3000:], r.stdout[-2000:])
+    summary = json.loads((out / "summary.json").read_text())
+    found = [sp for sp in summary["special_points"] if sp["kind"] in KINDS]
+    pairs, missing, extra = _match(d["REFERENCE"], found, par)
+
+    def show(points):
+        return [(p["kind"], p.get("value", p.get(par)), p.get("branch")) for p in points]
+
+    assert not missing, f"reference points not found: {show(missing)}; found {show(found)}"
+    assert not extra, f"reported points the reference does not have: {show(extra)}"
+    for ref, sp in pairs:
+        if ref["kind"] == "HB":
+            assert sp.get("criticality") == ref["criticality"], (ref, sp.get("criticality"),
+                                                                 sp.get("l1_kuznetsov"))
+        if ref.get("period") is not None:
+            assert sp.get("period") is not None and _close(sp["period"], ref["period"]), \
+                (ref, sp.get("period"))
