@@ -43,6 +43,8 @@ from scipy.optimize import brentq
 
 ROOT = Path(__file__).resolve().parent.parent
 RTOL = ATOL = 1e-12
+#: integrator of the scans: 'cvodes' (fast), events always refined with DOP853
+METHOD = "cvodes"
 
 
 class Field:
@@ -171,8 +173,33 @@ class Field:
         return float(val.real / (2 * om))
 
     # ------------------------------------------------------------------ shooting
+    method = "DOP853"
+
+    def _cvodes(self):
+        if getattr(self, "_G", None) is None:
+            n = self.n
+            X, T, ps = ca.SX.sym("X", n), ca.SX.sym("T"), ca.SX.sym("ps")
+            ode = T * ca.substitute(self.f(X, ps), X, X)
+            intg = ca.integrator("I", "cvodes", {"x": X, "p": ca.vertcat(T, ps), "ode": ode},
+                                 0.0, 1.0, {"abstol": ATOL, "reltol": RTOL,
+                                            "max_num_steps": 200000})
+            x0, pm = ca.MX.sym("x0", n), ca.MX.sym("pm", 2)
+            xf = intg(x0=x0, p=pm)["xf"]
+            self._G = ca.Function("G", [x0, pm], [xf, ca.jacobian(xf, x0),
+                                                  ca.jacobian(xf, pm)])
+        return self._G
+
     def flow(self, x0, T, p, var=True):
+        """phi_T(x0) (and the monodromy M and d phi / d p) by DOP853 at rtol = atol =
+        1e-12, or by CVODES at the same tolerances when ``method`` is 'cvodes' (the fast
+        scan; every located event is refined again with DOP853)."""
         n = self.n
+        if self.method == "cvodes":
+            xf, Jx, Jp = self._cvodes()(x0, [T, p])
+            xf = np.asarray(xf).ravel()
+            if not var:
+                return xf
+            return xf, np.asarray(Jx), np.asarray(Jp)[:, 1]
         if var:
             X0 = np.concatenate([x0, np.eye(n).ravel(order="F"), np.zeros(n)])
             fun = lambda t, X: np.asarray(self.var(X, p)).ravel()  # noqa: E731
@@ -214,9 +241,11 @@ class Family:
         t = vt[-1]
         return t if t @ t_prev >= 0 else -t
 
-    def correct(self, z, zp=None, tp=None, ds=0.0, tol=1e-11):
+    def correct(self, z, zp=None, tp=None, ds=0.0, tol=1e-11, maxit=30):
         """Newton; with zp, tp: on the arclength plane (z - zp) . tp = ds."""
-        for _ in range(30):
+        self.iters = 0
+        for _ in range(maxit):
+            self.iters += 1
             r, Jz, M = self.residual_jac(z)
             if zp is not None:
                 r = np.concatenate([r, [(z - zp) @ tp - ds]])
@@ -289,6 +318,7 @@ def locate(fam, z0, t0, h, kind):
 def hopf_family(name, x_near, p_near, bounds, j=0, eps=1e-3, ds=0.05, direction=1,
                 tmax=None, mumax=1e7, params=None, max_steps=400):
     F = Field(name, params)
+    F.method = METHOD
     xe = F.equilibrium(np.array(x_near, float), p_near)
     x, p, om, l1 = F.hopf(xe, p_near)
     print(f"{name}: HB at {F.par} = {p:.16g}, omega = {om:.15g}, l1 = {l1:.12g} "
@@ -314,8 +344,9 @@ def hopf_family(name, x_near, p_near, bounds, j=0, eps=1e-3, ds=0.05, direction=
             "end": end, "last": last, "fam": fam}
 
 
-def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps):
+def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps, ds_max=None):
     n = fam.F.n
+    ds_max = ds_max or 10 * ds
     events, rows = [], [(z[n + 1], z[n], float(np.abs(nontrivial(M)).max()))]
     T0 = tests(M, t)
     prev = (z, t, T0, M)
@@ -325,14 +356,15 @@ def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps):
     while steps < max_steps:
         z0, t0, T0, _M0 = prev
         try:
-            z1, J1, M1 = fam.correct(z0 + h * t0, z0, t0, h)
+            z1, J1, M1 = fam.correct(z0 + h * t0, z0, t0, h, maxit=8)
         except (RuntimeError, np.linalg.LinAlgError, ValueError):
             h /= 2
             if h < 1e-7:
                 end = "step_failed"
                 break
             continue
-        if np.linalg.norm(z1 - z0) > 2 * abs(h) or z1[n] <= 0:
+        if np.linalg.norm(z1 - z0) > 2 * abs(h) or z1[n] <= 0  \
+                or np.dot(Family.tangent(J1, t0), t0) < 0.9:
             h /= 2
             if h < 1e-7:
                 end = "step_failed"
@@ -344,6 +376,13 @@ def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps):
         for kind in ("LPC", "PD", "NS", "BPC"):
             if T0[kind] != 0 and np.sign(T1[kind]) != np.sign(T0[kind]):
                 ev = locate(fam, z0, t0, h, kind)
+                if ev is not None and fam.F.method != "DOP853":
+                    fam.F.method, keep = "DOP853", fam.F.method
+                    try:
+                        ev = locate(fam, z0, t0, h, kind) or ev
+                        ev["integrator"] = "DOP853"
+                    finally:
+                        fam.F.method = keep
                 if ev is not None:
                     events.append(ev)
                     print(f"  {kind} at {fam.F.par} = {ev['value']:.15g}, T = "
@@ -365,7 +404,13 @@ def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps):
         if np.linalg.norm(fam.F.fn(xs, p1)) < 1e-6:
             end = f"amplitude collapsed at {fam.F.par} = {p1:.10g} (a Hopf point)"
             break
-        h = min(h * 1.5, ds)
+        if fam.iters <= 3:
+            h = min(h * 1.5, ds_max)
+        elif fam.iters >= 6:
+            h = h / 1.5
+        if steps % 10 == 0:
+            print(f"    step {steps}: {fam.F.par} = {p1:.10g}, T = {z1[n]:.8g}, h = {h:.3g}, "
+                  f"max|mu| = {mx:.4g}", flush=True)
     lpcs = [e["value"] for e in events if e["kind"] == "LPC"]
     events = [e for e in events if not (e["kind"] == "BPC" and any(
         abs(e["value"] - v) < 1e-5 * (1 + abs(v)) for v in lpcs))]
@@ -428,14 +473,14 @@ def brusselator():
 
 @model
 def bogdanov_takens():
-    return [hopf_family("bogdanov_takens", [0, 0], 0.0, (-0.5, 0.5), ds=0.05, tmax=200,
+    return [hopf_family("bogdanov_takens", [0, 0], 0.0, (-0.5, 0.5), ds=0.05, tmax=80,
                         mumax=1e9)]
 
 
 @model
 def lorenz():
     x = np.sqrt(8 / 3 * (24.7 - 1))
-    return [hopf_family("lorenz", [x, x, 23.7], 24.7368, (0.0, 30.0), ds=0.3, tmax=60,
+    return [hopf_family("lorenz", [x, x, 23.7], 24.7368, (0.0, 30.0), ds=0.3, tmax=40,
                         mumax=1e9)]
 
 
@@ -453,7 +498,7 @@ def ab():
     k = 2 / 9
     out = []
     for u2, pn in (((11 - np.sqrt(31)) / 4, 0.1111535), ((11 + np.sqrt(31)) / 4, 0.1838346)):
-        out.append(hopf_family("ab", [k * u2, u2], pn, (0.0, 0.25), j=1, ds=0.05, tmax=300,
+        out.append(hopf_family("ab", [k * u2, u2], pn, (0.0, 0.25), j=1, ds=0.05, tmax=150,
                                mumax=1e9))
     return out
 

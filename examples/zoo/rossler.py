@@ -6,8 +6,11 @@ Equilibria (x, y, z) = (-a y, y, -y) with a y^2 + c y + b = 0; the inner one,
 y = (-c + sqrt(c^2 - 4ab)) / (2a), loses stability at a Hopf point (HB) where the
 Routh-Hurwitz determinant of its characteristic polynomial vanishes (a scalar root,
 refined on the Hopf defining system in docs/zoo_refs.py).  The cycles born there
-(supercritical) undergo a period doubling (PD) and the doubled cycles another one
-inside the range; values from tight shooting (docs/zoo_refs.py).  Roessler 1976;
+(supercritical, l1 = -0.005412) double their period (PD) at a = 0.334856622569909
+(T = 6.17993398121) and the doubled cycles (level 2) again at a = 0.374757964825346
+(T = 12.4126749517); values from tight shooting (docs/zoo_refs.py: DOP853 at
+rtol = atol = 1e-12, the non-trivial multiplier -1 to 3e-14).  Nothing else on either
+family up to a = 0.4; the equilibria's fold a = c^2 / (4b) = 2 is outside the range.  Roessler 1976;
 Kuznetsov 2004, Sect. 10.?
 """
 
@@ -37,4 +40,14 @@ def _x0(a):
 
 CONTINUE = {"param": "a", "range": (0.05, 0.4), "x0": _x0(0.05)}
 
-REFERENCE = []
+REFERENCE = [
+    {"kind": "HB", "value": 0.1249674823399597, "criticality": "supercritical",
+     "period": 2 * 3.141592653589793 / 1.00803218987215,
+     "source": "Hopf defining system (Newton, docs/zoo_refs.py); l1 = -0.005412"},
+    {"kind": "PD", "value": 0.3348566225699088, "criticality": None,
+     "period": 6.1799339812091025,
+     "source": "shooting (DOP853 rtol 1e-12, Brent on prod(mu + 1); docs/zoo_refs.py)"},
+    {"kind": "PD", "value": 0.3747579648253457, "criticality": None,
+     "period": 12.412674951746595,
+     "source": "shooting on the doubled family (level 2; docs/zoo_refs.py)"},
+]
