@@ -48,7 +48,8 @@ CONTINUE = {"param": "I", "range": (0.0, 2.0), "x0": [-1.199408035244035, -0.624
 REFERENCE = [
     {"kind": "HB", "value": i_hopf(-V_H), "criticality": "subcritical",
      "period": 2 * math.pi / math.sqrt(EPS * (1 - EPS * B * B)),
-     "source": "closed form v = -sqrt(1 - eps b), I = v^3/3 - v + (v + a)/b; l1 = 0.972 (docs/zoo_refs.py)"},
+     "source": "closed form v = -sqrt(1 - eps b), I = v^3/3 - v + (v + a)/b; "
+               "l1 = 0.972 (docs/zoo_refs.py)"},
     {"kind": "HB", "value": i_hopf(V_H), "criticality": "subcritical",
      "period": 2 * math.pi / math.sqrt(EPS * (1 - EPS * B * B)),
      "source": "closed form v = +sqrt(1 - eps b); l1 = 0.972 (docs/zoo_refs.py)"},

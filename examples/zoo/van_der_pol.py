@@ -35,8 +35,12 @@ def model():
 CONTINUE = {"param": "a", "range": (-1.5, 1.5), "x0": [1.5, 1.5 - 1.5 ** 3 / 3]}
 
 REFERENCE = [
-    {"kind": "HB", "value": -1.0, "criticality": "supercritical", "period": 2 * math.pi / math.sqrt(EPS),
-     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -2.130 (docs/zoo_refs.py)"},
-    {"kind": "HB", "value": 1.0, "criticality": "supercritical", "period": 2 * math.pi / math.sqrt(EPS),
-     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -2.130 (docs/zoo_refs.py)"},
+    {"kind": "HB", "value": -1.0, "criticality": "supercritical",
+     "period": 2 * math.pi / math.sqrt(EPS),
+     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -2.130 "
+               "(docs/zoo_refs.py)"},
+    {"kind": "HB", "value": 1.0, "criticality": "supercritical",
+     "period": 2 * math.pi / math.sqrt(EPS),
+     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -2.130 "
+               "(docs/zoo_refs.py)"},
 ]
