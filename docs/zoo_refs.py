@@ -348,6 +348,8 @@ def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps, ds_max=None
     n = fam.F.n
     ds_max = ds_max or 10 * ds
     events, rows = [], [(z[n + 1], z[n], float(np.abs(nontrivial(M)).max()))]
+    xe = fam.F.equilibrium(z[:n], z[n + 1])
+    amax = float(np.linalg.norm(z[:n] - xe))
     T0 = tests(M, t)
     prev = (z, t, T0, M)
     end = "max_steps"
@@ -381,6 +383,8 @@ def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps, ds_max=None
                     try:
                         ev = locate(fam, z0, t0, h, kind) or ev
                         ev["integrator"] = "DOP853"
+                    except (RuntimeError, np.linalg.LinAlgError, ValueError):
+                        ev["integrator"] = "cvodes (DOP853 refinement failed)"
                     finally:
                         fam.F.method = keep
                 if ev is not None:
@@ -400,9 +404,12 @@ def _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps, ds_max=None
         if mx > mumax:
             end = f"multiplier {mx:.3g} at {fam.F.par} = {p1:.10g}, T = {z1[n]:.6g}"
             break
-        xs = z1[:n]
-        if np.linalg.norm(fam.F.fn(xs, p1)) < 1e-6:
-            end = f"amplitude collapsed at {fam.F.par} = {p1:.10g} (a Hopf point)"
+        xe = fam.F.equilibrium(xe, p1)
+        amp = float(np.linalg.norm(z1[:n] - xe))
+        amax = max(amax, amp)
+        if amp < 0.05 * amax:
+            end = (f"amplitude collapsed at {fam.F.par} = {p1:.10g} (|x0 - xe| = {amp:.3g}: "
+                   "another Hopf point)")
             break
         if fam.iters <= 3:
             h = min(h * 1.5, ds_max)
