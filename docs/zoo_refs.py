@@ -511,6 +511,14 @@ def ab():
 
 
 @model
+def ab_hb2():
+    """The upper Hopf point's family of ab only."""
+    k, u2 = 2 / 9, (11 + np.sqrt(31)) / 4
+    return [hopf_family("ab", [k * u2, u2], 0.1838346, (0.0, 0.25), j=1, ds=0.05,
+                        tmax=150, mumax=1e9)]
+
+
+@model
 def selkov():
     b = np.sqrt(0.12)
     return [hopf_family("selkov", [b, b / (0.08 + b * b)], b, (0.2, 1.2), ds=0.05)]

@@ -1,14 +1,18 @@
-"""The Bonhoeffer-van der Pol relaxation oscillator, eps = 0.05, continued in a.
+"""The Bonhoeffer-van der Pol relaxation oscillator, eps = 0.2, continued in a.
 
     x' = x - x^3/3 - y,     y' = eps (x + a)
 
 The only equilibrium is (-a, -a + a^3/3); Jacobian [[1 - a^2, -1], [eps, 0]]:
 determinant eps > 0, trace 1 - a^2, so Hopf points (HB) at a = -1 and a = +1 with
-omega = sqrt(eps) (closed form).  For |a| < 1 the cycles are relaxation oscillations
-(slow drift on the cubic's outer branches, fast jumps; period about (3 - 2 ln 2)/eps), and
-just inside each Hopf point the family grows explosively through canards: a sharp
-profile that needs mesh adaptation.  Criticalities and the absence of folds of cycles
-from docs/zoo_refs.py.  Van der Pol 1926; Bonhoeffer 1948; Kuznetsov 2004, Sect. 6.?
+omega = sqrt(eps) (closed form), both supercritical (l1 = -0.9317, docs/zoo_refs.py).
+For |a| < 1 the cycles are relaxation oscillations (slow drift on the cubic's outer branches, fast jumps), and just inside each
+Hopf point the family grows quickly through canards: a profile that needs mesh
+adaptation.  One family joins the two Hopf points; AUTO-07p (these equations as a user
+file, NTST 150, EPSL 1e-10) and shooting (docs/zoo_refs.py) find no fold, period
+doubling or torus bifurcation on it.  eps = 0.2 and not smaller: at eps = 0.05 the canard
+explosion is flat to 1e-10 in a, and AUTO reports a pair of folds 3e-10 apart there that
+no second method can confirm, so that diagram is not fully known.
+Van der Pol 1926; FitzHugh 1961 (BvP form).
 """
 
 import math
@@ -17,7 +21,7 @@ import casadi as ca
 
 import workbench as wb
 
-EPS = 0.05
+EPS = 0.2
 
 
 def model():
@@ -37,10 +41,10 @@ CONTINUE = {"param": "a", "range": (-1.5, 1.5), "x0": [1.5, 1.5 - 1.5 ** 3 / 3]}
 REFERENCE = [
     {"kind": "HB", "value": -1.0, "criticality": "supercritical",
      "period": 2 * math.pi / math.sqrt(EPS),
-     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -2.130 "
+     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -0.9317 "
                "(docs/zoo_refs.py)"},
     {"kind": "HB", "value": 1.0, "criticality": "supercritical",
      "period": 2 * math.pi / math.sqrt(EPS),
-     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -2.130 "
+     "source": "closed form: trace 1 - a^2 = 0, omega = sqrt(eps); l1 = -0.9317 "
                "(docs/zoo_refs.py)"},
 ]
