@@ -5,14 +5,16 @@
 The only equilibrium is (-a, -a + a^3/3); Jacobian [[1 - a^2, -1], [eps, 0]]:
 determinant eps > 0, trace 1 - a^2, so Hopf points (HB) at a = -1 and a = +1 with
 omega = sqrt(eps) (closed form), both supercritical (l1 = -0.9317, docs/zoo_refs.py).
-For |a| < 1 the cycles are relaxation oscillations (slow drift on the cubic's outer branches, fast jumps), and just inside each
-Hopf point the family grows quickly through canards: a profile that needs mesh
-adaptation.  One family joins the two Hopf points; AUTO-07p (these equations as a user
-file, NTST 150, EPSL 1e-10) and shooting (docs/zoo_refs.py) find no fold, period
-doubling or torus bifurcation on it.  eps = 0.2 and not smaller: at eps = 0.05 the canard
-explosion is flat to 1e-10 in a, and AUTO reports a pair of folds 3e-10 apart there that
-no second method can confirm, so that diagram is not fully known.
-Van der Pol 1926; FitzHugh 1961 (BvP form).
+
+For |a| < 1 the cycles are relaxation oscillations (slow drift on the cubic's outer
+branches, fast jumps), and just inside each Hopf point the family grows quickly through
+canards: a profile that needs mesh adaptation.  One family joins the two Hopf points;
+AUTO-07p (these equations as a user file, NTST 150, EPSL 1e-10) and shooting
+(docs/zoo_refs.py) find no fold, period doubling or torus bifurcation on it.
+
+eps = 0.2 and not smaller: at eps = 0.05 the canard explosion is flat to 1e-10 in a,
+and AUTO reports a pair of folds 3e-10 apart there that no second method confirms, so
+that diagram is not fully known.  Van der Pol 1926; FitzHugh 1961 (BvP form).
 """
 
 import math
