@@ -14,9 +14,19 @@ D(u2) = k u2 exp(-u2) / (1 - k u2).
   8 u2^2 - 44 u2 + 45 = 0: u2 = (11 -+ sqrt 31) / 4, D = 0.1111534841898642 and
   D = 0.1838346079859872 (omega^2 = det J = 0.2967 and 33.70).
 
-The lower Hopf point's cycles end at a homoclinic orbit (AUTO: period 999.9 at
-D = 0.1201), the upper one's run to the bound D = 0.25; the cycle folds (LPC) on them
-are from shooting (docs/zoo_refs.py), criticalities from l1 (docs/zoo_refs.py).
+The lower Hopf point's (subcritical) unstable cycles end at a homoclinic orbit to the
+middle (saddle) equilibrium near D = 0.110829 (AUTO: period 200 there); the upper one's
+(supercritical) stable cycles run down to a homoclinic orbit at D = 0.11011357816 (AUTO,
+NTST 150, EPSL 1e-10: D constant to 1e-10 from period 20 to 200).  There the saddle
+quantity (trace at the saddle, u2 = 1.8103) is +1.568 > 0, so the loop repels from inside
+and the cycles next to it are unstable (Andronov-Leontovich): the stable family must
+fold (LPC) before it reaches the loop, at a D equal to the homoclinic value to the
+precision of any method (AUTO on the demo's constants reports this LP at D = 0.110114,
+period 17.5).  On the lower family the saddle quantity is +1.240 > 0 and its cycles are
+unstable from birth: no fold.  Single shooting (docs/zoo_refs.py) follows the lower
+family to D = 0.1108420 (period 21.6, multiplier 1.1e5) and the upper one to
+D = 0.1531 (period 2.7) with no event.
+
 AUTO-07p's own run of this demo (NTST 50, EPSL 1e-7) gives LP 0.11156507078,
 0.099574120140 and HB 0.11115349697, 0.18383291854 (up to 9e-6 relative from the closed
 forms).
@@ -62,4 +72,8 @@ REFERENCE = [
      "source": "closed form u2 = 3, D = 2 exp(-3)"},
     {"kind": "HB", "value": d_of((11 + math.sqrt(31)) / 4), "criticality": "supercritical",
      "source": "closed form u2 = (11 + sqrt 31)/4; l1 = -0.4135 (docs/zoo_refs.py)"},
+    {"kind": "LPC", "value": 0.11011357816, "criticality": None,
+     "source": "AUTO-07p (NTST 150, EPSL 1e-10): the upper family's homoclinic value, which "
+               "its fold equals to 1e-10; the fold is required by the saddle quantity "
+               "+1.568 > 0 (docstring)"},
 ]
