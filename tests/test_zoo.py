@@ -24,8 +24,8 @@ ROOT = Path(__file__).resolve().parent.parent
 ZOO = ROOT / "examples" / "zoo"
 KINDS = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 RTOL, ATOL = 1e-6, 1e-8
-#: models whose run takes long (depth-2 cycle families, two homoclinic ends, relaxation)
-SLOW = {"rossler", "lorenz", "ab", "van_der_pol"}
+#: models whose run takes long (depth-2 cycle families, homoclinic ends, canards)
+SLOW = {"rossler", "lorenz", "ab", "van_der_pol", "fitzhugh_nagumo"}
 
 
 def _models():
