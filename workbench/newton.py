@@ -12,6 +12,11 @@ its own residual and linear solve:
 
 The best iterate (smallest residual) is returned when the iteration fails; a callback
 may end it with :class:`NewtonStop` and a message (a failed integration, a time limit).
+The iteration never raises on a bad iterate: a non-finite residual or step, a residual
+grown ``diverge`` times past the first, or one of :data:`FAILURES` raised by ``fun``
+(an exception in the user's right-hand side, CasADi's evaluation errors) or by the solve
+(a zero pivot of the condensed kernel, a singular LU) ends it unconverged, with the
+reason in the report's ``message``.
 :func:`bisect_threshold` is the bisection for the largest parameter at which a monotone
 property holds (a disturbance bound the LMI verifies, a recoverable disturbance).
 """
@@ -29,13 +34,36 @@ class NewtonStop(Exception):
     """Raised by a callback of :func:`newton` to end the iteration with a message."""
 
 
+#: What a failed evaluation or factorisation raises, caught by :func:`newton` (and by
+#: the continuation driver) as a failed iteration: a zero pivot of the compiled
+#: condensed kernel (ZeroDivisionError), overflow and floating-point errors, a singular
+#: or non-finite dense or sparse factorisation (LinAlgError, SuperLU's RuntimeError),
+#: CasADi's evaluation errors (RuntimeError) and numpy's ValueError on NaN input.  Bad
+#: input (:class:`workbench.core.InputError`, a ValueError) is never caught.
+FAILURES = (ArithmeticError, np.linalg.LinAlgError, RuntimeError, ValueError)
+
+
+def failure(exc: BaseException) -> bool:
+    """Whether ``exc`` is a failed evaluation (:data:`FAILURES`), not bad input."""
+    from .core import InputError
+
+    return isinstance(exc, FAILURES) and not isinstance(exc, InputError)
+
+
+def describe(exc: BaseException) -> str:
+    """One line naming a caught failure: ``ZeroDivisionError: division by zero``."""
+    text = str(exc).strip().splitlines()
+    return type(exc).__name__ + (f": {text[0][:160]}" if text else "")
+
+
 @dataclass
 class NewtonReport:
     """Outcome of :func:`newton`.
 
     ``w`` is the solution (or the best iterate), ``lu`` the linear solver's state at it
-    (a factorisation or linearisation to reuse), and ``message`` why a failed iteration
-    stopped.
+    (a factorisation or linearisation to reuse), ``message`` the message of a
+    :class:`NewtonStop` that ended the iteration, and ``failure`` why a failed iteration
+    stopped (whatever the cause).
     """
 
     converged: bool
@@ -47,6 +75,9 @@ class NewtonReport:
     message: str = ""
     #: index of the last iteration performed (``iterations`` is the best iterate's)
     steps: int = 0
+    #: why an unconverged iteration ended: a caught exception (:data:`FAILURES`),
+    #: divergence, a non-finite residual or step, the iteration limit ("" if converged)
+    failure: str = ""
 
 
 # --------------------------------------------------------------- linear solves
@@ -178,7 +209,8 @@ class BroydenSolve(ChordSolve):
 def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_iter: int,
            backtrack: int = 0, min_step: float = 0.0,
            accept: Callable[[np.ndarray, float], bool] | None = None,
-           check_step: Callable[[np.ndarray], None] | None = None) -> NewtonReport:
+           check_step: Callable[[np.ndarray], None] | None = None,
+           diverge: float = 1e10) -> NewtonReport:
     """Damped Newton on ``fun(x, jac) -> (r, J or None) = 0`` (module notes).
 
     Parameters
@@ -188,7 +220,8 @@ def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_ite
         ``solve`` understands (``jac`` is false when the solve reuses a factorisation).
     x0 : array_like
     solve : DenseSolve, OperatorSolve, ChordSolve or alike
-        ``solve(x, r, J, |r|, fun) -> dx``; LinAlgError/RuntimeError end the iteration.
+        ``solve(x, r, J, |r|, fun) -> dx``; an exception of :data:`FAILURES` ends the
+        iteration (unconverged).
     tol, max_iter : float or callable, int
         Convergence when max|r| <= tol (``tol(x)`` for a tolerance relative to the
         iterate); at most ``max_iter`` steps.
@@ -199,52 +232,70 @@ def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_ite
         Default: max|r(x_trial)| < |r|.
     check_step : callable, optional
         Called with the new iterate; may raise :class:`NewtonStop`.
+    diverge : float
+        The iteration is declared diverging (and ends) when max|r| exceeds ``diverge``
+        times max(1, max|r_0|). Default 1e10.
 
     Returns
     -------
     NewtonReport
+        Converged, or the best iterate with ``failure`` saying why the iteration ended
+        (a :class:`NewtonStop` message, a caught exception, divergence, a non-finite
+        residual or step, or the iteration limit).
     """
     x = np.array(x0, dtype=float)
     best = NewtonReport(False, 0, np.inf, x.copy())
     limit = tol if callable(tol) else (lambda _x: tol)
     it = 0
+    why, stopped = f"no convergence in {max_iter} iterations", ""
     if accept is None:
         def accept(xt, nrm):
-            return float(np.max(np.abs(fun(xt, False)[0]))) < nrm
+            rt = fun(xt, False)[0]
+            return bool(np.all(np.isfinite(rt))) and float(np.max(np.abs(rt))) < nrm
+    first = None
     try:
-        for it in range(max_iter + 1):
-            r, J = fun(x, solve.needs_jacobian)
-            nrm = float(np.max(np.abs(r))) if np.size(r) else 0.0
-            if not np.isfinite(nrm):
-                break
-            if nrm < best.residual:
-                best = NewtonReport(False, it, nrm, x.copy(), solve.keep(J),
-                                    solve.factorizations)
-            if nrm <= limit(x):
-                return NewtonReport(True, it, nrm, x, solve.keep(J), solve.factorizations,
-                                    steps=it)
-            if it == max_iter:
-                break
-            try:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            for it in range(max_iter + 1):
+                r, J = fun(x, solve.needs_jacobian)
+                nrm = float(np.max(np.abs(r))) if np.size(r) else 0.0
+                if not np.isfinite(nrm):
+                    why = f"non-finite residual at iteration {it}"
+                    break
+                first = nrm if first is None else first
+                if nrm > diverge * max(1.0, first):
+                    why = f"diverging (residual {nrm:.1e} at iteration {it})"
+                    break
+                if nrm < best.residual:
+                    best = NewtonReport(False, it, nrm, x.copy(), solve.keep(J),
+                                        solve.factorizations)
+                if nrm <= limit(x):
+                    return NewtonReport(True, it, nrm, x, solve.keep(J),
+                                        solve.factorizations, steps=it)
+                if it == max_iter:
+                    break
                 dx = solve(x, r, J, nrm, fun)
-            except (np.linalg.LinAlgError, RuntimeError):
-                break
-            if not np.all(np.isfinite(dx)):
-                break
-            if backtrack:
-                lam = 1.0
-                for _ in range(backtrack):
-                    trial = x + lam * dx
-                    if accept(trial, nrm) or lam < min_step:
-                        break
-                    lam *= 0.5
-                x = trial
-            else:
-                x = x + dx
-            if check_step is not None:
-                check_step(x)
+                if not np.all(np.isfinite(dx)):
+                    why = f"non-finite step at iteration {it}"
+                    break
+                if backtrack:
+                    lam = 1.0
+                    for _ in range(backtrack):
+                        trial = x + lam * dx
+                        if accept(trial, nrm) or lam < min_step:
+                            break
+                        lam *= 0.5
+                    x = trial
+                else:
+                    x = x + dx
+                if check_step is not None:
+                    check_step(x)
     except NewtonStop as stop:
-        best.message = str(stop)
+        why = stopped = str(stop)
+    except Exception as exc:     # noqa: BLE001 - only FAILURES, re-raised otherwise
+        if not failure(exc):
+            raise
+        why = f"{describe(exc)} at iteration {it}"
+    best.message, best.failure = stopped, why
     best.factorizations = solve.factorizations
     best.steps = it
     return best
