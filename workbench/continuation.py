@@ -43,8 +43,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import collocation as col
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 from .models.base import Model
+from .newton import describe as _describe
+from .newton import failure as _failure
 from .stability import HopfPoint, first_lyapunov, jacobian
 
 
@@ -398,6 +400,11 @@ class BranchProblem:
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
+    def ended(self, z: np.ndarray, row: dict) -> tuple[Status, str] | None:
+        """(status, message) when the branch ends at the accepted point z (its recorded
+        ``row``), for instance a family of cycles at a homoclinic orbit; None goes on."""
+        return None
+
 
 class _CasadiProblem(BranchProblem):
     """A problem whose G and G_z come from one CasADi function ``self._f`` (dense, small
@@ -717,8 +724,21 @@ def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float]
 # ----------------------------------------------------------------------- the driver
 def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndarray,
                opts: ContinuationOptions, lu=None) -> col.NewtonReport:
-    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse)."""
-    return problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
+    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse).
+
+    Never raises on a failed evaluation (:data:`workbench.newton.FAILURES`: an exception
+    of the model's right-hand side, a singular factorisation): that, and a non-finite
+    solution, is an unconverged report with the reason in ``failure``."""
+    try:
+        rep = problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
+        if not _failure(exc):
+            raise
+        return col.NewtonReport(False, 0, np.inf, np.array(zp, dtype=float),
+                                failure=_describe(exc))
+    if rep.converged and not np.all(np.isfinite(rep.w)):
+        rep.converged, rep.failure = False, "non-finite solution"
+    return rep
 
 
 def tangent(problem: BranchProblem, z: np.ndarray, t_old: np.ndarray,
@@ -748,17 +768,26 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     """Continue a branch from (z0, t0) with pseudo-arclength (module notes).
 
     Returns a :class:`BranchResult` whose status is 'success' when the branch reached a
-    parameter bound, 'max_steps' when it ran out of steps first, 'time_limit' when it
-    ran past ``options.max_time`` seconds, 'period_blowup' when a cycle's period grew
-    past ``max_period_ratio`` times the first, and 'step_failed' when the corrector
-    failed at ds_min.  In every case the points computed so far are kept.
+    parameter bound (or left the problem's region), 'max_steps' when it ran out of steps
+    first, 'time_limit' when it ran past ``options.max_time`` seconds, 'period_blowup'
+    when a cycle's period grew past ``max_period_ratio`` times the first, a status of
+    the problem's :meth:`BranchProblem.ended` hook, and 'step_failed' when every step
+    down to ds_min failed.  A step fails, and is retried at a smaller ds, when its
+    corrector does not converge (a diverging or non-finite iterate, a singular
+    factorisation, an exception raised by the model's right-hand side), when it jumps
+    away from its predictor, or when the new point cannot be recorded.  In every case
+    the points and special points computed so far are kept; nothing is raised but bad
+    input.
     """
     opts = options or ContinuationOptions()
     say = progress or (lambda m: None)
     z = np.array(z0, dtype=float)
     W = problem.weights(z)
     t = np.array(t0, dtype=float) / np.sqrt(np.sum(W * np.asarray(t0) ** 2))
-    rows, points, specials = [], [], []
+    rows, points, specials, notes = [], [], [], []
+
+    def wnorm(v):
+        return float(np.sqrt(np.sum(W * v * v)))
 
     def tests(zz, tt, rec):
         rec["tests"].update(problem.extra_tests(zz, tt))
@@ -773,118 +802,282 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                                          note, data={} if tt is None else
                                          {"tangent": tt.copy()}, point=points[-1]))
 
+    def result(status, msg):
+        if notes:
+            msg += "; " + "; ".join(notes)
+        return BranchResult(status=Status.of(status), message=msg, options=opts,
+                            kind=problem.kind, parameter=problem.name, rows=rows,
+                            special_points=specials, points=points, problem=problem)
+
     if first_row is not None:
         add(first_row, None, first_row.get("special"), first_row.get("note", ""))
-    problem.accept(z)
-    add(tests(z, t, problem.record(z)), z)
+    try:
+        problem.accept(z)
+        add(tests(z, t, problem.record(z)), z)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
+        if not _failure(exc):
+            raise
+        return result(Status.START_FAILED, f"the first point ({problem.name} = "
+                      f"{z[-1]:.8g}) could not be evaluated: {_describe(exc)}")
     ds = opts.ds
     lu = None
-    status, msg = "max_steps", (f"max_steps = {opts.max_steps} reached before a parameter "
-                                f"bound; raise ContinuationOptions.max_steps or ds_max")
-    t_start, failed = time.perf_counter(), False
+    t_start = time.perf_counter()
     period0 = next((r["period"] for r in rows if r.get("period")), None)
-    for step in range(opts.max_steps):
-        if time.perf_counter() - t_start > opts.max_time:
-            status = "time_limit"
-            msg = (f"stopped after {opts.max_time:g} s at {problem.name} = {z[-1]:.8g} "
-                   f"({len(rows)} points, step {ds:.2g}): the branch stalls; try a finer "
-                   "mesh, a smaller ds_max or a shorter parameter range")
-            break
-        while True:
-            zpred = z + ds * t
-            rep = _corrector(problem, zpred, t, W, opts, lu)
-            if rep.converged and np.sqrt(np.sum(W * (rep.w - zpred) ** 2)) <= \
-                    opts.max_correction * ds:
-                break
-            ds *= opts.shrink
-            if ds < opts.ds_min:
-                failed = True
-                status = "step_failed"
-                msg = (f"corrector failed at ds < ds_min = {opts.ds_min:g} after "
-                       f"{len(rows)} points (last {problem.name} = {z[-1]:.8g}); try a "
-                       "smaller ContinuationOptions.ds_min, a finer mesh or tol")
-                break
-        if failed:
-            break
-        znew, rep_step = rep.w, rep
-        bound = None
+
+    def attempt(ds, lu):
+        """One step of length ds from (z, t): the accepted point and what goes with it,
+        or the reason (a string) why the step failed."""
+        zpred = z + ds * t
+        rep = _corrector(problem, zpred, t, W, opts, lu)
+        if not rep.converged:
+            return _Failed("corrector", rep.failure or "no convergence", rep.residual)
+        dist = wnorm(rep.w - zpred)
+        if dist > opts.max_correction * ds:
+            return _Failed("jump", f"the corrector converged {dist / ds:.3g} ds from its "
+                           "predictor (onto another branch?)", dist / ds)
+        znew, rep_step, bound = rep.w, rep, None
         if not opts.p_min <= znew[-1] <= opts.p_max:
             # the step overshoots a bound: end the branch exactly on it (after the usual
             # event detection over the shortened step)
             bound = opts.p_max if znew[-1] > opts.p_max else opts.p_min
-            found = _locate(problem, z, t, ds, W, opts, lambda zz, _r, b=bound: zz[-1] - b,
-                            4e-16 * max(1.0, abs(bound)), lu=lu, end=rep)
+            try:
+                found = _locate(problem, z, t, ds, W, opts,
+                                lambda zz, _r, b=bound: zz[-1] - b,
+                                4e-16 * max(1.0, abs(bound)), lu=lu, end=rep)
+            except _NotLocated as e:
+                found = None
+                why = e.args[0]
+            else:
+                why = "no root"
             if found is None:
-                status = "step_failed"
-                msg = f"could not land on the bound {problem.name} = {bound:g}"
-                break
+                return _Failed("bound", f"could not land on the bound {problem.name} = "
+                               f"{bound:g} ({why})")
             znew, rep = found
         if opts.predictor == "tangent":
-            tnew, lu = tangent(problem, znew, t, W, with_lu=True)
+            tnew, lu_new = tangent(problem, znew, t, W, with_lu=True)
         else:  # secant; the corrector's last factorisation is the next chord matrix
             tnew = znew - z
-            tnew /= np.sqrt(np.sum(W * tnew * tnew))
-            lu = rep.lu
+            tnew = tnew / wnorm(tnew)
+            lu_new = rep.lu
         # the tangent tests (LP, LPC) need the true tangent at znew: the secant lags a
         # fold by one step (it still points back across it), so a fold would be missed
         # and then mislocated on the next step
         ttrue = (problem.tangent_at(znew, t, W, rep) if opts.detect and problem.tangent_tests
                  and opts.predictor != "tangent" else tnew)
+        if not (np.all(np.isfinite(tnew)) and np.all(np.isfinite(ttrue))):
+            return _Failed("record", "non-finite tangent")
         rec = tests(znew, ttrue, problem.record(znew, rep.lu))
+        return {"z": znew, "zpred": zpred, "rep_step": rep_step, "bound": bound,
+                "t": tnew, "ttrue": ttrue, "lu": lu_new, "rec": rec}
+
+    status, msg = Status.MAX_STEPS, ""
+    for step in range(opts.max_steps):
+        if time.perf_counter() - t_start > opts.max_time:
+            status = Status.TIME_LIMIT
+            msg = (f"stopped after {opts.max_time:g} s at {problem.name} = {z[-1]:.8g} "
+                   f"({len(rows)} points, step {ds:.2g}): the branch stalls; try a finer "
+                   "mesh, a smaller ds_max or a shorter parameter range (or raise "
+                   "ContinuationOptions.max_time)")
+            break
+        fails: list[_Failed] = []
+        while True:
+            try:
+                got = attempt(ds, lu)
+            except Exception as exc:   # noqa: BLE001 - FAILURES only, bad input re-raised
+                if not _failure(exc):
+                    raise
+                got = _Failed("record", _describe(exc))
+            if not isinstance(got, _Failed):
+                break
+            fails.append(got)
+            ds *= opts.shrink
+            if ds < opts.ds_min:
+                break
+        if isinstance(got, _Failed):
+            status, msg = Status.STEP_FAILED, _step_failed_message(problem, z, rows, fails,
+                                                                   opts)
+            break
+        znew, rep_step, bound = got["z"], got["rep_step"], got["bound"]
+        tnew, ttrue, lu, rec = got["t"], got["ttrue"], got["lu"], got["rec"]
         changed = _signs_changed(rows[-1]["tests"], rec["tests"])
         if any(k in problem.tangent_tests for k in changed):
             # a fold was passed: the secant spans the turn and may point at a large
             # angle from the branch; go on from the true tangent
             tnew = ttrue
+        guesses, prev = [], len(rows) - 1
         if opts.detect:
             for kind in changed:
                 if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
                     continue
-                pt = _locate_event(problem, z, t, ds, W, opts, kind, lu, rep_step)
-                if pt is None:
-                    continue
-                zk, rk = pt
                 user = isinstance(kind, tuple)
-                if user or problem.confirm(kind, rk):
-                    label = "USER" if user else kind
-                    rk["special"] = label
-                    add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
-        problem.accept(znew)
+                label = "USER" if user else kind
+                try:
+                    pt = _locate_event(problem, z, t, ds, W, opts, kind, lu, rep_step)
+                    if pt is None:   # the sign changed through a pole, not a zero
+                        continue
+                    zk, rk = pt
+                    if not (user or problem.confirm(kind, rk)):
+                        continue
+                except Exception as exc:   # noqa: BLE001 - FAILURES only
+                    if not isinstance(exc, _NotLocated) and not _failure(exc):
+                        raise
+                    why = exc.args[0] if isinstance(exc, _NotLocated) else _describe(exc)
+                    guesses.append((kind, label, why))
+                    continue
+                rk["special"] = label
+                add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
+        try:
+            problem.accept(znew)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            status = Status.STEP_FAILED
+            msg = (f"the point at {problem.name} = {znew[-1]:.8g} could not be accepted "
+                   f"({_describe(exc)}) after {len(rows)} points")
+            break
         add(rec, znew)
+        for kind, label, why in guesses:
+            _keep_guess(problem, specials, rows, points, prev, kind, label, why, notes)
         if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
-            status = "period_blowup"
+            status = Status.PERIOD_BLOWUP
             msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
                    f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
                    "approach a homoclinic orbit, which ends the branch")
             break
+        end = problem.ended(znew, rec)
+        if end is not None:
+            status, msg = end
+            break
         if bound is None and not problem.inside(znew):
-            status, msg = "success", (f"{problem.exit_message(znew)} after "
-                                      f"{len(rows)} points")
+            status, msg = Status.SUCCESS, (f"{problem.exit_message(znew)} after "
+                                           f"{len(rows)} points")
             break
         if bound is not None:
             rec["special"] = "BOUND"
             specials.append(SpecialPoint("BOUND", len(rows) - 1, float(znew[-1]),
                                          "parameter bound", point=points[-1]))
-            status = "success"
+            status = Status.SUCCESS
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
         z, t = znew, tnew
-        z, t, changed = problem.remesh(z, t, step + 1)
-        if changed:
+        try:
+            z, t, changed_mesh = problem.remesh(z, t, step + 1)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            status = Status.STEP_FAILED
+            msg = (f"mesh adaptation failed at {problem.name} = {z[-1]:.8g} "
+                   f"({_describe(exc)}) after {len(rows)} points")
+            break
+        if changed_mesh:
             lu = None
         W = problem.weights(z)
-        t = t / np.sqrt(np.sum(W * t * t))
+        t = t / wnorm(t)
         # the chord matrix of the next corrector differs from the factorised one only by
         # O(ds) and in the border row; the chord iteration refactorises when it stalls
-        err = float(np.sqrt(np.sum(W * (znew - zpred) ** 2)))
+        err = float(np.sqrt(np.sum(W * (znew - got["zpred"]) ** 2)))
         factor = opts.grow if err == 0 else np.sqrt(opts.target_error / err)
         ds = float(np.clip(ds * np.clip(factor, opts.shrink, opts.grow), opts.ds_min,
                            opts.ds_max))
         if step % 10 == 0:
             say(f"{problem.name} = {z[-1]:.6g} ({len(rows)} points)")
-    return BranchResult(status=status, message=msg, options=opts, kind=problem.kind,
-                        parameter=problem.name, rows=rows, special_points=specials,
-                        points=points, problem=problem)
+    else:
+        msg = _max_steps_message(problem, rows, opts)
+    return result(status, msg)
+
+
+@dataclass
+class _Failed:
+    """Why one step failed: ``kind`` ('corrector', 'jump', 'bound' or 'record'), a
+    description, and a number (the corrector's best residual; the jump in units of ds)."""
+
+    kind: str
+    why: str
+    value: float = np.nan
+
+
+def _step_failed_message(problem: BranchProblem, z: np.ndarray, rows: list,
+                         fails: list, opts: ContinuationOptions) -> str:
+    """The message of a branch whose steps failed down to ds_min: where, why (the
+    failure at the smallest step), and the setting that helps, with a value."""
+    last = fails[-1]
+    where = (f"every step from {problem.name} = {z[-1]:.8g} failed, down to ds_min = "
+             f"{opts.ds_min:g}, after {len(rows)} points")
+    if last.kind == "jump":
+        worst = max(f.value for f in fails if f.kind == "jump")
+        hint = (f"the corrector keeps converging far from its predictor ({last.why}); if "
+                f"that is the same branch, raise ContinuationOptions.max_correction to "
+                f"{max(2.0, 2 * worst):.2g}")
+    elif last.kind == "corrector" and np.isfinite(last.value) and \
+            last.value < 1e4 * opts.tol:
+        hint = (f"the corrector stalls at residual {last.value:.1e}, just above tol = "
+                f"{opts.tol:g} (rounding at this point); raise ContinuationOptions.tol to "
+                f"{10 ** np.ceil(np.log10(10 * last.value)):.0e}")
+    elif last.kind == "bound":
+        hint = last.why
+    else:
+        hint = (f"{last.why}: the model's right-hand side or its Jacobian fails or is "
+                "singular next to this point (a pole, a NaN, a blow-up of the solution), "
+                "where the branch ends"
+                + ("; if the orbits are resolved too coarsely, a finer mesh "
+                   "(CollocationOptions.ntst) helps" if problem.kind == "cycle" else ""))
+    return f"{where}: {hint}"
+
+
+def _max_steps_message(problem: BranchProblem, rows: list, opts: ContinuationOptions
+                       ) -> str:
+    """The message of a branch that used its ``max_steps``: how far it is from the bound
+    it is heading for and the ``max_steps`` that would reach it at the recent pace."""
+    lam = np.array([r[problem.name] for r in rows if r.get("special") is None], float)
+    head = (f"max_steps = {opts.max_steps} reached at {problem.name} = {lam[-1]:.8g} "
+            f"({len(rows)} points)")
+    k = min(20, lam.size - 1)
+    pace = (lam[-1] - lam[-1 - k]) / k if k > 0 else 0.0
+    bound = opts.p_max if pace > 0 else opts.p_min
+    if not np.isfinite(bound) or pace == 0:
+        return (head + "; no parameter bound ahead: set ContinuationOptions.p_min/p_max "
+                "(or raise max_steps)")
+    left = abs(bound - lam[-1])
+    need = int(np.ceil(1.5 * left / abs(pace)))
+    if need > 100 * opts.max_steps:
+        return (head + f"; the parameter hardly moves ({abs(pace):.2g} per step, "
+                f"{left:.4g} to the bound {problem.name} = {bound:g}): the branch stalls "
+                "or turns back; raise ContinuationOptions.ds_max or check the branch")
+    total = opts.max_steps + need
+    total = int(np.ceil(total / 10 ** np.floor(np.log10(total)) * 2) / 2
+                * 10 ** np.floor(np.log10(total)))
+    return (head + f", {left:.4g} before the bound {problem.name} = {bound:g} at about "
+            f"{abs(pace):.2g} per step: raise ContinuationOptions.max_steps to {total}")
+
+
+def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list,
+                prev: int, kind, label: str, why: str, notes: list) -> None:
+    """A special point whose test changed sign between rows ``prev`` and the last one,
+    but could not be located: kept as a ``guess`` (the secant root of its test function,
+    at the nearer of the two rows, with ``data['bracket']``), or dropped where the nearer
+    row does not confirm it; a note says which."""
+    a, b = rows[prev], rows[-1]
+    la, lb = float(a[problem.name]), float(b[problem.name])
+    ga, gb = float(a["tests"][kind]), float(b["tests"][kind])
+    s = ga / (ga - gb) if ga != gb else 0.5
+    s = min(1.0, max(0.0, s))
+    near = prev if s < 0.5 else len(rows) - 1
+    what = f"{label} between {problem.name} = {la:.8g} and {lb:.8g} not located ({why})"
+    if label == "USER":
+        notes.append(what)
+        return
+    try:
+        ok = problem.confirm(kind, rows[near])
+    except Exception as exc:   # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        ok = False
+    if not ok:
+        notes.append(what + "; not confirmed there, dropped")
+        return
+    specials.append(SpecialPoint(kind, near, la + s * (lb - la), "guess",
+                                 data={"bracket": (la, lb)}, point=points[near]))
+    notes.append(what + "; kept as a guess")
 
 
 def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.ndarray,
@@ -981,6 +1174,10 @@ class _Found(Exception):
     """Ends the root search of :func:`_locate` at an evaluated point."""
 
 
+class _NotLocated(Exception):
+    """A root bracketed by a sign change could not be located (``args[0]``: why)."""
+
+
 def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bool = False,
             end: col.NewtonReport | None = None
             ) -> tuple[np.ndarray, col.NewtonReport] | None:
@@ -994,14 +1191,21 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     rounding floor of a test function computed from multipliers (accurate to about
     1e-10), where the bracket would only shrink in noise.  Each corrector starts from
     the linearisation of the last one.  A test with ``gtol`` > 0 is located until
-    |g| <= gtol.  Returns the root and its report, or None."""
+    |g| <= gtol.  Returns the root and its report, or None where the sign change does not
+    recur or passes through a pole; raises :class:`_NotLocated` when a corrector or an
+    evaluation of g fails on the way."""
     from scipy.optimize import brentq
 
-    ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
-    rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu)
-    if not rep_b.converged:
-        return None
-    gb = g(rep_b.w, rep_b)
+    try:
+        ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
+        rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu)
+        if not rep_b.converged:
+            raise _NotLocated(f"the corrector failed at the step's end ({rep_b.failure})")
+        gb = g(rep_b.w, rep_b)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if isinstance(exc, _NotLocated) or not _failure(exc):
+            raise
+        raise _NotLocated(_describe(exc)) from None
     if abs(gb) <= gtol:
         return rep_b.w, rep_b
     floor = 1e-8 * abs(gb - ga) if noisy else -1.0
@@ -1015,9 +1219,15 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
             return gb
         rep = _corrector(problem, z + s * t, t, W, opts, state["lu"])
         if not rep.converged:
-            raise np.linalg.LinAlgError("corrector failed")
+            raise _NotLocated(f"the corrector failed at s = {s / ds:.3g} ds "
+                              f"({rep.failure})")
         reps[s], state["lu"] = rep, rep.lu
-        gs = g(rep.w, rep)
+        try:
+            gs = g(rep.w, rep)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            raise _NotLocated(_describe(exc)) from None
         state["small"] = state["small"] + 1 if abs(gs) <= floor else 0
         if abs(gs) <= gtol or state["small"] == 2:
             raise _Found(s)
@@ -1029,14 +1239,22 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
         s = brentq(f, 0.0, ds, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=60)
     except _Found as hit:
         s = hit.args[0]
-    except (ValueError, RuntimeError, np.linalg.LinAlgError):
+    except ValueError:           # brentq: no sign change between the re-evaluated ends
         return None
+    except RuntimeError as exc:  # brentq: no convergence in maxiter
+        raise _NotLocated(_describe(exc)) from None
     if s not in reps:
         reps[s] = _corrector(problem, z + s * t, t, W, opts, state["lu"])
     rep = reps[s]
     if not rep.converged:
-        return None
-    if gtol <= 0 and abs(g(rep.w, rep)) > max(abs(ga), abs(gb)):
+        raise _NotLocated(f"the corrector failed at the root ({rep.failure})")
+    try:
+        gs = g(rep.w, rep)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        raise _NotLocated(_describe(exc)) from None
+    if gtol <= 0 and abs(gs) > max(abs(ga), abs(gb)):
         return None      # the sign changed through a pole (l1 at a zero-Hopf point)
     return rep.w, rep
 
@@ -1060,15 +1278,18 @@ def _locate_event(problem, z, t, ds, W, opts, kind, lu=None, end=None):
                 return problem.extra_tests(zz, t)[kind]
             return problem.record(zz, None if rep is None else rep.lu)["tests"][kind]
         gtol = 0.0
-    try:
-        found = _locate(problem, z, t, ds, W, opts, g, gtol, lu,
-                        noisy=kind in problem.noisy_tests, end=end)
-    except (RuntimeError, np.linalg.LinAlgError):   # singular exactly at the point
-        found = None
+    found = _locate(problem, z, t, ds, W, opts, g, gtol, lu,
+                    noisy=kind in problem.noisy_tests, end=end)
     if found is None:
         return None
     zk, rep = found
-    return zk, problem.record(zk, rep.lu)
+    try:
+        return zk, problem.record(zk, rep.lu)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        raise _NotLocated(f"the located point could not be recorded ({_describe(exc)})"
+                          ) from None
 
 
 # ----------------------------------------------------------------------- entry points
