@@ -179,7 +179,9 @@ def test_a_hopf_curve_ends_at_a_bogdanov_takens_point():
     c = K.hopf_curve(m, hp.points[0], "b2", {"b2": -0.5},
                      options=K.ContinuationOptions(p_min=-1.0, p_max=0.5, ds_max=0.1))
     assert c.success and "Bogdanov-Takens" in c.message, c.message
-    inside = c.rows[:-1]                  # the last row is the first past the BT point
+    # the last row is the first past the BT point; the BT row itself is checked below
+    # (there omega = sqrt(-b2) amplifies the corrector's 1e-10 in b2 to 1e-5 in omega)
+    inside = [r for r in c.rows[:-1] if r.get("special") != "BT"]
     np.testing.assert_allclose([r["b1"] for r in inside], 0.0, atol=1e-12)
     np.testing.assert_allclose([r["omega"] for r in inside],
                                np.sqrt(np.maximum(-np.array([r["b2"] for r in inside]),

@@ -121,7 +121,7 @@ def continue_equilibria(model: Model, parameter: str, x0: Any, interval: Any,
                                options=opts, progress=progress)
     pv = model.p_vector(vals)
     k = model.parameters.index(parameter)
-    for sp in br.specials("HB"):
+    for sp in (s for s in br.specials("HB") if "hopf" not in s.data):  # refined already
         hp = st.refine_hopf(model, k, sp.parameter, pv, sp.point.z[:-1], u)
         if hp is not None:
             sp.data.update(hp.summary(), hopf=hp)

@@ -60,8 +60,9 @@ class ContinuationOptions(Options):
         Initial arclength step (weighted norm). Default 0.05.
     ds_min, ds_max : float
         Step bounds. Defaults 1e-7 and 0.3.
-    max_steps : int
-        Maximum number of accepted points. Default 400.
+    max_steps : int or None
+        Maximum number of accepted points. Default None: :attr:`step_budget`, enough
+        for the parameter range (at least 400).
     p_min, p_max : float
         Bounds on the parameter; the branch ends exactly on a bound. Defaults -inf, inf.
     tol : float
@@ -90,6 +91,12 @@ class ContinuationOptions(Options):
         A corrector that converges farther than this multiple of ds from its predictor
         has jumped to another branch (for instance onto the zero-amplitude orbit past a
         fold of cycles): the step is rejected and halved. Default 1.
+    max_error : float
+        A step whose predictor error |z - z_p|_W exceeds this multiple of
+        ``target_error`` (a step the controller would have cut below ``shrink`` times
+        itself: a sharp turn, or a jump across an S of the branch that passes two folds
+        at once) is rejected and retried at ``shrink`` ds, unless ds is at ds_min.
+        Default 4.
     max_period_ratio : float
         A cycle branch whose period exceeds this multiple of its first period ends with
         status 'period_blowup': it approaches a homoclinic orbit (AUTO and MATCONT stop
@@ -99,7 +106,7 @@ class ContinuationOptions(Options):
     ds: float = 0.05
     ds_min: float = 1e-7
     ds_max: float = 0.3
-    max_steps: int = 400
+    max_steps: int | None = None
     p_min: float = -np.inf
     p_max: float = np.inf
     tol: float = 1e-10
@@ -115,10 +122,23 @@ class ContinuationOptions(Options):
     max_time: float = 120.0
     max_period_ratio: float = 50.0
     max_correction: float = 1.0
+    max_error: float = 4.0
+
+    @property
+    def step_budget(self) -> int:
+        """The step limit: ``max_steps``, or by default max(400, 3 (p_max - p_min) /
+        (param_scale ds_max)): room for three passes over a finite parameter range at
+        the largest step (a branch that folds back crosses it more than once)."""
+        if self.max_steps is not None:
+            return int(self.max_steps)
+        span = self.p_max - self.p_min
+        if not np.isfinite(span):
+            return 400
+        return int(max(400, np.ceil(3 * span / (self.param_scale * self.ds_max))))
 
     def validate(self) -> None:
         self.choice("predictor", ("secant", "tangent"))
-        self.positive("max_time", "max_period_ratio", "max_correction")
+        self.positive("max_time", "max_period_ratio", "max_correction", "max_error")
         self.positive("ds", "ds_min", "ds_max", "tol", "param_scale", "locate_tol")
         if not self.ds_min <= self.ds <= self.ds_max:
             from .core import bad as _bad
@@ -126,7 +146,8 @@ class ContinuationOptions(Options):
                        f"ds_min ({self.ds_min}) <= ds <= ds_max ({self.ds_max})")
         if not self.p_min < self.p_max:
             raise bad("ContinuationOptions.p_min", self.p_min, f"< p_max = {self.p_max}")
-        self.integer("max_steps", 1)
+        if self.max_steps is not None:
+            self.integer("max_steps", 1)
         self.integer("max_newton", 1)
         self.positive("target_error")
         if not (self.grow >= 1 and 0 < self.shrink < 1):
@@ -400,6 +421,11 @@ class BranchProblem:
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
+    def describe(self, kind: str, z: np.ndarray, row: dict) -> dict:
+        """Extra facts of a special point of ``kind`` located at z (its ``data``), for
+        instance the refined Hopf point at an HB; {} by default."""
+        return {}
+
     def ended(self, z: np.ndarray, row: dict) -> tuple[Status, str] | None:
         """(status, message) when the branch ends at the accepted point z (its recorded
         ``row``), for instance a family of cycles at a homoclinic orbit; None goes on."""
@@ -471,6 +497,27 @@ class EquilibriumProblem(_CasadiProblem):
     def snapshot(self, z):
         return BranchPoint("equilibrium", z.copy(), self.model, self.name,
                            self._params(z[-1]), self.u.copy())
+
+    def describe(self, kind, z, row):
+        """At an HB point: the Hopf point refined on its defining system with this
+        branch's own parameter vector (:func:`workbench.stability.refine_hopf`): omega,
+        the period, l1 in both conventions, the criticality, and ``hopf`` (the
+        :class:`~workbench.stability.HopfPoint`, which starts cycles).  A refinement
+        that fails leaves a ``hopf_error`` note instead."""
+        if kind != "HB":
+            return {}
+        from .stability import refine_hopf
+
+        try:
+            hp = refine_hopf(self.model, self.k, float(z[-1]), self._params(z[-1]),
+                             z[:-1].copy(), self.u)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            return {"hopf_error": _describe(exc)}
+        if hp is None:
+            return {"hopf_error": "a neutral saddle (real eigenvalues), not a Hopf point"}
+        return dict(hp.summary(), hopf=hp)
 
     def confirm(self, kind, row):
         lam = row["eigenvalues"]
@@ -798,9 +845,11 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         rows.append(rec)
         points.append(None if zz is None else problem.snapshot(zz))
         if kind:
+            data = {} if tt is None else {"tangent": tt.copy()}
+            if zz is not None:
+                data.update(problem.describe(kind, zz, rec))
             specials.append(SpecialPoint(kind, len(rows) - 1, float(rec[problem.name]),
-                                         note, data={} if tt is None else
-                                         {"tangent": tt.copy()}, point=points[-1]))
+                                         note, data=data, point=points[-1]))
 
     def result(status, msg):
         if notes:
@@ -835,6 +884,11 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         if dist > opts.max_correction * ds:
             return _Failed("jump", f"the corrector converged {dist / ds:.3g} ds from its "
                            "predictor (onto another branch?)", dist / ds)
+        if dist > opts.max_error * opts.target_error and ds * opts.shrink >= opts.ds_min:
+            # the predictor error asks for a step below shrink * ds: the step passed a
+            # sharp turn (or jumped across an S of the branch, two folds at once)
+            return _Failed("error", f"predictor error {dist:.2g} > max_error * "
+                           f"target_error", dist)
         znew, rep_step, bound = rep.w, rep, None
         if not opts.p_min <= znew[-1] <= opts.p_max:
             # the step overshoots a bound: end the branch exactly on it (after the usual
@@ -871,7 +925,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                 "t": tnew, "ttrue": ttrue, "lu": lu_new, "rec": rec}
 
     status, msg = Status.MAX_STEPS, ""
-    for step in range(opts.max_steps):
+    t_true = None         # the true tangent at z where known (the predictor is a secant)
+    for step in range(opts.step_budget):
         if time.perf_counter() - t_start > opts.max_time:
             status = Status.TIME_LIMIT
             msg = (f"stopped after {opts.max_time:g} s at {problem.name} = {z[-1]:.8g} "
@@ -890,6 +945,21 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             if not isinstance(got, _Failed):
                 break
             fails.append(got)
+            if t_true is None and len(fails) == 1 and opts.predictor == "secant":
+                try:
+                    t_true = tangent(problem, z, t, W)
+                except Exception as exc:   # noqa: BLE001 - FAILURES only
+                    if not _failure(exc):
+                        raise
+            if t_true is not None and np.all(np.isfinite(t_true)):
+                # the secant lags the branch by one step: before a fold it points off
+                # the turn at a finite angle, so that every ds fails (the corrector
+                # lands ~tan(angle) ds from the predictor); retry the same ds along the
+                # tangent at z
+                alt, t_true = t_true, None
+                if wnorm(alt - t) > 0.05:
+                    t = alt
+                    continue
             ds *= opts.shrink
             if ds < opts.ds_min:
                 break
@@ -899,6 +969,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             break
         znew, rep_step, bound = got["z"], got["rep_step"], got["bound"]
         tnew, ttrue, lu, rec = got["t"], got["ttrue"], got["lu"], got["rec"]
+        t_true = None if ttrue is tnew else ttrue
         changed = _signs_changed(rows[-1]["tests"], rec["tests"])
         if any(k in problem.tangent_tests for k in changed):
             # a fold was passed: the secant spans the turn and may point at a large
@@ -970,9 +1041,11 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                    f"({_describe(exc)}) after {len(rows)} points")
             break
         if changed_mesh:
-            lu = None
+            lu = t_true = None
         W = problem.weights(z)
         t = t / wnorm(t)
+        if t_true is not None:
+            t_true = _unit_like(t_true, t, W)
         # the chord matrix of the next corrector differs from the factorised one only by
         # O(ds) and in the border row; the chord iteration refactorises when it stalls
         err = float(np.sqrt(np.sum(W * (znew - got["zpred"]) ** 2)))
@@ -1029,25 +1102,29 @@ def _max_steps_message(problem: BranchProblem, rows: list, opts: ContinuationOpt
     """The message of a branch that used its ``max_steps``: how far it is from the bound
     it is heading for and the ``max_steps`` that would reach it at the recent pace."""
     lam = np.array([r[problem.name] for r in rows if r.get("special") is None], float)
-    head = (f"max_steps = {opts.max_steps} reached at {problem.name} = {lam[-1]:.8g} "
-            f"({len(rows)} points)")
+    budget = opts.step_budget
+    head = (f"the step budget max_steps = {budget} was used at {problem.name} = "
+            f"{lam[-1]:.8g} ({len(rows)} points)")
     k = min(20, lam.size - 1)
     pace = (lam[-1] - lam[-1 - k]) / k if k > 0 else 0.0
     bound = opts.p_max if pace > 0 else opts.p_min
     if not np.isfinite(bound) or pace == 0:
         return (head + "; no parameter bound ahead: set ContinuationOptions.p_min/p_max "
-                "(or raise max_steps)")
+                f"(or raise max_steps above {budget})")
     left = abs(bound - lam[-1])
-    need = int(np.ceil(1.5 * left / abs(pace)))
-    if need > 100 * opts.max_steps:
+    if abs(pace) < 1e-3 * opts.param_scale * opts.ds_max:
         return (head + f"; the parameter hardly moves ({abs(pace):.2g} per step, "
                 f"{left:.4g} to the bound {problem.name} = {bound:g}): the branch stalls "
-                "or turns back; raise ContinuationOptions.ds_max or check the branch")
-    total = opts.max_steps + need
+                "or turns back (an isola, a loop); raise ContinuationOptions.ds_max or "
+                "check the branch")
+    need = int(np.ceil(1.5 * left / abs(pace)))
+    total = budget + need
     total = int(np.ceil(total / 10 ** np.floor(np.log10(total)) * 2) / 2
                 * 10 ** np.floor(np.log10(total)))
     return (head + f", {left:.4g} before the bound {problem.name} = {bound:g} at about "
-            f"{abs(pace):.2g} per step: raise ContinuationOptions.max_steps to {total}")
+            f"{abs(pace):.2g} per step: raise ContinuationOptions.max_steps to {total}"
+            + (f" (or ds_max above {opts.ds_max:g})" if abs(pace) > 0.5 * opts.param_scale
+               * opts.ds_max else ""))
 
 
 def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list,
@@ -1075,8 +1152,18 @@ def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list
     if not ok:
         notes.append(what + "; not confirmed there, dropped")
         return
-    specials.append(SpecialPoint(kind, near, la + s * (lb - la), "guess",
-                                 data={"bracket": (la, lb)}, point=points[near]))
+    data = {"bracket": (la, lb)}
+    if points[near] is not None:
+        data.update(problem.describe(kind, points[near].z, rows[near]))
+    hp = data.get("hopf")
+    if hp is not None and hp.success and min(la, lb) <= hp.value <= max(la, lb):
+        # the Hopf defining system, solved from the nearer point, located it after all
+        specials.append(SpecialPoint(kind, near, float(hp.value), "located on the Hopf "
+                                     "system", data=data, point=points[near]))
+        notes.append(what + "; located on the Hopf defining system instead")
+        return
+    specials.append(SpecialPoint(kind, near, la + s * (lb - la), "guess", data=data,
+                                 point=points[near]))
     notes.append(what + "; kept as a guess")
 
 
