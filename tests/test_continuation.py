@@ -247,3 +247,184 @@ def test_switching_at_a_period_doubling_follows_the_doubled_closed_form():
     via = wb.continue_cycles(m, "mu", pd[0], (-0.3, 0.3),        # the same from the API
                              K.ContinuationOptions(ds=0.02, ds_max=0.1))
     assert via.success and via.rows[-1]["period"] == pytest.approx(4 * np.pi, rel=1e-9)
+
+
+# ------------------------------------------------ never crash, never lose work (issue 22)
+def _model(name, states, params, rhs):
+    """A model from expressions: ``rhs(x, p)`` with dicts of symbols."""
+    import casadi as ca
+
+    import workbench as wb
+
+    xs = {s: ca.SX.sym(s) for s in states}
+    ps = {k: ca.SX.sym(k) for k in params}
+    return wb.Model.from_expressions(
+        name=name, states=xs, parameters={k: (ps[k], v) for k, v in params.items()},
+        rhs=rhs(xs, ps))
+
+
+def test_a_right_hand_side_that_overflows_ends_the_branch_with_its_points():
+    """x' = exp(x^2) (lam - x): the branch x = lam exists for every lam, but exp(x^2)
+    overflows past x = 26.6 (the LU of an infinite Jacobian raised out of the driver)."""
+    import casadi as ca
+
+    m = _model("overflow", ["x"], {"lam": 0.0},
+               lambda x, p: [ca.exp(x["x"] ** 2) * (p["lam"] - x["x"])])
+    br = K.equilibrium_branch(m, "lam", [0.0], {"lam": 0.0},
+                              options=K.ContinuationOptions(p_max=40.0))
+    assert br.status == "step_failed" and "ds_min" in br.message
+    x, lam = np.array([r["x"][0] for r in br.rows]), br.column("lam")
+    np.testing.assert_allclose(x, lam, rtol=1e-12, atol=1e-12)     # every point kept
+    assert 26.0 < lam[-1] < np.sqrt(np.log(np.finfo(float).max))
+
+
+def test_a_nan_past_the_end_of_the_domain_ends_the_branch_there():
+    """lam = x + 1 - sqrt(1 - x) ends at (x, lam) = (1, 2): beyond, the residual is NaN."""
+    import casadi as ca
+
+    m = _model("sqrt_end", ["x"], {"lam": 0.0},
+               lambda x, p: [p["lam"] - x["x"] - 1 + ca.sqrt(1 - x["x"])])
+    br = K.equilibrium_branch(m, "lam", [0.0], {"lam": 0.0},
+                              options=K.ContinuationOptions(p_max=3.0))
+    assert br.status == "step_failed" and "non-finite" in br.message
+    x, lam = np.array([r["x"][0] for r in br.rows]), br.column("lam")
+    np.testing.assert_allclose(lam, x + 1 - np.sqrt(1 - x), atol=1e-9)
+    assert lam[-1] > 2 - 1e-3 and len(br.rows) > 10
+
+
+class _RecordFails(K.EquilibriumProblem):
+    """The fold x' = lam - x^2 whose points cannot be recorded for lam > 0.5 (as the
+    eigenvalues of a non-finite Jacobian raise LinAlgError)."""
+
+    def record(self, z, lin=None):
+        if z[-1] > 0.5:
+            raise np.linalg.LinAlgError("Array must not contain infs or NaNs")
+        return super().record(z, lin)
+
+
+def test_an_exception_while_recording_a_point_ends_the_branch_with_a_status():
+    prob = _RecordFails(fold(), "lam", {"lam": 0.0})
+    z0 = np.array([-0.5, 0.25])                  # x = -sqrt(lam), towards the fold
+    br = K.continue_branch(prob, z0, K.tangent(prob, z0, np.array([0.0, -1.0]),
+                                               prob.weights(z0)),
+                           K.ContinuationOptions(p_min=-1.0, p_max=2.0))
+    assert br.status == "step_failed" and "LinAlgError" in br.message
+    lps = br.specials("LP")                        # the fold before it is kept
+    assert len(lps) == 1 and abs(lps[0].parameter) < 1e-9
+    lam = br.column("lam")
+    assert 0.49 < lam[-1] <= 0.5 and np.all(lam <= 0.5)
+
+
+def test_a_special_point_that_cannot_be_located_is_kept(monkeypatch):
+    """Location failing (a corrector failure inside the root search): the LP is kept as
+    a guess between the two rows around it (the bound is then not landed on either),
+    the HB is located on the Hopf defining system, and the message says so."""
+    def fails(*args, **kwargs):
+        raise K._NotLocated("the corrector failed")
+
+    monkeypatch.setattr(K, "_locate", fails)
+    m = fold()
+    br = K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0}, direction=-1,
+                              options=K.ContinuationOptions(p_min=-1.0, p_max=1.0 - 1e-9))
+    (lp,) = br.specials("LP")
+    lo, hi = sorted(lp.data["bracket"])        # two rows on either side of the fold
+    assert lp.note == "guess" and 0.0 <= lo <= lp.parameter <= hi < 0.5
+    assert "LP between" in br.message and "kept as a guess" in br.message
+    h = K.equilibrium_branch(hopf_normal_form(), "alpha", [0.0, 0.0], {"alpha": -0.5},
+                             options=K.ContinuationOptions(p_max=0.5 - 1e-9))
+    (hb,) = h.specials("HB")
+    assert abs(hb.parameter) < 1e-12 and hb.data["omega"] == pytest.approx(1.3, rel=1e-12)
+    assert "Hopf defining system" in h.message
+
+
+# --------------------------------------------------------- folds and the step budget
+@pytest.mark.parametrize("s,a", [(1.0, 1.0), (0.1, 1.0), (0.1, 10.0), (1.0, 10.0)])
+@pytest.mark.parametrize("ds_max", [0.3, 0.1])
+def test_an_s_curve_passes_both_folds_on_the_default_steps(s, a, ds_max):
+    """lam / a = (x/s)^3 - x/s: folds at lam = -+ 2 a / (3 sqrt 3), x = +- s / sqrt 3.
+    (s = 0.1: both folds were skipped in one step at ds_max = 0.3, and with a = 10 every
+    step before the first fold failed down to ds_min; with a = 10 the default step
+    budget ended the branch.)"""
+    m = _model("S", ["x"], {"lam": 0.0, "s": s, "a": a},
+               lambda x, p: [p["lam"] / p["a"] + x["x"] / p["s"] - (x["x"] / p["s"]) ** 3])
+    u = np.roots([1.0, 0.0, -1.0, 2.0])                      # lam = -2a: u^3 - u + 2 = 0
+    x0 = float(u[np.abs(u.imag) < 1e-12].real[0]) * s
+    br = K.equilibrium_branch(m, "lam", [x0], {"lam": -2 * a, "s": s, "a": a},
+                              options=K.ContinuationOptions(ds_max=ds_max, p_min=-2 * a,
+                                                            p_max=2 * a))
+    assert br.success, br.message
+    lps = sorted(sp_.parameter for sp_ in br.specials("LP"))
+    ref = 2 * a / (3 * np.sqrt(3))
+    np.testing.assert_allclose(lps, [-ref, ref], rtol=1e-9)
+    assert not br.specials("BP") and not br.specials("HB")
+
+
+def test_the_cstr_hysteresis_passes_its_folds():
+    """AUTO's 'ab' demo (B = 14, beta = 2): the folds of x2 = B x1 / (1 + beta),
+    D = x1 exp(-x2) / (1 - x1) are the roots of (B/3) x1^2 - (B/3) x1 + 1 = 0."""
+    import casadi as ca
+
+    def rhs(x, p):
+        e = ca.exp(x["x2"])
+        return [-x["x1"] + p["D"] * (1 - x["x1"]) * e,
+                -x["x2"] + p["D"] * p["B"] * (1 - x["x1"]) * e - p["beta"] * x["x2"]]
+
+    m = _model("ab", ["x1", "x2"], {"D": 0.0, "B": 14.0, "beta": 2.0}, rhs)
+    br = K.equilibrium_branch(m, "D", [0.0, 0.0], {"D": 0.0},
+                              options=K.ContinuationOptions(p_min=0.0, p_max=0.25))
+    assert br.success, br.message
+    x1 = np.roots([14 / 3, -14 / 3, 1.0])
+    ref = sorted(x1 * np.exp(-14 * x1 / 3) / (1 - x1))
+    np.testing.assert_allclose(sorted(sp_.parameter for sp_ in br.specials("LP")), ref,
+                               rtol=1e-9)
+    (hb,) = br.specials("HB")
+    assert hb.data["criticality"] in ("subcritical", "supercritical")
+    assert hb.data["hopf"].residual < 1e-10
+
+
+def test_a_max_steps_message_names_the_budget_that_reaches_the_bound():
+    import re
+
+    m = fold()
+    opts = K.ContinuationOptions(ds_max=0.1, p_min=-1.0, p_max=30.0, max_steps=20)
+    br = K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0}, options=opts)
+    assert br.status == "max_steps"
+    need = int(re.search(r"max_steps to (\d+)", br.message).group(1))
+    again = K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0},
+                                 options=opts.replace(max_steps=need))
+    assert again.success, again.message
+    # the default budget is enough for the range
+    assert K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0},
+                                options=opts.replace(max_steps=None)).success
+
+
+# -------------------------------------------- Hopf data on every equilibrium branch
+def test_a_hopf_point_on_a_switched_branch_carries_its_data():
+    """x' = x (mu - x); (y, w) a Hopf normal form whose rate is x - c: the branch
+    x = mu (reached by switching at the transcritical BP mu = 0) has a supercritical
+    Hopf point at mu = c, omega = 1, l1 = -2 (|q| = 1); c = 0.3 is not the model's
+    default, so the refinement must use the branch's own parameters."""
+    def rhs(x, p):
+        r2 = x["y"] ** 2 + x["w"] ** 2
+        g = x["x"] - p["c"]
+        return [x["x"] * (p["mu"] - x["x"]), g * x["y"] - x["w"] - x["y"] * r2,
+                x["y"] + g * x["w"] - x["w"] * r2]
+
+    m = _model("tc_hopf", ["x", "y", "w"], {"mu": -0.5, "c": 0.5}, rhs)
+    opts = K.ContinuationOptions(p_min=-0.5, p_max=0.8)
+    br = K.equilibrium_branch(m, "mu", [0.0, 0.0, 0.0], {"mu": -0.5, "c": 0.3},
+                              options=opts)
+    (bp,) = br.specials("BP")
+    assert abs(bp.parameter) < 1e-9 and not br.specials("HB")
+    other = K.switch_branch(bp, opts)
+    hbs = other.specials("HB")
+    assert len(hbs) == 1, other.message
+    hb = hbs[0]
+    assert hb.parameter == pytest.approx(0.3, abs=1e-10)
+    d = hb.data
+    assert d["hopf"].value == pytest.approx(0.3, abs=1e-12)
+    assert d["omega"] == pytest.approx(1.0, rel=1e-12)
+    assert d["period"] == pytest.approx(2 * np.pi, rel=1e-12)
+    assert d["l1_kuznetsov"] == pytest.approx(-2.0, rel=1e-9)
+    assert d["l1_matcont"] == pytest.approx(-2.0, rel=1e-9)
+    assert d["criticality"] == "supercritical"

@@ -432,15 +432,76 @@ class BranchProblem:
         return None
 
 
+class _DenseLU:
+    """LU factors of a small dense matrix (LAPACK getrf), with ``solve`` like SuperLU's;
+    an exactly singular or non-finite matrix raises LinAlgError."""
+
+    def __init__(self, A):
+        from scipy.linalg import lu_factor
+
+        A = np.asarray(A, dtype=float)
+        if not np.all(np.isfinite(A)):
+            raise np.linalg.LinAlgError("non-finite matrix")
+        self.lu = lu_factor(A, check_finite=False)
+        if np.any(np.diag(self.lu[0]) == 0):
+            raise np.linalg.LinAlgError("exactly singular matrix")
+
+    def solve(self, b):
+        from scipy.linalg import lu_solve
+
+        return lu_solve(self.lu, b, check_finite=False)
+
+
 class _CasadiProblem(BranchProblem):
     """A problem whose G and G_z come from one CasADi function ``self._f`` (dense, small
-    systems: equilibria and Hopf curves); nothing to update on acceptance."""
+    systems: equilibria and Hopf curves); nothing to update on acceptance.
+
+    The linear algebra is dense (LAPACK on the (n+1) x (n+1) bordered matrix; sparse
+    structures cost more than they save at this size), and the last evaluation of
+    ``self._f`` is cached, so that the residual, the Jacobian, the eigenvalues and the
+    test functions at one point cost one CasADi call."""
+
+    _last: tuple = (None, None, None)
+
+    def _eval(self, z):
+        zl, F, J = self._last
+        if zl is None or zl.shape != z.shape or not np.array_equal(zl, z):
+            out = self._f(z)
+            F, J = np.array(out[0], dtype=float).ravel(), np.array(out[1], dtype=float)
+            self._last = (np.array(z, dtype=float), F, J)
+        return F, J
 
     def residual(self, z):
-        return np.array(self._f(z)[0]).ravel()
+        return self._eval(z)[0].copy()
 
     def jacobian(self, z):
-        return sp.csc_matrix(np.array(self._f(z)[1]))
+        return sp.csc_matrix(self._eval(z)[1])
+
+    def bordered(self, z, a, zp, jacobian=True):
+        F, J = self._eval(z)
+        H = np.concatenate([F, [a @ (z - zp)]])
+        return (H, np.vstack([J, a[None, :]])) if jacobian else (H, None)
+
+    def correct(self, zp, a, tol, max_iter, hint=None):
+        """Full Newton on the bordered system, dense: at this size a factorisation
+        costs less than the CasADi evaluation that a chord iteration's extra, linearly
+        converging steps would cost (``hint`` is not needed)."""
+        from .newton import ChordSolve, newton
+
+        def fj(z, jac=True):
+            return self.bordered(z, a, zp, jacobian=jac)
+
+        return newton(fj, zp, ChordSolve(None, 0.0, factor=_DenseLU), tol=tol,
+                      max_iter=max_iter)
+
+    def tangent_solve(self, z, a):
+        lu = _DenseLU(self.bordered(z, a, z)[1])
+        rhs = np.zeros(z.size)
+        rhs[-1] = 1.0
+        return lu.solve(rhs), lu
+
+    def bordered_solve(self, z, a, rhs):
+        return _DenseLU(self.bordered(z, a, z)[1]).solve(rhs)
 
     def accept(self, z):
         pass
@@ -481,7 +542,7 @@ class EquilibriumProblem(_CasadiProblem):
 
     def record(self, z, lin=None):
         n = self.model.nx
-        lam = np.linalg.eigvals(jacobian(self.model, z[:n], self._params(z[n]), self.u))
+        lam = np.linalg.eigvals(self._eval(z)[1][:, :n])
         sums = [lam[i] + lam[j] for i in range(n) for j in range(i + 1, n)]
         return {self.name: float(z[n]), "x": z[:n].copy(), "eigenvalues": lam,
                 "stable": bool(np.all(lam.real < 0)), "n_unstable": int(np.sum(lam.real > 0)),
@@ -491,7 +552,7 @@ class EquilibriumProblem(_CasadiProblem):
         """LP: the tangent's parameter component; BP: det [G_z; t^T] (Kuznetsov 2004,
         Sect. 10.2.2; MATCONT's test functions), which changes sign at a simple branch
         point but not at a fold."""
-        A = np.vstack([self.jacobian(z).toarray(), t[None, :]])
+        A = np.vstack([self._eval(z)[1], t[None, :]])
         return {"LP": float(t[-1]), "BP": float(np.linalg.det(A))}
 
     def snapshot(self, z):
