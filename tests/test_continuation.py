@@ -206,7 +206,8 @@ def test_a_hopf_curve_passes_a_zero_hopf_point_and_no_false_gh():
     assert c.success, c.message
     b1, b2 = c.column("b1"), c.column("b2")
     np.testing.assert_allclose(b1, -b2 ** 2, atol=1e-9)
-    assert b2.min() < -0.2 and b2.max() > 0.2               # through the ZH point
+    # through the ZH point, from the start at b2 = -0.2 (to the corrector's round-off)
+    assert b2.min() < -0.2 + 1e-9 and b2.max() > 0.2
     zh = c.specials("ZH")
     assert len(zh) == 1 and not c.specials("GH")
     row = c.rows[zh[0].index]
@@ -338,13 +339,15 @@ def test_a_special_point_that_cannot_be_located_is_kept(monkeypatch):
 
 
 # --------------------------------------------------------- folds and the step budget
-@pytest.mark.parametrize("s,a", [(1.0, 1.0), (0.1, 1.0), (0.1, 10.0), (1.0, 10.0)])
-@pytest.mark.parametrize("ds_max", [0.3, 0.1])
+@pytest.mark.parametrize("s,a,ds_max", [(1.0, 1.0, None), (0.1, 1.0, None),
+                                        (0.1, 10.0, None), (1.0, 10.0, None),
+                                        (1.0, 1.0, 0.3), (1.0, 10.0, 0.3)])
 def test_an_s_curve_passes_both_folds_on_the_default_steps(s, a, ds_max):
     """lam / a = (x/s)^3 - x/s: folds at lam = -+ 2 a / (3 sqrt 3), x = +- s / sqrt 3.
-    (s = 0.1: both folds were skipped in one step at ds_max = 0.3, and with a = 10 every
-    step before the first fold failed down to ds_min; with a = 10 the default step
-    budget ended the branch.)"""
+    (On the former defaults, ds_max = 0.3: with s = 0.1 both folds were skipped in one
+    step, with s = 0.1, a = 10 every step before the first fold failed down to ds_min,
+    and at ds_max = 0.1 with a = 10 the step budget ended the branch.)"""
+    ds_max = ds_max or K.ContinuationOptions().ds_max
     m = _model("S", ["x"], {"lam": 0.0, "s": s, "a": a},
                lambda x, p: [p["lam"] / p["a"] + x["x"] / p["s"] - (x["x"] / p["s"]) ** 3])
     u = np.roots([1.0, 0.0, -1.0, 2.0])                      # lam = -2a: u^3 - u + 2 = 0

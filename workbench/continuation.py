@@ -54,12 +54,23 @@ from .stability import HopfPoint, first_lyapunov, jacobian
 class ContinuationOptions(Options):
     """Pseudo-arclength settings (BifurcationKit's ContinuationPar, in spirit).
 
+    These defaults are THE defaults: the Python API and ``workbench continue`` use them
+    unless told otherwise (issue 22, one set).  They are chosen for a new model to
+    succeed untuned: a first step of 0.01 and at most 0.1 in the weighted norm (a state
+    counts relative to max(|x|, 1), the parameter by ``param_scale``), so that at least
+    ten steps cross a unit of the parameter and pairs of special points close together
+    fall in different steps (AUTO's demos use DSMAX 0.05-0.5); the step follows the
+    curvature (``target_error``), a failed step is retried along the true tangent and
+    then halved down to ``ds_min``; the step budget follows the parameter range
+    (:attr:`step_budget`) and the wall time is bounded (``max_time``), so a branch
+    always ends with a status.
+
     Attributes
     ----------
     ds : float
-        Initial arclength step (weighted norm). Default 0.05.
+        Initial arclength step (weighted norm). Default 0.01.
     ds_min, ds_max : float
-        Step bounds. Defaults 1e-7 and 0.3.
+        Step bounds. Defaults 1e-7 and 0.1.
     max_steps : int or None
         Maximum number of accepted points. Default None: :attr:`step_budget`, enough
         for the parameter range (at least 400).
@@ -103,9 +114,9 @@ class ContinuationOptions(Options):
         there too). Default 50.
     """
 
-    ds: float = 0.05
+    ds: float = 0.01
     ds_min: float = 1e-7
-    ds_max: float = 0.3
+    ds_max: float = 0.1
     max_steps: int | None = None
     p_min: float = -np.inf
     p_max: float = np.inf
@@ -437,12 +448,16 @@ class _DenseLU:
     an exactly singular or non-finite matrix raises LinAlgError."""
 
     def __init__(self, A):
+        import warnings
+
         from scipy.linalg import lu_factor
 
         A = np.asarray(A, dtype=float)
         if not np.all(np.isfinite(A)):
             raise np.linalg.LinAlgError("non-finite matrix")
-        self.lu = lu_factor(A, check_finite=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")        # a zero pivot is raised below
+            self.lu = lu_factor(A, check_finite=False)
         if np.any(np.diag(self.lu[0]) == 0):
             raise np.linalg.LinAlgError("exactly singular matrix")
 
