@@ -431,3 +431,17 @@ def test_a_hopf_point_on_a_switched_branch_carries_its_data():
     assert d["l1_kuznetsov"] == pytest.approx(-2.0, rel=1e-9)
     assert d["l1_matcont"] == pytest.approx(-2.0, rel=1e-9)
     assert d["criticality"] == "supercritical"
+
+
+def test_a_branch_started_exactly_at_a_branch_point_goes_on():
+    """x' = mu x - x^3 from (x, mu) = (0, 0), the pitchfork itself: the start tangent's
+    bordered matrix is singular (it raised out of equilibrium_branch); the branch goes
+    on along the parameter and keeps to an equilibrium branch."""
+    from reference_systems import pitchfork
+
+    br = K.equilibrium_branch(pitchfork(), "mu", [0.0, 0.0], {"mu": 0.0},
+                              options=K.ContinuationOptions(p_min=-1.0, p_max=1.0))
+    assert br.success, br.message
+    x, mu = np.array([r["x"][0] for r in br.rows]), br.column("mu")
+    assert mu[-1] == pytest.approx(1.0)
+    assert np.all((np.abs(x) < 1e-9) | (np.abs(x ** 2 - mu) < 1e-9))

@@ -501,13 +501,12 @@ class _CasadiProblem(BranchProblem):
         """Full Newton on the bordered system, dense: at this size a factorisation
         costs less than the CasADi evaluation that a chord iteration's extra, linearly
         converging steps would cost (``hint`` is not needed)."""
-        from .newton import ChordSolve, newton
+        from .newton import DenseSolve, newton
 
         def fj(z, jac=True):
             return self.bordered(z, a, zp, jacobian=jac)
 
-        return newton(fj, zp, ChordSolve(None, 0.0, factor=_DenseLU), tol=tol,
-                      max_iter=max_iter)
+        return newton(fj, zp, DenseSolve(), tol=tol, max_iter=max_iter)
 
     def tangent_solve(self, z, a):
         lu = _DenseLU(self.bordered(z, a, z)[1])
@@ -1470,7 +1469,13 @@ def equilibrium_branch(model: Model, name: str, x0: Any, p: Mapping[str, float],
     z0 = np.concatenate([np.asarray(x0, float), [prob.pv[prob.k]]])
     t0 = np.zeros_like(z0)
     t0[-1] = float(direction)
-    t0 = tangent(prob, z0, t0, prob.weights(z0))
+    try:
+        t0 = tangent(prob, z0, t0, prob.weights(z0))
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        # a start exactly at a fold or branch point (or where the Jacobian is not
+        # finite): go on along the parameter; the corrector finds the branch
     return continue_branch(prob, z0, t0, options, progress)
 
 
