@@ -1151,6 +1151,15 @@ def _step_failed_message(problem: BranchProblem, z: np.ndarray, rows: list,
     last = fails[-1]
     where = (f"every step from {problem.name} = {z[-1]:.8g} failed, down to ds_min = "
              f"{opts.ds_min:g}, after {len(rows)} points")
+    row = rows[-1] if rows else {}
+    if problem.kind == "cycle" and (row.get("accurate") is False
+                                    or (row.get("trivial_error") or 0.0) > 1e-3):
+        # the orbits are not resolved: the steps fail on discretisation noise, and
+        # no step setting helps
+        return (f"{where}: the last orbit is not resolved on its mesh (trivial "
+                f"multiplier off by {row.get('trivial_error', np.nan):.2g}); a finer mesh "
+                "(CollocationOptions.ntst, twice the present) or mesh adaptation helps "
+                f"(the last failure: {last.why})")
     if last.kind == "jump":
         worst = max(f.value for f in fails if f.kind == "jump")
         hint = (f"the corrector keeps converging far from its predictor ({last.why}); if "
