@@ -317,8 +317,8 @@ def test_an_exception_while_recording_a_point_ends_the_branch_with_a_status():
 
 
 def test_a_special_point_that_cannot_be_located_is_kept(monkeypatch):
-    """Location failing (a corrector failure inside the root search): the LP is kept as
-    a guess between the two rows around it (the bound is then not landed on either),
+    """Location failing (a corrector failure inside the root search): the LP is kept
+    aside as a guess between the two rows around it (the bound is then not landed on either),
     the HB is located on the Hopf defining system, and the message says so."""
     def fails(*args, **kwargs):
         raise K._NotLocated("the corrector failed")
@@ -327,7 +327,8 @@ def test_a_special_point_that_cannot_be_located_is_kept(monkeypatch):
     m = fold()
     br = K.equilibrium_branch(m, "lam", [1.0], {"lam": 1.0}, direction=-1,
                               options=K.ContinuationOptions(p_min=-1.0, p_max=1.0 - 1e-9))
-    (lp,) = br.specials("LP")
+    assert not br.specials("LP")               # not located: not a special point
+    (lp,) = [g for g in br.guesses if g.kind == "LP"]
     lo, hi = sorted(lp.data["bracket"])        # two rows on either side of the fold
     assert lp.note == "guess" and 0.0 <= lo <= lp.parameter <= hi < 0.5
     assert "LP between" in br.message and "kept as a guess" in br.message

@@ -244,6 +244,9 @@ class BranchResult(Result):
         One per point: the parameter value under its own name, ``stable``, and for cycles
         ``period``, ``<state>_max``/``<state>_min`` and ``multipliers``.
     special_points : list of SpecialPoint
+        The located special points (to ``locate_tol``).
+    guesses : list of SpecialPoint
+        Sign changes of a test function that could not be located (note 'guess').
     points : list of BranchPoint or None
         The solution of each row (None for the Hopf point that starts a cycle branch).
 
@@ -257,6 +260,9 @@ class BranchResult(Result):
     special_points: list = field(default_factory=list)
     points: list = field(default_factory=list, repr=False)
     problem: Any = field(default=None, repr=False)
+    #: special points whose test function changed sign but that could not be located
+    #: (note 'guess', ``data['bracket']``); not in ``special_points``
+    guesses: list = field(default_factory=list, repr=False)
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -906,7 +912,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     z = np.array(z0, dtype=float)
     W = problem.weights(z)
     t = np.array(t0, dtype=float) / np.sqrt(np.sum(W * np.asarray(t0) ** 2))
-    rows, points, specials, notes = [], [], [], []
+    rows, points, specials, notes, guesses_kept = [], [], [], [], []
 
     def wnorm(v):
         return float(np.sqrt(np.sum(W * v * v)))
@@ -931,7 +937,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             msg += "; " + "; ".join(notes)
         return BranchResult(status=Status.of(status), message=msg, options=opts,
                             kind=problem.kind, parameter=problem.name, rows=rows,
-                            special_points=specials, points=points, problem=problem)
+                            special_points=specials, points=points, problem=problem,
+                            guesses=guesses_kept)
 
     if first_row is not None:
         add(first_row, None, first_row.get("special"), first_row.get("note", ""))
@@ -1083,7 +1090,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             break
         add(rec, znew)
         for kind, label, why in guesses:
-            _keep_guess(problem, specials, rows, points, prev, kind, label, why, notes)
+            _keep_guess(problem, specials, rows, points, prev, kind, label, why, notes,
+                        guesses_kept)
         if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
             status = Status.PERIOD_BLOWUP
             msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
@@ -1212,11 +1220,12 @@ def _max_steps_message(problem: BranchProblem, rows: list, opts: ContinuationOpt
 
 
 def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list,
-                prev: int, kind, label: str, why: str, notes: list) -> None:
+                prev: int, kind, label: str, why: str, notes: list, guesses: list) -> None:
     """A special point whose test changed sign between rows ``prev`` and the last one,
-    but could not be located: kept as a ``guess`` (the secant root of its test function,
-    at the nearer of the two rows, with ``data['bracket']``), or dropped where the nearer
-    row does not confirm it; a note says which."""
+    but could not be located: an HB located on the Hopf defining system instead is a
+    special point; otherwise it is kept in ``guesses`` (note 'guess', the secant root
+    of its test function, at the nearer of the two rows, with ``data['bracket']``), or
+    dropped where the nearer row does not confirm it; a note says which."""
     a, b = rows[prev], rows[-1]
     la, lb = float(a[problem.name]), float(b[problem.name])
     ga, gb = float(a["tests"][kind]), float(b["tests"][kind])
@@ -1246,9 +1255,11 @@ def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list
                                      "system", data=data, point=points[near]))
         notes.append(what + "; located on the Hopf defining system instead")
         return
-    specials.append(SpecialPoint(kind, near, la + s * (lb - la), "guess", data=data,
-                                 point=points[near]))
-    notes.append(what + "; kept as a guess")
+    # an unlocated point is not a special point (a consumer takes special points as
+    # located to tolerance): it is kept aside, with its bracket, and named in the message
+    guesses.append(SpecialPoint(kind, near, la + s * (lb - la), "guess", data=data,
+                                point=points[near]))
+    notes.append(what + "; kept as a guess (BranchResult.guesses), not reported")
 
 
 def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.ndarray,
