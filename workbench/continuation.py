@@ -11,9 +11,15 @@ corrector   G(z) = 0,  t_k^T W (z - z_p) = 0        (Newton, sparse LU)
 tangent     [G_z; t_k^T W] t_{k+1} = [0; 1],  normalised, t_{k+1}^T W t_k > 0
 step        the predictor error e = |z_{k+1} - z_p|_W measures the curvature; the next
             ds = ds sqrt(target_error / e), clipped to [shrink, grow] and [ds_min, ds_max]
-            (Allgower & Georg 1990, Sect. 6.1); a failed corrector halves ds; below ds_min
-            the branch ends with status 'step_failed' and keeps the points computed so far
-            (it never raises them away)
+            (Allgower & Georg 1990, Sect. 6.1).  A step fails when its corrector does not
+            converge (a diverging or non-finite iterate, a singular factorisation, an
+            exception of the model's right-hand side), lands more than max_correction ds
+            from its predictor (another branch), has e > max_error target_error (a turn
+            too sharp for ds, or a jump across an S), or its point cannot be recorded; it
+            is retried once along the true tangent at z_k (a secant points off a coming
+            fold at a finite angle, so that every ds would fail), then at halved ds;
+            below ds_min the branch ends with status 'step_failed' and keeps the points
+            and special points computed so far (it never raises them away)
 events      a sign change of a test function between two points is located by the
             secant (Illinois) method on the arclength s in (0, ds), re-correcting each time
 
@@ -1327,20 +1333,30 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
                                opts.param_scale, adapt_every=adapt_every)
     W = problem.weights(z)
     t = t / np.sqrt(np.sum(W * t * t))
-    phi = null_direction(problem, z, t, W)
-    lead = phi[-1] if abs(phi[-1]) > 1e-6 else phi[np.argmax(np.abs(phi[:-1]))]
-    phi = direction * np.sign(lead or 1.0) * phi
     step = ds if ds is not None else opts.ds
-    rep = _corrector(problem, z + step * phi, phi, W, opts)
-    if not rep.converged:
-        return BranchResult(status="start_failed", message=f"no point on the new branch "
-                            f"at distance {step:g} from the {sp.kind}; try a smaller ds",
-                            options=opts, kind=problem.kind, parameter=pt.parameter,
-                            rows=[], special_points=[], points=[], problem=problem)
-    z1 = rep.w
-    problem.accept(z1)
-    t1 = tangent(problem, z1, phi, W)
-    first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
+
+    def failed(why):
+        return BranchResult(status=Status.START_FAILED, message=f"no point on the new "
+                            f"branch at distance {step:g} from the {sp.kind} ({why}); try "
+                            "a smaller ds", options=opts, kind=problem.kind,
+                            parameter=pt.parameter, rows=[], special_points=[], points=[],
+                            problem=problem)
+
+    try:
+        phi = null_direction(problem, z, t, W)
+        lead = phi[-1] if abs(phi[-1]) > 1e-6 else phi[np.argmax(np.abs(phi[:-1]))]
+        phi = direction * np.sign(lead or 1.0) * phi
+        rep = _corrector(problem, z + step * phi, phi, W, opts)
+        if not rep.converged:
+            return failed(rep.failure or "the corrector did not converge")
+        z1 = rep.w
+        problem.accept(z1)
+        t1 = tangent(problem, z1, phi, W)
+        first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        return failed(_describe(exc))
     first["tests"] = {}
     return continue_branch(problem, z1, t1, opts, progress, first_row=first)
 
