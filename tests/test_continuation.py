@@ -446,3 +446,25 @@ def test_a_branch_started_exactly_at_a_branch_point_goes_on():
     x, mu = np.array([r["x"][0] for r in br.rows]), br.column("mu")
     assert mu[-1] == pytest.approx(1.0)
     assert np.all((np.abs(x) < 1e-9) | (np.abs(x ** 2 - mu) < 1e-9))
+
+
+def test_a_zero_pivot_of_the_condensed_kernel_ends_a_cycle_branch_with_its_points(
+        monkeypatch):
+    """The condensed collocation kernel divides by a zero pivot (ZeroDivisionError) at
+    every corrector past alpha = 0.3, as it did on a diverging iterate (issue 22): the
+    branch ends with step_failed, its orbits r^2 = alpha and its user point kept."""
+    real = K.CycleProblem.correct
+
+    def correct(self, zp, a, tol, max_iter, hint=None):
+        if zp[-1] > 0.3:
+            raise ZeroDivisionError("division by zero")
+        return real(self, zp, a, tol, max_iter, hint)
+
+    monkeypatch.setattr(K.CycleProblem, "correct", correct)
+    m, br = _cycle_branch(stops=(0.25,))
+    assert br.status == "step_failed" and "ZeroDivisionError" in br.message
+    alpha = br.column("alpha")[1:]
+    assert 0.25 < alpha[-1] <= 0.3
+    np.testing.assert_allclose(br.column("x_max")[1:], np.sqrt(alpha), rtol=2e-3)
+    (user,) = br.specials("USER")
+    assert user.parameter == pytest.approx(0.25, abs=1e-12)
