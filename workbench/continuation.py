@@ -11,9 +11,15 @@ corrector   G(z) = 0,  t_k^T W (z - z_p) = 0        (Newton, sparse LU)
 tangent     [G_z; t_k^T W] t_{k+1} = [0; 1],  normalised, t_{k+1}^T W t_k > 0
 step        the predictor error e = |z_{k+1} - z_p|_W measures the curvature; the next
             ds = ds sqrt(target_error / e), clipped to [shrink, grow] and [ds_min, ds_max]
-            (Allgower & Georg 1990, Sect. 6.1); a failed corrector halves ds; below ds_min
-            the branch ends with status 'step_failed' and keeps the points computed so far
-            (it never raises them away)
+            (Allgower & Georg 1990, Sect. 6.1).  A step fails when its corrector does not
+            converge (a diverging or non-finite iterate, a singular factorisation, an
+            exception of the model's right-hand side), lands more than max_correction ds
+            from its predictor (another branch), has e > max_error target_error (a turn
+            too sharp for ds, or a jump across an S), or its point cannot be recorded; it
+            is retried once along the true tangent at z_k (a secant points off a coming
+            fold at a finite angle, so that every ds would fail), then at halved ds;
+            below ds_min the branch ends with status 'step_failed' and keeps the points
+            and special points computed so far (it never raises them away)
 events      a sign change of a test function between two points is located by the
             secant (Illinois) method on the arclength s in (0, ds), re-correcting each time
 
@@ -43,8 +49,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import collocation as col
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 from .models.base import Model
+from .newton import describe as _describe
+from .newton import failure as _failure
 from .stability import HopfPoint, first_lyapunov, jacobian
 
 
@@ -52,14 +60,26 @@ from .stability import HopfPoint, first_lyapunov, jacobian
 class ContinuationOptions(Options):
     """Pseudo-arclength settings (BifurcationKit's ContinuationPar, in spirit).
 
+    These defaults are THE defaults: the Python API and ``workbench continue`` use them
+    unless told otherwise (issue 22, one set).  They are chosen for a new model to
+    succeed untuned: a first step of 0.01 and at most 0.1 in the weighted norm (a state
+    counts relative to max(|x|, 1), the parameter by ``param_scale``), so that at least
+    ten steps cross a unit of the parameter and pairs of special points close together
+    fall in different steps (AUTO's demos use DSMAX 0.05-0.5); the step follows the
+    curvature (``target_error``), a failed step is retried along the true tangent and
+    then halved down to ``ds_min``; the step budget follows the parameter range
+    (:attr:`step_budget`) and the wall time is bounded (``max_time``), so a branch
+    always ends with a status.
+
     Attributes
     ----------
     ds : float
-        Initial arclength step (weighted norm). Default 0.05.
+        Initial arclength step (weighted norm). Default 0.01.
     ds_min, ds_max : float
-        Step bounds. Defaults 1e-7 and 0.3.
-    max_steps : int
-        Maximum number of accepted points. Default 400.
+        Step bounds. Defaults 1e-7 and 0.1.
+    max_steps : int or None
+        Maximum number of accepted points. Default None: :attr:`step_budget`, enough
+        for the parameter range (at least 400).
     p_min, p_max : float
         Bounds on the parameter; the branch ends exactly on a bound. Defaults -inf, inf.
     tol : float
@@ -88,16 +108,22 @@ class ContinuationOptions(Options):
         A corrector that converges farther than this multiple of ds from its predictor
         has jumped to another branch (for instance onto the zero-amplitude orbit past a
         fold of cycles): the step is rejected and halved. Default 1.
+    max_error : float
+        A step whose predictor error |z - z_p|_W exceeds this multiple of
+        ``target_error`` (a step the controller would have cut below ``shrink`` times
+        itself: a sharp turn, or a jump across an S of the branch that passes two folds
+        at once) is rejected and retried at ``shrink`` ds, unless ds is at ds_min.
+        Default 4.
     max_period_ratio : float
         A cycle branch whose period exceeds this multiple of its first period ends with
         status 'period_blowup': it approaches a homoclinic orbit (AUTO and MATCONT stop
         there too). Default 50.
     """
 
-    ds: float = 0.05
+    ds: float = 0.01
     ds_min: float = 1e-7
-    ds_max: float = 0.3
-    max_steps: int = 400
+    ds_max: float = 0.1
+    max_steps: int | None = None
     p_min: float = -np.inf
     p_max: float = np.inf
     tol: float = 1e-10
@@ -113,10 +139,23 @@ class ContinuationOptions(Options):
     max_time: float = 120.0
     max_period_ratio: float = 50.0
     max_correction: float = 1.0
+    max_error: float = 4.0
+
+    @property
+    def step_budget(self) -> int:
+        """The step limit: ``max_steps``, or by default max(400, 3 (p_max - p_min) /
+        (param_scale ds_max)): room for three passes over a finite parameter range at
+        the largest step (a branch that folds back crosses it more than once)."""
+        if self.max_steps is not None:
+            return int(self.max_steps)
+        span = self.p_max - self.p_min
+        if not np.isfinite(span):
+            return 400
+        return int(max(400, np.ceil(3 * span / (self.param_scale * self.ds_max))))
 
     def validate(self) -> None:
         self.choice("predictor", ("secant", "tangent"))
-        self.positive("max_time", "max_period_ratio", "max_correction")
+        self.positive("max_time", "max_period_ratio", "max_correction", "max_error")
         self.positive("ds", "ds_min", "ds_max", "tol", "param_scale", "locate_tol")
         if not self.ds_min <= self.ds <= self.ds_max:
             from .core import bad as _bad
@@ -124,7 +163,8 @@ class ContinuationOptions(Options):
                        f"ds_min ({self.ds_min}) <= ds <= ds_max ({self.ds_max})")
         if not self.p_min < self.p_max:
             raise bad("ContinuationOptions.p_min", self.p_min, f"< p_max = {self.p_max}")
-        self.integer("max_steps", 1)
+        if self.max_steps is not None:
+            self.integer("max_steps", 1)
         self.integer("max_newton", 1)
         self.positive("target_error")
         if not (self.grow >= 1 and 0 < self.shrink < 1):
@@ -210,6 +250,9 @@ class BranchResult(Result):
         One per point: the parameter value under its own name, ``stable``, and for cycles
         ``period``, ``<state>_max``/``<state>_min`` and ``multipliers``.
     special_points : list of SpecialPoint
+        The located special points (to ``locate_tol``).
+    guesses : list of SpecialPoint
+        Sign changes of a test function that could not be located (note 'guess').
     points : list of BranchPoint or None
         The solution of each row (None for the Hopf point that starts a cycle branch).
 
@@ -223,6 +266,9 @@ class BranchResult(Result):
     special_points: list = field(default_factory=list)
     points: list = field(default_factory=list, repr=False)
     problem: Any = field(default=None, repr=False)
+    #: special points whose test function changed sign but that could not be located
+    #: (note 'guess', ``data['bracket']``); not in ``special_points``
+    guesses: list = field(default_factory=list, repr=False)
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -398,16 +444,90 @@ class BranchProblem:
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
+    def describe(self, kind: str, z: np.ndarray, row: dict) -> dict:
+        """Extra facts of a special point of ``kind`` located at z (its ``data``), for
+        instance the refined Hopf point at an HB; {} by default."""
+        return {}
+
+    def ended(self, z: np.ndarray, row: dict) -> tuple[Status, str] | None:
+        """(status, message) when the branch ends at the accepted point z (its recorded
+        ``row``), for instance a family of cycles at a homoclinic orbit; None goes on."""
+        return None
+
+
+class _DenseLU:
+    """LU factors of a small dense matrix (LAPACK getrf), with ``solve`` like SuperLU's;
+    an exactly singular or non-finite matrix raises LinAlgError."""
+
+    def __init__(self, A):
+        import warnings
+
+        from scipy.linalg import lu_factor
+
+        A = np.asarray(A, dtype=float)
+        if not np.all(np.isfinite(A)):
+            raise np.linalg.LinAlgError("non-finite matrix")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")        # a zero pivot is raised below
+            self.lu = lu_factor(A, check_finite=False)
+        if np.any(np.diag(self.lu[0]) == 0):
+            raise np.linalg.LinAlgError("exactly singular matrix")
+
+    def solve(self, b):
+        from scipy.linalg import lu_solve
+
+        return lu_solve(self.lu, b, check_finite=False)
+
 
 class _CasadiProblem(BranchProblem):
     """A problem whose G and G_z come from one CasADi function ``self._f`` (dense, small
-    systems: equilibria and Hopf curves); nothing to update on acceptance."""
+    systems: equilibria and Hopf curves); nothing to update on acceptance.
+
+    The linear algebra is dense (LAPACK on the (n+1) x (n+1) bordered matrix; sparse
+    structures cost more than they save at this size), and the last evaluation of
+    ``self._f`` is cached, so that the residual, the Jacobian, the eigenvalues and the
+    test functions at one point cost one CasADi call."""
+
+    _last: tuple = (None, None, None)
+
+    def _eval(self, z):
+        zl, F, J = self._last
+        if zl is None or zl.shape != z.shape or not np.array_equal(zl, z):
+            out = self._f(z)
+            F, J = np.array(out[0], dtype=float).ravel(), np.array(out[1], dtype=float)
+            self._last = (np.array(z, dtype=float), F, J)
+        return F, J
 
     def residual(self, z):
-        return np.array(self._f(z)[0]).ravel()
+        return self._eval(z)[0].copy()
 
     def jacobian(self, z):
-        return sp.csc_matrix(np.array(self._f(z)[1]))
+        return sp.csc_matrix(self._eval(z)[1])
+
+    def bordered(self, z, a, zp, jacobian=True):
+        F, J = self._eval(z)
+        H = np.concatenate([F, [a @ (z - zp)]])
+        return (H, np.vstack([J, a[None, :]])) if jacobian else (H, None)
+
+    def correct(self, zp, a, tol, max_iter, hint=None):
+        """Full Newton on the bordered system, dense: at this size a factorisation
+        costs less than the CasADi evaluation that a chord iteration's extra, linearly
+        converging steps would cost (``hint`` is not needed)."""
+        from .newton import DenseSolve, newton
+
+        def fj(z, jac=True):
+            return self.bordered(z, a, zp, jacobian=jac)
+
+        return newton(fj, zp, DenseSolve(), tol=tol, max_iter=max_iter)
+
+    def tangent_solve(self, z, a):
+        lu = _DenseLU(self.bordered(z, a, z)[1])
+        rhs = np.zeros(z.size)
+        rhs[-1] = 1.0
+        return lu.solve(rhs), lu
+
+    def bordered_solve(self, z, a, rhs):
+        return _DenseLU(self.bordered(z, a, z)[1]).solve(rhs)
 
     def accept(self, z):
         pass
@@ -448,7 +568,7 @@ class EquilibriumProblem(_CasadiProblem):
 
     def record(self, z, lin=None):
         n = self.model.nx
-        lam = np.linalg.eigvals(jacobian(self.model, z[:n], self._params(z[n]), self.u))
+        lam = np.linalg.eigvals(self._eval(z)[1][:, :n])
         sums = [lam[i] + lam[j] for i in range(n) for j in range(i + 1, n)]
         return {self.name: float(z[n]), "x": z[:n].copy(), "eigenvalues": lam,
                 "stable": bool(np.all(lam.real < 0)), "n_unstable": int(np.sum(lam.real > 0)),
@@ -458,12 +578,33 @@ class EquilibriumProblem(_CasadiProblem):
         """LP: the tangent's parameter component; BP: det [G_z; t^T] (Kuznetsov 2004,
         Sect. 10.2.2; MATCONT's test functions), which changes sign at a simple branch
         point but not at a fold."""
-        A = np.vstack([self.jacobian(z).toarray(), t[None, :]])
+        A = np.vstack([self._eval(z)[1], t[None, :]])
         return {"LP": float(t[-1]), "BP": float(np.linalg.det(A))}
 
     def snapshot(self, z):
         return BranchPoint("equilibrium", z.copy(), self.model, self.name,
                            self._params(z[-1]), self.u.copy())
+
+    def describe(self, kind, z, row):
+        """At an HB point: the Hopf point refined on its defining system with this
+        branch's own parameter vector (:func:`workbench.stability.refine_hopf`): omega,
+        the period, l1 in both conventions, the criticality, and ``hopf`` (the
+        :class:`~workbench.stability.HopfPoint`, which starts cycles).  A refinement
+        that fails leaves a ``hopf_error`` note instead."""
+        if kind != "HB":
+            return {}
+        from .stability import refine_hopf
+
+        try:
+            hp = refine_hopf(self.model, self.k, float(z[-1]), self._params(z[-1]),
+                             z[:-1].copy(), self.u)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            return {"hopf_error": _describe(exc)}
+        if hp is None:
+            return {"hopf_error": "a neutral saddle (real eigenvalues), not a Hopf point"}
+        return dict(hp.summary(), hopf=hp)
 
     def confirm(self, kind, row):
         lam = row["eigenvalues"]
@@ -717,8 +858,21 @@ def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float]
 # ----------------------------------------------------------------------- the driver
 def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndarray,
                opts: ContinuationOptions, lu=None) -> col.NewtonReport:
-    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse)."""
-    return problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
+    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse).
+
+    Never raises on a failed evaluation (:data:`workbench.newton.FAILURES`: an exception
+    of the model's right-hand side, a singular factorisation): that, and a non-finite
+    solution, is an unconverged report with the reason in ``failure``."""
+    try:
+        rep = problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
+        if not _failure(exc):
+            raise
+        return col.NewtonReport(False, 0, np.inf, np.array(zp, dtype=float),
+                                failure=_describe(exc))
+    if rep.converged and not np.all(np.isfinite(rep.w)):
+        rep.converged, rep.failure = False, "non-finite solution"
+    return rep
 
 
 def tangent(problem: BranchProblem, z: np.ndarray, t_old: np.ndarray,
@@ -748,17 +902,26 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     """Continue a branch from (z0, t0) with pseudo-arclength (module notes).
 
     Returns a :class:`BranchResult` whose status is 'success' when the branch reached a
-    parameter bound, 'max_steps' when it ran out of steps first, 'time_limit' when it
-    ran past ``options.max_time`` seconds, 'period_blowup' when a cycle's period grew
-    past ``max_period_ratio`` times the first, and 'step_failed' when the corrector
-    failed at ds_min.  In every case the points computed so far are kept.
+    parameter bound (or left the problem's region), 'max_steps' when it ran out of steps
+    first, 'time_limit' when it ran past ``options.max_time`` seconds, 'period_blowup'
+    when a cycle's period grew past ``max_period_ratio`` times the first, a status of
+    the problem's :meth:`BranchProblem.ended` hook, and 'step_failed' when every step
+    down to ds_min failed.  A step fails, and is retried at a smaller ds, when its
+    corrector does not converge (a diverging or non-finite iterate, a singular
+    factorisation, an exception raised by the model's right-hand side), when it jumps
+    away from its predictor, or when the new point cannot be recorded.  In every case
+    the points and special points computed so far are kept; nothing is raised but bad
+    input.
     """
     opts = options or ContinuationOptions()
     say = progress or (lambda m: None)
     z = np.array(z0, dtype=float)
     W = problem.weights(z)
     t = np.array(t0, dtype=float) / np.sqrt(np.sum(W * np.asarray(t0) ** 2))
-    rows, points, specials = [], [], []
+    rows, points, specials, notes, guesses_kept = [], [], [], [], []
+
+    def wnorm(v):
+        return float(np.sqrt(np.sum(W * v * v)))
 
     def tests(zz, tt, rec):
         rec["tests"].update(problem.extra_tests(zz, tt))
@@ -769,122 +932,340 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         rows.append(rec)
         points.append(None if zz is None else problem.snapshot(zz))
         if kind:
+            data = {} if tt is None else {"tangent": tt.copy()}
+            if zz is not None:
+                data.update(problem.describe(kind, zz, rec))
             specials.append(SpecialPoint(kind, len(rows) - 1, float(rec[problem.name]),
-                                         note, data={} if tt is None else
-                                         {"tangent": tt.copy()}, point=points[-1]))
+                                         note, data=data, point=points[-1]))
+
+    def result(status, msg):
+        if notes:
+            msg += "; " + "; ".join(notes)
+        return BranchResult(status=Status.of(status), message=msg, options=opts,
+                            kind=problem.kind, parameter=problem.name, rows=rows,
+                            special_points=specials, points=points, problem=problem,
+                            guesses=guesses_kept)
 
     if first_row is not None:
         add(first_row, None, first_row.get("special"), first_row.get("note", ""))
-    problem.accept(z)
-    add(tests(z, t, problem.record(z)), z)
+    try:
+        problem.accept(z)
+        add(tests(z, t, problem.record(z)), z)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
+        if not _failure(exc):
+            raise
+        return result(Status.START_FAILED, f"the first point ({problem.name} = "
+                      f"{z[-1]:.8g}) could not be evaluated: {_describe(exc)}")
     ds = opts.ds
     lu = None
-    status, msg = "max_steps", (f"max_steps = {opts.max_steps} reached before a parameter "
-                                f"bound; raise ContinuationOptions.max_steps or ds_max")
-    t_start, failed = time.perf_counter(), False
+    t_start = time.perf_counter()
     period0 = next((r["period"] for r in rows if r.get("period")), None)
-    for step in range(opts.max_steps):
-        if time.perf_counter() - t_start > opts.max_time:
-            status = "time_limit"
-            msg = (f"stopped after {opts.max_time:g} s at {problem.name} = {z[-1]:.8g} "
-                   f"({len(rows)} points, step {ds:.2g}): the branch stalls; try a finer "
-                   "mesh, a smaller ds_max or a shorter parameter range")
-            break
-        while True:
-            zpred = z + ds * t
-            rep = _corrector(problem, zpred, t, W, opts, lu)
-            if rep.converged and np.sqrt(np.sum(W * (rep.w - zpred) ** 2)) <= \
-                    opts.max_correction * ds:
-                break
-            ds *= opts.shrink
-            if ds < opts.ds_min:
-                failed = True
-                status = "step_failed"
-                msg = (f"corrector failed at ds < ds_min = {opts.ds_min:g} after "
-                       f"{len(rows)} points (last {problem.name} = {z[-1]:.8g}); try a "
-                       "smaller ContinuationOptions.ds_min, a finer mesh or tol")
-                break
-        if failed:
-            break
-        znew, rep_step = rep.w, rep
-        bound = None
+
+    def attempt(ds, lu):
+        """One step of length ds from (z, t): the accepted point and what goes with it,
+        or the reason (a string) why the step failed."""
+        zpred = z + ds * t
+        rep = _corrector(problem, zpred, t, W, opts, lu)
+        if not rep.converged:
+            return _Failed("corrector", rep.failure or "no convergence", rep.residual)
+        dist = wnorm(rep.w - zpred)
+        if dist > opts.max_correction * ds:
+            return _Failed("jump", f"the corrector converged {dist / ds:.3g} ds from its "
+                           "predictor (onto another branch?)", dist / ds)
+        if dist > opts.max_error * opts.target_error and ds * opts.shrink >= opts.ds_min:
+            # the predictor error asks for a step below shrink * ds: the step passed a
+            # sharp turn (or jumped across an S of the branch, two folds at once)
+            return _Failed("error", f"predictor error {dist:.2g} > max_error * "
+                           f"target_error", dist)
+        znew, rep_step, bound = rep.w, rep, None
         if not opts.p_min <= znew[-1] <= opts.p_max:
             # the step overshoots a bound: end the branch exactly on it (after the usual
             # event detection over the shortened step)
             bound = opts.p_max if znew[-1] > opts.p_max else opts.p_min
-            found = _locate(problem, z, t, ds, W, opts, lambda zz, _r, b=bound: zz[-1] - b,
-                            4e-16 * max(1.0, abs(bound)), lu=lu, end=rep)
+            try:
+                found = _locate(problem, z, t, ds, W, opts,
+                                lambda zz, _r, b=bound: zz[-1] - b,
+                                4e-16 * max(1.0, abs(bound)), lu=lu, end=rep)
+            except _NotLocated as e:
+                found = None
+                why = e.args[0]
+            else:
+                why = "no root"
             if found is None:
-                status = "step_failed"
-                msg = f"could not land on the bound {problem.name} = {bound:g}"
-                break
+                return _Failed("bound", f"could not land on the bound {problem.name} = "
+                               f"{bound:g} ({why})")
             znew, rep = found
         if opts.predictor == "tangent":
-            tnew, lu = tangent(problem, znew, t, W, with_lu=True)
+            tnew, lu_new = tangent(problem, znew, t, W, with_lu=True)
         else:  # secant; the corrector's last factorisation is the next chord matrix
             tnew = znew - z
-            tnew /= np.sqrt(np.sum(W * tnew * tnew))
-            lu = rep.lu
+            tnew = tnew / wnorm(tnew)
+            lu_new = rep.lu
         # the tangent tests (LP, LPC) need the true tangent at znew: the secant lags a
         # fold by one step (it still points back across it), so a fold would be missed
         # and then mislocated on the next step
         ttrue = (problem.tangent_at(znew, t, W, rep) if opts.detect and problem.tangent_tests
                  and opts.predictor != "tangent" else tnew)
+        if not (np.all(np.isfinite(tnew)) and np.all(np.isfinite(ttrue))):
+            return _Failed("record", "non-finite tangent")
         rec = tests(znew, ttrue, problem.record(znew, rep.lu))
+        return {"z": znew, "zpred": zpred, "rep_step": rep_step, "bound": bound,
+                "t": tnew, "ttrue": ttrue, "lu": lu_new, "rec": rec}
+
+    status, msg = Status.MAX_STEPS, ""
+    t_true = None         # the true tangent at z where known (the predictor is a secant)
+    for step in range(opts.step_budget):
+        if time.perf_counter() - t_start > opts.max_time:
+            status = Status.TIME_LIMIT
+            msg = (f"stopped after {opts.max_time:g} s at {problem.name} = {z[-1]:.8g} "
+                   f"({len(rows)} points, step {ds:.2g}): the branch stalls; try a finer "
+                   "mesh, a smaller ds_max or a shorter parameter range (or raise "
+                   "ContinuationOptions.max_time)")
+            break
+        fails: list[_Failed] = []
+        while True:
+            try:
+                got = attempt(ds, lu)
+            except Exception as exc:   # noqa: BLE001 - FAILURES only, bad input re-raised
+                if not _failure(exc):
+                    raise
+                got = _Failed("record", _describe(exc))
+            if not isinstance(got, _Failed):
+                break
+            fails.append(got)
+            if t_true is None and len(fails) == 1 and opts.predictor == "secant":
+                try:
+                    t_true = tangent(problem, z, t, W)
+                except Exception as exc:   # noqa: BLE001 - FAILURES only
+                    if not _failure(exc):
+                        raise
+            if t_true is not None and np.all(np.isfinite(t_true)):
+                # the secant lags the branch by one step: before a fold it points off
+                # the turn at a finite angle, so that every ds fails (the corrector
+                # lands ~tan(angle) ds from the predictor); retry the same ds along the
+                # tangent at z
+                alt, t_true = t_true, None
+                if wnorm(alt - t) > 0.05:
+                    t = alt
+                    continue
+            ds *= opts.shrink
+            if ds < opts.ds_min:
+                break
+        if isinstance(got, _Failed):
+            status, msg = Status.STEP_FAILED, _step_failed_message(problem, z, rows, fails,
+                                                                   opts)
+            break
+        znew, rep_step, bound = got["z"], got["rep_step"], got["bound"]
+        tnew, ttrue, lu, rec = got["t"], got["ttrue"], got["lu"], got["rec"]
+        t_true = None if ttrue is tnew else ttrue
         changed = _signs_changed(rows[-1]["tests"], rec["tests"])
         if any(k in problem.tangent_tests for k in changed):
             # a fold was passed: the secant spans the turn and may point at a large
             # angle from the branch; go on from the true tangent
             tnew = ttrue
+        guesses, prev = [], len(rows) - 1
         if opts.detect:
             for kind in changed:
                 if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
                     continue
-                pt = _locate_event(problem, z, t, ds, W, opts, kind, lu, rep_step)
-                if pt is None:
-                    continue
-                zk, rk = pt
                 user = isinstance(kind, tuple)
-                if user or problem.confirm(kind, rk):
-                    label = "USER" if user else kind
-                    rk["special"] = label
-                    add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
-        problem.accept(znew)
+                label = "USER" if user else kind
+                try:
+                    pt = _locate_event(problem, z, t, ds, W, opts, kind, lu, rep_step)
+                    if pt is None:   # the sign changed through a pole, not a zero
+                        continue
+                    zk, rk = pt
+                    if not (user or problem.confirm(kind, rk)):
+                        continue
+                except Exception as exc:   # noqa: BLE001 - FAILURES only
+                    if not isinstance(exc, _NotLocated) and not _failure(exc):
+                        raise
+                    why = exc.args[0] if isinstance(exc, _NotLocated) else _describe(exc)
+                    guesses.append((kind, label, why))
+                    continue
+                rk["special"] = label
+                add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
+        try:
+            problem.accept(znew)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            status = Status.STEP_FAILED
+            msg = (f"the point at {problem.name} = {znew[-1]:.8g} could not be accepted "
+                   f"({_describe(exc)}) after {len(rows)} points")
+            break
         add(rec, znew)
+        for kind, label, why in guesses:
+            _keep_guess(problem, specials, rows, points, prev, kind, label, why, notes,
+                        guesses_kept)
         if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
-            status = "period_blowup"
+            status = Status.PERIOD_BLOWUP
             msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
                    f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
                    "approach a homoclinic orbit, which ends the branch")
             break
+        end = problem.ended(znew, rec)
+        if end is not None:
+            status, msg = end
+            break
         if bound is None and not problem.inside(znew):
-            status, msg = "success", (f"{problem.exit_message(znew)} after "
-                                      f"{len(rows)} points")
+            status, msg = Status.SUCCESS, (f"{problem.exit_message(znew)} after "
+                                           f"{len(rows)} points")
             break
         if bound is not None:
             rec["special"] = "BOUND"
             specials.append(SpecialPoint("BOUND", len(rows) - 1, float(znew[-1]),
                                          "parameter bound", point=points[-1]))
-            status = "success"
+            status = Status.SUCCESS
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
         z, t = znew, tnew
-        z, t, changed = problem.remesh(z, t, step + 1)
-        if changed:
-            lu = None
+        try:
+            z, t, changed_mesh = problem.remesh(z, t, step + 1)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            status = Status.STEP_FAILED
+            msg = (f"mesh adaptation failed at {problem.name} = {z[-1]:.8g} "
+                   f"({_describe(exc)}) after {len(rows)} points")
+            break
+        if changed_mesh:
+            lu = t_true = None
         W = problem.weights(z)
-        t = t / np.sqrt(np.sum(W * t * t))
+        t = t / wnorm(t)
+        if t_true is not None:
+            t_true = _unit_like(t_true, t, W)
         # the chord matrix of the next corrector differs from the factorised one only by
         # O(ds) and in the border row; the chord iteration refactorises when it stalls
-        err = float(np.sqrt(np.sum(W * (znew - zpred) ** 2)))
+        err = float(np.sqrt(np.sum(W * (znew - got["zpred"]) ** 2)))
         factor = opts.grow if err == 0 else np.sqrt(opts.target_error / err)
         ds = float(np.clip(ds * np.clip(factor, opts.shrink, opts.grow), opts.ds_min,
                            opts.ds_max))
         if step % 10 == 0:
             say(f"{problem.name} = {z[-1]:.6g} ({len(rows)} points)")
-    return BranchResult(status=status, message=msg, options=opts, kind=problem.kind,
-                        parameter=problem.name, rows=rows, special_points=specials,
-                        points=points, problem=problem)
+    else:
+        msg = _max_steps_message(problem, rows, opts)
+    return result(status, msg)
+
+
+@dataclass
+class _Failed:
+    """Why one step failed: ``kind`` ('corrector', 'jump', 'bound' or 'record'), a
+    description, and a number (the corrector's best residual; the jump in units of ds)."""
+
+    kind: str
+    why: str
+    value: float = np.nan
+
+
+def _step_failed_message(problem: BranchProblem, z: np.ndarray, rows: list,
+                         fails: list, opts: ContinuationOptions) -> str:
+    """The message of a branch whose steps failed down to ds_min: where, why (the
+    failure at the smallest step), and the setting that helps, with a value."""
+    last = fails[-1]
+    where = (f"every step from {problem.name} = {z[-1]:.8g} failed, down to ds_min = "
+             f"{opts.ds_min:g}, after {len(rows)} points")
+    row = rows[-1] if rows else {}
+    if problem.kind == "cycle" and (row.get("accurate") is False
+                                    or (row.get("trivial_error") or 0.0) > 1e-3):
+        # the orbits are not resolved: the steps fail on discretisation noise, and
+        # no step setting helps
+        return (f"{where}: the last orbit is not resolved on its mesh (trivial "
+                f"multiplier off by {row.get('trivial_error', np.nan):.2g}); a finer mesh "
+                "(CollocationOptions.ntst, twice the present) or mesh adaptation helps "
+                f"(the last failure: {last.why})")
+    if last.kind == "jump":
+        worst = max(f.value for f in fails if f.kind == "jump")
+        hint = (f"the corrector keeps converging far from its predictor ({last.why}); if "
+                f"that is the same branch, raise ContinuationOptions.max_correction to "
+                f"{max(2.0, 2 * worst):.2g}")
+    elif last.kind == "corrector" and np.isfinite(last.value) and \
+            last.value < 1e4 * opts.tol:
+        hint = (f"the corrector stalls at residual {last.value:.1e}, just above tol = "
+                f"{opts.tol:g} (rounding at this point); raise ContinuationOptions.tol to "
+                f"{10 ** np.ceil(np.log10(10 * last.value)):.0e}")
+    elif last.kind == "bound":
+        hint = last.why
+    else:
+        hint = (f"{last.why}: the model's right-hand side or its Jacobian fails or is "
+                "singular next to this point (a pole, a NaN, a blow-up of the solution), "
+                "where the branch ends"
+                + ("; if the orbits are resolved too coarsely, a finer mesh "
+                   "(CollocationOptions.ntst) helps" if problem.kind == "cycle" else ""))
+    return f"{where}: {hint}"
+
+
+def _max_steps_message(problem: BranchProblem, rows: list, opts: ContinuationOptions
+                       ) -> str:
+    """The message of a branch that used its ``max_steps``: how far it is from the bound
+    it is heading for and the ``max_steps`` that would reach it at the recent pace."""
+    lam = np.array([r[problem.name] for r in rows if r.get("special") is None], float)
+    budget = opts.step_budget
+    head = (f"the step budget max_steps = {budget} was used at {problem.name} = "
+            f"{lam[-1]:.8g} ({len(rows)} points)")
+    k = min(20, lam.size - 1)
+    pace = (lam[-1] - lam[-1 - k]) / k if k > 0 else 0.0
+    bound = opts.p_max if pace > 0 else opts.p_min
+    if not np.isfinite(bound) or pace == 0:
+        return (head + "; no parameter bound ahead: set ContinuationOptions.p_min/p_max "
+                f"(or raise max_steps above {budget})")
+    left = abs(bound - lam[-1])
+    if abs(pace) < 1e-3 * opts.param_scale * opts.ds_max:
+        return (head + f"; the parameter hardly moves ({abs(pace):.2g} per step, "
+                f"{left:.4g} to the bound {problem.name} = {bound:g}): the branch stalls "
+                "or turns back (an isola, a loop); raise ContinuationOptions.ds_max or "
+                "check the branch")
+    need = int(np.ceil(1.5 * left / abs(pace)))
+    total = budget + need
+    total = int(np.ceil(total / 10 ** np.floor(np.log10(total)) * 2) / 2
+                * 10 ** np.floor(np.log10(total)))
+    return (head + f", {left:.4g} before the bound {problem.name} = {bound:g} at about "
+            f"{abs(pace):.2g} per step: raise ContinuationOptions.max_steps to {total}"
+            + (f" (or ds_max above {opts.ds_max:g})" if abs(pace) > 0.5 * opts.param_scale
+               * opts.ds_max else ""))
+
+
+def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list,
+                prev: int, kind, label: str, why: str, notes: list, guesses: list) -> None:
+    """A special point whose test changed sign between rows ``prev`` and the last one,
+    but could not be located: an HB located on the Hopf defining system instead is a
+    special point; otherwise it is kept in ``guesses`` (note 'guess', the secant root
+    of its test function, at the nearer of the two rows, with ``data['bracket']``), or
+    dropped where the nearer row does not confirm it; a note says which."""
+    a, b = rows[prev], rows[-1]
+    la, lb = float(a[problem.name]), float(b[problem.name])
+    ga, gb = float(a["tests"][kind]), float(b["tests"][kind])
+    s = ga / (ga - gb) if ga != gb else 0.5
+    s = min(1.0, max(0.0, s))
+    near = prev if s < 0.5 else len(rows) - 1
+    what = f"{label} between {problem.name} = {la:.8g} and {lb:.8g} not located ({why})"
+    if label == "USER":
+        notes.append(what)
+        return
+    try:
+        ok = problem.confirm(kind, rows[near])
+    except Exception as exc:   # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        ok = False
+    if not ok:
+        notes.append(what + "; not confirmed there, dropped")
+        return
+    data = {"bracket": (la, lb)}
+    if points[near] is not None:
+        data.update(problem.describe(kind, points[near].z, rows[near]))
+    hp = data.get("hopf")
+    if hp is not None and hp.success and min(la, lb) <= hp.value <= max(la, lb):
+        # the Hopf defining system, solved from the nearer point, located it after all
+        specials.append(SpecialPoint(kind, near, float(hp.value), "located on the Hopf "
+                                     "system", data=data, point=points[near]))
+        notes.append(what + "; located on the Hopf defining system instead")
+        return
+    # an unlocated point is not a special point (a consumer takes special points as
+    # located to tolerance): it is kept aside, with its bracket, and named in the message
+    guesses.append(SpecialPoint(kind, near, la + s * (lb - la), "guess", data=data,
+                                point=points[near]))
+    notes.append(what + "; kept as a guess (BranchResult.guesses), not reported")
 
 
 def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.ndarray,
@@ -952,20 +1333,30 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
                                opts.param_scale, adapt_every=adapt_every)
     W = problem.weights(z)
     t = t / np.sqrt(np.sum(W * t * t))
-    phi = null_direction(problem, z, t, W)
-    lead = phi[-1] if abs(phi[-1]) > 1e-6 else phi[np.argmax(np.abs(phi[:-1]))]
-    phi = direction * np.sign(lead or 1.0) * phi
     step = ds if ds is not None else opts.ds
-    rep = _corrector(problem, z + step * phi, phi, W, opts)
-    if not rep.converged:
-        return BranchResult(status="start_failed", message=f"no point on the new branch "
-                            f"at distance {step:g} from the {sp.kind}; try a smaller ds",
-                            options=opts, kind=problem.kind, parameter=pt.parameter,
-                            rows=[], special_points=[], points=[], problem=problem)
-    z1 = rep.w
-    problem.accept(z1)
-    t1 = tangent(problem, z1, phi, W)
-    first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
+
+    def failed(why):
+        return BranchResult(status=Status.START_FAILED, message=f"no point on the new "
+                            f"branch at distance {step:g} from the {sp.kind} ({why}); try "
+                            "a smaller ds", options=opts, kind=problem.kind,
+                            parameter=pt.parameter, rows=[], special_points=[], points=[],
+                            problem=problem)
+
+    try:
+        phi = null_direction(problem, z, t, W)
+        lead = phi[-1] if abs(phi[-1]) > 1e-6 else phi[np.argmax(np.abs(phi[:-1]))]
+        phi = direction * np.sign(lead or 1.0) * phi
+        rep = _corrector(problem, z + step * phi, phi, W, opts)
+        if not rep.converged:
+            return failed(rep.failure or "the corrector did not converge")
+        z1 = rep.w
+        problem.accept(z1)
+        t1 = tangent(problem, z1, phi, W)
+        first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        return failed(_describe(exc))
     first["tests"] = {}
     return continue_branch(problem, z1, t1, opts, progress, first_row=first)
 
@@ -981,6 +1372,10 @@ class _Found(Exception):
     """Ends the root search of :func:`_locate` at an evaluated point."""
 
 
+class _NotLocated(Exception):
+    """A root bracketed by a sign change could not be located (``args[0]``: why)."""
+
+
 def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bool = False,
             end: col.NewtonReport | None = None
             ) -> tuple[np.ndarray, col.NewtonReport] | None:
@@ -994,14 +1389,21 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     rounding floor of a test function computed from multipliers (accurate to about
     1e-10), where the bracket would only shrink in noise.  Each corrector starts from
     the linearisation of the last one.  A test with ``gtol`` > 0 is located until
-    |g| <= gtol.  Returns the root and its report, or None."""
+    |g| <= gtol.  Returns the root and its report, or None where the sign change does not
+    recur or passes through a pole; raises :class:`_NotLocated` when a corrector or an
+    evaluation of g fails on the way."""
     from scipy.optimize import brentq
 
-    ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
-    rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu)
-    if not rep_b.converged:
-        return None
-    gb = g(rep_b.w, rep_b)
+    try:
+        ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
+        rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu)
+        if not rep_b.converged:
+            raise _NotLocated(f"the corrector failed at the step's end ({rep_b.failure})")
+        gb = g(rep_b.w, rep_b)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if isinstance(exc, _NotLocated) or not _failure(exc):
+            raise
+        raise _NotLocated(_describe(exc)) from None
     if abs(gb) <= gtol:
         return rep_b.w, rep_b
     floor = 1e-8 * abs(gb - ga) if noisy else -1.0
@@ -1015,9 +1417,15 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
             return gb
         rep = _corrector(problem, z + s * t, t, W, opts, state["lu"])
         if not rep.converged:
-            raise np.linalg.LinAlgError("corrector failed")
+            raise _NotLocated(f"the corrector failed at s = {s / ds:.3g} ds "
+                              f"({rep.failure})")
         reps[s], state["lu"] = rep, rep.lu
-        gs = g(rep.w, rep)
+        try:
+            gs = g(rep.w, rep)
+        except Exception as exc:     # noqa: BLE001 - FAILURES only
+            if not _failure(exc):
+                raise
+            raise _NotLocated(_describe(exc)) from None
         state["small"] = state["small"] + 1 if abs(gs) <= floor else 0
         if abs(gs) <= gtol or state["small"] == 2:
             raise _Found(s)
@@ -1029,14 +1437,22 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
         s = brentq(f, 0.0, ds, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=60)
     except _Found as hit:
         s = hit.args[0]
-    except (ValueError, RuntimeError, np.linalg.LinAlgError):
+    except ValueError:           # brentq: no sign change between the re-evaluated ends
         return None
+    except RuntimeError as exc:  # brentq: no convergence in maxiter
+        raise _NotLocated(_describe(exc)) from None
     if s not in reps:
         reps[s] = _corrector(problem, z + s * t, t, W, opts, state["lu"])
     rep = reps[s]
     if not rep.converged:
-        return None
-    if gtol <= 0 and abs(g(rep.w, rep)) > max(abs(ga), abs(gb)):
+        raise _NotLocated(f"the corrector failed at the root ({rep.failure})")
+    try:
+        gs = g(rep.w, rep)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        raise _NotLocated(_describe(exc)) from None
+    if gtol <= 0 and abs(gs) > max(abs(ga), abs(gb)):
         return None      # the sign changed through a pole (l1 at a zero-Hopf point)
     return rep.w, rep
 
@@ -1060,15 +1476,18 @@ def _locate_event(problem, z, t, ds, W, opts, kind, lu=None, end=None):
                 return problem.extra_tests(zz, t)[kind]
             return problem.record(zz, None if rep is None else rep.lu)["tests"][kind]
         gtol = 0.0
-    try:
-        found = _locate(problem, z, t, ds, W, opts, g, gtol, lu,
-                        noisy=kind in problem.noisy_tests, end=end)
-    except (RuntimeError, np.linalg.LinAlgError):   # singular exactly at the point
-        found = None
+    found = _locate(problem, z, t, ds, W, opts, g, gtol, lu,
+                    noisy=kind in problem.noisy_tests, end=end)
     if found is None:
         return None
     zk, rep = found
-    return zk, problem.record(zk, rep.lu)
+    try:
+        return zk, problem.record(zk, rep.lu)
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        raise _NotLocated(f"the located point could not be recorded ({_describe(exc)})"
+                          ) from None
 
 
 # ----------------------------------------------------------------------- entry points
@@ -1086,7 +1505,13 @@ def equilibrium_branch(model: Model, name: str, x0: Any, p: Mapping[str, float],
     z0 = np.concatenate([np.asarray(x0, float), [prob.pv[prob.k]]])
     t0 = np.zeros_like(z0)
     t0[-1] = float(direction)
-    t0 = tangent(prob, z0, t0, prob.weights(z0))
+    try:
+        t0 = tangent(prob, z0, t0, prob.weights(z0))
+    except Exception as exc:     # noqa: BLE001 - FAILURES only
+        if not _failure(exc):
+            raise
+        # a start exactly at a fold or branch point (or where the Jacobian is not
+        # finite): go on along the parameter; the corrector finds the branch
     return continue_branch(prob, z0, t0, options, progress)
 
 
