@@ -102,8 +102,12 @@ def test_a_branch_is_the_same_with_either_algebra():
         finally:
             sysm.compiled = condensed.AVAILABLE
         assert br.success, br.message
-        rows[compiled] = np.array([[r["alpha"], r["period"], r["x_max"]] for r in br.rows])
+        rows[compiled] = np.array([[r["alpha"], r["period"], r["x_max"], r["mesh_error"]]
+                                   for r in br.rows])
     assert rows[True].shape == rows[False].shape
-    np.testing.assert_allclose(rows[True], rows[False], rtol=1e-9, atol=1e-9)
-    # and both on the closed form: r = sqrt(alpha), T = 2 pi / omega
-    np.testing.assert_allclose(rows[True][:, 2], np.sqrt(rows[True][:, 0]), atol=1e-8)
+    np.testing.assert_allclose(rows[True][:, :3], rows[False][:, :3], rtol=1e-9, atol=1e-9)
+    # and both on the closed form: r = sqrt(alpha), T = 2 pi / omega; x_max is the
+    # collocation polynomial's own maximum (between mesh points), within its estimated
+    # error (relative to the range 2 r)
+    r = np.sqrt(rows[True][:, 0])
+    assert np.all(np.abs(rows[True][:, 2] - r) <= rows[True][:, 3] * 2 * r)

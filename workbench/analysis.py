@@ -156,7 +156,8 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
                     params: Mapping[str, Any] | None = None,
                     options: cn.ContinuationOptions | None = None, *,
                     collocation: col.CollocationOptions | None = None, u: Any = None,
-                    dlam: float | None = None, direction: int = 1, adapt_every: int = 0,
+                    dlam: float | None = None, direction: int = 1,
+                    adapt_every: int | None = None,
                     progress=None) -> cn.BranchResult:
     """Continue periodic orbits in ``parameter`` within ``interval`` from ``start``.
 

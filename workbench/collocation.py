@@ -80,12 +80,13 @@ def gauss_data(d: int) -> dict[str, np.ndarray]:
 # ------------------------------------------------------------------------- options
 @dataclass(frozen=True)
 class CollocationOptions(Options):
-    """Collocation and Newton settings.
+    """Collocation and Newton settings; the defaults are those of the API and of
+    ``workbench continue`` alike.
 
     Attributes
     ----------
     ntst : int
-        Number of mesh intervals. Default 40.
+        Number of mesh intervals (the first mesh of a branch). Default 40.
     degree : int
         Collocation degree d (Gauss-Legendre points per interval), 1..7. Default 4.
     tol : float
@@ -93,12 +94,41 @@ class CollocationOptions(Options):
     max_iter : int
         Newton iteration limit. Default 25.
     adapt : int
-        Mesh adaptation passes after the first solve (equidistribution). Default 0.
+        Mesh adaptation passes after the first solve of :func:`solve_orbit`
+        (equidistribution). Default 0.
     recheck : bool
         Re-integrate the orbit over one period with CVODES and report the closing error.
         Default True.
     recheck_tol : float
         Relative and absolute tolerance of that integration. Default 1e-12.
+    adapt_every : int
+        Cycle branches: equidistribute the collocation error over the mesh every this many
+        steps (AUTO's IAD; 0: a fixed mesh). Default 5.
+    ntst_max : int
+        Cycle branches: where the error estimate still exceeds ``mesh_tol`` after
+        equidistribution, the number of intervals grows by 3/2 up to this cap (never
+        above it, never below ``ntst``: ``ntst_max <= ntst`` keeps the size). Default 320.
+    mesh_tol : float
+        Target of the mesh error estimate (:func:`mesh_error`: the estimated largest
+        deviation of the collocation polynomial from the orbit, relative to each state's
+        range along the orbit; the values at the mesh points, the period and the
+        multipliers are accurate to O(h^(2d)), far better). Default 1e-5.
+    accuracy_mesh_tol : float
+        A branch row whose mesh error estimate exceeds this is not ``accurate``: its
+        test functions are not compared (no special point is reported among such rows).
+        Default 1e-3.
+    trivial_tol : float
+        A row is ``accurate`` only when its trivial multiplier satisfies
+        |mu_triv - 1| <= trivial_tol * max(1, max |mu|).  The multipliers are the
+        eigenvalues of a computed monodromy matrix M, whose rounding and discretisation
+        errors are relative to |M| ~ max |mu| (an eigenvalue's absolute error is about
+        eps |M| cond); near a homoclinic orbit max |mu| grows like exp(lambda_u T) and the
+        absolute |mu_triv - 1| of a correct orbit grows with it, so the check is relative
+        to that scale. Default 1e-6.
+    multiplier_max : float
+        A row with a multiplier |mu| beyond this is not ``accurate`` (the monodromy matrix
+        has lost the small multipliers to rounding); a family that reaches it after its
+        period has grown ends as approaching a homoclinic orbit. Default 1e8.
     """
 
     ntst: int = 40
@@ -108,13 +138,22 @@ class CollocationOptions(Options):
     adapt: int = 0
     recheck: bool = True
     recheck_tol: float = 1e-12
+    adapt_every: int = 5
+    ntst_max: int = 320
+    mesh_tol: float = 1e-5
+    accuracy_mesh_tol: float = 1e-3
+    trivial_tol: float = 1e-6
+    multiplier_max: float = 1e8
 
     def validate(self) -> None:
         self.integer("ntst", 2, 100000)
         self.integer("degree", 1, 7)
-        self.positive("tol", "recheck_tol")
+        self.positive("tol", "recheck_tol", "mesh_tol", "accuracy_mesh_tol", "trivial_tol",
+                      "multiplier_max")
         self.integer("max_iter", 1)
         self.integer("adapt", 0, 20)
+        self.integer("adapt_every", 0, 100000)
+        self.integer("ntst_max", 2, 100000)
 
 
 # ------------------------------------------------------------------ the discretisation
@@ -301,6 +340,55 @@ class Collocation:
         L = np.vander(s, self.d + 1) @ self.gauss["coef"]                # len, d+1
         return np.einsum("kj,kjn->kn", L, X[i])
 
+    def extrema(self, w: np.ndarray, mesh: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) of every state of the collocation polynomial itself, exactly.
+
+        On each interval the state is a polynomial of degree d in s in [0, 1] (the
+        Lagrange basis through the interval start and the Gauss points, in monomial form
+        ``coef``); its extrema lie at the interval ends or at the real roots in (0, 1) of
+        its derivative, found for all intervals and states at once as the eigenvalues of
+        the derivative's companion matrices.  No sampling grid."""
+        X, _ = self.split(w)
+        N, d, n = self.N, self.d, self.n
+        P = np.einsum("ab,ibn->ina", self.gauss["coef"], X)   # (N, n, d+1), highest first
+        ends = np.concatenate([X[:, 0, :], (self.gauss["E"] @ X)], axis=0)   # s = 0, 1
+        lo, hi = ends.min(axis=0), ends.max(axis=0)
+        if d < 2:
+            return lo, hi
+        dP = P[:, :, :-1] * np.arange(d, 0, -1)                  # derivative, degree d-1
+        lead = dP[:, :, 0]
+        big = np.abs(dP).max(axis=2)
+        ok = np.abs(lead) > 1e-13 * np.maximum(big, 1e-300)
+        m = d - 1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            monic = dP[:, :, 1:] / np.where(ok, lead, 1.0)[:, :, None]   # (N, n, m)
+        if m == 1:
+            roots = -monic                                       # (N, n, 1)
+        else:
+            C = np.zeros((N, n, m, m))
+            C[:, :, 0, :] = -monic
+            C[:, :, np.arange(1, m), np.arange(m - 1)] = 1.0
+            roots = np.linalg.eigvals(C)
+        real = ok[:, :, None] & (np.abs(np.imag(roots)) <= 1e-9) & \
+            (np.real(roots) > 0) & (np.real(roots) < 1)
+        r = np.clip(np.real(roots), 0.0, 1.0)
+        vals = np.zeros(r.shape)                                 # Horner at the roots
+        for j in range(d + 1):
+            vals = vals * r + P[:, :, j][:, :, None]
+        vals = np.moveaxis(vals, 1, 2).reshape(-1, n)            # (N m, n)
+        real = np.moveaxis(real, 1, 2).reshape(-1, n)
+        lo = np.minimum(lo, np.where(real, vals, np.inf).min(axis=0))
+        hi = np.maximum(hi, np.where(real, vals, -np.inf).max(axis=0))
+        # a near-degenerate interval (derivative of lower degree): its own roots
+        for i, k in zip(*np.nonzero(~ok), strict=True):
+            rr = np.roots(dP[i, k])
+            rr = np.real(rr[(np.abs(np.imag(rr)) <= 1e-9) & (np.real(rr) > 0)
+                            & (np.real(rr) < 1)])
+            if rr.size:
+                v = np.polyval(P[i, k], rr)
+                lo[k], hi[k] = min(lo[k], v.min()), max(hi[k], v.max())
+        return lo, hi
+
     def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int,
                lin: "Linearisation | None" = None, quasi: bool = False,
                refactor: float = 0.9) -> NewtonReport:
@@ -438,6 +526,34 @@ class Linearisation:
             self._M = product(self.Phi)
         return self._M
 
+    def det_sign(self) -> float:
+        """Sign of the determinant of this (bordered) Jacobian, up to a constant sign of
+        the ordering that depends only on (ntst, degree, n): the product of the signs of
+        the factors' pivots and of their row interchanges (the interval blocks Cc_i, the
+        cyclic elimination's pivot rows, the last (n + 2)-square system).  It changes
+        where the matrix passes through a singular one, as det [G_z; t^T] does at a
+        branch point but not at a fold (Kuznetsov 2004, Sect. 10.2.2)."""
+        n = self.sys.n
+
+        def parity(piv):
+            piv = np.asarray(piv)
+            return np.sum(piv != np.arange(piv.shape[-1]), axis=-1)
+
+        if self._kernel is not None:
+            LUc, pivc, _BG, S, pivs, _Wb, F, pivf = self._kernel[:8]
+            dc = np.diagonal(LUc, axis1=1, axis2=2)
+            ds = np.diagonal(S[1:, :n, :n], axis1=1, axis2=2)
+            neg = (np.sum(dc < 0) + np.sum(parity(pivc)) + np.sum(ds < 0)
+                   + np.sum(parity(pivs[1:])) + np.sum(np.diag(F) < 0) + parity(pivf))
+            zero = (np.any(dc == 0) or np.any(ds == 0) or np.any(np.diag(F) == 0))
+            return 0.0 if zero else float((-1) ** int(neg))
+        sc, _ = np.linalg.slogdet(self.Cc_inv)          # sign det Cc = sign det Cc^-1
+        lu = self.lu
+        du = lu.U.diagonal()
+        neg = (np.sum(sc < 0) + np.sum(du < 0) + _perm_parity(lu.perm_r)
+               + _perm_parity(lu.perm_c))
+        return 0.0 if np.any(du == 0) or np.any(sc == 0) else float((-1) ** int(neg))
+
     def last_column(self) -> np.ndarray:
         """J^-1 e_last (the tangent when the border row is (W t_old)^T), computed once."""
         return self._row_columns()[:, 1]
@@ -485,6 +601,22 @@ class RowUpdate:
     def solve(self, b: np.ndarray) -> np.ndarray:
         x = self.lin.solve(b)
         return x - self.U @ (self.K @ (self.D.T @ x))
+
+
+def _perm_parity(perm: np.ndarray) -> int:
+    """Number of transpositions (mod 2) of a permutation."""
+    perm = np.asarray(perm)
+    seen = np.zeros(perm.size, dtype=bool)
+    odd = 0
+    for i in range(perm.size):
+        if not seen[i]:
+            j, length = i, 0
+            while not seen[j]:
+                seen[j] = True
+                j = perm[j]
+                length += 1
+            odd += length - 1
+    return odd % 2
 
 
 def _expanded(fn: ca.Function) -> ca.Function:
@@ -745,15 +877,38 @@ def error_estimate(sysm: Collocation, w: np.ndarray, mesh: np.ndarray
     return ind, float(ind.max())
 
 
-def equidistribute(sysm: Collocation, w: np.ndarray, mesh: np.ndarray) -> np.ndarray:
-    """New mesh equidistributing the monitor |x^(d+1)|^(1/(d+1)) (de Boor's rule)."""
+@lru_cache(maxsize=16)
+def _error_constant(d: int) -> float:
+    """max_{s in [0, 1]} |prod_j (s - s_j)| / (d+1)! over the nodes s_j (0 and the Gauss
+    points): the interpolation error of x on an interval is this times h^(d+1) x^(d+1)."""
+    s = np.linspace(0, 1, 2001)
+    nodes = gauss_data(d)["s"]
+    return float(np.abs(np.prod(s[:, None] - nodes[None, :], axis=1)).max()
+                 / np.prod(np.arange(1, d + 2)))
+
+
+def mesh_error(sysm: Collocation, w: np.ndarray, mesh: np.ndarray) -> float:
+    """The estimated largest deviation of the collocation polynomial from the orbit,
+    relative to each state's range along it: the indicator of :func:`error_estimate`
+    (h^(d+1) |x^(d+1)|, x^(d+1) from the jumps of the constant d-th derivative, as in
+    AUTO) times the interpolation error constant of the nodes (:func:`_error_constant`),
+    so that it is comparable to a tolerance (``CollocationOptions.mesh_tol``).  Between
+    the mesh points Gauss collocation is accurate to O(h^(d+1)), as this estimate; at the
+    mesh points to O(h^(2d))."""
+    return _error_constant(sysm.d) * error_estimate(sysm, w, mesh)[1]
+
+
+def equidistribute(sysm: Collocation, w: np.ndarray, mesh: np.ndarray,
+                   ntst: int | None = None) -> np.ndarray:
+    """New mesh equidistributing the monitor |x^(d+1)|^(1/(d+1)) (de Boor's rule), with
+    ``ntst`` intervals (default: as many as now)."""
     ind, _ = error_estimate(sysm, w, mesh)
     h = np.diff(mesh)
     d = sysm.d
     dens = (ind / h ** (d + 1)) ** (1.0 / (d + 1))
     dens = np.maximum(dens, 1e-3 * dens.max() + 1e-300)
     cum = np.concatenate([[0.0], np.cumsum(dens * h)])
-    targets = np.linspace(0, cum[-1], sysm.N + 1)
+    targets = np.linspace(0, cum[-1], (ntst or sysm.N) + 1)
     new = np.interp(targets, cum, mesh)
     new[0], new[-1] = 0.0, 1.0
     return new

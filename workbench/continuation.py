@@ -26,9 +26,12 @@ Special points (test functions)
 equilibria  H  (Hopf)  prod_{i<j} (lambda_i + lambda_j)   [bialternate product]
             LP (fold)  det F_x
 cycles      LPC        d lambda / ds (tangent component)
-            BPC        prod (mu_i - 1) over non-trivial multipliers, without LPC
-            PD         prod (mu_i + 1)
+            BPC        sign det [G_z; t^T] of the collocation system (does not vanish at
+                       an LPC), scaled by a bordering value to a simple zero
+            PD         prod (mu_i + 1) / (1 + |mu_i|), confirmed by a real mu = -1
             NS         prod_{i<j} (mu_i mu_j - 1), with a complex pair on |mu| = 1
+            compared only between rows whose orbits are accurate (trivial multiplier,
+            mesh error; :class:`CycleProblem`)
 user        lambda - value   for each requested value (``stops``)
 """
 
@@ -36,6 +39,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, Mapping
 
 import numpy as np
@@ -398,6 +402,17 @@ class BranchProblem:
     def confirm(self, kind: str, row: dict) -> bool:
         return True
 
+    def comparable(self, row: dict) -> bool:
+        """Whether a row's test functions may be compared with its neighbours' (a row
+        that is not accurate enough never brackets a special point)."""
+        return True
+
+    def ended(self, z: np.ndarray, row: dict, options: "ContinuationOptions | None" = None
+              ) -> tuple[str, str] | None:
+        """(status, message) when the branch ends at the accepted point z (its row), or
+        None (:meth:`CycleProblem.ended`: homoclinic orbits, Hopf ends)."""
+        return None
+
 
 class _CasadiProblem(BranchProblem):
     """A problem whose G and G_z come from one CasADi function ``self._f`` (dense, small
@@ -474,7 +489,25 @@ class EquilibriumProblem(_CasadiProblem):
 
 
 class CycleProblem(BranchProblem):
-    """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes)."""
+    """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes).
+
+    Every row carries its own accuracy: ``trivial_error`` (|mu_triv - 1|), ``mesh_error``
+    (:func:`workbench.collocation.mesh_error`) and ``accurate`` (both, and the
+    multipliers' range, within the tolerances of
+    :class:`~workbench.collocation.CollocationOptions`); test functions are compared
+    only between accurate rows (:meth:`comparable`).  The mesh is equidistributed every
+    ``adapt_every`` steps (default ``opts.adapt_every``) and grows where the error
+    estimate stays above ``opts.mesh_tol`` (:meth:`remesh`).
+
+    Test functions: LPC the tangent's parameter component; BPC the sign of
+    det [G_z; t^T] of the bordered collocation Jacobian (AUTO's and MATCONT's branch
+    point test, which does not vanish at a fold), scaled by the bordering value
+    1 / (1 + |c^T [G_z; t^T]^-1 c|) so that it is continuous with a simple zero; PD
+    prod (mu_i + 1) / (1 + |mu_i|) and NS prod_{i<j} (mu_i mu_j - 1) / (1 + |mu_i mu_j|)
+    over the non-trivial multipliers (each factor bounded, so no product overflows).  A
+    located PD is confirmed by a real multiplier at -1, a BPC and an LPC by a second
+    multiplier at +1 (:meth:`confirm`).
+    """
 
     kind = "cycle"
     kinds = ("LPC", "BPC", "PD", "NS")
@@ -484,7 +517,7 @@ class CycleProblem(BranchProblem):
     def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
                  w0: np.ndarray, mesh: np.ndarray, opts: col.CollocationOptions,
                  u: Any = None, param_scale: float = 1.0, record_states: tuple = (),
-                 adapt_every: int = 0):
+                 adapt_every: int | None = None):
         self.model, self.name = model, name
         self.k = model.parameters.index(name)
         self.pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
@@ -495,7 +528,14 @@ class CycleProblem(BranchProblem):
         self.h = np.diff(self.mesh)
         self.param_scale = param_scale
         self.record_states = record_states or tuple(range(model.nx))
-        self.adapt_every = adapt_every
+        self.adapt_every = opts.adapt_every if adapt_every is None else adapt_every
+        self.ntst_max = max(opts.ntst_max, opts.ntst)
+        #: the period the homoclinic test compares with (the Hopf period from a Hopf point)
+        self.period0 = float(w0[-1])
+        #: the sign of the BPC test's ordering constant, carried across mesh changes
+        self.bpc_flip = 1.0
+        self.amplitude_max = 0.0
+        self._rec_lin = None
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
     def params(self, lam: float) -> np.ndarray:
@@ -538,18 +578,55 @@ class CycleProblem(BranchProblem):
         self.set_reference(z)
 
     def remesh(self, z: np.ndarray, t: np.ndarray, step: int):
-        """Every ``adapt_every`` steps: equidistribute the mesh, regrid z and t."""
+        """Every ``adapt_every`` steps: equidistribute the mesh (AUTO's adaptation), and
+        where the error estimate on the equidistributed mesh still exceeds
+        ``opts.mesh_tol``, grow the number of intervals (by the factor the O(h^(d+1))
+        estimate asks for, at least 3/2, up to ``ntst_max``); regrid z and t."""
         if not self.adapt_every or step % self.adapt_every:
             return z, t, False
-        new = col.equidistribute(self.sys, z[:-1], self.mesh)
-        zn = np.concatenate([col.regrid(self.sys, z[:-1], self.mesh, self.sys, new), z[-1:]])
-        tn = np.concatenate([col.regrid(self.sys, t[:-1], self.mesh, self.sys, new), t[-1:]])
-        self.mesh, self.h = new, np.diff(new)
+        old_sys, old_mesh = self.sys, self.mesh
+        before = self._bpc_sign(z, t)
+        new = col.equidistribute(old_sys, z[:-1], old_mesh)
+        sysn = old_sys
+        err = col.mesh_error(old_sys, col.regrid(old_sys, z[:-1], old_mesh, old_sys, new), new)
+        N, d = old_sys.N, old_sys.d
+        if err > self.opts.mesh_tol and N < self.ntst_max:
+            grow = max(1.5, 1.1 * (err / self.opts.mesh_tol) ** (1.0 / (d + 1)))
+            N2 = int(min(self.ntst_max, np.ceil(grow * N)))
+            new = col.equidistribute(old_sys, z[:-1], old_mesh, N2)
+            sysn = col.system(self.model, N2, d, self.u)
+            self.opts = self.opts.replace(ntst=N2)
+        zn = np.concatenate([col.regrid(old_sys, z[:-1], old_mesh, sysn, new), z[-1:]])
+        tn = np.concatenate([col.regrid(old_sys, t[:-1], old_mesh, sysn, new), t[-1:]])
+        self.sys, self.mesh, self.h = sysn, new, np.diff(new)
         self.set_reference(zn)
+        after = self._bpc_sign(zn, tn)
+        if before and after:    # the same orbit: the BPC test keeps its sign
+            self.bpc_flip *= before * after
         return zn, tn, True
 
+    def _bpc_sign(self, z, t) -> float:
+        try:
+            return self.bpc_flip * self._lin(z, self.weights(z) * t, z).det_sign()
+        except (ZeroDivisionError, np.linalg.LinAlgError, RuntimeError):
+            return 0.0
+
     def extra_tests(self, z, t):
-        return {"LPC": float(t[-1])}
+        """LPC: the tangent's parameter component; BPC: sign det [G_z; (W t)^T] times
+        1 / (1 + |c^T [G_z; (W t)^T]^-1 c|) (class notes), on the corrector's last
+        linearisation at z when :meth:`record` kept it (its border row is the step's
+        tangent, as good as t for a sign)."""
+        lin = self._rec_lin
+        if lin is None or lin.at is not z or not np.any(lin.a):
+            lin = self._lin(z, self.weights(z) * t, z)
+        try:
+            sign = lin.det_sign()
+            c = _probe(z.size)
+            q = float(c @ lin.solve(c))
+            bpc = self.bpc_flip * sign / (1.0 + abs(q)) if np.isfinite(q) else 0.0
+        except (ZeroDivisionError, np.linalg.LinAlgError, RuntimeError):
+            bpc = 0.0
+        return {"LPC": float(t[-1]), "BPC": float(bpc)}
 
     def tangent_at(self, z, t_old, W, rep):
         """Reuse the corrector's last condensed linearisation (its border row is
@@ -573,28 +650,102 @@ class CycleProblem(BranchProblem):
     def record(self, z, lin=None):
         if lin is None or getattr(lin, "at", None) is not z:
             lin = self._lin(z, np.zeros_like(z), z)
+        self._rec_lin = lin if isinstance(lin, col.Linearisation) else None
         multipliers, triv, stable = col.floquet(lin.monodromy())
         mu = col.nontrivial(multipliers)
-        tau = np.linspace(0, 1, self.sys.N * 8 + 1)
-        xs = self.sys.evaluate(z[:-1], self.mesh, tau)
-        pairs = [mu[i] * mu[j] - 1 for i in range(len(mu)) for j in range(i + 1, len(mu))]
+        big = float(max(1.0, np.max(np.abs(multipliers)))) if multipliers.size else 1.0
+        merr = col.mesh_error(self.sys, z[:-1], self.mesh)
+        o = self.opts
+        accurate = bool(np.all(np.isfinite(multipliers)) and triv <= o.trivial_tol * big
+                        and merr <= o.accuracy_mesh_tol and big <= o.multiplier_max)
+        lo, hi = self.sys.extrema(z[:-1], self.mesh)
+        real = mu[np.abs(mu.imag) <= 1e-8 * np.maximum(1.0, np.abs(mu))].real
+        pd = np.prod((mu + 1) / (1 + np.abs(mu))) if mu.size else 1.0
+        pairs = [(mu[i] * mu[j] - 1) / (1 + abs(mu[i] * mu[j])) for i in range(len(mu))
+                 for j in range(i + 1, len(mu))]
         row = {self.name: float(z[-1]), "period": float(z[-2]), "multipliers": multipliers,
                "stable": stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
-               "trivial_error": triv,
-               "tests": {"BPC": float(np.real(np.prod(mu - 1))),
-                         "PD": float(np.real(np.prod(mu + 1))),
+               "trivial_error": triv, "mesh_error": float(merr), "accurate": accurate,
+               "ntst": self.sys.N,
+               "mu_plus": float(real[np.argmin(np.abs(real - 1))]) if real.size else None,
+               "mu_minus": float(real[np.argmin(np.abs(real + 1))]) if real.size else None,
+               "tests": {"PD": float(np.real(pd)),
                          "NS": float(np.real(np.prod(pairs))) if pairs else 1.0}}
         for i in self.record_states:
             s = self.model.states[i]
-            row[f"{s}_max"], row[f"{s}_min"] = float(xs[:, i].max()), float(xs[:, i].min())
+            row[f"{s}_max"], row[f"{s}_min"] = float(hi[i]), float(lo[i])
         return row
 
+    def comparable(self, row: dict) -> bool:
+        """Test functions are compared only between accurate rows."""
+        return bool(row.get("accurate", True))
+
     def confirm(self, kind, row):
+        """A located point counts when its orbit is accurate and the crossing multiplier
+        is where the bifurcation puts it: PD a real multiplier at -1, BPC and LPC a
+        second multiplier at +1 (besides the trivial one; at a fold it is a Jordan pair,
+        split by the square root of the location error), NS a complex pair on |mu| = 1."""
+        if not row.get("accurate", True):
+            return False
         mu = col.nontrivial(row["multipliers"])
         if kind == "NS":
             on = [m for m in mu if abs(abs(m) - 1) < 1e-4 and abs(m.imag) > 1e-6]
             return bool(on)
+        if not mu.size:
+            return False
+        if kind == "PD":
+            return bool(np.min(np.abs(mu + 1)) < 1e-3)
+        if kind in ("BPC", "LPC"):
+            return bool(np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2))
         return True
+
+    def ended(self, z, row, options=None):
+        """The end of a family (contract of :meth:`BranchProblem.ended`).
+
+        'period_blowup' when the period exceeds ``options.max_period_ratio`` times the
+        first (as before); 'homoclinic' when, with the period grown past twice the first,
+        a multiplier leaves ``opts.multiplier_max`` or the mesh error estimate exceeds
+        100 ``opts.accuracy_mesh_tol`` (the orbit spends ever longer near a saddle: a
+        homoclinic orbit ends the family, as in AUTO and MATCONT); 'hopf_end' when the
+        amplitude has shrunk below 1e-3 of the largest along the family onto an
+        equilibrium with a pair +-i omega, 2 pi / omega the period (another Hopf point)."""
+        T = row.get("period") or 0.0
+        ratio = T / self.period0 if self.period0 > 0 else 0.0
+        lam = f"{self.name} = {z[-1]:.8g}"
+        if options is not None and ratio > options.max_period_ratio:
+            return "period_blowup", (
+                f"the period grew to {T:.4g} s ({ratio:.0f} times the first) at {lam}: "
+                "the cycles approach a homoclinic orbit, which ends the branch")
+        big = float(np.max(np.abs(row["multipliers"]))) if len(row["multipliers"]) else 0.0
+        if ratio > 2 and (big > self.opts.multiplier_max
+                          or row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
+            why = (f"a multiplier reached {big:.2g}" if big > self.opts.multiplier_max
+                   else f"the mesh error estimate reached {row['mesh_error']:.2g}")
+            return "homoclinic", (
+                f"the period grew to {T:.6g} ({ratio:.3g} times the first) and {why} at "
+                f"{lam}: the cycles approach a homoclinic orbit, which ends the family")
+        X, _ = self.sys.split(z[:-1])
+        amp = float(np.max(np.ptp(X.reshape(-1, self.sys.n), axis=0)))
+        self.amplitude_max = max(self.amplitude_max, amp)
+        if amp < 1e-3 * self.amplitude_max:
+            xm = X.reshape(-1, self.sys.n).mean(axis=0)
+            ev = np.linalg.eigvals(jacobian(self.model, xm, self.params(z[-1]), self.u))
+            om = np.abs(ev.imag)
+            j = int(np.argmin(np.abs(2 * np.pi / np.maximum(om, 1e-300) - T)))
+            if om[j] > 0 and abs(2 * np.pi / om[j] / T - 1) < 0.02 and \
+                    abs(ev[j].real) < 0.05 * om[j]:
+                return "hopf_end", (
+                    f"the amplitude shrank to {amp:.2g} ({amp / self.amplitude_max:.1g} of "
+                    f"the largest) at {lam}, with T = {T:.6g} = 2 pi / omega of the "
+                    "equilibrium there: the family ends at a Hopf point")
+        return None
+
+
+@lru_cache(maxsize=8)
+def _probe(size: int) -> np.ndarray:
+    """A fixed unit vector of the given size (the bordering vector of the BPC test)."""
+    v = np.random.default_rng(12345).standard_normal(size)
+    return v / np.linalg.norm(v)
 
 
 class HopfCurveProblem(_CasadiProblem):
@@ -749,9 +900,10 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
 
     Returns a :class:`BranchResult` whose status is 'success' when the branch reached a
     parameter bound, 'max_steps' when it ran out of steps first, 'time_limit' when it
-    ran past ``options.max_time`` seconds, 'period_blowup' when a cycle's period grew
-    past ``max_period_ratio`` times the first, and 'step_failed' when the corrector
-    failed at ds_min.  In every case the points computed so far are kept.
+    ran past ``options.max_time`` seconds, 'step_failed' when the corrector failed at
+    ds_min, or the status of the problem's own end (:meth:`BranchProblem.ended`; for
+    cycles 'period_blowup' when a period grew past ``max_period_ratio`` times the first,
+    'homoclinic', 'hopf_end').  In every case the points computed so far are kept.
     """
     opts = options or ContinuationOptions()
     say = progress or (lambda m: None)
@@ -782,7 +934,6 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     status, msg = "max_steps", (f"max_steps = {opts.max_steps} reached before a parameter "
                                 f"bound; raise ContinuationOptions.max_steps or ds_max")
     t_start, failed = time.perf_counter(), False
-    period0 = next((r["period"] for r in rows if r.get("period")), None)
     for step in range(opts.max_steps):
         if time.perf_counter() - t_start > opts.max_time:
             status = "time_limit"
@@ -836,26 +987,29 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             # a fold was passed: the secant spans the turn and may point at a large
             # angle from the branch; go on from the true tangent
             tnew = ttrue
+        if not (problem.comparable(rows[-1]) and problem.comparable(rec)):
+            # an inaccurate row brackets no special point (user points are kept)
+            changed = [k for k in changed if isinstance(k, tuple)]
         if opts.detect:
+            found = []           # every event of the step, located, then in arclength order
             for kind in changed:
-                if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
-                    continue
                 pt = _locate_event(problem, z, t, ds, W, opts, kind, lu, rep_step)
                 if pt is None:
                     continue
                 zk, rk = pt
                 user = isinstance(kind, tuple)
                 if user or problem.confirm(kind, rk):
-                    label = "USER" if user else kind
-                    rk["special"] = label
-                    add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
+                    found.append((float(np.sum(W * t * (zk - z))), kind, zk, rk))
+            for _s, kind, zk, rk in sorted(found, key=lambda f: f[0]):
+                user = isinstance(kind, tuple)
+                label = "USER" if user else kind
+                rk["special"] = label
+                add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
         problem.accept(znew)
         add(rec, znew)
-        if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
-            status = "period_blowup"
-            msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
-                   f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
-                   "approach a homoclinic orbit, which ends the branch")
+        end = problem.ended(znew, rec, opts)
+        if end is not None:
+            status, msg = end
             break
         if bound is None and not problem.inside(znew):
             status, msg = "success", (f"{problem.exit_message(znew)} after "
@@ -869,6 +1023,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
         z, t = znew, tnew
+        Wk = problem.weights(znew)
         z, t, changed = problem.remesh(z, t, step + 1)
         if changed:
             lu = None
@@ -876,7 +1031,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         t = t / np.sqrt(np.sum(W * t * t))
         # the chord matrix of the next corrector differs from the factorised one only by
         # O(ds) and in the border row; the chord iteration refactorises when it stalls
-        err = float(np.sqrt(np.sum(W * (znew - zpred) ** 2)))
+        # (the predictor error on the new mesh, or the old one where the mesh grew)
+        err = float(np.sqrt(np.sum((W if W.size == znew.size else Wk)
+                                   * (znew - zpred) ** 2)))
         factor = opts.grow if err == 0 else np.sqrt(opts.target_error / err)
         ds = float(np.clip(ds * np.clip(factor, opts.shrink, opts.grow), opts.ds_min,
                            opts.ds_max))
@@ -914,8 +1071,8 @@ def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.n
 
 
 def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, *,
-                  direction: int = 1, ds: float | None = None, adapt_every: int = 0,
-                  progress=None) -> BranchResult:
+                  direction: int = 1, ds: float | None = None,
+                  adapt_every: int | None = None, progress=None) -> BranchResult:
     """Switch onto the other branch at a branch point and continue it.
 
     ``sp`` is a located BP (equilibria), BPC (cycles: a pitchfork or transcritical
@@ -968,13 +1125,6 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
     first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
     first["tests"] = {}
     return continue_branch(problem, z1, t1, opts, progress, first_row=first)
-
-
-def _fold_not_branch(kind, before: dict, after: dict) -> bool:
-    """A BPC test changes sign at a fold of cycles too (a multiplier passes 1): there it
-    is reported as the LPC, not as a BPC."""
-    return (kind == "BPC" and "LPC" in before
-            and np.sign(before["LPC"]) != np.sign(after["LPC"]))
 
 
 class _Found(Exception):
@@ -1108,7 +1258,7 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
                            u: Any = None,
                            collocation: col.CollocationOptions | None = None,
                            options: ContinuationOptions | None = None,
-                           adapt_every: int = 0, progress=None) -> BranchResult:
+                           adapt_every: int | None = None, progress=None) -> BranchResult:
     """Branch switching at a Hopf point onto the bifurcating cycles, then continuation.
 
     The first orbit is corrected at lambda_H + d_lambda with the amplitude predicted from
@@ -1116,6 +1266,7 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
     pseudo-arclength.  Row 0 is the Hopf point itself (zero amplitude, T = 2 pi / omega).
     Give either ``amplitude`` (|z| with |q| = 1, scale dependent) or ``dlam`` (the first
     parameter offset, scale free; its sign is taken from the normal form).
+    ``adapt_every`` (default ``collocation.adapt_every``) sets the mesh adaptation.
     """
     copts = collocation or col.CollocationOptions()
     opts = options or ContinuationOptions()
@@ -1135,13 +1286,14 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
     w0 = sysm.pack(X.reshape(copts.ntst, copts.degree + 1, model.nx), T0)
     prob = CycleProblem(model, hopf.parameter, p, w0, mesh, copts, u, opts.param_scale,
                         adapt_every=adapt_every)
+    prob.period0 = 2 * np.pi / hopf.omega
     lam1 = hopf.value + pred["dlam"]
     pv1 = prob.params(lam1)
     rep = sysm.solve_fixed(w0, pv1, mesh, copts.tol, copts.max_iter, k=prob.k)
     hb_row = {hopf.parameter: hopf.value, "period": 2 * np.pi / hopf.omega,
               "multipliers": np.exp(hopf.eigenvalues * 2 * np.pi / hopf.omega),
               "stable": None, "special": "HB", "note": "Hopf point (branch start)",
-              "tests": {}}
+              "trivial_error": 0.0, "mesh_error": 0.0, "accurate": True, "tests": {}}
     for i, sname in enumerate(model.states):
         hb_row[f"{sname}_max"] = hb_row[f"{sname}_min"] = float(hopf.x[i])
     if not rep.converged:
