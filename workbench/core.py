@@ -149,6 +149,10 @@ class Status(enum.StrEnum):
     MAX_STEPS = "max_steps", "a branch used its steps before the parameter bound"
     TIME_LIMIT = "time_limit", "a solver ran past its wall-clock limit"
     PERIOD_BLOWUP = "period_blowup", "cycles approach a homoclinic orbit (period grows)"
+    HOMOCLINIC = "homoclinic", ("a cycle family ended at a homoclinic orbit (period without "
+                                "bound, multipliers out of range): a legitimate end")
+    HOPF_END = "hopf_end", ("a cycle family shrank to zero amplitude at another Hopf point: "
+                            "a legitimate end")
     NOT_FIRST_RETURN = "not_first_return", "the shooting orbit is not the first return"
     PERIOD_RANGE = "period_range", "the return time left its allowed range"
     INTEGRATOR_FAILED = "integrator_failed", "the ODE integrator failed"
