@@ -34,7 +34,7 @@ from .models.base import Model
 #: Special-point kinds reported by an analysis (USER and BOUND rows are not reported).
 REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 #: Statuses with which a branch legitimately ends (a bound, or a homoclinic approach).
-ENDS = ("success", "period_blowup")
+ENDS = ("success", "period_blowup", "homoclinic", "hopf_end")
 
 
 def _interval(interval: Any) -> tuple[float, float]:

@@ -118,17 +118,25 @@ class CollocationOptions(Options):
         test functions are not compared (no special point is reported among such rows).
         Default 1e-3.
     trivial_tol : float
-        A row is ``accurate`` only when its trivial multiplier satisfies
-        |mu_triv - 1| <= trivial_tol * max(1, max |mu|).  The multipliers are the
-        eigenvalues of a computed monodromy matrix M, whose rounding and discretisation
-        errors are relative to |M| ~ max |mu| (an eigenvalue's absolute error is about
-        eps |M| cond); near a homoclinic orbit max |mu| grows like exp(lambda_u T) and the
-        absolute |mu_triv - 1| of a correct orbit grows with it, so the check is relative
-        to that scale. Default 1e-6.
-    multiplier_max : float
-        A row with a multiplier |mu| beyond this is not ``accurate`` (the monodromy matrix
-        has lost the small multipliers to rounding); a family that reaches it after its
-        period has grown ends as approaching a homoclinic orbit. Default 1e8.
+        A row is ``accurate`` only when its trivial multiplier is within this of 1
+        (|mu_triv - 1|, the row's ``trivial_error``).  It measures the accuracy of the
+        computed monodromy matrix where it matters, near the unit circle: the other
+        multipliers are known to about the same absolute accuracy, so the sign of a test
+        function of an accurate row is right unless its crossing multiplier lies within
+        that distance of +-1 (located points are confirmed within 1e-3).  A check
+        relative to |M| (the scale of M's rounding errors) was tried and rejected: where
+        the orbit lingers near a saddle (canards, a homoclinic approach) |M| reaches 1e6
+        while the trivial multiplier is lost altogether (|mu_triv - 1| ~ 1), and a
+        relative check would call such a row accurate.  The orbit itself (period,
+        states) stays accurate to ``mesh_error`` there; only its multipliers are not.
+        Default 1e-4 (an absolute 1e-6, as before, fails on correct orbits a few
+        periods from a homoclinic one, whose multipliers are still right to 1e-5).
+    monodromy_max : float
+        A row whose monodromy matrix has |M|_2 (>= max |mu|) beyond this is not
+        ``accurate``: the multipliers have lost everything below |M| eps ~ 1e-8 to
+        rounding.  A family that reaches it after its period has doubled ends as
+        approaching a homoclinic orbit (:meth:`~workbench.continuation.CycleProblem.ended`).
+        Default 1e8.
     """
 
     ntst: int = 40
@@ -142,14 +150,14 @@ class CollocationOptions(Options):
     ntst_max: int = 320
     mesh_tol: float = 1e-5
     accuracy_mesh_tol: float = 1e-3
-    trivial_tol: float = 1e-6
-    multiplier_max: float = 1e8
+    trivial_tol: float = 1e-4
+    monodromy_max: float = 1e8
 
     def validate(self) -> None:
         self.integer("ntst", 2, 100000)
         self.integer("degree", 1, 7)
         self.positive("tol", "recheck_tol", "mesh_tol", "accuracy_mesh_tol", "trivial_tol",
-                      "multiplier_max")
+                      "monodromy_max")
         self.integer("max_iter", 1)
         self.integer("adapt", 0, 20)
         self.integer("adapt_every", 0, 100000)

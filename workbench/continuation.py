@@ -535,6 +535,7 @@ class CycleProblem(BranchProblem):
         #: the sign of the BPC test's ordering constant, carried across mesh changes
         self.bpc_flip = 1.0
         self.amplitude_max = 0.0
+        self._last_amplitude = np.inf
         self._rec_lin = None
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
@@ -651,13 +652,16 @@ class CycleProblem(BranchProblem):
         if lin is None or getattr(lin, "at", None) is not z:
             lin = self._lin(z, np.zeros_like(z), z)
         self._rec_lin = lin if isinstance(lin, col.Linearisation) else None
-        multipliers, triv, stable = col.floquet(lin.monodromy())
+        M = lin.monodromy()
+        multipliers, triv, stable = col.floquet(M)
         mu = col.nontrivial(multipliers)
-        big = float(max(1.0, np.max(np.abs(multipliers)))) if multipliers.size else 1.0
+        # the scale of the multipliers' errors: |M| >= max |mu|, and far larger where the
+        # orbit lingers near a saddle (a non-normal M of eigenvalues 1 and ~0)
+        big = float(max(1.0, np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
         merr = col.mesh_error(self.sys, z[:-1], self.mesh)
         o = self.opts
-        accurate = bool(np.all(np.isfinite(multipliers)) and triv <= o.trivial_tol * big
-                        and merr <= o.accuracy_mesh_tol and big <= o.multiplier_max)
+        accurate = bool(np.isfinite(big) and triv <= o.trivial_tol
+                        and merr <= o.accuracy_mesh_tol and big <= o.monodromy_max)
         lo, hi = self.sys.extrema(z[:-1], self.mesh)
         real = mu[np.abs(mu.imag) <= 1e-8 * np.maximum(1.0, np.abs(mu))].real
         pd = np.prod((mu + 1) / (1 + np.abs(mu))) if mu.size else 1.0
@@ -666,6 +670,7 @@ class CycleProblem(BranchProblem):
         row = {self.name: float(z[-1]), "period": float(z[-2]), "multipliers": multipliers,
                "stable": stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
                "trivial_error": triv, "mesh_error": float(merr), "accurate": accurate,
+               "monodromy_norm": big,
                "ntst": self.sys.N,
                "mu_plus": float(real[np.argmin(np.abs(real - 1))]) if real.size else None,
                "mu_minus": float(real[np.argmin(np.abs(real + 1))]) if real.size else None,
@@ -696,7 +701,10 @@ class CycleProblem(BranchProblem):
         if kind == "PD":
             return bool(np.min(np.abs(mu + 1)) < 1e-3)
         if kind in ("BPC", "LPC"):
-            return bool(np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2))
+            # at a Hopf point the pair exp(+-i omega T) = 1 is double too: a family
+            # that turns there (it reached the Hopf point) has no fold of cycles
+            return bool(np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2)
+                        and not self._hopf_like(row))
         return True
 
     def ended(self, z, row, options=None):
@@ -704,11 +712,12 @@ class CycleProblem(BranchProblem):
 
         'period_blowup' when the period exceeds ``options.max_period_ratio`` times the
         first (as before); 'homoclinic' when, with the period grown past twice the first,
-        a multiplier leaves ``opts.multiplier_max`` or the mesh error estimate exceeds
+        |M| exceeds ``opts.monodromy_max`` or the mesh error estimate exceeds
         100 ``opts.accuracy_mesh_tol`` (the orbit spends ever longer near a saddle: a
         homoclinic orbit ends the family, as in AUTO and MATCONT); 'hopf_end' when the
-        amplitude has shrunk below 1e-3 of the largest along the family onto an
-        equilibrium with a pair +-i omega, 2 pi / omega the period (another Hopf point)."""
+        amplitude has shrunk onto an equilibrium with a pair +-i omega, 2 pi / omega the period (another Hopf point:
+        :meth:`_hopf_like`, at an amplitude below 5 % of the family's largest and
+        shrinking)."""
         T = row.get("period") or 0.0
         ratio = T / self.period0 if self.period0 > 0 else 0.0
         lam = f"{self.name} = {z[-1]:.8g}"
@@ -716,29 +725,55 @@ class CycleProblem(BranchProblem):
             return "period_blowup", (
                 f"the period grew to {T:.4g} s ({ratio:.0f} times the first) at {lam}: "
                 "the cycles approach a homoclinic orbit, which ends the branch")
-        big = float(np.max(np.abs(row["multipliers"]))) if len(row["multipliers"]) else 0.0
-        if ratio > 2 and (big > self.opts.multiplier_max
+        # (a lost trivial multiplier alone is no end: canards lose it too, and their
+        # family goes on to the other Hopf point)
+        big = row["monodromy_norm"]
+        if ratio > 2 and (big > self.opts.monodromy_max
                           or row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
-            why = (f"a multiplier reached {big:.2g}" if big > self.opts.multiplier_max
+            why = (f"the monodromy matrix reached |M| = {big:.2g}"
+                   if big > self.opts.monodromy_max
                    else f"the mesh error estimate reached {row['mesh_error']:.2g}")
             return "homoclinic", (
                 f"the period grew to {T:.6g} ({ratio:.3g} times the first) and {why} at "
                 f"{lam}: the cycles approach a homoclinic orbit, which ends the family")
-        X, _ = self.sys.split(z[:-1])
-        amp = float(np.max(np.ptp(X.reshape(-1, self.sys.n), axis=0)))
+        amp = self._amplitude(row)
+        shrinking = amp < self._last_amplitude
+        self._last_amplitude = amp
         self.amplitude_max = max(self.amplitude_max, amp)
-        if amp < 1e-3 * self.amplitude_max:
-            xm = X.reshape(-1, self.sys.n).mean(axis=0)
-            ev = np.linalg.eigvals(jacobian(self.model, xm, self.params(z[-1]), self.u))
-            om = np.abs(ev.imag)
-            j = int(np.argmin(np.abs(2 * np.pi / np.maximum(om, 1e-300) - T)))
-            if om[j] > 0 and abs(2 * np.pi / om[j] / T - 1) < 0.02 and \
-                    abs(ev[j].real) < 0.05 * om[j]:
-                return "hopf_end", (
-                    f"the amplitude shrank to {amp:.2g} ({amp / self.amplitude_max:.1g} of "
-                    f"the largest) at {lam}, with T = {T:.6g} = 2 pi / omega of the "
-                    "equilibrium there: the family ends at a Hopf point")
+        if shrinking and self._hopf_like(row):
+            return "hopf_end", (
+                f"the amplitude shrank to {amp:.2g} ({amp / self.amplitude_max:.1g} of "
+                f"the largest) at {lam}, with T = {T:.6g} near 2 pi / omega of the "
+                "equilibrium there: the family ends at a Hopf point")
         return None
+
+    def _amplitude(self, row) -> float:
+        return max(row[f"{s}_max"] - row[f"{s}_min"] for s in
+                   (self.model.states[i] for i in self.record_states))
+
+    def _hopf_like(self, row) -> bool:
+        """A small orbit (amplitude below 5 % of the family's largest) around an
+        equilibrium with a pair +-i omega near the axis, 2 pi / omega within 2 % of its
+        period: the family is at a Hopf point (its end, or its start)."""
+        amp = self._amplitude(row)
+        if not amp < 0.05 * self.amplitude_max:
+            return False
+        xm = np.array([(row.get(f"{s}_max", np.nan) + row.get(f"{s}_min", np.nan)) / 2
+                       for s in self.model.states])
+        if not np.all(np.isfinite(xm)):
+            return False
+        try:
+            ev = np.linalg.eigvals(jacobian(self.model, xm, self.params(row[self.name]),
+                                            self.u))
+        except (np.linalg.LinAlgError, RuntimeError, ValueError):
+            return False
+        T = row["period"]
+        om = np.abs(ev.imag)
+        if not np.any(om > 0):
+            return False
+        j = int(np.argmin(np.abs(2 * np.pi / np.maximum(om, 1e-300) - T)))
+        return bool(om[j] > 0 and abs(2 * np.pi / om[j] / T - 1) < 0.02
+                    and abs(ev[j].real) < 0.05 * om[j])
 
 
 @lru_cache(maxsize=8)
