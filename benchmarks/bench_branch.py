@@ -33,7 +33,8 @@ FAST = "--fast" in sys.argv
 
 def branch(model, h, values):
     return cn.cycle_branch_from_hopf(
-        model, h, values, amplitude=0.05, collocation=col.CollocationOptions(ntst=40, degree=4),
+        model, h, values, amplitude=0.05,
+        collocation=col.CollocationOptions(ntst=40, degree=4, ntst_max=40),
         options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=30.0), adapt_every=5)
 
 

@@ -128,7 +128,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- the cycle branch -------------------------------------------------------------------
     with timer("branch"):
         say("cycle branch from the Hopf point (pseudo-arclength collocation)")
-        copts = col.CollocationOptions(ntst=ntst, degree=deg)
+        copts = col.CollocationOptions(ntst=ntst, degree=deg, ntst_max=ntst)  # fixed size
         branch = cn.cycle_branch_from_hopf(
             model, h2, values, amplitude=0.05, collocation=copts,
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
@@ -139,7 +139,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             model, h2, values, amplitude=0.05, collocation=copts,
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.05,
                                            p_max=min(h2.value + NEAR_HOPF, allv["k4_end"]),
-                                           max_time=20.0))
+                                           max_time=20.0), adapt_every=0)
     rows = [r for r in branch.rows]
     if len(rows) < 2:
         raise Stop(f"branch_{branch.status}", f"cycle branch from the Hopf point k4 = "
@@ -533,7 +533,8 @@ def _fold_by_one_parameter_branch(model, v, orbit, what: str) -> Check:
     test function (the tangent's k4 component) instead of the extended system.  (Fixed-k4
     solves, as on a finer mesh, are singular at a fold.)"""
     k4 = v["k4"]
-    prob = cn.CycleProblem(model, "k4", v, orbit.w, orbit.mesh, orbit.options, orbit.u)
+    prob = cn.CycleProblem(model, "k4", v, orbit.w, orbit.mesh, orbit.options, orbit.u,
+                           adapt_every=0)
     z0 = np.r_[orbit.w, k4]
     W = prob.weights(z0)
     t = prob.tangent_solve(z0, np.random.default_rng(0).standard_normal(z0.size))[0]
@@ -571,7 +572,7 @@ def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str) -> Check:
             br = analysis.continue_cycles(model, "k4", o, (k4 * 0.99, k4 * 1.01), v,
                                           cn.ContinuationOptions(ds=0.02, ds_max=0.05,
                                                                  max_steps=80),
-                                          collocation=fine, direction=d)
+                                          collocation=fine, direction=d, adapt_every=0)
             found += [s_.parameter for s_ in br.specials(kind)]
     near = min(found, key=lambda a: abs(a - k4), default=np.nan)
     err = abs(near - k4) / abs(k4)

@@ -715,9 +715,9 @@ class CycleProblem(BranchProblem):
         |M| exceeds ``opts.monodromy_max`` or the mesh error estimate exceeds
         100 ``opts.accuracy_mesh_tol`` (the orbit spends ever longer near a saddle: a
         homoclinic orbit ends the family, as in AUTO and MATCONT); 'hopf_end' when the
-        amplitude has shrunk onto an equilibrium with a pair +-i omega, 2 pi / omega the period (another Hopf point:
-        :meth:`_hopf_like`, at an amplitude below 5 % of the family's largest and
-        shrinking)."""
+        amplitude has shrunk onto an equilibrium with a pair +-i omega, 2 pi / omega the
+        period (another Hopf point: :meth:`_hopf_like`, at an amplitude below 5 % of the
+        family's largest and shrinking)."""
         T = row.get("period") or 0.0
         ratio = T / self.period0 if self.period0 > 0 else 0.0
         lam = f"{self.name} = {z[-1]:.8g}"
