@@ -111,3 +111,35 @@ def test_a_branch_is_the_same_with_either_algebra():
     # error (relative to the range 2 r)
     r = np.sqrt(rows[True][:, 0])
     assert np.all(np.abs(rows[True][:, 2] - r) <= rows[True][:, 3] * 2 * r)
+
+
+@pytest.mark.parametrize("N,d", [(5, 2), (8, 3)])
+def test_the_determinant_sign_is_that_of_the_dense_jacobian(N, d):
+    """det_sign() of the condensed factorisation (compiled and numpy) times the sign of
+    det of the dense bordered Jacobian (assembled column by column from the block
+    product) is one constant for every border row: the sign the BPC test reads is the
+    determinant's, up to the ordering."""
+    m, ref = circle()
+    t = np.linspace(0, ref["T"], 200)
+    o = C.solve_orbit(m, (t, np.c_[np.cos(2 * np.pi * t / ref["T"]),
+                                   np.sin(2 * np.pi * t / ref["T"])], ref["T"]), {},
+                      options=C.CollocationOptions(ntst=N, degree=d))
+    assert o.success
+    sysm, z, h, xref, fref = _system_at(m, o)
+    _, J, JT, Jl = sysm.blocks(z, o.parameters, h, 0)
+    pc = sysm._phase_weights(h, fref)
+    rng = np.random.default_rng(5)
+    products = {True: set(), False: set()}
+    for _ in range(6):
+        a = rng.standard_normal(z.size)
+        A = np.stack([_matvec(sysm, J, JT, Jl, pc, a, e) for e in np.eye(z.size)], axis=1)
+        dense = np.linalg.slogdet(A)[0]
+        for compiled in (True, False):
+            sysm.compiled = compiled
+            try:
+                lin = sysm.linearise(z, o.parameters, h, xref, fref, a, z, 0)
+                products[compiled].add(float(dense * lin.det_sign()))
+            finally:
+                sysm.compiled = condensed.AVAILABLE
+    assert len(products[True]) == 1 and len(products[False]) == 1
+    assert products[True] | products[False] <= {1.0, -1.0}
