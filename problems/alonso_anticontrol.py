@@ -91,7 +91,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     with timer("branch"):
         say(f"cycle branch from k1 = {h.value:.5g} to {k1_end:g}")
         copts = col.CollocationOptions(ntst=40 if not fast else 30, degree=4,
-                                       ntst_max=40 if not fast else 30)
+                                       ntst_max=40 if not fast else 30,
+                                       monodromy_max=np.inf)
         br = cn.cycle_branch_from_hopf(
             model, h, values, dlam=-1e-4 if h.dmu > 0 else 1e-4, collocation=copts,
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.3, p_min=k1_end, p_max=0.0,

@@ -128,7 +128,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- the cycle branch -------------------------------------------------------------------
     with timer("branch"):
         say("cycle branch from the Hopf point (pseudo-arclength collocation)")
-        copts = col.CollocationOptions(ntst=ntst, degree=deg, ntst_max=ntst)  # fixed size
+        # the settings before default adaptation: a fixed mesh size, no bound on |M|
+        copts = col.CollocationOptions(ntst=ntst, degree=deg, ntst_max=ntst,
+                                       monodromy_max=np.inf)
         branch = cn.cycle_branch_from_hopf(
             model, h2, values, amplitude=0.05, collocation=copts,
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=allv["k4_end"],

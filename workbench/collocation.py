@@ -119,8 +119,11 @@ class CollocationOptions(Options):
         Default 1e-3.
     trivial_tol : float
         A row is ``accurate`` only when its trivial multiplier is within this of 1
-        (|mu_triv - 1|, the row's ``trivial_error``).  It measures the accuracy of the
-        computed monodromy matrix where it matters, near the unit circle: the other
+        (|mu_triv - 1|, the row's ``trivial_error``; where a second multiplier is near 1,
+        at a fold or branch point of cycles, the mean of the pair, which a double
+        eigenvalue keeps to first order while rounding splits it by sqrt(eps |M|)).  It
+        measures the accuracy of the computed monodromy matrix where it matters, near
+        the unit circle: the other
         multipliers are known to about the same absolute accuracy, so the sign of a test
         function of an accurate row is right unless its crossing multiplier lies within
         that distance of +-1 (located points are confirmed within 1e-3).  A check

@@ -660,7 +660,7 @@ class CycleProblem(BranchProblem):
         big = float(max(1.0, np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
         merr = col.mesh_error(self.sys, z[:-1], self.mesh)
         o = self.opts
-        accurate = bool(np.isfinite(big) and triv <= o.trivial_tol
+        accurate = bool(np.isfinite(big) and _trivial_accuracy(multipliers) <= o.trivial_tol
                         and merr <= o.accuracy_mesh_tol and big <= o.monodromy_max)
         lo, hi = self.sys.extrema(z[:-1], self.mesh)
         real = mu[np.abs(mu.imag) <= 1e-8 * np.maximum(1.0, np.abs(mu))].real
@@ -774,6 +774,21 @@ class CycleProblem(BranchProblem):
         j = int(np.argmin(np.abs(2 * np.pi / np.maximum(om, 1e-300) - T)))
         return bool(om[j] > 0 and abs(2 * np.pi / om[j] / T - 1) < 0.02
                     and abs(ev[j].real) < 0.05 * om[j])
+
+
+def _trivial_accuracy(mu: np.ndarray) -> float:
+    """The error of the trivial multiplier: |mu_a - 1| for the multiplier nearest 1, or,
+    where a second one mu_b is close (at a fold or branch point of cycles the pair is a
+    double eigenvalue, split by rounding or by the distance to the point like the
+    square root of it), the error of their mean |(mu_a + mu_b) / 2 - 1|, which a
+    double eigenvalue keeps to first order."""
+    if not mu.size:
+        return np.inf
+    d = np.abs(mu - 1)
+    o = np.argsort(d)
+    if mu.size < 2:
+        return float(d[o[0]])
+    return float(min(d[o[0]], abs(mu[o[0]] + mu[o[1]] - 2) / 2))
 
 
 @lru_cache(maxsize=8)

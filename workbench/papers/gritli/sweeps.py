@@ -98,7 +98,8 @@ def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                 br = cn.cycle_branch_from_hopf(
                     model, h, vals, amplitude=0.05,
                     collocation=col.CollocationOptions(ntst=20 if fast else 40,
-                                                       ntst_max=20 if fast else 40),
+                                                       ntst_max=20 if fast else 40,
+                                                       monodromy_max=np.inf),
                     options=cn.ContinuationOptions(
                         ds=0.05, ds_max=0.2 * max(1.0, (hi - lo) / 10), p_min=lo,
                         p_max=hi, stops=stops, max_time=20.0, max_period_ratio=4.0),
@@ -349,7 +350,8 @@ def _basin_cycle(settings) -> tuple | None:
     for h in sorted(hop.points, key=lambda h_: h_.criticality != "subcritical"):
         br = cn.cycle_branch_from_hopf(
             cl, h, vals, amplitude=0.2 if h.criticality == "subcritical" else 0.05,
-            collocation=col.CollocationOptions(ntst=40, ntst_max=40),
+            collocation=col.CollocationOptions(ntst=40, ntst_max=40,
+                                               monodromy_max=np.inf),
             options=cn.ContinuationOptions(ds=0.05, ds_max=0.5, p_min=0.05, p_max=40.0,
                                            stops=(k4,), max_time=20.0, max_steps=300,
                                            max_period_ratio=10.0), adapt_every=5)
