@@ -139,7 +139,7 @@ class CollocationOptions(Options):
         ``accurate``: the multipliers have lost everything below |M| eps ~ 1e-8 to
         rounding.  A family that reaches it after its period has doubled ends as
         approaching a homoclinic orbit (:meth:`~workbench.continuation.CycleProblem.ended`).
-        Default 1e8.
+        ``inf``: no bound (neither). Default 1e8.
     """
 
     ntst: int = 40
@@ -159,8 +159,10 @@ class CollocationOptions(Options):
     def validate(self) -> None:
         self.integer("ntst", 2, 100000)
         self.integer("degree", 1, 7)
-        self.positive("tol", "recheck_tol", "mesh_tol", "accuracy_mesh_tol", "trivial_tol",
-                      "monodromy_max")
+        self.positive("tol", "recheck_tol", "mesh_tol", "accuracy_mesh_tol", "trivial_tol")
+        if not (isinstance(self.monodromy_max, (int, float)) and self.monodromy_max > 0):
+            raise bad("CollocationOptions.monodromy_max", self.monodromy_max,
+                      "a positive number (inf: no bound)")
         self.integer("max_iter", 1)
         self.integer("adapt", 0, 20)
         self.integer("adapt_every", 0, 100000)
