@@ -393,7 +393,7 @@ class Collocation:
         lo = np.minimum(lo, np.where(real, vals, np.inf).min(axis=0))
         hi = np.maximum(hi, np.where(real, vals, -np.inf).max(axis=0))
         # a near-degenerate interval (derivative of lower degree): its own roots
-        for i, k in zip(*np.nonzero(~ok), strict=True):
+        for i, k in zip(*np.nonzero(~ok & (big > 0)), strict=True):
             rr = np.roots(dP[i, k])
             rr = np.real(rr[(np.abs(np.imag(rr)) <= 1e-9) & (np.real(rr) > 0)
                             & (np.real(rr) < 1)])
