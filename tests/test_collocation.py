@@ -76,3 +76,24 @@ def test_bad_input():
         C.solve_orbit(m, (np.arange(3), np.zeros((3, 5)), 1.0), {})
     with pytest.raises(InputError, match="CollocationOptions.degree"):
         C.CollocationOptions(degree=9)
+
+
+def test_a_grown_equidistributed_mesh_carries_the_orbit():
+    """equidistribute with more intervals, regrid, re-solve: the orbit on the grown mesh
+    is the same circle (period of the closed form) and its error estimate falls like
+    h^(d+1)."""
+    m, ref = circle()
+    o = C.solve_orbit(m, guess(ref["T"]), {}, options=C.CollocationOptions(ntst=12))
+    new = C.equidistribute(o.system, o.w, o.mesh, 24)
+    assert new.size == 25 and new[0] == 0 and new[-1] == 1 and np.all(np.diff(new) > 0)
+    sys2 = C.system(m, 24, 4)
+    w2 = C.regrid(o.system, o.w, o.mesh, sys2, new)
+    e1 = C.mesh_error(o.system, o.w, o.mesh)
+    # the interpolant on the new nodes is within the old polynomial's own error (range 2)
+    tau = np.linspace(0, 1, 501)
+    assert np.abs(sys2.evaluate(w2, new, tau) - o.system.evaluate(o.w, o.mesh, tau)).max() \
+        <= 2 * e1
+    o2 = C._solve_fixed(sys2, w2, o.parameters, new, o.options.replace(ntst=24))
+    assert o2.success and abs(o2.period - ref["T"]) < 1e-10
+    e2 = C.mesh_error(sys2, o2.w, new)
+    assert e2 < e1 / 2 ** 4, (e1, e2)
