@@ -218,3 +218,46 @@ def test_accuracy_options_validate():
     opts = o.options.replace(ntst=10, ntst_max=4)   # a cap below ntst keeps the size
     prob = cn.CycleProblem(o.model, "w", o.parameters, o.w, o.mesh, opts)
     assert prob.ntst_max == 10 and prob.adapt_every == opts.adapt_every == 5
+
+
+def van_der_pol():
+    x = ca.SX.sym("x", 2)
+    p = ca.SX.sym("p", 1)
+    rhs = ca.vertcat(x[1], p[0] * (1 - x[0] ** 2) * x[1] - x[0])
+    return Model("vdp", x, ca.SX.sym("u", 0), p, rhs, ("x", "v"), (),
+                 [free("mu", 1.0, "", "test", "")])
+
+
+def vdp_shooting(mu, t_end):
+    """The van der Pol cycle by DOP853 (rtol 1e-12): the period between the last two
+    maxima of x (v = 0 downwards, located as events) and the dense solution."""
+    def cross(t, y):
+        return y[1]
+    cross.direction = -1
+    s = solve_ivp(lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]], (0, t_end),
+                  [2.0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True,
+                  events=cross)
+    tc = s.t_events[0]
+    return tc[-1] - tc[-2], s, (tc[-2], tc[-1])
+
+
+def test_a_relaxation_oscillation_continued_in_mu_on_the_defaults():
+    """Van der Pol from mu = 1 to mu = 20 with no mesh settings: the mesh grows, every
+    row is accurate, and at mu = 20 the period agrees with DOP853 shooting to 1e-8 and
+    the sharp peak of v (27.39) to the mesh tolerance."""
+    m = van_der_pol()
+    T1, s, (a, b) = vdp_shooting(1.0, 200.0)
+    tt = np.linspace(a, b, 400)
+    o = C.solve_orbit(m, (tt - a, s.sol(tt).T, T1), {"mu": 1.0})
+    assert o.success and abs(o.period - T1) < 1e-6
+    br = wb.continue_cycles(m, "mu", o, (1.0, 20.0))
+    assert br.success, br.message
+    assert [sp.kind for sp in br.special_points] == ["BOUND"]
+    assert all(r["accurate"] for r in br.rows)
+    assert br.rows[-1]["ntst"] > C.CollocationOptions().ntst
+    T20, s20, (a, b) = vdp_shooting(20.0, 300.0)
+    r = br.rows[-1]
+    assert abs(r["period"] / T20 - 1) < 1e-8
+    xs = s20.sol(np.linspace(a, b, 200001))
+    assert abs(r["x_max"] - xs[0].max()) < 1e-7
+    assert abs(r["v_max"] / xs[1].max() - 1) < C.CollocationOptions().mesh_tol
