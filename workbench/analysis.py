@@ -34,7 +34,7 @@ from .models.base import Model
 #: Special-point kinds reported by an analysis (USER and BOUND rows are not reported).
 REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 #: Statuses with which a branch legitimately ends (a bound, or a homoclinic approach).
-ENDS = ("success", "period_blowup")
+ENDS = ("success", "period_blowup", "homoclinic", "hopf_end")
 
 
 def _interval(interval: Any) -> tuple[float, float]:
@@ -156,7 +156,8 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
                     params: Mapping[str, Any] | None = None,
                     options: cn.ContinuationOptions | None = None, *,
                     collocation: col.CollocationOptions | None = None, u: Any = None,
-                    dlam: float | None = None, direction: int = 1, adapt_every: int = 0,
+                    dlam: float | None = None, direction: int = 1,
+                    adapt_every: int | None = None,
                     progress=None) -> cn.BranchResult:
     """Continue periodic orbits in ``parameter`` within ``interval`` from ``start``.
 

@@ -32,9 +32,12 @@ Special points (test functions)
 equilibria  H  (Hopf)  prod_{i<j} (lambda_i + lambda_j)   [bialternate product]
             LP (fold)  det F_x
 cycles      LPC        d lambda / ds (tangent component)
-            BPC        prod (mu_i - 1) over non-trivial multipliers, without LPC
-            PD         prod (mu_i + 1)
+            BPC        sign det [G_z; t^T] of the collocation system (does not vanish at
+                       an LPC), scaled by a bordering value to a simple zero
+            PD         prod (mu_i + 1) / (1 + |mu_i|), confirmed by a real mu = -1
             NS         prod_{i<j} (mu_i mu_j - 1), with a complex pair on |mu| = 1
+            compared only between rows whose orbits are accurate (trivial multiplier,
+            mesh error; :class:`CycleProblem`)
 user        lambda - value   for each requested value (``stops``)
 """
 
@@ -42,6 +45,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, Mapping
 
 import numpy as np
@@ -449,9 +453,24 @@ class BranchProblem:
         instance the refined Hopf point at an HB; {} by default."""
         return {}
 
-    def ended(self, z: np.ndarray, row: dict) -> tuple[Status, str] | None:
-        """(status, message) when the branch ends at the accepted point z (its recorded
-        ``row``), for instance a family of cycles at a homoclinic orbit; None goes on."""
+    def comparable(self, row: dict) -> bool:
+        """Whether a row's test functions may be compared with its neighbours' (a row
+        that is not accurate enough never brackets a special point)."""
+        return True
+
+    def ended(self, z: np.ndarray, row: dict, options: "ContinuationOptions | None" = None
+              ) -> tuple[str, str] | None:
+        """(status, message) when the branch ends at the accepted point z (its row), or
+        None.  By default 'period_blowup' when a problem with a first period
+        ``period0`` records a period past ``options.max_period_ratio`` times it (cycles
+        and curves of cycle folds approaching a homoclinic orbit);
+        :meth:`CycleProblem.ended` adds homoclinic orbits and Hopf ends."""
+        T, T0 = row.get("period") or 0.0, getattr(self, "period0", 0.0) or 0.0
+        if options is not None and T0 > 0 and T > options.max_period_ratio * T0:
+            return "period_blowup", (
+                f"the period grew to {T:.4g} s ({T / T0:.0f} times the first) at "
+                f"{self.name} = {z[-1]:.8g}: the cycles approach a homoclinic orbit, "
+                "which ends the branch")
         return None
 
 
@@ -615,7 +634,25 @@ class EquilibriumProblem(_CasadiProblem):
 
 
 class CycleProblem(BranchProblem):
-    """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes)."""
+    """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes).
+
+    Every row carries its own accuracy: ``trivial_error`` (|mu_triv - 1|), ``mesh_error``
+    (:func:`workbench.collocation.mesh_error`) and ``accurate`` (both, and the
+    multipliers' range, within the tolerances of
+    :class:`~workbench.collocation.CollocationOptions`); test functions are compared
+    only between accurate rows (:meth:`comparable`).  The mesh is equidistributed every
+    ``adapt_every`` steps (default ``opts.adapt_every``) and grows where the error
+    estimate stays above ``opts.mesh_tol`` (:meth:`remesh`).
+
+    Test functions: LPC the tangent's parameter component; BPC the sign of
+    det [G_z; t^T] of the bordered collocation Jacobian (AUTO's and MATCONT's branch
+    point test, which does not vanish at a fold), scaled by the bordering value
+    1 / (1 + |c^T [G_z; t^T]^-1 c|) so that it is continuous with a simple zero; PD
+    prod (mu_i + 1) / (1 + |mu_i|) and NS prod_{i<j} (mu_i mu_j - 1) / (1 + |mu_i mu_j|)
+    over the non-trivial multipliers (each factor bounded, so no product overflows).  A
+    located PD is confirmed by a real multiplier at -1, a BPC and an LPC by a second
+    multiplier at +1 (:meth:`confirm`).
+    """
 
     kind = "cycle"
     kinds = ("LPC", "BPC", "PD", "NS")
@@ -625,7 +662,7 @@ class CycleProblem(BranchProblem):
     def __init__(self, model: Model, name: str, p: Mapping[str, float] | np.ndarray,
                  w0: np.ndarray, mesh: np.ndarray, opts: col.CollocationOptions,
                  u: Any = None, param_scale: float = 1.0, record_states: tuple = (),
-                 adapt_every: int = 0):
+                 adapt_every: int | None = None):
         self.model, self.name = model, name
         self.k = model.parameters.index(name)
         self.pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
@@ -636,7 +673,15 @@ class CycleProblem(BranchProblem):
         self.h = np.diff(self.mesh)
         self.param_scale = param_scale
         self.record_states = record_states or tuple(range(model.nx))
-        self.adapt_every = adapt_every
+        self.adapt_every = opts.adapt_every if adapt_every is None else adapt_every
+        self.ntst_max = max(opts.ntst_max, opts.ntst)
+        #: the period the homoclinic test compares with (the Hopf period from a Hopf point)
+        self.period0 = float(w0[-1])
+        #: the sign of the BPC test's ordering constant, carried across mesh changes
+        self.bpc_flip = 1.0
+        self.amplitude_max = 0.0
+        self._last_amplitude = np.inf
+        self._rec_lin = None
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
     def params(self, lam: float) -> np.ndarray:
@@ -679,18 +724,55 @@ class CycleProblem(BranchProblem):
         self.set_reference(z)
 
     def remesh(self, z: np.ndarray, t: np.ndarray, step: int):
-        """Every ``adapt_every`` steps: equidistribute the mesh, regrid z and t."""
+        """Every ``adapt_every`` steps: equidistribute the mesh (AUTO's adaptation), and
+        where the error estimate on the equidistributed mesh still exceeds
+        ``opts.mesh_tol``, grow the number of intervals (by the factor the O(h^(d+1))
+        estimate asks for, at least 3/2, up to ``ntst_max``); regrid z and t."""
         if not self.adapt_every or step % self.adapt_every:
             return z, t, False
-        new = col.equidistribute(self.sys, z[:-1], self.mesh)
-        zn = np.concatenate([col.regrid(self.sys, z[:-1], self.mesh, self.sys, new), z[-1:]])
-        tn = np.concatenate([col.regrid(self.sys, t[:-1], self.mesh, self.sys, new), t[-1:]])
-        self.mesh, self.h = new, np.diff(new)
+        old_sys, old_mesh = self.sys, self.mesh
+        before = self._bpc_sign(z, t)
+        new = col.equidistribute(old_sys, z[:-1], old_mesh)
+        sysn = old_sys
+        err = col.mesh_error(old_sys, col.regrid(old_sys, z[:-1], old_mesh, old_sys, new), new)
+        N, d = old_sys.N, old_sys.d
+        if err > self.opts.mesh_tol and N < self.ntst_max:
+            grow = max(1.5, 1.1 * (err / self.opts.mesh_tol) ** (1.0 / (d + 1)))
+            N2 = int(min(self.ntst_max, np.ceil(grow * N)))
+            new = col.equidistribute(old_sys, z[:-1], old_mesh, N2)
+            sysn = col.system(self.model, N2, d, self.u)
+            self.opts = self.opts.replace(ntst=N2)
+        zn = np.concatenate([col.regrid(old_sys, z[:-1], old_mesh, sysn, new), z[-1:]])
+        tn = np.concatenate([col.regrid(old_sys, t[:-1], old_mesh, sysn, new), t[-1:]])
+        self.sys, self.mesh, self.h = sysn, new, np.diff(new)
         self.set_reference(zn)
+        after = self._bpc_sign(zn, tn)
+        if before and after:    # the same orbit: the BPC test keeps its sign
+            self.bpc_flip *= before * after
         return zn, tn, True
 
+    def _bpc_sign(self, z, t) -> float:
+        try:
+            return self.bpc_flip * self._lin(z, self.weights(z) * t, z).det_sign()
+        except (ZeroDivisionError, np.linalg.LinAlgError, RuntimeError):
+            return 0.0
+
     def extra_tests(self, z, t):
-        return {"LPC": float(t[-1])}
+        """LPC: the tangent's parameter component; BPC: sign det [G_z; (W t)^T] times
+        1 / (1 + |c^T [G_z; (W t)^T]^-1 c|) (class notes), on the corrector's last
+        linearisation at z when :meth:`record` kept it (its border row is the step's
+        tangent, as good as t for a sign)."""
+        lin = self._rec_lin
+        if lin is None or lin.at is not z or not np.any(lin.a):
+            lin = self._lin(z, self.weights(z) * t, z)
+        try:
+            sign = lin.det_sign()
+            c = _probe(z.size)
+            q = float(c @ lin.solve(c))
+            bpc = self.bpc_flip * sign / (1.0 + abs(q)) if np.isfinite(q) else 0.0
+        except (ZeroDivisionError, np.linalg.LinAlgError, RuntimeError):
+            bpc = 0.0
+        return {"LPC": float(t[-1]), "BPC": float(bpc)}
 
     def tangent_at(self, z, t_old, W, rep):
         """Reuse the corrector's last condensed linearisation (its border row is
@@ -714,28 +796,150 @@ class CycleProblem(BranchProblem):
     def record(self, z, lin=None):
         if lin is None or getattr(lin, "at", None) is not z:
             lin = self._lin(z, np.zeros_like(z), z)
-        multipliers, triv, stable = col.floquet(lin.monodromy())
+        self._rec_lin = lin if isinstance(lin, col.Linearisation) else None
+        M = lin.monodromy()
+        multipliers, triv, stable = col.floquet(M)
         mu = col.nontrivial(multipliers)
-        tau = np.linspace(0, 1, self.sys.N * 8 + 1)
-        xs = self.sys.evaluate(z[:-1], self.mesh, tau)
-        pairs = [mu[i] * mu[j] - 1 for i in range(len(mu)) for j in range(i + 1, len(mu))]
+        # the scale of the multipliers' errors: |M| >= max |mu|, and far larger where the
+        # orbit lingers near a saddle (a non-normal M of eigenvalues 1 and ~0)
+        big = float(max(1.0, np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
+        merr = col.mesh_error(self.sys, z[:-1], self.mesh)
+        o = self.opts
+        accurate = bool(np.isfinite(big) and _trivial_accuracy(multipliers) <= o.trivial_tol
+                        and merr <= o.accuracy_mesh_tol and big <= o.monodromy_max)
+        lo, hi = self.sys.extrema(z[:-1], self.mesh)
+        real = mu[np.abs(mu.imag) <= 1e-8 * np.maximum(1.0, np.abs(mu))].real
+        pd = np.prod((mu + 1) / (1 + np.abs(mu))) if mu.size else 1.0
+        pairs = [(mu[i] * mu[j] - 1) / (1 + abs(mu[i] * mu[j])) for i in range(len(mu))
+                 for j in range(i + 1, len(mu))]
         row = {self.name: float(z[-1]), "period": float(z[-2]), "multipliers": multipliers,
                "stable": stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
-               "trivial_error": triv,
-               "tests": {"BPC": float(np.real(np.prod(mu - 1))),
-                         "PD": float(np.real(np.prod(mu + 1))),
+               "trivial_error": triv, "mesh_error": float(merr), "accurate": accurate,
+               "monodromy_norm": big,
+               "ntst": self.sys.N,
+               "mu_plus": float(real[np.argmin(np.abs(real - 1))]) if real.size else None,
+               "mu_minus": float(real[np.argmin(np.abs(real + 1))]) if real.size else None,
+               "tests": {"PD": float(np.real(pd)),
                          "NS": float(np.real(np.prod(pairs))) if pairs else 1.0}}
         for i in self.record_states:
             s = self.model.states[i]
-            row[f"{s}_max"], row[f"{s}_min"] = float(xs[:, i].max()), float(xs[:, i].min())
+            row[f"{s}_max"], row[f"{s}_min"] = float(hi[i]), float(lo[i])
         return row
 
+    def comparable(self, row: dict) -> bool:
+        """Test functions are compared only between accurate rows."""
+        return bool(row.get("accurate", True))
+
     def confirm(self, kind, row):
+        """A located point counts when its orbit is accurate and the crossing multiplier
+        is where the bifurcation puts it: PD a real multiplier at -1, BPC and LPC a
+        second multiplier at +1 (besides the trivial one; at a fold it is a Jordan pair,
+        split by the square root of the location error), NS a complex pair on |mu| = 1."""
+        if not row.get("accurate", True):
+            return False
         mu = col.nontrivial(row["multipliers"])
         if kind == "NS":
             on = [m for m in mu if abs(abs(m) - 1) < 1e-4 and abs(m.imag) > 1e-6]
             return bool(on)
+        if not mu.size:
+            return False
+        if kind == "PD":
+            return bool(np.min(np.abs(mu + 1)) < 1e-3)
+        if kind in ("BPC", "LPC"):
+            # at a Hopf point the pair exp(+-i omega T) = 1 is double too: a family
+            # that turns there (it reached the Hopf point) has no fold of cycles
+            return bool(np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2)
+                        and not self._hopf_like(row))
         return True
+
+    def ended(self, z, row, options=None):
+        """The end of a family (contract of :meth:`BranchProblem.ended`).
+
+        'period_blowup' when the period exceeds ``options.max_period_ratio`` times the
+        first (as before); 'homoclinic' when, with the period grown past twice the first,
+        |M| exceeds ``opts.monodromy_max`` or the mesh error estimate exceeds
+        100 ``opts.accuracy_mesh_tol`` (the orbit spends ever longer near a saddle: a
+        homoclinic orbit ends the family, as in AUTO and MATCONT); 'hopf_end' when the
+        amplitude has shrunk onto an equilibrium with a pair +-i omega, 2 pi / omega the
+        period (another Hopf point: :meth:`_hopf_like`, at an amplitude below 5 % of the
+        family's largest and shrinking)."""
+        end = super().ended(z, row, options)
+        if end is not None:
+            return end
+        T = row.get("period") or 0.0
+        ratio = T / self.period0 if self.period0 > 0 else 0.0
+        lam = f"{self.name} = {z[-1]:.8g}"
+        # (a lost trivial multiplier alone is no end: canards lose it too, and their
+        # family goes on to the other Hopf point)
+        big = row["monodromy_norm"]
+        if ratio > 2 and (big > self.opts.monodromy_max
+                          or row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
+            why = (f"the monodromy matrix reached |M| = {big:.2g}"
+                   if big > self.opts.monodromy_max
+                   else f"the mesh error estimate reached {row['mesh_error']:.2g}")
+            return "homoclinic", (
+                f"the period grew to {T:.6g} ({ratio:.3g} times the first) and {why} at "
+                f"{lam}: the cycles approach a homoclinic orbit, which ends the family")
+        amp = self._amplitude(row)
+        shrinking = amp < self._last_amplitude
+        self._last_amplitude = amp
+        self.amplitude_max = max(self.amplitude_max, amp)
+        if shrinking and self._hopf_like(row):
+            return "hopf_end", (
+                f"the amplitude shrank to {amp:.2g} ({amp / self.amplitude_max:.1g} of "
+                f"the largest) at {lam}, with T = {T:.6g} near 2 pi / omega of the "
+                "equilibrium there: the family ends at a Hopf point")
+        return None
+
+    def _amplitude(self, row) -> float:
+        return max(row[f"{s}_max"] - row[f"{s}_min"] for s in
+                   (self.model.states[i] for i in self.record_states))
+
+    def _hopf_like(self, row) -> bool:
+        """A small orbit (amplitude below 5 % of the family's largest) around an
+        equilibrium with a pair +-i omega near the axis, 2 pi / omega within 2 % of its
+        period: the family is at a Hopf point (its end, or its start)."""
+        amp = self._amplitude(row)
+        if not amp < 0.05 * self.amplitude_max:
+            return False
+        xm = np.array([(row.get(f"{s}_max", np.nan) + row.get(f"{s}_min", np.nan)) / 2
+                       for s in self.model.states])
+        if not np.all(np.isfinite(xm)):
+            return False
+        try:
+            ev = np.linalg.eigvals(jacobian(self.model, xm, self.params(row[self.name]),
+                                            self.u))
+        except (np.linalg.LinAlgError, RuntimeError, ValueError):
+            return False
+        T = row["period"]
+        om = np.abs(ev.imag)
+        if not np.any(om > 0):
+            return False
+        j = int(np.argmin(np.abs(2 * np.pi / np.maximum(om, 1e-300) - T)))
+        return bool(om[j] > 0 and abs(2 * np.pi / om[j] / T - 1) < 0.02
+                    and abs(ev[j].real) < 0.05 * om[j])
+
+
+def _trivial_accuracy(mu: np.ndarray) -> float:
+    """The error of the trivial multiplier: |mu_a - 1| for the multiplier nearest 1, or,
+    where a second one mu_b is close (at a fold or branch point of cycles the pair is a
+    double eigenvalue, split by rounding or by the distance to the point like the
+    square root of it), the error of their mean |(mu_a + mu_b) / 2 - 1|, which a
+    double eigenvalue keeps to first order."""
+    if not mu.size:
+        return np.inf
+    d = np.abs(mu - 1)
+    o = np.argsort(d)
+    if mu.size < 2:
+        return float(d[o[0]])
+    return float(min(d[o[0]], abs(mu[o[0]] + mu[o[1]] - 2) / 2))
+
+
+@lru_cache(maxsize=8)
+def _probe(size: int) -> np.ndarray:
+    """A fixed unit vector of the given size (the bordering vector of the BPC test)."""
+    v = np.random.default_rng(12345).standard_normal(size)
+    return v / np.linalg.norm(v)
 
 
 class HopfCurveProblem(_CasadiProblem):
@@ -905,7 +1109,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     parameter bound (or left the problem's region), 'max_steps' when it ran out of steps
     first, 'time_limit' when it ran past ``options.max_time`` seconds, 'period_blowup'
     when a cycle's period grew past ``max_period_ratio`` times the first, a status of
-    the problem's :meth:`BranchProblem.ended` hook, and 'step_failed' when every step
+    the problem's :meth:`BranchProblem.ended` hook (for cycles also 'homoclinic' and
+    'hopf_end'), and 'step_failed' when every step
     down to ds_min failed.  A step fails, and is retried at a smaller ds, when its
     corrector does not converge (a diverging or non-finite iterate, a singular
     factorisation, an exception raised by the model's right-hand side), when it jumps
@@ -959,7 +1164,6 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     ds = opts.ds
     lu = None
     t_start = time.perf_counter()
-    period0 = next((r["period"] for r in rows if r.get("period")), None)
 
     def attempt(ds, lu):
         """One step of length ds from (z, t): the accepted point and what goes with it,
@@ -1063,11 +1267,13 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             # a fold was passed: the secant spans the turn and may point at a large
             # angle from the branch; go on from the true tangent
             tnew = ttrue
+        if not (problem.comparable(rows[-1]) and problem.comparable(rec)):
+            # an inaccurate row brackets no special point (user points are kept)
+            changed = [k for k in changed if isinstance(k, tuple)]
         guesses, prev = [], len(rows) - 1
         if opts.detect:
+            found = []          # every event of the step, located, then in arclength order
             for kind in changed:
-                if _fold_not_branch(kind, rows[-1]["tests"], rec["tests"]):
-                    continue
                 user = isinstance(kind, tuple)
                 label = "USER" if user else kind
                 try:
@@ -1083,8 +1289,11 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                     why = exc.args[0] if isinstance(exc, _NotLocated) else _describe(exc)
                     guesses.append((kind, label, why))
                     continue
+                found.append((float(np.sum(W * t * (zk - z))), kind, label, zk, rk))
+            for _s, kind, label, zk, rk in sorted(found, key=lambda f: f[0]):
                 rk["special"] = label
-                add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
+                add(rk, zk, label, f"{problem.name} = {kind[1]:g}"
+                    if isinstance(kind, tuple) else "", t)
         try:
             problem.accept(znew)
         except Exception as exc:     # noqa: BLE001 - FAILURES only
@@ -1098,13 +1307,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         for kind, label, why in guesses:
             _keep_guess(problem, specials, rows, points, prev, kind, label, why, notes,
                         guesses_kept)
-        if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
-            status = Status.PERIOD_BLOWUP
-            msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
-                   f"times the first) at {problem.name} = {znew[-1]:.8g}: the cycles "
-                   "approach a homoclinic orbit, which ends the branch")
-            break
-        end = problem.ended(znew, rec)
+        end = problem.ended(znew, rec, opts)
         if end is not None:
             status, msg = end
             break
@@ -1120,6 +1323,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
         z, t = znew, tnew
+        Wk = problem.weights(znew)     # znew's own weights (the mesh may grow below)
         try:
             z, t, changed_mesh = problem.remesh(z, t, step + 1)
         except Exception as exc:     # noqa: BLE001 - FAILURES only
@@ -1137,7 +1341,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             t_true = _unit_like(t_true, t, W)
         # the chord matrix of the next corrector differs from the factorised one only by
         # O(ds) and in the border row; the chord iteration refactorises when it stalls
-        err = float(np.sqrt(np.sum(W * (znew - got["zpred"]) ** 2)))
+        # (the predictor error on the new mesh, or on the old one where the mesh grew)
+        err = float(np.sqrt(np.sum((W if W.size == znew.size else Wk)
+                                   * (znew - got["zpred"]) ** 2)))
         factor = opts.grow if err == 0 else np.sqrt(opts.target_error / err)
         ds = float(np.clip(ds * np.clip(factor, opts.shrink, opts.grow), opts.ds_min,
                            opts.ds_max))
@@ -1295,8 +1501,8 @@ def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.n
 
 
 def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, *,
-                  direction: int = 1, ds: float | None = None, adapt_every: int = 0,
-                  progress=None) -> BranchResult:
+                  direction: int = 1, ds: float | None = None,
+                  adapt_every: int | None = None, progress=None) -> BranchResult:
     """Switch onto the other branch at a branch point and continue it.
 
     ``sp`` is a located BP (equilibria), BPC (cycles: a pitchfork or transcritical
@@ -1359,13 +1565,6 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
         return failed(_describe(exc))
     first["tests"] = {}
     return continue_branch(problem, z1, t1, opts, progress, first_row=first)
-
-
-def _fold_not_branch(kind, before: dict, after: dict) -> bool:
-    """A BPC test changes sign at a fold of cycles too (a multiplier passes 1): there it
-    is reported as the LPC, not as a BPC."""
-    return (kind == "BPC" and "LPC" in before
-            and np.sign(before["LPC"]) != np.sign(after["LPC"]))
 
 
 class _Found(Exception):
@@ -1533,7 +1732,7 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
                            u: Any = None,
                            collocation: col.CollocationOptions | None = None,
                            options: ContinuationOptions | None = None,
-                           adapt_every: int = 0, progress=None) -> BranchResult:
+                           adapt_every: int | None = None, progress=None) -> BranchResult:
     """Branch switching at a Hopf point onto the bifurcating cycles, then continuation.
 
     The first orbit is corrected at lambda_H + d_lambda with the amplitude predicted from
@@ -1541,6 +1740,7 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
     pseudo-arclength.  Row 0 is the Hopf point itself (zero amplitude, T = 2 pi / omega).
     Give either ``amplitude`` (|z| with |q| = 1, scale dependent) or ``dlam`` (the first
     parameter offset, scale free; its sign is taken from the normal form).
+    ``adapt_every`` (default ``collocation.adapt_every``) sets the mesh adaptation.
     """
     copts = collocation or col.CollocationOptions()
     opts = options or ContinuationOptions()
@@ -1560,13 +1760,14 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
     w0 = sysm.pack(X.reshape(copts.ntst, copts.degree + 1, model.nx), T0)
     prob = CycleProblem(model, hopf.parameter, p, w0, mesh, copts, u, opts.param_scale,
                         adapt_every=adapt_every)
+    prob.period0 = 2 * np.pi / hopf.omega
     lam1 = hopf.value + pred["dlam"]
     pv1 = prob.params(lam1)
     rep = sysm.solve_fixed(w0, pv1, mesh, copts.tol, copts.max_iter, k=prob.k)
     hb_row = {hopf.parameter: hopf.value, "period": 2 * np.pi / hopf.omega,
               "multipliers": np.exp(hopf.eigenvalues * 2 * np.pi / hopf.omega),
               "stable": None, "special": "HB", "note": "Hopf point (branch start)",
-              "tests": {}}
+              "trivial_error": 0.0, "mesh_error": 0.0, "accurate": True, "tests": {}}
     for i, sname in enumerate(model.states):
         hb_row[f"{sname}_max"] = hb_row[f"{sname}_min"] = float(hopf.x[i])
     if not rep.converged:

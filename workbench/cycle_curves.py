@@ -76,6 +76,7 @@ class CycleCurveProblem(BranchProblem):
         self.nw = self.sys.nw
         self.bounds_a, self.param_scale = bounds_a, param_scale
         self.amplitude_min = amplitude_min
+        self.period0 = float(w0[-1])     # the first period (BranchProblem.ended)
         self._build()
         z0 = np.concatenate([w0, np.zeros(self.nw), [self.pv[self.ka], self.pv[self.kb]]])
         self.c = np.zeros(self.nw)
