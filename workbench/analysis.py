@@ -33,8 +33,10 @@ from .models.base import Model
 
 #: Special-point kinds reported by an analysis (USER and BOUND rows are not reported).
 REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
-#: Statuses with which a branch legitimately ends (a bound, or a homoclinic approach).
-ENDS = ("success", "period_blowup")
+#: Statuses with which a branch legitimately ends: a bound or a user stop ('success'), a
+#: homoclinic orbit ('homoclinic'; 'period_blowup' is its older name) or another Hopf
+#: point at which the cycles shrink to zero amplitude ('hopf_end').
+ENDS = ("success", "homoclinic", "period_blowup", "hopf_end")
 
 
 def _interval(interval: Any) -> tuple[float, float]:
@@ -265,6 +267,7 @@ class AnalysisResult(Result):
     interval: tuple = ()
     params: dict = field(default_factory=dict)
     branches: list = field(default_factory=list, repr=False)
+    depth: int = 2
 
     def branch(self, label: str) -> cn.BranchResult:
         """Return the branch with this label (``EQ1``, ``CY2``, ...)."""
@@ -283,7 +286,7 @@ class AnalysisResult(Result):
         out = []
         for lab, _frm, br in self.branches:
             for sp in br.special_points:
-                if sp.kind not in REPORTED or not sp.label:
+                if sp.kind not in REPORTED + ("USER",) or not sp.label:
                     continue
                 d = {"kind": sp.kind, "label": sp.label, self.parameter: sp.parameter,
                      "branch": lab}
@@ -318,7 +321,7 @@ class AnalysisResult(Result):
                     row["x"] = dict(zip(states, map(float, r["x"]), strict=False))
                     row["eigenvalues"] = [[float(e.real), float(e.imag)]
                                           for e in r["eigenvalues"]]
-                if r.get("special") in REPORTED:
+                if r.get("special") in REPORTED + ("USER",):
                     row["special"] = r["special"]
                 rows.append(row)
             branches.append({"label": lab, "kind": br.kind, "from": frm,
@@ -333,68 +336,246 @@ class AnalysisResult(Result):
         return plot_analysis(self, y=y, ax=ax)
 
 
+#: Special points from which an analysis starts new branches (contract 6 of issue 22).
+SPAWN = {"equilibrium": ("BP", "HB"), "cycle": ("BPC", "PD")}
+#: Relative tolerance within which two special points of one kind are the same point
+#: (the parameter, and the state: x for equilibria; the period and the extrema of every
+#: state for cycles, which do not depend on the orbit's phase).
+SAME_POINT_RTOL = 1e-6
+
+
+def _signature(br: cn.BranchResult, sp: cn.SpecialPoint) -> np.ndarray:
+    # the phase-free coordinates of a special point: its parameter value and state
+    row = br.rows[sp.index]
+    if br.kind == "equilibrium":
+        return np.concatenate([[sp.parameter], np.asarray(row["x"], float)])
+    ext = [row.get(k) for k in sorted(row) if k.endswith(("_max", "_min"))]
+    return np.array([sp.parameter, row.get("period") or np.nan]
+                    + [np.nan if v is None else v for v in ext], dtype=float)
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    if a.shape != b.shape:
+        return False
+    scale = max(1.0, float(np.nanmax(np.abs(np.concatenate([a, b])))))
+    return bool(np.all(np.abs(a - b) <= SAME_POINT_RTOL * scale))
+
+
+def _hopf_data(model: Model, sp: cn.SpecialPoint, u: Any) -> None:
+    # refine an HB point on the Hopf defining system and attach omega, the period, l1
+    # and the criticality to its data (when the branch did not already)
+    if "hopf" in sp.data or sp.point is None:
+        return
+    pt = sp.point
+    k = model.parameters.index(pt.parameter)
+    hp = st.refine_hopf(model, k, sp.parameter, np.asarray(pt.parameters, float),
+                        pt.z[:-1], u)
+    if hp is not None:
+        sp.data.update(hp.summary(), hopf=hp)
+
+
+def _specials(branches: list):
+    for _lab, _frm, br, _lvl in branches:
+        yield from br.special_points
+
+
+def _ended_at(branches: list, sp: cn.SpecialPoint, x: np.ndarray) -> str | None:
+    # the label of a cycle branch that already ended at the Hopf point sp (its family
+    # shrank onto it: status 'hopf_end'), so the family is not followed twice
+    for lab, _frm, br, _lvl in branches:
+        if br.kind != "cycle" or str(br.status) != "hopf_end" or len(br.rows) < 2:
+            continue
+        last = br.rows[-1]
+        if abs(last[br.parameter] - sp.parameter) > 1e-3 * max(1.0, abs(sp.parameter)):
+            continue
+        states = br.problem.model.states
+        lo = np.array([last.get(f"{s}_min", np.nan) for s in states], float)
+        hi = np.array([last.get(f"{s}_max", np.nan) for s in states], float)
+        tol = 1e-3 * max(1.0, float(np.max(np.abs(x))))
+        if np.all(~np.isfinite(lo) | (lo - tol <= x)) and \
+                np.all(~np.isfinite(hi) | (x <= hi + tol)):
+            return lab
+    return None
+
+
 def analyse(model: Model, parameter: str, interval: Any,
             params: Mapping[str, Any] | None = None, x0: Any = None, *, u: Any = None,
             options: cn.ContinuationOptions | None = None,
-            collocation: col.CollocationOptions | None = None,
-            progress=None) -> AnalysisResult:
-    """Run a whole one-parameter analysis (what ``workbench continue`` does).
+            collocation: col.CollocationOptions | None = None, depth: int = 2,
+            start: float | None = None, progress=None) -> AnalysisResult:
+    """Build the one-parameter bifurcation diagram (what ``workbench continue`` does).
 
-    Continue the equilibrium from ``x0`` at ``lo``, locate its HB, LP and BP points,
-    continue the cycles from every Hopf point inside the interval, and label every
-    special point.
+    Level 0 is the equilibrium branch through ``x0`` (an equilibrium guess at
+    ``parameter = start``, default ``lo``; from an interior start both directions are
+    followed; when no equilibrium is found near ``x0`` at ``lo`` the branch starts at
+    ``hi`` instead).  A branch of level L < ``depth`` starts level L+1 branches: at
+    every BP of an equilibrium branch the other equilibrium branch (both senses,
+    :func:`~workbench.continuation.switch_branch`), at every HB of an equilibrium branch
+    the cycles (:func:`continue_cycles`), at every BPC of a cycle branch the other cycles
+    (both senses) and at every PD the doubled ones (one sense: the other is the same
+    family shifted by half its period).  Branches of level ``depth`` are continued and
+    their special points reported, but nothing starts from them.
 
-    The status is 'success' when every branch ended on the interval's bound or, for
-    cycles, at a homoclinic approach (status 'period_blowup'); otherwise the status of
-    the first branch that stopped early, with its message.
+    A special point met again on another branch (a BP reached from the switched branch,
+    the same kind at the same parameter value and state within :data:`SAME_POINT_RTOL`)
+    is reported and followed once; a Hopf point at which a cycle family already ended
+    ('hopf_end') starts no second copy of it.  Every reported special point gets one
+    label (HB1, LP1, BP1, LPC1, BPC1, PD1, NS1; user points UZ1, ...) in the order found,
+    and every branch one (EQ1, EQ2, CY3, ...).
+
+    Parameters
+    ----------
+    depth : int
+        How many levels of branches start from special points (default 2; 0: the
+        equilibrium branch only).
+    start : float, optional
+        The parameter value at which ``x0`` is an equilibrium guess (default ``lo``).
+
+    Returns
+    -------
+    AnalysisResult
+        Status 'success' when every branch ended legitimately (a bound of the interval,
+        a user stop, a homoclinic orbit, another Hopf point); otherwise ``branch_<status>``
+        of the first branch that stopped early, with its message.  The options used are
+        ``options`` (None: the defaults of :class:`ContinuationOptions`).
     """
     say = progress or (lambda m: None)
     lo, hi = _interval(interval)
+    depth = int(depth)
+    if depth < 0:
+        raise bad("depth", depth, "an integer >= 0")
     vals = _values(model, params)
+    model.parameters.index(parameter)
     x0 = np.zeros(model.nx) if x0 is None else np.asarray(x0, dtype=float)
-    say(f"equilibrium branch in {parameter} from {lo:g} to {hi:g}")
-    eq = continue_equilibria(model, parameter, x0, (lo, hi), vals, options, u=u,
-                             progress=say)
-    branches = [("EQ1", None, eq)]
+    if x0.shape != (model.nx,) or not np.all(np.isfinite(x0)):
+        raise bad("x0", np.asarray(x0).tolist(),
+                  f"{model.nx} finite state values ({', '.join(model.states)})")
+    a0 = lo if start is None else float(start)
+    if not lo <= a0 <= hi:
+        raise bad(f"start {parameter}", a0, f"inside the interval [{lo:g}, {hi:g}]")
+    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+    branches: list = []        # (label, from, BranchResult, level)
     counts: dict[str, int] = {}
+    seen: list = []            # (kind, signature, label) of every labelled point
+    notes: list[str] = []
+    queue: list = []           # (level, from label, what, callable returning a branch)
 
-    def label(br: cn.BranchResult) -> None:
+    def _start(at: float, direction_list) -> bool:
+        eq = st.equilibrium(model, x0, {**vals, parameter: at}, u=u)
+        if not eq.success:
+            return False
+        for d in direction_list:
+            queue.append((0, None, f"equilibrium branch from {parameter} = {at:g}",
+                          lambda d=d, eq=eq, at=at: cn.equilibrium_branch(
+                              model, parameter, eq.x, {**vals, parameter: at}, u=u,
+                              direction=d, options=opts, progress=say)))
+        return True
+
+    dirs = [1] if a0 == lo else [-1] if a0 == hi else [1, -1]
+    if not _start(a0, dirs):
+        first = st.equilibrium(model, x0, {**vals, parameter: a0}, u=u)
+        if start is not None or not _start(hi, [-1]):
+            br = cn.BranchResult(status="start_failed", kind="equilibrium",
+                                 parameter=parameter, options=opts,
+                                 message=f"no equilibrium near x0 at {parameter} = "
+                                 f"{a0:g}: {first.message}")
+            return AnalysisResult(status="branch_start_failed",
+                                  message=f"branch EQ1 (equilibrium): {br.message}; give "
+                                  f"--x0 (an equilibrium guess at {parameter} = {a0:g})",
+                                  options=options, model=model, parameter=parameter,
+                                  interval=(lo, hi), params=vals,
+                                  branches=[("EQ1", None, br)])
+        notes.append(f"no equilibrium near x0 at {parameter} = {lo:g}; the branch starts "
+                     f"at {parameter} = {hi:g}")
+
+    def label(br: cn.BranchResult, switched: bool) -> list:
+        """Label the new special points of ``br``; return those a branch may start at."""
+        new = []
         for sp in br.special_points:
-            if sp.kind in REPORTED and not (br.kind == "cycle" and sp.index == 0):
-                counts[sp.kind] = counts.get(sp.kind, 0) + 1
-                object.__setattr__(sp, "label", f"{sp.kind}{counts[sp.kind]}")
+            if sp.index == 0 and switched:          # the point the branch started at
+                continue
+            if sp.kind == "USER":
+                counts["UZ"] = counts.get("UZ", 0) + 1
+                object.__setattr__(sp, "label", f"UZ{counts['UZ']}")
+                continue
+            if sp.kind not in REPORTED:
+                continue
+            if br.kind == "equilibrium" and sp.kind == "HB":
+                _hopf_data(model, sp, u)
+            sig = _signature(br, sp)
+            twin = next((lab for kind, s, lab in seen if kind == sp.kind and _same(s, sig)),
+                        None)
+            if twin is not None:
+                sp.data["same_as"] = twin
+                continue
+            counts[sp.kind] = counts.get(sp.kind, 0) + 1
+            object.__setattr__(sp, "label", f"{sp.kind}{counts[sp.kind]}")
+            seen.append((sp.kind, sig, sp.label))
+            new.append(sp)
+        return new
 
-    label(eq)
-    skipped = []
-    for sp in eq.specials("HB"):
-        if "hopf" not in sp.data or not lo < sp.parameter < hi:
-            continue
-        if not np.isfinite(sp.data["hopf"].l1_kuznetsov) or sp.data["hopf"].l1_kuznetsov == 0:
-            say(f"{sp.label}: degenerate Hopf point (l1 = 0), no cycle branch started")
-            skipped.append(f"{sp.label} is degenerate (l1 = 0): no cycle branch started "
-                           "(the normal form predicts no first orbit)")
-            continue
-        say(f"cycle branch from {sp.label} ({parameter} = {sp.parameter:.8g})")
+    def spawn(level: int, br: cn.BranchResult, sp: cn.SpecialPoint) -> None:
+        if sp.kind not in SPAWN[br.kind] or not lo < sp.parameter < hi:
+            return
+        if sp.kind == "HB":
+            hp = sp.data.get("hopf")
+            if hp is None:
+                notes.append(f"{sp.label}: not refined on the Hopf system (a neutral "
+                             "saddle?): no cycle branch started")
+                return
+            if not np.isfinite(hp.l1_kuznetsov) or hp.l1_kuznetsov == 0:
+                say(f"{sp.label}: degenerate Hopf point (l1 = 0), no cycle branch started")
+                notes.append(f"{sp.label} is degenerate (l1 = 0): no cycle branch started "
+                             "(the normal form predicts no first orbit)")
+                return
+            queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
+                          lambda: continue_cycles(model, parameter, sp, (lo, hi), None,
+                                                  options, collocation=collocation, u=u,
+                                                  progress=say)))
+        elif sp.kind == "BP":
+            for d in (1, -1):
+                queue.append((level + 1, sp.label, f"equilibrium branch from {sp.label}",
+                              lambda d=d: cn.switch_branch(sp, opts, direction=d,
+                                                           progress=say)))
+        else:
+            for d in ((1, -1) if sp.kind == "BPC" else (1,)):
+                queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
+                              lambda d=d: continue_cycles(model, parameter, sp, (lo, hi),
+                                                          None, options, direction=d,
+                                                          progress=say)))
+
+    while queue:
+        level, frm, what, run = queue.pop(0)
+        if what.startswith("cycle") and frm.startswith("HB"):
+            sp = next(s for s in _specials(branches) if s.label == frm)
+            end = _ended_at(branches, sp, sp.data["hopf"].x)
+            if end is not None:
+                notes.append(f"{frm}: its cycles are branch {end}, which ends there")
+                continue
+        say(f"{what} ({parameter} in [{lo:g}, {hi:g}], level {level})")
         try:
-            cy = continue_cycles(model, parameter, sp, (lo, hi), vals, options,
-                                 collocation=collocation, u=u, progress=say)
-        except InputError as e:   # e.g. not transversal: reported, not raised
-            say(f"{sp.label}: {e}")
-            skipped.append(f"{sp.label}: no cycle branch ({e})")
+            br = run()
+        except InputError as e:       # e.g. not transversal: reported, not raised
+            say(f"{frm}: {e}")
+            notes.append(f"{frm}: no branch ({e})")
             continue
-        label(cy)
-        branches.append((f"CY{len(branches)}", sp.label, cy))
-    bad_branches = [(lab, br) for lab, _f, br in branches if br.status not in ENDS]
+        lab = f"{'EQ' if br.kind == 'equilibrium' else 'CY'}{len(branches) + 1}"
+        new = label(br, switched=frm is not None)
+        branches.append((lab, frm, br, level))
+        if level < depth:
+            for sp in new:
+                spawn(level, br, sp)
+    out = [(lab, frm, br) for lab, frm, br, _lvl in branches]
+    bad_branches = [(lab, br) for lab, _f, br in out if br.status not in ENDS]
     if bad_branches:
         lab, br = bad_branches[0]
         status, msg = f"branch_{br.status}", f"branch {lab} ({br.kind}): {br.message}"
     else:
-        n = sum(1 for _ in branches)
         kinds = ", ".join(f"{c} {k}" for k, c in counts.items()) or "no special points"
-        status, msg = "success", (f"{n} branch(es) in {parameter} in [{lo:g}, {hi:g}]: "
-                                  f"{kinds}")
-    if skipped:
-        msg += "; " + "; ".join(skipped)
+        status, msg = "success", (f"{len(out)} branch(es) in {parameter} in [{lo:g}, "
+                                  f"{hi:g}]: {kinds}")
+    if notes:
+        msg += "; " + "; ".join(notes)
     return AnalysisResult(status=status, message=msg, options=options, model=model,
                           parameter=parameter, interval=(lo, hi), params=vals,
-                          branches=branches)
+                          branches=out, depth=depth)

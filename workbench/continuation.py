@@ -92,6 +92,13 @@ class ContinuationOptions(Options):
         A cycle branch whose period exceeds this multiple of its first period ends with
         status 'period_blowup': it approaches a homoclinic orbit (AUTO and MATCONT stop
         there too). Default 50.
+    period_max : float
+        A user stop: a cycle branch ends (status 'success') at the first point whose
+        period exceeds it. Default inf (no stop).
+    state_bounds : tuple of (name, lo, hi)
+        User stops: a branch ends (status 'success') at the first point where a named
+        state leaves [lo, hi] (for cycles: its maximum or minimum over the period).
+        Default () (no stop).
     """
 
     ds: float = 0.05
@@ -113,6 +120,8 @@ class ContinuationOptions(Options):
     max_time: float = 120.0
     max_period_ratio: float = 50.0
     max_correction: float = 1.0
+    period_max: float = np.inf
+    state_bounds: tuple = ()
 
     def validate(self) -> None:
         self.choice("predictor", ("secant", "tangent"))
@@ -126,6 +135,12 @@ class ContinuationOptions(Options):
             raise bad("ContinuationOptions.p_min", self.p_min, f"< p_max = {self.p_max}")
         self.integer("max_steps", 1)
         self.integer("max_newton", 1)
+        if not float(self.period_max) > 0:      # inf: no stop
+            raise bad("ContinuationOptions.period_max", self.period_max, "a period > 0")
+        for b in self.state_bounds:
+            if not (isinstance(b, tuple) and len(b) == 3 and isinstance(b[0], str)
+                    and float(b[1]) < float(b[2])):
+                raise bad("ContinuationOptions.state_bounds", b, "(name, lo, hi), lo < hi")
         self.positive("target_error")
         if not (self.grow >= 1 and 0 < self.shrink < 1):
             raise bad("ContinuationOptions.grow/shrink", (self.grow, self.shrink),
@@ -851,6 +866,10 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                     add(rk, zk, label, f"{problem.name} = {kind[1]:g}" if user else "", t)
         problem.accept(znew)
         add(rec, znew)
+        stop = _user_stop(opts, problem, rec)
+        if stop:
+            status, msg = "success", f"{stop} after {len(rows)} points (a user stop)"
+            break
         if period0 and (rec.get("period") or 0) > opts.max_period_ratio * period0:
             status = "period_blowup"
             msg = (f"the period grew to {rec['period']:.4g} s ({rec['period'] / period0:.0f} "
@@ -885,6 +904,23 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     return BranchResult(status=status, message=msg, options=opts, kind=problem.kind,
                         parameter=problem.name, rows=rows, special_points=specials,
                         points=points, problem=problem)
+
+
+def _user_stop(opts: ContinuationOptions, problem: BranchProblem, rec: dict) -> str:
+    """Why a point ends its branch by the user's stops (period_max, state_bounds), or
+    ''."""
+    at = f"at {problem.name} = {rec[problem.name]:.8g}"
+    if (rec.get("period") or 0.0) > opts.period_max:
+        return f"the period {rec['period']:.8g} exceeds period_max = {opts.period_max:g} {at}"
+    states = getattr(getattr(problem, "model", None), "states", ())
+    for name, lo, hi in opts.state_bounds:
+        if name not in states:
+            continue
+        vals = ([rec["x"][states.index(name)]] if "x" in rec else
+                [rec.get(f"{name}_max"), rec.get(f"{name}_min")])
+        if any(v is not None and not float(lo) <= v <= float(hi) for v in vals):
+            return f"{name} left [{float(lo):g}, {float(hi):g}] {at}"
+    return ""
 
 
 def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.ndarray,
