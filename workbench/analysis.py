@@ -324,9 +324,13 @@ class AnalysisResult(Result):
                 if r.get("special") in REPORTED + ("USER",):
                     row["special"] = r["special"]
                 rows.append(row)
-            branches.append({"label": lab, "kind": br.kind, "from": frm,
-                             "status": str(br.status), "message": br.message,
-                             "rows": rows})
+            entry = {"label": lab, "kind": br.kind, "from": frm,
+                     "status": str(br.status), "message": br.message, "rows": rows}
+            if br.kind == "cycle":
+                entry["inaccurate_rows"] = sum(
+                    1 for r in br.rows[1:] if not r.get("accurate", r.get(
+                        "trivial_error", 0.0) < 1e-6))
+            branches.append(entry)
         return jsonable({"special_points": self.special_points(), "branches": branches})
 
     def plot(self, y: str | None = None, ax=None):
@@ -402,7 +406,8 @@ def analyse(model: Model, parameter: str, interval: Any,
             params: Mapping[str, Any] | None = None, x0: Any = None, *, u: Any = None,
             options: cn.ContinuationOptions | None = None,
             collocation: col.CollocationOptions | None = None, depth: int = 2,
-            start: float | None = None, progress=None) -> AnalysisResult:
+            start: float | None = None, adapt_every: int | None = None,
+            progress=None) -> AnalysisResult:
     """Build the one-parameter bifurcation diagram (what ``workbench continue`` does).
 
     Level 0 is the equilibrium branch through ``x0`` (an equilibrium guess at
@@ -430,6 +435,9 @@ def analyse(model: Model, parameter: str, interval: Any,
         equilibrium branch only).
     start : float, optional
         The parameter value at which ``x0`` is an equilibrium guess (default ``lo``).
+    adapt_every : int, optional
+        Mesh adaptation of the cycle branches every this many steps (None: the default
+        of :func:`continue_cycles`).
 
     Returns
     -------
@@ -458,6 +466,7 @@ def analyse(model: Model, parameter: str, interval: Any,
     counts: dict[str, int] = {}
     seen: list = []            # (kind, signature, label) of every labelled point
     notes: list[str] = []
+    adapt = {} if adapt_every is None else {"adapt_every": int(adapt_every)}
     queue: list = []           # (level, from label, what, callable returning a branch)
 
     def _start(at: float, direction_list) -> bool:
@@ -531,7 +540,7 @@ def analyse(model: Model, parameter: str, interval: Any,
             queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
                           lambda: continue_cycles(model, parameter, sp, (lo, hi), None,
                                                   options, collocation=collocation, u=u,
-                                                  progress=say)))
+                                                  progress=say, **adapt)))
         elif sp.kind == "BP":
             for d in (1, -1):
                 queue.append((level + 1, sp.label, f"equilibrium branch from {sp.label}",
@@ -542,7 +551,7 @@ def analyse(model: Model, parameter: str, interval: Any,
                 queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
                               lambda d=d: continue_cycles(model, parameter, sp, (lo, hi),
                                                           None, options, direction=d,
-                                                          progress=say)))
+                                                          progress=say, **adapt)))
 
     while queue:
         level, frm, what, run = queue.pop(0)

@@ -1,7 +1,15 @@
 """``workbench continue``: a one-parameter bifurcation analysis of a user's model file.
 
     workbench continue FILE.py --param mu --range LO HI [--x0 0,0] [--set name=value ...]
-                       [--ntst N] [--degree D] [--ds-max S] [--max-steps N] [--out DIR]
+                       [--depth N] [--at mu=V1,V2] [--stop-period T] [--stop-state x=LO:HI]
+                       [--adapt|--no-adapt] [--ntst N] [--degree D] [--ds S] [--ds-max S]
+                       [--max-steps N] [--no-figures] [--out DIR]
+
+Every numerical option defaults to None, which means the default of its option class
+(:class:`~workbench.continuation.ContinuationOptions`,
+:class:`~workbench.collocation.CollocationOptions`): the command and
+``workbench.analyse(model, p, (lo, hi), params, x0)`` give the same answer, and the
+manifest records the values used.
 
 The file defines ``model()`` returning a :class:`~workbench.models.base.Model` (see
 ``examples/bautin.py``).  The command is :func:`workbench.analysis.analyse` plus
@@ -11,13 +19,15 @@ named problem's (tables, bifurcation diagram, summary.json, manifest.json).
 
 from __future__ import annotations
 
+import argparse
 import hashlib
+import re
 import sys
 import time
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..core import as_float, bad, check_int
+from ..core import as_float, bad, check_int, check_positive
 from ..report import check_target
 from .common import RESULTS, progress, report
 
@@ -40,7 +50,7 @@ def parse_model_sets(items, model, continued: str) -> dict[str, float]:
 
 
 def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | None = None,
-                        timings: Mapping[str, float] | None = None):
+                        timings: Mapping[str, float] | None = None, figures: bool = True):
     """A :class:`~workbench.problem.ProblemResult` of an analysis: special-point and
     branch tables, the bifurcation diagram, summary and method checks."""
     import numpy as np
@@ -108,7 +118,8 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                **analysis.summary()}
     return ProblemResult(
         status=status, message=message, name=f"continue-{model.name}", summary=summary,
-        tables=tables, figures={"bifurcation_diagram": lambda: analysis.plot().figure},
+        tables=tables,
+        figures={"bifurcation_diagram": lambda: analysis.plot().figure} if figures else {},
         captions={"bifurcation_diagram": (
             f"Bifurcation diagram of {model.name} in {math(par)}: equilibria and cycle "
             "branches (for cycles the maximum and minimum of the first state), stable solid, "
@@ -123,10 +134,20 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
         timings=dict(timings or {}))
 
 
+def _accurate(row: dict) -> bool:
+    """A cycle row's own accuracy: CollocationOptions' ``accurate`` flag (trivial
+    multiplier and mesh error within tolerance) where the branch records it, else the
+    trivial multiplier within 1e-6 of 1."""
+    if "accurate" in row:
+        return bool(row["accurate"])
+    return bool(row.get("trivial_error", 0.0) < 1e-6)
+
+
 def method_checks(analysis) -> list:
     """Residual checks that hold for any model: equilibria solve F = 0, each HB point has
-    a pair +-i omega on the axis, cycles keep their trivial multiplier at 1 and start at
-    the Hopf period."""
+    a pair +-i omega on the axis, no special point of a cycle branch lies on a row that
+    is not accurate (the count of such rows is reported), and cycles from a Hopf point
+    start at its period."""
     import numpy as np
 
     from ..problem import Check
@@ -134,21 +155,28 @@ def method_checks(analysis) -> list:
     out = []
     for lab, _frm, br in analysis.branches:
         if br.kind == "equilibrium" and br.rows:
-            res = max(float(np.max(np.abs(br.point(i).residual)))
-                      for i in range(len(br.rows)))
+            res = max((float(np.max(np.abs(p.equilibrium().residual)))
+                       for p in br.points if p is not None), default=0.0)
             out.append(Check(f"{lab}: equilibria solve F(x) = 0", res < 1e-8, res, 0.0,
                              1e-8))
         if br.kind == "cycle" and len(br.rows) > 1:
-            triv = max(r["trivial_error"] for r in br.rows[1:])
-            out.append(Check(f"{lab}: trivial multiplier within 1e-6 of 1", triv < 1e-6,
-                             triv, 0.0, 1e-6))
-            T0, T1 = br.rows[0]["period"], br.rows[1]["period"]
-            out.append(Check(f"{lab}: first orbit's period near 2 pi / omega of its Hopf "
-                             "point", abs(T1 / T0 - 1) < 1e-2, T1, T0, 1e-2,
-                             "the first orbit is a small step from the Hopf point"))
+            rows = br.rows[1:]
+            bad_rows = sum(1 for r in rows if not _accurate(r))
+            on_bad = [sp.label for sp in br.special_points
+                      if sp.label and sp.index > 0 and not _accurate(br.rows[sp.index])]
+            out.append(Check(
+                f"{lab}: no special point among inaccurate rows", not on_bad, len(on_bad),
+                0, 0, f"{bad_rows} of {len(rows)} rows inaccurate (trivial multiplier or "
+                "mesh error beyond tolerance)" + (f"; on them: {', '.join(on_bad)}"
+                                                  if on_bad else "")))
+            if br.rows[0].get("special") == "HB":
+                T0, T1 = br.rows[0]["period"], br.rows[1]["period"]
+                out.append(Check(f"{lab}: first orbit's period near 2 pi / omega of its "
+                                 "Hopf point", abs(T1 / T0 - 1) < 1e-2, T1, T0, 1e-2,
+                                 "the first orbit is a small step from the Hopf point"))
         for sp in br.specials("HB"):
             hp = sp.data.get("hopf")
-            if hp is None:
+            if hp is None or not sp.label:
                 continue
             lam = hp.eigenvalues
             j = int(np.argmin(np.abs(lam - 1j * hp.omega)))
@@ -156,6 +184,65 @@ def method_checks(analysis) -> list:
             out.append(Check(f"{sp.label}: eigenvalue pair +-i omega on the axis", err < 1e-8,
                              err, 0.0, 1e-8, f"omega = {hp.omega:.10g}"))
     return out
+
+
+def _continue_options(args, model, lo: float, hi: float) -> tuple[dict, dict, dict]:
+    """The option values the user gave (nothing else: contract 1 of issue 22, the
+    defaults live in the option classes), and the keywords of ``analyse``."""
+    cont: dict[str, Any] = {}
+    coll: dict[str, Any] = {}
+    extra: dict[str, Any] = {}
+    if args.ntst is not None:
+        coll["ntst"] = check_int("--ntst", args.ntst, 2, 10000)
+    if args.degree is not None:
+        coll["degree"] = check_int("--degree", args.degree, 1, 7)
+    for flag, key in (("ds", "ds"), ("ds_max", "ds_max")):
+        if getattr(args, flag) is not None:
+            cont[key] = check_positive(f"--{flag.replace('_', '-')}", getattr(args, flag))
+    if args.max_steps is not None:
+        cont["max_steps"] = check_int("--max-steps", args.max_steps, 1, 1_000_000)
+    if args.depth is not None:
+        extra["depth"] = check_int("--depth", args.depth, 0, 20)
+    if args.stop_period is not None:
+        cont["period_max"] = check_positive("--stop-period", args.stop_period)
+    if args.at:
+        stops = []
+        for item in args.at:
+            name, eq, values = str(item).partition("=")
+            if not eq or name.strip() != args.param:
+                raise bad("--at", item, f"{args.param}=V1,V2,... (values of the continued "
+                          f"parameter {args.param})")
+            for v in values.split(","):
+                x = as_float("--at", v.strip())
+                if not lo <= x <= hi:
+                    raise bad("--at", item, f"values inside --range [{lo:g}, {hi:g}]")
+                stops.append(x)
+        cont["stops"] = tuple(sorted(set(stops)))
+    if args.stop_state:
+        bounds = []
+        for item in args.stop_state:
+            name, eq, box = str(item).partition("=")
+            a, colon, b = box.partition(":")
+            if not eq or not colon or name.strip() not in model.states:
+                raise bad("--stop-state", item, "NAME=LO:HI with NAME one of "
+                          + ", ".join(model.states) + " (an empty LO or HI: no bound)")
+            lo_s = as_float("--stop-state", a) if a.strip() else -float("inf")
+            hi_s = as_float("--stop-state", b) if b.strip() else float("inf")
+            if not lo_s < hi_s:
+                raise bad("--stop-state", item, "NAME=LO:HI with LO < HI")
+            bounds.append((name.strip(), lo_s, hi_s))
+        cont["state_bounds"] = tuple(bounds)
+    if args.adapt is not None:
+        from dataclasses import fields
+
+        from ..collocation import CollocationOptions
+
+        if "adapt_every" in {f.name for f in fields(CollocationOptions)}:
+            default = CollocationOptions().adapt_every
+            coll["adapt_every"] = (default or 5) if args.adapt else 0
+        else:          # adaptation is a keyword of continue_cycles (every 5 steps)
+            extra["adapt_every"] = 5 if args.adapt else 0
+    return cont, coll, extra
 
 
 def cmd_continue(args) -> int:
@@ -175,32 +262,43 @@ def cmd_continue(args) -> int:
         model.parameters[args.param].validate(v)
     sets = parse_model_sets(args.set, model, args.param)
     x0 = _floats("--x0", args.x0, model.nx, model.states) if args.x0 else [0.0] * model.nx
-    copts = CollocationOptions(ntst=check_int("--ntst", args.ntst, 4, 400),
-                               degree=check_int("--degree", args.degree, 2, 7))
-    opts = ContinuationOptions(ds=min(0.01, args.ds_max), ds_max=as_float("--ds-max",
-                                                                          args.ds_max),
-                               max_steps=check_int("--max-steps", args.max_steps, 1, 10000))
+    cont, coll, extra = _continue_options(args, model, lo, hi)
+    if "ds_max" in cont and "ds" not in cont:     # a smaller --ds-max lowers the first step
+        cont["ds"] = min(ContinuationOptions().ds, cont["ds_max"])
+    copts = CollocationOptions(**coll)
+    opts = ContinuationOptions(**cont)
     out = Path(args.out) if args.out else RESULTS / f"continue-{model.name}"
     check_target(out)
     say = progress(f"continue {model.name}", args.quiet)
     vals = model.param_values(sets)
     an = A.analyse(model, args.param, (lo, hi), vals, x0, options=opts, collocation=copts,
-                   progress=say)
+                   progress=say, **extra)
     src = Path(args.file).read_bytes()
     settings = {"file": str(args.file), "file_sha256": hashlib.sha256(src).hexdigest(),
-                "param": args.param, "range": [lo, hi], "x0": x0,
+                "param": args.param, "range": [lo, hi], "x0": x0, "depth": an.depth,
+                "given": {**cont, **coll, **extra},
                 "collocation": copts.to_dict(), "continuation": opts.to_dict()}
-    res = continuation_result(an, settings=settings,
+    if "adapt_every" in extra:
+        settings["adapt_every"] = extra["adapt_every"]
+    res = continuation_result(an, settings=settings, figures=not args.no_figures,
                               timings={"total": time.perf_counter() - t0})
-    folder = write(res, out, None, sets, False, sys.argv)
+    folder = write(res, out, None, sets, False, sys.argv, figures=not args.no_figures)
     report(res, folder)
     return 0 if res.success else 1
 
 
+#: Negative numbers in any notation (-1e6, -.5, -1E+3, -inf, and comma lists such as
+#: -1e-3,0) are values, not options: argparse's own test knows only -1 and -1.5.
+NEGATIVE = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?(,.*)?$|^-(inf|infinity|nan)(,.*)?$",
+                      re.IGNORECASE)
+
+
 def add(sub) -> None:
     """Register ``continue``."""
-    p = sub.add_parser("continue", help="continue equilibria and cycles of a model file "
-                       "(Hopf, fold, branch points; folds, period doublings of cycles)")
+    p = sub.add_parser("continue", help="the bifurcation diagram of a model file: "
+                       "equilibria, branch switching, cycles (Hopf, fold, branch points; "
+                       "folds, branch points, period doublings of cycles)")
+    p._negative_number_matcher = NEGATIVE
     p.add_argument("file", help="a .py file defining model() (see examples/bautin.py)")
     p.add_argument("--param", required=True, help="the parameter to continue")
     p.add_argument("--range", required=True, nargs=2, metavar=("LO", "HI"),
@@ -208,11 +306,29 @@ def add(sub) -> None:
     p.add_argument("--x0", help="equilibrium guess at LO, comma-separated (default zeros)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="another parameter's value (repeatable)")
-    p.add_argument("--ntst", type=int, default=20, help="collocation intervals (20)")
-    p.add_argument("--degree", type=int, default=4, help="collocation degree (4)")
-    p.add_argument("--ds-max", type=float, default=0.1, help="largest arclength step (0.1)")
-    p.add_argument("--max-steps", type=int, default=400, help="points per branch (400)")
+    p.add_argument("--depth", type=int, help="levels of branches started from special "
+                   "points: BP, HB, then BPC, PD (default 2; 0: the equilibrium branch only)")
+    p.add_argument("--at", action="append", metavar="P=V1,V2",
+                   help="user points: values of the continued parameter located on every "
+                   "branch (labelled UZ1, ...)")
+    p.add_argument("--stop-period", type=float, metavar="T",
+                   help="a cycle branch ends where its period exceeds T")
+    p.add_argument("--stop-state", action="append", metavar="NAME=LO:HI",
+                   help="a branch ends where the state leaves [LO, HI] (repeatable)")
+    p.add_argument("--adapt", action=argparse.BooleanOptionalAction, default=None,
+                   help="mesh adaptation of the cycle branches (default: that of "
+                   "CollocationOptions)")
+    p.add_argument("--ntst", type=int, help="collocation intervals (default: "
+                   "CollocationOptions)")
+    p.add_argument("--degree", type=int, help="collocation degree (default: "
+                   "CollocationOptions)")
+    p.add_argument("--ds", type=float, help="first arclength step (default: "
+                   "ContinuationOptions)")
+    p.add_argument("--ds-max", type=float, help="largest arclength step (default: "
+                   "ContinuationOptions)")
+    p.add_argument("--max-steps", type=int, help="points per branch (default: "
+                   "ContinuationOptions)")
+    p.add_argument("--no-figures", action="store_true", help="write no figures (faster)")
     p.add_argument("--out", help="results folder (default results/continue-MODEL)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=cmd_continue)
-
