@@ -402,6 +402,25 @@ def _ended_at(branches: list, sp: cn.SpecialPoint, x: np.ndarray) -> str | None:
     return None
 
 
+def _finite_start(model: Model, x0: np.ndarray, vals: dict, parameter: str, at: float,
+                  u: Any) -> None:
+    # the right-hand side and its Jacobian must be numbers at the start guess: 1/x at
+    # x = 0, sqrt(-1 - x^2), log(x) at x = 0 are refused by name, not met as a crash
+    pv = model.p_vector({**vals, parameter: at})
+    where = f"at {parameter} = {at:g}"
+    with np.errstate(all="ignore"):
+        f = model.rhs_numeric(x0, u, pv)
+        J = st.jacobian(model, x0, pv, u)
+    for what, arr in (("right-hand side", f), ("Jacobian", J)):
+        if not np.all(np.isfinite(arr)):
+            flat = np.asarray(arr, float).ravel()
+            i = int(np.flatnonzero(~np.isfinite(flat))[0])
+            row = model.states[i // model.nx if what == "Jacobian" else i]
+            raise bad("x0", x0.tolist(), f"a start where the model is finite: its {what} "
+                      f"is {flat[i]} {where} (in the equation of {row}'); give another "
+                      "--x0 or --range")
+
+
 def analyse(model: Model, parameter: str, interval: Any,
             params: Mapping[str, Any] | None = None, x0: Any = None, *, u: Any = None,
             options: cn.ContinuationOptions | None = None,
@@ -469,8 +488,15 @@ def analyse(model: Model, parameter: str, interval: Any,
     adapt = {} if adapt_every is None else {"adapt_every": int(adapt_every)}
     queue: list = []           # (level, from label, what, callable returning a branch)
 
+    def _equilibrium(at: float):
+        try:
+            return st.equilibrium(model, x0, {**vals, parameter: at}, u=u)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError, RuntimeError) as e:
+            return st.EquilibriumResult(status="not_converged", message=f"Newton failed "
+                                        f"({type(e).__name__}: {e})")
+
     def _start(at: float, direction_list) -> bool:
-        eq = st.equilibrium(model, x0, {**vals, parameter: at}, u=u)
+        eq = _equilibrium(at)
         if not eq.success:
             return False
         for d in direction_list:
@@ -481,8 +507,9 @@ def analyse(model: Model, parameter: str, interval: Any,
         return True
 
     dirs = [1] if a0 == lo else [-1] if a0 == hi else [1, -1]
+    _finite_start(model, x0, vals, parameter, a0, u)
     if not _start(a0, dirs):
-        first = st.equilibrium(model, x0, {**vals, parameter: a0}, u=u)
+        first = _equilibrium(a0)
         if start is not None or not _start(hi, [-1]):
             br = cn.BranchResult(status="start_failed", kind="equilibrium",
                                  parameter=parameter, options=opts,

@@ -478,6 +478,37 @@ def from_symbols(name: str, x: ca.SX, states: Iterable[str], u: ca.SX, inputs: I
         units=dict(zip(states, units, strict=True)) if units else None, **kwargs)
 
 
+def _user_error(path: Path, exc: BaseException) -> str:
+    """Describe an exception raised by a user's model file in one line.
+
+    The line names the file, the line of the file it came from, the exception's type
+    and its reason.  ``sys.exit()`` is named as such (a model file must not end the run,
+    and must never make it exit 0 with nothing written).  A CasADi error carries its
+    location on the first line and its reason on the next (``... Function name is not
+    valid ... non-consecutive underscores``): the reason is kept, the C++ locations
+    dropped.
+    """
+    tb = exc.__traceback__
+    line = None
+    names = {str(path), str(path.resolve()), str(path.absolute())}
+    while tb is not None:
+        if tb.tb_frame.f_code.co_filename in names:
+            line = tb.tb_lineno
+        tb = tb.tb_next
+    at = f" (line {line})" if line else ""
+    if isinstance(exc, SystemExit):
+        return (f"model file {path.name}{at}: calls sys.exit({exc.code!r}) while it is "
+                "loaded; a model file defines model() returning a Model and must not exit")
+    text = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    if len(text) > 1 and text[0].endswith(":"):          # a location line, then the reason
+        text = [re.sub(r"\s*(at\s+)?(\.\.\.)?/?[\w./-]*\.(cpp|hpp|h|c):\d+:?", "", ln)
+                .strip() for ln in text]
+        reason = text[0].rstrip(":") + ": " + " ".join(t for t in text[1:] if t)
+    else:
+        reason = text[0] if text else ""
+    return f"model file {path.name}{at}: {type(exc).__name__}: {reason}".rstrip(": ")
+
+
 def load_model(path: str | Path, **kwargs: Any) -> Model:
     """Import a Python file and return the :class:`Model` its ``model(**kwargs)`` builds.
 
@@ -511,17 +542,12 @@ def load_model(path: str | Path, **kwargs: Any) -> Model:
     except InputError:
         sys.modules.pop(modname, None)
         raise
-    except Exception as exc:  # the user's code: report it in one line
+    except KeyboardInterrupt:
         sys.modules.pop(modname, None)
-        tb = exc.__traceback__
-        line = None
-        while tb is not None:
-            if tb.tb_frame.f_code.co_filename == str(path):
-                line = tb.tb_lineno
-            tb = tb.tb_next
-        at = f" (line {line})" if line else ""
-        raise InputError(f"model file {path.name}{at}: {type(exc).__name__}: "
-                         f"{str(exc).splitlines()[0] if str(exc) else ''}") from None
+        raise
+    except BaseException as exc:  # the user's code (sys.exit, BaseException): one line
+        sys.modules.pop(modname, None)
+        raise InputError(_user_error(path, exc)) from None
     if not isinstance(m, Model):
         raise InputError(f"model file {path.name}: model() returned "
                          f"{type(m).__name__}, expected a workbench Model")
