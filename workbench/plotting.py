@@ -84,8 +84,10 @@ def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",
 def mark_point(ax, x: float, y: float, kind: str, text: str, xytext=(4, 4), **kw) -> None:
     """A special point: its marker (:data:`MARKERS`) and a label with its kind and value,
     drawn above the curves (AUTO's and MATCONT's convention)."""
-    ax.plot(x, y, MARKERS.get(kind, "o"), mfc="white", mec="k", mew=0.8, ms=5, zorder=6,
-            ls="none", **kw)
+    ax.plot(x, y, MARKERS.get(kind, "o"), mfc="white", mec="k", mew=0.8,
+            ms=6.5 if kind == "UZ" else 5, zorder=6, ls="none", **kw)
+    if not text:
+        return
     ax.annotate(text, (x, y), textcoords="offset points", xytext=xytext, fontsize=6.5,
                 zorder=7, bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
                                     alpha=0.8))
@@ -173,8 +175,82 @@ def identification_captions(res) -> dict[str, str]:
     return out
 
 
-#: Marker per special-point kind in bifurcation diagrams.
-MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "NS": "X"}
+#: Marker per special-point kind in bifurcation diagrams (UZ: a user point, AUTO's name).
+MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "NS": "X",
+           "UZ": "*"}
+#: Offsets (points) tried in turn for a special point's label: up right, down right, up
+#: left, down left, then farther out; the first that keeps the label inside the axes and
+#: clear of the labels already placed is used.
+LABEL_OFFSETS = ((4, 3), (4, -3), (-4, 3), (-4, -3), (4, 11), (4, -11), (-4, 11),
+                 (-4, -11), (10, 19), (10, -19), (-10, 19), (-10, -19))
+LABEL_SIZE = 6.5
+
+
+def _text_size(text: str, size: float = LABEL_SIZE) -> tuple[float, float]:
+    """Estimated (width, height) in points of a one-line label (math counted by the
+    glyphs it renders: ``$\\rho$`` is one)."""
+    import re
+
+    plain = re.sub(r"\\[A-Za-z]+", "x", text).replace("$", "").replace("{", "")
+    plain = plain.replace("}", "").replace("^", "").replace("_", "")
+    return 0.52 * size * len(plain) + 3.0, 1.25 * size + 2.0
+
+
+def place_labels(ax, items) -> list:
+    """Label special points inside the axes, never on top of each other.
+
+    ``items``: (x, y, text) in data coordinates.  Each label takes the first offset of
+    :data:`LABEL_OFFSETS` whose box (estimated from the text) lies inside the axes and
+    overlaps no label placed before; if none does, the first that lies inside; the text
+    is clipped to the axes in any case (it never spills over the tick labels).  Call it
+    after the curves are drawn (the limits are final).  Returns the annotations."""
+    import numpy as np
+
+    fig = ax.figure
+    if fig.get_layout_engine() is not None:
+        fig.get_layout_engine().execute(fig)     # the axes' final size
+    pos = ax.get_position()
+    W, H = pos.width * fig.get_figwidth() * 72, pos.height * fig.get_figheight() * 72
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    def at(x, y):
+        return (x - x0) / (x1 - x0) * W, (y - y0) / (y1 - y0) * H
+
+    # every marker is an obstacle too: a label's white box must not hide another point
+    placed: list = [(px - 3.5, py - 3.5, px + 3.5, py + 3.5)
+                    for px, py in (at(x, y) for x, y, _t in items)]
+    out = []
+    for x, y, text in items:
+        if not (np.isfinite(x) and np.isfinite(y)):
+            continue
+        px, py = at(x, y)
+        w, h = _text_size(text)
+        choice, first_inside = None, None
+        for dx, dy in LABEL_OFFSETS:
+            bx = px + dx if dx > 0 else px + dx - w
+            by = py + dy if dy > 0 else py + dy - h
+            box = (bx, by, bx + w, by + h)
+            inside = box[0] >= 1 and box[1] >= 1 and box[2] <= W - 1 and box[3] <= H - 1
+            if not inside:
+                continue
+            first_inside = first_inside or (dx, dy, box)
+            if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3]
+                       for b in placed):
+                choice = (dx, dy, box)
+                break
+        dx, dy, box = choice or first_inside or (
+            (-4 if px > W / 2 else 4), (-3 if py > H / 2 else 3), None)
+        if box is not None:
+            placed.append(box)
+        ann = ax.annotate(text, (x, y), textcoords="offset points", xytext=(dx, dy),
+                          ha="left" if dx > 0 else "right",
+                          va="bottom" if dy > 0 else "top", fontsize=LABEL_SIZE, zorder=7,
+                          annotation_clip=True, clip_on=True,
+                          bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
+                                    alpha=0.8))
+        ann.set_in_layout(False)
+        out.append(ann)
+    return out
 
 
 def _axis_label(name: str) -> str:
@@ -189,12 +265,18 @@ def _axis_label(name: str) -> str:
     return math(name)
 
 
-def plot_branch(branch, y: str | None = None, ax=None, label: str = "", **kw):
+def plot_branch(branch, y: str | None = None, ax=None, label: str | None = None,
+                labels: str = "all", **kw):
     """A branch in (parameter, y): stable solid, unstable dashed, special points marked
     and labelled with their kind and value (AUTO's and MATCONT's convention).
 
     ``y`` defaults to the first state (its maximum for a cycle branch); for cycles any
-    ``<state>_max``, ``<state>_min`` or ``period`` column works.  Returns the axes.
+    ``<state>_max``, ``<state>_min`` or ``period`` column works.  ``labels``: ``"all"``
+    marks and labels every special point, ``"labelled"`` only those an analysis
+    labelled (a point shared with another branch is labelled there), ``"marks"`` marks
+    those without a label text, ``"none"`` neither; ``"defer"`` marks the labelled ones
+    and returns ``(ax, items)`` for :func:`place_labels`.  ``label`` names the curve in
+    the legend (default: the branch kind; ``""``: none).  Returns the axes.
     """
     import numpy as np
 
@@ -210,15 +292,32 @@ def plot_branch(branch, y: str | None = None, ax=None, label: str = "", **kw):
         ys = np.array([r.get(y, np.nan) if r.get(y) is not None else np.nan
                        for r in rows], dtype=float)
         plot_segments(ax, xs, ys, [r.get("stable") for r in rows],
-                      label or f"{branch.kind} branch", **kw)
-        for sp in branch.special_points:
-            if sp.kind in MARKERS:
-                mark_point(ax, xs[sp.index], ys[sp.index], sp.kind,
-                           f"{sp.label or sp.kind} {_axis_label(branch.parameter)} = "
-                           f"{sp.parameter:.4f}")
+                      f"{branch.kind} branch" if label is None else label, **kw)
+        items = _special_items(branch, xs, ys, ax, labels)
         ax.set_xlabel(_axis_label(branch.parameter))
         ax.set_ylabel(_axis_label(y))
+        if labels == "defer":
+            return ax, items
+        place_labels(ax, items)
     return ax
+
+
+def _special_items(branch, xs, ys, ax, labels: str) -> list:
+    """Mark the special points of ``branch`` and return their label items."""
+    items = []
+    if labels == "none":
+        return items
+    for sp in branch.special_points:
+        kind = "UZ" if sp.kind == "USER" else sp.kind
+        if kind not in MARKERS or (labels in ("labelled", "marks", "defer")
+                                   and not sp.label):
+            continue
+        mark_point(ax, xs[sp.index], ys[sp.index], kind, "")
+        if labels != "marks":
+            value = f"{sp.parameter:.6g}".replace("-", "\N{MINUS SIGN}")
+            items.append((xs[sp.index], ys[sp.index],
+                          f"{sp.label or sp.kind} {_axis_label(branch.parameter)} = {value}"))
+    return items
 
 
 def plot_orbit(orbit, x: str | int = 0, y: str | int | None = None, ax=None, **kw):
@@ -242,22 +341,42 @@ def plot_orbit(orbit, x: str | int = 0, y: str | int | None = None, ax=None, **k
 
 
 def plot_analysis(analysis, y: str | None = None, ax=None):
-    """Bifurcation diagram of :func:`workbench.analysis.analyse`: every branch, stable
-    solid and unstable dashed, special points labelled.  ``y`` is a state name (its
-    max/min envelope for cycles)."""
+    """Bifurcation diagram of :func:`workbench.analysis.analyse`.
+
+    Every branch in its own colour, stable solid and unstable dashed (for cycles the
+    maximum and minimum of the state over the period), every labelled special point
+    marked once per curve it lies on and labelled once (a point shared by two branches
+    is labelled on the branch that found it first), user points as UZ stars; the labels
+    stay inside the axes (:func:`place_labels`).  ``y`` is a state name.
+    """
+    from matplotlib.lines import Line2D
+
     states = analysis.model.states
     y = y or states[0]
     with style():
         if ax is None:
-            ax = figure(1, 1, "column", 2.6)[1][0, 0]
+            ax = figure(1, 1, "column", 2.8)[1][0, 0]
+        handles, items = [], []
         for i, (lab, _frm, br) in enumerate(analysis.branches):
             color = PALETTE[i % len(PALETTE)]
+            if not br.rows:
+                continue
             if br.kind == "cycle":
-                plot_branch(br, f"{y}_max", ax=ax, label=f"{lab} max", color=color)
-                plot_branch(br, f"{y}_min", ax=ax, label=f"{lab} min", color=color,
+                _, it = plot_branch(br, f"{y}_max", ax=ax, label="", labels="defer",
+                                    color=color)
+                plot_branch(br, f"{y}_min", ax=ax, label="", labels="marks", color=color,
                             alpha=0.6)
             else:
-                plot_branch(br, y, ax=ax, label=f"{lab} equilibria", color=color)
+                _, it = plot_branch(br, y, ax=ax, label="", labels="defer", color=color)
+            items += it
+            handles.append(Line2D([], [], color=color, lw=1.2,
+                                  label=f"{lab}" + (" (max, min)" if br.kind == "cycle"
+                                                    else "")))
+        handles += [Line2D([], [], color="k", lw=1.0, ls="-", label="stable"),
+                    Line2D([], [], color="k", lw=1.0, ls="--", label="unstable")]
         ax.set_ylabel(_axis_label(y))
-        ax.legend(loc="best", fontsize=6)
+        ax.figure.legend(handles=handles, loc="outside lower center",
+                         ncols=min(4, len(handles)), fontsize=6, frameon=False,
+                         handlelength=2.0, columnspacing=1.0)
+        place_labels(ax, items)
     return ax
