@@ -2,16 +2,20 @@
 
 Figures are written as PDF with TrueType fonts (``pdf.fonttype = 42``, journals reject
 Type 3) and as PNG for quick looks.  The workbench's style is applied with
-``plt.rc_context(STYLE)`` around each figure it builds and saves (:func:`style`); the
-user's global ``rcParams`` and backend are never changed.
+``matplotlib.rc_context(STYLE)`` around each figure it builds and saves (:func:`style`);
+the user's global ``rcParams`` and backend are never changed.  pyplot is imported only
+when a pyplot-managed figure is made (:func:`figure` with ``managed=True``, the
+default): the command line builds bare :class:`matplotlib.figure.Figure` objects and
+saves them without it.
 """
 
 from __future__ import annotations
 
+import sys
 from contextlib import contextmanager
 from pathlib import Path
 
-import matplotlib.pyplot as plt
+import matplotlib
 from cycler import cycler
 
 #: Okabe & Ito's colour-blind-safe palette (blue, vermilion, green, purple, orange, sky
@@ -42,7 +46,7 @@ STYLE = {
 @contextmanager
 def style():
     """Apply :data:`STYLE` for the figures built and saved inside the block."""
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         yield
 
 
@@ -62,22 +66,32 @@ def save_figure(fig, stem: Path) -> list[Path]:
             "png": {"Software": None}}
     for p in paths:
         fig.savefig(p, metadata=meta[p.suffix[1:]])
-    plt.close(fig)
+    if "matplotlib.pyplot" in sys.modules:      # a bare Figure needs no closing
+        sys.modules["matplotlib.pyplot"].close(fig)
     return paths
 
 
 def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",
-           height: float | None = None, **kw):
+           height: float | None = None, managed: bool = True, **kw):
     """A new figure and axes array, sized for print.
 
     ``width`` is ``"column"`` (3.5 in), ``"page"`` (7.2 in) or inches; a wider request is
     scaled down to the page with its aspect ratio kept.  ``height`` defaults to a
-    golden-ratio panel height."""
+    golden-ratio panel height.  ``managed=False`` makes a bare
+    :class:`~matplotlib.figure.Figure` (no pyplot import, nothing to close: what a
+    script that only saves the figure needs)."""
     w = {"column": COLUMN, "page": PAGE}.get(width, width) if isinstance(width, str) \
         else float(width)
     h = float(height) if height is not None else min(w / ncols, COLUMN) / 1.5 * nrows
     if w > PAGE:
         w, h = PAGE, h * PAGE / w
+    if not managed:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(w, h))
+        return fig, fig.subplots(nrows, ncols, squeeze=False, **kw)
+    import matplotlib.pyplot as plt
+
     return plt.subplots(nrows, ncols, figsize=(w, h), squeeze=False, **kw)
 
 
@@ -206,6 +220,8 @@ def place_labels(ax, items) -> list:
     after the curves are drawn (the limits are final).  Returns the annotations."""
     import numpy as np
 
+    if not items:
+        return []
     fig = ax.figure
     if fig.get_layout_engine() is not None:
         fig.get_layout_engine().execute(fig)     # the axes' final size
@@ -286,7 +302,8 @@ def plot_branch(branch, y: str | None = None, ax=None, label: str | None = None,
         y = f"{first}_max" if branch.kind == "cycle" else first
     rows = branch.to_rows()
     with style():
-        if ax is None:
+        own = ax is None
+        if own:
             ax = figure()[1][0, 0]
         xs = np.array([r[branch.parameter] for r in rows], dtype=float)
         ys = np.array([r.get(y, np.nan) if r.get(y) is not None else np.nan
@@ -299,6 +316,10 @@ def plot_branch(branch, y: str | None = None, ax=None, label: str | None = None,
         if labels == "defer":
             return ax, items
         place_labels(ax, items)
+        if own and items and ax.figure.get_layout_engine() is not None:
+            # the layout was computed for the labels' placement (which are not part of
+            # it): keep it, so that saving the PDF and the PNG does not redo it twice
+            ax.figure.set_layout_engine("none")
     return ax
 
 
@@ -340,22 +361,24 @@ def plot_orbit(orbit, x: str | int = 0, y: str | int | None = None, ax=None, **k
     return ax
 
 
-def plot_analysis(analysis, y: str | None = None, ax=None):
+def plot_analysis(analysis, y: str | None = None, ax=None, managed: bool = True):
     """Bifurcation diagram of :func:`workbench.analysis.analyse`.
 
     Every branch in its own colour, stable solid and unstable dashed (for cycles the
     maximum and minimum of the state over the period), every labelled special point
     marked once per curve it lies on and labelled once (a point shared by two branches
     is labelled on the branch that found it first), user points as UZ stars; the labels
-    stay inside the axes (:func:`place_labels`).  ``y`` is a state name.
+    stay inside the axes (:func:`place_labels`).  ``y`` is a state name; ``managed``:
+    see :func:`figure`.
     """
     from matplotlib.lines import Line2D
 
     states = analysis.model.states
     y = y or states[0]
     with style():
-        if ax is None:
-            ax = figure(1, 1, "column", 2.8)[1][0, 0]
+        own = ax is None
+        if own:
+            ax = figure(1, 1, "column", 2.8, managed=managed)[1][0, 0]
         handles, items = [], []
         for i, (lab, _frm, br) in enumerate(analysis.branches):
             color = PALETTE[i % len(PALETTE)]
@@ -379,4 +402,8 @@ def plot_analysis(analysis, y: str | None = None, ax=None):
                          ncols=min(4, len(handles)), fontsize=6, frameon=False,
                          handlelength=2.0, columnspacing=1.0)
         place_labels(ax, items)
+        if own and items and ax.figure.get_layout_engine() is not None:
+            # the layout was computed for the labels' placement (which are not part of
+            # it): keep it, so that saving the PDF and the PNG does not redo it twice
+            ax.figure.set_layout_engine("none")
     return ax

@@ -119,7 +119,7 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
     return ProblemResult(
         status=status, message=message, name=f"continue-{model.name}", summary=summary,
         tables=tables,
-        figures={"bifurcation_diagram": lambda: analysis.plot().figure} if figures else {},
+        figures={"bifurcation_diagram": lambda: _diagram(analysis)} if figures else {},
         captions={"bifurcation_diagram": (
             f"Bifurcation diagram of {model.name} in {math(par)}: equilibria and cycle "
             "branches (for cycles the maximum and minimum of the first state), stable solid, "
@@ -132,6 +132,14 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                      "non-trivial |mu| < 1"},
         tolerances={"corrector": (analysis.options.tol if analysis.options else 1e-10)},
         timings=dict(timings or {}))
+
+
+def _diagram(analysis):
+    """The bifurcation diagram as a bare matplotlib Figure (saved, never shown: no
+    pyplot import)."""
+    from ..plotting import plot_analysis
+
+    return plot_analysis(analysis, managed=False).figure
 
 
 def _accurate(row: dict) -> bool:
