@@ -111,7 +111,7 @@ def test_the_example_matches_its_closed_form(analysis):
     # the fold of cycles: mu = -1/4 within the collocation and location tolerance
     assert lpc["mu"] == pytest.approx(-0.25, abs=1e-8)
     assert lpc["period"] == pytest.approx(2 * np.pi, rel=1e-9)
-    cy = analysis.branch("CY1")
+    cy = analysis.branch("CY2")
     mu, r = cy.column("mu")[1:], cy.column("x_max")[1:]
     # on the cycles mu = r^4 - beta r^2 (smooth in r, also at the fold where r(mu) is not)
     np.testing.assert_allclose(mu, r ** 4 - r ** 2, rtol=1e-6, atol=1e-9)
@@ -129,7 +129,7 @@ def test_the_example_matches_its_closed_form(analysis):
 
 
 def test_a_branch_describes_itself(analysis):
-    cy = analysis.branch("CY1")
+    cy = analysis.branch("CY2")
     assert cy.kind == "cycle" and "CY" not in repr(cy) and "points" in repr(cy)
     assert "<table>" in cy._repr_html_()
     assert set(cy.columns) >= {"mu", "period", "x_max", "y_min"}
@@ -160,7 +160,7 @@ def test_a_remeshed_branch_keeps_each_point_on_its_own_mesh(bautin, analysis):
 
 
 def test_cycles_continue_from_an_orbit_in_both_directions(bautin, analysis):
-    cy = analysis.branch("CY1")
+    cy = analysis.branch("CY2")
     i = next(i for i, r in enumerate(cy.rows) if r["x_max"] ** 2 > 0.6 and r["mu"] < -0.15)
     o = cy.orbit(i)
     with pytest.raises(InputError, match="inside the interval"):

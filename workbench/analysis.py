@@ -565,7 +565,7 @@ def analyse(model: Model, parameter: str, interval: Any,
                              "(the normal form predicts no first orbit)")
                 return
             queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
-                          lambda: continue_cycles(model, parameter, sp, (lo, hi), None,
+                          lambda: continue_cycles(model, parameter, sp, (lo, hi), vals,
                                                   options, collocation=collocation, u=u,
                                                   progress=say, **adapt)))
         elif sp.kind == "BP":
