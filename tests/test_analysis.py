@@ -304,3 +304,237 @@ def test_a_start_refuses_other_parameter_values(bautin):
     with pytest.raises(InputError, match="params.*Hopf point.*beta = 1"):
         wb.continue_cycles(bautin, "mu", h, (-0.5, 0.5), {"beta": 2.0})
     assert wb.continue_cycles(bautin, "mu", h, (-0.5, 0.5), {"beta": 1.0}).success
+
+
+# ------------------------------------------------- the whole diagram (issue 22)
+PITCHFORK_HOPF = '''
+import casadi as ca
+import workbench as wb
+
+
+def model():
+    """x' = mu x - x^3 (a pitchfork at mu = 0) drives the damping of a Hopf normal form
+    in (y, z): on the branch x = sqrt(mu) the pair sqrt(mu) - c +- i crosses the axis at
+    mu = c^2; the cycles there are the circles y^2 + z^2 = sqrt(mu) - c, period 2 pi."""
+    x, y, z = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("z")
+    mu, c = ca.SX.sym("mu"), ca.SX.sym("c")
+    r2 = y ** 2 + z ** 2
+    return wb.Model.from_expressions(
+        name="pitchfork-hopf", states={"x": x, "y": y, "z": z},
+        parameters={"mu": (mu, 0.0), "c": (c, 0.5)},
+        rhs=[mu * x - x ** 3, (x - c) * y - z - y * r2, y + (x - c) * z - z * r2])
+'''
+
+LORENZ = '''
+import casadi as ca
+import workbench as wb
+
+
+def model():
+    x, y, z = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("z")
+    s, r, b = ca.SX.sym("sigma"), ca.SX.sym("rho"), ca.SX.sym("b")
+    return wb.Model.from_expressions(
+        name="lorenz", states={"x": x, "y": y, "z": z},
+        parameters={"sigma": (s, 10.0), "rho": (r, 0.5), "b": (b, 8.0 / 3.0)},
+        rhs=[s * (y - x), r * x - y - x * z, x * y - b * z])
+'''
+
+#: x' = x (x - mu)(x + mu - 1): the lines x = 0, x = mu and x = 1 - mu cross pairwise at
+#: three branch points, (0, 0), (1, 0) and (1/2, 1/2); the last is met from both
+#: switched branches
+THREE_LINES = '''
+import casadi as ca
+import workbench as wb
+
+
+def model():
+    x, mu = ca.SX.sym("x"), ca.SX.sym("mu")
+    return wb.Model.from_expressions(name="three-lines", states={"x": x},
+                                     parameters={"mu": (mu, 0.0)},
+                                     rhs=[x * (x - mu) * (x + mu - 1)])
+'''
+
+
+def _model_file(tmp_path_factory, name, text):
+    path = tmp_path_factory.mktemp("models") / f"{name}.py"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def pitchfork_file(tmp_path_factory):
+    return _model_file(tmp_path_factory, "pitchfork_hopf", PITCHFORK_HOPF)
+
+
+@pytest.fixture(scope="module")
+def pitchfork(pitchfork_file):
+    m = wb.load_model(pitchfork_file)
+    return m, wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0])
+
+
+def test_the_diagram_switches_at_a_branch_point_and_follows_its_hopf_cycles(pitchfork):
+    m, a = pitchfork
+    assert a.success, a.message
+    branches = {lab: (frm, br) for lab, frm, br in a.branches}
+    assert list(branches) == ["EQ1", "EQ2", "EQ3", "CY4"]
+    assert [branches[k][0] for k in branches] == [None, "BP1", "BP1", "HB1"]
+    sp = {d["label"]: d for d in a.special_points()}
+    assert set(sp) == {"BP1", "HB1"}
+    assert sp["BP1"]["branch"] == "EQ1" and abs(sp["BP1"]["mu"]) < 1e-8
+    hb = sp["HB1"]
+    # the Hopf point on the switched branch x = +sqrt(mu): mu = c^2, omega = 1,
+    # l1 = -2 (|q| = 1, as for the Bautin example with beta = -1)
+    assert hb["mu"] == pytest.approx(0.25, abs=1e-8) and hb["omega"] == pytest.approx(1.0)
+    assert hb["l1_kuznetsov"] == pytest.approx(-2.0, rel=1e-8)
+    assert hb["criticality"] == "supercritical"
+    for lab, sign in (("EQ2", 1), ("EQ3", -1)):
+        br = branches[lab][1]
+        mu, x = br.column("mu")[1:], np.array([r["x"][0] for r in br.rows[1:]])
+        assert np.all(mu > 0)
+        np.testing.assert_allclose(x, sign * np.sqrt(mu), rtol=1e-9, atol=1e-12)
+    cy = branches["CY4"][1]
+    assert cy.success and cy.rows[-1]["mu"] == pytest.approx(1.0)
+    mu = cy.column("mu")[1:]
+    np.testing.assert_allclose(cy.column("y_max")[1:] ** 2, np.sqrt(mu) - 0.5, rtol=1e-6)
+    np.testing.assert_allclose(cy.column("x_max")[1:], np.sqrt(mu), rtol=1e-8)
+    np.testing.assert_allclose(cy.column("period")[1:], 2 * np.pi, rtol=1e-9)
+
+
+def test_the_depth_limits_what_starts_from_special_points(pitchfork):
+    m, full = pitchfork
+    one = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], depth=1)
+    assert [b[0] for b in one.branches] == ["EQ1", "EQ2", "EQ3"]     # HB1: no cycles
+    assert {d["label"] for d in one.special_points()} == {"BP1", "HB1"}
+    zero = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], depth=0)
+    assert [b[0] for b in zero.branches] == ["EQ1"]
+    assert [d["label"] for d in zero.special_points()] == ["BP1"]
+    assert full.summary()["branches"][3]["from"] == "HB1"
+    with pytest.raises(InputError, match="depth"):
+        wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], depth=-1)
+
+
+def test_lorenz_branch_point_then_hopf_points_on_both_switched_branches(tmp_path_factory):
+    """Lorenz: the origin has a pitchfork at rho = 1; on the two branches
+    C+- = (+-sqrt(b (rho - 1)), same, rho - 1) a Hopf pair crosses at
+    rho_H = sigma (sigma + b + 3) / (sigma - b - 1) with omega^2 = b (sigma + rho_H)
+    (from lambda^3 + (sigma + b + 1) lambda^2 + b (sigma + rho) lambda
+    + 2 b sigma (rho - 1))."""
+    m = wb.load_model(_model_file(tmp_path_factory, "lorenz", LORENZ))
+    a = wb.analyse(m, "rho", (0.0, 30.0), {}, [0.0, 0.0, 0.0], depth=1)
+    assert a.success, a.message
+    s, b = 10.0, 8.0 / 3.0
+    rho_h = s * (s + b + 3) / (s - b - 1)
+    sp = {d["label"]: d for d in a.special_points()}
+    assert set(sp) == {"BP1", "HB1", "HB2"}
+    assert sp["BP1"]["rho"] == pytest.approx(1.0, abs=1e-8)
+    xs = []
+    for lab in ("HB1", "HB2"):
+        assert sp[lab]["rho"] == pytest.approx(rho_h, abs=1e-8)
+        assert sp[lab]["omega"] == pytest.approx(np.sqrt(b * (s + rho_h)), rel=1e-10)
+        assert sp[lab]["criticality"] == "subcritical"
+        xs.append(sp[lab]["x"]["x"])
+    # the two Hopf points are mirror images (not one point met twice)
+    np.testing.assert_allclose(sorted(xs), [-np.sqrt(b * (rho_h - 1)),
+                                            np.sqrt(b * (rho_h - 1))], rtol=1e-9)
+    for lab in ("EQ2", "EQ3"):
+        br = a.branch(lab)
+        rho, x = br.column("rho")[1:], np.array([r["x"] for r in br.rows[1:]])
+        np.testing.assert_allclose(np.abs(x[:, 0]), np.sqrt(b * (rho - 1)), rtol=1e-9)
+        np.testing.assert_allclose(x[:, 2], rho - 1, rtol=1e-9, atol=1e-12)
+
+
+def test_a_point_met_from_two_branches_is_labelled_and_followed_once(tmp_path_factory):
+    m = wb.load_model(_model_file(tmp_path_factory, "three_lines", THREE_LINES))
+    a = wb.analyse(m, "mu", (-1.0, 2.0), {}, [0.0], depth=2)
+    assert a.success, a.message
+    bps = [d for d in a.special_points() if d["kind"] == "BP"]
+    got = sorted((round(d["mu"], 6), round(d["x"]["x"], 6)) for d in bps)
+    assert got == [(0.0, 0.0), (0.5, 0.5), (1.0, 0.0)]
+    for d in bps:
+        assert abs(d["mu"] - round(d["mu"] * 2) / 2) < 1e-8
+    assert sorted(d["label"] for d in bps) == ["BP1", "BP2", "BP3"]
+    # (1/2, 1/2) lies on x = mu (from BP1) and on x = 1 - mu (from BP2); (1, 0) on the
+    # branches from BP3 as well: met again, each is only marked the same as its first
+    twins = [sp.data["same_as"] for _l, _f, br in a.branches for sp in br.special_points
+             if "same_as" in sp.data]
+    assert twins and set(twins) <= {"BP2", "BP3"}
+    starts = [frm for _l, frm, _b in a.branches if frm]
+    assert sorted(set(starts)) == ["BP1", "BP2", "BP3"]
+    assert all(starts.count(lab) == 2 for lab in ("BP1", "BP2", "BP3"))  # both senses
+
+
+def test_user_points_and_stops_end_and_mark_branches():
+    """Hopf normal form whose frequency falls with the amplitude: r' = r (mu - r^2),
+    phi' = 1 - r^2 / 2, so the cycles r^2 = mu have the period 2 pi / (1 - mu / 2)."""
+    x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+    r2 = x ** 2 + y ** 2
+    w = 1 - r2 / 2
+    m = wb.Model.from_expressions(name="slowing", states={"x": x, "y": y},
+                                  parameters={"mu": (mu, 0.0)},
+                                  rhs=[(mu - r2) * x - w * y, w * x + (mu - r2) * y])
+    opts = wb.ContinuationOptions(stops=(-0.2, 0.3), period_max=9.0)
+    a = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0], options=opts)
+    assert a.success, a.message
+    uz = [d for d in a.special_points() if d["kind"] == "USER"]
+    assert [d["label"] for d in uz] == ["UZ1", "UZ2", "UZ3"]
+    assert [d["branch"] for d in uz] == ["EQ1", "EQ1", "CY2"]
+    np.testing.assert_allclose([d["mu"] for d in uz], [-0.2, 0.3, 0.3], atol=1e-12)
+    assert uz[2]["period"] == pytest.approx(2 * np.pi / (1 - 0.3 / 2), rel=1e-8)
+    cy = a.branch("CY2")
+    T = cy.column("period")
+    assert T[-1] > 9.0 >= T[-2] and "period_max" in cy.message
+    assert cy.rows[-1]["mu"] == pytest.approx(2 * (1 - 2 * np.pi / T[-1]), rel=1e-6)
+    box = wb.ContinuationOptions(state_bounds=(("x", -0.5, 0.5),))
+    b = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0], options=box)
+    cy = b.branch("CY2")
+    xm = cy.column("x_max")
+    assert b.success and xm[-1] > 0.5 >= xm[-2] and "x left [-0.5, 0.5]" in cy.message
+    with pytest.raises(InputError, match="state_bounds"):
+        wb.ContinuationOptions(state_bounds=(("x", 1.0, 0.0),))
+
+
+def test_the_accuracy_check_counts_inaccurate_rows_and_fails_on_their_points(analysis):
+    """A cycle row that is not accurate (CollocationOptions' per-row flag; the trivial
+    multiplier where a branch lacks it) may be part of a family, but a special point on
+    it fails the run's check."""
+    import copy
+
+    from workbench.cli.models import method_checks
+
+    def check(a):
+        return next(c for c in method_checks(a) if "inaccurate" in c.name)
+
+    ok = check(analysis)
+    assert ok.passed and ok.value == 0
+    cy = analysis.branch("CY2")
+    lpc = cy.specials("LPC")[0].index
+    rows = copy.deepcopy(cy.rows)
+    for i in (2, 3, lpc):
+        rows[i]["accurate" if "accurate" in rows[i] else "trivial_error"] = (
+            False if "accurate" in rows[i] else 1.0)
+    worse = [(lab, frm, br if lab != "CY2" else type(br)(**{**br.__dict__, "rows": rows}))
+             for lab, frm, br in analysis.branches]
+    bad = check(type(analysis)(**{**analysis.__dict__, "branches": worse}))
+    assert not bad.passed and bad.value == 1
+    assert bad.note.startswith(f"3 of {len(cy.rows) - 1} rows inaccurate")
+    assert "LPC1" in bad.note
+
+
+def test_the_diagram_labels_each_point_once_inside_the_axes(pitchfork, analysis):
+    m, a = pitchfork
+    for an in (a, analysis):
+        ax = an.plot()
+        fig = ax.figure
+        fig.canvas.draw()
+        texts = [t for t in ax.texts if t.get_text()]
+        labels = [t.get_text().split()[0] for t in texts]
+        assert sorted(labels) == sorted(d["label"] for d in an.special_points())
+        box = ax.get_window_extent()
+        for t in texts:
+            e = t.get_window_extent()
+            assert box.x0 - 1 <= e.x0 and e.x1 <= box.x1 + 1, t.get_text()
+            assert box.y0 - 1 <= e.y0 and e.y1 <= box.y1 + 1, t.get_text()
+    ax = analysis.plot()
+    # stable solid, unstable dashed on every branch (EQ1: stable for mu < 0)
+    styles = {ln.get_linestyle() for ln in ax.lines if len(ln.get_xdata()) > 1}
+    assert styles == {"-", "--"}
