@@ -538,3 +538,137 @@ def test_the_diagram_labels_each_point_once_inside_the_axes(pitchfork, analysis)
     # stable solid, unstable dashed on every branch (EQ1: stable for mu < 0)
     styles = {ln.get_linestyle() for ln in ax.lines if len(ln.get_xdata()) > 1}
     assert styles == {"-", "--"}
+
+
+# ------------------------------------------- `workbench continue`: options and speed
+def test_continue_takes_its_defaults_from_the_option_classes(cli, tmp_path, pitchfork,
+                                                             pitchfork_file):
+    """No option given: the manifest records the option classes' defaults and the
+    command gives the API's answer (contract 1); negative numbers in any notation parse;
+    --no-figures writes none."""
+    m, a = pitchfork
+    out = tmp_path / "o"
+    r = cli("continue", str(pitchfork_file), "--param", "mu", "--range", "-5e-1", "1E0",
+            "--x0", "-0e-3,0,0", "--out", str(out), "--quiet", "--no-figures",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["range"] == [-0.5, 1.0]
+    got = [(d["label"], d["mu"]) for d in s["special_points"]]
+    want = [(d["label"], d["mu"]) for d in a.special_points()]
+    assert [g[0] for g in got] == [w[0] for w in want]
+    np.testing.assert_allclose([g[1] for g in got], [w[1] for w in want], rtol=0,
+                               atol=1e-12)
+    assert [b["from"] for b in s["branches"]] == [None, "BP1", "BP1", "HB1"]
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["settings"]["collocation"] == wb.CollocationOptions().to_dict()
+    assert man["settings"]["continuation"] == wb.ContinuationOptions().to_dict()
+    assert man["settings"]["depth"] == 2 and man["settings"]["given"] == {}
+    assert man["figures"] == [] and not list(out.glob("*.png"))
+
+
+def test_continue_options_reach_the_analysis(cli, tmp_path):
+    out = tmp_path / "o"
+    r = cli("continue", str(EXAMPLE), "--param", "mu", "--range", "-0.5", "0.5",
+            "--x0", "-1e-9,0", "--at", "mu=-0.3,2e-1", "--depth", "1", "--ntst", "30",
+            "--ds", "0.02", "--ds-max", "0.2", "--max-steps", "300", "--no-adapt",
+            "--stop-state", "x=-1:1", "--out", str(out), "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    uz = [d for d in s["special_points"] if d["kind"] == "USER"]
+    # on the equilibria; the cycles, stopped at mu ~ 0 (below), reach neither value
+    assert [(d["label"], d["branch"]) for d in uz] == [("UZ1", "EQ1"), ("UZ2", "EQ1")]
+    np.testing.assert_allclose([d["mu"] for d in uz], [-0.3, 0.2], atol=1e-12)
+    cy = s["branches"][1]
+    # the large cycles r^2 = (1 + sqrt(1 + 4 mu)) / 2 leave |x| <= 1 at mu = 0
+    assert "x left [-1, 1]" in cy["message"] and abs(cy["rows"][-1]["mu"]) < 0.1
+    man = json.loads((out / "manifest.json").read_text())["settings"]
+    assert man["collocation"]["ntst"] == 30 and man["continuation"]["ds_max"] == 0.2
+    assert man["continuation"]["stops"] == [-0.3, 0.2] and man["depth"] == 1
+    assert man["given"]["max_steps"] == 300
+    assert (out / "bifurcation_diagram.png").is_file()
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--at", "nu=1"], "--at = 'nu=1'"),
+    (["--at", "mu=0.9"], "inside --range"),
+    (["--stop-state", "q=0:1"], "one of x, y"),
+    (["--stop-state", "x=1:0"], "LO < HI"),
+    (["--stop-period", "-1"], "--stop-period"),
+    (["--depth", "-1"], "--depth"),
+    (["--ds", "0"], "--ds"),
+])
+def test_continue_refuses_bad_options_in_one_line(cli, tmp_path, extra, needle):
+    r = cli("continue", str(EXAMPLE), "--param", "mu", "--range", "-0.5", "0.5", *extra,
+            "--out", str(tmp_path / "o"), cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and needle in lines[0], r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+HOSTILE = {
+    "reciprocal": ("rhs=[mu - 1 / x]", "right-hand side is -inf at mu = -1"),
+    "sqrt": ("rhs=[mu + ca.sqrt(-1 - x ** 2)]", "right-hand side is nan at mu = -1"),
+    "log": ("rhs=[mu - ca.log(x)]", "right-hand side is inf at mu = -1"),
+    "casadi_name": ('rhs=[mu * x], name="a__b"', "non-consecutive underscores"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(HOSTILE))
+def test_continue_refuses_a_model_that_is_not_finite_or_not_named(cli, tmp_path, case):
+    """Issue 23: 1/x at x0 = 0, sqrt(-1 - x^2), log(x) at 0 and a name CasADi rejects
+    are exit 2 with the reason, one line, nothing written."""
+    body, needle = HOSTILE[case]
+    kw = body if "name=" in body else body + ', name="h"'
+    (tmp_path / "h.py").write_text(textwrap.dedent(f"""
+        import casadi as ca
+        import workbench as wb
+
+        def model():
+            x, mu = ca.SX.sym("x"), ca.SX.sym("mu")
+            return wb.Model.from_expressions(states={{"x": x}},
+                                             parameters={{"mu": (mu, 0.0)}}, {kw})
+        """))
+    r = cli("continue", str(tmp_path / "h.py"), "--param", "mu", "--range", "-1", "1",
+            "--x0", "0", "--out", str(tmp_path / "o"), cwd=tmp_path)
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert needle in lines[0] and "Traceback" not in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("import sys\nsys.exit(0)\n", "model file quits.py (line 2): calls sys.exit(0)"),
+    ("class Stop(BaseException):\n    pass\n\n\ndef model():\n    raise Stop('no')\n",
+     "model file quits.py (line 6): Stop: no"),
+])
+def test_a_model_file_that_exits_or_raises_base_exceptions_is_one_line(cli, tmp_path,
+                                                                      text, needle):
+    (tmp_path / "quits.py").write_text(text)
+    r = cli("continue", "quits.py", "--param", "mu", "--range", "0", "1", "--out",
+            str(tmp_path / "o"), cwd=tmp_path)
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_continue_imports_no_pyplot_and_no_unused_stack(tmp_path):
+    """The fixed cost of `workbench continue`: no pyplot (the diagram is a bare Figure),
+    no pandas, dask, cvxpy or control, and with --no-figures no matplotlib at all."""
+    import subprocess
+    import sys
+
+    code = textwrap.dedent(f"""
+        import sys
+        from workbench.cli import main
+        code = main(["continue", {str(EXAMPLE)!r}, "--param", "mu", "--range", "-0.5",
+                     "0.5", "--out", sys.argv[1], "--quiet"] + sys.argv[2:])
+        print(code, sorted(m for m in ("matplotlib", "matplotlib.pyplot", "pandas",
+                                       "dask", "cvxpy", "control") if m in sys.modules))
+        """)
+    for extra, loaded in (([], ["matplotlib"]), (["--no-figures"], [])):
+        r = subprocess.run([sys.executable, "-c", code, str(tmp_path / f"o{len(extra)}"),
+                            *extra], capture_output=True, text=True, cwd=ROOT, timeout=600)
+        last = r.stdout.strip().splitlines()[-1]
+        assert last == f"0 {loaded}", r.stdout + r.stderr
