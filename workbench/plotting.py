@@ -258,10 +258,13 @@ def place_labels(ax, items) -> list:
             (-4 if px > W / 2 else 4), (-3 if py > H / 2 else 3), None)
         if box is not None:
             placed.append(box)
+        # a label moved off the first ring keeps a thin leader line to its point
+        leader = (dict(arrowstyle="-", lw=0.4, color="0.35", shrinkA=0, shrinkB=2.5)
+                  if abs(dy) > 5 else None)
         ann = ax.annotate(text, (x, y), textcoords="offset points", xytext=(dx, dy),
                           ha="left" if dx > 0 else "right",
                           va="bottom" if dy > 0 else "top", fontsize=LABEL_SIZE, zorder=7,
-                          annotation_clip=True, clip_on=True,
+                          annotation_clip=True, clip_on=True, arrowprops=leader,
                           bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
                                     alpha=0.8))
         ann.set_in_layout(False)
