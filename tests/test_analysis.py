@@ -541,6 +541,19 @@ def test_the_diagram_labels_each_point_once_inside_the_axes(pitchfork, analysis)
 
 
 # ------------------------------------------- `workbench continue`: options and speed
+@pytest.fixture
+def main(capsys):
+    """`workbench ...` in this process (the entry point returns main's status):
+    (status, stderr)."""
+    from workbench.cli import main as cli_main
+
+    def run(*args):
+        code = cli_main(list(args))
+        return code, capsys.readouterr().err
+
+    return run
+
+
 def test_continue_takes_its_defaults_from_the_option_classes(cli, tmp_path, pitchfork,
                                                              pitchfork_file):
     """No option given: the manifest records the option classes' defaults and the
@@ -598,12 +611,11 @@ def test_continue_options_reach_the_analysis(cli, tmp_path):
     (["--depth", "-1"], "--depth"),
     (["--ds", "0"], "--ds"),
 ])
-def test_continue_refuses_bad_options_in_one_line(cli, tmp_path, extra, needle):
-    r = cli("continue", str(EXAMPLE), "--param", "mu", "--range", "-0.5", "0.5", *extra,
-            "--out", str(tmp_path / "o"), cwd=tmp_path)
-    assert r.returncode == 2, r.stderr
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and needle in lines[0], r.stderr
+def test_continue_refuses_bad_options_in_one_line(main, tmp_path, extra, needle):
+    code, err = main("continue", str(EXAMPLE), "--param", "mu", "--range", "-0.5", "0.5",
+                     *extra, "--out", str(tmp_path / "o"))
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1 and needle in lines[0], err
     assert not (tmp_path / "o").exists()
 
 
@@ -616,7 +628,7 @@ HOSTILE = {
 
 
 @pytest.mark.parametrize("case", sorted(HOSTILE))
-def test_continue_refuses_a_model_that_is_not_finite_or_not_named(cli, tmp_path, case):
+def test_continue_refuses_a_model_that_is_not_finite_or_not_named(main, tmp_path, case):
     """Issue 23: 1/x at x0 = 0, sqrt(-1 - x^2), log(x) at 0 and a name CasADi rejects
     are exit 2 with the reason, one line, nothing written."""
     body, needle = HOSTILE[case]
@@ -630,11 +642,13 @@ def test_continue_refuses_a_model_that_is_not_finite_or_not_named(cli, tmp_path,
             return wb.Model.from_expressions(states={{"x": x}},
                                              parameters={{"mu": (mu, 0.0)}}, {kw})
         """))
-    r = cli("continue", str(tmp_path / "h.py"), "--param", "mu", "--range", "-1", "1",
-            "--x0", "0", "--out", str(tmp_path / "o"), cwd=tmp_path)
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert r.returncode == 2 and len(lines) == 1, r.stderr
-    assert needle in lines[0] and "Traceback" not in r.stderr
+    code, err = main("continue", str(tmp_path / "h.py"), "--param", "mu", "--range", "-1",
+                     "1", "--x0", "0", "--out", str(tmp_path / "o"))
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1, err
+    assert needle in lines[0] and "Traceback" not in err
+    if case != "casadi_name":
+        assert lines[0].startswith("workbench: error: --x0 = [0.0] is invalid")
     assert not (tmp_path / "o").exists()
 
 
@@ -643,13 +657,15 @@ def test_continue_refuses_a_model_that_is_not_finite_or_not_named(cli, tmp_path,
     ("class Stop(BaseException):\n    pass\n\n\ndef model():\n    raise Stop('no')\n",
      "model file quits.py (line 6): Stop: no"),
 ])
-def test_a_model_file_that_exits_or_raises_base_exceptions_is_one_line(cli, tmp_path,
-                                                                      text, needle):
+def test_a_model_file_that_exits_or_raises_base_exceptions_is_one_line(main, tmp_path,
+                                                                      monkeypatch, text,
+                                                                      needle):
     (tmp_path / "quits.py").write_text(text)
-    r = cli("continue", "quits.py", "--param", "mu", "--range", "0", "1", "--out",
-            str(tmp_path / "o"), cwd=tmp_path)
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
+    monkeypatch.chdir(tmp_path)                  # the file by a relative path
+    code, err = main("continue", "quits.py", "--param", "mu", "--range", "0", "1", "--out",
+                     str(tmp_path / "o"))
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1 and needle in lines[0], err
     assert not (tmp_path / "o").exists()
 
 

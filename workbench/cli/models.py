@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..core import as_float, bad, check_int, check_positive
+from ..core import InputError, as_float, bad, check_int, check_positive
 from ..report import check_target
 from .common import RESULTS, progress, report
 
@@ -279,8 +279,13 @@ def cmd_continue(args) -> int:
     check_target(out)
     say = progress(f"continue {model.name}", args.quiet)
     vals = model.param_values(sets)
-    an = A.analyse(model, args.param, (lo, hi), vals, x0, options=opts, collocation=copts,
-                   progress=say, **extra)
+    try:
+        an = A.analyse(model, args.param, (lo, hi), vals, x0, options=opts,
+                       collocation=copts, progress=say, **extra)
+    except InputError as e:        # the API names its argument x0; here it is --x0
+        if str(e).startswith("x0 = "):
+            raise InputError(f"--{e}") from None
+        raise
     src = Path(args.file).read_bytes()
     settings = {"file": str(args.file), "file_sha256": hashlib.sha256(src).hexdigest(),
                 "param": args.param, "range": [lo, hi], "x0": x0, "depth": an.depth,
