@@ -688,3 +688,24 @@ def test_continue_imports_no_pyplot_and_no_unused_stack(tmp_path):
                             *extra], capture_output=True, text=True, cwd=ROOT, timeout=600)
         last = r.stdout.strip().splitlines()[-1]
         assert last == f"0 {loaded}", r.stdout + r.stderr
+
+
+def test_the_hopf_start_check_extrapolates_the_period_of_a_fast_family():
+    """r' = r (mu - r^2), phi' = 1 / (1 + K r^2): the cycles r^2 = mu have the period
+    2 pi (1 + K mu), exactly linear in mu; with K = 100 the first orbit (mu = 1.5e-4) is
+    already 1.5 % slower than the Hopf point, correct all the same."""
+    from workbench.cli.models import method_checks
+
+    x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+    r2 = x ** 2 + y ** 2
+    w = 1 / (1 + 100 * r2)
+    m = wb.Model.from_expressions(name="fast", states={"x": x, "y": y},
+                                  parameters={"mu": (mu, 0.0)},
+                                  rhs=[(mu - r2) * x - w * y, w * x + (mu - r2) * y])
+    a = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0])
+    cy = a.branch("CY2")
+    mu1, T1 = cy.rows[1]["mu"], cy.rows[1]["period"]
+    assert T1 == pytest.approx(2 * np.pi * (1 + 100 * mu1), rel=1e-8)
+    assert T1 / (2 * np.pi) - 1 > 0.01                       # the raw first period is off
+    c = next(c for c in method_checks(a) if "Hopf point" in c.name)
+    assert c.passed and c.value == pytest.approx(2 * np.pi, rel=1e-7)

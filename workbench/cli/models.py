@@ -151,6 +151,27 @@ def _accurate(row: dict) -> bool:
     return bool(row.get("trivial_error", 0.0) < 1e-6)
 
 
+def _first_period(br) -> float:
+    """The period of a cycle family from a Hopf point, extrapolated to it.
+
+    Near the Hopf point both the period and the parameter are smooth in the squared
+    amplitude, so the period is linear in the parameter there: the first two orbits
+    extrapolate to the Hopf point's parameter value with an error of the order of the
+    step squared.  A family that grows fast (near a homoclinic orbit, the period can
+    change by a percent within the first step) thus still checks its start; where the
+    first two orbits do not move the same way from the Hopf point, the first orbit's
+    own period is used."""
+    par = br.parameter
+    p0 = br.rows[0][par]
+    T1 = br.rows[1]["period"]
+    if len(br.rows) < 3:
+        return T1
+    p1, p2, T2 = br.rows[1][par], br.rows[2][par], br.rows[2]["period"]
+    if (p1 - p0) * (p2 - p1) <= 0:
+        return T1
+    return T1 + (T2 - T1) / (p2 - p1) * (p0 - p1)
+
+
 def method_checks(analysis) -> list:
     """Residual checks that hold for any model: equilibria solve F = 0, each HB point has
     a pair +-i omega on the axis, no special point of a cycle branch lies on a row that
@@ -178,10 +199,11 @@ def method_checks(analysis) -> list:
                 "mesh error beyond tolerance)" + (f"; on them: {', '.join(on_bad)}"
                                                   if on_bad else "")))
             if br.rows[0].get("special") == "HB":
-                T0, T1 = br.rows[0]["period"], br.rows[1]["period"]
-                out.append(Check(f"{lab}: first orbit's period near 2 pi / omega of its "
-                                 "Hopf point", abs(T1 / T0 - 1) < 1e-2, T1, T0, 1e-2,
-                                 "the first orbit is a small step from the Hopf point"))
+                T0, T1 = br.rows[0]["period"], _first_period(br)
+                out.append(Check(f"{lab}: first orbits' period tends to 2 pi / omega of "
+                                 "its Hopf point", abs(T1 / T0 - 1) < 1e-2, T1, T0, 1e-2,
+                                 "the period of the first orbits, extrapolated to the Hopf "
+                                 "point's parameter value"))
         for sp in br.specials("HB"):
             hp = sp.data.get("hopf")
             if hp is None or not sp.label:
