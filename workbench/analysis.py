@@ -7,7 +7,9 @@ through the same ones)::
     hopf_points(model, "mu", (lo, hi), params, x0)      on the equilibrium branch from x0
     continue_equilibria(model, "mu", x0, (lo, hi), params, options)
     continue_cycles(model, "mu", start, (lo, hi), params, options)
-    analyse(model, "mu", (lo, hi), params, x0)          all of the above, labelled
+    analyse(model, "mu", (lo, hi), params, x0)          the whole diagram, labelled:
+                                                        switching at BP, BPC, PD, cycles
+                                                        from every Hopf point, to a depth
 
 ``start`` of :func:`continue_cycles` is a Hopf point (:class:`HopfPoint`, or the HB
 :class:`SpecialPoint` of an equilibrium branch), a point of a cycle branch (a cycle
@@ -31,7 +33,8 @@ from . import stability as st
 from .core import InputError, Result, bad, jsonable
 from .models.base import Model
 
-#: Special-point kinds reported by an analysis (USER and BOUND rows are not reported).
+#: Special-point kinds of an analysis's diagram (user points, kind USER, are reported
+#: too, labelled UZ1, ...; BOUND rows are not).
 REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 #: Statuses with which a branch legitimately ends: a bound or a user stop ('success'), a
 #: homoclinic orbit ('homoclinic'; 'period_blowup' is its older name) or another Hopf
@@ -253,13 +256,17 @@ def _same_parameters(model: Model, params: Mapping[str, Any], parameter: str,
 # ----------------------------------------------------------------- a whole analysis
 @dataclass(frozen=True, eq=False, kw_only=True)
 class AnalysisResult(Result):
-    """A one-parameter analysis: branches and their labelled special points.
+    """A one-parameter bifurcation diagram: branches and their labelled special points.
 
-    It holds the equilibrium branch from x0, the cycle branches from its Hopf points,
-    and their special points labelled by kind and number in the order found (HB1, LPC1).
+    It holds the equilibrium branch through x0, the branches started at its special
+    points (BP: the other equilibria; HB: the cycles; BPC, PD: the other cycles) down to
+    ``depth`` levels, and their special points labelled by kind and number in the order
+    found (HB1, LPC1; user points UZ1); a point met on two branches is labelled once.
 
-    ``branches`` is a list of (label, from, BranchResult); :meth:`summary` gives the
-    plain ``special_points`` and ``branches`` lists of ``summary.json``.
+    ``branches`` is a list of (label, from, BranchResult) with labels EQ1, EQ2, CY3, ...
+    numbered in the order computed and ``from`` the label of the special point the branch
+    started at (None for the first); :meth:`summary` gives the plain ``special_points``
+    and ``branches`` lists of ``summary.json``.
     """
 
     model: Model | None = field(default=None, repr=False)
