@@ -30,7 +30,7 @@ import numpy as np
 from . import collocation as col
 from . import continuation as cn
 from . import stability as st
-from .core import InputError, Result, bad, jsonable
+from .core import InputError, Result, Status, bad, jsonable
 from .models.base import Model
 
 #: Special-point kinds of an analysis's diagram (user points, kind USER, are reported
@@ -612,7 +612,10 @@ def analyse(model: Model, parameter: str, interval: Any,
     bad_branches = [(lab, br) for lab, _f, br in out if br.status not in ENDS]
     if bad_branches:
         lab, br = bad_branches[0]
-        status, msg = f"branch_{br.status}", f"branch {lab} ({br.kind}): {br.message}"
+        status = f"branch_{br.status}"
+        if status not in {str(m) for m in Status}:   # a branch status without a run twin
+            status = Status.ERROR
+        msg = f"branch {lab} ({br.kind}): {br.message} (status {br.status})"
     else:
         kinds = ", ".join(f"{c} {k}" for k, c in counts.items()) or "no special points"
         status, msg = "success", (f"{len(out)} branch(es) in {parameter} in [{lo:g}, "
