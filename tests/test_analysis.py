@@ -610,6 +610,9 @@ def test_continue_options_reach_the_analysis(cli, tmp_path):
     (["--stop-period", "-1"], "--stop-period"),
     (["--depth", "-1"], "--depth"),
     (["--ds", "0"], "--ds"),
+    # negative numbers are values (the error is the depth's, after parsing them)
+    (["--range", "-1e6", "1e6", "--x0", "-1e-3,0", "--depth", "-1"], "--depth = -1"),
+    (["--range", "-1E+6", "-.5", "--x0", "-inf,0"], "--x0 = '-inf'"),
 ])
 def test_continue_refuses_bad_options_in_one_line(main, tmp_path, extra, needle):
     code, err = main("continue", str(EXAMPLE), "--param", "mu", "--range", "-0.5", "0.5",
