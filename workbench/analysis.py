@@ -297,6 +297,8 @@ class AnalysisResult(Result):
                     continue
                 d = {"kind": sp.kind, "label": sp.label, self.parameter: sp.parameter,
                      "branch": lab}
+                if sp.note == "guess":   # bracketed, not located (data["bracket"])
+                    d["note"] = "guess"
                 row = br.rows[sp.index]
                 if sp.kind == "HB":
                     d.update({k: sp.data.get(k) for k in ("omega", "period", "l1_kuznetsov",
@@ -559,6 +561,9 @@ def analyse(model: Model, parameter: str, interval: Any,
 
     def spawn(level: int, br: cn.BranchResult, sp: cn.SpecialPoint) -> None:
         if sp.kind not in SPAWN[br.kind] or not lo < sp.parameter < hi:
+            return
+        if sp.note == "guess" and sp.kind != "HB":    # bracketed only: no switching
+            notes.append(f"{sp.label} was bracketed, not located: no branch started")
             return
         if sp.kind == "HB":
             hp = sp.data.get("hopf")
