@@ -712,3 +712,18 @@ def test_the_hopf_start_check_extrapolates_the_period_of_a_fast_family():
     assert T1 / (2 * np.pi) - 1 > 0.01                       # the raw first period is off
     c = next(c for c in method_checks(a) if "Hopf point" in c.name)
     assert c.passed and c.value == pytest.approx(2 * np.pi, rel=1e-7)
+
+
+def test_a_state_stop_ends_an_equilibrium_branch(pitchfork):
+    """On the switched branch x = sqrt(mu) of the pitchfork, x leaves [-3/2, 1/2] past
+    mu = 1/4; the mirror branch x = -sqrt(mu) stays inside and reaches the bound."""
+    m, _a = pitchfork
+    opts = wb.ContinuationOptions(state_bounds=(("x", -1.5, 0.5),))
+    a = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], options=opts, depth=1)
+    assert a.success, a.message
+    up, down = a.branch("EQ2"), a.branch("EQ3")
+    if up.rows[-1]["x"][0] < 0:
+        up, down = down, up
+    x = [r["x"][0] for r in up.rows]
+    assert x[-1] > 0.5 >= x[-2] and "x left [-1.5, 0.5]" in up.message
+    assert down.rows[-1]["mu"] == pytest.approx(1.0) and "bound" in down.message
