@@ -727,3 +727,29 @@ def test_a_state_stop_ends_an_equilibrium_branch(pitchfork):
     x = [r["x"][0] for r in up.rows]
     assert x[-1] > 0.5 >= x[-2] and "x left [-1.5, 0.5]" in up.message
     assert down.rows[-1]["mu"] == pytest.approx(1.0) and "bound" in down.message
+
+
+def test_the_first_branch_goes_both_ways_from_an_interior_start(bautin):
+    a = wb.analyse(bautin, "mu", (-0.5, 0.5), {}, [0.0, 0.0], start=0.2, depth=1)
+    assert a.success, a.message
+    (l1, f1, up), (l2, f2, down) = a.branches[:2]
+    assert (l1, f1, l2, f2) == ("EQ1", None, "EQ2", None)
+    assert up.rows[0]["mu"] == down.rows[0]["mu"] == pytest.approx(0.2)
+    assert up.rows[-1]["mu"] == pytest.approx(0.5) and down.rows[-1]["mu"] == pytest.approx(-0.5)
+    hb = [d for d in a.special_points() if d["kind"] == "HB"]
+    assert len(hb) == 1 and hb[0]["branch"] == "EQ2" and abs(hb[0]["mu"]) < 1e-12
+
+
+def test_without_an_equilibrium_at_lo_the_branch_starts_at_hi():
+    """x' = mu - x^2 has no equilibrium for mu < 0: from mu = 1 the branch x = sqrt(mu)
+    folds at mu = 0 (LP) onto x = -sqrt(mu) and returns to mu = 1."""
+    x, mu = ca.SX.sym("x"), ca.SX.sym("mu")
+    m = wb.Model.from_expressions(name="fold", states={"x": x},
+                                  parameters={"mu": (mu, 0.0)}, rhs=[mu - x ** 2])
+    a = wb.analyse(m, "mu", (-1.0, 1.0), {}, [1.0])
+    assert a.success and "starts at mu = 1" in a.message, a.message
+    br = a.branch("EQ1")
+    assert br.rows[0]["mu"] == pytest.approx(1.0) and br.rows[-1]["mu"] == pytest.approx(1.0)
+    assert br.rows[-1]["x"][0] == pytest.approx(-1.0, rel=1e-9)
+    lp = [d for d in a.special_points() if d["kind"] == "LP"]
+    assert len(lp) == 1 and abs(lp[0]["mu"]) < 1e-9 and abs(lp[0]["x"]["x"]) < 1e-8
