@@ -391,7 +391,10 @@ def test_the_diagram_switches_at_a_branch_point_and_follows_its_hopf_cycles(pitc
         br = branches[lab][1]
         mu, x = br.column("mu")[1:], np.array([r["x"][0] for r in br.rows[1:]])
         assert np.all(mu > 0)
-        np.testing.assert_allclose(x, sign * np.sqrt(mu), rtol=1e-9, atol=1e-12)
+        # the corrector stops at |F| <= tol = 1e-10; near the BP F_x = -2 mu is small,
+        # so the error it leaves in x is |F| / |F_x| (conditioning, not a defect)
+        np.testing.assert_array_less(np.abs(x - sign * np.sqrt(mu)),
+                                     1e-10 / (2 * mu) + 1e-12)
     cy = branches["CY4"][1]
     assert cy.success and cy.rows[-1]["mu"] == pytest.approx(1.0)
     mu = cy.column("mu")[1:]
@@ -439,8 +442,13 @@ def test_lorenz_branch_point_then_hopf_points_on_both_switched_branches(tmp_path
     for lab in ("EQ2", "EQ3"):
         br = a.branch(lab)
         rho, x = br.column("rho")[1:], np.array([r["x"] for r in br.rows[1:]])
-        np.testing.assert_allclose(np.abs(x[:, 0]), np.sqrt(b * (rho - 1)), rtol=1e-9)
-        np.testing.assert_allclose(x[:, 2], rho - 1, rtol=1e-9, atol=1e-12)
+        # the corrector stops at |F| <= tol = 1e-10; near the BP the Jacobian's smallest
+        # singular value shrinks like rho - 1, so the error it leaves grows like
+        # tol / (rho - 1) (conditioning, not a defect)
+        atol = 1e-10 / (rho - 1)
+        np.testing.assert_array_less(np.abs(np.abs(x[:, 0]) - np.sqrt(b * (rho - 1))),
+                                     1e-9 * np.sqrt(b * (rho - 1)) + atol)
+        np.testing.assert_array_less(np.abs(x[:, 2] - (rho - 1)), 1e-9 * (rho - 1) + atol)
 
 
 def test_a_point_met_from_two_branches_is_labelled_and_followed_once(tmp_path_factory):
@@ -725,7 +733,9 @@ def test_a_state_stop_ends_an_equilibrium_branch(pitchfork):
     if up.rows[-1]["x"][0] < 0:
         up, down = down, up
     x = [r["x"][0] for r in up.rows]
-    assert x[-1] > 0.5 >= x[-2] and "x left [-1.5, 0.5]" in up.message
+    # the Hopf point mu = 1/4 of this branch lies on the box's edge, x = 1/2 (located to
+    # 1e-13): the point before the stop may be it
+    assert x[-1] > 0.5 >= x[-2] - 1e-10 and "x left [-1.5, 0.5]" in up.message
     assert down.rows[-1]["mu"] == pytest.approx(1.0) and "bound" in down.message
 
 

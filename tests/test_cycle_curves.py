@@ -38,7 +38,8 @@ def _circle_orbit(m, p, n_states=2):
 @pytest.fixture(scope="module")
 def bautin_lpc():
     an = wb.analyse(bautin.model(), "mu", (-0.5, 0.5), {}, [0.0, 0.0])
-    return an.branch("CY1").specials("LPC")[0]
+    cycles = [br for _lab, _frm, br in an.branches if br.kind == "cycle"]
+    return cycles[0].specials("LPC")[0]
 
 
 def test_the_fold_curve_of_the_bautin_form_is_mu_minus_beta_squared_over_4(bautin_lpc):

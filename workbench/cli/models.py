@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import re
 import sys
 import time
 from pathlib import Path
@@ -326,18 +325,11 @@ def cmd_continue(args) -> int:
     return 0 if res.success else 1
 
 
-#: Negative numbers in any notation (-1e6, -.5, -1E+3, -inf, and comma lists such as
-#: -1e-3,0) are values, not options: argparse's own test knows only -1 and -1.5.
-NEGATIVE = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?(,.*)?$|^-(inf|infinity|nan)(,.*)?$",
-                      re.IGNORECASE)
-
-
 def add(sub) -> None:
     """Register ``continue``."""
     p = sub.add_parser("continue", help="the bifurcation diagram of a model file: "
                        "equilibria, branch switching, cycles (Hopf, fold, branch points; "
                        "folds, branch points, period doublings of cycles)")
-    p._negative_number_matcher = NEGATIVE
     p.add_argument("file", help="a .py file defining model() (see examples/bautin.py)")
     p.add_argument("--param", required=True, help="the parameter to continue")
     p.add_argument("--range", required=True, nargs=2, metavar=("LO", "HI"),
