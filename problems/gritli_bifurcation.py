@@ -28,6 +28,7 @@ from workbench.models.base import Parameter, setting
 from workbench.problem import (
     Check,
     ProblemResult,
+    Stage,
     Stop,
     Timer,
     close,
@@ -67,6 +68,10 @@ PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
             "transient of the simulation-based diagram (the paper's route)", 1.0, 5000.0),
     Parameter("paper_I", gritli.PAPER["I_reproducing"], "kg m^2",
               "docs/papers.md (errata)", "inertia I that reproduces the paper", lower=0.0),
+    setting("stage_time", 600.0, "s", "workbench",
+            "time budget of each stage, CPU seconds of the run (the wall time on an idle "
+            "machine; fast mode: 60 s); a stage that hits it keeps what it computed and "
+            "the run ends with status time_limit", 1.0, 86400.0),
 ]
 #: k4 is the continuation parameter: an override of it has no meaning here.
 SWEPT = {"k4": "k4_end (the branch runs from the Hopf point to k4_end)"}
@@ -77,9 +82,16 @@ DEFAULTS = "Table 1 values, Appendix 1.2 gains"
 MODEL_NAMES = tuple(p.name for p in gritli.physical_parameters() + gritli.gain_parameters())
 DEFAULT_SEED = 0
 #: Fast mode's shorter simulations, used unless the user sets them explicitly.
-FAST = {"t_fig5": 150.0, "t_transient": 30.0}
+FAST = {"t_fig5": 150.0, "t_transient": 30.0, "stage_time": 60.0}
 SECTION = sh.Section((0.0, 0.0, 1.0, 0.0), 0.0, -1)   # (11): x3 = p1 = 0, x3' < 0
 SHOOT = sh.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
+#: Largest norm of the monodromy matrix for which a point is re-checked by single
+#: shooting.  The Newton matrix of shooting is M - I: an orbit that passes close to a
+#: saddle (the hanging position, or a homoclinic orbit) has |M| far above its largest
+#: multiplier, and Newton from the collocated orbit no longer converges (it drifts to
+#: the hanging equilibrium).  On the defaults |M| <= 3.2e3; at k3 = 30, shooting
+#: converges (in up to 20 steps) for |M| <= 2.1e4 and fails for |M| >= 1e6.
+SHOOT_NORM_MAX = 1e5
 
 
 def _theta1_max_deg(x) -> float:
@@ -93,18 +105,22 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     allv, values = problem_values(PARAMETERS, params, model)
     ntst, deg = allv["ntst"], allv["degree"]
     allv |= fast_values(FAST, params, fast)
+    # every stage has a wall-time budget, passed down to the solvers' own bounds
+    timer.budget, timer.setting = allv["stage_time"], "stage_time"
+    unchecked: list[dict] = []            # special points not re-checked by shooting
     t_fig5, t_trans = allv["t_fig5"], allv["t_transient"]
     model_inputs = tuple(values)          # the paper's numbers depend on these only
     checks: list[Check] = []
 
     # -- Hopf point and equilibrium branch ------------------------------------------------
-    with timer("equilibria"):
+    with timer("equilibria") as stage:
         say("Hopf points and the equilibrium branch")
         hopf = st.hopf_points(model, "k4", (0.05, allv["k4_end"]), values, np.zeros(4))
         cf = gritli.hopf_closed_form(values)
-        eq = cn.equilibrium_branch(model, "k4", np.zeros(4), dict(values, k4=0.05),
-                                   options=cn.ContinuationOptions(
-                                       ds=0.5, ds_max=2.0, p_max=allv["k4_end"]))
+        eq = _bounded(stage, "the equilibrium branch", 120.0, lambda t: cn.equilibrium_branch(
+            model, "k4", np.zeros(4), dict(values, k4=0.05),
+            options=cn.ContinuationOptions(ds=0.5, ds_max=2.0, p_max=allv["k4_end"],
+                                           max_time=t)))
         hs = eq.specials("HB")
         in_range = [cf[k] for k in ("k4_1", "k4_2")
                     if k in cf and 0.05 < cf[k] < allv["k4_end"]]
@@ -122,28 +138,35 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                    + (f" (found {found})" if found else "") + "; the stable cycle this "
                    "problem continues does not exist: raise k4_end or change the gains",
                    checks=checks, summary={"hopf_points": [h.summary() for h in
-                                                           hopf.points]})
+                                                           hopf.points]},
+                   timings=timer.total())
     h2 = supers[-1]
 
     # -- the cycle branch -------------------------------------------------------------------
-    with timer("branch"):
+    with timer("branch") as stage:
         say("cycle branch from the Hopf point (pseudo-arclength collocation)")
         copts = col.CollocationOptions(ntst=ntst, degree=deg)
-        branch = cn.cycle_branch_from_hopf(
-            model, h2, values, amplitude=0.05, collocation=copts,
-            options=cn.ContinuationOptions(ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
-                                           stops=CYCLE_K4, max_time=60.0),
-            adapt_every=allv["adapt_every"], progress=say)
+        branch = _bounded(stage, "the cycle branch from HB2", 60.0,
+                          lambda t: cn.cycle_branch_from_hopf(
+                              model, h2, values, amplitude=0.05, collocation=copts,
+                              options=cn.ContinuationOptions(
+                                  ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
+                                  stops=CYCLE_K4, max_time=t),
+                              adapt_every=allv["adapt_every"], progress=say))
         # Fig. 3(b) zooms on the square-root rise: a short branch with small steps
-        near_hopf = cn.cycle_branch_from_hopf(
-            model, h2, values, amplitude=0.05, collocation=copts,
-            options=cn.ContinuationOptions(ds=0.05, ds_max=0.05,
-                                           p_max=min(h2.value + NEAR_HOPF, allv["k4_end"]),
-                                           max_time=20.0))
+        near_hopf = _bounded(stage, "the zoom on HB2 (Fig. 3(b))", 20.0,
+                             lambda t: cn.cycle_branch_from_hopf(
+                                 model, h2, values, amplitude=0.05, collocation=copts,
+                                 options=cn.ContinuationOptions(
+                                     ds=0.05, ds_max=0.05,
+                                     p_max=min(h2.value + NEAR_HOPF, allv["k4_end"]),
+                                     max_time=t)))
     rows = [r for r in branch.rows]
     if len(rows) < 2:
         raise Stop(f"branch_{branch.status}", f"cycle branch from the Hopf point k4 = "
-                   f"{h2.value:.8g}: {branch.message}", checks=checks)
+                   f"{h2.value:.8g}: {branch.message}"
+                   + (f"; {timer.limit_message()}" if timer.cuts else ""), checks=checks,
+                   timings=timer.total())
     users = {s_.parameter: s_ for s_ in branch.special_points if s_.kind == "USER"}
     on_branch = [k4 for k4 in CYCLE_K4 if any(abs(k4 - u) < 1e-9 for u in users)]
     missing = [k4 for k4 in CYCLE_K4 if k4 not in on_branch]
@@ -163,11 +186,14 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                         triv < 1e-6, triv, 0.0, 1e-6))
 
     # -- the four cycles: collocation (fine mesh, adapted) vs shooting ---------------------
-    with timer("cycles"):
+    with timer("cycles") as stage:
         say("cycles at k4 = 27.201 ... 27.25: collocation and Poincare shooting")
         cycles, orbits, shots = [], {}, {}
         fine = col.CollocationOptions(ntst=ntst, degree=deg, adapt=2)
         for k4 in on_branch:
+            if stage.expired:
+                stage.cut(f"the cycle at k4 = {k4:g} not computed")
+                continue
             sp_ = [s for s in branch.special_points if s.kind == "USER" and
                    abs(s.parameter - k4) < 1e-9][0]
             coarse = branch.orbit(sp_.index)
@@ -176,7 +202,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             o = col.solve_orbit(model, (tg, xg, coarse.period), v, options=fine)
             # near the Hopf point the shooting Newton matrix M - I has condition ~ 1/(1-|mu|)
             # ~ 1e3: CVODES error is amplified by that much, hence the tight tolerance
-            s_ = _shoot(model, coarse, v)
+            s_ = _shoot(model, coarse, v, SHOOT.replace(max_time=stage.cap(SHOOT.max_time)))
             orbits[k4], shots[k4] = o, s_
             mu = col.nontrivial(o.multipliers)
             mu_slow = mu[np.argmax(np.abs(mu))]
@@ -221,25 +247,26 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                       inputs=model_inputs))
 
     # -- loss of stability near k4 = 30: located BPC, confirmed by shooting on both sides -
-    with timer("bpc"):
-        checks += _crossings_by_shooting(model, values, branch, 3 * h2.period)
+    with timer("bpc") as stage:
+        checks += _crossings_by_shooting(model, values, branch, 3 * h2.period, stage=stage,
+                                         unchecked=unchecked)
 
     # -- the other Hopf point (subcritical) and the branch beyond the BPC ------------------
-    with timer("branch_hb1"):
+    with timer("branch_hb1") as stage:
         subs = [h_ for h_ in hopf.points if h_.criticality == "subcritical"]
         hb1 = lpc = None
         if subs:
             say("unstable cycles from the subcritical Hopf point")
             # l1 is tiny (3e-9): the amplitude rises steeply, so the first orbit is placed
             # by amplitude, and the steps adapt
-            hb1 = cn.cycle_branch_from_hopf(
-                model, subs[0], values, amplitude=0.2, collocation=copts,
-                options=cn.ContinuationOptions(ds=0.05, ds_max=1.0 if fast else 0.5,
-                                               p_min=0.05, p_max=allv["k4_end"],
-                                               max_steps=150 if fast else 300,
-                                               max_time=10.0 if fast else 60.0,
-                                               max_period_ratio=10.0),
-                adapt_every=allv["adapt_every"], progress=say)
+            hb1 = _bounded(stage, "the cycle branch from HB1", 10.0 if fast else 60.0,
+                           lambda t: cn.cycle_branch_from_hopf(
+                               model, subs[0], values, amplitude=0.2, collocation=copts,
+                               options=cn.ContinuationOptions(
+                                   ds=0.05, ds_max=1.0 if fast else 0.5, p_min=0.05,
+                                   p_max=allv["k4_end"], max_steps=150 if fast else 300,
+                                   max_time=t, max_period_ratio=10.0),
+                               adapt_every=allv["adapt_every"], progress=say))
             if len(hb1.rows) > 1:
                 checks.append(close("HB1 branch: first orbit period -> 2 pi / omega_1",
                                     hb1.rows[1]["period"], 2 * np.pi / subs[0].omega, 1e-6))
@@ -252,32 +279,38 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 # ill-conditioned and slow: the first fold is re-checked, if not there
                 lpc = next((s_ for s_ in hb1.special_points if s_.kind == "LPC"), None)
                 if lpc is not None and hb1.rows[lpc.index]["period"] < 3 * subs[0].period:
-                    checks.append(_one_by_shooting(model, dict(values, k4=lpc.parameter),
-                                                   lpc.point.orbit(),
-                                                   f"LPC at k4 = {lpc.parameter:.6f}"))
-    with timer("branch_bpc"):
+                    what = f"LPC at k4 = {lpc.parameter:.6f}"
+                    if stage.expired:
+                        stage.cut(f"{what} not re-checked by shooting")
+                    else:
+                        checks.append(_one_by_shooting(
+                            model, dict(values, k4=lpc.parameter), lpc.point.orbit(), what,
+                            SHOOT.replace(max_time=stage.cap(SHOOT.max_time))))
+    with timer("branch_bpc") as stage:
         first_bpc = next((s_ for s_ in branch.special_points if s_.kind == "BPC"), None)
         asym = None
         if first_bpc is not None:
             say(f"branch switching at the BPC k4 = {first_bpc.parameter:.6f}")
-            asym = cn.switch_branch(
-                first_bpc, cn.ContinuationOptions(
-                    ds=0.02, ds_max=0.5 if fast else 0.2, p_min=0.05,
-                    p_max=allv["k4_end"] + 1.0, stops=ASYM_K4,
-                    max_steps=100 if fast else 200, max_time=10.0 if fast else 60.0,
-                    max_period_ratio=4.0 if fast else 10.0),
-                adapt_every=allv["adapt_every"], progress=say)
-            checks += _asymmetric_checks(model, values, asym)
-            checks += _crossings_by_shooting(model, values, asym, 3 * h2.period, skip=(0,))
+            asym = _bounded(stage, "the branch switched onto at BPC1",
+                            10.0 if fast else 60.0, lambda t: cn.switch_branch(
+                                first_bpc, cn.ContinuationOptions(
+                                    ds=0.02, ds_max=0.5 if fast else 0.2, p_min=0.05,
+                                    p_max=allv["k4_end"] + 1.0, stops=ASYM_K4,
+                                    max_steps=100 if fast else 200, max_time=t,
+                                    max_period_ratio=4.0 if fast else 10.0),
+                                adapt_every=allv["adapt_every"], progress=say))
+            checks += _asymmetric_checks(model, values, asym, stage)
+            checks += _crossings_by_shooting(model, values, asym, 3 * h2.period, skip=(0,),
+                                             stage=stage, unchecked=unchecked)
 
     # -- two-parameter curves: the Hopf points in (k3, k4) and (k1, k4) -------------------
-    with timer("curves"):
+    with timer("curves") as stage:
         say("Hopf curves in (k3, k4) and (k1, k4)")
-        curves, curve_checks = _hopf_curves(model, values, hopf, say, fast)
+        curves, curve_checks = _hopf_curves(model, values, hopf, say, fast, stage)
         checks += curve_checks
         say("BPC and LPC curves of cycles in (k3, k4)")
         sources = [("BPC", first_bpc)] + ([("LPC", lpc)] if hb1 is not None and lpc else [])
-        cyc_curves, cyc_checks = _cycle_curves(model, values, sources, fast)
+        cyc_curves, cyc_checks = _cycle_curves(model, values, sources, fast, stage)
         curves += cyc_curves
         checks += cyc_checks
         k4_grid = np.geomspace(0.05, 100.0, 40 if fast else 80)
@@ -401,6 +434,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                "missing_user_points": missing,
                "simulation_diagram": {"k4": diag.values, "theta1_max_deg":
                                       np.rad2deg(diag.maxima), "t_transient_s": t_trans}}
+    if unchecked:
+        summary["not_rechecked_by_shooting"] = unchecked
     status, msg = standard_checks_message(checks)
     if not branch.success:
         status, msg = f"branch_{branch.status}", f"cycle branch: {branch.message}" + (
@@ -410,6 +445,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         msg = (f"k4 = {', '.join(f'{k:g}' for k in missing)} not on the cycle branch, which "
                f"runs from the Hopf point k4 = {h2.value:.6g} to {rows[-1]['k4']:.6g}; "
                "those cycles" + (" and Fig. 5" if f5 is None else "") + " are missing")
+    if timer.cuts:       # what was computed is written; the message says what is missing
+        status, msg = "time_limit", f"{timer.limit_message()}; {msg}"
     tau_max = max((c["time_constant_s"] for c in cycles), default=None)
     figures = {"fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch, near_hopf,
                                                  h2, tau_max, t_trans, hb1, asym, specials)}
@@ -453,8 +490,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         captions=captions,
         checks=checks,
         params={**values, **{k: allv[k] for k in ("k4_end", "ntst", "degree", "adapt_every",
-                "t_fig5", "t_transient", "paper_I")}},
-        settings={"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans},
+                "t_fig5", "t_transient", "paper_I", "stage_time")}},
+        settings={"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans,
+                  "stage_time_used": allv["stage_time"],
+                  "stage_cpu_s": dict(timer.cpu)},
         conventions={"section": "(11): x3 = p1 = 0 crossed with x3' < 0",
                      "theta1_max": "max of q1 = theta1 over one period (32 samples per interval)",
                      "multipliers": "eigenvalues of the monodromy matrix, sorted by modulus",
@@ -472,6 +511,26 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     )
 
 
+def _bounded(stage: Stage, what: str, own: float, run):
+    """``run(max_time)`` with the solver's own wall-time limit ``own`` lowered to what is
+    left of the stage budget; a result that ended on the lowered limit is recorded as
+    cut by the budget (its points are kept)."""
+    capped = stage.capped(own)
+    res = run(stage.cap(own))
+    if capped and res.status == "time_limit":
+        stage.cut(f"{what} stopped at {res.parameter} = {res.rows[-1][res.parameter]:.6g}"
+                  if res.rows else f"{what} stopped")
+    return res
+
+
+def _monodromy_norm(orbit) -> float:
+    """|M|_2 of a collocated orbit's monodromy matrix (the conditioning of single
+    shooting from it, see SHOOT_NORM_MAX)."""
+    sysm = col.system(orbit.model, len(orbit.mesh) - 1, orbit.options.degree, orbit.u)
+    return float(np.linalg.norm(sysm.monodromy(orbit.w, orbit.parameters,
+                                               np.diff(orbit.mesh)), 2))
+
+
 def _shoot(model, orbit, v, options=SHOOT):
     """The independent re-check of a collocated orbit: Poincare shooting on the section
     (11) at the parameter values ``v``, started from two periods of the orbit."""
@@ -481,52 +540,86 @@ def _shoot(model, orbit, v, options=SHOOT):
     return sh.poincare_orbit(model, g0, T0, v, SECTION, options=options)
 
 
-def _crossings_by_shooting(model, values, br, period_max: float, skip=()) -> list[Check]:
+def _crossings_by_shooting(model, values, br, period_max: float, skip=(),
+                           stage: Stage | None = None,
+                           unchecked: list | None = None) -> list[Check]:
     """The BPC, LPC, PD and NS points of a cycle branch re-checked by Poincare shooting:
-    the largest non-trivial multiplier is inside the unit circle at k4 - 0.002 and
-    outside at k4 + 0.002 (the branches lose stability as k4 grows).  Near a homoclinic
-    orbit (period above ``period_max``) shooting is ill-conditioned: such a point is
-    reported, not re-checked."""
+    the number of non-trivial multipliers outside the unit circle changes between
+    k4 - 0.002 and k4 + 0.002 (the check's value is the largest |mu| on each side: on a
+    branch that loses stability there, inside on one side and outside on the other).
+    At a fold (LPC) the branch turns, so there are cycles on one side of it only: the
+    branch's neighbouring points, each at its own k4, are shot instead.  Near a homoclinic
+    orbit (period above ``period_max``) or a saddle passage (|M| above SHOOT_NORM_MAX)
+    single shooting is ill-conditioned: such a point is listed in ``unchecked`` with the
+    reason, not re-checked.  Each shot is capped by what is left of the ``stage``
+    budget; a point the budget leaves out is recorded as cut."""
+    stage = stage or Stage("re-checks", None)
     out = []
     for s_ in br.special_points:
         if s_.kind not in ("BPC", "LPC", "PD", "NS") or s_.index in skip:
             continue
+        what = f"{s_.kind} at k4 = {s_.parameter:.6f}"
         near = br.orbit(s_.index)
         if near.period > period_max:
             continue
-        def largest(orbit, k4, opts=SHOOT):
-            r_ = _shoot(model, orbit, dict(values, k4=k4), opts)
-            return (float(np.max(np.abs(col.nontrivial(r_.multipliers))))
-                    if r_.success else np.nan)
+        norm = _monodromy_norm(near)
+        if norm > SHOOT_NORM_MAX:
+            if unchecked is not None:
+                unchecked.append({"kind": s_.kind, "k4": s_.parameter,
+                                  "period": near.period, "monodromy_norm": norm,
+                                  "reason": f"|M| = {norm:.3g} > {SHOOT_NORM_MAX:g}: single "
+                                            "shooting is ill-conditioned there"})
+            continue
+        if stage.expired:
+            stage.cut(f"{what} not re-checked by shooting")
+            continue
 
-        sides = [largest(near, s_.parameter + dk) for dk in (-2e-3, 2e-3)]
-        how = "max |mu| at k4 -/+ 0.002 by shooting"
-        if not np.all(np.isfinite(sides)) and 0 < s_.index < len(br.rows) - 1:
-            # where the branch is steep the located orbit is no guess 0.002 away: the
-            # neighbouring points of the branch, each at its own k4
+        def largest(orbit, k4, opts=SHOOT):
+            r_ = _shoot(model, orbit, dict(values, k4=k4),
+                        opts.replace(max_time=stage.cap(opts.max_time)))
+            if not r_.success:
+                return np.nan, -1
+            mu = np.abs(col.nontrivial(r_.multipliers))
+            return float(np.max(mu)), int(np.sum(mu > 1.0))
+
+        steep = 0 < s_.index < len(br.rows) - 1
+        sides, how = [(np.nan, -1)] * 2, ""
+        if s_.kind != "LPC" or not steep:
+            sides = [largest(near, s_.parameter + dk) for dk in (-2e-3, 2e-3)]
+            how = "max |mu| at k4 -/+ 0.002 by shooting"
+        if not np.all(np.isfinite([m for m, _ in sides])) and steep and not stage.expired:
+            # where the branch is steep (or folds) the located orbit is no guess 0.002
+            # away: the neighbouring points of the branch, each at its own k4
             ks = [br.rows[s_.index + j][br.parameter] for j in (-1, 1)]
             # (shooting converges slowly there: up to 60 Newton steps)
             sides = [largest(br.orbit(s_.index + j), k, SHOOT.replace(max_iter=60))
                      for j, k in zip((-1, 1), ks, strict=True)]
             how = (f"max |mu| by shooting at the branch's neighbouring points, k4 = "
                    f"{ks[0]:.6f} and {ks[1]:.6f}")
-        out.append(Check(f"{s_.kind} at k4 = {s_.parameter:.6f}: shooting multipliers "
-                         "cross the unit circle", sides[0] < 1 < sides[1], sides, [1, 1],
-                         None, how))
+        if stage.expired:              # the budget ended a shot: not a result of the check
+            stage.cut(f"{what}: re-check by shooting cut short")
+            continue
+        (m0, n0), (m1, n1) = sides
+        if np.isfinite(m0) and m0 >= 1.0:      # already unstable: say how many cross
+            how += f"; multipliers outside the circle: {n0} -> {n1}"
+        out.append(Check(f"{what}: shooting multipliers cross the unit circle",
+                         bool(n0 >= 0 and n1 >= 0 and n0 != n1), [m0, m1], [1, 1], None,
+                         how))
     return out
 
 
-def _one_by_shooting(model, v, orbit, what: str) -> Check:
+def _one_by_shooting(model, v, orbit, what: str, options=SHOOT) -> Check:
     """An LPC re-checked by Poincare shooting at the parameters ``v``: the orbit's
     non-trivial multiplier nearest 1 is 1 (the fold's double multiplier)."""
-    r_ = _shoot(model, orbit, v)
+    r_ = _shoot(model, orbit, v, options)
     mu = col.nontrivial(r_.multipliers) if r_.success else np.array([np.nan])
     gap = float(np.min(np.abs(mu - 1)))
     return Check(f"{what}: a shooting multiplier is 1", gap < 1e-3, gap, 0.0, 1e-3,
                  "|mu - 1| of the non-trivial shooting multiplier nearest 1")
 
 
-def _fold_by_one_parameter_branch(model, v, orbit, what: str) -> Check:
+def _fold_by_one_parameter_branch(model, v, orbit, what: str,
+                                  stage: Stage | None = None) -> Check:
     """A point of a fold curve re-located by a second method: the one-parameter cycle
     branch in k4 through its orbit (pseudo-arclength, regular at a fold; the tangent
     from a bordered solve with a random border), on which the fold is located by its
@@ -538,6 +631,7 @@ def _fold_by_one_parameter_branch(model, v, orbit, what: str) -> Check:
     W = prob.weights(z0)
     t = prob.tangent_solve(z0, np.random.default_rng(0).standard_normal(z0.size))[0]
     t /= np.sqrt(np.sum(W * t * t))
+    stage = stage or Stage("re-check", None)
     opts = cn.ContinuationOptions(ds=0.01, ds_max=0.02, max_steps=60, p_min=0.9 * k4,
                                   p_max=1.1 * k4)
     found = []
@@ -545,7 +639,8 @@ def _fold_by_one_parameter_branch(model, v, orbit, what: str) -> Check:
     if rep.converged:                 # a regular point beside the fold, then both ways
         prob.accept(rep.w)
         for d in (-1, 1):
-            br = cn.continue_branch(prob, rep.w, d * t, opts)
+            br = cn.continue_branch(prob, rep.w, d * t,
+                                    opts.replace(max_time=stage.cap(opts.max_time)))
             found += [s_.parameter for s_ in br.specials("LPC")]
     near = min(found, key=lambda a: abs(a - k4), default=np.nan)
     err = abs(near - k4) / abs(k4)
@@ -554,13 +649,15 @@ def _fold_by_one_parameter_branch(model, v, orbit, what: str) -> Check:
                  "relative k4 difference; LPC located by the tangent test")
 
 
-def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str) -> Check:
+def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str,
+                             stage: Stage | None = None) -> Check:
     """A point of an LPC or BPC curve re-located by a second method: one-parameter
     continuation in k4 at the same other gains on a mesh twice as fine (the orbit's
     intervals halved, then adapted), from orbits at k4 (1 -+ 1e-3), with the fold or
     branch point located by its test function; the nearest one is compared with the
     curve's k4."""
     k4 = v["k4"]
+    stage = stage or Stage("re-check", None)
     found, ntst = [], 2 * (len(orbit.mesh) - 1)
     for side in (-1, 1):
         o = col.refine(orbit, dict(v, k4=k4 * (1 + side * 1e-3)), 2, adapt_passes=1)
@@ -569,8 +666,9 @@ def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str) -> Check:
         fine = o.options.replace(ntst=len(o.mesh) - 1)
         for d in (-1, 1):
             br = analysis.continue_cycles(model, "k4", o, (k4 * 0.99, k4 * 1.01), v,
-                                          cn.ContinuationOptions(ds=0.02, ds_max=0.05,
-                                                                 max_steps=80),
+                                          cn.ContinuationOptions(
+                                              ds=0.02, ds_max=0.05, max_steps=80,
+                                              max_time=stage.cap(120.0)),
                                           collocation=fine, direction=d)
             found += [s_.parameter for s_ in br.specials(kind)]
     near = min(found, key=lambda a: abs(a - k4), default=np.nan)
@@ -580,9 +678,10 @@ def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str) -> Check:
                  f"relative k4 difference; ntst {ntst}, one-parameter {kind} location")
 
 
-def _asymmetric_checks(model, values, asym) -> list[Check]:
+def _asymmetric_checks(model, values, asym, stage: Stage | None = None) -> list[Check]:
     """The branch switched onto at the BPC: it starts, its cycles are asymmetric, and the
-    cycle at k4 = 30 agrees with Poincare shooting."""
+    cycle at k4 = 30 agrees with Poincare shooting (capped by the ``stage`` budget)."""
+    stage = stage or Stage("re-check", None)
     out = [Check("BPC branch switching: the new branch leaves the BPC", len(asym.rows) > 2,
                  len(asym.rows), None, None, asym.message[:200])]
     for u in asym.specials("USER"):
@@ -591,7 +690,12 @@ def _asymmetric_checks(model, values, asym) -> list[Check]:
         out.append(Check(f"k4 = {u.parameter:g} on the switched branch: the cycle is "
                          "asymmetric (max theta1 != -min theta1)", abs(hi + lo) > 1.0,
                          float(hi + lo), 0.0, None, "deg; symmetric cycles have 0"))
-        r_ = _shoot(model, u.point.orbit(), dict(values, k4=u.parameter))
+        if stage.expired:
+            stage.cut(f"the cycle at k4 = {u.parameter:g} on the switched branch not "
+                      "re-checked by shooting")
+            continue
+        r_ = _shoot(model, u.point.orbit(), dict(values, k4=u.parameter),
+                    SHOOT.replace(max_time=stage.cap(SHOOT.max_time)))
         out.append(close(f"k4 = {u.parameter:g} on the switched branch: period, collocation "
                          "vs shooting", r["period"], r_.period if r_.success else np.nan,
                          1e-8))
@@ -602,26 +706,36 @@ def _asymmetric_checks(model, values, asym) -> list[Check]:
 CURVES = {"k3": (1.0, 60.0), "k1": (0.05, 5.0)}
 
 
-def _hopf_curves(model, values, hopf, say, fast=False):
+def _hopf_curves(model, values, hopf, say, fast=False, stage=None):
     """Each Hopf point continued in (k3, k4) and (k1, k4), both ways, with GH, BT and ZH
     points; checks: the (k3, k4) curves are the lines (80) of the closed form, and every
-    GH point is re-checked by the criticality of the Hopf points on either side."""
+    GH point is re-checked by the criticality of the Hopf points on either side.  Each
+    curve's wall time is capped by what is left of the ``stage`` budget."""
+    stage = stage or Stage("curves", None)
     curves, checks = [], []
-    opts = dict(ds=0.1, ds_max=4.0 if fast else 2.0, max_steps=200 if fast else 400,
-                max_time=5.0 if fast else 30.0)
+    opts = dict(ds=0.1, ds_max=4.0 if fast else 2.0, max_steps=200 if fast else 400)
+    own = 5.0 if fast else 30.0
     for i, h in enumerate(sorted(hopf.points, key=lambda h_: h_.value), start=1):
         for other, (lo, hi) in CURVES.items():
             rows, specials = [], []
             for d in (-1, 1):
-                c = cn.hopf_curve(model, h, other, values, bounds=(0.0, 200.0), direction=d,
-                                  options=cn.ContinuationOptions(p_min=lo, p_max=hi, **opts))
+                what = f"the Hopf curve of HB{i} in ({other}, k4), direction {d:+d}"
+                if stage.expired:
+                    stage.cut(f"{what} not computed")
+                    continue
+                c = _bounded(stage, what, own, lambda t, h=h, o=other, d=d, lo=lo, hi=hi:
+                             cn.hopf_curve(model, h, o, values, bounds=(0.0, 200.0),
+                                           direction=d, options=cn.ContinuationOptions(
+                                               p_min=lo, p_max=hi, max_time=t, **opts)))
                 part = c.rows if d == 1 else c.rows[::-1]
-                rows += part if d == -1 else part[1:]
+                rows += part if d == -1 or not rows else part[1:]
                 for s_ in c.special_points:
                     if s_.kind in ("GH", "BT", "ZH"):
                         r = c.rows[s_.index]
                         specials.append({"kind": s_.kind, "k4": r["k4"], other: r[other],
                                          "omega": r["omega"]})
+            if not rows:
+                continue
             out = [{"k4": r["k4"], other: r[other], "omega": r["omega"],
                     "l1_kuznetsov": r["l1_kuznetsov"]} for r in rows]
             curves.append({"kind": "HB", "from": f"HB{i}", "parameters": [other, "k4"],
@@ -636,14 +750,16 @@ def _hopf_curves(model, values, hopf, say, fast=False):
     return curves, checks
 
 
-def _cycle_curves(model, values, sources, fast=False):
+def _cycle_curves(model, values, sources, fast=False, stage=None):
     """The BPC and LPC points of the cycle branches continued in (k3, k4), both ways
     (:func:`workbench.cycle_curves.cycle_curve`), with the cusps of cycles on the fold
     curve and the reason each end ends; checks at a point half way along each half, by
     a second method: a BPC point re-located on a twice finer mesh, an LPC point on the
     one-parameter branch.  (Poincare shooting re-checks the points on the branches;
     along the BPC curve, near its turn in k3, several symmetric cycles lie close
-    together and shooting from the curve's orbit converges to another one.)"""
+    together and shooting from the curve's orbit converges to another one.)  Each curve
+    and each re-check is capped by what is left of the ``stage`` budget."""
+    stage = stage or Stage("curves", None)
     lo, hi = CURVES["k3"]
     opts = cn.ContinuationOptions(p_min=lo, p_max=hi, ds=0.05, ds_max=1.0 if fast else 0.5,
                                   max_steps=60 if fast else 300,
@@ -656,7 +772,15 @@ def _cycle_curves(model, values, sources, fast=False):
         label = f"{kind}{count[kind]}"
         rows, specials, ends = [], [], []
         for d in (-1, 1):
-            c = cyc.cycle_curve(sp_, "k3", options=opts, bounds=(0.0, 200.0), direction=d)
+            what = f"the {label} curve in (k3, k4), direction {d:+d}"
+            if stage.expired:
+                stage.cut(f"{what} not computed")
+                ends.append({"status": "time_limit", "message": "not computed: the stage "
+                             "budget was used up"})
+                continue
+            c = _bounded(stage, what, opts.max_time, lambda t, sp_=sp_, d=d: cyc.cycle_curve(
+                sp_, "k3", options=opts.replace(max_time=t), bounds=(0.0, 200.0),
+                direction=d))
             if not c.rows:
                 ends.append({"status": c.status, "message": c.message})
                 continue
@@ -665,7 +789,7 @@ def _cycle_curves(model, values, sources, fast=False):
                      "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
                      **({"normal_form_b": r["normal_form_b"]} if kind == "LPC" else {})}
                     for r in c.rows]
-            rows = part[::-1] + rows if d == -1 else rows + part[1:]
+            rows = part[::-1] + rows if d == -1 else rows + (part[1:] if rows else part)
             for s_ in c.special_points:
                 if s_.kind == "CPC":
                     r = c.rows[s_.index]
@@ -679,10 +803,17 @@ def _cycle_curves(model, values, sources, fast=False):
                 r = c.rows[i]
                 vi, oi = dict(values, k3=r["k3"], k4=r["k4"]), c.orbit(i)
                 what = f"{label} curve at k3 = {r['k3']:.4f}, k4 = {r['k4']:.6f}"
+                if stage.expired:
+                    stage.cut(f"{what} not re-checked")
+                    continue
                 if kind == "BPC":
-                    checks.append(_relocated_on_finer_mesh(model, vi, oi, kind, what))
+                    check = _relocated_on_finer_mesh(model, vi, oi, kind, what, stage)
                 else:
-                    checks.append(_fold_by_one_parameter_branch(model, vi, oi, what))
+                    check = _fold_by_one_parameter_branch(model, vi, oi, what, stage)
+                if stage.expired:         # the budget ended it: not a result of the check
+                    stage.cut(f"{what}: re-check cut short")
+                else:
+                    checks.append(check)
         curves.append({"kind": kind, "from": label, "parameters": ["k3", "k4"],
                        "start_k4": sp_.parameter, "rows": rows, "special_points": specials,
                        "ends": ends})

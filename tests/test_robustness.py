@@ -26,7 +26,7 @@ from workbench.report import atomic_folder, check_target
 NAMES = sorted(P.registry())
 #: Statuses a legitimate override may end in: success, or a named phenomenon/solve status.
 NAMED = ("success", "checks_failed", "no_hopf_point", "no_cycle", "nonsmooth_model",
-         "user_points_missing", "bad_interval")
+         "user_points_missing", "bad_interval", "time_limit")
 
 
 # ------------------------------------------------------------------ checks and overrides
@@ -98,8 +98,66 @@ def test_the_manifest_records_the_values_used(tmp_path):
 def test_fast_mode_honours_explicit_overrides():
     GB = P.get("gritli-bifurcation").module
 
-    assert P.fast_values(GB.FAST, {"t_fig5": 300.0}, True) == {"t_transient": 30.0}
+    assert P.fast_values(GB.FAST, {"t_fig5": 300.0}, True) == {"t_transient": 30.0,
+                                                               "stage_time": 60.0}
+    assert P.fast_values(GB.FAST, {"stage_time": 5.0}, True) == {"t_fig5": 150.0,
+                                                                 "t_transient": 30.0}
     assert P.fast_values(GB.FAST, {}, False) == {}
+
+
+#: The stages of gritli-bifurcation that always run, each with its wall time in the
+#: manifest (paper_override and fig5 run when the branch reaches the Fig. 4 cycles).
+GB_STAGES = ("equilibria", "branch", "cycles", "bpc", "branch_hb1", "branch_bpc", "curves",
+             "simulation_diagram")
+#: A generous bound on one fast run on 2 shared cores (issue 27: 351 s before, at
+#: k3 = 30, and the defaults in about 140 s); fast mode's stage budgets are 60 s.
+GB_WALL_S = 240.0
+
+
+@pytest.mark.parametrize("ov", [
+    # k3 = 30: the branch from HB2 folds below k4 = 27.2 and ends on a homoclinic orbit
+    # with a cascade of BPC and PD points; the switched branch has NS and PD points where
+    # single shooting is ill-conditioned (issue 27)
+    pytest.param({"k3": 30.0}, id="k3=30"),
+    pytest.param({"k3": 50.0}, id="k3=50", marks=pytest.mark.slow),
+    pytest.param({"k1": 2.0}, id="k1=2", marks=pytest.mark.slow)])
+def test_gritli_bifurcation_fast_mode_is_bounded_at_other_gains(ov, tmp_path):
+    """Fast mode at gains that change the diagram: it ends in a Status with its results
+    written and one wall time per stage in the manifest, within GB_WALL_S."""
+    from workbench.core import Status
+
+    spec = P.get("gritli-bifurcation")
+    t0 = time.perf_counter()
+    res = P.solve("gritli-bifurcation", ov, fast=True)
+    folder = P.write(res, tmp_path / "out", spec, ov, True, figures=False)
+    wall = time.perf_counter() - t0
+    assert Status.of(res.status) == res.status
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["status"] == res.status and summary["branches"]
+    assert (folder / "branch.csv").exists() and (folder / "checks.csv").exists()
+    man = json.loads((folder / "manifest.json").read_text())
+    times = man["timings_s"]
+    assert set(GB_STAGES) <= set(times), times
+    assert all(times[k] >= 0 for k in GB_STAGES)
+    assert sum(times[k] for k in times if k not in ("total", "write")) <= times["total"]
+    if res.status == "time_limit":      # a stage hit its budget: named, with the setting
+        assert "stage '" in res.message and "stage_time" in res.message, res.message
+    assert wall < GB_WALL_S, (wall, times)
+
+
+def test_a_stage_that_hits_its_budget_ends_the_run_in_time_limit(tmp_path):
+    """A tiny stage budget: every stage stops at it, what was computed is written, and
+    the status and message name the stages and the setting to raise."""
+    spec = P.get("gritli-bifurcation")
+    ov = {"stage_time": 1.0}
+    res = P.solve("gritli-bifurcation", ov, fast=True)
+    assert res.status in ("time_limit", "branch_time_limit"), res.message
+    assert re.search(r"stage '\w+' hit its 1 s budget", res.message), res.message
+    assert "raise stage_time" in res.message
+    folder = P.write(res, tmp_path / "out", spec, ov, True, figures=False)
+    man = json.loads((folder / "manifest.json").read_text())
+    assert {"equilibria", "branch"} <= set(man["timings_s"])
+    assert man["status"] == res.status
 
 
 def _solve(name, ov):

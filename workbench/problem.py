@@ -138,11 +138,13 @@ class Stop(Exception):
     """
 
     def __init__(self, status: str, message: str, *, checks: list | None = None,
-                 tables: list | None = None, summary: dict | None = None) -> None:
+                 tables: list | None = None, summary: dict | None = None,
+                 timings: Mapping[str, float] | None = None) -> None:
         super().__init__(message)
         self.status, self.message = status, message
         self.checks, self.tables = list(checks or []), list(tables or [])
         self.summary = dict(summary or {})
+        self.timings = dict(timings or {})
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -208,23 +210,107 @@ class ProblemResult(Result):
         raise KeyError(name)
 
 
-class Timer:
-    """Records wall times of named stages: ``with timer("stage"): ...``."""
+class Stage:
+    """One timed stage of a run and its time budget (``budget`` seconds, None for none):
+    what :meth:`Timer.__call__` yields.
 
-    def __init__(self) -> None:
+    The budget is counted in CPU seconds of this process, which on an idle machine is
+    the wall time: on a machine shared with other jobs the wall time stretches, but what
+    the budget admits, and so the results, stay the same.  A stage passes what is left
+    down to the toolkit's own wall-time bounds (``ContinuationOptions.max_time``,
+    ``ShootingOptions.max_time``) with :meth:`cap`, asks :attr:`expired` before each
+    further unit of work, and records with :meth:`cut` what the budget left out; the
+    run's status then names the stage."""
+
+    def __init__(self, name: str, budget: float | None,
+                 slowdown: Callable[[], float] = lambda: 1.0) -> None:
+        self.name, self.budget, self.slowdown = name, budget, slowdown
+        self.t0, self.cpu0 = time.perf_counter(), time.process_time()
+        self.cuts: list[str] = []
+
+    def elapsed(self) -> float:
+        """Wall seconds since the stage started."""
+        return time.perf_counter() - self.t0
+
+    def used(self) -> float:
+        """CPU seconds of this process since the stage started (what the budget counts)."""
+        return time.process_time() - self.cpu0
+
+    def left(self) -> float:
+        """CPU seconds left of the budget (inf without one; never negative)."""
+        if self.budget is None:
+            return float("inf")
+        return max(0.0, self.budget - self.used())
+
+    @property
+    def expired(self) -> bool:
+        """True once the budget is used up."""
+        return self.left() <= 0.0
+
+    def cap(self, max_time: float, floor: float = 1.0) -> float:
+        """A solver's own wall-time limit ``max_time`` (seconds on an idle machine),
+        lowered to what is left of the budget (at least ``floor``, so that a started
+        solve returns its best iterate), and stretched by the machine's current
+        slowdown (wall over CPU time of the run so far, 1 on an idle machine, at most
+        10), so that other jobs on the machine do not end a solve earlier."""
+        return float(min(max_time, max(floor, self.left())) * self.slowdown())
+
+    def capped(self, max_time: float) -> bool:
+        """True when the budget, not ``max_time``, sets :meth:`cap` now."""
+        return self.left() < max_time
+
+    def cut(self, what: str) -> None:
+        """Record that the budget cut ``what`` short (kept: what was computed)."""
+        if what not in self.cuts:
+            self.cuts.append(what)
+
+
+class Timer:
+    """Records wall times of named stages: ``with timer("stage") as stage: ...``.
+
+    ``budget`` (seconds, or None) is the time budget of every stage (CPU seconds, see
+    :class:`Stage`) and ``setting`` the name of the problem setting that sets it (named
+    in the message of a run whose stage hit its budget).  :attr:`cpu` holds the CPU
+    seconds of each stage beside the wall seconds of :meth:`total`."""
+
+    def __init__(self, budget: float | None = None, setting: str = "") -> None:
         self.times: dict[str, float] = {}
-        self._t0 = time.perf_counter()
+        self.cpu: dict[str, float] = {}
+        self.budget, self.setting = budget, setting
+        self.cuts: dict[str, list[str]] = {}
+        self._t0, self._cpu0 = time.perf_counter(), time.process_time()
+
+    def slowdown(self) -> float:
+        """Wall over CPU time of the run so far, in [1, 10] (1 until 0.5 s of CPU)."""
+        cpu = time.process_time() - self._cpu0
+        if cpu < 0.5:
+            return 1.0
+        return float(min(10.0, max(1.0, (time.perf_counter() - self._t0) / cpu)))
 
     @contextmanager
-    def __call__(self, stage: str) -> Iterator[None]:
-        t = time.perf_counter()
+    def __call__(self, stage: str, budget: float | None = None) -> Iterator[Stage]:
+        st = Stage(stage, self.budget if budget is None else budget, self.slowdown)
         try:
-            yield
+            yield st
         finally:
-            self.times[stage] = self.times.get(stage, 0.0) + time.perf_counter() - t
+            self.times[stage] = self.times.get(stage, 0.0) + st.elapsed()
+            self.cpu[stage] = self.cpu.get(stage, 0.0) + st.used()
+            if st.cuts:
+                self.cuts.setdefault(stage, []).extend(st.cuts)
 
     def total(self) -> dict[str, float]:
         return {**self.times, "total": time.perf_counter() - self._t0}
+
+    def limit_message(self) -> str:
+        """What the stage budgets cut, naming each stage and the setting to raise ("" if
+        nothing was cut)."""
+        if not self.cuts:
+            return ""
+        parts = [f"stage '{k}' hit its {self.budget:g} s budget ({'; '.join(v)})"
+                 for k, v in self.cuts.items()]
+        how = (f"; raise {self.setting} (--set {self.setting}=...) for the complete run"
+               if self.setting else "")
+        return ", ".join(parts) + how
 
 
 # ----------------------------------------------------------------------- registry
@@ -411,7 +497,8 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
     except Stop as stop:
         res = ProblemResult(status=stop.status, message=stop.message, options=None, name=name,
                             summary=stop.summary, tables=stop.tables, checks=stop.checks,
-                            params=spec.parameters.values(overrides), seed=seed)
+                            params=spec.parameters.values(overrides), seed=seed,
+                            timings=stop.timings)
     checks = [c.for_overrides(overrides, spec.parameters) for c in res.checks]
     status, message = res.status, res.message
     if status in ("success", "checks_failed"):
