@@ -9,6 +9,11 @@
   beside the convergence observed in the simulation.
 * Table: period and max theta1 by collocation and by Poincare shooting (11), the
   simulation route, and the paper's values, with the gaps explained (errata README).
+
+Each stage (timed in the manifest's ``timings_s``) has a budget of ``stage_time`` CPU
+seconds (:class:`workbench.problem.Stage`), passed down to the continuations' and the
+shooting's own wall-time limits; a stage that hits it keeps what it computed and the run
+ends in ``time_limit``, naming the stage and what was cut.
 """
 
 from __future__ import annotations

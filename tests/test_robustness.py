@@ -119,7 +119,9 @@ GB_WALL_S = 240.0
     # with a cascade of BPC and PD points; the switched branch has NS and PD points where
     # single shooting is ill-conditioned (issue 27)
     pytest.param({"k3": 30.0}, id="k3=30"),
-    pytest.param({"k3": 50.0}, id="k3=50", marks=pytest.mark.slow),
+    # k3 = 25: both Hopf points move down (HB2 at k4 = 17.7)
+    pytest.param({"k3": 25.0}, id="k3=25", marks=pytest.mark.slow),
+    # k1 = 2: HB2 moves past the Fig. 4 values (k4 = 28.56)
     pytest.param({"k1": 2.0}, id="k1=2", marks=pytest.mark.slow)])
 def test_gritli_bifurcation_fast_mode_is_bounded_at_other_gains(ov, tmp_path):
     """Fast mode at gains that change the diagram: it ends in a Status with its results

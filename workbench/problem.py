@@ -133,8 +133,9 @@ class Stop(Exception):
     it studies (no Hopf point for these gains, a branch that cannot reach its end).
 
     :func:`solve` turns it into a :class:`ProblemResult` with ``status`` and ``message``
-    and whatever was computed before (``checks``, ``tables``, ``summary``), so the
-    results folder is written and the CLI exits with status 1, never a traceback.
+    and whatever was computed before (``checks``, ``tables``, ``summary``, the stage
+    ``timings``), so the results folder is written and the CLI exits with status 1,
+    never a traceback.
     """
 
     def __init__(self, status: str, message: str, *, checks: list | None = None,
