@@ -109,9 +109,11 @@ def test_fast_mode_honours_explicit_overrides():
 #: manifest (paper_override and fig5 run when the branch reaches the Fig. 4 cycles).
 GB_STAGES = ("equilibria", "branch", "cycles", "bpc", "branch_hb1", "branch_bpc", "curves",
              "simulation_diagram")
-#: A generous bound on one fast run on 2 shared cores (issue 27: 351 s before, at
-#: k3 = 30, and the defaults in about 140 s); fast mode's stage budgets are 60 s.
-GB_WALL_S = 240.0
+#: A generous bound on one fast run, in CPU seconds of the process (the wall time on an
+#: idle 2-core machine; issue 27: the run at k3 = 30 took 351 s before, with nothing
+#: written for minutes). Fast mode's stage budgets are 60 CPU seconds each; on a machine
+#: shared with other jobs the wall time stretches, so the bound is on the CPU time.
+GB_CPU_S = 240.0
 
 
 @pytest.mark.parametrize("ov", [
@@ -125,14 +127,14 @@ GB_WALL_S = 240.0
     pytest.param({"k1": 2.0}, id="k1=2", marks=pytest.mark.slow)])
 def test_gritli_bifurcation_fast_mode_is_bounded_at_other_gains(ov, tmp_path):
     """Fast mode at gains that change the diagram: it ends in a Status with its results
-    written and one wall time per stage in the manifest, within GB_WALL_S."""
+    written and one wall time per stage in the manifest, within GB_CPU_S."""
     from workbench.core import Status
 
     spec = P.get("gritli-bifurcation")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = P.solve("gritli-bifurcation", ov, fast=True)
     folder = P.write(res, tmp_path / "out", spec, ov, True, figures=False)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     assert Status.of(res.status) == res.status
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["status"] == res.status and summary["branches"]
@@ -142,9 +144,10 @@ def test_gritli_bifurcation_fast_mode_is_bounded_at_other_gains(ov, tmp_path):
     assert set(GB_STAGES) <= set(times), times
     assert all(times[k] >= 0 for k in GB_STAGES)
     assert sum(times[k] for k in times if k not in ("total", "write")) <= times["total"]
+    assert set(GB_STAGES) <= set(man["settings"]["stage_cpu_s"])
     if res.status == "time_limit":      # a stage hit its budget: named, with the setting
         assert "stage '" in res.message and "stage_time" in res.message, res.message
-    assert wall < GB_WALL_S, (wall, times)
+    assert cpu < GB_CPU_S, (cpu, wall, times)
 
 
 def test_a_stage_that_hits_its_budget_ends_the_run_in_time_limit(tmp_path):
