@@ -362,3 +362,32 @@ def test_the_same_run_gives_the_same_bytes(tmp_path, name, ov):
                                      if p.name != "manifest.json")
     for n in names:
         assert (folders[0] / n).read_bytes() == (folders[1] / n).read_bytes(), n
+
+
+def test_a_stage_budget_caps_the_solvers_and_names_the_stage():
+    """Timer/Stage: the budget counts CPU seconds; cap() lowers a solver's own limit to
+    what is left (never below the floor, never above the solver's own), cut() is
+    reported with the stage and the setting; without a budget nothing changes."""
+    timer = P.Timer(0.2, "stage_time")
+    with timer("idle") as stage:
+        # 0.2 s left, below the 1 s floor: the floor, stretched by the slowdown
+        assert stage.cap(60.0) == pytest.approx(stage.slowdown(), rel=1e-2)
+        assert stage.cap(0.5, floor=0.01) <= 0.5 * stage.slowdown() * 1.01
+        assert not stage.expired and stage.capped(60.0) and not stage.capped(0.1)
+    with timer("busy") as stage:
+        x = 0.0
+        while not stage.expired:         # burn CPU until the budget is used up
+            x += sum(i * i for i in range(1000))
+        assert stage.used() >= 0.2 and stage.left() == 0.0
+        assert stage.cap(60.0, floor=1.0) == pytest.approx(1.0 * stage.slowdown())
+        stage.cut("the rest not computed")
+    assert set(timer.total()) == {"idle", "busy", "total"}
+    assert timer.cpu["busy"] >= 0.2 and timer.times["busy"] > 0
+    msg = timer.limit_message()
+    assert "stage 'busy' hit its 0.2 s budget (the rest not computed)" in msg
+    assert "raise stage_time" in msg and "idle" not in msg
+    free = P.Timer()
+    with free("any") as stage:
+        assert stage.left() == float("inf")
+        assert stage.cap(7.0) == pytest.approx(7.0 * stage.slowdown(), rel=1e-2)
+    assert free.limit_message() == ""
