@@ -391,3 +391,14 @@ def test_a_stage_budget_caps_the_solvers_and_names_the_stage():
         assert stage.left() == float("inf")
         assert stage.cap(7.0) == pytest.approx(7.0 * stage.slowdown(), rel=1e-2)
     assert free.limit_message() == ""
+
+
+def test_a_removed_phenomenon_keeps_the_stage_timings(tmp_path):
+    """A run that ends early (k3 = 50 moves HB2 past k4_end: no supercritical Hopf point)
+    still writes the wall time of the stages it ran."""
+    spec = P.get("gritli-bifurcation")
+    res = P.solve("gritli-bifurcation", {"k3": 50.0}, fast=True)
+    assert res.status == "no_hopf_point", res.message
+    folder = P.write(res, tmp_path / "out", spec, {"k3": 50.0}, True, figures=False)
+    times = json.loads((folder / "manifest.json").read_text())["timings_s"]
+    assert {"equilibria", "total"} <= set(times) and times["equilibria"] <= times["total"]
