@@ -86,7 +86,7 @@ NEAR_HOPF = 0.062
 DEFAULTS = "Table 1 values, Appendix 1.2 gains"
 MODEL_NAMES = tuple(p.name for p in gritli.physical_parameters() + gritli.gain_parameters())
 DEFAULT_SEED = 0
-#: Fast mode's shorter simulations, used unless the user sets them explicitly.
+#: Fast mode's shorter simulations and stage budgets, used unless the user sets them.
 FAST = {"t_fig5": 150.0, "t_transient": 30.0, "stage_time": 60.0}
 SECTION = sh.Section((0.0, 0.0, 1.0, 0.0), 0.0, -1)   # (11): x3 = p1 = 0, x3' < 0
 SHOOT = sh.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
@@ -110,7 +110,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     allv, values = problem_values(PARAMETERS, params, model)
     ntst, deg = allv["ntst"], allv["degree"]
     allv |= fast_values(FAST, params, fast)
-    # every stage has a wall-time budget, passed down to the solvers' own bounds
+    # every stage has a time budget (CPU seconds), passed down to the solvers' bounds
     timer.budget, timer.setting = allv["stage_time"], "stage_time"
     unchecked: list[dict] = []            # special points not re-checked by shooting
     t_fig5, t_trans = allv["t_fig5"], allv["t_transient"]
