@@ -26,7 +26,7 @@ from workbench.report import atomic_folder, check_target
 NAMES = sorted(P.registry())
 #: Statuses a legitimate override may end in: success, or a named phenomenon/solve status.
 NAMED = ("success", "checks_failed", "no_hopf_point", "no_cycle", "nonsmooth_model",
-         "user_points_missing", "bad_interval")
+         "user_points_missing", "bad_interval", "time_limit")
 
 
 # ------------------------------------------------------------------ checks and overrides
@@ -98,8 +98,71 @@ def test_the_manifest_records_the_values_used(tmp_path):
 def test_fast_mode_honours_explicit_overrides():
     GB = P.get("gritli-bifurcation").module
 
-    assert P.fast_values(GB.FAST, {"t_fig5": 300.0}, True) == {"t_transient": 30.0}
+    assert P.fast_values(GB.FAST, {"t_fig5": 300.0}, True) == {"t_transient": 30.0,
+                                                               "stage_time": 60.0}
+    assert P.fast_values(GB.FAST, {"stage_time": 5.0}, True) == {"t_fig5": 150.0,
+                                                                 "t_transient": 30.0}
     assert P.fast_values(GB.FAST, {}, False) == {}
+
+
+#: The stages of gritli-bifurcation that always run, each with its wall time in the
+#: manifest (paper_override and fig5 run when the branch reaches the Fig. 4 cycles).
+GB_STAGES = ("equilibria", "branch", "cycles", "bpc", "branch_hb1", "branch_bpc", "curves",
+             "simulation_diagram")
+#: A generous bound on one fast run, in CPU seconds of the process (the wall time on an
+#: idle 2-core machine; issue 27: the run at k3 = 30 took 351 s before, with nothing
+#: written for minutes). Fast mode's stage budgets are 60 CPU seconds each; on a machine
+#: shared with other jobs the wall time stretches, so the bound is on the CPU time.
+GB_CPU_S = 240.0
+
+
+@pytest.mark.parametrize("ov", [
+    # k3 = 30: the branch from HB2 folds below k4 = 27.2 and ends on a homoclinic orbit
+    # with a cascade of BPC and PD points; the switched branch has NS and PD points where
+    # single shooting is ill-conditioned (issue 27)
+    pytest.param({"k3": 30.0}, id="k3=30"),
+    # k3 = 25: both Hopf points move down (HB2 at k4 = 17.7)
+    pytest.param({"k3": 25.0}, id="k3=25", marks=pytest.mark.slow),
+    # k1 = 2: HB2 moves past the Fig. 4 values (k4 = 28.56)
+    pytest.param({"k1": 2.0}, id="k1=2", marks=pytest.mark.slow)])
+def test_gritli_bifurcation_fast_mode_is_bounded_at_other_gains(ov, tmp_path):
+    """Fast mode at gains that change the diagram: it ends in a Status with its results
+    written and one wall time per stage in the manifest, within GB_CPU_S."""
+    from workbench.core import Status
+
+    spec = P.get("gritli-bifurcation")
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = P.solve("gritli-bifurcation", ov, fast=True)
+    folder = P.write(res, tmp_path / "out", spec, ov, True, figures=False)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    assert Status.of(res.status) == res.status
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["status"] == res.status and summary["branches"]
+    assert (folder / "branch.csv").exists() and (folder / "checks.csv").exists()
+    man = json.loads((folder / "manifest.json").read_text())
+    times = man["timings_s"]
+    assert set(GB_STAGES) <= set(times), times
+    assert all(times[k] >= 0 for k in GB_STAGES)
+    assert sum(times[k] for k in times if k not in ("total", "write")) <= times["total"]
+    assert set(GB_STAGES) <= set(man["settings"]["stage_cpu_s"])
+    if res.status == "time_limit":      # a stage hit its budget: named, with the setting
+        assert "stage '" in res.message and "stage_time" in res.message, res.message
+    assert cpu < GB_CPU_S, (cpu, wall, times)
+
+
+def test_a_stage_that_hits_its_budget_ends_the_run_in_time_limit(tmp_path):
+    """A tiny stage budget: every stage stops at it, what was computed is written, and
+    the status and message name the stages and the setting to raise."""
+    spec = P.get("gritli-bifurcation")
+    ov = {"stage_time": 1.0}
+    res = P.solve("gritli-bifurcation", ov, fast=True)
+    assert res.status in ("time_limit", "branch_time_limit"), res.message
+    assert re.search(r"stage '\w+' hit its 1 s budget", res.message), res.message
+    assert "raise stage_time" in res.message
+    folder = P.write(res, tmp_path / "out", spec, ov, True, figures=False)
+    man = json.loads((folder / "manifest.json").read_text())
+    assert {"equilibria", "branch"} <= set(man["timings_s"])
+    assert man["status"] == res.status
 
 
 def _solve(name, ov):
@@ -622,3 +685,43 @@ def test_safe_name_keeps_plain_names_and_separates_long_ones():
     assert a != b and len(a.encode()) <= 120 and len(b.encode()) <= 120
     assert "/" not in safe_name("a/b") and "\n" not in safe_name("a\nb")
     assert "\x00" not in safe_name("a\x00b")
+
+
+def test_a_stage_budget_caps_the_solvers_and_names_the_stage():
+    """Timer/Stage: the budget counts CPU seconds; cap() lowers a solver's own limit to
+    what is left (never below the floor, never above the solver's own), cut() is
+    reported with the stage and the setting; without a budget nothing changes."""
+    timer = P.Timer(0.2, "stage_time")
+    with timer("idle") as stage:
+        # 0.2 s left, below the 1 s floor: the floor, stretched by the slowdown
+        assert stage.cap(60.0) == pytest.approx(stage.slowdown(), rel=1e-2)
+        assert stage.cap(0.5, floor=0.01) <= 0.5 * stage.slowdown() * 1.01
+        assert not stage.expired and stage.capped(60.0) and not stage.capped(0.1)
+    with timer("busy") as stage:
+        x = 0.0
+        while not stage.expired:         # burn CPU until the budget is used up
+            x += sum(i * i for i in range(1000))
+        assert stage.used() >= 0.2 and stage.left() == 0.0
+        assert stage.cap(60.0, floor=1.0) == pytest.approx(1.0 * stage.slowdown())
+        stage.cut("the rest not computed")
+    assert set(timer.total()) == {"idle", "busy", "total"}
+    assert timer.cpu["busy"] >= 0.2 and timer.times["busy"] > 0
+    msg = timer.limit_message()
+    assert "stage 'busy' hit its 0.2 s budget (the rest not computed)" in msg
+    assert "raise stage_time" in msg and "idle" not in msg
+    free = P.Timer()
+    with free("any") as stage:
+        assert stage.left() == float("inf")
+        assert stage.cap(7.0) == pytest.approx(7.0 * stage.slowdown(), rel=1e-2)
+    assert free.limit_message() == ""
+
+
+def test_a_removed_phenomenon_keeps_the_stage_timings(tmp_path):
+    """A run that ends early (k3 = 50 moves HB2 past k4_end: no supercritical Hopf point)
+    still writes the wall time of the stages it ran."""
+    spec = P.get("gritli-bifurcation")
+    res = P.solve("gritli-bifurcation", {"k3": 50.0}, fast=True)
+    assert res.status == "no_hopf_point", res.message
+    folder = P.write(res, tmp_path / "out", spec, {"k3": 50.0}, True, figures=False)
+    times = json.loads((folder / "manifest.json").read_text())["timings_s"]
+    assert {"equilibria", "total"} <= set(times) and times["equilibria"] <= times["total"]
