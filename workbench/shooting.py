@@ -191,8 +191,16 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
                  max_iter=opts.max_iter, backtrack=12, accept=accept, check_step=in_range)
     nrm, x0, T, M, it, failure = (rep.residual, rep.w[:n], float(rep.w[n]), rep.lu,
                                   rep.steps, rep.message)
-    converged = M is not None and nrm <= opts.tol * max(1.0, float(np.max(np.abs(x0))))
-    if not converged:
+    scale = max(1.0, float(np.max(np.abs(x0))))
+    converged = M is not None and nrm <= opts.tol * scale
+    # The residual phi_T(x0) - x0 carries the integrator's global error, which the flow
+    # amplifies like |M|: below about integrator_tol |M| |x0| no Newton step can reduce
+    # it (an orbit that passes near a saddle, |M| >> 1).  A Newton that stalls under
+    # 100 times that floor has converged to the attainable accuracy, and says so.
+    floor = (100 * opts.integrator_tol * max(1.0, float(np.max(np.abs(M)))) * scale
+             if M is not None else 0.0)
+    attained = not converged and M is not None and nrm <= floor
+    if not (converged or attained):
         return ShootingResult(status="not_converged",
                               message=f"shooting Newton did not converge (best residual {nrm:.2e})"
                               f"{failure}; try a closer guess or a larger "
@@ -221,6 +229,9 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     else:
         status, msg = "success", (f"converged in {it} Newton steps, T = {T:.10g}, "
                                   f"trivial multiplier error {triv:.1e}")
+        if attained:
+            msg += (f" (residual {nrm:.1e}: the attainable accuracy, 100 integrator_tol "
+                    f"|M| |x0| = {floor:.1e}, above tol)")
     return ShootingResult(status=status, message=msg, options=opts, x0=x0, period=T,
                           multipliers=mu, trivial_error=triv, stable=stable, residual=nrm,
                           iterations=it, t=sim.t, x=sim.x)
