@@ -468,9 +468,9 @@ class BranchProblem:
         instance the refined Hopf point at an HB; {} by default."""
         return {}
 
-    def comparable(self, row: dict) -> bool:
-        """Whether a row's test functions may be compared with its neighbours' (a row
-        that is not accurate enough never brackets a special point)."""
+    def comparable(self, row: dict, kind: Any = None) -> bool:
+        """Whether a row's test function ``kind`` may be compared with its neighbours'
+        (a row that is not accurate enough for it never brackets a special point)."""
         return True
 
     def ended(self, z: np.ndarray, row: dict, options: "ContinuationOptions | None" = None
@@ -820,8 +820,10 @@ class CycleProblem(BranchProblem):
         big = float(max(1.0, np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
         merr = col.mesh_error(self.sys, z[:-1], self.mesh)
         o = self.opts
-        accurate = bool(np.isfinite(big) and _trivial_accuracy(multipliers) <= o.trivial_tol
-                        and merr <= o.accuracy_mesh_tol and big <= o.monodromy_max)
+        resolved = bool(merr <= o.accuracy_mesh_tol)
+        accurate = bool(resolved and np.isfinite(big)
+                        and _trivial_accuracy(multipliers) <= o.trivial_tol
+                        and big <= o.monodromy_max)
         lo, hi = self.sys.extrema(z[:-1], self.mesh)
         real = mu[np.abs(mu.imag) <= 1e-8 * np.maximum(1.0, np.abs(mu))].real
         pd = np.prod((mu + 1) / (1 + np.abs(mu))) if mu.size else 1.0
@@ -829,7 +831,8 @@ class CycleProblem(BranchProblem):
                  for j in range(i + 1, len(mu))]
         row = {self.name: float(z[-1]), "period": float(z[-2]), "multipliers": multipliers,
                "stable": stable, "n_unstable": int(np.sum(np.abs(mu) > 1)),
-               "trivial_error": triv, "mesh_error": float(merr), "accurate": accurate,
+               "trivial_error": triv, "mesh_error": float(merr), "resolved": resolved,
+               "accurate": accurate,
                "monodromy_norm": big,
                "ntst": self.sys.N,
                "mu_plus": float(real[np.argmin(np.abs(real - 1))]) if real.size else None,
@@ -841,8 +844,15 @@ class CycleProblem(BranchProblem):
             row[f"{s}_max"], row[f"{s}_min"] = float(hi[i]), float(lo[i])
         return row
 
-    def comparable(self, row: dict) -> bool:
-        """Test functions are compared only between accurate rows."""
+    def comparable(self, row: dict, kind: Any = None) -> bool:
+        """Test functions are compared only between rows accurate enough for them: the
+        fold's (LPC: the tangent's parameter component) needs the orbit resolved on its
+        mesh (``resolved``); the multiplier tests (BPC, PD, NS) need the multipliers
+        too (``accurate``: the trivial one at 1, |M| bounded).  Along a canard
+        explosion |M| reaches 1e8 and more while the orbits stay resolved: its fold of
+        cycles is found, no multiplier event is."""
+        if kind in self.tangent_tests:
+            return bool(row.get("resolved", row.get("accurate", True)))
         return bool(row.get("accurate", True))
 
     def confirm(self, kind, row):
@@ -851,7 +861,10 @@ class CycleProblem(BranchProblem):
         second multiplier at +1 (besides the trivial one; at a fold it is a Jordan pair,
         split by the square root of the location error), NS a complex pair on |mu| = 1."""
         if not row.get("accurate", True):
-            return False
+            # an LPC located on a resolved orbit whose multipliers cannot be trusted (a
+            # canard, |M| >> 1): the fold is the tangent's turn; the multipliers can
+            # neither confirm nor refute it, but a Hopf point can
+            return bool(kind == "LPC" and row.get("resolved") and not self._hopf_like(row))
         mu = col.nontrivial(row["multipliers"])
         if kind == "NS":
             on = [m for m in mu if abs(abs(m) - 1) < 1e-4 and abs(m.imag) > 1e-6]
@@ -871,10 +884,11 @@ class CycleProblem(BranchProblem):
         """The end of a family (contract of :meth:`BranchProblem.ended`).
 
         'period_blowup' when the period exceeds ``options.max_period_ratio`` times the
-        first (as before); 'homoclinic' when, with the period grown past twice the first,
-        |M| exceeds ``opts.monodromy_max`` or the mesh error estimate exceeds
-        100 ``opts.accuracy_mesh_tol`` (the orbit spends ever longer near a saddle: a
-        homoclinic orbit ends the family, as in AUTO and MATCONT); 'hopf_end' when the
+        first (as before); 'homoclinic' when the period has grown past ten times the
+        first with |M| above ``opts.monodromy_max``, or past twice the first with the
+        mesh error estimate above 100 ``opts.accuracy_mesh_tol`` (the orbit spends ever
+        longer near a saddle: a homoclinic orbit ends the family, as in AUTO and
+        MATCONT); 'hopf_end' when the
         amplitude has shrunk onto an equilibrium with a pair +-i omega, 2 pi / omega the
         period (another Hopf point: :meth:`_hopf_like`, at an amplitude below 5 % of the
         family's largest and shrinking)."""
@@ -887,8 +901,11 @@ class CycleProblem(BranchProblem):
         # (a lost trivial multiplier alone is no end: canards lose it too, and their
         # family goes on to the other Hopf point)
         big = row["monodromy_norm"]
-        if ratio > 2 and (big > self.opts.monodromy_max
-                          or row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
+        # (|M| alone is no end either: along a canard explosion |M| passes 1e8 at three
+        # times the first period, and the family goes on through its fold of cycles to
+        # the relaxation oscillation; near a homoclinic orbit the period keeps growing)
+        if (ratio > 10 and big > self.opts.monodromy_max) or (
+                ratio > 2 and row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
             why = (f"the monodromy matrix reached |M| = {big:.2g}"
                    if big > self.opts.monodromy_max
                    else f"the mesh error estimate reached {row['mesh_error']:.2g}")
@@ -1282,9 +1299,10 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             # a fold was passed: the secant spans the turn and may point at a large
             # angle from the branch; go on from the true tangent
             tnew = ttrue
-        if not (problem.comparable(rows[-1]) and problem.comparable(rec)):
-            # an inaccurate row brackets no special point (user points are kept)
-            changed = [k for k in changed if isinstance(k, tuple)]
+        # a row not accurate enough for a test brackets none of its points (user points
+        # are always kept)
+        changed = [k for k in changed if isinstance(k, tuple)
+                   or (problem.comparable(rows[-1], k) and problem.comparable(rec, k))]
         guesses, prev = [], len(rows) - 1
         if opts.detect:
             found = []          # every event of the step, located, then in arclength order
@@ -1306,6 +1324,16 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                     continue
                 found.append((float(np.sum(W * t * (zk - z))), kind, label, zk, rk))
             for _s, kind, label, zk, rk in sorted(found, key=lambda f: f[0]):
+                if _fold_pair_below_resolution(specials, kind, zk[-1], opts):
+                    # the branch turned back and forth within the corrector's resolution
+                    # in the parameter (a canard explosion, where the parameter moves by
+                    # 1e-10 while the orbit changes by O(1)): the two folds are noise
+                    gone = specials.pop()
+                    rows[gone.index].pop("special", None)
+                    notes.append(f"two {kind} at {problem.name} = {gone.parameter:.10g} "
+                                 f"and {zk[-1]:.10g}, closer than the corrector resolves, "
+                                 "not reported")
+                    continue
                 rk["special"] = label
                 add(rk, zk, label, f"{problem.name} = {kind[1]:g}"
                     if isinstance(kind, tuple) else "", t)
@@ -1491,6 +1519,16 @@ def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list
     guesses.append(SpecialPoint(kind, near, la + s * (lb - la), "guess", data=data,
                                 point=points[near]))
     notes.append(what + "; kept as a guess (BranchResult.guesses), not reported")
+
+
+def _fold_pair_below_resolution(specials: list, kind: Any, value: float,
+                                opts: ContinuationOptions) -> bool:
+    """Whether a fold (LP, LPC) at ``value`` and the branch's previous special point, a
+    fold of the same kind, lie closer in the parameter than 100 ``tol`` (relative to
+    max(1, |value|)): a back-and-forth of the branch below what the corrector resolves."""
+    if kind not in ("LP", "LPC") or not specials or specials[-1].kind != kind:
+        return False
+    return abs(specials[-1].parameter - value) <= 100 * opts.tol * max(1.0, abs(value))
 
 
 def _user_stop(opts: ContinuationOptions, problem: BranchProblem, rec: dict) -> str:

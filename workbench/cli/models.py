@@ -191,13 +191,20 @@ def method_checks(analysis) -> list:
         if br.kind == "cycle" and len(br.rows) > 1:
             rows = br.rows[1:]
             bad_rows = sum(1 for r in rows if not _accurate(r))
+            # a fold (LPC) needs its orbit resolved on the mesh, the multiplier events
+            # (BPC, PD, NS) the multipliers too: the rule of CycleProblem.comparable
+            fit = getattr(br.problem, "comparable", None)
             on_bad = [sp.label for sp in br.special_points
-                      if sp.label and sp.index > 0 and not _accurate(br.rows[sp.index])]
+                      if sp.label and sp.index > 0 and sp.kind != "USER"
+                      and not (fit(br.rows[sp.index], sp.kind) if fit else
+                               _accurate(br.rows[sp.index]))]
             out.append(Check(
-                f"{lab}: no special point among inaccurate rows", not on_bad, len(on_bad),
-                0, 0, f"{bad_rows} of {len(rows)} rows inaccurate (trivial multiplier or "
-                "mesh error beyond tolerance)" + (f"; on them: {', '.join(on_bad)}"
-                                                  if on_bad else "")))
+                f"{lab}: every special point on a row accurate enough for its test",
+                not on_bad, len(on_bad), 0, 0,
+                f"{bad_rows} of {len(rows)} rows with multipliers beyond tolerance "
+                "(trivial multiplier, |M| or mesh error)" + (
+                    f"; special points on rows too inaccurate for them: {', '.join(on_bad)}"
+                    if on_bad else "")))
             if br.rows[0].get("special") == "HB":
                 T0, T1 = br.rows[0]["period"], _first_period(br)
                 out.append(Check(f"{lab}: first orbits' period tends to 2 pi / omega of "
