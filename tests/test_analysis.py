@@ -504,13 +504,14 @@ def test_user_points_and_stops_end_and_mark_branches():
 def test_the_accuracy_check_counts_inaccurate_rows_and_fails_on_their_points(analysis):
     """A cycle row that is not accurate (CollocationOptions' per-row flag; the trivial
     multiplier where a branch lacks it) may be part of a family, but a special point on
-    it fails the run's check."""
+    a row too inaccurate for its test (an LPC on an orbit not resolved on its mesh)
+    fails the run's check."""
     import copy
 
     from workbench.cli.models import method_checks
 
     def check(a):
-        return next(c for c in method_checks(a) if "inaccurate" in c.name)
+        return next(c for c in method_checks(a) if "accurate enough" in c.name)
 
     ok = check(analysis)
     assert ok.passed and ok.value == 0
@@ -520,11 +521,12 @@ def test_the_accuracy_check_counts_inaccurate_rows_and_fails_on_their_points(ana
     for i in (2, 3, lpc):
         rows[i]["accurate" if "accurate" in rows[i] else "trivial_error"] = (
             False if "accurate" in rows[i] else 1.0)
+    rows[lpc]["resolved"] = False          # the fold's own test needs a resolved orbit
     worse = [(lab, frm, br if lab != "CY2" else type(br)(**{**br.__dict__, "rows": rows}))
              for lab, frm, br in analysis.branches]
     bad = check(type(analysis)(**{**analysis.__dict__, "branches": worse}))
     assert not bad.passed and bad.value == 1
-    assert bad.note.startswith(f"3 of {len(cy.rows) - 1} rows inaccurate")
+    assert bad.note.startswith(f"3 of {len(cy.rows) - 1} rows with multipliers beyond")
     assert "LPC1" in bad.note
 
 

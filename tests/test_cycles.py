@@ -178,16 +178,17 @@ def bvp(eps=0.05):
 
 
 def test_a_relaxation_oscillation_needs_no_ntst():
-    """Bonhoeffer-van der Pol (eps = 0.05) from its Hopf point a = -1 on the defaults:
-    through the canards to the relaxation oscillations and back to the other Hopf point
-    a = +1 (closed form: trace 1 - a^2 = 0, omega = sqrt(eps)), where the family ends
-    with 'hopf_end'; the mesh grew, every accurate row has its mesh error within the
-    tolerance, and no special point is reported (the reference has none).  A point on
-    the grown mesh rebuilds its orbit."""
+    """Bonhoeffer-van der Pol (eps = 0.05) from its Hopf point on the defaults: through
+    the canards to the relaxation oscillations and back to the other Hopf point (closed
+    form: trace 1 - a^2 = 0 at a = -+1, omega = sqrt(eps)), where the family ends with
+    'hopf_end' (so that Hopf point starts no copy of it); the mesh grew, every accurate
+    row has its mesh error within the tolerance, and no special point is reported (the
+    reference has none: by the symmetry (x, y, a) -> (-x, -y, -a) the canard explosions
+    are monotone).  A point on the grown mesh rebuilds its orbit."""
     m = bvp()
     an = wb.analyse(m, "a", (-1.5, 1.5), {}, [1.5, 1.5 - 1.5 ** 3 / 3])
     cy = [br for _lab, _f, br in an.branches if br.kind == "cycle"]
-    assert len(cy) == 2
+    assert len(cy) == 1
     for br in cy:
         assert br.status == "hopf_end", br.message
         assert [s.kind for s in br.special_points] == ["HB"]

@@ -107,7 +107,9 @@ class CollocationOptions(Options):
     ntst_max : int
         Cycle branches: where the error estimate still exceeds ``mesh_tol`` after
         equidistribution, the number of intervals grows by 3/2 up to this cap (never
-        above it, never below ``ntst``: ``ntst_max <= ntst`` keeps the size). Default 320.
+        above it, never below ``ntst``: ``ntst_max <= ntst`` keeps the size). Default 1600
+        (the upper cycles of AUTO's CSTR demo "ab" need 1200 near their fold; the
+        mesh grows only where the error asks for it).
     mesh_tol : float
         Target of the mesh error estimate (:func:`mesh_error`: the estimated largest
         deviation of the collocation polynomial from the orbit, relative to each state's
@@ -150,7 +152,7 @@ class CollocationOptions(Options):
     recheck: bool = True
     recheck_tol: float = 1e-12
     adapt_every: int = 5
-    ntst_max: int = 320
+    ntst_max: int = 1600
     mesh_tol: float = 1e-5
     accuracy_mesh_tol: float = 1e-3
     trivial_tol: float = 1e-4

@@ -352,11 +352,11 @@ def _check_folder(folder: Path, spec: SweepSpec, resume: bool) -> None:
     other files, or one of another sweep (or, without ``resume``, of a sweep)."""
     from .report import WRITER, check_parent, read_manifest
 
+    check_parent(folder)         # first: a path the OS refuses cannot even be looked at
     if folder.is_symlink():
         raise bad("--out", str(folder), "a folder (absent, empty or a sweep folder of "
                   "the workbench); this path is a symbolic link, which the workbench "
                   "does not follow")
-    check_parent(folder)
     stored = folder / "sweep.json"
     if folder.is_dir() and any(folder.iterdir()):
         man = read_manifest(folder) or {}
