@@ -187,12 +187,14 @@ def test_random_legitimate_overrides_never_raise(name, data, tmp_path):
     _check_random_override(name, data.draw(st.integers(0, 2 ** 31 - 1)), tmp_path)
 
 
-@pytest.mark.parametrize("name", ["gritli-tracking", "tracking-comparison"])
+# tracking-comparison (the slowest fast mode: ten scenarios, five controllers) is in
+# test_random_legitimate_overrides_never_raise_many (slow), with six draws
+@pytest.mark.parametrize("name", ["gritli-tracking"])
 @settings(max_examples=1, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_random_legitimate_overrides_never_raise_tracking(name, data, tmp_path):
-    """The same property for the two tracking problems (about 20 s a run in fast mode)."""
+    """The same property for gritli-tracking (about 20 s a run in fast mode)."""
     _check_random_override(name, data.draw(st.integers(0, 2 ** 31 - 1)), tmp_path)
 
 
@@ -220,10 +222,14 @@ def _check_random_override(name, seed, tmp_path):
     assert (folder / "summary.json").exists() and (folder / "manifest.json").exists()
 
 
+#: every problem's parameters, read once (the registry imports every problem script)
+SPECS = tuple(P.registry().values())
+
+
 @given(u=st.floats(0, 1, exclude_max=True), v=st.floats(0, 1, exclude_max=True))
 @settings(max_examples=200, deadline=None)
 def test_drawn_values_are_legitimate(u, v):
-    for spec in P.registry().values():
+    for spec in SPECS:
         for p in spec.parameters:
             p.validate(draw_value(p, u, v))      # raises if the draw is out of range
 
