@@ -49,7 +49,8 @@ METHOD = "cvodes"
 
 class Field:
     """f(x, p) of a zoo model with the continued parameter p as a scalar, and its
-    derivatives by CasADi's AD."""
+    derivatives by CasADi's AD.
+    """
 
     def __init__(self, name: str, params: dict | None = None):
         d = runpy.run_path(str(ROOT / "examples" / "zoo" / f"{name}.py"))
@@ -122,7 +123,8 @@ class Field:
 
     def hopf(self, x, p):
         """Refine a Hopf point (x, p, omega) by Newton on F = 0, det-free condition
-        (A - i omega) q = 0 with a fixed normalisation; returns x, p, omega, l1, q."""
+        (A - i omega) q = 0 with a fixed normalisation; returns x, p, omega, l1, q.
+        """
         A = self.jac(x, p)
         lam, V = np.linalg.eig(A)
         j = int(np.argmin(np.abs(lam.real) + (np.abs(lam.imag) < 1e-9) * 1e9))
@@ -192,7 +194,8 @@ class Field:
     def flow(self, x0, T, p, var=True):
         """phi_T(x0) (and the monodromy M and d phi / d p) by DOP853 at rtol = atol =
         1e-12, or by CVODES at the same tolerances when ``method`` is 'cvodes' (the fast
-        scan; every located event is refined again with DOP853)."""
+        scan; every located event is refined again with DOP853).
+        """
         n = self.n
         if self.method == "cvodes":
             xf, Jx, Jp = self._cvodes()(x0, [T, p])
@@ -217,7 +220,8 @@ class Family:
     """Pseudo-arclength shooting continuation of cycles, unknowns z = (x0, T, p).
 
     Equations: phi_T(x0; p) - x0 = 0, f_j(x0; p) = 0 (x0 at an extremum of state j)
-    and the arclength condition."""
+    and the arclength condition.
+    """
 
     def __init__(self, F: Field, j: int = 0):
         self.F, self.j = F, j
