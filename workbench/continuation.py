@@ -55,6 +55,7 @@ import scipy.sparse.linalg as spla
 from . import collocation as col
 from .core import Options, Result, Status, bad
 from .models.base import Model
+from .newton import attempt as _attempt
 from .newton import describe as _describe
 from .newton import failure as _failure
 from .stability import HopfPoint, first_lyapunov, jacobian
@@ -1337,14 +1338,11 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                 rk["special"] = label
                 add(rk, zk, label, f"{problem.name} = {kind[1]:g}"
                     if isinstance(kind, tuple) else "", t)
-        try:
-            problem.accept(znew)
-        except Exception as exc:     # noqa: BLE001 - FAILURES only
-            if not _failure(exc):
-                raise
+        _, why = _attempt(problem.accept, znew)
+        if why:
             status = Status.STEP_FAILED
             msg = (f"the point at {problem.name} = {znew[-1]:.8g} could not be accepted "
-                   f"({_describe(exc)}) after {len(rows)} points")
+                   f"({why}) after {len(rows)} points")
             break
         add(rec, znew)
         for kind, label, why in guesses:
@@ -1371,15 +1369,13 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             break
         z, t = znew, tnew
         Wk = problem.weights(znew)     # znew's own weights (the mesh may grow below)
-        try:
-            z, t, changed_mesh = problem.remesh(z, t, step + 1)
-        except Exception as exc:     # noqa: BLE001 - FAILURES only
-            if not _failure(exc):
-                raise
+        meshed, why = _attempt(problem.remesh, z, t, step + 1)
+        if why:
             status = Status.STEP_FAILED
             msg = (f"mesh adaptation failed at {problem.name} = {z[-1]:.8g} "
-                   f"({_describe(exc)}) after {len(rows)} points")
+                   f"({why}) after {len(rows)} points")
             break
+        z, t, changed_mesh = meshed
         if changed_mesh:
             lu = t_true = None
         W = problem.weights(z)

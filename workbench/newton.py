@@ -50,6 +50,20 @@ def failure(exc: BaseException) -> bool:
     return isinstance(exc, FAILURES) and not isinstance(exc, InputError)
 
 
+def attempt(fn: Callable, *args: Any) -> tuple[Any, str | None]:
+    """Call ``fn(*args)``, catching a failed evaluation.
+
+    Returns ``(fn(*args), None)``, or ``(None, why)`` when it raised one of
+    :data:`FAILURES` (``why``: :func:`describe`); bad input and anything else is raised.
+    """
+    try:
+        return fn(*args), None
+    except Exception as exc:     # noqa: BLE001 - FAILURES only, the rest re-raised
+        if not failure(exc):
+            raise
+        return None, describe(exc)
+
+
 def describe(exc: BaseException) -> str:
     """One line naming a caught failure: ``ZeroDivisionError: division by zero``."""
     text = str(exc).strip().splitlines()
