@@ -122,15 +122,10 @@ def continue_equilibria(model: Model, parameter: str, x0: Any, interval: Any,
                                message=f"no equilibrium near x0 at {parameter} = {lo:g}: "
                                f"{eq.message}")
     opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
-    br = cn.equilibrium_branch(model, parameter, eq.x, vals, u=u, direction=1,
-                               options=opts, progress=progress)
-    pv = model.p_vector(vals)
-    k = model.parameters.index(parameter)
-    for sp in (s for s in br.specials("HB") if "hopf" not in s.data):  # refined already
-        hp = st.refine_hopf(model, k, sp.parameter, pv, sp.point.z[:-1], u)
-        if hp is not None:
-            sp.data.update(hp.summary(), hopf=hp)
-    return br
+    # every HB point of the branch is refined by the branch itself
+    # (EquilibriumProblem.describe: omega, l1, criticality and the HopfPoint)
+    return cn.equilibrium_branch(model, parameter, eq.x, vals, u=u, direction=1,
+                                 options=opts, progress=progress)
 
 
 def hopf_points(model: Model, parameter: str, interval: Any,
@@ -375,19 +370,6 @@ def _same(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(np.all(np.abs(a - b) <= SAME_POINT_RTOL * scale))
 
 
-def _hopf_data(model: Model, sp: cn.SpecialPoint, u: Any) -> None:
-    # refine an HB point on the Hopf defining system and attach omega, the period, l1
-    # and the criticality to its data (when the branch did not already)
-    if "hopf" in sp.data or sp.point is None:
-        return
-    pt = sp.point
-    k = model.parameters.index(pt.parameter)
-    hp = st.refine_hopf(model, k, sp.parameter, np.asarray(pt.parameters, float),
-                        pt.z[:-1], u)
-    if hp is not None:
-        sp.data.update(hp.summary(), hopf=hp)
-
-
 def _specials(branches: list):
     for _lab, _frm, br, _lvl in branches:
         yield from br.special_points
@@ -546,8 +528,6 @@ def analyse(model: Model, parameter: str, interval: Any,
                 continue
             if sp.kind not in REPORTED:
                 continue
-            if br.kind == "equilibrium" and sp.kind == "HB":
-                _hopf_data(model, sp, u)
             sig = _signature(br, sp)
             twin = next((lab for kind, s, lab in seen if kind == sp.kind and _same(s, sig)),
                         None)
