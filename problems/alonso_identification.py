@@ -17,21 +17,14 @@ v- = 30.4), 2000 counts/rev, Ts = 5 ms, small seeded noise:
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from workbench.models import alonso
 from workbench.models.base import Parameter, nonnegative
 from workbench.papers.alonso import identification as I
-from workbench.problem import (
-    Check,
-    ProblemResult,
-    Timer,
-    close,
-    inputs_phrase,
-    new_table,
-    problem_values,
-    standard_checks_message,
-)
+from workbench.problem import ProblemResult, ProblemRun
 from workbench.report import Column
 
 NAME = "alonso-identification"
@@ -62,19 +55,44 @@ PAPER = {"theta_a": {"p2(1+rho)": 2.930, "p3(1+rho)": 7.759},
 
 
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
-    say = progress or (lambda msg: None)
-    timer = Timer()
-    model = alonso.uncompensated()
-    allv, truth = problem_values(PARAMETERS, params, model)
-    T = allv["t_chirp"] if not fast or "t_chirp" in (params or {}) else 60.0
-    opts = I.ExperimentOptions(noise_std=allv["noise_std"], belt=bool(allv["belt"]))
-    rng = np.random.default_rng(seed)
-    seeds = [int(s) for s in rng.integers(0, 2 ** 31, 8)]
-    checks: list[Check] = []
+    run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
+    truth = run.model_values(alonso.uncompensated())
+    c = _compute(run, truth)
+    _check(run, c)
+    _tabulate(run, c)
+    _draw(run, c)
+    summary = {"true": {k: truth[k] for k in I.FULL_PARAMS + ("vdz_plus", "vdz_minus")},
+               "ls": {k: r.theta | r.derived for k, r in c.ls.items()},
+               "ipopt": c.oe.params, "ipopt_equation_error": c.ee.params,
+               "ipopt_fixed_pendulum": c.oe_a.params,
+               "se": c.oe.se, "ci95": c.oe.ci95, "dead_zone": c.dz, "fit_percent": c.fits,
+               "fit_percent_full_model": c.fits_full, "coverage": c.cov,
+               "ipopt_status": {"oe": c.oe.message, "ee": c.ee.message},
+               "seeds": c.seeds, "paper": PAPER}
+    return run.result(
+        summary,
+        params={**truth, **{k: run.values[k] for k in ("noise_std", "t_chirp", "belt",
+                                                      "replications")}},
+        settings={"experiment": c.xopts.to_dict(), "fit": I.FitOptions().to_dict()},
+        conventions={"units": "SI; commands in driver units",
+                     "differentiator": "Savitzky-Golay 21/3",
+                     "compensation": "(7)-(8) with the dead zone identified from the static map"},
+        tolerances={"ipopt_tol": I.FitOptions().tol},
+        timings={"oe_fit_s": c.oe.wall_time},
+        data={"ls": c.ls, "oe": c.oe, "ee": c.ee},
+    )
 
-    # -- dead zone from the static map (Fig. 2) -------------------------------------------
-    with timer("dead_zone"):
-        say("static dead-zone map (Fig. 2)")
+
+def _compute(run: ProblemRun, truth: dict) -> SimpleNamespace:
+    """The experiments, the least squares, the IPOPT fits, the validation and the
+    coverage, one timed stage each."""
+    v = run.values
+    T = run.setting("t_chirp", fast=60.0)
+    opts = I.ExperimentOptions(noise_std=v["noise_std"], belt=bool(v["belt"]))
+    rng = np.random.default_rng(run.seed)
+    seeds = [int(s) for s in rng.integers(0, 2 ** 31, 8)]
+
+    with run.stage("dead_zone", "static dead-zone map (Fig. 2)"):
         levels = np.arange(-100.0, 100.1, 5.0)
         smap = I.static_map(truth, levels, opts, seed=seeds[0])
         dz = I.identify_dead_zone(smap["levels"], smap["speed"])
@@ -83,26 +101,21 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                              comp_minus=dz["vdz_minus"])
         smap_c = I.static_map(truth, np.arange(-60.0, 60.1, 5.0), xopts, compensated=True,
                               seed=seeds[1])
-    for side in ("plus", "minus"):
-        checks.append(close(f"dead zone v{'+' if side == 'plus' else '-'} from the static map",
-                            dz[f"vdz_{side}"], truth[f"vdz_{side}"], 0.3, relative=False,
-                            note="command units; linear extrapolation, as in Sect. 5.1"))
 
     def exp(name, kind, t_end, fn, q0=(0.0, 0.0, 0.0, 0.0), s=0):
         return I.synthesize(name, kind, t_end, fn, truth, xopts, seed=seeds[s], q0=q0)
 
-    with timer("experiments"):
-        say("synthetic experiments: chirps, free release, validation sinusoids")
+    with run.stage("experiments",
+                   "synthetic experiments: chirps, free release, validation sinusoids"):
         ea = exp("chirp_fixed", "fixed", T, lambda t: I.chirp(t, 60, 3.2, 1 / 75), s=2)
         ef = exp("chirp_full", "full", T, lambda t: I.chirp(t, 60, 3.0, 1 / 100), s=3)
-        efree = exp("free_release", "free", 60.0 if not fast else 30.0,
+        efree = exp("free_release", "free", 60.0 if not run.fast else 30.0,
                     lambda t: np.zeros(t.size), q0=(-1.422, 0.0, 0.0, 0.0), s=4)
         vals = {A: exp(f"validation_{A}", "fixed", 30.0, lambda t, A=A: A * np.sin(5 * t), s=5)
                 for A in (60, 40, 20)}
 
     # -- least squares (13) ---------------------------------------------------------------
-    with timer("least_squares"):
-        say("least squares (13): set-ups theta, a, b, c, d")
+    with run.stage("least_squares", "least squares (13): set-ups theta, a, b, c, d"):
         sa, sf, sfree = I.signals(ea), I.signals(ef), I.signals(efree)
         ls = {"theta": I.least_squares("theta", sf),
               "theta_a": I.least_squares("theta_a", sa),
@@ -111,8 +124,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         ls["theta_d"] = I.least_squares("theta_d", sf, ls["theta_c"].theta)
 
     # -- IPOPT ----------------------------------------------------------------------------
-    with timer("ipopt"):
-        say("IPOPT equation-error fit (physical parameters)")
+    with run.stage("ipopt", "IPOPT equation-error fit (physical parameters)"):
         start = {"p1": 26.0, "sigma_a1": 0.003, "sigma_v1": 0.01, "sigma_b1": 0.0005,
                  "p2": 0.01, "p3": 0.03, "rho": 250.0}
         ee = I.fit_equation_error(sf, start)
@@ -121,20 +133,12 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         seq = {**ls["theta_c"].theta, "p2": ls["theta_d"].theta["p2"],
                "p3": ls["theta_d"].theta["p3"], "rho": ls["theta_d"].derived["rho"]}
         th0 = I.start_values(seq, I.FULL_PARAMS)
-        say(f"IPOPT output-error fit, multiple shooting ({ef.t.size} samples)")
+        run.say(f"IPOPT output-error fit, multiple shooting ({ef.t.size} samples)")
         oe = I.fit_output_error(ef, I.FULL_PARAMS, th0, fixed=truth)
         oe_a = I.fit_output_error(ea, ("p2(1+rho)", "p3(1+rho)"), ls["theta_a"].theta)
-    for k in I.FULL_PARAMS:
-        dev = abs(oe.params[k] - truth[k]) / oe.se[k]
-        checks.append(Check(f"OE estimate of {k} within 4 standard errors of the truth",
-                            bool(dev < 4), float(dev), 4.0, None,
-                            f"estimate {oe.params[k]:.6g} +- {oe.se[k]:.2g}, true {truth[k]:.6g}"))
-    for k in ("p1", "p2", "p3", "rho"):
-        checks.append(close(f"OE {k} recovered to 0.2 %", oe.params[k], truth[k], 2e-3))
 
     # -- validation: fit % on held-out data -------------------------------------------------
-    with timer("validation"):
-        say("validation on held-out sinusoids (fit %)")
+    with run.stage("validation", "validation on held-out sinusoids (fit %)"):
         cands = {"LS theta^a": ls["theta_a"].theta,
                  "LS theta^d": {"p2(1+rho)": ls["theta_d"].theta["p2(1+rho)"],
                                 "p3(1+rho)": ls["theta_d"].theta["p3(1+rho)"]},
@@ -152,26 +156,49 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         full_pred = I.predict(ef, {**truth, **oe.params}, x0=oe.x0)
         fits_full = {"free_release_q1": I.nrmse_fit(efree.q1, free_pred[:, 0]),
                      "chirp_full_q1": I.nrmse_fit(ef.q1, full_pred[:, 0])}
-    if not opts.belt:
-        worst = min(fits["IPOPT OE (full)"].values())
-        checks.append(Check("validation fit of the OE model > 99 % (rigid truth)", worst > 99,
-                            worst, 99))
 
     # -- coverage of the intervals (noisy replications) -------------------------------------
-    nrep = allv["replications"] if not fast or "replications" in (params or {}) else 6
-    with timer("coverage"):
-        say(f"coverage of the 95 % intervals over {nrep} replications")
-        cov = _coverage(truth, nrep, seeds[6], allv["noise_std"] or 2e-3)
-    if nrep:
-        lo_ok = _binomial_lower(cov["oe"]["n"], 0.95)
-        checks.append(Check("OE 95 % intervals cover the truth at the stated rate",
-                            cov["oe"]["rate"] >= lo_ok, cov["oe"]["rate"], lo_ok, None,
-                            f"{cov['oe']['hits']}/{cov['oe']['n']} intervals; lower 99 % "
-                            "binomial bound of a 95 % coverage"))
+    nrep = run.setting("replications", fast=6)
+    with run.stage("coverage", f"coverage of the 95 % intervals over {nrep} replications"):
+        cov = _coverage(truth, nrep, seeds[6], v["noise_std"] or 2e-3)
+    return SimpleNamespace(truth=truth, opts=opts, xopts=xopts, seeds=seeds, smap=smap,
+                           smap_c=smap_c, dz=dz, ef=ef, efree=efree, vals=vals, ls=ls,
+                           ee=ee, oe=oe, oe_a=oe_a, fits=fits, preds=preds,
+                           free_pred=free_pred, full_pred=full_pred, fits_full=fits_full,
+                           nrep=nrep, cov=cov)
 
-    # -- tables -------------------------------------------------------------------------
-    et = new_table("estimates", "Parameters of model (9): truth "
-                   f"({inputs_phrase(params, 'Table 1 values')}), least squares (13), IPOPT "
+
+def _check(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Dead zone, OE estimates, validation fit and coverage against the truth."""
+    truth, oe = c.truth, c.oe
+    for side in ("plus", "minus"):
+        run.check(f"dead zone v{'+' if side == 'plus' else '-'} from the static map",
+                  c.dz[f"vdz_{side}"], truth[f"vdz_{side}"], 0.3, relative=False,
+                  note="command units; linear extrapolation, as in Sect. 5.1")
+    for k in I.FULL_PARAMS:
+        dev = abs(oe.params[k] - truth[k]) / oe.se[k]
+        run.claim(f"OE estimate of {k} within 4 standard errors of the truth", dev < 4,
+                  float(dev), 4.0, None,
+                  f"estimate {oe.params[k]:.6g} +- {oe.se[k]:.2g}, true {truth[k]:.6g}")
+    for k in ("p1", "p2", "p3", "rho"):
+        run.check(f"OE {k} recovered to 0.2 %", oe.params[k], truth[k], 2e-3)
+    if not c.opts.belt:
+        worst = min(c.fits["IPOPT OE (full)"].values())
+        run.claim("validation fit of the OE model > 99 % (rigid truth)", worst > 99,
+                  worst, 99)
+    if c.nrep:
+        lo_ok = _binomial_lower(c.cov["oe"]["n"], 0.95)
+        run.claim("OE 95 % intervals cover the truth at the stated rate",
+                  c.cov["oe"]["rate"] >= lo_ok, c.cov["oe"]["rate"], lo_ok, None,
+                  f"{c.cov['oe']['hits']}/{c.cov['oe']['n']} intervals; lower 99 % "
+                  "binomial bound of a 95 % coverage")
+
+
+def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Estimates, least-squares set-ups, validation fit and coverage tables."""
+    truth, ls, oe, dz = c.truth, c.ls, c.oe, c.dz
+    et = run.table("estimates", "Parameters of model (9): truth "
+                   f"({run.inputs('Table 1 values')}), least squares (13), IPOPT "
                    "(95 % intervals) and the paper's Table 1",
                    [Column("parameter", symbols=True), Column("true", "", ".6g", uniform=False),
                     Column("Table 1", "", ".6g", uniform=False),
@@ -184,7 +211,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                     Column("OE 95 % high", "", ".6g", uniform=False),
                     Column("true in CI")],
                    notes=("Synthetic data from Table 1 (asymmetric dead zone 31.8 / 30.4, "
-                          f"noise {allv['noise_std']:g} rad, 2000 counts/rev, Ts = 5 ms). The "
+                          f"noise {run.values['noise_std']:g} rad, 2000 counts/rev, Ts = 5 ms). "
+                          "The "
                           "LS (equation-error) estimates carry the differentiator's bias (about "
                           "-1 % on $p_2(1+\\rho)$, $p_3(1+\\rho)$; the friction of the pendulum is "
                           "barely excited by the chirp); the output-error fit is consistent. "
@@ -196,13 +224,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                "rho": ls["theta"].derived["rho"]}
     for k in I.FULL_PARAMS:
         lo, hi = oe.ci95[k]
-        et.add(k, truth[k], PAPER["table1"][k], full_ls[k], reduced[k], ee.params[k],
+        et.add(k, truth[k], PAPER["table1"][k], full_ls[k], reduced[k], c.ee.params[k],
                oe.params[k], lo, hi, bool(lo <= truth[k] <= hi))
     et.add("vdz_plus", truth["vdz_plus"], PAPER["vdz"], None, None, None, dz["vdz_plus"],
            None, None, None)
     et.add("vdz_minus", truth["vdz_minus"], PAPER["vdz"], None, None, None, dz["vdz_minus"],
            None, None, None)
-    st = new_table("setups", "The least-squares set-ups of Sect. 4-5: estimates, truth and the "
+    st = run.table("setups", "The least-squares set-ups of Sect. 4-5: estimates, truth and the "
                    "paper's (measured) values",
                    [Column("set-up", symbols=True), Column("parameter", symbols=True),
                     Column("LS", "", ".5g", uniform=False),
@@ -217,13 +245,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         for k, v in r.derived.items():
             st.add(name, k, v, None, truth["rho"], PAPER["rho"].get(k) if name == "theta_d"
                    else None)
-    ft = new_table("fit_percent", "NRMSE fit of the disk velocity on held-out data "
+    ft = run.table("fit_percent", "NRMSE fit of the disk velocity on held-out data "
                    "($u = A \\sin 5t$, pendulum fixed)",
                    [Column("model")] + [Column(f"A = {A}", "%", ".2f", tex=f"$A = {A}$")
                                         for A in (60, 40, 20)])
-    for name, d in fits.items():
+    for name, d in c.fits.items():
         ft.add(name, *[d[f"A={A}"] for A in (60, 40, 20)])
-    ct = new_table("coverage", f"Empirical coverage of the 95 % intervals ({nrep} noisy "
+    ct = run.table("coverage", f"Empirical coverage of the 95 % intervals ({c.nrep} noisy "
                    "replications, short experiments)",
                    [Column("estimator"), Column("intervals"), Column("covering"),
                     Column("rate", "", ".3f")],
@@ -232,57 +260,28 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                           "bias, so they miss the truth; the output-error intervals have the "
                           "stated coverage."))
     for k in ("oe", "ls"):
-        ct.add({"oe": "IPOPT output error", "ls": r"LS $\theta^a$"}[k], cov[k]["n"],
-               cov[k]["hits"], cov[k]["rate"])
+        ct.add({"oe": "IPOPT output error", "ls": r"LS $\theta^a$"}[k], c.cov[k]["n"],
+               c.cov[k]["hits"], c.cov[k]["rate"])
 
-    summary = {"true": {k: truth[k] for k in I.FULL_PARAMS + ("vdz_plus", "vdz_minus")},
-               "ls": {k: r.theta | r.derived for k, r in ls.items()},
-               "ipopt": oe.params, "ipopt_equation_error": ee.params,
-               "ipopt_fixed_pendulum": oe_a.params,
-               "se": oe.se, "ci95": oe.ci95, "dead_zone": dz, "fit_percent": fits,
-               "fit_percent_full_model": fits_full, "coverage": cov,
-               "ipopt_status": {"oe": oe.message, "ee": ee.message},
-               "seeds": seeds, "paper": PAPER}
-    status, msg = standard_checks_message(checks)
-    figures = {"fig2_dead_zone": lambda: _fig2(smap, smap_c, dz),
-               "fig3_validation": lambda: _fig_val(vals, preds, (60, 40)),
-               "fig4_validation_20": lambda: _fig_val(vals, preds, (20,)),
-               "fig8_free_pendulum": lambda: _fig_traj(efree, free_pred),
-               "fig9_full_chirp": lambda: _fig_traj(ef, full_pred)}
-    captions = {
-        "fig2_dead_zone": ("Dead zone of the motor-disk subsystem (Fig. 2): the steady disk "
-                           "speed against the command (a) without and (b) with the "
-                           "compensation (7)-(8); dashed: the fitted slopes."),
-        "fig3_validation": ("Validation with the pendulum fixed (Fig. 3): disk speed $q_4$ "
-                            "measured and simulated with the IPOPT output-error model for "
-                            "$u = A \\sin 5t$; the differentiator's 10 end samples are "
-                            "left out."),
-        "fig4_validation_20": ("The same validation at $A = 20$ (Fig. 4), where the dead "
-                               "zone matters most."),
-        "fig8_free_pendulum": ("Free release of the pendulum (Fig. 8): $q_1$ measured and "
-                               "simulated with the IPOPT output-error model."),
-        "fig9_full_chirp": ("The complete system under the chirp (Fig. 9): $q_1$ measured "
-                            "and simulated with the IPOPT output-error model.")}
-    return ProblemResult(
-        status=status,
-        message=msg,
-        options=None,
-        name=NAME,
-        summary=summary,
-        tables=[et, st, ft, ct],
-        figures=figures,
-        captions=captions,
-        checks=checks,
-        params={**truth, **{k: allv[k] for k in ("noise_std", "t_chirp", "belt", "replications")}},
-        settings={"experiment": xopts.to_dict(), "fit": I.FitOptions().to_dict()},
-        conventions={"units": "SI; commands in driver units",
-                     "differentiator": "Savitzky-Golay 21/3",
-                     "compensation": "(7)-(8) with the dead zone identified from the static map"},
-        tolerances={"ipopt_tol": I.FitOptions().tol},
-        timings=timer.total() | {"oe_fit_s": oe.wall_time},
-        seed=seed,
-        data={"ls": ls, "oe": oe, "ee": ee},
-    )
+
+def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Fig. 2, 3, 4, 8 and 9 of the paper, each with its caption."""
+    run.figure("fig2_dead_zone", lambda: _fig2(c.smap, c.smap_c, c.dz),
+               "Dead zone of the motor-disk subsystem (Fig. 2): the steady disk speed "
+               "against the command (a) without and (b) with the compensation (7)-(8); "
+               "dashed: the fitted slopes.")
+    run.figure("fig3_validation", lambda: _fig_val(c.vals, c.preds, (60, 40)),
+               "Validation with the pendulum fixed (Fig. 3): disk speed $q_4$ measured and "
+               "simulated with the IPOPT output-error model for $u = A \\sin 5t$; the "
+               "differentiator's 10 end samples are left out.")
+    run.figure("fig4_validation_20", lambda: _fig_val(c.vals, c.preds, (20,)),
+               "The same validation at $A = 20$ (Fig. 4), where the dead zone matters most.")
+    run.figure("fig8_free_pendulum", lambda: _fig_traj(c.efree, c.free_pred),
+               "Free release of the pendulum (Fig. 8): $q_1$ measured and simulated with the "
+               "IPOPT output-error model.")
+    run.figure("fig9_full_chirp", lambda: _fig_traj(c.ef, c.full_pred),
+               "The complete system under the chirp (Fig. 9): $q_1$ measured and simulated "
+               "with the IPOPT output-error model.")
 
 
 def _binomial_lower(n: int, p: float) -> float:

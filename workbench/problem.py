@@ -314,6 +314,222 @@ class Timer:
         return ", ".join(parts) + how
 
 
+# ----------------------------------------------------------------------- skeleton
+class ProblemRun:
+    """The skeleton of a named problem's ``main``: progress, timed stages, checks,
+    tables, figures with captions, and the :class:`ProblemResult`.
+
+    A problem's ``main`` then reads compute -> check -> tabulate -> draw::
+
+        def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None):
+            run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed,
+                             progress=progress)
+            values = run.model_values(model)
+            with run.stage("continuation", "continuing the cycles"):
+                ...
+            run.check("period", T, T_ref, 1e-8, note="closed form (84)")
+            t = run.table("branch", "caption", [Column("k4"), ...])
+            t.add(...)
+            run.figure("fig3", lambda: _fig3(...), "caption")
+            return run.result(summary, params=..., settings=...)
+
+    Parameters
+    ----------
+    name : str
+        The problem's ``NAME``.
+    parameters : sequence of Parameter
+        The problem's ``PARAMETERS`` (model parameters and settings).
+    params : mapping, optional
+        The user's overrides (validated by :func:`solve`).
+    fast : bool
+        Fast mode.
+    seed : int, optional
+        The seed of the run (recorded in the result).
+    progress : callable, optional
+        Called with one line of text per step (None: silent).
+    fast_defaults : mapping, optional
+        Settings that fast mode replaces where the user did not set them
+        (:func:`fast_values`); they are already in :attr:`values`.
+    budget : str, optional
+        The name of the setting that holds every stage's time budget (CPU seconds,
+        see :class:`Stage`); None: no budget.
+
+    Attributes
+    ----------
+    values : dict
+        Every setting: the defaults of ``parameters``, the overrides, the fast values.
+    overrides : dict
+        The user's overrides.
+    timer : Timer
+        The stages' wall and CPU times and what their budgets cut.
+    checks : list of Check
+    tables : list of Table
+    figures, captions : dict
+        Figure builders and their captions, by figure name.
+    """
+
+    def __init__(self, name: str, parameters, params: Mapping[str, Any] | None = None, *,
+                 fast: bool = False, seed: int | None = None,
+                 progress: Progress | None = None,
+                 fast_defaults: Mapping[str, Any] | None = None,
+                 budget: str | None = None) -> None:
+        self.name, self.fast, self.seed = name, bool(fast), seed
+        self.parameters = list(parameters)
+        self.overrides = dict(params or {})
+        self.values = ({p.name: p.default for p in self.parameters} | self.overrides
+                       | fast_values(fast_defaults or {}, self.overrides, fast))
+        self._progress = progress
+        self.timer = (Timer(self.values[budget], budget) if budget is not None
+                      else Timer())
+        self.checks: list[Check] = []
+        self.tables: list[Table] = []
+        self.figures: dict[str, Callable[[], Any]] = {}
+        self.captions: dict[str, str] = {}
+
+    # -- inputs -------------------------------------------------------------------
+    def model_values(self, model) -> dict[str, float]:
+        """The validated values of ``model``'s parameters among :attr:`values`."""
+        return model.param_values({k: self.values[k] for k in model.parameters.names})
+
+    def setting(self, name: str, fast: Any = None) -> Any:
+        """The value of setting ``name``; in fast mode ``fast`` (when given) unless the
+        user set ``name``: nothing the user typed is dropped."""
+        if self.fast and fast is not None and name not in self.overrides:
+            return fast
+        return self.values[name]
+
+    def inputs(self, default: str, names: tuple[str, ...] | None = None) -> str:
+        """What a caption says the numbers are for (:func:`inputs_phrase` of the
+        overrides)."""
+        return inputs_phrase(self.overrides, default, names)
+
+    # -- progress and stages ------------------------------------------------------
+    def say(self, message: str) -> None:
+        """One line of progress (nothing without a ``progress`` callable)."""
+        if self._progress is not None:
+            self._progress(message)
+
+    @contextmanager
+    def stage(self, name: str, message: str | None = None,
+              budget: float | None = None) -> Iterator[Stage]:
+        """A timed stage (:class:`Timer`), announced by ``message`` when given.
+
+        Parameters
+        ----------
+        name : str
+            Stage name (a key of the result's ``timings``).
+        message : str, optional
+            Progress line said when the stage starts.
+        budget : float, optional
+            This stage's budget (CPU seconds) instead of the run's.
+
+        Yields
+        ------
+        Stage
+        """
+        with self.timer(name, budget) as st:
+            if message:
+                self.say(message)
+            yield st
+
+    # -- checks -------------------------------------------------------------------
+    def check(self, name: str, value: float, reference: float, tol: float,
+              note: str = "", *, relative: bool = True, kind: str = "method",
+              inputs: tuple[str, ...] | None = None) -> Check:
+        """Record the numeric check ``|value - reference| <= tol`` (times
+        ``|reference|`` if ``relative``): :func:`close`, appended and returned."""
+        c = close(name, value, reference, tol, relative, note, kind, inputs)
+        self.checks.append(c)
+        return c
+
+    def claim(self, name: str, passed: bool, value: Any = None, reference: Any = None,
+              tol: float | None = None, note: str = "", *, kind: str = "method",
+              inputs: tuple[str, ...] | None = None) -> Check:
+        """Record a check whose outcome ``passed`` is decided by the caller (a
+        qualitative claim, a count, a bound); ``value``, ``reference`` and ``tol`` are
+        recorded beside it."""
+        c = Check(name, bool(passed), value, reference, tol, note, kind, inputs)
+        self.checks.append(c)
+        return c
+
+    def add_check(self, check: Check) -> Check:
+        """Record a :class:`Check` built elsewhere."""
+        self.checks.append(check)
+        return check
+
+    # -- tables and figures -------------------------------------------------------
+    def table(self, name: str, caption: str, columns, notes: str = "",
+              key: int = 1) -> Table:
+        """A new empty table, recorded in the order of the calls (:func:`new_table`).
+
+        Returns
+        -------
+        Table
+            Fill it with :meth:`Table.add`."""
+        t = new_table(name, caption, columns, notes, key)
+        self.tables.append(t)
+        return t
+
+    def figure(self, name: str, build: Callable[[], Any], caption: str) -> None:
+        """Record a figure: ``build()`` returns the matplotlib figure (called only
+        when the results are written) and ``caption`` (LaTeX, math between ``$``) is
+        shown beside it, never inside it."""
+        if name in self.figures:
+            raise ValueError(f"{self.name}: figure {name!r} recorded twice")
+        self.figures[name], self.captions[name] = build, caption
+
+    # -- the end ------------------------------------------------------------------
+    def stop(self, status: str, message: str, summary: Mapping[str, Any] | None = None
+             ) -> Stop:
+        """A :class:`Stop` carrying what was computed so far (``raise run.stop(...)``)."""
+        return Stop(status, message, checks=self.checks, tables=self.tables,
+                    summary=dict(summary or {}), timings=self.timer.total())
+
+    def result(self, summary: Mapping[str, Any], *, params: Mapping[str, Any],
+               settings: Mapping[str, Any] | None = None,
+               conventions: Mapping[str, Any] | None = None,
+               tolerances: Mapping[str, Any] | None = None,
+               timings: Mapping[str, Any] | None = None,
+               data: Mapping[str, Any] | None = None,
+               status: str | None = None, message: str | None = None) -> ProblemResult:
+        """The :class:`ProblemResult` of the run.
+
+        Parameters
+        ----------
+        summary : mapping
+            Headline numbers (``summary.json``).
+        params : mapping
+            Parameter values used.
+        settings, conventions, tolerances : mapping, optional
+            Recorded in the manifest.
+        timings : mapping, optional
+            More times, merged into the stages' wall times.
+        data : mapping, optional
+            The underlying result objects (not serialised).
+        status, message : str, optional
+            The run's outcome when something other than the checks decides it (a
+            branch that failed); by default :func:`standard_checks_message`.  A stage
+            that hit its budget makes the status ``"time_limit"`` with the message
+            naming it.
+
+        Returns
+        -------
+        ProblemResult
+        """
+        if status is None:
+            status, message = standard_checks_message(self.checks)
+        if self.timer.cuts:
+            status, message = "time_limit", f"{self.timer.limit_message()}; {message}"
+        return ProblemResult(
+            status=status, message=message or "", options=None, name=self.name,
+            summary=dict(summary), tables=list(self.tables), figures=dict(self.figures),
+            captions=dict(self.captions), checks=list(self.checks), params=dict(params),
+            settings=dict(settings or {}), conventions=dict(conventions or {}),
+            tolerances=dict(tolerances or {}),
+            timings=self.timer.total() | dict(timings or {}), seed=self.seed,
+            data=dict(data or {}))
+
+
 # ----------------------------------------------------------------------- registry
 #: The repository's problem scripts (present in a clone and an editable install).
 PROBLEMS_DIR = Path(__file__).resolve().parent.parent / "problems"
