@@ -11,6 +11,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from workbench.core import complex_pairs
@@ -18,18 +20,7 @@ from workbench.models import aguilar
 from workbench.models.base import Parameter
 from workbench.papers.aguilar import nmpc as AN
 from workbench.papers.aguilar import relay as R
-from workbench.problem import (
-    Check,
-    ProblemResult,
-    Timer,
-    close,
-    inputs_phrase,
-    new_table,
-    paper_check,
-    paper_close,
-    problem_values,
-    standard_checks_message,
-)
+from workbench.problem import Check, ProblemResult, ProblemRun
 from workbench.report import Column
 
 NAME = "aguilar-two-relay"
@@ -68,136 +59,146 @@ def _row(values, omega, A1, t_final, fast):
 
 
 def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
-    say = progress or (lambda msg: None)
-    timer = Timer()
-    model = aguilar.linearised_loop()
-    allv, values = problem_values(PARAMETERS, params, model)
-    Om, A1, tf_ = allv["Omega"], allv["A1"], allv["t_final"]
-    checks: list[Check] = []
-    grid = GRID if not fast else [(12.0, 0.005), (5.0, 0.01), (20.0, 0.002)]
+    run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
+    values = run.model_values(aguilar.linearised_loop())
+    c = _compute(run, values)
+    _check(run, c)
+    _tabulate(run, c)
+    _draw(run, c)
+    return run.result(
+        _summary(c),
+        params={**values, "Omega": c.Om, "A1": c.A1, "t_final": c.tf},
+        settings={"grid": c.grid, "ic": IC},
+        conventions={"W": "C (sI - A)^-1 B of (6)", "N": "4 (c1 + j c2) / (pi A1), (9)",
+                     "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
+                     "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
+                     "normal_form": "eta', eta'', R, H derived from (1) (see "
+                                    "workbench/models/aguilar.py)",
+                     "amplitudes": "half the peak-to-peak over the second half of the run"},
+        tolerances={"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
+        data={"rows": c.rows, "sampled": c.s400},
+    )
+
+
+def _compute(run: ProblemRun, values: dict) -> SimpleNamespace:
+    """The designs of the grid (DF design, exact orbit, nonlinear loop), the linear loop
+    on the exact orbit, the 400 Hz experiment and the NMPC beside the relays."""
+    v = run.values
+    Om, A1, tf_ = v["Omega"], v["A1"], v["t_final"]
+    grid = GRID if not run.fast else [(12.0, 0.005), (5.0, 0.01), (20.0, 0.002)]
     if (Om, A1) not in grid:
         grid = [(Om, A1)] + grid
     points = [(w, a) for w, a, *_ in PAPER_TABLE1] + grid
-
     rows = {}
-    with timer("designs"):
+    with run.stage("designs"):
         for w, a in points:
-            say(f"Omega = {w:g}, A1 = {a:g}: DF design, exact orbit, nonlinear loop")
-            rows[(w, a)] = _row(values, w, a, tf_, fast)
-
-    # -- checks: design against harmonic balance, python-control, errata --------------
-    hb = max(r["design"].hb_residual for r in rows.values())
-    checks.append(Check("DF design satisfies the harmonic balance (10) at every point",
-                        hb < 1e-12, hb, 0.0, 1e-12, "|1 + W(j Omega) N(A1)|"))
-    worst_cc = max(max(r["crosscheck"].get("rel_error_A", 1), r["crosscheck"].get(
-        "rel_error_omega", 1)) for r in rows.values())
-    checks.append(Check("python-control describing_function_response finds the design point",
-                        worst_cc < 1e-4, worst_cc, 0.0, 1e-4,
-                        "relative distance of the nearest intersection (grid estimate)"))
+            run.say(f"Omega = {w:g}, A1 = {a:g}: DF design, exact orbit, nonlinear loop")
+            rows[(w, a)] = _row(values, w, a, tf_, run.fast)
     e = rows[(12.0, 0.005)]
-    d, o, nl = e["design"], e["orbit"], e["sim"]
-    # the errata's numbers are for the printed plant at (Omega, A1) = (12, 0.005), which
-    # is always in the grid: they depend on the model parameters only
-    MI = {"inputs": tuple(values)}
-    checks.append(paper_check("Omega = 12 lies in Q3 (errata)", d.quadrant == "Q3", d.quadrant,
-                              "Q3", **MI))
-    checks.append(paper_close("xi at Omega = 12 (errata -0.0468)", d.xi, ERRATA["xi"], 2e-3,
-                              relative=False, **MI))
-    checks.append(paper_close("c1 (errata 11.07)", d.c1, ERRATA["c1"], 0.01, relative=False,
-                              **MI))
-    checks.append(paper_close("c2 (errata -0.518)", d.c2, ERRATA["c2"], 1e-3, relative=False,
-                              **MI))
-    checks.append(paper_close("d arg W / d ln omega at 12 (errata -1.28)", d.stability_lhs,
-                              ERRATA["slope"], 0.005, relative=False, **MI))
-    checks.append(paper_close("exact orbit frequency (errata 11.83)", o.omega,
-                              ERRATA["omega"], 0.005, relative=False, **MI))
-    checks.append(paper_close("exact orbit amplitude (errata 0.00512)", o.amplitude,
-                              ERRATA["amplitude"], 5e-6, relative=False, **MI))
-    with timer("linear_check"):
-        say("exact orbit vs event-driven simulation of the linear loop")
+    d, o = e["design"], e["orbit"]
+    with run.stage("linear_check", "exact orbit vs event-driven simulation of the linear "
+                   "loop"):
         lin = R.simulate(values, d.c1, d.c2, o.x0, nonlinear=False, t_final=6.0,
                          t_from=3.0)
-    checks.append(close("exact orbit vs event-driven linear loop: frequency", lin.omega,
-                        o.omega, 1e-6))
-    # the simulated amplitude is read off a 1 ms output grid: a peak sampled off its
-    # instant is low by at most (omega dt)^2 / 8 of the amplitude (cosine expansion)
-    grid_tol = max(1e-5, (o.omega * 1e-3) ** 2 / 8)
-    checks.append(close("exact orbit vs event-driven linear loop: amplitude", lin.amplitude,
-                        o.amplitude, grid_tol, note="1 ms output grid: (omega dt)^2/8"))
-    checks.append(close("nonlinear pendulum: y oscillates on the exact orbit (exact "
-                        "linearisation)", nl.omega, o.omega, 1e-6))
-    checks.append(Check("exact orbit stable (multipliers) and DF condition (23) agree",
-                        o.stable == d.df_stable, f"{o.stable}/{d.df_stable}"))
-    checks.append(Check("no sliding on the design orbit (transversal switches)",
-                        not o.sliding, o.transversality))
-    q1 = rows[(1.0, 0.3)]["design"].quadrant
-    checks.append(paper_check("Table I's Omega = 1 lies in Q4 for this W (errata; the paper "
-                              "says Q3)", q1 == "Q4", q1, "Q4", **MI))
-
-    # -- the experiment: 400 Hz, pendulum amplitude ---------------------------------------
-    with timer("experiment"):
-        say("experiment: 400 Hz sampled relays, pendulum amplitude")
+    with run.stage("experiment", "experiment: 400 Hz sampled relays, pendulum amplitude"):
         s400 = R.simulate(values, d.c1, d.c2, IC, nonlinear=True, t_final=tf_, sampled_hz=400)
         outside = R.simulate(values, d.c1, d.c2, [np.pi + 0.35, 0.0, 0.0, 0.0],
                              nonlinear=True, t_final=tf_)
-    Ar_printed = aguilar.pendulum_amplitude_printed(Om, A1, values)
-    Ar_fh = aguilar.pendulum_amplitude_first_harmonic(Om, A1, values)
-    Ar_exact = aguilar.pendulum_amplitude_first_harmonic(o.omega, o.amplitude, values)
-    checks.append(Check("400 Hz sampled loop oscillates within 5 % of the exact orbit",
-                        abs(s400.omega / o.omega - 1) < 0.05 and s400.success,
-                        s400.omega, o.omega, 0.05))
-
     # -- the same oscillation by NMPC at 400 Hz on (1) (issue 15) ------------------------
-    t_nm = min(tf_, 4.0) if fast else tf_
-    with timer("nmpc_vs_relay"):
-        say("NMPC at 400 Hz tracking the design's oscillation, beside the relay loop")
+    t_nm = min(tf_, 4.0) if run.fast else tf_
+    with run.stage("nmpc_vs_relay", "NMPC at 400 Hz tracking the design's oscillation, "
+                   "beside the relay loop"):
         d_ex = rows[(Om, A1)]["design"]        # the relays designed for (Omega, A1)
         cmp_nm = AN.compare_with_relay(values, Om, A1, d_ex.c1, d_ex.c2, IC, t_final=t_nm)
-    rl, nm = cmp_nm["rows"]
+    return SimpleNamespace(
+        values=values, Om=Om, A1=A1, tf=tf_, grid=grid, rows=rows, d=d, o=o, nl=e["sim"],
+        lin=lin, s400=s400, outside=outside, t_nm=t_nm, cmp_nm=cmp_nm,
+        Ar_printed=aguilar.pendulum_amplitude_printed(Om, A1, values),
+        Ar_fh=aguilar.pendulum_amplitude_first_harmonic(Om, A1, values),
+        Ar_exact=aguilar.pendulum_amplitude_first_harmonic(o.omega, o.amplitude, values))
+
+
+def _check(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The design against harmonic balance, python-control and the errata; the exact
+    orbit against the simulations; the NMPC against the prescribed oscillation."""
+    rows, d, o, nl = c.rows, c.d, c.o, c.nl
+    hb = max(r["design"].hb_residual for r in rows.values())
+    run.claim("DF design satisfies the harmonic balance (10) at every point", hb < 1e-12,
+              hb, 0.0, 1e-12, "|1 + W(j Omega) N(A1)|")
+    worst_cc = max(max(r["crosscheck"].get("rel_error_A", 1), r["crosscheck"].get(
+        "rel_error_omega", 1)) for r in rows.values())
+    run.claim("python-control describing_function_response finds the design point",
+              worst_cc < 1e-4, worst_cc, 0.0, 1e-4,
+              "relative distance of the nearest intersection (grid estimate)")
+    # the errata's numbers are for the printed plant at (Omega, A1) = (12, 0.005), which
+    # is always in the grid: they depend on the model parameters only
+    MI = {"kind": "paper", "inputs": tuple(c.values)}
+    run.claim("Omega = 12 lies in Q3 (errata)", d.quadrant == "Q3", d.quadrant, "Q3", **MI)
+    for name, value, key, tol in (
+            ("xi at Omega = 12 (errata -0.0468)", d.xi, "xi", 2e-3),
+            ("c1 (errata 11.07)", d.c1, "c1", 0.01), ("c2 (errata -0.518)", d.c2, "c2", 1e-3),
+            ("d arg W / d ln omega at 12 (errata -1.28)", d.stability_lhs, "slope", 0.005),
+            ("exact orbit frequency (errata 11.83)", o.omega, "omega", 0.005),
+            ("exact orbit amplitude (errata 0.00512)", o.amplitude, "amplitude", 5e-6)):
+        run.check(name, value, ERRATA[key], tol, relative=False, **MI)
+    run.check("exact orbit vs event-driven linear loop: frequency", c.lin.omega, o.omega,
+              1e-6)
+    # the simulated amplitude is read off a 1 ms output grid: a peak sampled off its
+    # instant is low by at most (omega dt)^2 / 8 of the amplitude (cosine expansion)
+    grid_tol = max(1e-5, (o.omega * 1e-3) ** 2 / 8)
+    run.check("exact orbit vs event-driven linear loop: amplitude", c.lin.amplitude,
+              o.amplitude, grid_tol, note="1 ms output grid: (omega dt)^2/8")
+    run.check("nonlinear pendulum: y oscillates on the exact orbit (exact linearisation)",
+              nl.omega, o.omega, 1e-6)
+    run.claim("exact orbit stable (multipliers) and DF condition (23) agree",
+              o.stable == d.df_stable, f"{o.stable}/{d.df_stable}")
+    run.claim("no sliding on the design orbit (transversal switches)", not o.sliding,
+              o.transversality)
+    q1 = rows[(1.0, 0.3)]["design"].quadrant
+    run.claim("Table I's Omega = 1 lies in Q4 for this W (errata; the paper says Q3)",
+              q1 == "Q4", q1, "Q4", **MI)
+    s400 = c.s400
+    run.claim("400 Hz sampled loop oscillates within 5 % of the exact orbit",
+              abs(s400.omega / o.omega - 1) < 0.05 and s400.success, s400.omega, o.omega,
+              0.05)
+    _check_nmpc(run, c)
+
+
+def _check_nmpc(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The NMPC at 400 Hz reaches the prescribed frequency and amplitude within its
+    torque bound (not applicable where the inputs leave the design point of Sect. IV)."""
+    Om, A1 = c.Om, c.A1
+    nm = c.cmp_nm["rows"][1]
     nopt = AN.OscillationNMPCOptions()
     # the oscillation is measured over the run's second half: with fewer than two periods
     # there the checks cannot be evaluated (not applicable, because of t_final)
-    short = ("t_final",) if t_nm / 2 * Om / (2 * np.pi) < 2 else ()
+    short = ("t_final",) if c.t_nm / 2 * Om / (2 * np.pi) < 2 else ()
     # how closely the NMPC reaches the oscillation is a property of the workbench's tuning
     # (weights, |tau| bound) at the design point of Sect. IV, not a method check: with
     # other inputs it is reported in the table and these two checks are not applicable
-    off = tuple(sorted(set(params or {}) - {"t_final"})) + short
+    off = tuple(sorted(set(run.overrides) - {"t_final"})) + short
     why = ("fewer than two periods of Omega in the second half of the run" if short else
            f"Omega Ts = {Om * nopt.Ts:.3g} rad: too few samples per period"
            if Om * nopt.Ts > 0.5 else
            "the torque bound is active: raise tau_max or lower A1"
            if nm["tau_peak"] >= 0.999 * nopt.tau_max else "")
-    checks.append(Check("NMPC on (1) at 400 Hz reaches the prescribed frequency (within 1 %)",
-                        nm["status"] == "success" and abs(nm["omega"] / Om - 1) < 0.01,
+    run.add_check(Check("NMPC on (1) at 400 Hz reaches the prescribed frequency (within "
+                        "1 %)", nm["status"] == "success" and abs(nm["omega"] / Om - 1) < 0.01,
                         nm["omega"], Om, 0.01, note=why, overridden=off))
-    checks.append(Check("NMPC on (1) at 400 Hz reaches the prescribed amplitude of y "
+    run.add_check(Check("NMPC on (1) at 400 Hz reaches the prescribed amplitude of y "
                         "(within 5 %)", abs(nm["amplitude"] / A1 - 1) < 0.05,
                         nm["amplitude"], A1, 0.05, note=why, overridden=off))
-    checks.append(Check("NMPC torque within its bound", nm["tau_peak"] <= nopt.tau_max + 1e-9,
-                        nm["tau_peak"], nopt.tau_max))
+    run.claim("NMPC torque within its bound", nm["tau_peak"] <= nopt.tau_max + 1e-9,
+              nm["tau_peak"], nopt.tau_max)
 
-    # -- tables -------------------------------------------------------------------------
-    mt = new_table("nmpc_vs_relay", f"The oscillation $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
-                   "by the two-relay loop and by NMPC on the pendulum (1), both at 400 Hz "
-                   f"from $q(0) = (3.1, 0.1)$ ({inputs_phrase(params, SECT4)})",
-                   [Column("loop"), Column("Omega reached", "rad/s", ".4f",
-                                           tex="$\\Omega$ reached"),
-                    Column("amplitude of y", "rad", ".5f", tex="amplitude of $y$"),
-                    Column("RMS tau", "N m", ".4f", tex="RMS $\\tau$"),
-                    Column("peak tau", "N m", ".4f", tex="peak $|\\tau|$"),
-                    Column("chattering", "N m/s", ".4g")],
-                   notes=("Over the second half of the run. Chattering: total variation of "
-                          "the wheel torque per second. The NMPC prescribes "
-                          "$y_r = A_1 \\sin \\Omega t$ and computes $\\tau$ of (1) "
-                          "directly (real-time iteration on HPIPM, horizon one period, "
-                          f"$|\\tau| \\le {AN.OscillationNMPCOptions().tau_max:g}$ N m); "
-                          "the relay loop reaches its own orbit's frequency and amplitude."))
-    for r in (rl, nm):
-        mt.add(r["loop"], r["omega"], r["amplitude"], r["tau_rms"], r["tau_peak"],
-               r["total_variation_per_s"])
-    dt = new_table("designs", "The designs of Table I: describing-function design, exact "
+
+def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The designs of Table I and the grid, Table I as printed, the experiment, and the
+    NMPC beside the relays (in that order in the results)."""
+    rows = c.rows
+    dt = run.table("designs", "The designs of Table I: describing-function design, exact "
                    "relay orbit and nonlinear loop from $q(0) = (3.1, 0.1)$, event-driven "
-                   f"({inputs_phrase(params, SECT4)})",
+                   f"({run.inputs(SECT4)})",
                    [Column("Omega", "rad/s", ".4g"), Column("A1", "rad", ".4g"),
                     Column("quadrant"), Column("c1", "", ".5g"), Column("c2", "", ".5g"),
                     Column("dargW/dlnw", "", ".4f",
@@ -218,7 +219,6 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                           "Q4 ($c_1 < 0$) and no symmetric four-switch orbit exists there "
                           "(status). The simulated $y$ of the nonlinear loop equals the orbit "
                           "of the linear loop (6): (3), (5) linearise exactly."), key=2)
-    designs = []
     for (w, a), r in rows.items():
         d_, o_, s_ = r["design"], r["orbit"], r["sim"]
         nt = np.delete(o_.multipliers, int(np.argmin(np.abs(o_.multipliers - 1)))) \
@@ -229,21 +229,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                float(np.max(np.abs(nt))) if ok else None, o_.stable if ok else None,
                s_.omega, s_.amplitude, 100 * (o_.omega / w - 1) if ok else None,
                100 * (o_.amplitude / a - 1) if ok else None, o_.status)
-        designs.append({"omega": w, "A1": a, "quadrant": d_.quadrant, "c1": d_.c1,
-                        "c2": d_.c2, "stability_lhs": d_.stability_lhs,
-                        "stability_rhs": d_.stability_rhs, "df_stable": d_.df_stable,
-                        "orbit_status": o_.status,
-                        "orbit_omega": o_.omega if ok else None,
-                        "orbit_amplitude": o_.amplitude if ok else None,
-                        "orbit_multipliers": complex_pairs(o_.multipliers) if ok else None,
-                        "orbit_sliding": len(o_.sliding) if ok else None,
-                        "sim_status": s_.status, "sim_omega": s_.omega,
-                        "sim_amplitude": s_.amplitude,
-                        "sim_pendulum_amplitude": s_.pendulum_amplitude,
-                        "python_control": {k: v for k, v in r["crosscheck"].items()
-                                           if k != "intersections"}})
-    pt = new_table("paper_table1", "Table I of Aguilar et al. as printed, beside the design "
-                   f"rules applied to the stated $W(s)$ ({inputs_phrase(params, SECT4)})",
+    pt = run.table("paper_table1", "Table I of Aguilar et al. as printed, beside the design "
+                   f"rules applied to the stated $W(s)$ ({run.inputs(SECT4)})",
                    [Column("Omega", "rad/s", ".3g"), Column("A1", "rad", ".3g"),
                     Column("paper quadrant"), Column("paper c1", "", ".4g", tex="paper $c_1$"),
                     Column("paper c2", "", ".4g", tex="paper $c_2$"),
@@ -256,11 +243,18 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     for w, a, q, c1p, c2p, wr, ar in PAPER_TABLE1:
         d_ = rows[(w, a)]["design"]
         pt.add(w, a, q, c1p, c2p, wr, ar, d_.quadrant, d_.c1, d_.c2)
-    xt = new_table("experiment", f"The experiment $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
-                   f"({inputs_phrase(params, SECT4)}): design, exact orbit, "
+    _tabulate_experiment(run, c)
+
+
+def _tabulate_experiment(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The experiment at (Omega, A1) and the NMPC beside the relays."""
+    Om, A1 = c.Om, c.A1
+    xt = run.table("experiment", f"The experiment $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
+                   f"({run.inputs(SECT4)}): design, exact orbit, "
                    "simulations and the pendulum amplitude",
                    [Column("quantity"), Column("value", "", ".6g", uniform=False),
                     Column("paper", "", ".4g", uniform=False), Column("note")])
+    d, o, nl, s400 = c.d, c.o, c.nl, c.s400
     for q, v_, pv_, note in (
             ("quadrant", d.quadrant, None, ""),
             (r"$\xi$", d.xi, None, "errata -0.0468"),
@@ -281,75 +275,96 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
             ("pendulum amplitude, simulated (event-driven) [rad]", nl.pendulum_amplitude,
              None, "(max - min of $q_1$) / 2, steady state"),
             ("pendulum amplitude, simulated (400 Hz) [rad]", s400.pendulum_amplitude, None, ""),
-            ("$A^r$ as printed (end of Sect. IV)", Ar_printed, None,
+            ("$A^r$ as printed (end of Sect. IV)", c.Ar_printed, None,
              "dimensionally inconsistent: the $K$ of $K p_1'$ is missing"),
-            (r"$A^r$ first harmonic, design $(\Omega, A_1)$", Ar_fh, None,
+            (r"$A^r$ first harmonic, design $(\Omega, A_1)$", c.Ar_fh, None,
              r"$(\Omega A_1 / h) J_1 \Omega / \sqrt{J_1^2 \Omega^2 + K^2}$"),
-            ("$A^r$ first harmonic, exact orbit", Ar_exact, None,
+            ("$A^r$ first harmonic, exact orbit", c.Ar_exact, None,
              r"the gap to the simulation: harmonics of the relay orbit, "
              r"$\sin q_1 \approx q_1$")):
         xt.add(q, v_, pv_, note)
-    summary = {"designs": designs,
-               "experiment": next(dd for dd in designs if dd["omega"] == Om and dd["A1"] == A1)
-               | {"sampled_400hz": {"omega": s400.omega, "amplitude": s400.amplitude,
-                                    "pendulum_amplitude": s400.pendulum_amplitude,
-                                    "status": s400.status},
-                  "pendulum_amplitude_sim": nl.pendulum_amplitude,
-                  "Ar_printed": Ar_printed, "Ar_first_harmonic": Ar_fh,
-                  "Ar_first_harmonic_exact_orbit": Ar_exact},
-               "nmpc_vs_relay": {"rows": [{k: v for k, v in r.items() if k != "step_ms_p95"}
-                                          for r in (rl, nm)]},
-               "paper_table1": [dict(zip(("omega", "A1", "quadrant", "c1", "c2", "omega_r",
-                                          "A1_r"), r, strict=False)) for r in PAPER_TABLE1]}
-    status, msg = standard_checks_message(checks)
-    figures = {"fig4_nyquist": lambda: _nyquist(values, d),
-               "fig5_output": lambda: _output(nl, s400, o),
-               "fig6_joints": lambda: _joints(nl, s400),
-               "fig7_phase_pendulum": lambda: _phase(nl, outside),
-               "fig8_q1_q2": lambda: _q1q2(nl),
-               "fig9_nmpc_vs_relay": lambda: _nmpc_vs_relay(cmp_nm, Om, A1)}
-    design = rf"$\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ rad"
-    captions = {
-        "fig4_nyquist": ("Nyquist plot of $W(j\\omega)$ with the quadrants of Sect. III-A "
-                         "and the line $-1/N(A)$ of (12) through the design point "
-                         f"({design}; Fig. 4): (a) the whole curve, (b) near the design "
-                         "point, with $\\omega$ marked in rad/s."),
-        "fig5_output": ("The output $y = \\eta$ of the two-relay loop (Fig. 5): (a) the "
-                        "event-driven and 400 Hz sampled loops from $q(0) = (3.1, 0.1)$, "
-                        "(b) the exact relay orbit against two late periods of the "
-                        f"simulation ({design})."),
-        "fig6_joints": ("Joint positions $q_1$, $q_2$ of the two-relay loop (Fig. 6), "
-                        "event-driven and sampled at 400 Hz."),
-        "fig7_phase_pendulum": ("Phase portrait of the pendulum (Fig. 7) from inside and "
-                                "outside the region the relay orbit attracts."),
-        "fig8_q1_q2": "The pendulum angle $q_1$ against the wheel angle $q_2$ (Fig. 8).",
-        "fig9_nmpc_vs_relay": ("The same oscillation by the two-relay loop and by NMPC on "
-                               f"(1), both at 400 Hz ({design}): (a) the output $y = \\eta$ "
-                               "over the last two periods with the prescribed "
-                               "$A_1 \\sin \\Omega t$, (b) the wheel torque $\\tau$.")}
-    return ProblemResult(
-        status=status,
-        message=msg,
-        options=None,
-        name=NAME,
-        summary=summary,
-        tables=[dt, pt, xt, mt],
-        figures=figures,
-        captions=captions,
-        checks=checks,
-        params={**values, "Omega": Om, "A1": A1, "t_final": tf_},
-        settings={"grid": grid, "ic": IC},
-        conventions={"W": "C (sI - A)^-1 B of (6)", "N": "4 (c1 + j c2) / (pi A1), (9)",
-                     "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
-                     "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
-                     "normal_form": "eta', eta'', R, H derived from (1) (see "
-                                    "workbench/models/aguilar.py)",
-                     "amplitudes": "half the peak-to-peak over the second half of the run"},
-        tolerances={"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
-        timings=timer.total(),
-        seed=seed,
-        data={"rows": rows, "sampled": s400},
-    )
+    mt = run.table("nmpc_vs_relay", f"The oscillation $\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ "
+                   "by the two-relay loop and by NMPC on the pendulum (1), both at 400 Hz "
+                   f"from $q(0) = (3.1, 0.1)$ ({run.inputs(SECT4)})",
+                   [Column("loop"), Column("Omega reached", "rad/s", ".4f",
+                                           tex="$\\Omega$ reached"),
+                    Column("amplitude of y", "rad", ".5f", tex="amplitude of $y$"),
+                    Column("RMS tau", "N m", ".4f", tex="RMS $\\tau$"),
+                    Column("peak tau", "N m", ".4f", tex="peak $|\\tau|$"),
+                    Column("chattering", "N m/s", ".4g")],
+                   notes=("Over the second half of the run. Chattering: total variation of "
+                          "the wheel torque per second. The NMPC prescribes "
+                          "$y_r = A_1 \\sin \\Omega t$ and computes $\\tau$ of (1) "
+                          "directly (real-time iteration on HPIPM, horizon one period, "
+                          f"$|\\tau| \\le {AN.OscillationNMPCOptions().tau_max:g}$ N m); "
+                          "the relay loop reaches its own orbit's frequency and amplitude."))
+    for r in c.cmp_nm["rows"]:
+        mt.add(r["loop"], r["omega"], r["amplitude"], r["tau_rms"], r["tau_peak"],
+               r["total_variation_per_s"])
+
+
+def _design_row(w: float, a: float, r: dict) -> dict:
+    """One design of the grid as recorded in ``summary.json``."""
+    d_, o_, s_ = r["design"], r["orbit"], r["sim"]
+    ok = o_.success
+    return {"omega": w, "A1": a, "quadrant": d_.quadrant, "c1": d_.c1,
+            "c2": d_.c2, "stability_lhs": d_.stability_lhs,
+            "stability_rhs": d_.stability_rhs, "df_stable": d_.df_stable,
+            "orbit_status": o_.status,
+            "orbit_omega": o_.omega if ok else None,
+            "orbit_amplitude": o_.amplitude if ok else None,
+            "orbit_multipliers": complex_pairs(o_.multipliers) if ok else None,
+            "orbit_sliding": len(o_.sliding) if ok else None,
+            "sim_status": s_.status, "sim_omega": s_.omega,
+            "sim_amplitude": s_.amplitude,
+            "sim_pendulum_amplitude": s_.pendulum_amplitude,
+            "python_control": {k: v for k, v in r["crosscheck"].items()
+                               if k != "intersections"}}
+
+
+def _summary(c: SimpleNamespace) -> dict:
+    """The headline numbers (``summary.json``)."""
+    designs = [_design_row(w, a, r) for (w, a), r in c.rows.items()]
+    s400 = c.s400
+    return {"designs": designs,
+            "experiment": next(dd for dd in designs if dd["omega"] == c.Om
+                               and dd["A1"] == c.A1)
+            | {"sampled_400hz": {"omega": s400.omega, "amplitude": s400.amplitude,
+                                 "pendulum_amplitude": s400.pendulum_amplitude,
+                                 "status": s400.status},
+               "pendulum_amplitude_sim": c.nl.pendulum_amplitude,
+               "Ar_printed": c.Ar_printed, "Ar_first_harmonic": c.Ar_fh,
+               "Ar_first_harmonic_exact_orbit": c.Ar_exact},
+            "nmpc_vs_relay": {"rows": [{k: v for k, v in r.items() if k != "step_ms_p95"}
+                                       for r in c.cmp_nm["rows"]]},
+            "paper_table1": [dict(zip(("omega", "A1", "quadrant", "c1", "c2", "omega_r",
+                                       "A1_r"), r, strict=False)) for r in PAPER_TABLE1]}
+
+
+def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Fig. 4-9 of the paper, each with its caption."""
+    values, d, o, nl, s400, Om, A1 = c.values, c.d, c.o, c.nl, c.s400, c.Om, c.A1
+    design = f"$\\Omega = {Om:g}$ rad/s, $A_1 = {A1:g}$ rad"
+    run.figure("fig4_nyquist", lambda: _nyquist(values, d),
+               "Nyquist plot of $W(j\\omega)$ with the quadrants of Sect. III-A and the line "
+               f"$-1/N(A)$ of (12) through the design point ({design}; Fig. 4): (a) the "
+               "whole curve, (b) near the design point, with $\\omega$ marked in rad/s.")
+    run.figure("fig5_output", lambda: _output(nl, s400, o),
+               "The output $y = \\eta$ of the two-relay loop (Fig. 5): (a) the event-driven "
+               "and 400 Hz sampled loops from $q(0) = (3.1, 0.1)$, (b) the exact relay "
+               f"orbit against two late periods of the simulation ({design}).")
+    run.figure("fig6_joints", lambda: _joints(nl, s400),
+               "Joint positions $q_1$, $q_2$ of the two-relay loop (Fig. 6), event-driven "
+               "and sampled at 400 Hz.")
+    run.figure("fig7_phase_pendulum", lambda: _phase(nl, c.outside),
+               "Phase portrait of the pendulum (Fig. 7) from inside and outside the region "
+               "the relay orbit attracts.")
+    run.figure("fig8_q1_q2", lambda: _q1q2(nl),
+               "The pendulum angle $q_1$ against the wheel angle $q_2$ (Fig. 8).")
+    run.figure("fig9_nmpc_vs_relay", lambda: _nmpc_vs_relay(c.cmp_nm, Om, A1),
+               "The same oscillation by the two-relay loop and by NMPC on (1), both at "
+               f"400 Hz ({design}): (a) the output $y = \\eta$ over the last two periods "
+               "with the prescribed $A_1 \\sin \\Omega t$, (b) the wheel torque $\\tau$.")
 
 
 def _nyquist(values, d):

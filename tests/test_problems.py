@@ -1,10 +1,12 @@
 """Every named problem, in fast mode, end to end: it runs, its checks pass, it writes
 tables that parse and compile, and figures with captions."""
 
+import html
 import json
+import re
 
 import pytest
-from latex import assert_compiles
+from latex import assert_compiles, compile_tex
 from test_tables import md_cells
 
 from workbench import problem as P
@@ -32,6 +34,7 @@ def test_problem_fast_mode(name, tmp_path):
         assert len(man["captions"][f]) > 20, f"{f} has no caption"
     assert man["reference"], "the paper the problem reproduces"
     check_exported_tables(folder, name, tmp_path)
+    check_captions(folder, tmp_path)
 
 
 def check_exported_tables(folder, name, tmp_path):
@@ -56,3 +59,31 @@ def check_exported_tables(folder, name, tmp_path):
         body = tex.read_text()
         assert f"\\label{{tab:{name}:{tex.stem}}}" in body
         assert_compiles(body, tmp_path / "tex" / tex.stem, str(tex))
+
+
+def _figure_tex(caption: str) -> str:
+    return ("\\begin{figure}[!ht]\\centering\\rule{1in}{0.5in}\\caption{" + caption
+            + "}\\end{figure}\\clearpage\n")
+
+
+def check_captions(folder, tmp_path):
+    """Every figure caption of a results folder is LaTeX that pdflatex compiles in the
+    documented page, and reads in the report page with no LaTeX left over (no backslash,
+    no ``$``)."""
+    from workbench.browse import folder_page
+
+    caps = json.loads((folder / "manifest.json").read_text())["captions"]
+    if not caps:
+        return
+    errors, _ = compile_tex("".join(_figure_tex(c) for c in caps.values()),
+                            tmp_path / "captions")
+    if errors:          # name the captions that fail, one document each
+        bad = {f: compile_tex(_figure_tex(c), tmp_path / "captions" / f)[0]
+               for f, c in caps.items()}
+        raise AssertionError({f: e[:2] for f, e in bad.items() if e} or errors[:3])
+    page, _ = folder_page(folder)
+    shown = re.findall(r"<figcaption>(.*?)</figcaption>", page, re.S)
+    assert len(shown) == len(caps)
+    for text in shown:
+        text = html.unescape(re.sub(r"<[^>]+>", "", text))
+        assert "\\" not in text and "$" not in text, text
