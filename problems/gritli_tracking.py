@@ -13,6 +13,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from workbench.core import complex_pairs
@@ -21,17 +23,7 @@ from workbench.models.base import Parameter
 from workbench.papers.gritli import lmi
 from workbench.papers.gritli import reference as paper
 from workbench.papers.gritli import tracking as T
-from workbench.problem import (
-    Check,
-    ProblemResult,
-    Timer,
-    inputs_phrase,
-    new_table,
-    paper_check,
-    paper_close,
-    problem_values,
-    standard_checks_message,
-)
+from workbench.problem import ProblemResult, ProblemRun
 from workbench.report import Column
 
 NAME = "gritli-tracking"
@@ -63,38 +55,164 @@ def _max_real(ev, lowest: bool = False) -> float | None:
 
 
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
-    say = progress or (lambda msg: None)
-    timer = Timer()
-    cl = gritli.closed_loop()
-    allv, values = problem_values(PARAMETERS, params, cl)
-    sigma = allv["sigma"]
-    topts = T.TrackingOptions(t_final=allv["t_final"], vmax=allv["vmax"], sigma_deg=sigma)
-    checks: list[Check] = []
+    run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
+    v = run.values
+    values = run.model_values(gritli.closed_loop())
+    topts = T.TrackingOptions(t_final=v["t_final"], vmax=v["vmax"], sigma_deg=v["sigma"])
+    c = SimpleNamespace(values=values, sigma=v["sigma"], topts=topts)
+    _design(run, c)
+    _simulate(run, c)
+    _check(run, c)
+    _tabulate(run, c)
+    _draw(run, c)
+    lmi_solve_s = {f"{e:g}/{m}": d.solve_time for e in EPSILONS
+                   for m, d in (("feasible", c.designs[e]), *c.modes[e].items())}
+    return run.result(
+        _summary(c, seed),
+        params={**values, **{k: v[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
+        settings={"epsilons": EPSILONS, "tracking": topts.to_dict()},
+        conventions={"error_state": "e_bar = (e1, e3, e4) = (q1, p1, p2) errors, (21) corrected",
+                     "law": "v = sat(-k2 e2 + K e_bar) = sat(K_hat e), (20), (72), (73)",
+                     "gamma_lmi": "2 (sigma - sin sigma), the second gamma of (29b)",
+                     "reference": "model (16) from the reference IC of Sect. 3 (theta coordinates)",
+                     "deadzone": "(22), norm 2, law sampled at 1/dt when on",
+                     "stops": "impact p1 -> -e p1 (e = 0.5), sticking below 0.01 rad/s",
+                     "random": "uniform draws held for random_dt = 0.01 s; scenario seed = seed "
+                               "+ index"},
+        tolerances={"lmi_verify_rel": lmi.LMIOptions().verify_tol, "cvodes_rtol": topts.rtol,
+                    "settle_threshold_deg": topts.settle_tol_deg},
+        timings={"lmi_solve_s": lmi_solve_s},
+        data={"designs": c.designs, "runs": c.runs, "frontier": c.frontier,
+              "options": {"tracking": topts, "lmi": lmi.LMIOptions()}},
+    )
 
-    # -- Table 2 analog ----------------------------------------------------------------
-    with timer("lmi"):
-        say("LMI designs (Theorem 2) for Table 2's epsilons")
-        designs = {e: lmi.design(values, e, sigma) for e in EPSILONS}
-        modes = {e: {m: lmi.design(values, e, sigma, options=lmi.LMIOptions(mode=m))
-                     for m in ("feasp", "normalized")} for e in EPSILONS}
-    for e, d in designs.items():
-        checks.append(Check(f"eps={e:g}: LMI solution verified a posteriori", d.verified,
-                            min(d.relative_margins.values()) if d.relative_margins else None,
-                            0.0, None, d.message))
-    norms = [np.linalg.norm(designs[e].K) for e in EPSILONS]
-    checks.append(paper_check("gain grows as eps shrinks (Table 2's trend)",
-                              bool(np.all(np.diff(norms) > 0)), norms))
+
+def _design(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Theorem 2's LMI gains for Table 2's epsilons in three modes, a destabilising gain
+    for the a-posteriori verification to reject, and the robust LMI (95) with its
+    largest certified disturbance bound."""
+    values, sigma = c.values, c.sigma
+    with run.stage("lmi", "LMI designs (Theorem 2) for Table 2's epsilons"):
+        c.designs = {e: lmi.design(values, e, sigma) for e in EPSILONS}
+        c.modes = {e: {m: lmi.design(values, e, sigma, options=lmi.LMIOptions(mode=m))
+                       for m in ("feasp", "normalized")} for e in EPSILONS}
     # A itself is Hurwitz at k4 = 27.201 (v = -k2 e2 + w removes the k2 coupling that makes
     # the 4-D origin unstable), so K = 0 passes; a destabilising gain must be rejected:
-    bad_K = -designs[0.1].K
-    bad_v = lmi.verify(values, 0.1, sigma, {"K": bad_K})
-    checks.append(Check("destabilising gain (-K) rejected: A + Bbar K not Hurwitz",
-                        not bad_v.verified and (_max_real(bad_v.closed_loop_eigenvalues)
-                                                or 0.0) > 0,
-                        _max_real(bad_v.closed_loop_eigenvalues), 0.0))
+    c.bad_v = lmi.verify(values, 0.1, sigma, {"K": -c.designs[0.1].K})
+    # the paper's gains (Table 2) through the same a-posteriori verification
+    c.paper_eigs = {e: lmi.verify(values, e, sigma, {"K": paper.PAPER_TABLE2[e]}
+                                  ).closed_loop_eigenvalues for e in EPSILONS}
 
-    t2 = new_table("table2", "LMI gains $K$ of (22) for each $\\varepsilon$ of Table 2 "
-                   f"($\\sigma = {sigma:g}^\\circ$; {inputs_phrase(params, DEFAULTS)}), "
+    with run.stage("robust", "robust LMI (95), linearised; largest certified disturbance "
+                   "bound"):
+        ref = T.run(T.Scenario("reference"), [0, 0, 0], values, options=c.topts)
+        fb = run.values["friction_bound"]
+        c.bounds = lmi.RobustBounds(d1=fb, d2=fb,
+                                    x3=1.1 * float(np.max(np.abs(ref.xr[:, 2]))),
+                                    x4=1.1 * float(np.max(np.abs(ref.xr[:, 3]))), rho=0.0)
+        c.frontier = {e: lmi.robust_frontier(values, e, sigma, c.bounds, rho_hi=5.0,
+                                             tol=0.05 if run.fast else 0.01)
+                      for e in (0.1, 0.005)}
+        c.rob = c.frontier[0.1]["design"]
+        c.too_big = lmi.design(values, 0.005, sigma, robust=lmi.RobustBounds(
+            **{**c.bounds.__dict__, "rho": 2 * (c.frontier[0.005]["rho_max"] or 0.1) + 0.5}),
+            options=lmi.LMIOptions(mode="normalized"))
+
+
+def _simulate(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The scenarios of Sect. 5 with the LMI gains, the dead zone (22) on, the paper's
+    gain, the robust gain, the mechanical stops, and the largest recoverable constant
+    disturbance (bisection)."""
+    values, topts, designs, seed = c.values, c.topts, c.designs, run.seed
+    scns = T.paper_scenarios()
+    if run.fast:
+        scns = [s for s in scns if s.name not in ("nominal_90deg", "nominal_180deg",
+                                                  "disturbance_sin", "disturbance_exp")]
+    runs = []
+    with run.stage("scenarios"):
+        for scn in scns:
+            run.say(f"scenario {scn.name}")
+            s_seed = T.scenario_seed(seed, scn)
+            runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values, seed=s_seed,
+                                      options=topts)))
+        run.say("dead zone (22) on")
+        for scn in (s for s in scns if s.name in ("nominal_10deg", "friction_const")):
+            runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values,
+                                      options=topts.replace(deadzone=True))))
+        run.say("the paper's gain (Table 2, eps = 0.1) in the nominal case")
+        c.paper_nom = T.run(scns[0], paper.PAPER_TABLE2[0.1], values, options=topts)
+        c.paper_nom_dz = T.run(scns[0], paper.PAPER_TABLE2[0.1], values,
+                               options=topts.replace(deadzone=True))
+        run.say("robust gain under a constant disturbance")
+        c.robust_run = T.run(T.Scenario("disturbance_const_robust_gain", epsilon=0.1,
+                                        disturbance=T.Disturbance("constant", 0.5)),
+                             c.rob.K, values, options=topts)
+        run.say("mechanical stops at +-sigma (the paper ignores them)")
+        c.stops = [T.run(s, designs[s.epsilon].K, values, options=topts.replace(stops=True))
+                   for s in scns if s.name in ("nominal_10deg", "disturbance_const_1.5")]
+    with run.stage("rho_search", "largest recoverable constant disturbance (bisection)"):
+        c.rho_ours, c.rho_paper = (
+            T.largest_recoverable_rho(K, values, options=topts.replace(t_final=12.0),
+                                      tol=0.2 if run.fast else 0.05)
+            for K in (designs[0.005].K, paper.PAPER_TABLE2[0.005]))
+    c.runs = runs
+    c.byname = {r.scenario.name + ("_deadzone" if r.options.deadzone else ""): r
+                for _, r in runs}
+    period = paper.REFERENCE_PERIOD_S
+    c.after4 = c.paper_nom.t >= 4 * period
+    c.e1p = np.rad2deg(np.abs(c.paper_nom.e[:, 0]))
+    c.e1dz = np.rad2deg(np.abs(c.paper_nom_dz.e[:, 0]))
+
+
+def _check(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The LMIs verified a posteriori (and a bad gain rejected), the robust frontier, and
+    the paper's and the errata's claims about the runs."""
+    for e, d in c.designs.items():
+        run.claim(f"eps={e:g}: LMI solution verified a posteriori", d.verified,
+                  min(d.relative_margins.values()) if d.relative_margins else None, 0.0,
+                  None, d.message)
+    norms = [np.linalg.norm(c.designs[e].K) for e in EPSILONS]
+    run.claim("gain grows as eps shrinks (Table 2's trend)", np.all(np.diff(norms) > 0),
+              norms, kind="paper")
+    bad_eig = _max_real(c.bad_v.closed_loop_eigenvalues)
+    run.claim("destabilising gain (-K) rejected: A + Bbar K not Hurwitz",
+              not c.bad_v.verified and (bad_eig or 0.0) > 0, bad_eig, 0.0)
+    run.claim("robust LMI verified against (95) at its largest certified rho",
+              c.rob.verified, c.frontier[0.1]["rho_max"])
+    run.claim("robust LMI beyond its frontier is rejected (not verified)",
+              not c.too_big.verified, c.too_big.status, "rejected", None,
+              c.too_big.message[:200])
+    e1p, e1dz, after4 = c.e1p, c.e1dz, c.after4
+    run.claim("paper's K, no dead zone: |e1| < 0.02 deg after four periods (errata)",
+              e1p[after4].max() < 0.02, float(e1p[after4].max()), 0.02, kind="paper")
+    run.check("paper's K, no dead zone: final v ~ -0.060 (errata; paper -0.0614)",
+              c.paper_nom.v[-1], -0.060, 0.02, note="relative", kind="paper")
+    run.claim("dead zone on: |e1| stays at degrees after four periods (errata)",
+              e1dz[after4].max() > 1.0, float(e1dz[after4].max()), 1.0, kind="paper")
+    period = paper.REFERENCE_PERIOD_S
+    m = c.byname["nominal_10deg"].metrics
+    run.claim("our K tracks in the nominal case (settles, |v| <= vmax)",
+              np.isfinite(m["settle_time_s"]) and m["settle_time_s"] < 5 * period
+              and m["peak_abs_v"] <= run.values["vmax"] + 1e-9,
+              m["settle_time_s"], 5 * period, kind="paper")
+    for nm in ("disturbance_const_0.5", "disturbance_const_1.5", "disturbance_random_5",
+               "friction_const", "friction_random"):
+        if nm in c.byname:
+            settle = c.byname[nm].metrics["settle_time_s"]
+            run.claim(f"{nm}: tracking recovered (paper, Sect. 5.2-5.3)",
+                      np.isfinite(settle), settle, kind="paper")
+    if c.rho_ours["rho_max"] is not None:
+        run.check("largest recoverable rho ~ 2 (paper: 'for rho > 2 diverges')",
+                  c.rho_ours["rho_max"], 2.0, 0.25,
+                  note="the paper gives 'about 2' for its own gain", kind="paper")
+
+
+def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Table 2 with the paper's gains, the LMI modes, the robust LMI, the scenarios, and
+    the numbers compared with the paper and the errata."""
+    sigma, designs = c.sigma, c.designs
+    t2 = run.table("table2", "LMI gains $K$ of (22) for each $\\varepsilon$ of Table 2 "
+                   f"($\\sigma = {sigma:g}^\\circ$; {run.inputs(DEFAULTS)}), "
                    "verified a posteriori, beside the paper's $K$",
                    [Column("epsilon", "", ".4g"), Column("K1", "", ".4f"), Column("K2", "", ".4f"),
                     Column("K3", "", ".4f"),
@@ -110,142 +228,42 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                           "target (errata). Table 2's text is garbled (two vectors in the 0.01 "
                           "row, a '0.000' row); they are read in order as 0.01, 0.005, 0.001. "
                           "Solve times are wall times: they are in the manifest (timings_s)."))
-    lmi_rows = []
     for e in EPSILONS:
-        d = designs[e]
-        Kp = paper.PAPER_TABLE2[e]
-        pe = lmi.verify(values, e, sigma, {"K": Kp}).closed_loop_eigenvalues
-        ev = d.closed_loop_eigenvalues
+        d, ev = designs[e], designs[e].closed_loop_eigenvalues
         t2.add(e, *d.K, _max_real(ev), _max_real(ev, lowest=True),
-               min(d.relative_margins.values(), default=None), d.verified, *Kp,
-               _max_real(pe))
-        lmi_rows.append({"epsilon": e, "K": d.K, "closed_loop_eigenvalues": complex_pairs(ev),
-                         "verified": d.verified, "margin": min(d.margins.values(),
-                                                               default=None),
-                         "relative_margin": min(d.relative_margins.values(), default=None),
-                         "paper_K": Kp,
-                         "paper_closed_loop_eigenvalues": complex_pairs(pe)})
-    mt = new_table("lmi_modes", "The same LMIs in three modes: $K$ depends on the mode",
+               min(d.relative_margins.values(), default=None), d.verified,
+               *paper.PAPER_TABLE2[e], _max_real(c.paper_eigs[e]))
+    mt = run.table("lmi_modes", "The same LMIs in three modes: $K$ depends on the mode",
                    [Column("epsilon", "", ".4g"), Column("mode")]
                    + [Column(f"K{i}", "", ".4g") for i in (1, 2, 3)]
                    + [Column("verified")])
-    lmi_solve_s = {}
     for e in EPSILONS:
-        for m, d in (("feasible", designs[e]), *modes[e].items()):
+        for m, d in (("feasible", designs[e]), *c.modes[e].items()):
             mt.add(e, m, *d.K, d.verified)
-            lmi_solve_s[f"{e:g}/{m}"] = d.solve_time
-
-    # -- robust variant (Appendix 2) ------------------------------------------------------
-    with timer("robust"):
-        say("robust LMI (95), linearised; largest certified disturbance bound")
-        ref = T.run(T.Scenario("reference"), [0, 0, 0], values, options=topts)
-        bounds = lmi.RobustBounds(d1=allv["friction_bound"], d2=allv["friction_bound"],
-                                  x3=1.1 * float(np.max(np.abs(ref.xr[:, 2]))),
-                                  x4=1.1 * float(np.max(np.abs(ref.xr[:, 3]))), rho=0.0)
-        frontier = {e: lmi.robust_frontier(values, e, sigma, bounds, rho_hi=5.0,
-                                           tol=0.05 if fast else 0.01)
-                    for e in (0.1, 0.005)}
-        rob = frontier[0.1]["design"]
-        too_big = lmi.design(values, 0.005, sigma, robust=lmi.RobustBounds(
-            **{**bounds.__dict__, "rho": 2 * (frontier[0.005]["rho_max"] or 0.1) + 0.5}),
-            options=lmi.LMIOptions(mode="normalized"))
-    checks.append(Check("robust LMI verified against (95) at its largest certified rho",
-                        bool(rob.verified), frontier[0.1]["rho_max"]))
-    checks.append(Check("robust LMI beyond its frontier is rejected (not verified)",
-                        not too_big.verified, too_big.status, "rejected", None,
-                        too_big.message[:200]))
-    rt = new_table("robust", "Robust LMI of Appendix 2 against the nominal design: the largest "
+    b = c.bounds
+    rt = run.table("robust", "Robust LMI of Appendix 2 against the nominal design: the largest "
                    "certified constant disturbance bound $\\rho$",
                    [Column("epsilon", "", ".4g"), Column("design"),
                     Column("rho certified", tex=r"certified $\rho$"),
                     Column("K1", "", ".4g"), Column("K2", "", ".4g"), Column("K3", "", ".4g"),
                     Column("slowest eig A+BK", "1/s", ".4g", tex=SLOWEST), Column("verified")],
-                   notes=(f"Bounds: $|\\delta_i| \\le {bounds.d1:g}$, "
-                          f"$|x_3| < {bounds.x3:.4g}$, $|x_4| < {bounds.x4:.4g}$ (1.1 times "
+                   notes=(f"Bounds: $|\\delta_i| \\le {b.d1:g}$, "
+                          f"$|x_3| < {b.x3:.4g}$, $|x_4| < {b.x4:.4g}$ (1.1 times "
                           "the reference cycle). The nominal Theorem 2 certifies nothing "
                           "about disturbances ($\\rho = 0$)."))
-    robust_rows = []
-    for e, f in frontier.items():
+    for e, f in c.frontier.items():
         for name, d, rho in (("nominal (71)", designs[e], 0.0),
                              ("robust (95)", f["design"], f["rho_max"])):
             rt.add(e, name, rho, *d.K, _max_real(d.closed_loop_eigenvalues), d.verified)
-        robust_rows.append({"epsilon": e, "rho_max": f["rho_max"], "K": f["design"].K,
-                            "verified": f["design"].verified, "bounds": bounds.__dict__})
+    _tabulate_runs(run, c)
 
-    # -- scenarios ----------------------------------------------------------------------
-    scns = T.paper_scenarios()
-    if fast:
-        scns = [s for s in scns if s.name not in ("nominal_90deg", "nominal_180deg",
-                                                  "disturbance_sin", "disturbance_exp")]
-    runs = []
-    with timer("scenarios"):
-        for scn in scns:
-            say(f"scenario {scn.name}")
-            s_seed = T.scenario_seed(seed, scn)
-            runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values, seed=s_seed,
-                                      options=topts)))
-        say("dead zone (22) on")
-        for scn in (s for s in scns if s.name in ("nominal_10deg", "friction_const")):
-            runs.append(("lmi", T.run(scn, designs[scn.epsilon].K, values,
-                                      options=topts.replace(deadzone=True))))
-        say("the paper's gain (Table 2, eps = 0.1) in the nominal case")
-        paper_nom = T.run(scns[0], paper.PAPER_TABLE2[0.1], values, options=topts)
-        paper_nom_dz = T.run(scns[0], paper.PAPER_TABLE2[0.1], values,
-                             options=topts.replace(deadzone=True))
-        say("robust gain under a constant disturbance")
-        robust_run = T.run(T.Scenario("disturbance_const_robust_gain", epsilon=0.1,
-                                      disturbance=T.Disturbance("constant", 0.5)),
-                           rob.K, values, options=topts)
-        say("mechanical stops at +-sigma (the paper ignores them)")
-        stops = [T.run(s, designs[s.epsilon].K, values, options=topts.replace(stops=True))
-                 for s in scns if s.name in ("nominal_10deg", "disturbance_const_1.5")]
-    with timer("rho_search"):
-        say("largest recoverable constant disturbance (bisection)")
-        rho_ours = T.largest_recoverable_rho(designs[0.005].K, values,
-                                             options=topts.replace(t_final=12.0),
-                                             tol=0.2 if fast else 0.05)
-        rho_paper = T.largest_recoverable_rho(paper.PAPER_TABLE2[0.005], values,
-                                              options=topts.replace(t_final=12.0),
-                                              tol=0.2 if fast else 0.05)
 
-    period = paper.REFERENCE_PERIOD_S
-    e1p = np.rad2deg(np.abs(paper_nom.e[:, 0]))
-    after4 = paper_nom.t >= 4 * period
-    checks.append(paper_check("paper's K, no dead zone: |e1| < 0.02 deg after four periods "
-                              "(errata)",
-                              bool(e1p[after4].max() < 0.02), float(e1p[after4].max()), 0.02))
-    checks.append(paper_close("paper's K, no dead zone: final v ~ -0.060 (errata; paper "
-                              "-0.0614)",
-                              paper_nom.v[-1], -0.060, 0.02, note="relative"))
-    e1dz = np.rad2deg(np.abs(paper_nom_dz.e[:, 0]))
-    checks.append(paper_check("dead zone on: |e1| stays at degrees after four periods "
-                              "(errata)",
-                              bool(e1dz[after4].max() > 1.0), float(e1dz[after4].max()), 1.0))
-    byname = {r.scenario.name + ("_deadzone" if r.options.deadzone else ""): r
-              for _, r in runs}
-    nom = byname["nominal_10deg"]
-    checks.append(paper_check("our K tracks in the nominal case (settles, |v| <= vmax)",
-                              bool(np.isfinite(nom.metrics["settle_time_s"])
-                                   and nom.metrics["settle_time_s"] < 5 * period
-                                   and nom.metrics["peak_abs_v"] <= allv["vmax"] + 1e-9),
-                              nom.metrics["settle_time_s"], 5 * period))
-    for nm in ("disturbance_const_0.5", "disturbance_const_1.5", "disturbance_random_5",
-               "friction_const", "friction_random"):
-        if nm in byname:
-            checks.append(paper_check(f"{nm}: tracking recovered (paper, Sect. 5.2-5.3)",
-                                      bool(np.isfinite(byname[nm].metrics["settle_time_s"])),
-                                      byname[nm].metrics["settle_time_s"]))
-    if rho_ours["rho_max"] is not None:
-        checks.append(paper_close("largest recoverable rho ~ 2 (paper: 'for rho > 2 "
-                                  "diverges')",
-                                  rho_ours["rho_max"], 2.0, 0.25,
-                                  note="the paper gives 'about 2' for its own gain"))
-
-    # -- tables -------------------------------------------------------------------------
-    st = new_table("scenarios", "Tracking scenarios of Sect. 5 "
-                   f"({inputs_phrase(params, DEFAULTS)}; LMI gain: $\\varepsilon = 0.1$ "
+def _tabulate_runs(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The scenarios table and the comparison with the paper and the errata."""
+    st = run.table("scenarios", "Tracking scenarios of Sect. 5 "
+                   f"({run.inputs(DEFAULTS)}; LMI gain: $\\varepsilon = 0.1$ "
                    "nominal, 0.005 otherwise; $v$ saturated at $v_{\\max}$ = "
-                   f"{allv['vmax']:g} N m)",
+                   f"{run.values['vmax']:g} N m)",
                    [Column("scenario"), Column("dead zone"), Column("stops"),
                     Column("settle time", "s", ".3f"),
                     Column("max |e1| after", "deg", ".4f", tex=r"$\max|e_1|$ after"),
@@ -261,37 +279,29 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                           "the paper plots. With the dead zone (22) the law is evaluated at "
                           "1 kHz (the discontinuity makes a continuous-time integration "
                           "chatter)."))
-    I2 = values["I2"]
-    scen_rows = []
-    for r in [r for _, r in runs] + [robust_run] + stops:
+    I2 = c.values["I2"]
+    for r in _all_runs(c):
         m = r.metrics
         dq2 = m["max_abs_e4_after"] / I2 if np.isfinite(m["max_abs_e4_after"]) else None
         st.add(r.scenario.name, r.options.deadzone, r.options.stops, m["settle_time_s"],
                m["max_abs_e1_deg_after"], m["max_abs_e4_after"], dq2, m["peak_abs_v"],
                m["final_v"], m["saturated_fraction"], r.seed, r.status)
-        scen_rows.append({"name": r.scenario.name, "deadzone": r.options.deadzone,
-                          "stops": r.options.stops, "seed": r.seed, "status": r.status,
-                          "message": r.message, **{k: m[k] for k in (
-                              "settle_time_s", "max_abs_e1_deg_after", "max_abs_e4_after",
-                              "peak_abs_v", "final_v", "saturated_fraction", "iae", "ise",
-                              "energy", "recovery_s", "impacts")},
-                          "gain": "robust" if r is robust_run else "lmi",
-                          "description": r.scenario.description})
-    pt = new_table("paper_checks", "Against the paper and the errata (the paper's own gain; "
-                   f"{inputs_phrase(params, DEFAULTS)})",
+    e1p, e1dz, after4 = c.e1p, c.e1dz, c.after4
+    pt = run.table("paper_checks", "Against the paper and the errata (the paper's own gain; "
+                   f"{run.inputs(DEFAULTS)})",
                    [Column("quantity"), Column("workbench", "", ".4g", uniform=False),
                     Column("paper", "", ".4g", uniform=False), Column("note")])
-    pt.add("final $v$, nominal, paper's $K$, no dead zone [N m]", float(paper_nom.v[-1]),
+    pt.add("final $v$, nominal, paper's $K$, no dead zone [N m]", float(c.paper_nom.v[-1]),
            -0.0614, "errata: -0.060 (paper prints -0.0614)")
     pt.add(r"$\max|e_1|$ after 4 periods, no dead zone [deg]", float(e1p[after4].max()),
            0.02, "errata: below 0.02 deg within four periods")
     pt.add(r"$\max|e_1|$ after 4 periods, dead zone on [deg]", float(e1dz[after4].max()),
            None, "errata: several degrees (the dead zone admits $e_1$ up to 0.1 rad)")
-    pt.add(r"largest recoverable $\rho$, our $K$", rho_ours["rho_max"], 2.0,
+    pt.add(r"largest recoverable $\rho$, our $K$", c.rho_ours["rho_max"], 2.0,
            "paper: 'for $\\rho > 2$ the motion diverges'")
-    pt.add(r"largest recoverable $\rho$, paper's $K$ (0.005 row)", rho_paper["rho_max"], 2.0,
-           "")
-    fr = byname.get("friction_const")
+    pt.add(r"largest recoverable $\rho$, paper's $K$ (0.005 row)", c.rho_paper["rho_max"],
+           2.0, "")
+    fr = c.byname.get("friction_const")
     if fr is not None:
         tail = fr.t >= fr.t[-1] - 2.0
         pt.add(r"$\max|e_1|$ in the last 2 s, friction $10^{-3}$ [deg]",
@@ -300,159 +310,177 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         pt.add(r"$\max|\dot q_2 - \dot q_2^r|$ in the last 2 s, friction $10^{-3}$ [rad/s]",
                float(np.abs(fr.e[tail, 3]).max() / I2), 2.0,
                "Fig. 10 plots it below 2 rad/s")
-    stop_msg = "; ".join(f"{r.scenario.name}: {r.status} ({r.message})" for r in stops)
+    stop_msg = "; ".join(f"{r.scenario.name}: {r.status} ({r.message})" for r in c.stops)
     pt.add("mechanical stops enforced", None, None, stop_msg[:300])
 
-    summary = {"lmi": lmi_rows, "scenarios": scen_rows, "robust": robust_rows,
-               "rho_search": {"ours": rho_ours, "paper_K": rho_paper},
-               "paper_gain_nominal": {"final_v": float(paper_nom.v[-1]),
-                                      "max_e1_deg_after_4_periods": float(e1p[after4].max()),
-                                      "deadzone_max_e1_deg_after_4_periods":
-                                          float(e1dz[after4].max())},
-               "seed": seed}
-    status, msg = standard_checks_message(checks)
-    figs, captions = _figures(byname, paper_nom, paper_nom_dz, stops, values)
-    return ProblemResult(
-        status=status,
-        message=msg,
-        options=None,
-        name=NAME,
-        summary=summary,
-        tables=[t2, mt, rt, st, pt],
-        figures=figs,
-        captions=captions,
-        checks=checks,
-        params={**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
-        settings={"epsilons": EPSILONS, "tracking": topts.to_dict()},
-        conventions={"error_state": "e_bar = (e1, e3, e4) = (q1, p1, p2) errors, (21) corrected",
-                     "law": "v = sat(-k2 e2 + K e_bar) = sat(K_hat e), (20), (72), (73)",
-                     "gamma_lmi": "2 (sigma - sin sigma), the second gamma of (29b)",
-                     "reference": "model (16) from the reference IC of Sect. 3 (theta coordinates)",
-                     "deadzone": "(22), norm 2, law sampled at 1/dt when on",
-                     "stops": "impact p1 -> -e p1 (e = 0.5), sticking below 0.01 rad/s",
-                     "random": "uniform draws held for random_dt = 0.01 s; scenario seed = seed "
-                               "+ index"},
-        tolerances={"lmi_verify_rel": lmi.LMIOptions().verify_tol, "cvodes_rtol": topts.rtol,
-                    "settle_threshold_deg": topts.settle_tol_deg},
-        timings=timer.total() | {"lmi_solve_s": lmi_solve_s},
-        seed=seed,
-        data={"designs": designs, "runs": runs, "frontier": frontier,
-              "options": {"tracking": topts, "lmi": lmi.LMIOptions()}},
-    )
+
+def _all_runs(c: SimpleNamespace) -> list:
+    """Every tracking run in the order of the scenarios table."""
+    return [r for _, r in c.runs] + [c.robust_run] + c.stops
 
 
-def _figures(byname, paper_nom, paper_nom_dz, stops, values):
-    """Figure builders and their captions."""
-    from workbench.plotting import PALETTE, figure
+def _summary(c: SimpleNamespace, seed) -> dict:
+    """The headline numbers (``summary.json``)."""
+    lmi_rows = [{"epsilon": e, "K": d.K,
+                 "closed_loop_eigenvalues": complex_pairs(d.closed_loop_eigenvalues),
+                 "verified": d.verified, "margin": min(d.margins.values(), default=None),
+                 "relative_margin": min(d.relative_margins.values(), default=None),
+                 "paper_K": paper.PAPER_TABLE2[e],
+                 "paper_closed_loop_eigenvalues": complex_pairs(c.paper_eigs[e])}
+                for e, d in c.designs.items()]
+    robust_rows = [{"epsilon": e, "rho_max": f["rho_max"], "K": f["design"].K,
+                    "verified": f["design"].verified, "bounds": c.bounds.__dict__}
+                   for e, f in c.frontier.items()]
+    keys = ("settle_time_s", "max_abs_e1_deg_after", "max_abs_e4_after", "peak_abs_v",
+            "final_v", "saturated_fraction", "iae", "ise", "energy", "recovery_s", "impacts")
+    scen_rows = [{"name": r.scenario.name, "deadzone": r.options.deadzone,
+                  "stops": r.options.stops, "seed": r.seed, "status": r.status,
+                  "message": r.message, **{k: r.metrics[k] for k in keys},
+                  "gain": "robust" if r is c.robust_run else "lmi",
+                  "description": r.scenario.description} for r in _all_runs(c)]
+    e1p, after4 = c.e1p, c.after4
+    return {"lmi": lmi_rows, "scenarios": scen_rows, "robust": robust_rows,
+            "rho_search": {"ours": c.rho_ours, "paper_K": c.rho_paper},
+            "paper_gain_nominal": {"final_v": float(c.paper_nom.v[-1]),
+                                   "max_e1_deg_after_4_periods": float(e1p[after4].max()),
+                                   "deadzone_max_e1_deg_after_4_periods":
+                                       float(c.e1dz[after4].max())},
+            "seed": seed}
 
-    I2 = values["I2"]
-    deg = np.rad2deg
-    wheel = r"$\dot q_2 - \dot q_2^r = e_4/I_2$ [rad/s]"
 
-    def valid(r):            # a terminated run has nan states after its end
-        return np.isfinite(r.x).all(axis=1)
+def _disturbance_phrase(r) -> str:
+    """A run's disturbance $\\zeta$ in words and math, from the run's own scenario and
+    options (a caption in LaTeX and in the notation of the report)."""
+    d = r.scenario.disturbance
+    on = f"for ${d.t_on:g} \\le t < {d.t_off:g}$ s"
+    if d.kind == "constant":
+        return f"the constant disturbance $\\zeta = {d.rho:g}$ N m {on}"
+    if d.kind == "random":
+        return (f"the random disturbance $\\zeta = {d.rho:g}\\,(2U - 1)$ N m {on}, $U$ "
+                f"uniform on $[0, 1]$ and redrawn every {r.options.random_dt:g} s")
+    if d.kind == "sin":
+        return f"the disturbance $\\zeta = {d.rho:g} \\sin({d.omega:g} t)$ N m {on}"
+    return (f"the disturbance $\\zeta = {d.rho:g}\\, e^{{-{d.lam:g}(t - {d.t_on:g})}}$ "
+            f"N m {on}")
 
-    def states(r):
-        fig, ax = figure(2, 2, "page", 4.0)
-        th = gritli.x_to_theta(r.x.T, values)
-        thr = gritli.x_to_theta(r.xr.T, values)
-        panels = ((deg(th[0]), deg(thr[0]), r"$\theta_1$ [deg]"),
-                  (th[2], thr[2], r"$\dot\theta_1$ [rad/s]"),
-                  (th[3], thr[3], r"$\dot\theta_2$ [rad/s]"))
-        for a, (y, yr, lab) in zip(ax.ravel()[:3], panels, strict=True):
-            # the response wide and light, the reference thin and dashed on top of it
-            a.plot(r.t, y, color=PALETTE[5], lw=2.0, ls="-", label="IWIP")
-            a.plot(r.t, yr, color=PALETTE[6], lw=0.8, ls="--", label="reference (on top)")
-            a.set_xlabel("$t$ [s]")
-            a.set_ylabel(lab)
-        ax[1, 1].plot(deg(th[0]), th[2], color=PALETTE[5], lw=2.0, ls="-", label="IWIP")
-        ax[1, 1].plot(deg(thr[0]), thr[2], color=PALETTE[6], lw=0.8, ls="--",
-                      label="reference (on top)")
-        ax[1, 1].set_xlabel(r"$\theta_1$ [deg]")
-        ax[1, 1].set_ylabel(r"$\dot\theta_1$ [rad/s]")
-        ax[1, 1].legend(loc="upper right", fontsize=6)
-        fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside lower center",
-                   ncols=2)
-        return fig
 
-    def control(runs):
-        fig, ax = figure(1, 2, "page", 2.3)
-        for lab, r in runs:
-            for a in ax[0]:
-                a.plot(r.t, r.v, label=lab)
-        ax[0, 1].set_xlim(0, 0.3)
-        for a, title in zip(ax[0], ("(a) the whole run", "(b) the first 0.3 s"),
-                            strict=True):
-            a.set_xlabel("$t$ [s]")
-            a.set_ylabel("$v$ [N m]")
-            a.set_title(title)
-        ax[0, 0].legend(loc="upper right")
-        return fig
-
-    def errors(runs):
-        fig, ax = figure(1, 3, "page", 2.3)
-        ends = []
-        for (lab, r), lw in zip(runs, (1.8, 1.1, 0.7), strict=False):
-            ok = valid(r)
-            for a, y in zip(ax[0], (deg(r.e[:, 0]), r.e[:, 3] / I2, r.v), strict=True):
-                a.plot(r.t[ok], y[ok], lw=lw, label=lab)
-            if not ok.all():
-                ends.append(r.t[ok][-1])
-        for a, yl in zip(ax[0], ("$e_1$ [deg]", wheel, "$v$ [N m]"), strict=True):
-            a.set_xlabel("$t$ [s]")
-            a.set_ylabel(yl)
-            for i, te in enumerate(ends):
-                a.axvline(te, color="k", lw=0.6, ls=":",
-                          label="run ended (wheel-speed limit)" if i == 0 else None)
-        fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
-                   ncols=min(4, len(runs) + bool(ends)))
-        return fig
-
-    figs, caps = {}, {}
-
-    def add(key, build, caption):
-        figs[key], caps[key] = build, caption
-
+def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Fig. 6-12 of the paper, the dead zone on and off, and the mechanical stops, each
+    with its caption."""
+    byname, paper_nom, stops = c.byname, c.paper_nom, c.stops
+    values, I2 = c.values, c.values["I2"]
     ref = "the reference cycle (16) at $k_4 = 27.201$"
     if "nominal_10deg" in byname:
-        add("fig6_nominal_10deg", lambda: states(byname["nominal_10deg"]),
-            f"Tracking {ref} from $(10^\\circ, 0, 0, 0)$ with the LMI gain (Fig. 6): "
-            "states and the pendulum's phase plane.")
-        add("fig7_control", lambda: control([("our $K$", byname["nominal_10deg"]),
-                                             ("paper's $K$", paper_nom)]),
-            "The tracking law $v$ in the nominal run (Fig. 7) with our LMI gain and the "
-            "paper's, (b) its first 0.3 s.")
+        run.figure("fig6_nominal_10deg", lambda: _states_fig(byname["nominal_10deg"], values),
+                   f"Tracking {ref} from $(10^\\circ, 0, 0, 0)$ with the LMI gain (Fig. 6): "
+                   "states and the pendulum's phase plane.")
+        run.figure("fig7_control",
+                   lambda: _control_fig([("our $K$", byname["nominal_10deg"]),
+                                         ("paper's $K$", paper_nom)]),
+                   "The tracking law $v$ in the nominal run (Fig. 7) with our LMI gain and "
+                   "the paper's, (b) its first 0.3 s.")
     if "nominal_0deg" in byname:
-        add("fig8_nominal_0deg", lambda: states(byname["nominal_0deg"]),
-            f"Tracking {ref} from the upright equilibrium $(0, 0, 0, 0)$ (Fig. 8).")
+        run.figure("fig8_nominal_0deg", lambda: _states_fig(byname["nominal_0deg"], values),
+                   f"Tracking {ref} from the upright equilibrium $(0, 0, 0, 0)$ (Fig. 8).")
     for nm, f, ic in (("nominal_90deg", "fig9_nominal_90deg", "90"),
                       ("nominal_180deg", "fig9_nominal_180deg", "180")):
         if nm in byname:
-            add(f, (lambda nm=nm: states(byname[nm])),
-                f"Tracking {ref} from $\\theta_1(0) = {ic}^\\circ$ (Fig. 9).")
+            run.figure(f, lambda nm=nm: _states_fig(byname[nm], values),
+                       f"Tracking {ref} from $\\theta_1(0) = {ic}^\\circ$ (Fig. 9).")
     fr = [(n.replace("_", " "), byname[n]) for n in ("friction_const", "friction_random")
           if n in byname]
     if fr:
-        add("fig10_friction", lambda: errors(fr),
-            "Tracking errors and control under uncertain friction (Fig. 10), constant and "
-            "random.")
+        run.figure("fig10_friction", lambda: _errors_fig(fr, I2),
+                   "Tracking errors and control under uncertain friction (Fig. 10), constant "
+                   "and random.")
     for nm, f in (("disturbance_const_0.5", "fig11_disturbance_0.5"),
                   ("disturbance_const_1.5", "fig11_disturbance_1.5"),
                   ("disturbance_random_5", "fig12_disturbance_random")):
         if nm in byname:
-            add(f, (lambda nm=nm: states(byname[nm])),
-                f"Tracking under the disturbance '{nm}' (Fig. 11-12): "
-                + byname[nm].scenario.description + ".")
-    add("deadzone_on_off", lambda: errors(
-        [("paper's $K$, no dead zone", paper_nom), ("paper's $K$, dead zone (22)",
-                                                    paper_nom_dz)]
-        + ([("our $K$, dead zone (22)", byname["nominal_10deg_deadzone"])]
-           if "nominal_10deg_deadzone" in byname else [])),
-        "The dead zone (22) on and off, nominal run from $(10^\\circ, 0, 0, 0)$: with it "
-        "the error stays inside the dead zone instead of converging.")
+            run.figure(f, lambda nm=nm: _states_fig(byname[nm], values),
+                       f"Tracking {ref} under {_disturbance_phrase(byname[nm])} "
+                       f"({'Fig. 12' if 'random' in nm else 'Fig. 11'}).")
+    dz = [("paper's $K$, no dead zone", paper_nom),
+          ("paper's $K$, dead zone (22)", c.paper_nom_dz)] + (
+        [("our $K$, dead zone (22)", byname["nominal_10deg_deadzone"])]
+        if "nominal_10deg_deadzone" in byname else [])
+    run.figure("deadzone_on_off", lambda: _errors_fig(dz, I2),
+               "The dead zone (22) on and off, nominal run from $(10^\\circ, 0, 0, 0)$: with "
+               "it the error stays inside the dead zone instead of converging.")
     if stops:
-        add("stops", lambda: errors([(r.scenario.name.replace("_", " ") + " (stops)", r)
-                                     for r in stops]),
-            "Mechanical stops at $\\pm\\sigma$ enforced: a run that hits the "
-            "wheel-speed limit ends there (dotted line).")
-    return figs, caps
+        run.figure("stops", lambda: _errors_fig(
+            [(r.scenario.name.replace("_", " ") + " (stops)", r) for r in stops], I2),
+            "Mechanical stops at $\\pm\\sigma$ enforced: a run that hits the wheel-speed "
+            "limit ends there (dotted line).")
+
+
+def _states_fig(r, values):
+    """The states against the reference and the pendulum's phase plane of one run."""
+    from workbench.plotting import PALETTE, figure
+
+    deg = np.rad2deg
+    fig, ax = figure(2, 2, "page", 4.0)
+    th = gritli.x_to_theta(r.x.T, values)
+    thr = gritli.x_to_theta(r.xr.T, values)
+    panels = ((deg(th[0]), deg(thr[0]), r"$\theta_1$ [deg]"),
+              (th[2], thr[2], r"$\dot\theta_1$ [rad/s]"),
+              (th[3], thr[3], r"$\dot\theta_2$ [rad/s]"))
+    for a, (y, yr, lab) in zip(ax.ravel()[:3], panels, strict=True):
+        # the response wide and light, the reference thin and dashed on top of it
+        a.plot(r.t, y, color=PALETTE[5], lw=2.0, ls="-", label="IWIP")
+        a.plot(r.t, yr, color=PALETTE[6], lw=0.8, ls="--", label="reference (on top)")
+        a.set_xlabel("$t$ [s]")
+        a.set_ylabel(lab)
+    ax[1, 1].plot(deg(th[0]), th[2], color=PALETTE[5], lw=2.0, ls="-", label="IWIP")
+    ax[1, 1].plot(deg(thr[0]), thr[2], color=PALETTE[6], lw=0.8, ls="--",
+                  label="reference (on top)")
+    ax[1, 1].set_xlabel(r"$\theta_1$ [deg]")
+    ax[1, 1].set_ylabel(r"$\dot\theta_1$ [rad/s]")
+    ax[1, 1].legend(loc="upper right", fontsize=6)
+    fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside lower center",
+               ncols=2)
+    return fig
+
+
+def _control_fig(runs):
+    """The tracking law v of labelled runs: the whole run and its first 0.3 s."""
+    from workbench.plotting import figure
+
+    fig, ax = figure(1, 2, "page", 2.3)
+    for lab, r in runs:
+        for a in ax[0]:
+            a.plot(r.t, r.v, label=lab)
+    ax[0, 1].set_xlim(0, 0.3)
+    for a, title in zip(ax[0], ("(a) the whole run", "(b) the first 0.3 s"),
+                        strict=True):
+        a.set_xlabel("$t$ [s]")
+        a.set_ylabel("$v$ [N m]")
+        a.set_title(title)
+    ax[0, 0].legend(loc="upper right")
+    return fig
+
+
+def _errors_fig(runs, I2):
+    """Tracking errors e1, the wheel-speed error and v of labelled runs (a terminated
+    run ends at a dotted line)."""
+    from workbench.plotting import figure
+
+    deg = np.rad2deg
+    wheel = r"$\dot q_2 - \dot q_2^r = e_4/I_2$ [rad/s]"
+    fig, ax = figure(1, 3, "page", 2.3)
+    ends = []
+    for (lab, r), lw in zip(runs, (1.8, 1.1, 0.7), strict=False):
+        ok = np.isfinite(r.x).all(axis=1)   # nan states after a run's end
+        for a, y in zip(ax[0], (deg(r.e[:, 0]), r.e[:, 3] / I2, r.v), strict=True):
+            a.plot(r.t[ok], y[ok], lw=lw, label=lab)
+        if not ok.all():
+            ends.append(r.t[ok][-1])
+    for a, yl in zip(ax[0], ("$e_1$ [deg]", wheel, "$v$ [N m]"), strict=True):
+        a.set_xlabel("$t$ [s]")
+        a.set_ylabel(yl)
+        for i, te in enumerate(ends):
+            a.axvline(te, color="k", lw=0.6, ls=":",
+                      label="run ended (wheel-speed limit)" if i == 0 else None)
+    fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
+               ncols=min(4, len(runs) + bool(ends)))
+    return fig

@@ -16,6 +16,8 @@ On the plant, reference, saturation, scenarios and seeds of gritli-tracking:
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from workbench.core import bad, complex_pairs
@@ -24,16 +26,7 @@ from workbench.models.base import Parameter, positive
 from workbench.papers.gritli import optimal as O
 from workbench.papers.gritli import tracking as T
 from workbench.papers.gritli.lmi import error_matrices
-from workbench.problem import (
-    Check,
-    ProblemResult,
-    Timer,
-    inputs_phrase,
-    new_table,
-    paper_check,
-    problem_values,
-    standard_checks_message,
-)
+from workbench.problem import ProblemResult, ProblemRun, standard_checks_message
 from workbench.report import Column
 
 NAME = "tracking-comparison"
@@ -63,117 +56,165 @@ DEFAULT_SEED = 2017
 DEFAULTS = "Table 1 values, $k_4 = 27.201$"
 SCENARIOS = tuple(s.name for s in T.paper_scenarios())
 FAST_SCENARIOS = ("nominal_10deg", "friction_random", "disturbance_random_5")
+#: s: the optimal transfer holds its controls over 5 ms
+HOLD = 0.005
 
 
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controllers=None,
          scenarios=None) -> ProblemResult:
-    say = progress or (lambda msg: None)
-    timer = Timer()
+    run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
+    c = _setup(run, controllers, scenarios)
+    _compute(run, c)
+    _check(run, c)
+    _tabulate(run, c)
+    figs, captions = _figures(c.cmp_, c.scns, c.controllers, c.tr_cost, c.sim_cost)
+    for name, build in figs.items():
+        run.figure(name, build, captions[name])
+    status, msg = standard_checks_message(run.checks)
+    if not c.cmp_.success:
+        status, msg = c.cmp_.status, c.cmp_.message + "; " + msg
+    v, topts, nopts, rows = run.values, c.topts, c.nopts, c.cmp_.rows
+    return run.result(
+        _summary(c, run.seed),
+        status=status, message=msg,
+        params={**c.values, **{k: v[k] for k in ("sigma", "vmax", "t_final", "nmpc_Ts",
+                "nmpc_horizon", "cost_e1_deg", "cost_p1",
+                "cost_p2", "cost_v")}},
+        settings={"tracking": topts.to_dict(), "nmpc": nopts.to_dict(),
+                  "weights": c.w.to_dict(), "controllers": c.controllers,
+                  "scenarios": c.names},
+        conventions={"cost": "J = int (e_bar' Q e_bar + r v^2) dt, e_bar = (e1, e3, e4), Bryson "
+                             "weights",
+                     "lqr": "python-control lqr on (A, Bbar) of (21), w = -K_lqr e_bar, v = "
+                            "sat(-k2 e2 + w)",
+                     "nmpc": "nominal model (no friction, no disturbance), multiple shooting RK4, "
+                             "terminal cost e_bar' P e_bar (LQR), warm start by shifting; "
+                             "nmpc-400 at Ts = 2.5 ms on a 0.5 ms simulation grid",
+                     "random": "scenario seed = seed + its index among the gritli-tracking "
+                               "scenarios"},
+        tolerances={"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
+        timings={"step_ms": {f"{r['scenario']}/{r['controller']}": {
+                     "median": r["step_ms_median"], "p95": r["step_ms_p95"]} for r in rows},
+                 "transfer_solve_s": {r["design"]: r["wall_s"] for r in c.transfer_rows
+                                      if r["wall_s"] is not None}},
+        data={"comparison": c.cmp_, "options": {"nmpc": nopts}},
+    )
+
+
+def _setup(run: ProblemRun, controllers, scenarios) -> SimpleNamespace:
+    """The controllers, scenarios and options of the run, each refused in one line when
+    it cannot be run (before any work)."""
     controllers = tuple(controllers or O.CONTROLLERS)
-    names = tuple(scenarios or (FAST_SCENARIOS if fast else SCENARIOS))
+    names = tuple(scenarios or (FAST_SCENARIOS if run.fast else SCENARIOS))
     unknown = [n for n in names if n not in SCENARIOS]
     if unknown:
         raise bad("scenarios", ",".join(unknown), "names from " + ", ".join(SCENARIOS))
-    cl = gritli.closed_loop()
-    allv, values = problem_values(PARAMETERS, params, cl)
-    t_final = allv["t_final"] if (not fast or "t_final" in (params or {})) else min(
-        allv["t_final"], 4.0)
-    topts = T.TrackingOptions(t_final=t_final, vmax=allv["vmax"], sigma_deg=allv["sigma"])
-    w = O.CostWeights(allv["cost_e1_deg"], allv["cost_p1"], allv["cost_p2"], allv["cost_v"])
-    hold = 0.005         # s: the optimal transfer holds its controls over 5 ms
-    if abs(t_final / hold - round(t_final / hold)) > 1e-9 * t_final / hold:
-        raise bad("parameter t_final", t_final, f"a multiple of {hold * 1e3:g} ms (the hold "
+    values = run.model_values(gritli.closed_loop())
+    v = run.values
+    t_final = v["t_final"] if (not run.fast or "t_final" in run.overrides) else min(
+        v["t_final"], 4.0)
+    topts = T.TrackingOptions(t_final=t_final, vmax=v["vmax"], sigma_deg=v["sigma"])
+    w = O.CostWeights(v["cost_e1_deg"], v["cost_p1"], v["cost_p2"], v["cost_v"])
+    if abs(t_final / HOLD - round(t_final / HOLD)) > 1e-9 * t_final / HOLD:
+        raise bad("parameter t_final", t_final, f"a multiple of {HOLD * 1e3:g} ms (the hold "
                   "of the optimal transfer's controls)")
-    nopts = O.NMPCOptions(Ts=allv["nmpc_Ts"], horizon=allv["nmpc_horizon"])
+    nopts = O.NMPCOptions(Ts=v["nmpc_Ts"], horizon=v["nmpc_horizon"])
     if nopts.intervals > 600:
-        raise bad("parameter nmpc_horizon", allv["nmpc_horizon"],
+        raise bad("parameter nmpc_horizon", v["nmpc_horizon"],
                   f"at most 600 NMPC intervals of {nopts.h:g} s (<= {600 * nopts.h:g} s)")
     scns = [s for s in T.paper_scenarios() if s.name in names]
-    checks: list[Check] = []
+    return SimpleNamespace(controllers=controllers, names=names, values=values,
+                           t_final=t_final, topts=topts, w=w, nopts=nopts, scns=scns)
 
-    with timer("comparison"):
-        cmp_ = O.compare(values, scns, controllers=controllers, seed=seed, options=topts,
-                         nmpc=nopts, weights=w, sigma_deg=allv["sigma"], progress=say)
-    lq = cmp_.lqr
-    # -- LQR: Riccati residual and a second solver -------------------------------------
+
+def _compute(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Every controller on every scenario, then the optimal transfers (minimum cost and
+    minimum time) on the nominal scenario, re-simulated with CVODES."""
+    values, topts, w, t_final = c.values, c.topts, c.w, c.t_final
+    with run.stage("comparison"):
+        c.cmp_ = O.compare(values, c.scns, controllers=c.controllers, seed=run.seed,
+                           options=topts, nmpc=c.nopts, weights=w,
+                           sigma_deg=run.values["sigma"], progress=run.say)
+    c.nominal = next((s for s in c.scns if s.name == "nominal_10deg"), None)
+    c.transfer_rows, c.tr_cost, c.tr_time, c.sim_cost = [], None, None, None
+    if c.nominal is None:
+        return
+    with run.stage("transfer"):
+        x0, xr0 = T.initial_state(c.nominal, values)
+        z0 = np.concatenate([x0, xr0])
+        run.say("optimal transfer: minimum J (one OCP)")
+        c.tr_cost = O.transfer(values, z0, t_final, topts.vmax, w,
+                               O.TransferOptions(kind="cost", h=HOLD))
+        c.sim_cost = T.run(c.nominal, [0.0, 0.0, 0.0], values, options=topts,
+                           sampled=c.tr_cost.schedule(topts.dt), controller="ocp")
+        run.say("optimal transfer: minimum time")
+        tr_time = c.tr_time = O.transfer(values, z0, t_final, topts.vmax, w,
+                                         O.TransferOptions(kind="time"))
+        c.sim_time = T.run(c.nominal, [0.0, 0.0, 0.0], values,
+                           options=topts.replace(dt=tr_time.h, t_final=tr_time.T),
+                           sampled=tr_time.schedule(tr_time.h), controller="ocp-time")
+    c.J_ocp = O.tracking_cost(c.sim_cost, w)
+    c.nom_rows = [r for r in c.cmp_.rows if r["scenario"] == "nominal_10deg"]
+    c.transfer_rows = [
+        {"design": "optimal transfer, min J (open loop, h = 5 ms)", "cost": c.J_ocp,
+         "cost_ocp": c.tr_cost.cost, "settle_time_s": c.sim_cost.metrics["settle_time_s"],
+         "T_s": None, "iterations": c.tr_cost.iterations, "wall_s": c.tr_cost.wall_time},
+        {"design": "optimal transfer, min time (e_bar(T) = 0)", "cost": None,
+         "cost_ocp": None, "settle_time_s": None, "T_s": tr_time.T,
+         "iterations": tr_time.iterations, "wall_s": tr_time.wall_time}]
+    c.transfer_rows += [{"design": r["controller"], "cost": r["cost"], "cost_ocp": None,
+                         "settle_time_s": r["settle_time_s"], "T_s": None,
+                         "iterations": None, "wall_s": None} for r in c.nom_rows]
+
+
+def _check(run: ProblemRun, c: SimpleNamespace) -> None:
+    """LQR against scipy's CARE, one realisation for all controllers, the optimal
+    transfer as a bound on every cost, and the paper's nominal claim."""
     from scipy.linalg import solve_continuous_are
 
-    E = error_matrices(values)
+    lq, w = c.cmp_.lqr, c.w
+    E = error_matrices(c.values)
     P2 = solve_continuous_are(E["A"], E["Bbar"].reshape(3, 1), w.Q, np.array([[w.r]]))
     K2 = -(E["Bbar"] @ P2) / w.r
-    checks.append(Check("LQR: Riccati residual |A'P + PA - PBR^-1B'P + Q| / |Q| < 1e-10",
-                        lq.riccati_residual < 1e-10, lq.riccati_residual, 1e-10))
-    checks.append(Check("LQR gain equals scipy's CARE solution (K = -R^-1 B' P)",
-                        bool(np.allclose(lq.K, K2, rtol=1e-8)), lq.K.tolist(), K2.tolist(),
-                        1e-8))
-
-    # -- same realisation for every controller -------------------------------------------
-    for scn in scns:
-        rs = [cmp_.runs[(c, scn.name)] for c in controllers]
+    run.claim("LQR: Riccati residual |A'P + PA - PBR^-1B'P + Q| / |Q| < 1e-10",
+              lq.riccati_residual < 1e-10, lq.riccati_residual, 1e-10)
+    run.claim("LQR gain equals scipy's CARE solution (K = -R^-1 B' P)",
+              np.allclose(lq.K, K2, rtol=1e-8), lq.K.tolist(), K2.tolist(), 1e-8)
+    for scn in c.scns:
+        rs = [c.cmp_.runs[(k, scn.name)] for k in c.controllers]
         tc = rs[0].t[:-1]        # nmpc-400 runs on a finer grid: compare the held signals
         same = all(np.array_equal(T.held_inputs(r, tc), T.held_inputs(rs[0], tc)) for r in rs)
         if scn.random:
-            checks.append(Check(f"{scn.name}: every controller sees the same friction and "
-                                "disturbance realisation", same, rs[0].seed))
-
-    # -- the optimal transfer on the nominal scenario -------------------------------------
-    rows = cmp_.rows
-    nominal = next((s for s in scns if s.name == "nominal_10deg"), None)
-    transfer_rows, tr_cost, tr_time = [], None, None
-    if nominal is not None:
-        with timer("transfer"):
-            x0, xr0 = T.initial_state(nominal, values)
-            z0 = np.concatenate([x0, xr0])
-            say("optimal transfer: minimum J (one OCP)")
-            tr_cost = O.transfer(values, z0, t_final, topts.vmax, w,
-                                 O.TransferOptions(kind="cost", h=hold))
-            sim_cost = T.run(nominal, [0.0, 0.0, 0.0], values, options=topts,
-                             sampled=tr_cost.schedule(topts.dt), controller="ocp")
-            say("optimal transfer: minimum time")
-            tr_time = O.transfer(values, z0, t_final, topts.vmax, w,
-                                 O.TransferOptions(kind="time"))
-            sim_time = T.run(nominal, [0.0, 0.0, 0.0], values,
-                             options=topts.replace(dt=tr_time.h, t_final=tr_time.T),
-                             sampled=tr_time.schedule(tr_time.h), controller="ocp-time")
-        J_ocp = O.tracking_cost(sim_cost, w)
+            run.claim(f"{scn.name}: every controller sees the same friction and "
+                      "disturbance realisation", same, rs[0].seed)
+    if c.nominal is not None:
         eb = lambda e: float(np.sqrt(O.stage_cost(e, 0.0, w)))  # noqa: E731  Q-norm of e_bar
-        miss = eb(sim_time.e[-1]) / eb(sim_time.e[0])
-        checks.append(Check("optimal transfer (min J) solved", tr_cost.success,
-                            tr_cost.message))
-        checks.append(Check("min-time transfer solved and reaches e_bar(T) = 0 in an "
-                            "independent CVODES simulation (|e_bar(T)|_Q / |e_bar(0)|_Q < 1e-3)",
-                            tr_time.success and miss < 1e-3, miss, 1e-3, None,
-                            tr_time.message))
-        nom_rows = [r for r in rows if r["scenario"] == "nominal_10deg"]
-        fb = {r["controller"]: r["cost"] for r in nom_rows}
-        for c, J in fb.items():
-            checks.append(Check(f"nominal: optimal transfer J <= {c} J (the bound)",
-                                J_ocp <= J, J_ocp, J))
-        for c in ("nmpc", "nmpc-400"):
-            if c in fb and "lmi" in fb:
-                checks.append(Check(f"nominal: {c} cost <= LMI cost (the NMPC optimises it)",
-                                    fb[c] <= fb["lmi"], fb[c], fb["lmi"]))
-        transfer_rows = [
-            {"design": "optimal transfer, min J (open loop, h = 5 ms)", "cost": J_ocp,
-             "cost_ocp": tr_cost.cost, "settle_time_s": sim_cost.metrics["settle_time_s"],
-             "T_s": None, "iterations": tr_cost.iterations, "wall_s": tr_cost.wall_time},
-            {"design": "optimal transfer, min time (e_bar(T) = 0)", "cost": None,
-             "cost_ocp": None, "settle_time_s": None, "T_s": tr_time.T,
-             "iterations": tr_time.iterations, "wall_s": tr_time.wall_time}]
-        transfer_rows += [{"design": r["controller"], "cost": r["cost"], "cost_ocp": None,
-                           "settle_time_s": r["settle_time_s"], "T_s": None,
-                           "iterations": None, "wall_s": None} for r in nom_rows]
-    for r in rows:
+        miss = eb(c.sim_time.e[-1]) / eb(c.sim_time.e[0])
+        run.claim("optimal transfer (min J) solved", c.tr_cost.success, c.tr_cost.message)
+        run.claim("min-time transfer solved and reaches e_bar(T) = 0 in an independent "
+                  "CVODES simulation (|e_bar(T)|_Q / |e_bar(0)|_Q < 1e-3)",
+                  c.tr_time.success and miss < 1e-3, miss, 1e-3, None, c.tr_time.message)
+        fb = {r["controller"]: r["cost"] for r in c.nom_rows}
+        for k, J in fb.items():
+            run.claim(f"nominal: optimal transfer J <= {k} J (the bound)", c.J_ocp <= J,
+                      c.J_ocp, J)
+        for k in ("nmpc", "nmpc-400"):
+            if k in fb and "lmi" in fb:
+                run.claim(f"nominal: {k} cost <= LMI cost (the NMPC optimises it)",
+                          fb[k] <= fb["lmi"], fb[k], fb["lmi"])
+    for r in c.cmp_.rows:
         if r["scenario"].startswith("nominal") and r["controller"] != "lmi-dz":
             # the paper's claim (Sect. 5.1) that the cycle is tracked in the nominal case
-            checks.append(paper_check(f"{r['scenario']}: {r['controller']} settles (|e1| < "
-                                      "0.1 deg)", np.isfinite(r["settle_time_s"]),
-                                      r["settle_time_s"]))
+            run.claim(f"{r['scenario']}: {r['controller']} settles (|e1| < 0.1 deg)",
+                      np.isfinite(r["settle_time_s"]), r["settle_time_s"], kind="paper")
 
-    # -- tables -------------------------------------------------------------------------
-    ct = new_table("comparison", "Tracking the limit cycle: every controller on every "
+
+def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Every controller on every scenario, the feedback designs, the optimal transfer."""
+    topts, nopts, lq = c.topts, c.nopts, c.cmp_.lqr
+    ct = run.table("comparison", "Tracking the limit cycle: every controller on every "
                    f"scenario (same plant, reference, $|v| \\le {topts.vmax:g}$ N m, "
-                   f"signals and seeds; {inputs_phrase(params, DEFAULTS)})",
+                   f"signals and seeds; {run.inputs(DEFAULTS)})",
                    [Column("scenario"), Column("controller"), Column("settle", "s", ".3f"),
                     Column("IAE", "rad s", ".4g"), Column("ISE", "rad^2 s", ".3g"),
                     Column("energy", "N^2 m^2 s", ".4g"),
@@ -193,24 +234,25 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                           "iteration limit (the first control of the best iterate is then "
                           "applied). Step times are wall times: they are in the manifest "
                           "(timings_s), not here."))
-    for r in rows:
+    for r in c.cmp_.rows:
         ct.add(r["scenario"], r["controller"], r["settle_time_s"], r["iae"], r["ise"],
                r["energy"], r["peak_abs_v"], r["saturated_fraction"], r["recovery_s"],
                r["cost"], r.get("solver_failures"))
-    dt_ = new_table("designs", "The feedback designs: gains of $w = K \\bar e$ and the "
+    dt_ = run.table("designs", "The feedback designs: gains of $w = K \\bar e$ and the "
                     "closed-loop eigenvalues of $A + \\bar B K$ (error model (21))",
                     [Column("design"), Column("K1", "", ".5g"), Column("K2", "", ".5g"),
                      Column("K3", "", ".5g"),
                      Column("slowest eig", "1/s", ".4g", tex=r"slowest $\mathrm{Re}\,\lambda$"),
                      Column("fastest eig", "1/s", ".4g", tex=r"fastest $\mathrm{Re}\,\lambda$"),
                      Column("note")])
+    E = error_matrices(c.values)
     A, B = E["A"], E["Bbar"].reshape(3, 1)
     for name, K, note in ([("LQR", lq.K, f"Riccati residual {lq.riccati_residual:.1e}")]
                           + [(f"LMI $\\varepsilon = {e:g}$", K, "Theorem 2 (gritli-tracking)")
-                             for e, K in cmp_.lmi_gains.items()]):
+                             for e, K in c.cmp_.lmi_gains.items()]):
         ev = np.linalg.eigvals(A + B @ np.asarray(K)[None, :])
         dt_.add(name, *K, float(ev.real.max()), float(ev.real.min()), note)
-    tt = new_table("transfer", "Nominal scenario from $(10^\\circ, 0, 0, 0)$: the optimal "
+    tt = run.table("transfer", "Nominal scenario from $(10^\\circ, 0, 0, 0)$: the optimal "
                    "transfer (open loop) against the feedback designs",
                    [Column("design"), Column("cost J", "s", ".6g", tex="cost $J$"),
                     Column("J of the OCP", "s", ".6g", tex="$J$ of the OCP"),
@@ -224,61 +266,29 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None, controlle
                           "$t_{\\mathrm{final}}$ the transfer lets $e_1$ go: no terminal cost "
                           "(finite-horizon end effect). The minimum time is bang-bang at "
                           "$|v| = v_{\\max}$."))
-    for r in transfer_rows:
+    for r in c.transfer_rows:
         tt.add(r["design"], r["cost"], r["cost_ocp"], r["settle_time_s"], r["T_s"],
                r["iterations"])
 
+
+def _summary(c: SimpleNamespace, seed) -> dict:
+    """The headline numbers (``summary.json``)."""
     keys = ("controller", "scenario", "settle_time_s", "iae", "ise", "energy", "peak_abs_v",
             "saturated_fraction")
-    summary = {"rows": [{k: r[k] for k in keys} | {"cost": r["cost"],
-                                                    "recovery_s": r["recovery_s"],
-                                                    "seed": r["seed"], "status": r["status"]}
-                        | ({"solver_failures": r["solver_failures"]}
-                           if "solver_failures" in r else {})
-                        for r in rows],
-               "lqr": {"K": lq.K, "eigenvalues": complex_pairs(lq.eigenvalues),
-                       "riccati_residual": lq.riccati_residual, "Q": w.Q, "r": w.r},
-               "lmi_gains": {str(e): K for e, K in cmp_.lmi_gains.items()},
-               "transfer": [{k: v for k, v in r.items() if k != "wall_s"}
-                            for r in transfer_rows],
-               "controllers": controllers, "scenarios": names,
-               "nmpc": nopts.to_dict(), "seed": seed}
-    status, msg = standard_checks_message(checks)
-    if not cmp_.success:
-        status, msg = cmp_.status, cmp_.message + "; " + msg
-    figs, captions = _figures(cmp_, scns, controllers, tr_cost, sim_cost if nominal else None)
-    return ProblemResult(
-        status=status,
-        message=msg,
-        options=None,
-        name=NAME,
-        summary=summary,
-        tables=[ct, dt_, tt],
-        figures=figs,
-        captions=captions,
-        checks=checks,
-        params={**values, **{k: allv[k] for k in ("sigma", "vmax", "t_final", "nmpc_Ts",
-                "nmpc_horizon", "cost_e1_deg", "cost_p1",
-                "cost_p2", "cost_v")}},
-        settings={"tracking": topts.to_dict(), "nmpc": nopts.to_dict(), "weights": w.to_dict(),
-                  "controllers": controllers, "scenarios": names},
-        conventions={"cost": "J = int (e_bar' Q e_bar + r v^2) dt, e_bar = (e1, e3, e4), Bryson "
-                             "weights",
-                     "lqr": "python-control lqr on (A, Bbar) of (21), w = -K_lqr e_bar, v = "
-                            "sat(-k2 e2 + w)",
-                     "nmpc": "nominal model (no friction, no disturbance), multiple shooting RK4, "
-                             "terminal cost e_bar' P e_bar (LQR), warm start by shifting; "
-                             "nmpc-400 at Ts = 2.5 ms on a 0.5 ms simulation grid",
-                     "random": "scenario seed = seed + its index among the gritli-tracking "
-                               "scenarios"},
-        tolerances={"cvodes_rtol": topts.rtol, "nmpc_tol": nopts.tol, "riccati_residual": 1e-10},
-        timings=timer.total() | {"step_ms": {f"{r['scenario']}/{r['controller']}": {
-                "median": r["step_ms_median"], "p95": r["step_ms_p95"]} for r in rows},
-                "transfer_solve_s": {r["design"]: r["wall_s"] for r in transfer_rows
-                                     if r["wall_s"] is not None}},
-        seed=seed,
-        data={"comparison": cmp_, "options": {"nmpc": nopts}},
-    )
+    lq = c.cmp_.lqr
+    return {"rows": [{k: r[k] for k in keys}
+                     | {"cost": r["cost"], "recovery_s": r["recovery_s"], "seed": r["seed"],
+                        "status": r["status"]}
+                     | ({"solver_failures": r["solver_failures"]}
+                        if "solver_failures" in r else {})
+                     for r in c.cmp_.rows],
+            "lqr": {"K": lq.K, "eigenvalues": complex_pairs(lq.eigenvalues),
+                    "riccati_residual": lq.riccati_residual, "Q": c.w.Q, "r": c.w.r},
+            "lmi_gains": {str(e): K for e, K in c.cmp_.lmi_gains.items()},
+            "transfer": [{k: v for k, v in r.items() if k != "wall_s"}
+                         for r in c.transfer_rows],
+            "controllers": c.controllers, "scenarios": c.names,
+            "nmpc": c.nopts.to_dict(), "seed": seed}
 
 
 def _solver_phrase(no) -> str:
