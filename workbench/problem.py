@@ -388,12 +388,34 @@ class ProblemRun:
 
     # -- inputs -------------------------------------------------------------------
     def model_values(self, model) -> dict[str, float]:
-        """The validated values of ``model``'s parameters among :attr:`values`."""
+        """The validated values of ``model``'s parameters among :attr:`values`.
+
+        Parameters
+        ----------
+        model : Model
+            Its ``parameters`` name the values taken from :attr:`values`.
+
+        Returns
+        -------
+        dict of str to float
+        """
         return model.param_values({k: self.values[k] for k in model.parameters.names})
 
     def setting(self, name: str, fast: Any = None) -> Any:
-        """The value of setting ``name``; in fast mode ``fast`` (when given) unless the
-        user set ``name``: nothing the user typed is dropped."""
+        """The value of a setting, shortened in fast mode.
+
+        Parameters
+        ----------
+        name : str
+            A name of the problem's ``PARAMETERS``.
+        fast : optional
+            The value in fast mode, used unless the user set ``name`` (nothing the
+            user typed is dropped); None: the same value in both modes.
+
+        Returns
+        -------
+        Any
+        """
         if self.fast and fast is not None and name not in self.overrides:
             return fast
         return self.values[name]
@@ -437,7 +459,31 @@ class ProblemRun:
               note: str = "", *, relative: bool = True, kind: str = "method",
               inputs: tuple[str, ...] | None = None) -> Check:
         """Record the numeric check ``|value - reference| <= tol`` (times
-        ``|reference|`` if ``relative``): :func:`close`, appended and returned."""
+        ``|reference|`` if ``relative``).
+
+        Parameters
+        ----------
+        name : str
+            What is checked, as the reader sees it.
+        value, reference : float
+            The computed number and the independent one (closed form, second method,
+            a paper's number with ``kind="paper"``).
+        tol : float
+            Relative (default) or absolute tolerance.
+        note : str
+            Why the tolerance is what it is (default: its kind).
+        relative : bool
+            Scale ``tol`` by ``|reference|``.
+        kind : {"method", "paper"}
+            See :class:`Check`.
+        inputs : tuple of str, optional
+            The parameters a paper check depends on (see :class:`Check`).
+
+        Returns
+        -------
+        Check
+            The record (:func:`close`), also appended to :attr:`checks`.
+        """
         c = close(name, value, reference, tol, relative, note, kind, inputs)
         self.checks.append(c)
         return c
@@ -445,9 +491,31 @@ class ProblemRun:
     def claim(self, name: str, passed: bool, value: Any = None, reference: Any = None,
               tol: float | None = None, note: str = "", *, kind: str = "method",
               inputs: tuple[str, ...] | None = None) -> Check:
-        """Record a check whose outcome ``passed`` is decided by the caller (a
-        qualitative claim, a count, a bound); ``value``, ``reference`` and ``tol`` are
-        recorded beside it."""
+        """Record a check whose outcome is decided by the caller (a qualitative
+        claim, a count, a bound).
+
+        Parameters
+        ----------
+        name : str
+            What is checked.
+        passed : bool
+            The outcome.
+        value, reference : optional
+            Recorded beside it (numbers, text or lists).
+        tol : float, optional
+            Recorded beside it.
+        note : str
+            Recorded beside it.
+        kind : {"method", "paper"}
+            See :class:`Check`.
+        inputs : tuple of str, optional
+            The parameters a paper check depends on.
+
+        Returns
+        -------
+        Check
+            The record, also appended to :attr:`checks`.
+        """
         c = Check(name, bool(passed), value, reference, tol, note, kind, inputs)
         self.checks.append(c)
         return c
@@ -462,6 +530,18 @@ class ProblemRun:
               key: int = 1) -> Table:
         """A new empty table, recorded in the order of the calls (:func:`new_table`).
 
+        Parameters
+        ----------
+        name : str
+            File stem of the table (``NAME.csv``, ``.md``, ``.tex``).
+        caption : str
+            Caption (notation with math between ``$``).
+        columns : list of Column
+        notes : str
+            Notes under the table.
+        key : int
+            Leading columns repeated when the LaTeX table is split for width.
+
         Returns
         -------
         Table
@@ -471,9 +551,18 @@ class ProblemRun:
         return t
 
     def figure(self, name: str, build: Callable[[], Any], caption: str) -> None:
-        """Record a figure: ``build()`` returns the matplotlib figure (called only
-        when the results are written) and ``caption`` (LaTeX, math between ``$``) is
-        shown beside it, never inside it."""
+        """Record a figure and its caption.
+
+        Parameters
+        ----------
+        name : str
+            File stem of the figure (``NAME.pdf``, ``NAME.png``); each name once.
+        build : callable
+            Returns the matplotlib figure; called only when the results are written.
+        caption : str
+            LaTeX (math between ``$``), shown beside the figure in the report and
+            compiled by the tests, never drawn inside the figure.
+        """
         if name in self.figures:
             raise ValueError(f"{self.name}: figure {name!r} recorded twice")
         self.figures[name], self.captions[name] = build, caption
@@ -481,7 +570,21 @@ class ProblemRun:
     # -- the end ------------------------------------------------------------------
     def stop(self, status: str, message: str, summary: Mapping[str, Any] | None = None
              ) -> Stop:
-        """A :class:`Stop` carrying what was computed so far (``raise run.stop(...)``)."""
+        """A :class:`Stop` carrying what was computed so far: ``raise run.stop(...)``.
+
+        Parameters
+        ----------
+        status : str
+            A :class:`~workbench.core.Status` value naming what is absent.
+        message : str
+            What happened and what to change.
+        summary : mapping, optional
+            Headline numbers computed before the stop.
+
+        Returns
+        -------
+        Stop
+        """
         return Stop(status, message, checks=self.checks, tables=self.tables,
                     summary=dict(summary or {}), timings=self.timer.total())
 
