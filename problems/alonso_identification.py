@@ -84,8 +84,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
 
 
 def _compute(run: ProblemRun, truth: dict) -> SimpleNamespace:
-    """The experiments, the least squares, the IPOPT fits, the validation and the
-    coverage, one timed stage each."""
+    """The dead-zone maps and the synthetic experiments, then :func:`_fit`."""
     v = run.values
     T = run.setting("t_chirp", fast=60.0)
     opts = I.ExperimentOptions(noise_std=v["noise_std"], belt=bool(v["belt"]))
@@ -114,6 +113,16 @@ def _compute(run: ProblemRun, truth: dict) -> SimpleNamespace:
         vals = {A: exp(f"validation_{A}", "fixed", 30.0, lambda t, A=A: A * np.sin(5 * t), s=5)
                 for A in (60, 40, 20)}
 
+    c = SimpleNamespace(truth=truth, opts=opts, xopts=xopts, seeds=seeds, smap=smap,
+                        smap_c=smap_c, dz=dz, ea=ea, ef=ef, efree=efree, vals=vals)
+    _fit(run, c)
+    return c
+
+
+def _fit(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Least squares (13), the IPOPT fits, the held-out validation and the coverage of
+    the intervals, one timed stage each."""
+    truth, ea, ef, efree, vals, seeds = c.truth, c.ea, c.ef, c.efree, c.vals, c.seeds
     # -- least squares (13) ---------------------------------------------------------------
     with run.stage("least_squares", "least squares (13): set-ups theta, a, b, c, d"):
         sa, sf, sfree = I.signals(ea), I.signals(ef), I.signals(efree)
@@ -160,12 +169,10 @@ def _compute(run: ProblemRun, truth: dict) -> SimpleNamespace:
     # -- coverage of the intervals (noisy replications) -------------------------------------
     nrep = run.setting("replications", fast=6)
     with run.stage("coverage", f"coverage of the 95 % intervals over {nrep} replications"):
-        cov = _coverage(truth, nrep, seeds[6], v["noise_std"] or 2e-3)
-    return SimpleNamespace(truth=truth, opts=opts, xopts=xopts, seeds=seeds, smap=smap,
-                           smap_c=smap_c, dz=dz, ef=ef, efree=efree, vals=vals, ls=ls,
-                           ee=ee, oe=oe, oe_a=oe_a, fits=fits, preds=preds,
-                           free_pred=free_pred, full_pred=full_pred, fits_full=fits_full,
-                           nrep=nrep, cov=cov)
+        cov = _coverage(truth, nrep, seeds[6], run.values["noise_std"] or 2e-3)
+    vars(c).update(ls=ls, ee=ee, oe=oe, oe_a=oe_a, fits=fits, preds=preds,
+                   free_pred=free_pred, full_pred=full_pred, fits_full=fits_full,
+                   nrep=nrep, cov=cov)
 
 
 def _check(run: ProblemRun, c: SimpleNamespace) -> None:
