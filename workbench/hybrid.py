@@ -1,0 +1,1046 @@
+"""Switched (hybrid) systems: models with switching surfaces, event-driven simulation,
+periodic orbits by multi-segment collocation, their multipliers and their continuation.
+
+Model
+-----
+A :class:`HybridModel` has states x, parameters p, a vector field f_m(x, p) per discrete
+mode m, switching functions h_s(x, p) (CasADi expressions) and transitions
+(m, s) -> (m', direction, reset): in mode m the flow switches to m' when h_s crosses zero
+in ``direction`` (-1 downwards, +1 upwards), with the state mapped by the reset
+x+ = R(x-, p) (the identity for a switch, an impact law for a stop).  The relay element
+(with or without hysteresis), the two-relay element of Aguilar et al. (7), a dead zone and
+Coulomb friction build such models (:func:`relay_feedback`, :func:`two_relay_feedback`,
+:func:`dead_zone_feedback`, :func:`coulomb_friction`, :func:`impact_model`).
+
+Periodic orbits (multi-segment collocation)
+-------------------------------------------
+A periodic orbit is a cyclic sequence of S smooth segments; segment j runs in mode m_j
+for an unknown duration T_j and ends on the surface s_j.  Each segment lives on its own
+mesh of N intervals in the scaled time tau in [0, 1], with the states at d + 1 equispaced
+nodes per interval (Lagrange polynomials) collocated at the d Gauss-Legendre points
+(de Boor & Swartz 1973; the collocation of AUTO, Doedel 2007, per segment):
+
+    sum_k l_k'(c) X_{i,k} - h T_j f_{m_j}(sum_k l_k(c) X_{i,k}, p) = 0     (collocation)
+    h_{s_j}(x_j(1), p) = 0                                                 (event)
+    x_{j+1}(0) - R_j(x_j(1), p) = 0,     x_S = x_0                         (junction)
+
+Unknowns: S (N d + 1) n node values and the S durations, as many as the equations: the
+event at the end of the last segment is the phase condition (the orbit starts on that
+surface, as a Poincare section).  It is solved by :func:`workbench.newton.newton` with a
+sparse LU, and continued by the pseudo-arclength driver
+(:func:`workbench.continuation.continue_branch`) through :class:`HybridCycleProblem`.
+
+Monodromy matrix (saltation)
+----------------------------
+M = S_{S-1} Phi_{S-1} ... S_0 Phi_0, with Phi_j = d x_j(1) / d x_j(0) at fixed T_j (from
+the collocation Jacobian of segment j: -[C_rest^-1 C_x0], last block) and the saltation
+matrix at the end of segment j (Aizerman & Gantmacher 1958; di Bernardo et al. 2008,
+eq. (2.47); Leine & Nijmeijer 2004)
+
+    S_j = R_x + (f+ - R_x f-) h_x / (h_x f-),    f- = f_{m_j}(x-), f+ = f_{m_{j+1}}(R(x-)).
+
+One multiplier is 1 (the flow direction); the others decide orbital stability.
+
+Events along a branch
+---------------------
+Recorded per orbit, as test functions of the driver: ``GRAZING`` (the smallest interior
+minimum of the guards of each segment's mode, on the side they start from; zero where a
+segment touches a surface tangentially), ``SLIDING`` (the smallest margin
+-direction' h_x f+ over the switches, direction' that of the next mode's guard on the same
+surface: negative where the flow after the switch points straight back across it, i.e.
+both vector fields point into the surface and a sliding motion starts), ``PD`` (prod (mu + 1) / (1 + |mu|))
+and the fold ``LPC`` (the tangent's parameter component).  A sign change of GRAZING or
+SLIDING is the end of the assumed segment sequence.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+import casadi as ca
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .core import Options, Result, Status, bad
+from .floquet import floquet, nontrivial
+from .newton import ChordSolve, newton
+
+
+# ------------------------------------------------------------------------ the model
+@dataclass(frozen=True)
+class Transition:
+    """In mode ``source`` the flow switches to ``target`` when the surface ``surface``
+    is crossed in ``direction`` (-1: h decreasing through 0, +1: increasing), with the
+    state mapped by ``reset`` (a CasADi expression of the model's x and p; None: the
+    identity)."""
+
+    source: str
+    surface: str
+    target: str
+    direction: int = -1
+    reset: Any = None
+
+
+class HybridModel:
+    """A switched system: a vector field per mode, switching surfaces and transitions.
+
+    Parameters
+    ----------
+    name : str
+    x, p : casadi.SX
+        State and parameter symbols (column vectors).
+    states, parameters : sequence of str
+        Their names.
+    values : mapping
+        Default parameter values (every name of ``parameters``).
+    fields : mapping of str to casadi.SX
+        The vector field f_m(x, p) of each mode m.
+    surfaces : mapping of str to casadi.SX
+        The switching functions h_s(x, p) (scalars).
+    transitions : sequence of Transition
+    reference : str
+        Where the model comes from.
+    """
+
+    def __init__(self, name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
+                 parameters: Sequence[str], values: Mapping[str, float],
+                 fields: Mapping[str, ca.SX], surfaces: Mapping[str, ca.SX],
+                 transitions: Sequence[Transition], reference: str = ""):
+        self.name, self.reference = name, reference
+        self.x, self.p = x, p
+        self.states, self.parameters = tuple(states), tuple(parameters)
+        self.nx, self.np = int(x.numel()), int(p.numel())
+        if len(self.states) != self.nx:
+            raise bad("states", list(states), f"{self.nx} names (one per state)")
+        if len(self.parameters) != self.np:
+            raise bad("parameters", list(parameters), f"{self.np} names")
+        missing = [k for k in self.parameters if k not in values]
+        if missing:
+            raise bad("values", sorted(values), "a value for " + ", ".join(missing))
+        self.values = {k: float(values[k]) for k in self.parameters}
+        self.modes = tuple(fields)
+        self.f = {m: ca.Function(f"f_{i}", [x, p], [ca.vec(e)]) for i, (m, e) in
+                  enumerate(fields.items())}
+        self.fx = {m: ca.Function(f"fx_{i}", [x, p], [ca.jacobian(ca.vec(e), x)])
+                   for i, (m, e) in enumerate(fields.items())}
+        self.h = {s: ca.Function(f"h_{i}", [x, p], [e]) for i, (s, e) in
+                  enumerate(surfaces.items())}
+        self.hx = {s: ca.Function(f"hx_{i}", [x, p], [ca.jacobian(e, x)]) for i, (s, e) in
+                   enumerate(surfaces.items())}
+        self.transitions: dict[tuple[str, str], Transition] = {}
+        self.R, self.Rx = {}, {}
+        for i, tr in enumerate(transitions):
+            for key, what in ((tr.source, "mode"), (tr.target, "mode"), (tr.surface,
+                                                                         "surface")):
+                pool = self.modes if what == "mode" else tuple(surfaces)
+                if key not in pool:
+                    raise bad(f"transitions[{i}].{what}", key, "one of " + ", ".join(pool))
+            if tr.direction not in (-1, 1):
+                raise bad(f"transitions[{i}].direction", tr.direction, "-1 or +1")
+            self.transitions[(tr.source, tr.surface)] = tr
+            r = x if tr.reset is None else ca.vec(tr.reset)
+            self.R[(tr.source, tr.surface)] = ca.Function(f"R_{i}", [x, p], [r])
+            self.Rx[(tr.source, tr.surface)] = ca.Function(f"Rx_{i}", [x, p],
+                                                           [ca.jacobian(r, x)])
+
+    def __repr__(self) -> str:
+        return (f"HybridModel({self.name!r}: {self.nx} states, modes {list(self.modes)}, "
+                f"surfaces {list(self.h)})")
+
+    def p_vector(self, values: Mapping[str, float] | None = None) -> np.ndarray:
+        """The parameter vector: the defaults overridden by ``values``."""
+        v = dict(self.values)
+        for k, val in (values or {}).items():
+            if k not in v:
+                raise bad("parameter", k, "one of " + ", ".join(self.parameters))
+            v[k] = float(val)
+        return np.array([v[k] for k in self.parameters])
+
+    def guards(self, mode: str) -> list[Transition]:
+        """The transitions out of ``mode``."""
+        if mode not in self.modes:
+            raise bad("mode", mode, "one of " + ", ".join(self.modes))
+        return [tr for (m, _s), tr in self.transitions.items() if m == mode]
+
+    def field(self, mode: str, x, p) -> np.ndarray:
+        """f_mode(x, p) as a numpy vector."""
+        return np.array(self.f[mode](x, p), dtype=float).ravel()
+
+    def surface(self, s: str, x, p) -> float:
+        """h_s(x, p)."""
+        return float(self.h[s](x, p))
+
+
+def _feedback(name, x, p, states, parameters, values, rhs, levels, surfaces, transitions,
+              reference):
+    fields = {m: rhs(u) for m, u in levels.items()}
+    return HybridModel(name, x, p, states, parameters, values, fields, surfaces,
+                       transitions, reference)
+
+
+def relay_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
+                   parameters: Sequence[str], values: Mapping[str, float],
+                   rhs: Callable[[Any], ca.SX], y: ca.SX, c: Any,
+                   hysteresis: Any = None, reference: str = "") -> HybridModel:
+    """The loop x' = rhs(u) under the relay u = -c sign(y), optionally with hysteresis.
+
+    Modes ``"u-"`` (u = -c) and ``"u+"`` (u = +c).  Without hysteresis one surface
+    ``"y"``: u- switches to u+ when y falls through 0, u+ to u- when it rises.  With a
+    hysteresis half-width eps the surfaces are ``"y+eps"`` (y + eps: u- -> u+ when y
+    falls through -eps) and ``"y-eps"`` (u+ -> u- when y rises through eps).
+    ``c`` and ``hysteresis`` are numbers or expressions of p.
+    """
+    levels = {"u-": -c, "u+": c}
+    if hysteresis is None:
+        surfaces = {"y": y}
+        trs = [Transition("u-", "y", "u+", -1), Transition("u+", "y", "u-", +1)]
+    else:
+        surfaces = {"y+eps": y + hysteresis, "y-eps": y - hysteresis}
+        trs = [Transition("u-", "y+eps", "u+", -1), Transition("u+", "y-eps", "u-", +1)]
+    return _feedback(name, x, p, states, parameters, values, rhs, levels, surfaces, trs,
+                     reference)
+
+
+def two_relay_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
+                       parameters: Sequence[str], values: Mapping[str, float],
+                       rhs: Callable[[Any], ca.SX], y: ca.SX, dy: ca.SX, c1: Any, c2: Any,
+                       reference: str = "Aguilar et al. (7)") -> HybridModel:
+    """The loop x' = rhs(u) under u = -c1 sign(y) - c2 sign(y') (Aguilar et al. (7)).
+
+    Modes ``"++"``, ``"+-"``, ``"--"``, ``"-+"`` (the signs of y and y'), surfaces
+    ``"y"`` and ``"dy"``; each relay flips its sign when its input crosses zero.
+    """
+    def sgn(c):
+        return 1 if c == "+" else -1
+
+    modes = ("++", "+-", "--", "-+")
+    levels = {m: -c1 * sgn(m[0]) - c2 * sgn(m[1]) for m in modes}
+    flip = {"+": "-", "-": "+"}
+    trs = []
+    for m in modes:
+        trs.append(Transition(m, "y", flip[m[0]] + m[1], -sgn(m[0])))
+        trs.append(Transition(m, "dy", m[0] + flip[m[1]], -sgn(m[1])))
+    return _feedback(name, x, p, states, parameters, values, rhs, levels,
+                     {"y": y, "dy": dy}, trs, reference)
+
+
+def dead_zone_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
+                       parameters: Sequence[str], values: Mapping[str, float],
+                       rhs: Callable[[Any], ca.SX], v: ca.SX, width: Any,
+                       reference: str = "") -> HybridModel:
+    """The loop x' = rhs(u) with u = dz(v) the dead zone of half-width ``width``:
+    u = v - width above it (mode ``"above"``), 0 inside (``"inside"``), v + width below
+    (``"below"``); surfaces ``"v-w"`` = v - width and ``"v+w"`` = v + width."""
+    levels = {"above": v - width, "inside": 0 * v, "below": v + width}
+    surfaces = {"v-w": v - width, "v+w": v + width}
+    trs = [Transition("above", "v-w", "inside", -1), Transition("inside", "v-w", "above", 1),
+           Transition("inside", "v+w", "below", -1), Transition("below", "v+w", "inside", 1)]
+    return _feedback(name, x, p, states, parameters, values, rhs, levels, surfaces, trs,
+                     reference)
+
+
+def coulomb_friction(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
+                     parameters: Sequence[str], values: Mapping[str, float],
+                     rhs: Callable[[Any], ca.SX], velocity: ca.SX, Fc: Any,
+                     reference: str = "") -> HybridModel:
+    """x' = rhs(F) with the Coulomb friction force F = -Fc sign(velocity): modes
+    ``"v+"`` (F = -Fc) and ``"v-"`` (F = +Fc), surface ``"v"``.  Sticking (velocity at 0
+    with |applied force| < Fc) is a sliding motion on ``"v"``: it is detected (the
+    SLIDING test), not followed."""
+    levels = {"v+": -Fc, "v-": Fc}
+    trs = [Transition("v+", "v", "v-", -1), Transition("v-", "v", "v+", 1)]
+    return _feedback(name, x, p, states, parameters, values, rhs, levels,
+                     {"v": velocity}, trs, reference)
+
+
+def impact_model(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
+                 parameters: Sequence[str], values: Mapping[str, float], f: ca.SX,
+                 contact: ca.SX, reset: ca.SX, reference: str = "") -> HybridModel:
+    """One mode ``"free"`` with vector field ``f``; an impact when ``contact`` falls
+    through 0 (surface ``"contact"``), with the reset x+ = ``reset`` (for a stop with
+    restitution r: the normal velocity v -> -r v)."""
+    return HybridModel(name, x, p, states, parameters, values, {"free": f},
+                       {"contact": contact},
+                       [Transition("free", "contact", "free", -1, reset)], reference)
+
+
+# ------------------------------------------------------------- event-driven simulation
+@dataclass(frozen=True, eq=False, kw_only=True)
+class HybridSim(Result):
+    """An event-driven run: ``events`` (dicts t, source, surface, target, x_minus,
+    x_plus), ``pieces`` (one (t0, t1, mode, dense solution) per smooth piece), ``x_end``
+    and ``mode_end``."""
+
+    events: list = field(default_factory=list, repr=False)
+    pieces: list = field(default_factory=list, repr=False)
+    x_end: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    mode_end: str = ""
+
+    def at(self, t: float) -> np.ndarray:
+        """The state at time t (from the dense output of its piece)."""
+        for t0, t1, _m, sol in self.pieces:
+            if t0 <= t <= t1:
+                return sol(t)
+        raise bad("t", t, "a time inside the run")
+
+
+def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | None = None,
+             *, t_final: float = np.inf, max_events: int = 1000, rtol: float = 1e-12,
+             atol: float = 1e-14, method: str = "DOP853") -> HybridSim:
+    """Integrate from (x0, mode) with scipy's ``solve_ivp`` and its event location,
+    switching mode (and applying the reset) at every guard crossing.
+
+    Ends at ``t_final`` or after ``max_events`` events (status 'max_events' only when
+    ``t_final`` is finite and was not reached); 'zeno' when events come closer than
+    1e-12 s ten times in a row; 'integrator_failed' when solve_ivp fails.
+    """
+    from scipy.integrate import solve_ivp
+
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    x = np.asarray(x0, dtype=float).copy()
+    if x.shape != (model.nx,):
+        raise bad("x0", x.tolist(), f"{model.nx} numbers")
+    model.guards(mode)
+    t, events, pieces, close = 0.0, [], [], 0
+    status, msg = Status.SUCCESS, ""
+    while t < t_final and len(events) < max_events:
+        guards = model.guards(mode)
+        fun = (lambda m: (lambda _t, xx: model.field(m, xx, pv)))(mode)
+        evs = []
+        for tr in guards:
+            def g(_t, xx, s=tr.surface):
+                return model.surface(s, xx, pv)
+            g.terminal, g.direction = True, tr.direction
+            evs.append(g)
+        span = t_final - t if np.isfinite(t_final) else 1e3
+        sol = solve_ivp(fun, (t, t + span), x, method=method, rtol=rtol, atol=atol,
+                        events=evs, dense_output=True)
+        if sol.status == -1:
+            status, msg = Status.INTEGRATOR_FAILED, f"solve_ivp: {sol.message}"
+            break
+        pieces.append((t, float(sol.t[-1]), mode, sol.sol))
+        hit = [k for k, te in enumerate(sol.t_events) if te.size]
+        if sol.status != 1 or not hit:
+            t, x = float(sol.t[-1]), sol.y[:, -1]
+            break
+        k = min(hit, key=lambda i: sol.t_events[i][0])
+        tr = guards[k]
+        te, xm = float(sol.t_events[k][0]), sol.y_events[k][0]
+        xp = np.array(model.R[(mode, tr.surface)](xm, pv), dtype=float).ravel()
+        close = close + 1 if te - t < 1e-12 else 0
+        events.append({"t": te, "source": mode, "surface": tr.surface, "target": tr.target,
+                       "x_minus": xm.copy(), "x_plus": xp.copy()})
+        t, x, mode = te, xp, tr.target
+        if close >= 10:
+            status, msg = Status.ZENO, f"events accumulate at t = {t:.12g}"
+            break
+    else:
+        if np.isfinite(t_final) and t < t_final:
+            status = Status.MAX_EVENTS
+            msg = f"stopped after {max_events} events at t = {t:.6g}"
+    return HybridSim(status=status, message=msg or f"{len(events)} events up to t = {t:.6g}",
+                     events=events, pieces=pieces, x_end=x, mode_end=mode)
+
+
+# ----------------------------------------------------------- multi-segment collocation
+@dataclass(frozen=True)
+class HybridOptions(Options):
+    """Multi-segment collocation: ``ntst`` intervals per segment (20), ``degree`` (5),
+    Newton ``tol`` (1e-11, on the residual relative to the state scale) and
+    ``max_iter`` (30)."""
+
+    ntst: int = 20
+    degree: int = 5
+    tol: float = 1e-11
+    max_iter: int = 30
+
+    def validate(self) -> None:
+        self.integer("ntst", 1)
+        self.integer("degree", 1, 8)
+        self.positive("tol")
+        self.integer("max_iter", 1)
+
+
+def _basis(d: int) -> tuple[np.ndarray, np.ndarray]:
+    """Values and derivatives of the Lagrange polynomials on d + 1 equispaced nodes of
+    [0, 1] at the d Gauss-Legendre points: matrices (d, d + 1)."""
+    nodes = np.linspace(0.0, 1.0, d + 1)
+    g, _ = np.polynomial.legendre.leggauss(d)
+    c = (g + 1) / 2
+    V, D = np.zeros((d, d + 1)), np.zeros((d, d + 1))
+    for k in range(d + 1):
+        others = np.delete(nodes, k)
+        poly = np.poly1d(others, r=True) / np.prod(nodes[k] - others)
+        V[:, k], D[:, k] = poly(c), poly.deriv()(c)
+    return V, D
+
+
+class Segments:
+    """The discretisation of one segment sequence (module notes): residual G(w, p),
+    its sparse Jacobians in w and p, and the monodromy matrix with saltation.
+
+    ``sequence`` is a list of transitions; segment j runs in ``sequence[j].source`` and
+    ends on ``sequence[j].surface``; ``sequence[j].target`` must be the mode of segment
+    j + 1 (cyclically).
+    """
+
+    def __init__(self, model: HybridModel, sequence: Sequence[Transition],
+                 opts: HybridOptions):
+        S = len(sequence)
+        if S < 1:
+            raise bad("sequence", [], "at least one transition")
+        for j, tr in enumerate(sequence):
+            if model.transitions.get((tr.source, tr.surface)) is None:
+                raise bad(f"sequence[{j}]", (tr.source, tr.surface), "a transition of the "
+                          "model")
+            nxt = sequence[(j + 1) % S].source
+            if tr.target != nxt:
+                raise bad(f"sequence[{j}].target", tr.target, f"the mode of the next "
+                          f"segment ({nxt!r})")
+        self.model, self.seq, self.opts = model, list(sequence), opts
+        n, N, d = model.nx, opts.ntst, opts.degree
+        self.n, self.N, self.d, self.S = n, N, d, S
+        self.nodes = N * d + 1
+        self.block = self.nodes * n
+        self.nw = S * self.block + S
+        V, D = _basis(d)
+        w = ca.MX.sym("w", self.nw)
+        p = ca.MX.sym("p", model.np)
+        X = [ca.reshape(w[j * self.block:(j + 1) * self.block], n, self.nodes)
+             for j in range(S)]
+        T = w[S * self.block:]
+        res, self.rows = [], []
+        row = 0
+        for j, tr in enumerate(self.seq):
+            Xc, dX = [], []
+            for i in range(N):
+                Xi = X[j][:, i * d:i * d + d + 1]
+                Xc.append(ca.mtimes(Xi, ca.DM(V.T)))
+                dX.append(ca.mtimes(Xi, ca.DM(D.T)))
+            Xc, dX = ca.horzcat(*Xc), ca.horzcat(*dX)
+            F = model.f[tr.source].map(N * d)(Xc, ca.repmat(p, 1, N * d))
+            res.append(ca.vec(dX - (T[j] / N) * F))
+            xe = X[j][:, -1]
+            res.append(model.h[tr.surface](xe, p))
+            res.append(X[(j + 1) % S][:, 0] - model.R[(tr.source, tr.surface)](xe, p))
+            self.rows.append(row)
+            row += n * N * d + 1 + n
+        G = ca.vertcat(*res)
+        self._G = ca.Function("G", [w, p], [G])
+        self._GJ = ca.Function("GJ", [w, p], [G, ca.jacobian(G, w), ca.jacobian(G, p)])
+
+    # -- layout
+    def X(self, w: np.ndarray, j: int) -> np.ndarray:
+        """Node values of segment j, shape (N d + 1, n)."""
+        return np.asarray(w[j * self.block:(j + 1) * self.block]).reshape(self.nodes, self.n)
+
+    def durations(self, w: np.ndarray) -> np.ndarray:
+        return np.asarray(w[self.S * self.block:], dtype=float)
+
+    def pack(self, Xs: Sequence[np.ndarray], T: Sequence[float]) -> np.ndarray:
+        """Unknowns from node values per segment ((N d + 1, n) each) and durations."""
+        return np.concatenate([np.asarray(x, dtype=float).ravel() for x in Xs]
+                              + [np.asarray(T, dtype=float)])
+
+    def tau(self) -> np.ndarray:
+        """The scaled node times in [0, 1] of one segment."""
+        return np.linspace(0.0, 1.0, self.nodes)
+
+    # -- evaluation
+    def residual(self, w, p) -> np.ndarray:
+        return np.array(self._G(w, p), dtype=float).ravel()
+
+    def linearise(self, w, p) -> tuple[np.ndarray, sp.csc_matrix, sp.csc_matrix]:
+        """G, G_w (CSC) and G_p (CSC)."""
+        G, Jw, Jp = self._GJ(w, p)
+        return np.array(G, dtype=float).ravel(), _csc(Jw), _csc(Jp)
+
+    def monodromy(self, w, p, Jw: sp.csc_matrix | None = None) -> tuple[np.ndarray, list]:
+        """M = prod S_j Phi_j (module notes) and per switch: dict x_minus, x_plus,
+        n_f_minus, n_f_plus (h_x f on both sides) and the saltation matrix."""
+        if Jw is None:
+            Jw = self.linearise(w, p)[1]
+        n, m = self.n, self.n * self.N * self.d
+        M = np.eye(n)
+        info = []
+        for j, tr in enumerate(self.seq):
+            r0, c0 = self.rows[j], j * self.block
+            C = Jw[r0:r0 + m, c0:c0 + self.block]
+            Cx0, Crest = C[:, :n].toarray(), C[:, n:].tocsc()
+            sol = spla.splu(Crest).solve(-Cx0)
+            Phi = sol[-n:, :]
+            Xj = self.X(w, j)
+            xm = Xj[-1]
+            key = (tr.source, tr.surface)
+            xp = np.array(self.model.R[key](xm, p), dtype=float).ravel()
+            Rx = np.array(self.model.Rx[key](xm, p), dtype=float)
+            fm = self.model.field(tr.source, xm, p)
+            fp = self.model.field(tr.target, xp, p)
+            hx = np.array(self.model.hx[tr.surface](xm, p), dtype=float).ravel()
+            a = float(hx @ fm)
+            Sj = Rx + np.outer(fp - Rx @ fm, hx) / a if a != 0 else np.full((n, n), np.nan)
+            hxp = np.array(self.model.hx[tr.surface](xp, p), dtype=float).ravel()
+            b = float(hxp @ fp)
+            back = self.model.transitions.get((tr.target, tr.surface))
+            # sliding: the next mode's own guard on this surface fires at once
+            slide = -back.direction * b if back is not None else np.inf
+            info.append({"x_minus": xm, "x_plus": xp, "n_f_minus": a, "n_f_plus": b,
+                         "slide_margin": float(slide), "saltation": Sj, "Phi": Phi})
+            M = Sj @ Phi @ M
+        return M, info
+
+    def initial(self, w) -> np.ndarray:
+        """The state at the start of segment 0."""
+        return self.X(w, 0)[0].copy()
+
+    def switch_times(self, w) -> np.ndarray:
+        """Times of the segment ends from the start of segment 0."""
+        return np.cumsum(self.durations(w))
+
+    def guard_margins(self, w, p) -> list[float]:
+        """Per segment, the smallest interior value of -direction h_s over the guards of
+        its mode (positive: the segment stays on the side the guard starts from; the
+        segment's own end and start nodes excluded); the grazing test."""
+        out = []
+        for j, tr in enumerate(self.seq):
+            Xj = self.X(w, j)
+            prev = self.seq[j - 1]
+            best = np.inf
+            for g in self.model.guards(tr.source):
+                hv = -g.direction * np.array([self.model.surface(g.surface, x, p)
+                                              for x in Xj])
+                inner = hv[1:-1]
+                if g.surface in (tr.surface, prev.surface):
+                    # own surfaces: interior local minima only (their zero is at an end)
+                    loc = [inner[i] for i in range(1, len(inner) - 1)
+                           if inner[i] <= inner[i - 1] and inner[i] <= inner[i + 1]]
+                    cand = min(loc) if loc else np.inf
+                    cand = min(cand, np.min(inner)) if np.min(inner) < 0 else cand
+                else:
+                    cand = float(np.min(inner))
+                best = min(best, cand)
+            out.append(float(best))
+        return out
+
+
+def _csc(M: ca.DM) -> sp.csc_matrix:
+    spy = M.sparsity()
+    colind, row = spy.get_ccs()
+    return sp.csc_matrix((np.array(M.nonzeros()), np.array(row), np.array(colind)),
+                         shape=(M.size1(), M.size2()))
+
+
+class _SparseSolve(ChordSolve):
+    """Full Newton with a sparse LU at every step."""
+
+    def __init__(self):
+        super().__init__(None, refactor=0.0)
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class HybridOrbit(Result):
+    """A periodic orbit of a hybrid model (module notes).
+
+    Attributes
+    ----------
+    sequence : list of Transition
+    durations : ndarray
+        T_j of each segment.
+    period : float
+    x0 : ndarray
+        The state at the start of segment 0 (after the last reset).
+    switch_times : ndarray
+        The segment ends, from the start of segment 0.
+    switches : list of dict
+        Per switch: x_minus, x_plus, n_f_minus, n_f_plus (h_x f on both sides).
+    multipliers : ndarray
+        Eigenvalues of the monodromy matrix with saltation, sorted by modulus.
+    trivial_error : float
+    stable : bool
+    sliding : list of int
+        Switches after which the next mode's own guard on the same surface fires at
+        once (h_x f+ points back across it: both vector fields point into the surface,
+        a sliding motion starts; ``switches[j]["slide_margin"]`` <= 0).
+    guard_margin : float
+        The grazing test (:meth:`Segments.guard_margins`, smallest over the segments).
+    residual : float
+    w, parameters : ndarray
+    """
+
+    sequence: list = field(default_factory=list, repr=False)
+    durations: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    period: float = np.nan
+    x0: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    switch_times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    switches: list = field(default_factory=list, repr=False)
+    multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    monodromy: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)), repr=False)
+    trivial_error: float = np.nan
+    stable: bool = False
+    sliding: list = field(default_factory=list)
+    guard_margin: float = np.nan
+    residual: float = np.inf
+    w: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    parameters: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    segments: Any = field(default=None, repr=False)
+
+    def states(self) -> tuple[np.ndarray, np.ndarray]:
+        """(t, x) at the collocation nodes over one period (segment ends repeated:
+        before and after each reset)."""
+        seg = self.segments
+        ts, xs, t0 = [], [], 0.0
+        for j, T in enumerate(self.durations):
+            ts.append(t0 + T * seg.tau())
+            xs.append(seg.X(self.w, j))
+            t0 += T
+        return np.concatenate(ts), np.vstack(xs)
+
+    @property
+    def nontrivial(self) -> np.ndarray:
+        """The multipliers without the trivial one."""
+        return nontrivial(self.multipliers)
+
+
+def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.nan,
+            status: str = "success", message: str = "", Jw=None) -> HybridOrbit:
+    """The orbit of the unknowns w: period, switches, multipliers, sliding and grazing
+    tests (status 'structure_mismatch' when a segment crosses a guard of its mode in
+    its interior, 'invalid' for a non-positive duration)."""
+    T = seg.durations(w)
+    M, info = seg.monodromy(w, p, Jw)
+    if np.all(np.isfinite(M)):
+        mu, triv, _ = floquet(M)
+    else:
+        mu, triv = np.full(seg.n, np.nan + 0j), np.nan
+    nt = nontrivial(mu)
+    stable = bool(np.all(np.abs(nt) < 1))
+    sliding = [j for j, s in enumerate(info) if s["slide_margin"] <= 0]
+    margin = float(min(seg.guard_margins(w, p)))
+    if status == "success":
+        if np.any(T <= 0):
+            status, message = Status.INVALID, f"a segment duration is not positive: {T}"
+        elif margin < 0:
+            status = Status.STRUCTURE_MISMATCH
+            message = ("a segment crosses a switching surface of its mode in its interior "
+                       f"(margin {margin:.3g}): the segment sequence is not this one")
+        else:
+            message = message or (
+                f"period {T.sum():.10g}, {seg.S} segments, |mu| = "
+                f"{np.round(np.abs(nt), 6).tolist()}"
+                + (f", sliding at switch(es) {sliding}" if sliding else ""))
+    switches = [{k: v for k, v in s.items() if k not in ("Phi",)} for s in info]
+    return HybridOrbit(status=status, message=message, options=seg.opts,
+                       sequence=list(seg.seq), durations=T, period=float(T.sum()),
+                       x0=seg.initial(w), switch_times=seg.switch_times(w),
+                       switches=switches, multipliers=mu, monodromy=M, trivial_error=triv,
+                       stable=stable, sliding=sliding, guard_margin=margin,
+                       residual=residual, w=np.array(w, dtype=float), parameters=p.copy(),
+                       segments=seg)
+
+
+def _state_scale(seg: Segments, w) -> float:
+    X = np.vstack([seg.X(w, j) for j in range(seg.S)])
+    return float(max(1e-300, np.max(np.abs(X))))
+
+
+def solve_orbit(seg: Segments, w0: np.ndarray, p: np.ndarray | Mapping | None = None
+                ) -> HybridOrbit:
+    """Newton (:func:`workbench.newton.newton`, sparse LU) on the collocation system
+    from w0; the analysed orbit, or status 'not_converged' with the best iterate."""
+    pv = p if isinstance(p, np.ndarray) else seg.model.p_vector(p)
+    scale = max(_state_scale(seg, w0), 1e-12)
+
+    def fj(w, jac=True):
+        if not jac:
+            return seg.residual(w, pv), None
+        G, Jw, _ = seg.linearise(w, pv)
+        return G, Jw
+
+    rep = newton(fj, w0, _SparseSolve(), tol=seg.opts.tol * scale,
+                 max_iter=seg.opts.max_iter, backtrack=8)
+    if not rep.converged:
+        o = analyse(seg, rep.w, pv, rep.residual)
+        return HybridOrbit(**{**_fields(o), "status": Status.NOT_CONVERGED,
+                              "message": f"Newton did not converge (residual "
+                              f"{rep.residual:.2e}, {rep.failure}): try a guess closer to "
+                              "the orbit or more intervals"})
+    return analyse(seg, rep.w, pv, rep.residual)
+
+
+def _fields(o: HybridOrbit) -> dict:
+    import dataclasses
+
+    return {f.name: getattr(o, f.name) for f in dataclasses.fields(o)}
+
+
+def periodic_sequence(sim: HybridSim, rtol: float = 1e-3, max_len: int = 8
+                      ) -> tuple[list[Transition], list[dict]] | None:
+    """The shortest cyclic sequence of transitions that the last events of ``sim``
+    repeat, with the state returning within ``rtol`` (relative to its size): the
+    transitions and the events of the last period (None when no period is found)."""
+    ev = sim.events
+    for k in range(1, min(max_len, len(ev) // 2) + 1):
+        last, prev = ev[-k:], ev[-2 * k:-k]
+        if [(e["source"], e["surface"]) for e in last] != [(e["source"], e["surface"])
+                                                           for e in prev]:
+            continue
+        x1, x0 = last[-1]["x_plus"], prev[-1]["x_plus"]
+        if np.max(np.abs(x1 - x0)) <= rtol * max(1.0, np.max(np.abs(x1))):
+            model_tr = []
+            for e in last:
+                model_tr.append((e["source"], e["surface"]))
+            return model_tr, [prev[-1]] + last
+    return None
+
+
+def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
+                          p: np.ndarray | Mapping | None = None, *, t_transient: float,
+                          options: HybridOptions | None = None, periods_max: int = 8,
+                          rtol: float = 1e-3, start: str | None = None) -> HybridOrbit:
+    """Simulate from (x0, mode) past ``t_transient`` (the transient), read the segment
+    sequence and the guess off the last period, and solve the collocation system.
+
+    The sequence is the shortest one (at most ``periods_max`` events) that the next
+    ``2 periods_max`` events repeat with the state back within ``rtol``: a rough return
+    is enough, Newton converges the guess.  ``start``: the mode of the first segment
+    (the sequence is rotated so; default: as the run met it).
+
+    Status 'not_converged' (with a message) when the run shows no periodic event
+    sequence (lengthen ``t_transient``) or Newton fails.
+    """
+    opts = options or HybridOptions()
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    sim = simulate(model, x0, mode, pv, t_final=t_transient)
+    if sim.status != "success":
+        return HybridOrbit(status=sim.status, message=f"the simulation failed: {sim.message}",
+                           options=opts, parameters=pv)
+    run = simulate(model, sim.x_end, sim.mode_end, pv, max_events=2 * periods_max)
+    found = periodic_sequence(run, rtol, periods_max)
+    if not found:
+        return HybridOrbit(status=Status.NOT_CONVERGED, message="no periodic event sequence "
+                           f"after t = {t_transient:g}: lengthen t_transient", options=opts,
+                           parameters=pv)
+    keys, evs = found
+    if start is not None:
+        k = next((i for i, kk in enumerate(keys) if kk[0] == start), None)
+        if k is None:
+            return HybridOrbit(status=Status.STRUCTURE_MISMATCH, message=f"the periodic "
+                               f"sequence {keys} has no segment in mode {start!r}",
+                               options=opts, parameters=pv)
+        keys = keys[k:] + keys[:k]
+        evs = evs[k:-1] + evs[:k + 1]
+    seq = [model.transitions[k] for k in keys]
+    seg = Segments(model, seq, opts)
+    Xs, T = [], []
+    for j in range(len(seq)):
+        ta, tb = evs[j]["t"], evs[j + 1]["t"]
+        ts = ta + (tb - ta) * seg.tau()
+        piece = next(pc for pc in run.pieces if abs(pc[0] - ta) < 1e-12 * max(1, ta))
+        X = np.array([piece[3](t) for t in ts])
+        X[0] = evs[j]["x_plus"]
+        X[-1] = evs[j + 1]["x_minus"]
+        Xs.append(X)
+        T.append(tb - ta)
+    return solve_orbit(seg, seg.pack(Xs, T), pv)
+
+
+def orbit_from_guess(model: HybridModel, sequence: Sequence[Transition],
+                     durations: Sequence[float], x_of_t: Callable[[float], np.ndarray],
+                     p: np.ndarray | Mapping | None = None,
+                     options: HybridOptions | None = None) -> HybridOrbit:
+    """Solve from a given guess: the segment sequence, its durations and the state as a
+    function of time from the start of segment 0 (for instance the describing-function
+    prediction y = A sin(Omega t) mapped to the states)."""
+    opts = options or HybridOptions()
+    seg = Segments(model, sequence, opts)
+    if len(durations) != seg.S:
+        raise bad("durations", list(durations), f"{seg.S} numbers (one per segment)")
+    Xs, t0 = [], 0.0
+    for T in durations:
+        if not T > 0:
+            raise bad("durations", list(durations), "positive segment durations")
+        Xs.append(np.array([x_of_t(t0 + T * s) for s in seg.tau()], dtype=float))
+        t0 += T
+    pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
+    return solve_orbit(seg, seg.pack(Xs, durations), pv)
+
+
+# -------------------------------------------------------------- checks by simulation
+def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
+            atol: float = 1e-14) -> dict:
+    """Event-driven simulation (:func:`simulate`) from the orbit's x0 over ``periods``
+    periods: the largest error of the switching times (against k T + the orbit's
+    switch times), of the period (from the last event), of the states at the switches,
+    and whether the simulation met the same sequence."""
+    seg = orbit.segments
+    model, pv = seg.model, orbit.parameters
+    sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S)
+    ev = sim.events
+    expected = np.concatenate([k * orbit.period + orbit.switch_times for k in range(periods)])
+    same = len(ev) == periods * seg.S and all(
+        (e["source"], e["surface"]) == (seg.seq[i % seg.S].source, seg.seq[i % seg.S].surface)
+        for i, e in enumerate(ev))
+    if not same:
+        return {"same_sequence": False, "switch_time_error": np.inf, "period_error": np.inf,
+                "state_error": np.inf, "events": len(ev)}
+    t = np.array([e["t"] for e in ev])
+    xs = np.array([e["x_minus"] for e in ev])
+    xo = np.array([orbit.switches[i % seg.S]["x_minus"] for i in range(len(ev))])
+    return {"same_sequence": True, "switch_time_error": float(np.max(np.abs(t - expected))),
+            "period_error": float(abs(t[-1] / periods - orbit.period)),
+            "state_error": float(np.max(np.abs(xs - xo))), "events": len(ev)}
+
+
+def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 1e-12,
+                         atol: float = 1e-14) -> np.ndarray:
+    """The non-trivial multipliers from a finite-difference Poincare map: P(x) = the
+    state after the orbit's S events from x (mode of segment 0), differentiated by
+    central differences of step ``delta`` times the state scale in each coordinate.
+    The eigenvalues of DP are the non-trivial multipliers and one 0 (the direction off
+    the section); returned without the one nearest 0, sorted by modulus."""
+    seg = orbit.segments
+    model, pv, x0 = seg.model, orbit.parameters, orbit.x0
+    n = model.nx
+    scale = max(1e-12, float(np.max(np.abs(x0))))
+
+    def P(x):
+        sim = simulate(model, x, seg.seq[0].source, pv, max_events=seg.S, rtol=rtol,
+                       atol=atol)
+        if len(sim.events) != seg.S:
+            raise RuntimeError("the perturbed orbit did not meet the same sequence")
+        return sim.events[-1]["x_plus"]
+
+    DP = np.zeros((n, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = delta * scale
+        DP[:, i] = (P(x0 + e) - P(x0 - e)) / (2 * delta * scale)
+    mu = np.linalg.eigvals(DP)
+    mu = np.delete(mu, int(np.argmin(np.abs(mu))))
+    return mu[np.argsort(-np.abs(mu))]
+
+
+# ------------------------------------------------------------------- continuation
+@dataclass(frozen=True, eq=False)
+class HybridPoint:
+    """One stored point of a hybrid branch: the unknowns ``z`` = (w, lambda), the full
+    parameter vector there and the discretisation; :meth:`orbit` rebuilds the orbit.
+    """
+
+    kind: str
+    z: np.ndarray = field(repr=False)
+    parameter: str
+    parameters: np.ndarray = field(repr=False)
+    segments: Segments = field(repr=False)
+
+    @property
+    def value(self) -> float:
+        """The continuation parameter at this point."""
+        return float(self.z[-1])
+
+    def orbit(self) -> HybridOrbit:
+        """The hybrid orbit of this point (analysed again)."""
+        return analyse(self.segments, self.z[:-1], self.parameters)
+
+
+class HybridCycleProblem:
+    """Hybrid periodic orbits as one parameter varies, for the pseudo-arclength driver
+    (:func:`workbench.continuation.continue_branch`; the interface of
+    :class:`workbench.continuation.BranchProblem`).
+
+    z = (w, lambda): the collocation unknowns of :class:`Segments` and the parameter.
+    The parameter vector is ``path(lambda)`` (default: the named parameter of the model
+    set to lambda, the others as in the start orbit), so that a design rule may move
+    several parameters with one (the relays (c1, c2) redesigned at each frequency
+    Omega); G_lambda = G_p dp/dlambda, with dp/dlambda by central differences of
+    ``path`` (step ``fd_step`` max(1, |lambda|)) or exactly e_k for a named parameter.
+
+    Rows: the parameter, ``period``, ``durations``, ``multipliers``, ``stable``,
+    ``trivial_error``, ``sliding``, ``guard_margin``, ``<state>_max``/``_min`` (at the
+    nodes) and the tests ``PD``, ``GRAZING``, ``SLIDING`` (module notes) and, from the
+    tangent, ``LPC``.
+    """
+
+    kind = "hybrid_cycle"
+    kinds = ("LPC", "PD", "GRAZING", "SLIDING")
+    tangent_tests = ("LPC",)
+    noisy_tests = ("PD",)
+
+    def __init__(self, orbit: HybridOrbit, name: str,
+                 path: Callable[[float], np.ndarray] | None = None,
+                 value: float | None = None, param_scale: float = 1.0,
+                 fd_step: float = 1e-6):
+        if orbit.segments is None or not np.all(np.isfinite(orbit.w)):
+            raise bad("orbit", orbit.status, "a solved hybrid orbit")
+        self.seg, self.model, self.name = orbit.segments, orbit.segments.model, name
+        self.pv = np.array(orbit.parameters, dtype=float)
+        self.param_scale, self.fd_step = float(param_scale), float(fd_step)
+        if path is None:
+            if name not in self.model.parameters:
+                raise bad("name", name, "a parameter of the model: "
+                          + ", ".join(self.model.parameters))
+            self.k = self.model.parameters.index(name)
+            self.path = None
+            lam0 = float(self.pv[self.k]) if value is None else float(value)
+        else:
+            if value is None:
+                raise bad("value", value, "the parameter value of the start orbit (with a "
+                          "path)")
+            self.k, self.path, lam0 = None, path, float(value)
+        self.z0 = np.concatenate([orbit.w, [lam0]])
+        self.period0 = float(orbit.period)
+
+    # -- parameters
+    def params(self, lam: float) -> np.ndarray:
+        """The full parameter vector at lambda."""
+        if self.path is None:
+            pv = self.pv.copy()
+            pv[self.k] = lam
+            return pv
+        return np.asarray(self.path(float(lam)), dtype=float)
+
+    def dparams(self, lam: float) -> np.ndarray:
+        """dp/dlambda (exact for a named parameter, central differences for a path)."""
+        if self.path is None:
+            e = np.zeros(self.pv.size)
+            e[self.k] = 1.0
+            return e
+        h = self.fd_step * max(1.0, abs(lam))
+        return (self.params(lam + h) - self.params(lam - h)) / (2 * h)
+
+    # -- the BranchProblem interface
+    def residual(self, z):
+        return self.seg.residual(z[:-1], self.params(z[-1]))
+
+    def jacobian(self, z):
+        _, Jw, Jp = self.seg.linearise(z[:-1], self.params(z[-1]))
+        col = Jp @ self.dparams(z[-1])
+        return sp.hstack([Jw, sp.csc_matrix(col[:, None])], format="csc")
+
+    def weights(self, z):
+        seg, w = self.seg, z[:-1]
+        X = np.vstack([seg.X(w, j) for j in range(seg.S)])
+        rng = np.maximum(X.max(axis=0) - X.min(axis=0), 1e-12 * max(1.0, np.abs(X).max()))
+        wx = np.tile(1.0 / rng ** 2, seg.S * seg.nodes) / (seg.S * seg.nodes)
+        T = seg.durations(w)
+        wt = np.full(seg.S, 1.0 / (seg.S * max(T.sum(), 1e-12) ** 2))
+        return np.concatenate([wx, wt, [1.0 / self.param_scale ** 2]])
+
+    def accept(self, z):
+        pass
+
+    def bordered(self, z, a, zp, jacobian=True):
+        """(H, dH) of the system G(z) = 0, a^T (z - zp) = 0."""
+        H = np.concatenate([self.residual(z), [a @ (z - zp)]])
+        if not jacobian:
+            return H, None
+        return H, sp.vstack([self.jacobian(z), sp.csr_matrix(a[None, :])], format="csc")
+
+    def correct(self, zp, a, tol, max_iter, hint=None):
+        """Newton on G(z) = 0, a^T (z - zp) = 0 from zp, sparse LU at each step."""
+        def fj(z, jac=True):
+            return self.bordered(z, a, zp, jacobian=jac)
+
+        return newton(fj, zp, _SparseSolve(), tol=tol, max_iter=max_iter)
+
+    def tangent_solve(self, z, a):
+        A = self.bordered(z, a, z)[1]
+        rhs = np.zeros(A.shape[0])
+        rhs[-1] = 1.0
+        lu = spla.splu(A)
+        return lu.solve(rhs), lu
+
+    def bordered_solve(self, z, a, rhs):
+        return spla.splu(self.bordered(z, a, z)[1]).solve(rhs)
+
+    def tangent_at(self, z, t_old, W, rep):
+        from .continuation import tangent
+
+        return tangent(self, z, t_old, W)
+
+    def orbit(self, z) -> HybridOrbit:
+        """The analysed orbit at z."""
+        return analyse(self.seg, z[:-1], self.params(z[-1]))
+
+    def record(self, z, lin=None) -> dict:
+        o = self.orbit(z)
+        mu = o.nontrivial
+        pd = np.prod((mu + 1) / (1 + np.abs(mu))) if mu.size else 1.0
+        slide = min((s["slide_margin"] for s in o.switches
+                     if np.isfinite(s["slide_margin"])), default=1.0)
+        t, X = o.states()
+        row = {self.name: float(z[-1]), "period": o.period, "durations": o.durations.copy(),
+               "multipliers": o.multipliers, "stable": o.stable,
+               "n_unstable": int(np.sum(np.abs(mu) > 1)), "trivial_error": o.trivial_error,
+               "sliding": o.sliding, "guard_margin": o.guard_margin, "status": o.status,
+               "tests": {"PD": float(np.real(pd)), "GRAZING": o.guard_margin,
+                         "SLIDING": float(slide)}}
+        for i, s in enumerate(self.model.states):
+            row[f"{s}_max"], row[f"{s}_min"] = float(X[:, i].max()), float(X[:, i].min())
+        return row
+
+    def snapshot(self, z) -> HybridPoint:
+        return HybridPoint("hybrid_cycle", z.copy(), self.name, self.params(z[-1]), self.seg)
+
+    def extra_tests(self, z, t):
+        return {"LPC": float(t[-1])}
+
+    def remesh(self, z, t, step):
+        return z, t, False
+
+    def inside(self, z):
+        return True
+
+    def exit_message(self, z):
+        return "left the region"
+
+    def confirm(self, kind, row):
+        """PD confirmed by a real multiplier near -1; the others as located."""
+        if kind == "PD":
+            mu = nontrivial(row["multipliers"])
+            return bool(mu.size and np.min(np.abs(mu + 1)) < 1e-3)
+        return True
+
+    def describe(self, kind, z, row):
+        return {}
+
+    def comparable(self, row, kind=None):
+        return True
+
+    def ended(self, z, row, options=None):
+        """'structure_mismatch' when the orbit left its segment sequence (a guard
+        crossed inside a segment, a sliding switch, a non-positive duration), else
+        the driver's default (a period past ``max_period_ratio`` times the first)."""
+        if row["status"] != "success" or row["sliding"]:
+            why = ("a sliding motion starts at switch(es) " + str(row["sliding"])
+                   if row["sliding"] else row["status"])
+            return Status.STRUCTURE_MISMATCH, (
+                f"the segment sequence ends at {self.name} = {z[-1]:.8g}: {why}; a "
+                "GRAZING or SLIDING special point marks where")
+        from .continuation import BranchProblem
+
+        return BranchProblem.ended(self, z, row, options)
+
+
+def continue_hybrid(orbit: HybridOrbit, name: str, *,
+                    path: Callable[[float], np.ndarray] | None = None,
+                    value: float | None = None, direction: int = 1,
+                    options: Any = None, param_scale: float = 1.0, progress=None):
+    """Continue a hybrid orbit in ``name`` (or along ``path``, lambda = ``value`` at the
+    start) with the pseudo-arclength driver; returns its
+    :class:`workbench.continuation.BranchResult` (rows, special points GRAZING,
+    SLIDING, PD, LPC, USER; points are :class:`HybridPoint`).
+    """
+    from .continuation import ContinuationOptions, continue_branch, tangent
+
+    if direction not in (-1, 1):
+        raise bad("direction", direction, "+1 or -1")
+    prob = HybridCycleProblem(orbit, name, path, value, param_scale)
+    z0 = prob.z0
+    W = prob.weights(z0)
+    e = np.zeros(z0.size)
+    e[-1] = float(direction)
+    t0 = tangent(prob, z0, e, W)
+    return continue_branch(prob, z0, t0, options or ContinuationOptions(), progress)
