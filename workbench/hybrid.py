@@ -347,13 +347,18 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
 # ----------------------------------------------------------- multi-segment collocation
 @dataclass(frozen=True)
 class HybridOptions(Options):
-    """Multi-segment collocation: ``ntst`` intervals per segment (20), ``degree`` (5),
-    Newton ``tol`` (1e-11, on the residual relative to the state scale) and
-    ``max_iter`` (30)."""
+    """Multi-segment collocation settings.
+
+    ``ntst`` intervals per segment (20), ``degree`` (5; equispaced Lagrange nodes, so
+    higher degrees lose digits to conditioning), Newton ``tol`` (1e-13 on the residual,
+    relative to the state scale; a slow multiplier mu amplifies the residual by about
+    1 / (1 - mu) in the state, 1e-11 left 1e-8 relative errors at mu = 0.988) and
+    ``max_iter`` (30).
+    """
 
     ntst: int = 20
     degree: int = 5
-    tol: float = 1e-11
+    tol: float = 1e-13
     max_iter: int = 30
 
     def validate(self) -> None:
@@ -660,7 +665,8 @@ def solve_orbit(seg: Segments, w0: np.ndarray, p: np.ndarray | Mapping | None = 
 
     rep = newton(fj, w0, _SparseSolve(), tol=seg.opts.tol * scale,
                  max_iter=seg.opts.max_iter, backtrack=8)
-    if not rep.converged:
+    # rounding may stall the last digits: within 1e3 tol the iterate counts (relay.py)
+    if not rep.converged and not rep.residual <= 1e3 * seg.opts.tol * scale:
         o = analyse(seg, rep.w, pv, rep.residual)
         return HybridOrbit(**{**_fields(o), "status": Status.NOT_CONVERGED,
                               "message": f"Newton did not converge (residual "
@@ -712,27 +718,27 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
     """
     opts = options or HybridOptions()
     pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
-    sim = simulate(model, x0, mode, pv, t_final=t_transient)
+    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11)
     if sim.status != "success":
         return HybridOrbit(status=sim.status, message=f"the simulation failed: {sim.message}",
                            options=opts, parameters=pv)
-    run = simulate(model, sim.x_end, sim.mode_end, pv, max_events=2 * periods_max)
+    run = simulate(model, sim.x_end, sim.mode_end, pv, max_events=2 * periods_max,
+                   rtol=1e-10, atol=1e-13)
     found = periodic_sequence(run, rtol, periods_max)
     if not found:
         return HybridOrbit(status=Status.NOT_CONVERGED, message="no periodic event sequence "
                            f"after t = {t_transient:g}: lengthen t_transient", options=opts,
                            parameters=pv)
     keys, evs = found
+    k = 0
     if start is not None:
         k = next((i for i, kk in enumerate(keys) if kk[0] == start), None)
         if k is None:
             return HybridOrbit(status=Status.STRUCTURE_MISMATCH, message=f"the periodic "
                                f"sequence {keys} has no segment in mode {start!r}",
                                options=opts, parameters=pv)
-        keys = keys[k:] + keys[:k]
-        evs = evs[k:-1] + evs[:k + 1]
-    seq = [model.transitions[k] for k in keys]
-    seg = Segments(model, seq, opts)
+    seq = [model.transitions[kk] for kk in keys]
+    seg = Segments(model, seq[k:] + seq[:k], opts)
     Xs, T = [], []
     for j in range(len(seq)):
         ta, tb = evs[j]["t"], evs[j + 1]["t"]
@@ -743,7 +749,7 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
         X[-1] = evs[j + 1]["x_minus"]
         Xs.append(X)
         T.append(tb - ta)
-    return solve_orbit(seg, seg.pack(Xs, T), pv)
+    return solve_orbit(seg, seg.pack(Xs[k:] + Xs[:k], T[k:] + T[:k]), pv)
 
 
 def orbit_from_guess(model: HybridModel, sequence: Sequence[Transition],
@@ -774,6 +780,7 @@ def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
     periods: the largest error of the switching times (against k T + the orbit's
     switch times), of the period (from the last event), of the states at the switches,
     and whether the simulation met the same sequence."""
+    _solved(orbit)
     seg = orbit.segments
     model, pv = seg.model, orbit.parameters
     sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S)
@@ -793,6 +800,11 @@ def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
             "state_error": float(np.max(np.abs(xs - xo))), "events": len(ev)}
 
 
+def _solved(orbit: HybridOrbit) -> None:
+    if orbit.segments is None or not np.all(np.isfinite(orbit.w)) or not orbit.w.size:
+        raise bad("orbit", str(orbit.status), "a solved hybrid orbit")
+
+
 def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 1e-12,
                          atol: float = 1e-14) -> np.ndarray:
     """The non-trivial multipliers from a finite-difference Poincare map: P(x) = the
@@ -800,6 +812,7 @@ def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 
     central differences of step ``delta`` times the state scale in each coordinate.
     The eigenvalues of DP are the non-trivial multipliers and one 0 (the direction off
     the section); returned without the one nearest 0, sorted by modulus."""
+    _solved(orbit)
     seg = orbit.segments
     model, pv, x0 = seg.model, orbit.parameters, orbit.x0
     n = model.nx

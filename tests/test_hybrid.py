@@ -1,0 +1,187 @@
+"""Hybrid periodic orbits (workbench.hybrid), each checked by a second method: closed
+forms, the matrix-exponential relay orbit of Aguilar's linear plant (6), event-driven
+simulation (scipy solve_ivp with events) and finite-difference Poincare maps."""
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from workbench import hybrid as H
+from workbench.core import InputError
+from workbench.models import aguilar
+from workbench.papers.aguilar import relay as R
+
+
+def first_order_hysteresis():
+    """x' = -a x + b u, u = -c sign(x) with hysteresis +-eps."""
+    x, p = ca.SX.sym("x", 1), ca.SX.sym("p", 4)
+    a, b, c, eps = p[0], p[1], p[2], p[3]
+    return H.relay_feedback("first_order", x, p, ["x"], ["a", "b", "c", "eps"],
+                            {"a": 1.0, "b": 2.0, "c": 1.5, "eps": 0.3},
+                            lambda u: -a * x + b * u, x[0], c, hysteresis=eps)
+
+
+def hysteresis_period(a, b, c, eps):
+    """Closed form: x runs between -eps and eps towards -+K, K = b c / a, so that each
+    half period is ln((K + eps) / (K - eps)) / a."""
+    K = b * c / a
+    return 2 * np.log((K + eps) / (K - eps)) / a
+
+
+@pytest.fixture(scope="module")
+def hyst():
+    m = first_order_hysteresis()
+    return m, H.orbit_from_simulation(m, [0.0], "u+", t_transient=3.0)
+
+
+def test_first_order_hysteresis_relay_closed_form(hyst):
+    m, o = hyst
+    assert o.status == "success", o.message
+    assert abs(o.period - hysteresis_period(1.0, 2.0, 1.5, 0.3)) < 1e-10
+    _t, X = o.states()
+    assert abs(X.max() - 0.3) < 1e-10 and abs(X.min() + 0.3) < 1e-10     # amplitude eps
+    assert abs(o.multipliers[0] - 1) < 1e-10            # one state: only the trivial one
+    chk = H.recheck(o, periods=4)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+    assert chk["period_error"] < 1e-8
+    assert not o.sliding
+
+
+def test_hysteresis_branch_follows_the_closed_form(hyst):
+    from workbench.continuation import ContinuationOptions
+
+    _m, o = hyst
+    br = H.continue_hybrid(o, "eps", options=ContinuationOptions(
+        p_max=2.5, ds=0.05, ds_max=0.2, stops=(1.0,), max_time=60))
+    assert br.status == "success", br.message
+    eps = np.array([r["eps"] for r in br.rows])
+    assert eps.max() == pytest.approx(2.5) and len(br.rows) > 5
+    err = max(abs(r["period"] - hysteresis_period(1.0, 2.0, 1.5, r["eps"])) for r in br.rows)
+    assert err < 1e-9
+    user = [s for s in br.special_points if s.kind == "USER"]
+    assert len(user) == 1 and abs(user[0].parameter - 1.0) < 1e-10
+    o2 = br.points[user[0].index].orbit()
+    assert abs(o2.period - hysteresis_period(1.0, 2.0, 1.5, 1.0)) < 1e-10
+
+
+def linear_two_relay(values, c1, c2):
+    A, B, _ = aguilar.linear_plant(values)
+    x, p = ca.SX.sym("x", 4), ca.SX.sym("p", 2)
+    return H.two_relay_feedback("aguilar_linear", x, p, ["eta", "deta", "ddeta", "p1"],
+                                ["c1", "c2"], {"c1": c1, "c2": c2},
+                                lambda u: ca.mtimes(ca.DM(A), x) + ca.DM(B) * u,
+                                x[0], x[1], p[0], p[1])
+
+
+@pytest.fixture(scope="module")
+def linear_relay():
+    values = aguilar.linearised_loop().param_values()
+    d = R.design(values, 12.0, 0.005)
+    exact = R.exact_orbit(values, d.c1, d.c2, 12.0, 0.005)
+    m = linear_two_relay(values, d.c1, d.c2)
+    o = H.orbit_from_simulation(m, 1.1 * exact.x0, "++", t_transient=2.0, start="++")
+    return values, d, exact, m, o
+
+
+def test_linear_plant_relay_orbit_matches_matrix_exponential(linear_relay):
+    _values, _d, exact, _m, o = linear_relay
+    assert exact.status == "success" and o.status == "success", o.message
+    assert [t.source for t in o.sequence] == ["++", "+-", "--", "-+"]
+    assert abs(o.period - exact.period) < 1e-10 * exact.period
+    assert np.max(np.abs(o.durations - np.array(exact.tau))) < 1e-10 * exact.period
+    scale = np.max(np.abs(exact.x0))
+    assert np.max(np.abs(o.x0 - exact.x0)) < 1e-10 * scale
+    amp = o.switches[0]["x_minus"][0]               # y at the switch y' = 0
+    assert abs(amp - exact.amplitude) < 1e-10 * exact.amplitude
+    # saltation monodromy: the same multipliers as the segment-map product of relay.py
+    mu_c = np.sort(np.abs(o.multipliers))
+    mu_e = np.sort(np.abs(exact.multipliers))
+    assert np.max(np.abs(mu_c - mu_e)) < 1e-8
+    assert o.stable == exact.stable and not o.sliding
+
+
+def test_linear_plant_relay_orbit_by_simulation_and_poincare_map(linear_relay):
+    *_, o = linear_relay
+    chk = H.recheck(o, periods=3)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+    assert chk["period_error"] < 1e-8
+    mu_fd = H.poincare_multipliers(o)
+    nt = o.nontrivial
+    nt = nt[np.argsort(-np.abs(nt))]
+    assert np.max(np.abs(mu_fd - nt)) < 1e-5
+
+
+def test_linear_plant_relay_orbit_from_the_describing_function_guess(linear_relay):
+    values, d, exact, m, _o = linear_relay
+    Om, A1 = d.omega, d.A1
+    G = 1 / (1j * values["J1"] * Om + values["K"])       # p1 from eta: p1' = eta/J1 - K p1/J1
+
+    def guess(t):          # y = A1 sin(Omega t), from its upward zero crossing
+        return np.array([A1 * np.sin(Om * t), A1 * Om * np.cos(Om * t),
+                         -A1 * Om ** 2 * np.sin(Om * t),
+                         A1 * abs(G) / values["J1"] * np.sin(Om * t + np.angle(G))])
+
+    seq = [m.transitions[k] for k in (("++", "dy"), ("+-", "y"), ("--", "dy"), ("-+", "y"))]
+    o = H.orbit_from_guess(m, seq, [np.pi / (2 * Om)] * 4, guess)
+    assert o.status == "success", o.message
+    assert abs(o.period - exact.period) < 1e-10 * exact.period
+
+
+def impact_oscillator():
+    """x'' = -x + 2 zeta x' (energy grows) above a stop at x = -b, v -> -r v there."""
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 3)
+    ze, b, r = p[0], p[1], p[2]
+    return H.impact_model("impact", x, p, ["x", "v"], ["zeta", "b", "r"],
+                          {"zeta": 0.1, "b": 0.5, "r": 0.6},
+                          ca.vertcat(x[1], -x[0] + 2 * ze * x[1]), x[0] + b,
+                          ca.vertcat(x[0], -r * x[1]))
+
+
+def test_impact_orbit_reset_jacobian_against_poincare_map():
+    m = impact_oscillator()
+    o = H.orbit_from_simulation(m, [0.0, 1.0], "free", t_transient=40.0)
+    assert o.status == "success", o.message
+    assert len(o.sequence) == 1
+    chk = H.recheck(o, periods=3)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+    assert np.max(np.abs(H.poincare_multipliers(o) - o.nontrivial)) < 1e-5
+    assert abs(o.x0[0] + 0.5) < 1e-12 and o.x0[1] > 0        # starts at the stop, leaving
+
+
+def test_dead_zone_and_coulomb_orbits_by_simulation():
+    x = ca.SX.sym("x", 2)
+    p = ca.SX.sym("p", 3)
+    ze, k, dl = p[0], p[1], p[2]
+    dz = H.dead_zone_feedback("dead_zone", x, p, ["x", "v"], ["zeta", "k", "delta"],
+                              {"zeta": 0.1, "k": 1.0, "delta": 0.5},
+                              lambda u: ca.vertcat(x[1], -x[0] + 2 * ze * x[1] - k * u),
+                              x[1], dl)
+    q = ca.SX.sym("q", 2)
+    ze2, Fc = q[0], q[1]
+    cf = H.coulomb_friction("coulomb", x, q, ["x", "v"], ["zeta", "Fc"],
+                            {"zeta": 0.1, "Fc": -0.1},
+                            lambda F: ca.vertcat(x[1], -x[0] - 2 * ze2 * x[1] + F), x[1], Fc)
+    for m, mode, n_seg in ((dz, "inside", 4), (cf, "v+", 2)):
+        o = H.orbit_from_simulation(m, [0.0, 0.3], mode, t_transient=40.0)
+        assert o.status == "success", o.message
+        assert len(o.sequence) == n_seg
+        chk = H.recheck(o, periods=2)
+        assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+        assert np.max(np.abs(H.poincare_multipliers(o) - o.nontrivial)) < 1e-5
+        assert o.stable and abs(o.trivial_error) < 1e-8
+
+
+def test_bad_input_names_the_argument(hyst):
+    m, _o = hyst
+    with pytest.raises(InputError, match="sequence\\[0\\].target"):
+        H.Segments(m, [m.transitions[("u-", "y+eps")]], H.HybridOptions())
+    with pytest.raises(InputError, match="HybridOptions.degree"):
+        H.HybridOptions(degree=0)
+    with pytest.raises(InputError, match="x0"):
+        H.simulate(m, [0.0, 1.0], "u+", t_final=1.0)
+    with pytest.raises(InputError, match="mode"):
+        H.simulate(m, [0.0], "nowhere", t_final=1.0)
+    x, p = ca.SX.sym("x", 1), ca.SX.sym("p", 1)
+    with pytest.raises(InputError, match="transitions\\[0\\].mode"):
+        H.HybridModel("m", x, p, ["x"], ["a"], {"a": 1.0}, {"m": -x}, {"s": x},
+                      [H.Transition("m", "s", "other")])
