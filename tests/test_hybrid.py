@@ -185,3 +185,43 @@ def test_bad_input_names_the_argument(hyst):
     with pytest.raises(InputError, match="transitions\\[0\\].mode"):
         H.HybridModel("m", x, p, ["x"], ["a"], {"a": 1.0}, {"m": -x}, {"s": x},
                       [H.Transition("m", "s", "other")])
+
+
+def test_pendulum_relay_orbit_is_the_linear_plant_orbit(linear_relay):
+    """(3) and (5) linearise (1) exactly: the pendulum's relay orbit (collocated on the
+    nonlinear vector field in q) is the matrix-exponential orbit of (6)."""
+    from workbench.papers.aguilar import relay_branch as RB
+
+    values, d, exact, _m, _o = linear_relay
+    o = RB.start_orbit(values, 12.0, 0.005)
+    assert o.status == "success", o.message
+    assert abs(o.period - exact.period) < 1e-10 * exact.period
+    assert np.max(np.abs(o.durations - np.array(exact.tau))) < 1e-10 * exact.period
+    row = RB._row(values, 0.005, 12.0, o)
+    assert abs(row["A_orbit"] - exact.amplitude) < 1e-9 * exact.amplitude
+    assert abs(row["omega_orbit"] - row["omega_linear"]) < 1e-10 * row["omega_linear"]
+    assert row["c1"] == pytest.approx(d.c1, rel=1e-12)
+    # the errata: about 1.5 % frequency error of the describing function at Omega = 12
+    assert 1.0 < row["df_error_pct"] < 2.0
+    chk = H.recheck(o, periods=2)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+
+
+@pytest.mark.slow
+def test_pendulum_relay_branch_in_omega():
+    from workbench.continuation import ContinuationOptions
+    from workbench.papers.aguilar import relay_branch as RB
+
+    rb = RB.relay_branch(omega_range=(10.0, 13.0), options=ContinuationOptions(
+        p_min=10.0, p_max=13.0, ds=0.02, ds_max=0.1, max_time=600))
+    assert rb.status == "success", rb.message
+    om = [r["Omega"] for r in rb.rows]
+    assert min(om) == pytest.approx(10.0) and max(om) == pytest.approx(13.0)
+    assert rb.max_linear_gap < 1e-9
+    values = aguilar.linearised_loop().param_values()
+    for r in rb.rows:            # the path: the relays of (13)-(16) at each Omega
+        d = R.design(values, r["Omega"], 0.005)
+        assert r["c1"] == pytest.approx(d.c1, rel=1e-10)
+        assert r["c2"] == pytest.approx(d.c2, rel=1e-10)
+    cross = [s for s in rb.special_points if s["kind"] == "DF_ERROR_1%"]
+    assert len(cross) == 1 and 10.0 < cross[0]["Omega"] < 12.0

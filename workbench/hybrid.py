@@ -1,5 +1,7 @@
-"""Switched (hybrid) systems: models with switching surfaces, event-driven simulation,
-periodic orbits by multi-segment collocation, their multipliers and their continuation.
+"""Switched (hybrid) systems and their periodic orbits.
+
+Models with switching surfaces, event-driven simulation, periodic orbits by
+multi-segment collocation, their multipliers (saltation) and their continuation.
 
 Model
 -----
@@ -48,8 +50,9 @@ minimum of the guards of each segment's mode, on the side they start from; zero 
 segment touches a surface tangentially), ``SLIDING`` (the smallest margin
 -direction' h_x f+ over the switches, direction' that of the next mode's guard on the same
 surface: negative where the flow after the switch points straight back across it, i.e.
-both vector fields point into the surface and a sliding motion starts), ``PD`` (prod (mu + 1) / (1 + |mu|))
-and the fold ``LPC`` (the tangent's parameter component).  A sign change of GRAZING or
+both vector fields point into the surface and a sliding motion starts), ``PD``
+(prod (mu + 1) / (1 + |mu|)) and the fold ``LPC`` (the tangent's parameter component).  A
+sign change of GRAZING or
 SLIDING is the end of the assumed segment sequence.
 """
 
@@ -71,10 +74,13 @@ from .newton import ChordSolve, newton
 # ------------------------------------------------------------------------ the model
 @dataclass(frozen=True)
 class Transition:
-    """In mode ``source`` the flow switches to ``target`` when the surface ``surface``
+    """One transition of a hybrid model.
+
+    In mode ``source`` the flow switches to ``target`` when the surface ``surface``
     is crossed in ``direction`` (-1: h decreasing through 0, +1: increasing), with the
     state mapped by ``reset`` (a CasADi expression of the model's x and p; None: the
-    identity)."""
+    identity).
+    """
 
     source: str
     surface: str
@@ -150,7 +156,7 @@ class HybridModel:
                 f"surfaces {list(self.h)})")
 
     def p_vector(self, values: Mapping[str, float] | None = None) -> np.ndarray:
-        """The parameter vector: the defaults overridden by ``values``."""
+        """Return the parameter vector: the defaults overridden by ``values``."""
         v = dict(self.values)
         for k, val in (values or {}).items():
             if k not in v:
@@ -159,7 +165,7 @@ class HybridModel:
         return np.array([v[k] for k in self.parameters])
 
     def guards(self, mode: str) -> list[Transition]:
-        """The transitions out of ``mode``."""
+        """Return the transitions out of ``mode``."""
         if mode not in self.modes:
             raise bad("mode", mode, "one of " + ", ".join(self.modes))
         return [tr for (m, _s), tr in self.transitions.items() if m == mode]
@@ -184,7 +190,7 @@ def relay_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
                    parameters: Sequence[str], values: Mapping[str, float],
                    rhs: Callable[[Any], ca.SX], y: ca.SX, c: Any,
                    hysteresis: Any = None, reference: str = "") -> HybridModel:
-    """The loop x' = rhs(u) under the relay u = -c sign(y), optionally with hysteresis.
+    """Build the loop x' = rhs(u) under the relay u = -c sign(y), with optional hysteresis.
 
     Modes ``"u-"`` (u = -c) and ``"u+"`` (u = +c).  Without hysteresis one surface
     ``"y"``: u- switches to u+ when y falls through 0, u+ to u- when it rises.  With a
@@ -207,7 +213,7 @@ def two_relay_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
                        parameters: Sequence[str], values: Mapping[str, float],
                        rhs: Callable[[Any], ca.SX], y: ca.SX, dy: ca.SX, c1: Any, c2: Any,
                        reference: str = "Aguilar et al. (7)") -> HybridModel:
-    """The loop x' = rhs(u) under u = -c1 sign(y) - c2 sign(y') (Aguilar et al. (7)).
+    """Build the loop x' = rhs(u) under u = -c1 sign(y) - c2 sign(y') (Aguilar (7)).
 
     Modes ``"++"``, ``"+-"``, ``"--"``, ``"-+"`` (the signs of y and y'), surfaces
     ``"y"`` and ``"dy"``; each relay flips its sign when its input crosses zero.
@@ -230,9 +236,11 @@ def dead_zone_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
                        parameters: Sequence[str], values: Mapping[str, float],
                        rhs: Callable[[Any], ca.SX], v: ca.SX, width: Any,
                        reference: str = "") -> HybridModel:
-    """The loop x' = rhs(u) with u = dz(v) the dead zone of half-width ``width``:
+    """Build the loop x' = rhs(u) through a dead zone u = dz(v) of half-width ``width``.
+
     u = v - width above it (mode ``"above"``), 0 inside (``"inside"``), v + width below
-    (``"below"``); surfaces ``"v-w"`` = v - width and ``"v+w"`` = v + width."""
+    (``"below"``); surfaces ``"v-w"`` = v - width and ``"v+w"`` = v + width.
+    """
     levels = {"above": v - width, "inside": 0 * v, "below": v + width}
     surfaces = {"v-w": v - width, "v+w": v + width}
     trs = [Transition("above", "v-w", "inside", -1), Transition("inside", "v-w", "above", 1),
@@ -245,10 +253,12 @@ def coulomb_friction(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
                      parameters: Sequence[str], values: Mapping[str, float],
                      rhs: Callable[[Any], ca.SX], velocity: ca.SX, Fc: Any,
                      reference: str = "") -> HybridModel:
-    """x' = rhs(F) with the Coulomb friction force F = -Fc sign(velocity): modes
-    ``"v+"`` (F = -Fc) and ``"v-"`` (F = +Fc), surface ``"v"``.  Sticking (velocity at 0
+    """Build x' = rhs(F) with the Coulomb friction force F = -Fc sign(velocity).
+
+    Modes ``"v+"`` (F = -Fc) and ``"v-"`` (F = +Fc), surface ``"v"``.  Sticking (velocity at 0
     with |applied force| < Fc) is a sliding motion on ``"v"``: it is detected (the
-    SLIDING test), not followed."""
+    SLIDING test), not followed.
+    """
     levels = {"v+": -Fc, "v-": Fc}
     trs = [Transition("v+", "v", "v-", -1), Transition("v-", "v", "v+", 1)]
     return _feedback(name, x, p, states, parameters, values, rhs, levels,
@@ -258,9 +268,12 @@ def coulomb_friction(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
 def impact_model(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
                  parameters: Sequence[str], values: Mapping[str, float], f: ca.SX,
                  contact: ca.SX, reset: ca.SX, reference: str = "") -> HybridModel:
-    """One mode ``"free"`` with vector field ``f``; an impact when ``contact`` falls
+    """Build a model with impacts on a stop.
+
+    One mode ``"free"`` with vector field ``f``; an impact when ``contact`` falls
     through 0 (surface ``"contact"``), with the reset x+ = ``reset`` (for a stop with
-    restitution r: the normal velocity v -> -r v)."""
+    restitution r: the normal velocity v -> -r v).
+    """
     return HybridModel(name, x, p, states, parameters, values, {"free": f},
                        {"contact": contact},
                        [Transition("free", "contact", "free", -1, reset)], reference)
@@ -269,9 +282,12 @@ def impact_model(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
 # ------------------------------------------------------------- event-driven simulation
 @dataclass(frozen=True, eq=False, kw_only=True)
 class HybridSim(Result):
-    """An event-driven run: ``events`` (dicts t, source, surface, target, x_minus,
-    x_plus), ``pieces`` (one (t0, t1, mode, dense solution) per smooth piece), ``x_end``
-    and ``mode_end``."""
+    """An event-driven run.
+
+    ``events`` (dicts t, source, surface, target, x_minus, x_plus), ``pieces`` (one (t0, t1,
+    mode, dense solution) per smooth piece), ``x_end``
+    and ``mode_end``.
+    """
 
     events: list = field(default_factory=list, repr=False)
     pieces: list = field(default_factory=list, repr=False)
@@ -279,7 +295,7 @@ class HybridSim(Result):
     mode_end: str = ""
 
     def at(self, t: float) -> np.ndarray:
-        """The state at time t (from the dense output of its piece)."""
+        """Return the state at time t (from the dense output of its piece)."""
         for t0, t1, _m, sol in self.pieces:
             if t0 <= t <= t1:
                 return sol(t)
@@ -289,8 +305,10 @@ class HybridSim(Result):
 def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | None = None,
              *, t_final: float = np.inf, max_events: int = 1000, rtol: float = 1e-12,
              atol: float = 1e-14, method: str = "DOP853") -> HybridSim:
-    """Integrate from (x0, mode) with scipy's ``solve_ivp`` and its event location,
-    switching mode (and applying the reset) at every guard crossing.
+    """Integrate a hybrid model from (x0, mode), event by event.
+
+    scipy's ``solve_ivp`` and its event location, switching mode (and applying the reset) at
+    every guard crossing.
 
     Ends at ``t_final`` or after ``max_events`` events (status 'max_events' only when
     ``t_final`` is finite and was not reached); 'zeno' when events come closer than
@@ -362,6 +380,7 @@ class HybridOptions(Options):
     max_iter: int = 30
 
     def validate(self) -> None:
+        """Check the fields."""
         self.integer("ntst", 1)
         self.integer("degree", 1, 8)
         self.positive("tol")
@@ -369,8 +388,11 @@ class HybridOptions(Options):
 
 
 def _basis(d: int) -> tuple[np.ndarray, np.ndarray]:
-    """Values and derivatives of the Lagrange polynomials on d + 1 equispaced nodes of
-    [0, 1] at the d Gauss-Legendre points: matrices (d, d + 1)."""
+    """Return the Lagrange basis values and derivatives at the Gauss points.
+
+    The polynomials on d + 1 equispaced nodes of [0, 1], at the d Gauss-Legendre
+    points: matrices (d, d + 1).
+    """
     nodes = np.linspace(0.0, 1.0, d + 1)
     g, _ = np.polynomial.legendre.leggauss(d)
     c = (g + 1) / 2
@@ -383,8 +405,9 @@ def _basis(d: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 class Segments:
-    """The discretisation of one segment sequence (module notes): residual G(w, p),
-    its sparse Jacobians in w and p, and the monodromy matrix with saltation.
+    """The discretisation of one segment sequence (module notes).
+
+    Residual G(w, p), its sparse Jacobians in w and p, and the monodromy matrix with saltation.
 
     ``sequence`` is a list of transitions; segment j runs in ``sequence[j].source`` and
     ends on ``sequence[j].surface``; ``sequence[j].target`` must be the mode of segment
@@ -405,6 +428,7 @@ class Segments:
                 raise bad(f"sequence[{j}].target", tr.target, f"the mode of the next "
                           f"segment ({nxt!r})")
         self.model, self.seq, self.opts = model, list(sequence), opts
+        self._hmaps: dict = {}
         n, N, d = model.nx, opts.ntst, opts.degree
         self.n, self.N, self.d, self.S = n, N, d, S
         self.nodes = N * d + 1
@@ -438,33 +462,38 @@ class Segments:
 
     # -- layout
     def X(self, w: np.ndarray, j: int) -> np.ndarray:
-        """Node values of segment j, shape (N d + 1, n)."""
+        """Return the node values of segment j, shape (N d + 1, n)."""
         return np.asarray(w[j * self.block:(j + 1) * self.block]).reshape(self.nodes, self.n)
 
     def durations(self, w: np.ndarray) -> np.ndarray:
+        """Return the segment durations T_j."""
         return np.asarray(w[self.S * self.block:], dtype=float)
 
     def pack(self, Xs: Sequence[np.ndarray], T: Sequence[float]) -> np.ndarray:
-        """Unknowns from node values per segment ((N d + 1, n) each) and durations."""
+        """Return the unknowns from node values per segment ((N d + 1, n) each) and durations."""
         return np.concatenate([np.asarray(x, dtype=float).ravel() for x in Xs]
                               + [np.asarray(T, dtype=float)])
 
     def tau(self) -> np.ndarray:
-        """The scaled node times in [0, 1] of one segment."""
+        """Return the scaled node times in [0, 1] of one segment."""
         return np.linspace(0.0, 1.0, self.nodes)
 
     # -- evaluation
     def residual(self, w, p) -> np.ndarray:
+        """Return G(w, p)."""
         return np.array(self._G(w, p), dtype=float).ravel()
 
     def linearise(self, w, p) -> tuple[np.ndarray, sp.csc_matrix, sp.csc_matrix]:
-        """G, G_w (CSC) and G_p (CSC)."""
+        """Return G, G_w (CSC) and G_p (CSC)."""
         G, Jw, Jp = self._GJ(w, p)
         return np.array(G, dtype=float).ravel(), _csc(Jw), _csc(Jp)
 
     def monodromy(self, w, p, Jw: sp.csc_matrix | None = None) -> tuple[np.ndarray, list]:
-        """M = prod S_j Phi_j (module notes) and per switch: dict x_minus, x_plus,
-        n_f_minus, n_f_plus (h_x f on both sides) and the saltation matrix."""
+        """Return M = prod S_j Phi_j (module notes) and the facts of each switch.
+
+        Per switch a dict: x_minus, x_plus, n_f_minus, n_f_plus (h_x f on both
+        sides), slide_margin, the saltation matrix and Phi.
+        """
         if Jw is None:
             Jw = self.linearise(w, p)[1]
         n, m = self.n, self.n * self.N * self.d
@@ -497,25 +526,30 @@ class Segments:
         return M, info
 
     def initial(self, w) -> np.ndarray:
-        """The state at the start of segment 0."""
+        """Return the state at the start of segment 0."""
         return self.X(w, 0)[0].copy()
 
     def switch_times(self, w) -> np.ndarray:
-        """Times of the segment ends from the start of segment 0."""
+        """Return the times of the segment ends from the start of segment 0."""
         return np.cumsum(self.durations(w))
 
     def guard_margins(self, w, p) -> list[float]:
-        """Per segment, the smallest interior value of -direction h_s over the guards of
+        """Return the grazing margins, one per segment.
+
+        Per segment, the smallest interior value of -direction h_s over the guards of
         its mode (positive: the segment stays on the side the guard starts from; the
-        segment's own end and start nodes excluded); the grazing test."""
+        segment's own end and start nodes excluded); the grazing test.
+        """
         out = []
         for j, tr in enumerate(self.seq):
             Xj = self.X(w, j)
             prev = self.seq[j - 1]
             best = np.inf
             for g in self.model.guards(tr.source):
-                hv = -g.direction * np.array([self.model.surface(g.surface, x, p)
-                                              for x in Xj])
+                hmap = self._hmaps.get(g.surface)
+                if hmap is None:
+                    hmap = self._hmaps[g.surface] = self.model.h[g.surface].map(self.nodes)
+                hv = -g.direction * np.array(hmap(Xj.T, p), dtype=float).ravel()
                 inner = hv[1:-1]
                 if g.surface in (tr.surface, prev.surface):
                     # own surfaces: interior local minima only (their zero is at an end)
@@ -592,8 +626,10 @@ class HybridOrbit(Result):
     segments: Any = field(default=None, repr=False)
 
     def states(self) -> tuple[np.ndarray, np.ndarray]:
-        """(t, x) at the collocation nodes over one period (segment ends repeated:
-        before and after each reset)."""
+        """Return (t, x) at the collocation nodes over one period.
+
+        The segment ends are repeated: before and after each reset.
+        """
         seg = self.segments
         ts, xs, t0 = [], [], 0.0
         for j, T in enumerate(self.durations):
@@ -610,9 +646,12 @@ class HybridOrbit(Result):
 
 def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.nan,
             status: str = "success", message: str = "", Jw=None) -> HybridOrbit:
-    """The orbit of the unknowns w: period, switches, multipliers, sliding and grazing
-    tests (status 'structure_mismatch' when a segment crosses a guard of its mode in
-    its interior, 'invalid' for a non-positive duration)."""
+    """Analyse the orbit of the unknowns w.
+
+    Period, switches, multipliers, sliding and grazing tests (status 'structure_mismatch'
+    when a segment crosses a guard of its mode in
+    its interior, 'invalid' for a non-positive duration).
+    """
     T = seg.durations(w)
     M, info = seg.monodromy(w, p, Jw)
     if np.all(np.isfinite(M)):
@@ -652,8 +691,11 @@ def _state_scale(seg: Segments, w) -> float:
 
 def solve_orbit(seg: Segments, w0: np.ndarray, p: np.ndarray | Mapping | None = None
                 ) -> HybridOrbit:
-    """Newton (:func:`workbench.newton.newton`, sparse LU) on the collocation system
-    from w0; the analysed orbit, or status 'not_converged' with the best iterate."""
+    """Solve the collocation system from w0.
+
+    Newton (:func:`workbench.newton.newton`, sparse LU); returns the analysed orbit,
+    or status 'not_converged' with the best iterate.
+    """
     pv = p if isinstance(p, np.ndarray) else seg.model.p_vector(p)
     scale = max(_state_scale(seg, w0), 1e-12)
 
@@ -683,9 +725,12 @@ def _fields(o: HybridOrbit) -> dict:
 
 def periodic_sequence(sim: HybridSim, rtol: float = 1e-3, max_len: int = 8
                       ) -> tuple[list[Transition], list[dict]] | None:
-    """The shortest cyclic sequence of transitions that the last events of ``sim``
+    """Find the periodic event sequence at the end of a run.
+
+    The shortest cyclic sequence of transitions that the last events of ``sim``
     repeat, with the state returning within ``rtol`` (relative to its size): the
-    transitions and the events of the last period (None when no period is found)."""
+    transitions and the events of the last period (None when no period is found).
+    """
     ev = sim.events
     for k in range(1, min(max_len, len(ev) // 2) + 1):
         last, prev = ev[-k:], ev[-2 * k:-k]
@@ -705,7 +750,9 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
                           p: np.ndarray | Mapping | None = None, *, t_transient: float,
                           options: HybridOptions | None = None, periods_max: int = 8,
                           rtol: float = 1e-3, start: str | None = None) -> HybridOrbit:
-    """Simulate from (x0, mode) past ``t_transient`` (the transient), read the segment
+    """Find a hybrid orbit from a simulation.
+
+    Simulate from (x0, mode) past ``t_transient`` (the transient), read the segment
     sequence and the guess off the last period, and solve the collocation system.
 
     The sequence is the shortest one (at most ``periods_max`` events) that the next
@@ -756,9 +803,12 @@ def orbit_from_guess(model: HybridModel, sequence: Sequence[Transition],
                      durations: Sequence[float], x_of_t: Callable[[float], np.ndarray],
                      p: np.ndarray | Mapping | None = None,
                      options: HybridOptions | None = None) -> HybridOrbit:
-    """Solve from a given guess: the segment sequence, its durations and the state as a
-    function of time from the start of segment 0 (for instance the describing-function
-    prediction y = A sin(Omega t) mapped to the states)."""
+    """Find a hybrid orbit from a given guess.
+
+    The guess: the segment sequence, its durations and the state as a function of time from
+    the start of segment 0 (for instance the describing-function
+    prediction y = A sin(Omega t) mapped to the states).
+    """
     opts = options or HybridOptions()
     seg = Segments(model, sequence, opts)
     if len(durations) != seg.S:
@@ -776,10 +826,13 @@ def orbit_from_guess(model: HybridModel, sequence: Sequence[Transition],
 # -------------------------------------------------------------- checks by simulation
 def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
             atol: float = 1e-14) -> dict:
-    """Event-driven simulation (:func:`simulate`) from the orbit's x0 over ``periods``
-    periods: the largest error of the switching times (against k T + the orbit's
+    """Re-check an orbit by event-driven simulation.
+
+    :func:`simulate` from the orbit's x0 over ``periods`` periods: the largest error of the
+    switching times (against k T + the orbit's
     switch times), of the period (from the last event), of the states at the switches,
-    and whether the simulation met the same sequence."""
+    and whether the simulation met the same sequence.
+    """
     _solved(orbit)
     seg = orbit.segments
     model, pv = seg.model, orbit.parameters
@@ -807,11 +860,13 @@ def _solved(orbit: HybridOrbit) -> None:
 
 def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 1e-12,
                          atol: float = 1e-14) -> np.ndarray:
-    """The non-trivial multipliers from a finite-difference Poincare map: P(x) = the
-    state after the orbit's S events from x (mode of segment 0), differentiated by
+    """Return the non-trivial multipliers from a finite-difference Poincare map.
+
+    P(x) = the state after the orbit's S events from x (mode of segment 0), differentiated by
     central differences of step ``delta`` times the state scale in each coordinate.
     The eigenvalues of DP are the non-trivial multipliers and one 0 (the direction off
-    the section); returned without the one nearest 0, sorted by modulus."""
+    the section); returned without the one nearest 0, sorted by modulus.
+    """
     _solved(orbit)
     seg = orbit.segments
     model, pv, x0 = seg.model, orbit.parameters, orbit.x0
@@ -838,8 +893,10 @@ def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 
 # ------------------------------------------------------------------- continuation
 @dataclass(frozen=True, eq=False)
 class HybridPoint:
-    """One stored point of a hybrid branch: the unknowns ``z`` = (w, lambda), the full
-    parameter vector there and the discretisation; :meth:`orbit` rebuilds the orbit.
+    """One stored point of a hybrid branch.
+
+    The unknowns ``z`` = (w, lambda), the full parameter vector there and the
+    discretisation; :meth:`orbit` rebuilds the orbit.
     """
 
     kind: str
@@ -854,13 +911,15 @@ class HybridPoint:
         return float(self.z[-1])
 
     def orbit(self) -> HybridOrbit:
-        """The hybrid orbit of this point (analysed again)."""
+        """Return the hybrid orbit of this point (analysed again)."""
         return analyse(self.segments, self.z[:-1], self.parameters)
 
 
 class HybridCycleProblem:
-    """Hybrid periodic orbits as one parameter varies, for the pseudo-arclength driver
-    (:func:`workbench.continuation.continue_branch`; the interface of
+    """Hybrid periodic orbits as one parameter varies.
+
+    For the pseudo-arclength driver (:func:`workbench.continuation.continue_branch`; the
+    interface of
     :class:`workbench.continuation.BranchProblem`).
 
     z = (w, lambda): the collocation unknowns of :class:`Segments` and the parameter.
@@ -907,7 +966,7 @@ class HybridCycleProblem:
 
     # -- parameters
     def params(self, lam: float) -> np.ndarray:
-        """The full parameter vector at lambda."""
+        """Return the full parameter vector at lambda."""
         if self.path is None:
             pv = self.pv.copy()
             pv[self.k] = lam
@@ -915,7 +974,7 @@ class HybridCycleProblem:
         return np.asarray(self.path(float(lam)), dtype=float)
 
     def dparams(self, lam: float) -> np.ndarray:
-        """dp/dlambda (exact for a named parameter, central differences for a path)."""
+        """Return dp/dlambda (exact for a named parameter, central differences for a path)."""
         if self.path is None:
             e = np.zeros(self.pv.size)
             e[self.k] = 1.0
@@ -925,14 +984,17 @@ class HybridCycleProblem:
 
     # -- the BranchProblem interface
     def residual(self, z):
+        """Return G(z) (the BranchProblem interface)."""
         return self.seg.residual(z[:-1], self.params(z[-1]))
 
     def jacobian(self, z):
+        """Return [G_w, G_lambda] (CSC)."""
         _, Jw, Jp = self.seg.linearise(z[:-1], self.params(z[-1]))
         col = Jp @ self.dparams(z[-1])
         return sp.hstack([Jw, sp.csc_matrix(col[:, None])], format="csc")
 
     def weights(self, z):
+        """Return the arclength weights: states by their range, durations, lambda."""
         seg, w = self.seg, z[:-1]
         X = np.vstack([seg.X(w, j) for j in range(seg.S)])
         rng = np.maximum(X.max(axis=0) - X.min(axis=0), 1e-12 * max(1.0, np.abs(X).max()))
@@ -942,6 +1004,7 @@ class HybridCycleProblem:
         return np.concatenate([wx, wt, [1.0 / self.param_scale ** 2]])
 
     def accept(self, z):
+        """Do nothing: the discretisation is fixed."""
         pass
 
     def bordered(self, z, a, zp, jacobian=True):
@@ -959,6 +1022,7 @@ class HybridCycleProblem:
         return newton(fj, zp, _SparseSolve(), tol=tol, max_iter=max_iter)
 
     def tangent_solve(self, z, a):
+        """Solve [G_z; a^T] t = e_last; returns (t, factorisation)."""
         A = self.bordered(z, a, z)[1]
         rhs = np.zeros(A.shape[0])
         rhs[-1] = 1.0
@@ -966,18 +1030,21 @@ class HybridCycleProblem:
         return lu.solve(rhs), lu
 
     def bordered_solve(self, z, a, rhs):
+        """Solve [G_z; a^T] v = rhs at z."""
         return spla.splu(self.bordered(z, a, z)[1]).solve(rhs)
 
     def tangent_at(self, z, t_old, W, rep):
+        """Return the tangent at z oriented like ``t_old``."""
         from .continuation import tangent
 
         return tangent(self, z, t_old, W)
 
     def orbit(self, z) -> HybridOrbit:
-        """The analysed orbit at z."""
+        """Return the analysed orbit at z."""
         return analyse(self.seg, z[:-1], self.params(z[-1]))
 
     def record(self, z, lin=None) -> dict:
+        """Return the row of z (class notes)."""
         o = self.orbit(z)
         mu = o.nontrivial
         pd = np.prod((mu + 1) / (1 + np.abs(mu))) if mu.size else 1.0
@@ -995,18 +1062,23 @@ class HybridCycleProblem:
         return row
 
     def snapshot(self, z) -> HybridPoint:
+        """Return the stored point of z."""
         return HybridPoint("hybrid_cycle", z.copy(), self.name, self.params(z[-1]), self.seg)
 
     def extra_tests(self, z, t):
+        """Return the fold test: the tangent's parameter component."""
         return {"LPC": float(t[-1])}
 
     def remesh(self, z, t, step):
+        """Keep the mesh (no adaptation on hybrid orbits)."""
         return z, t, False
 
     def inside(self, z):
+        """Return True: no bound but the parameter's."""
         return True
 
     def exit_message(self, z):
+        """Return why the branch left its region."""
         return "left the region"
 
     def confirm(self, kind, row):
@@ -1017,15 +1089,20 @@ class HybridCycleProblem:
         return True
 
     def describe(self, kind, z, row):
+        """Return no extra facts."""
         return {}
 
     def comparable(self, row, kind=None):
+        """Return True: every row brackets."""
         return True
 
     def ended(self, z, row, options=None):
-        """'structure_mismatch' when the orbit left its segment sequence (a guard
+        """End the branch where the segment sequence ends.
+
+        'structure_mismatch' when the orbit left its segment sequence (a guard
         crossed inside a segment, a sliding switch, a non-positive duration), else
-        the driver's default (a period past ``max_period_ratio`` times the first)."""
+        the driver's default (a period past ``max_period_ratio`` times the first).
+        """
         if row["status"] != "success" or row["sliding"]:
             why = ("a sliding motion starts at switch(es) " + str(row["sliding"])
                    if row["sliding"] else row["status"])
@@ -1041,8 +1118,9 @@ def continue_hybrid(orbit: HybridOrbit, name: str, *,
                     path: Callable[[float], np.ndarray] | None = None,
                     value: float | None = None, direction: int = 1,
                     options: Any = None, param_scale: float = 1.0, progress=None):
-    """Continue a hybrid orbit in ``name`` (or along ``path``, lambda = ``value`` at the
-    start) with the pseudo-arclength driver; returns its
+    """Continue a hybrid orbit in a parameter with the pseudo-arclength driver.
+
+    In ``name``, or along ``path`` (lambda = ``value`` at the start); returns its
     :class:`workbench.continuation.BranchResult` (rows, special points GRAZING,
     SLIDING, PD, LPC, USER; points are :class:`HybridPoint`).
     """
