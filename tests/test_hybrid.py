@@ -225,3 +225,34 @@ def test_pendulum_relay_branch_in_omega():
         assert r["c2"] == pytest.approx(d.c2, rel=1e-10)
     cross = [s for s in rb.special_points if s["kind"] == "DF_ERROR_1%"]
     assert len(cross) == 1 and 10.0 < cross[0]["Omega"] < 12.0
+
+
+@pytest.mark.slow
+def test_relay_branch_of_the_linear_plant_ends_at_a_grazing():
+    """Down in Omega the y' = 0 switch of the segments ++ and -- turns tangential (the
+    period grows without bound): the branch ends there, where the matrix-exponential
+    orbit of relay.py loses its transversality too."""
+    from workbench.continuation import ContinuationOptions
+
+    values = aguilar.linearised_loop().param_values()
+    d = R.design(values, 6.0, 0.005)
+    m = linear_two_relay(values, d.c1, d.c2)
+    ex = R.exact_orbit(values, d.c1, d.c2, 6.0, 0.005)
+    o = H.orbit_from_simulation(m, ex.x0, "++", t_transient=2.0, start="++")
+    assert abs(o.period - ex.period) < 1e-10 * ex.period
+
+    def path(om):
+        dd = R.design(values, om, 0.005)
+        return np.array([dd.c1, dd.c2])
+
+    br = H.continue_hybrid(o, "Omega", path=path, value=6.0, direction=-1,
+                           param_scale=6.0, options=ContinuationOptions(
+                               p_min=3.0, p_max=7.0, ds=0.02, ds_max=0.1, max_time=300))
+    assert br.status == "structure_mismatch" and "grazing" in br.message, br.message
+    last = br.rows[-1]
+    assert 4.55 < last["Omega"] < 4.7 and last["grazing_switch"] in (0, 2)
+    dd = R.design(values, last["Omega"], 0.005)
+    ex2 = R.exact_orbit(values, dd.c1, dd.c2, last["Omega"], 0.005)
+    assert ex2.status == "success"
+    assert abs(ex2.period - last["period"]) < 1e-8 * last["period"]
+    assert ex2.transversality < 1e-4 * ex.transversality

@@ -50,10 +50,13 @@ minimum of the guards of each segment's mode, on the side they start from; zero 
 segment touches a surface tangentially), ``SLIDING`` (the smallest margin
 -direction' h_x f+ over the switches, direction' that of the next mode's guard on the same
 surface: negative where the flow after the switch points straight back across it, i.e.
-both vector fields point into the surface and a sliding motion starts), ``PD``
-(prod (mu + 1) / (1 + |mu|)) and the fold ``LPC`` (the tangent's parameter component).  A
-sign change of GRAZING or
-SLIDING is the end of the assumed segment sequence.
+both vector fields point into the surface and a sliding motion starts),
+``TRANSVERSAL`` (the smallest direction h_x f- at the segment ends: zero where a segment
+reaches its own surface tangentially, the grazing impact), ``SEGMENT`` (the shortest
+duration over the period: zero where a segment vanishes), ``PD``
+(prod (mu + 1) / (1 + |mu|)) and the fold ``LPC`` (the tangent's parameter component).
+A sign change of GRAZING, SLIDING, TRANSVERSAL or SEGMENT is the end of the assumed
+segment sequence (the branch ends there with status 'structure_mismatch').
 """
 
 from __future__ import annotations
@@ -931,19 +934,20 @@ class HybridCycleProblem:
 
     Rows: the parameter, ``period``, ``durations``, ``multipliers``, ``stable``,
     ``trivial_error``, ``sliding``, ``guard_margin``, ``<state>_max``/``_min`` (at the
-    nodes) and the tests ``PD``, ``GRAZING``, ``SLIDING`` (module notes) and, from the
+    nodes) and the tests ``PD``, ``GRAZING``, ``SLIDING``, ``TRANSVERSAL``,
+    ``SEGMENT`` (module notes) and, from the
     tangent, ``LPC``.
     """
 
     kind = "hybrid_cycle"
-    kinds = ("LPC", "PD", "GRAZING", "SLIDING")
+    kinds = ("LPC", "PD", "GRAZING", "SLIDING", "TRANSVERSAL", "SEGMENT")
     tangent_tests = ("LPC",)
     noisy_tests = ("PD",)
 
     def __init__(self, orbit: HybridOrbit, name: str,
                  path: Callable[[float], np.ndarray] | None = None,
                  value: float | None = None, param_scale: float = 1.0,
-                 fd_step: float = 1e-6):
+                 fd_step: float = 1e-6, graze_tol: float = 1e-6):
         if orbit.segments is None or not np.all(np.isfinite(orbit.w)):
             raise bad("orbit", orbit.status, "a solved hybrid orbit")
         self.seg, self.model, self.name = orbit.segments, orbit.segments.model, name
@@ -963,6 +967,9 @@ class HybridCycleProblem:
             self.k, self.path, lam0 = None, path, float(value)
         self.z0 = np.concatenate([orbit.w, [lam0]])
         self.period0 = float(orbit.period)
+        #: the branch ends (grazing) where the cosine between h_x and f- at a segment
+        #: end falls below this
+        self.graze_tol = float(graze_tol)
 
     # -- parameters
     def params(self, lam: float) -> np.ndarray:
@@ -1051,12 +1058,23 @@ class HybridCycleProblem:
         slide = min((s["slide_margin"] for s in o.switches
                      if np.isfinite(s["slide_margin"])), default=1.0)
         t, X = o.states()
+        trans = min(tr.direction * sw["n_f_minus"] for tr, sw in zip(o.sequence, o.switches,
+                                                                      strict=True))
+        # the same, relative to |h_x| |f-| (a cosine): the grazing end of a family
+        rel = []
+        for j, (tr, sw) in enumerate(zip(o.sequence, o.switches, strict=True)):
+            hx = np.array(self.model.hx[tr.surface](sw["x_minus"], o.parameters)).ravel()
+            fm = self.model.field(tr.source, sw["x_minus"], o.parameters)
+            rel.append((tr.direction * sw["n_f_minus"] / max(1e-300, np.linalg.norm(hx)
+                                                             * np.linalg.norm(fm)), j))
         row = {self.name: float(z[-1]), "period": o.period, "durations": o.durations.copy(),
                "multipliers": o.multipliers, "stable": o.stable,
                "n_unstable": int(np.sum(np.abs(mu) > 1)), "trivial_error": o.trivial_error,
                "sliding": o.sliding, "guard_margin": o.guard_margin, "status": o.status,
+               "transversality": float(min(rel)[0]), "grazing_switch": int(min(rel)[1]),
                "tests": {"PD": float(np.real(pd)), "GRAZING": o.guard_margin,
-                         "SLIDING": float(slide)}}
+                         "SLIDING": float(slide), "TRANSVERSAL": float(trans),
+                         "SEGMENT": float(np.min(o.durations) / o.period)}}
         for i, s in enumerate(self.model.states):
             row[f"{s}_max"], row[f"{s}_min"] = float(X[:, i].max()), float(X[:, i].min())
         return row
@@ -1099,10 +1117,20 @@ class HybridCycleProblem:
     def ended(self, z, row, options=None):
         """End the branch where the segment sequence ends.
 
-        'structure_mismatch' when the orbit left its segment sequence (a guard
+        'structure_mismatch' at a grazing end (a segment reaches its own surface
+        tangentially: the cosine between h_x and f- below ``graze_tol``), or when the
+        orbit left its segment sequence (a guard
         crossed inside a segment, a sliding switch, a non-positive duration), else
         the driver's default (a period past ``max_period_ratio`` times the first).
         """
+        if row["transversality"] < self.graze_tol:
+            j = row["grazing_switch"]
+            tr = self.seg.seq[j]
+            return Status.STRUCTURE_MISMATCH, (
+                f"grazing at {self.name} = {z[-1]:.8g}: segment {j} (mode {tr.source!r}) "
+                f"reaches the surface {tr.surface!r} tangentially (cosine "
+                f"{row['transversality']:.1e} between h_x and f), period {row['period']:.6g};"
+                " beyond it the segment sequence changes or the family ends")
         if row["status"] != "success" or row["sliding"]:
             why = ("a sliding motion starts at switch(es) " + str(row["sliding"])
                    if row["sliding"] else row["status"])
