@@ -79,7 +79,8 @@ def linear_relay():
     d = R.design(values, 12.0, 0.005)
     exact = R.exact_orbit(values, d.c1, d.c2, 12.0, 0.005)
     m = linear_two_relay(values, d.c1, d.c2)
-    o = H.orbit_from_simulation(m, 1.1 * exact.x0, "++", t_transient=2.0, start="++")
+    o = H.orbit_from_simulation(m, 1.1 * exact.x0, "++", t_transient=2.0, start="++",
+                                periods_max=4)
     return values, d, exact, m, o
 
 
@@ -148,6 +149,7 @@ def test_impact_orbit_reset_jacobian_against_poincare_map():
     assert abs(o.x0[0] + 0.5) < 1e-12 and o.x0[1] > 0        # starts at the stop, leaving
 
 
+@pytest.mark.slow
 def test_dead_zone_and_coulomb_orbits_by_simulation():
     x = ca.SX.sym("x", 2)
     p = ca.SX.sym("p", 3)
@@ -162,7 +164,7 @@ def test_dead_zone_and_coulomb_orbits_by_simulation():
                             {"zeta": 0.1, "Fc": -0.1},
                             lambda F: ca.vertcat(x[1], -x[0] - 2 * ze2 * x[1] + F), x[1], Fc)
     for m, mode, n_seg in ((dz, "inside", 4), (cf, "v+", 2)):
-        o = H.orbit_from_simulation(m, [0.0, 0.3], mode, t_transient=40.0)
+        o = H.orbit_from_simulation(m, [0.0, 0.3], mode, t_transient=25.0)
         assert o.status == "success", o.message
         assert len(o.sequence) == n_seg
         chk = H.recheck(o, periods=2)

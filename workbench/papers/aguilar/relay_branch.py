@@ -130,8 +130,8 @@ def start_orbit(values: Mapping[str, float], omega: float, A1: float,
         if np.max(np.abs(r)) < 1e-15:
             break
         q = q - np.linalg.solve(J, r)
-    return hy.orbit_from_simulation(m, q, "++", pv, t_transient=4 * 2 * np.pi / omega,
-                                    options=options, start="++")
+    return hy.orbit_from_simulation(m, q, "++", pv, t_transient=2 * np.pi / omega,
+                                    periods_max=4, options=options, start="++")
 
 
 def relay_branch(values: Mapping[str, float] | None = None, *, A1: float = 0.005,
