@@ -96,6 +96,7 @@ def _row(values, A1, omega, orbit: hy.HybridOrbit) -> dict:
     nf = aguilar.linearised_loop().functions["normal_form"]
     A_orb = float(np.array(nf(orbit.switches[k]["x_minus"], pv[:-2])).ravel()[0])
     lin = R.exact_orbit(values, c1, c2, omega, A1)
+    _t, X = orbit.states()
     return {"Omega": float(omega), "c1": c1, "c2": c2, "omega_orbit": float(w_orb),
             "A_orbit": A_orb,
             "omega_linear": float(lin.omega) if lin.status == "success" else None,
@@ -105,7 +106,9 @@ def _row(values, A1, omega, orbit: hy.HybridOrbit) -> dict:
             "df_amplitude_error_pct": float(100 * abs(A_orb - A1) / A1),
             "stable": bool(orbit.stable),
             "multipliers": [[float(m.real), float(m.imag)] for m in orbit.multipliers],
-            "q1_range": None}
+            # the pendulum's excursion (q1 at the collocation nodes), where (5) needs
+            # H(q) != 0, i.e. |q1 - pi| < pi / 2
+            "q1_min": float(X[:, 0].min()), "q1_max": float(X[:, 0].max())}
 
 
 def start_orbit(values: Mapping[str, float], omega: float, A1: float,
@@ -137,9 +140,15 @@ def start_orbit(values: Mapping[str, float], omega: float, A1: float,
 def relay_branch(values: Mapping[str, float] | None = None, *, A1: float = 0.005,
                  omega0: float = 12.0, omega_range: tuple[float, float] = (5.0, 30.0),
                  options: Any = None, progress=None) -> RelayBranch:
-    """The branch of pendulum relay orbits in Omega over ``omega_range``, started at
-    ``omega0`` and continued both ways, with the linear plant's exact orbit and the
-    describing-function prediction at each point (module notes).
+    """Continue the pendulum's relay orbits in the design frequency Omega.
+
+    Over ``omega_range``, started at ``omega0`` and continued both ways, with the linear
+    plant's exact orbit and the describing-function prediction at each point (module
+    notes).  Rows: Omega, c1, c2, omega_orbit, A_orbit, omega_linear, A_linear,
+    omega_df, A_df, df_error_pct (frequency), df_amplitude_error_pct, stable,
+    multipliers ([re, im]), q1_min, q1_max.  Special points: ``DF_ERROR_1%``, ``5%``,
+    ``10%`` (linear interpolation between rows) and the branch's own (USER, GRAZING,
+    ...); a grazing end is in the message of its direction.
 
     Returns a :class:`RelayBranch`; its status is 'success' when both directions ended
     at a bound or at a located end of the segment sequence (a GRAZING or SLIDING
