@@ -149,7 +149,6 @@ def test_impact_orbit_reset_jacobian_against_poincare_map():
     assert abs(o.x0[0] + 0.5) < 1e-12 and o.x0[1] > 0        # starts at the stop, leaving
 
 
-@pytest.mark.slow
 def test_dead_zone_and_coulomb_orbits_by_simulation():
     x = ca.SX.sym("x", 2)
     p = ca.SX.sym("p", 3)

@@ -69,6 +69,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .continuation import BranchProblem
 from .core import Options, Result, Status, bad
 from .floquet import floquet, nontrivial
 from .newton import ChordSolve, newton
@@ -918,12 +919,11 @@ class HybridPoint:
         return analyse(self.segments, self.z[:-1], self.parameters)
 
 
-class HybridCycleProblem:
+class HybridCycleProblem(BranchProblem):
     """Hybrid periodic orbits as one parameter varies.
 
-    For the pseudo-arclength driver (:func:`workbench.continuation.continue_branch`; the
-    interface of
-    :class:`workbench.continuation.BranchProblem`).
+    A :class:`workbench.continuation.BranchProblem` for the pseudo-arclength driver
+    (:func:`workbench.continuation.continue_branch`).
 
     z = (w, lambda): the collocation unknowns of :class:`Segments` and the parameter.
     The parameter vector is ``path(lambda)`` (default: the named parameter of the model
@@ -1014,37 +1014,12 @@ class HybridCycleProblem:
         """Do nothing: the discretisation is fixed."""
         pass
 
-    def bordered(self, z, a, zp, jacobian=True):
-        """(H, dH) of the system G(z) = 0, a^T (z - zp) = 0."""
-        H = np.concatenate([self.residual(z), [a @ (z - zp)]])
-        if not jacobian:
-            return H, None
-        return H, sp.vstack([self.jacobian(z), sp.csr_matrix(a[None, :])], format="csc")
-
     def correct(self, zp, a, tol, max_iter, hint=None):
         """Newton on G(z) = 0, a^T (z - zp) = 0 from zp, sparse LU at each step."""
         def fj(z, jac=True):
             return self.bordered(z, a, zp, jacobian=jac)
 
         return newton(fj, zp, _SparseSolve(), tol=tol, max_iter=max_iter)
-
-    def tangent_solve(self, z, a):
-        """Solve [G_z; a^T] t = e_last; returns (t, factorisation)."""
-        A = self.bordered(z, a, z)[1]
-        rhs = np.zeros(A.shape[0])
-        rhs[-1] = 1.0
-        lu = spla.splu(A)
-        return lu.solve(rhs), lu
-
-    def bordered_solve(self, z, a, rhs):
-        """Solve [G_z; a^T] v = rhs at z."""
-        return spla.splu(self.bordered(z, a, z)[1]).solve(rhs)
-
-    def tangent_at(self, z, t_old, W, rep):
-        """Return the tangent at z oriented like ``t_old``."""
-        from .continuation import tangent
-
-        return tangent(self, z, t_old, W)
 
     def orbit(self, z) -> HybridOrbit:
         """Return the analysed orbit at z."""
@@ -1087,31 +1062,11 @@ class HybridCycleProblem:
         """Return the fold test: the tangent's parameter component."""
         return {"LPC": float(t[-1])}
 
-    def remesh(self, z, t, step):
-        """Keep the mesh (no adaptation on hybrid orbits)."""
-        return z, t, False
-
-    def inside(self, z):
-        """Return True: no bound but the parameter's."""
-        return True
-
-    def exit_message(self, z):
-        """Return why the branch left its region."""
-        return "left the region"
-
     def confirm(self, kind, row):
         """PD confirmed by a real multiplier near -1; the others as located."""
         if kind == "PD":
             mu = nontrivial(row["multipliers"])
             return bool(mu.size and np.min(np.abs(mu + 1)) < 1e-3)
-        return True
-
-    def describe(self, kind, z, row):
-        """Return no extra facts."""
-        return {}
-
-    def comparable(self, row, kind=None):
-        """Return True: every row brackets."""
         return True
 
     def ended(self, z, row, options=None):
@@ -1137,9 +1092,7 @@ class HybridCycleProblem:
             return Status.STRUCTURE_MISMATCH, (
                 f"the segment sequence ends at {self.name} = {z[-1]:.8g}: {why}; a "
                 "GRAZING or SLIDING special point marks where")
-        from .continuation import BranchProblem
-
-        return BranchProblem.ended(self, z, row, options)
+        return super().ended(z, row, options)
 
 
 def continue_hybrid(orbit: HybridOrbit, name: str, *,
