@@ -329,11 +329,13 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
     status, msg = Status.SUCCESS, ""
     while t < t_final and len(events) < max_events:
         guards = model.guards(mode)
-        fun = (lambda m: (lambda _t, xx: model.field(m, xx, pv)))(mode)
+        # Function.call on a list: about half the binding overhead of f(x, p)
+        fun = (lambda fc: (lambda _t, xx: fc([xx, pv])[0].full().ravel()))(
+            model.f[mode].call)
         evs = []
         for tr in guards:
-            def g(_t, xx, s=tr.surface):
-                return model.surface(s, xx, pv)
+            def g(_t, xx, hc=model.h[tr.surface].call):
+                return float(hc([xx, pv])[0])
             g.terminal, g.direction = True, tr.direction
             evs.append(g)
         span = t_final - t if np.isfinite(t_final) else 1e3
