@@ -46,12 +46,28 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from . import condensed
+from .blas import single_threaded
 from .cas import FastFunction
 from .core import Options, Result, bad
 from .floquet import floquet, nontrivial, product  # noqa: F401 (re-exported)
 from .models.base import Model
 from .newton import BroydenSolve, ChordSolve, NewtonReport, OperatorSolve, newton
+
+
+def _kernels():
+    """:mod:`workbench.condensed` (numba), imported on first use: a run without cycles
+    never loads numba (about 1 s of start-up)."""
+    from . import condensed
+
+    return condensed
+
+
+@lru_cache(maxsize=1)
+def _compiled_available() -> bool:
+    """Whether numba is installed (without importing it)."""
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
 
 
 # ----------------------------------------------------------------- Gauss-Legendre data
@@ -205,7 +221,7 @@ class Collocation:
         self._blocks: dict[int, FastFunction] = {}
         #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
         #: False: the numpy/SuperLU implementation of the same algebra
-        self.compiled = condensed.AVAILABLE
+        self.compiled = _compiled_available()
         self._pc = None
 
     # -- per-interval blocks -------------------------------------------------------------
@@ -235,7 +251,7 @@ class Collocation:
         A = A.reshape(N, d, n, n).transpose(0, 1, 3, 2)          # A[i, j] = f_x at (i, j)
         r = self.gauss["D"] @ X - (h * T)[:, None, None] * f
         if self.compiled:
-            J, JT, Jl = condensed.interval_jacobians(np.ascontiguousarray(A), f, fl, h,
+            J, JT, Jl = _kernels().interval_jacobians(np.ascontiguousarray(A), f, fl, h,
                                                      T, self.gauss["D"])
             return r.reshape(N, d * n), J, JT, Jl
         hT = (h * T)[:, None, None]
@@ -404,6 +420,7 @@ class Collocation:
                 lo[k], hi[k] = min(lo[k], v.min()), max(hi[k], v.max())
         return lo, hi
 
+    @single_threaded    # one BLAS thread: long vectors, small blocks (workbench.blas)
     def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int,
                lin: "Linearisation | None" = None, quasi: bool = False,
                refactor: float = 0.9) -> NewtonReport:
@@ -477,7 +494,7 @@ class Linearisation:
         self.residual: np.ndarray | None = None
         self.at: np.ndarray | None = None
         if sysm.compiled:
-            f = condensed.factor(J, JT, Jl, pc, self.a0, self.ac, self.aG, sysm.gauss["E"])
+            f = _kernels().factor(J, JT, Jl, pc, self.a0, self.ac, self.aG, sysm.gauss["E"])
             LUc, pivc, BG, self.Phi, self.Psi, S, pivs, Wb, F, pivf, self._M = f
             self._kernel = (LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, self.ac,
                             sysm.gauss["E"])
@@ -514,7 +531,7 @@ class Linearisation:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kernel is not None:
-            return condensed.solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
+            return _kernels().solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
         sysm = self.sys
         N, d, n = sysm.N, sysm.d, sysm.n
         bR = b[:N * d * n].reshape(N, d * n, 1)

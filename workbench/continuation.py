@@ -53,6 +53,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import collocation as col
+from .blas import single_threaded
 from .core import Options, Result, Status, bad
 from .models.base import Model
 from .newton import attempt as _attempt
@@ -1133,6 +1134,7 @@ def _signs_changed(a: dict, b: dict) -> list[str]:
     return [k for k in a if k in b and np.sign(a[k]) * np.sign(b[k]) < 0]
 
 
+@single_threaded    # one BLAS thread: long vectors, small blocks (workbench.blas)
 def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                     options: ContinuationOptions | None = None, progress=None,
                     first_row: dict | None = None) -> BranchResult:
