@@ -1663,7 +1663,8 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     |g| <= gtol.  Returns the root and its report, or None where the sign change does not
     recur or passes through a pole; raises :class:`_NotLocated` when a corrector or an
     evaluation of g fails on the way."""
-    from scipy.optimize import brentq
+    # scipy's brentq, step for step, without importing scipy.optimize (0.5 s)
+    from .brent import brentq
 
     try:
         ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))

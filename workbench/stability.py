@@ -30,6 +30,7 @@ from typing import Any, Mapping
 import casadi as ca
 import numpy as np
 
+from .brent import brentq
 from .core import Options, Result, bad, check_int
 from .models.base import Model
 from .newton import DenseSolve
@@ -377,8 +378,6 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
     points: list[HopfPoint] = []
     roots = [float(grid[i]) for i in np.nonzero(dvals == 0)[0]]      # exactly on the grid
     for i in np.nonzero(np.sign(dvals[:-1]) * np.sign(dvals[1:]) < 0)[0]:
-        from scipy.optimize import brentq  # imported here: 0.5 s of start-up
-
         roots.append(brentq(lambda a: float(hurw(_with_param(pv, k, a))), grid[i],
                             grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps,
                             maxiter=200))
