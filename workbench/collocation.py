@@ -215,8 +215,8 @@ class Collocation:
         self.np = model.p.numel()
         # the same map with p shared (not repeated), into preallocated buffers: the
         # residual alone, for chord steps
-        self._F_shared = FastFunction(_expanded(self.F.map(ntst * degree, [False, True],
-                                                            [False])))
+        self._uu = tuple(np.atleast_1d(self.u).tolist()) if self.u is not None else ()
+        self._F_shared = _point_map(model, self._uu, None, ntst * degree)
         self.Ec = np.kron(self.gauss["E"][1:][None, :], np.eye(self.n))   # (n, dn)
         self._blocks: dict[int, FastFunction] = {}
         #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
@@ -228,12 +228,7 @@ class Collocation:
     def _point_jacobians(self, k: int) -> FastFunction:
         """Mapped over the N d collocation points: f, df/dx and df/dp[k] (expanded)."""
         if k not in self._blocks:
-            x, p = ca.SX.sym("x", self.n), ca.SX.sym("p", self.np)
-            f = self.F(x, p)
-            fn = ca.Function("point", [x, p], [f, ca.densify(ca.jacobian(f, x)),
-                                               ca.densify(ca.jacobian(f, p)[:, k])])
-            self._blocks[k] = FastFunction(_expanded(fn.map(self.N * self.d, [False, True],
-                                                            [False, False, False])))
+            self._blocks[k] = _point_map(self.model, self._uu, k, self.N * self.d)
         return self._blocks[k]
 
     def blocks(self, z: np.ndarray, pv: np.ndarray, h: np.ndarray, k: int):
@@ -649,6 +644,61 @@ def _perm_parity(perm: np.ndarray) -> int:
                 length += 1
             odd += length - 1
     return odd % 2
+
+
+#: Collocation points per expanded block of the mapped point functions
+CHUNK = 64
+
+
+@lru_cache(maxsize=64)
+def _point_function(model: Model, uu: tuple, k: int | None, size: int) -> ca.Function:
+    """The vector field at ``size`` points (p shared), expanded: k None, f alone; else
+    f, df/dx and df/dp[k].  Built once per model, input and block size (module cache)."""
+    F = model.vector_field(model.u_vector(np.array(uu) if uu else None))
+    if k is None:
+        return _expanded(F.map(size, [False, True], [False]))
+    x, p = ca.SX.sym("x", model.nx), ca.SX.sym("p", model.p.numel())
+    f = F(x, p)
+    fn = ca.Function("point", [x, p], [f, ca.densify(ca.jacobian(f, x)),
+                                       ca.densify(ca.jacobian(f, p)[:, k])])
+    return _expanded(fn.map(size, [False, True], [False, False, False]))
+
+
+class _PointMap:
+    """A point function over M points, as a map of an expanded block of :data:`CHUNK`
+    points (the last block padded with copies of the last point, whose values are
+    dropped).
+
+    Expanding a map of the whole mesh (N d points) costs about 0.1 s per mesh size,
+    every time a branch's mesh grows; the block is expanded once per model, and its map
+    over the blocks evaluates as fast (the same scalar operations per point, so the
+    same values).  Called like :class:`~workbench.cas.FastFunction` with (X (n, M), p);
+    returns the outputs flat, column-major, for the M points."""
+
+    def __init__(self, block: ca.Function, size: int, M: int):
+        K = -(-M // size)
+        self.M, self.width = M, K * size
+        self.fast = FastFunction(block if K == 1 else
+                                 block.map(K, [False, True], [False] * block.n_out()))
+        self.per_point = [block.nnz_out(i) // size for i in range(block.n_out())]
+
+    def __call__(self, X, p) -> list[np.ndarray]:
+        X = np.asarray(X, dtype=float)
+        if self.width > self.M:
+            Xp = np.empty((X.shape[0], self.width))
+            Xp[:, :self.M] = X
+            Xp[:, self.M:] = X[:, -1:]
+            X = Xp
+        out = self.fast(X, p)
+        return [o[:self.M * m] for o, m in zip(out, self.per_point, strict=True)]
+
+
+def _point_map(model: Model, uu: tuple, k: int | None, M: int):
+    """f (k None) or (f, f_x, f_p[k]) at M points: one expanded map for a small M, else
+    a map of the cached :data:`CHUNK`-point block (:class:`_PointMap`)."""
+    if M <= CHUNK:
+        return FastFunction(_point_function(model, uu, k, M))
+    return _PointMap(_point_function(model, uu, k, CHUNK), CHUNK, M)
 
 
 def _expanded(fn: ca.Function) -> ca.Function:
