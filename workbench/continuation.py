@@ -496,23 +496,45 @@ class _DenseLU:
     an exactly singular or non-finite matrix raises LinAlgError."""
 
     def __init__(self, A):
-        import warnings
-
-        from scipy.linalg import lu_factor
+        # LAPACK itself, as scipy.linalg.lu_factor / lu_solve call it: their wrappers
+        # cost more than the factorisation at this size
+        from scipy.linalg.lapack import dgetrf
 
         A = np.asarray(A, dtype=float)
         if not np.all(np.isfinite(A)):
             raise np.linalg.LinAlgError("non-finite matrix")
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")        # a zero pivot is raised below
-            self.lu = lu_factor(A, check_finite=False)
-        if np.any(np.diag(self.lu[0]) == 0):
+        lu, piv, info = dgetrf(A)
+        if info < 0:
+            raise ValueError(f"illegal value in argument {-info} of the LU (getrf)")
+        self.lu = (lu, piv)
+        if np.any(np.diag(lu) == 0):
             raise np.linalg.LinAlgError("exactly singular matrix")
 
     def solve(self, b):
-        from scipy.linalg import lu_solve
+        from scipy.linalg.lapack import dgetrs
 
-        return lu_solve(self.lu, b, check_finite=False)
+        x, info = dgetrs(self.lu[0], self.lu[1], np.asarray(b, dtype=float))
+        if info != 0:
+            raise ValueError(f"illegal value in argument {-info} of the LU solve (getrs)")
+        return x
+
+
+def _dense_fast(f):
+    """``f`` (an SX function of one input) with dense outputs, evaluated into buffers
+    (:class:`~workbench.cas.FastFunction`: a CasADi call with DM conversions costs
+    about as much as the whole Newton step of a small system); False for an MX
+    function."""
+    import casadi as ca
+
+    from .cas import FastFunction
+
+    if not f.is_a("SXFunction"):
+        return False
+    z = ca.SX.sym("z", f.sparsity_in(0))
+    fast = FastFunction(ca.Function(f.name() + "_dense", [z],
+                                    [ca.densify(o) for o in f(z)]))
+    fast.shape = (f.size1_out(1), f.size2_out(1))       # of the Jacobian
+    return fast
 
 
 class _CasadiProblem(BranchProblem):
@@ -525,12 +547,19 @@ class _CasadiProblem(BranchProblem):
     test functions at one point cost one CasADi call."""
 
     _last: tuple = (None, None, None)
+    _fast: Any = None
 
     def _eval(self, z):
         zl, F, J = self._last
         if zl is None or zl.shape != z.shape or not np.array_equal(zl, z):
-            out = self._f(z)
-            F, J = np.array(out[0], dtype=float).ravel(), np.array(out[1], dtype=float)
+            if self._fast is None:
+                self._fast = _dense_fast(self._f)
+            if self._fast is not False:      # into preallocated buffers (workbench.cas)
+                F, J = self._fast(z)
+                J = J.reshape(self._fast.shape, order="F")
+            else:
+                out = self._f(z)
+                F, J = np.array(out[0], dtype=float).ravel(), np.array(out[1], dtype=float)
             self._last = (np.array(z, dtype=float), F, J)
         return F, J
 
