@@ -3,7 +3,7 @@ of the API ``wb.analyse`` for the same work, and of AUTO-07p's comparable run, s
 side in one run, with the ratios.
 
     AUTO_DIR=/path/to/auto-07p ../.venv/bin/python bench_models.py [NAME ...]
-        [--no-api] [--no-cli] [--no-equal]
+        [--no-api] [--no-cli] [--no-equal] [--out NAME]
 
 What is compared, for every zoo model (or the NAMEs given):
 
@@ -37,8 +37,9 @@ What is compared, for every zoo model (or the NAMEs given):
 The ratios are workbench / AUTO: ``cli_auto``, ``api_auto`` and ``api_equal_auto`` of
 the wall times, and ``*_cpu`` of the CPU times.  On a shared machine the CPU times are
 the steadier measure (other processes stretch the wall time of all three alike).
-Results go to benchmarks/results/models.json (a run with NAMEs updates their rows only)
-and a table is printed.
+Results go to benchmarks/results/models.json (``--out NAME``: NAME.json; a run with
+NAMEs updates their rows only), copied to benchmarks/models.json (tracked), and a table
+is printed.
 """
 
 import json
@@ -223,6 +224,10 @@ def ratios(row):
 
 
 def main(argv):
+    out = "models"
+    if "--out" in argv:                 # another record name (runs in parallel)
+        out = argv.pop(argv.index("--out") + 1)
+        argv.remove("--out")
     names = [a for a in argv if not a.startswith("-")]
     paths = sorted(p for p in ZOO.glob("*.py") if not names or p.stem in names)
     if "--no-api" not in argv:
@@ -243,13 +248,15 @@ def main(argv):
         print(f"{p.stem:18s} CLI {row.get('cli_s', float('nan')):7.2f} s (exit "
               f"{row.get('exit')})  API {row.get('api_s', float('nan')):7.2f} s  AUTO "
               + (f"{row['auto_s']:6.2f} s" if row.get("auto_s") else "    -"), flush=True)
-    old = RESULTS / "models.json"
+    old = RESULTS / f"{out}.json"
     if names and old.exists():       # a partial run keeps the other models' rows
         try:
             rows = {**json.loads(old.read_text()).get("models", {}), **rows}
         except ValueError:
             pass
-    record("models", {"models": rows, "load_average": os.getloadavg()})
+    record(out, {"models": rows, "load_average": os.getloadavg()})
+    # results/ is not tracked: the zoo's table is also kept beside the script
+    shutil.copy(RESULTS / f"{out}.json", Path(__file__).resolve().parent / f"{out}.json")
     print(table(rows))
 
 
