@@ -31,8 +31,9 @@ What is compared, for every zoo model (or the NAMEs given):
   folder and run with a script that does the comparable work (equilibria over the same
   range, branch switching at BP, cycles from the Hopf points to the same depth); the
   demo is compiled by a first untimed run, then the run is timed (wall and the CPU of
-  all its processes).  AUTO's own front end (Python) start-up is included, as the CLI's
-  is.
+  all its processes), with one OpenMP thread (OMP_NUM_THREADS=1; AUTO_OMP_THREADS
+  sets another count).  AUTO's own front end (Python) start-up is included, as the
+  CLI's is.
 
 The ratios are workbench / AUTO: ``cli_auto``, ``api_auto`` and ``api_equal_auto`` of
 the wall times, and ``*_cpu`` of the CPU times.  On a shared machine the CPU times are
@@ -196,7 +197,10 @@ def auto_run(name):
         if f.is_file() and (f.suffix in (".f90", ".f", ".c") or f.name.startswith("c.")):
             shutil.copy(f, work / f.name)
     (work / "zoo.auto").write_text(script + '\nprint("ZOOPOINTS", [len(b) for b in eq])\n')
-    env = dict(os.environ, PATH=f"{auto}/bin:" + os.environ.get("PATH", ""))
+    # one OpenMP thread: AUTO builds with -fopenmp, and its spinning threads would count
+    # in its CPU time (the workbench computes with one BLAS thread too)
+    env = dict(os.environ, PATH=f"{auto}/bin:" + os.environ.get("PATH", ""),
+               OMP_NUM_THREADS=os.environ.get("AUTO_OMP_THREADS", "1"))
     cmd = [str(Path(auto) / "bin" / "auto"), "zoo.auto"]
     subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=1800)
     t, c0 = time.perf_counter(), _children_cpu()
