@@ -36,8 +36,10 @@ What is compared, for every zoo model (or the NAMEs given):
   CLI's is.
 
 The ratios are workbench / AUTO: ``cli_auto``, ``api_auto`` and ``api_equal_auto`` of
-the wall times, and ``*_cpu`` of the CPU times.  On a shared machine the CPU times are
-the steadier measure (other processes stretch the wall time of all three alike).
+the wall times, ``*_cpu`` of the CPU times, and ``*_cpu_per_point`` of the CPU time per
+computed point (all branches), the comparison at the same number of steps.  On a shared
+machine the CPU times are the steadier measure (other processes stretch the wall time of
+all three alike).
 Results go to benchmarks/results/models.json (``--out NAME``: NAME.json; a run with
 NAMEs updates their rows only), copied to benchmarks/models.json (tracked), and a table
 is printed.
@@ -217,13 +219,22 @@ def auto_run(name):
 
 
 def ratios(row):
-    """workbench / AUTO, wall and CPU (module notes)."""
+    """workbench / AUTO, wall and CPU (module notes), and per computed point: CPU time
+    over the number of points of all branches (``*_per_point``), the comparison at the
+    same number of steps."""
     out = {}
     for k in ("cli", "api", "api_equal"):
         for suffix in ("", "_cpu"):
             a, b = row.get(f"{k}{suffix}_s"), row.get(f"auto{suffix}_s")
             if a is not None and b:
                 out[f"{k}_auto{suffix}"] = a / b
+    auto_n = sum(row.get("auto_points_per_branch") or []) or None
+    for k in ("api", "api_equal"):
+        n = sum((row.get(f"{k}_points_per_branch") or {}).values()) or None
+        if n and auto_n and row.get(f"{k}_cpu_s") is not None and row.get("auto_cpu_s"):
+            out[f"{k}_points"], out["auto_points_total"] = n, auto_n
+            out[f"{k}_auto_cpu_per_point"] = (row[f"{k}_cpu_s"] / n) / (
+                row["auto_cpu_s"] / auto_n)
     return out
 
 
@@ -270,8 +281,8 @@ def table(rows) -> str:
         return "-" if v is None else format(v, fmt)
 
     lines = ["| model | CLI s (CPU) | API s (CPU) | API at AUTO's mesh s (CPU) | "
-             "AUTO s (CPU) | CLI/AUTO | API/AUTO | API equal/AUTO | exit | max rel err | "
-             "missing / extra |", "|" + "---|" * 11]
+             "AUTO s (CPU) | CLI/AUTO | API/AUTO | API equal/AUTO | per point: API equal/AUTO "
+             "(points) | exit | max rel err | missing / extra |", "|" + "---|" * 12]
     for k, r in rows.items():
         err = r.get("max_rel_error")
         lines.append(
@@ -280,7 +291,8 @@ def table(rows) -> str:
             f"({f(r.get('api_equal_cpu_s'))}) | {f(r.get('auto_s'))} "
             f"({f(r.get('auto_cpu_s'))}) | {f(r.get('cli_auto_cpu'))} | "
             f"{f(r.get('api_auto_cpu'))} | {f(r.get('api_equal_auto_cpu'))} | "
-            f"{r.get('exit', '-')} | {f(err, '.1e')} | "
+            f"{f(r.get('api_equal_auto_cpu_per_point'))} ({r.get('api_equal_points', '-')} / "
+            f"{r.get('auto_points_total', '-')}) | {r.get('exit', '-')} | {f(err, '.1e')} | "
             f"{len(r.get('missing') or [])} / {len(r.get('extra') or [])} |")
     return "\n".join(lines)
 
