@@ -232,7 +232,7 @@ def ratios(row):
     for k in ("api", "api_equal"):
         n = sum((row.get(f"{k}_points_per_branch") or {}).values()) or None
         if n and auto_n and row.get(f"{k}_cpu_s") is not None and row.get("auto_cpu_s"):
-            out[f"{k}_points"], out["auto_points_total"] = n, auto_n
+            out[f"{k}_points_total"], out["auto_points_total"] = n, auto_n
             out[f"{k}_auto_cpu_per_point"] = (row[f"{k}_cpu_s"] / n) / (
                 row["auto_cpu_s"] / auto_n)
     return out
@@ -291,7 +291,8 @@ def table(rows) -> str:
             f"({f(r.get('api_equal_cpu_s'))}) | {f(r.get('auto_s'))} "
             f"({f(r.get('auto_cpu_s'))}) | {f(r.get('cli_auto_cpu'))} | "
             f"{f(r.get('api_auto_cpu'))} | {f(r.get('api_equal_auto_cpu'))} | "
-            f"{f(r.get('api_equal_auto_cpu_per_point'))} ({r.get('api_equal_points', '-')} / "
+            f"{f(r.get('api_equal_auto_cpu_per_point'))} "
+            f"({r.get('api_equal_points_total', '-')} / "
             f"{r.get('auto_points_total', '-')}) | {r.get('exit', '-')} | {f(err, '.1e')} | "
             f"{len(r.get('missing') or [])} / {len(r.get('extra') or [])} |")
     return "\n".join(lines)

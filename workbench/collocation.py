@@ -53,13 +53,18 @@ from .floquet import floquet, nontrivial, product  # noqa: F401 (re-exported)
 from .models.base import Model
 from .newton import BroydenSolve, ChordSolve, NewtonReport, OperatorSolve, newton
 
+_condensed = None
+
 
 def _kernels():
     """:mod:`workbench.condensed` (numba), imported on first use: a run without cycles
     never loads numba (about 1 s of start-up)."""
-    from . import condensed
+    global _condensed
+    if _condensed is None:
+        from . import condensed
 
-    return condensed
+        _condensed = condensed
+    return _condensed
 
 
 @lru_cache(maxsize=1)
