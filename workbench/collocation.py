@@ -46,12 +46,33 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from . import condensed
+from .blas import single_threaded
 from .cas import FastFunction
 from .core import Options, Result, bad
 from .floquet import floquet, nontrivial, product  # noqa: F401 (re-exported)
 from .models.base import Model
 from .newton import BroydenSolve, ChordSolve, NewtonReport, OperatorSolve, newton
+
+_condensed = None
+
+
+def _kernels():
+    """:mod:`workbench.condensed` (numba), imported on first use: a run without cycles
+    never loads numba (about 1 s of start-up)."""
+    global _condensed
+    if _condensed is None:
+        from . import condensed
+
+        _condensed = condensed
+    return _condensed
+
+
+@lru_cache(maxsize=1)
+def _compiled_available() -> bool:
+    """Whether numba is installed (without importing it)."""
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
 
 
 # ----------------------------------------------------------------- Gauss-Legendre data
@@ -199,25 +220,20 @@ class Collocation:
         self.np = model.p.numel()
         # the same map with p shared (not repeated), into preallocated buffers: the
         # residual alone, for chord steps
-        self._F_shared = FastFunction(_expanded(self.F.map(ntst * degree, [False, True],
-                                                            [False])))
+        self._uu = tuple(np.atleast_1d(self.u).tolist()) if self.u is not None else ()
+        self._F_shared = _point_map(model, self._uu, None, ntst * degree)
         self.Ec = np.kron(self.gauss["E"][1:][None, :], np.eye(self.n))   # (n, dn)
         self._blocks: dict[int, FastFunction] = {}
         #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
         #: False: the numpy/SuperLU implementation of the same algebra
-        self.compiled = condensed.AVAILABLE
+        self.compiled = _compiled_available()
         self._pc = None
 
     # -- per-interval blocks -------------------------------------------------------------
     def _point_jacobians(self, k: int) -> FastFunction:
         """Mapped over the N d collocation points: f, df/dx and df/dp[k] (expanded)."""
         if k not in self._blocks:
-            x, p = ca.SX.sym("x", self.n), ca.SX.sym("p", self.np)
-            f = self.F(x, p)
-            fn = ca.Function("point", [x, p], [f, ca.densify(ca.jacobian(f, x)),
-                                               ca.densify(ca.jacobian(f, p)[:, k])])
-            self._blocks[k] = FastFunction(_expanded(fn.map(self.N * self.d, [False, True],
-                                                            [False, False, False])))
+            self._blocks[k] = _point_map(self.model, self._uu, k, self.N * self.d)
         return self._blocks[k]
 
     def blocks(self, z: np.ndarray, pv: np.ndarray, h: np.ndarray, k: int):
@@ -235,7 +251,7 @@ class Collocation:
         A = A.reshape(N, d, n, n).transpose(0, 1, 3, 2)          # A[i, j] = f_x at (i, j)
         r = self.gauss["D"] @ X - (h * T)[:, None, None] * f
         if self.compiled:
-            J, JT, Jl = condensed.interval_jacobians(np.ascontiguousarray(A), f, fl, h,
+            J, JT, Jl = _kernels().interval_jacobians(np.ascontiguousarray(A), f, fl, h,
                                                      T, self.gauss["D"])
             return r.reshape(N, d * n), J, JT, Jl
         hT = (h * T)[:, None, None]
@@ -404,6 +420,7 @@ class Collocation:
                 lo[k], hi[k] = min(lo[k], v.min()), max(hi[k], v.max())
         return lo, hi
 
+    @single_threaded    # one BLAS thread: long vectors, small blocks (workbench.blas)
     def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int,
                lin: "Linearisation | None" = None, quasi: bool = False,
                refactor: float = 0.9) -> NewtonReport:
@@ -477,7 +494,7 @@ class Linearisation:
         self.residual: np.ndarray | None = None
         self.at: np.ndarray | None = None
         if sysm.compiled:
-            f = condensed.factor(J, JT, Jl, pc, self.a0, self.ac, self.aG, sysm.gauss["E"])
+            f = _kernels().factor(J, JT, Jl, pc, self.a0, self.ac, self.aG, sysm.gauss["E"])
             LUc, pivc, BG, self.Phi, self.Psi, S, pivs, Wb, F, pivf, self._M = f
             self._kernel = (LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, self.ac,
                             sysm.gauss["E"])
@@ -514,7 +531,7 @@ class Linearisation:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kernel is not None:
-            return condensed.solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
+            return _kernels().solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
         sysm = self.sys
         N, d, n = sysm.N, sysm.d, sysm.n
         bR = b[:N * d * n].reshape(N, d * n, 1)
@@ -632,6 +649,61 @@ def _perm_parity(perm: np.ndarray) -> int:
                 length += 1
             odd += length - 1
     return odd % 2
+
+
+#: Collocation points per expanded block of the mapped point functions
+CHUNK = 64
+
+
+@lru_cache(maxsize=64)
+def _point_function(model: Model, uu: tuple, k: int | None, size: int) -> ca.Function:
+    """The vector field at ``size`` points (p shared), expanded: k None, f alone; else
+    f, df/dx and df/dp[k].  Built once per model, input and block size (module cache)."""
+    F = model.vector_field(model.u_vector(np.array(uu) if uu else None))
+    if k is None:
+        return _expanded(F.map(size, [False, True], [False]))
+    x, p = ca.SX.sym("x", model.nx), ca.SX.sym("p", model.p.numel())
+    f = F(x, p)
+    fn = ca.Function("point", [x, p], [f, ca.densify(ca.jacobian(f, x)),
+                                       ca.densify(ca.jacobian(f, p)[:, k])])
+    return _expanded(fn.map(size, [False, True], [False, False, False]))
+
+
+class _PointMap:
+    """A point function over M points, as a map of an expanded block of :data:`CHUNK`
+    points (the last block padded with copies of the last point, whose values are
+    dropped).
+
+    Expanding a map of the whole mesh (N d points) costs about 0.1 s per mesh size,
+    every time a branch's mesh grows; the block is expanded once per model, and its map
+    over the blocks evaluates as fast (the same scalar operations per point, so the
+    same values).  Called like :class:`~workbench.cas.FastFunction` with (X (n, M), p);
+    returns the outputs flat, column-major, for the M points."""
+
+    def __init__(self, block: ca.Function, size: int, M: int):
+        K = -(-M // size)
+        self.M, self.width = M, K * size
+        self.fast = FastFunction(block if K == 1 else
+                                 block.map(K, [False, True], [False] * block.n_out()))
+        self.per_point = [block.nnz_out(i) // size for i in range(block.n_out())]
+
+    def __call__(self, X, p) -> list[np.ndarray]:
+        X = np.asarray(X, dtype=float)
+        if self.width > self.M:
+            Xp = np.empty((X.shape[0], self.width))
+            Xp[:, :self.M] = X
+            Xp[:, self.M:] = X[:, -1:]
+            X = Xp
+        out = self.fast(X, p)
+        return [o[:self.M * m] for o, m in zip(out, self.per_point, strict=True)]
+
+
+def _point_map(model: Model, uu: tuple, k: int | None, M: int):
+    """f (k None) or (f, f_x, f_p[k]) at M points: one expanded map for a small M, else
+    a map of the cached :data:`CHUNK`-point block (:class:`_PointMap`)."""
+    if M <= CHUNK:
+        return FastFunction(_point_function(model, uu, k, M))
+    return _PointMap(_point_function(model, uu, k, CHUNK), CHUNK, M)
 
 
 def _expanded(fn: ca.Function) -> ca.Function:

@@ -29,8 +29,8 @@ from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import brentq
 
+from .brent import brentq
 from .core import Options, Result, bad, check_int
 from .models.base import Model
 from .newton import DenseSolve
