@@ -377,21 +377,47 @@ def _specials(branches: list):
 
 def _ended_at(branches: list, sp: cn.SpecialPoint, x: np.ndarray) -> str | None:
     # the label of a cycle branch that already ended at the Hopf point sp (its family
-    # shrank onto it: status 'hopf_end'), so the family is not followed twice
-    for lab, _frm, br, _lvl in branches:
+    # shrank onto it: status 'hopf_end'), so the family is not followed twice.  The
+    # family ends when its amplitude is below 5 % of its largest (CycleProblem.ended),
+    # which near a Hopf point is a parameter distance of order (0.05)^2 of the family's
+    # extent, not a fixed 1e-3: sp is its end when sp is, of all the Hopf points found
+    # other than the family's own start, the one nearest to its last orbit, the last
+    # orbit's box [min, max] holds sp's equilibrium, its period is near 2 pi / omega
+    # there, and the distance is small against the family's parameter extent.
+    hopfs = [s for s in _specials(branches) if s.kind == "HB" and s.label
+             and s.data.get("hopf") is not None]
+    for lab, frm, br, _lvl in branches:
         if br.kind != "cycle" or str(br.status) != "hopf_end" or len(br.rows) < 2:
             continue
-        last = br.rows[-1]
-        if abs(last[br.parameter] - sp.parameter) > 1e-3 * max(1.0, abs(sp.parameter)):
+        ps = np.array([r[br.parameter] for r in br.rows], float)
+        p_end = ps[-1]
+        span = float(np.max(ps) - np.min(ps))
+        tol = max(1e-3 * max(1.0, abs(sp.parameter)), 0.1 * span)
+        if abs(p_end - sp.parameter) > tol:
             continue
-        states = br.problem.model.states
-        lo = np.array([last.get(f"{s}_min", np.nan) for s in states], float)
-        hi = np.array([last.get(f"{s}_max", np.nan) for s in states], float)
-        tol = 1e-3 * max(1.0, float(np.max(np.abs(x))))
-        if np.all(~np.isfinite(lo) | (lo - tol <= x)) and \
-                np.all(~np.isfinite(hi) | (x <= hi + tol)):
+        last = br.rows[-1]
+        if not _in_box(br, last, x):
+            continue
+        omega = getattr(sp.data["hopf"], "omega", None) if sp.data.get("hopf") else None
+        T = last.get("period")
+        if omega and T and abs(T - 2 * np.pi / omega) > 0.1 * (2 * np.pi / omega):
+            continue
+        closer = [h for h in hopfs if h is not sp and h.label != frm
+                  and abs(h.parameter - p_end) < abs(sp.parameter - p_end)
+                  and _in_box(br, last, h.data["hopf"].x)]
+        if not closer:
             return lab
     return None
+
+
+def _in_box(br: cn.BranchResult, row, x: np.ndarray) -> bool:
+    # x inside the orbit's [min, max] per state (1e-3 of the state's size slack)
+    states = br.problem.model.states
+    lo = np.array([row.get(f"{s}_min", np.nan) for s in states], float)
+    hi = np.array([row.get(f"{s}_max", np.nan) for s in states], float)
+    tol = 1e-3 * max(1.0, float(np.max(np.abs(x))))
+    return bool(np.all(~np.isfinite(lo) | (lo - tol <= x))
+                and np.all(~np.isfinite(hi) | (x <= hi + tol)))
 
 
 def _finite_start(model: Model, x0: np.ndarray, vals: dict, parameter: str, at: float,
