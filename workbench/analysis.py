@@ -52,6 +52,25 @@ def _interval(interval: Any) -> tuple[float, float]:
     return lo, hi
 
 
+#: The parameter's arclength scale on a range wider than this many units is
+#: (hi - lo) / RANGE_STEPS (see :func:`_range_options`).
+RANGE_STEPS = 20
+
+
+def _range_options(options: cn.ContinuationOptions | None, lo: float,
+                   hi: float) -> cn.ContinuationOptions:
+    # the options of a branch over [lo, hi]: bounds lo and hi, and, unless the caller set
+    # param_scale, the parameter measured in units of (hi - lo) / RANGE_STEPS when that
+    # exceeds 1.  The states count relative to max(|x|, 1); a parameter counted in raw
+    # units took 1900 steps of at most ds_max = 0.1 over Morris-Lecar's current range
+    # [60, 250] (its cycles 1400): the step count follows the range, not the unit.
+    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+    default = cn.ContinuationOptions.__dataclass_fields__["param_scale"].default
+    if opts.param_scale == default and (hi - lo) / RANGE_STEPS > default:
+        opts = opts.replace(param_scale=(hi - lo) / RANGE_STEPS)
+    return opts
+
+
 def _values(model: Model, params: Mapping[str, Any] | None, **fixed: float) -> dict:
     return model.param_values({**dict(params or {}), **fixed})
 
@@ -121,7 +140,7 @@ def continue_equilibria(model: Model, parameter: str, x0: Any, interval: Any,
                                parameter=parameter,
                                message=f"no equilibrium near x0 at {parameter} = {lo:g}: "
                                f"{eq.message}")
-    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+    opts = _range_options(options, lo, hi)
     # every HB point of the branch is refined by the branch itself
     # (EquilibriumProblem.describe: omega, l1, criticality and the HopfPoint)
     return cn.equilibrium_branch(model, parameter, eq.x, vals, u=u, direction=1,
@@ -176,7 +195,7 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
         from a BPC or PD: which of the two senses of the new branch.
     """
     lo, hi = _interval(interval)
-    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+    opts = _range_options(options, lo, hi)
     copts = collocation or col.CollocationOptions()
     if isinstance(start, cn.SpecialPoint) and start.kind in ("BPC", "PD"):
         if not lo <= start.parameter <= hi:
@@ -498,7 +517,7 @@ def analyse(model: Model, parameter: str, interval: Any,
     a0 = lo if start is None else float(start)
     if not lo <= a0 <= hi:
         raise bad(f"start {parameter}", a0, f"inside the interval [{lo:g}, {hi:g}]")
-    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+    opts = _range_options(options, lo, hi)
     branches: list = []        # (label, from, BranchResult, level)
     counts: dict[str, int] = {}
     seen: list = []            # (kind, signature, label) of every labelled point
