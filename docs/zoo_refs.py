@@ -554,6 +554,39 @@ def rossler():
     return out
 
 
+@model
+def lengyel_epstein():
+    return [hopf_family("lengyel_epstein", [2.0, 5.0], 3.5, (2.0, 5.0), ds=0.05)]
+
+
+@model
+def rosenzweig_macarthur():
+    return [hopf_family("rosenzweig_macarthur", [1.0, 4 / 3], 3.0, (0.5, 6.0), ds=0.05)]
+
+
+@model
+def genesio_tesi():
+    fam = hopf_family("genesio_tesi", [0.0, 0.0, 0.0], 1 / 1.1, (0.5, 1.2), j=0, ds=0.05)
+    out = [fam]
+    for ev in fam["events"]:
+        if ev["kind"] == "PD":
+            d = doubled_family(fam, ev, (0.5, 1.2), ds=0.05)
+            out.append({"hopf": None, "end": d["end"], "events": d["events"]})
+    return out
+
+
+@model
+def morris_lecar():
+    return [hopf_family("morris_lecar", [-25.27, 0.1397], 93.8576, (60.0, 250.0), ds=0.5,
+                        max_steps=1500)]
+
+
+@model
+def langford():
+    return [hopf_family("langford", [0.0, 0.0, 0.7], 0.7 ** 3 / 3 - 0.95 * 0.7,
+                        (-1.0, 2.5), j=0, ds=0.05)]
+
+
 def summary(out):
     res = []
     for fam in out:
