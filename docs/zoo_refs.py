@@ -587,6 +587,12 @@ def langford():
                         (-1.0, 2.5), j=0, ds=0.05)]
 
 
+@model
+def morris_lecar_snic():
+    return [hopf_family("morris_lecar_snic", [8.34, 0.4], 97.788, (-20.0, 150.0), ds=0.5,
+                        max_steps=60)]
+
+
 def summary(out):
     res = []
     for fam in out:

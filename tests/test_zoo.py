@@ -11,7 +11,9 @@ runs in a subprocess with everything else on its defaults, and the test asserts:
 * every reference point is reported, same kind, within 1e-6 relative (1e-8 absolute
   near zero), with the reference's criticality at HB points and, where the reference
   gives one, the period within 1e-6 relative;
-* no reported point of those kinds that the reference does not list.
+* no reported point of those kinds that the reference does not list;
+* no cycle family followed twice: a family that ends at a Hopf point ('hopf_end')
+  is not started again from that Hopf point.
 """
 
 import json
@@ -25,7 +27,8 @@ ZOO = ROOT / "examples" / "zoo"
 KINDS = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 RTOL, ATOL = 1e-6, 1e-8
 #: models whose run takes long (depth-2 cycle families, homoclinic ends, canards)
-SLOW = {"rossler", "lorenz", "ab", "van_der_pol", "fitzhugh_nagumo"}
+SLOW = {"rossler", "lorenz", "ab", "van_der_pol", "fitzhugh_nagumo", "morris_lecar",
+        "morris_lecar_snic", "langford"}
 
 
 def _models():
@@ -63,7 +66,7 @@ def _match(refs: list[dict], found: list[dict], par: str):
 def test_zoo_files_are_complete():
     """Every zoo file has the three names of the contract and a source per value."""
     files = sorted(ZOO.glob("*.py"))
-    assert len(files) >= 10
+    assert len(files) >= 17
     for p in files:
         d = runpy.run_path(str(p))
         assert callable(d["model"]), p.stem
@@ -106,3 +109,15 @@ def test_zoo_model(path, cli, tmp_path):
         if ref.get("period") is not None:
             assert sp.get("period") is not None and _close(sp["period"], ref["period"]), \
                 (ref, sp.get("period"))
+    # a family that shrank onto a Hopf point is that point's family too: not followed twice
+    hbs = [sp for sp in summary["special_points"] if sp["kind"] == "HB"]
+    for br in summary["branches"]:
+        if br["status"] != "hopf_end" or not hbs:
+            continue
+        end = br["rows"][-1][par]
+        near = min((h for h in hbs if h["label"] != br["from"]),
+                   key=lambda h: abs(h[par] - end), default=None)
+        twins = [b["label"] for b in summary["branches"]
+                 if near is not None and b["from"] == near["label"] and b["kind"] == "cycle"]
+        assert not twins, (f"{br['label']} ends at {near['label']} ({par} = {end}), "
+                           f"which starts {twins} again")

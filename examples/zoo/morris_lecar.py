@@ -20,8 +20,11 @@ I = 93.85761837372544, omega = 0.0797798 and V = 7.800663866971201, I = 212.0188
 omega = 0.1486022; both subcritical (l1 > 0, docs/zoo_refs.py).  One family of cycles
 joins them and folds twice (LPC), at I = 88.293250543 (T = 135.386) and
 I = 216.89980139 (T = 77.9291): AUTO-07p (these equations as a user file, NTST 150,
-EPSL = EPSU = 1e-10), confirmed by shooting (docs/zoo_refs.py).  AUTO's runs agree with
-the Hopf values to 1e-10.  A planar system has no PD, NS or BPC.
+EPSL = EPSU = 1e-10; the periods there are not references: at a fold the period moves
+at first order in the arclength, the parameter at second, and the workbench and AUTO
+differ by 8e-7 in T).  AUTO's runs agree with the Hopf values to 1e-10; single shooting
+(docs/zoo_refs.py) confirms l1 and follows the family towards the first fold.  A
+planar system has no PD, NS or BPC.
 """
 
 import math
@@ -60,8 +63,8 @@ REFERENCE = [
      "period": 2 * math.pi / 0.14860217074445406,
      "source": "closed form equilibrium curve I(V), trace = 0 by brentq; l1 > 0 "
                "(docs/zoo_refs.py); AUTO-07p: 212.0188158"},
-    {"kind": "LPC", "value": 88.293250543, "criticality": None, "period": 135.38613927,
-     "source": "AUTO-07p (user file, NTST 150, EPSL 1e-10); shooting (docs/zoo_refs.py)"},
-    {"kind": "LPC", "value": 216.89980139, "criticality": None, "period": 77.929051825,
-     "source": "AUTO-07p (user file, NTST 150, EPSL 1e-10); shooting (docs/zoo_refs.py)"},
+    {"kind": "LPC", "value": 88.293250543, "criticality": None,
+     "source": "AUTO-07p (user file, NTST 150, EPSL 1e-10; T = 135.38614)"},
+    {"kind": "LPC", "value": 216.89980139, "criticality": None,
+     "source": "AUTO-07p (user file, NTST 150, EPSL 1e-10; T = 77.929052)"},
 ]
