@@ -593,6 +593,14 @@ def morris_lecar_snic():
                         max_steps=60)]
 
 
+@model
+def steinmetz_larter():
+    a = (0.7125 - 0.5) / 0.1175
+    return [hopf_family("steinmetz_larter", [a, 0.1 * 54.33697104 * 0.851063829787234 / (
+        0.1 * a) * 10 / 10, 0.01524586, 0.17761127], 0.7125, (0.6, 2.0), j=0, ds=0.05,
+        max_steps=200)]
+
+
 def summary(out):
     res = []
     for fam in out:

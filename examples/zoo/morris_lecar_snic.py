@@ -16,9 +16,10 @@ Jacobian vanishes at V = 8.341593796955692, I = 97.78788896402432 with determina
 0.0636 > 0, a Hopf point (HB), subcritical (l1 > 0, docs/zoo_refs.py), and at
 V = -23.56, I = 36.67 with determinant -0.0062 < 0: a neutral saddle, no Hopf point.
 
-The cycles born at the HB fold once (LPC) at I = 116.10953717 (T = 37.1594) and then
-run down to the SNIC at the fold I = 39.96315 (AUTO-07p, these equations as a user
-file, NTST 150, EPSL = EPSU = 1e-10: period 1000 at I = 39.9959); nothing else.  The
+The cycles born at the HB fold once (LPC) at I = 116.109537168783 (T = 37.1593609574,
+shooting, docs/zoo_refs.py; AUTO-07p 116.10953717) and then run down to the SNIC at the
+fold I = 39.96315 (AUTO-07p, these equations as a user file, NTST 150,
+EPSL = EPSU = 1e-10: period 1000 at I = 39.9959); nothing else.  The
 range starts at I = -20 so that the branch from the lower state passes both folds.
 """
 
@@ -60,6 +61,8 @@ REFERENCE = [
      "period": 2 * math.pi / math.sqrt(0.06360254946487032),
      "source": "closed form: trace = 0 on the equilibrium curve (brentq), det > 0; "
                "l1 > 0 (docs/zoo_refs.py); AUTO-07p 97.787889964"},
-    {"kind": "LPC", "value": 116.10953717, "criticality": None,
-     "source": "AUTO-07p (user file, NTST 150, EPSL 1e-10; T = 37.159360971)"},
+    {"kind": "LPC", "value": 116.109537168783, "criticality": None,
+     "period": 37.1593609574,
+     "source": "shooting (docs/zoo_refs.py: Brent on the tangent's parameter component, "
+               "DOP853 rtol 1e-12); AUTO-07p 116.10953717, T = 37.159360971"},
 ]
