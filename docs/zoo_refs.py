@@ -601,6 +601,17 @@ def steinmetz_larter():
         max_steps=200)]
 
 
+@model
+def catalytic_oscillator():
+    F = Field("catalytic_oscillator")
+    for xg, pg in (([0.0164, 0.524, 0.328], 1.05156), ([0.0779, 0.233, 0.492], 1.04099)):
+        xe = F.equilibrium(np.array(xg), pg)
+        x, p, om, l1 = F.hopf(xe, pg)
+        print(f"catalytic_oscillator: HB at q2 = {p:.16g}, omega = {om:.15g}, "
+              f"l1 = {l1:.12g}")
+    return []
+
+
 def summary(out):
     res = []
     for fam in out:
