@@ -28,7 +28,8 @@ KINDS = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 RTOL, ATOL = 1e-6, 1e-8
 #: models whose run takes long (depth-2 cycle families, homoclinic ends, canards)
 SLOW = {"rossler", "lorenz", "ab", "van_der_pol", "fitzhugh_nagumo", "morris_lecar",
-        "morris_lecar_snic", "langford", "steinmetz_larter", "catalytic_oscillator"}
+        "morris_lecar_snic", "langford", "steinmetz_larter", "catalytic_oscillator",
+        "langford_asym"}
 
 
 def _models():
