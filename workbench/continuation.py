@@ -643,9 +643,19 @@ class EquilibriumProblem(_CasadiProblem):
 
     def confirm(self, kind, row):
         lam = row["eigenvalues"]
-        if kind == "HB":  # exclude neutral saddles: need a complex pair on the axis
-            j = np.argmin(np.abs(lam.real))
-            return abs(lam[j].imag) > 1e-8
+        if kind == "HB":
+            # exclude neutral saddles: the pair whose sum vanishes (the factor of the
+            # test prod (lam_i + lam_j) that changed sign) must be a complex pair on the
+            # axis.  Looking at the eigenvalue nearest the axis instead took a neutral
+            # saddle (real +-0.88) next to an unrelated pair 0.55 +- 1.40 i for a Hopf
+            # point (two coupled Brusselators), and its refinement converged to another
+            # Hopf point of the branch
+            n = len(lam)
+            if n < 2:
+                return False
+            i, j = min(((i, j) for i in range(n) for j in range(i + 1, n)),
+                       key=lambda ij: abs(lam[ij[0]] + lam[ij[1]]))
+            return abs(lam[i].imag) > 1e-8 and abs(lam[j].imag) > 1e-8
         return True
 
 
