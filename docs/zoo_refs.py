@@ -612,6 +612,18 @@ def catalytic_oscillator():
     return []
 
 
+@model
+def coupled_brusselators():
+    F = Field("coupled_brusselators")
+    for xg, pg in (([1.5, 3.25 / 1.5, 1.5, 3.25 / 1.5], 3.25),
+                   ([1.7652, 2.11527, 1.2348, 2.69872], 3.56862)):
+        xe = F.equilibrium(np.array(xg), pg)
+        x, p, om, l1 = F.hopf(xe, pg)
+        print(f"coupled_brusselators: HB at b = {p:.16g}, omega = {om:.15g}, "
+              f"l1 = {l1:.12g}, x = {x}")
+    return []
+
+
 def summary(out):
     res = []
     for fam in out:
