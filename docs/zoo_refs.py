@@ -554,6 +554,76 @@ def rossler():
     return out
 
 
+@model
+def lengyel_epstein():
+    return [hopf_family("lengyel_epstein", [2.0, 5.0], 3.5, (2.0, 5.0), ds=0.05)]
+
+
+@model
+def rosenzweig_macarthur():
+    return [hopf_family("rosenzweig_macarthur", [1.0, 4 / 3], 3.0, (0.5, 6.0), ds=0.05)]
+
+
+@model
+def genesio_tesi():
+    fam = hopf_family("genesio_tesi", [0.0, 0.0, 0.0], 1 / 1.1, (0.5, 1.2), j=0, ds=0.05)
+    out = [fam]
+    for ev in fam["events"]:
+        if ev["kind"] == "PD":
+            d = doubled_family(fam, ev, (0.5, 1.2), ds=0.05)
+            out.append({"hopf": None, "end": d["end"], "events": d["events"]})
+    return out
+
+
+@model
+def morris_lecar():
+    return [hopf_family("morris_lecar", [-25.27, 0.1397], 93.8576, (60.0, 250.0), ds=0.5,
+                        max_steps=1500)]
+
+
+@model
+def langford():
+    return [hopf_family("langford", [0.0, 0.0, 0.7], 0.7 ** 3 / 3 - 0.95 * 0.7,
+                        (-1.0, 2.5), j=0, ds=0.05)]
+
+
+@model
+def morris_lecar_snic():
+    return [hopf_family("morris_lecar_snic", [8.34, 0.4], 97.788, (-20.0, 150.0), ds=0.5,
+                        max_steps=60)]
+
+
+@model
+def steinmetz_larter():
+    a = (0.7125 - 0.5) / 0.1175
+    return [hopf_family("steinmetz_larter", [a, 0.1 * 54.33697104 * 0.851063829787234 / (
+        0.1 * a) * 10 / 10, 0.01524586, 0.17761127], 0.7125, (0.6, 2.0), j=0, ds=0.05,
+        max_steps=200)]
+
+
+@model
+def catalytic_oscillator():
+    F = Field("catalytic_oscillator")
+    for xg, pg in (([0.0164, 0.524, 0.328], 1.05156), ([0.0779, 0.233, 0.492], 1.04099)):
+        xe = F.equilibrium(np.array(xg), pg)
+        x, p, om, l1 = F.hopf(xe, pg)
+        print(f"catalytic_oscillator: HB at q2 = {p:.16g}, omega = {om:.15g}, "
+              f"l1 = {l1:.12g}")
+    return []
+
+
+@model
+def coupled_brusselators():
+    F = Field("coupled_brusselators")
+    for xg, pg in (([1.5, 3.25 / 1.5, 1.5, 3.25 / 1.5], 3.25),
+                   ([1.7652, 2.11527, 1.2348, 2.69872], 3.56862)):
+        xe = F.equilibrium(np.array(xg), pg)
+        x, p, om, l1 = F.hopf(xe, pg)
+        print(f"coupled_brusselators: HB at b = {p:.16g}, omega = {om:.15g}, "
+              f"l1 = {l1:.12g}, x = {x}")
+    return []
+
+
 def summary(out):
     res = []
     for fam in out:
