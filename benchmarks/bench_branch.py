@@ -82,7 +82,7 @@ def scipy_shooting(values, k4s, guesses, tol=1e-10):
 def main():
     model = gritli.closed_loop()
     values = model.param_values()
-    h = st.hopf_points(model, "k4", (10, 40), values, np.zeros(4)).points[0]
+    h = st.hurwitz_scan(model, "k4", np.zeros(4), (10, 40), values).points[0]
     t0 = time.perf_counter()
     br = branch(model, h, values)                       # cold: includes the CasADi build
     cold = time.perf_counter() - t0

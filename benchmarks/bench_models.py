@@ -9,7 +9,7 @@ For every zoo model (or the NAMEs given):
   --quiet`` in a subprocess (only the model's CONTINUE arguments, every other option on
   its default): wall time, exit code, and the reported special points matched against
   the model's REFERENCE (found, missing, extra, largest relative error);
-* API: ``wb.analyse(model, P, (LO, HI), None, x0)`` in this process, same work, timed
+* API: ``wb.analyse(model, P, x0, (LO, HI))`` in this process, same work, timed
   from the loaded model (imports and model loading excluded);
 * AUTO: where the environment variable AUTO_DIR points at a built AUTO-07p and the model
   is one of AUTO's demos (ab, pp2, lor), the demo's equations are copied to a temporary
@@ -127,7 +127,7 @@ def api_run(path, d):
     m = d["model"]()
     t = time.perf_counter()
     try:
-        a = wb.analyse(m, c["param"], tuple(c["range"]), None, np.asarray(c["x0"], float))
+        a = wb.analyse(m, c["param"], np.asarray(c["x0"], float), tuple(c["range"]))
         status = str(a.status)
         n = len(a.special_points())
     except Exception as e:      # a benchmark records failures, it does not stop

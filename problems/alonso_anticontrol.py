@@ -15,13 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import collocation as col
-from workbench import continuation as cn
-from workbench import simulation as sim
-from workbench import stability as st
-from workbench.core import complex_pairs
+import workbench as wb
+from workbench import Column, Parameter, complex_pairs
 from workbench.models import alonso
-from workbench.models.base import Parameter
 from workbench.problem import (
     Check,
     ProblemResult,
@@ -34,7 +30,6 @@ from workbench.problem import (
     problem_values,
     standard_checks_message,
 )
-from workbench.report import Column
 
 NAME = "alonso-anticontrol"
 DESCRIPTION = "Alonso et al. Sect. 5.3: Hopf anticontrol u = k1 q3 + k2 q3^3, cycle branch in k1"
@@ -67,7 +62,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
 
     with timer("hopf"):
         say("Hopf point in k1 (general method)")
-        res = st.hopf_points(model, "k1", (min(k1_end, -5.0) * 2, 0.0), values, np.zeros(3))
+        res = wb.hurwitz_scan(model, "k1", np.zeros(3), (min(k1_end, -5.0) * 2, 0.0), values)
         cf = alonso.hopf_closed_form(values)
     lo = min(k1_end, -5.0) * 2
     checks.append(Check("Hopf points in k1: one, as the closed form says",
@@ -90,14 +85,15 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
 
     with timer("branch"):
         say(f"cycle branch from k1 = {h.value:.5g} to {k1_end:g}")
-        copts = col.CollocationOptions(ntst=40 if not fast else 30, degree=4,
+        copts = wb.CollocationOptions(ntst=40 if not fast else 30, degree=4,
                                        ntst_max=40 if not fast else 30,
                                        monodromy_max=np.inf)
-        br = cn.cycle_branch_from_hopf(
-            model, h, values, dlam=-1e-4 if h.dmu > 0 else 1e-4, collocation=copts,
-            options=cn.ContinuationOptions(ds=0.05, ds_max=0.3, p_min=k1_end, p_max=0.0,
-                                           param_scale=1.0, stops=(k1_end,)),
-            adapt_every=5, progress=say)
+        br = wb.continue_cycles(
+            model, "k1", h, (k1_end, 0.0), values,
+            options=wb.ContinuationOptions(ds=0.05, ds_max=0.3, param_scale=1.0,
+                                           stops=(k1_end,)),
+            collocation=copts, dlam=-1e-4 if h.dmu > 0 else 1e-4, adapt_every=5,
+            progress=say)
     checks.append(Check("branch reached k1_end", abs(br.rows[-1]["k1"] - k1_end) < 1e-9,
                         br.rows[-1]["k1"], k1_end))
     if not br.success:
@@ -113,8 +109,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     with timer("orbit"):
         say("the orbit at k1_end, refined")
         v_end = dict(values, k1=k1_end)
-        orb = col.solve_orbit(model, (tg, xg, last.period), v_end,
-                              options=col.CollocationOptions(ntst=60, degree=4, adapt=2))
+        orb = wb.solve_orbit(model, (tg, xg, last.period), v_end,
+                              options=wb.CollocationOptions(ntst=60, degree=4, adapt=2))
     amp = orb.extreme(0)[1]
     # |cos q1| in the rolling friction has a kink at q1 = pi/2, which the large cycles
     # cross: collocation and CVODES both lose order there, and the closing error of the
@@ -132,8 +128,8 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
         # the growth from small amplitudes is slow: from q1(0) = 1 rad, 150 s suffice
         t_end = 150.0
         t = np.arange(0, t_end + 1e-9, 2e-3)
-        run = sim.simulate(full, [1.0, 0.0, 0.0, 0.0], t, v_end,
-                           options=sim.SimOptions(rtol=1e-10, atol=1e-12))
+        run = wb.simulate(full, [1.0, 0.0, 0.0, 0.0], t, v_end,
+                          options=wb.SimOptions(rtol=1e-10, atol=1e-12))
         late = run.t >= t_end - 10.0
         sim_amp = float(np.max(run.x[late, 0]))
     checks.append(close("simulated steady amplitude vs the collocated cycle", sim_amp, amp,

@@ -20,16 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import analysis
-from workbench import collocation as col
-from workbench import continuation as cn
-from workbench import cycle_curves as cyc
-from workbench import shooting as sh
-from workbench import simulation as sim
-from workbench import stability as st
-from workbench.core import complex_pairs
+import workbench as wb
+from workbench import Column, Parameter, complex_pairs, setting
 from workbench.models import gritli
-from workbench.models.base import Parameter, setting
 from workbench.problem import (
     Check,
     ProblemResult,
@@ -45,7 +38,6 @@ from workbench.problem import (
     problem_values,
     standard_checks_message,
 )
-from workbench.report import Column
 
 NAME = "gritli-bifurcation"
 DESCRIPTION = "Gritli 2017 Fig. 3-5: limit-cycle branch in k4 by collocation, shooting, Floquet"
@@ -88,8 +80,8 @@ MODEL_NAMES = tuple(p.name for p in gritli.physical_parameters() + gritli.gain_p
 DEFAULT_SEED = 0
 #: Fast mode's shorter simulations and stage budgets, used unless the user sets them.
 FAST = {"t_fig5": 150.0, "t_transient": 30.0, "stage_time": 60.0}
-SECTION = sh.Section((0.0, 0.0, 1.0, 0.0), 0.0, -1)   # (11): x3 = p1 = 0, x3' < 0
-SHOOT = sh.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
+SECTION = wb.Section((0.0, 0.0, 1.0, 0.0), 0.0, -1)   # (11): x3 = p1 = 0, x3' < 0
+SHOOT = wb.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
 #: Largest norm of the monodromy matrix for which a point is re-checked by single
 #: shooting.  The Newton matrix of shooting is M - I: an orbit that passes close to a
 #: saddle (the hanging position, or a homoclinic orbit) has |M| far above its largest
@@ -120,12 +112,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- Hopf point and equilibrium branch ------------------------------------------------
     with timer("equilibria") as stage:
         say("Hopf points and the equilibrium branch")
-        hopf = st.hopf_points(model, "k4", (0.05, allv["k4_end"]), values, np.zeros(4))
+        hopf = wb.hurwitz_scan(model, "k4", np.zeros(4), (0.05, allv["k4_end"]), values)
         cf = gritli.hopf_closed_form(values)
-        eq = _bounded(stage, "the equilibrium branch", 120.0, lambda t: cn.equilibrium_branch(
-            model, "k4", np.zeros(4), dict(values, k4=0.05),
-            options=cn.ContinuationOptions(ds=0.5, ds_max=2.0, p_max=allv["k4_end"],
-                                           max_time=t)))
+        eq = _bounded(stage, "the equilibrium branch", 120.0, lambda t: wb.continue_equilibria(
+            model, "k4", np.zeros(4), (0.05, allv["k4_end"]), values,
+            options=wb.ContinuationOptions(ds=0.5, ds_max=2.0, max_time=t)))
         hs = eq.specials("HB")
         in_range = [cf[k] for k in ("k4_1", "k4_2")
                     if k in cf and 0.05 < cf[k] < allv["k4_end"]]
@@ -151,23 +142,23 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     with timer("branch") as stage:
         say("cycle branch from the Hopf point (pseudo-arclength collocation)")
         # the settings before default adaptation: a fixed mesh size, no bound on |M|
-        copts = col.CollocationOptions(ntst=ntst, degree=deg, ntst_max=ntst,
-                                       monodromy_max=np.inf)
+        copts = wb.CollocationOptions(ntst=ntst, degree=deg, ntst_max=ntst,
+                                      monodromy_max=np.inf)
         branch = _bounded(stage, "the cycle branch from HB2", 60.0,
-                          lambda t: cn.cycle_branch_from_hopf(
-                              model, h2, values, amplitude=0.05, collocation=copts,
-                              options=cn.ContinuationOptions(
-                                  ds=0.05, ds_max=0.2, p_max=allv["k4_end"],
-                                  stops=CYCLE_K4, max_time=t),
+                          lambda t: wb.continue_cycles(
+                              model, "k4", h2, (0.05, allv["k4_end"]), values,
+                              options=wb.ContinuationOptions(ds=0.05, ds_max=0.2,
+                                                             stops=CYCLE_K4, max_time=t),
+                              collocation=copts, amplitude=0.05,
                               adapt_every=allv["adapt_every"], progress=say))
         # Fig. 3(b) zooms on the square-root rise: a short branch with small steps
         near_hopf = _bounded(stage, "the zoom on HB2 (Fig. 3(b))", 20.0,
-                             lambda t: cn.cycle_branch_from_hopf(
-                                 model, h2, values, amplitude=0.05, collocation=copts,
-                                 options=cn.ContinuationOptions(
-                                     ds=0.05, ds_max=0.05,
-                                     p_max=min(h2.value + NEAR_HOPF, allv["k4_end"]),
-                                     max_time=t), adapt_every=0))
+                             lambda t: wb.continue_cycles(
+                                 model, "k4", h2,
+                                 (0.05, min(h2.value + NEAR_HOPF, allv["k4_end"])), values,
+                                 options=wb.ContinuationOptions(ds=0.05, ds_max=0.05,
+                                                                max_time=t),
+                                 collocation=copts, amplitude=0.05, adapt_every=0))
     rows = [r for r in branch.rows]
     if len(rows) < 2:
         raise Stop(f"branch_{branch.status}", f"cycle branch from the Hopf point k4 = "
@@ -196,7 +187,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     with timer("cycles") as stage:
         say("cycles at k4 = 27.201 ... 27.25: collocation and Poincare shooting")
         cycles, orbits, shots = [], {}, {}
-        fine = col.CollocationOptions(ntst=ntst, degree=deg, adapt=2)
+        fine = wb.CollocationOptions(ntst=ntst, degree=deg, adapt=2)
         for k4 in on_branch:
             if stage.expired:
                 stage.cut(f"the cycle at k4 = {k4:g} not computed")
@@ -206,12 +197,12 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             coarse = branch.orbit(sp_.index)
             tg, xg = coarse.sample(np.linspace(0, 1, 400))
             v = dict(values, k4=k4)
-            o = col.solve_orbit(model, (tg, xg, coarse.period), v, options=fine)
+            o = wb.solve_orbit(model, (tg, xg, coarse.period), v, options=fine)
             # near the Hopf point the shooting Newton matrix M - I has condition ~ 1/(1-|mu|)
             # ~ 1e3: CVODES error is amplified by that much, hence the tight tolerance
             s_ = _shoot(model, coarse, v, SHOOT.replace(max_time=stage.cap(SHOOT.max_time)))
             orbits[k4], shots[k4] = o, s_
-            mu = col.nontrivial(o.multipliers)
+            mu = wb.nontrivial(o.multipliers)
             mu_slow = mu[np.argmax(np.abs(mu))]
             cycles.append({"k4": k4, "period": o.period,
                            "theta1_max_deg": float(np.rad2deg(o.extreme(0, 32)[1])),
@@ -235,7 +226,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                 relative=False, note="deg; shooting limited by CVODES error "
                                 "times 1/(1-|mu|) near the Hopf point"))
             checks.append(close(f"k4={k4}: slowest multiplier, collocation vs shooting",
-                                abs(mu_slow), np.sort(np.abs(col.nontrivial(
+                                abs(mu_slow), np.sort(np.abs(wb.nontrivial(
                                     s_.multipliers)))[-1], 1e-6, relative=False))
             checks.append(Check(f"k4={k4}: closing error of the re-integrated orbit < 1e-8",
                                 o.closing_error < 1e-8, o.closing_error, 0.0, 1e-8))
@@ -267,12 +258,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             # l1 is tiny (3e-9): the amplitude rises steeply, so the first orbit is placed
             # by amplitude, and the steps adapt
             hb1 = _bounded(stage, "the cycle branch from HB1", 10.0 if fast else 60.0,
-                           lambda t: cn.cycle_branch_from_hopf(
-                               model, subs[0], values, amplitude=0.2, collocation=copts,
-                               options=cn.ContinuationOptions(
-                                   ds=0.05, ds_max=1.0 if fast else 0.5, p_min=0.05,
-                                   p_max=allv["k4_end"], max_steps=150 if fast else 300,
-                                   max_time=t, max_period_ratio=10.0),
+                           lambda t: wb.continue_cycles(
+                               model, "k4", subs[0], (0.05, allv["k4_end"]), values,
+                               options=wb.ContinuationOptions(
+                                   ds=0.05, ds_max=1.0 if fast else 0.5,
+                                   max_steps=150 if fast else 300, max_time=t,
+                                   max_period_ratio=10.0),
+                               collocation=copts, amplitude=0.2,
                                adapt_every=allv["adapt_every"], progress=say))
             if len(hb1.rows) > 1:
                 checks.append(close("HB1 branch: first orbit period -> 2 pi / omega_1",
@@ -299,10 +291,10 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         if first_bpc is not None:
             say(f"branch switching at the BPC k4 = {first_bpc.parameter:.6f}")
             asym = _bounded(stage, "the branch switched onto at BPC1",
-                            10.0 if fast else 60.0, lambda t: cn.switch_branch(
-                                first_bpc, cn.ContinuationOptions(
-                                    ds=0.02, ds_max=0.5 if fast else 0.2, p_min=0.05,
-                                    p_max=allv["k4_end"] + 1.0, stops=ASYM_K4,
+                            10.0 if fast else 60.0, lambda t: wb.switch_branch(
+                                model, "k4", first_bpc, (0.05, allv["k4_end"] + 1.0), values,
+                                options=wb.ContinuationOptions(
+                                    ds=0.02, ds_max=0.5 if fast else 0.2, stops=ASYM_K4,
                                     max_steps=100 if fast else 200, max_time=t,
                                     max_period_ratio=4.0 if fast else 10.0),
                                 adapt_every=allv["adapt_every"], progress=say))
@@ -321,7 +313,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         curves += cyc_curves
         checks += cyc_checks
         k4_grid = np.geomspace(0.05, 100.0, 40 if fast else 80)
-        charts = {o: st.stability_chart(model, (o, np.linspace(lo, hi, 30 if fast else 60)),
+        charts = {o: wb.stability_chart(model, (o, np.linspace(lo, hi, 30 if fast else 60)),
                                         ("k4", k4_grid),
                                         values, np.zeros(4)) for o, (lo, hi) in CURVES.items()}
 
@@ -334,7 +326,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                      "I1": allv["paper_I"] - (d["I"] - values["I1"])})
             o = orbits[27.25]
             tg, xg = o.states()
-            oI = col.solve_orbit(model, (tg, xg, o.period), vI, options=fine)
+            oI = wb.solve_orbit(model, (tg, xg, o.period), vI, options=fine)
             # recomputed at I = paper_I: I1 is replaced, every other input counts
             checks.append(paper_close(
                 "k4=27.25, I = paper_I: period vs errata (0.59888)", oI.period,
@@ -345,8 +337,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     with timer("simulation_diagram"):
         say(f"simulation-based diagram ({t_trans:g} s transients)")
         k4s = list(CYCLE_K4) + ([] if fast else [27.5, 28.0, 29.0, 30.0])
-        diag = sim.simulation_diagram(model, "k4", k4s, gritli.reference_ic(values), values, 0,
-                                      t_transient=t_trans, t_record=2.0)
+        diag = wb.simulation_diagram(model, "k4", k4s, gritli.reference_ic(values), values, 0,
+                                     t_transient=t_trans, t_record=2.0)
 
     # -- Fig. 5: 500 s from theta1(0) = -10 deg -----------------------------------------
     f5 = None
@@ -403,7 +395,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                         Column("stable"), Column("special")])
     branch_rows = []
     for r in rows:
-        mu = col.nontrivial(r["multipliers"]) if r.get("stable") is not None else None
+        mu = wb.nontrivial(r["multipliers"]) if r.get("stable") is not None else None
         slow = float(np.max(np.abs(mu))) if mu is not None and mu.size else None
         br_tab.add(r["k4"], r["period"], np.rad2deg(r["q1_max"]), slow, r["stable"],
                    r.get("special", ""))
@@ -533,18 +525,17 @@ def _bounded(stage: Stage, what: str, own: float, run):
 def _monodromy_norm(orbit) -> float:
     """|M|_2 of a collocated orbit's monodromy matrix (the conditioning of single
     shooting from it, see SHOOT_NORM_MAX)."""
-    sysm = col.system(orbit.model, len(orbit.mesh) - 1, orbit.options.degree, orbit.u)
-    return float(np.linalg.norm(sysm.monodromy(orbit.w, orbit.parameters,
-                                               np.diff(orbit.mesh)), 2))
+    return float(np.linalg.norm(orbit.system.monodromy(orbit.w, orbit.parameters,
+                                                       np.diff(orbit.mesh)), 2))
 
 
 def _shoot(model, orbit, v, options=SHOOT):
     """The independent re-check of a collocated orbit: Poincare shooting on the section
     (11) at the parameter values ``v``, started from two periods of the orbit."""
     tg, xg = orbit.sample(np.linspace(0, 1, 400))
-    g0, T0 = sh.guess_from_trajectory(np.r_[tg, tg[1:] + orbit.period],
+    g0, T0 = wb.guess_from_trajectory(np.r_[tg, tg[1:] + orbit.period],
                                       np.vstack([xg, xg[1:]]), SECTION)
-    return sh.poincare_orbit(model, g0, T0, v, SECTION, options=options)
+    return wb.poincare_orbit(model, g0, T0, v, SECTION, options=options)
 
 
 def _crossings_by_shooting(model, values, br, period_max: float, skip=(),
@@ -586,7 +577,7 @@ def _crossings_by_shooting(model, values, br, period_max: float, skip=(),
                         opts.replace(max_time=stage.cap(opts.max_time)))
             if not r_.success:
                 return np.nan, -1
-            mu = np.abs(col.nontrivial(r_.multipliers))
+            mu = np.abs(wb.nontrivial(r_.multipliers))
             return float(np.max(mu)), int(np.sum(mu > 1.0))
 
         steep = 0 < s_.index < len(br.rows) - 1
@@ -619,7 +610,7 @@ def _one_by_shooting(model, v, orbit, what: str, options=SHOOT) -> Check:
     """An LPC re-checked by Poincare shooting at the parameters ``v``: the orbit's
     non-trivial multiplier nearest 1 is 1 (the fold's double multiplier)."""
     r_ = _shoot(model, orbit, v, options)
-    mu = col.nontrivial(r_.multipliers) if r_.success else np.array([np.nan])
+    mu = wb.nontrivial(r_.multipliers) if r_.success else np.array([np.nan])
     gap = float(np.min(np.abs(mu - 1)))
     return Check(f"{what}: a shooting multiplier is 1", gap < 1e-3, gap, 0.0, 1e-3,
                  "|mu - 1| of the non-trivial shooting multiplier nearest 1")
@@ -628,28 +619,16 @@ def _one_by_shooting(model, v, orbit, what: str, options=SHOOT) -> Check:
 def _fold_by_one_parameter_branch(model, v, orbit, what: str,
                                   stage: Stage | None = None) -> Check:
     """A point of a fold curve re-located by a second method: the one-parameter cycle
-    branch in k4 through its orbit (pseudo-arclength, regular at a fold; the tangent
-    from a bordered solve with a random border), on which the fold is located by its
-    test function (the tangent's k4 component) instead of the extended system.  (Fixed-k4
-    solves, as on a finer mesh, are singular at a fold.)"""
+    branch in k4 through its orbit (:func:`workbench.recheck_fold`: pseudo-arclength,
+    regular at a fold), on which the fold is located by its test function (the
+    tangent's k4 component) instead of the extended system.  (Fixed-k4 solves, as on a
+    finer mesh, are singular at a fold.)"""
     k4 = v["k4"]
-    prob = cn.CycleProblem(model, "k4", v, orbit.w, orbit.mesh, orbit.options, orbit.u,
-                           adapt_every=0)
-    z0 = np.r_[orbit.w, k4]
-    W = prob.weights(z0)
-    t = prob.tangent_solve(z0, np.random.default_rng(0).standard_normal(z0.size))[0]
-    t /= np.sqrt(np.sum(W * t * t))
     stage = stage or Stage("re-check", None)
-    opts = cn.ContinuationOptions(ds=0.01, ds_max=0.02, max_steps=60, p_min=0.9 * k4,
-                                  p_max=1.1 * k4)
-    found = []
-    rep = prob.correct(z0 + 0.01 * t, W * t, opts.tol, opts.max_newton)
-    if rep.converged:                 # a regular point beside the fold, then both ways
-        prob.accept(rep.w)
-        for d in (-1, 1):
-            br = cn.continue_branch(prob, rep.w, d * t,
-                                    opts.replace(max_time=stage.cap(opts.max_time)))
-            found += [s_.parameter for s_ in br.specials("LPC")]
+    br = wb.recheck_fold(model, "k4", orbit, (0.9 * k4, 1.1 * k4), v,
+                         options=wb.ContinuationOptions(ds=0.01, ds_max=0.02, max_steps=60,
+                                                        max_time=stage.cap(120.0)))
+    found = [s_.parameter for s_ in br.specials("LPC")]
     near = min(found, key=lambda a: abs(a - k4), default=np.nan)
     err = abs(near - k4) / abs(k4)
     return Check(f"{what}: re-located at k4 = {near:.9g} on the one-parameter branch",
@@ -668,17 +647,16 @@ def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str,
     stage = stage or Stage("re-check", None)
     found, ntst = [], 2 * (len(orbit.mesh) - 1)
     for side in (-1, 1):
-        o = col.refine(orbit, dict(v, k4=k4 * (1 + side * 1e-3)), 2, adapt_passes=1)
+        o = wb.refine_orbit(orbit, dict(v, k4=k4 * (1 + side * 1e-3)), 2, adapt_passes=1)
         if not o.success:
             continue                  # at a fold, one side has no cycle
         fine = o.options.replace(ntst=len(o.mesh) - 1)
-        for d in (-1, 1):
-            br = analysis.continue_cycles(model, "k4", o, (k4 * 0.99, k4 * 1.01), v,
-                                          cn.ContinuationOptions(
-                                              ds=0.02, ds_max=0.05, max_steps=80,
-                                              max_time=stage.cap(120.0)),
-                                          collocation=fine, direction=d, adapt_every=0)
-            found += [s_.parameter for s_ in br.specials(kind)]
+        br = wb.continue_cycles(model, "k4", o, (k4 * 0.99, k4 * 1.01), v,
+                                options=wb.ContinuationOptions(ds=0.02, ds_max=0.05,
+                                                               max_steps=80,
+                                                               max_time=stage.cap(120.0)),
+                                collocation=fine, direction="both", adapt_every=0)
+        found += [s_.parameter for s_ in br.specials(kind)]
     near = min(found, key=lambda a: abs(a - k4), default=np.nan)
     err = abs(near - k4) / abs(k4)
     return Check(f"{what}: re-located at k4 = {near:.9g} on a twice finer mesh",
@@ -725,27 +703,21 @@ def _hopf_curves(model, values, hopf, say, fast=False, stage=None):
     own = 5.0 if fast else 30.0
     for i, h in enumerate(sorted(hopf.points, key=lambda h_: h_.value), start=1):
         for other, (lo, hi) in CURVES.items():
-            rows, specials = [], []
-            for d in (-1, 1):
-                what = f"the Hopf curve of HB{i} in ({other}, k4), direction {d:+d}"
-                if stage.expired:
-                    stage.cut(f"{what} not computed")
-                    continue
-                c = _bounded(stage, what, own, lambda t, h=h, o=other, d=d, lo=lo, hi=hi:
-                             cn.hopf_curve(model, h, o, values, bounds=(0.0, 200.0),
-                                           direction=d, options=cn.ContinuationOptions(
-                                               p_min=lo, p_max=hi, max_time=t, **opts)))
-                part = c.rows if d == 1 else c.rows[::-1]
-                rows += part if d == -1 or not rows else part[1:]
-                for s_ in c.special_points:
-                    if s_.kind in ("GH", "BT", "ZH"):
-                        r = c.rows[s_.index]
-                        specials.append({"kind": s_.kind, "k4": r["k4"], other: r[other],
-                                         "omega": r["omega"]})
-            if not rows:
+            what = f"the Hopf curve of HB{i} in ({other}, k4)"
+            if stage.expired:
+                stage.cut(f"{what} not computed")
                 continue
+            c = _bounded(stage, what, own, lambda t, h=h, o=other, lo=lo, hi=hi:
+                         wb.hopf_curve(model, o, h, {o: (lo, hi), "k4": (0.0, 200.0)},
+                                       values, direction="both",
+                                       options=wb.ContinuationOptions(max_time=t, **opts)))
+            if not c.rows:
+                continue
+            specials = [{"kind": s_.kind, "k4": c.rows[s_.index]["k4"],
+                         other: c.rows[s_.index][other], "omega": c.rows[s_.index]["omega"]}
+                        for s_ in c.special_points if s_.kind in ("GH", "BT", "ZH")]
             out = [{"k4": r["k4"], other: r[other], "omega": r["omega"],
-                    "l1_kuznetsov": r["l1_kuznetsov"]} for r in rows]
+                    "l1_kuznetsov": r["l1_kuznetsov"]} for r in c.rows]
             curves.append({"kind": "HB", "from": f"HB{i}", "parameters": [other, "k4"],
                            "rows": out, "special_points": specials})
             if other == "k3" and gritli.frictionless(values) and values["k2"] > 0:
@@ -760,16 +732,16 @@ def _hopf_curves(model, values, hopf, say, fast=False, stage=None):
 
 def _cycle_curves(model, values, sources, fast=False, stage=None):
     """The BPC and LPC points of the cycle branches continued in (k3, k4), both ways
-    (:func:`workbench.cycle_curves.cycle_curve`), with the cusps of cycles on the fold
-    curve and the reason each end ends; checks at a point half way along each half, by
-    a second method: a BPC point re-located on a twice finer mesh, an LPC point on the
+    (:func:`workbench.cycle_curve`), with the cusps of cycles on the fold curve and the
+    reason each end ends; checks at a point half way along each half, by a second
+    method: a BPC point re-located on a twice finer mesh, an LPC point on the
     one-parameter branch.  (Poincare shooting re-checks the points on the branches;
     along the BPC curve, near its turn in k3, several symmetric cycles lie close
     together and shooting from the curve's orbit converges to another one.)  Each curve
     and each re-check is capped by what is left of the ``stage`` budget."""
     stage = stage or Stage("curves", None)
     lo, hi = CURVES["k3"]
-    opts = cn.ContinuationOptions(p_min=lo, p_max=hi, ds=0.05, ds_max=1.0 if fast else 0.5,
+    opts = wb.ContinuationOptions(ds=0.05, ds_max=1.0 if fast else 0.5,
                                   max_steps=60 if fast else 300,
                                   max_time=10.0 if fast else 60.0, max_period_ratio=4.0)
     curves, checks, count = [], [], {}
@@ -778,50 +750,46 @@ def _cycle_curves(model, values, sources, fast=False, stage=None):
             continue
         count[kind] = count.get(kind, 0) + 1
         label = f"{kind}{count[kind]}"
-        rows, specials, ends = [], [], []
-        for d in (-1, 1):
-            what = f"the {label} curve in (k3, k4), direction {d:+d}"
+        what = f"the {label} curve in (k3, k4)"
+        if stage.expired:
+            stage.cut(f"{what} not computed")
+            curves.append({"kind": kind, "from": label, "parameters": ["k3", "k4"],
+                           "start_k4": sp_.parameter, "rows": [], "special_points": [],
+                           "ends": [{"status": "time_limit", "message": "not computed: "
+                                     "the stage budget was used up"}] * 2})
+            continue
+        c = _bounded(stage, what, opts.max_time, lambda t, sp_=sp_: wb.cycle_curve(
+            model, "k3", sp_, {"k3": (lo, hi), "k4": (0.0, 200.0)}, values,
+            options=opts.replace(max_time=t), direction="both"))
+        rows = [{"k3": r["k3"], "k4": r["k4"], "period": r["period"],
+                 "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
+                 "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
+                 **({"normal_form_b": r["normal_form_b"]} if kind == "LPC" else {})}
+                for r in c.rows]
+        specials = [{"kind": "CPC", "k3": c.rows[s_.index]["k3"],
+                     "k4": c.rows[s_.index]["k4"], "period": c.rows[s_.index]["period"]}
+                    for s_ in c.special_points if s_.kind == "CPC"]
+        ends = [{"status": half.status, "message": half.message} if not half.rows else
+                {"k3": half.rows[-1]["k3"], "k4": half.rows[-1]["k4"],
+                 "status": half.status, "message": half.message} for half in c.halves]
+        for half in c.halves:
+            if len(half.rows) <= 3:
+                continue
+            i = len(half.rows) // 2             # the re-check point: half way
+            r = half.rows[i]
+            vi, oi = dict(values, k3=r["k3"], k4=r["k4"]), half.orbit(i)
+            what = f"{label} curve at k3 = {r['k3']:.4f}, k4 = {r['k4']:.6f}"
             if stage.expired:
-                stage.cut(f"{what} not computed")
-                ends.append({"status": "time_limit", "message": "not computed: the stage "
-                             "budget was used up"})
+                stage.cut(f"{what} not re-checked")
                 continue
-            c = _bounded(stage, what, opts.max_time, lambda t, sp_=sp_, d=d: cyc.cycle_curve(
-                sp_, "k3", options=opts.replace(max_time=t), bounds=(0.0, 200.0),
-                direction=d))
-            if not c.rows:
-                ends.append({"status": c.status, "message": c.message})
-                continue
-            part = [{"k3": r["k3"], "k4": r["k4"], "period": r["period"],
-                     "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
-                     "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
-                     **({"normal_form_b": r["normal_form_b"]} if kind == "LPC" else {})}
-                    for r in c.rows]
-            rows = part[::-1] + rows if d == -1 else rows + (part[1:] if rows else part)
-            for s_ in c.special_points:
-                if s_.kind == "CPC":
-                    r = c.rows[s_.index]
-                    specials.append({"kind": "CPC", "k3": r["k3"], "k4": r["k4"],
-                                     "period": r["period"]})
-            end = c.rows[-1]
-            ends.append({"k3": end["k3"], "k4": end["k4"], "status": c.status,
-                         "message": c.message})
-            if len(c.rows) > 3:
-                i = len(c.rows) // 2             # the re-check point: half way
-                r = c.rows[i]
-                vi, oi = dict(values, k3=r["k3"], k4=r["k4"]), c.orbit(i)
-                what = f"{label} curve at k3 = {r['k3']:.4f}, k4 = {r['k4']:.6f}"
-                if stage.expired:
-                    stage.cut(f"{what} not re-checked")
-                    continue
-                if kind == "BPC":
-                    check = _relocated_on_finer_mesh(model, vi, oi, kind, what, stage)
-                else:
-                    check = _fold_by_one_parameter_branch(model, vi, oi, what, stage)
-                if stage.expired:         # the budget ended it: not a result of the check
-                    stage.cut(f"{what}: re-check cut short")
-                else:
-                    checks.append(check)
+            if kind == "BPC":
+                check = _relocated_on_finer_mesh(model, vi, oi, kind, what, stage)
+            else:
+                check = _fold_by_one_parameter_branch(model, vi, oi, what, stage)
+            if stage.expired:         # the budget ended it: not a result of the check
+                stage.cut(f"{what}: re-check cut short")
+            else:
+                checks.append(check)
         curves.append({"kind": kind, "from": label, "parameters": ["k3", "k4"],
                        "start_k4": sp_.parameter, "rows": rows, "special_points": specials,
                        "ends": ends})
@@ -855,8 +823,8 @@ def _gh_by_criticality(model, values, other, gh) -> Check:
     crit = []
     for dv in (-0.02, 0.02):
         v = dict(values, **{other: gh[other] * (1 + dv)})
-        r = st.hopf_points(model, "k4", (max(0.05, gh["k4"] * 0.8), gh["k4"] * 1.2), v,
-                           np.zeros(4))
+        r = wb.hurwitz_scan(model, "k4", np.zeros(4),
+                            (max(0.05, gh["k4"] * 0.8), gh["k4"] * 1.2), v)
         near = min(r.points, key=lambda h: abs(h.value - gh["k4"]), default=None)
         crit.append(near.criticality if near is not None else "none")
     return Check(f"GH on the HB curve at {other} = {gh[other]:.6g}, k4 = {gh['k4']:.6g}: "
@@ -932,18 +900,18 @@ def _fig5_study(model, values, orbit, c201, t_fig5) -> dict:
     t = np.arange(0, t_fig5 + dt / 2, dt)
     # the compiled fixed-step RK8, one step per 2 ms: within 4e-12 rad of DOP853 at rtol
     # 1e-13 over the 500 s (benchmarks/bench_simulation.py), CVODES at 1e-10 within 3e-8
-    so = sim.SimOptions(method="rk8")
+    so = wb.SimOptions(method="rk8")
     x_ic = gritli.theta_to_x([np.deg2rad(-10.0), 0, 0, 0], v5)
-    run = sim.simulate(model, x_ic, t, v5, options=so)
-    ref = sim.simulate(model, gritli.reference_ic(v5), t, v5, options=so)
+    run = wb.simulate(model, x_ic, t, v5, options=so)
+    ref = wb.simulate(model, gritli.reference_ic(v5), t, v5, options=so)
     qmax = np.deg2rad(c201["theta1_max_deg"])
-    tau_obs, peaks = sim.envelope_time_constant(run.t, run.x[:, 0], qmax,
+    tau_obs, peaks = wb.envelope_time_constant(run.t, run.x[:, 0], qmax,
                                              window=(0.2 * t_fig5, t_fig5))
     # The run from -10 deg stays ~10 % above the cycle's amplitude for the whole 500 s,
     # where the amplitude dynamics are nonlinear; -T/ln|mu| is the *linear* rate.  A run
     # started 1 % off the cycle isolates it:
-    near = sim.simulate(model, orbit.x0() * 1.01, t, v5, options=so)
-    tau_lin, _ = sim.envelope_time_constant(near.t, near.x[:, 0], qmax,
+    near = wb.simulate(model, orbit.x0() * 1.01, t, v5, options=so)
+    tau_lin, _ = wb.envelope_time_constant(near.t, near.x[:, 0], qmax,
                                          window=(0.2 * t_fig5, t_fig5))
     return {"run": run, "ref": ref, "near": near, "c201": c201, "peaks": peaks,
             "tau_obs": tau_obs, "tau_lin": tau_lin}
@@ -1136,7 +1104,7 @@ def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
         a.set_title(title)
     tau = c201["time_constant_s"]
     for (tp, yp), lab, mk in ((peaks, rf"peaks from $-10^\circ$ (fit {tau_obs:.0f} s)", "."),
-                              (sim.envelope_time_constant(near.t, near.x[:, 0],
+                              (wb.envelope_time_constant(near.t, near.x[:, 0],
                                                           np.deg2rad(c201["theta1_max_deg"]),
                                                           (0, near.t[-1]))[1],
                                f"peaks from 1 % off the cycle (fit {tau_lin:.0f} s)", "+")):

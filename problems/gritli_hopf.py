@@ -15,10 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import stability as st
-from workbench.core import complex_pairs
+import workbench as wb
+from workbench import Column, complex_pairs, positive, setting
 from workbench.models import gritli
-from workbench.models.base import positive, setting
 from workbench.problem import (
     Check,
     ProblemResult,
@@ -32,7 +31,6 @@ from workbench.problem import (
     problem_values,
     standard_checks_message,
 )
-from workbench.report import Column
 
 NAME = "gritli-hopf"
 DESCRIPTION = "Gritli 2017 App. 1: Routh-Hurwitz, Hopf points in k4, first Lyapunov coefficient"
@@ -63,7 +61,7 @@ PAPER_INTERVAL = (0.05, 60.0)
 
 
 def _hopf_rows(model, values, interval):
-    res = st.hopf_points(model, "k4", interval, values, np.zeros(4))
+    res = wb.hurwitz_scan(model, "k4", np.zeros(4), interval, values)
     return res, gritli.hopf_closed_form(values)
 
 
@@ -79,7 +77,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     # -- characteristic polynomial: symbolic Faddeev-LeVerrier vs (74) --------------
     with timer("charpoly"):
         say("characteristic polynomial (symbolic) vs (74)")
-        cp = st.charpoly_function(model, np.zeros(4))
+        cp = wb.charpoly_function(model, np.zeros(4))
         worst = 0.0
         for _ in range(50 if not fast else 10):
             draw = dict(values, delta1=0.0, delta2=0.0)    # (74) is friction-free
@@ -108,8 +106,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         for k4 in (10.0, values["k4"]):
             v = dict(values, k4=k4)
             coeffs = np.array(cp(model.p_vector(v))).ravel()
-            ra = st.routh_array(coeffs)
-            eig = np.linalg.eigvals(st.jacobian(model, np.zeros(4), v))
+            ra = wb.routh_array(coeffs)
+            eig = np.linalg.eigvals(wb.jacobian(model, np.zeros(4), v))
             c77 = gritli.routh_hurwitz_77(v)
             stable77 = c77["C1"] > 0 and c77["C2"] > 0
             if abs(eig.real.max()) > 1e-9:        # off the stability boundary
@@ -159,7 +157,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 checks.append(close(f"omega_{i}: general vs closed form (81)", h.omega,
                                     w_cf, 1e-11))
             else:   # with friction: the defining system's residual, checked directly
-                lam = np.linalg.eigvals(st.jacobian(model, np.zeros(4),
+                lam = np.linalg.eigvals(wb.jacobian(model, np.zeros(4),
                                                     dict(values, k4=h.value)))
                 gap = float(np.min(np.abs(lam - 1j * h.omega)))
                 checks.append(Check(f"k4_{i}: eigenvalue i omega of (10) at the Hopf point "
@@ -184,7 +182,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
             mid = dict(values, k4=0.5 * (pts[0].value + pts[1].value))
             checks.append(paper_check(
                 "stable between the Hopf points (paper, Sect. 2.4)",
-                np.linalg.eigvals(st.jacobian(model, np.zeros(4), mid)).real.max() < 0))
+                np.linalg.eigvals(wb.jacobian(model, np.zeros(4), mid)).real.max() < 0))
 
     # -- the override that reproduces the paper's numbers ------------------------------
     with timer("paper_override"):
@@ -325,7 +323,7 @@ def _stability_chart(model, values, n: int) -> dict:
     k3 = np.linspace(1.0, 60.0, n)
     k4 = np.geomspace(0.05, 60.0, n)     # even on the chart's log axis
     K3, K4 = np.meshgrid(k3, k4, indexing="ij")
-    ch = st.stability_chart(model, ("k3", k3), ("k4", k4), values, np.zeros(4))
+    ch = wb.stability_chart(model, ("k3", k3), ("k4", k4), values, np.zeros(4))
     J, maxre = ch.jacobians, ch.max_real
     c77 = np.empty_like(K3, dtype=bool)
     use77 = values["k2"] > 0 and gritli.frictionless(values)
@@ -335,7 +333,7 @@ def _stability_chart(model, values, n: int) -> dict:
                 c = gritli.routh_hurwitz_77(dict(values, k3=K3[i, j], k4=K4[i, j]))
                 c77[i, j] = c["C1"] > 0 and c["C2"] > 0
             else:
-                c77[i, j] = st.routh_array(np.poly(J[i, j])).stable
+                c77[i, j] = wb.routh_array(np.poly(J[i, j])).stable
     stable = maxre < 0
     # exclude cells adjacent to the boundary (grid resolution)
     edge = np.zeros_like(stable)
@@ -351,8 +349,8 @@ def _stability_chart(model, values, n: int) -> dict:
             lines[key] = k3 * cf[key] / values["k3"]   # (80): k4 linear in k3
     numeric = []
     for k3v in k3[:: max(1, n // 12)]:
-        r = st.hopf_points(model, "k4", (0.05, 60.0), dict(values, k3=k3v), np.zeros(4),
-                           options=st.HopfOptions(n_scan=801))
+        r = wb.hurwitz_scan(model, "k4", np.zeros(4), (0.05, 60.0), dict(values, k3=k3v),
+                            options=wb.HurwitzOptions(n_scan=801))
         numeric += [(k3v, h.value) for h in r.points]
     return {"k3": k3, "k4": k4, "stable": stable, "rh77": c77, "agreement": agreement,
             "lines": lines, "numeric": numeric, "n": n}
@@ -389,7 +387,7 @@ def _plot_loci(model, values, res):
     from workbench.plotting import figure, mark_point
 
     k4 = np.linspace(0.05, 40, 800)
-    re = np.array([np.sort(np.linalg.eigvals(st.jacobian(model, np.zeros(4),
+    re = np.array([np.sort(np.linalg.eigvals(wb.jacobian(model, np.zeros(4),
                                                          dict(values, k4=k)))).real
                    for k in k4])
     fig, ax = figure(1, 1, "column", 2.4)

@@ -31,7 +31,7 @@ def bautin():
 
 @pytest.fixture(scope="module")
 def analysis(bautin):
-    return wb.analyse(bautin, "mu", (-0.5, 0.5), {}, [0.0, 0.0])
+    return wb.analyse(bautin, "mu", [0.0, 0.0], (-0.5, 0.5), {})
 
 
 def test_the_readme_model_builds_and_evaluates():
@@ -41,7 +41,7 @@ def test_the_readme_model_builds_and_evaluates():
         rhs=[mu * x - y - x * (x ** 2 + y ** 2), x + mu * y - y * (x ** 2 + y ** 2)],
         inputs=None)
     np.testing.assert_allclose(m.rhs_numeric([1.0, 0.0], None, {"mu": 0.1}), [-0.9, 1.0])
-    h = wb.hopf_points(m, "mu", (-0.5, 0.5), {}, [0.0, 0.0]).points
+    h = wb.hopf_points(m, "mu", [0.0, 0.0], (-0.5, 0.5), {}).points
     assert len(h) == 1 and abs(h[0].value) < 1e-12 and h[0].omega == pytest.approx(1.0)
     assert h[0].criticality == "supercritical"
 
@@ -74,7 +74,7 @@ def test_a_one_parameter_model_continues_its_cycles():
                                   parameters={"mu": (mu, 0.0)},
                                   rhs=[mu * x - y - x * (x * x + y * y),
                                        x + mu * y - y * (x * x + y * y)])
-    h = wb.hopf_points(m, "mu", (-0.5, 0.5)).points[0]
+    h = wb.hopf_points(m, "mu", None, (-0.5, 0.5)).points[0]
     br = wb.continue_cycles(m, "mu", h, (-0.5, 0.5))
     assert br.success and br.rows[-1]["mu"] == pytest.approx(0.5)
     np.testing.assert_allclose(br.column("x_max")[2:], np.sqrt(br.column("mu")[2:]),
@@ -183,7 +183,7 @@ def test_equilibria_finds_distinct_points():
     r = wb.equilibria(m, [[2.0], [-3.0], [1.5]])
     assert sorted(float(p.x[0]) for p in r.points) == pytest.approx([-1.0, 1.0])
     br = wb.continue_equilibria(m, "lam", [1.0], (-1.0, 1.0), {"lam": 1.0},
-                                wb.ContinuationOptions(ds=0.05, ds_max=0.1))
+                                options=wb.ContinuationOptions(ds=0.05, ds_max=0.1))
     # from lam = -1 there is no equilibrium: a status, not an exception
     assert br.status == "start_failed"
     br = wb.continue_equilibria(m, "lam", [-1.0], (0.5, 2.0))
@@ -207,7 +207,7 @@ def test_the_paper_model_goes_through_the_same_calls():
     m = gritli.closed_loop()
     vals = m.param_values()
     cf = gritli.hopf_closed_form(vals)
-    h = wb.hopf_points(m, "k4", (0.05, 30.0), vals, np.zeros(4),
+    h = wb.hopf_points(m, "k4", np.zeros(4), (0.05, 30.0), vals,
                        options=wb.ContinuationOptions(ds=0.5, ds_max=2.0))
     got = sorted(p.value for p in h.points)
     ref = sorted(cf[k] for k in ("k4_1", "k4_2") if k in cf and 0.05 < cf[k] < 30)
@@ -289,7 +289,7 @@ def test_the_aguilar_pendulum_goes_through_equilibria():
 def test_the_example_off_its_defaults(bautin, beta, lo):
     """Random legitimate beta and range: HB at 0 with l1 = 2 beta, LPC at -beta^2 / 4
     when it lies inside the range (a closed form that holds for every beta > 0)."""
-    a = wb.analyse(bautin, "mu", (lo, 0.5), {"beta": beta}, [0.0, 0.0])
+    a = wb.analyse(bautin, "mu", [0.0, 0.0], (lo, 0.5), {"beta": beta})
     sp = {d["kind"]: d for d in a.special_points()}
     assert abs(sp["HB"]["mu"]) < 1e-12
     assert sp["HB"]["l1_kuznetsov"] == pytest.approx(2 * beta, rel=1e-9)
@@ -300,7 +300,7 @@ def test_the_example_off_its_defaults(bautin, beta, lo):
 def test_a_start_refuses_other_parameter_values(bautin):
     """A Hopf point carries the parameters it was found at: other values are refused by
     name, not silently used or ignored."""
-    h = wb.hopf_points(bautin, "mu", (-0.5, 0.5), {"beta": 1.0}, [0, 0]).points[0]
+    h = wb.hopf_points(bautin, "mu", [0, 0], (-0.5, 0.5), {"beta": 1.0}).points[0]
     with pytest.raises(InputError, match="params.*Hopf point.*beta = 1"):
         wb.continue_cycles(bautin, "mu", h, (-0.5, 0.5), {"beta": 2.0})
     assert wb.continue_cycles(bautin, "mu", h, (-0.5, 0.5), {"beta": 1.0}).success
@@ -369,7 +369,7 @@ def pitchfork_file(tmp_path_factory):
 @pytest.fixture(scope="module")
 def pitchfork(pitchfork_file):
     m = wb.load_model(pitchfork_file)
-    return m, wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0])
+    return m, wb.analyse(m, "mu", [0.0, 0.0, 0.0], (-0.5, 1.0), {})
 
 
 def test_the_diagram_switches_at_a_branch_point_and_follows_its_hopf_cycles(pitchfork):
@@ -405,15 +405,15 @@ def test_the_diagram_switches_at_a_branch_point_and_follows_its_hopf_cycles(pitc
 
 def test_the_depth_limits_what_starts_from_special_points(pitchfork):
     m, full = pitchfork
-    one = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], depth=1)
+    one = wb.analyse(m, "mu", [0.0, 0.0, 0.0], (-0.5, 1.0), {}, depth=1)
     assert [b[0] for b in one.branches] == ["EQ1", "EQ2", "EQ3"]     # HB1: no cycles
     assert {d["label"] for d in one.special_points()} == {"BP1", "HB1"}
-    zero = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], depth=0)
+    zero = wb.analyse(m, "mu", [0.0, 0.0, 0.0], (-0.5, 1.0), {}, depth=0)
     assert [b[0] for b in zero.branches] == ["EQ1"]
     assert [d["label"] for d in zero.special_points()] == ["BP1"]
     assert full.summary()["branches"][3]["from"] == "HB1"
     with pytest.raises(InputError, match="depth"):
-        wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], depth=-1)
+        wb.analyse(m, "mu", [0.0, 0.0, 0.0], (-0.5, 1.0), {}, depth=-1)
 
 
 def test_lorenz_branch_point_then_hopf_points_on_both_switched_branches(tmp_path_factory):
@@ -423,7 +423,7 @@ def test_lorenz_branch_point_then_hopf_points_on_both_switched_branches(tmp_path
     (from lambda^3 + (sigma + b + 1) lambda^2 + b (sigma + rho) lambda
     + 2 b sigma (rho - 1))."""
     m = wb.load_model(_model_file(tmp_path_factory, "lorenz", LORENZ))
-    a = wb.analyse(m, "rho", (0.0, 30.0), {}, [0.0, 0.0, 0.0], depth=1)
+    a = wb.analyse(m, "rho", [0.0, 0.0, 0.0], (0.0, 30.0), {}, depth=1)
     assert a.success, a.message
     s, b = 10.0, 8.0 / 3.0
     rho_h = s * (s + b + 3) / (s - b - 1)
@@ -453,7 +453,7 @@ def test_lorenz_branch_point_then_hopf_points_on_both_switched_branches(tmp_path
 
 def test_a_point_met_from_two_branches_is_labelled_and_followed_once(tmp_path_factory):
     m = wb.load_model(_model_file(tmp_path_factory, "three_lines", THREE_LINES))
-    a = wb.analyse(m, "mu", (-1.0, 2.0), {}, [0.0], depth=2)
+    a = wb.analyse(m, "mu", [0.0], (-1.0, 2.0), {}, depth=2)
     assert a.success, a.message
     bps = [d for d in a.special_points() if d["kind"] == "BP"]
     got = sorted((round(d["mu"], 6), round(d["x"]["x"], 6)) for d in bps)
@@ -481,7 +481,7 @@ def test_user_points_and_stops_end_and_mark_branches():
                                   parameters={"mu": (mu, 0.0)},
                                   rhs=[(mu - r2) * x - w * y, w * x + (mu - r2) * y])
     opts = wb.ContinuationOptions(stops=(-0.2, 0.3), period_max=9.0)
-    a = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0], options=opts)
+    a = wb.analyse(m, "mu", [0.0, 0.0], (-0.5, 1.0), {}, options=opts)
     assert a.success, a.message
     uz = [d for d in a.special_points() if d["kind"] == "USER"]
     assert [d["label"] for d in uz] == ["UZ1", "UZ2", "UZ3"]
@@ -493,7 +493,7 @@ def test_user_points_and_stops_end_and_mark_branches():
     assert T[-1] > 9.0 >= T[-2] and "period_max" in cy.message
     assert cy.rows[-1]["mu"] == pytest.approx(2 * (1 - 2 * np.pi / T[-1]), rel=1e-6)
     box = wb.ContinuationOptions(state_bounds=(("x", -0.5, 0.5),))
-    b = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0], options=box)
+    b = wb.analyse(m, "mu", [0.0, 0.0], (-0.5, 1.0), {}, options=box)
     cy = b.branch("CY2")
     xm = cy.column("x_max")
     assert b.success and xm[-1] > 0.5 >= xm[-2] and "x left [-0.5, 0.5]" in cy.message
@@ -715,7 +715,7 @@ def test_the_hopf_start_check_extrapolates_the_period_of_a_fast_family():
     m = wb.Model.from_expressions(name="fast", states={"x": x, "y": y},
                                   parameters={"mu": (mu, 0.0)},
                                   rhs=[(mu - r2) * x - w * y, w * x + (mu - r2) * y])
-    a = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0])
+    a = wb.analyse(m, "mu", [0.0, 0.0], (-0.5, 1.0), {})
     cy = a.branch("CY2")
     mu1, T1 = cy.rows[1]["mu"], cy.rows[1]["period"]
     assert T1 == pytest.approx(2 * np.pi * (1 + 100 * mu1), rel=1e-8)
@@ -729,7 +729,7 @@ def test_a_state_stop_ends_an_equilibrium_branch(pitchfork):
     mu = 1/4; the mirror branch x = -sqrt(mu) stays inside and reaches the bound."""
     m, _a = pitchfork
     opts = wb.ContinuationOptions(state_bounds=(("x", -1.5, 0.5),))
-    a = wb.analyse(m, "mu", (-0.5, 1.0), {}, [0.0, 0.0, 0.0], options=opts, depth=1)
+    a = wb.analyse(m, "mu", [0.0, 0.0, 0.0], (-0.5, 1.0), {}, options=opts, depth=1)
     assert a.success, a.message
     up, down = a.branch("EQ2"), a.branch("EQ3")
     if up.rows[-1]["x"][0] < 0:
@@ -742,7 +742,7 @@ def test_a_state_stop_ends_an_equilibrium_branch(pitchfork):
 
 
 def test_the_first_branch_goes_both_ways_from_an_interior_start(bautin):
-    a = wb.analyse(bautin, "mu", (-0.5, 0.5), {}, [0.0, 0.0], start=0.2, depth=1)
+    a = wb.analyse(bautin, "mu", [0.0, 0.0], (-0.5, 0.5), {}, at=0.2, depth=1)
     assert a.success, a.message
     (l1, f1, up), (l2, f2, down) = a.branches[:2]
     assert (l1, f1, l2, f2) == ("EQ1", None, "EQ2", None)
@@ -758,7 +758,7 @@ def test_without_an_equilibrium_at_lo_the_branch_starts_at_hi():
     x, mu = ca.SX.sym("x"), ca.SX.sym("mu")
     m = wb.Model.from_expressions(name="fold", states={"x": x},
                                   parameters={"mu": (mu, 0.0)}, rhs=[mu - x ** 2])
-    a = wb.analyse(m, "mu", (-1.0, 1.0), {}, [1.0])
+    a = wb.analyse(m, "mu", [1.0], (-1.0, 1.0), {})
     assert a.success and "starts at mu = 1" in a.message, a.message
     br = a.branch("EQ1")
     assert br.rows[0]["mu"] == pytest.approx(1.0) and br.rows[-1]["mu"] == pytest.approx(1.0)

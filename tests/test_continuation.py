@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from reference_systems import fold, hopf_normal_form
 
+import workbench as wb
 from workbench import collocation as C
 from workbench import continuation as K
 from workbench import stability as S
@@ -27,7 +28,7 @@ def test_fold_is_detected_and_located():
 
 def _cycle_branch(scale_y=1.0, stops=()):
     m = hopf_normal_form(scale_y=scale_y)
-    h = S.hopf_points(m, "alpha", (-0.5, 0.5), {}, np.zeros(2)).points[0]
+    h = S.hurwitz_scan(m, "alpha", np.zeros(2), (-0.5, 0.5), {}).points[0]
     return m, K.cycle_branch_from_hopf(
         m, h, {}, dlam=1e-6, collocation=C.CollocationOptions(ntst=10, degree=4),
         options=K.ContinuationOptions(ds=0.05, ds_max=0.3, p_max=1.0, stops=stops))
@@ -81,7 +82,7 @@ def test_options_validate_themselves():
 def test_gritli_branch_starts_at_the_hopf_point_and_loses_stability_at_a_bpc():
     m = gritli.closed_loop()
     v = m.param_values()
-    h = S.hopf_points(m, "k4", (10, 40), v, np.zeros(4)).points[0]
+    h = S.hurwitz_scan(m, "k4", np.zeros(4), (10, 40), v).points[0]
     br = K.cycle_branch_from_hopf(m, h, v, amplitude=0.05,
                                   collocation=C.CollocationOptions(ntst=20, degree=4),
                                   options=K.ContinuationOptions(ds=0.05, ds_max=0.2,
@@ -103,8 +104,8 @@ def test_switching_at_a_pitchfork_of_equilibria_follows_x_squared_equals_mu():
     bp = br.specials("BP")
     assert len(bp) == 1 and abs(bp[0].parameter) < 1e-8
     for d in (1, -1):
-        new = K.switch_branch(bp[0], K.ContinuationOptions(ds=0.02, ds_max=0.1,
-                                                             p_min=-0.5, p_max=0.5),
+        new = wb.switch_branch(m, "mu", bp[0], (-0.5, 0.5),
+                               options=K.ContinuationOptions(ds=0.02, ds_max=0.1),
                                direction=d)
         assert new.success, new.message
         rows = new.rows[1:]
@@ -124,13 +125,12 @@ def test_switching_at_a_pitchfork_of_cycles_follows_the_closed_form():
     X = np.c_[np.cos(2 * np.pi * tau), np.sin(2 * np.pi * tau), 0 * tau]
     o = C.solve_orbit(m, (tau * 2 * np.pi, X, 2 * np.pi), {"mu": -0.3}, options=copts)
     assert o.success
-    import workbench as wb
 
     br = wb.continue_cycles(m, "mu", o, (-0.3, 0.4), collocation=copts)
     bpc = br.specials("BPC")
     assert len(bpc) == 1 and abs(bpc[0].parameter) < 1e-7      # exp(2 pi mu) = 1
-    new = K.switch_branch(bpc[0], K.ContinuationOptions(ds=0.02, ds_max=0.1, p_min=-0.3,
-                                                          p_max=0.4, stops=(0.25,)))
+    new = wb.switch_branch(m, "mu", bpc[0], (-0.3, 0.4),
+                           options=K.ContinuationOptions(ds=0.02, ds_max=0.1, stops=(0.25,)))
     assert new.success, new.message
     rows = new.rows[1:]
     mu = np.array([r["mu"] for r in rows])
@@ -140,7 +140,7 @@ def test_switching_at_a_pitchfork_of_cycles_follows_the_closed_form():
     user = new.specials("USER")[0]
     assert new.rows[user.index]["w_min"] == pytest.approx(0.5, rel=1e-6)   # w = sqrt(mu)
     with pytest.raises(InputError, match="BP, BPC or PD"):
-        K.switch_branch(br.special_points[-1])
+        wb.switch_branch(m, "mu", br.special_points[-1], (-0.3, 0.4))
 
 
 def test_hopf_curve_of_the_bautin_normal_form_finds_its_generalised_hopf_point():
@@ -148,13 +148,11 @@ def test_hopf_curve_of_the_bautin_normal_form_finds_its_generalised_hopf_point()
     the curve in (mu, beta) is mu = 0 and its GH point is beta = 0."""
     from pathlib import Path
 
-    import workbench as wb
 
     m = wb.load_model(Path(__file__).resolve().parent.parent / "examples" / "bautin.py")
-    h = wb.hopf_points(m, "mu", (-0.5, 0.5), {"beta": 1.0}, [0, 0]).points[0]
-    c = K.hopf_curve(m, h, "beta", {"beta": 1.0}, direction=-1,
-                     options=K.ContinuationOptions(ds=0.05, ds_max=0.2, p_min=-1.0,
-                                                   p_max=1.5))
+    h = wb.hopf_points(m, "mu", [0, 0], (-0.5, 0.5), {"beta": 1.0}).points[0]
+    c = wb.hopf_curve(m, "beta", h, (-1.0, 1.5), {"beta": 1.0}, direction=-1,
+                      options=K.ContinuationOptions(ds=0.05, ds_max=0.2))
     assert c.success, c.message
     rows = c.rows
     np.testing.assert_allclose([r["mu"] for r in rows], 0.0, atol=1e-12)
@@ -171,13 +169,12 @@ def test_a_hopf_curve_ends_at_a_bogdanov_takens_point():
     """BT normal form: the Hopf curve b1 = 0, omega = sqrt(-b2) ends at b1 = b2 = 0."""
     from reference_systems import bogdanov_takens
 
-    import workbench as wb
 
     m = bogdanov_takens()
-    hp = wb.hopf_points(m, "b1", (-0.3, 0.3), {"b2": -0.5}, [0.0, 0.0])
+    hp = wb.hopf_points(m, "b1", [0.0, 0.0], (-0.3, 0.3), {"b2": -0.5})
     assert len(hp.points) == 1 and hp.points[0].value == pytest.approx(0.0, abs=1e-14)
-    c = K.hopf_curve(m, hp.points[0], "b2", {"b2": -0.5},
-                     options=K.ContinuationOptions(p_min=-1.0, p_max=0.5, ds_max=0.1))
+    c = wb.hopf_curve(m, "b2", hp.points[0], (-1.0, 0.5), {"b2": -0.5},
+                      options=K.ContinuationOptions(ds_max=0.1))
     assert c.success and "Bogdanov-Takens" in c.message, c.message
     # the last row is the first past the BT point; the BT row itself is checked below
     # (there omega = sqrt(-b2) amplifies the corrector's 1e-10 in b2 to 1e-5 in omega)
@@ -197,12 +194,11 @@ def test_a_hopf_curve_passes_a_zero_hopf_point_and_no_false_gh():
     l1 has a pole (its sign changes through infinity): a ZH, and no GH."""
     from reference_systems import zero_hopf
 
-    import workbench as wb
 
     m = zero_hopf()
-    hp = wb.hopf_points(m, "b2", (-0.5, 0.0), {"b1": -0.04}, [0.2, 0.0, 0.0])
-    c = K.hopf_curve(m, hp.points[0], "b1", {"b1": -0.04},
-                     options=K.ContinuationOptions(p_min=-0.2, p_max=0.0, ds_max=0.05))
+    hp = wb.hopf_points(m, "b2", [0.2, 0.0, 0.0], (-0.5, 0.0), {"b1": -0.04})
+    c = wb.hopf_curve(m, "b1", hp.points[0], (-0.2, 0.0), {"b1": -0.04},
+                      options=K.ContinuationOptions(ds_max=0.05))
     assert c.success, c.message
     b1, b2 = c.column("b1"), c.column("b2")
     np.testing.assert_allclose(b1, -b2 ** 2, atol=1e-9)
@@ -218,7 +214,6 @@ def test_a_hopf_curve_passes_a_zero_hopf_point_and_no_false_gh():
 def test_switching_at_a_period_doubling_follows_the_doubled_closed_form():
     from reference_systems import period_doubling
 
-    import workbench as wb
 
     m = period_doubling()
     copts = C.CollocationOptions(ntst=20, degree=4)
@@ -233,8 +228,8 @@ def test_switching_at_a_period_doubling_follows_the_doubled_closed_form():
     br = wb.continue_cycles(m, "mu", o, (-0.3, 0.3), collocation=copts)
     pd = br.specials("PD")
     assert len(pd) == 1 and abs(pd[0].parameter) < 1e-7
-    new = K.switch_branch(pd[0], K.ContinuationOptions(ds=0.02, ds_max=0.1, p_min=-0.3,
-                                                       p_max=0.3))
+    new = wb.switch_branch(m, "mu", pd[0], (-0.3, 0.3),
+                           options=K.ContinuationOptions(ds=0.02, ds_max=0.1))
     assert new.success, new.message
     rows = new.rows[1:]
     np.testing.assert_allclose([r["period"] for r in rows], 4 * np.pi, rtol=1e-9)
@@ -246,7 +241,7 @@ def test_switching_at_a_period_doubling_follows_the_doubled_closed_form():
                                np.sqrt([r["mu"] for r in away]), rtol=1e-6)
     assert rows[-1]["mu"] == pytest.approx(0.3) and rows[-1]["stable"]
     via = wb.continue_cycles(m, "mu", pd[0], (-0.3, 0.3),        # the same from the API
-                             K.ContinuationOptions(ds=0.02, ds_max=0.1))
+                             options=K.ContinuationOptions(ds=0.02, ds_max=0.1))
     assert via.success and via.rows[-1]["period"] == pytest.approx(4 * np.pi, rel=1e-9)
 
 
@@ -255,7 +250,6 @@ def _model(name, states, params, rhs):
     """A model from expressions: ``rhs(x, p)`` with dicts of symbols."""
     import casadi as ca
 
-    import workbench as wb
 
     xs = {s: ca.SX.sym(s) for s in states}
     ps = {k: ca.SX.sym(k) for k in params}
@@ -420,7 +414,7 @@ def test_a_hopf_point_on_a_switched_branch_carries_its_data():
                               options=opts)
     (bp,) = br.specials("BP")
     assert abs(bp.parameter) < 1e-9 and not br.specials("HB")
-    other = K.switch_branch(bp, opts)
+    other = wb.switch_branch(m, "mu", bp, (-0.5, 0.8), options=opts)
     hbs = other.specials("HB")
     assert len(hbs) == 1, other.message
     hb = hbs[0]

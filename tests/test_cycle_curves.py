@@ -37,7 +37,7 @@ def _circle_orbit(m, p, n_states=2):
 
 @pytest.fixture(scope="module")
 def bautin_lpc():
-    an = wb.analyse(bautin.model(), "mu", (-0.5, 0.5), {}, [0.0, 0.0])
+    an = wb.analyse(bautin.model(), "mu", [0.0, 0.0], (-0.5, 0.5), {})
     cycles = [br for _lab, _frm, br in an.branches if br.kind == "cycle"]
     return cycles[0].specials("LPC")[0]
 
@@ -45,13 +45,12 @@ def bautin_lpc():
 def test_the_fold_curve_of_the_bautin_form_is_mu_minus_beta_squared_over_4(bautin_lpc):
     """r' = r (mu + beta r^2 - r^4): folds of cycles at mu = -beta^2 / 4, r^2 = beta / 2,
     period 2 pi; towards beta = 0 the curve ends at the generalised Hopf point."""
-    up = wb.cycle_curve(bautin_lpc, "beta",
-                        options=K.ContinuationOptions(p_min=-1.0, p_max=2.0, ds_max=0.2,
-                                                      tol=1e-12))
+    m = bautin.model()
+    up = wb.cycle_curve(m, "beta", bautin_lpc, (-1.0, 2.0),
+                        options=K.ContinuationOptions(ds_max=0.2, tol=1e-12))
     assert up.success and "bound beta = 2" in up.message
-    down = wb.cycle_curve(bautin_lpc, "beta", direction=-1,
-                          options=K.ContinuationOptions(p_min=-1.0, p_max=2.0, ds_max=0.2,
-                                                      tol=1e-12))
+    down = wb.cycle_curve(m, "beta", bautin_lpc, (-1.0, 2.0), direction=-1,
+                          options=K.ContinuationOptions(ds_max=0.2, tol=1e-12))
     assert down.success and "generalised Hopf point" in down.message, down.message
     for c in (up, down):
         beta, mu, r = c.column("beta"), c.column("mu"), _radii(c)
@@ -78,8 +77,8 @@ def test_a_cusp_of_cycles_is_located_on_the_fold_curve():
                             collocation=COPTS)
     lpc = br.specials("LPC")[0]
     assert lpc.parameter == pytest.approx(2 * 0.1 ** 1.5, abs=1e-9)     # s = -sqrt(0.1)
-    c = wb.cycle_curve(lpc, "b2", direction=-1,
-                       options=K.ContinuationOptions(p_min=-1.0, p_max=0.3, ds_max=0.1))
+    c = wb.cycle_curve(m, "b2", lpc, (-1.0, 0.3), direction=-1,
+                       options=K.ContinuationOptions(ds_max=0.1))
     assert c.success, c.message
     s = _radii(c) ** 2 - 1
     np.testing.assert_allclose(c.column("b2"), 3 * s ** 2, atol=1e-8)
@@ -99,25 +98,33 @@ def test_the_branch_point_curve_of_a_symmetric_pitchfork_of_cycles():
     br = wb.continue_cycles(m, "mu", o, (-0.3, 0.4), {"nu": 0.5}, collocation=COPTS)
     bpc = br.specials("BPC")[0]
     assert bpc.parameter == pytest.approx(0.25, abs=1e-8)
-    rows = []
-    for d in (-1, 1):
-        c = wb.cycle_curve(bpc, "nu", direction=d,
-                           options=K.ContinuationOptions(p_min=-0.8, p_max=0.8, ds_max=0.1,
-                                                         tol=1e-12))
-        assert c.success and "bound nu" in c.message, c.message
-        rows += c.rows
+    c = wb.cycle_curve(m, "nu", bpc, (-0.8, 0.8), direction="both",
+                       options=K.ContinuationOptions(ds_max=0.1, tol=1e-12))
+    assert c.success and c.message.count("bound nu") == 2, c.message
+    rows = c.rows               # both halves joined through the start, which is once
+    assert len(rows) == len(c.backward.rows) + len(c.forward.rows) - 1
     nu, mu = np.array([r["nu"] for r in rows]), np.array([r["mu"] for r in rows])
-    assert nu.min() == pytest.approx(-0.8) and nu.max() == pytest.approx(0.8)
+    assert nu[0] == pytest.approx(-0.8) and nu[-1] == pytest.approx(0.8)
+    assert np.all(np.diff(nu) > 0)
     np.testing.assert_allclose(mu, nu ** 2, atol=1e-9)
     np.testing.assert_allclose([r["period"] for r in rows], 2 * np.pi, rtol=1e-9)
     assert max(abs(r["w_max"]) for r in rows) < 1e-9       # the symmetric cycle, w = 0
 
 
 def test_bad_starts_are_refused(bautin_lpc):
+    m = bautin.model()
     with pytest.raises(InputError, match="other"):
-        wb.cycle_curve(bautin_lpc, "mu")
+        wb.cycle_curve(m, "mu", bautin_lpc, (-1.0, 2.0))
     hb = K.SpecialPoint("HB", 0, 0.0)
     with pytest.raises(InputError, match="an LPC or BPC point"):
-        wb.cycle_curve(hb, "beta")
-    with pytest.raises(InputError, match="direction"):
-        wb.cycle_curve(bautin_lpc, "beta", direction=0)
+        wb.cycle_curve(m, "beta", hb, (-1.0, 2.0))
+    for d in (0, "sideways"):
+        with pytest.raises(InputError, match="direction"):
+            wb.cycle_curve(m, "beta", bautin_lpc, (-1.0, 2.0), direction=d)
+    with pytest.raises(InputError, match="options.p_max"):      # one source of a range
+        wb.cycle_curve(m, "beta", bautin_lpc, (-1.0, 2.0),
+                       options=K.ContinuationOptions(p_max=1.0))
+    with pytest.raises(InputError, match=r"start beta"):        # beta = 1 outside
+        wb.cycle_curve(m, "beta", bautin_lpc, (-1.0, 0.5))
+    with pytest.raises(InputError, match="params"):             # not the point's beta
+        wb.cycle_curve(m, "beta", bautin_lpc, (-1.0, 2.0), {"beta": 0.5})

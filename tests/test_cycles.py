@@ -156,7 +156,7 @@ def test_cycles_running_into_a_homoclinic_orbit_end_there_with_no_false_points()
     its period has grown, and no LPC, BPC, PD or NS is reported among its orbits
     (the trivial multiplier is lost on the last ones, which are marked inaccurate)."""
     m = bogdanov_takens()
-    an = wb.analyse(m, "b1", (-0.5, 0.5), {"b2": -0.5}, [0, 0])
+    an = wb.analyse(m, "b1", [0, 0], (-0.5, 0.5), {"b2": -0.5})
     cy = [br for _lab, _f, br in an.branches if br.kind == "cycle"]
     assert len(cy) == 1
     br = cy[0]
@@ -186,7 +186,7 @@ def test_a_relaxation_oscillation_needs_no_ntst():
     reference has none: by the symmetry (x, y, a) -> (-x, -y, -a) the canard explosions
     are monotone).  A point on the grown mesh rebuilds its orbit."""
     m = bvp()
-    an = wb.analyse(m, "a", (-1.5, 1.5), {}, [1.5, 1.5 - 1.5 ** 3 / 3])
+    an = wb.analyse(m, "a", [1.5, 1.5 - 1.5 ** 3 / 3], (-1.5, 1.5), {})
     cy = [br for _lab, _f, br in an.branches if br.kind == "cycle"]
     assert len(cy) == 1
     for br in cy:

@@ -175,7 +175,7 @@ def test_alonso_anticontrol_hopf_closed_form_is_the_general_one():
     m = alonso.anticontrol().restrict(("q1", "q3", "q4"))
     vals = m.param_values({"sigma_c2": 0.0})
     cf = alonso.hopf_closed_form(vals)
-    h = wb.hopf_points(m, "k1", (-20.0, 0.0), vals, np.zeros(3)).points
+    h = wb.hopf_points(m, "k1", np.zeros(3), (-20.0, 0.0), vals).points
     assert len(h) == 1
     assert h[0].value == pytest.approx(cf["k1"], rel=1e-10)
     assert h[0].omega == pytest.approx(cf["omega"], rel=1e-10)

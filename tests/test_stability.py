@@ -110,7 +110,7 @@ def test_first_lyapunov_is_invariant_under_orthogonal_embedding():
 def test_hopf_points_of_planar_normal_form():
     """x' = a x - w y - x r^2: Hopf at a = 0, supercritical, omega = w, dmu = 1."""
     m = _planar(([0, 0, 0], [-1, 0, -1, 0], [0, 0, 0], [0, -1, 0, -1]))
-    r = S.hopf_points(m, "alpha", (-1.0, 0.7), {"omega": 1.3}, np.zeros(2))
+    r = S.hurwitz_scan(m, "alpha", np.zeros(2), (-1.0, 0.7), {"omega": 1.3})
     assert len(r.points) == 1
     h = r.points[0]
     assert abs(h.value) < 1e-12 and h.omega == pytest.approx(1.3)
@@ -123,7 +123,7 @@ def test_gritli_hopf_general_method_matches_closed_form_and_moves_with_I1():
     for I1 in (0.0314, 0.02, 0.06):
         v = m.param_values({"I1": I1})
         cf = gritli.hopf_closed_form(v)
-        pts = S.hopf_points(m, "k4", (0.05, 60), v, np.zeros(4)).points
+        pts = S.hurwitz_scan(m, "k4", np.zeros(4), (0.05, 60), v).points
         assert [p.value for p in pts] == pytest.approx([cf["k4_1"], cf["k4_2"]], rel=1e-11)
         assert [p.omega for p in pts] == pytest.approx([cf["omega1"], cf["omega2"]],
                                                        rel=1e-11)
@@ -132,7 +132,7 @@ def test_gritli_hopf_general_method_matches_closed_form_and_moves_with_I1():
 def test_eigenvalue_derivative_matches_finite_difference():
     m = gritli.closed_loop()
     v = m.param_values()
-    h = S.hopf_points(m, "k4", (10, 40), v, np.zeros(4)).points[0]
+    h = S.hurwitz_scan(m, "k4", np.zeros(4), (10, 40), v).points[0]
 
     def crit(k4):
         lam = np.linalg.eigvals(S.jacobian(m, np.zeros(4), dict(v, k4=k4)))

@@ -1,15 +1,34 @@
 """The public analysis calls on any :class:`~workbench.models.base.Model`.
 
-These are the entry points a user's model goes through (the three paper models go
-through the same ones)::
+Every call takes its arguments in one order (see :mod:`workbench`)::
 
-    equilibria(model, x0, params)                       Newton from one or more guesses
-    hopf_points(model, "mu", (lo, hi), params, x0)      on the equilibrium branch from x0
-    continue_equilibria(model, "mu", x0, (lo, hi), params, options)
-    continue_cycles(model, "mu", start, (lo, hi), params, options)
-    analyse(model, "mu", (lo, hi), params, x0)          the whole diagram, labelled:
+    call(model, parameter, start, interval, params=None, *, options=None, ...)
+
+``parameter`` is the continued parameter (for a curve in two parameters: the second
+one, beside the start's own); ``start`` is where the computation starts (a state guess,
+a Hopf point, a special point or an orbit); ``interval`` is the parameter range, the only
+place a range comes from; ``params`` are the other parameter values (defaults where
+absent; refused when they differ from the values a start point carries); everything
+after ``*`` is a keyword.  A call without a parameter or a range drops that argument
+and keeps the order::
+
+    equilibria(model, start, params)                    Newton from one or more guesses
+    hopf_points(model, "mu", start, (lo, hi), params)   on the equilibrium branch
+    continue_equilibria(model, "mu", start, (lo, hi), params, options=...)
+    continue_cycles(model, "mu", start, (lo, hi), params, options=...)
+    switch_branch(model, "mu", bp, (lo, hi), params)    the other branch at BP, BPC, PD
+    hopf_curve(model, "beta", hopf, (lo, hi), params)   Hopf points in (mu, beta)
+    cycle_curve(model, "beta", lpc, (lo, hi), params)   LPC or BPC points in (mu, beta)
+    recheck_fold(model, "mu", orbit, (lo, hi), params)  the one-parameter branch through
+                                                        a fold of cycles, both ways
+    analyse(model, "mu", start, (lo, hi), params)       the whole diagram, labelled:
                                                         switching at BP, BPC, PD, cycles
                                                         from every Hopf point, to a depth
+
+``direction="both"`` (continue_equilibria, continue_cycles from an orbit, a BP, BPC or
+PD, switch_branch, hopf_curve, cycle_curve) continues both ways from the start and joins
+the two halves into one :class:`TwoWayResult` (its rows run from the end of the
+backward half through the start to the end of the forward half).
 
 ``start`` of :func:`continue_cycles` is a Hopf point (:class:`HopfPoint`, or the HB
 :class:`SpecialPoint` of an equilibrium branch), a point of a cycle branch (a cycle
@@ -22,6 +41,7 @@ MATCONT and AUTO do; :mod:`workbench.continuation` has the algorithm.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -29,6 +49,7 @@ import numpy as np
 
 from . import collocation as col
 from . import continuation as cn
+from . import cycle_curves as cyc
 from . import stability as st
 from .core import InputError, Result, Status, bad, jsonable
 from .models.base import Model
@@ -42,20 +63,141 @@ REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 ENDS = ("success", "homoclinic", "period_blowup", "hopf_end")
 
 
-def _interval(interval: Any) -> tuple[float, float]:
+def _interval(interval: Any, name: str = "interval") -> tuple[float, float]:
     try:
         lo, hi = (float(v) for v in interval)
     except (TypeError, ValueError):
-        raise bad("interval", interval, "(lo, hi), two numbers") from None
+        raise bad(name, interval, "(lo, hi), two numbers") from None
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise bad("interval", interval, "(lo, hi) with finite lo < hi")
+        raise bad(name, interval, "(lo, hi) with finite lo < hi")
     return lo, hi
+
+
+def _intervals(interval: Any, parameter: str, own: str) -> tuple[tuple, tuple]:
+    # the ranges of a two-parameter curve: ``interval`` is (lo, hi) of ``parameter``
+    # (the start's own parameter ``own`` then unbounded) or a mapping naming both
+    if isinstance(interval, Mapping):
+        unknown = sorted(set(interval) - {parameter, own})
+        if unknown or parameter not in interval:
+            raise bad("interval", dict(interval), f"(lo, hi) of {parameter}, or "
+                      f"{{{parameter!r}: (lo, hi), {own!r}: (lo, hi)}}")
+        ranges = (_interval(interval[parameter], f"interval[{parameter!r}]"),
+                  _interval(interval[own], f"interval[{own!r}]") if own in interval
+                  else (-np.inf, np.inf))
+        return ranges
+    return _interval(interval), (-np.inf, np.inf)
+
+
+def _ranged(options: cn.ContinuationOptions | None, lo: float, hi: float
+            ) -> cn.ContinuationOptions:
+    # ``options`` bounded by the interval; a different range in the options is refused
+    # (the range comes from ``interval`` only)
+    opts = options or cn.ContinuationOptions()
+    for name, v in (("p_min", lo), ("p_max", hi)):
+        given = float(getattr(opts, name))
+        if np.isfinite(given) and given != v:
+            raise bad(f"options.{name}", given, f"unset (the range comes from the interval "
+                      f"[{lo:g}, {hi:g}])")
+    return opts.replace(p_min=lo, p_max=hi)
+
+
+def _directions(direction: Any, both: bool = True) -> tuple[int, ...]:
+    if isinstance(direction, (int, np.integer)) and not isinstance(direction, bool) \
+            and direction in (-1, 1):
+        return (int(direction),)
+    if both and isinstance(direction, str) and direction == "both":
+        return (-1, 1)
+    raise bad("direction", direction, "+1, -1 or 'both'" if both else "+1 or -1")
 
 
 def _values(model: Model, params: Mapping[str, Any] | None, **fixed: float) -> dict:
     return model.param_values({**dict(params or {}), **fixed})
 
 
+def _state(model: Model, start: Any) -> np.ndarray:
+    x0 = np.zeros(model.nx) if start is None else np.asarray(start, dtype=float)
+    if x0.shape != (model.nx,) or not np.all(np.isfinite(x0)):
+        raise bad("start", np.asarray(start).tolist(),
+                  f"{model.nx} finite state values ({', '.join(model.states)})")
+    return x0
+
+
+def _same_model(model: Model, carried: Model | None) -> None:
+    if carried is not None and carried is not model and carried.name != model.name:
+        raise bad("model", model.name, f"the model the start was computed on "
+                  f"({carried.name})")
+
+
+def _same_parameters(model: Model, params: Mapping[str, Any], parameter: str,
+                     carried: np.ndarray, what: str) -> None:
+    """Refuse ``params`` that differ from the values a start carries.
+
+    The continued ``parameter`` is exempt; other values are refused by name, never
+    ignored.
+    """
+    k = model.parameters.index(parameter)
+    asked = model.p_vector(_values(model, params, **{parameter: float(carried[k])}))
+    diff = [n for n, a, b in zip(model.parameters.names, asked, carried, strict=True)
+            if not np.isclose(a, b, rtol=1e-12, atol=0.0)]
+    if diff:
+        raise bad("params", {n: params.get(n) for n in diff},
+                  f"the values the {what} was computed at (or params=None): "
+                  + ", ".join(f"{n} = {carried[model.parameters.index(n)]:g}" for n in diff))
+
+
+# ------------------------------------------------------------------ both directions
+@dataclass(frozen=True, eq=False, kw_only=True)
+class TwoWayResult(cn.BranchResult):
+    """A branch continued both ways from one start, the two halves joined.
+
+    ``rows``, ``points`` and ``special_points`` run from the end of ``backward`` (the
+    half started with direction -1) through the start (once) to the end of ``forward``
+    (direction +1); special-point indices refer to the joined rows.  The status is
+    'success' when both halves are, else the first half's that is not; the message
+    gives both.
+    """
+
+    backward: cn.BranchResult | None = field(default=None, repr=False)
+    forward: cn.BranchResult | None = field(default=None, repr=False)
+
+    @property
+    def halves(self) -> tuple:
+        """(backward, forward)."""
+        return (self.backward, self.forward)
+
+
+def both_ways(backward: cn.BranchResult, forward: cn.BranchResult) -> TwoWayResult:
+    """Join two halves continued from the same start (row 0 of each) into one branch."""
+    nb = len(backward.rows)
+    skip = 1 if nb else 0          # the start, row 0 of both halves, once
+
+    def moved(points, index):
+        return [dataclasses.replace(s, index=index(s.index)) for s in points]
+
+    rows = backward.rows[::-1] + forward.rows[skip:]
+    points = backward.points[::-1] + forward.points[skip:]
+    specials = (moved(backward.special_points, lambda i: nb - 1 - i)
+                + moved([s for s in forward.special_points if s.index >= skip],
+                        lambda i: i + nb - skip))
+    guesses = (moved(backward.guesses, lambda i: nb - 1 - i)
+               + moved([s for s in forward.guesses if s.index >= skip],
+                       lambda i: i + nb - skip))
+    first = next((h for h in (backward, forward) if not h.success), forward)
+    return TwoWayResult(status=first.status,
+                        message=f"direction -1: {backward.message}; direction +1: "
+                        f"{forward.message}", options=forward.options,
+                        kind=forward.kind or backward.kind,
+                        parameter=forward.parameter or backward.parameter, rows=rows,
+                        special_points=specials, points=points, problem=forward.problem,
+                        guesses=guesses, backward=backward, forward=forward)
+
+
+def _run(run, directions: tuple[int, ...]) -> cn.BranchResult:
+    halves = [run(d) for d in directions]
+    return halves[0] if len(halves) == 1 else both_ways(*halves)
+
+
+# ----------------------------------------------------------------------- equilibria
 @dataclass(frozen=True, eq=False, kw_only=True)
 class EquilibriaResult(Result):
     """Distinct equilibria found from the guesses (``points``: EquilibriumResult)."""
@@ -69,9 +211,20 @@ class EquilibriaResult(Result):
                                           for e in p.eigenvalues]}) for p in self.points]
 
 
-def equilibria(model: Model, x0: Any, params: Mapping[str, Any] | None = None, *,
-               u: Any = None, options: st.NewtonOptions | None = None) -> EquilibriaResult:
-    """Equilibria of ``model`` by Newton from one guess ``x0`` (n,) or several (m, n).
+def equilibria(model: Model, start: Any, params: Mapping[str, Any] | None = None, *,
+               options: st.NewtonOptions | None = None, u: Any = None) -> EquilibriaResult:
+    """Equilibria of ``model`` by Newton from one guess or several.
+
+    Parameters
+    ----------
+    model : Model
+    start : array_like, shape (n,) or (m, n)
+        One state guess or ``m`` of them.
+    params : mapping, optional
+        Parameter values (defaults where absent).
+    options : NewtonOptions, optional
+    u : array_like, optional
+        Constant inputs (default zeros).
 
     Returns
     -------
@@ -79,9 +232,9 @@ def equilibria(model: Model, x0: Any, params: Mapping[str, Any] | None = None, *
         ``points``: the distinct converged equilibria (EquilibriumResult, with Jacobian
         and eigenvalues); status 'success' when at least one guess converged.
     """
-    guesses = np.atleast_2d(np.asarray(x0, dtype=float))
+    guesses = np.atleast_2d(np.asarray(start, dtype=float))
     if guesses.shape[1] != model.nx or not np.all(np.isfinite(guesses)):
-        raise bad("x0", x0, f"{model.nx} finite state values per guess "
+        raise bad("start", start, f"{model.nx} finite state values per guess "
                   f"({', '.join(model.states)})")
     pv = model.p_vector(_values(model, params))
     found, failed = [], 0
@@ -99,42 +252,88 @@ def equilibria(model: Model, x0: Any, params: Mapping[str, Any] | None = None, *
                             options=options, points=found)
 
 
-def continue_equilibria(model: Model, parameter: str, x0: Any, interval: Any,
-                        params: Mapping[str, Any] | None = None,
-                        options: cn.ContinuationOptions | None = None, *, u: Any = None,
+def continue_equilibria(model: Model, parameter: str, start: Any, interval: Any,
+                        params: Mapping[str, Any] | None = None, *,
+                        options: cn.ContinuationOptions | None = None, u: Any = None,
+                        at: float | None = None, direction: int | str | None = None,
                         progress=None) -> cn.BranchResult:
-    """Continue the equilibrium through ``x0`` at ``parameter = lo`` up to ``hi``.
+    """Continue the equilibrium through ``start`` in ``parameter`` within ``interval``.
 
     Hopf (HB), fold (LP) and branch (BP) points are located on the way; each HB point
     carries ``data`` with omega, the period, both first-Lyapunov conventions and the
-    criticality (refined on the Hopf defining system, :func:`stability.hopf_points`).
+    criticality (refined on the Hopf defining system).
+
+    Parameters
+    ----------
+    model : Model
+    parameter : str
+        The continued parameter.
+    start : array_like, shape (n,)
+        An equilibrium guess at ``parameter = at`` (Newton-corrected first).
+    interval : (lo, hi)
+        The range of ``parameter``; the branch ends on its bounds.
+    params : mapping, optional
+        The other parameter values (defaults where absent).
+    options : ContinuationOptions, optional
+        Step control, detection, stops (its ``p_min``/``p_max`` must be unset or equal
+        the interval's bounds).
+    u : array_like, optional
+        Constant inputs.
+    at : float, optional
+        Where the branch starts (default ``lo``).
+    direction : {1, -1, 'both'}, optional
+        Towards increasing or decreasing ``parameter``, or both ways (a
+        :class:`TwoWayResult`); default: away from the bound it starts on, both ways
+        from inside.
+    progress : callable, optional
+        Called with one line per branch event.
+
+    Returns
+    -------
+    BranchResult
+        Status 'start_failed' when Newton finds no equilibrium near ``start``.
     """
     lo, hi = _interval(interval)
     model.parameters.index(parameter)
-    vals = _values(model, params, **{parameter: lo})
-    x0 = np.asarray(x0, dtype=float)
-    if x0.shape != (model.nx,):
-        raise bad("x0", x0.tolist(), f"{model.nx} state values ({', '.join(model.states)})")
+    a0 = lo if at is None else float(at)
+    if not lo <= a0 <= hi:
+        raise bad("at", a0, f"inside the interval [{lo:g}, {hi:g}]")
+    if direction is None:
+        direction = 1 if a0 == lo else -1 if a0 == hi else "both"
+    dirs = _directions(direction)
+    vals = _values(model, params, **{parameter: a0})
+    x0 = _state(model, start)
+    opts = _ranged(options, lo, hi)
     eq = st.equilibrium(model, x0, vals, u=u)
     if not eq.success:
         return cn.BranchResult(status="start_failed", kind="equilibrium",
-                               parameter=parameter,
-                               message=f"no equilibrium near x0 at {parameter} = {lo:g}: "
-                               f"{eq.message}")
-    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+                               parameter=parameter, options=opts,
+                               message=f"no equilibrium near the start at {parameter} = "
+                               f"{a0:g}: {eq.message}")
     # every HB point of the branch is refined by the branch itself
     # (EquilibriumProblem.describe: omega, l1, criticality and the HopfPoint)
-    return cn.equilibrium_branch(model, parameter, eq.x, vals, u=u, direction=1,
-                                 options=opts, progress=progress)
+    return _run(lambda d: cn.equilibrium_branch(model, parameter, eq.x, vals, u=u,
+                                                direction=d, options=opts,
+                                                progress=progress), dirs)
 
 
-def hopf_points(model: Model, parameter: str, interval: Any,
-                params: Mapping[str, Any] | None = None, x0: Any = None, *, u: Any = None,
-                options: cn.ContinuationOptions | None = None) -> st.HopfSearchResult:
-    """Locate every Hopf point on the equilibrium branch through ``x0``.
+def hopf_points(model: Model, parameter: str, start: Any, interval: Any,
+                params: Mapping[str, Any] | None = None, *,
+                options: cn.ContinuationOptions | None = None, u: Any = None,
+                at: float | None = None, direction: int | str | None = None,
+                ) -> st.HopfSearchResult:
+    """Locate every Hopf point on the equilibrium branch through ``start``.
 
-    The branch is continued in ``parameter`` over ``interval``, so the equilibrium may
-    move with the parameter.
+    The branch is continued in ``parameter`` over ``interval`` (:func:`continue_equilibria`,
+    both ways from an interior ``at``), so the equilibrium may move with the parameter;
+    :func:`workbench.hurwitz_scan` scans a fixed equilibrium instead.
+
+    Parameters
+    ----------
+    start : array_like, shape (n,) or None
+        An equilibrium guess at ``parameter = at`` (None: the origin).
+    interval, params, options, u, at, direction
+        As for :func:`continue_equilibria`.
 
     Returns
     -------
@@ -142,8 +341,8 @@ def hopf_points(model: Model, parameter: str, interval: Any,
         ``points``: HopfPoint objects (omega, period, transversality, l1 in Kuznetsov's
         and MATCONT's conventions, criticality); ``scan["branch"]`` the branch.
     """
-    x0 = np.zeros(model.nx) if x0 is None else x0
-    br = continue_equilibria(model, parameter, x0, interval, params, options, u=u)
+    br = continue_equilibria(model, parameter, start, interval, params, options=options,
+                             u=u, at=at, direction=direction)
     pts = [sp.data["hopf"] for sp in br.specials("HB") if "hopf" in sp.data]
     status = "success" if br.success else br.status
     return st.HopfSearchResult(status=status,
@@ -153,37 +352,55 @@ def hopf_points(model: Model, parameter: str, interval: Any,
 
 
 def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
-                    params: Mapping[str, Any] | None = None,
-                    options: cn.ContinuationOptions | None = None, *,
+                    params: Mapping[str, Any] | None = None, *,
+                    options: cn.ContinuationOptions | None = None,
                     collocation: col.CollocationOptions | None = None, u: Any = None,
-                    dlam: float | None = None, direction: int = 1,
-                    adapt_every: int | None = None,
+                    amplitude: float | None = None, dlam: float | None = None,
+                    direction: int | str = 1, adapt_every: int | None = None,
                     progress=None) -> cn.BranchResult:
     """Continue periodic orbits in ``parameter`` within ``interval`` from ``start``.
 
     Parameters
     ----------
+    model : Model
+    parameter : str
+        The continued parameter.
     start : HopfPoint, SpecialPoint, BranchPoint or OrbitResult
         A Hopf point (branch switching onto the bifurcating cycles, the first orbit
         predicted from the normal form), a BPC or PD point (branch switching onto the
-        other cycles there, or the doubled ones,
-        :func:`~workbench.continuation.switch_branch`), or an orbit to continue from.
-    dlam : float, optional
-        First parameter offset from a Hopf point (default 1e-4 times the interval, its
-        sign from the first Lyapunov coefficient).
-    direction : {1, -1}
-        From an orbit: start towards increasing (1) or decreasing (-1) ``parameter``;
-        from a BPC or PD: which of the two senses of the new branch.
+        other cycles there, or the doubled ones, :func:`switch_branch`), or an orbit to
+        continue from.
+    interval : (lo, hi)
+        The range of ``parameter``; the start must lie in it.
+    params : mapping, optional
+        The other parameter values; refused where they differ from the start's own.
+    options : ContinuationOptions, optional
+        Its ``p_min``/``p_max`` must be unset or equal the interval's bounds.
+    collocation : CollocationOptions, optional
+        The mesh and degree of the cycles started at a Hopf point.
+    amplitude, dlam : float, optional
+        From a Hopf point, the first orbit's amplitude (|z| with |q| = 1) or its
+        parameter offset (its sign from the first Lyapunov coefficient); at most one
+        (default: ``dlam`` = 1e-4 times the interval).
+    direction : {1, -1, 'both'}
+        From an orbit: start towards increasing (1) or decreasing (-1) ``parameter`` or
+        both ways (a :class:`TwoWayResult`); from a BPC or PD: which of the two senses
+        of the new branch.  From a Hopf point only 1 (the normal form gives the side).
+    adapt_every : int, optional
+        Mesh adaptation every this many steps (0: never).
+    progress : callable, optional
+
+    Returns
+    -------
+    BranchResult
     """
     lo, hi = _interval(interval)
-    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+    opts = _ranged(options, lo, hi)
     copts = collocation or col.CollocationOptions()
     if isinstance(start, cn.SpecialPoint) and start.kind in ("BPC", "PD"):
-        if not lo <= start.parameter <= hi:
-            raise bad(f"start {parameter}", start.parameter,
-                      f"inside the interval [{lo:g}, {hi:g}]")
-        return cn.switch_branch(start, opts, direction=direction, adapt_every=adapt_every,
-                                progress=progress)
+        return switch_branch(model, parameter, start, (lo, hi), params, options=opts,
+                             direction=direction, adapt_every=adapt_every,
+                             progress=progress)
     if isinstance(start, cn.SpecialPoint):
         if start.kind == "HB":
             if "hopf" not in start.data:
@@ -204,49 +421,296 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
     if isinstance(start, st.HopfPoint):
         if start.parameter != parameter:
             raise bad("start", start.parameter, f"a Hopf point in {parameter}")
+        _directions(direction, both=False)
+        if direction != 1:
+            raise bad("direction", direction, "1 from a Hopf point (the first Lyapunov "
+                      "coefficient gives the side of the cycles)")
         if params is not None and start.parameters.size:
             _same_parameters(model, params, parameter, start.parameters, "Hopf point")
-        step = dlam if dlam is not None else 1e-4 * (hi - lo)
-        return cn.cycle_branch_from_hopf(model, start, _values(model, params), dlam=step,
-                                         u=u, collocation=copts, options=opts,
-                                         adapt_every=adapt_every, progress=progress)
+        if amplitude is not None and dlam is not None:
+            raise bad("amplitude", amplitude, "None when dlam is given (one of the two)")
+        size = ({"amplitude": float(amplitude)} if amplitude is not None else
+                {"dlam": dlam if dlam is not None else 1e-4 * (hi - lo)})
+        return cn.cycle_branch_from_hopf(model, start, _values(model, params), u=u,
+                                         collocation=copts, options=opts,
+                                         adapt_every=adapt_every, progress=progress,
+                                         **size)
     if isinstance(start, col.OrbitResult):
-        if direction not in (-1, 1):
-            raise bad("direction", direction, "+1 or -1")
+        dirs = _directions(direction)
         if not start.success:
             raise bad("start", start.status, "a converged orbit")
+        _same_model(model, start.model)
         k = model.parameters.index(parameter)
         if params is not None:
             _same_parameters(model, params, parameter, start.parameters, "orbit")
         ocopts = start.options if isinstance(start.options, col.CollocationOptions) \
             else copts
-        prob = cn.CycleProblem(model, parameter, start.parameters, start.w, start.mesh,
-                               ocopts.replace(ntst=len(start.mesh) - 1), start.u,
-                               opts.param_scale, adapt_every=adapt_every)
-        z0 = np.concatenate([start.w, [start.parameters[k]]])
-        t0 = np.zeros_like(z0)
-        t0[-1] = float(direction)
-        t0 = cn.tangent(prob, z0, t0, prob.weights(z0))
-        return cn.continue_branch(prob, z0, t0, opts, progress)
+        orbit = start
+
+        def run(d: int) -> cn.BranchResult:
+            prob = cn.CycleProblem(model, parameter, orbit.parameters, orbit.w, orbit.mesh,
+                                   ocopts.replace(ntst=len(orbit.mesh) - 1), orbit.u,
+                                   opts.param_scale, adapt_every=adapt_every)
+            z0 = np.concatenate([orbit.w, [orbit.parameters[k]]])
+            t0 = np.zeros_like(z0)
+            t0[-1] = float(d)
+            t0 = cn.tangent(prob, z0, t0, prob.weights(z0))
+            return cn.continue_branch(prob, z0, t0, opts, progress)
+
+        return _run(run, dirs)
     raise bad("start", type(start).__name__,
               "a HopfPoint, an HB or cycle SpecialPoint, a BranchPoint or an OrbitResult")
 
 
-def _same_parameters(model: Model, params: Mapping[str, Any], parameter: str,
-                     carried: np.ndarray, what: str) -> None:
-    """Refuse ``params`` that differ from the values a start carries.
+def switch_branch(model: Model, parameter: str, start: cn.SpecialPoint, interval: Any,
+                  params: Mapping[str, Any] | None = None, *,
+                  options: cn.ContinuationOptions | None = None,
+                  direction: int | str = 1, ds: float | None = None,
+                  adapt_every: int | None = None, progress=None) -> cn.BranchResult:
+    """Switch onto the other branch at a branch point and continue it.
 
-    The continued ``parameter`` is exempt; other values are refused by name, never
-    ignored.
+    Parameters
+    ----------
+    model : Model
+        The model of the branch ``start`` lies on.
+    parameter : str
+        The continued parameter (the branch's).
+    start : SpecialPoint
+        A located BP (equilibria), BPC (cycles: a pitchfork or transcritical branch
+        point of cycles) or PD (period doubling: the switch is made on the orbit
+        traversed twice, where the doubled branch meets the old one at a simple
+        branch point).
+    interval : (lo, hi)
+        The range of ``parameter``; the point must lie in it.
+    params : mapping, optional
+        Refused where they differ from the values the point was computed at.
+    options : ContinuationOptions, optional
+        Its ``p_min``/``p_max`` must be unset or equal the interval's bounds.
+    direction : {1, -1, 'both'}
+        Which of the two senses of the new branch (the new direction is the null
+        vector of :func:`workbench.continuation.null_direction`; the senses are the
+        mirror images at a symmetry-breaking pitchfork), or both (a
+        :class:`TwoWayResult` through the point).
+    ds : float, optional
+        Distance of the first point from the branch point (default ``options.ds``).
+    adapt_every : int, optional
+        Mesh adaptation of a cycle branch every this many steps.
+    progress : callable, optional
+
+    Returns
+    -------
+    BranchResult
+        Row 0 is the branch point itself; status 'start_failed' when no point of the
+        new branch is found at distance ``ds``.
     """
+    if not isinstance(start, cn.SpecialPoint) or start.kind not in ("BP", "BPC", "PD") \
+            or start.point is None or "tangent" not in start.data:
+        raise bad("start", getattr(start, "kind", type(start).__name__),
+                  "a BP, BPC or PD point located on a branch")
+    lo, hi = _interval(interval)
+    _same_model(model, start.point.model)
+    if start.point.parameter != parameter:
+        raise bad("parameter", parameter, f"the parameter of the branch the point lies "
+                  f"on ({start.point.parameter})")
+    if not lo <= start.parameter <= hi:
+        raise bad(f"start {parameter}", start.parameter,
+                  f"inside the interval [{lo:g}, {hi:g}]")
+    if params is not None:
+        _same_parameters(model, params, parameter, start.point.parameters,
+                         f"{start.kind} point")
+    dirs = _directions(direction)
+    opts = _ranged(options, lo, hi)
+    return _run(lambda d: cn.switch_at(start, opts, direction=d, ds=ds,
+                                       adapt_every=adapt_every, progress=progress), dirs)
+
+
+def hopf_curve(model: Model, parameter: str, start: Any, interval: Any,
+               params: Mapping[str, Any] | None = None, *,
+               options: cn.ContinuationOptions | None = None, direction: int | str = 1,
+               u: Any = None, progress=None) -> cn.BranchResult:
+    """Continue a Hopf point in two parameters: its own and ``parameter``.
+
+    Parameters
+    ----------
+    model : Model
+    parameter : str
+        The second parameter (not the Hopf point's own).
+    start : HopfPoint or SpecialPoint
+        A Hopf point (or the HB point of an equilibrium branch, which carries one).
+    interval : (lo, hi) or mapping
+        The range of ``parameter``; or ``{parameter: (lo, hi), own: (lo, hi)}`` to bound
+        the Hopf point's own parameter too (default unbounded).
+    params : mapping, optional
+        The values of the other parameters; refused where they differ from those the
+        Hopf point carries (the point's own parameter is exempt).
+    options : ContinuationOptions, optional
+        Its ``p_min``/``p_max`` must be unset or equal the bounds of ``parameter``.
+    direction : {1, -1, 'both'}
+        Start towards increasing or decreasing ``parameter``, or both ways.
+    u : array_like, optional
+    progress : callable, optional
+
+    Returns
+    -------
+    BranchResult
+        Rows hold both parameters, omega, the equilibrium, the eigenvalues and l1
+        (Kuznetsov); row ``i`` is a Hopf point of the model at
+        ``(rows[i][own], rows[i][parameter])``; GH (l1 = 0), BT (omega -> 0) and ZH (a
+        zero eigenvalue) points are located
+        (:class:`~workbench.continuation.HopfCurveProblem`).
+    """
+    if isinstance(start, cn.SpecialPoint) and start.kind == "HB" and "hopf" in start.data:
+        start = start.data["hopf"]
+    if not isinstance(start, st.HopfPoint):
+        raise bad("start", getattr(start, "kind", type(start).__name__), "a HopfPoint or "
+                  "an HB SpecialPoint located by continue_equilibria")
+    own = start.parameter
+    kb = model.parameters.index(parameter)
+    if parameter == own:
+        raise bad("parameter", parameter, f"a parameter other than the Hopf point's own "
+                  f"({own})")
+    (lo, hi), bounds = _intervals(interval, parameter, own)
+    if start.parameters is not None and np.size(start.parameters):
+        pv = np.asarray(start.parameters, dtype=float)
+        if params is not None:
+            _same_parameters(model, params, own, pv, "Hopf point")
+    else:
+        pv = model.p_vector(_values(model, params, **{own: start.value}))
+    if not lo <= pv[kb] <= hi:
+        raise bad(f"start {parameter}", float(pv[kb]), f"inside the interval "
+                  f"[{lo:g}, {hi:g}]")
+    dirs = _directions(direction)
+    opts = _ranged(options, lo, hi)
+    return _run(lambda d: cn.hopf_curve_branch(model, start, parameter, pv, bounds=bounds,
+                                               options=opts, direction=d, u=u,
+                                               progress=progress), dirs)
+
+
+def cycle_curve(model: Model, parameter: str, start: cn.SpecialPoint, interval: Any,
+                params: Mapping[str, Any] | None = None, *,
+                options: cn.ContinuationOptions | None = None, direction: int | str = 1,
+                amplitude_min: float | None = None, progress=None) -> cn.BranchResult:
+    """Continue a fold (LPC) or a symmetric branch point (BPC) of cycles in two parameters.
+
+    The two parameters are the branch's and ``parameter``.
+
+    Parameters
+    ----------
+    model : Model
+    parameter : str
+        The second parameter (not the branch's).
+    start : SpecialPoint
+        An LPC or BPC point located on a cycle branch.
+    interval : (lo, hi) or mapping
+        The range of ``parameter``; or ``{parameter: (lo, hi), own: (lo, hi)}`` to bound
+        the branch's parameter too (default unbounded).
+    params : mapping, optional
+        Refused where they differ from the values the point was computed at.
+    options : ContinuationOptions, optional
+        Its ``p_min``/``p_max`` must be unset or equal the bounds of ``parameter``.
+    direction : {1, -1, 'both'}
+        Start towards increasing or decreasing ``parameter``, or both ways.
+    amplitude_min : float, optional
+        The curve ends when the cycles shrink below it (default 1 % of the first
+        amplitude: a fold curve ends at a generalised Hopf point).
+    progress : callable, optional
+
+    Returns
+    -------
+    BranchResult
+        Rows hold both parameters, the period, the multipliers, the state extremes and,
+        on fold curves, the normal-form coefficient whose zero is the cusp of cycles
+        (CPC, located; :mod:`workbench.cycle_curves` has the extended system);
+        ``result.orbit(i)`` is the orbit.
+    """
+    if not isinstance(start, cn.SpecialPoint) or start.kind not in ("LPC", "BPC") \
+            or start.point is None or start.point.kind != "cycle":
+        raise bad("start", getattr(start, "kind", type(start).__name__),
+                  "an LPC or BPC point located on a cycle branch")
+    pt = start.point
+    _same_model(model, pt.model)
+    if parameter not in model.parameters or parameter == pt.parameter:
+        raise bad("parameter", parameter, f"a parameter of {model.name} other than "
+                  f"{pt.parameter}: one of {', '.join(model.parameters.names)}")
+    (lo, hi), bounds = _intervals(interval, parameter, pt.parameter)
+    if params is not None:
+        _same_parameters(model, params, pt.parameter, pt.parameters, f"{start.kind} point")
+    value = float(pt.parameters[model.parameters.index(parameter)])
+    if not lo <= value <= hi:
+        raise bad(f"start {parameter}", value, f"inside the interval [{lo:g}, {hi:g}]")
+    dirs = _directions(direction)
+    opts = _ranged(options, lo, hi)
+    return _run(lambda d: cyc.cycle_curve_branch(start, parameter, options=opts,
+                                                 bounds=bounds, direction=d,
+                                                 amplitude_min=amplitude_min,
+                                                 progress=progress), dirs)
+
+
+def recheck_fold(model: Model, parameter: str, start: col.OrbitResult, interval: Any,
+                 params: Mapping[str, Any] | None = None, *,
+                 options: cn.ContinuationOptions | None = None, seed: int = 0,
+                 progress=None) -> cn.BranchResult:
+    """Continue the cycles through an orbit at (or near) a fold in one parameter, both ways.
+
+    The second method for a point of a fold curve (:func:`cycle_curve`): the branch in
+    ``parameter`` through its orbit, with the fold located by its own test function
+    (the tangent's parameter component) instead of the extended system.  Fixed-parameter
+    solves are singular at a fold and so is the tangent bordered by the parameter
+    direction; pseudo-arclength is regular there: the tangent comes from a bordered
+    solve with a random border, a first point is corrected ``options.ds`` along it, and
+    the branch is continued both ways from that point (Keller's pseudo-arclength,
+    :mod:`workbench.continuation`).
+
+    Parameters
+    ----------
+    model : Model
+    parameter : str
+        The continued parameter.
+    start : OrbitResult
+        An orbit at (or near) a fold of cycles; its mesh and options are kept, without
+        mesh adaptation.
+    interval : (lo, hi)
+        The range of ``parameter``.
+    params : mapping, optional
+        Refused where they differ from the orbit's own parameter values.
+    options : ContinuationOptions, optional
+        Its ``p_min``/``p_max`` must be unset or equal the interval's bounds.
+    seed : int
+        Seed of the random border.
+    progress : callable, optional
+
+    Returns
+    -------
+    TwoWayResult or BranchResult
+        The joined branch (``specials("LPC")``: the fold re-located); a BranchResult
+        with status 'start_failed' and no rows when the first point does not converge.
+    """
+    if not isinstance(start, col.OrbitResult) or not start.success:
+        raise bad("start", getattr(start, "status", type(start).__name__),
+                  "a converged OrbitResult")
+    _same_model(model, start.model)
     k = model.parameters.index(parameter)
-    asked = model.p_vector(_values(model, params, **{parameter: float(carried[k])}))
-    diff = [n for n, a, b in zip(model.parameters.names, asked, carried, strict=True)
-            if not np.isclose(a, b, rtol=1e-12, atol=0.0)]
-    if diff:
-        raise bad("params", {n: params.get(n) for n in diff},
-                  f"the values the {what} was computed at (or params=None): "
-                  + ", ".join(f"{n} = {carried[model.parameters.index(n)]:g}" for n in diff))
+    lo, hi = _interval(interval)
+    value = float(start.parameters[k])
+    if not lo <= value <= hi:
+        raise bad(f"start {parameter}", value, f"inside the interval [{lo:g}, {hi:g}]")
+    if params is not None:
+        _same_parameters(model, params, parameter, start.parameters, "orbit")
+    opts = _ranged(options, lo, hi)
+    prob = cn.CycleProblem(model, parameter, start.parameters, start.w, start.mesh,
+                           start.options, start.u, opts.param_scale, adapt_every=0)
+    z0 = np.r_[start.w, value]
+    W = prob.weights(z0)
+    t = prob.tangent_solve(z0, np.random.default_rng(seed).standard_normal(z0.size))[0]
+    t /= np.sqrt(np.sum(W * t * t))
+    rep = prob.correct(z0 + opts.ds * t, W * t, opts.tol, opts.max_newton)
+    if not rep.converged:
+        return cn.BranchResult(status=Status.START_FAILED, message=f"no point of the "
+                               f"branch {opts.ds:g} from the orbit (residual "
+                               f"{rep.residual:.1e})", options=opts, kind="cycle",
+                               parameter=parameter, problem=prob)
+    prob.accept(rep.w)          # a regular point beside the fold, then both ways
+    return _run(lambda d: cn.continue_branch(prob, rep.w, d * t, opts, progress), (-1, 1))
 
 
 # ----------------------------------------------------------------- a whole analysis
@@ -408,25 +872,25 @@ def _finite_start(model: Model, x0: np.ndarray, vals: dict, parameter: str, at: 
             flat = np.asarray(arr, float).ravel()
             i = int(np.flatnonzero(~np.isfinite(flat))[0])
             row = model.states[i // model.nx if what == "Jacobian" else i]
-            raise bad("x0", x0.tolist(), f"a start where the model is finite: its {what} "
+            raise bad("start", x0.tolist(), f"a start where the model is finite: its {what} "
                       f"is {flat[i]} {where} (in the equation of {row}'); give another "
                       "--x0 or --range")
 
 
-def analyse(model: Model, parameter: str, interval: Any,
-            params: Mapping[str, Any] | None = None, x0: Any = None, *, u: Any = None,
-            options: cn.ContinuationOptions | None = None,
+def analyse(model: Model, parameter: str, start: Any, interval: Any,
+            params: Mapping[str, Any] | None = None, *,
+            options: cn.ContinuationOptions | None = None, u: Any = None,
             collocation: col.CollocationOptions | None = None, depth: int = 2,
-            start: float | None = None, adapt_every: int | None = None,
+            at: float | None = None, adapt_every: int | None = None,
             progress=None) -> AnalysisResult:
     """Build the one-parameter bifurcation diagram (what ``workbench continue`` does).
 
-    Level 0 is the equilibrium branch through ``x0`` (an equilibrium guess at
-    ``parameter = start``, default ``lo``; from an interior start both directions are
-    followed; when no equilibrium is found near ``x0`` at ``lo`` the branch starts at
+    Level 0 is the equilibrium branch through ``start`` (an equilibrium guess at
+    ``parameter = at``, default ``lo``; from an interior ``at`` both directions are
+    followed; when no equilibrium is found near ``start`` at ``lo`` the branch starts at
     ``hi`` instead).  A branch of level L < ``depth`` starts level L+1 branches: at
     every BP of an equilibrium branch the other equilibrium branch (both senses,
-    :func:`~workbench.continuation.switch_branch`), at every HB of an equilibrium branch
+    :func:`switch_branch`), at every HB of an equilibrium branch
     the cycles (:func:`continue_cycles`), at every BPC of a cycle branch the other cycles
     (both senses) and at every PD the doubled ones (one sense: the other is the same
     family shifted by half its period).  Branches of level ``depth`` are continued and
@@ -441,11 +905,26 @@ def analyse(model: Model, parameter: str, interval: Any,
 
     Parameters
     ----------
+    model : Model
+    parameter : str
+        The continued parameter.
+    start : array_like, shape (n,) or None
+        An equilibrium guess at ``parameter = at`` (None: the origin).
+    interval : (lo, hi)
+        The range of ``parameter``, of every branch.
+    params : mapping, optional
+        The other parameter values (defaults where absent).
+    options : ContinuationOptions, optional
+        Of every branch (its ``p_min``/``p_max`` must be unset or equal the interval's).
+    u : array_like, optional
+        Constant inputs.
+    collocation : CollocationOptions, optional
+        Of the cycles started at Hopf points.
     depth : int
         How many levels of branches start from special points (default 2; 0: the
         equilibrium branch only).
-    start : float, optional
-        The parameter value at which ``x0`` is an equilibrium guess (default ``lo``).
+    at : float, optional
+        The parameter value at which ``start`` is an equilibrium guess (default ``lo``).
     adapt_every : int, optional
         Mesh adaptation of the cycle branches every this many steps (None: the default
         of :func:`continue_cycles`).
@@ -465,14 +944,11 @@ def analyse(model: Model, parameter: str, interval: Any,
         raise bad("depth", depth, "an integer >= 0")
     vals = _values(model, params)
     model.parameters.index(parameter)
-    x0 = np.zeros(model.nx) if x0 is None else np.asarray(x0, dtype=float)
-    if x0.shape != (model.nx,) or not np.all(np.isfinite(x0)):
-        raise bad("x0", np.asarray(x0).tolist(),
-                  f"{model.nx} finite state values ({', '.join(model.states)})")
-    a0 = lo if start is None else float(start)
+    x0 = _state(model, start)
+    a0 = lo if at is None else float(at)
     if not lo <= a0 <= hi:
-        raise bad(f"start {parameter}", a0, f"inside the interval [{lo:g}, {hi:g}]")
-    opts = (options or cn.ContinuationOptions()).replace(p_min=lo, p_max=hi)
+        raise bad("at", a0, f"inside the interval [{lo:g}, {hi:g}]")
+    opts = _ranged(options, lo, hi)
     branches: list = []        # (label, from, BranchResult, level)
     counts: dict[str, int] = {}
     seen: list = []            # (kind, signature, label) of every labelled point
@@ -502,7 +978,7 @@ def analyse(model: Model, parameter: str, interval: Any,
     _finite_start(model, x0, vals, parameter, a0, u)
     if not _start(a0, dirs):
         first = _equilibrium(a0)
-        if start is not None or not _start(hi, [-1]):
+        if at is not None or not _start(hi, [-1]):
             br = cn.BranchResult(status="start_failed", kind="equilibrium",
                                  parameter=parameter, options=opts,
                                  message=f"no equilibrium near x0 at {parameter} = "
@@ -559,18 +1035,18 @@ def analyse(model: Model, parameter: str, interval: Any,
                 return
             queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
                           lambda: continue_cycles(model, parameter, sp, (lo, hi), vals,
-                                                  options, collocation=collocation, u=u,
-                                                  progress=say, **adapt)))
+                                                  options=opts, collocation=collocation,
+                                                  u=u, progress=say, **adapt)))
         elif sp.kind == "BP":
             for d in (1, -1):
                 queue.append((level + 1, sp.label, f"equilibrium branch from {sp.label}",
-                              lambda d=d: cn.switch_branch(sp, opts, direction=d,
-                                                           progress=say)))
+                              lambda d=d: cn.switch_at(sp, opts, direction=d,
+                                                       progress=say)))
         else:
             for d in ((1, -1) if sp.kind == "BPC" else (1,)):
                 queue.append((level + 1, sp.label, f"cycle branch from {sp.label}",
                               lambda d=d: continue_cycles(model, parameter, sp, (lo, hi),
-                                                          None, options, direction=d,
+                                                          None, options=opts, direction=d,
                                                           progress=say, **adapt)))
 
     while queue:

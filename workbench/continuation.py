@@ -1056,21 +1056,22 @@ class HopfCurveProblem(_CasadiProblem):
                            self.u.copy())
 
 
-def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float] | None = None,
-               *, bounds: tuple[float, float] = (-np.inf, np.inf),
-               options: ContinuationOptions | None = None, direction: int = 1,
-               u: Any = None, progress=None) -> BranchResult:
+def hopf_curve_branch(model: Model, hopf: HopfPoint, other: str, pv: np.ndarray, *,
+                      bounds: tuple[float, float] = (-np.inf, np.inf),
+                      options: ContinuationOptions | None = None, direction: int = 1,
+                      u: Any = None, progress=None) -> BranchResult:
     """Continue a Hopf point in two parameters: ``hopf.parameter`` and ``other``.
 
-    The curve is parametrised by arclength; ``options.p_min``/``p_max`` bound ``other``
-    and ``bounds`` bound ``hopf.parameter``.  Rows hold both parameters, omega, the
+    The algorithm under :func:`workbench.hopf_curve` (the public call, which checks its
+    input).  ``pv`` is the full parameter vector the curve starts at (its entry of
+    ``hopf.parameter`` is set to ``hopf.value``; nothing else is replaced).  The curve
+    is parametrised by arclength; ``options.p_min``/``p_max`` bound ``other`` and
+    ``bounds`` bound ``hopf.parameter``.  Rows hold both parameters, omega, the
     equilibrium, the eigenvalues and l1 (Kuznetsov); GH, BT and ZH points are located
     (see :class:`HopfCurveProblem`).  Row ``i`` of the result is a Hopf point of the
     model at ``(rows[i][hopf.parameter], rows[i][other])``."""
     opts = options or ContinuationOptions()
-    pv = model.p_vector(p or {})
-    if hopf.parameters is not None and np.size(hopf.parameters):
-        pv = np.asarray(hopf.parameters, dtype=float).copy()
+    pv = np.asarray(pv, dtype=float).copy()
     ka = model.parameters.index(hopf.parameter)
     kb = model.parameters.index(other)
     pv[ka] = hopf.value
@@ -1570,23 +1571,25 @@ def null_direction(problem: BranchProblem, z: np.ndarray, t: np.ndarray, W: np.n
     return v
 
 
-def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, *,
-                  direction: int = 1, ds: float | None = None,
-                  adapt_every: int | None = None, progress=None) -> BranchResult:
+def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None, *,
+              direction: int = 1, ds: float | None = None,
+              adapt_every: int | None = None, progress=None) -> BranchResult:
     """Switch onto the other branch at a branch point and continue it.
 
-    ``sp`` is a located BP (equilibria), BPC (cycles: a pitchfork or transcritical
-    branch point of cycles) or PD (period doubling: the switch is made on the orbit
+    The algorithm under :func:`workbench.switch_branch` (the public call, which checks
+    its input).  ``special`` is a located BP (equilibria), BPC (cycles: a pitchfork or
+    transcritical branch point of cycles) or PD (period doubling: the switch is made on the orbit
     traversed twice, where the doubled branch meets the old one at a simple branch
     point).  The new direction is :func:`null_direction`; ``direction``
     (+1 or -1) chooses between its two senses (the mirror images at a symmetry-breaking
     pitchfork).  Row 0 of the result is the branch point itself."""
-    if sp.kind not in ("BP", "BPC", "PD") or sp.point is None or "tangent" not in sp.data:
-        raise bad("start", sp.kind, "a BP, BPC or PD point located on a branch")
+    if (special.kind not in ("BP", "BPC", "PD") or special.point is None
+            or "tangent" not in special.data):
+        raise bad("start", special.kind, "a BP, BPC or PD point located on a branch")
     if direction not in (-1, 1):
         raise bad("direction", direction, "+1 or -1")
     opts = options or ContinuationOptions()
-    pt, t = sp.point, np.asarray(sp.data["tangent"], dtype=float)
+    pt, t = special.point, np.asarray(special.data["tangent"], dtype=float)
     z = pt.z.copy()
     if pt.kind == "equilibrium":
         problem: BranchProblem = EquilibriumProblem(pt.model, pt.parameter, pt.parameters,
@@ -1594,7 +1597,7 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
     else:
         copts = pt.collocation.replace(ntst=len(pt.mesh) - 1)
         mesh, w = pt.mesh, z[:-1]
-        if sp.kind == "PD":        # the orbit traversed twice, on a mesh twice the size:
+        if special.kind == "PD":        # the orbit traversed twice, on a mesh twice the size:
             # there the doubled branch meets the old one at a simple branch point
             sysm = col.system(pt.model, copts.ntst, copts.degree, pt.u)
             X, T = sysm.split(w)
@@ -1613,7 +1616,7 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
 
     def failed(why):
         return BranchResult(status=Status.START_FAILED, message=f"no point on the new "
-                            f"branch at distance {step:g} from the {sp.kind} ({why}); try "
+                            f"branch at distance {step:g} from the {special.kind} ({why}); try "
                             "a smaller ds", options=opts, kind=problem.kind,
                             parameter=pt.parameter, rows=[], special_points=[], points=[],
                             problem=problem)
@@ -1628,7 +1631,7 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
         z1 = rep.w
         problem.accept(z1)
         t1 = tangent(problem, z1, phi, W)
-        first = dict(problem.record(z), special=sp.kind, note=f"{sp.kind}: branch switch")
+        first = dict(problem.record(z), special=special.kind, note=f"{special.kind}: branch switch")
     except Exception as exc:     # noqa: BLE001 - FAILURES only
         if not _failure(exc):
             raise

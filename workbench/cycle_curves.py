@@ -219,12 +219,13 @@ def _null_vectors(problem: CycleCurveProblem, z: np.ndarray, iterations: int = 3
     return left, r
 
 
-def cycle_curve(sp_: SpecialPoint, other: str, *,
-                options: ContinuationOptions | None = None,
-                bounds: tuple[float, float] = (-np.inf, np.inf), direction: int = 1,
-                amplitude_min: float | None = None, progress=None) -> BranchResult:
+def cycle_curve_branch(sp_: SpecialPoint, other: str, *,
+                       options: ContinuationOptions | None = None,
+                       bounds: tuple[float, float] = (-np.inf, np.inf), direction: int = 1,
+                       amplitude_min: float | None = None, progress=None) -> BranchResult:
     """Continue a located LPC or BPC point of a cycle branch in two parameters: the
-    branch's parameter and ``other``.
+    branch's parameter and ``other`` (the algorithm under :func:`workbench.cycle_curve`,
+    the public call, which checks its input).
 
     ``sp_`` is an LPC (a fold of cycles) or a BPC of symmetric cycles (the
     symmetry-breaking pitchfork, see the module notes) from

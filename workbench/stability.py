@@ -8,7 +8,8 @@ Algorithms
 * Characteristic polynomial: Faddeev-LeVerrier on the *symbolic* CasADi Jacobian, so the
   coefficients are SX expressions in the parameters (compare Gritli 2017, (74)).
 * Routh array and Hurwitz determinants (Gritli 2017, (75)-(77) for the quartic case).
-* Hopf points in one parameter: scan the (n-1)-th Hurwitz determinant for sign changes,
+* Hopf points in one parameter (:func:`hurwitz_scan`): scan the (n-1)-th Hurwitz
+  determinant for sign changes,
   then solve the defining system  F(x, a) = 0,  J v = i w v,  c^H v = 1  for
   (x, Re v, Im v, w, a) with Newton and exact CasADi Jacobians (``casadi.rootfinder``).
 * First Lyapunov coefficient: Kuznetsov's invariant formula with exact second and third
@@ -247,8 +248,8 @@ def equilibrium(model: Model, x_guess: Any, p: Mapping[str, float] | np.ndarray,
 
 # ------------------------------------------------------------------------- Hopf points
 @dataclass(frozen=True)
-class HopfOptions(Options):
-    """Options of :func:`hopf_points`.
+class HurwitzOptions(Options):
+    """Options of :func:`hurwitz_scan`.
 
     Attributes
     ----------
@@ -331,22 +332,27 @@ def _with_param(pv: np.ndarray, k: int, value: float) -> np.ndarray:
     return out
 
 
-def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
-                p: Mapping[str, float], x_eq: Any, *, u: Any = None,
-                options: HopfOptions | None = None) -> HopfSearchResult:
-    """Locate every Hopf point of the equilibrium ``x_eq`` for ``parameter`` in ``interval``.
+def hurwitz_scan(model: Model, parameter: str, start: Any, interval: tuple[float, float],
+                 params: Mapping[str, float] | None = None, *,
+                 options: HurwitzOptions | None = None, u: Any = None) -> HopfSearchResult:
+    """Locate the Hopf points of the equilibrium ``start`` for ``parameter`` in ``interval``.
+
+    A scan of the (n-1)-th Hurwitz determinant at a fixed equilibrium, unlike
+    :func:`workbench.hopf_points`, which follows the equilibrium branch by continuation.
 
     Parameters
     ----------
     model : Model
     parameter : str
         Name of the bifurcation parameter (any model parameter).
+    start : array_like, shape (n,)
+        The equilibrium (Newton-corrected at each Hopf point if it moves).
     interval : (float, float)
         Search interval, lo < hi.
-    p : dict
+    params : dict, optional
         Values of the other parameters (defaults where absent).
-    x_eq : array_like, shape (n,)
-        The equilibrium (Newton-corrected at each Hopf point if it moves).
+    options : HurwitzOptions, optional
+        The scan's grid and the Newton options of the refinement.
     u : array_like, optional
         Constant inputs (default zeros).
 
@@ -362,16 +368,16 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
     pair of eigenvalues sums to zero; a sign change with omega^2 <= 0 (a neutral saddle)
     is discarded.  Each crossing is then refined on the defining system with Newton.
     """
-    opts = options or HopfOptions()
+    opts = options or HurwitzOptions()
     lo, hi = (float(v) for v in interval)
     if not lo < hi:
         raise bad("interval", interval, "(lo, hi) with lo < hi")
     k = model.parameters.index(parameter)
-    pv = model.p_vector(p)
-    x_eq = np.asarray(x_eq, dtype=float)
+    pv = model.p_vector(params or {})
+    x_eq = np.asarray(start, dtype=float)
     cp = charpoly_function(model, x_eq, u)
     hurw = ca.Function("hurw", [model.p], [_hurwitz_sx(cp(model.p))])
-    grid = np.linspace(lo, hi, check_int("HopfOptions.n_scan", opts.n_scan, 3))
+    grid = np.linspace(lo, hi, check_int("HurwitzOptions.n_scan", opts.n_scan, 3))
     P = np.repeat(pv[:, None], grid.size, axis=1)
     P[k, :] = grid
     dvals = np.array(hurw.map(grid.size)(P), dtype=float).ravel()

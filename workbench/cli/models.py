@@ -8,7 +8,7 @@
 Every numerical option defaults to None, which means the default of its option class
 (:class:`~workbench.continuation.ContinuationOptions`,
 :class:`~workbench.collocation.CollocationOptions`): the command and
-``workbench.analyse(model, p, (lo, hi), params, x0)`` give the same answer, and the
+``workbench.analyse(model, p, x0, (lo, hi), params)`` give the same answer, and the
 manifest records the values used.
 
 The file defines ``model()`` returning a :class:`~workbench.models.base.Model` (see
@@ -312,11 +312,11 @@ def cmd_continue(args) -> int:
     say = progress(f"continue {model.name}", args.quiet)
     vals = model.param_values(sets)
     try:
-        an = A.analyse(model, args.param, (lo, hi), vals, x0, options=opts,
+        an = A.analyse(model, args.param, x0, (lo, hi), vals, options=opts,
                        collocation=copts, progress=say, **extra)
-    except InputError as e:        # the API names its argument x0; here it is --x0
-        if str(e).startswith("x0 = "):
-            raise InputError(f"--{e}") from None
+    except InputError as e:        # the API names the state guess start; here it is --x0
+        if str(e).startswith("start = "):
+            raise InputError(f"--x0{str(e)[len('start'):]}") from None
         raise
     src = Path(args.file).read_bytes()
     settings = {"file": str(args.file), "file_sha256": hashlib.sha256(src).hexdigest(),

@@ -110,7 +110,7 @@ def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                for bv, m in zip(bs, ch.max_real[0], strict=True)}
         lo, hi = float(bs.min()), float(bs.max())
         if hi > lo:
-            hop = st.hopf_points(model, b, (lo, hi), vals, np.zeros(4))
+            hop = st.hurwitz_scan(model, b, np.zeros(4), (lo, hi), vals)
             for h in hop.points:
                 if h.criticality != "supercritical":
                     continue
@@ -192,13 +192,14 @@ def _hopf_curves(settings, a, b, arange, brange) -> list[tuple[np.ndarray, np.nd
     model = _loop()
     vals = _values(settings, **{a: 0.5 * (arange[0] + arange[1])})
     out = []
-    for h in st.hopf_points(model, b, brange, vals, np.zeros(4)).points:
+    for h in st.hurwitz_scan(model, b, np.zeros(4), brange, vals).points:
         xs, ys = [], []
         for d in (-1, 1):
-            c = cn.hopf_curve(model, h, a, vals, bounds=(brange[0] - 1e9, brange[1] + 1e9),
-                              direction=d, options=cn.ContinuationOptions(
-                                  ds=0.05, ds_max=(arange[1] - arange[0]) / 20,
-                                  p_min=arange[0], p_max=arange[1], max_time=10.0))
+            c = cn.hopf_curve_branch(
+                model, h, a, h.parameters, bounds=(brange[0] - 1e9, brange[1] + 1e9),
+                direction=d, options=cn.ContinuationOptions(
+                    ds=0.05, ds_max=(arange[1] - arange[0]) / 20,
+                    p_min=arange[0], p_max=arange[1], max_time=10.0))
             part = [(r[a], r[b]) for r in c.rows]
             if d == -1:
                 part = part[::-1]
@@ -372,7 +373,7 @@ def _basin_cycle(settings) -> tuple | None:
     cl = _loop()
     vals = _values(settings)
     k4 = vals["k4"]
-    hop = st.hopf_points(cl, "k4", (0.05, 40.0), vals, np.zeros(4))
+    hop = st.hurwitz_scan(cl, "k4", np.zeros(4), (0.05, 40.0), vals)
     for h in sorted(hop.points, key=lambda h_: h_.criticality != "subcritical"):
         br = cn.cycle_branch_from_hopf(
             cl, h, vals, amplitude=0.2 if h.criticality == "subcritical" else 0.05,
