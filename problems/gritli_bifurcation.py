@@ -18,6 +18,8 @@ ends in ``time_limit``, naming the stage and what was cut.
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 import workbench as wb
@@ -26,16 +28,14 @@ from workbench.models import gritli
 from workbench.problem import (
     Check,
     ProblemResult,
+    ProblemRun,
     Stage,
     Stop,
-    Timer,
     close,
-    fast_values,
     inputs_phrase,
     new_table,
     paper_check,
     paper_close,
-    problem_values,
     standard_checks_message,
 )
 
@@ -96,20 +96,36 @@ def _theta1_max_deg(x) -> float:
 
 
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
-    say = progress or (lambda msg: None)
-    timer = Timer()
+    # every stage has a time budget (CPU seconds, setting stage_time), passed down to the
+    # solvers' bounds
+    run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress,
+                     fast_defaults=FAST, budget="stage_time")
     model = gritli.closed_loop()
-    allv, values = problem_values(PARAMETERS, params, model)
-    ntst, deg = allv["ntst"], allv["degree"]
-    allv |= fast_values(FAST, params, fast)
-    # every stage has a time budget (CPU seconds), passed down to the solvers' bounds
-    timer.budget, timer.setting = allv["stage_time"], "stage_time"
-    unchecked: list[dict] = []            # special points not re-checked by shooting
-    t_fig5, t_trans = allv["t_fig5"], allv["t_transient"]
-    model_inputs = tuple(values)          # the paper's numbers depend on these only
-    checks: list[Check] = []
+    allv = run.values
+    ns = SimpleNamespace(model=model, values=run.model_values(model), allv=allv,
+                         params=params, fast=fast, ntst=allv["ntst"], deg=allv["degree"],
+                         t_fig5=allv["t_fig5"], t_trans=allv["t_transient"],
+                         unchecked=[])            # special points not re-checked by shooting
+    ns.model_inputs = tuple(ns.values)     # the paper's numbers depend on these only
+    # compute, each stage checking what it computed against a second method
+    _equilibria(run, ns)
+    _cycle_branch(run, ns)
+    _cycles(run, ns)
+    _bpc(run, ns)
+    _other_branches(run, ns)
+    _curves(run, ns)
+    _simulations(run, ns)
+    # tabulate, draw
+    _tabulate(run, ns)
+    _draw(run, ns)
+    return _result(run, ns)
 
-    # -- Hopf point and equilibrium branch ------------------------------------------------
+
+def _equilibria(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The Hopf points (Hurwitz scan) and the equilibrium branch, against the closed form (84); a
+    Stop without a supercritical Hopf point."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, allv = ns.model, ns.values, ns.allv
     with timer("equilibria") as stage:
         say("Hopf points and the equilibrium branch")
         hopf = wb.hurwitz_scan(model, "k4", np.zeros(4), (0.05, allv["k4_end"]), values)
@@ -137,8 +153,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                                            hopf.points]},
                    timings=timer.total())
     h2 = supers[-1]
+    ns.__dict__.update(hopf=hopf, cf=cf, eq=eq, h2=h2)
 
-    # -- the cycle branch -------------------------------------------------------------------
+
+def _cycle_branch(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The cycle branch from HB2 and the zoom on it (Fig. 3(b)); a Stop when it has no orbit."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, allv = ns.model, ns.values, ns.allv
+    ntst, deg = ns.ntst, ns.deg
+    cf, h2 = ns.cf, ns.h2
     with timer("branch") as stage:
         say("cycle branch from the Hopf point (pseudo-arclength collocation)")
         # the settings before default adaptation: a fixed mesh size, no bound on |M|
@@ -182,8 +205,18 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     triv = max(r["trivial_error"] for r in rows[1:])
     checks.append(Check("trivial multiplier within 1e-6 of 1 on the whole branch",
                         triv < 1e-6, triv, 0.0, 1e-6))
+    ns.__dict__.update(copts=copts, branch=branch, near_hopf=near_hopf, rows=rows,
+                       on_branch=on_branch, missing=missing)
 
-    # -- the four cycles: collocation (fine mesh, adapted) vs shooting ---------------------
+
+def _cycles(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The four cycles of Fig. 4: collocation (fine mesh, adapted) against Poincare shooting and
+    the errata."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values = ns.model, ns.values
+    model_inputs, ntst, deg = ns.model_inputs, ns.ntst, ns.deg
+    branch = ns.branch
+    on_branch = ns.on_branch
     with timer("cycles") as stage:
         say("cycles at k4 = 27.201 ... 27.25: collocation and Poincare shooting")
         cycles, orbits, shots = [], {}, {}
@@ -243,13 +276,30 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                       c[0]["theta1_max_deg"], ref["theta1_max_deg"], 0.006,
                                       relative=False, note="deg, as printed to 2 decimals",
                                       inputs=model_inputs))
+    ns.__dict__.update(cycles=cycles, orbits=orbits, shots=shots, fine=fine)
 
-    # -- loss of stability near k4 = 30: located BPC, confirmed by shooting on both sides -
+
+def _bpc(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """Loss of stability near k4 = 30: the located BPC, confirmed by shooting on both sides."""
+    timer = run.timer
+    model, values = ns.model, ns.values
+    unchecked = ns.unchecked
+    branch = ns.branch
+    h2 = ns.h2
     with timer("bpc") as stage:
-        checks += _crossings_by_shooting(model, values, branch, 3 * h2.period, stage=stage,
-                                         unchecked=unchecked)
+        run.checks.extend(_crossings_by_shooting(model, values, branch, 3 * h2.period, stage=stage,
+                                         unchecked=unchecked))
 
-    # -- the other Hopf point (subcritical) and the branch beyond the BPC ------------------
+
+def _other_branches(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The unstable cycles from the subcritical HB1 (up to their fold) and the branch switched onto
+    at the BPC."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, allv = ns.model, ns.values, ns.allv
+    fast, unchecked = ns.fast, ns.unchecked
+    model_inputs = ns.model_inputs
+    hopf = ns.hopf
+    branch, h2, copts = ns.branch, ns.h2, ns.copts
     with timer("branch_hb1") as stage:
         subs = [h_ for h_ in hopf.points if h_.criticality == "subcritical"]
         hb1 = lpc = None
@@ -298,26 +348,44 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                     max_steps=100 if fast else 200, max_time=t,
                                     max_period_ratio=4.0 if fast else 10.0),
                                 adapt_every=allv["adapt_every"], progress=say))
-            checks += _asymmetric_checks(model, values, asym, stage)
-            checks += _crossings_by_shooting(model, values, asym, 3 * h2.period, skip=(0,),
-                                             stage=stage, unchecked=unchecked)
+            run.checks.extend(_asymmetric_checks(model, values, asym, stage))
+            run.checks.extend(_crossings_by_shooting(model, values, asym, 3 * h2.period, skip=(0,),
+                                             stage=stage, unchecked=unchecked))
+    ns.__dict__.update(hb1=hb1, lpc=lpc, first_bpc=first_bpc, asym=asym)
 
-    # -- two-parameter curves: the Hopf points in (k3, k4) and (k1, k4) -------------------
+
+def _curves(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The two-parameter curves: the Hopf points in (k3, k4) and (k1, k4), the BPC and LPC curves
+    of cycles, the stability charts."""
+    say, timer = run.say, run.timer
+    model, values = ns.model, ns.values
+    fast = ns.fast
+    hopf = ns.hopf
+    hb1, lpc, first_bpc = ns.hb1, ns.lpc, ns.first_bpc
     with timer("curves") as stage:
         say("Hopf curves in (k3, k4) and (k1, k4)")
         curves, curve_checks = _hopf_curves(model, values, hopf, say, fast, stage)
-        checks += curve_checks
+        run.checks.extend(curve_checks)
         say("BPC and LPC curves of cycles in (k3, k4)")
         sources = [("BPC", first_bpc)] + ([("LPC", lpc)] if hb1 is not None and lpc else [])
         cyc_curves, cyc_checks = _cycle_curves(model, values, sources, fast, stage)
         curves += cyc_curves
-        checks += cyc_checks
+        run.checks.extend(cyc_checks)
         k4_grid = np.geomspace(0.05, 100.0, 40 if fast else 80)
         charts = {o: wb.stability_chart(model, (o, np.linspace(lo, hi, 30 if fast else 60)),
                                         ("k4", k4_grid),
                                         values, np.zeros(4)) for o, (lo, hi) in CURVES.items()}
+    ns.__dict__.update(curves=curves, charts=charts)
 
-    # -- the paper's inertia: period at 27.25 with I = 0.04373 --------------------------
+
+def _simulations(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The cycle at the paper's inertia, the simulation route (the paper's) and Fig. 5."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, allv = ns.model, ns.values, ns.allv
+    fast = ns.fast
+    model_inputs, t_fig5 = ns.model_inputs, ns.t_fig5
+    t_trans, orbits = ns.t_trans, ns.orbits
+    fine, cycles = ns.fine, ns.cycles
     oI = None
     if 27.25 in orbits:
         with timer("paper_override"):
@@ -359,8 +427,19 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                               f"cycle is {'stable' if f5['c201']['stable'] else 'unstable'} "
                               "for these parameters), so the envelope time constant is not "
                               "measured")
+    ns.__dict__.update(oI=oI, diag=diag, f5=f5)
 
-    # -- tables -------------------------------------------------------------------------
+
+def _tabulate(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The cycles, the branch, Fig. 5, the special points and the curve points as tables; the
+    summary."""
+    params = ns.params
+    unchecked = ns.unchecked
+    t_fig5, t_trans, cycles = ns.t_fig5, ns.t_trans, ns.cycles
+    diag, f5, oI, orbits = ns.diag, ns.f5, ns.oI, ns.orbits
+    missing, rows, eq, hopf = ns.missing, ns.rows, ns.eq, ns.hopf
+    h2, branch, hb1, first_bpc = ns.h2, ns.branch, ns.hb1, ns.first_bpc
+    asym, curves = ns.asym, ns.curves
     cyc_tab = new_table(
         "cycles", "Limit cycles of (8) at the $k_4$ values of Fig. 4 "
         f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)}): "
@@ -423,6 +502,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                    d_.get("theta1_max_deg"), d_.get("theta1_min_deg"), d_.get("note", ""))
     tables.append(sp_tab)
     tables.append(_curve_points_table(curves, params))
+    run.tables.extend(tables)
     summary = {"cycles": cycles, "branch": branch_rows, "special_points": specials,
                "branches": branches, "curves": curves,
                "hopf_points": [h.summary() for h in hopf.points],
@@ -435,21 +515,16 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                                       np.rad2deg(diag.maxima), "t_transient_s": t_trans}}
     if unchecked:
         summary["not_rechecked_by_shooting"] = unchecked
-    status, msg = standard_checks_message(checks)
-    if not branch.success:
-        status, msg = f"branch_{branch.status}", f"cycle branch: {branch.message}" + (
-            f"; not reached: k4 = {', '.join(f'{k:g}' for k in missing)}" if missing else "")
-    elif missing:
-        status = "user_points_missing"
-        msg = (f"k4 = {', '.join(f'{k:g}' for k in missing)} not on the cycle branch, which "
-               f"runs from the Hopf point k4 = {h2.value:.6g} to {rows[-1]['k4']:.6g}; "
-               "those cycles" + (" and Fig. 5" if f5 is None else "") + " are missing")
-    if timer.cuts:       # what was computed is written; the message says what is missing
-        status, msg = "time_limit", f"{timer.limit_message()}; {msg}"
-    tau_max = max((c["time_constant_s"] for c in cycles), default=None)
-    figures = {"fig3_bifurcation": lambda: _fig3(rows, eq, diag, hopf, branch, near_hopf,
-                                                 h2, tau_max, t_trans, hb1, asym, specials)}
-    captions = {"fig3_bifurcation": (
+    ns.__dict__.update(summary=summary, specials=specials)
+
+
+def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """Fig. 3 (the diagram), the two-parameter curves, Fig. 4 and Fig. 5."""
+    h2, t_trans, orbits, f5 = ns.h2, ns.t_trans, ns.orbits, ns.f5
+    tau_max = max((c["time_constant_s"] for c in ns.cycles), default=None)
+    run.figure("fig3_bifurcation", lambda: _fig3(
+        ns.rows, ns.eq, ns.diag, ns.hopf, ns.branch, ns.near_hopf, h2, tau_max, t_trans,
+        ns.hb1, ns.asym, ns.specials), (
         "Bifurcation diagram of (8) in $k_4$ (Fig. 3 of Gritli et al.): "
         r"$\theta_1^{\max}$ of the equilibrium and of the cycle branch from the Hopf point "
         f"$k_{{4,2}} = {h2.value:.4f}$ (HB2), the unstable cycles from the subcritical HB1 "
@@ -457,57 +532,63 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         "BPC1; stable solid, unstable dashed, special points labelled; crosses: the "
         f"simulation route (maxima after {t_trans:g} s transients). (b) the square-root "
         "rise near HB2; (c) the symmetry-breaking pitchfork at BPC1 (an asymmetric cycle "
-        r"and its mirror image: $\theta_1^{\max}$ and $-\theta_1^{\min}$).")}
-    figures["hopf_curves"] = lambda: _fig_curves(curves, charts, values)
-    captions["hopf_curves"] = (
+        r"and its mirror image: $\theta_1^{\max}$ and $-\theta_1^{\min}$)."))
+    run.figure("hopf_curves", lambda: _fig_curves(ns.curves, ns.charts, ns.values), (
         "Two-parameter continuation: the curves of Hopf points HB1 and HB2 of (8) in "
         "(a) $(k_3, k_4)$ and (b) $(k_1, k_4)$, over the region where the upright "
         "equilibrium is stable (shaded, eigenvalues of (10) on a grid), and in (a) the "
         "curves of the symmetry-breaking branch point of cycles BPC1 (where the symmetric "
         "cycles lose stability) and of the fold of the unstable cycles LPC1; GH: a "
         "generalised Hopf point ($\\ell_1 = 0$), where the Hopf bifurcation changes "
-        "criticality, CPC: a cusp of cycles; the dot is the paper's gain.")
+        "criticality, CPC: a cusp of cycles; the dot is the paper's gain."))
     if orbits:
-        figures["fig4_cycles"] = lambda: _fig4(orbits, values)
-        captions["fig4_cycles"] = ("The limit cycles at the $k_4$ values of Fig. 4 in the "
-                                   "planes of (a) the pendulum and (b) the inertia wheel.")
+        run.figure("fig4_cycles", lambda: _fig4(orbits, ns.values),
+                   "The limit cycles at the $k_4$ values of Fig. 4 in the planes of (a) the "
+                   "pendulum and (b) the inertia wheel.")
     if f5:
-        figures["fig5_convergence"] = lambda: _fig5(**f5)
-        captions["fig5_convergence"] = (
+        run.figure("fig5_convergence", lambda: _fig5(**f5), (
             r"Convergence to the cycle at $k_4 = 27.201$ from $\theta_1(0) = -10^\circ$ "
             "(Fig. 5): (a) the first and (b) the last 3 s against the paper's reference "
             "run; (c) the distance of the peaks from the cycle's maximum against the decay "
-            r"$e^{-t/\tau}$ that the slowest Floquet multiplier predicts.")
-    return ProblemResult(
-        status=status,
-        message=msg,
-        options=None,
-        name=NAME,
-        summary=summary,
-        tables=tables,
-        figures=figures,
-        captions=captions,
-        checks=checks,
-        params={**values, **{k: allv[k] for k in ("k4_end", "ntst", "degree", "adapt_every",
-                "t_fig5", "t_transient", "paper_I", "stage_time")}},
-        settings={"ntst_used": ntst, "t_fig5_used": t_fig5, "t_transient_used": t_trans,
-                  "stage_time_used": allv["stage_time"],
-                  "stage_cpu_s": dict(timer.cpu)},
+            r"$e^{-t/\tau}$ that the slowest Floquet multiplier predicts."))
+
+
+def _result(run: ProblemRun, ns: SimpleNamespace) -> ProblemResult:
+    """The run's status (the checks; a branch that stopped early; user points the branch
+    did not reach; a stage budget) and its ProblemResult."""
+    branch, missing, allv = ns.branch, ns.missing, ns.allv
+    status = msg = None
+    if not branch.success:
+        status, msg = f"branch_{branch.status}", f"cycle branch: {branch.message}" + (
+            f"; not reached: k4 = {', '.join(f'{k:g}' for k in missing)}" if missing else "")
+    elif missing:
+        status = "user_points_missing"
+        msg = (f"k4 = {', '.join(f'{k:g}' for k in missing)} not on the cycle branch, which "
+               f"runs from the Hopf point k4 = {ns.h2.value:.6g} to {ns.rows[-1]['k4']:.6g}; "
+               "those cycles" + (" and Fig. 5" if ns.f5 is None else "") + " are missing")
+    if status is None:
+        status, msg = standard_checks_message(run.checks)
+    return run.result(
+        ns.summary,
+        params={**ns.values, **{k: allv[k] for k in (
+            "k4_end", "ntst", "degree", "adapt_every", "t_fig5", "t_transient", "paper_I",
+            "stage_time")}},
+        settings={"ntst_used": ns.ntst, "t_fig5_used": ns.t_fig5,
+                  "t_transient_used": ns.t_trans, "stage_time_used": allv["stage_time"],
+                  "stage_cpu_s": dict(run.timer.cpu)},
         conventions={"section": "(11): x3 = p1 = 0 crossed with x3' < 0",
                      "theta1_max": "max of q1 = theta1 over one period (32 samples per interval)",
                      "multipliers": "eigenvalues of the monodromy matrix, sorted by modulus",
                      "time_constant": "-T / ln|mu| of the non-trivial multiplier closest to the "
                                       "circle"},
-        tolerances={"collocation_newton": copts.tol, "shooting_newton": SHOOT.tol,
+        tolerances={"collocation_newton": ns.copts.tol, "shooting_newton": SHOOT.tol,
                     "shooting_cvodes": SHOOT.integrator_tol, "cvodes": 1e-12,
                     "fig5_rk8_step_s": 2e-3,
                     "continuation_corrector": 1e-10},
-        timings=timer.total(),
-        seed=seed,
-        data={"branch": branch, "equilibria": eq, "orbits": orbits, "shooting": shots,
-              "diagram": diag,
-              "options": {"collocation": copts, "collocation_fine": fine}},
-    )
+        data={"branch": branch, "equilibria": ns.eq, "orbits": ns.orbits,
+              "shooting": ns.shots, "diagram": ns.diag,
+              "options": {"collocation": ns.copts, "collocation_fine": ns.fine}},
+        status=status, message=msg)
 
 
 def _bounded(stage: Stage, what: str, own: float, run):
