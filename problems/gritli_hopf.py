@@ -13,6 +13,8 @@ Reproduces (74)-(91) and the first Lyapunov coefficients of Appendix 1.3:
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 import workbench as wb
@@ -21,15 +23,13 @@ from workbench.models import gritli
 from workbench.problem import (
     Check,
     ProblemResult,
+    ProblemRun,
     Stop,
-    Timer,
     close,
     inputs_phrase,
     new_table,
     paper_check,
     paper_close,
-    problem_values,
-    standard_checks_message,
 )
 
 NAME = "gritli-hopf"
@@ -66,15 +66,63 @@ def _hopf_rows(model, values, interval):
 
 
 def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> ProblemResult:
-    say = progress or (lambda msg: None)
-    timer = Timer()
+    run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
     model = gritli.closed_loop()
-    allv, values = problem_values(PARAMETERS, params, model)
-    interval = (allv["k4_min"], allv["k4_max"])
-    rng = np.random.default_rng(seed)
-    checks: list[Check] = []
+    allv = run.values
+    ns = SimpleNamespace(model=model, allv=allv, values=run.model_values(model),
+                         interval=(allv["k4_min"], allv["k4_max"]), params=params, fast=fast,
+                         rng=np.random.default_rng(seed))
+    # compute and check, stage by stage; then tabulate and draw
+    _charpoly(run, ns)
+    _routh(run, ns)
+    _hopf(run, ns)
+    _paper(run, ns)
+    _hopf_table(run, ns)
+    _chart(run, ns)
+    run.tables.extend([ns.hopf_tab, ns.cmp_tab, ns.routh_tab])
+    _draw(run, ns)
+    res, values, P = ns.res, ns.values, gritli.PAPER
+    summary = {
+        "hopf_points": [{"k4": h.value, "omega": h.omega, "period": h.period,
+                         "l1_kuznetsov": h.l1_kuznetsov, "l1_matcont": h.l1_matcont,
+                         "criticality": h.criticality, "transversality": h.dmu,
+                         "eigenvalues": complex_pairs(h.eigenvalues)} for h in res.points],
+        "closed_form": ns.cf,
+        "paper_override": {"I": allv["paper_I"], "I1": ns.I1_paper,
+                           "hopf_points": [h.summary() for h in ns.res_p.points]},
+        "paper": P,
+        "derived": gritli.derived(values),
+    }
+    return run.result(
+        summary,
+        params={**values, **{k: allv[k] for k in ("k4_min", "k4_max", "paper_I")}},
+        settings={"chart_grid": ns.chart["n"]},
+        conventions={"l1_kuznetsov": "Re[...]/(2 omega), |q| = 1, <p, q> = 1 (Kuznetsov 2004)",
+                     "l1_matcont": "omega * l1_kuznetsov (MATCONT, as printed by the paper)",
+                     "coordinates": "x = (q1, q2, p1, p2), (4)-(6)",
+                     "b": "the paper's Appendix writes b for b g; the workbench writes bg"},
+        tolerances={"newton_tol": 1e-12, "charpoly_check": 1e-12, "closed_form_vs_numeric": 1e-11},
+        data={"hopf": res, "hopf_paper_I": ns.res_p, "closed_form": ns.cf})
 
-    # -- characteristic polynomial: symbolic Faddeev-LeVerrier vs (74) --------------
+
+def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
+    chart, res, values, model = ns.chart, ns.res, ns.values, ns.model
+    run.figure("stability_chart", lambda: _plot_chart(chart, res, values),
+               "Stability chart of the upright equilibrium of (8) in "
+               "$(k_3, k_4)$ (Routh-Hurwitz (77) and the eigenvalues of (10)): "
+               "the two Hopf curves of (80)-(84), the Hopf points found by the "
+               "eigenvalue method, and the two at the chosen $k_3$; $k_4$ on a "
+               "log axis.")
+    run.figure("eigenvalue_loci", lambda: _plot_loci(model, values, res),
+               "Real parts of the eigenvalues of the Jacobian (10) along $k_4$ "
+               "with the Hopf points: the pair that crosses zero at HB1 and "
+               "HB2.")
+
+
+def _charpoly(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The characteristic polynomial (symbolic Faddeev-LeVerrier) against (74) on random gains."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, rng, fast = ns.model, ns.values, ns.rng, ns.fast
     with timer("charpoly"):
         say("characteristic polynomial (symbolic) vs (74)")
         cp = wb.charpoly_function(model, np.zeros(4))
@@ -90,7 +138,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         checks.append(Check("charpoly_matches_74", worst < 1e-12, worst, 0.0, 1e-12,
                             "max scaled coefficient difference over random gain draws"))
 
-    # -- Routh arrays at two k4 values, against eigenvalues ----------------------------
+    ns.__dict__.update(cp=cp)
+
+
+def _routh(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """Routh arrays at two k4 values against the eigenvalues and (77)."""
+    timer, checks = run.timer, run.checks
+    model, values, params, cp = ns.model, ns.values, ns.params, ns.cp
     with timer("routh"):
         routh_tab = new_table("routh",
                               "Routh arrays of (74) (first column) and eigenvalues of (10) "
@@ -122,7 +176,14 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                               c77["C1"] if i == 0 else None, c77["C2"] if i == 0 else None)
         checks.append(Check("routh_agrees_with_eigenvalues_and_77", bool(agree)))
 
-    # -- Hopf points: general method vs closed form ------------------------------------
+    ns.__dict__.update(routh_tab=routh_tab)
+
+
+def _hopf(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The Hopf points in k4 (Hurwitz scan) against the closed form (81)-(84) and (88);
+    a Stop without one."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, interval, routh_tab = ns.model, ns.values, ns.interval, ns.routh_tab
     with timer("hopf"):
         say("Hopf points in k4: general method and closed form (81)-(84)")
         if not interval[0] < interval[1]:
@@ -184,7 +245,15 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                 "stable between the Hopf points (paper, Sect. 2.4)",
                 np.linalg.eigvals(wb.jacobian(model, np.zeros(4), mid)).real.max() < 0))
 
-    # -- the override that reproduces the paper's numbers ------------------------------
+    ns.__dict__.update(res=res, cf=cf, pts=pts)
+
+
+def _paper(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The Hopf points at the paper's inertia and their comparison with the paper's
+    digits (table and checks)."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, allv, values, params = ns.model, ns.allv, ns.values, ns.params
+    res = ns.res
     with timer("paper_override"):
         say("paper comparison with I = %.5g" % allv["paper_I"])
         d = gritli.derived(values)
@@ -246,6 +315,12 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                               q(res_p, 1, "l1_matcont") or np.nan, P["l1_matcont_2"], 1e-3,
                               note="four digits, as in the errata", **pc))
 
+    ns.__dict__.update(res_p=res_p, cf_p=cf_p, I1_paper=I1_paper, cmp_tab=cmp_tab)
+
+
+def _hopf_table(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The Hopf points as a table."""
+    values, params, res, cf = ns.values, ns.params, ns.res, ns.cf
     hopf_tab = new_table(
         "hopf_points", "Hopf points of (8) in $k_4$ "
         f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
@@ -265,7 +340,13 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         hopf_tab.add(h.value, k4_cf, h.omega, h.period, h.dmu,
                      tr["printed"], h.l1_kuznetsov, h.l1_matcont, h.criticality)
 
-    # -- stability chart in (k3, k4) -----------------------------------------------------
+    ns.__dict__.update(hopf_tab=hopf_tab)
+
+
+def _chart(run: ProblemRun, ns: SimpleNamespace) -> None:
+    """The stability chart in (k3, k4) against (77)."""
+    say, timer, checks = run.say, run.timer, run.checks
+    model, values, fast = ns.model, ns.values, ns.fast
     with timer("chart"):
         say("stability chart in (k3, k4)")
         chart = _stability_chart(model, values, n=60 if fast else 160)
@@ -273,50 +354,7 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
                             chart["agreement"] >= 0.999, chart["agreement"], 1.0, 1e-3,
                             "fraction of grid points (boundary cells excluded)"))
 
-    summary = {
-        "hopf_points": [{"k4": h.value, "omega": h.omega, "period": h.period,
-                         "l1_kuznetsov": h.l1_kuznetsov, "l1_matcont": h.l1_matcont,
-                         "criticality": h.criticality, "transversality": h.dmu,
-                         "eigenvalues": complex_pairs(h.eigenvalues)} for h in res.points],
-        "closed_form": cf,
-        "paper_override": {"I": allv["paper_I"], "I1": I1_paper,
-                           "hopf_points": [h.summary() for h in res_p.points]},
-        "paper": P,
-        "derived": gritli.derived(values),
-    }
-    status, msg = standard_checks_message(checks)
-    figures = {"stability_chart": lambda: _plot_chart(chart, res, values),
-               "eigenvalue_loci": lambda: _plot_loci(model, values, res)}
-    captions = {
-        "stability_chart": ("Stability chart of the upright equilibrium of (8) in "
-                            "$(k_3, k_4)$ (Routh-Hurwitz (77) and the eigenvalues of (10)): "
-                            "the two Hopf curves of (80)-(84), the Hopf points found by the "
-                            "eigenvalue method, and the two at the chosen $k_3$; $k_4$ on a "
-                            "log axis."),
-        "eigenvalue_loci": ("Real parts of the eigenvalues of the Jacobian (10) along $k_4$ "
-                            "with the Hopf points: the pair that crosses zero at HB1 and "
-                            "HB2.")}
-    return ProblemResult(
-        status=status,
-        message=msg,
-        options=None,
-        name=NAME,
-        summary=summary,
-        tables=[hopf_tab, cmp_tab, routh_tab],
-        figures=figures,
-        captions=captions,
-        checks=checks,
-        params={**values, **{k: allv[k] for k in ("k4_min", "k4_max", "paper_I")}},
-        settings={"chart_grid": chart["n"]},
-        conventions={"l1_kuznetsov": "Re[...]/(2 omega), |q| = 1, <p, q> = 1 (Kuznetsov 2004)",
-                     "l1_matcont": "omega * l1_kuznetsov (MATCONT, as printed by the paper)",
-                     "coordinates": "x = (q1, q2, p1, p2), (4)-(6)",
-                     "b": "the paper's Appendix writes b for b g; the workbench writes bg"},
-        tolerances={"newton_tol": 1e-12, "charpoly_check": 1e-12, "closed_form_vs_numeric": 1e-11},
-        timings=timer.total(),
-        seed=seed,
-        data={"hopf": res, "hopf_paper_I": res_p, "closed_form": cf},
-    )
+    ns.__dict__.update(chart=chart)
 
 
 def _stability_chart(model, values, n: int) -> dict:
