@@ -87,6 +87,8 @@ class ContinuationOptions(Options):
         for the parameter range (at least 400).
     p_min, p_max : float
         Bounds on the parameter; the branch ends exactly on a bound. Defaults -inf, inf.
+        The public calls (:mod:`workbench.analysis`) set them from their ``interval``,
+        the one source of a range, and refuse options that carry another one.
     tol : float
         Corrector tolerance (residual infinity norm). Default 1e-10.
     max_newton : int
