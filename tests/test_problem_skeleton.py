@@ -14,8 +14,6 @@ from workbench.report import Column
 
 PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
 MAX_MAIN = 80
-#: Restructured on the branch w-api (issue 24): the lead removes the marks at its merge.
-ON_W_API = {"gritli_bifurcation.py", "gritli_hopf.py", "alonso_anticontrol.py"}
 
 
 def _main_length(path: Path) -> int:
@@ -29,9 +27,7 @@ def _main_length(path: Path) -> int:
 
 
 @pytest.mark.parametrize("path", [
-    pytest.param(p, id=p.name, marks=pytest.mark.xfail(
-        strict=False, reason="restructured on branch w-api (issue 24)"))
-    if p.name in ON_W_API else pytest.param(p, id=p.name)
+    pytest.param(p, id=p.name)
     for p in sorted(PROBLEMS.glob("*.py")) if not p.name.startswith("_")])
 def test_main_is_at_most_80_lines(path):
     n = _main_length(path)
