@@ -230,3 +230,22 @@ def test_a_fold_of_cycles_is_rechecked_on_the_one_parameter_branch():
     assert br.rows[lpc[0].index]["mu"] == lpc[0].parameter
     with pytest.raises(InputError, match="^params = "):
         wb.recheck_fold(m, "mu", o, (-0.3, -0.2), {"beta": 2.0})
+
+
+def test_switch_branch_both_ways_follows_the_other_branch_through_the_point():
+    """x' = lam x - x^2: at the BP (lam = 0) of x = 0 the other branch is x = lam; both
+    senses joined run through the point once."""
+    m = _transcritical()
+    br = wb.continue_equilibria(m, "lam", [0.0], (-1.0, 1.0), at=-0.5, direction=1)
+    (bp,) = br.specials("BP")
+    with pytest.raises(InputError, match="^parameter = "):
+        wb.switch_branch(m, "mu", bp, (-1.0, 1.0))
+    with pytest.raises(InputError, match="^start lam = "):
+        wb.switch_branch(m, "lam", bp, (0.5, 1.0))
+    new = wb.switch_branch(m, "lam", bp, (-1.0, 1.0), direction="both",
+                           options=wb.ContinuationOptions(ds_max=0.05))
+    assert new.success, new.message
+    lam = new.column("lam")
+    np.testing.assert_allclose([r["x"][0] for r in new.rows], lam, atol=1e-9)
+    assert lam.min() == pytest.approx(-1.0) and lam.max() == pytest.approx(1.0)
+    assert np.count_nonzero(np.abs(lam - bp.parameter) < 1e-12) == 1
