@@ -13,7 +13,7 @@ What is compared, for every zoo model (or the NAMEs given):
   exit code, and the reported special points matched against the model's REFERENCE
   (found, missing, extra, largest relative error).  This includes the start-up (imports,
   model loading) and writing the results folder.
-* API: ``wb.analyse(model, P, (LO, HI), None, x0)`` in this process, on its defaults
+* API: ``wb.analyse(model, P, x0, (LO, HI))`` in this process, on its defaults
   (the same answer as the CLI), timed from the loaded model.  Imports and the first-use
   costs of the process (numba's kernels, CasADi) are paid by an untimed warm-up
   analysis of examples/bautin.py first, so this is the computation alone.
@@ -156,7 +156,7 @@ def warm_up():
     import workbench.analysis  # noqa: F401
 
     m = wb.load_model(str(ROOT / "examples" / "bautin.py"))
-    wb.analyse(m, "mu", (-0.5, 0.5), None, np.zeros(2))
+    wb.analyse(m, "mu", np.zeros(2), (-0.5, 0.5))
 
 
 def api_run(path, d, equal=None, key="api"):
@@ -174,7 +174,7 @@ def api_run(path, d, equal=None, key="api"):
                                                   adapt_every=3, ntst_max=equal[0])
     t, c0 = time.perf_counter(), time.process_time()
     try:
-        a = wb.analyse(m, c["param"], tuple(c["range"]), None, np.asarray(c["x0"], float),
+        a = wb.analyse(m, c["param"], np.asarray(c["x0"], float), tuple(c["range"]),
                        **kw)
         status = str(a.status)
         n = len(a.special_points())
