@@ -1,6 +1,6 @@
 """Named problems: registry, result object, checks, and the atomic results writer.
 
-A named problem is a module in ``problems/`` with ``NAME``, ``DESCRIPTION``,
+A named problem is a script in a registered problem folder with ``NAME``, ``DESCRIPTION``,
 ``PARAMETERS`` (a list of :class:`~workbench.models.base.Parameter`: model parameters plus
 problem settings, all overridable by name), optionally ``DEFAULT_SEED``, and
 ``main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult``.
@@ -315,8 +315,6 @@ class Timer:
 
 
 # ----------------------------------------------------------------------- registry
-#: The repository's problem scripts (present in a clone and an editable install).
-PROBLEMS_DIR = Path(__file__).resolve().parent.parent / "problems"
 #: More folders of problem scripts, separated by the path separator.
 PROBLEMS_ENV = "WORKBENCH_PROBLEMS"
 #: Entry-point group under which installed packages register problems (name = problem
@@ -388,10 +386,13 @@ def _literal(path: Path, names: tuple[str, ...]) -> dict[str, Any]:
 
 
 def problem_dirs() -> list[Path]:
-    """Folders searched for problem scripts: the repository's ``problems/`` and those in
-    the ``WORKBENCH_PROBLEMS`` environment variable."""
+    """Folders searched for problem scripts: those the applications registered
+    (:mod:`workbench.plugins`) and those in the ``WORKBENCH_PROBLEMS`` environment
+    variable."""
+    from .plugins import registry
+
     extra = [Path(p) for p in os.environ.get(PROBLEMS_ENV, "").split(os.pathsep) if p]
-    return [d for d in [PROBLEMS_DIR, *extra] if d.is_dir()]
+    return [d for d in [*registry().problem_dirs, *extra] if d.is_dir()]
 
 
 def registry() -> dict[str, ProblemSpec]:
@@ -424,8 +425,8 @@ def get(name: str) -> ProblemSpec:
     if name not in reg:
         where = ", ".join(map(str, problem_dirs())) or "none found"
         raise bad("problem", name, ("one of " + ", ".join(reg)) if reg else
-                  f"a named problem; none found (searched: {where}; the scripts live in "
-                  f"the repository's problems/ folder, or set {PROBLEMS_ENV})")
+                  f"a named problem; none found (searched: {where}; put scripts in a "
+                  f"folder listed in {PROBLEMS_ENV})")
     return reg[name]
 
 
@@ -526,13 +527,14 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
                        "unit": p.unit, "source": p.source, "description": p.description})
     if spec is None:
         params = [{"name": k, "value": v} for k, v in res.params.items()]
-    from .papers import REFERENCES
+    from .plugins import registry
 
+    references = registry().references
     ref = getattr(spec.module, "REFERENCE", None) if spec else res.settings.get("reference")
     return {
         "written_by": WRITER, "problem": res.name,
         "description": spec.description if spec else res.message,
-        "reference": REFERENCES.get(ref, ref),
+        "reference": references.get(ref, ref),
         "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,

@@ -20,7 +20,6 @@ point is a row with its status and message, never the end of the sweep.
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 import os
@@ -36,13 +35,11 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .core import Options, Result, Status, bad, check_int, jsonable
+from .plugins import LazyMapping, resolve
 
-#: name -> "module:attribute" of the definitions (importable on every worker)
-REGISTRY = {
-    "gritli-stability-map": "workbench.papers.gritli.sweeps:STABILITY_MAP",
-    "tracking-monte-carlo": "workbench.papers.gritli.sweeps:TRACKING_MC",
-    "gritli-basin": "workbench.papers.gritli.sweeps:BASIN",
-}
+#: name -> "module:attribute" of the definitions (importable on every worker), as the
+#: applications registered them (:mod:`workbench.plugins`, ``sweeps``; loaded on first use)
+REGISTRY = LazyMapping("sweeps")
 KIND = "sweep"
 #: Largest number of points of one sweep (grid points times samples), refused up front:
 #: the driver keeps one row per point in memory (a few hundred bytes each), and the
@@ -160,8 +157,8 @@ def definition(name: str) -> SweepDefinition:
     """The registered definition ``name`` (InputError naming the sweeps otherwise)."""
     if name not in REGISTRY:
         raise bad("sweep", name, "one of " + ", ".join(REGISTRY))
-    mod, attr = REGISTRY[name].split(":")
-    return getattr(importlib.import_module(mod), attr)
+    d: SweepDefinition = resolve(REGISTRY[name])
+    return d
 
 
 def make_spec(name: str, grid: Sequence[tuple] | None = None, samples: int | None = None,

@@ -166,9 +166,6 @@ def cmd_export(args) -> int:
     return 0
 
 
-COMPARISONS = {"tracking": "tracking-comparison"}
-
-
 def _names(arg: str, value: str | None, valid: tuple) -> tuple | None:
     if value is None:
         return None
@@ -181,14 +178,16 @@ def _names(arg: str, value: str | None, valid: tuple) -> tuple | None:
 
 def cmd_compare(args) -> int:
     """Every controller on every scenario (the problem tracking-comparison, with choices)."""
-    from ..papers.gritli.optimal import CONTROLLERS
+    from ..plugins import registry, resolve
 
-    if args.what not in COMPARISONS:
-        raise bad("comparison", args.what, "one of " + ", ".join(COMPARISONS))
-    name = COMPARISONS[args.what]
+    comparisons = registry().comparisons
+    if args.what not in comparisons:
+        raise bad("comparison", args.what, "one of " + ", ".join(comparisons))
+    comp = comparisons[args.what]
+    name = comp.problem
     spec = P.get(name)
     mod = spec.module
-    controllers = _names("--controllers", args.controllers, CONTROLLERS)
+    controllers = _names("--controllers", args.controllers, resolve(comp.controllers))
     scenarios = _names("--scenarios", args.scenarios, mod.SCENARIOS)
     overrides = P.parse_sets(args.set, spec)
     out = Path(args.out) if args.out else Path("results") / f"compare-{args.what}"

@@ -8,10 +8,19 @@
 * :mod:`.alonso` -- Alonso et al.: the friction and dead-zone identification pipeline
   (:mod:`.alonso.identification`).
 
-The paper *models* are in :mod:`workbench.models` (built with the same
-``Model.from_expressions`` a user's model uses); the general numerics they run on are the
-top-level modules of :mod:`workbench`.
+Each paper's model is ``<paper>/model.py`` (built with the same ``Model.from_expressions``
+a user's model uses; ``workbench.models.gritli`` still names it, through the registry).
+The general numerics they run on are the top-level modules of :mod:`workbench`, which
+name no paper: :func:`register` (the entry point ``workbench.plugins`` of
+``pyproject.toml``) tells the toolkit what the papers add -- models, references, sweeps,
+the identification pipeline of ``workbench identify``, the comparison of ``workbench
+compare`` and the repository's folder of named-problem scripts.  It imports nothing.
 """
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
 
 #: Full citations of the papers the named problems reproduce (docs/papers.md has the
 #: errata).  Only Gritli et al. print a DOI in the copies the workbench was built from.
@@ -27,3 +36,24 @@ REFERENCES = {
                 "in an inertia wheel pendulum via two-relays controller: theory and "
                 "experiments (no DOI in the copy used)."),
 }
+
+#: The repository's named-problem scripts (present in a clone and an editable install).
+PROBLEMS_DIR = Path(__file__).resolve().parents[2] / "problems"
+
+
+def register(reg: Any) -> None:
+    """Register the papers' pieces in the toolkit's :class:`workbench.plugins.Registry`
+    (names and import paths only; each is imported when first used)."""
+    for paper in ("gritli", "alonso", "aguilar"):
+        reg.models[paper] = f"{__name__}.{paper}.model"
+    reg.references.update(REFERENCES)
+    sweeps = f"{__name__}.gritli.sweeps"
+    reg.sweeps.update({"gritli-stability-map": f"{sweeps}:STABILITY_MAP",
+                       "tracking-monte-carlo": f"{sweeps}:TRACKING_MC",
+                       "gritli-basin": f"{sweeps}:BASIN"})
+    reg.identifiers["alonso"] = f"{__name__}.alonso.identification.cli:identify"
+    from ..plugins import Comparison
+
+    reg.comparisons["tracking"] = Comparison(
+        problem="tracking-comparison", controllers=f"{__name__}.gritli.optimal:CONTROLLERS")
+    reg.problem_dirs.append(PROBLEMS_DIR)

@@ -30,8 +30,8 @@ import numpy as np
 
 from ...cas import RK4_WEIGHTS, rk4_stages
 from ...core import Options, Result
-from ...models import aguilar
 from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
+from . import model as aguilar
 
 
 @dataclass(frozen=True)

@@ -43,9 +43,9 @@ from scipy.linalg import expm
 
 from ...core import Options, Result, bad
 from ...floquet import floquet, nontrivial
-from ...models import aguilar
 from ...models.base import Model, free
 from ...newton import DenseSolve, newton
+from . import model as aguilar
 
 
 # ---------------------------------------------------------------- the linear plant

@@ -58,8 +58,8 @@ import cvxpy as cp
 import numpy as np
 
 from ...core import Options, Result, bad
-from ...models import gritli
 from ...newton import bisect_threshold
+from . import model as gritli
 
 
 @dataclass(frozen=True)

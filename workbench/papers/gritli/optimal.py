@@ -39,8 +39,8 @@ import numpy as np
 
 from ...cas import RK4_WEIGHTS, rk4_stages, rk4_step
 from ...core import Options, Result, bad
-from ...models import gritli
 from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
+from . import model as gritli
 from . import tracking as T
 from .lmi import design as lmi_design
 from .lmi import error_matrices

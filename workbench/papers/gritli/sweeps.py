@@ -33,8 +33,8 @@ from ... import continuation as cn
 from ... import stability as st
 from ...cas import rk4_step
 from ...core import InputError, bad
-from ...models import gritli
 from ...sweeps import SweepDefinition
+from . import model as gritli
 from . import tracking as T
 
 

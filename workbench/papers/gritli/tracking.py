@@ -27,10 +27,10 @@ import casadi as ca
 import numpy as np
 
 from ...core import Options, Result, bad
-from ...models import gritli
 from ...models.base import Model, Parameter, free, sym
 from ...newton import bisect_threshold
 from ...simulation import Event, SimOptions, simulate, simulate_events, simulate_sampled
+from . import model as gritli
 
 #: extra parameters of the loop model (after the closed-loop ones)
 LAW = ("K1", "K2", "K3", "epsilon", "vmax", "deadzone", "feedback")

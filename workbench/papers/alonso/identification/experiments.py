@@ -12,8 +12,8 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ....core import Options
-from ....models import alonso
 from ....simulation import SimOptions, simulate
+from .. import model as alonso
 from .models import _disk_params, _model
 
 TS = 0.005          # sample time, s (Sect. 5)

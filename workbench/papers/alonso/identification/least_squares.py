@@ -11,7 +11,7 @@ from typing import Mapping
 import numpy as np
 
 from ....core import InputError, Result, bad
-from ....models import alonso
+from .. import model as alonso
 from .signals import Signals
 
 SETUPS = ("theta", "theta_a", "theta_b", "theta_c", "theta_d")

@@ -12,8 +12,8 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from ....models import alonso
 from ....models.base import Model, free
+from .. import model as alonso
 
 
 @lru_cache(maxsize=None)

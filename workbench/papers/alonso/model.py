@@ -30,7 +30,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
+from ...models.base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
 
 T1 = "Alonso et al., Table 1"
 

@@ -32,7 +32,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, from_symbols, positive, sym
+from ...models.base import Model, Parameter, free, from_symbols, positive, sym
 
 SA = "Aguilar et al., Sect. IV-A"
 SB = "Aguilar et al., Sect. IV-B"

@@ -36,7 +36,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
+from ...models.base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
 
 T1 = "Gritli 2017, Table 1"
 A12 = "Gritli 2017, Appendix 1.2 / Sect. 3"

@@ -1,0 +1,109 @@
+"""Dependency direction: the toolkit (every module of workbench/ outside workbench/papers/)
+imports no paper and no problem script, and names neither as a string; the papers reach
+the toolkit only through their registration (workbench.plugins)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent / "workbench"
+FORBIDDEN_STRINGS = ("workbench.papers", "problems/")
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT.parent).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _absolute(node: ast.ImportFrom, module: str, is_package: bool) -> str:
+    """The absolute module an ``import from`` statement names."""
+    if not node.level:
+        return node.module or ""
+    base = module.split(".")
+    base = base if is_package else base[:-1]
+    base = base[:len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def _forbidden(name: str) -> bool:
+    return (name == "workbench.papers" or name.startswith("workbench.papers.")
+            or name == "problems" or name.startswith("problems."))
+
+
+def violations(source: str, module: str, is_package: bool = False) -> list[str]:
+    """Each import of a paper or a problem, and each string naming one, in ``source``."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            out += [f"line {node.lineno}: import {a.name}" for a in node.names
+                    if _forbidden(a.name)]
+        elif isinstance(node, ast.ImportFrom):
+            base = _absolute(node, module, is_package)
+            names = [base] + [f"{base}.{a.name}" for a in node.names]
+            out += [f"line {node.lineno}: from {base} import {n.rsplit('.', 1)[-1]}"
+                    for n in names if _forbidden(n)][:1]
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+            out += [f"line {node.lineno}: string naming {s!r}" for s in FORBIDDEN_STRINGS
+                    if s in node.value]
+    return out
+
+
+TOOLKIT = sorted(p for p in ROOT.rglob("*.py") if "papers" not in p.relative_to(ROOT).parts)
+
+
+def test_the_toolkit_is_every_module_outside_papers():
+    names = {_module_name(p) for p in TOOLKIT}
+    assert {"workbench", "workbench.problem", "workbench.models", "workbench.cli.data",
+            "workbench.sweeps", "workbench.plotting", "workbench.plugins"} <= names
+    assert not any(n.startswith("workbench.papers") for n in names)
+
+
+@pytest.mark.parametrize("path", TOOLKIT, ids=lambda p: str(p.relative_to(ROOT.parent)))
+def test_no_toolkit_module_knows_a_paper_or_a_problem(path):
+    found = violations(path.read_text(encoding="utf-8"), _module_name(path),
+                       path.name == "__init__.py")
+    assert not found, f"{path.relative_to(ROOT.parent)}: " + "; ".join(found)
+
+
+@pytest.mark.parametrize("source, module, package", [
+    ("from .papers import REFERENCES", "workbench.problem", False),
+    ("from ..papers.gritli.optimal import CONTROLLERS", "workbench.cli.problems", False),
+    ("from . import papers", "workbench.problem", False),
+    ("from .. import papers", "workbench.cli", True),
+    ("from workbench.papers.alonso import identification", "workbench.plotting", False),
+    ("import workbench.papers.gritli", "workbench.sweeps", False),
+    ("import problems.gritli_hopf", "workbench.problem", False),
+    ("def f():\n    from ..papers import x\n", "workbench.cli.data", False),
+    ("X = 'workbench.papers.gritli.sweeps:BASIN'", "workbench.sweeps", False),
+    ("D = Path(__file__).parent / 'problems/'", "workbench.problem", False),
+])
+def test_the_checker_finds_each_kind_of_violation(source, module, package):
+    assert violations(source, module, package)
+
+
+@pytest.mark.parametrize("source, module, package", [
+    ("from .plugins import registry", "workbench.problem", False),
+    ("from .. import problem as P", "workbench.cli.problems", False),
+    ("from .models.base import Model", "workbench", True),
+    ("X = 'the named problems'", "workbench.problem", False),
+])
+def test_the_checker_passes_the_toolkits_own_imports(source, module, package):
+    assert not violations(source, module, package)
+
+
+def test_the_papers_reach_the_toolkit_through_the_entry_point():
+    """The registry the toolkit reads is what workbench.papers.register put there."""
+    from workbench import plugins
+    from workbench.models import names
+
+    reg = plugins.registry()
+    assert {"gritli", "alonso", "aguilar"} <= set(names())
+    assert plugins.resolve(reg.models["gritli"]).__name__.startswith("workbench.papers.")
+    assert any((d / "gritli_hopf.py").is_file() for d in reg.problem_dirs)
+    assert {"gritli-stability-map", "tracking-monte-carlo", "gritli-basin"} <= set(reg.sweeps)
+    assert "gritli2017" in reg.references and "tracking" in reg.comparisons
