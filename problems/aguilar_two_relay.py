@@ -343,7 +343,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                      "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
                      "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
                      "normal_form": "eta', eta'', R, H derived from (1) (see "
-                                    "workbench/models/aguilar.py)",
+                                    "workbench/papers/aguilar/model.py)",
                      "amplitudes": "half the peak-to-peak over the second half of the run"},
         tolerances={"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
         timings=timer.total(),

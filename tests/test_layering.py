@@ -107,3 +107,86 @@ def test_the_papers_reach_the_toolkit_through_the_entry_point():
     assert any((d / "gritli_hopf.py").is_file() for d in reg.problem_dirs)
     assert {"gritli-stability-map", "tracking-monte-carlo", "gritli-basin"} <= set(reg.sweeps)
     assert "gritli2017" in reg.references and "tracking" in reg.comparisons
+
+
+# ------------------------------------------------------------------ status hygiene
+#: Modules owned by other branches this round; the lead removes each from the list when
+#: its statuses are members (the test then covers it).
+STATUS_PENDING = {"workbench/analysis.py", "workbench/collocation.py",
+                  "workbench/continuation.py", "workbench/cycle_curves.py",
+                  "workbench/cli/models.py"}
+
+
+def _is_text(node: ast.AST | None) -> bool:
+    """A string literal or an f-string, or a conditional choosing between them."""
+    if isinstance(node, ast.IfExp):
+        return _is_text(node.body) or _is_text(node.orelse)
+    return isinstance(node, ast.JoinedStr) or (isinstance(node, ast.Constant)
+                                                and isinstance(node.value, str))
+
+
+def string_statuses(source: str) -> list[str]:
+    """Each status made from a string in ``source``: ``status="..."`` keywords,
+    ``status = "..."`` and ``status, msg = "...", ...`` assignments."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Call):
+            out += [f"line {node.lineno}: status={ast.unparse(k.value)}"
+                    for k in node.keywords if k.arg == "status" and _is_text(k.value)]
+        elif isinstance(node, ast.Assign):
+            for target in node.targets:
+                if isinstance(target, ast.Name) and target.id == "status" and _is_text(
+                        node.value):
+                    out.append(f"line {node.lineno}: status = {ast.unparse(node.value)}")
+                elif (isinstance(target, ast.Tuple) and isinstance(node.value, ast.Tuple)
+                      and len(target.elts) == len(node.value.elts)):
+                    out += [f"line {node.lineno}: status = {ast.unparse(v)}"
+                            for t, v in zip(target.elts, node.value.elts, strict=True)
+                            if isinstance(t, ast.Name) and t.id == "status" and _is_text(v)]
+    return out
+
+
+STATUS_FILES = sorted(p for p in ROOT.rglob("*.py")
+                      if str(p.relative_to(ROOT.parent)) not in STATUS_PENDING)
+
+
+@pytest.mark.parametrize("path", STATUS_FILES, ids=lambda p: str(p.relative_to(ROOT.parent)))
+def test_statuses_are_members_never_strings(path):
+    found = string_statuses(path.read_text(encoding="utf-8"))
+    assert not found, f"{path.relative_to(ROOT.parent)}: " + "; ".join(found)
+
+
+@pytest.mark.parametrize("source", [
+    'r = Result(status="success", message="")',
+    'r = Result(status=f"branch_{b.status}", message="")',
+    'status = "success" if ok else "not_converged"',
+    'status, msg = "zeno", "events accumulate"',
+    'raise Stop(status=f"branch_{s}")',
+])
+def test_the_status_checker_finds_strings(source):
+    assert string_statuses(source)
+
+
+def test_the_status_checker_passes_members():
+    assert not string_statuses("status = Status.SUCCESS if ok else Status.NOT_CONVERGED\n"
+                               "r = Result(status=b.status.for_run(), message='')\n"
+                               "status, msg = Status.ZENO, 'events accumulate'")
+
+
+def test_solver_and_run_statuses_are_told_apart():
+    from workbench.core import Status
+
+    assert Status.STEP_FAILED.level == "solver" and Status.ZENO.level == "solver"
+    assert Status.CHECKS_FAILED.level == "run" and Status.POINTS_FAILED.level == "run"
+    assert Status.SUCCESS.level == "any"
+    # every branch_ member is the run-level form of a solver-level member
+    for m in Status:
+        if m.value.startswith("branch_"):
+            base = Status(m.value.removeprefix("branch_"))
+            assert m.level == "run" and base.for_run() is m
+    assert Status.SUCCESS.for_run() is Status.SUCCESS
+    assert Status.NO_CYCLE.for_run() is Status.NO_CYCLE
+    with pytest.raises(ValueError, match="branch_zeno"):
+        Status.ZENO.for_run()
+    # the string values are what summary.json files hold: unchanged
+    assert Status.BRANCH_STEP_FAILED == "branch_step_failed" and Status.SUCCESS == "success"

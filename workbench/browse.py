@@ -349,7 +349,7 @@ def write_report(results: Path | str = "results",
         "<td class='num'>"
         + (f"{e['total_s']:.1f}" if isinstance(e["total_s"], (int, float)) else "")
         + f"</td><td>{_e(e['description'])}</td></tr>" for e in entries)
-    solved = sum(e["status"] == "success" for e in entries)
+    solved = sum(e["status"] == Status.SUCCESS for e in entries)
     passed = sum(e["checks"]["passed"] for e in entries)
     applicable = sum(e["checks"]["passed"] + e["checks"]["failed"] for e in entries)
     body = ("<h1>iwp-workbench results</h1>"

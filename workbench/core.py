@@ -132,7 +132,20 @@ class Status(enum.StrEnum):
     """Every status a result can carry (one enumeration, as scipy's ``solve_bvp`` and
     diffrax's ``RESULTS``).  A member compares equal to its string (``"success"``);
     :attr:`meaning` says what it means.  ``Status.of(x)`` accepts a member or its string
-    and refuses anything else."""
+    and refuses anything else.
+
+    Two groups, told apart by :attr:`level`:
+
+    * **solver level** (``"solver"``): the outcome of one solve, integration, branch or
+      optimisation (``not_converged``, ``step_failed``, ``homoclinic``, ``zeno``, ...);
+    * **run level** (``"run"``): the outcome of a whole run of a named problem, a
+      ``workbench continue`` or a sweep (``checks_failed``, ``no_hopf_point``,
+      ``branch_step_failed``, ``points_failed``, ...).  A run that ends because one of
+      its branches did takes the ``branch_`` member of the branch's status
+      (:meth:`for_run`), never a string built from it.
+
+    ``success`` and ``time_limit`` belong to both (``"any"``).
+    """
 
     def __new__(cls, value: str, meaning: str):
         obj = str.__new__(cls, value)
@@ -183,6 +196,27 @@ class Status(enum.StrEnum):
     def __repr__(self) -> str:
         return repr(self.value)
 
+    @property
+    def level(self) -> str:
+        """``"solver"``, ``"run"`` or ``"any"`` (see the class docstring)."""
+        if self in _ANY_LEVEL:
+            return "any"
+        return "run" if self in _RUN_LEVEL else "solver"
+
+    def for_run(self) -> "Status":
+        """The run-level status of a run that ends because a branch ended with this status:
+        ``step_failed`` -> ``branch_step_failed``, ``time_limit`` ->
+        ``branch_time_limit``, ...; a run-level status and ``success`` are returned as
+        they are.  A solver-level status without a ``branch_`` member raises
+        ValueError (the run must then name its own outcome)."""
+        if self is Status.SUCCESS or self.level == "run":
+            return self
+        try:
+            return Status("branch_" + self.value)
+        except ValueError:
+            raise ValueError(f"status {self.value!r} has no run-level member "
+                             f"'branch_{self.value}'") from None
+
     @classmethod
     def of(cls, value: Any) -> "Status":
         try:
@@ -190,6 +224,16 @@ class Status(enum.StrEnum):
         except ValueError:
             raise ValueError(f"status {value!r} is not a workbench Status; one of "
                              + ", ".join(m.value for m in cls)) from None
+
+
+#: Statuses of a whole run (see :class:`Status`).
+_RUN_LEVEL = frozenset({
+    Status.CHECKS_FAILED, Status.NO_HOPF_POINT, Status.NO_CYCLE, Status.NONSMOOTH_MODEL,
+    Status.BAD_INTERVAL, Status.USER_POINTS_MISSING, Status.BRANCH_START_FAILED,
+    Status.BRANCH_STEP_FAILED, Status.BRANCH_MAX_STEPS, Status.BRANCH_TIME_LIMIT,
+    Status.BRANCH_PERIOD_BLOWUP, Status.BRANCH_NOT_CONVERGED, Status.POINTS_FAILED})
+#: Statuses of either level.
+_ANY_LEVEL = frozenset({Status.SUCCESS, Status.TIME_LIMIT})
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)

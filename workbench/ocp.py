@@ -30,7 +30,7 @@ import casadi as ca
 import numpy as np
 
 from .compiled import compiled
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 
 
 @dataclass(frozen=True)
@@ -228,7 +228,7 @@ class GaussNewtonOCP:
         w_new, res, bmax, step = self._post(w, dw, A, b)
         res, step = float(res), float(step)
         ok = np.isfinite(step) and res <= 1e-6 * (1 + float(bmax))
-        return w_new, "success" if ok else "step_failed", step
+        return w_new, Status.SUCCESS if ok else Status.STEP_FAILED, step
 
     def realtime_iteration(self, x0, q, q_next, cold) -> tuple[ca.DM, str, int]:
         """Run one sample of the real-time iteration.
@@ -249,8 +249,8 @@ class GaussNewtonOCP:
             w, status, it = self.point, sol.status, sol.iterations
         else:
             w, status, _ = self.feedback(x0)
-            if status == "success":
-                status = "not_converged"
+            if status == Status.SUCCESS:
+                status = Status.NOT_CONVERGED
             else:
                 w = self.point
             it = 1
@@ -267,22 +267,22 @@ class GaussNewtonOCP:
         self.prepare(*args)
         P, pN = self._lin[6], self._lin[7]
         n = max_iter or self.opts.max_iter
-        status, step = "not_converged", np.nan
+        status, step = Status.NOT_CONVERGED, np.nan
         i = 0
         for i in range(n):  # noqa: B007 (i counts the iterations for the message)
             w, st, step = self.feedback(x0)
             self._linearise(w, P, pN)
-            if st != "success":
+            if st != Status.SUCCESS:
                 status = st
                 break
             if step < self.opts.tol:
-                status = "success"
+                status = Status.SUCCESS
                 break
         cost = self.cost
         msg = (f"Gauss-Newton SQP: {i + 1} iterations, last step {step:.2e}, cost {cost:.10g}"
-               + ("" if status == "success" else
+               + ("" if status == Status.SUCCESS else
                   "; the iteration limit was reached: raise max_iter"
-                  if status == "not_converged"
+                  if status == Status.NOT_CONVERGED
                   else f"; the QP failed ({status}): check the bounds and the initial state"))
         return GNSolution(status=status, message=msg, options=self.opts,
                           w=np.array(self.point).ravel(), cost=cost, iterations=i + 1,

@@ -23,7 +23,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable, Iterator, Mapping
 
-from .core import InputError, Result, as_float, bad, check_int, plain
+from .core import InputError, Result, Status, as_float, bad, check_int, plain
 from .models.base import ParameterSet
 from .report import (
     WRITER,
@@ -187,12 +187,6 @@ class ProblemResult(Result):
     timings: dict = field(default_factory=dict)
     seed: int | None = None
     data: dict = field(default_factory=dict, repr=False)
-
-    @property
-    def checks_passed(self) -> bool:
-        """True when every *applicable* check passed (paper checks whose inputs were
-        overridden are not applicable and do not count)."""
-        return all(c.passed for c in self.checks if c.applicable)
 
     def _repr_html_(self) -> str:
         """Status, every check and every table (notebooks)."""
@@ -503,7 +497,7 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
                             timings=stop.timings)
     checks = [c.for_overrides(overrides, spec.parameters) for c in res.checks]
     status, message = res.status, res.message
-    if status in ("success", "checks_failed"):
+    if status in (Status.SUCCESS, Status.CHECKS_FAILED):
         status, message = standard_checks_message(checks)
     res = replace(res, status=status, message=message, checks=checks)
     res.timings.setdefault("total", time.perf_counter() - t0)
@@ -646,7 +640,7 @@ def inputs_phrase(params: Mapping[str, Any] | None, default: str,
             + f"; otherwise {default}")
 
 
-def standard_checks_message(checks: list[Check]) -> tuple[str, str]:
+def standard_checks_message(checks: list[Check]) -> tuple[Status, str]:
     """Status and message from a list of checks (only the applicable ones count)."""
     failed = [c.name for c in checks if c.applicable and not c.passed]
     na = sum(not c.applicable for c in checks)
@@ -654,5 +648,5 @@ def standard_checks_message(checks: list[Check]) -> tuple[str, str]:
     extra = (f"; {na} check(s) not applicable (they depend on {', '.join(names)})"
              if na else "")
     if failed:
-        return "checks_failed", "failed checks: " + ", ".join(failed) + extra
-    return "success", f"all {len(checks) - na} applicable checks passed{extra}"
+        return Status.CHECKS_FAILED, "failed checks: " + ", ".join(failed) + extra
+    return Status.SUCCESS, f"all {len(checks) - na} applicable checks passed{extra}"

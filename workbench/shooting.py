@@ -19,7 +19,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 from .floquet import floquet
 from .models.base import Model
 from .newton import DenseSolve, NewtonStop, newton
@@ -201,7 +201,7 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
              if M is not None else 0.0)
     attained = not converged and M is not None and nrm <= floor
     if not (converged or attained):
-        return ShootingResult(status="not_converged",
+        return ShootingResult(status=Status.NOT_CONVERGED,
                               message=f"shooting Newton did not converge (best residual {nrm:.2e})"
                               f"{failure}; try a closer guess or a larger "
                               "ShootingOptions.max_iter", options=opts, x0=x0, period=T,
@@ -209,7 +209,7 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
                               iterations=it)
     mu, triv, stable = floquet(M)
     if np.linalg.norm(np.array(F(x0, pv)).ravel()) < 1e-8 * max(1.0, np.linalg.norm(x0)):
-        return ShootingResult(status="equilibrium",
+        return ShootingResult(status=Status.EQUILIBRIUM,
                               message="Newton converged to an equilibrium (a trivial "
                               "fixed point of phi_T); start from a point on the cycle, e.g. "
                               "guess_from_trajectory", options=opts, x0=x0, period=T,
@@ -221,13 +221,13 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
     f0 = float(c @ np.array(F(x0, pv)).ravel())
     inner = crossings(sim.t[1:-1], sim.x[1:-1], section)[0]
     if np.sign(f0) != section.direction:
-        status, msg = "wrong_direction", (f"the orbit crosses the section with sign "
+        status, msg = Status.WRONG_DIRECTION, (f"the orbit crosses the section with sign "
                                           f"{np.sign(f0):+.0f}, not {section.direction:+d}")
     elif inner.size:
-        status, msg = "not_first_return", (f"{inner.size} earlier crossing(s) of the "
+        status, msg = Status.NOT_FIRST_RETURN, (f"{inner.size} earlier crossing(s) of the "
                                            "section: a multiple of the period was found")
     else:
-        status, msg = "success", (f"converged in {it} Newton steps, T = {T:.10g}, "
+        status, msg = Status.SUCCESS, (f"converged in {it} Newton steps, T = {T:.10g}, "
                                   f"trivial multiplier error {triv:.1e}")
         if attained:
             msg += (f" (residual {nrm:.1e}: the attainable accuracy, 100 integrator_tol "

@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from .cas import rk4_step, rk8_step
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 from .models.base import Model
 
 
@@ -123,7 +123,7 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
     if opts.method in ("rk", "rk8"):
         loop = _fixed_step_loop(model, opts.method, opts.rk_substeps)
         X, k = loop(x0, U.T, pv, np.diff(t))
-        status = "success" if k == X.shape[0] else "integrator_failed"
+        status = Status.SUCCESS if k == X.shape[0] else Status.INTEGRATOR_FAILED
         msg = (f"fixed-step {dict(rk='RK4', rk8='RK8')[opts.method]} "
                f"({opts.rk_substeps} per grid interval; "
                + ("compiled C" if loop.is_compiled else loop.message) + ")")
@@ -145,10 +145,10 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
                                          opts.max_order))
         try:
             X = (I(x0=x0, p=pv) if constant else I(x0=x0, p=pv, u=U))["xf"].full().T
-            status, msg = "success", f"CVODES (rtol {opts.rtol:g}, atol {opts.atol:g})"
+            status, msg = Status.SUCCESS, f"CVODES (rtol {opts.rtol:g}, atol {opts.atol:g})"
         except RuntimeError as e:
             X = np.full((t.size - 1, model.nx), np.nan)
-            status = "integrator_failed"
+            status = Status.INTEGRATOR_FAILED
             msg = (f"CVODES failed ({str(e).splitlines()[0][:120]}); try looser tolerances, "
                    "a larger max_num_steps or method='rk'")
     X = np.vstack([x0, X])
@@ -235,7 +235,7 @@ def simulation_diagram(model: Model, name: str, values: Sequence[float], x0: Any
         r = simulate(model, x0, t, pp, options=opts)
         maxima.append(float(np.max(r.x[1:, state])))
         minima.append(float(np.min(r.x[1:, state])))
-    return DiagramResult(status="success", message=f"{len(values)} simulations", options=opts,
+    return DiagramResult(status=Status.SUCCESS, message=f"{len(values)} simulations", options=opts,
                          parameter=name,
                          values=np.asarray(values, float), maxima=np.array(maxima),
                          minima=np.array(minima),
@@ -366,15 +366,15 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
         return (b, ev, advance(x, b, uk)), xe
 
     k = 0
-    status, msg = "success", "integrated with event location"
+    status, msg = Status.SUCCESS, "integrated with event location"
     t0 = time.perf_counter()
-    while k < t.size - 1 and status == "success":
+    while k < t.size - 1 and status == Status.SUCCESS:
         m = min(chunk, t.size - 1 - k)
         I = _chunk_integrator(model, m, dt, opts.rtol, opts.atol, opts.stiff, opts.max_order)
         try:
             out = I(x0=X[k], p=pv, u=U[:, k:k + m])["xf"].full().T
         except RuntimeError as e:
-            status = "integrator_failed"
+            status = Status.INTEGRATOR_FAILED
             msg = (f"CVODES failed in [{t[k]:.6g}, {t[k + m]:.6g}] s "
                    f"({str(e).splitlines()[-1][:100]}); states after t = {t[k]:.6g} are nan")
             X[k + 1:] = np.nan
@@ -401,14 +401,14 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
             tcur += s
             if ev.terminal:
                 log.append((tcur, ev.name, xs, xs))
-                status, msg = "terminated", f"terminal event {ev.name!r} at t = {tcur:.6g} s"
+                status, msg = Status.TERMINATED, f"terminal event {ev.name!r} at t = {tcur:.6g} s"
                 X[k + 1:] = np.nan
                 break
             x = np.asarray(ev.reset(xs, tcur), dtype=float)
             log.append((tcur, ev.name, xs, x))
             fired = ev
             if len(log) >= max_events or (len(log) > 3 and log[-1][0] - log[-4][0] < 1e-12):
-                status = "zeno" if len(log) < max_events else "max_events"
+                status = Status.ZENO if len(log) < max_events else Status.MAX_EVENTS
                 msg = (f"{len(log)} events, the last at t = {tcur:.9g} ({ev.name}); events "
                        "accumulate: add a sticking mode or raise max_events")
                 X[k + 1:] = np.nan
@@ -432,7 +432,7 @@ def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
     X[0] = np.asarray(x0, dtype=float)
     step = _step(model, opts.rtol, opts.atol, opts.stiff, opts.max_order)
     t0 = time.perf_counter()
-    status, msg = "success", "sampled-data controller (zero-order hold)"
+    status, msg = Status.SUCCESS, "sampled-data controller (zero-order hold)"
     for k in range(t.size - 1):
         U[input_index, k] = controller(k, t[k], X[k])
         try:
@@ -440,7 +440,7 @@ def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
                 [pv, U[:, k], [t[k + 1] - t[k]]]))["xf"]).ravel()
         except RuntimeError as e:
             X[k + 1:] = np.nan
-            status, msg = "integrator_failed", f"CVODES failed at t = {t[k]:.6g}: {e}"
+            status, msg = Status.INTEGRATOR_FAILED, f"CVODES failed at t = {t[k]:.6g}: {e}"
             break
     return SimResult(status=status, message=msg, options=opts, t=t, x=X, u=U,
                      wall_time=time.perf_counter() - t0)

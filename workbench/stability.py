@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from .core import Options, Result, bad, check_int
+from .core import Options, Result, Status, bad, check_int
 from .models.base import Model
 from .newton import DenseSolve
 from .newton import newton as _newton
@@ -133,7 +133,7 @@ def routh_array(coeffs, rtol: float = 1e-12) -> RouthResult:
     msg = ("all roots in the open left half-plane" if stable else
            f"{changes} root(s) in the right half-plane" +
            (" (degenerate: zero pivot, epsilon method used)" if degenerate else ""))
-    return RouthResult(status="success", message=msg, options=None,
+    return RouthResult(status=Status.SUCCESS, message=msg, options=None,
                        table=[list(r) for r in rows[: n + 1]], first_column=first,
                        sign_changes=changes, stable=stable, degenerate=degenerate)
 
@@ -237,7 +237,7 @@ def equilibrium(model: Model, x_guess: Any, p: Mapping[str, float] | np.ndarray,
     G = ca.Function("G", [model.x, model.p], [F])
     x, res, it, ok = newton(G, x_guess, (pv,), opts)
     J = jacobian(model, x, pv, u)
-    status = "success" if ok else "not_converged"
+    status = Status.SUCCESS if ok else Status.NOT_CONVERGED
     msg = (f"converged in {it} Newton steps" if ok else
            f"Newton did not converge (residual {res:.2e}); try a closer x_guess or raise "
            "NewtonOptions.max_iter")
@@ -391,7 +391,7 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
             points.append(hp)
     points.sort(key=lambda h: h.value)
     msg = f"{len(points)} Hopf point(s) of {parameter} in [{lo:g}, {hi:g}]"
-    return HopfSearchResult(status="success", message=msg, options=opts, points=points,
+    return HopfSearchResult(status=Status.SUCCESS, message=msg, options=opts, points=points,
                             scan={"grid": grid, "hurwitz": dvals})
 
 
@@ -432,7 +432,7 @@ def refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarra
     dmu = eigenvalue_derivative(model, xh, ph, k, l1["q"], l1["p"], u)
     crit = ("subcritical" if l1["l1_kuznetsov"] > 0 else "supercritical"
             if l1["l1_kuznetsov"] < 0 else "degenerate")
-    status = "success" if ok else "not_converged"
+    status = Status.SUCCESS if ok else Status.NOT_CONVERGED
     msg = (f"Hopf point {model.parameters.names[k]} = {ah:.12g}, omega = {omega:.10g}"
            if ok else f"Newton on the Hopf system did not converge (residual {resid:.1e})")
     return HopfPoint(status=status, message=msg, options=nopts,
@@ -588,6 +588,6 @@ def stability_chart(model: Model, a: tuple[str, Any], b: tuple[str, Any],
                     np.tile(model.u_vector(u)[:, None], A.size), P), dtype=float)
     J = J.reshape(n, A.size, n).transpose(1, 0, 2).reshape(*A.shape, n, n)
     maxre = np.linalg.eigvals(J).real.max(axis=-1)
-    return ChartResult(status="success", message=f"{A.size} grid points in ({na}, {nb})",
+    return ChartResult(status=Status.SUCCESS, message=f"{A.size} grid points in ({na}, {nb})",
                        names=(na, nb), grids=(ga, gb), max_real=maxre, stable=maxre < 0,
                        jacobians=J)

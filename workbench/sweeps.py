@@ -298,7 +298,7 @@ def run_chunk(spec_json: str, chunk: int) -> tuple[int, list[dict], float]:
     for i, (p, r) in enumerate(zip(sub, res, strict=True)):
         row = {"index": lo + i, **p}
         row.update({c: r.get(c) for c in d.columns})
-        row["status"] = r.get("status", "success")
+        row["status"] = r.get("status", Status.SUCCESS)
         row["message"] = r.get("message", "")
         rows.append(jsonable(row))
     return chunk, rows, time.perf_counter() - t0
@@ -621,7 +621,7 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
                 rows[c] = _read_chunk(folder, c)    # as a resumed run will read it
                 computed += len(rr)
                 chunk_s.append(sec)
-                prog.update(len(rr), sum(r["status"] != "success" for r in rr))
+                prog.update(len(rr), sum(r["status"] != Status.SUCCESS for r in rr))
         except BaseException:
             if not computed:
                 _unmake(made)
@@ -633,7 +633,7 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
     prog.close()
     wall = time.perf_counter() - t0
     allrows = [r for c in range(n_chunks) for r in rows[c]]
-    failed = sum(r["status"] != "success" for r in allrows)
+    failed = sum(r["status"] != Status.SUCCESS for r in allrows)
     settings = dict(spec.settings)
     stats = d.summarize(allrows, settings) if d.summarize else {}
     summary = {"sweep": spec.name, "points_total": len(allrows),

@@ -49,7 +49,7 @@ def _interrupted(args=None, since: int = 0) -> int:
     place.  ``solve all`` interrupted after some problems: 130/143 and the folders
     written.  ``since``: folders committed before this run (in-process calls) are not
     this run's."""
-    from ..core import interrupt_signal
+    from ..core import Status, interrupt_signal
     from ..report import committed
 
     sig = interrupt_signal() or signal.SIGINT
@@ -64,7 +64,7 @@ def _interrupted(args=None, since: int = 0) -> int:
         folder, status = done[-1]
         print(f"workbench: {name} after the new results were written: {folder} holds "
               f"them (status {status})", file=sys.stderr)
-        return 0 if status == "success" else 1
+        return 0 if status == Status.SUCCESS else 1
     print(f"workbench: {name}; new results written before it: "
           + ", ".join(str(f) for f, _ in done) + "; the others left untouched",
           file=sys.stderr)

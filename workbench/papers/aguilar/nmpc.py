@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 
 from ...cas import RK4_WEIGHTS, rk4_stages
-from ...core import Options, Result
+from ...core import Options, Result, Status
 from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
 from . import model as aguilar
 
@@ -137,7 +137,7 @@ def track(values: Mapping[str, float], omega: float, A1: float, x0: Sequence[flo
         t0 = time.perf_counter()
         w, st, _ = ocp.realtime_iteration(           # first sample: from holding tau = 0
             xk, tk, tk + o.Ts, lambda: np.concatenate([np.tile(np.r_[xk, 0.0], N), xk]))
-        if st == "step_failed":                      # the prepared plan was applied
+        if st == Status.STEP_FAILED:                      # the prepared plan was applied
             failed.append(tk)
         times.append(time.perf_counter() - t0)        # feedback and preparation
         return float(np.clip(float(w[4]), -o.tau_max, o.tau_max))

@@ -41,7 +41,7 @@ import control as ct
 import numpy as np
 from scipy.linalg import expm
 
-from ...core import Options, Result, bad
+from ...core import Options, Result, Status, bad
 from ...floquet import floquet, nontrivial
 from ...models.base import Model, free
 from ...newton import DenseSolve, newton
@@ -111,7 +111,7 @@ def design(values: Mapping[str, float], omega: float, A1: float) -> RelayDesign:
     N = 4 * (c1 + 1j * c2) / (np.pi * A1)                                   # (9)
     lhs = log_phase_slope(tf, omega)                                        # (23)
     rhs = -xi / (xi ** 2 + 1)
-    return RelayDesign(status="success", message=f"{q}: c1 = {c1:.6g}, c2 = {c2:.6g}",
+    return RelayDesign(status=Status.SUCCESS, message=f"{q}: c1 = {c1:.6g}, c2 = {c2:.6g}",
                        options=None, omega=omega, A1=A1, W=W, quadrant=q,
                        xi=xi, c1=c1, c2=c2, stability_lhs=lhs, stability_rhs=rhs,
                        df_stable=bool(lhs < rhs), hb_residual=float(abs(1 + W * N)))
@@ -279,12 +279,12 @@ def exact_orbit(values: Mapping[str, float], c1: float, c2: float, omega_guess: 
     tau = (z[3], z[4], z[3], z[4])
     base = dict(c1=c1, c2=c2, A=A, B=B, x0=x0, tau=tau, residual=nrm)
     if nrm > opts.tol * scale * 1e3:
-        return RelayOrbit(status="not_converged",
+        return RelayOrbit(status=Status.NOT_CONVERGED,
                           message=f"Newton on the switching-time BVP did not "
                           f"converge (residual {nrm:.1e}); the DF guess may be too far, or "
                           "no symmetric two-switch orbit exists", options=opts, **base)
     if min(tau) <= 0:
-        return RelayOrbit(status="invalid", message="a segment duration is not positive",
+        return RelayOrbit(status=Status.INVALID, message="a segment duration is not positive",
                           options=opts, **base)
     return _analyse(A, B, c1, c2, x0, tau, nrm, opts)
 
@@ -327,14 +327,14 @@ def _analyse(A, B, c1, c2, x0, tau, nrm, opts) -> RelayOrbit:
                 stable=bool(np.all(np.abs(nontriv) < 1)), transversality=float(min(trans)),
                 sliding=sliding, residual=nrm, A=A, B=B)
     if not structure_ok:
-        return RelayOrbit(status="structure_mismatch",
+        return RelayOrbit(status=Status.STRUCTURE_MISMATCH,
                           message="y or y' changes sign inside a segment: the "
                           "orbit has more than four switches per period", options=opts, **base)
     msg = (f"Omega = {base['omega']:.8g} rad/s, amplitude {amp:.6g}, multipliers "
            f"{np.round(np.abs(nontriv), 6).tolist()}, "
            + ("no sliding (all switches transversal)" if not sliding else
               f"sliding at {len(sliding)} switch(es)"))
-    return RelayOrbit(status="success", message=msg, options=opts, **base)
+    return RelayOrbit(status=Status.SUCCESS, message=msg, options=opts, **base)
 
 
 # ------------------------------------------------------- closed-loop relay simulations
@@ -469,7 +469,7 @@ def _sampled_relay(m, X0, t, pv, yfun, opts, nonlinear):
     step = _step(m, opts.rtol, opts.atol, opts.stiff, opts.max_order)
     X = np.zeros((t.size, m.nx))
     X[0] = X0
-    status, msg = "success", f"relays sampled at {1 / (t[1] - t[0]):g} Hz (zero-order hold)"
+    status, msg = Status.SUCCESS, f"relays sampled at {1 / (t[1] - t[0]):g} Hz (zero-order hold)"
     for k in range(t.size - 1):
         yy = np.array(yfun(X[k], pv)).ravel()
         X[k, 4:6] = np.where(yy >= 0, 1.0, -1.0)
@@ -477,6 +477,6 @@ def _sampled_relay(m, X0, t, pv, yfun, opts, nonlinear):
                             ).ravel()
         if nonlinear and abs(X[k + 1, 0] - np.pi) > 1.5:
             X[k + 2:] = np.nan
-            status, msg = "terminated", f"q1 left (pi - 1.5, pi + 1.5) at t = {t[k + 1]:.4g}"
+            status, msg = Status.TERMINATED, f"q1 left (pi - 1.5, pi + 1.5) at t = {t[k + 1]:.4g}"
             break
     return SimResult(status=status, message=msg, options=opts, t=t, x=X, u=None, wall_time=0.0)

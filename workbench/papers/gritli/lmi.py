@@ -57,7 +57,7 @@ from typing import Mapping
 import cvxpy as cp
 import numpy as np
 
-from ...core import Options, Result, bad
+from ...core import Options, Result, Status, bad
 from ...newton import bisect_threshold
 from . import model as gritli
 
@@ -277,13 +277,13 @@ def design(values: Mapping[str, float], epsilon: float, sigma_deg: float, *,
             warnings.simplefilter("ignore", UserWarning)
             prob.solve(solver=opts.solver)
     except cp.error.SolverError as e:
-        return LMIResult(status="solver_error",
+        return LMIResult(status=Status.SOLVER_ERROR,
                          message=f"{opts.solver} failed: {e}; try another solver",
                          options=opts, epsilon=epsilon, solver_status="error",
                          solve_time=time.perf_counter() - t0, robust=robust)
     elapsed = time.perf_counter() - t0
     if S.value is None:
-        return LMIResult(status="infeasible",
+        return LMIResult(status=Status.INFEASIBLE,
                          message=f"{opts.solver} status '{prob.status}': no point "
                          "returned; the LMIs are infeasible for these data (try a larger "
                          "epsilon or sigma)", options=opts, epsilon=epsilon,
@@ -357,13 +357,13 @@ def verify(values: Mapping[str, float], epsilon: float, sigma_deg: float, var: d
     violated = tuple(k for k, m in relative.items() if m <= opts.verify_tol)
     verified = not violated
     if verified:
-        status = "success"
+        status = Status.SUCCESS
         msg = (f"verified a posteriori: every block, Theorem 1 and Hurwitz hold (smallest "
                f"relative margin {min(relative.values()):.2e}; solver '{solver_status}')")
     elif solver_status in ("infeasible", "infeasible_inaccurate"):
-        status, msg = "infeasible", f"solver reports '{solver_status}'"
+        status, msg = Status.INFEASIBLE, f"solver reports '{solver_status}'"
     else:
-        status = "inaccurate"
+        status = Status.INACCURATE
         msg = (f"solver status '{solver_status}'; violated: " + ", ".join(
             f"{k} (margin {margins[k]:.2e})" for k in violated))
     return LMIResult(status=status, message=msg, options=opts, epsilon=epsilon, K=K, variables=var,

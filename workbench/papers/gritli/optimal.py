@@ -38,7 +38,7 @@ import casadi as ca
 import numpy as np
 
 from ...cas import RK4_WEIGHTS, rk4_stages, rk4_step
-from ...core import Options, Result, bad
+from ...core import Options, Result, Status, bad
 from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
 from . import model as gritli
 from . import tracking as T
@@ -117,7 +117,8 @@ def lqr_design(values: Mapping[str, float], weights: CostWeights | None = None) 
     Klqr, P, ev = control.lqr(A, B, w.Q, np.array([[w.r]]))
     K = -np.asarray(Klqr).ravel()
     res = riccati_residual(A, B, w.Q, w.r, np.asarray(P))
-    return LQRResult(status="success", message=f"LQR: closed-loop eigenvalues {np.round(ev, 3)}",
+    return LQRResult(status=Status.SUCCESS,
+                     message=f"LQR: closed-loop eigenvalues {np.round(ev, 3)}",
                      options=w, K=K,
                      P=np.asarray(P), eigenvalues=np.asarray(ev), riccati_residual=res, Q=w.Q,
                      R=w.r)
@@ -164,7 +165,8 @@ SOLVERS = ("hpipm", "sqp", "ipopt", "fatrop")
 RT400 = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
 
 #: the Gauss-Newton statuses in the words of CasADi's nlpsol (one log for every solver)
-GN_STATUS = {"success": "Solve_Succeeded", "not_converged": "Maximum_Iterations_Exceeded"}
+GN_STATUS = {Status.SUCCESS: "Solve_Succeeded",
+             Status.NOT_CONVERGED: "Maximum_Iterations_Exceeded"}
 
 #: the default OCP interval, s (NMPCOptions.interval None: the multiple of Ts nearest it)
 DEFAULT_INTERVAL = 0.01
@@ -418,12 +420,13 @@ class NMPC:
         self._lam = (np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel())
         self._w = np.array(sol["x"]).ravel()
         v0 = float(self._w[4])
-        status = str(st.get("return_status", ""))
+        # the solver's own return status (IPOPT's names), not a workbench Status
+        ret = str(st.get("return_status", ""))
         if self.opts.solver == "fatrop":        # FATROP returns 0 on success
-            status = {"0": "Solve_Succeeded"}.get(status, status)
-            if not st.get("success", False) and status == "Solve_Succeeded":
-                status = "Maximum_Iterations_Exceeded"
-        return v0, status, int(st.get("iter_count", 0)), time.perf_counter() - t0
+            ret = {"0": "Solve_Succeeded"}.get(ret, ret)
+            if not st.get("success", False) and ret == "Solve_Succeeded":
+                ret = "Maximum_Iterations_Exceeded"
+        return v0, ret, int(st.get("iter_count", 0)), time.perf_counter() - t0
 
     def _rti(self, x: np.ndarray, xr: np.ndarray) -> tuple[float, str, int, float, float]:
         """The real-time iteration (:meth:`workbench.ocp.GaussNewtonOCP.realtime_iteration`),
@@ -575,7 +578,7 @@ def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
     ok = bool(st["success"])
     msg = (f"IPOPT {st['return_status']} in {st['iter_count']} iterations "
            f"({N} intervals of {hh * 1e3:.3g} ms)")
-    return TransferResult(status="success" if ok else "not_converged",
+    return TransferResult(status=Status.SUCCESS if ok else Status.NOT_CONVERGED,
                           message=msg if ok else msg + "; try TransferOptions.max_iter or a "
                                                        "coarser h",
                           options=o, t=np.arange(N) * hh, v=Vs, z=Zs,
@@ -693,8 +696,8 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
                                               "recovery_s", "final_v")},
                          "step_ms_median": float(np.median(st)),
                          "step_ms_p95": float(np.percentile(st, 95)), **extra})
-    ok = all(r["status"] == "success" for r in rows)
-    return ComparisonResult(status="success" if ok else "simulation_failed",
+    ok = all(r["status"] == Status.SUCCESS for r in rows)
+    return ComparisonResult(status=Status.SUCCESS if ok else Status.SIMULATION_FAILED,
                             message=f"{len(controllers)} controllers x {len(scenarios)} scenarios"
                             + ("" if ok else ": some runs failed (see rows' status)"),
                             options=topts, rows=rows, runs=runs, lqr=lq, lmi_gains=gains, weights=w)

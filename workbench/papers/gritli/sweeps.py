@@ -32,7 +32,7 @@ from ... import collocation as col
 from ... import continuation as cn
 from ... import stability as st
 from ...cas import rk4_step
-from ...core import InputError, bad
+from ...core import InputError, Status, bad
 from ...sweeps import SweepDefinition
 from . import model as gritli
 from . import tracking as T
@@ -136,7 +136,7 @@ def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
 
 
 def _map_summary(rows: list[dict], settings) -> dict:
-    ok = [r for r in rows if r["status"] == "success"]
+    ok = [r for r in rows if r["status"] == Status.SUCCESS]
     cyc = [r for r in ok if r.get("cycle")]
     per = [r["period"] for r in cyc if r.get("period") is not None]
     return {"stable_fraction": len([r for r in ok if r["stable"]]) / max(1, len(ok)),
@@ -320,7 +320,7 @@ def _basin_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bo
 
 
 def _basin_summary(rows: list[dict], settings) -> dict:
-    ok = [r for r in rows if r["status"] == "success"]
+    ok = [r for r in rows if r["status"] == Status.SUCCESS]
     kinds = sorted({r["outcome"] for r in ok})
     return {"law": settings["law"], "k4": settings["k4"],
             "fractions": {k: sum(r["outcome"] == k for r in ok) / max(1, len(ok))
@@ -479,8 +479,8 @@ def _mc_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                               options=o, controller=c)
                 m = r.metrics
                 settled = bool(np.isfinite(m["settle_time_s"]))
-                ok = r.status == "success" and settled
-                cause = ("" if ok else (r.status if r.status != "success"
+                ok = r.status == Status.SUCCESS and settled
+                cause = ("" if ok else (r.status if r.status != Status.SUCCESS
                                         else "not_settled"))
                 row.update({f"{c}_success": ok, f"{c}_cost": float(tracking_cost(r, w)),
                             f"{c}_settle_s": m["settle_time_s"] if settled else None,

@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from ....cas import rk4_step
-from ....core import Options, Result
+from ....core import Options, Result, Status
 from ....simulation import simulate
 from .experiments import _SAMPLED_RK, Experiment
 from .least_squares import _ci95, regressors
@@ -397,7 +397,7 @@ def fit_output_error(e: Experiment, names: Sequence[str], theta0: Mapping[str, f
     ok = bool(stats["success"])
     msg = (f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations "
            f"({P.N} shooting intervals of {P.M} samples, {P.n_used} samples)")
-    return FitResult(status="success" if ok else "not_converged",
+    return FitResult(status=Status.SUCCESS if ok else Status.NOT_CONVERGED,
                      message=msg if ok else msg + "; try a better initial guess or "
                                                   "FitOptions.max_iter",
                      options=opts, kind=e.kind, params=dict(zip(names, est.tolist(), strict=False)),
@@ -442,7 +442,7 @@ def fit_equation_error(s: Signals, theta0: Mapping[str, float],
     sig2 = float(rv @ rv / max(rv.size - len(names), 1))
     se = np.sqrt(np.diag(sig2 * np.linalg.inv(J.T @ J))) * scale
     est = wopt * scale
-    return FitResult(status="success" if stats["success"] else "not_converged",
+    return FitResult(status=Status.SUCCESS if stats["success"] else Status.NOT_CONVERGED,
                      message=f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations",
                      options=opts, kind="equation_error", params=dict(zip(names, est.tolist(),
                                                                           strict=False)),

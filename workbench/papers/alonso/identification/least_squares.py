@@ -10,7 +10,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ....core import InputError, Result, bad
+from ....core import InputError, Result, Status, bad
 from .. import model as alonso
 from .signals import Signals
 
@@ -97,8 +97,8 @@ def least_squares(setup: str, s: Signals, theta_c: Mapping[str, float] | None = 
         derived = {"rho1": th[2] / th[0] - 1, "rho2": th[3] / th[1] - 1}
     if derived:
         derived["rho"] = 0.5 * (derived["rho1"] + derived["rho2"])
-    return LSResult(status="success", message=f"{setup}: {phi.size} equations, {th.size} unknowns",
-                    options=None,
+    return LSResult(status=Status.SUCCESS,
+                    message=f"{setup}: {phi.size} equations, {th.size} unknowns", options=None,
                     setup=setup, theta=theta, se=dict(zip(names, se.tolist(), strict=False)),
                     ci95=_ci95(names, th, se),
                     sigma=float(np.sqrt(sig2)), cond=float(np.linalg.cond(Phi)), derived=derived)
