@@ -1,4 +1,4 @@
-"""One damped Newton iteration with a pluggable linear solve, and one bisection.
+"""One damped Newton (pluggable linear solve), one bisection, one scalar root finder.
 
 Every Newton solve of the workbench (equilibria and Hopf points, collocation, the
 continuation corrector, Poincare shooting, relay switching times) is :func:`newton` with
@@ -19,6 +19,8 @@ grown ``diverge`` times past the first, or one of :data:`FAILURES` raised by ``f
 reason in the report's ``message``.
 :func:`bisect_threshold` is the bisection for the largest parameter at which a monotone
 property holds (a disturbance bound the LMI verifies, a recoverable disturbance).
+:func:`root_in_bracket` is the one scalar root finder (Brent's method on a sign change:
+Hopf points as roots of a Hurwitz determinant, the location of a state event).
 """
 
 from __future__ import annotations
@@ -337,3 +339,41 @@ def bisect_threshold(holds: Callable[[float], bool], lo: float, hi: float, *, to
         else:
             hi = mid
     return lo
+
+
+# ---------------------------------------------------------------- scalar roots
+def root_in_bracket(f: Callable[[float], float], a: float, b: float, *, xtol: float,
+                    rtol: float = 4 * np.finfo(float).eps, maxiter: int = 100) -> float:
+    """Return a root of ``f`` in ``[a, b]``, where ``f(a)`` and ``f(b)`` differ in sign.
+
+    Brent's method (R. P. Brent, *Algorithms for Minimization without Derivatives*,
+    Prentice-Hall 1973, ch. 4: inverse quadratic interpolation, secant and bisection
+    steps, the bracket kept), as ``scipy.optimize.brentq``; the workbench's only scalar
+    root finder.
+
+    Parameters
+    ----------
+    f : callable
+        A continuous function of one float.
+    a, b : float
+        The bracket; ``f(a) * f(b) <= 0``.
+    xtol, rtol : float
+        The root is found to ``xtol + rtol * |root|``.
+    maxiter : int
+        Iteration limit.
+
+    Returns
+    -------
+    float
+        The root.
+
+    Raises
+    ------
+    ValueError
+        ``f(a)`` and ``f(b)`` have the same sign.
+    RuntimeError
+        No convergence in ``maxiter`` iterations.
+    """
+    from scipy.optimize import brentq
+
+    return float(brentq(f, a, b, xtol=xtol, rtol=rtol, maxiter=maxiter))

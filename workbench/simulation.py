@@ -20,6 +20,7 @@ import numpy as np
 from .cas import rk4_step, rk8_step
 from .core import Options, Result, Status, bad
 from .models.base import Model
+from .newton import root_in_bracket
 
 
 @dataclass(frozen=True)
@@ -292,7 +293,8 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
     The grid is integrated in chunks of ``chunk`` steps (one CVODES call each) and the
     guards are evaluated on the outputs.  A grid step with a sign change is redone event
     by event: the first crossing in the step is bracketed on 16 sub-steps and located by
-    the secant (Illinois) method to 1e-12 s, the reset is applied and the rest of the step
+    Brent's method (:func:`workbench.newton.root_in_bracket`) to 1e-12 s, on the side
+    where the guard has crossed; the reset is applied and the rest of the step
     is checked again, with the guard that just fired taken on its post-reset side (so a
     sequence of impacts inside one step is resolved one by one).  Events piling up faster
     than 1e-12 s apart end the run with status 'zeno'.
@@ -332,7 +334,7 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
         hits = [ev for ev in events if crossed(g0[id(ev)], g(ev, xe), ev.direction)]
         if not hits:
             return None, xe
-        # bracket on sub-steps, then secant on the earliest bracket
+        # bracket on sub-steps, then Brent on the earliest bracket
         subs = np.linspace(0, h, 17)
         xs_prev, best = x, None
         for a_, b_ in zip(subs[:-1], subs[1:], strict=False):
@@ -348,21 +350,21 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
         if best is None:
             return None, xe
         a, b, ev, ga = best
-        gb = g(ev, advance(x, b, uk))
-        s = b
-        for _ in range(80):
-            s = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
-            if not a < s < b:
-                s = 0.5 * (a + b)
-            gs = g(ev, advance(x, s, uk))
-            if crossed(ga, gs, ev.direction):
-                b, gb = s, gs
-                ga *= 0.5
-            else:
-                a, ga = s, gs
-                gb *= 0.5
-            if b - a < 1e-12:
-                break
+        # Brent (the toolkit's one scalar root finder) on the bracketing sub-step, then
+        # the end of the root's uncertainty on the crossed side (the event fires there)
+        tol, seen = 1e-12, {a: ga}      # at a: ga (the post-reset side of a fired guard)
+
+        def gs(s_: float) -> float:
+            if s_ not in seen:
+                seen[s_] = g(ev, advance(x, s_, uk))
+            return seen[s_]
+
+        try:
+            r = root_in_bracket(gs, a, b, xtol=tol / 4)
+        except ValueError:            # the re-evaluated ends no longer bracket: b crosses
+            r = b
+        b = next(s_ for s_ in (r, min(b, r + tol / 2), b) if crossed(ga, gs(s_),
+                                                                       ev.direction))
         return (b, ev, advance(x, b, uk)), xe
 
     k = 0

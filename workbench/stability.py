@@ -29,11 +29,10 @@ from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import brentq
 
 from .core import Options, Result, Status, bad, check_int
 from .models.base import Model
-from .newton import DenseSolve
+from .newton import DenseSolve, root_in_bracket
 from .newton import newton as _newton
 
 
@@ -276,7 +275,8 @@ class HopfPoint(Result):
     value : float
         Its critical value (from the Newton solve of the defining system).
     value_hurwitz : float
-        The same point as a root of the (n-1)-th Hurwitz determinant (brentq).
+        The same point as a root of the (n-1)-th Hurwitz determinant (Brent,
+        :func:`workbench.newton.root_in_bracket`).
     x : ndarray
         Equilibrium.
     omega, period : float
@@ -378,9 +378,9 @@ def hopf_points(model: Model, parameter: str, interval: tuple[float, float],
     points: list[HopfPoint] = []
     roots = [float(grid[i]) for i in np.nonzero(dvals == 0)[0]]      # exactly on the grid
     for i in np.nonzero(np.sign(dvals[:-1]) * np.sign(dvals[1:]) < 0)[0]:
-        roots.append(brentq(lambda a: float(hurw(_with_param(pv, k, a))), grid[i],
-                            grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps,
-                            maxiter=200))
+        roots.append(root_in_bracket(lambda a: float(hurw(_with_param(pv, k, a))),
+                                     grid[i], grid[i + 1], xtol=1e-15,
+                                     rtol=4 * np.finfo(float).eps, maxiter=200))
     for a_h in sorted(roots):
         hp = refine_hopf(model, k, a_h, pv, x_eq, u, opts.newton)
         # one point once: where the determinant vanishes identically at x_eq (the

@@ -150,19 +150,6 @@ def plant() -> Model:
                         description="IWIP plant in joint coordinates")
 
 
-def hamiltonian() -> Model:
-    """Hamiltonian form (6) in x = (q1, q2, p1, p2) with inputs (u, v, zeta)."""
-    params = physical_parameters()
-    p, s = _symbols(params)
-    x = sym("x", 4)
-    u = sym("u", 3)
-    rhs = _hamiltonian_rhs(x, u[0] + u[1], u[2], s)
-    return from_symbols("gritli_hamiltonian", x, STATES_X, u, ("u", "v", "zeta"), p, params,
-                        rhs, units=UNITS_X, reference="Gritli 2017, eq. (4)-(6), (14)",
-                        functions=_conversions(params, p, s),
-                        description="IWIP in Hamiltonian coordinates")
-
-
 def closed_loop() -> Model:
     """Closed loop (8) under IDA-PBC (7), with the tracking input and disturbance of (17).
 
