@@ -26,8 +26,11 @@ orbit (Xref, its derivative Fref).  The block structure of the Jacobian, for N =
     [           E2        |     ]
     [ phase row           |  0  ]
 
-Newton solves it with exact CasADi Jacobians and a sparse LU.  Gauss collocation is
-superconvergent at the mesh points, O(h^{2d}).
+Newton solves it with exact CasADi Jacobians and condensed linear algebra: the interior
+unknowns of each interval are eliminated (condensation of parameters) and the reduced
+(N n + 2)-square system is solved by the compiled kernels of :mod:`workbench.condensed`
+(numba), or by a sparse LU (SuperLU) of it where numba is missing.  Gauss collocation
+is superconvergent at the mesh points, O(h^{2d}).
 
 Floquet multipliers: eliminating the interior unknowns of each interval from the
 linearised collocation equations gives the interval transition matrix

@@ -20,8 +20,9 @@ step        the predictor error e = |z_{k+1} - z_p|_W measures the curvature; th
             fold at a finite angle, so that every ds would fail), then at halved ds;
             below ds_min the branch ends with status 'step_failed' and keeps the points
             and special points computed so far (it never raises them away)
-events      a sign change of a test function between two points is located by the
-            secant (Illinois) method on the arclength s in (0, ds), re-correcting each time
+events      a sign change of a test function between two points is located by
+            Brent's method (scipy.optimize.brentq) on the arclength s in (0, ds),
+            re-correcting each time
 
 The weighted norm |z|_W^2 = sum W_i z_i^2 scales each state by its size along the current
 solution (for orbits: its range over the period), the period by itself and the parameter
@@ -90,7 +91,7 @@ class ContinuationOptions(Options):
     tol : float
         Corrector tolerance (residual infinity norm). Default 1e-10.
     max_newton : int
-        Corrector iterations before the step is declared failed. Default 10.
+        Corrector iterations before the step is declared failed. Default 15.
     target_error : float
         Target predictor error in the weighted norm (step control). Default 0.01.
     grow, shrink : float
@@ -1062,11 +1063,44 @@ def hopf_curve(model: Model, hopf: HopfPoint, other: str, p: Mapping[str, float]
                u: Any = None, progress=None) -> BranchResult:
     """Continue a Hopf point in two parameters: ``hopf.parameter`` and ``other``.
 
-    The curve is parametrised by arclength; ``options.p_min``/``p_max`` bound ``other``
-    and ``bounds`` bound ``hopf.parameter``.  Rows hold both parameters, omega, the
-    equilibrium, the eigenvalues and l1 (Kuznetsov); GH, BT and ZH points are located
-    (see :class:`HopfCurveProblem`).  Row ``i`` of the result is a Hopf point of the
-    model at ``(rows[i][hopf.parameter], rows[i][other])``."""
+    The standard augmented system (equilibrium, eigenvector, omega, both parameters;
+    Kuznetsov 2004, Sect. 10.2) is continued by pseudo-arclength.  Generalised-Hopf
+    (GH, l1 = 0), Bogdanov-Takens (BT, omega = 0, where the curve ends) and zero-Hopf
+    (ZH) points are located (see :class:`HopfCurveProblem`).
+
+    Parameters
+    ----------
+    model : Model
+    hopf : HopfPoint
+        The start, located in ``hopf.parameter``.
+    other : str
+        The second parameter.
+    p : mapping of str to float, optional
+        Parameter values; when ``hopf`` carries its own parameter vector
+        (``hopf.parameters``) that vector is used instead.
+    bounds : (float, float)
+        Range of ``hopf.parameter`` (the curve ends on a bound).
+    options : ContinuationOptions, optional
+        Step control; ``options.p_min``/``p_max`` bound ``other``.
+    direction : {1, -1}
+        Start towards increasing or decreasing ``other``.
+    u : array_like, optional
+        Constant inputs of the model.
+    progress : callable, optional
+        Called with a line of text per step.
+
+    Returns
+    -------
+    BranchResult
+        Row ``i`` is a Hopf point of the model at ``(rows[i][hopf.parameter],
+        rows[i][other])``: both parameters, omega, the equilibrium, the eigenvalues and
+        l1 (Kuznetsov's formula); the special points GH, BT, ZH.
+
+    Raises
+    ------
+    InputError
+        The augmented system does not converge from ``hopf``.
+    """
     opts = options or ContinuationOptions()
     pv = model.p_vector(p or {})
     if hopf.parameters is not None and np.size(hopf.parameters):
@@ -1575,12 +1609,38 @@ def switch_branch(sp: SpecialPoint, options: ContinuationOptions | None = None, 
                   adapt_every: int | None = None, progress=None) -> BranchResult:
     """Switch onto the other branch at a branch point and continue it.
 
-    ``sp`` is a located BP (equilibria), BPC (cycles: a pitchfork or transcritical
-    branch point of cycles) or PD (period doubling: the switch is made on the orbit
-    traversed twice, where the doubled branch meets the old one at a simple branch
-    point).  The new direction is :func:`null_direction`; ``direction``
-    (+1 or -1) chooses between its two senses (the mirror images at a symmetry-breaking
-    pitchfork).  Row 0 of the result is the branch point itself."""
+    The new direction is the second kernel direction of the branch's Jacobian at the
+    point (:func:`null_direction`: inverse iteration on the bordered matrix, singular
+    there).  At a period doubling the switch is made on the orbit traversed twice, where
+    the doubled branch meets the old one at a simple branch point.
+
+    Parameters
+    ----------
+    sp : SpecialPoint
+        A located BP (equilibria), BPC (cycles: a pitchfork or transcritical branch
+        point of cycles) or PD (period doubling) of a branch.
+    options : ContinuationOptions, optional
+        Step control and parameter bounds of the new branch.
+    direction : {1, -1}
+        Which of the two senses of the new direction (the mirror images at a
+        symmetry-breaking pitchfork).
+    ds : float, optional
+        First step along the new direction (default: ``options.ds``).
+    adapt_every : int, optional
+        Mesh adaptation period of a cycle branch (default: the collocation options').
+    progress : callable, optional
+        Called with a line of text per step.
+
+    Returns
+    -------
+    BranchResult
+        The new branch; row 0 is the branch point itself.
+
+    Raises
+    ------
+    InputError
+        ``sp`` is not a located BP, BPC or PD point, or ``direction`` is not +1 or -1.
+    """
     if sp.kind not in ("BP", "BPC", "PD") or sp.point is None or "tangent" not in sp.data:
         raise bad("start", sp.kind, "a BP, BPC or PD point located on a branch")
     if direction not in (-1, 1):

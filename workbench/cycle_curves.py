@@ -226,19 +226,46 @@ def cycle_curve(sp_: SpecialPoint, other: str, *,
     """Continue a located LPC or BPC point of a cycle branch in two parameters: the
     branch's parameter and ``other``.
 
-    ``sp_`` is an LPC (a fold of cycles) or a BPC of symmetric cycles (the
-    symmetry-breaking pitchfork, see the module notes) from
-    :func:`~workbench.continuation.continue_branch`.  The curve is parametrised by
-    arclength; ``options.p_min``/``p_max`` bound ``other`` and ``bounds`` bound the
-    branch's parameter; ``direction`` (+1 or -1) starts towards increasing or
-    decreasing ``other``.  The curve ends when the cycles shrink below ``amplitude_min``
-    (default 1 % of the first amplitude): a fold curve ends at a generalised Hopf
-    point, and below that amplitude the fold's parameter offset (of the order of the
-    amplitude to the fourth) falls under the corrector's tolerance.  Rows hold both
-    parameters, the period, the multipliers, the state extremes and, on fold curves,
-    the normal-form coefficient whose zero is the cusp of cycles
-    (CPC, located); row ``i`` is a cycle of the model with that fold or branch point at
-    ``(rows[i][parameter], rows[i][other])``, and ``result.orbit(i)`` is the orbit."""
+    The extended system (orbit, kernel vector of the orbit's Jacobian, both parameters;
+    CasADi gives the second derivatives) is continued by pseudo-arclength.  The curve
+    ends when the cycles shrink below ``amplitude_min``: a fold curve ends at a
+    generalised Hopf point, and below that amplitude the fold's parameter offset (of the
+    order of the amplitude to the fourth) falls under the corrector's tolerance.  The
+    cusp of cycles (CPC) is located on fold curves.
+
+    Parameters
+    ----------
+    sp_ : SpecialPoint
+        An LPC (a fold of cycles) or a BPC of symmetric cycles (the symmetry-breaking
+        pitchfork, see the module notes) from
+        :func:`~workbench.continuation.continue_branch`.
+    other : str
+        The second parameter (not the branch's own).
+    options : ContinuationOptions, optional
+        Step control; ``options.p_min``/``p_max`` bound ``other``.
+    bounds : (float, float)
+        Range of the branch's parameter.
+    direction : {1, -1}
+        Start towards increasing or decreasing ``other``.
+    amplitude_min : float, optional
+        Smallest cycle amplitude followed (default 1 % of the first amplitude).
+    progress : callable, optional
+        Called with a line of text per step.
+
+    Returns
+    -------
+    BranchResult
+        Rows hold both parameters, the period, the multipliers, the state extremes and,
+        on fold curves, the normal-form coefficient whose zero is the CPC; row ``i`` is
+        a cycle of the model with that fold or branch point at ``(rows[i][parameter],
+        rows[i][other])``, and ``result.orbit(i)`` is the orbit.
+
+    Raises
+    ------
+    InputError
+        ``sp_`` is not a located LPC or BPC of cycles, ``direction`` is not +1 or -1,
+        or ``other`` is not another parameter of the model.
+    """
     if sp_.kind not in ("LPC", "BPC") or sp_.point is None or sp_.point.kind != "cycle":
         raise bad("start", sp_.kind, "an LPC or BPC point located on a cycle branch")
     if direction not in (-1, 1):

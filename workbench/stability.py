@@ -10,7 +10,8 @@ Algorithms
 * Routh array and Hurwitz determinants (Gritli 2017, (75)-(77) for the quartic case).
 * Hopf points in one parameter: scan the (n-1)-th Hurwitz determinant for sign changes,
   then solve the defining system  F(x, a) = 0,  J v = i w v,  c^H v = 1  for
-  (x, Re v, Im v, w, a) with Newton and exact CasADi Jacobians (``casadi.rootfinder``).
+  (x, Re v, Im v, w, a) with the damped Newton of :mod:`workbench.newton` (dense LU)
+  and exact CasADi Jacobians (:func:`newton`).
 * First Lyapunov coefficient: Kuznetsov's invariant formula with exact second and third
   derivatives from CasADi (Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed.,
   2004, Sect. 5.4, eq. (5.62)-(5.66))::

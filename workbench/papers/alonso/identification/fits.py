@@ -45,7 +45,8 @@ class FitOptions(Options):
 
 
 def ipopt_options(opts: FitOptions) -> dict:
-    """The single place where IPOPT options are set (quiet unless print_level > 0).
+    """The IPOPT options of the identification fits (quiet unless print_level > 0); the
+    optimal-control solvers of :mod:`workbench.papers.gritli.optimal` set their own.
 
     The adaptive barrier with a small initial mu suits fits started near the optimum (the
     LS estimates): about a third fewer iterations than the monotone default, same optimum.
