@@ -22,9 +22,10 @@ class FastFunction:
         self._in = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
         self._out = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
         for i, a in enumerate(self._in):
-            self._buf.set_arg(i, memoryview(a))
+            # casadi's stub asks (i, buffer, size); the binding takes the memoryview alone
+            self._buf.set_arg(i, memoryview(a))  # type: ignore[call-arg, arg-type]
         for i, a in enumerate(self._out):
-            self._buf.set_res(i, memoryview(a))
+            self._buf.set_res(i, memoryview(a))  # type: ignore[call-arg, arg-type]
         self._ccs = {}
         for i in range(fn.n_out()):
             s = fn.sparsity_out(i)

@@ -126,7 +126,7 @@ def _library(name: str, say) -> Path:
             return folder / name
         reason = "permission denied"
     except OSError as e:
-        reason = e.strerror
+        reason = e.strerror or str(e)
     _tell(f"compile cache {folder} not writable ({reason}); set IWP_CACHE to a writable "
           "folder (building in the system's temporary folder)", say, "cache")
     folder = Path(tempfile.gettempdir()) / "iwp-workbench-compiled"

@@ -147,7 +147,9 @@ class Status(enum.StrEnum):
     ``success`` and ``time_limit`` belong to both (``"any"``).
     """
 
-    def __new__(cls, value: str, meaning: str):
+    meaning: str
+
+    def __new__(cls, value: str, meaning: str) -> "Status":
         obj = str.__new__(cls, value)
         obj._value_ = value
         obj.meaning = meaning
@@ -211,19 +213,19 @@ class Status(enum.StrEnum):
         ValueError (the run must then name its own outcome)."""
         if self is Status.SUCCESS or self.level == "run":
             return self
-        try:
-            return Status("branch_" + self.value)
-        except ValueError:
+        member = Status._value2member_map_.get("branch_" + self.value)
+        if member is None:
             raise ValueError(f"status {self.value!r} has no run-level member "
-                             f"'branch_{self.value}'") from None
+                             f"'branch_{self.value}'")
+        return Status.of(member)
 
     @classmethod
     def of(cls, value: Any) -> "Status":
-        try:
-            return cls(value)
-        except ValueError:
+        member = cls._value2member_map_.get(value) if isinstance(value, str) else None
+        if not isinstance(member, cls):
             raise ValueError(f"status {value!r} is not a workbench Status; one of "
-                             + ", ".join(m.value for m in cls)) from None
+                             + ", ".join(m.value for m in cls))
+        return member
 
 
 #: Statuses of a whole run (see :class:`Status`).

@@ -186,7 +186,8 @@ class GaussNewtonOCP:
                                   ca.mmax(ca.fabs(Am @ dw - bm)), ca.mmax(ca.fabs(bm)),
                                   ca.mmax(ca.fabs(dw))])
         self._qp = qp
-        self._lin = None          # (w, H, g, A, b, cost, P, pN) of the last preparation
+        # (w, H, g, A, b, cost, P, pN) of the last preparation
+        self._lin: tuple = ()
         self.feedback_time = np.nan
 
     # ---------------------------------------------------------------- phases
@@ -213,14 +214,14 @@ class GaussNewtonOCP:
         """The last linearisation point (a CasADi DM)."""
         return self._lin[0]
 
-    def feedback(self, x0) -> tuple[ca.DM, str, float]:
+    def feedback(self, x0) -> tuple[ca.DM, Status, float]:
         """Solve the QP of the last preparation for the initial state ``x0``.
 
         Returns the new iterate (a DM; inputs clipped to their bounds), 'success' or
         'step_failed' (a step that is not finite or does not satisfy the linearised
         dynamics), and the step's largest component.
         """
-        if self._lin is None:
+        if not self._lin:
             raise RuntimeError("GaussNewtonOCP.feedback before prepare")
         w, H, g, A, b = self._lin[:5]
         lbx, ubx = self._bounds(w, x0)
@@ -244,7 +245,7 @@ class GaussNewtonOCP:
         until the solution was known (s).
         """
         t0 = time.perf_counter()
-        if self._lin is None:
+        if not self._lin:
             sol = self.solve(x0, cold(), q, 0, max_iter=30)
             w, status, it = self.point, sol.status, sol.iterations
         else:

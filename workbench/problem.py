@@ -138,11 +138,11 @@ class Stop(Exception):
     never a traceback.
     """
 
-    def __init__(self, status: str, message: str, *, checks: list | None = None,
+    def __init__(self, status: Status | str, message: str, *, checks: list | None = None,
                  tables: list | None = None, summary: dict | None = None,
                  timings: Mapping[str, float] | None = None) -> None:
         super().__init__(message)
-        self.status, self.message = status, message
+        self.status, self.message = Status.of(status), message
         self.checks, self.tables = list(checks or []), list(tables or [])
         self.summary = dict(summary or {})
         self.timings = dict(timings or {})
@@ -337,6 +337,8 @@ class ProblemSpec:
             if self.path is not None:
                 modname = f"workbench_problem_{self.path.stem}"
                 spec = importlib.util.spec_from_file_location(modname, self.path)
+                if spec is None or spec.loader is None:
+                    raise bad("problem script", str(self.path), "a Python file")
                 mod = importlib.util.module_from_spec(spec)
                 sys.modules[modname] = mod       # dataclasses in the script need it
                 try:
@@ -438,7 +440,7 @@ def parse_set_items(items: list[str] | None, parameters: ParameterSet, owner: st
         k, v = (s_.strip() for s_ in item.split("=", 1))
         if k not in parameters:
             raise bad("--set name", k, f"a parameter of {owner}: " + ", ".join(parameters.names))
-        if k in (refused or {}):
+        if refused and k in refused:
             raise bad(f"--set {k}", v, refused[k])
         try:
             out[k] = as_float(f"--set {k}", v)
@@ -528,7 +530,7 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
     return {
         "written_by": WRITER, "problem": res.name,
         "description": spec.description if spec else res.message,
-        "reference": references.get(ref, ref),
+        "reference": references.get(ref, ref) if isinstance(ref, str) else ref,
         "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,

@@ -208,7 +208,7 @@ def poincare_orbit(model: Model, x_guess: Any, T_guess: float,
                               residual=nrm,
                               iterations=it)
     mu, triv, stable = floquet(M)
-    if np.linalg.norm(np.array(F(x0, pv)).ravel()) < 1e-8 * max(1.0, np.linalg.norm(x0)):
+    if np.linalg.norm(np.array(F(x0, pv)).ravel()) < 1e-8 * max(1.0, float(np.linalg.norm(x0))):
         return ShootingResult(status=Status.EQUILIBRIUM,
                               message="Newton converged to an equilibrium (a trivial "
                               "fixed point of phi_T); start from a point on the cycle, e.g. "

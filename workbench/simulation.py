@@ -91,8 +91,8 @@ def _inputs(model: Model, u: Any, m: int) -> np.ndarray:
               f"({model.nu},) constant or ({m - 1}, {model.nu}) piecewise constant")
 
 
-def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] | np.ndarray,
-             *, u: Any = None, options: SimOptions | None = None) -> SimResult:
+def simulate(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
+             p: Mapping[str, float] | np.ndarray, *, u: Any = None, options: SimOptions | None = None) -> SimResult:
     """Integrate ``model`` from ``x0`` on the grid ``t`` (strictly increasing).
 
     Parameters
@@ -284,7 +284,7 @@ def _step(model: Model, rtol: float, atol: float, stiff: bool,
                          cvodes_options(rtol, atol, stiff, max_order=max_order))
 
 
-def simulate_events(model: Model, x0: Any, t: Sequence[float],
+def simulate_events(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
                     p: Mapping[str, float] | np.ndarray, events: Sequence[Event], *,
                     u: Any = None, options: SimOptions | None = None, chunk: int = 200,
                     max_events: int = 10000) -> EventSimResult:
@@ -420,7 +420,7 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
                           wall_time=time.perf_counter() - t0, events=log)
 
 
-def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
+def simulate_sampled(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
                      p: Mapping[str, float] | np.ndarray, controller, *, u: Any = None,
                      input_index: int = 0, options: SimOptions | None = None) -> SimResult:
     """Sampled-data simulation: ``controller(k, t_k, x_k)`` sets input ``input_index`` at

@@ -62,7 +62,7 @@ def faddeev_leverrier(A):
     eye = ca.SX.eye(n) if symbolic else np.eye(n)
     mm = (lambda X, Y: ca.mtimes(X, Y)) if symbolic else (lambda X, Y: X @ Y)
     tr = ca.trace if symbolic else np.trace
-    coeffs = [1]
+    coeffs: list[Any] = [1]
     M = 0 * eye
     for k in range(1, n + 1):
         M = mm(A, M) + coeffs[-1] * eye

@@ -253,6 +253,8 @@ def _evaluate(spec: SweepSpec, lo: int, hi: int) -> list[dict]:
     d = definition(spec.name)
     sub = points(spec, lo, hi)
     rngs = [sample_rng(spec.seed, i) for i in range(lo, hi)] if spec.samples else None
+    if d.evaluate is None:
+        raise bad("sweep", spec.name, "a definition with an evaluate function")
     try:
         res = list(d.evaluate(sub, dict(spec.settings), rngs, spec.fast))
         if len(res) != len(sub) or not all(isinstance(r, Mapping) for r in res):
@@ -288,7 +290,7 @@ def run_chunk(spec_json: str, chunk: int) -> tuple[int, list[dict], float]:
         n = line_length(spec)
         key = json.dumps({k: v for k, v in json.loads(spec_json).items() if k != "chunk"},
                          sort_keys=True)
-        res = []
+        res: list[dict] = []
         for line in range(lo // n, (hi - 1) // n + 1):
             whole = _line_results(key, line)
             res += whole[max(lo, line * n) - line * n:min(hi, (line + 1) * n) - line * n]
@@ -618,7 +620,7 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
                               "workbench); the chunks done are kept for --resume"
                               ) from None
                 _write_chunk(folder, c, rr)
-                rows[c] = _read_chunk(folder, c)    # as a resumed run will read it
+                rows[c] = _read_chunk(folder, c) or rr   # as a resumed run will read it
                 computed += len(rr)
                 chunk_s.append(sec)
                 prog.update(len(rr), sum(r["status"] != Status.SUCCESS for r in rr))

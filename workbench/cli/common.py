@@ -45,7 +45,8 @@ class Parser(argparse.ArgumentParser):
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = _FullMatch(NEGATIVE_VALUE)
+        # argparse declares a re.Pattern here and only ever calls its .match
+        self._negative_number_matcher = _FullMatch(NEGATIVE_VALUE)  # type: ignore[assignment]
 
     def error(self, message: str):
         raise InputError(message)

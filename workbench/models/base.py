@@ -15,7 +15,7 @@ import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable, Mapping, cast
 
 import casadi as ca
 import numpy as np
@@ -313,7 +313,8 @@ class Model:
         if len({str(s_) for s_ in syms}) < len(syms):
             raise InputError(f"{where}: the same symbol (or two symbols with one name) is "
                              "used twice; give every state, parameter and input its own")
-        f = ca.vertcat(*rhs) if isinstance(rhs, (list, tuple)) else ca.SX(rhs)
+        # casadi's stub types vertcat as Sparsity | SX; of SX expressions it is SX
+        f = cast(ca.SX, ca.vertcat(*rhs)) if isinstance(rhs, (list, tuple)) else ca.SX(rhs)
         if f.numel() != len(xs) or f.size2() != 1:
             raise bad(f"{where}: rhs", f"{f.numel()} expressions",
                       f"{len(xs)} (one per state: {', '.join(states)})")
@@ -531,6 +532,8 @@ def load_model(path: str | Path, **kwargs: Any) -> Model:
         raise bad("model file", str(path), "an existing .py file defining model()")
     modname = f"workbench_user_model_{abs(hash(str(path.resolve())))}"
     spec = importlib.util.spec_from_file_location(modname, path)
+    if spec is None or spec.loader is None:
+        raise bad("model file", str(path), "a Python file importlib can load")
     mod = importlib.util.module_from_spec(spec)
     try:
         sys.modules[modname] = mod

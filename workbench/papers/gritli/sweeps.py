@@ -465,7 +465,8 @@ def _mc_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
         plant = dict(nominal, **{k: nominal[k] * fk for k, fk in zip(MC_PLANT, f,
                                                                      strict=True)})
         seed = int(rng.integers(2 ** 31 - 1))
-        row = {f"{k}_factor": float(fk) for k, fk in zip(MC_PLANT, f, strict=True)}
+        row: dict[str, Any] = {f"{k}_factor": float(fk)
+                               for k, fk in zip(MC_PLANT, f, strict=True)}
         row["tracking_seed"] = seed
         for c in cs:
             o = T.TrackingOptions(t_final=tf, deadzone=(c == "lmi-dz"))
