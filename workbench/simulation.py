@@ -92,7 +92,8 @@ def _inputs(model: Model, u: Any, m: int) -> np.ndarray:
 
 
 def simulate(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
-             p: Mapping[str, float] | np.ndarray, *, u: Any = None, options: SimOptions | None = None) -> SimResult:
+             p: Mapping[str, float] | np.ndarray, *, u: Any = None,
+             options: SimOptions | None = None) -> SimResult:
     """Integrate ``model`` from ``x0`` on the grid ``t`` (strictly increasing).
 
     Parameters
