@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -75,7 +75,8 @@ class OscillationNMPCOptions(Options):
 
 
 def _functions(values: Mapping[str, float], omega: float, A1: float,
-               o: OscillationNMPCOptions, N: int) -> dict[str, ca.Function]:
+               o: OscillationNMPCOptions, N: int) -> dict[str, Any]:
+    """The stage and terminal functions, the warm start, the model and its parameters."""
     model = aguilar.plant()
     pv = model.p_vector(values)
     nf = model.functions["normal_form"]
@@ -150,6 +151,7 @@ def track(values: Mapping[str, float], omega: float, A1: float, x0: Sequence[flo
     msg = r.message + "; " + ocp.message + (
         f"; {len(failed)} QPs failed (first at t = {failed[0]:.4g} s; the previous iterate "
         "was applied): try a larger tau_max or a smaller A1" if failed else "")
+    assert r.u is not None                      # the inputs the law applied
     return OscillationRun(status=r.status, message=msg,
                           options=o, t=t, x=r.x, tau=r.u[0], eta=eta,
                           step_ms=1e3 * np.array(times), omega=osc["omega"],

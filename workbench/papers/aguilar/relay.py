@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import Any, Mapping
 
 import control as ct
 import numpy as np
@@ -277,7 +277,7 @@ def exact_orbit(values: Mapping[str, float], c1: float, c2: float, omega_guess: 
     nrm, z = rep.residual, rep.w
     x0 = np.concatenate([[0.0], z[:3]])
     tau = (z[3], z[4], z[3], z[4])
-    base = dict(c1=c1, c2=c2, A=A, B=B, x0=x0, tau=tau, residual=nrm)
+    base: dict[str, Any] = dict(c1=c1, c2=c2, A=A, B=B, x0=x0, tau=tau, residual=nrm)
     if nrm > opts.tol * scale * 1e3:
         return RelayOrbit(status=Status.NOT_CONVERGED,
                           message=f"Newton on the switching-time BVP did not "

@@ -79,7 +79,9 @@ def dead_zone_map(v, vplus, vminus):
 
 def compensation(u, vplus, vminus):
     """Feedforward dead-zone compensation (7)-(8): v = u + v+ sgn+(u) - v- sgn-(u)."""
-    if isinstance(u, (ca.SX, ca.MX)):
+    if isinstance(u, ca.SX):
+        return u + ca.if_else(u > 0, vplus, ca.if_else(u < 0, -vminus, 0))
+    if isinstance(u, ca.MX):
         return u + ca.if_else(u > 0, vplus, ca.if_else(u < 0, -vminus, 0))
     u = np.asarray(u, dtype=float)
     return u + np.where(u > 0, vplus, np.where(u < 0, -vminus, 0.0))

@@ -52,7 +52,7 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass, field, replace
-from typing import Mapping
+from typing import Any, Mapping
 
 import cvxpy as cp
 import numpy as np
@@ -262,7 +262,7 @@ def design(values: Mapping[str, float], epsilon: float, sigma_deg: float, *,
         cons += [cp.norm(S, "fro") <= r, cp.norm(R) <= r] + [cp.norm(Mi, "fro") <= r
                                                              for Mi in Ms]
         cons += [cp.abs(v) <= r for v in (a1, a2, b1, b2, x1, x2)]
-        obj = cp.Maximize(t)
+        obj: cp.Maximize | cp.Minimize = cp.Maximize(t)
     elif opts.mode == "normalized":
         # the LMIs are homogeneous of degree one (a cone): fix the scale by tr(S) = 1 and
         # maximise the margin t; t* > 0 certifies feasibility, K = R S^-1 is scale-free
@@ -292,7 +292,7 @@ def design(values: Mapping[str, float], epsilon: float, sigma_deg: float, *,
     var = {"S": S.value, "R": R.value, "M": [Mi.value for Mi in Ms],
            "alpha1": a1.value, "alpha2": a2.value, "beta1": b1.value, "beta2": b2.value,
            "xi1": x1.value, "xi2": x2.value,
-           "t": (t.value if opts.mode in ("feasp", "normalized") else t)}
+           "t": (t.value if isinstance(t, cp.Variable) else t)}
     return verify(values, epsilon, sigma_deg, var, prob.status, elapsed, opts, robust)
 
 
@@ -309,8 +309,8 @@ def verify(values: Mapping[str, float], epsilon: float, sigma_deg: float, var: d
     sigma = np.deg2rad(sigma_deg)
     gL = 2 * (sigma - np.sin(sigma))
     A, Bb, C = E["A"], E["Bbar"], E["C"]
-    margins: dict[str, float] = {}
-    norms: dict[str, float] = {}
+    margins: dict[str, Any] = {}                # floats (numpy's among them)
+    norms: dict[str, Any] = {}
     if "S" in var:
         S, R = np.asarray(var["S"]), np.asarray(var["R"]).reshape(1, 3)
         Ms = [np.asarray(Mi) for Mi in var["M"]]

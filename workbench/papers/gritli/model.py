@@ -31,7 +31,7 @@ the reference limit cycle in Sect. 3).  Sect. 2.3 quotes different stabilising g
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
@@ -79,7 +79,7 @@ def design_parameters() -> list[Parameter]:
     ]
 
 
-def inertia(p: Mapping[str, float] | ca.SX) -> tuple:
+def inertia(p: Mapping[str, Any]) -> tuple:
     """I = m1 l1^2 + m2 l2^2 + I1 and b = m1 l1 + m2 l2 (below (2))."""
     return (p["m1"] * p["l1"] ** 2 + p["m2"] * p["l2"] ** 2 + p["I1"],
             p["m1"] * p["l1"] + p["m2"] * p["l2"])

@@ -292,7 +292,7 @@ def held_inputs(res, t: np.ndarray) -> np.ndarray:
     return res.inputs[k, 1:]
 
 
-def law_vector(K: Sequence[float], epsilon: float, opts: TrackingOptions,
+def law_vector(K: Sequence[float] | np.ndarray, epsilon: float, opts: TrackingOptions,
                feedback: bool = True) -> list[float]:
     return [float(K[0]), float(K[1]), float(K[2]), float(epsilon), float(opts.vmax),
             1.0 if opts.deadzone else 0.0, 1.0 if feedback else 0.0]
@@ -354,6 +354,7 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
         res = simulate_sampled(model, X0, t, pv, lambda k, tk, x: sampled(k, tk, x[:4], x[4:8]),
                                u=U, options=sopt)
         X, status, msg = res.x, res.status, res.message
+        assert res.u is not None            # the inputs the sampled law applied
         U = res.u.T
     elif opts.stops:
         res = simulate_events(model, X0, t, pv, _stop_events(model, pv, opts, U), u=U,
@@ -364,10 +365,10 @@ def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
         X, status, msg = res.x, res.status, res.message
     Uo = np.vstack([U, U[-1]])
     v = np.array(model.functions["v"].map(t.size)(X.T, Uo.T, pv)).ravel()
-    res = TrackingResult(status=status, message=msg, options=opts, scenario=scn, t=t, x=X[:, :4],
-                         xr=X[:, 4:8], v=v, inputs=Uo, metrics={}, seed=seed,
+    out = TrackingResult(status=status, message=msg, options=opts, scenario=scn, t=t,
+                         x=X[:, :4], xr=X[:, 4:8], v=v, inputs=Uo, metrics={}, seed=seed,
                          events=events, controller=controller)
-    return replace(res, metrics=metrics(res))
+    return replace(out, metrics=metrics(out))
 
 
 def sampled_law(K, epsilon: float, values: Mapping[str, float], opts: TrackingOptions):
@@ -447,6 +448,7 @@ def metrics(r: TrackingResult, t_dist_end: float | None = None) -> dict[str, Any
     recovery_s      settle time minus the end of the disturbance (if any)
     """
     opts = r.options
+    assert isinstance(opts, TrackingOptions)  # run() records its TrackingOptions
     e = r.e
     e1 = e[:, 0]
     tol = np.deg2rad(opts.settle_tol_deg)

@@ -16,6 +16,7 @@ def identify(file: str, validate: list[str], window: dict[str, Any], model: str,
     """Run the pipeline on ``file`` (and the held-out records ``validate``); returns the
     experiment's name and the result the command writes."""
     from . import data, pipeline
+    from .fits import FitOptions
     from .figures import identification_captions, plot_identification
 
     t0 = time.perf_counter()
@@ -23,17 +24,19 @@ def identify(file: str, validate: list[str], window: dict[str, Any], model: str,
     vals = [data.load_csv(v, **window) for v in validate]
     say(f"{e.name}: {e.kind} experiment, {e.t.size} samples, Ts = {e.Ts * 1e3:g} ms")
     res = pipeline.identify(e, vals)
+    oe = res.oe
+    assert oe is not None and isinstance(oe.options, FitOptions)   # identify() sets both
     say(res.message)
     warnings = pipeline.fit_warnings(res)
     for w in warnings:
         print(f"warning: {w}", file=sys.stderr)
     pres = P.ProblemResult(
         status=res.status, message=res.message, options=res.options, name=f"identify-{e.name}",
-        summary={"kind": e.kind, "ipopt": res.oe.params, "se": res.oe.se,
-                 "ci95": res.oe.ci95, "ls": {k: r.theta | r.derived for k, r in res.ls.items()},
+        summary={"kind": e.kind, "ipopt": oe.params, "se": oe.se,
+                 "ci95": oe.ci95, "ls": {k: r.theta | r.derived for k, r in res.ls.items()},
                  "fit_percent": res.fit_percent,
                  "validation_fit_percent": {v.name: f for v, _, f in res.validation},
-                 "ipopt_iterations": res.oe.iterations, "residual_std": res.oe.sigma,
+                 "ipopt_iterations": oe.iterations, "residual_std": oe.sigma,
                  "warnings": warnings},
         tables=pipeline.identify_tables(res), figures=plot_identification(res),
         captions=identification_captions(res),
@@ -45,6 +48,6 @@ def identify(file: str, validate: list[str], window: dict[str, Any], model: str,
                      "compensated model (9)", "differentiator": "Savitzky-Golay 21/3",
                      "parameters": "identified: see summary; others fixed at the values "
                      "recorded here (Table 1)"},
-        tolerances={"ipopt_tol": res.options.tol},
+        tolerances={"ipopt_tol": oe.options.tol},
         timings={"total": time.perf_counter() - t0}, data={"options": {"fit": res.options}})
     return e.name, pres

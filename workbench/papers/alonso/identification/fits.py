@@ -469,8 +469,8 @@ def predict(e: Experiment, params: Mapping[str, float], x0: np.ndarray | None = 
     full = m.param_values({k: v for k, v in params.items() if k in m.parameters})
     u = e.u if e.kind == "full" else np.zeros(e.t.size)
     q30 = differentiate(e.q1, e.Ts)[0][0]
-    x0 = x0 if x0 is not None else [e.q1[0], e.q2[0], q30, 0.0]
-    return simulate(m, x0, e.t, full, u=u[:-1, None], options=_SAMPLED_RK).x
+    start = x0 if x0 is not None else [e.q1[0], e.q2[0], q30, 0.0]
+    return simulate(m, start, e.t, full, u=u[:-1, None], options=_SAMPLED_RK).x
 
 
 def nrmse_fit(y: np.ndarray, yhat: np.ndarray) -> float:

@@ -114,21 +114,24 @@ def identify_tables(res: IdentifyResult) -> list:
     """Paper-ready tables of :func:`identify`: estimates with intervals, and fit %."""
     from ....report import Column, Table
 
-    est = Table("estimates", f"Identification of {res.experiment.name} "
-                f"({res.experiment.kind} experiment): least squares (13) and IPOPT output "
+    e, oe = res.experiment, res.oe
+    assert e is not None and oe is not None     # identify() sets both
+
+    est = Table("estimates", f"Identification of {e.name} "
+                f"({e.kind} experiment): least squares (13) and IPOPT output "
                 "error with 95 % intervals",
                 [Column("parameter", symbols=True)] + [
                     Column(n, "", f, uniform=False) for n, f in (
                         ("LS", ".6g"), ("LS std error", ".2g"), ("IPOPT OE", ".6g"),
                         ("OE std error", ".2g"), ("OE 95 % low", ".6g"),
-                        ("OE 95 % high", ".6g"))], [], res.oe.message)
+                        ("OE 95 % high", ".6g"))], [], oe.message)
     first = next(iter(res.ls.values()))
     lsv = {**first.theta, **first.derived}
-    valid = res.oe.success      # intervals of a non-converged fit mean nothing
-    for k in res.oe.params:
-        lo, hi = res.oe.ci95[k] if valid else (None, None)
-        est.add(k, lsv.get(k), first.se.get(k), res.oe.params[k],
-                res.oe.se[k] if valid else None, lo, hi)
+    valid = oe.success      # intervals of a non-converged fit mean nothing
+    for k in oe.params:
+        lo, hi = oe.ci95[k] if valid else (None, None)
+        est.add(k, lsv.get(k), first.se.get(k), oe.params[k],
+                oe.se[k] if valid else None, lo, hi)
     warnings = fit_warnings(res)
     if warnings:
         est.notes = " ".join([est.notes] + warnings)
@@ -136,7 +139,7 @@ def identify_tables(res: IdentifyResult) -> list:
                 "held-out data)", [Column("experiment"), Column("signal", symbols=True),
                                    Column("fit", "%", ".2f"), Column("role")], [])
     for sig, f in res.fit_percent.items():
-        fit.add(res.experiment.name, sig, f, "estimation")
+        fit.add(e.name, sig, f, "estimation")
     for v, _, fits in res.validation:
         for sig, f in fits.items():
             fit.add(v.name, sig, f, "validation")
@@ -151,10 +154,12 @@ def fit_warnings(res: IdentifyResult) -> list[str]:
     """What a reader of :func:`identify`'s estimates must know: a fit that did not
     converge (its standard errors and intervals are not valid) and non-physical values."""
     out = []
-    if not res.oe.success:
-        out.append(f"The output-error fit did not converge ({res.oe.message}): its standard "
+    oe = res.oe
+    assert oe is not None                       # identify() sets it
+    if not oe.success:
+        out.append(f"The output-error fit did not converge ({oe.message}): its standard "
                    "errors and 95 % intervals are not valid and are not reported.")
-    for k, v in res.oe.params.items():
+    for k, v in oe.params.items():
         if (k in POSITIVE and v <= 0) or (k not in POSITIVE and v < 0):
             out.append(f"The estimate {k} = {v:.4g} is non-physical "
                        f"({'must be > 0' if k in POSITIVE else 'a friction must be >= 0'}).")
