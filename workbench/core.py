@@ -13,7 +13,7 @@ import dataclasses
 import enum
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Self
 
 import numpy as np
 
@@ -115,7 +115,7 @@ class Options:
         """Check that the named field is one of ``choices``."""
         check_choice(self._name(name), getattr(self, name), choices)
 
-    def replace(self, **changes: Any) -> "Options":
+    def replace(self, **changes: Any) -> Self:
         """Return a validated copy with some fields changed."""
         for k in changes:
             if k not in {f.name for f in dataclasses.fields(self)}:

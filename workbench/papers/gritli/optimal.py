@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -162,11 +162,11 @@ SOLVERS = ("hpipm", "sqp", "ipopt", "fatrop")
 #: the 400 Hz configuration, the fastest of benchmarks/bench_nmpc.py that met the target
 #: (p95 <= 2.5 ms, J within 0.5 % of IPOPT): one Gauss-Newton iteration per sample on the
 #: default intervals (10 ms: 60 over the one-period horizon)
-RT400 = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
+RT400: dict[str, Any] = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
 
 #: the Gauss-Newton statuses in the words of CasADi's nlpsol (one log for every solver)
-GN_STATUS = {Status.SUCCESS: "Solve_Succeeded",
-             Status.NOT_CONVERGED: "Maximum_Iterations_Exceeded"}
+GN_STATUS: dict[str, str] = {Status.SUCCESS: "Solve_Succeeded",
+                             Status.NOT_CONVERGED: "Maximum_Iterations_Exceeded"}
 
 #: the default OCP interval, s (NMPCOptions.interval None: the multiple of Ts nearest it)
 DEFAULT_INTERVAL = 0.01
@@ -323,7 +323,7 @@ class NMPC:
             "iwp_reference_roll", [xr], [R, Xr[:, N - 1]]), self.fraction,
             f"iwp_nmpc_inputs_{N}")
         self._ref_Ts = ocp_functions(values, self.w, o.Ts, o.substeps, False)["reference"]
-        self.ocp = None
+        self.ocp: GaussNewtonOCP | None = None
         if o.solver == "hpipm":
             self.ocp = GaussNewtonOCP(fns["stage"], fns["terminal"], N, -self.vmax, self.vmax,
                                       GNOptions(max_iter=o.max_iter, tol=o.tol,
@@ -331,7 +331,7 @@ class NMPC:
                                       inputs=self._inputs)
         else:
             self._nlp_solver(fns)
-        self._w = None                      # the last solution (stage order; a DM for hpipm)
+        self._w: Any = None                 # the last solution (stage order; a DM for hpipm)
         self._v = 0.0
         self.log: list[tuple[float, str, int]] = []
         self.feedback_log: list[float] = []
@@ -354,7 +354,8 @@ class NMPC:
         J += ca.sumsqr(fns["terminal"](X[N], xrN))
         nlp = {"x": ca.vertcat(*w), "p": ca.vertcat(ca.vec(R), xrN, x0), "f": J,
                "g": ca.vertcat(*g)}
-        common = {"expand": True, "print_time": False}
+        common: dict[str, Any] = {"expand": True, "print_time": False}
+        sopts: dict[str, Any]
         if o.solver == "ipopt":
             sopts = {**common, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": o.tol,
                      "ipopt.bound_relax_factor": 0,     # the same bound as the others
@@ -413,12 +414,12 @@ class NMPC:
                     time.perf_counter() - t0)
         w0, R, xrN = (np.array(a_).ravel(order="F") for a_ in self._inputs(w_prev, xr, shift))
         w0[:4] = x
-        sol = self.solver(x0=w0, p=np.concatenate([R, xrN, x]), lbx=self.lbx,
-                          ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
-                          lam_x0=self._lam[1])
+        nsol = self.solver(x0=w0, p=np.concatenate([R, xrN, x]), lbx=self.lbx,
+                           ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
+                           lam_x0=self._lam[1])
         st = self.solver.stats()
-        self._lam = (np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel())
-        self._w = np.array(sol["x"]).ravel()
+        self._lam = (np.array(nsol["lam_g"]).ravel(), np.array(nsol["lam_x"]).ravel())
+        self._w = np.array(nsol["x"]).ravel()
         v0 = float(self._w[4])
         # the solver's own return status (IPOPT's names), not a workbench Status
         ret = str(st.get("return_status", ""))
@@ -432,6 +433,7 @@ class NMPC:
         """The real-time iteration (:meth:`workbench.ocp.GaussNewtonOCP.realtime_iteration`),
         the next sample's reference predicted one sample on."""
         t0 = time.perf_counter()
+        assert self.ocp is not None                 # the RTI runs on the Gauss-Newton OCP
         self._w, status, it = self.ocp.realtime_iteration(
             x, xr, self._ref_Ts(xr)[0], lambda: self._cold(x, xr))
         return (float(self._w[4]), GN_STATUS.get(status, status), it,
@@ -518,7 +520,7 @@ class TransferResult(Result):
         return law
 
 
-def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
+def transfer(values: Mapping[str, float], z0: Sequence[float] | np.ndarray, t_final: float,
              vmax: float = 10.0, weights: CostWeights | None = None,
              options: TransferOptions | None = None) -> TransferResult:
     """The open-loop optimal transfer from z0 = (x0, x_r0) onto the reference cycle.
@@ -534,6 +536,7 @@ def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
     step = _rk4(_augmented(values, w), o.substeps)
     z0 = np.asarray(z0, dtype=float)
     t0 = time.perf_counter()
+    h: ca.DM | ca.MX
     if o.kind == "cost":
         N = int(round(t_final / o.h))
         if N < 1 or abs(N * o.h - t_final) > 1e-9 * t_final:

@@ -307,7 +307,7 @@ def initial_state(scn: Scenario, values: Mapping[str, float],
     return x0, xr0
 
 
-def run(scn: Scenario, K: Sequence[float], values: Mapping[str, float], *,
+def run(scn: Scenario, K: Sequence[float] | np.ndarray, values: Mapping[str, float], *,
         seed: int | None = None, options: TrackingOptions | None = None,
         reference_x0: np.ndarray | None = None, v_external: np.ndarray | None = None,
         controller: str = "lmi", sampled: Callable | None = None) -> TrackingResult:

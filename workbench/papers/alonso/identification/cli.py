@@ -16,8 +16,8 @@ def identify(file: str, validate: list[str], window: dict[str, Any], model: str,
     """Run the pipeline on ``file`` (and the held-out records ``validate``); returns the
     experiment's name and the result the command writes."""
     from . import data, pipeline
-    from .fits import FitOptions
     from .figures import identification_captions, plot_identification
+    from .fits import FitOptions
 
     t0 = time.perf_counter()
     e = data.load_csv(file, **window)
