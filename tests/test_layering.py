@@ -190,3 +190,18 @@ def test_solver_and_run_statuses_are_told_apart():
         Status.ZENO.for_run()
     # the string values are what summary.json files hold: unchanged
     assert Status.BRANCH_STEP_FAILED == "branch_step_failed" and Status.SUCCESS == "success"
+
+
+def test_the_plugins_load_only_when_a_registry_is_asked():
+    """Importing the toolkit imports no paper; the first question to a registry does."""
+    import subprocess
+    import sys
+
+    code = ("import sys, workbench, workbench.models, workbench.sweeps, workbench.problem, "
+            "workbench.cli\n"
+            "assert not [m for m in sys.modules if m.startswith('workbench.papers')], 1\n"
+            "from workbench.models import gritli\n"
+            "assert gritli.__name__ == 'workbench.papers.gritli.model', gritli.__name__\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
