@@ -20,8 +20,9 @@ step        the predictor error e = |z_{k+1} - z_p|_W measures the curvature; th
             fold at a finite angle, so that every ds would fail), then at halved ds;
             below ds_min the branch ends with status 'step_failed' and keeps the points
             and special points computed so far (it never raises them away)
-events      a sign change of a test function between two points is located by the
-            secant (Illinois) method on the arclength s in (0, ds), re-correcting each time
+events      a sign change of a test function between two points is located by
+            Brent's method (newton.root_in_bracket) on the arclength s in (0, ds),
+            re-correcting each time
 
 The weighted norm |z|_W^2 = sum W_i z_i^2 scales each state by its size along the current
 solution (for orbits: its range over the period), the period by itself and the parameter
@@ -93,7 +94,7 @@ class ContinuationOptions(Options):
     tol : float
         Corrector tolerance (residual infinity norm). Default 1e-10.
     max_newton : int
-        Corrector iterations before the step is declared failed. Default 10.
+        Corrector iterations before the step is declared failed. Default 15.
     target_error : float
         Target predictor error in the weighted norm (step control). Default 0.01.
     grow, shrink : float
@@ -1695,7 +1696,7 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
             end: col.NewtonReport | None = None
             ) -> tuple[np.ndarray, col.NewtonReport] | None:
     """Root of g along the arclength s in (0, ds) from (z, t): Brent's method
-    (scipy.optimize.brentq) on s -> g(corrected point at z + s t).
+    (newton.root_in_bracket) on s -> g(corrected point at z + s t).
 
     ``g(z, report)`` sees the corrector's report (its linearisation at z); ``end`` is
     the report at s = ds when the caller has it (the step's own corrector).  Stops when
@@ -1708,7 +1709,7 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     recur or passes through a pole; raises :class:`_NotLocated` when a corrector or an
     evaluation of g fails on the way."""
     # scipy's brentq, step for step, without importing scipy.optimize (0.5 s)
-    from .brent import brentq
+    from .newton import root_in_bracket
 
     try:
         ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
@@ -1750,7 +1751,7 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     try:
         # a test with a tolerance on g (user points, bounds) is located to it
         xtol = (opts.locate_tol if gtol <= 0 else 1e-15) * ds
-        s = brentq(f, 0.0, ds, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=60)
+        s = root_in_bracket(f, 0.0, ds, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=60)
     except _Found as hit:
         s = hit.args[0]
     except ValueError:           # brentq: no sign change between the re-evaluated ends

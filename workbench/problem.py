@@ -1,6 +1,6 @@
 """Named problems: registry, result object, checks, and the atomic results writer.
 
-A named problem is a module in ``problems/`` with ``NAME``, ``DESCRIPTION``,
+A named problem is a script in a registered problem folder with ``NAME``, ``DESCRIPTION``,
 ``PARAMETERS`` (a list of :class:`~workbench.models.base.Parameter`: model parameters plus
 problem settings, all overridable by name), optionally ``DEFAULT_SEED``, and
 ``main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult``.
@@ -23,7 +23,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable, Iterator, Mapping
 
-from .core import InputError, Result, as_float, bad, check_int, plain
+from .core import InputError, Result, Status, as_float, bad, check_int, plain
 from .models.base import ParameterSet
 from .report import (
     WRITER,
@@ -138,11 +138,11 @@ class Stop(Exception):
     never a traceback.
     """
 
-    def __init__(self, status: str, message: str, *, checks: list | None = None,
+    def __init__(self, status: Status | str, message: str, *, checks: list | None = None,
                  tables: list | None = None, summary: dict | None = None,
                  timings: Mapping[str, float] | None = None) -> None:
         super().__init__(message)
-        self.status, self.message = status, message
+        self.status, self.message = Status.of(status), message
         self.checks, self.tables = list(checks or []), list(tables or [])
         self.summary = dict(summary or {})
         self.timings = dict(timings or {})
@@ -187,12 +187,6 @@ class ProblemResult(Result):
     timings: dict = field(default_factory=dict)
     seed: int | None = None
     data: dict = field(default_factory=dict, repr=False)
-
-    @property
-    def checks_passed(self) -> bool:
-        """True when every *applicable* check passed (paper checks whose inputs were
-        overridden are not applicable and do not count)."""
-        return all(c.passed for c in self.checks if c.applicable)
 
     def _repr_html_(self) -> str:
         """Status, every check and every table (notebooks)."""
@@ -634,8 +628,6 @@ class ProblemRun:
 
 
 # ----------------------------------------------------------------------- registry
-#: The repository's problem scripts (present in a clone and an editable install).
-PROBLEMS_DIR = Path(__file__).resolve().parent.parent / "problems"
 #: More folders of problem scripts, separated by the path separator.
 PROBLEMS_ENV = "WORKBENCH_PROBLEMS"
 #: Entry-point group under which installed packages register problems (name = problem
@@ -664,6 +656,8 @@ class ProblemSpec:
             if self.path is not None:
                 modname = f"workbench_problem_{self.path.stem}"
                 spec = importlib.util.spec_from_file_location(modname, self.path)
+                if spec is None or spec.loader is None:
+                    raise bad("problem script", str(self.path), "a Python file")
                 mod = importlib.util.module_from_spec(spec)
                 sys.modules[modname] = mod       # dataclasses in the script need it
                 try:
@@ -707,10 +701,13 @@ def _literal(path: Path, names: tuple[str, ...]) -> dict[str, Any]:
 
 
 def problem_dirs() -> list[Path]:
-    """Folders searched for problem scripts: the repository's ``problems/`` and those in
-    the ``WORKBENCH_PROBLEMS`` environment variable."""
+    """Folders searched for problem scripts: those the applications registered
+    (:mod:`workbench.plugins`) and those in the ``WORKBENCH_PROBLEMS`` environment
+    variable."""
+    from .plugins import registry
+
     extra = [Path(p) for p in os.environ.get(PROBLEMS_ENV, "").split(os.pathsep) if p]
-    return [d for d in [PROBLEMS_DIR, *extra] if d.is_dir()]
+    return [d for d in [*registry().problem_dirs, *extra] if d.is_dir()]
 
 
 def registry() -> dict[str, ProblemSpec]:
@@ -743,8 +740,8 @@ def get(name: str) -> ProblemSpec:
     if name not in reg:
         where = ", ".join(map(str, problem_dirs())) or "none found"
         raise bad("problem", name, ("one of " + ", ".join(reg)) if reg else
-                  f"a named problem; none found (searched: {where}; the scripts live in "
-                  f"the repository's problems/ folder, or set {PROBLEMS_ENV})")
+                  f"a named problem; none found (searched: {where}; put scripts in a "
+                  f"folder listed in {PROBLEMS_ENV})")
     return reg[name]
 
 
@@ -762,7 +759,7 @@ def parse_set_items(items: list[str] | None, parameters: ParameterSet, owner: st
         k, v = (s_.strip() for s_ in item.split("=", 1))
         if k not in parameters:
             raise bad("--set name", k, f"a parameter of {owner}: " + ", ".join(parameters.names))
-        if k in (refused or {}):
+        if refused and k in refused:
             raise bad(f"--set {k}", v, refused[k])
         try:
             out[k] = as_float(f"--set {k}", v)
@@ -821,7 +818,7 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
                             timings=stop.timings)
     checks = [c.for_overrides(overrides, spec.parameters) for c in res.checks]
     status, message = res.status, res.message
-    if status in ("success", "checks_failed"):
+    if status in (Status.SUCCESS, Status.CHECKS_FAILED):
         status, message = standard_checks_message(checks)
     res = replace(res, status=status, message=message, checks=checks)
     res.timings.setdefault("total", time.perf_counter() - t0)
@@ -845,13 +842,14 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
                        "unit": p.unit, "source": p.source, "description": p.description})
     if spec is None:
         params = [{"name": k, "value": v} for k, v in res.params.items()]
-    from .papers import REFERENCES
+    from .plugins import registry
 
+    references = registry().references
     ref = getattr(spec.module, "REFERENCE", None) if spec else res.settings.get("reference")
     return {
         "written_by": WRITER, "problem": res.name,
         "description": spec.description if spec else res.message,
-        "reference": REFERENCES.get(ref, ref),
+        "reference": references.get(ref, ref) if isinstance(ref, str) else ref,
         "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,
@@ -963,7 +961,7 @@ def inputs_phrase(params: Mapping[str, Any] | None, default: str,
             + f"; otherwise {default}")
 
 
-def standard_checks_message(checks: list[Check]) -> tuple[str, str]:
+def standard_checks_message(checks: list[Check]) -> tuple[Status, str]:
     """Status and message from a list of checks (only the applicable ones count)."""
     failed = [c.name for c in checks if c.applicable and not c.passed]
     na = sum(not c.applicable for c in checks)
@@ -971,5 +969,5 @@ def standard_checks_message(checks: list[Check]) -> tuple[str, str]:
     extra = (f"; {na} check(s) not applicable (they depend on {', '.join(names)})"
              if na else "")
     if failed:
-        return "checks_failed", "failed checks: " + ", ".join(failed) + extra
-    return "success", f"all {len(checks) - na} applicable checks passed{extra}"
+        return Status.CHECKS_FAILED, "failed checks: " + ", ".join(failed) + extra
+    return Status.SUCCESS, f"all {len(checks) - na} applicable checks passed{extra}"

@@ -18,8 +18,9 @@ import casadi as ca
 import numpy as np
 
 from .cas import rk4_step, rk8_step
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 from .models.base import Model
+from .newton import root_in_bracket
 
 
 @dataclass(frozen=True)
@@ -90,8 +91,9 @@ def _inputs(model: Model, u: Any, m: int) -> np.ndarray:
               f"({model.nu},) constant or ({m - 1}, {model.nu}) piecewise constant")
 
 
-def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] | np.ndarray,
-             *, u: Any = None, options: SimOptions | None = None) -> SimResult:
+def simulate(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
+             p: Mapping[str, float] | np.ndarray, *, u: Any = None,
+             options: SimOptions | None = None) -> SimResult:
     """Integrate ``model`` from ``x0`` on the grid ``t`` (strictly increasing).
 
     Parameters
@@ -123,7 +125,7 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
     if opts.method in ("rk", "rk8"):
         loop = _fixed_step_loop(model, opts.method, opts.rk_substeps)
         X, k = loop(x0, U.T, pv, np.diff(t))
-        status = "success" if k == X.shape[0] else "integrator_failed"
+        status = Status.SUCCESS if k == X.shape[0] else Status.INTEGRATOR_FAILED
         msg = (f"fixed-step {dict(rk='RK4', rk8='RK8')[opts.method]} "
                f"({opts.rk_substeps} per grid interval; "
                + ("compiled C" if loop.is_compiled else loop.message) + ")")
@@ -145,10 +147,10 @@ def simulate(model: Model, x0: Any, t: Sequence[float], p: Mapping[str, float] |
                                          opts.max_order))
         try:
             X = (I(x0=x0, p=pv) if constant else I(x0=x0, p=pv, u=U))["xf"].full().T
-            status, msg = "success", f"CVODES (rtol {opts.rtol:g}, atol {opts.atol:g})"
+            status, msg = Status.SUCCESS, f"CVODES (rtol {opts.rtol:g}, atol {opts.atol:g})"
         except RuntimeError as e:
             X = np.full((t.size - 1, model.nx), np.nan)
-            status = "integrator_failed"
+            status = Status.INTEGRATOR_FAILED
             msg = (f"CVODES failed ({str(e).splitlines()[0][:120]}); try looser tolerances, "
                    "a larger max_num_steps or method='rk'")
     X = np.vstack([x0, X])
@@ -235,7 +237,7 @@ def simulation_diagram(model: Model, name: str, values: Sequence[float], x0: Any
         r = simulate(model, x0, t, pp, options=opts)
         maxima.append(float(np.max(r.x[1:, state])))
         minima.append(float(np.min(r.x[1:, state])))
-    return DiagramResult(status="success", message=f"{len(values)} simulations", options=opts,
+    return DiagramResult(status=Status.SUCCESS, message=f"{len(values)} simulations", options=opts,
                          parameter=name,
                          values=np.asarray(values, float), maxima=np.array(maxima),
                          minima=np.array(minima),
@@ -283,7 +285,7 @@ def _step(model: Model, rtol: float, atol: float, stiff: bool,
                          cvodes_options(rtol, atol, stiff, max_order=max_order))
 
 
-def simulate_events(model: Model, x0: Any, t: Sequence[float],
+def simulate_events(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
                     p: Mapping[str, float] | np.ndarray, events: Sequence[Event], *,
                     u: Any = None, options: SimOptions | None = None, chunk: int = 200,
                     max_events: int = 10000) -> EventSimResult:
@@ -292,7 +294,8 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
     The grid is integrated in chunks of ``chunk`` steps (one CVODES call each) and the
     guards are evaluated on the outputs.  A grid step with a sign change is redone event
     by event: the first crossing in the step is bracketed on 16 sub-steps and located by
-    the secant (Illinois) method to 1e-12 s, the reset is applied and the rest of the step
+    Brent's method (:func:`workbench.newton.root_in_bracket`) to 1e-12 s, on the side
+    where the guard has crossed; the reset is applied and the rest of the step
     is checked again, with the guard that just fired taken on its post-reset side (so a
     sequence of impacts inside one step is resolved one by one).  Events piling up faster
     than 1e-12 s apart end the run with status 'zeno'.
@@ -332,7 +335,7 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
         hits = [ev for ev in events if crossed(g0[id(ev)], g(ev, xe), ev.direction)]
         if not hits:
             return None, xe
-        # bracket on sub-steps, then secant on the earliest bracket
+        # bracket on sub-steps, then Brent on the earliest bracket
         subs = np.linspace(0, h, 17)
         xs_prev, best = x, None
         for a_, b_ in zip(subs[:-1], subs[1:], strict=False):
@@ -348,33 +351,33 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
         if best is None:
             return None, xe
         a, b, ev, ga = best
-        gb = g(ev, advance(x, b, uk))
-        s = b
-        for _ in range(80):
-            s = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
-            if not a < s < b:
-                s = 0.5 * (a + b)
-            gs = g(ev, advance(x, s, uk))
-            if crossed(ga, gs, ev.direction):
-                b, gb = s, gs
-                ga *= 0.5
-            else:
-                a, ga = s, gs
-                gb *= 0.5
-            if b - a < 1e-12:
-                break
+        # Brent (the toolkit's one scalar root finder) on the bracketing sub-step, then
+        # the end of the root's uncertainty on the crossed side (the event fires there)
+        tol, seen = 1e-12, {a: ga}      # at a: ga (the post-reset side of a fired guard)
+
+        def gs(s_: float) -> float:
+            if s_ not in seen:
+                seen[s_] = g(ev, advance(x, s_, uk))
+            return seen[s_]
+
+        try:
+            r = root_in_bracket(gs, a, b, xtol=tol / 4)
+        except ValueError:            # the re-evaluated ends no longer bracket: b crosses
+            r = b
+        b = next(s_ for s_ in (r, min(b, r + tol / 2), b) if crossed(ga, gs(s_),
+                                                                       ev.direction))
         return (b, ev, advance(x, b, uk)), xe
 
     k = 0
-    status, msg = "success", "integrated with event location"
+    status, msg = Status.SUCCESS, "integrated with event location"
     t0 = time.perf_counter()
-    while k < t.size - 1 and status == "success":
+    while k < t.size - 1 and status == Status.SUCCESS:
         m = min(chunk, t.size - 1 - k)
         I = _chunk_integrator(model, m, dt, opts.rtol, opts.atol, opts.stiff, opts.max_order)
         try:
             out = I(x0=X[k], p=pv, u=U[:, k:k + m])["xf"].full().T
         except RuntimeError as e:
-            status = "integrator_failed"
+            status = Status.INTEGRATOR_FAILED
             msg = (f"CVODES failed in [{t[k]:.6g}, {t[k + m]:.6g}] s "
                    f"({str(e).splitlines()[-1][:100]}); states after t = {t[k]:.6g} are nan")
             X[k + 1:] = np.nan
@@ -401,14 +404,14 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
             tcur += s
             if ev.terminal:
                 log.append((tcur, ev.name, xs, xs))
-                status, msg = "terminated", f"terminal event {ev.name!r} at t = {tcur:.6g} s"
+                status, msg = Status.TERMINATED, f"terminal event {ev.name!r} at t = {tcur:.6g} s"
                 X[k + 1:] = np.nan
                 break
             x = np.asarray(ev.reset(xs, tcur), dtype=float)
             log.append((tcur, ev.name, xs, x))
             fired = ev
             if len(log) >= max_events or (len(log) > 3 and log[-1][0] - log[-4][0] < 1e-12):
-                status = "zeno" if len(log) < max_events else "max_events"
+                status = Status.ZENO if len(log) < max_events else Status.MAX_EVENTS
                 msg = (f"{len(log)} events, the last at t = {tcur:.9g} ({ev.name}); events "
                        "accumulate: add a sticking mode or raise max_events")
                 X[k + 1:] = np.nan
@@ -418,7 +421,7 @@ def simulate_events(model: Model, x0: Any, t: Sequence[float],
                           wall_time=time.perf_counter() - t0, events=log)
 
 
-def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
+def simulate_sampled(model: Model, x0: Any, t: Sequence[float] | np.ndarray,
                      p: Mapping[str, float] | np.ndarray, controller, *, u: Any = None,
                      input_index: int = 0, options: SimOptions | None = None) -> SimResult:
     """Sampled-data simulation: ``controller(k, t_k, x_k)`` sets input ``input_index`` at
@@ -432,7 +435,7 @@ def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
     X[0] = np.asarray(x0, dtype=float)
     step = _step(model, opts.rtol, opts.atol, opts.stiff, opts.max_order)
     t0 = time.perf_counter()
-    status, msg = "success", "sampled-data controller (zero-order hold)"
+    status, msg = Status.SUCCESS, "sampled-data controller (zero-order hold)"
     for k in range(t.size - 1):
         U[input_index, k] = controller(k, t[k], X[k])
         try:
@@ -440,7 +443,7 @@ def simulate_sampled(model: Model, x0: Any, t: Sequence[float],
                 [pv, U[:, k], [t[k + 1] - t[k]]]))["xf"]).ravel()
         except RuntimeError as e:
             X[k + 1:] = np.nan
-            status, msg = "integrator_failed", f"CVODES failed at t = {t[k]:.6g}: {e}"
+            status, msg = Status.INTEGRATOR_FAILED, f"CVODES failed at t = {t[k]:.6g}: {e}"
             break
     return SimResult(status=status, message=msg, options=opts, t=t, x=X, u=U,
                      wall_time=time.perf_counter() - t0)

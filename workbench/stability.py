@@ -11,7 +11,8 @@ Algorithms
 * Hopf points in one parameter (:func:`hurwitz_scan`): scan the (n-1)-th Hurwitz
   determinant for sign changes,
   then solve the defining system  F(x, a) = 0,  J v = i w v,  c^H v = 1  for
-  (x, Re v, Im v, w, a) with Newton and exact CasADi Jacobians (``casadi.rootfinder``).
+  (x, Re v, Im v, w, a) with the damped Newton of :mod:`workbench.newton` (dense LU)
+  and exact CasADi Jacobians (:func:`newton`).
 * First Lyapunov coefficient: Kuznetsov's invariant formula with exact second and third
   derivatives from CasADi (Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed.,
   2004, Sect. 5.4, eq. (5.62)-(5.66))::
@@ -31,10 +32,9 @@ from typing import Any, Mapping
 import casadi as ca
 import numpy as np
 
-from .brent import brentq
-from .core import Options, Result, bad, check_int
+from .core import Options, Result, Status, bad, check_int
 from .models.base import Model
-from .newton import DenseSolve
+from .newton import DenseSolve, root_in_bracket
 from .newton import newton as _newton
 
 
@@ -63,7 +63,7 @@ def faddeev_leverrier(A):
     eye = ca.SX.eye(n) if symbolic else np.eye(n)
     mm = (lambda X, Y: ca.mtimes(X, Y)) if symbolic else (lambda X, Y: X @ Y)
     tr = ca.trace if symbolic else np.trace
-    coeffs = [1]
+    coeffs: list[Any] = [1]
     M = 0 * eye
     for k in range(1, n + 1):
         M = mm(A, M) + coeffs[-1] * eye
@@ -134,7 +134,7 @@ def routh_array(coeffs, rtol: float = 1e-12) -> RouthResult:
     msg = ("all roots in the open left half-plane" if stable else
            f"{changes} root(s) in the right half-plane" +
            (" (degenerate: zero pivot, epsilon method used)" if degenerate else ""))
-    return RouthResult(status="success", message=msg, options=None,
+    return RouthResult(status=Status.SUCCESS, message=msg, options=None,
                        table=[list(r) for r in rows[: n + 1]], first_column=first,
                        sign_changes=changes, stable=stable, degenerate=degenerate)
 
@@ -238,7 +238,7 @@ def equilibrium(model: Model, x_guess: Any, p: Mapping[str, float] | np.ndarray,
     G = ca.Function("G", [model.x, model.p], [F])
     x, res, it, ok = newton(G, x_guess, (pv,), opts)
     J = jacobian(model, x, pv, u)
-    status = "success" if ok else "not_converged"
+    status = Status.SUCCESS if ok else Status.NOT_CONVERGED
     msg = (f"converged in {it} Newton steps" if ok else
            f"Newton did not converge (residual {res:.2e}); try a closer x_guess or raise "
            "NewtonOptions.max_iter")
@@ -277,7 +277,8 @@ class HopfPoint(Result):
     value : float
         Its critical value (from the Newton solve of the defining system).
     value_hurwitz : float
-        The same point as a root of the (n-1)-th Hurwitz determinant (brentq).
+        The same point as a root of the (n-1)-th Hurwitz determinant (Brent,
+        :func:`workbench.newton.root_in_bracket`).
     x : ndarray
         Equilibrium.
     omega, period : float
@@ -384,9 +385,9 @@ def hurwitz_scan(model: Model, parameter: str, start: Any, interval: tuple[float
     points: list[HopfPoint] = []
     roots = [float(grid[i]) for i in np.nonzero(dvals == 0)[0]]      # exactly on the grid
     for i in np.nonzero(np.sign(dvals[:-1]) * np.sign(dvals[1:]) < 0)[0]:
-        roots.append(brentq(lambda a: float(hurw(_with_param(pv, k, a))), grid[i],
-                            grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps,
-                            maxiter=200))
+        roots.append(root_in_bracket(lambda a: float(hurw(_with_param(pv, k, a))),
+                                     grid[i], grid[i + 1], xtol=1e-15,
+                                     rtol=4 * np.finfo(float).eps, maxiter=200))
     for a_h in sorted(roots):
         hp = refine_hopf(model, k, a_h, pv, x_eq, u, opts.newton)
         # one point once: where the determinant vanishes identically at x_eq (the
@@ -397,7 +398,7 @@ def hurwitz_scan(model: Model, parameter: str, start: Any, interval: tuple[float
             points.append(hp)
     points.sort(key=lambda h: h.value)
     msg = f"{len(points)} Hopf point(s) of {parameter} in [{lo:g}, {hi:g}]"
-    return HopfSearchResult(status="success", message=msg, options=opts, points=points,
+    return HopfSearchResult(status=Status.SUCCESS, message=msg, options=opts, points=points,
                             scan={"grid": grid, "hurwitz": dvals})
 
 
@@ -438,7 +439,7 @@ def refine_hopf(model: Model, k: int, a0: float, pv: np.ndarray, x_eq: np.ndarra
     dmu = eigenvalue_derivative(model, xh, ph, k, l1["q"], l1["p"], u)
     crit = ("subcritical" if l1["l1_kuznetsov"] > 0 else "supercritical"
             if l1["l1_kuznetsov"] < 0 else "degenerate")
-    status = "success" if ok else "not_converged"
+    status = Status.SUCCESS if ok else Status.NOT_CONVERGED
     msg = (f"Hopf point {model.parameters.names[k]} = {ah:.12g}, omega = {omega:.10g}"
            if ok else f"Newton on the Hopf system did not converge (residual {resid:.1e})")
     return HopfPoint(status=status, message=msg, options=nopts,
@@ -594,6 +595,6 @@ def stability_chart(model: Model, a: tuple[str, Any], b: tuple[str, Any],
                     np.tile(model.u_vector(u)[:, None], A.size), P), dtype=float)
     J = J.reshape(n, A.size, n).transpose(1, 0, 2).reshape(*A.shape, n, n)
     maxre = np.linalg.eigvals(J).real.max(axis=-1)
-    return ChartResult(status="success", message=f"{A.size} grid points in ({na}, {nb})",
+    return ChartResult(status=Status.SUCCESS, message=f"{A.size} grid points in ({na}, {nb})",
                        names=(na, nb), grids=(ga, gb), max_real=maxre, stable=maxre < 0,
                        jacobians=J)

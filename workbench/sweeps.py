@@ -20,7 +20,6 @@ point is a row with its status and message, never the end of the sweep.
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 import os
@@ -36,13 +35,11 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .core import Options, Result, Status, bad, check_int, jsonable
+from .plugins import LazyMapping, resolve
 
-#: name -> "module:attribute" of the definitions (importable on every worker)
-REGISTRY = {
-    "gritli-stability-map": "workbench.papers.gritli.sweeps:STABILITY_MAP",
-    "tracking-monte-carlo": "workbench.papers.gritli.sweeps:TRACKING_MC",
-    "gritli-basin": "workbench.papers.gritli.sweeps:BASIN",
-}
+#: name -> "module:attribute" of the definitions (importable on every worker), as the
+#: applications registered them (:mod:`workbench.plugins`, ``sweeps``; loaded on first use)
+REGISTRY = LazyMapping("sweeps")
 KIND = "sweep"
 #: Largest number of points of one sweep (grid points times samples), refused up front:
 #: the driver keeps one row per point in memory (a few hundred bytes each), and the
@@ -160,8 +157,8 @@ def definition(name: str) -> SweepDefinition:
     """The registered definition ``name`` (InputError naming the sweeps otherwise)."""
     if name not in REGISTRY:
         raise bad("sweep", name, "one of " + ", ".join(REGISTRY))
-    mod, attr = REGISTRY[name].split(":")
-    return getattr(importlib.import_module(mod), attr)
+    d: SweepDefinition = resolve(REGISTRY[name])
+    return d
 
 
 def make_spec(name: str, grid: Sequence[tuple] | None = None, samples: int | None = None,
@@ -256,6 +253,8 @@ def _evaluate(spec: SweepSpec, lo: int, hi: int) -> list[dict]:
     d = definition(spec.name)
     sub = points(spec, lo, hi)
     rngs = [sample_rng(spec.seed, i) for i in range(lo, hi)] if spec.samples else None
+    if d.evaluate is None:
+        raise bad("sweep", spec.name, "a definition with an evaluate function")
     try:
         res = list(d.evaluate(sub, dict(spec.settings), rngs, spec.fast))
         if len(res) != len(sub) or not all(isinstance(r, Mapping) for r in res):
@@ -291,7 +290,7 @@ def run_chunk(spec_json: str, chunk: int) -> tuple[int, list[dict], float]:
         n = line_length(spec)
         key = json.dumps({k: v for k, v in json.loads(spec_json).items() if k != "chunk"},
                          sort_keys=True)
-        res = []
+        res: list[dict] = []
         for line in range(lo // n, (hi - 1) // n + 1):
             whole = _line_results(key, line)
             res += whole[max(lo, line * n) - line * n:min(hi, (line + 1) * n) - line * n]
@@ -301,7 +300,7 @@ def run_chunk(spec_json: str, chunk: int) -> tuple[int, list[dict], float]:
     for i, (p, r) in enumerate(zip(sub, res, strict=True)):
         row = {"index": lo + i, **p}
         row.update({c: r.get(c) for c in d.columns})
-        row["status"] = r.get("status", "success")
+        row["status"] = r.get("status", Status.SUCCESS)
         row["message"] = r.get("message", "")
         rows.append(jsonable(row))
     return chunk, rows, time.perf_counter() - t0
@@ -621,10 +620,10 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
                               "workbench); the chunks done are kept for --resume"
                               ) from None
                 _write_chunk(folder, c, rr)
-                rows[c] = _read_chunk(folder, c)    # as a resumed run will read it
+                rows[c] = _read_chunk(folder, c) or rr   # as a resumed run will read it
                 computed += len(rr)
                 chunk_s.append(sec)
-                prog.update(len(rr), sum(r["status"] != "success" for r in rr))
+                prog.update(len(rr), sum(r["status"] != Status.SUCCESS for r in rr))
         except BaseException:
             if not computed:
                 _unmake(made)
@@ -636,7 +635,7 @@ def run_sweep(spec: SweepSpec, out: Path | str, *, scheduler: str | None = None,
     prog.close()
     wall = time.perf_counter() - t0
     allrows = [r for c in range(n_chunks) for r in rows[c]]
-    failed = sum(r["status"] != "success" for r in allrows)
+    failed = sum(r["status"] != Status.SUCCESS for r in allrows)
     settings = dict(spec.settings)
     stats = d.summarize(allrows, settings) if d.summarize else {}
     summary = {"sweep": spec.name, "points_total": len(allrows),

@@ -32,15 +32,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
 
 from ...cas import RK4_WEIGHTS, rk4_stages, rk4_step
-from ...core import Options, Result, bad
-from ...models import gritli
+from ...core import Options, Result, Status, bad
 from ...ocp import GaussNewtonOCP, GNOptions, warm_start_inputs
+from . import model as gritli
 from . import tracking as T
 from .lmi import design as lmi_design
 from .lmi import error_matrices
@@ -117,7 +117,8 @@ def lqr_design(values: Mapping[str, float], weights: CostWeights | None = None) 
     Klqr, P, ev = control.lqr(A, B, w.Q, np.array([[w.r]]))
     K = -np.asarray(Klqr).ravel()
     res = riccati_residual(A, B, w.Q, w.r, np.asarray(P))
-    return LQRResult(status="success", message=f"LQR: closed-loop eigenvalues {np.round(ev, 3)}",
+    return LQRResult(status=Status.SUCCESS,
+                     message=f"LQR: closed-loop eigenvalues {np.round(ev, 3)}",
                      options=w, K=K,
                      P=np.asarray(P), eigenvalues=np.asarray(ev), riccati_residual=res, Q=w.Q,
                      R=w.r)
@@ -161,10 +162,11 @@ SOLVERS = ("hpipm", "sqp", "ipopt", "fatrop")
 #: the 400 Hz configuration, the fastest of benchmarks/bench_nmpc.py that met the target
 #: (p95 <= 2.5 ms, J within 0.5 % of IPOPT): one Gauss-Newton iteration per sample on the
 #: default intervals (10 ms: 60 over the one-period horizon)
-RT400 = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
+RT400: dict[str, Any] = dict(Ts=0.0025, horizon=0.6, solver="hpipm", max_iter=1)
 
 #: the Gauss-Newton statuses in the words of CasADi's nlpsol (one log for every solver)
-GN_STATUS = {"success": "Solve_Succeeded", "not_converged": "Maximum_Iterations_Exceeded"}
+GN_STATUS: dict[str, str] = {Status.SUCCESS: "Solve_Succeeded",
+                             Status.NOT_CONVERGED: "Maximum_Iterations_Exceeded"}
 
 #: the default OCP interval, s (NMPCOptions.interval None: the multiple of Ts nearest it)
 DEFAULT_INTERVAL = 0.01
@@ -321,7 +323,7 @@ class NMPC:
             "iwp_reference_roll", [xr], [R, Xr[:, N - 1]]), self.fraction,
             f"iwp_nmpc_inputs_{N}")
         self._ref_Ts = ocp_functions(values, self.w, o.Ts, o.substeps, False)["reference"]
-        self.ocp = None
+        self.ocp: GaussNewtonOCP | None = None
         if o.solver == "hpipm":
             self.ocp = GaussNewtonOCP(fns["stage"], fns["terminal"], N, -self.vmax, self.vmax,
                                       GNOptions(max_iter=o.max_iter, tol=o.tol,
@@ -329,7 +331,7 @@ class NMPC:
                                       inputs=self._inputs)
         else:
             self._nlp_solver(fns)
-        self._w = None                      # the last solution (stage order; a DM for hpipm)
+        self._w: Any = None                 # the last solution (stage order; a DM for hpipm)
         self._v = 0.0
         self.log: list[tuple[float, str, int]] = []
         self.feedback_log: list[float] = []
@@ -352,7 +354,8 @@ class NMPC:
         J += ca.sumsqr(fns["terminal"](X[N], xrN))
         nlp = {"x": ca.vertcat(*w), "p": ca.vertcat(ca.vec(R), xrN, x0), "f": J,
                "g": ca.vertcat(*g)}
-        common = {"expand": True, "print_time": False}
+        common: dict[str, Any] = {"expand": True, "print_time": False}
+        sopts: dict[str, Any]
         if o.solver == "ipopt":
             sopts = {**common, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": o.tol,
                      "ipopt.bound_relax_factor": 0,     # the same bound as the others
@@ -411,24 +414,26 @@ class NMPC:
                     time.perf_counter() - t0)
         w0, R, xrN = (np.array(a_).ravel(order="F") for a_ in self._inputs(w_prev, xr, shift))
         w0[:4] = x
-        sol = self.solver(x0=w0, p=np.concatenate([R, xrN, x]), lbx=self.lbx,
-                          ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
-                          lam_x0=self._lam[1])
+        nsol = self.solver(x0=w0, p=np.concatenate([R, xrN, x]), lbx=self.lbx,
+                           ubx=self.ubx, lbg=0, ubg=0, lam_g0=self._lam[0],
+                           lam_x0=self._lam[1])
         st = self.solver.stats()
-        self._lam = (np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel())
-        self._w = np.array(sol["x"]).ravel()
+        self._lam = (np.array(nsol["lam_g"]).ravel(), np.array(nsol["lam_x"]).ravel())
+        self._w = np.array(nsol["x"]).ravel()
         v0 = float(self._w[4])
-        status = str(st.get("return_status", ""))
+        # the solver's own return status (IPOPT's names), not a workbench Status
+        ret = str(st.get("return_status", ""))
         if self.opts.solver == "fatrop":        # FATROP returns 0 on success
-            status = {"0": "Solve_Succeeded"}.get(status, status)
-            if not st.get("success", False) and status == "Solve_Succeeded":
-                status = "Maximum_Iterations_Exceeded"
-        return v0, status, int(st.get("iter_count", 0)), time.perf_counter() - t0
+            ret = {"0": "Solve_Succeeded"}.get(ret, ret)
+            if not st.get("success", False) and ret == "Solve_Succeeded":
+                ret = "Maximum_Iterations_Exceeded"
+        return v0, ret, int(st.get("iter_count", 0)), time.perf_counter() - t0
 
     def _rti(self, x: np.ndarray, xr: np.ndarray) -> tuple[float, str, int, float, float]:
         """The real-time iteration (:meth:`workbench.ocp.GaussNewtonOCP.realtime_iteration`),
         the next sample's reference predicted one sample on."""
         t0 = time.perf_counter()
+        assert self.ocp is not None                 # the RTI runs on the Gauss-Newton OCP
         self._w, status, it = self.ocp.realtime_iteration(
             x, xr, self._ref_Ts(xr)[0], lambda: self._cold(x, xr))
         return (float(self._w[4]), GN_STATUS.get(status, status), it,
@@ -515,7 +520,7 @@ class TransferResult(Result):
         return law
 
 
-def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
+def transfer(values: Mapping[str, float], z0: Sequence[float] | np.ndarray, t_final: float,
              vmax: float = 10.0, weights: CostWeights | None = None,
              options: TransferOptions | None = None) -> TransferResult:
     """The open-loop optimal transfer from z0 = (x0, x_r0) onto the reference cycle.
@@ -531,6 +536,7 @@ def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
     step = _rk4(_augmented(values, w), o.substeps)
     z0 = np.asarray(z0, dtype=float)
     t0 = time.perf_counter()
+    h: ca.DM | ca.MX
     if o.kind == "cost":
         N = int(round(t_final / o.h))
         if N < 1 or abs(N * o.h - t_final) > 1e-9 * t_final:
@@ -575,7 +581,7 @@ def transfer(values: Mapping[str, float], z0: Sequence[float], t_final: float,
     ok = bool(st["success"])
     msg = (f"IPOPT {st['return_status']} in {st['iter_count']} iterations "
            f"({N} intervals of {hh * 1e3:.3g} ms)")
-    return TransferResult(status="success" if ok else "not_converged",
+    return TransferResult(status=Status.SUCCESS if ok else Status.NOT_CONVERGED,
                           message=msg if ok else msg + "; try TransferOptions.max_iter or a "
                                                        "coarser h",
                           options=o, t=np.arange(N) * hh, v=Vs, z=Zs,
@@ -693,8 +699,8 @@ def compare(values: Mapping[str, float], scenarios: Sequence, *,
                                               "recovery_s", "final_v")},
                          "step_ms_median": float(np.median(st)),
                          "step_ms_p95": float(np.percentile(st, 95)), **extra})
-    ok = all(r["status"] == "success" for r in rows)
-    return ComparisonResult(status="success" if ok else "simulation_failed",
+    ok = all(r["status"] == Status.SUCCESS for r in rows)
+    return ComparisonResult(status=Status.SUCCESS if ok else Status.SIMULATION_FAILED,
                             message=f"{len(controllers)} controllers x {len(scenarios)} scenarios"
                             + ("" if ok else ": some runs failed (see rows' status)"),
                             options=topts, rows=rows, runs=runs, lqr=lq, lmi_gains=gains, weights=w)

@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from ....cas import rk4_step
-from ....core import Options, Result
+from ....core import Options, Result, Status
 from ....simulation import simulate
 from .experiments import _SAMPLED_RK, Experiment
 from .least_squares import _ci95, regressors
@@ -45,7 +45,8 @@ class FitOptions(Options):
 
 
 def ipopt_options(opts: FitOptions) -> dict:
-    """The single place where IPOPT options are set (quiet unless print_level > 0).
+    """The IPOPT options of the identification fits (quiet unless print_level > 0); the
+    optimal-control solvers of :mod:`workbench.papers.gritli.optimal` set their own.
 
     The adaptive barrier with a small initial mu suits fits started near the optimum (the
     LS estimates): about a third fewer iterations than the monotone default, same optimum.
@@ -397,7 +398,7 @@ def fit_output_error(e: Experiment, names: Sequence[str], theta0: Mapping[str, f
     ok = bool(stats["success"])
     msg = (f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations "
            f"({P.N} shooting intervals of {P.M} samples, {P.n_used} samples)")
-    return FitResult(status="success" if ok else "not_converged",
+    return FitResult(status=Status.SUCCESS if ok else Status.NOT_CONVERGED,
                      message=msg if ok else msg + "; try a better initial guess or "
                                                   "FitOptions.max_iter",
                      options=opts, kind=e.kind, params=dict(zip(names, est.tolist(), strict=False)),
@@ -442,7 +443,7 @@ def fit_equation_error(s: Signals, theta0: Mapping[str, float],
     sig2 = float(rv @ rv / max(rv.size - len(names), 1))
     se = np.sqrt(np.diag(sig2 * np.linalg.inv(J.T @ J))) * scale
     est = wopt * scale
-    return FitResult(status="success" if stats["success"] else "not_converged",
+    return FitResult(status=Status.SUCCESS if stats["success"] else Status.NOT_CONVERGED,
                      message=f"IPOPT {stats['return_status']} in {stats['iter_count']} iterations",
                      options=opts, kind="equation_error", params=dict(zip(names, est.tolist(),
                                                                           strict=False)),
@@ -468,8 +469,8 @@ def predict(e: Experiment, params: Mapping[str, float], x0: np.ndarray | None = 
     full = m.param_values({k: v for k, v in params.items() if k in m.parameters})
     u = e.u if e.kind == "full" else np.zeros(e.t.size)
     q30 = differentiate(e.q1, e.Ts)[0][0]
-    x0 = x0 if x0 is not None else [e.q1[0], e.q2[0], q30, 0.0]
-    return simulate(m, x0, e.t, full, u=u[:-1, None], options=_SAMPLED_RK).x
+    start = x0 if x0 is not None else [e.q1[0], e.q2[0], q30, 0.0]
+    return simulate(m, start, e.t, full, u=u[:-1, None], options=_SAMPLED_RK).x
 
 
 def nrmse_fit(y: np.ndarray, yhat: np.ndarray) -> float:

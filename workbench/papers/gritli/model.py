@@ -31,12 +31,12 @@ the reference limit cycle in Sect. 3).  Sect. 2.3 quotes different stabilising g
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
 
-from .base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
+from ...models.base import Model, Parameter, free, from_symbols, nonnegative, positive, sym
 
 T1 = "Gritli 2017, Table 1"
 A12 = "Gritli 2017, Appendix 1.2 / Sect. 3"
@@ -79,7 +79,7 @@ def design_parameters() -> list[Parameter]:
     ]
 
 
-def inertia(p: Mapping[str, float] | ca.SX) -> tuple:
+def inertia(p: Mapping[str, Any]) -> tuple:
     """I = m1 l1^2 + m2 l2^2 + I1 and b = m1 l1 + m2 l2 (below (2))."""
     return (p["m1"] * p["l1"] ** 2 + p["m2"] * p["l2"] ** 2 + p["I1"],
             p["m1"] * p["l1"] + p["m2"] * p["l2"])
@@ -148,19 +148,6 @@ def plant() -> Model:
                         reference="Gritli 2017, eq. (2)/(14)",
                         functions=_conversions(params, p, s),
                         description="IWIP plant in joint coordinates")
-
-
-def hamiltonian() -> Model:
-    """Hamiltonian form (6) in x = (q1, q2, p1, p2) with inputs (u, v, zeta)."""
-    params = physical_parameters()
-    p, s = _symbols(params)
-    x = sym("x", 4)
-    u = sym("u", 3)
-    rhs = _hamiltonian_rhs(x, u[0] + u[1], u[2], s)
-    return from_symbols("gritli_hamiltonian", x, STATES_X, u, ("u", "v", "zeta"), p, params,
-                        rhs, units=UNITS_X, reference="Gritli 2017, eq. (4)-(6), (14)",
-                        functions=_conversions(params, p, s),
-                        description="IWIP in Hamiltonian coordinates")
 
 
 def closed_loop() -> Model:
