@@ -53,7 +53,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                "simulated_amplitude_rad": c.sim_amp, "paper_amplitude_rad": PAPER_AMPLITUDE}
     status = msg = None
     if not br.success:
-        status, msg = f"branch_{br.status}", f"cycle branch: {br.message}"
+        status, msg = br.status.for_run(), f"cycle branch: {br.message}"
     return run.result(
         summary, params={**c.values, "k1_end": c.k1_end}, settings={},
         conventions={"reduced_state": "(q1, q3, q4): q2 is cyclic",
@@ -106,7 +106,7 @@ def _compute(run: ProblemRun) -> SimpleNamespace:
     run.claim("branch reached k1_end", abs(br.rows[-1]["k1"] - c.k1_end) < 1e-9,
               br.rows[-1]["k1"], c.k1_end)
     if not br.success:
-        raise run.stop(f"branch_{br.status}", f"cycle branch from the Hopf point k1 = "
+        raise run.stop(br.status.for_run(), f"cycle branch from the Hopf point k1 = "
                        f"{h.value:.6g}: {br.message}"
                        + ("; choose k1_end above that" if br.status == "period_blowup"
                           else ""),

@@ -184,7 +184,7 @@ def _cycle_branch(run: ProblemRun, ns: SimpleNamespace) -> None:
                                  collocation=copts, amplitude=0.05, adapt_every=0))
     rows = [r for r in branch.rows]
     if len(rows) < 2:
-        raise Stop(f"branch_{branch.status}", f"cycle branch from the Hopf point k4 = "
+        raise Stop(branch.status.for_run(), f"cycle branch from the Hopf point k4 = "
                    f"{h2.value:.8g}: {branch.message}"
                    + (f"; {timer.limit_message()}" if timer.cuts else ""), checks=checks,
                    timings=timer.total())
@@ -559,7 +559,7 @@ def _result(run: ProblemRun, ns: SimpleNamespace) -> ProblemResult:
     branch, missing, allv = ns.branch, ns.missing, ns.allv
     status = msg = None
     if not branch.success:
-        status, msg = f"branch_{branch.status}", f"cycle branch: {branch.message}" + (
+        status, msg = branch.status.for_run(), f"cycle branch: {branch.message}" + (
             f"; not reached: k4 = {', '.join(f'{k:g}' for k in missing)}" if missing else "")
     elif missing:
         status = "user_points_missing"
@@ -597,7 +597,7 @@ def _bounded(stage: Stage, what: str, own: float, run):
     cut by the budget (its points are kept)."""
     capped = stage.capped(own)
     res = run(stage.cap(own))
-    if capped and res.status == "time_limit":
+    if capped and res.status == wb.Status.TIME_LIMIT:
         stage.cut(f"{what} stopped at {res.parameter} = {res.rows[-1][res.parameter]:.6g}"
                   if res.rows else f"{what} stopped")
     return res
@@ -836,7 +836,7 @@ def _cycle_curves(model, values, sources, fast=False, stage=None):
             stage.cut(f"{what} not computed")
             curves.append({"kind": kind, "from": label, "parameters": ["k3", "k4"],
                            "start_k4": sp_.parameter, "rows": [], "special_points": [],
-                           "ends": [{"status": "time_limit", "message": "not computed: "
+                           "ends": [{"status": wb.Status.TIME_LIMIT, "message": "not computed: "
                                      "the stage budget was used up"}] * 2})
             continue
         c = _bounded(stage, what, opts.max_time, lambda t, sp_=sp_: wb.cycle_curve(

@@ -181,13 +181,15 @@ def test_solver_and_run_statuses_are_told_apart():
     assert Status.SUCCESS.level == "any"
     # every branch_ member is the run-level form of a solver-level member
     for m in Status:
-        if m.value.startswith("branch_"):
+        if m.value.startswith("branch_") and m is not Status.BRANCH_ENDED:
             base = Status(m.value.removeprefix("branch_"))
             assert m.level == "run" and base.for_run() is m
     assert Status.SUCCESS.for_run() is Status.SUCCESS
     assert Status.NO_CYCLE.for_run() is Status.NO_CYCLE
-    with pytest.raises(ValueError, match="branch_zeno"):
-        Status.ZENO.for_run()
+    # a legitimate end without its own run-level member is "branch_ended" (the message
+    # names the cause), never a string that is no Status
+    assert Status.HOMOCLINIC.for_run() is Status.BRANCH_ENDED
+    assert Status.ZENO.for_run() is Status.BRANCH_ENDED
     # the string values are what summary.json files hold: unchanged
     assert Status.BRANCH_STEP_FAILED == "branch_step_failed" and Status.SUCCESS == "success"
 

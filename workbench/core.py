@@ -193,6 +193,9 @@ class Status(enum.StrEnum):
     BRANCH_TIME_LIMIT = "branch_time_limit", "a branch of the run hit its time limit"
     BRANCH_PERIOD_BLOWUP = "branch_period_blowup", "a branch of the run went homoclinic"
     BRANCH_NOT_CONVERGED = "branch_not_converged", "a branch of the run did not converge"
+    BRANCH_ENDED = "branch_ended", ("a branch of the run ended before its range for another "
+                                    "reason (homoclinic orbit, another Hopf point, ...: see "
+                                    "the message)")
     POINTS_FAILED = "points_failed", "points of a sweep failed (each is a row with its status)"
 
     def __repr__(self) -> str:
@@ -209,15 +212,12 @@ class Status(enum.StrEnum):
         """The run-level status of a run that ends because a branch ended with this status:
         ``step_failed`` -> ``branch_step_failed``, ``time_limit`` ->
         ``branch_time_limit``, ...; a run-level status and ``success`` are returned as
-        they are.  A solver-level status without a ``branch_`` member raises
-        ValueError (the run must then name its own outcome)."""
+        they are.  A solver-level status without a ``branch_`` member (``homoclinic``,
+        ``hopf_end``, ...) gives ``branch_ended``: the message names the cause."""
         if self is Status.SUCCESS or self.level == "run":
             return self
         member = Status._value2member_map_.get("branch_" + self.value)
-        if member is None:
-            raise ValueError(f"status {self.value!r} has no run-level member "
-                             f"'branch_{self.value}'")
-        return Status.of(member)
+        return Status.BRANCH_ENDED if member is None else Status.of(member)
 
     @classmethod
     def of(cls, value: Any) -> "Status":
@@ -233,7 +233,8 @@ _RUN_LEVEL = frozenset({
     Status.CHECKS_FAILED, Status.NO_HOPF_POINT, Status.NO_CYCLE, Status.NONSMOOTH_MODEL,
     Status.BAD_INTERVAL, Status.USER_POINTS_MISSING, Status.BRANCH_START_FAILED,
     Status.BRANCH_STEP_FAILED, Status.BRANCH_MAX_STEPS, Status.BRANCH_TIME_LIMIT,
-    Status.BRANCH_PERIOD_BLOWUP, Status.BRANCH_NOT_CONVERGED, Status.POINTS_FAILED})
+    Status.BRANCH_PERIOD_BLOWUP, Status.BRANCH_NOT_CONVERGED, Status.BRANCH_ENDED,
+    Status.POINTS_FAILED})
 #: Statuses of either level.
 _ANY_LEVEL = frozenset({Status.SUCCESS, Status.TIME_LIMIT})
 

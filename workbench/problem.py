@@ -616,7 +616,7 @@ class ProblemRun:
         if status is None:
             status, message = standard_checks_message(self.checks)
         if self.timer.cuts:
-            status, message = "time_limit", f"{self.timer.limit_message()}; {message}"
+            status, message = Status.TIME_LIMIT, f"{self.timer.limit_message()}; {message}"
         return ProblemResult(
             status=status, message=message or "", options=None, name=self.name,
             summary=dict(summary), tables=list(self.tables), figures=dict(self.figures),
