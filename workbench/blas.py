@@ -49,8 +49,9 @@ def _paths() -> set[str]:
     except OSError:         # not Linux: the wheels' bundled copies, where loaded
         out = set()
         for mod in ("numpy", "scipy"):
-            if mod in sys.modules and getattr(sys.modules[mod], "__file__", None):
-                root = os.path.dirname(os.path.dirname(sys.modules[mod].__file__))
+            file = getattr(sys.modules.get(mod), "__file__", None)
+            if file:
+                root = os.path.dirname(os.path.dirname(file))
                 out |= set(glob.glob(os.path.join(root, f"{mod}.libs", "*openblas*")))
                 out |= set(glob.glob(os.path.join(root, f"{mod}", ".dylibs", "*openblas*")))
         return out
@@ -81,8 +82,9 @@ def _controls() -> list[tuple]:
                 fs.argtypes, fs.restype, fg.restype = [ctypes.c_int], None, ctypes.c_int
                 _seen[path] = (fs, fg)
                 break
-        if _seen[path] is not None:
-            out.append(_seen[path])
+        found = _seen[path]
+        if found is not None:
+            out.append(found)
     _cache = (len(sys.modules), out)
     return out
 

@@ -51,7 +51,7 @@ import scipy.sparse.linalg as spla
 
 from .blas import single_threaded
 from .cas import FastFunction
-from .core import Options, Result, bad
+from .core import Options, Result, Status, bad
 from .floquet import floquet, nontrivial, product  # noqa: F401 (re-exported)
 from .models.base import Model
 from .newton import BroydenSolve, ChordSolve, NewtonReport, OperatorSolve, newton
@@ -80,7 +80,7 @@ def _compiled_available() -> bool:
 
 # ----------------------------------------------------------------- Gauss-Legendre data
 @lru_cache(maxsize=16)
-def gauss_data(d: int) -> dict[str, np.ndarray]:
+def gauss_data(d: int) -> dict[str, Any]:
     """Collocation data for degree d: nodes s (0 and the Gauss points), derivative matrix
     D[k, j] = L_j'(c_k), end weights E[j] = L_j(1), quadrature weights b, and the d-th
     derivative weights Dd[j] = L_j^{(d)} (a constant)."""
@@ -230,7 +230,7 @@ class Collocation:
         #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
         #: False: the numpy/SuperLU implementation of the same algebra
         self.compiled = _compiled_available()
-        self._pc = None
+        self._pc: tuple | None = None
 
     # -- per-interval blocks -------------------------------------------------------------
     def _point_jacobians(self, k: int) -> FastFunction:
@@ -457,6 +457,7 @@ class Collocation:
         # leaves the parameter inaccurate; the step's linearisation (within tol of the
         # solution) is the one reported
         ln = self.linearise(rep.w, pv, h, xref, fref, a, zp, k)
+        assert ln.residual is not None     # set by linearise
         w = rep.w + ln.solve(-ln.residual)
         r = float(np.max(np.abs(self.residual(w, pv, h, xref, fref, a, zp, k))))
         if r <= rep.residual:
@@ -493,7 +494,8 @@ class Linearisation:
         self.ac = np.ascontiguousarray(aX[:, 1:, :].reshape(N, d * n))  # (N, dn)
         self.aG = a[nX:]                                        # (T, lambda)
         self.pc, self.a = pc, a
-        self._lu = self._last = self._kernel = self._M = None
+        self._lu = self._kernel = self._M = None
+        self._last: np.ndarray | None = None
         self.residual: np.ndarray | None = None
         self.at: np.ndarray | None = None
         if sysm.compiled:
@@ -787,7 +789,14 @@ class OrbitResult(Result):
     @property
     def system(self) -> Collocation:
         """The collocation system of this orbit (its model, mesh size, degree and u)."""
-        return system(self.model, len(self.mesh) - 1, self.options.degree, self.u)
+        model, opts = self.parts()
+        return system(model, len(self.mesh) - 1, opts.degree, self.u)
+
+    def parts(self) -> tuple[Model, CollocationOptions]:
+        """The orbit's model and collocation options (every solved orbit has both)."""
+        if self.model is None or not isinstance(self.options, CollocationOptions):
+            raise ValueError("this OrbitResult carries no model or collocation options")
+        return self.model, self.options
 
     def states(self, n_per_interval: int = 8) -> tuple[np.ndarray, np.ndarray]:
         """(t, x) sampled along one period, t in [0, T], x of shape (len(t), n)."""
@@ -820,7 +829,7 @@ class OrbitResult(Result):
         out = []
         for sign, i in ((1.0, int(np.argmin(x))), (-1.0, int(np.argmax(x)))):
             def f(s, sg=sign):
-                return (sg * self.system.evaluate(self.w, self.mesh, [s])[0, index])
+                return (sg * self.system.evaluate(self.w, self.mesh, np.array([s]))[0, index])
             r = minimize_scalar(f, bounds=(tau[i] - dt, tau[i] + dt), method="bounded",
                                 options={"xatol": 1e-12})
             out.append(sign * min(r.fun, sign * x[i]))
@@ -895,7 +904,7 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
     ok = rep.converged and T > 0
     X, _ = sysm.split(w)
     if ok and np.ptp(X.reshape(-1, sysm.n), axis=0).max() <= 1e-8 * max(1.0, np.abs(X).max()):
-        return OrbitResult(status="equilibrium",
+        return OrbitResult(status=Status.EQUILIBRIUM,
                            message="Newton converged to an equilibrium (a trivial "
                            "solution of the collocation equations); start from a guess with "
                            "the orbit's amplitude", options=opts, period=T, parameters=pv, w=w,
@@ -916,7 +925,8 @@ def finish(sysm: Collocation, rep: NewtonReport, pv: np.ndarray, mesh: np.ndarra
         msg = (f"Newton did not converge (best residual {rep.residual:.2e} after "
                f"{rep.iterations} steps); try a better guess, a larger ntst or "
                "CollocationOptions.max_iter")
-    return OrbitResult(status="success" if ok else "not_converged", message=msg, options=opts,
+    return OrbitResult(status=Status.SUCCESS if ok else Status.NOT_CONVERGED, message=msg,
+                       options=opts,
                        period=T, parameters=pv, w=w, mesh=mesh, multipliers=mu,
                        trivial_error=triv, stable=stable, closing_error=closing,
                        residual=rep.residual, iterations=rep.iterations, error_estimate=err,
@@ -940,7 +950,7 @@ def recheck(sysm: Collocation, w: np.ndarray, pv: np.ndarray, tol: float) -> flo
 
     X, T = sysm.split(w)
     xT = np.array(flow(sysm.model, tuple(sysm.u.tolist()), tol)(X[0, 0], T, pv)).ravel()
-    return float(np.linalg.norm(xT - X[0, 0]) / max(1.0, np.linalg.norm(X[0, 0])))
+    return float(np.linalg.norm(xT - X[0, 0])) / max(1.0, float(np.linalg.norm(X[0, 0])))
 
 
 # ------------------------------------------------------------------- mesh adaptation
@@ -1026,10 +1036,11 @@ def refine(orbit: OrbitResult, p: Mapping[str, float] | np.ndarray | None = None
     s_ = np.linspace(0, 1, factor + 1)[:-1]
     mesh = np.r_[(orbit.mesh[:-1, None] + s_[None, :] * np.diff(orbit.mesh)[:, None])
                  .ravel(), 1.0]
-    opts = orbit.options.replace(ntst=factor * (len(orbit.mesh) - 1))
-    fine = system(orbit.model, opts.ntst, opts.degree, orbit.u)
+    model, copts = orbit.parts()
+    opts = copts.replace(ntst=factor * (len(orbit.mesh) - 1))
+    fine = system(model, opts.ntst, opts.degree, orbit.u)
     pv = orbit.parameters if p is None else (
-        p if isinstance(p, np.ndarray) else orbit.model.p_vector(p))
+        p if isinstance(p, np.ndarray) else model.p_vector(p))
     res = _solve_fixed(fine, regrid(sysm, orbit.w, orbit.mesh, fine, mesh), pv, mesh, opts)
     for _ in range(adapt_passes):
         if not res.success:
@@ -1044,4 +1055,4 @@ def adapt(orbit: OrbitResult) -> OrbitResult:
     new_mesh = equidistribute(sysm, orbit.w, orbit.mesh)
     w0 = regrid(sysm, orbit.w, orbit.mesh, sysm, new_mesh)
     ref = sysm.reference(w0, orbit.parameters, np.diff(new_mesh))
-    return _solve_fixed(sysm, w0, orbit.parameters, new_mesh, orbit.options, ref)
+    return _solve_fixed(sysm, w0, orbit.parameters, new_mesh, orbit.parts()[1], ref)

@@ -33,7 +33,7 @@ try:
 except ImportError:  # pragma: no cover - numba is a dependency; this is the fallback
     AVAILABLE = False
 
-    def njit(*args, **kwargs):
+    def njit(*args, **kwargs):  # type: ignore[no-redef]  # the fallback of the import
         """Return the function itself (no compilation)."""
         return (lambda f: f) if not args or not callable(args[0]) else args[0]
 
@@ -258,11 +258,11 @@ def solve(LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, ac, E, b):
         col = b[i * dn:(i + 1) * dn].copy()
         _lu_solve(LUc[i], pivc[i], col)
         aa[i] = col
-        for r in range(n):
-            s = b[N * dn + i * n + r]
+        for m in range(n):
+            s = b[N * dn + i * n + m]
             for j in range(d):
-                s += E[j + 1] * col[j * n + r]
-            c[i, r] = s
+                s += E[j + 1] * col[j * n + m]
+            c[i, m] = s
         for k in range(dn):
             rb[0] -= pc[i, k] * col[k]
             rb[1] -= ac[i, k] * col[k]

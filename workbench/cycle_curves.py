@@ -48,7 +48,7 @@ from .continuation import (
     continue_branch,
     tangent,
 )
-from .core import bad
+from .core import Status, bad
 from .newton import BroydenSolve, newton
 
 
@@ -81,7 +81,7 @@ class CycleCurveProblem(BranchProblem):
         z0 = np.concatenate([w0, np.zeros(self.nw), [self.pv[self.ka], self.pv[self.kb]]])
         self.c = np.zeros(self.nw)
         self.psi_ref = np.ones(self.nw) / np.sqrt(self.nw)
-        self._last_psi = None
+        self._last_psi: tuple | None = None
         self._set_reference(z0)
 
     # -- the extended system -------------------------------------------------------------
@@ -129,6 +129,7 @@ class CycleCurveProblem(BranchProblem):
         if self.curve == "LPC":
             if self._last_psi is None or self._last_psi[0] is not z:
                 self.normal_form(z)
+            assert self._last_psi is not None     # set by normal_form
             psi = self._last_psi[1]
             self.psi_ref = psi / np.linalg.norm(psi)
 
@@ -180,13 +181,15 @@ class CycleCurveProblem(BranchProblem):
         xs = self.sys.evaluate(w, self.mesh, tau)
         row = {self.names[0]: float(z[-2]), self.names[1]: float(z[-1]),
                "period": float(w[-1]), "multipliers": mu, "trivial_error": triv,
-               "stable": stable, "amplitude": self.amplitude(z), "tests": {}}
+               "stable": stable, "amplitude": self.amplitude(z)}
+        tests: dict[str, float] = {}
+        row["tests"] = tests
         for i, s_ in enumerate(self.model.states):
             row[f"{s_}_max"], row[f"{s_}_min"] = float(xs[:, i].max()), float(xs[:, i].min())
         if self.curve == "LPC":
             b_nf = self.normal_form(z)
             row["normal_form_b"] = b_nf
-            row["tests"]["CPC"] = b_nf
+            tests["CPC"] = b_nf
         return row
 
     def snapshot(self, z):
@@ -272,6 +275,8 @@ def cycle_curve_branch(sp_: SpecialPoint, other: str, *,
     if direction not in (-1, 1):
         raise bad("direction", direction, "+1 or -1")
     pt = sp_.point
+    if pt.mesh is None or pt.collocation is None:     # a cycle point carries both
+        raise bad("start", sp_.kind, "a point of a cycle branch (with its mesh)")
     if other not in pt.model.parameters or other == pt.parameter:
         raise bad("other", other, f"a parameter of {pt.model.name} other than "
                   f"{pt.parameter}: one of {', '.join(pt.model.parameters.names)}")
@@ -291,7 +296,7 @@ def cycle_curve_branch(sp_: SpecialPoint, other: str, *,
     prob.c = v / float(v @ v)
     rep = prob.correct(z0, np.eye(z0.size)[-1], opts.tol, opts.max_newton)
     if not rep.converged:
-        return BranchResult(status="start_failed", message=f"the extended system did not "
+        return BranchResult(status=Status.START_FAILED, message=f"the extended system did not "
                             f"converge at the {sp_.kind} (residual {rep.residual:.1e}); "
                             "locate the point on a finer mesh", options=opts,
                             kind=prob.kind, parameter=other, rows=[], special_points=[],
