@@ -60,7 +60,7 @@ REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 #: Statuses with which a branch legitimately ends: a bound or a user stop ('success'), a
 #: homoclinic orbit ('homoclinic'; 'period_blowup' is its older name) or another Hopf
 #: point at which the cycles shrink to zero amplitude ('hopf_end').
-ENDS = ("success", "homoclinic", "period_blowup", "hopf_end")
+ENDS = (Status.SUCCESS, Status.HOMOCLINIC, Status.PERIOD_BLOWUP, Status.HOPF_END)
 
 
 def _interval(interval: Any, name: str = "interval") -> tuple[float, float]:
@@ -251,7 +251,8 @@ def equilibria(model: Model, start: Any, params: Mapping[str, Any] | None = None
         raise bad("start", start, f"{model.nx} finite state values per guess "
                   f"({', '.join(model.states)})")
     pv = model.p_vector(_values(model, params))
-    found, failed = [], 0
+    found: list = []
+    failed = 0
     for g in guesses:
         r = st.equilibrium(model, g, pv, u=u, options=options)
         if not r.success:
@@ -261,7 +262,7 @@ def equilibria(model: Model, start: Any, params: Mapping[str, Any] | None = None
             found.append(r)
     msg = (f"{len(found)} distinct equilibri{'um' if len(found) == 1 else 'a'} from "
            f"{len(guesses)} guess(es)" + (f"; {failed} did not converge" if failed else ""))
-    return EquilibriaResult(status="success" if found else "not_converged",
+    return EquilibriaResult(status=Status.SUCCESS if found else Status.NOT_CONVERGED,
                             message=msg if found else msg + "; try other guesses",
                             options=options, points=found)
 
@@ -320,7 +321,7 @@ def continue_equilibria(model: Model, parameter: str, start: Any, interval: Any,
     opts = _ranged(options, lo, hi)
     eq = st.equilibrium(model, x0, vals, u=u)
     if not eq.success:
-        return cn.BranchResult(status="start_failed", kind="equilibrium",
+        return cn.BranchResult(status=Status.START_FAILED, kind="equilibrium",
                                parameter=parameter, options=opts,
                                message=f"no equilibrium near the start at {parameter} = "
                                f"{a0:g}: {eq.message}")
@@ -358,7 +359,7 @@ def hopf_points(model: Model, parameter: str, start: Any, interval: Any,
     br = continue_equilibria(model, parameter, start, interval, params, options=options,
                              u=u, at=at, direction=direction)
     pts = [sp.data["hopf"] for sp in br.specials("HB") if "hopf" in sp.data]
-    status = "success" if br.success else br.status
+    status = Status.SUCCESS if br.success else Status.of(br.status)
     return st.HopfSearchResult(status=status,
                                message=f"{len(pts)} Hopf point(s) of {parameter} on the "
                                f"equilibrium branch ({br.message})", options=options, points=pts,
@@ -712,7 +713,7 @@ def recheck_fold(model: Model, parameter: str, start: col.OrbitResult, interval:
         _same_parameters(model, params, parameter, start.parameters, "orbit")
     opts = _ranged(options, lo, hi)
     prob = cn.CycleProblem(model, parameter, start.parameters, start.w, start.mesh,
-                           start.options, start.u, opts.param_scale, adapt_every=0)
+                           start.parts()[1], start.u, opts.param_scale, adapt_every=0)
     z0 = np.r_[start.w, value]
     W = prob.weights(z0)
     t = prob.tangent_solve(z0, np.random.default_rng(seed).standard_normal(z0.size))[0]
@@ -993,14 +994,14 @@ def analyse(model: Model, parameter: str, start: Any, interval: Any,
     counts: dict[str, int] = {}
     seen: list = []            # (kind, signature, label) of every labelled point
     notes: list[str] = []
-    adapt = {} if adapt_every is None else {"adapt_every": int(adapt_every)}
+    adapt: dict[str, Any] = {} if adapt_every is None else {"adapt_every": int(adapt_every)}
     queue: list = []           # (level, from label, what, callable returning a branch)
 
     def _equilibrium(at: float):
         try:
             return st.equilibrium(model, x0, {**vals, parameter: at}, u=u)
         except (ArithmeticError, ValueError, np.linalg.LinAlgError, RuntimeError) as e:
-            return st.EquilibriumResult(status="not_converged", message=f"Newton failed "
+            return st.EquilibriumResult(status=Status.NOT_CONVERGED, message=f"Newton failed "
                                         f"({type(e).__name__}: {e})")
 
     def _start(at: float, direction_list) -> bool:
@@ -1019,11 +1020,11 @@ def analyse(model: Model, parameter: str, start: Any, interval: Any,
     if not _start(a0, dirs):
         first = _equilibrium(a0)
         if at is not None or not _start(hi, [-1]):
-            br = cn.BranchResult(status="start_failed", kind="equilibrium",
+            br = cn.BranchResult(status=Status.START_FAILED, kind="equilibrium",
                                  parameter=parameter, options=opts,
                                  message=f"no equilibrium near x0 at {parameter} = "
                                  f"{a0:g}: {first.message}")
-            return AnalysisResult(status="branch_start_failed",
+            return AnalysisResult(status=Status.BRANCH_START_FAILED,
                                   message=f"branch EQ1 (equilibrium): {br.message}; give "
                                   f"--x0 (an equilibrium guess at {parameter} = {a0:g})",
                                   options=options, model=model, parameter=parameter,
@@ -1114,13 +1115,11 @@ def analyse(model: Model, parameter: str, start: Any, interval: Any,
     bad_branches = [(lab, br) for lab, _f, br in out if br.status not in ENDS]
     if bad_branches:
         lab, br = bad_branches[0]
-        status = f"branch_{br.status}"
-        if status not in {str(m) for m in Status}:   # a branch status without a run twin
-            status = Status.ERROR
+        status = Status.of(br.status).for_run()
         msg = f"branch {lab} ({br.kind}): {br.message} (status {br.status})"
     else:
         kinds = ", ".join(f"{c} {k}" for k, c in counts.items()) or "no special points"
-        status, msg = "success", (f"{len(out)} branch(es) in {parameter} in [{lo:g}, "
+        status, msg = Status.SUCCESS, (f"{len(out)} branch(es) in {parameter} in [{lo:g}, "
                                   f"{hi:g}]: {kinds}")
     if notes:
         msg += "; " + "; ".join(notes)
