@@ -145,7 +145,7 @@ def _equilibria(run: ProblemRun, ns: SimpleNamespace) -> None:
     supers = [h for h in hopf.points if h.criticality == "supercritical"]
     if not supers:
         found = ", ".join(f"k4 = {h.value:.6g} ({h.criticality})" for h in hopf.points)
-        raise Stop("no_hopf_point", "no supercritical Hopf point in k4 in (0.05, "
+        raise Stop(wb.Status.NO_HOPF_POINT, "no supercritical Hopf point in k4 in (0.05, "
                    f"{allv['k4_end']:g}) for these parameters"
                    + (f" (found {found})" if found else "") + "; the stable cycle this "
                    "problem continues does not exist: raise k4_end or change the gains",
@@ -562,7 +562,7 @@ def _result(run: ProblemRun, ns: SimpleNamespace) -> ProblemResult:
         status, msg = branch.status.for_run(), f"cycle branch: {branch.message}" + (
             f"; not reached: k4 = {', '.join(f'{k:g}' for k in missing)}" if missing else "")
     elif missing:
-        status = "user_points_missing"
+        status = wb.Status.USER_POINTS_MISSING
         msg = (f"k4 = {', '.join(f'{k:g}' for k in missing)} not on the cycle branch, which "
                f"runs from the Hopf point k4 = {ns.h2.value:.6g} to {ns.rows[-1]['k4']:.6g}; "
                "those cycles" + (" and Fig. 5" if ns.f5 is None else "") + " are missing")

@@ -187,7 +187,7 @@ def _hopf(run: ProblemRun, ns: SimpleNamespace) -> None:
     with timer("hopf"):
         say("Hopf points in k4: general method and closed form (81)-(84)")
         if not interval[0] < interval[1]:
-            raise Stop("bad_interval", f"k4_min = {interval[0]:g} is not below k4_max = "
+            raise Stop(wb.Status.BAD_INTERVAL, f"k4_min = {interval[0]:g} is not below k4_max = "
                        f"{interval[1]:g}: no interval to search", checks=checks,
                        tables=[routh_tab])
         res, cf = _hopf_rows(model, values, interval)
@@ -206,7 +206,7 @@ def _hopf(run: ProblemRun, ns: SimpleNamespace) -> None:
                      "the equilibrium has no Hopf point for any k4" if not at else
                      f"the Hopf point(s) of (84), k4 = {' and '.join(at)}, lie outside the "
                      "interval; widen k4_min/k4_max")
-            raise Stop("no_hopf_point", f"no Hopf point in k4 in [{interval[0]:g}, "
+            raise Stop(wb.Status.NO_HOPF_POINT, f"no Hopf point in k4 in [{interval[0]:g}, "
                        f"{interval[1]:g}]: {cause}", checks=checks, tables=[routh_tab],
                        summary={"hopf_points": [], "closed_form": cf})
         for n, h in enumerate(pts, start=1):

@@ -325,7 +325,9 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
     if x.shape != (model.nx,):
         raise bad("x0", x.tolist(), f"{model.nx} numbers")
     model.guards(mode)
-    t, events, pieces, close = 0.0, [], [], 0
+    t, close = 0.0, 0
+    events: list[dict] = []
+    pieces: list = []
     status, msg = Status.SUCCESS, ""
     while t < t_final and len(events) < max_events:
         guards = model.guards(mode)
@@ -336,7 +338,7 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
         for tr in guards:
             def g(_t, xx, hc=model.h[tr.surface].call):
                 return float(hc([xx, pv])[0])
-            g.terminal, g.direction = True, tr.direction
+            g.terminal, g.direction = True, tr.direction  # type: ignore[attr-defined]  # read by solve_ivp
             evs.append(g)
         span = t_final - t if np.isfinite(t_final) else 1e3
         sol = solve_ivp(fun, (t, t + span), x, method=method, rtol=rtol, atol=atol,
@@ -454,9 +456,9 @@ class Segments:
                 Xi = X[j][:, i * d:i * d + d + 1]
                 Xc.append(ca.mtimes(Xi, ca.DM(V.T)))
                 dX.append(ca.mtimes(Xi, ca.DM(D.T)))
-            Xc, dX = ca.horzcat(*Xc), ca.horzcat(*dX)
-            F = model.f[tr.source].map(N * d)(Xc, ca.repmat(p, 1, N * d))
-            res.append(ca.vec(dX - (T[j] / N) * F))
+            Xm, dXm = ca.horzcat(*Xc), ca.horzcat(*dX)
+            F = model.f[tr.source].map(N * d)(Xm, ca.repmat(p, 1, N * d))
+            res.append(ca.vec(dXm - (T[j] / N) * F))
             xe = X[j][:, -1]
             res.append(model.h[tr.surface](xe, p))
             res.append(X[(j + 1) % S][:, 0] - model.R[(tr.source, tr.surface)](xe, p))
@@ -651,7 +653,7 @@ class HybridOrbit(Result):
 
 
 def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.nan,
-            status: str = "success", message: str = "", Jw=None) -> HybridOrbit:
+            status: Status = Status.SUCCESS, message: str = "", Jw=None) -> HybridOrbit:
     """Analyse the orbit of the unknowns w.
 
     Period, switches, multipliers, sliding and grazing tests (status 'structure_mismatch'
@@ -668,7 +670,7 @@ def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.na
     stable = bool(np.all(np.abs(nt) < 1))
     sliding = [j for j, s in enumerate(info) if s["slide_margin"] <= 0]
     margin = float(min(seg.guard_margins(w, p)))
-    if status == "success":
+    if status is Status.SUCCESS:
         if np.any(T <= 0):
             status, message = Status.INVALID, f"a segment duration is not positive: {T}"
         elif margin < 0:
@@ -730,12 +732,13 @@ def _fields(o: HybridOrbit) -> dict:
 
 
 def periodic_sequence(sim: HybridSim, rtol: float = 1e-3, max_len: int = 8
-                      ) -> tuple[list[Transition], list[dict]] | None:
+                      ) -> tuple[list[tuple[str, str]], list[dict]] | None:
     """Find the periodic event sequence at the end of a run.
 
     The shortest cyclic sequence of transitions that the last events of ``sim``
     repeat, with the state returning within ``rtol`` (relative to its size): the
-    transitions and the events of the last period (None when no period is found).
+    (source mode, surface) keys of its transitions and the events of the last period
+    (None when no period is found).
     """
     ev = sim.events
     for k in range(1, min(max_len, len(ev) // 2) + 1):
@@ -785,11 +788,12 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
     keys, evs = found
     k = 0
     if start is not None:
-        k = next((i for i, kk in enumerate(keys) if kk[0] == start), None)
-        if k is None:
+        first = next((i for i, kk in enumerate(keys) if kk[0] == start), None)
+        if first is None:
             return HybridOrbit(status=Status.STRUCTURE_MISMATCH, message=f"the periodic "
                                f"sequence {keys} has no segment in mode {start!r}",
                                options=opts, parameters=pv)
+        k = first
     seq = [model.transitions[kk] for kk in keys]
     seg = Segments(model, seq[k:] + seq[:k], opts)
     Xs, T = [], []
@@ -892,7 +896,7 @@ def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 
         e[i] = delta * scale
         DP[:, i] = (P(x0 + e) - P(x0 - e)) / (2 * delta * scale)
     mu = np.linalg.eigvals(DP)
-    mu = np.delete(mu, int(np.argmin(np.abs(mu))))
+    mu = np.delete(mu, int(np.argmin(np.abs(mu))))  # type: ignore[assignment]  # one less
     return mu[np.argsort(-np.abs(mu))]
 
 
@@ -1056,7 +1060,7 @@ class HybridCycleProblem(BranchProblem):
             row[f"{s}_max"], row[f"{s}_min"] = float(X[:, i].max()), float(X[:, i].min())
         return row
 
-    def snapshot(self, z) -> HybridPoint:
+    def snapshot(self, z) -> HybridPoint:  # type: ignore[override]  # a hybrid branch's points
         """Return the stored point of z."""
         return HybridPoint("hybrid_cycle", z.copy(), self.name, self.params(z[-1]), self.seg)
 

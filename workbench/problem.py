@@ -588,7 +588,7 @@ class ProblemRun:
                tolerances: Mapping[str, Any] | None = None,
                timings: Mapping[str, Any] | None = None,
                data: Mapping[str, Any] | None = None,
-               status: str | None = None, message: str | None = None) -> ProblemResult:
+               status: Status | None = None, message: str | None = None) -> ProblemResult:
         """The :class:`ProblemResult` of the run.
 
         Parameters
