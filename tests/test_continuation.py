@@ -331,12 +331,49 @@ def test_a_special_point_that_cannot_be_located_is_kept(monkeypatch):
     (lp,) = [g for g in br.guesses if g.kind == "LP"]
     lo, hi = sorted(lp.data["bracket"])        # two rows on either side of the fold
     assert lp.note == "guess" and 0.0 <= lo <= lp.parameter <= hi < 0.5
+    assert not lp.located and lp.status == "guess" and lp.bracket == lp.data["bracket"]
+    # the fold's test (the tangent's parameter component) changed sign across the bracket
+    ga, gb = (r["tests"]["LP"] for r in br.rows if r["lam"] in lp.bracket)
+    assert ga * gb < 0 and lp.test in (ga, gb)
     assert "LP between" in br.message and "kept as a guess" in br.message
+    n = sum(1 for g in br.guesses)
+    assert f"{n} special point(s) bracketed but not located" in br.message
     h = K.equilibrium_branch(hopf_normal_form(), "alpha", [0.0, 0.0], {"alpha": -0.5},
                              options=K.ContinuationOptions(p_max=0.5 - 1e-9))
     (hb,) = h.specials("HB")
     assert abs(hb.parameter) < 1e-12 and hb.data["omega"] == pytest.approx(1.3, rel=1e-12)
     assert "Hopf defining system" in h.message
+    assert hb.located and hb.omega == hb.data["omega"] and hb.l1 == hb.data["l1_kuznetsov"]
+
+
+def test_rows_follow_the_schema_and_carry_their_provenance():
+    """Every row has the keys of its kind's schema (branch_table.SCHEMA); a computed row
+    its step number, step size and Newton count, the start row step 0; the typed fields
+    of a special point agree with its row and its refined Hopf point."""
+    from workbench import branch_table as bt
+
+    m = hopf_normal_form()
+    opts = K.ContinuationOptions(p_max=0.5 - 1e-9, max_newton=15)
+    h = K.equilibrium_branch(m, "alpha", [0.0, 0.0], {"alpha": -0.5}, options=opts)
+    keys = bt.schema("equilibrium", "alpha", m.states)
+    assert all(set(keys) - {"special"} <= set(r) for r in h.rows)
+    first, rest = h.rows[0], [r for r in h.rows[1:] if r.get("special") is None]
+    assert first["step"] == 0 and first["ds"] is None and first["newton"] is None
+    steps = [r["step"] for r in rest]
+    assert steps == sorted(steps) and len(set(steps)) == len(steps) and steps[0] == 1
+    assert all(opts.ds_min <= r["ds"] <= opts.ds_max for r in rest)
+    # the normal form's equilibrium is x = 0 for every alpha: the predictor is exact
+    assert all(r["newton"] == 0 for r in rest)
+    f = K.equilibrium_branch(fold(), "lam", [1.0], {"lam": 1.0}, direction=-1,
+                             options=K.ContinuationOptions(p_min=-1.0, p_max=2.0))
+    its = [r["newton"] for r in f.rows[1:] if r.get("special") is None]
+    assert its and all(1 <= n <= 15 for n in its)   # a curved branch (max_newton 15)
+    (hb,) = h.specials("HB")
+    row = h.rows[hb.index]
+    assert row["special"] == "HB" and np.array_equal(hb.state, row["x"])
+    assert hb.test == row["tests"]["HB"] and abs(hb.test) < 1e-8
+    assert hb.criticality == hb.data["hopf"].criticality
+    assert bt.point_label(row) == "HB" and bt.point_label(first) == ""
 
 
 # --------------------------------------------------------- folds and the step budget

@@ -22,7 +22,7 @@ MATCONT and AUTO do; :mod:`workbench.continuation` has the algorithm.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -30,12 +30,10 @@ import numpy as np
 from . import collocation as col
 from . import continuation as cn
 from . import stability as st
+from .branch_table import REPORTED, special_points, summary_rows
 from .core import InputError, Result, Status, bad, jsonable
 from .models.base import Model
 
-#: Special-point kinds of an analysis's diagram (user points, kind USER, are reported
-#: too, labelled UZ1, ...; BOUND rows are not).
-REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
 #: Statuses with which a branch legitimately ends: a bound or a user stop ('success'), a
 #: homoclinic orbit ('homoclinic'; 'period_blowup' is its older name) or another Hopf
 #: point at which the cycles shrink to zero amplitude ('hopf_end').
@@ -286,49 +284,13 @@ class AnalysisResult(Result):
         branch, plus omega, l1 and the criticality at HB points and the period at cycle
         points.
         """
-        out = []
-        for lab, _frm, br in self.branches:
-            for sp in br.special_points:
-                if sp.kind not in REPORTED + ("USER",) or not sp.label:
-                    continue
-                d = {"kind": sp.kind, "label": sp.label, self.parameter: sp.parameter,
-                     "branch": lab}
-                if sp.note == "guess":   # bracketed, not located (data["bracket"])
-                    d["note"] = "guess"
-                row = br.rows[sp.index]
-                if sp.kind == "HB":
-                    d.update({k: sp.data.get(k) for k in ("omega", "period", "l1_kuznetsov",
-                                                          "l1_matcont", "criticality")})
-                if br.kind == "equilibrium":
-                    d["x"] = dict(zip(self.model.states, map(float, row["x"]), strict=False))
-                else:
-                    d["period"] = row.get("period")
-                    d["multipliers"] = [[float(np.real(m)), float(np.imag(m))]
-                                        for m in row.get("multipliers", [])]
-                out.append(jsonable(d))
-        return out
+        return special_points(self.branches, self.parameter, self.model.states)
 
     def summary(self) -> dict:
         """``special_points`` and ``branches`` as written to ``summary.json``."""
         branches = []
-        states = self.model.states
         for lab, frm, br in self.branches:
-            rows = []
-            for r in br.rows:
-                row = {self.parameter: r[self.parameter], "stable": r.get("stable")}
-                if br.kind == "cycle":
-                    row["period"] = r.get("period")
-                    row["max"] = {s: r.get(f"{s}_max") for s in states}
-                    row["min"] = {s: r.get(f"{s}_min") for s in states}
-                    row["multipliers"] = [[float(np.real(m)), float(np.imag(m))]
-                                          for m in r.get("multipliers", [])]
-                else:
-                    row["x"] = dict(zip(states, map(float, r["x"]), strict=False))
-                    row["eigenvalues"] = [[float(e.real), float(e.imag)]
-                                          for e in r["eigenvalues"]]
-                if r.get("special") in REPORTED + ("USER",):
-                    row["special"] = r["special"]
-                rows.append(row)
+            rows = summary_rows(br, self.model.states)
             entry = {"label": lab, "kind": br.kind, "from": frm,
                      "status": str(br.status), "message": br.message, "rows": rows}
             if br.kind == "cycle":
@@ -516,15 +478,20 @@ def analyse(model: Model, parameter: str, interval: Any,
         notes.append(f"no equilibrium near x0 at {parameter} = {lo:g}; the branch starts "
                      f"at {parameter} = {hi:g}")
 
-    def label(br: cn.BranchResult, switched: bool) -> list:
-        """Label the new special points of ``br``; return those a branch may start at."""
-        new = []
+    def label(br: cn.BranchResult, switched: bool) -> tuple[cn.BranchResult, list]:
+        """Label the new special points of ``br``.
+
+        Returns the branch with its special points labelled (new frozen objects, nothing
+        mutated) and those a branch may start at.
+        """
+        new, labelled = [], []
         for sp in br.special_points:
+            labelled.append(sp)
             if sp.index == 0 and switched:          # the point the branch started at
                 continue
             if sp.kind == "USER":
                 counts["UZ"] = counts.get("UZ", 0) + 1
-                object.__setattr__(sp, "label", f"UZ{counts['UZ']}")
+                labelled[-1] = replace(sp, label=f"UZ{counts['UZ']}")
                 continue
             if sp.kind not in REPORTED:
                 continue
@@ -532,18 +499,18 @@ def analyse(model: Model, parameter: str, interval: Any,
             twin = next((lab for kind, s, lab in seen if kind == sp.kind and _same(s, sig)),
                         None)
             if twin is not None:
-                sp.data["same_as"] = twin
+                labelled[-1] = replace(sp, data={**sp.data, "same_as": twin})
                 continue
             counts[sp.kind] = counts.get(sp.kind, 0) + 1
-            object.__setattr__(sp, "label", f"{sp.kind}{counts[sp.kind]}")
+            labelled[-1] = sp = replace(sp, label=f"{sp.kind}{counts[sp.kind]}")
             seen.append((sp.kind, sig, sp.label))
             new.append(sp)
-        return new
+        return replace(br, special_points=labelled), new
 
     def spawn(level: int, br: cn.BranchResult, sp: cn.SpecialPoint) -> None:
         if sp.kind not in SPAWN[br.kind] or not lo < sp.parameter < hi:
             return
-        if sp.note == "guess" and sp.kind != "HB":    # bracketed only: no switching
+        if not sp.located and sp.kind != "HB":    # bracketed only: no switching
             notes.append(f"{sp.label} was bracketed, not located: no branch started")
             return
         if sp.kind == "HB":
@@ -589,7 +556,7 @@ def analyse(model: Model, parameter: str, interval: Any,
             notes.append(f"{frm}: no branch ({e})")
             continue
         lab = f"{'EQ' if br.kind == 'equilibrium' else 'CY'}{len(branches) + 1}"
-        new = label(br, switched=frm is not None)
+        br, new = label(br, switched=frm is not None)
         branches.append((lab, frm, br, level))
         if level < depth:
             for sp in new:

@@ -239,13 +239,21 @@ class BranchPoint:
 
 @dataclass(frozen=True, eq=False)
 class SpecialPoint:
-    """A located special point.
+    """A special point of a branch: located to ``locate_tol``, or a guess.
 
     ``kind`` is one of HB (Hopf), LP (fold), BP (branch point) on equilibria; LPC, BPC,
-    PD, NS on cycles; USER (a requested parameter value), BOUND (the parameter bound).
-    ``index`` is its row in the branch, ``parameter`` its parameter value, ``label`` its
-    name in an analysis (``HB1``, ``LPC1``; set by :func:`workbench.analysis.analyse`),
-    ``point`` the solution there and ``data`` extra facts (omega and l1 at HB points).
+    PD, NS on cycles; GH, BT, ZH on Hopf curves; USER (a requested parameter value),
+    BOUND (the parameter bound).  ``index`` is its row in the branch, ``parameter`` its
+    parameter value, ``label`` its name in an analysis (``HB1``, ``LPC1``; set by
+    :func:`workbench.analysis.analyse`), ``point`` the solution there and ``data`` extra
+    facts (the refined ``hopf`` point at HB points, ``tangent``).
+
+    The typed fields: ``state`` (the equilibrium x at equilibrium points, None on
+    cycles), ``test`` (the value of its test function at the point, None for USER and
+    BOUND), ``omega``, ``l1`` (Kuznetsov's convention) and ``criticality`` at HB points,
+    ``located`` (False: the test function changed sign between two rows but the point
+    could not be located, BifurcationKit's ``:guess``; it is never reported as a
+    bifurcation) and ``bracket`` (the parameter values of those two rows).
     """
 
     kind: str
@@ -255,6 +263,41 @@ class SpecialPoint:
     data: dict = field(default_factory=dict, repr=False)
     point: BranchPoint | None = field(default=None, repr=False)
     label: str = ""
+    state: np.ndarray | None = field(default=None, repr=False)
+    test: float | None = None
+    omega: float | None = None
+    l1: float | None = None
+    criticality: str | None = None
+    located: bool = True
+    bracket: tuple[float, float] | None = None
+
+    @property
+    def status(self) -> str:
+        """'located' or 'guess' (BifurcationKit's ``status`` of a special point)."""
+        return "located" if self.located else "guess"
+
+
+def _special(kind: str, index: int, value: float, note: str = "", *, data: dict | None = None,
+             point: BranchPoint | None = None, row: Mapping | None = None,
+             located: bool = True, bracket: tuple[float, float] | None = None
+             ) -> SpecialPoint:
+    """A :class:`SpecialPoint` with its typed fields filled from ``data`` (what the
+    problem's ``describe`` found: omega, l1, criticality at HB) and its ``row``."""
+    data = dict(data or {})
+    row = row or {}
+    x = row.get("x")
+    test = (row.get("tests") or {}).get(kind)
+
+    def num(v):
+        return None if v is None else float(v)
+
+    return SpecialPoint(kind, index, float(value), note, data=data, point=point,
+                        state=None if x is None else np.array(x, dtype=float),
+                        test=num(test), omega=num(data.get("omega")),
+                        l1=num(data.get("l1_kuznetsov")),
+                        criticality=data.get("criticality"), located=located,
+                        bracket=None if bracket is None else (float(bracket[0]),
+                                                              float(bracket[1])))
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -1173,10 +1216,13 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             data = {} if tt is None else {"tangent": tt.copy()}
             if zz is not None:
                 data.update(problem.describe(kind, zz, rec))
-            specials.append(SpecialPoint(kind, len(rows) - 1, float(rec[problem.name]),
-                                         note, data=data, point=points[-1]))
+            specials.append(_special(kind, len(rows) - 1, rec[problem.name], note,
+                                     data=data, point=points[-1], row=rec))
 
     def result(status, msg):
+        if guesses_kept:
+            msg += (f"; {len(guesses_kept)} special point(s) bracketed but not located, "
+                    "kept as guesses (BranchResult.guesses), not reported")
         if notes:
             msg += "; " + "; ".join(notes)
         return BranchResult(status=Status.of(status), message=msg, options=opts,
@@ -1188,7 +1234,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         add(first_row, None, first_row.get("special"), first_row.get("note", ""))
     try:
         problem.accept(z)
-        add(tests(z, t, problem.record(z)), z)
+        add(dict(tests(z, t, problem.record(z)), step=0, ds=None, newton=None), z)
     except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
         if not _failure(exc):
             raise
@@ -1294,6 +1340,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             break
         znew, rep_step, bound = got["z"], got["rep_step"], got["bound"]
         tnew, ttrue, lu, rec = got["t"], got["ttrue"], got["lu"], got["rec"]
+        # the row's provenance (branch_table.SCHEMA): the step that reached it, its
+        # length and the corrector's Newton iterations
+        rec.update(step=step + 1, ds=float(ds), newton=int(rep_step.iterations))
         t_true = None if ttrue is tnew else ttrue
         changed = _signs_changed(rows[-1]["tests"], rec["tests"])
         if any(k in problem.tangent_tests for k in changed):
@@ -1336,6 +1385,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                                  "not reported")
                     continue
                 rk["special"] = label
+                rk.update(step=step + 1, ds=None, newton=None)     # located inside the step
                 add(rk, zk, label, f"{problem.name} = {kind[1]:g}"
                     if isinstance(kind, tuple) else "", t)
         _, why = _attempt(problem.accept, znew)
@@ -1362,8 +1412,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             break
         if bound is not None:
             rec["special"] = "BOUND"
-            specials.append(SpecialPoint("BOUND", len(rows) - 1, float(znew[-1]),
-                                         "parameter bound", point=points[-1]))
+            specials.append(_special("BOUND", len(rows) - 1, znew[-1], "parameter bound",
+                                     point=points[-1], row=rec))
             status = Status.SUCCESS
             msg = f"reached the bound {problem.name} = {bound:g} after {len(rows)} points"
             break
@@ -1506,15 +1556,16 @@ def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list
     hp = data.get("hopf")
     if hp is not None and hp.success and min(la, lb) <= hp.value <= max(la, lb):
         # the Hopf defining system, solved from the nearer point, located it after all
-        specials.append(SpecialPoint(kind, near, float(hp.value), "located on the Hopf "
-                                     "system", data=data, point=points[near]))
+        specials.append(_special(kind, near, hp.value, "located on the Hopf system",
+                                 data=data, point=points[near], row=rows[near]))
         notes.append(what + "; located on the Hopf defining system instead")
         return
     # an unlocated point is not a special point (a consumer takes special points as
     # located to tolerance): it is kept aside, with its bracket, and named in the message
-    guesses.append(SpecialPoint(kind, near, la + s * (lb - la), "guess", data=data,
-                                point=points[near]))
-    notes.append(what + "; kept as a guess (BranchResult.guesses), not reported")
+    guesses.append(_special(kind, near, la + s * (lb - la), "guess", data=data,
+                            point=points[near], row=rows[near], located=False,
+                            bracket=(la, lb)))
+    notes.append(what + "; kept as a guess")
 
 
 def _fold_pair_below_resolution(specials: list, kind: Any, value: float,

@@ -504,9 +504,8 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
     status, message = res.status, res.message
     if status in ("success", "checks_failed"):
         status, message = standard_checks_message(checks)
-    res = replace(res, status=status, message=message, checks=checks)
-    res.timings.setdefault("total", time.perf_counter() - t0)
-    return res
+    return replace(res, status=status, message=message, checks=checks,
+                   timings={"total": time.perf_counter() - t0, **res.timings})
 
 
 def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[str, Any],
@@ -589,13 +588,13 @@ def write(res: ProblemResult, out: Path, spec: ProblemSpec | None, overrides: Ma
             for fname, build in res.figures.items():
                 with style():
                     save_figure(build(), folder / fname)
-        res.timings["write"] = time.perf_counter() - t
+        done = replace(res, timings={**res.timings, "write": time.perf_counter() - t})
         write_json(folder / "summary.json", {
             "problem": res.name, "status": res.status, "message": res.message,
             **res.summary,
             "checks": [{"name": c.name, "kind": c.kind, "outcome": c.outcome,
                         "overridden": list(c.overridden)} for c in res.checks]})
-        man = manifest(res, spec, overrides, fast, argv)
+        man = manifest(done, spec, overrides, fast, argv)
         man["tables"] = [t.name for t in tables]
         man["files"] = sorted([p.name for p in folder.iterdir()] + ["manifest.json"])
         write_json(folder / "manifest.json", man)

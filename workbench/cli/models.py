@@ -52,62 +52,18 @@ def continuation_result(analysis, *, checks=None, settings: Mapping[str, Any] | 
                         timings: Mapping[str, float] | None = None, figures: bool = True):
     """A :class:`~workbench.problem.ProblemResult` of an analysis: special-point and
     branch tables, the bifurcation diagram, summary and method checks."""
-    import numpy as np
-
-    from ..notation import literal, math, symbol
+    from ..branch_table import branch_table, special_points_table
+    from ..notation import literal, math
     from ..problem import ProblemResult, standard_checks_message
-    from ..report import Column, Table
 
     par = analysis.parameter
     model = analysis.model
     mname = literal(model.name)        # a user's name: its $ are not math
-    unit = {s: u for s, u in zip(model.states, model.state_units, strict=True)}
     punit = model.parameters[par].unit if par in model.parameters else ""
-
-    def env(s: str, e: str) -> Column:      # the max or min of a state over a cycle
-        sym = symbol(s)
-        return Column(f"{s} {e}", unit.get(s, ""), ".8g",
-                      tex=f"${sym}^{{\\{e}}}$" if sym else None)
-
     checks = list(checks or []) + method_checks(analysis)
-    sp = Table("special_points", f"Special points of {mname} in {math(par)}",
-               [Column("label"), Column("kind"), Column("branch"), Column(par, punit, ".10g"),
-                Column("omega", "", ".10g"), Column("period", "", ".10g"),
-                Column("l1 (Kuznetsov)", "", ".6g", tex=r"$\ell_1$ (Kuznetsov)"),
-                Column("criticality")],
-               notes=r"$\ell_1$ in Kuznetsov's convention ($\|q\| = 1$); MATCONT's is "
-                     r"$\omega$ times it")
-    for d in analysis.special_points():
-        sp.add(d["label"], d["kind"], d["branch"], d[par], d.get("omega"), d.get("period"),
-               d.get("l1_kuznetsov"), d.get("criticality"))
-    tables = [sp]
-    for lab, frm, br in analysis.branches:
-        if br.kind == "cycle":
-            cols = [Column(par, punit, ".10g"), Column("period", "", ".10g")] + [
-                env(s, e) for s in model.states for e in ("max", "min")
-            ] + [Column("max |mu|", "", ".6g", tex=r"$\max|\mu|$"), Column("stable"),
-                 Column("point")]
-            t = Table(f"branch_{lab}", f"Cycle branch {lab} of {mname} (from {frm})",
-                      cols)
-            for r in br.rows:
-                mu = np.asarray(r.get("multipliers", []))
-                from ..collocation import nontrivial
-
-                nt = nontrivial(mu) if mu.size else mu
-                t.add(r[par], r.get("period"),
-                      *[r.get(f"{s}_{e}") for s in model.states for e in ("max", "min")],
-                      float(np.max(np.abs(nt))) if nt.size else None, r.get("stable"),
-                      r.get("special", ""))
-        else:
-            cols = [Column(par, punit, ".10g")] + [Column(s, unit.get(s, ""), ".8g")
-                                                   for s in model.states] \
-                + [Column("max Re lambda", "", ".6g", tex=r"$\max\,\mathrm{Re}\,\lambda$"),
-                   Column("stable"), Column("point")]
-            t = Table(f"branch_{lab}", f"Equilibrium branch {lab} of {mname}", cols)
-            for r in br.rows:
-                t.add(r[par], *map(float, r["x"]), float(np.max(r["eigenvalues"].real)),
-                      r.get("stable"), r.get("special", ""))
-        tables.append(t)
+    tables = [special_points_table(analysis.special_points(), par, punit,
+                                   f"Special points of {mname} in {math(par)}")]
+    tables += [branch_table(lab, frm, br, model, mname) for lab, frm, br in analysis.branches]
     status, message = analysis.status, analysis.message
     if status == "success":
         st, msg = standard_checks_message(checks)

@@ -1,0 +1,291 @@
+"""Branch tables: the column schema of each kind, one labelling and rendering routine.
+
+No matplotlib here.  A branch's rows
+(:attr:`workbench.continuation.BranchResult.rows`) are dicts keyed by the columns of
+:data:`SCHEMA` for its kind, with ``{p}`` the continuation parameter, ``{q}`` the second
+parameter of a two-parameter curve and ``{s}`` each state.  Every row also carries its
+provenance: ``step`` (0 for a start row), ``ds`` (the arclength step that reached it;
+None for a start row and for a special point located inside a step) and ``newton``
+(the corrector's Newton iterations, None where ``ds`` is).
+
+The same rows feed three renderings: :func:`summary_rows` (``summary.json`` of an
+analysis, :meth:`workbench.analysis.AnalysisResult.summary`), :func:`branch_table`
+(the ``branch_*`` tables of ``workbench continue``) and :func:`special_points` /
+:func:`special_points_table` (the special points, labelled once: HB1, LPC1, UZ1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+
+from .core import jsonable
+
+
+@dataclass(frozen=True)
+class BranchColumn:
+    """One column of a branch kind's schema.
+
+    Parameters
+    ----------
+    key : str
+        The key in a row; ``{p}``, ``{q}`` and ``{s}`` stand for the continuation
+        parameter, the second parameter of a curve and each state (one column per state).
+    meaning : str
+        What the column holds.
+    kind : str
+        The type of a cell: 'float', 'int', 'bool', 'str', 'vector' (states) or
+        'complex' (eigenvalues, multipliers).
+    """
+
+    key: str
+    meaning: str
+    kind: str = "float"
+
+    def keys(self, parameter: str, states: Sequence[str], other: str = "") -> list[str]:
+        """Return the row keys of this column for one branch (one per state for ``{s}``)."""
+        if "{s}" in self.key:
+            return [self.key.format(s=s, p=parameter, q=other) for s in states]
+        return [self.key.format(p=parameter, q=other, s="")]
+
+
+#: Provenance of every row (module notes).
+PROVENANCE = (
+    BranchColumn("step", "the continuation step that reached the row (0: start)", "int"),
+    BranchColumn("ds", "the arclength step that reached the row (None: start or located)"),
+    BranchColumn("newton", "the corrector's Newton iterations (None where ds is)", "int"),
+    BranchColumn("special", "the kind of special point on this row, if any", "str"),
+)
+
+#: The columns of each branch kind (the keys of its rows besides ``tests``, the test
+#: functions, and the kind's internal diagnostics).
+SCHEMA: dict[str, tuple[BranchColumn, ...]] = {
+    "equilibrium": (
+        BranchColumn("{p}", "the continuation parameter"),
+        BranchColumn("x", "the equilibrium", "vector"),
+        BranchColumn("eigenvalues", "the eigenvalues of the Jacobian", "complex"),
+        BranchColumn("stable", "all Re lambda < 0", "bool"),
+        BranchColumn("n_unstable", "eigenvalues with Re lambda > 0", "int"),
+    ) + PROVENANCE,
+    "cycle": (
+        BranchColumn("{p}", "the continuation parameter"),
+        BranchColumn("period", "the period"),
+        BranchColumn("{s}_max", "the maximum of each state over the orbit"),
+        BranchColumn("{s}_min", "the minimum of each state over the orbit"),
+        BranchColumn("multipliers", "the Floquet multipliers (the trivial one included)",
+                     "complex"),
+        BranchColumn("stable", "all non-trivial |mu| < 1", "bool"),
+        BranchColumn("n_unstable", "multipliers with |mu| > 1", "int"),
+        BranchColumn("accurate", "the orbit is resolved and its multipliers trusted",
+                     "bool"),
+        BranchColumn("trivial_error", "|mu_trivial - 1|"),
+        BranchColumn("ntst", "mesh intervals", "int"),
+    ) + PROVENANCE,
+    "hopf_curve": (
+        BranchColumn("{p}", "the first parameter (of the Hopf point)"),
+        BranchColumn("{q}", "the second parameter"),
+        BranchColumn("omega", "the Hopf frequency"),
+        BranchColumn("x", "the equilibrium", "vector"),
+        BranchColumn("eigenvalues", "the eigenvalues of the Jacobian", "complex"),
+        BranchColumn("l1_kuznetsov", "the first Lyapunov coefficient (Kuznetsov)"),
+    ) + PROVENANCE,
+}
+
+#: Special-point kinds reported in a diagram (user points, USER, are reported too,
+#: labelled UZ1, ...; BOUND rows are not).
+REPORTED = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
+
+
+def schema(kind: str, parameter: str, states: Sequence[str], other: str = "") -> list[str]:
+    """Return the row keys of a branch of ``kind`` (:data:`SCHEMA`) in order.
+
+    Parameters
+    ----------
+    kind : {"equilibrium", "cycle", "hopf_curve"}
+    parameter : str
+        The continuation parameter.
+    states : sequence of str
+        The model's states.
+    other : str
+        The second parameter of a curve.
+
+    Returns
+    -------
+    list of str
+    """
+    return [k for c in SCHEMA[kind] for k in c.keys(parameter, states, other)]
+
+
+def point_label(row: dict) -> str:
+    """Return the label of a row in a table's ``point`` column: its special point's kind."""
+    return row.get("special") or ""
+
+
+def _pairs(values: Iterable) -> list[list[float]]:
+    return [[float(np.real(m)), float(np.imag(m))] for m in values]
+
+
+def summary_rows(br: Any, states: Sequence[str]) -> list[dict]:
+    """Return the rows of a branch as plain dicts (``summary.json``).
+
+    Parameters
+    ----------
+    br : BranchResult
+    states : sequence of str
+        The model's states.
+
+    Returns
+    -------
+    list of dict
+        The parameter, ``stable``; for cycles the period, ``max``/``min`` per state and
+        the multipliers as [re, im]; for equilibria ``x`` per state and the eigenvalues;
+        ``special`` on the rows of a reported special point (or a user point).
+    """
+    par = br.parameter
+    out = []
+    for r in br.rows:
+        row = {par: r[par], "stable": r.get("stable")}
+        if br.kind == "cycle":
+            row["period"] = r.get("period")
+            row["max"] = {s: r.get(f"{s}_max") for s in states}
+            row["min"] = {s: r.get(f"{s}_min") for s in states}
+            row["multipliers"] = _pairs(r.get("multipliers", []))
+        else:
+            row["x"] = dict(zip(states, map(float, r["x"]), strict=False))
+            row["eigenvalues"] = _pairs(r["eigenvalues"])
+        if r.get("special") in REPORTED + ("USER",):
+            row["special"] = r["special"]
+        out.append(row)
+    return out
+
+
+def special_points(branches: Iterable, parameter: str, states: Sequence[str]) -> list[dict]:
+    """Return the labelled special points of an analysis's branches as plain dicts.
+
+    Parameters
+    ----------
+    branches : iterable of (label, from, BranchResult)
+    parameter : str
+    states : sequence of str
+
+    Returns
+    -------
+    list of dict
+        Each with its kind, label, parameter value (under the parameter's own name) and
+        branch, plus omega, the period, l1 and the criticality at HB points, ``x`` at
+        equilibrium points, the period and multipliers at cycle points, and
+        ``note: 'guess'`` where the point was bracketed but not located.
+    """
+    out = []
+    for lab, _frm, br in branches:
+        for sp in br.special_points:
+            if sp.kind not in REPORTED + ("USER",) or not sp.label:
+                continue
+            d = {"kind": sp.kind, "label": sp.label, parameter: sp.parameter, "branch": lab}
+            if not sp.located:
+                d["note"] = "guess"
+            row = br.rows[sp.index]
+            if sp.kind == "HB":
+                d.update({k: sp.data.get(k) for k in ("omega", "period", "l1_kuznetsov",
+                                                      "l1_matcont", "criticality")})
+            if br.kind == "equilibrium":
+                d["x"] = dict(zip(states, map(float, row["x"]), strict=False))
+            else:
+                d["period"] = row.get("period")
+                d["multipliers"] = _pairs(row.get("multipliers", []))
+            out.append(jsonable(d))
+    return out
+
+
+def special_points_table(points: list[dict], parameter: str, punit: str, title: str):
+    """Return the special points (:func:`special_points`) as a Table.
+
+    Parameters
+    ----------
+    points : list of dict
+    parameter : str
+    punit : str
+        The parameter's unit.
+    title : str
+        The table's caption.
+
+    Returns
+    -------
+    Table
+    """
+    from .report import Column, Table
+
+    t = Table("special_points", title,
+              [Column("label"), Column("kind"), Column("branch"),
+               Column(parameter, punit, ".10g"), Column("omega", "", ".10g"),
+               Column("period", "", ".10g"),
+               Column("l1 (Kuznetsov)", "", ".6g", tex=r"$\ell_1$ (Kuznetsov)"),
+               Column("criticality")],
+              notes=r"$\ell_1$ in Kuznetsov's convention ($\|q\| = 1$); MATCONT's is "
+                    r"$\omega$ times it")
+    for d in points:
+        t.add(d["label"], d["kind"], d["branch"], d[parameter], d.get("omega"),
+              d.get("period"), d.get("l1_kuznetsov"), d.get("criticality"))
+    return t
+
+
+def branch_table(label: str, frm: str | None, br: Any, model: Any, title_name: str):
+    """Return one branch as a :class:`~workbench.report.Table` (``branch_<label>``).
+
+    Parameters
+    ----------
+    label, frm : str
+        The branch's label and that of the special point it started at.
+    br : BranchResult
+    model : Model
+        The model (its states, units and parameter units).
+    title_name : str
+        The model's name as typeset in the caption.
+
+    Returns
+    -------
+    Table
+        Cycles: the parameter, the period, max/min per state, max |mu| of the
+        non-trivial multipliers, ``stable`` and the special point; equilibria: the
+        parameter, x per state, max Re lambda, ``stable`` and the special point.
+    """
+    from .notation import symbol
+    from .report import Column, Table
+
+    par = br.parameter
+    unit = {s: u for s, u in zip(model.states, model.state_units, strict=True)}
+    punit = model.parameters[par].unit if par in model.parameters else ""
+
+    def env(s: str, e: str) -> Column:      # the max or min of a state over a cycle
+        sym = symbol(s)
+        return Column(f"{s} {e}", unit.get(s, ""), ".8g",
+                      tex=f"${sym}^{{\\{e}}}$" if sym else None)
+
+    if br.kind == "cycle":
+        from .collocation import nontrivial
+
+        cols = [Column(par, punit, ".10g"), Column("period", "", ".10g")] + [
+            env(s, e) for s in model.states for e in ("max", "min")
+        ] + [Column("max |mu|", "", ".6g", tex=r"$\max|\mu|$"), Column("stable"),
+             Column("point")]
+        t = Table(f"branch_{label}", f"Cycle branch {label} of {title_name} (from {frm})",
+                  cols)
+        for r in br.rows:
+            mu = np.asarray(r.get("multipliers", []))
+            nt = nontrivial(mu) if mu.size else mu
+            t.add(r[par], r.get("period"),
+                  *[r.get(f"{s}_{e}") for s in model.states for e in ("max", "min")],
+                  float(np.max(np.abs(nt))) if nt.size else None, r.get("stable"),
+                  point_label(r))
+        return t
+    cols = [Column(par, punit, ".10g")] + [Column(s, unit.get(s, ""), ".8g")
+                                           for s in model.states] \
+        + [Column("max Re lambda", "", ".6g", tex=r"$\max\,\mathrm{Re}\,\lambda$"),
+           Column("stable"), Column("point")]
+    t = Table(f"branch_{label}", f"Equilibrium branch {label} of {title_name}", cols)
+    for r in br.rows:
+        t.add(r[par], *map(float, r["x"]), float(np.max(r["eigenvalues"].real)),
+              r.get("stable"), point_label(r))
+    return t
