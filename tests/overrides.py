@@ -46,3 +46,48 @@ def random_overrides(spec, rng: np.random.Generator, max_names: int = 3) -> dict
     for n in chosen:
         out[str(n)] = draw_value(spec.parameters[n], float(rng.random()), float(rng.random()))
     return out
+
+
+def _multiple_of_hold(v: dict) -> bool:
+    # tracking_comparison.main: t_final is a multiple of the 5 ms hold of the optimal
+    # transfer's controls
+    n = v["t_final"] / 0.005
+    return abs(n - round(n)) <= 1e-9 * n
+
+
+def _nmpc_horizon(v: dict) -> bool:
+    # NMPCOptions: the horizon spans at least one interval; tracking_comparison.main: at
+    # most 600 NMPC intervals over it
+    from workbench.core import InputError
+    from workbench.papers.gritli.optimal import NMPCOptions
+
+    try:
+        return NMPCOptions(Ts=v["nmpc_Ts"], horizon=v["nmpc_horizon"]).intervals <= 600
+    except InputError:
+        return False
+
+
+def _nmpc_sampling(v: dict) -> bool:
+    # optimal.NMPC: Ts is a multiple of the simulation step (TrackingOptions.dt)
+    from workbench.papers.gritli.tracking import TrackingOptions
+
+    dt = TrackingOptions().dt
+    return round(v["nmpc_Ts"] / dt) >= 1 and abs(round(v["nmpc_Ts"] / dt) * dt
+                                                  - v["nmpc_Ts"]) <= 1e-9
+
+
+#: Constraints between a problem's parameters that the single ranges do not state, by
+#: problem: (a pattern of the refusal's message, whether the full values satisfy it).  A
+#: draw that breaks one may be refused with a one-line InputError matching its pattern;
+#: any other refusal of a drawn override is a failure.
+JOINT = {
+    "tracking-comparison": ((r"\bt_final\b", _multiple_of_hold),
+                            (r"\bnmpc_horizon\b|NMPCOptions\.horizon", _nmpc_horizon),
+                            (r"\bnmpc_Ts\b|NMPCOptions\.Ts", _nmpc_sampling)),
+}
+
+
+def joint_violations(name: str, values: dict) -> list[str]:
+    """The message patterns of ``name``'s joint constraints (:data:`JOINT`) that
+    ``values`` (every parameter, defaults included) break."""
+    return [pat for pat, ok in JOINT.get(name, ()) if not ok(values)]

@@ -52,10 +52,19 @@ def test_gains_grow_as_epsilon_shrinks():
 
 def test_infeasible_set_up_is_rejected():
     """The robust LMI cannot reject rho = 5 into a 0.005 ball: its gain is not accepted."""
-    r = lmi.design(V, 0.005, SIGMA, robust=lmi.RobustBounds(rho=5.0),
-                   options=lmi.LMIOptions(mode="normalized"))
+    rob, opts = lmi.RobustBounds(rho=5.0), lmi.LMIOptions(mode="normalized")
+    r = lmi.design(V, 0.005, SIGMA, robust=rob, options=opts)
     assert not r.verified and r.status != "success"
-    assert r.violated or r.status == "infeasible"
+    if not r.variables:
+        # no point returned: the solver's own verdict, nothing to verify
+        assert r.status == "infeasible" and r.K is None and not r.violated
+    else:
+        # a point returned (today: 'optimal_inaccurate'): the a-posteriori check refutes
+        # it, and checking the same point again from its variables alone agrees
+        assert r.status in ("inaccurate", "infeasible") and r.violated
+        again = lmi.verify(V, 0.005, SIGMA, r.variables, options=opts, robust=rob)
+        assert not again.verified and set(again.violated) == set(r.violated)
+        assert all(again.relative_margins[k] <= opts.verify_tol for k in r.violated)
 
 
 def test_verification_does_not_trust_the_solver(design01):

@@ -81,7 +81,8 @@ def test_saltation_multipliers_match_finite_difference_poincare_map(orbit12):
     mu = np.abs(o.multipliers)
     mu_nt = np.sort(np.delete(mu, np.argmin(np.abs(o.multipliers - 1))))
     np.testing.assert_allclose(mu_fd, mu_nt, atol=1e-5)
-    assert abs(mu.max() - 1) < 1e-9 or np.min(np.abs(o.multipliers - 1)) < 1e-9
+    # the trivial multiplier (the flow direction) is 1 itself, not only |mu| = 1
+    assert np.min(np.abs(o.multipliers - 1)) < 1e-9
 
 
 def test_failures_are_statuses_not_exceptions():

@@ -17,7 +17,7 @@ import pytest
 from conftest import ROOT, run_cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from overrides import draw_value, random_overrides
+from overrides import draw_value, joint_violations, random_overrides
 
 from workbench import problem as P
 from workbench.core import InputError
@@ -166,13 +166,19 @@ def test_a_stage_that_hits_its_budget_ends_the_run_in_time_limit(tmp_path):
 
 
 def _solve(name, ov):
-    """Solve in fast mode; a joint constraint between parameters (J1 > J2) may refuse a
-    combination of individually valid values: that is a one-line InputError naming a
-    drawn parameter, and None is returned."""
+    """Solve in fast mode.  Every drawn value lies inside its documented range (checked
+    here), so a refusal is a failure, unless the combination breaks one of the problem's
+    documented joint constraints (``overrides.JOINT``, e.g. t_final a multiple of 5 ms):
+    then the refusal must be one line naming that parameter, and None is returned."""
+    spec = P.get(name)
+    values = spec.parameters.values(ov)          # raises if a draw is out of range
     try:
         return P.solve(name, ov, fast=True)
     except InputError as e:
-        assert any(re.search(rf"\b{k} = ", str(e)) for k in ov), (ov, str(e))
+        broken = joint_violations(name, values)
+        assert broken, f"a legitimate override {ov} was refused: {e}"
+        assert any(re.search(pat, str(e)) for pat in broken), (ov, str(e))
+        assert len(str(e).splitlines()) == 1, str(e)
         return None
 
 
@@ -211,7 +217,7 @@ def _check_random_override(name, seed, tmp_path):
     spec = P.get(name)
     ov = random_overrides(spec, np.random.default_rng(seed))
     res = _solve(name, ov)
-    if res is None:
+    if res is None:                  # a documented joint constraint broken (_solve)
         return
     assert res.status in NAMED or res.status.startswith("branch_"), (ov, res.message)
     for c in res.checks:
@@ -319,7 +325,7 @@ def test_an_interrupt_ends_the_run_and_keeps_the_previous_results(tmp_path, sig,
         p.send_signal(sig)
         _, err = p.communicate(timeout=120)
         assert p.returncode == code, err
-        assert "Traceback" not in err and "interrupted" in err or "terminated" in err
+        assert "Traceback" not in err and ("interrupted" in err or "terminated" in err), err
         assert (out / "summary.json").read_bytes() == before
         assert not [q for q in tmp_path.iterdir() if q.name.startswith(".bif.")]
 

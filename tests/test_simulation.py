@@ -6,6 +6,7 @@ from reference_systems import hopf_normal_form, linear
 from scipy.linalg import expm
 
 from workbench import simulation as S
+from workbench.compiled import compiler
 from workbench.core import InputError
 
 A = np.array([[0.0, 1.0], [-4.0, -0.3]])
@@ -62,16 +63,19 @@ def test_rk8_is_eighth_order_and_the_fallback_gives_the_same_numbers(monkeypatch
     m = linear(A)
     exact = expm(A * 5.0) @ [1.0, 0.0]
     err = []
+    # the path this machine takes: compiled C where compiled.compiler() finds one
+    path = "compiled C" if compiler() is not None else "no C compiler"
     for n in (11, 21):
         t = np.linspace(0, 5, n)
         r = S.simulate(m, [1.0, 0.0], t, {}, options=S.SimOptions(method="rk8"))
         err.append(np.abs(r.x[-1] - exact).max())
-        assert "compiled C" in r.message or "no C compiler" in r.message
+        assert path in r.message, r.message
     assert 2 ** 7 < err[0] / err[1] < 2 ** 9.5
     S._fixed_step_loop.cache_clear()
     monkeypatch.setenv("CC", "")
+    assert compiler() is None
     r2 = S.simulate(m, [1.0, 0.0], t, {}, options=S.SimOptions(method="rk8"))
-    assert "no C compiler found" in r2.message
+    assert "no C compiler found" in r2.message and "compiled C" not in r2.message
     np.testing.assert_allclose(r2.x, r.x, rtol=0, atol=1e-14)
     S._fixed_step_loop.cache_clear()
 

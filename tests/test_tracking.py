@@ -69,9 +69,18 @@ def test_stops_keep_the_pendulum_inside(K01):
               options=T.TrackingOptions(stops=True, t_final=6.0))
     q1 = r.x[np.isfinite(r.x[:, 0]), 0]
     assert np.all(np.abs(q1) <= np.deg2rad(10.0) + 1e-9)
-    for _, name, before, after in r.events:
-        if name == "impact":
-            assert after[2] == pytest.approx(-0.5 * before[2]) or after[8] != 0
+    impacts = [(before, after) for _, name, before, after in r.events if name == "impact"]
+    assert impacts, "the disturbance pushes the pendulum onto a stop: it must hit it"
+    assert T.metrics(r)["impacts"] == len(impacts)
+    sig = np.deg2rad(10.0)
+    for before, after in impacts:
+        assert abs(after[0]) == pytest.approx(sig)          # on the stop
+        if after[8] == 0:   # a bounce: p1 reversed with restitution 0.5, p2 unchanged
+            assert after[2] == pytest.approx(-0.5 * before[2])
+            assert after[3] == before[3]
+        else:               # too slow to bounce: stuck on the stop it hit
+            assert after[2] == 0.0 and after[8] == np.sign(after[0])
+    assert any(after[8] == 0 for _, after in impacts)      # at least one bounce
 
 
 def test_deadzone_keeps_degrees_of_error(K01):
