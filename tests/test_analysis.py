@@ -215,6 +215,7 @@ def test_the_paper_model_goes_through_the_same_calls():
 
 
 # -------------------------------------------------------------- the command line
+@pytest.mark.e2e
 def test_continue_runs_on_a_model_file_outside_the_repository(cli, tmp_path):
     (tmp_path / "mymodel.py").write_text(EXAMPLE.read_text())
     out = tmp_path / "out"
@@ -564,6 +565,7 @@ def main(capsys):
     return run
 
 
+@pytest.mark.e2e
 def test_continue_takes_its_defaults_from_the_option_classes(cli, tmp_path, pitchfork,
                                                              pitchfork_file):
     """No option given: the manifest records the option classes' defaults and the
@@ -590,6 +592,7 @@ def test_continue_takes_its_defaults_from_the_option_classes(cli, tmp_path, pitc
     assert man["figures"] == [] and not list(out.glob("*.png"))
 
 
+@pytest.mark.e2e
 def test_continue_options_reach_the_analysis(cli, tmp_path):
     out = tmp_path / "o"
     r = cli("continue", str(EXAMPLE), "--param", "mu", "--range", "-0.5", "0.5",

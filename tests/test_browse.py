@@ -35,6 +35,7 @@ def results(tmp_path_factory):
     return root
 
 
+@pytest.mark.e2e
 def test_every_folder_gets_a_page_and_the_index_counts_them(results):
     index = (results / "index.html").read_text()
     for name in ("gritli-hopf", "alonso-anticontrol", "identify-demo"):
@@ -46,6 +47,7 @@ def test_every_folder_gets_a_page_and_the_index_counts_them(results):
     assert "http" not in page.replace("doi:", "")  # nothing fetched from a network
 
 
+@pytest.mark.e2e
 def test_report_refuses_a_page_it_did_not_write(results, tmp_path):
     own = tmp_path / "res"
     shutil.copytree(results / "identify-demo", own / "identify-demo")
@@ -57,6 +59,7 @@ def test_report_refuses_a_page_it_did_not_write(results, tmp_path):
     assert not (own / "report.css").exists()
 
 
+@pytest.mark.e2e
 def test_report_cli(cli, results, tmp_path):
     r = cli("report", "--results", str(results))
     assert r.returncode == 0 and "3 pages" in r.stdout, r.stdout + r.stderr
@@ -74,6 +77,7 @@ def _browser():
     return exe, sync
 
 
+@pytest.mark.e2e
 def test_pages_render_in_headless_chromium(results, tmp_path):
     exe, sync = _browser()
     pages = sorted(results.glob("*.html"))

@@ -32,6 +32,7 @@ def test_bad_input_is_one_line_exit_2(cli, args, needle, tmp_path):
     assert needle in lines[0]
 
 
+@pytest.mark.e2e
 def test_solve_show_export_and_override(cli, tmp_path):
     out = tmp_path / "hopf"
     r = cli("solve", "gritli-hopf", "--fast", "--quiet", "--out", str(out),
@@ -102,6 +103,7 @@ def test_list_imports_no_problem_script_and_no_solver(tmp_path):
     assert r.returncode == 0 and r.stdout.strip() == "[]", r.stdout + r.stderr
 
 
+@pytest.mark.e2e
 def test_user_problems_register_by_path(cli, tmp_path, monkeypatch):
     folder = tmp_path / "mine"
     folder.mkdir()

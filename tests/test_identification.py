@@ -212,6 +212,7 @@ def test_csv_errors_name_row_and_column(tmp_path, edit, needle):
     assert needle in str(ei.value) and "\n" not in str(ei.value)
 
 
+@pytest.mark.e2e
 def test_identify_cli_on_a_measured_file(cli, tmp_path):
     opts = I.ExperimentOptions(noise_std=2e-3)
     est = I.synthesize("est", "fixed", 20, _chirp_fixed, TRUTH, opts, seed=4)

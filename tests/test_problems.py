@@ -9,6 +9,9 @@ from test_tables import md_cells
 
 from workbench import problem as P
 
+#: every test here runs a whole named problem
+pytestmark = pytest.mark.e2e
+
 NAMES = sorted(P.registry())
 
 

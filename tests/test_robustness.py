@@ -30,6 +30,7 @@ NAMED = ("success", "checks_failed", "no_hopf_point", "no_cycle", "nonsmooth_mod
 
 
 # ------------------------------------------------------------------ checks and overrides
+@pytest.mark.e2e
 def test_paper_checks_are_not_applicable_when_their_inputs_are_overridden():
     res = P.solve("gritli-hopf", {"k3": 30.0}, fast=True)
     assert res.success, res.message
@@ -38,6 +39,7 @@ def test_paper_checks_are_not_applicable_when_their_inputs_are_overridden():
     assert all(c.outcome == "passed" for c in res.checks if c.kind == "method")
 
 
+@pytest.mark.e2e
 def test_a_paper_check_recomputed_at_the_papers_values_still_applies():
     # the paper-I checks recompute at I = paper_I: overriding I1 does not touch them
     res = P.solve("gritli-hopf", {"I1": 0.0315}, fast=True)
@@ -46,6 +48,7 @@ def test_a_paper_check_recomputed_at_the_papers_values_still_applies():
     assert recomputed and all(c.outcome == "passed" for c in recomputed)
 
 
+@pytest.mark.e2e
 def test_a_removed_phenomenon_is_a_status_with_its_cause():
     res = P.solve("gritli-hopf", {"k4_min": 50.0}, fast=True)
     assert res.status == "no_hopf_point" and "k4_min" in res.message
@@ -53,6 +56,7 @@ def test_a_removed_phenomenon_is_a_status_with_its_cause():
     assert res.status == "no_cycle" and "k1_end" in res.message
 
 
+@pytest.mark.e2e
 def test_negative_k2_has_one_hopf_point_by_both_methods():
     res = P.solve("gritli-hopf", {"k2": -0.001}, fast=True)
     assert res.success, res.message
@@ -83,6 +87,7 @@ def test_error_messages_print_plain_numbers():
     assert "np.float64" not in str(e.value) and "1e+300" in str(e.value)
 
 
+@pytest.mark.e2e
 def test_the_manifest_records_the_values_used(tmp_path):
     spec = P.get("gritli-hopf")
     res = P.solve("gritli-hopf", {"k4_max": 50.0}, fast=True)
@@ -116,6 +121,7 @@ GB_STAGES = ("equilibria", "branch", "cycles", "bpc", "branch_hb1", "branch_bpc"
 GB_CPU_S = 240.0
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("ov", [
     # k3 = 30: the branch from HB2 folds below k4 = 27.2 and ends on a homoclinic orbit
     # with a cascade of BPC and PD points; the switched branch has NS and PD points where
@@ -150,6 +156,7 @@ def test_gritli_bifurcation_fast_mode_is_bounded_at_other_gains(ov, tmp_path):
     assert cpu < GB_CPU_S, (cpu, wall, times)
 
 
+@pytest.mark.e2e
 def test_a_stage_that_hits_its_budget_ends_the_run_in_time_limit(tmp_path):
     """A tiny stage budget: every stage stops at it, what was computed is written, and
     the status and message name the stages and the setting to raise."""
@@ -182,6 +189,7 @@ def _solve(name, ov):
         return None
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("name", [n for n in NAMES
                                   if n not in ("tracking-comparison", "gritli-tracking")])
 @settings(max_examples=2, deadline=None, derandomize=True,
@@ -195,6 +203,7 @@ def test_random_legitimate_overrides_never_raise(name, data, tmp_path):
 
 # tracking-comparison (the slowest fast mode: ten scenarios, five controllers) is in
 # test_random_legitimate_overrides_never_raise_many (slow), with six draws
+@pytest.mark.e2e
 @pytest.mark.parametrize("name", ["gritli-tracking"])
 @settings(max_examples=1, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -204,6 +213,7 @@ def test_random_legitimate_overrides_never_raise_tracking(name, data, tmp_path):
     _check_random_override(name, data.draw(st.integers(0, 2 ** 31 - 1)), tmp_path)
 
 
+@pytest.mark.e2e
 @pytest.mark.slow
 @pytest.mark.parametrize("name", NAMES)
 @settings(max_examples=6, deadline=None,
@@ -308,6 +318,7 @@ def test_check_target_accepts_absent_empty_and_results_folders(tmp_path):
 
 
 # ------------------------------------------------------------------ interrupts
+@pytest.mark.e2e
 @pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_an_interrupt_ends_the_run_and_keeps_the_previous_results(tmp_path, sig, code):
     out = tmp_path / "bif"
@@ -338,6 +349,7 @@ def test_list_into_a_closed_pipe_has_no_traceback():
     assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr
 
 
+@pytest.mark.e2e
 def test_show_refuses_another_problems_folder(tmp_path, cli):
     out = tmp_path / "h"
     assert cli("solve", "gritli-hopf", "--fast", "--quiet", "--out", str(out)).returncode == 0
@@ -358,6 +370,7 @@ def test_show_refuses_another_problems_folder(tmp_path, cli):
     assert r.returncode == 0 and (tmp_path / "csv" / "hopf_points.csv").exists()
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("name,ov", [
     ("gritli-hopf", {"k3": 35.0}),
     pytest.param("gritli-tracking", {}, marks=pytest.mark.slow),
@@ -657,6 +670,7 @@ def test_hostile_output_paths_the_os_refuses_are_bad_input(tmp_path, capsys, whe
         assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
 
 
+@pytest.mark.e2e
 def test_hostile_model_names_become_safe_folder_names(tmp_path):
     """A model named with a slash, a newline, a NUL and 300 characters, with a state
     ``y θ`` and a parameter ``μ_ü #1``: the default folder is one safe name under
@@ -728,6 +742,7 @@ def test_a_stage_budget_caps_the_solvers_and_names_the_stage():
     assert free.limit_message() == ""
 
 
+@pytest.mark.e2e
 def test_a_removed_phenomenon_keeps_the_stage_timings(tmp_path):
     """A run that ends early (k3 = 50 moves HB2 past k4_end: no supercritical Hopf point)
     still writes the wall time of the stages it ran."""

@@ -34,6 +34,7 @@ BASIN = ("gritli-basin", "--grid", "theta1_deg=-120:120:5", "--grid", "dtheta1=-
          "--set", "t_final=8", "--chunk", "2", "--quiet")
 
 
+@pytest.mark.e2e
 def test_a_real_cluster_gives_the_local_result(tmp_path):
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
@@ -74,6 +75,7 @@ def test_a_real_cluster_gives_the_local_result(tmp_path):
                 p.kill()
 
 
+@pytest.mark.e2e
 def test_a_sweep_killed_part_way_resumes_to_the_same_points(tmp_path):
     args = ("gritli-basin", "--grid", "theta1_deg=-150:150:11", "--grid",
             "dtheta1=-4:4:9", "--set", "t_final=20", "--chunk", "1", "--workers", "1",
@@ -107,6 +109,7 @@ def test_a_sweep_killed_part_way_resumes_to_the_same_points(tmp_path):
     assert (out / "points.csv").read_bytes() == (tmp_path / "ref" / "points.csv").read_bytes()
 
 
+@pytest.mark.e2e
 def test_monte_carlo_numbers_do_not_depend_on_the_workers(tmp_path):
     args = ("tracking-monte-carlo", "--samples", "4", "--seed", "7", "--set",
             "controllers=lmi,lqr", "--set", "t_final=6", "--chunk", "1", "--quiet")

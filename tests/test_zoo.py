@@ -78,6 +78,7 @@ def test_zoo_files_are_complete():
                 assert r["criticality"] in ("subcritical", "supercritical"), (p.stem, r)
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("path", _models())
 def test_zoo_model(path, cli, tmp_path):
     d = runpy.run_path(str(path))
