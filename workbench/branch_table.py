@@ -11,13 +11,15 @@ None for a start row and for a special point located inside a step) and ``newton
 The same rows feed three renderings: :func:`summary_rows` (``summary.json`` of an
 analysis, :meth:`workbench.analysis.AnalysisResult.summary`), :func:`branch_table`
 (the ``branch_*`` tables of ``workbench continue``) and :func:`special_points` /
-:func:`special_points_table` (the special points, labelled once: HB1, LPC1, UZ1).
+:func:`special_points_table` (the special points, labelled once: HB1, LPC1, UZ1);
+:func:`select_rows` and :func:`special_rows` give a curve's rows and points in chosen
+columns (the two-parameter curves of a problem's summary).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Iterable, Sequence
+from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -159,6 +161,48 @@ def summary_rows(br: Any, states: Sequence[str]) -> list[dict]:
             row["special"] = r["special"]
         out.append(row)
     return out
+
+
+def select_rows(rows: Iterable[dict], keys: Sequence[str],
+                derived: Mapping[str, Callable[[dict], Any]] | None = None) -> list[dict]:
+    """Return chosen columns of rows as plain dicts (a curve's rows in ``summary.json``).
+
+    Parameters
+    ----------
+    rows : iterable of dict
+        A branch's rows (``BranchResult.rows``).
+    keys : sequence of str
+        The columns kept, in order (a missing one is None).
+    derived : mapping of str to callable, optional
+        More columns computed from each row (e.g. an angle in degrees).
+
+    Returns
+    -------
+    list of dict
+    """
+    derived = derived or {}
+    return [{**{k: r.get(k) for k in keys}, **{k: f(r) for k, f in derived.items()}}
+            for r in rows]
+
+
+def special_rows(br: Any, kinds: Sequence[str], keys: Sequence[str]) -> list[dict]:
+    """Return the special points of ``kinds`` on a branch with chosen columns of their rows.
+
+    Parameters
+    ----------
+    br : BranchResult
+    kinds : sequence of str
+        The kinds kept (GH, BT, ZH on a Hopf curve; CPC on a fold curve of cycles).
+    keys : sequence of str
+        The columns of the point's row.
+
+    Returns
+    -------
+    list of dict
+        ``{"kind": ..., key: value, ...}`` in the order found (guesses excluded).
+    """
+    return [{"kind": sp.kind, **{k: br.rows[sp.index].get(k) for k in keys}}
+            for sp in br.special_points if sp.kind in kinds and sp.located]
 
 
 def special_points(branches: Iterable, parameter: str, states: Sequence[str]) -> list[dict]:

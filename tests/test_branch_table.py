@@ -1,0 +1,68 @@
+"""The branch-table schema and its one rendering (workbench.branch_table), on branches
+whose rows are known in closed form."""
+
+from dataclasses import replace
+
+import numpy as np
+from reference_systems import fold, hopf_normal_form
+
+from workbench import branch_table as bt
+from workbench import continuation as K
+
+
+def _fold_branch():
+    # x' = lam - x^2 (reference_systems.fold): equilibria x = +-sqrt(lam), a fold at 0
+    return K.equilibrium_branch(fold(), "lam", [1.0], {"lam": 1.0}, direction=-1,
+                                options=K.ContinuationOptions(p_min=-1.0, p_max=2.0))
+
+
+def test_summary_rows_are_the_branch_rows_in_the_schema():
+    br = _fold_branch()
+    m = fold()
+    rows = bt.summary_rows(br, m.states)
+    assert len(rows) == len(br.rows)
+    for r, raw in zip(rows, br.rows, strict=True):
+        x = r["x"][m.states[0]]
+        assert abs(x * x - r["lam"]) < 1e-9              # on the closed-form branch
+        assert r["stable"] == (x > 0)                    # f'(x) = -2x
+        (re, im), = r["eigenvalues"]
+        assert abs(re + 2 * x) < 1e-9 and im == 0
+        reported = raw.get("special") in bt.REPORTED + ("USER",)
+        assert r.get("special") == (raw["special"] if reported else None)
+    assert [r.get("special") for r in rows].count("LP") == 1
+    assert set(bt.schema("equilibrium", "lam", m.states)) - {"special"} <= set(br.rows[1])
+
+
+def test_the_table_renders_every_row_with_its_point_label():
+    br = _fold_branch()
+    t = bt.branch_table("EQ1", None, br, fold(), "fold")
+    names = [c.name for c in t.columns]
+    assert names[0] == "lam" and names[-1] == "point" and "max Re lambda" in names
+    assert len(t.rows) == len(br.rows)
+    for row, raw in zip(t.rows, br.rows, strict=True):
+        assert row[0] == raw["lam"] and row[-1] == bt.point_label(raw)
+        assert row[names.index("max Re lambda")] == float(np.max(raw["eigenvalues"].real))
+
+
+def test_special_points_skip_unlabelled_and_mark_guesses():
+    h = K.equilibrium_branch(hopf_normal_form(), "alpha", [0.0, 0.0], {"alpha": -0.5},
+                             options=K.ContinuationOptions(p_max=0.5 - 1e-9))
+    (hb,) = h.specials("HB")
+    assert bt.special_points([("EQ1", None, h)], "alpha", ["x", "y"]) == []   # no label
+    lab = replace(h, special_points=[replace(hb, label="HB1")])
+    (d,) = bt.special_points([("EQ1", None, lab)], "alpha", ["x", "y"])
+    assert d["label"] == "HB1" and d["omega"] == hb.omega and "note" not in d
+    assert abs(d["alpha"]) < 1e-12 and d["x"] == {"x": 0.0, "y": 0.0}
+    guess = replace(hb, label="HB1", located=False, bracket=(-0.1, 0.1))
+    (g,) = bt.special_points([("EQ1", None, replace(h, special_points=[guess]))], "alpha",
+                             ["x", "y"])
+    assert g["note"] == "guess"
+    assert bt.special_rows(replace(h, special_points=[guess]), ("HB",), ["alpha"]) == []
+    assert bt.special_rows(h, ("HB",), ["alpha"]) == [{"kind": "HB",
+                                                       "alpha": h.rows[hb.index]["alpha"]}]
+
+
+def test_select_rows_keeps_chosen_and_derived_columns():
+    rows = [{"a": 1.0, "b": 2.0}, {"a": 3.0}]
+    assert bt.select_rows(rows, ["a", "b"], {"twice_a": lambda r: 2 * r["a"]}) == [
+        {"a": 1.0, "b": 2.0, "twice_a": 2.0}, {"a": 3.0, "b": None, "twice_a": 6.0}]
