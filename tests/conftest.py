@@ -1,6 +1,9 @@
-"""Shared fixtures: close figures after each test, run CLI commands in a subprocess."""
+"""Shared fixtures: close figures after each test, run CLI commands in a subprocess, and
+one gritli-hopf results folder solved once per session (copied by the tests that change
+it)."""
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -26,3 +29,20 @@ def run_cli(*args, cwd=None):
 @pytest.fixture
 def cli():
     return run_cli
+
+
+@pytest.fixture(scope="session")
+def hopf_results(tmp_path_factory):
+    """gritli-hopf solved once in fast mode by the CLI in a subprocess, for every test
+    that only reads a problem's results folder (copy it with :func:`copy_results` before
+    writing into it)."""
+    out = tmp_path_factory.mktemp("shared") / "gritli-hopf"
+    r = run_cli("solve", "gritli-hopf", "--fast", "--quiet", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def copy_results(src, dst):
+    """A private copy of a shared results folder (manifest and all)."""
+    shutil.copytree(src, dst)
+    return dst

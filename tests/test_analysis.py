@@ -685,6 +685,7 @@ def test_a_model_file_that_exits_or_raises_base_exceptions_is_one_line(main, tmp
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.e2e
 def test_continue_imports_no_pyplot_and_no_unused_stack(tmp_path):
     """The fixed cost of `workbench continue`: no pyplot (the diagram is a bare Figure),
     no pandas, dask, cvxpy or control, and with --no-figures no matplotlib at all."""

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import ROOT, run_cli
+from conftest import ROOT, copy_results, run_cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from overrides import draw_value, joint_violations, random_overrides
@@ -189,10 +189,13 @@ def _solve(name, ov):
         return None
 
 
+# one derandomized draw per problem in the default run (each draw runs the whole problem
+# in fast mode, and a second draw of the same problem runs the same code path); the slow
+# test_random_legitimate_overrides_never_raise_many draws six per problem
 @pytest.mark.e2e
 @pytest.mark.parametrize("name", [n for n in NAMES
                                   if n not in ("tracking-comparison", "gritli-tracking")])
-@settings(max_examples=2, deadline=None, derandomize=True,
+@settings(max_examples=1, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_random_legitimate_overrides_never_raise(name, data, tmp_path):
@@ -320,10 +323,9 @@ def test_check_target_accepts_absent_empty_and_results_folders(tmp_path):
 # ------------------------------------------------------------------ interrupts
 @pytest.mark.e2e
 @pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_an_interrupt_ends_the_run_and_keeps_the_previous_results(tmp_path, sig, code):
-    out = tmp_path / "bif"
-    r = run_cli("solve", "gritli-hopf", "--fast", "--quiet", "--out", str(out))
-    assert r.returncode == 0, r.stderr
+def test_an_interrupt_ends_the_run_and_keeps_the_previous_results(tmp_path, sig, code,
+                                                                  hopf_results):
+    out = copy_results(hopf_results, tmp_path / "bif")     # a gritli-hopf folder
     before = (out / "summary.json").read_bytes()
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     rng = np.random.default_rng(int(sig))
@@ -350,9 +352,8 @@ def test_list_into_a_closed_pipe_has_no_traceback():
 
 
 @pytest.mark.e2e
-def test_show_refuses_another_problems_folder(tmp_path, cli):
-    out = tmp_path / "h"
-    assert cli("solve", "gritli-hopf", "--fast", "--quiet", "--out", str(out)).returncode == 0
+def test_show_refuses_another_problems_folder(tmp_path, cli, hopf_results):
+    out = copy_results(hopf_results, tmp_path / "h")        # solved by the CLI, fast mode
     r = cli("show", "alonso-anticontrol", "--results", str(out))
     assert r.returncode == 2 and "gritli-hopf" in r.stderr
     for args in (["--out", str(tmp_path / "missing" / "t.tex")],
