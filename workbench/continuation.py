@@ -310,12 +310,17 @@ class BranchResult(Result):
     parameter : str
         The continuation parameter.
     rows : list of dict
-        One per point: the parameter value under its own name, ``stable``, and for cycles
-        ``period``, ``<state>_max``/``<state>_min`` and ``multipliers``.
+        One per point, keyed by the columns of :data:`workbench.branch_table.SCHEMA` for
+        the branch's kind: the parameter value under its own name, ``stable``, for cycles
+        ``period``, ``<state>_max``/``<state>_min`` and ``multipliers``, and on every row
+        ``step``, ``ds`` and ``newton`` (the step that reached it, its length and the
+        corrector's Newton iterations; None on start rows and located points).
     special_points : list of SpecialPoint
         The located special points (to ``locate_tol``).
     guesses : list of SpecialPoint
-        Sign changes of a test function that could not be located (note 'guess').
+        Sign changes of a test function that could not be located (``located`` False,
+        ``bracket`` the two rows' parameter values, note 'guess'); counted in the
+        message, never reported as bifurcations.
     points : list of BranchPoint or None
         The solution of each row (None for the Hopf point that starts a cycle branch).
 
