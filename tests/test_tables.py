@@ -63,14 +63,21 @@ def test_csv_parses_as_numbers_with_pandas():
 
 
 def test_same_decimals_down_a_column():
-    assert column_format(Column("k4", fmt=".10g"), [0.87022, 27.198]) == ".8f"
+    # at most 6 significant digits unless a column says why it needs more
+    assert column_format(Column("k4", fmt=".10g"), [0.87022, 27.198]) == ".4f"
+    assert column_format(Column("k4", fmt=".10g", digits=10, why="vs (84) to 1e-10"),
+                         [0.87022, 27.198]) == ".8f"
+    assert column_format(Column("x", fmt=".8f"), [123.456789]) == ".3f"
+    assert column_format(Column("x", fmt=".8e"), [1.5]) == ".5e"
+    with pytest.raises(ValueError, match="needs a reason"):
+        Column("k4", digits=9)
     assert column_format(Column("x", fmt=".4g"), [3.1e-9, 2.0]) == ".3e"   # many decades
     assert column_format(Column("n", fmt=".4g"), [1, 2, 30]) == "d"
     assert column_format(Column("f", fmt=".3f"), [1.0, 2.0]) == ".3f"      # kept
     tex = demo().to_latex()
     cells = re.findall(r"\\num\{([^}]*)\}", tex)
     k4 = [c for c in cells if c.startswith(("0.87", "27.19"))]
-    assert k4 == ["0.87022035", "27.19817632"]
+    assert k4 == ["0.8702", "27.1982"]
 
 
 def test_latex_has_math_headers_units_label_and_no_e_notation_text():

@@ -270,3 +270,110 @@ def to_text(s: str, html: bool = False) -> str:
         parts = [str(s)]
     return "".join(_math_text(p, html) if i % 2 else (_html.escape(p) if html else p)
                    for i, p in enumerate(parts)).replace(DOLLAR, "$")
+
+
+# ------------------------------------------------------------------ display names
+#: Display names of the code names a reader would otherwise see (controllers,
+#: scenarios, settings): the one place they are looked up, at render time, by the
+#: tables (LaTeX, Markdown, HTML; CSV keeps the code names for machines) and by the
+#: figures (legends, tick labels, text).  The papers' names are registered here so that
+#: stored results render the same without importing the papers; a user's code adds its
+#: own with :func:`register_names`.
+NAMES: dict[str, str] = {
+    # Gritli et al., controllers of the tracking comparison
+    "lmi": "LMI", "lmi-dz": "LMI, dead zone", "lqr": "LQR", "nmpc": "NMPC 100 Hz",
+    "nmpc-400": "NMPC 400 Hz",
+    # Gritli et al., scenarios of Sect. 5 and Remark 6
+    "nominal_10deg": "nominal, 10°", "nominal_0deg": "nominal, 0°",
+    "nominal_90deg": "nominal, 90°", "nominal_180deg": "nominal, 180°",
+    "nominal_10deg_deadzone": "nominal, 10°, dead zone",
+    "friction_const": "constant friction", "friction_random": "random friction",
+    "disturbance_random_5": "random disturbance 5 N m",
+    "disturbance_sin": "sinusoidal disturbance", "disturbance_exp": "exponential disturbance",
+    # settings and record keys that reach tables
+    "timings_s": "wall time (s)",
+}
+#: Name patterns (a family of registered names with a number in them).
+NAME_PATTERNS: list[tuple[re.Pattern, str]] = [
+    (re.compile(r"disturbance_const_(\d+(?:\.\d+)?)"), r"constant disturbance \1 N m"),
+    (re.compile(r"disturbance_random_(\d+(?:\.\d+)?)"), r"random disturbance \1 N m"),
+]
+
+
+def register_names(names: dict[str, str]) -> None:
+    """Register display names (``{"my_ctrl": "my controller"}``) for :func:`display`.
+
+    Raises :class:`ValueError` for a display name that is itself a code name (with an
+    ``_`` or a ``\\``): what a reader sees must be words."""
+    for k, v in names.items():
+        if not isinstance(v, str) or "_" in v or "\\" in v or not v.strip():
+            raise ValueError(f"display name of {k!r}: {v!r}; expected words without "
+                             "'_' or '\\'")
+    NAMES.update({str(k): v for k, v in names.items()})
+
+
+def display(name: str) -> str:
+    """The display name of a registered code name (``"lmi-dz"`` -> ``"LMI, dead zone"``),
+    or the name unchanged."""
+    name = str(name)
+    if name in NAMES:
+        return NAMES[name]
+    for pat, rep in NAME_PATTERNS:
+        if pat.fullmatch(name):
+            return pat.sub(rep, name)
+    return name
+
+
+def display_keys() -> list[str]:
+    """Every registered code name (for the reviewer tests)."""
+    return sorted(NAMES)
+
+
+_KEY_CHARS = r"[\w.\-]"
+
+
+def display_text(text: str) -> str:
+    """``text`` with every registered code name in it (a whole token: not part of a
+    longer name) replaced by its display name, outside math."""
+    s = str(text)
+    if not s:
+        return s
+    parts = s.split("$")
+    if len(parts) % 2 == 0:
+        parts = [s]
+    keys = sorted(NAMES, key=len, reverse=True)
+    rx = re.compile(r"(?<![\w\-])(" + "|".join(map(re.escape, keys))
+                    + r"|disturbance_(?:const|random)_\d+(?:\.\d+)?)(?![\w\-]|\.\d)")
+    return "$".join(p if i % 2 else rx.sub(lambda m: display(m[1]), p)
+                    for i, p in enumerate(parts))
+
+
+_SCI = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)[eE]([+-]?\d+)(?![\w.])")
+
+
+def sci_math(text: str) -> str:
+    """Numbers in e-notation outside math (``3.11749e-09``) as math
+    (``$3.11749 \\times 10^{-9}$``): no reader sees e-notation."""
+    def rep(m: re.Match) -> str:
+        exp = int(m[2])
+        mant = m[1]
+        return f"${mant} \\times 10^{{{exp}}}$" if mant not in ("1", "1.0") \
+            else f"$10^{{{exp}}}$"
+
+    s = str(text)
+    parts = s.split("$")
+    if len(parts) % 2 == 0:
+        parts = [s]
+    return "$".join(p if i % 2 else _SCI.sub(rep, p) for i, p in enumerate(parts))
+
+
+def caption_tex(text: str) -> str:
+    """A caption (this notation: math between ``$``) as LaTeX text: display names,
+    special characters escaped outside math.  The one conversion every caption goes
+    through (tables, figure captions in a paper)."""
+    return tex_text(sci_math(display_text(text)))
+
+
+def caption_html(text: str) -> str:
+    """A caption as escaped HTML (math converted to Unicode, display names)."""
+    return to_text(sci_math(display_text(text)), html=True)

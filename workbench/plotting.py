@@ -11,6 +11,7 @@ saves them without it.
 
 from __future__ import annotations
 
+import re
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -23,15 +24,53 @@ from cycler import cycler
 #: colour alone.
 PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (1, 1)), (0, (8, 2)))
-#: Print widths (in): a column and the page of a two-column journal.
-COLUMN, PAGE = 3.5, 7.2
+#: Print widths (in) of a column and of the page of the journals' two-column layouts:
+#: IEEE (3.5 in, 7.16 in) and Elsevier (3.54 in, 7.48 in).  ``--style`` (or
+#: :func:`use_style`) picks one; IEEE is the default.
+WIDTHS = {"ieee": (3.5, 7.16), "elsevier": (3.54, 7.48)}
+_STYLE = ["ieee"]
+COLUMN, PAGE = WIDTHS["ieee"]
+
+
+def use_style(name: str) -> None:
+    """Make ``name`` (``"ieee"`` or ``"elsevier"``) the width preset of the figures
+    built from now on (:func:`figure`'s ``"column"`` and ``"page"``)."""
+    global COLUMN, PAGE
+    from .core import bad
+
+    if name not in WIDTHS:
+        raise bad("style", name, "one of " + ", ".join(WIDTHS))
+    _STYLE[0] = name
+    COLUMN, PAGE = WIDTHS[name]
+
+
+def current_style() -> str:
+    """The width preset in use (:func:`use_style`)."""
+    return _STYLE[0]
+
+
+_KEPT: list = []
+
+
+@contextmanager
+def keep_figures():
+    """Collect the figures :func:`save_figure` saves inside the block: yields a dict
+    name -> Figure (for the reviewer tests, which check the figure objects of a run
+    without building them again)."""
+    kept: dict = {}
+    _KEPT.append(kept)
+    try:
+        yield kept
+    finally:
+        _KEPT.remove(kept)
 
 #: The workbench's paper style (applied inside :func:`style`): 8 pt text at print size,
 #: STIX (Times-like) text and math, thin lines, the palette with line styles.
 STYLE = {
     "pdf.fonttype": 42, "ps.fonttype": 42, "figure.dpi": 150, "savefig.dpi": 200,
-    "font.size": 8, "axes.labelsize": 8, "axes.titlesize": 8, "legend.fontsize": 7,
-    "xtick.labelsize": 7, "ytick.labelsize": 7, "font.family": "serif",
+    "font.size": 8, "axes.labelsize": 8, "axes.titlesize": 8, "legend.fontsize": 8,
+    "xtick.labelsize": 8, "ytick.labelsize": 8, "legend.title_fontsize": 8,
+    "font.family": "serif",
     "font.serif": ["STIXGeneral", "DejaVu Serif"], "mathtext.fontset": "stix",
     "axes.prop_cycle": cycler(color=PALETTE) + cycler(linestyle=LINESTYLES),
     "lines.linewidth": 1.0, "lines.markersize": 4, "axes.linewidth": 0.6,
@@ -55,9 +94,20 @@ STABLE = dict(color=PALETTE[0], lw=1.2, ls="-")
 UNSTABLE = dict(color=PALETTE[0], lw=1.0, ls="--")
 
 
+#: The one type size of every text in a figure (pt): tick labels, axis labels, legends,
+#: point labels and panel letters alike.
+TEXT_PT = 8.0
+
+
 def save_figure(fig, stem: Path) -> list[Path]:
-    """Save ``fig`` as ``stem.pdf`` and ``stem.png`` and close it."""
+    """Save ``fig`` as ``stem.pdf`` and ``stem.png`` and close it.
+
+    Before saving, :func:`for_reader` makes the figure follow the print rules whatever
+    its builder did (one type size, display names, panel letters instead of titles,
+    the preset's width, labels inside their axes, legends off the data, curves distinct
+    in greyscale)."""
     stem = Path(stem)
+    for_reader(fig)
     # append, not with_suffix: names such as "fig11_disturbance_0.5" contain dots
     paths = [stem.parent / f"{stem.name}.pdf", stem.parent / f"{stem.name}.png"]
     # no creation date or version stamp: the same figure gives the same bytes, so
@@ -66,9 +116,229 @@ def save_figure(fig, stem: Path) -> list[Path]:
             "png": {"Software": None}}
     for p in paths:
         fig.savefig(p, metadata=meta[p.suffix[1:]])
+    for kept in _KEPT:
+        kept[stem.name] = fig
     if "matplotlib.pyplot" in sys.modules:      # a bare Figure needs no closing
         sys.modules["matplotlib.pyplot"].close(fig)
     return paths
+
+
+def for_reader(fig) -> None:
+    """Apply the reader's rules (issue 25) to a finished figure, in place.
+
+    * every text at :data:`TEXT_PT` (nothing smaller, one size);
+    * code names (``lmi-dz``, ``nominal_10deg``) replaced by their display names
+      (:func:`workbench.notation.display_text`) in texts, legends and tick labels;
+    * axes titles removed: a title's panel letter ``(a)`` is kept as the panel's
+      letter, and every panel of a multi-panel figure gets one (top left, outside);
+    * the width snapped to the preset's column or page (:func:`use_style`);
+    * special-point labels moved inside their axes, legends off the data, curves of
+      one axes that share a line style and a grey level given distinct line styles.
+    """
+    from matplotlib.text import Text
+
+    from .notation import display_text
+
+    if fig.get_figwidth() not in (COLUMN, PAGE):
+        w = min((COLUMN, PAGE), key=lambda x: abs(x - fig.get_figwidth()))
+        fig.set_size_inches(w, fig.get_figheight() * (w / fig.get_figwidth()
+                                                      if fig.get_figwidth() > PAGE else 1))
+    letters = _panel_titles(fig)
+    for t in fig.findobj(Text):
+        t.set_fontsize(TEXT_PT)
+        txt = t.get_text()
+        if txt:
+            new = display_text(txt)
+            if new != txt:
+                t.set_text(new)
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            _display_ticks(axis, display_text)
+        axis_sizes = dict(labelsize=TEXT_PT)
+        ax.tick_params(which="both", **axis_sizes)
+    _add_panel_letters(fig, letters)
+    _distinct_greys(fig)
+    _fit_texts(fig)
+
+
+def _display_ticks(axis, display_text) -> None:
+    """Tick labels given as strings (fixed or categorical) in display names."""
+    from matplotlib.ticker import FixedFormatter
+
+    fmt = axis.get_major_formatter()
+    if isinstance(fmt, FixedFormatter):
+        fmt.seq = [display_text(str(x)) for x in fmt.seq]
+    elif type(fmt).__name__ == "StrCategoryFormatter":
+        units = getattr(axis, "units", None)
+        mapping = getattr(units, "_mapping", None)
+        if mapping:
+            locs = list(mapping.values())
+            labels = [display_text(str(k)) for k in mapping]
+            axis.set_ticks(locs, labels)
+
+
+def _panel_titles(fig) -> dict:
+    """Remove every axes title; return the panel letter each titled axes had."""
+    letters = {}
+    for ax in fig.axes:
+        for loc in ("left", "center", "right"):
+            title = ax.get_title(loc)
+            if title.strip():
+                m = re.match(r"\s*\(([a-z])\)", title)
+                if m:
+                    letters[ax] = f"({m[1]})"
+                ax.set_title("", loc=loc)
+    return letters
+
+
+def _panels(fig) -> list:
+    out = [ax for ax in fig.axes if ax.get_visible() and ax.axison
+           and not hasattr(ax, "_colorbar")
+           and (ax.lines or ax.collections or ax.images or ax.patches)]
+    return sorted(out, key=lambda a: (-round(a.get_position().y1, 2),
+                                      round(a.get_position().x0, 2)))
+
+
+_LETTER = re.compile(r"^\([a-z]\)$")
+
+
+def _add_panel_letters(fig, letters: dict) -> None:
+    """A letter (a), (b), ... at the top left of every panel of a multi-panel figure
+    (kept from its former title when it had one); none on a single panel."""
+    panels = _panels(fig)
+    if len(panels) < 2:
+        return
+    have = {ax for ax in panels if any(_LETTER.match(t.get_text().strip())
+                                       for t in ax.texts)}
+    for i, ax in enumerate(panels):
+        if ax in have:
+            continue
+        ax.annotate(letters.get(ax, f"({'abcdefghijklmnopqrstuvwxyz'[i % 26]})"),
+                    (0, 1), xycoords="axes fraction", xytext=(0, 3),
+                    textcoords="offset points", ha="left", va="bottom",
+                    fontsize=TEXT_PT, fontweight="bold", annotation_clip=False)
+
+
+def _grey(color, alpha=None) -> float:
+    from matplotlib.colors import to_rgba
+
+    r, g, b, a = to_rgba(color)
+    a *= 1.0 if alpha is None else alpha
+    return a * (0.299 * r + 0.587 * g + 0.114 * b) + 1 - a
+
+
+def _dash_key(line) -> tuple:
+    if line.get_linestyle() in ("None", "none", " ", ""):
+        return ("none",)
+    _off, seq = line._unscaled_dash_pattern
+    return ("solid",) if seq is None else tuple(round(x, 1) for x in seq)
+
+
+def _distinct_greys(fig) -> None:
+    """Curves of one axes that a greyscale print could not tell apart (the same line
+    style and marker, grey levels within 0.1) get the first line style of
+    :data:`LINESTYLES` that no curve of the axes uses; the legends follow."""
+    import numpy as np
+
+    for ax in fig.axes:
+        groups: dict = {}
+        for ln in ax.lines:
+            xy = np.asarray(ln.get_xydata(), float)
+            if (not ln.get_visible() or _dash_key(ln) == ("none",) or xy.ndim != 2
+                    or np.isfinite(xy).all(axis=1).sum() < 2):
+                continue
+            key = (str(ln.get_color()), _dash_key(ln), str(ln.get_marker()), ln.get_alpha())
+            groups.setdefault(key, []).append(ln)
+        keys = list(groups)
+        used = {k[1] for k in keys}
+        for i, b in enumerate(keys):
+            clash = any(a[1:3] == b[1:3] and abs(_grey(a[0], a[3]) - _grey(b[0], b[3]))
+                        < 0.1 for a in keys[:i])
+            if not clash:
+                continue
+            for ls in LINESTYLES:
+                probe = groups[b][0]
+                old = probe.get_linestyle()
+                probe.set_linestyle(ls)
+                k = _dash_key(probe)
+                probe.set_linestyle(old)
+                if k not in used:
+                    break
+            else:
+                continue
+            used.add(k)
+            for ln in groups[b]:
+                ln.set_linestyle(ls)
+            for lg in [ax.get_legend(), *fig.legends]:
+                for h in getattr(lg, "legend_handles", None) or []:
+                    if (hasattr(h, "get_linestyle") and str(getattr(h, "get_color",
+                                                                    lambda: "")()) == b[0]
+                            and _dash_key(h) == b[1]):
+                        h.set_linestyle(ls)
+            keys[i] = (b[0], k, b[2], b[3])
+
+
+def _renderer(fig):
+    if not hasattr(fig.canvas, "get_renderer"):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg(fig)
+    fig.draw_without_rendering()
+    return fig.canvas.get_renderer()
+
+
+def _inside(bb, box, pad: float = 1.0) -> bool:
+    return (bb.x0 >= box.x0 - pad and bb.y0 >= box.y0 - pad and bb.x1 <= box.x1 + pad
+            and bb.y1 <= box.y1 + pad)
+
+
+def _fit_texts(fig) -> None:
+    """Point labels inside their axes (the first offset of :data:`LABEL_OFFSETS` that
+    keeps the drawn text inside), and axes legends off the data (matplotlib's ``best``
+    place; failing that, the legend goes below the axes, outside)."""
+    import numpy as np
+    from matplotlib.text import Annotation
+
+    r = _renderer(fig)
+    moved = False
+    for ax in fig.axes:
+        for t in ax.texts:
+            if not isinstance(t, Annotation) or _LETTER.match(t.get_text().strip()) \
+                    or t.get_annotation_clip() is False or t.xycoords != "data":
+                continue
+            if _inside(t.get_window_extent(r), ax.bbox):
+                continue
+            for dx, dy in LABEL_OFFSETS + ((0, 14), (0, -14), (-30, 0), (30, 0)):
+                t.set_position((dx, dy))
+                t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
+                t.set_va("bottom" if dy > 0 else "top")
+                if _inside(t.get_window_extent(r), ax.bbox):
+                    moved = True
+                    break
+    for ax in fig.axes:
+        lg = ax.get_legend()
+        if lg is None or not lg.get_visible():
+            continue
+        def covered(lg=lg, ax=ax):
+            bb = lg.get_window_extent(r)
+            for ln in ax.lines:
+                xy = ax.transData.transform(np.asarray(ln.get_xydata(), float))
+                xy = xy[np.isfinite(xy).all(axis=1)]
+                if ((xy[:, 0] > bb.x0) & (xy[:, 0] < bb.x1) & (xy[:, 1] > bb.y0)
+                        & (xy[:, 1] < bb.y1)).any():
+                    return True
+            return False
+        if not covered():
+            continue
+        lg.set_loc("best")
+        fig.draw_without_rendering()
+        if covered():
+            lg.set_loc("upper center")
+            lg.set_bbox_to_anchor((0.5, -0.25), transform=ax.transAxes)
+            lg._ncols = min(4, len(lg.get_texts()))
+            moved = True
+    if moved:
+        fig.draw_without_rendering()
 
 
 def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",
@@ -102,7 +372,7 @@ def mark_point(ax, x: float, y: float, kind: str, text: str, xytext=(4, 4), **kw
             ms=6.5 if kind == "UZ" else 5, zorder=6, ls="none", **kw)
     if not text:
         return
-    ax.annotate(text, (x, y), textcoords="offset points", xytext=xytext, fontsize=6.5,
+    ax.annotate(text, (x, y), textcoords="offset points", xytext=xytext, fontsize=TEXT_PT,
                 zorder=7, bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
                                     alpha=0.8))
 
@@ -197,7 +467,7 @@ MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "
 #: clear of the labels already placed is used.
 LABEL_OFFSETS = ((4, 3), (4, -3), (-4, 3), (-4, -3), (4, 11), (4, -11), (-4, 11),
                  (-4, -11), (10, 19), (10, -19), (-10, 19), (-10, -19))
-LABEL_SIZE = 6.5
+LABEL_SIZE = 8.0
 
 
 def _text_size(text: str, size: float = LABEL_SIZE) -> tuple[float, float]:
@@ -340,8 +610,15 @@ def _special_items(branch, xs, ys, ax, labels: str) -> list:
         if labels != "marks":
             value = f"{sp.parameter:.6g}".replace("-", "\N{MINUS SIGN}")
             items.append((xs[sp.index], ys[sp.index],
-                          f"{sp.label or sp.kind} {_axis_label(branch.parameter)} = {value}"))
+                          f"{_point_name(sp)} {_axis_label(branch.parameter)} = {value}"))
     return items
+
+
+def _point_name(sp) -> str:
+    """A special point's label: its own (HB1, UZ2), else its kind, user points as UZ
+    (AUTO's name)."""
+    name = sp.label or sp.kind
+    return re.sub(r"^USER", "UZ", name)
 
 
 def plot_orbit(orbit, x: str | int = 0, y: str | int | None = None, ax=None, **kw):
@@ -402,7 +679,7 @@ def plot_analysis(analysis, y: str | None = None, ax=None, managed: bool = True)
                     Line2D([], [], color="k", lw=1.0, ls="--", label="unstable")]
         ax.set_ylabel(_axis_label(y))
         ax.figure.legend(handles=handles, loc="outside lower center",
-                         ncols=min(4, len(handles)), fontsize=6, frameon=False,
+                         ncols=min(4, len(handles)), fontsize=TEXT_PT, frameon=False,
                          handlelength=2.0, columnspacing=1.0)
         place_labels(ax, items)
         if own and items and ax.figure.get_layout_engine() is not None:

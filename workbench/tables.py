@@ -24,7 +24,18 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from .core import plain
-from .notation import NO_UNIT, si, symbol, tex_label, tex_text, to_text
+from .notation import (
+    NO_UNIT,
+    caption_tex,
+    display,
+    display_text,
+    sci_math,
+    si,
+    symbol,
+    tex_label,
+    tex_text,
+    to_text,
+)
 
 FORMATS = ("csv", "markdown", "latex")
 EXT = {"csv": "csv", "markdown": "md", "latex": "tex"}
@@ -78,6 +89,13 @@ class Column:
     uniform : bool
         Same decimals down the column (False: each number by ``fmt`` alone, for columns
         whose rows measure different things, such as a checks table's values).
+    digits : int
+        The most significant digits a number of this column prints (LaTeX, Markdown,
+        HTML; CSV keeps full precision).  Default 6: a reader's table.  More only with
+        ``why``.
+    why : str
+        Why the column needs more than 6 digits (a value compared with a reference to
+        1e-10): required when ``digits > 6``, and said in the table's notes.
     """
 
     name: str
@@ -86,6 +104,16 @@ class Column:
     tex: str | None = None
     symbols: bool = False
     uniform: bool = True
+    digits: int = 6
+    why: str = ""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.digits, int) or self.digits < 1:
+            raise ValueError(f"column {self.name!r}: digits = {self.digits!r}; expected "
+                             "a positive integer")
+        if self.digits > 6 and not self.why:
+            raise ValueError(f"column {self.name!r}: digits = {self.digits} needs a "
+                             "reason (why=...): a reader's table prints at most 6")
 
     def header(self) -> str:
         """The plain header, ``name [unit]``."""
@@ -94,13 +122,14 @@ class Column:
     def tex_header(self) -> tuple[str, str]:
         """LaTeX header and unit (the unit may be empty)."""
         sym = symbol(self.name)
-        head = self.tex or (f"${sym}$" if sym else tex_text(self.name, math=False))
+        head = self.tex or (f"${sym}$" if sym else tex_text(display(self.name),
+                                                             math=False))
         return head, si(self.unit) if self.unit not in NO_UNIT else ""
 
     def text_header(self, html_: bool = False) -> str:
         """The header in Unicode text (math of ``tex`` converted)."""
         name = to_text(self.tex, html_) if self.tex else (
-            html.escape(self.name) if html_ else self.name)
+            html.escape(display(self.name)) if html_ else display(self.name))
         if self.unit in NO_UNIT:
             return name
         return f"{name} [{html.escape(self.unit) if html_ else self.unit}]"
@@ -113,26 +142,46 @@ def _number(v: Any) -> bool:
 def column_format(col: Column, values: Sequence[Any]) -> str:
     """The format spec that gives a column the same decimals in every row.
 
-    ``f`` and ``e`` specs are kept.  A ``g`` spec of precision p becomes fixed point
-    with the decimals that give the largest value p significant digits (at least two
-    for the smallest), or scientific with p - 1 mantissa decimals when the values span
-    too many decades for that (or are very large or small).  Integers stay integers."""
+    ``f`` and ``e`` specs keep their kind, with no more than ``col.digits`` significant
+    digits for the largest value.  A ``g`` spec of precision p (at most ``col.digits``)
+    becomes fixed point with the decimals that give the largest value p significant
+    digits (at least two for the smallest when that stays within ``col.digits``), or
+    scientific with p - 1 mantissa decimals when the values span too many decades for
+    that (or are very large or small).  Integers stay integers."""
     nums = [float(v) for v in values if _number(v) and math.isfinite(float(v))]
     m = re.fullmatch(r"(?P<head>[^.]*)\.(?P<p>\d+)(?P<t>[a-zA-Z%])", col.fmt)
-    if not nums or m is None or m["t"] not in "gG":
+    if not nums or m is None:
+        return col.fmt
+    digits = getattr(col, "digits", 6)
+    mags = [abs(v) for v in nums if v != 0.0]
+    emax = math.floor(math.log10(max(mags))) if mags else 0
+    if m["t"] in "eE":
+        return f"{m['head']}.{min(int(m['p']), digits - 1)}{m['t']}"
+    if m["t"] in "fF":
+        return f"{m['head']}.{min(int(m['p']), max(0, digits - 1 - emax))}{m['t']}"
+    if m["t"] not in "gG":
         return col.fmt
     if all(isinstance(v, int) for v in values if _number(v)):
         return "d"
-    p = max(int(m["p"]), 1)
-    mags = [abs(v) for v in nums if v != 0.0]
+    p = min(max(int(m["p"]), 1), digits)
     if not mags:
         return ".0f"
-    emax, emin = (math.floor(math.log10(x)) for x in (max(mags), min(mags)))
+    emin = math.floor(math.log10(min(mags)))
     d0 = max(0, p - 1 - emax)
     d = max(d0, 1 - emin)
-    if emax >= 7 or emin < -4 or d - d0 > 3:
+    if emax >= 7 or emin < -4 or d - d0 > 3 or (emax + 1 + d > digits and d > d0):
         return f".{p - 1}e"
     return f".{d}f"
+
+
+def _capped(col: Column) -> str:
+    """A non-uniform column's spec with at most ``col.digits`` significant digits."""
+    m = re.fullmatch(r"(?P<head>[^.]*)\.(?P<p>\d+)(?P<t>[gGeE])", col.fmt)
+    if m is None:
+        return col.fmt
+    p = int(m["p"])
+    cap = col.digits - 1 if m["t"] in "eE" else col.digits
+    return f"{m['head']}.{min(p, cap)}{m['t']}"
 
 
 def _fmt_number(v: Any, spec: str) -> str:
@@ -146,7 +195,7 @@ def _cell_text(v: Any, spec: str, col: Column | None = None, html_: bool = False
     v = plain(v)
     if isinstance(v, str):
         sym = symbol(v) if col is not None and col.symbols else None
-        return to_text(f"${sym}$" if sym else v, html_)
+        return to_text(f"${sym}$" if sym else sci_math(display_text(v)), html_)
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "--"
     if isinstance(v, bool):
@@ -180,10 +229,22 @@ def _cell_tex(v: Any, spec: str, col: Column, wrap: bool) -> str:
     sym = symbol(s) if col.symbols else None
     if sym:
         return f"${sym}$"
-    out = tex_text(s)
+    out = caption_tex(_code_math(s))
     if wrap:                      # let long tokens break after , / = _ in a p column
         out = re.sub(r"(,|/|=|\\_)(?=\S)", r"\1\\allowbreak{}", out)
     return out
+
+
+def _code_math(s: str) -> str:
+    """A cell written in code notation as math: a power (``s^4``) or a subscript
+    (``k4_1``) that a reader should see typeset, not as ``s\\^{}4``."""
+    if "$" in s:
+        return s
+    if re.fullmatch(r"[A-Za-z]\^\{?-?\d+\}?", s):       # a Routh row label, s^4
+        base, _, exp = s.partition("^")
+        return f"${base}^{{{exp.strip('{}')}}}$"
+    sym = symbol(s) if "_" in s else None
+    return f"${sym}$" if sym else s
 
 
 def _visible(tex: str) -> float:
@@ -225,9 +286,16 @@ class Table:
                              f"expected {len(self.columns)}")
         self.rows.append(list(row))
 
+    def _notes(self) -> str:
+        """The notes, with the reason of every column that prints more than 6 digits."""
+        why = [f"{c.name}: {c.digits} significant digits ({c.why})" for c in self.columns
+               if c.digits > 6]
+        return " ".join([self.notes] * bool(self.notes) + (
+            ["Digits: " + "; ".join(why) + "."] if why else []))
+
     def _specs(self) -> list[str]:
-        return [column_format(c, [r[i] for r in self.rows]) if c.uniform else c.fmt
-                for i, c in enumerate(self.columns)]
+        return [column_format(c, [r[i] for r in self.rows]) if c.uniform
+                else _capped(c) for i, c in enumerate(self.columns)]
 
     def _numeric(self, i: int) -> bool:
         vals = [plain(r[i]) for r in self.rows if plain(r[i]) is not None]
@@ -251,15 +319,15 @@ class Table:
 
         specs = self._specs()
         head = [md(c.text_header()) for c in self.columns]
-        out = [f"**Table: {md(to_text(self.caption))}**", "",
+        out = [f"**Table: {md(_reader_text(self.caption))}**", "",
                "| " + " | ".join(head) + " |",
                "|" + "|".join("---:" if self._numeric(i) else ":---"
                               for i in range(len(self.columns))) + "|"]
         out += ["| " + " | ".join(md(_cell_text(v, s, c)) for v, s, c in
                                   zip(r, specs, self.columns, strict=True)) + " |"
                 for r in self.rows]
-        if self.notes:
-            out += ["", md(to_text(self.notes))]
+        if self._notes():
+            out += ["", md(_reader_text(self._notes()))]
         return "\n".join(out) + "\n"
 
     # --------------------------------------------------------------------- HTML
@@ -274,9 +342,11 @@ class Table:
                              for v, s, n, c in zip(r, specs, num, self.columns, strict=True))
             + "</tr>"
             for r in self.rows)
-        notes = f"<p class='notes'>{to_text(self.notes, True)}</p>" if self.notes else ""
+        notes = (f"<p class='notes'>{_reader_text(self._notes(), True)}</p>"
+                 if self._notes() else "")
         return (f"<table class='wb' id='{html.escape(self.label)}'><caption>"
-                f"{to_text(self.caption, True)}</caption><thead><tr>{head}</tr></thead>"
+                f"{_reader_text(self.caption, True)}</caption><thead><tr>{head}</tr>"
+                "</thead>"
                 f"<tbody>{body}</tbody></table>{notes}")
 
     def _repr_html_(self) -> str:
@@ -319,8 +389,10 @@ class Table:
             if sum(w_) <= limit:
                 return [list(range(len(width)))], wrap, h_, w_
         width, heads = w_, h_
-        key = list(range(min(self.key, len(width))))
-        rest = list(range(len(key), len(width)))
+        key = self._key_columns(len(width))
+        if len(key) >= len(width) or sum(width[i] for i in key) > TEXT_PT / 2:
+            key = list(range(min(self.key, len(width) - 1)))   # text all the way
+        rest = [i for i in range(len(width)) if i not in key]
         room = TEXT_PT - sum(width[i] for i in key)
         n = math.ceil(sum(width[i] for i in rest) / room)
         target = sum(width[i] for i in rest) / n
@@ -352,6 +424,24 @@ class Table:
                 total, width[i] = total - width[i] + w, w
         return wrap, width, heads
 
+    def _key_columns(self, n: int) -> list[int]:
+        """The columns every part of a split table repeats: the declared ``key``
+        leading columns and every leading text column (a scenario and its controller),
+        and more text columns until the key identifies each row."""
+        k = min(self.key, n)
+        while k < n and not self._numeric(k):
+            k += 1
+        def unique(cols):
+            seen = [tuple(repr(plain(r[i])) for i in cols) for r in self.rows]
+            return len(set(seen)) == len(seen)
+        key = list(range(k))
+        for i in range(k, n):
+            if unique(key) or len(key) >= 3:
+                break
+            if not self._numeric(i):
+                key.append(i)
+        return key
+
     def wide(self) -> bool:
         """True when the table needs the page width (a ``table*``)."""
         parts, _, _, width = self._layout()
@@ -381,10 +471,10 @@ class Table:
             return "{" + "\n".join(size) + "\n" + body + "}\n"
         env = "table*" if _wide(parts, width) else "table"
         lines = [rf"\begin{{{env}}}[htbp]", r"\centering",
-                 rf"\caption{{{tex_text(self.caption)}}}", rf"\label{{{self.label}}}",
+                 rf"\caption{{{caption_tex(self.caption)}}}", rf"\label{{{self.label}}}",
                  *size, body]
-        if self.notes:
-            lines += [rf"\par\smallskip{{\raggedright {tex_text(self.notes)}\par}}"]
+        if self._notes():
+            lines += [rf"\par\smallskip{{\raggedright {caption_tex(self._notes())}\par}}"]
         lines += [rf"\end{{{env}}}"]
         return "\n".join(lines) + "\n"
 
@@ -408,6 +498,11 @@ class Table:
         if fmt == "latex":
             return self.to_latex(tabular_only)
         return {"csv": self.to_csv, "markdown": self.to_markdown}[fmt]()
+
+
+def _reader_text(s: str, html_: bool = False) -> str:
+    """Caption or notes as Unicode text or HTML: display names, no e-notation."""
+    return to_text(sci_math(display_text(s)), html_)
 
 
 def _wide(parts: list[list[int]], width: list[float]) -> bool:

@@ -1,0 +1,410 @@
+"""A demanding reviewer's checks of every figure and table (issue 25's rules).
+
+``review_figure(fig)`` and ``review_table(table, work)`` return the defects found, as
+``{rule: [what, ...]}``; :func:`check_figures` and :func:`check_tables` assert that a
+results folder has none.  The figure checks work on the figure objects (fonts, sizes,
+bounding boxes, colours and line styles of the artists); the table checks compile each
+table in the documented page (:data:`workbench.tables.DOCUMENT`) and read what a reader
+sees with pdftotext.  Used by ``test_problems.py`` (every problem in fast mode) and
+``test_figures.py`` (the committed ``results/``).
+
+Rules (issue 25): 1 no code names, ``_``, ``\\`` or e-notation in what a reader sees;
+2 captions compile and render; 3 tables fit the page; 4 every part of a split table
+identifies its rows; 5 one decimal count per column, at most the declared digits;
+6 one type size (>= 7 pt), the preset's widths, everything inside the figure, legends
+off the data, curves distinct in greyscale, panel letters, no titles; 7 special-point
+labels inside the axes with their kind's marker, UZ for user points, every legend entry
+drawn.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from workbench import plotting
+from workbench.notation import caption_html, caption_tex, display_keys
+
+E_NOTATION = re.compile(r"\d(?:\.\d+)?[eE][+-]?\d")
+PANEL = re.compile(r"^\([a-z]\)$")
+_KEYS = None
+
+
+def reader_text_defects(text: str, what: str) -> list[str]:
+    """Rule 1 on text a reader sees (pdftotext of a figure or a typeset table)."""
+    global _KEYS
+    if _KEYS is None:
+        keys = [k for k in display_keys() if not k.isalpha() or k.islower()]
+        _KEYS = re.compile(r"(?<![\w\-])(" + "|".join(map(re.escape, keys))
+                           + r"|disturbance_\w+)(?![\w\-])")
+    out = []
+    for bad, rx in (("a code name", _KEYS), ("e-notation", E_NOTATION)):
+        for m in rx.finditer(text):
+            out.append(f"{what}: {bad} {m[0]!r}")
+    for ch in "_\\^":
+        if ch in text:
+            i = text.index(ch)
+            out.append(f"{what}: {ch!r} in {text[max(0, i - 25):i + 25]!r}")
+    return out
+
+
+def pdf_text(path: Path) -> str:
+    exe = shutil.which("pdftotext")
+    if exe is None:
+        import pytest
+
+        pytest.skip("pdftotext not installed (poppler-utils)")
+    return subprocess.run([exe, "-q", str(path), "-"], capture_output=True, text=True,
+                          timeout=60).stdout
+
+
+# ------------------------------------------------------------------------ figures
+def _luminance(color, alpha: float = 1.0) -> float:
+    """Greyscale value (Rec. 601 luma) of a colour over white paper."""
+    from matplotlib.colors import to_rgba
+
+    r, g, b, a = to_rgba(color)
+    a = a * (alpha if alpha is not None else 1.0)
+    y = 0.299 * r + 0.587 * g + 0.114 * b
+    return a * y + (1 - a)
+
+
+def _dash(line) -> tuple:
+    ls = line.get_linestyle()
+    if ls in ("None", "none", " ", ""):
+        return ("none",)
+    off, seq = line._unscaled_dash_pattern
+    return ("solid",) if seq is None else tuple(round(s, 1) for s in seq)
+
+
+def _drawn_texts(fig, renderer):
+    """Every text artist that is drawn (visible, non-empty, tick labels in view)."""
+    from matplotlib.text import Text
+
+    texts = []
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        for axis in (ax.xaxis, ax.yaxis):
+            if not axis.get_visible():
+                continue
+            for tick in axis._update_ticks():
+                for t in (tick.label1, tick.label2):
+                    if t.get_visible() and t.get_text().strip():
+                        texts.append(t)
+            for t in (axis.label, axis.offsetText):
+                if t.get_visible() and t.get_text().strip():
+                    texts.append(t)
+        texts += [t for t in ax.texts if t.get_visible() and t.get_text().strip()]
+        for loc in ("left", "center", "right"):
+            t = ax._left_title if loc == "left" else (
+                ax.title if loc == "center" else ax._right_title)
+            if t.get_text().strip():
+                texts.append(t)
+    for lg in _legends(fig):
+        texts += [t for t in lg.get_texts() if t.get_text().strip()]
+        if lg.get_title().get_text().strip():
+            texts.append(lg.get_title())
+    texts += [t for t in fig.texts if isinstance(t, Text) and t.get_visible()
+              and t.get_text().strip()]
+    return texts
+
+
+def _legends(fig):
+    out = list(fig.legends)
+    for ax in fig.axes:
+        if ax.get_legend() is not None and ax.get_legend().get_visible():
+            out.append(ax.get_legend())
+    return out
+
+
+def _data_axes(fig):
+    """The axes that show data (not colorbars, not empty or hidden axes)."""
+    out = []
+    for ax in fig.axes:
+        if not ax.get_visible() or not ax.axison or hasattr(ax, "_colorbar"):
+            continue
+        if ax.lines or ax.collections or ax.images or ax.patches:
+            out.append(ax)
+    return out
+
+
+def _curves(ax):
+    """Lines of an axes that are curves (two or more finite points, visible)."""
+    out = []
+    for ln in ax.lines:
+        if not ln.get_visible() or ln.get_label().startswith("_child_proxy"):
+            continue
+        xy = np.asarray(ln.get_xydata(), float)
+        if xy.ndim == 2 and np.isfinite(xy).all(axis=1).sum() >= 2 and _dash(ln) != ("none",):
+            out.append(ln)
+    return out
+
+
+def review_figure(fig, name: str = "figure", widths=None) -> dict[int, list[str]]:
+    """The defects of one figure (rules 1, 6, 7), ``{rule: [...]}``."""
+    from matplotlib.lines import Line2D
+    from matplotlib.text import Annotation
+
+    bad: dict[int, list[str]] = defaultdict(list)
+    if not hasattr(fig.canvas, "get_renderer"):     # a closed or bare figure
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg(fig)
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    W, H = fig.bbox.width, fig.bbox.height
+    widths = widths or (plotting.WIDTHS[plotting.current_style()]
+                        if hasattr(plotting, "WIDTHS") else (3.5, 7.16))
+    if not any(abs(fig.get_figwidth() - w) < 0.01 for w in widths):
+        bad[6].append(f"{name}: width {fig.get_figwidth():.3f} in, not one of {widths}")
+    texts = _drawn_texts(fig, renderer)
+    sizes = {round(t.get_fontsize(), 2) for t in texts}
+    if sizes and (min(sizes) < 7 or len(sizes) > 1):
+        bad[6].append(f"{name}: type sizes {sorted(sizes)} pt (one size, >= 7 pt)")
+    for t in texts:
+        bad[1] += reader_text_defects(_shown(t.get_text()), f"{name} text")
+        bb = t.get_window_extent(renderer)
+        if bb.x0 < -1 or bb.y0 < -1 or bb.x1 > W + 1 or bb.y1 > H + 1:
+            bad[6].append(f"{name}: text {t.get_text()!r} outside the figure")
+    for lg in _legends(fig):
+        bb = lg.get_window_extent(renderer)
+        if bb.x0 < -1 or bb.y0 < -1 or bb.x1 > W + 1 or bb.y1 > H + 1:
+            bad[6].append(f"{name}: legend outside the figure")
+        axes = [lg.axes] if lg.axes is not None and lg in lg.axes.get_children() \
+            else fig.axes
+        inner = bb.shrunk(0.97, 0.9)
+        for ax in axes:
+            covered = 0
+            for ln in _curves(ax) + [ln for ln in ax.lines if _dash(ln) == ("none",)]:
+                xy = ax.transData.transform(np.asarray(ln.get_xydata(), float))
+                ok = np.isfinite(xy).all(axis=1)
+                xy = xy[ok]
+                abox = ax.bbox
+                inax = ((xy[:, 0] >= abox.x0) & (xy[:, 0] <= abox.x1)
+                        & (xy[:, 1] >= abox.y0) & (xy[:, 1] <= abox.y1))
+                covered += int(((xy[:, 0] > inner.x0) & (xy[:, 0] < inner.x1)
+                                & (xy[:, 1] > inner.y0) & (xy[:, 1] < inner.y1)
+                                & inax).sum())
+            if covered:
+                bad[6].append(f"{name}: a legend covers {covered} plotted points")
+        # rule 7: every legend entry is something drawn
+        handles = getattr(lg, "legend_handles", None) or []
+        drawn = [ln for ax in (axes if lg.axes is not None else fig.axes)
+                 for ln in ax.lines if ln.get_visible()]
+        for h, txt in zip(handles, lg.get_texts(), strict=False):
+            if not isinstance(h, Line2D) or h.get_marker() in ("None", "none", None, "") \
+                    and _dash(h) == ("none",):
+                continue
+            generic = _luminance(h.get_color()) < 0.05 or h.get_color() in ("0.5", "grey")
+
+            def same(ln, h=h, generic=generic):
+                return ((_dash(ln) == _dash(h) or _dash(h) == ("none",))
+                        and (str(ln.get_marker()) == str(h.get_marker())
+                             or h.get_marker() in ("None", "none", "", None))
+                        and (generic or _luminance(ln.get_color())
+                             == _luminance(h.get_color())))
+            if not any(same(ln) for ln in drawn):
+                bad[7].append(f"{name}: legend entry {txt.get_text()!r} is not drawn")
+    data_axes = _data_axes(fig)
+    for ax in data_axes:
+        for loc in ("left", "center", "right"):
+            if ax.get_title(loc).strip():
+                bad[6].append(f"{name}: axes title {ax.get_title(loc)!r}")
+        styles = {}
+        for ln in _curves(ax):
+            key = (ln.get_color() if isinstance(ln.get_color(), str) else
+                   tuple(ln.get_color()), _dash(ln), str(ln.get_marker()),
+                   ln.get_alpha())
+            styles.setdefault(key, ln)
+        keys = list(styles)
+        for i, a in enumerate(keys):
+            for b in keys[i + 1:]:
+                if a[1:3] == b[1:3] and abs(_luminance(a[0], a[3])
+                                            - _luminance(b[0], b[3])) < 0.1:
+                    bad[6].append(f"{name}: curves {styles[a].get_label()!r} and "
+                                  f"{styles[b].get_label()!r} share line style and grey")
+        abox = ax.bbox
+        for t in ax.texts:
+            if not isinstance(t, Annotation) or not t.get_visible() or PANEL.match(
+                    t.get_text()):
+                continue
+            bb = t.get_window_extent(renderer)
+            if bb.x0 < abox.x0 - 1 or bb.y0 < abox.y0 - 1 or bb.x1 > abox.x1 + 1 \
+                    or bb.y1 > abox.y1 + 1:
+                bad[7].append(f"{name}: label {t.get_text()!r} crosses the axes frame")
+            kind = re.match(r"[A-Z]+", t.get_text())
+            if kind and kind[0] == "USER":
+                bad[7].append(f"{name}: user point labelled {t.get_text()!r}, not UZ")
+            if kind and kind[0] in plotting.MARKERS:
+                want = plotting.MARKERS[kind[0]]
+                at = [ln for ln in ax.lines if _dash(ln) == ("none",)
+                      and len(ln.get_xydata()) == 1
+                      and np.allclose(ln.get_xydata()[0], t.xy, rtol=1e-9, atol=1e-12)]
+                if at and not any(ln.get_marker() == want for ln in at):
+                    bad[7].append(f"{name}: {t.get_text()!r} marked "
+                                  f"{at[0].get_marker()!r}, not {want!r}")
+    if len(data_axes) > 1:
+        letters = sum(bool(PANEL.match(t.get_text().strip()))
+                      for t in [*fig.texts, *(x for a in fig.axes for x in a.texts)])
+        if letters < len(data_axes):
+            bad[6].append(f"{name}: {len(data_axes)} panels, {letters} panel letters")
+    if getattr(fig, "_suptitle", None) is not None and fig._suptitle.get_text():
+        bad[6].append(f"{name}: a figure title")
+    return dict(bad)
+
+
+def _shown(text: str) -> str:
+    """What mathtext shows of a label (math rendered: ``$k_4$`` has no ``_``)."""
+    from workbench.notation import to_text
+
+    parts = str(text).replace("\\mathdefault", "").split("$")
+    if len(parts) % 2 == 0:
+        parts = [str(text)]
+    return "".join(to_text(f"${p}$").replace("^", "") if i % 2 else p
+                   for i, p in enumerate(parts))
+
+
+def check_figures(folder: Path, figures: dict) -> dict[int, list[str]]:
+    """Rules 1, 2, 6, 7 over a results folder: the figure objects ``figures`` (name ->
+    Figure, as :func:`workbench.plotting.keep_figures` collects them when the folder
+    is written), the text of every figure PDF, and every caption of the manifest
+    compiled in the documented page and rendered as HTML.  Asserts no defect."""
+    bad = review_folder_figures(folder, figures)
+    assert not any(bad.values()), "\n".join(f"rule {r}: {m}" for r, ms in
+                                            sorted(bad.items()) for m in ms[:20])
+    return bad
+
+
+def review_folder_figures(folder: Path, figures: dict | None) -> dict[int, list[str]]:
+    folder = Path(folder)
+    bad: dict[int, list[str]] = defaultdict(list)
+    for name, fig in sorted((figures or {}).items()):
+        for r, ms in review_figure(fig, name).items():
+            bad[r] += ms
+    for pdf in sorted(folder.glob("*.pdf")):
+        bad[1] += reader_text_defects(pdf_text(pdf), pdf.name)
+    captions = json.loads((folder / "manifest.json").read_text()).get("captions", {})
+    bad[2] += caption_defects(captions, folder / ".captions")
+    return {r: ms for r, ms in bad.items() if ms}
+
+
+def caption_defects(captions: dict, work: Path) -> list[str]:
+    """Rule 2: every caption compiles as a figure caption and renders as HTML without a
+    backslash or a dollar left over."""
+    from latex import compile_tex
+
+    out = []
+    for name, c in captions.items():
+        h = caption_html(c)
+        if "\\" in h or "$" in h:
+            out.append(f"caption of {name}: HTML {h[:80]!r}")
+    if captions:
+        body = "\n".join(f"\\begin{{figure}}\\caption{{{caption_tex(c)}}}\\end{{figure}}"
+                         "\\clearpage" for c in captions.values())
+        errors, _ = compile_tex(body, Path(work))
+        shutil.rmtree(work, ignore_errors=True)
+        out += [f"captions: {e}" for e in errors]
+    return out
+
+
+# ------------------------------------------------------------------------- tables
+def _body_rows(tex: str) -> list[list[list[str]]]:
+    """The body cells of every tabular part of a LaTeX table (rows of cells)."""
+    parts = []
+    for m in re.finditer(r"\\midrule\n(.*?)\\bottomrule", tex, re.S):
+        rows = []
+        for ln in m[1].strip().split("\n"):
+            ln = ln.strip()
+            if ln.endswith(r"\\"):
+                ln = ln[:-2]
+            rows.append([c.strip() for c in re.split(r"(?<!\\)&", ln)])
+        parts.append(rows)
+    return parts
+
+
+def _digits(num: str) -> tuple[int, int, str]:
+    """(decimals, significant digits, kind) of a number as printed in ``\\num{}``."""
+    mant, _, exp = num.lstrip("+-").partition("e")
+    whole, _, frac = mant.partition(".")
+    sig = len((whole + frac).lstrip("0")) or 1
+    return len(frac), sig, "e" if exp else ("f" if frac else "d")
+
+
+def review_table(t, work: Path) -> dict[int, list[str]]:
+    """The defects of one table (rules 1, 3, 4, 5), compiled in the documented page."""
+    from latex import compile_tex
+
+    bad: dict[int, list[str]] = defaultdict(list)
+    tex = t.to_latex()
+    errors, over = compile_tex(tex, Path(work))
+    log = (Path(work) / "doc.log").read_text(errors="replace")
+    bad[3] += [f"{t.name}: {e}" for e in errors[:3]]
+    if "Float too large" in log:
+        m = re.search(r"Float too large for page by ([\d.]+)pt", log)
+        bad[3].append(f"{t.name}: float too large by {m[1] if m else '?'} pt")
+    if re.search(r"Overfull \\vbox", log):
+        bad[3].append(f"{t.name}: overfull vbox")
+    if [o for o in over if o > 0.5]:
+        bad[3].append(f"{t.name}: overfull by {over} pt")
+    pdf = Path(work) / "doc.pdf"
+    if pdf.exists():
+        text = pdf_text(pdf)
+        bad[1] += reader_text_defects(text, f"{t.name}.tex")
+    shutil.rmtree(work, ignore_errors=True)
+    parts = _body_rows(tex)
+    layout = t._layout()[0]
+    numeric = [t._numeric(i) for i in range(len(t.columns))]
+    shared = set.intersection(*map(set, layout)) if len(layout) > 1 else set()
+    for p, (cols, rows) in enumerate(zip(layout, parts, strict=False)):
+        if len(layout) == 1:
+            break                   # one part: the identical-rows check below
+        ident = [k for k, i in enumerate(cols) if not numeric[i] or i in shared]
+        seen = [tuple(r[k] for k in ident) for r in rows]
+        dup = {s for s in seen if seen.count(s) > 1}
+        if dup:
+            bad[4].append(f"{t.name} part {p + 1}: rows not identified "
+                          f"({len(dup)} repeated, e.g. {sorted(dup)[0]})")
+    whole = [tuple(r) for r in t.rows]
+    if len(set(map(repr, whole))) < len(whole):
+        bad[5].append(f"{t.name}: identical rows")
+    for cols, rows in zip(layout, parts, strict=False):
+        for k, i in enumerate(cols):
+            col = t.columns[i]
+            nums = [m for r in rows for m in re.findall(r"\\num\{([^}]*)\}", r[k])]
+            info = [_digits(n) for n in nums]
+            if any(kind != "d" for _, _, kind in info):
+                over = [n for n, (_, s, kind) in zip(nums, info, strict=True)
+                        if kind != "d" and s > getattr(col, "digits", 6)]
+                if over:
+                    bad[5].append(f"{t.name}.{col.name}: {over[0]} has more than "
+                                  f"{getattr(col, 'digits', 6)} significant digits")
+            if col.uniform and len({(d, kind) for d, _, kind in info}) > 1:
+                bad[5].append(f"{t.name}.{col.name}: mixed decimals "
+                              f"{sorted({n for n in nums})[:4]}")
+    return {r: ms for r, ms in bad.items() if ms}
+
+
+def review_tables(folder: Path, tmp: Path) -> dict[int, list[str]]:
+    from workbench.report import stored_tables
+
+    bad: dict[int, list[str]] = defaultdict(list)
+    for t in stored_tables(Path(folder)) or []:
+        for r, ms in review_table(t, Path(tmp) / f"review-{t.name}").items():
+            bad[r] += ms
+    return {r: ms for r, ms in bad.items() if ms}
+
+
+def check_tables(folder: Path, tmp: Path) -> dict[int, list[str]]:
+    """Rules 1, 3, 4, 5 over every table of a results folder (``tables.json``, rendered
+    by the current code).  Asserts no defect."""
+    bad = review_tables(folder, tmp)
+    assert not any(bad.values()), "\n".join(f"rule {r}: {m}" for r, ms in
+                                            sorted(bad.items()) for m in ms[:20])
+    return bad
