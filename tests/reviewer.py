@@ -257,7 +257,7 @@ def review_figure(fig, name: str = "figure", widths=None) -> dict[int, list[str]
             bad[6].append(f"{name}: {len(data_axes)} panels, {letters} panel letters")
     if getattr(fig, "_suptitle", None) is not None and fig._suptitle.get_text():
         bad[6].append(f"{name}: a figure title")
-    return dict(bad)
+    return {r: ms for r, ms in bad.items() if ms}
 
 
 def _shown(text: str) -> str:

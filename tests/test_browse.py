@@ -176,7 +176,10 @@ def hostile(tmp_path):
 def _links(html_text):
     import re
 
-    return re.findall(r"(?:href|src)='([^']*)'", html_text)
+    links = re.findall(r"(?:href|src)='([^']*)'", html_text)
+    for a in (x for x in links if x.startswith("#")):      # the table of contents
+        assert f"id='{a[1:]}'" in html_text, a
+    return [x for x in links if not x.startswith("#")]
 
 
 def test_hostile_report_skips_wrong_folders_and_finishes_the_others(hostile):

@@ -5,9 +5,11 @@ import json
 
 import pytest
 from latex import assert_compiles
+from reviewer import check_figures, check_tables
 from test_tables import md_cells
 
 from workbench import problem as P
+from workbench.plotting import keep_figures
 
 NAMES = sorted(P.registry())
 
@@ -19,7 +21,8 @@ def test_problem_fast_mode(name, tmp_path):
     failed = [c for c in res.checks if not c.passed]
     assert not failed, failed
     assert res.success, res.message
-    folder = P.write(res, tmp_path / name, spec, {}, True)
+    with keep_figures() as figs:
+        folder = P.write(res, tmp_path / name, spec, {}, True)
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["status"] == "success"
     man = json.loads((folder / "manifest.json").read_text())
@@ -32,6 +35,7 @@ def test_problem_fast_mode(name, tmp_path):
         assert len(man["captions"][f]) > 20, f"{f} has no caption"
     assert man["reference"], "the paper the problem reproduces"
     check_exported_tables(folder, name, tmp_path)
+    check_figures(folder, figs), check_tables(folder, tmp_path)   # issue 25's rules
 
 
 def check_exported_tables(folder, name, tmp_path):

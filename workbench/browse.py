@@ -21,8 +21,15 @@ from typing import Any, Callable
 from urllib.parse import quote
 
 from .core import InputError, Result, Status, bad
-from .notation import to_text
-from .report import is_results_folder, plain_name, read_manifest, stored_tables
+from .notation import caption_html, to_text
+from .report import (
+    commits_behind,
+    git_commit,
+    is_results_folder,
+    plain_name,
+    read_manifest,
+    stored_tables,
+)
 
 GENERATOR = '<meta name="generator" content="iwp-workbench report">'
 
@@ -46,6 +53,11 @@ figure{margin:1em 0;page-break-inside:avoid}figure img{max-width:100%;height:aut
 border:1px solid #eee}figcaption{font-size:.85em;max-width:60em}
 .ref{font-size:.9em;background:#f6f6f6;padding:.5em .8em;border-left:3px solid #0072B2}
 code{font-size:.9em}details{margin:.5em 0}
+nav.toc{font-size:.9em;background:#f6f6f6;padding:.4em .8em;margin:.8em 0}
+nav.toc ol{margin:.2em 0;padding-left:1.4em}nav.toc ol ol li{display:inline;margin-right:.6em}
+.banner{background:#fff3c4;border-left:4px solid #b35806;padding:.5em .8em}
+div.scroll{overflow-x:auto}div.scroll td{white-space:normal;overflow-wrap:anywhere;
+max-width:28em}p.tnum{margin:.8em 0 0}
 """
 
 
@@ -225,28 +237,55 @@ def folder_page(folder: Path, page: str | None = None) -> tuple[str, dict]:
              + ("; <b>fast mode</b>" if man.get("fast") else "") + ".</p>"]
     if man.get("reference"):
         parts.append(f"<p class='ref'>Reproduces: {_e(man['reference'])}</p>")
-    parts += ["<h2>Checks</h2>", checks_html(checks),
-              "<h2>Headline numbers</h2>", _headline(summary), "<h2>Tables</h2>"]
-    tables = stored_tables(folder)
-    if tables is not None:
-        parts += [t.to_html() for t in tables]
+    git = man.get("git", {})
+    behind = commits_behind(git.get("commit"), folder)
+    if behind:
+        head = (git_commit(folder).get("commit") or "")[:7]
+        parts.append(f"<p class='banner stale' id='stale'>These results were written at "
+                     f"commit <code>{_e(str(git.get('commit'))[:7])}</code>, {behind} "
+                     f"commit{'s' * (behind > 1)} behind the code (<code>{_e(head)}</code>)"
+                     ": solve again for results of the current code.</p>")
+    figs = man.get("figures", [])
+    caps = man.get("captions", {})
+    tables = [t for t in (stored_tables(folder) or []) if t.name != "checks"]
+    toc = ([("figures", "Figures")] * bool(figs) + [("tables", "Tables")]
+           + [("checks-section", "Checks"), ("headline-section", "Headline numbers"),
+              ("provenance", "Provenance")])
+    parts.append("<nav class='toc' id='toc'><b>Contents</b><ol>" + "".join(
+        f"<li><a href='#{a}'>{t}</a>" + ("<ol>" + "".join(
+            f"<li><a href='#fig-{_e(f)}'>Fig. {i}</a></li>" for i, f in enumerate(figs, 1))
+            + "</ol>" if a == "figures" else "<ol>" + "".join(
+            f"<li><a href='#{_e(x.label)}'>Table {i}</a></li>" for i, x in enumerate(
+                tables, 1)) + "</ol>" if a == "tables" and tables else "") + "</li>"
+        for a, t in toc) + "</ol></nav>")
+    if figs:
+        parts.append("<h2 id='figures'>Figures</h2>")
+    for i, f in enumerate(figs, 1):
+        cap = caps.get(f, "")
+        parts.append(f"<figure id='fig-{_e(f)}'><img src='{_href(name, f + '.png')}' "
+                     f"alt='{_e(to_text(cap))}'><figcaption><b>Fig. {i}.</b> "
+                     f"{caption_html(cap)} (<a href='{_href(name, f + '.pdf')}'>PDF</a>, "
+                     f"<code>{_e(f)}</code>)</figcaption></figure>")
+    parts.append("<h2 id='tables'>Tables</h2>")
+    if stored_tables(folder) is not None:
+        for i, t in enumerate(tables, 1):
+            links = ", ".join(f"<a href='{_href(name, t.name + '.' + ext)}'>{lab}</a>"
+                              for ext, lab in (("csv", "CSV"), ("tex", "TeX"),
+                                               ("md", "MD")) if (folder / f"{t.name}.{ext}"
+                                                                 ).exists())
+            parts.append(f"<div class='table'><p class='tnum'><b>Table {i}</b> "
+                         f"(<code>{_e(t.name)}</code>; {links})</p>{t.to_html()}</div>")
     else:
         for t in man.get("tables", []):
             p = folder / f"{plain_name(t, 'table name', folder / 'manifest.json')}.md"
             if p.exists():
                 parts.append(f"<pre>{_e(p.read_text())}</pre>")
-    figs = man.get("figures", [])
-    caps = man.get("captions", {})
-    if figs:
-        parts.append("<h2>Figures</h2>")
-    for f in figs:
-        cap = caps.get(f, "")
-        parts.append(f"<figure id='fig-{_e(f)}'><img src='{_href(name, f + '.png')}' "
-                     f"alt='{_e(to_text(cap))}'><figcaption><b>{_e(f)}</b>. "
-                     f"{to_text(cap, True)} (<a href='{_href(name, f + '.pdf')}'>PDF</a>)"
-                     "</figcaption></figure>")
+    parts += [f"<h2 id='checks-section'>Checks</h2><details><summary>{n['passed']} passed, "
+              f"{n['failed']} failed, {n['n/a']} not applicable (show all)</summary>"
+              f"<div class='scroll'>{checks_html(checks)}</div></details>",
+              "<h2 id='headline-section'>Headline numbers</h2>", _headline(summary)]
     git = man.get("git", {})
-    parts += ["<h2>Provenance</h2>",
+    parts += ["<h2 id='provenance'>Provenance</h2>",
               f"<p>Seed: <code>{_e(man.get('seed'))}</code>; commit <code>"
               f"{_e(git.get('commit'))}</code>" + (" (uncommitted changes)" if git.get("dirty")
                                                    else "")

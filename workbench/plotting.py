@@ -315,11 +315,19 @@ def _fit_texts(fig) -> None:
                 if _inside(t.get_window_extent(r), ax.bbox):
                     moved = True
                     break
+    for lg in list(fig.legends):          # figure legends wider than the figure
+        if lg.get_window_extent(r).width > fig.bbox.width - 2:
+            _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
+            r, moved = _renderer(fig), True
     for ax in fig.axes:
         lg = ax.get_legend()
         if lg is None or not lg.get_visible():
             continue
-        def covered(lg=lg, ax=ax):
+        if lg.get_window_extent(r).width > ax.bbox.width:
+            lg = _relegend(lg, ax, ncols=1, title=_wrap(lg))
+            r = _renderer(fig)
+
+        def covered(lg=lg, ax=ax, r=r):
             bb = lg.get_window_extent(r)
             for ln in ax.lines:
                 xy = ax.transData.transform(np.asarray(ln.get_xydata(), float))
@@ -328,17 +336,56 @@ def _fit_texts(fig) -> None:
                         & (xy[:, 1] < bb.y1)).any():
                     return True
             return False
-        if not covered():
+        if not covered() and _inside(lg.get_window_extent(r), fig.bbox):
             continue
         lg.set_loc("best")
         fig.draw_without_rendering()
-        if covered():
-            lg.set_loc("upper center")
-            lg.set_bbox_to_anchor((0.5, -0.25), transform=ax.transAxes)
-            lg._ncols = min(4, len(lg.get_texts()))
-            moved = True
+        if covered() or not _inside(lg.get_window_extent(r), fig.bbox):
+            # below the figure's axes, outside them: a figure legend in the layout
+            if fig.get_layout_engine() is None or type(
+                    fig.get_layout_engine()).__name__ != "ConstrainedLayoutEngine":
+                fig.set_layout_engine("constrained")
+            _relegend(lg, fig, loc="outside lower center", ncols=min(3, len(
+                lg.get_texts())), frameon=False, title=_wrap(lg))
+        moved = True
+        r = _renderer(fig)
+        # the labels were fitted to the old axes: fit them again
+        for a in fig.axes:
+            for t in a.texts:
+                if (isinstance(t, Annotation) and t.xycoords == "data"
+                        and not _inside(t.get_window_extent(r), a.bbox)):
+                    for dx, dy in LABEL_OFFSETS:
+                        t.set_position((dx, dy))
+                        t.set_ha("left" if dx > 0 else "right")
+                        t.set_va("bottom" if dy > 0 else "top")
+                        if _inside(t.get_window_extent(r), a.bbox):
+                            break
     if moved:
         fig.draw_without_rendering()
+
+
+def _wrap(lg, width: int = 45) -> str | None:
+    """A legend's title over lines of ``width`` characters (None: no title)."""
+    import textwrap
+
+    t = lg.get_title().get_text()
+    return textwrap.fill(t, width) if t else None
+
+
+def _relegend(lg, owner, **kw):
+    """The legend ``lg`` made again on ``owner`` (an axes or the figure) with ``kw``
+    changed: same handles, labels and title, every text at :data:`TEXT_PT`."""
+    handles = list(getattr(lg, "legend_handles", None) or [])
+    labels = [t.get_text() for t in lg.get_texts()]
+    opts = dict(ncols=lg._ncols, frameon=lg.get_frame_on(), fontsize=TEXT_PT,
+                title_fontsize=TEXT_PT)
+    out = getattr(lg, "_outside_loc", None)
+    opts["loc"] = {"lower": "outside lower center", "upper": "outside upper center",
+                   "right": "outside right upper", "left": "outside left upper"
+                   }.get(out, lg._loc) if out else lg._loc
+    opts.update(kw)
+    lg.remove()
+    return owner.legend(handles, labels, **opts)
 
 
 def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",

@@ -59,6 +59,22 @@ def git_commit(path: Path | None = None) -> dict[str, Any]:
         return {"commit": None, "dirty": None, "note": "git not available"}
 
 
+def commits_behind(commit: str | None, path: Path | None = None) -> int | None:
+    """How many commits the code (HEAD of the repository holding ``path``) is ahead of
+    ``commit`` (a results folder's manifest commit): 0 when they are the same, None when
+    git or the commit is not available."""
+    if not commit:
+        return None
+    where = Path(path or Path(__file__).resolve().parent)
+    try:
+        r = subprocess.run(["git", "rev-list", "--count", f"{commit}..HEAD"], cwd=where,
+                           capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return int(r.stdout.strip()) if r.returncode == 0 and r.stdout.strip().isdigit() \
+        else None
+
+
 def machine() -> dict[str, Any]:
     return {"platform": platform.platform(), "processor": platform.machine(),
             "cpu_count": os.cpu_count()}

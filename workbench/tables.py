@@ -61,6 +61,10 @@ DOCUMENT = r"""\documentclass[10pt,twocolumn]{article}
 #: Widths the LaTeX layout plans for (pt): a column and the text of a two-column page
 #: (IEEE and Elsevier journals: 3.5 in and 7.16 in, less a margin).
 COLUMN_PT, TEXT_PT = 238.0, 496.0
+#: The height a float may fill (pt): 9.5 in of text, less a margin for the float's
+#: separation; a taller table is split by rows (:meth:`Table.to_latex`).
+TEXT_HEIGHT_PT = 640.0
+_LINE_PT = 9.5         # a \footnotesize line
 _CHAR_PT = 3.9         # a digit at \footnotesize is 4 pt; numbers have narrow . and -
 _TEXT_CHAR_PT = 4.4    # an average text character, generous (capitals, m, w)
 _SEP_PT = 8.0          # 2 x \tabcolsep (4 pt)
@@ -451,32 +455,76 @@ class Table:
         """booktabs/siunitx LaTeX (preamble: :data:`PREAMBLE`).
 
         A float (``table``, or ``table*`` when wider than a column) with caption and
-        label, or with ``tabular_only`` only the tabular(s) for the user's own float."""
+        label, or with ``tabular_only`` only the tabular(s) for the user's own float.
+        A table taller than the page (a checks table, a full branch listing) is split
+        by rows over floats of at most :data:`TEXT_HEIGHT_PT`, the later ones captioned
+        "(continued)"; each repeats the header."""
         specs = self._specs()
         parts, wrap, heads, width = self._layout()
-        blocks = []
-        for part in parts:
-            align = "".join(
-                (rf">{{\raggedright\arraybackslash}}p{{{wrap[i]}}}" if wrap[i] else
-                 "r" if self._numeric(i) else "l") for i in part)
-            lines = [rf"\begin{{tabular}}{{@{{}}{align}@{{}}}}", r"\toprule",
-                     " & ".join(heads[i] for i in part) + r" \\", r"\midrule"]
-            lines += [" & ".join(_cell_tex(r[i], specs[i], self.columns[i], bool(wrap[i]))
-                                 for i in part) + r" \\" for r in self.rows]
-            lines += [r"\bottomrule", r"\end{tabular}"]
-            blocks.append("\n".join(lines))
-        body = "\n\\par\\medskip\n".join(blocks)
+        cells = [[_cell_tex(r[i], specs[i], self.columns[i], bool(wrap[i]))
+                  for i in range(len(self.columns))] for r in self.rows]
+        env = "table*" if _wide(parts, width) else "table"
+        chunks = self._row_chunks(parts, wrap, heads, width, cells,
+                                  TEXT_PT if env == "table*" else COLUMN_PT)
+
+        def body(rows: list[int]) -> str:
+            blocks = []
+            for part in parts:
+                align = "".join(
+                    (rf">{{\raggedright\arraybackslash}}p{{{wrap[i]}}}" if wrap[i] else
+                     "r" if self._numeric(i) else "l") for i in part)
+                lines = [rf"\begin{{tabular}}{{@{{}}{align}@{{}}}}", r"\toprule",
+                         " & ".join(heads[i] for i in part) + r" \\", r"\midrule"]
+                lines += [" & ".join(cells[j][i] for i in part) + r" \\" for j in rows]
+                lines += [r"\bottomrule", r"\end{tabular}"]
+                blocks.append("\n".join(lines))
+            return "\n\\par\\medskip\n".join(blocks)
+
         size = [r"\footnotesize", r"\setlength{\tabcolsep}{4pt}"]
         if tabular_only:
-            return "{" + "\n".join(size) + "\n" + body + "}\n"
-        env = "table*" if _wide(parts, width) else "table"
-        lines = [rf"\begin{{{env}}}[htbp]", r"\centering",
-                 rf"\caption{{{caption_tex(self.caption)}}}", rf"\label{{{self.label}}}",
-                 *size, body]
-        if self._notes():
-            lines += [rf"\par\smallskip{{\raggedright {caption_tex(self._notes())}\par}}"]
-        lines += [rf"\end{{{env}}}"]
-        return "\n".join(lines) + "\n"
+            return "{" + "\n".join(size) + "\n" + body(list(range(len(self.rows)))) + "}\n"
+        out = []
+        for k, rows in enumerate(chunks):
+            cap = caption_tex(self.caption) if k == 0 else (
+                caption_tex(self.caption) + " (continued)")
+            lines = [rf"\begin{{{env}}}[htbp]", r"\centering", rf"\caption{{{cap}}}"]
+            if k == 0:
+                lines.append(rf"\label{{{self.label}}}")
+            lines += [*size, body(rows)]
+            if self._notes() and k == len(chunks) - 1:
+                lines += [rf"\par\smallskip{{\raggedright {caption_tex(self._notes())}\par}}"]
+            lines += [rf"\end{{{env}}}"]
+            out.append("\n".join(lines) + "\n")
+        return "".join(out)
+
+    def _row_chunks(self, parts, wrap, heads, width, cells, line_pt: float
+                    ) -> list[list[int]]:
+        """Rows per float so that none is taller than the page (estimated heights:
+        \\footnotesize lines of 9.5 pt, wrapped cells by their length)."""
+        def lines(tex: str, i: int) -> int:
+            if not wrap[i]:
+                return 1
+            w = float(wrap[i][:-2])
+            cpt = _CHAR_PT if self._numeric(i) else _TEXT_CHAR_PT
+            return max(1, math.ceil(_visible(tex) * cpt / w))
+
+        row_h = [sum(max(lines(c[i], i) for i in part) * _LINE_PT + 1.0 for part in parts)
+                 for c in cells]
+        head_h = sum((2 + max(h.count(r"\\") for h in [heads[i] for i in part])) * _LINE_PT
+                     + 8 for part in parts)
+        cap_h = (math.ceil(_visible(self.caption) * _TEXT_CHAR_PT * 1.1 / line_pt) * 12
+                 + 14)
+        notes_h = (math.ceil(_visible(self._notes()) * _TEXT_CHAR_PT / line_pt) * 10 + 6
+                   if self._notes() else 0)
+        room = TEXT_HEIGHT_PT - cap_h - head_h - notes_h
+        chunks, cur, h = [], [], 0.0
+        for j, rh in enumerate(row_h):
+            if cur and h + rh > room:
+                chunks.append(cur)
+                cur, h = [], 0.0
+            cur.append(j)
+            h += rh
+        return chunks + [cur] if cur or not chunks else chunks
 
     # ---------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:

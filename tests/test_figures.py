@@ -1,0 +1,150 @@
+"""The reviewer's rules (issue 25, :mod:`reviewer`) over the committed ``results/`` and
+on small figures built here: the rules hold for what a reader of the repository sees,
+and the checks catch each kind of defect they are written for."""
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from reviewer import check_tables, review_figure, review_folder_figures, review_table
+
+from workbench import plotting
+from workbench.notation import caption_html, caption_tex, display, display_text, sci_math
+from workbench.tables import Column, Table
+
+ROOT = Path(__file__).resolve().parent.parent
+FOLDERS = sorted(p.parent for p in (ROOT / "results").glob("*/manifest.json"))
+
+
+def _stale(folder: Path) -> str | None:
+    """The commit a folder was written at, when the plotting code changed after it."""
+    commit = json.loads((folder / "manifest.json").read_text()).get("git", {}).get("commit")
+    if not commit:
+        return None
+    r = subprocess.run(["git", "log", "--format=%H", f"{commit}..HEAD", "--",
+                        "workbench/plotting.py", "workbench/notation.py"], cwd=ROOT,
+                       capture_output=True, text=True)
+    return commit[:7] if r.returncode == 0 and r.stdout.strip() else None
+
+
+@pytest.mark.parametrize("folder", FOLDERS, ids=[f.name for f in FOLDERS])
+def test_committed_tables_follow_the_rules(folder, tmp_path):
+    """Every stored table, typeset by the current code, in the documented page."""
+    check_tables(folder, tmp_path)
+
+
+@pytest.mark.parametrize("folder", FOLDERS, ids=[f.name for f in FOLDERS])
+def test_committed_figures_and_captions_follow_the_rules(folder):
+    """The text of every committed figure PDF (pdftotext) and every caption."""
+    old = _stale(folder)
+    if old:
+        pytest.skip(f"results/{folder.name} was written at {old}, before the plotting "
+                    "rules changed: regenerate it (workbench solve)")
+    bad = review_folder_figures(folder, None)
+    assert not bad, bad
+
+
+def test_display_names_and_numbers_for_a_reader():
+    assert display("lmi-dz") == "LMI, dead zone" and display("nmpc-400") == "NMPC 400 Hz"
+    assert display("disturbance_const_1.5") == "constant disturbance 1.5 N m"
+    assert display_text("lmi and lmi-dz on nominal_10deg") == (
+        "LMI and LMI, dead zone on nominal, 10°")
+    assert display_text("$k_4$ lmi") == "$k_4$ LMI"             # math is left alone
+    assert sci_math("l1 = 3.11749e-09") == r"l1 = $3.11749 \times 10^{-9}$"
+    assert "e-09" not in caption_tex("l1 = 3.11749e-09")
+    assert caption_html(r"$\Omega = 12$ s") == "Ω = 12 s"
+
+
+def _table(rows, cols=("scenario", "controller"), key=1):
+    t = Table("t", "demo", [Column(c) for c in cols]
+              + [Column(f"value {i}", "rad s", ".6g") for i in range(14)], key=key)
+    for r in rows:
+        t.add(*r, *np.linspace(1.123456, 99.98765, 14))
+    return t
+
+
+def test_split_tables_repeat_every_identifying_column(tmp_path):
+    rows = [(s, c) for s in ("nominal_10deg", "friction_const") for c in ("lmi", "lqr")]
+    t = _table(rows)
+    tex = t.to_latex()
+    n = tex.count(r"\begin{tabular}{@{}")
+    assert n >= 2                                              # split for width
+    assert tex.count("LQR") == 2 * n                           # in every part
+    assert "nominal\\_10deg" not in tex and "nominal, 10" in tex
+    assert 4 not in review_table(t, tmp_path / "t")
+
+
+def test_tall_tables_are_split_by_rows_and_rounded(tmp_path):
+    t = Table("tall", "a long listing", [Column("check"), Column("x", "s", ".10g"),
+                                         Column("note")])
+    for i in range(150):
+        t.add(f"check {i} with a name", 1.0 / (i + 1) + 27.0, "a note " * (i % 5))
+    tex = t.to_latex()
+    assert tex.count(r"\begin{table") >= 2 and "(continued)" in tex
+    assert tex.count(r"\label{") == 1
+    bad = review_table(t, tmp_path / "t")
+    assert 3 not in bad and 5 not in bad, bad
+    assert "27.5000" in tex and "27.50000000" not in tex          # 6 digits
+
+
+def test_the_table_review_catches_each_defect(tmp_path):
+    t = Table("bad", "a code name nmpc-400 and 1e-5 in the caption",
+              [Column("name"), Column("x", "", ".3f", uniform=True)])
+    t.add("a", 1.0)
+    t.add("a", 1.0)
+    bad = review_table(t, tmp_path / "t")
+    assert 5 in bad and any("identical" in m for m in bad[5])
+    # display names are applied when rendering: the caption is already clean
+    assert 1 not in bad
+
+
+def _fig(**kw):
+    fig, ax = plotting.figure(managed=False)
+    x = np.linspace(0, 1, 50)
+    ax[0, 0].plot(x, x, color="#0072B2", ls="-", label="lmi")
+    ax[0, 0].plot(x, x ** 2, color="#0072B2", ls="-", alpha=0.999, label="nmpc-400")
+    ax[0, 0].legend(loc="upper left", fontsize=6)
+    ax[0, 0].set_title("a title")
+    return fig
+
+
+def test_the_figure_review_catches_each_defect_and_save_fixes_them(tmp_path):
+    fig = _fig()
+    bad = review_figure(fig, "raw")
+    assert any("type sizes" in m for m in bad[6])
+    assert any("share line style and grey" in m for m in bad[6])
+    assert any("axes title" in m for m in bad[6])
+    assert any("code name" in m for m in bad[1])
+    plotting.save_figure(fig, tmp_path / "f")
+    after = review_figure(fig, "saved")
+    assert not after, after
+    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert texts == ["LMI", "NMPC 400 Hz"]
+
+
+def test_width_presets():
+    try:
+        plotting.use_style("elsevier")
+        fig, _ = plotting.figure(1, 2, "page", managed=False)
+        assert fig.get_figwidth() == 7.48
+        assert review_figure(fig, "e", plotting.WIDTHS["elsevier"]).get(6) is None
+    finally:
+        plotting.use_style("ieee")
+    fig, _ = plotting.figure(managed=False)
+    assert fig.get_figwidth() == 3.5
+    with pytest.raises(Exception, match="style"):
+        plotting.use_style("nature")
+
+
+def test_multi_panel_figures_get_letters(tmp_path):
+    fig, ax = plotting.figure(1, 2, "page", managed=False)
+    for a in ax.flat:
+        a.plot([0, 1], [0, 1])
+    ax[0, 0].set_title("(a) first")
+    assert any("panel letters" in m for m in review_figure(fig, "p").get(6, []))
+    plotting.save_figure(fig, tmp_path / "p")
+    assert not review_figure(fig, "p").get(6)
+    letters = sorted(t.get_text() for a in fig.axes for t in a.texts)
+    assert letters == ["(a)", "(b)"]
