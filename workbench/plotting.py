@@ -297,24 +297,9 @@ def _fit_texts(fig) -> None:
     keeps the drawn text inside), and axes legends off the data (matplotlib's ``best``
     place; failing that, the legend goes below the axes, outside)."""
     import numpy as np
-    from matplotlib.text import Annotation
 
     r = _renderer(fig)
-    moved = False
-    for ax in fig.axes:
-        for t in ax.texts:
-            if not isinstance(t, Annotation) or _LETTER.match(t.get_text().strip()) \
-                    or t.get_annotation_clip() is False or t.xycoords != "data":
-                continue
-            if _inside(t.get_window_extent(r), ax.bbox):
-                continue
-            for dx, dy in LABEL_OFFSETS + ((0, 14), (0, -14), (-30, 0), (30, 0)):
-                t.set_position((dx, dy))
-                t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
-                t.set_va("bottom" if dy > 0 else "top")
-                if _inside(t.get_window_extent(r), ax.bbox):
-                    moved = True
-                    break
+    moved = _fit_labels(fig, r)
     for lg in list(fig.legends):          # figure legends wider than the figure
         if lg.get_window_extent(r).width > fig.bbox.width - 2:
             _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
@@ -340,28 +325,65 @@ def _fit_texts(fig) -> None:
             continue
         lg.set_loc("best")
         fig.draw_without_rendering()
+        bb = lg.get_window_extent(r)
+        lg.set_loc(tuple(ax.transAxes.inverted().transform((bb.x0, bb.y0))))  # frozen
         if covered() or not _inside(lg.get_window_extent(r), fig.bbox):
             # below the figure's axes, outside them: a figure legend in the layout
             if fig.get_layout_engine() is None or type(
                     fig.get_layout_engine()).__name__ != "ConstrainedLayoutEngine":
                 fig.set_layout_engine("constrained")
-            _relegend(lg, fig, loc="outside lower center", ncols=min(3, len(
-                lg.get_texts())), frameon=False, title=_wrap(lg))
+            n = len(lg.get_texts())
+            title = _wrap(lg)
+            for nc in range(min(3, n), 0, -1):
+                lg = _relegend(lg, fig, loc="outside lower center", ncols=nc,
+                               frameon=False, title=title)
+                if lg.get_window_extent(_renderer(fig)).width <= fig.bbox.width - 2:
+                    break
         moved = True
-        r = _renderer(fig)
-        # the labels were fitted to the old axes: fit them again
-        for a in fig.axes:
-            for t in a.texts:
-                if (isinstance(t, Annotation) and t.xycoords == "data"
-                        and not _inside(t.get_window_extent(r), a.bbox)):
+        _fit_labels(fig, _renderer(fig))       # the axes moved: fit the labels again
+    if moved:
+        fig.draw_without_rendering()
+
+
+def _fit_labels(fig, r) -> bool:
+    """Move every point label that crosses its axes frame or overlaps a label before it
+    to the first offset of :data:`LABEL_OFFSETS` (and farther) that is inside the
+    axes and clear of the others (measured on the drawn text).  True if one moved."""
+    from matplotlib.text import Annotation
+
+    moved = False
+    for ax in fig.axes:
+        placed = []
+        for t in ax.texts:
+            if not isinstance(t, Annotation) or _LETTER.match(t.get_text().strip()) \
+                    or t.get_annotation_clip() is False or t.xycoords != "data":
+                continue
+
+            def ok(t=t, ax=ax, placed=placed):
+                bb = t.get_window_extent(r)
+                return _inside(bb, ax.bbox) and not any(bb.overlaps(b) for b in placed)
+            if not ok():
+                start = (t.get_position(), t.get_ha(), t.get_va())
+                for dx, dy in LABEL_OFFSETS + ((0, 14), (0, -14), (0, 24), (0, -24),
+                                               (-30, 0), (30, 0)):
+                    t.set_position((dx, dy))
+                    t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
+                    t.set_va("bottom" if dy > 0 else "top")
+                    if ok():
+                        moved = True
+                        break
+                else:                  # nothing clear of the others: inside at least
+                    t.set_position(start[0])
+                    t.set_ha(start[1])
+                    t.set_va(start[2])
                     for dx, dy in LABEL_OFFSETS:
+                        if _inside(t.get_window_extent(r), ax.bbox):
+                            break
                         t.set_position((dx, dy))
                         t.set_ha("left" if dx > 0 else "right")
                         t.set_va("bottom" if dy > 0 else "top")
-                        if _inside(t.get_window_extent(r), a.bbox):
-                            break
-    if moved:
-        fig.draw_without_rendering()
+            placed.append(t.get_window_extent(r))
+    return moved
 
 
 def _wrap(lg, width: int = 45) -> str | None:
