@@ -53,6 +53,9 @@ DEFAULT_SEED = 0
 PAPER_I_INPUTS = ("m1", "m2", "l1", "l2", "I2", "g", "delta1", "delta2", "gamma", "k1",
                   "k2", "k3", "paper_I")
 
+#: Columns compared with the paper or the closed form (84) to 1e-10 keep 10 digits.
+TEN = dict(digits=10, why="compared with the paper or (84) to 1e-10")
+
 
 #: What the tables' numbers are for on the defaults, and the inputs that phrase names.
 DEFAULTS = "Table 1 values, Appendix 1.2 gains"
@@ -200,9 +203,9 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
         "Hopf points of Gritli 2017 App. 1: the paper, the workbench "
         f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)}) and the workbench at the paper's "
         "inertia $I = %.5g$" % allv["paper_I"],
-        [Column("quantity", symbols=True), Column("paper", "", ".10g", uniform=False),
-         Column("workbench", "", ".10g", uniform=False),
-         Column("at paper I", "", ".10g", uniform=False, tex="at paper $I$"),
+        [Column("quantity", symbols=True), Column("paper", "", ".10g", uniform=False, **TEN),
+         Column("workbench", "", ".10g", uniform=False, **TEN),
+         Column("at paper I", "", ".10g", uniform=False, tex="at paper $I$", **TEN),
          Column("gap workbench", "rel", ".2e"), Column("gap at paper I", "rel", ".2e",
                                                        tex="gap at paper $I$")],
         notes=("The parameters used give $I = %.8f$ kg m$^2$ (Table 1: 0.04366125); the "
@@ -251,8 +254,8 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     hopf_tab = new_table(
         "hopf_points", "Hopf points of (8) in $k_4$ "
         f"({inputs_phrase(params, DEFAULTS, MODEL_NAMES)})",
-        [Column("k4", "1/s", ".10g"),
-         Column("k4 closed form (84)", "1/s", ".10g", tex="$k_4$ closed form (84)"),
+        [Column("k4", "1/s", ".10g", **TEN),
+         Column("k4 closed form (84)", "1/s", ".10g", tex="$k_4$ closed form (84)", **TEN),
          Column("omega", "rad/s", ".10g"), Column("period (91)", "s", ".8g"),
          Column("Re dlambda/dk4", "", ".6g",
                 tex=r"$\mathrm{Re}\,\mathrm{d}\lambda/\mathrm{d}k_4$"),

@@ -292,8 +292,8 @@ class Table:
 
     def _notes(self) -> str:
         """The notes, with the reason of every column that prints more than 6 digits."""
-        why = [f"{c.name}: {c.digits} significant digits ({c.why})" for c in self.columns
-               if c.digits > 6]
+        why = [f"{c.tex or display(c.name)}: {c.digits} significant digits ({c.why})"
+               for c in self.columns if c.digits > 6]
         return " ".join([self.notes] * bool(self.notes) + (
             ["Digits: " + "; ".join(why) + "."] if why else []))
 

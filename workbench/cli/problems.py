@@ -41,6 +41,9 @@ def _solve_one(name: str, sets, out: Path, fast: bool, seed, quiet: bool, argv):
 
 
 def cmd_solve(args) -> int:
+    if getattr(args, "style", "ieee") != "ieee":
+        from ..plotting import use_style
+        use_style(args.style)
     names = list(P.registry()) if args.name == "all" else [args.name]
     if args.name != "all":
         P.get(args.name)
@@ -229,6 +232,9 @@ def add(sub) -> None:
     s.add_argument("--fast", action="store_true", help="fast mode (coarser, shorter)")
     s.add_argument("--seed", type=int, help="seed for random scenarios (recorded)")
     s.add_argument("--quiet", action="store_true", help="no progress lines")
+    s.add_argument("--style", choices=("ieee", "elsevier"), default="ieee",
+                   help="figure widths of the journal (ieee: 3.5/7.16 in, elsevier: "
+                   "3.54/7.48 in)")
     s.set_defaults(func=cmd_solve)
 
     sh = sub.add_parser("show", help="print the stored tables of a problem or results "
