@@ -301,16 +301,20 @@ def _fit_texts(fig) -> None:
     r = _renderer(fig)
     moved = _fit_labels(fig, r)
     for lg in list(fig.legends):          # figure legends wider than the figure
-        if lg.get_window_extent(r).width > fig.bbox.width - 2:
-            _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
+        if lg.get_window_extent(r).width > fig.bbox.width - 4:
+            lg = _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
             r, moved = _renderer(fig), True
+            if lg.get_window_extent(r).width > fig.bbox.width - 4:
+                _relegend(lg, fig, ncols=1, title=_wrap(lg), wrap_labels=True)
+                r = _renderer(fig)
     for ax in fig.axes:
         lg = ax.get_legend()
         if lg is None or not lg.get_visible():
             continue
-        if lg.get_window_extent(r).width > ax.bbox.width:
+        if lg.get_window_extent(r).width > 0.75 * ax.bbox.width:
             lg = _relegend(lg, ax, ncols=1, title=_wrap(lg))
             r = _renderer(fig)
+        wide = lg.get_window_extent(r).width > 0.75 * ax.bbox.width
 
         def covered(lg=lg, ax=ax, r=r):
             bb = lg.get_window_extent(r)
@@ -321,13 +325,13 @@ def _fit_texts(fig) -> None:
                         & (xy[:, 1] < bb.y1)).any():
                     return True
             return False
-        if not covered() and _inside(lg.get_window_extent(r), fig.bbox):
+        if not wide and not covered() and _inside(lg.get_window_extent(r), fig.bbox, -3):
             continue
         lg.set_loc("best")
         fig.draw_without_rendering()
         bb = lg.get_window_extent(r)
         lg.set_loc(tuple(ax.transAxes.inverted().transform((bb.x0, bb.y0))))  # frozen
-        if covered() or not _inside(lg.get_window_extent(r), fig.bbox):
+        if wide or covered() or not _inside(lg.get_window_extent(r), ax.bbox, -3):
             # below the figure's axes, outside them: a figure legend in the layout
             if fig.get_layout_engine() is None or type(
                     fig.get_layout_engine()).__name__ != "ConstrainedLayoutEngine":
@@ -337,8 +341,11 @@ def _fit_texts(fig) -> None:
             for nc in range(min(3, n), 0, -1):
                 lg = _relegend(lg, fig, loc="outside lower center", ncols=nc,
                                frameon=False, title=title)
-                if lg.get_window_extent(_renderer(fig)).width <= fig.bbox.width - 2:
+                if lg.get_window_extent(_renderer(fig)).width <= fig.bbox.width - 4:
                     break
+            else:
+                _relegend(lg, fig, loc="outside lower center", ncols=1, frameon=False,
+                          title=title, wrap_labels=True)
         moved = True
         _fit_labels(fig, _renderer(fig))       # the axes moved: fit the labels again
     if moved:
@@ -361,7 +368,7 @@ def _fit_labels(fig, r) -> bool:
 
             def ok(t=t, ax=ax, placed=placed):
                 bb = t.get_window_extent(r)
-                return _inside(bb, ax.bbox) and not any(bb.overlaps(b) for b in placed)
+                return _inside(bb, ax.bbox, -2) and not any(bb.overlaps(b) for b in placed)
             if not ok():
                 start = (t.get_position(), t.get_ha(), t.get_va())
                 for dx, dy in LABEL_OFFSETS + ((0, 14), (0, -14), (0, 24), (0, -24),
@@ -377,7 +384,7 @@ def _fit_labels(fig, r) -> bool:
                     t.set_ha(start[1])
                     t.set_va(start[2])
                     for dx, dy in LABEL_OFFSETS:
-                        if _inside(t.get_window_extent(r), ax.bbox):
+                        if _inside(t.get_window_extent(r), ax.bbox, -2):
                             break
                         t.set_position((dx, dy))
                         t.set_ha("left" if dx > 0 else "right")
@@ -399,6 +406,10 @@ def _relegend(lg, owner, **kw):
     changed: same handles, labels and title, every text at :data:`TEXT_PT`."""
     handles = list(getattr(lg, "legend_handles", None) or [])
     labels = [t.get_text() for t in lg.get_texts()]
+    if kw.pop("wrap_labels", False):
+        import textwrap
+
+        labels = [textwrap.fill(x, 48) if "$" not in x else x for x in labels]
     opts = dict(ncols=lg._ncols, frameon=lg.get_frame_on(), fontsize=TEXT_PT,
                 title_fontsize=TEXT_PT)
     out = getattr(lg, "_outside_loc", None)
