@@ -128,3 +128,36 @@ def test_hostile_ctrl_c_at_the_swap_from_python_takes_effect_after_it(tmp_path, 
     assert (target / "mine.txt").read_text() == "mine"
     assert R.committed()[-1] == (target, "unknown")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["res"]
+
+
+def test_folder_page_is_a_page_to_work_from(tmp_path):
+    """Rule 9 of issue 25: contents, figures first as Fig. N with the caption, tables
+    with their downloads, checks once and collapsed, a banner for old results."""
+    import subprocess
+
+    from workbench import problem as P
+    from workbench.browse import folder_page
+
+    t = Table("gains", "Gains of lmi-dz", [Column("controller"), Column("k", "", ".3g")])
+    t.add("lmi-dz", 1.5)
+    res = P.ProblemResult(status="success", message="ok", name="demo", tables=[t],
+                          checks=[P.Check("a check", True, 1.0, 1.0, 1e-9)],
+                          summary={"x": 1.0}, timings={"total": 0.1})
+    folder = P.write(res, tmp_path / "demo", None, {}, False)
+    man = json.loads((folder / "manifest.json").read_text())
+    man.update(figures=["f1"], captions={"f1": r"The $\Omega$ of nmpc-400"})
+    first = subprocess.run(["git", "rev-list", "--max-parents=0", "HEAD"],
+                           capture_output=True, text=True).stdout.split()
+    man["git"] = {"commit": first[0] if first else None, "dirty": False}
+    (folder / "manifest.json").write_text(json.dumps(man))
+    page, _ = folder_page(folder)
+    assert "id='toc'" in page and "href='#figures'" in page and "id='figures'" in page
+    i_fig, i_tab, i_chk = (page.index(s) for s in ("<b>Fig. 1.</b>", "<b>Table 1</b>",
+                                                   "id='checks'"))
+    assert i_fig < i_tab < i_chk
+    assert "Ω of NMPC 400 Hz" in page and "\\Omega" not in page
+    assert page.count("id='checks'") == 1 and "<details><summary>1 passed" in page
+    assert "gains.csv" in page and "gains.tex" in page and "gains.md" in page
+    assert "LMI, dead zone" in page and "lmi-dz" not in page.split("id='checks'")[0]
+    if first:
+        assert "id='stale'" in page and "commits behind the code" in page

@@ -238,9 +238,9 @@ def folder_page(folder: Path, page: str | None = None) -> tuple[str, dict]:
     if man.get("reference"):
         parts.append(f"<p class='ref'>Reproduces: {_e(man['reference'])}</p>")
     git = man.get("git", {})
-    behind = commits_behind(git.get("commit"), folder)
+    behind = commits_behind(git.get("commit"))      # against the code of this package
     if behind:
-        head = (git_commit(folder).get("commit") or "")[:7]
+        head = (git_commit().get("commit") or "")[:7]
         parts.append(f"<p class='banner stale' id='stale'>These results were written at "
                      f"commit <code>{_e(str(git.get('commit'))[:7])}</code>, {behind} "
                      f"commit{'s' * (behind > 1)} behind the code (<code>{_e(head)}</code>)"
