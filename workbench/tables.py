@@ -158,7 +158,8 @@ def column_format(col: Column, values: Sequence[Any]) -> str:
         return col.fmt
     digits = getattr(col, "digits", 6)
     mags = [abs(v) for v in nums if v != 0.0]
-    emax = math.floor(math.log10(max(mags))) if mags else 0
+    # the magnitude after rounding (9.9999999 prints as 10.0000: two integer digits)
+    emax = math.floor(math.log10(float(f"{max(mags):.{digits}g}"))) if mags else 0
     if m["t"] in "eE":
         return f"{m['head']}.{min(int(m['p']), digits - 1)}{m['t']}"
     if m["t"] in "fF":
