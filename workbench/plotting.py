@@ -383,12 +383,14 @@ def _fit_labels(fig, r) -> bool:
                     t.set_position(start[0])
                     t.set_ha(start[1])
                     t.set_va(start[2])
-                    for dx, dy in LABEL_OFFSETS:
+                    for dx, dy in ((None, None),) + LABEL_OFFSETS + (
+                            (0, 14), (0, -14), (0, 24), (0, -24), (-30, 0), (30, 0)):
+                        if dx is not None:
+                            t.set_position((dx, dy))
+                            t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
+                            t.set_va("bottom" if dy > 0 else "top")
                         if _inside(t.get_window_extent(r), ax.bbox, -2):
                             break
-                        t.set_position((dx, dy))
-                        t.set_ha("left" if dx > 0 else "right")
-                        t.set_va("bottom" if dy > 0 else "top")
             placed.append(t.get_window_extent(r))
     return moved
 
