@@ -1084,7 +1084,7 @@ def _fig_curves(curves, charts, values):
             a.plot([r[other] for r in c["rows"]], [r["k4"] for r in c["rows"]], color=color,
                    ls=ls, label=f"{names[c['kind']]} curve of {c['from']}")
             for sp_ in c["special_points"]:
-                mark_point(a, sp_[other], sp_["k4"], "BP" if sp_["kind"] == "ZH" else "LPC",
+                mark_point(a, sp_[other], sp_["k4"], sp_["kind"],       # GH: its own marker
                            f"{sp_['kind']} (${other[0]}_{other[1:]}$ = {sp_[other]:.4f}, "
                            f"$k_4$ = {sp_['k4']:.3f})", xytext=(6, -12))
         a.plot(values[other], values["k4"], "o", color="k", ms=3, zorder=5,

@@ -541,9 +541,10 @@ def identification_captions(res) -> dict[str, str]:
     return out
 
 
-#: Marker per special-point kind in bifurcation diagrams (UZ: a user point, AUTO's name).
+#: Marker per special-point kind in bifurcation diagrams (UZ: a user point, AUTO's name;
+#: the codimension-two points GH, BT, ZH and CPC have their own).
 MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "NS": "X",
-           "UZ": "*"}
+           "UZ": "*", "GH": "h", "BT": "d", "ZH": "p", "CPC": "<"}
 #: Offsets (points) tried in turn for a special point's label: up right, down right, up
 #: left, down left, then farther out; the first that keeps the label inside the axes and
 #: clear of the labels already placed is used.
