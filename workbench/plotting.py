@@ -301,10 +301,10 @@ def _fit_texts(fig) -> None:
     r = _renderer(fig)
     moved = _fit_labels(fig, r)
     for lg in list(fig.legends):          # figure legends wider than the figure
-        if lg.get_window_extent(r).width > fig.bbox.width - 4:
+        if lg.get_window_extent(r).width > 0.95 * fig.bbox.width:
             lg = _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
             r, moved = _renderer(fig), True
-            if lg.get_window_extent(r).width > fig.bbox.width - 4:
+            if lg.get_window_extent(r).width > 0.95 * fig.bbox.width:
                 _relegend(lg, fig, ncols=1, title=_wrap(lg), wrap_labels=True)
                 r = _renderer(fig)
     for ax in fig.axes:
@@ -341,7 +341,7 @@ def _fit_texts(fig) -> None:
             for nc in range(min(3, n), 0, -1):
                 lg = _relegend(lg, fig, loc="outside lower center", ncols=nc,
                                frameon=False, title=title)
-                if lg.get_window_extent(_renderer(fig)).width <= fig.bbox.width - 4:
+                if lg.get_window_extent(_renderer(fig)).width <= 0.95 * fig.bbox.width:
                     break
             else:
                 _relegend(lg, fig, loc="outside lower center", ncols=1, frameon=False,
@@ -359,6 +359,7 @@ def _fit_labels(fig, r) -> bool:
     from matplotlib.text import Annotation
 
     moved = False
+    pad = -3 * fig.dpi / 72            # 3 pt inside: the PDF's layout differs slightly
     for ax in fig.axes:
         placed = []
         for t in ax.texts:
@@ -368,7 +369,7 @@ def _fit_labels(fig, r) -> bool:
 
             def ok(t=t, ax=ax, placed=placed):
                 bb = t.get_window_extent(r)
-                return _inside(bb, ax.bbox, -2) and not any(bb.overlaps(b) for b in placed)
+                return _inside(bb, ax.bbox, pad) and not any(bb.overlaps(b) for b in placed)
             if not ok():
                 start = (t.get_position(), t.get_ha(), t.get_va())
                 for dx, dy in LABEL_OFFSETS + ((0, 14), (0, -14), (0, 24), (0, -24),
@@ -389,7 +390,7 @@ def _fit_labels(fig, r) -> bool:
                             t.set_position((dx, dy))
                             t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
                             t.set_va("bottom" if dy > 0 else "top")
-                        if _inside(t.get_window_extent(r), ax.bbox, -2):
+                        if _inside(t.get_window_extent(r), ax.bbox, pad):
                             break
             placed.append(t.get_window_extent(r))
     return moved
