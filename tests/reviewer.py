@@ -148,7 +148,16 @@ def _curves(ax):
 
 
 def review_figure(fig, name: str = "figure", widths=None) -> dict[int, list[str]]:
-    """The defects of one figure (rules 1, 6, 7), ``{rule: [...]}``."""
+    """The defects of one figure (rules 1, 6, 7), ``{rule: [...]}``, drawn in the style
+    it was saved in (fonts resolve at draw time: outside the style a serif is DejaVu)."""
+    style = getattr(plotting, "style", None)
+    if style is None:
+        return _review_figure(fig, name, widths)
+    with style():
+        return _review_figure(fig, name, widths)
+
+
+def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
     from matplotlib.lines import Line2D
     from matplotlib.text import Annotation
 

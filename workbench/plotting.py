@@ -299,11 +299,11 @@ def _fit_texts(fig) -> None:
     import numpy as np
 
     r = _renderer(fig)
-    moved = _fit_labels(fig, r)
+    _fit_labels(fig, r)
     for lg in list(fig.legends):          # figure legends wider than the figure
         if lg.get_window_extent(r).width > 0.95 * fig.bbox.width:
             lg = _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
-            r, moved = _renderer(fig), True
+            r = _renderer(fig)
             if lg.get_window_extent(r).width > 0.95 * fig.bbox.width:
                 _relegend(lg, fig, ncols=1, title=_wrap(lg), wrap_labels=True)
                 r = _renderer(fig)
@@ -346,10 +346,9 @@ def _fit_texts(fig) -> None:
             else:
                 _relegend(lg, fig, loc="outside lower center", ncols=1, frameon=False,
                           title=title, wrap_labels=True)
-        moved = True
         _fit_labels(fig, _renderer(fig))       # the axes moved: fit the labels again
-    if moved:
-        fig.draw_without_rendering()
+    # the legends' changes moved the axes: fit the labels to the final layout
+    _fit_labels(fig, _renderer(fig))
 
 
 def _fit_labels(fig, r) -> bool:
