@@ -7,9 +7,11 @@ import re
 
 import pytest
 from latex import assert_compiles, compile_tex
+from reviewer import check_figures, check_tables
 from test_tables import md_cells
 
 from workbench import problem as P
+from workbench.plotting import keep_figures
 
 #: every test here runs a whole named problem
 pytestmark = pytest.mark.e2e
@@ -24,7 +26,8 @@ def test_problem_fast_mode(name, tmp_path):
     failed = [c for c in res.checks if not c.passed]
     assert not failed, failed
     assert res.success, res.message
-    folder = P.write(res, tmp_path / name, spec, {}, True)
+    with keep_figures() as figs:
+        folder = P.write(res, tmp_path / name, spec, {}, True)
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["status"] == "success"
     man = json.loads((folder / "manifest.json").read_text())
@@ -38,6 +41,8 @@ def test_problem_fast_mode(name, tmp_path):
     assert man["reference"], "the paper the problem reproduces"
     check_exported_tables(folder, name, tmp_path)
     check_captions(folder, tmp_path)
+    check_figures(folder, figs)           # the reviewer's rules (tests/reviewer.py)
+    check_tables(folder, tmp_path)
 
 
 def check_exported_tables(folder, name, tmp_path):
