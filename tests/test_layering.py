@@ -110,13 +110,6 @@ def test_the_papers_reach_the_toolkit_through_the_entry_point():
 
 
 # ------------------------------------------------------------------ status hygiene
-#: Modules owned by other branches this round; the lead removes each from the list when
-#: its statuses are members (the test then covers it).
-STATUS_PENDING = {"workbench/analysis.py", "workbench/collocation.py",
-                  "workbench/continuation.py", "workbench/cycle_curves.py",
-                  "workbench/cli/models.py"}
-
-
 def _is_text(node: ast.AST | None) -> bool:
     """A string literal or an f-string, or a conditional choosing between them."""
     if isinstance(node, ast.IfExp):
@@ -146,8 +139,7 @@ def string_statuses(source: str) -> list[str]:
     return out
 
 
-STATUS_FILES = sorted(p for p in ROOT.rglob("*.py")
-                      if str(p.relative_to(ROOT.parent)) not in STATUS_PENDING)
+STATUS_FILES = sorted(ROOT.rglob("*.py"))
 
 
 @pytest.mark.parametrize("path", STATUS_FILES, ids=lambda p: str(p.relative_to(ROOT.parent)))

@@ -762,13 +762,16 @@ class AnalysisResult(Result):
         branch, plus omega, l1 and the criticality at HB points and the period at cycle
         points.
         """
-        return special_points(self.branches, self.parameter, self.model.states)
+        return special_points(self.branches, self.parameter, self._states())
+
+    def _states(self) -> list[str]:
+        return [] if self.model is None else list(self.model.states)
 
     def summary(self) -> dict:
         """``special_points`` and ``branches`` as written to ``summary.json``."""
         branches = []
         for lab, frm, br in self.branches:
-            rows = summary_rows(br, self.model.states)
+            rows = summary_rows(br, self._states())
             entry = {"label": lab, "kind": br.kind, "from": frm,
                      "status": str(br.status), "message": br.message, "rows": rows}
             if br.kind == "cycle":

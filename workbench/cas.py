@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import casadi as ca
 import numpy as np
 import scipy.sparse as sp
@@ -15,6 +17,9 @@ class FastFunction:
     Dense outputs come back as flat arrays (column-major), sparse ones as their
     non-zeros; :meth:`csc` rebuilds a scipy matrix with the cached sparsity.
     """
+
+    #: the shape of an output a caller reshapes to (e.g. a dense Jacobian), if any
+    shape: Any = None
 
     def __init__(self, fn: ca.Function):
         self.fn = fn

@@ -221,10 +221,16 @@ class BranchPoint:
         """The periodic orbit of this point (multipliers recomputed on its own mesh)."""
         if self.kind != "cycle":
             raise bad("BranchPoint.orbit()", self.kind, "a point of a cycle branch")
-        sysm = col.system(self.model, len(self.mesh) - 1, self.collocation.degree, self.u)
+        mesh, copts = self.cycle_parts()
+        sysm = col.system(self.model, len(mesh) - 1, copts.degree, self.u)
         rep = col.NewtonReport(True, 0, np.nan, self.z[:-1])
-        return col.finish(sysm, rep, self.parameters, self.mesh,
-                          self.collocation.replace(recheck=False))
+        return col.finish(sysm, rep, self.parameters, mesh, copts.replace(recheck=False))
+
+    def cycle_parts(self) -> tuple[np.ndarray, col.CollocationOptions]:
+        """The mesh and collocation options of a cycle point (every cycle point has both)."""
+        if self.mesh is None or self.collocation is None:
+            raise bad("BranchPoint", self.kind, "a point of a cycle branch (with its mesh)")
+        return self.mesh, self.collocation
 
     def equilibrium(self):
         """The equilibrium of this point, with its Jacobian and eigenvalues."""
@@ -236,7 +242,7 @@ class BranchPoint:
         x = self.z[:-1]
         J = jacobian(self.model, x, self.parameters, self.u)
         res = float(np.max(np.abs(self.model.rhs_numeric(x, self.u, self.parameters))))
-        return EquilibriumResult(status="success", message=f"equilibrium at {self.parameter}"
+        return EquilibriumResult(status=Status.SUCCESS, message=f"equilibrium at {self.parameter}"
                                  f" = {self.value:.10g}", x=x.copy(), jacobian=J,
                                  eigenvalues=np.linalg.eigvals(J), residual=res)
 
@@ -455,10 +461,17 @@ class BranchProblem:
     #: tests with a rounding floor well above machine precision (from multipliers)
     noisy_tests: tuple = ()
 
-    def residual(self, z: np.ndarray) -> np.ndarray: ...
-    def jacobian(self, z: np.ndarray): ...
-    def weights(self, z: np.ndarray) -> np.ndarray: ...
-    def accept(self, z: np.ndarray) -> None: ...
+    def residual(self, z: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def jacobian(self, z: np.ndarray):
+        raise NotImplementedError
+
+    def weights(self, z: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def accept(self, z: np.ndarray) -> None:
+        raise NotImplementedError
 
     def bordered(self, z: np.ndarray, a: np.ndarray, zp: np.ndarray, jacobian: bool = True):
         """(H, dH) of the system G(z) = 0, a^T (z - zp) = 0."""
@@ -491,8 +504,11 @@ class BranchProblem:
         """Solve [G_z; a^T] v = rhs at z."""
         return spla.splu(self.bordered(z, a, z)[1]).solve(rhs)
 
-    def record(self, z: np.ndarray, lin=None) -> dict: ...
-    def snapshot(self, z: np.ndarray) -> BranchPoint: ...
+    def record(self, z: np.ndarray, lin=None) -> dict:
+        raise NotImplementedError
+
+    def snapshot(self, z: np.ndarray) -> BranchPoint:
+        raise NotImplementedError
 
     def extra_tests(self, z: np.ndarray, t: np.ndarray) -> dict:
         return {}
@@ -599,6 +615,7 @@ class _CasadiProblem(BranchProblem):
 
     _last: tuple = (None, None, None)
     _fast: Any = None
+    _f: Any = None          # the CasADi function z -> (G, G_z), set by the subclass
 
     def _eval(self, z):
         zl, F, J = self._last
@@ -788,7 +805,7 @@ class CycleProblem(BranchProblem):
         self.bpc_flip = 1.0
         self.amplitude_max = 0.0
         self._last_amplitude = np.inf
-        self._rec_lin = None
+        self._rec_lin: col.Linearisation | None = None
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
     def params(self, lam: float) -> np.ndarray:
@@ -805,7 +822,9 @@ class CycleProblem(BranchProblem):
         return self.sys.linearise(z, self.pv, self.h, self.xref, self.fref, a, zp, self.k)
 
     def residual(self, z):
-        return self._lin(z, np.zeros_like(z), z).residual[:-1]
+        r = self._lin(z, np.zeros_like(z), z).residual
+        assert r is not None                  # set by linearise
+        return r[:-1]
 
     def correct(self, zp, a, tol, max_iter, hint=None):
         """Good Broyden from zp on ``hint`` (the linearisation at the previous point)
@@ -909,7 +928,7 @@ class CycleProblem(BranchProblem):
         mu = col.nontrivial(multipliers)
         # the scale of the multipliers' errors: |M| >= max |mu|, and far larger where the
         # orbit lingers near a saddle (a non-normal M of eigenvalues 1 and ~0)
-        big = float(max(1.0, np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
+        big = max(1.0, float(np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
         merr = col.mesh_error(self.sys, z[:-1], self.mesh)
         o = self.opts
         resolved = bool(merr <= o.accuracy_mesh_tol)
@@ -1249,7 +1268,11 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     z = np.array(z0, dtype=float)
     W = problem.weights(z)
     t = np.array(t0, dtype=float) / np.sqrt(np.sum(W * np.asarray(t0) ** 2))
-    rows, points, specials, notes, guesses_kept = [], [], [], [], []
+    rows: list[dict] = []
+    points: list = []
+    specials: list = []
+    notes: list[str] = []
+    guesses_kept: list = []
 
     def wnorm(v):
         return float(np.sqrt(np.sum(W * v * v)))
@@ -1454,7 +1477,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
             break
         end = problem.ended(znew, rec, opts)
         if end is not None:
-            status, msg = end
+            status, msg = Status.of(end[0]), end[1]
             break
         if bound is None and not problem.inside(znew):
             status, msg = Status.SUCCESS, (f"{problem.exit_message(znew)} after "
@@ -1600,7 +1623,7 @@ def _keep_guess(problem: BranchProblem, specials: list, rows: list, points: list
     if not ok:
         notes.append(what + "; not confirmed there, dropped")
         return
-    data = {"bracket": (la, lb)}
+    data: dict[str, Any] = {"bracket": (la, lb)}
     if points[near] is not None:
         data.update(problem.describe(kind, points[near].z, rows[near]))
     hp = data.get("hopf")
@@ -1695,8 +1718,9 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
         problem: BranchProblem = EquilibriumProblem(pt.model, pt.parameter, pt.parameters,
                                                     pt.u, opts.param_scale)
     else:
-        copts = pt.collocation.replace(ntst=len(pt.mesh) - 1)
-        mesh, w = pt.mesh, z[:-1]
+        mesh, copts = pt.cycle_parts()
+        copts = copts.replace(ntst=len(mesh) - 1)
+        w = z[:-1]
         if special.kind == "PD":        # the orbit traversed twice, on a mesh twice the size:
             # there the doubled branch meets the old one at a simple branch point
             sysm = col.system(pt.model, copts.ntst, copts.degree, pt.u)
@@ -1945,7 +1969,7 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
     for i, sname in enumerate(model.states):
         hb_row[f"{sname}_max"] = hb_row[f"{sname}_min"] = float(hopf.x[i])
     if not rep.converged:
-        return BranchResult(status="start_failed",
+        return BranchResult(status=Status.START_FAILED,
                             message=f"first orbit near the Hopf point did not converge "
                             f"(residual {rep.residual:.1e}); try a smaller amplitude",
                             options=opts, kind="cycle", parameter=hopf.parameter,

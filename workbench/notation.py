@@ -40,7 +40,9 @@ def symbol(name: str) -> str | None:
         inner = [symbol(t) or (t if re.fullmatch(r"[\d.+\-*/ ]+", t) else None)
                  for t in re.split(r"([+\-*/])", e["inner"])]
         head = symbol(e["head"])
-        return None if head is None or None in inner else f"{head}({''.join(inner)})"
+        if head is None or None in inner:
+            return None
+        return f"{head}({''.join(t for t in inner if t is not None)})"
     m = _IDENT.match(name)
     if not m or not (m["base"] in _TEX_GREEK or len(m["base"]) == 1):
         return None
@@ -134,7 +136,8 @@ def _unicode_tex(ch: str) -> str:
         return rf"\ensuremath{{{_UNICODE_MATH[ch]}}}"
     if ch in "\t\n\r\v\f":
         return " "
-    base, *marks = unicodedata.normalize("NFD", ch)
+    nfd = unicodedata.normalize("NFD", ch)
+    base, marks = nfd[0], list(nfd[1:])
     if marks and base.isascii() and base.isalpha() and all(m in _ACCENT_TEX for m in marks):
         out = base
         for m in marks:

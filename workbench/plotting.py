@@ -15,9 +15,12 @@ import re
 import sys
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 from cycler import cycler
+
+from .core import bad
 
 #: Okabe & Ito's colour-blind-safe palette (blue, vermilion, green, purple, orange, sky
 #: blue, black); every curve also gets its own line style, so none is told apart by
@@ -66,7 +69,7 @@ def keep_figures():
 
 #: The workbench's paper style (applied inside :func:`style`): 8 pt text at print size,
 #: STIX (Times-like) text and math, thin lines, the palette with line styles.
-STYLE = {
+STYLE: dict[str, Any] = {
     "pdf.fonttype": 42, "ps.fonttype": 42, "figure.dpi": 150, "savefig.dpi": 200,
     "font.size": 8, "axes.labelsize": 8, "axes.titlesize": 8, "legend.fontsize": 8,
     "xtick.labelsize": 8, "ytick.labelsize": 8, "legend.title_fontsize": 8,
@@ -85,7 +88,7 @@ STYLE = {
 @contextmanager
 def style():
     """Apply :data:`STYLE` for the figures built and saved inside the block."""
-    with matplotlib.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):  # type: ignore[arg-type]  # stubs: literal rc keys
         yield
 
 
@@ -360,7 +363,7 @@ def _fit_labels(fig, r) -> bool:
     moved = False
     pad = -3 * fig.dpi / 72            # 3 pt inside: the PDF's layout differs slightly
     for ax in fig.axes:
-        placed = []
+        placed: list = []
         for t in ax.texts:
             if not isinstance(t, Annotation) or _LETTER.match(t.get_text().strip()) \
                     or t.get_annotation_clip() is False or t.xycoords != "data":
@@ -370,25 +373,27 @@ def _fit_labels(fig, r) -> bool:
                 bb = t.get_window_extent(r)
                 return _inside(bb, ax.bbox, pad) and not any(bb.overlaps(b) for b in placed)
             if not ok():
-                start = (t.get_position(), t.get_ha(), t.get_va())
+                start = (t.get_position(), t.get_horizontalalignment(), t.get_verticalalignment())
                 for dx, dy in LABEL_OFFSETS + ((0, 14), (0, -14), (0, 24), (0, -24),
                                                (-30, 0), (30, 0)):
                     t.set_position((dx, dy))
-                    t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
-                    t.set_va("bottom" if dy > 0 else "top")
+                    t.set_horizontalalignment("left" if dx > 0 else "right" if dx < 0 else "center")
+                    t.set_verticalalignment("bottom" if dy > 0 else "top")
                     if ok():
                         moved = True
                         break
                 else:                  # nothing clear of the others: inside at least
                     t.set_position(start[0])
-                    t.set_ha(start[1])
-                    t.set_va(start[2])
-                    for dx, dy in ((None, None),) + LABEL_OFFSETS + (
-                            (0, 14), (0, -14), (0, 24), (0, -24), (-30, 0), (30, 0)):
+                    t.set_horizontalalignment(start[1])
+                    t.set_verticalalignment(start[2])
+                    tries: tuple = ((None, None),) + LABEL_OFFSETS + (
+                        (0, 14), (0, -14), (0, 24), (0, -24), (-30, 0), (30, 0))
+                    for dx, dy in tries:
                         if dx is not None:
                             t.set_position((dx, dy))
-                            t.set_ha("left" if dx > 0 else "right" if dx < 0 else "center")
-                            t.set_va("bottom" if dy > 0 else "top")
+                            t.set_horizontalalignment(
+                                "left" if dx > 0 else "right" if dx < 0 else "center")
+                            t.set_verticalalignment("bottom" if dy > 0 else "top")
                         if _inside(t.get_window_extent(r), ax.bbox, pad):
                             break
             placed.append(t.get_window_extent(r))
@@ -432,8 +437,9 @@ def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",
     golden-ratio panel height.  ``managed=False`` makes a bare
     :class:`~matplotlib.figure.Figure` (no pyplot import, nothing to close: what a
     script that only saves the figure needs)."""
-    w = {"column": COLUMN, "page": PAGE}.get(width, width) if isinstance(width, str) \
-        else float(width)
+    if isinstance(width, str) and width not in ("column", "page"):
+        raise bad("width", width, "'column', 'page' or a width in inches")
+    w = {"column": COLUMN, "page": PAGE}[width] if isinstance(width, str) else float(width)
     h = float(height) if height is not None else min(w / ncols, COLUMN) / 1.5 * nrows
     if w > PAGE:
         w, h = PAGE, h * PAGE / w
@@ -479,8 +485,8 @@ def plot_segments(ax, x, y, stable, label: str = "", **kw):
             style = dict(STABLE if st[start] else UNSTABLE)
             style.update(kw)
             lab = (f"{label} ({'stable' if st[start] else 'unstable'})"
-                   if label and first[st[start]] else None)
-            first[st[start]] = False
+                   if label and first[bool(st[start])] else None)
+            first[bool(st[start])] = False
             ax.plot(x[start:i + 1 if i < len(st) else i], y[start:i + 1 if i < len(st) else i],
                     label=lab, **style)
             start = i
@@ -566,7 +572,8 @@ def place_labels(ax, items) -> list:
             continue
         px, py = at(x, y)
         w, h = _text_size(text)
-        choice, first_inside = None, None
+        choice: tuple | None = None
+        first_inside: tuple | None = None
         for dx, dy in LABEL_OFFSETS:
             bx = px + dx if dx > 0 else px + dx - w
             by = py + dy if dy > 0 else py + dy - h
@@ -653,7 +660,7 @@ def plot_branch(branch, y: str | None = None, ax=None, label: str | None = None,
 
 def _special_items(branch, xs, ys, ax, labels: str) -> list:
     """Mark the special points of ``branch`` and return their label items."""
-    items = []
+    items: list = []
     if labels == "none":
         return items
     for sp in branch.special_points:

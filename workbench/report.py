@@ -393,12 +393,13 @@ def _signals_held():
     finally:
         for sig in sigs:
             signal.signal(sig, old[sig])
-        for sig in dict.fromkeys(got):
-            handler = old[sig]
+        for signum in dict.fromkeys(got):
+            got_sig = signal.Signals(signum)
+            handler = old[got_sig]
             if callable(handler):
-                handler(sig, None)
+                handler(got_sig, None)
             elif handler == signal.SIG_DFL:
-                signal.raise_signal(sig)
+                signal.raise_signal(got_sig)
 
 
 def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
@@ -437,7 +438,7 @@ def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
         _clean_stale(parent, target.name)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-{os.getpid()}-",
                                 dir=parent))
-    old = None
+    old: Path | None = None
     try:
         umask = os.umask(0)
         os.umask(umask)
@@ -461,7 +462,8 @@ def atomic_folder(target: Path, fill: Callable[[Path], None]) -> Path:
             os.rename(tmp, target)
             _COMMITTED.append((target, status))
             _stage("swapped")
-            for f in carry:
+            for f in carry:       # carry is non-empty only when an old folder was moved
+                assert old is not None
                 os.rename(old / "prev" / f, target / f)    # a file of the user's: kept
             _stage("carried")
             if old is not None:

@@ -401,7 +401,9 @@ class Table:
         room = TEXT_PT - sum(width[i] for i in key)
         n = math.ceil(sum(width[i] for i in rest) / room)
         target = sum(width[i] for i in rest) / n
-        parts, cur, cw = [], [], 0.0
+        parts: list = []
+        cur: list = []
+        cw = 0.0
         for i in rest:                 # n parts of about equal width, none over the page
             if cur and (cw + width[i] > room or (cw + width[i] / 2 > target
                                                  and len(parts) < n - 1)):
@@ -518,7 +520,9 @@ class Table:
         notes_h = (math.ceil(_visible(self._notes()) * _TEXT_CHAR_PT / line_pt) * 10 + 6
                    if self._notes() else 0)
         room = TEXT_HEIGHT_PT - cap_h - head_h - notes_h
-        chunks, cur, h = [], [], 0.0
+        chunks: list = []
+        cur: list = []
+        h = 0.0
         for j, rh in enumerate(row_h):
             if cur and h + rh > room:
                 chunks.append(cur)
@@ -567,7 +571,7 @@ def _words(tex: str) -> list[str]:
     return out
 
 
-def _split_head(head: str, width: int) -> list[str]:
+def _split_head(head: str, width: float) -> list[str]:
     """A header over lines of about ``width`` characters (breaks at spaces outside math)."""
     words, out, cur = re.findall(r"(?:\$[^$]*\$|\S)+", head), [], ""
     for w in words:
