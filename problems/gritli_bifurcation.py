@@ -71,6 +71,11 @@ PARAMETERS = gritli.physical_parameters() + gritli.gain_parameters() + [
             "the run ends with status time_limit", 1.0, 86400.0),
 ]
 #: k4 is the continuation parameter: an override of it has no meaning here.
+#: Every continuation of this problem measures k4 (and k3) in its own unit: the setting
+#: its published numbers were computed with (the toolkit's default scales the parameter
+#: of a range wider than 20 units, ContinuationOptions.scale; k4 runs over (0.05, 30)).
+OWN_UNITS = {"param_scale": 1.0}
+
 SWEPT = {"k4": "k4_end (the branch runs from the Hopf point to k4_end)"}
 #: Width in k4 of the zoom on the Hopf point (Fig. 3(b)).
 NEAR_HOPF = 0.062
@@ -132,7 +137,7 @@ def _equilibria(run: ProblemRun, ns: SimpleNamespace) -> None:
         cf = gritli.hopf_closed_form(values)
         eq = _bounded(stage, "the equilibrium branch", 120.0, lambda t: wb.continue_equilibria(
             model, "k4", np.zeros(4), (0.05, allv["k4_end"]), values,
-            options=wb.ContinuationOptions(ds=0.5, ds_max=2.0, max_time=t)))
+            options=wb.ContinuationOptions(**OWN_UNITS, ds=0.5, ds_max=2.0, max_time=t)))
         hs = eq.specials("HB")
         in_range = [cf[k] for k in ("k4_1", "k4_2")
                     if k in cf and 0.05 < cf[k] < allv["k4_end"]]
@@ -170,7 +175,7 @@ def _cycle_branch(run: ProblemRun, ns: SimpleNamespace) -> None:
         branch = _bounded(stage, "the cycle branch from HB2", 60.0,
                           lambda t: wb.continue_cycles(
                               model, "k4", h2, (0.05, allv["k4_end"]), values,
-                              options=wb.ContinuationOptions(ds=0.05, ds_max=0.2,
+                              options=wb.ContinuationOptions(**OWN_UNITS, ds=0.05, ds_max=0.2,
                                                              stops=CYCLE_K4, max_time=t),
                               collocation=copts, amplitude=0.05,
                               adapt_every=allv["adapt_every"], progress=say))
@@ -179,7 +184,7 @@ def _cycle_branch(run: ProblemRun, ns: SimpleNamespace) -> None:
                              lambda t: wb.continue_cycles(
                                  model, "k4", h2,
                                  (0.05, min(h2.value + NEAR_HOPF, allv["k4_end"])), values,
-                                 options=wb.ContinuationOptions(ds=0.05, ds_max=0.05,
+                                 options=wb.ContinuationOptions(**OWN_UNITS, ds=0.05, ds_max=0.05,
                                                                 max_time=t),
                                  collocation=copts, amplitude=0.05, adapt_every=0))
     rows = [r for r in branch.rows]
@@ -310,7 +315,7 @@ def _other_branches(run: ProblemRun, ns: SimpleNamespace) -> None:
             hb1 = _bounded(stage, "the cycle branch from HB1", 10.0 if fast else 60.0,
                            lambda t: wb.continue_cycles(
                                model, "k4", subs[0], (0.05, allv["k4_end"]), values,
-                               options=wb.ContinuationOptions(
+                               options=wb.ContinuationOptions(**OWN_UNITS,
                                    ds=0.05, ds_max=1.0 if fast else 0.5,
                                    max_steps=150 if fast else 300, max_time=t,
                                    max_period_ratio=10.0),
@@ -343,7 +348,7 @@ def _other_branches(run: ProblemRun, ns: SimpleNamespace) -> None:
             asym = _bounded(stage, "the branch switched onto at BPC1",
                             10.0 if fast else 60.0, lambda t: wb.switch_branch(
                                 model, "k4", first_bpc, (0.05, allv["k4_end"] + 1.0), values,
-                                options=wb.ContinuationOptions(
+                                options=wb.ContinuationOptions(**OWN_UNITS,
                                     ds=0.02, ds_max=0.5 if fast else 0.2, stops=ASYM_K4,
                                     max_steps=100 if fast else 200, max_time=t,
                                     max_period_ratio=4.0 if fast else 10.0),
@@ -707,7 +712,8 @@ def _fold_by_one_parameter_branch(model, v, orbit, what: str,
     k4 = v["k4"]
     stage = stage or Stage("re-check", None)
     br = wb.recheck_fold(model, "k4", orbit, (0.9 * k4, 1.1 * k4), v,
-                         options=wb.ContinuationOptions(ds=0.01, ds_max=0.02, max_steps=60,
+                         options=wb.ContinuationOptions(**OWN_UNITS, ds=0.01, ds_max=0.02,
+                                                        max_steps=60,
                                                         max_time=stage.cap(120.0)))
     found = [s_.parameter for s_ in br.specials("LPC")]
     near = min(found, key=lambda a: abs(a - k4), default=np.nan)
@@ -733,7 +739,7 @@ def _relocated_on_finer_mesh(model, v, orbit, kind: str, what: str,
             continue                  # at a fold, one side has no cycle
         fine = o.options.replace(ntst=len(o.mesh) - 1)
         br = wb.continue_cycles(model, "k4", o, (k4 * 0.99, k4 * 1.01), v,
-                                options=wb.ContinuationOptions(ds=0.02, ds_max=0.05,
+                                options=wb.ContinuationOptions(**OWN_UNITS, ds=0.02, ds_max=0.05,
                                                                max_steps=80,
                                                                max_time=stage.cap(120.0)),
                                 collocation=fine, direction="both", adapt_every=0)
@@ -791,7 +797,8 @@ def _hopf_curves(model, values, hopf, say, fast=False, stage=None):
             c = _bounded(stage, what, own, lambda t, h=h, o=other, lo=lo, hi=hi:
                          wb.hopf_curve(model, o, h, {o: (lo, hi), "k4": (0.0, 200.0)},
                                        values, direction="both",
-                                       options=wb.ContinuationOptions(max_time=t, **opts)))
+                                       options=wb.ContinuationOptions(max_time=t, **OWN_UNITS,
+                                                                      **opts)))
             if not c.rows:
                 continue
             specials = [{"kind": s_.kind, "k4": c.rows[s_.index]["k4"],
@@ -822,7 +829,7 @@ def _cycle_curves(model, values, sources, fast=False, stage=None):
     and each re-check is capped by what is left of the ``stage`` budget."""
     stage = stage or Stage("curves", None)
     lo, hi = CURVES["k3"]
-    opts = wb.ContinuationOptions(ds=0.05, ds_max=1.0 if fast else 0.5,
+    opts = wb.ContinuationOptions(**OWN_UNITS, ds=0.05, ds_max=1.0 if fast else 0.5,
                                   max_steps=60 if fast else 300,
                                   max_time=10.0 if fast else 60.0, max_period_ratio=4.0)
     curves, checks, count = [], [], {}

@@ -70,11 +70,6 @@ def _interval(interval: Any, name: str = "interval") -> tuple[float, float]:
     return lo, hi
 
 
-#: The parameter's arclength scale on a range wider than this many units is
-#: (hi - lo) / RANGE_STEPS (see :func:`_ranged`).
-RANGE_STEPS = 20
-
-
 def _intervals(interval: Any, parameter: str, own: str) -> tuple[tuple, tuple]:
     # the ranges of a two-parameter curve: ``interval`` is (lo, hi) of ``parameter``
     # (the start's own parameter ``own`` then unbounded) or a mapping naming both
@@ -100,16 +95,8 @@ def _ranged(options: cn.ContinuationOptions | None, lo: float, hi: float
         if np.isfinite(given) and given != v:
             raise bad(f"options.{name}", given, f"unset (the range comes from the interval "
                       f"[{lo:g}, {hi:g}])")
-    opts = opts.replace(p_min=lo, p_max=hi)
-    # unless the caller set param_scale, the parameter is measured in units of
-    # (hi - lo) / RANGE_STEPS when that exceeds 1.  The states count relative to
-    # max(|x|, 1); a parameter counted in raw units took 1900 steps of at most
-    # ds_max = 0.1 over Morris-Lecar's current range [60, 250] (its cycles 1400): the
-    # step count follows the range, not the unit.
-    default = cn.ContinuationOptions.__dataclass_fields__["param_scale"].default
-    if opts.param_scale == default and (hi - lo) / RANGE_STEPS > default:
-        opts = opts.replace(param_scale=(hi - lo) / RANGE_STEPS)
-    return opts
+    # (the parameter's arclength scale then follows the range: ContinuationOptions.scale)
+    return opts.replace(p_min=lo, p_max=hi)
 
 
 def _directions(direction: Any, both: bool = True) -> tuple[int, ...]:
@@ -462,7 +449,7 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
         def run(d: int) -> cn.BranchResult:
             prob = cn.CycleProblem(model, parameter, orbit.parameters, orbit.w, orbit.mesh,
                                    ocopts.replace(ntst=len(orbit.mesh) - 1), orbit.u,
-                                   opts.param_scale, adapt_every=adapt_every)
+                                   opts.scale(), adapt_every=adapt_every)
             z0 = np.concatenate([orbit.w, [orbit.parameters[k]]])
             t0 = np.zeros_like(z0)
             t0[-1] = float(d)
@@ -710,7 +697,7 @@ def recheck_fold(model: Model, parameter: str, start: col.OrbitResult, interval:
         _same_parameters(model, params, parameter, start.parameters, "orbit")
     opts = _ranged(options, lo, hi)
     prob = cn.CycleProblem(model, parameter, start.parameters, start.w, start.mesh,
-                           start.parts()[1], start.u, opts.param_scale, adapt_every=0)
+                           start.parts()[1], start.u, opts.scale(), adapt_every=0)
     z0 = np.r_[start.w, value]
     W = prob.weights(z0)
     t = prob.tangent_solve(z0, np.random.default_rng(seed).standard_normal(z0.size))[0]

@@ -62,6 +62,10 @@ from .newton import describe as _describe
 from .newton import failure as _failure
 from .stability import HopfPoint, first_lyapunov, jacobian
 
+#: The parameter's arclength scale on a range wider than this many units is
+#: (p_max - p_min) / RANGE_STEPS (:meth:`ContinuationOptions.scale`).
+RANGE_STEPS = 20
+
 
 @dataclass(frozen=True)
 class ContinuationOptions(Options):
@@ -99,8 +103,10 @@ class ContinuationOptions(Options):
         Target predictor error in the weighted norm (step control). Default 0.01.
     grow, shrink : float
         Bounds on the step factor. Defaults 1.5 and 0.5.
-    param_scale : float
-        Scale of the parameter in the arclength norm. Default 1.
+    param_scale : float or None
+        Scale of the parameter in the arclength norm.  Default None: 1, or
+        (p_max - p_min) / RANGE_STEPS where that is larger (:meth:`scale`), so that the
+        number of steps follows the range and not the parameter's unit.
     detect : bool
         Detect and locate special points. Default True.
     stops : tuple of float
@@ -147,7 +153,7 @@ class ContinuationOptions(Options):
     target_error: float = 0.01
     grow: float = 1.5
     shrink: float = 0.5
-    param_scale: float = 1.0
+    param_scale: float | None = None
     detect: bool = True
     stops: tuple = ()
     locate_tol: float = 1e-10
@@ -169,12 +175,26 @@ class ContinuationOptions(Options):
         span = self.p_max - self.p_min
         if not np.isfinite(span):
             return 400
-        return int(max(400, np.ceil(3 * span / (self.param_scale * self.ds_max))))
+        return int(max(400, np.ceil(3 * span / (self.scale() * self.ds_max))))
+
+    def scale(self) -> float:
+        """The parameter's scale in the arclength norm: ``param_scale``, or by default 1
+        and, on a range wider than RANGE_STEPS units, (p_max - p_min) / RANGE_STEPS.
+
+        The states count relative to max(|x|, 1); a parameter counted in its raw units
+        took 1900 steps of at most ds_max = 0.1 over Morris-Lecar's current range
+        [60, 250] (its cycles 1400)."""
+        if self.param_scale is not None:
+            return float(self.param_scale)
+        span = self.p_max - self.p_min
+        return float(span / RANGE_STEPS) if np.isfinite(span) and span > RANGE_STEPS else 1.0
 
     def validate(self) -> None:
         self.choice("predictor", ("secant", "tangent"))
         self.positive("max_time", "max_period_ratio", "max_correction", "max_error")
-        self.positive("ds", "ds_min", "ds_max", "tol", "param_scale", "locate_tol")
+        self.positive("ds", "ds_min", "ds_max", "tol", "locate_tol")
+        if self.param_scale is not None:
+            self.positive("param_scale")
         if not self.ds_min <= self.ds <= self.ds_max:
             from .core import bad as _bad
             raise _bad("ContinuationOptions.ds", self.ds,
@@ -1189,7 +1209,7 @@ def hopf_curve_branch(model: Model, hopf: HopfPoint, other: str, pv: np.ndarray,
     q = q / q[np.argmax(np.abs(q))]            # real and large in one component
     c = np.real(q) / np.dot(np.real(q), np.real(q))
     prob = HopfCurveProblem(model, (hopf.parameter, other), pv, c, u, bounds,
-                            opts.param_scale)
+                            opts.scale())
     z0 = np.concatenate([hopf.x, np.real(q), np.imag(q), [hopf.omega, hopf.value,
                                                             pv[kb]]])
     rep = prob.correct(z0, np.eye(z0.size)[-1], opts.tol, opts.max_newton)
@@ -1582,7 +1602,7 @@ def _max_steps_message(problem: BranchProblem, rows: list, opts: ContinuationOpt
         return (head + "; no parameter bound ahead: set ContinuationOptions.p_min/p_max "
                 f"(or raise max_steps above {budget})")
     left = abs(bound - lam[-1])
-    if abs(pace) < 1e-3 * opts.param_scale * opts.ds_max:
+    if abs(pace) < 1e-3 * opts.scale() * opts.ds_max:
         return (head + f"; the parameter hardly moves ({abs(pace):.2g} per step, "
                 f"{left:.4g} to the bound {problem.name} = {bound:g}): the branch stalls "
                 "or turns back (an isola, a loop); raise ContinuationOptions.ds_max or "
@@ -1593,7 +1613,7 @@ def _max_steps_message(problem: BranchProblem, rows: list, opts: ContinuationOpt
                 * 10 ** np.floor(np.log10(total)))
     return (head + f", {left:.4g} before the bound {problem.name} = {bound:g} at about "
             f"{abs(pace):.2g} per step: raise ContinuationOptions.max_steps to {total}"
-            + (f" (or ds_max above {opts.ds_max:g})" if abs(pace) > 0.5 * opts.param_scale
+            + (f" (or ds_max above {opts.ds_max:g})" if abs(pace) > 0.5 * opts.scale()
                * opts.ds_max else ""))
 
 
@@ -1716,7 +1736,7 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
     z = pt.z.copy()
     if pt.kind == "equilibrium":
         problem: BranchProblem = EquilibriumProblem(pt.model, pt.parameter, pt.parameters,
-                                                    pt.u, opts.param_scale)
+                                                    pt.u, opts.scale())
     else:
         mesh, copts = pt.cycle_parts()
         copts = copts.replace(ntst=len(mesh) - 1)
@@ -1733,7 +1753,7 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
             t = np.concatenate([sys2.pack(np.concatenate([tX, tX]), 2 * tT), t[-1:]])
             z = np.concatenate([w, z[-1:]])
         problem = CycleProblem(pt.model, pt.parameter, pt.parameters, w, mesh, copts, pt.u,
-                               opts.param_scale, adapt_every=adapt_every)
+                               opts.scale(), adapt_every=adapt_every)
     W = problem.weights(z)
     t = t / np.sqrt(np.sum(W * t * t))
     step = ds if ds is not None else opts.ds
@@ -1898,7 +1918,7 @@ def equilibrium_branch(model: Model, name: str, x0: Any, p: Mapping[str, float],
     """
     if direction not in (-1, 1):
         raise bad("direction", direction, "+1 or -1")
-    prob = EquilibriumProblem(model, name, p, u, (options or ContinuationOptions()).param_scale)
+    prob = EquilibriumProblem(model, name, p, u, (options or ContinuationOptions()).scale())
     z0 = np.concatenate([np.asarray(x0, float), [prob.pv[prob.k]]])
     t0 = np.zeros_like(z0)
     t0[-1] = float(direction)
@@ -1956,7 +1976,7 @@ def cycle_branch_from_hopf(model: Model, hopf: HopfPoint, p: Mapping[str, float]
                                                   np.exp(2j * np.pi * tau)[:, None])
     T0 = 2 * np.pi / pred["omega"]
     w0 = sysm.pack(X.reshape(copts.ntst, copts.degree + 1, model.nx), T0)
-    prob = CycleProblem(model, hopf.parameter, p, w0, mesh, copts, u, opts.param_scale,
+    prob = CycleProblem(model, hopf.parameter, p, w0, mesh, copts, u, opts.scale(),
                         adapt_every=adapt_every)
     prob.period0 = 2 * np.pi / hopf.omega
     lam1 = hopf.value + pred["dlam"]

@@ -287,7 +287,7 @@ def cycle_curve_branch(sp_: SpecialPoint, other: str, *,
     X, _ = sysm.split(w0)
     amp0 = float(np.ptp(X.reshape(-1, sysm.n), axis=0).max())
     prob = CycleCurveProblem(pt.model, (pt.parameter, other), pt.parameters, w0, pt.mesh,
-                             copts, sp_.kind, pt.u, bounds, opts.param_scale,
+                             copts, sp_.kind, pt.u, bounds, opts.scale(),
                              1e-2 * amp0 if amplitude_min is None else amplitude_min)
     z0 = np.concatenate([w0, np.zeros(prob.nw), [pt.parameters[prob.ka],
                                                  pt.parameters[prob.kb]]])

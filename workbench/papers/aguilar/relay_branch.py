@@ -168,7 +168,7 @@ def relay_branch(values: Mapping[str, float] | None = None, *, A1: float = 0.005
                            f" {o0.message}", A1=A1)
     names = o0.segments.model.parameters
     path = _path(values, names, A1)
-    opts = options or ContinuationOptions(p_min=lo, p_max=hi, ds=0.02, ds_max=0.1,
+    opts = options or ContinuationOptions(p_min=lo, p_max=hi, ds=0.02, ds_max=0.1, param_scale=1.0,
                                           max_time=300.0)
     branches, rows = [], {}
     for direction in (-1, 1):

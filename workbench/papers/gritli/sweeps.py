@@ -120,7 +120,7 @@ def _map_evaluate(pts: list[dict], settings: Mapping[str, Any], rngs, fast: bool
                     collocation=col.CollocationOptions(ntst=20 if fast else 40,
                                                        ntst_max=20 if fast else 40,
                                                        monodromy_max=np.inf),
-                    options=cn.ContinuationOptions(
+                    options=cn.ContinuationOptions(param_scale=1.0,
                         ds=0.05, ds_max=0.2 * max(1.0, (hi - lo) / 10), p_min=lo,
                         p_max=hi, stops=stops, max_time=20.0, max_period_ratio=4.0),
                     adapt_every=5)
@@ -197,7 +197,7 @@ def _hopf_curves(settings, a, b, arange, brange) -> list[tuple[np.ndarray, np.nd
         for d in (-1, 1):
             c = cn.hopf_curve_branch(
                 model, h, a, h.parameters, bounds=(brange[0] - 1e9, brange[1] + 1e9),
-                direction=d, options=cn.ContinuationOptions(
+                direction=d, options=cn.ContinuationOptions(param_scale=1.0,
                     ds=0.05, ds_max=(arange[1] - arange[0]) / 20,
                     p_min=arange[0], p_max=arange[1], max_time=10.0))
             part = [(r[a], r[b]) for r in c.rows]
@@ -379,7 +379,8 @@ def _basin_cycle(settings) -> tuple | None:
             cl, h, vals, amplitude=0.2 if h.criticality == "subcritical" else 0.05,
             collocation=col.CollocationOptions(ntst=40, ntst_max=40,
                                                monodromy_max=np.inf),
-            options=cn.ContinuationOptions(ds=0.05, ds_max=0.5, p_min=0.05, p_max=40.0,
+            options=cn.ContinuationOptions(param_scale=1.0, ds=0.05, ds_max=0.5,
+                                           p_min=0.05, p_max=40.0,
                                            stops=(k4,), max_time=20.0, max_steps=300,
                                            max_period_ratio=10.0), adapt_every=5)
         user = br.specials("USER")
