@@ -1098,7 +1098,7 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=Non
     lo = [h.value for h in hopf.points if h.value < h2.value]
     if lo and not eq.column("stable")[0]:
         a0.annotate(f"equilibrium unstable\nfor $k_4 < {lo[0]:.3f}$", (lo[0] / 2, 0),
-                    xytext=(40, 40), textcoords="offset points", fontsize=6.5,
+                    xytext=(30, 70), textcoords="offset points", fontsize=8,
                     arrowprops=dict(arrowstyle="->", lw=0.6))
     a0.set_xlim(0, k4[-1] + 0.5)
     a0.set_title("(a) both Hopf branches")

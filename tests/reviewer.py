@@ -244,6 +244,8 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
             if not isinstance(t, Annotation) or not t.get_visible() or PANEL.match(
                     t.get_text()):
                 continue
+            if not _drawn(t, ax):      # a point outside the view: matplotlib skips it
+                continue
             bb = t.get_window_extent(renderer)
             if bb.x0 < abox.x0 - 1 or bb.y0 < abox.y0 - 1 or bb.x1 > abox.x1 + 1 \
                     or bb.y1 > abox.y1 + 1:
@@ -417,3 +419,13 @@ def check_tables(folder: Path, tmp: Path) -> dict[int, list[str]]:
     assert not any(bad.values()), "\n".join(f"rule {r}: {m}" for r, ms in
                                             sorted(bad.items()) for m in ms[:20])
     return bad
+
+
+def _drawn(t, ax) -> bool:
+    """Whether matplotlib draws the annotation ``t``: one whose point (in data
+    coordinates) lies outside the axes' view is clipped unless annotation_clip is False."""
+    if t.get_annotation_clip() is False or t.xycoords != "data":
+        return True
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    x, y = t.xy
+    return bool(x0 <= x <= x1 and y0 <= y <= y1)
