@@ -6,7 +6,11 @@
   its Floquet multipliers (saltation matrices) and a sliding check, which make the DF
   error a measured number;
 * the nonlinear pendulum (1) under (3), (5) and the relays from q(0) = (3.1, 0.1),
-  event-driven and at the experiment's 400 Hz, with the pendulum amplitude estimate A^r.
+  event-driven and at the experiment's 400 Hz, with the pendulum amplitude estimate A^r;
+* the branch of relay orbits of the pendulum in the design frequency Omega (issue 26):
+  the relays redesigned by (13)-(16) at each Omega for the fixed A1, each orbit by
+  multi-segment collocation (workbench.hybrid), beside the linear plant's exact orbit and
+  the describing-function prediction, and where the prediction's error passes 1, 5, 10 %.
 """
 
 from __future__ import annotations
@@ -15,11 +19,13 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from workbench.continuation import ContinuationOptions
 from workbench.core import complex_pairs
 from workbench.models import aguilar
 from workbench.models.base import Parameter
 from workbench.papers.aguilar import nmpc as AN
 from workbench.papers.aguilar import relay as R
+from workbench.papers.aguilar import relay_branch as RB
 from workbench.problem import Check, ProblemResult, ProblemRun
 from workbench.report import Column
 
@@ -48,6 +54,18 @@ ERRATA = {"xi": -0.0468, "c1": 11.07, "c2": -0.518, "slope": -1.28, "omega": 11.
           "amplitude": 0.00512}
 PAPER_PRINTED = {"slope": -0.1070, "rhs": 0.0039}
 IC = [3.1, 0.1, 0.0, 0.0]
+#: The relay branch in Omega (issue 26): its range and largest arclength step, full and
+#: fast; each orbit re-checked by simulation over this many periods.  Down to 4 with
+#: ds_max 0.1 the branch took 53 orbits and about 3 min (CPU 110 s with the re-checks at
+#: ds_max 0.25) and ends at a grazing at Omega = 4.61 (tests/test_hybrid.py): from 5 and
+#: with ds_max 0.25 the full run of every problem stays near 10 min.
+BRANCH = {"range": (5.0, 40.0), "ds_max": 0.25, "note": "the branch goes on below 5 to "
+          "a grazing at about 4.61 rad/s, left out for time"}
+BRANCH_FAST = {"range": (10.0, 14.0), "ds_max": 0.25, "note": "fast mode"}
+RECHECK_PERIODS = 2
+#: The errata's frequency of the exact relay orbit at Omega = 12, A1 = 0.005 (rad/s),
+#: to its printed digits.
+ERRATA_OMEGA_ORBIT = 11.8299
 
 
 def _row(values, omega, A1, t_final, fast):
@@ -62,13 +80,17 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
     values = run.model_values(aguilar.linearised_loop())
     c = _compute(run, values)
+    c.rb = _relay_branch(run, c)
     _check(run, c)
+    _check_branch(run, c)
     _tabulate(run, c)
+    _tabulate_branch(run, c)
     _draw(run, c)
+    _draw_branch(run, c)
     return run.result(
-        _summary(c),
+        _summary(c) | {"relay_branch": c.rb.to_summary()},
         params={**values, "Omega": c.Om, "A1": c.A1, "t_final": c.tf},
-        settings={"grid": c.grid, "ic": IC},
+        settings={"grid": c.grid, "ic": IC, "relay_branch": c.branch_settings},
         conventions={"W": "C (sI - A)^-1 B of (6)", "N": "4 (c1 + j c2) / (pi A1), (9)",
                      "quadrants": "Sect. III-A (Re > 0, Im >= 0 is Q1, ...)",
                      "stability": "(23): d arg W / d ln omega < -xi / (xi^2 + 1)",
@@ -76,7 +98,7 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                                     "workbench/papers/aguilar/model.py)",
                      "amplitudes": "half the peak-to-peak over the second half of the run"},
         tolerances={"orbit_newton": R.RelayOrbitOptions().tol, "cvodes": 1e-10},
-        data={"rows": c.rows, "sampled": c.s400},
+        data={"rows": c.rows, "sampled": c.s400, "relay_branch": c.rb},
     )
 
 
@@ -339,6 +361,184 @@ def _summary(c: SimpleNamespace) -> dict:
                                        for r in c.cmp_nm["rows"]]},
             "paper_table1": [dict(zip(("omega", "A1", "quadrant", "c1", "c2", "omega_r",
                                        "A1_r"), r, strict=False)) for r in PAPER_TABLE1]}
+
+
+# -- the relay branch in Omega (issue 26) ------------------------------------------------
+def _relay_branch(run: ProblemRun, c: SimpleNamespace):
+    """The pendulum's relay orbits continued in Omega from the design (Omega, A1), each
+    re-checked by event-driven simulation (:func:`relay_branch.relay_branch`)."""
+    b = BRANCH_FAST if run.fast else BRANCH
+    lo, hi = b["range"]
+    # the design frequency starts the branch: an Omega outside the range widens it
+    lo, hi = min(lo, 0.9 * c.Om), max(hi, 1.1 * c.Om)
+    with run.stage("relay_branch", f"relay orbits of the pendulum (1) in Omega in "
+                   f"[{lo:g}, {hi:g}], the relays redesigned at each Omega") as st:
+        opts = ContinuationOptions(p_min=lo, p_max=hi, ds=0.02, ds_max=b["ds_max"],
+                                   max_time=st.cap(600.0))
+        rb = RB.relay_branch(c.values, A1=c.A1, omega0=c.Om, omega_range=(lo, hi),
+                             options=opts, recheck_periods=RECHECK_PERIODS)
+    c.branch_settings = {"range": [lo, hi], "ds": opts.ds, "ds_max": opts.ds_max,
+                         "note": b["note"],
+                         "recheck_periods": RECHECK_PERIODS,
+                         "thresholds_pct": list(RB.THRESHOLDS)}
+    run.say(f"relay branch: {rb.message}")
+    return rb
+
+
+def _check_branch(run: ProblemRun, c: SimpleNamespace) -> None:
+    """Every orbit of the branch by simulation, against the linear plant's exact orbit
+    and the design rule; the design point against the errata."""
+    rb, rows = c.rb, c.rb.rows
+    run.claim("relay branch in Omega computed (both directions end at the range or at a "
+              "located end of the segment sequence)", rb.status == "success" and
+              bool(rows), rb.status, "success", note=rb.message)
+    if not rows:
+        return
+    same = all(r.get("sim_same_sequence", False) for r in rows)
+    t_err = max(r.get("sim_switch_time_error", np.inf) for r in rows)
+    p_err = max(r.get("sim_period_error", np.inf) for r in rows)
+    run.claim(f"relay branch: every orbit re-checked by event-driven simulation over "
+              f"{RECHECK_PERIODS} periods (same switching sequence, switching times)",
+              same and t_err <= 1e-8, t_err, 0.0, 1e-8,
+              f"{len(rows)} orbits; largest switching-time error (s)")
+    run.claim("relay branch: period by simulation", same and p_err <= 1e-8, p_err, 0.0,
+              1e-8, "largest |T_sim - T| (s)")
+    lin = [r for r in rows if r["omega_linear"] is not None]
+    gap_w = max((abs(r["omega_orbit"] / r["omega_linear"] - 1) for r in lin),
+                default=np.inf)
+    gap_a = max((abs(r["A_orbit"] / r["A_linear"] - 1) for r in lin), default=np.inf)
+    run.claim("relay branch: pendulum orbit = linear-plant orbit (6) in frequency "
+              "((3), (5) linearise (1) exactly)", len(lin) == len(rows) and gap_w <= 1e-8,
+              gap_w, 0.0, 1e-8, "largest relative difference; matrix exponentials")
+    run.claim("relay branch: pendulum orbit = linear-plant orbit (6) in amplitude",
+              len(lin) == len(rows) and gap_a <= 1e-8, gap_a, 0.0, 1e-8,
+              "largest relative difference")
+    path = max(max(abs(r["c1"] / d.c1 - 1), abs(r["c2"] / d.c2 - 1)) for r, d in (
+        (r, R.design(c.values, r["Omega"], c.A1)) for r in rows))
+    run.claim("relay branch: the relays are the design (13)-(16) at each Omega",
+              path <= 1e-9, path, 0.0, 1e-9, "largest relative difference of c1, c2")
+    start = min(rows, key=lambda r: abs(r["Omega"] - c.Om))
+    run.check(f"relay branch: orbit frequency at the design Omega = {c.Om:g} (errata "
+              f"{ERRATA_OMEGA_ORBIT})", start["omega_orbit"], ERRATA_OMEGA_ORBIT, 5e-5,
+              "half a unit of the printed last digit", relative=False, kind="paper",
+              inputs=tuple(c.values) + ("Omega", "A1"))
+
+
+def _crossings(c: SimpleNamespace) -> list[dict]:
+    """The DF-error crossings of the branch, each with the rows on both sides."""
+    rows = c.rb.rows
+    out = []
+    for s in c.rb.special_points:
+        if not s["kind"].startswith("DF_ERROR_"):
+            continue
+        k = next(i for i in range(1, len(rows)) if rows[i]["Omega"] >= s["Omega"])
+        out.append(s | {"threshold": float(s["kind"][9:-1]), "before": rows[k - 1],
+                        "after": rows[k], "row": k})
+    return out
+
+
+def _tabulate_branch(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The branch (one row per orbit) and where the DF error passes 1, 5, 10 %."""
+    rows, rb = c.rb.rows, c.rb
+    lo, hi = c.branch_settings["range"]
+    cross = _crossings(c)
+    marks: dict[int, list[str]] = {}
+    for x in cross:
+        marks.setdefault(x["row"], []).append(f"{x['threshold']:g} % at {x['Omega']:.4g}")
+    bt = run.table("relay_branch", "Relay orbits of the pendulum (1) in the design "
+                   f"frequency $\\Omega$ over [{lo:g}, {hi:g}] rad/s, the relays redesigned "
+                   f"by (13)-(16) at each $\\Omega$ for $A_1 = {c.A1:g}$ rad, beside the "
+                   "exact orbit of the linear plant (6) and the describing-function "
+                   f"prediction ({run.inputs(SECT4)})",
+                   [Column("Omega", "rad/s", ".6g", tex=r"$\Omega$"), Column("c1", "", ".6g"),
+                    Column("c2", "", ".6g"),
+                    Column("omega_orbit", "rad/s", ".6g", tex=r"$\omega_{\mathrm{orbit}}$"),
+                    Column("A_orbit", "rad", ".6g", tex=r"$A_{\mathrm{orbit}}$"),
+                    Column("omega_linear", "rad/s", ".6g", tex=r"$\omega_{\mathrm{lin}}$"),
+                    Column("omega_df", "rad/s", ".6g", tex=r"$\omega_{\mathrm{DF}}$"),
+                    Column("A_df", "rad", ".6g", tex=r"$A_{\mathrm{DF}}$"),
+                    Column("df_error_pct", "%", ".4g", tex=r"DF error $\omega$"),
+                    Column("df_amplitude_error_pct", "%", ".4g", tex="DF error $A$"),
+                    Column("stable"), Column("DF error passes")],
+                   notes=("Each orbit by multi-segment collocation (four segments, "
+                          "saltation multipliers) and re-checked by event-driven "
+                          f"simulation over {RECHECK_PERIODS} periods. DF error = "
+                          "|orbit - prediction| / prediction; the DF predicts "
+                          "$\\omega = \\Omega$, $A = A_1$. Last column: the threshold "
+                          "passed between this row and the one above, at the interpolated "
+                          "$\\Omega$."), key=1)
+    for i, r in enumerate(rows):
+        bt.add(r["Omega"], r["c1"], r["c2"], r["omega_orbit"], r["A_orbit"],
+               r["omega_linear"], r["omega_df"], r["A_df"], r["df_error_pct"],
+               r["df_amplitude_error_pct"], r["stable"], "; ".join(marks.get(i, [])))
+    ct = run.table("relay_branch_crossings", "Where the describing-function frequency "
+                   f"error passes 1, 5 and 10 % along the relay branch ($A_1 = {c.A1:g}$ "
+                   f"rad, $\\Omega$ in [{lo:g}, {hi:g}] rad/s; {run.inputs(SECT4)})",
+                   [Column("threshold", "%", ".3g"),
+                    Column("Omega", "rad/s", ".5g", tex=r"$\Omega$ (interpolated)"),
+                    Column("Omega below", "rad/s", ".6g", tex=r"$\Omega$ before"),
+                    Column("error below", "%", ".4g", tex="error before"),
+                    Column("Omega above", "rad/s", ".6g", tex=r"$\Omega$ after"),
+                    Column("error above", "%", ".4g", tex="error after"),
+                    Column("stable")],
+                   notes=("Linear interpolation of the DF frequency error between the two "
+                          "orbits of the branch around each crossing. A threshold the "
+                          "branch never passes in this range has no row; the range of "
+                          "the error: "
+                          f"{min(r['df_error_pct'] for r in rows):.3g} to "
+                          f"{max(r['df_error_pct'] for r in rows):.3g} %." if rows else
+                          "No orbit: " + rb.message), key=1)
+    for x in cross:
+        ct.add(x["threshold"], x["Omega"], x["before"]["Omega"], x["before"]["df_error_pct"],
+               x["after"]["Omega"], x["after"]["df_error_pct"], x["after"]["stable"])
+
+
+def _draw_branch(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The DF error along the relay branch."""
+    if not c.rb.rows:
+        return
+    lo, hi = c.branch_settings["range"]
+    run.figure("fig10_relay_branch", lambda: _branch_figure(c),
+               "The describing function's error along the branch of relay orbits of the "
+               "pendulum (1) in the design frequency $\\Omega$ (relays redesigned by "
+               f"(13)-(16) at each $\\Omega$, $A_1 = {c.A1:g}$ rad; $\\Omega$ from {lo:g} "
+               f"to {hi:g} rad/s with arclength steps up to {c.branch_settings['ds_max']:g}, "
+               f"{c.branch_settings['note']}): (a) the frequency error "
+               "$|\\omega_{\\mathrm{orbit}} - \\Omega| / \\Omega$, (b) the amplitude error "
+               "$|A_{\\mathrm{orbit}} - A_1| / A_1$, in per cent; stable orbits solid, "
+               "unstable dashed, the levels of 1, 5 and 10 per cent dotted, the design "
+               "point and the points where the frequency error passes them marked.")
+
+
+def _branch_figure(c: SimpleNamespace):
+    from workbench.plotting import figure, mark_point, plot_segments
+
+    rows = c.rb.rows
+    om = [r["Omega"] for r in rows]
+    stable = [r["stable"] for r in rows]
+    fig, ax = figure(1, 2, "page", 2.6)
+    for a, key, title in ((ax[0, 0], "df_error_pct", "(a) frequency error"),
+                          (ax[0, 1], "df_amplitude_error_pct", "(b) amplitude error")):
+        plot_segments(a, om, [r[key] for r in rows], stable, label="relay orbits")
+        for thr in RB.THRESHOLDS:
+            a.axhline(thr, color="0.5", lw=0.6, ls=":")
+            a.annotate(f"{thr:g} %", (1.0, thr), xycoords=("axes fraction", "data"),
+                       xytext=(-2, 2), textcoords="offset points", ha="right",
+                       fontsize=6, color="0.4")
+        vals = [r[key] for r in rows]
+        if max(vals) > 20 * min(vals):
+            a.set_yscale("log")
+        a.set_xlabel(r"$\Omega$ [rad/s]")
+        a.set_ylabel("DF error [%]")
+        a.set_title(title)
+    d = min(rows, key=lambda r: abs(r["Omega"] - c.Om))
+    mark_point(ax[0, 0], d["Omega"], d["df_error_pct"], "UZ",
+               f"design $\\Omega$ = {d['Omega']:g}", xytext=(4, -10))
+    for x in _crossings(c):
+        mark_point(ax[0, 0], x["Omega"], x["threshold"], "UZ",
+                   f"{x['threshold']:g} %: $\\Omega$ = {x['Omega']:.3g}")
+    ax[0, 0].legend(loc="upper left", fontsize=6)
+    return fig
 
 
 def _draw(run: ProblemRun, c: SimpleNamespace) -> None:

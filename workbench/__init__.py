@@ -39,6 +39,9 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     solve_orbit, refine_orbit              one periodic orbit by collocation
     poincare_orbit                         one periodic orbit by Poincare shooting
     simulate, simulation_diagram           time integration
+    HybridModel, continue_hybrid, ...      switched systems (workbench.hybrid): models
+                                           with switching surfaces and resets, their
+                                           periodic orbits and branches
     jacobian, charpoly_function, routh_array, stability_chart   linear stability
     solve, list_problems                   the named problems of the papers
     ContinuationOptions, CollocationOptions, NewtonOptions, ...  the options
@@ -80,6 +83,18 @@ _API = {
     "routh_array": "workbench.stability", "stability_chart": "workbench.stability",
     "simulate": "workbench.simulation", "simulation_diagram": "workbench.simulation",
     "envelope_time_constant": "workbench.simulation",
+    # switched (hybrid) systems: models with switching surfaces, event-driven runs,
+    # multi-segment periodic orbits, their re-check and their branches
+    "HybridModel": "workbench.hybrid", "Transition": "workbench.hybrid",
+    "HybridOrbit": "workbench.hybrid", "HybridOptions": "workbench.hybrid",
+    "relay_feedback": "workbench.hybrid", "two_relay_feedback": "workbench.hybrid",
+    "dead_zone_feedback": "workbench.hybrid", "coulomb_friction": "workbench.hybrid",
+    "impact_model": "workbench.hybrid", "continue_hybrid": "workbench.hybrid",
+    "simulate_hybrid": "workbench.hybrid:simulate",
+    "hybrid_orbit_from_simulation": "workbench.hybrid:orbit_from_simulation",
+    "hybrid_orbit_from_guess": "workbench.hybrid:orbit_from_guess",
+    "recheck_hybrid": "workbench.hybrid:recheck",
+    "hybrid_multipliers_fd": "workbench.hybrid:poincare_multipliers",
     # options
     "ContinuationOptions": "workbench.continuation",
     "CollocationOptions": "workbench.collocation", "NewtonOptions": "workbench.stability",

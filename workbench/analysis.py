@@ -379,11 +379,16 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
     model : Model
     parameter : str
         The continued parameter.
-    start : HopfPoint, SpecialPoint, BranchPoint or OrbitResult
+    start : HopfPoint, SpecialPoint, BranchPoint, OrbitResult or HybridOrbit
         A Hopf point (branch switching onto the bifurcating cycles, the first orbit
         predicted from the normal form), a BPC or PD point (branch switching onto the
         other cycles there, or the doubled ones, :func:`switch_branch`), or an orbit to
-        continue from.
+        continue from.  A :class:`workbench.hybrid.HybridOrbit` (``model`` its
+        :class:`~workbench.hybrid.HybridModel`) is continued by
+        :func:`workbench.hybrid.continue_hybrid` with its segment sequence (the branch
+        ends where the sequence does: grazing, sliding, a vanishing segment);
+        ``collocation``, ``u``, ``amplitude``, ``dlam`` and ``adapt_every`` do not apply
+        to it.
     interval : (lo, hi)
         The range of ``parameter``; the start must lie in it.
     params : mapping, optional
@@ -411,6 +416,9 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
     lo, hi = _interval(interval)
     opts = _ranged(options, lo, hi)
     copts = collocation or col.CollocationOptions()
+    if type(start).__name__ == "HybridOrbit":        # no import of hybrid otherwise
+        return _continue_hybrid(model, parameter, start, (lo, hi), params, opts,
+                                direction, progress)
     if isinstance(start, cn.SpecialPoint) and start.kind in ("BPC", "PD"):
         return switch_branch(model, parameter, start, (lo, hi), params, options=opts,
                              direction=direction, adapt_every=adapt_every,
@@ -474,6 +482,49 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
         return _run(run, dirs)
     raise bad("start", type(start).__name__,
               "a HopfPoint, an HB or cycle SpecialPoint, a BranchPoint or an OrbitResult")
+
+
+def _continue_hybrid(model: Any, parameter: str, start: Any, interval: tuple,
+                     params: Mapping[str, Any] | None, opts: cn.ContinuationOptions,
+                     direction: int | str, progress) -> cn.BranchResult:
+    """Continue a hybrid orbit for :func:`continue_cycles`.
+
+    :func:`workbench.hybrid.continue_hybrid` in the one convention.
+    """
+    from . import hybrid as hy
+
+    lo, hi = interval
+    if not isinstance(model, hy.HybridModel):
+        raise bad("model", type(model).__name__, "the HybridModel of the hybrid start")
+    if start.segments is None or start.status != "success":
+        raise bad("start", start.status, "a converged hybrid orbit")
+    carried = start.segments.model
+    if carried is not model and carried.name != model.name:
+        raise bad("model", model.name, f"the model the start was computed on "
+                  f"({carried.name})")
+    if parameter not in model.parameters:
+        raise bad("parameter", parameter, "one of " + ", ".join(model.parameters))
+    k = model.parameters.index(parameter)
+    value = float(start.parameters[k])
+    if not lo <= value <= hi:
+        raise bad(f"start {parameter}", value, f"inside the interval [{lo:g}, {hi:g}]")
+    if params is not None:
+        asked = model.p_vector({**dict(params), parameter: value})
+        diff = [n for n, a, b in zip(model.parameters, asked, start.parameters,
+                                     strict=True) if not np.isclose(a, b, rtol=1e-12,
+                                                                    atol=0.0)]
+        if diff:
+            raise bad("params", {n: params.get(n) for n in diff},
+                      "the values the hybrid orbit was computed at (or params=None): "
+                      + ", ".join(f"{n} = {start.parameters[model.parameters.index(n)]:g}"
+                                  for n in diff))
+    dirs = _directions(direction)
+
+    def run(d: int) -> cn.BranchResult:
+        return hy.continue_hybrid(start, parameter, direction=d, options=opts,
+                                  param_scale=opts.param_scale, progress=progress)
+
+    return _run(run, dirs)
 
 
 def switch_branch(model: Model, parameter: str, start: cn.SpecialPoint, interval: Any,

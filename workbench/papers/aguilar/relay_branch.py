@@ -139,20 +139,44 @@ def start_orbit(values: Mapping[str, float], omega: float, A1: float,
 
 def relay_branch(values: Mapping[str, float] | None = None, *, A1: float = 0.005,
                  omega0: float = 12.0, omega_range: tuple[float, float] = (5.0, 30.0),
-                 options: Any = None, progress=None) -> RelayBranch:
+                 options: Any = None, recheck_periods: int = 0,
+                 progress=None) -> RelayBranch:
     """Continue the pendulum's relay orbits in the design frequency Omega.
 
     Over ``omega_range``, started at ``omega0`` and continued both ways, with the linear
     plant's exact orbit and the describing-function prediction at each point (module
-    notes).  Rows: Omega, c1, c2, omega_orbit, A_orbit, omega_linear, A_linear,
-    omega_df, A_df, df_error_pct (frequency), df_amplitude_error_pct, stable,
-    multipliers ([re, im]), q1_min, q1_max.  Special points: ``DF_ERROR_1%``, ``5%``,
-    ``10%`` (linear interpolation between rows) and the branch's own (USER, GRAZING,
-    ...); a grazing end is in the message of its direction.
+    notes).
 
-    Returns a :class:`RelayBranch`; its status is 'success' when both directions ended
-    at a bound or at a located end of the segment sequence (a GRAZING or SLIDING
-    point), else the status of the first failed direction.
+    Parameters
+    ----------
+    values : mapping, optional
+        The Aguilar model's parameter values (default: its defaults).
+    A1 : float
+        The design amplitude of y, fixed along the branch.
+    omega0 : float
+        The design frequency of the start orbit (inside ``omega_range``).
+    omega_range : (float, float)
+        The range of Omega.
+    options : ContinuationOptions, optional
+        Default: ``p_min``/``p_max`` the range, ds 0.02, ds_max 0.1, 300 s per direction.
+    recheck_periods : int
+        When > 0, every orbit is re-checked by event-driven simulation
+        (:func:`workbench.hybrid.recheck`) over this many periods; its row gets
+        ``sim_same_sequence``, ``sim_switch_time_error`` and ``sim_period_error`` (s).
+    progress : callable, optional
+        One line per continuation step.
+
+    Returns
+    -------
+    RelayBranch
+        Rows: Omega, c1, c2, omega_orbit, A_orbit, omega_linear, A_linear, omega_df,
+        A_df, df_error_pct (frequency), df_amplitude_error_pct, stable, multipliers
+        ([re, im]), q1_min, q1_max (and the re-check fields).  Special points:
+        ``DF_ERROR_1%``, ``5%``, ``10%`` (linear interpolation between rows) and the
+        branch's own (USER, GRAZING, ...); a grazing end is in the message of its
+        direction.  Status 'success' when both directions ended at a bound or at a
+        located end of the segment sequence (a GRAZING or SLIDING point), else the
+        status of the first failed direction.
     """
     from ...continuation import ContinuationOptions
 
@@ -162,6 +186,9 @@ def relay_branch(values: Mapping[str, float] | None = None, *, A1: float = 0.005
         raise bad("omega_range", omega_range, f"0 < lo < omega0 = {omega0:g} < hi")
     if not A1 > 0:
         raise bad("A1", A1, "an amplitude > 0")
+    if isinstance(recheck_periods, bool) or not isinstance(recheck_periods, int) \
+            or recheck_periods < 0:
+        raise bad("recheck_periods", recheck_periods, "an integer >= 0")
     o0 = start_orbit(values, omega0, A1)
     if o0.status != "success":
         return RelayBranch(status=o0.status, message=f"no start orbit at Omega = {omega0:g}:"
@@ -178,8 +205,16 @@ def relay_branch(values: Mapping[str, float] | None = None, *, A1: float = 0.005
         for pt in br.points:
             if pt is None:
                 continue
+            key = round(pt.value, 12)
+            if key in rows:         # the start, in both directions
+                continue
             o = pt.orbit()
-            rows[round(pt.value, 12)] = _row(values, A1, pt.value, o)
+            rows[key] = _row(values, A1, pt.value, o)
+            if recheck_periods:
+                chk = hy.recheck(o, periods=recheck_periods)
+                rows[key].update(sim_same_sequence=bool(chk["same_sequence"]),
+                                 sim_switch_time_error=float(chk["switch_time_error"]),
+                                 sim_period_error=float(chk["period_error"]))
     table = [rows[k] for k in sorted(rows)]
     specials = _thresholds(table)
     for br in branches:
