@@ -257,3 +257,91 @@ def test_relay_branch_of_the_linear_plant_ends_at_a_grazing():
     assert ex2.status == "success"
     assert abs(ex2.period - last["period"]) < 1e-8 * last["period"]
     assert ex2.transversality < 1e-4 * ex.transversality
+
+
+def test_continue_cycles_accepts_a_hybrid_start(hyst):
+    """wb.continue_cycles dispatches a hybrid orbit to continue_hybrid in the one
+    convention: both ways within the interval, against the closed form."""
+    import workbench as wb
+
+    m, o = hyst
+    br = wb.continue_cycles(m, "eps", o, (0.1, 1.0), direction="both",
+                            options=wb.ContinuationOptions(ds=0.05, ds_max=0.2,
+                                                           max_time=60))
+    assert br.status == "success", br.message
+    eps = np.array([r["eps"] for r in br.rows])
+    assert eps.min() == pytest.approx(0.1) and eps.max() == pytest.approx(1.0)
+    assert np.all(np.diff(eps) > 0)           # joined through the start, once
+    err = max(abs(r["period"] - hysteresis_period(1.0, 2.0, 1.5, r["eps"]))
+              for r in br.rows)
+    assert err < 1e-9
+    with pytest.raises(InputError, match="params"):
+        wb.continue_cycles(m, "eps", o, (0.1, 1.0), {"a": 2.0})
+    with pytest.raises(InputError, match="start eps"):
+        wb.continue_cycles(m, "eps", o, (0.5, 1.0))
+    with pytest.raises(InputError, match="parameter"):
+        wb.continue_cycles(m, "zeta", o, (0.1, 1.0))
+
+
+def test_workbench_continue_on_a_model_file_with_switching_surfaces(cli, tmp_path):
+    """`workbench continue` on examples/relay_first_order.py: the first orbit from the
+    file's simulation start, the branch both ways, its table and figure, exit 0; the
+    periods and amplitudes against the closed form of the file's docstring."""
+    import json
+    from pathlib import Path
+
+    ex = Path(__file__).resolve().parent.parent / "examples" / "relay_first_order.py"
+    out = tmp_path / "out"
+    r = cli("continue", str(ex), "--param", "eps", "--range", "0.1", "2.5", "--set",
+            "c=1.5", "--out", str(out), "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "success" and s["start"]["period"] == pytest.approx(
+        hysteresis_period(1.0, 2.0, 1.5, 0.3), rel=1e-10)
+    eps = np.array([row["eps"] for row in s["rows"]])
+    assert eps.min() == pytest.approx(0.1) and eps.max() == pytest.approx(2.5)
+    for row in s["rows"]:
+        T = hysteresis_period(1.0, 2.0, 1.5, row["eps"])
+        # the corrector stops at a residual of 1e-10 (ContinuationOptions.tol), which
+        # leaves about 1e-9 of the period on the shortest orbits
+        assert abs(row["period"] - T) < 1e-8 * T
+        assert abs(row["x_max"] - row["eps"]) < 1e-9 and abs(row["x_min"] + row["eps"]) < 1e-9
+    for ext in ("csv", "md", "tex"):
+        assert (out / f"branch.{ext}").exists()
+    assert (out / "branch.pdf").exists() and (out / "branch.png").exists()
+    assert all(c["outcome"] == "passed" for c in s["checks"])
+    for args, needle in ((["--set", "eps=1"], "--set"), (["--mode", "up"], "--mode"),
+                         (["--depth", "1"], "--depth")):
+        r = cli("continue", str(ex), "--param", "eps", "--range", "0.1", "2.5", *args,
+                "--out", str(tmp_path / "bad"), cwd=tmp_path)
+        lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+        assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
+
+
+def test_workbench_continue_from_the_guess_of_a_model_file(cli, tmp_path):
+    """A model file whose start() is a guess (segment sequence, durations, a rough
+    triangle wave): no simulation, Newton converges it to the closed-form orbit."""
+    import json
+    import textwrap
+    from pathlib import Path
+
+    ex = Path(__file__).resolve().parent.parent / "examples" / "relay_first_order.py"
+    f = tmp_path / "guess.py"
+    f.write_text(ex.read_text() + textwrap.dedent('''
+
+        def start():
+            def x(t):            # -eps -> eps in 0.25 s, back in 0.25 s (T is 0.405)
+                return [-0.3 + 2.4 * t if t < 0.25 else 0.3 - 2.4 * (t - 0.25)]
+            return {"sequence": [("u+", "y-eps"), ("u-", "y+eps")],
+                    "durations": [0.25, 0.25], "x": x}
+        '''))
+    out = tmp_path / "out"
+    r = cli("continue", str(f), "--param", "eps", "--range", "0.2", "0.6", "--no-figures",
+            "--out", str(out), "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["settings"]["start"]["from"] == "guess"
+    assert s["start"]["period"] == pytest.approx(hysteresis_period(1.0, 2.0, 1.5, 0.3),
+                                                 rel=1e-10)
+    assert [r_["eps"] for r_ in s["rows"]][0] == pytest.approx(0.2)

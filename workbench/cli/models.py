@@ -12,7 +12,11 @@ Every numerical option defaults to None, which means the default of its option c
 manifest records the values used.
 
 The file defines ``model()`` returning a :class:`~workbench.models.base.Model` (see
-``examples/bautin.py``).  The command is :func:`workbench.analysis.analyse` plus
+``examples/bautin.py``), or a :class:`~workbench.hybrid.HybridModel` with switching
+surfaces (``examples/relay_first_order.py``): its first periodic orbit from a simulation
+(``--x0``, ``--mode``, ``--transient`` or the file's ``start()``) or the file's guess, its
+branch continued both ways in ``--param`` (:func:`cmd_continue_hybrid`).  For a smooth
+model the command is :func:`workbench.analysis.analyse` plus
 :func:`continuation_result`, which turns the analysis into a results folder like a
 named problem's (tables, bifurcation diagram, summary.json, manifest.json).
 """
@@ -286,11 +290,13 @@ def cmd_continue(args) -> int:
     from .. import analysis as A
     from ..collocation import CollocationOptions
     from ..continuation import ContinuationOptions
-    from ..models.base import load_model
+    from ..models.base import Model, load_model
     from ..problem import write
 
     t0 = time.perf_counter()
-    model = load_model(args.file)
+    model = load_model(args.file, hybrid=True)
+    if not isinstance(model, Model):            # a model with switching surfaces
+        return cmd_continue_hybrid(args, model, t0)
     model.parameters.index(args.param)
     lo, hi = (as_float("--range", v) for v in args.range)
     if not lo < hi:
@@ -332,12 +338,293 @@ def cmd_continue(args) -> int:
     return 0 if res.success else 1
 
 
+# ------------------------------------------------------------- models with switching
+def _hybrid_sets(items, model, continued: str) -> dict[str, float]:
+    """``--set name=value`` against a hybrid model's parameter names."""
+    out = {}
+    for item in items or []:
+        name, eq, val = str(item).partition("=")
+        name = name.strip()
+        if not eq or name not in model.parameters:
+            raise bad("--set", item, "NAME=VALUE with NAME one of "
+                      + ", ".join(model.parameters))
+        if name == continued:
+            raise bad("--set", item, f"no value: {continued} is the continued parameter; "
+                      "give its interval with --range LO HI")
+        out[name] = as_float("--set", val)
+    return out
+
+
+def _hybrid_start(args, model) -> dict:
+    """Where the first hybrid orbit comes from, validated: the file's ``start()`` (a
+    simulation or a guess), ``--x0``, ``--mode`` and ``--transient`` overriding the
+    simulation's."""
+    build = getattr(model, "file_start", None)
+    spec = dict(build() or {}) if callable(build) else {}
+    given = args.x0 is not None or args.mode is not None or args.transient is not None
+    if "sequence" in spec and not given:          # a guess: no simulation
+        seq = []
+        for k in spec["sequence"]:
+            key = tuple(k)
+            if key not in model.transitions:
+                raise bad("start()['sequence']", list(k), "(mode, surface) pairs of the "
+                          "model's transitions: " + ", ".join(map(str, model.transitions)))
+            seq.append(model.transitions[key])
+        return {"from": "guess", "sequence": seq, "durations": list(spec["durations"]),
+                "x": spec["x"]}
+    x0 = (_floats("--x0", args.x0, model.nx, model.states) if args.x0 is not None else
+          [float(v) for v in spec.get("x0", [0.0] * model.nx)])
+    mode = args.mode if args.mode is not None else spec.get("mode", model.modes[0])
+    if mode not in model.modes:
+        raise bad("--mode", mode, "one of " + ", ".join(model.modes))
+    t_tr = (check_positive("--transient", args.transient) if args.transient is not None
+            else float(spec.get("t_transient", 50.0)))
+    return {"from": "simulation", "x0": x0, "mode": mode, "t_transient": t_tr}
+
+
+def _first_orbit(model, start: dict, pv, hopts):
+    """The first hybrid orbit from :func:`_hybrid_start`'s answer, and its record."""
+    from .. import hybrid as hy
+
+    if start["from"] == "guess":
+        o = hy.orbit_from_guess(model, start["sequence"], start["durations"], start["x"],
+                                pv, hopts)
+        return o, {"from": "guess", "sequence": [[t.source, t.surface]
+                                                 for t in start["sequence"]],
+                   "durations": start["durations"]}
+    o = hy.orbit_from_simulation(model, start["x0"], start["mode"], pv,
+                                 t_transient=start["t_transient"], options=hopts)
+    return o, dict(start)
+
+
+def cmd_continue_hybrid(args, model, t0: float) -> int:
+    """``workbench continue`` on a model file whose ``model()`` is a HybridModel: the
+    first orbit from a simulation or the file's guess, its branch in ``--param``
+    (:func:`workbench.analysis.continue_cycles` with a hybrid start), every orbit
+    re-checked by event-driven simulation, the branch table and a figure."""
+    from .. import hybrid as hy
+    from ..analysis import continue_cycles
+    from ..continuation import ContinuationOptions
+    from ..problem import write
+
+    if args.param not in model.parameters:
+        raise bad("--param", args.param, "a parameter of the model: "
+                  + ", ".join(model.parameters))
+    lo, hi = (as_float("--range", v) for v in args.range)
+    if not lo < hi:
+        raise bad("--range", f"{args.range[0]} {args.range[1]}", "LO HI with LO < HI")
+    for flag, v in (("--depth", args.depth), ("--stop-period", args.stop_period),
+                    ("--stop-state", args.stop_state), ("--adapt", args.adapt)):
+        if v is not None:
+            raise bad(flag, v, "not given: it does not apply to a model with switching "
+                      "surfaces")
+    sets = _hybrid_sets(args.set, model, args.param)
+    cont: dict[str, Any] = {}
+    for flag, key in (("ds", "ds"), ("ds_max", "ds_max")):
+        if getattr(args, flag) is not None:
+            cont[key] = check_positive(f"--{flag.replace('_', '-')}", getattr(args, flag))
+    if "ds_max" in cont and "ds" not in cont:
+        cont["ds"] = min(ContinuationOptions().ds, cont["ds_max"])
+    if args.max_steps is not None:
+        cont["max_steps"] = check_int("--max-steps", args.max_steps, 1, 1_000_000)
+    if args.at:
+        stops = []
+        for item in args.at:
+            name, eq, values = str(item).partition("=")
+            if not eq or name.strip() != args.param:
+                raise bad("--at", item, f"{args.param}=V1,V2,...")
+            for v in values.split(","):
+                x = as_float("--at", v.strip())
+                if not lo <= x <= hi:
+                    raise bad("--at", item, f"values inside --range [{lo:g}, {hi:g}]")
+                stops.append(x)
+        cont["stops"] = tuple(sorted(set(stops)))
+    hk = {}
+    if args.ntst is not None:
+        hk["ntst"] = check_int("--ntst", args.ntst, 1, 10000)
+    if args.degree is not None:
+        hk["degree"] = check_int("--degree", args.degree, 1, 8)
+    hopts = hy.HybridOptions(**hk)
+    opts = ContinuationOptions(**cont)
+    folder_name = safe_name(f"continue-{model.name}")
+    out = Path(args.out) if args.out else RESULTS / folder_name
+    check_target(out)
+    start = _hybrid_start(args, model)
+    say = progress(f"continue {model.name}", args.quiet)
+    default = model.values[args.param]
+    value0 = default if lo <= default <= hi else lo
+    pv = model.p_vector({**sets, args.param: value0})
+    say(f"first orbit at {args.param} = {value0:g} (from a {start['from']})")
+    orbit, how = _first_orbit(model, start, pv, hopts)
+    br = None
+    if orbit.status == "success":
+        direction = "both" if lo < value0 < hi else (1 if value0 == lo else -1)
+        br = continue_cycles(model, args.param, orbit, (lo, hi), options=opts,
+                             direction=direction, progress=say)
+    src = Path(args.file).read_bytes()
+    settings = {"file": str(args.file), "file_sha256": hashlib.sha256(src).hexdigest(),
+                "param": args.param, "range": [lo, hi], "start": how,
+                "start_value": value0, "given": {**cont, **hk},
+                "hybrid": hopts.to_dict(), "continuation": opts.to_dict()}
+    res = hybrid_result(model, args.param, (lo, hi), orbit, br, sets, settings,
+                        figures=not args.no_figures,
+                        timings={"total": time.perf_counter() - t0})
+    folder = write(res, out, None, sets, False, sys.argv, figures=not args.no_figures)
+    report(res, folder, "")
+    return 0 if res.success else 1
+
+
+def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
+                  figures: bool = True, timings=None, recheck_periods: int = 3):
+    """A :class:`~workbench.problem.ProblemResult` of a hybrid branch.
+
+    Parameters
+    ----------
+    model : HybridModel
+    par : str
+        The continued parameter.
+    interval : (float, float)
+    orbit : HybridOrbit
+        The first orbit.
+    br : BranchResult or None
+        Its branch (None when the first orbit failed).
+    params : mapping
+        The parameter values given.
+    settings : mapping
+        Recorded in the manifest.
+    figures : bool
+        Record the figure.
+    timings : mapping, optional
+    recheck_periods : int
+        Every orbit is re-checked by event-driven simulation over this many periods.
+
+    Returns
+    -------
+    ProblemResult
+    """
+    import numpy as np
+
+    from .. import hybrid as hy
+    from ..core import jsonable
+    from ..floquet import nontrivial
+    from ..notation import literal, math
+    from ..problem import Check, ProblemResult, standard_checks_message
+    from ..report import Column, Table
+
+    mname = literal(model.name)
+    checks, rows, specials, sim = [], [], [], []
+    if br is not None:
+        rows = br.rows
+        specials = [s for s in br.special_points if s.kind != "BOUND"]
+        for pt in br.points:
+            sim.append(hy.recheck(pt.orbit(), periods=recheck_periods)
+                       if pt is not None else None)
+    done = [s for s in sim if s is not None]
+    if done:
+        same = all(s["same_sequence"] for s in done)
+        t_err = max(s["switch_time_error"] for s in done)
+        p_err = max(s["period_error"] for s in done)
+        checks += [
+            Check(f"every orbit re-checked by event-driven simulation over "
+                  f"{recheck_periods} periods: same switching sequence and switching "
+                  "times", same and t_err <= 1e-8, t_err, 0.0, 1e-8,
+                  f"{len(done)} orbits; largest switching-time error"),
+            Check("every orbit's period by simulation", same and p_err <= 1e-8, p_err,
+                  0.0, 1e-8, "largest |T_sim - T|")]
+        triv = max(float(r.get("trivial_error", np.inf)) for r in rows)
+        checks.append(Check("trivial multiplier of every orbit at 1 (saltation "
+                            "monodromy)", triv <= 1e-6, triv, 0.0, 1e-6))
+    bt = Table("branch", f"Periodic orbits of {mname} with switching in {math(par)}",
+               [Column(par, "", ".10g"), Column("period", "", ".10g"),
+                Column("segments")]
+               + [Column(f"{s} {e}", "", ".8g") for s in model.states
+                  for e in ("max", "min")]
+               + [Column("max |mu|", "", ".6g", tex=r"$\max|\mu|$ nontrivial"),
+                  Column("stable"), Column("sim. switch time error", "", ".2g"),
+                  Column("point")],
+               notes="Each orbit by multi-segment collocation (one mesh per smooth "
+               "segment, the switches as events); multipliers of the monodromy matrix "
+               "with saltation matrices; the last numeric column: event-driven "
+               f"simulation over {recheck_periods} periods against the orbit.")
+    for r, s in zip(rows, sim, strict=True):
+        nt = nontrivial(np.asarray(r["multipliers"]))
+        bt.add(r[par], r["period"], len(r["durations"]),
+               *[r.get(f"{st}_{e}") for st in model.states for e in ("max", "min")],
+               float(np.max(np.abs(nt))) if nt.size else None, r.get("stable"),
+               s["switch_time_error"] if s else None, r.get("special") or "")
+    sp = Table("special_points", f"Special points of {mname} in {math(par)}",
+               [Column("kind"), Column(par, "", ".10g"), Column("note")])
+    for s in specials:
+        sp.add(s.kind, s.parameter, s.note)
+    if br is None:
+        status, message = orbit.status, f"no first orbit: {orbit.message}"
+    else:
+        status, message = br.status, br.message
+        if status in ("success", "structure_mismatch"):   # an end the branch located
+            st_, msg = standard_checks_message(checks)
+            status, message = st_, f"{br.message}; {msg}"
+        else:
+            message += "; " + standard_checks_message(checks)[1]
+    summary = jsonable({
+        "model": model.name, "parameter": par, "range": list(interval),
+        "start": {"status": orbit.status, "period": orbit.period,
+                  "sequence": [[t.source, t.surface] for t in orbit.sequence]},
+        "branch_status": br.status if br is not None else None,
+        "rows": [{par: r[par], "period": r["period"], "durations": r["durations"],
+                  "multipliers": [[float(m.real), float(m.imag)]
+                                  for m in np.asarray(r["multipliers"])],
+                  "stable": r["stable"],
+                  **{f"{st}_{e}": r[f"{st}_{e}"] for st in model.states
+                     for e in ("max", "min")}} for r in rows],
+        "special_points": [{"kind": s.kind, par: s.parameter, "note": s.note}
+                           for s in specials]})
+    figs, caps = {}, {}
+    if figures and rows:
+        figs["branch"] = lambda: _hybrid_figure(model, par, rows, specials)
+        caps["branch"] = (f"Periodic orbits of {mname} with switching in {math(par)}: (a) "
+                          f"the period, (b) the maximum and minimum of {math(model.states[0])}"
+                          " over the orbit; stable solid, unstable dashed, special points "
+                          "marked with their kind.")
+    return ProblemResult(
+        status=status, message=message, name=f"continue-{model.name}", summary=summary,
+        tables=[sp, bt], figures=figs, captions=caps, checks=checks,
+        params=dict(model.values) | dict(params), settings=dict(settings),
+        conventions={"multipliers": "of the monodromy matrix with saltation matrices; "
+                     "the trivial one included", "stable": "all non-trivial |mu| < 1"},
+        tolerances={"newton": settings.get("hybrid", {}).get("tol")},
+        timings=dict(timings or {}))
+
+
+def _hybrid_figure(model, par, rows, specials):
+    """The period and the first state's range along a hybrid branch."""
+    from ..plotting import figure, mark_point, plot_segments
+
+    x = [r[par] for r in rows]
+    st = [r["stable"] for r in rows]
+    s0 = model.states[0]
+    fig, ax = figure(1, 2, "page", 2.4)
+    plot_segments(ax[0, 0], x, [r["period"] for r in rows], st, label="period")
+    plot_segments(ax[0, 1], x, [r[f"{s0}_max"] for r in rows], st, label="max")
+    plot_segments(ax[0, 1], x, [r[f"{s0}_min"] for r in rows], st, label="min", lw=0.8)
+    for s in specials:
+        r = rows[s.index]
+        mark_point(ax[0, 0], r[par], r["period"], s.kind, s.kind)
+    for a, ylab, title in ((ax[0, 0], "period", "(a) period"),
+                           (ax[0, 1], s0, f"(b) {s0} over the orbit")):
+        a.set_xlabel(par)
+        a.set_ylabel(ylab)
+        a.set_title(title)
+    ax[0, 1].legend(loc="best", fontsize=6)
+    return fig
+
+
 def add(sub) -> None:
     """Register ``continue``."""
     p = sub.add_parser("continue", help="the bifurcation diagram of a model file: "
                        "equilibria, branch switching, cycles (Hopf, fold, branch points; "
                        "folds, branch points, period doublings of cycles)")
-    p.add_argument("file", help="a .py file defining model() (see examples/bautin.py)")
+    p.add_argument("file", help="a .py file defining model() (see examples/bautin.py; "
+                   "with switching surfaces examples/relay_first_order.py)")
     p.add_argument("--param", required=True, help="the parameter to continue")
     p.add_argument("--range", required=True, nargs=2, metavar=("LO", "HI"),
                    help="its interval")
@@ -366,6 +653,11 @@ def add(sub) -> None:
                    "ContinuationOptions)")
     p.add_argument("--max-steps", type=int, help="points per branch (default: "
                    "ContinuationOptions)")
+    p.add_argument("--mode", help="a model with switching surfaces: the mode the first "
+                   "simulation starts in (default: the file's start() or the first mode)")
+    p.add_argument("--transient", type=float, metavar="T", help="a model with switching "
+                   "surfaces: simulated time before the orbit is read off (default: the "
+                   "file's start() or 50)")
     p.add_argument("--no-figures", action="store_true", help="write no figures (faster)")
     p.add_argument("--out", help="results folder (default results/continue-MODEL)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -510,13 +510,18 @@ def _user_error(path: Path, exc: BaseException) -> str:
     return f"model file {path.name}{at}: {type(exc).__name__}: {reason}".rstrip(": ")
 
 
-def load_model(path: str | Path, **kwargs: Any) -> Model:
+def load_model(path: str | Path, *, hybrid: bool = False, **kwargs: Any) -> Model:
     """Import a Python file and return the :class:`Model` its ``model(**kwargs)`` builds.
 
     Parameters
     ----------
     path : str or Path
         A ``.py`` file defining ``model()`` (see :meth:`Model.from_expressions`).
+    hybrid : bool
+        Accept a :class:`workbench.hybrid.HybridModel` too (a model with switching
+        surfaces, ``examples/relay_first_order.py``); the file's optional ``start()``
+        (where its first periodic orbit comes from) is then the model's
+        ``file_start`` attribute (None without one).
     **kwargs
         Passed to ``model()``.
 
@@ -551,9 +556,16 @@ def load_model(path: str | Path, **kwargs: Any) -> Model:
     except BaseException as exc:  # the user's code (sys.exit, BaseException): one line
         sys.modules.pop(modname, None)
         raise InputError(_user_error(path, exc)) from None
+    if hybrid and type(m).__name__ == "HybridModel":
+        from ..hybrid import HybridModel
+
+        if isinstance(m, HybridModel):
+            m.file_start = getattr(mod, "start", None)
+            return m
     if not isinstance(m, Model):
         raise InputError(f"model file {path.name}: model() returned "
-                         f"{type(m).__name__}, expected a workbench Model")
+                         f"{type(m).__name__}, expected a workbench Model"
+                         + (" or HybridModel" if hybrid else ""))
     return m
 
 
