@@ -182,6 +182,12 @@ def test_bad_input_names_the_argument(hyst):
         H.simulate(m, [0.0, 1.0], "u+", t_final=1.0)
     with pytest.raises(InputError, match="mode"):
         H.simulate(m, [0.0], "nowhere", t_final=1.0)
+    from workbench.papers.aguilar import relay_branch as RB
+
+    with pytest.raises(InputError, match="recheck_periods"):
+        RB.relay_branch(recheck_periods=-1)
+    with pytest.raises(InputError, match="omega_range"):
+        RB.relay_branch(omega0=12.0, omega_range=(13.0, 20.0))
     x, p = ca.SX.sym("x", 1), ca.SX.sym("p", 1)
     with pytest.raises(InputError, match="transitions\\[0\\].mode"):
         H.HybridModel("m", x, p, ["x"], ["a"], {"a": 1.0}, {"m": -x}, {"s": x},
