@@ -511,7 +511,7 @@ def _draw_branch(run: ProblemRun, c: SimpleNamespace) -> None:
 
 
 def _branch_figure(c: SimpleNamespace):
-    from workbench.plotting import figure, mark_point, plot_segments
+    from workbench.plotting import figure, mark_point, place_labels, plot_segments
 
     rows = c.rb.rows
     om = [r["Omega"] for r in rows]
@@ -532,12 +532,13 @@ def _branch_figure(c: SimpleNamespace):
         a.set_ylabel("DF error [%]")
         a.set_title(title)
     d = min(rows, key=lambda r: abs(r["Omega"] - c.Om))
-    mark_point(ax[0, 0], d["Omega"], d["df_error_pct"], "UZ",
-               f"design $\\Omega$ = {d['Omega']:g}", xytext=(4, -10))
+    mark_point(ax[0, 0], d["Omega"], d["df_error_pct"], "design", "")
+    items = [(d["Omega"], d["df_error_pct"], f"design {d['Omega']:g}")]
     for x in _crossings(c):
-        mark_point(ax[0, 0], x["Omega"], x["threshold"], "UZ",
-                   f"{x['threshold']:g} %: $\\Omega$ = {x['Omega']:.3g}")
-    ax[0, 0].legend(loc="upper left", fontsize=6)
+        mark_point(ax[0, 0], x["Omega"], x["threshold"], "UZ", "")
+        items.append((x["Omega"], x["threshold"], f"{x['threshold']:g} %: {x['Omega']:.3g}"))
+    place_labels(ax[0, 0], items)
+    ax[0, 0].legend(loc="lower right", fontsize=6)
     return fig
 
 
