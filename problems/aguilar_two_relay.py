@@ -57,9 +57,10 @@ IC = [3.1, 0.1, 0.0, 0.0]
 #: The relay branch in Omega (issue 26): its range and largest arclength step, full and
 #: fast; each orbit re-checked by simulation over this many periods.  Down to 4 with
 #: ds_max 0.1 the branch took 53 orbits and about 3 min (CPU 110 s with the re-checks at
-#: ds_max 0.25) and ends at a grazing at Omega = 4.61 (tests/test_hybrid.py): from 5 and
-#: with ds_max 0.25 the full run of every problem stays near 10 min.
-BRANCH = {"range": (5.0, 40.0), "ds_max": 0.25, "note": "the branch goes on below 5 to "
+#: ds_max 0.25: 172 s of this problem's 263 s) and ends at a grazing at Omega = 4.61
+#: (tests/test_hybrid.py): from 5 and with ds_max 0.5 the full run of every problem
+#: stays under 10 min (the crossings of 1, 5, 10 % are interpolated between orbits).
+BRANCH = {"range": (5.0, 40.0), "ds_max": 0.5, "note": "the branch goes on below 5 to "
           "a grazing at about 4.61 rad/s, left out for time"}
 BRANCH_FAST = {"range": (10.0, 14.0), "ds_max": 0.25, "note": "fast mode"}
 RECHECK_PERIODS = 2
