@@ -21,7 +21,10 @@ def test_one_thread_inside_restored_after():
         for f in fs:
             f(2)
         before = _counts()
-        assert before == [2] * len(fs)
+        # a library built for one thread keeps 1 (seen on a fresh install: a third
+        # OpenBLAS loaded by a dependency); the test needs one that took the 2
+        if 2 not in before:
+            pytest.skip("no loaded OpenBLAS accepts two threads here")
         with blas.single_threaded():
             assert _counts() == [1] * len(fs)
             with blas.single_threaded():            # nested: still one, nothing restored

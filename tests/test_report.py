@@ -21,7 +21,9 @@ def test_formats_have_units_caption_label_and_booktabs():
     assert r"\toprule" in tex and r"\midrule" in tex and r"\bottomrule" in tex
     assert r"\caption{A demo\_table \& 50\% caption}" in tex and r"\label{tab:demo}" in tex
     assert r"$k_{4}$ (\si{\per\second})" in tex and r"\num{27.2000}" in tex
-    assert r"a\_b" in tex
+    # a cell that reads as an identifier is typeset as one (issue 25, rule 1: no raw
+    # underscore reaches the reader)
+    assert r"$a_{b}$" in tex and "a_b" not in tex.replace("$a_{b}$", "")
     md = t.to_markdown()
     assert "| k4 [1/s] | name | ok |" in md and "| -- | c | no |" in md
     csv = t.to_csv()
