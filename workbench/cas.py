@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import casadi as ca
 import numpy as np
-import scipy.sparse as sp
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 
 class FastFunction:
@@ -39,6 +43,8 @@ class FastFunction:
         return [o.copy() for o in self._out]
 
     def csc(self, i: int, data: np.ndarray) -> sp.csc_matrix:
+        import scipy.sparse as sp  # on first use: an equilibrium run never loads it
+
         row, colind, shape = self._ccs[i]
         return sp.csc_matrix((data, row, colind), shape=shape)
 

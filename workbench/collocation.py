@@ -46,8 +46,6 @@ from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from .blas import single_threaded
 from .cas import FastFunction
@@ -520,6 +518,8 @@ class Linearisation:
                                rows[:, 0, :n].ravel(), gG[0], rows[:, 1, :n].ravel(), gG[1]])
         order, indices, indptr = sysm.reduced_pattern()
         m = N * n + 2
+        import scipy.sparse as sp  # the fallback only: an equilibrium run never loads it
+
         self._A = sp.csc_matrix((vals[order], indices, indptr), shape=(m, m))
 
     @property
@@ -529,6 +529,8 @@ class Linearisation:
         blocks on the diagonal, and the phase and border rows and (T, lambda) columns
         last)."""
         if self._lu is None:
+            import scipy.sparse.linalg as spla
+
             self._lu = spla.splu(self._A, permc_spec="NATURAL")
         return self._lu
 

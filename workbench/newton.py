@@ -29,7 +29,16 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
-import scipy.sparse.linalg as spla
+
+
+def splu(J: Any) -> Any:
+    """Sparse LU of ``J`` (``scipy.sparse.linalg.splu``, imported on first use).
+
+    An equilibrium run never loads scipy.sparse (about 0.3 s of start-up).
+    """
+    import scipy.sparse.linalg as spla
+
+    return spla.splu(J)
 
 
 class NewtonStop(Exception):
@@ -146,7 +155,7 @@ class ChordSolve:
     """
 
     def __init__(self, lu: Any = None, refactor: float = 0.95,
-                 factor: Callable[[Any], Any] = spla.splu):
+                 factor: Callable[[Any], Any] = splu):
         self.lu, self.refactor, self.factor = lu, refactor, factor
         self.chord = lu is not None
         self.prev = np.inf
@@ -194,7 +203,7 @@ class BroydenSolve(ChordSolve):
     """
 
     def __init__(self, lu: Any = None, refactor: float = 0.95,
-                 factor: Callable[[Any], Any] = spla.splu, max_factor: int = 3):
+                 factor: Callable[[Any], Any] = splu, max_factor: int = 3):
         super().__init__(lu, refactor, factor)
         self.steps: list[np.ndarray] = []
         self.max_factor = max_factor
