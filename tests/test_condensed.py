@@ -143,3 +143,28 @@ def test_the_determinant_sign_is_that_of_the_dense_jacobian(N, d):
                 sysm.compiled = condensed.AVAILABLE
     assert len(products[True]) == 1 and len(products[False]) == 1
     assert products[True] | products[False] <= {1.0, -1.0}
+
+
+def test_the_kernels_compile_where_no_cache_location_is_writable():
+    """A read-only install without a home directory: numba refuses ``cache=True``
+    (no cache locator), and the kernels are compiled uncached instead of failing the
+    import; they still solve (residual of a random 6x6 system)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import numba.core.caching as c\n"
+        "c.CacheImpl._locator_classes = []\n"          # no writable cache location
+        "import numpy as np\n"
+        "from numba.core.caching import NullCache\n"
+        "from workbench import condensed\n"
+        "assert isinstance(condensed._lu._cache, NullCache), condensed._lu._cache\n"
+        "rng = np.random.default_rng(1)\n"
+        "A = rng.standard_normal((6, 6)); b = rng.standard_normal(6)\n"
+        "F, piv, x = A.copy(), np.zeros(6, np.int64), b.copy()\n"
+        "condensed._lu(F, piv); condensed._lu_solve(F, piv, x)\n"
+        "print(np.abs(A @ x - b).max())\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert float(r.stdout) < 1e-12

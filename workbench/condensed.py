@@ -38,7 +38,22 @@ except ImportError:  # pragma: no cover - numba is a dependency; this is the fal
         return (lambda f: f) if not args or not callable(args[0]) else args[0]
 
 
-@njit(cache=True)
+def _compiled(f):
+    """Compile ``f`` with ``njit(cache=True)``, or without the cache where none is possible.
+
+    The machine code is kept on disk (``__pycache__`` next to this file, else numba's
+    user-wide cache or ``NUMBA_CACHE_DIR``), so only the first run ever compiles (about
+    1 s); later runs load it (about 0.1 s).  Where no cache location is writable (a
+    read-only install without a home directory) numba refuses ``cache=True`` with a
+    RuntimeError: the kernel is then compiled in each process.
+    """
+    try:
+        return njit(cache=True)(f)
+    except RuntimeError:
+        return njit(f)
+
+
+@_compiled
 def _eliminate(A, piv, rows, cols):
     """Eliminate the first ``cols`` columns of A in place, with partial pivoting.
 
@@ -68,13 +83,13 @@ def _eliminate(A, piv, rows, cols):
                     A[r, c] -= lrk * A[k, c]
 
 
-@njit(cache=True)
+@_compiled
 def _lu(A, piv):
     """In-place LU with partial pivoting of the square A; row swaps in piv."""
     _eliminate(A, piv, A.shape[0], A.shape[0])
 
 
-@njit(cache=True)
+@_compiled
 def _lu_solve(A, piv, b):
     """Solve in place with the factors of :func:`_lu` (b: vector)."""
     m = A.shape[0]
@@ -94,7 +109,7 @@ def _lu_solve(A, piv, b):
         b[r] = s / A[r, r]
 
 
-@njit(cache=True)
+@_compiled
 def interval_jacobians(A, f, fl, h, T, D):
     """Return the collocation Jacobian blocks J, JT and Jl.
 
@@ -120,7 +135,7 @@ def interval_jacobians(A, f, fl, h, T, D):
     return J, JT, Jl
 
 
-@njit(cache=True)
+@_compiled
 def factor(J, JT, Jl, pc, a0, ac, aG, E):
     """Factorise the condensed system.
 
@@ -240,7 +255,7 @@ def factor(J, JT, Jl, pc, a0, ac, aG, E):
     return LUc, pivc, BG, Phi, Psi, S, pivs, Wb, F, pivf, M
 
 
-@njit(cache=True)
+@_compiled
 def solve(LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, ac, E, b):
     """Solve the bordered collocation system for one right-hand side.
 
