@@ -50,8 +50,6 @@ from functools import lru_cache
 from typing import Any, Mapping
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from . import collocation as col
 from .blas import single_threaded
@@ -60,6 +58,7 @@ from .models.base import Model
 from .newton import attempt as _attempt
 from .newton import describe as _describe
 from .newton import failure as _failure
+from .newton import splu
 from .stability import HopfPoint, first_lyapunov, jacobian
 
 
@@ -417,6 +416,8 @@ class BranchProblem:
         H = np.concatenate([self.residual(z), [a @ (z - zp)]])
         if not jacobian:
             return H, None
+        import scipy.sparse as sp  # on first use: the dense equilibrium curve never needs it
+
         return H, sp.vstack([self.jacobian(z), sp.csr_matrix(a[None, :])], format="csc")
 
     def correct(self, zp: np.ndarray, a: np.ndarray, tol: float, max_iter: int,
@@ -436,12 +437,12 @@ class BranchProblem:
         A = self.bordered(z, a, z)[1]
         rhs = np.zeros(A.shape[0])
         rhs[-1] = 1.0
-        lu = spla.splu(A)
+        lu = splu(A)
         return lu.solve(rhs), lu
 
     def bordered_solve(self, z: np.ndarray, a: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """Solve [G_z; a^T] v = rhs at z."""
-        return spla.splu(self.bordered(z, a, z)[1]).solve(rhs)
+        return splu(self.bordered(z, a, z)[1]).solve(rhs)
 
     def record(self, z: np.ndarray, lin=None) -> dict: ...
     def snapshot(self, z: np.ndarray) -> BranchPoint: ...
@@ -495,31 +496,20 @@ class BranchProblem:
 
 
 class _DenseLU:
-    """LU factors of a small dense matrix (LAPACK getrf), with ``solve`` like SuperLU's;
-    an exactly singular or non-finite matrix raises LinAlgError."""
+    """A small dense matrix to solve with, with ``solve`` like SuperLU's (LAPACK gesv
+    through numpy, which factorises at each solve: at this size that costs less than
+    the wrappers of a kept factorisation, and it spares an equilibrium run the import of
+    scipy.linalg, about 0.3 s); an exactly singular or non-finite matrix raises
+    LinAlgError."""
 
     def __init__(self, A):
-        # LAPACK itself, as scipy.linalg.lu_factor / lu_solve call it: their wrappers
-        # cost more than the factorisation at this size
-        from scipy.linalg.lapack import dgetrf
-
         A = np.asarray(A, dtype=float)
         if not np.all(np.isfinite(A)):
             raise np.linalg.LinAlgError("non-finite matrix")
-        lu, piv, info = dgetrf(A)
-        if info < 0:
-            raise ValueError(f"illegal value in argument {-info} of the LU (getrf)")
-        self.lu = (lu, piv)
-        if np.any(np.diag(lu) == 0):
-            raise np.linalg.LinAlgError("exactly singular matrix")
+        self.A = A
 
     def solve(self, b):
-        from scipy.linalg.lapack import dgetrs
-
-        x, info = dgetrs(self.lu[0], self.lu[1], np.asarray(b, dtype=float))
-        if info != 0:
-            raise ValueError(f"illegal value in argument {-info} of the LU solve (getrs)")
-        return x
+        return np.linalg.solve(self.A, np.asarray(b, dtype=float))
 
 
 def _dense_fast(f):
@@ -570,6 +560,8 @@ class _CasadiProblem(BranchProblem):
         return self._eval(z)[0].copy()
 
     def jacobian(self, z):
+        import scipy.sparse as sp
+
         return sp.csc_matrix(self._eval(z)[1])
 
     def bordered(self, z, a, zp, jacobian=True):

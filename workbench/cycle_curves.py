@@ -34,8 +34,6 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from . import collocation as col
 from .cas import FastFunction
@@ -158,6 +156,9 @@ class CycleCurveProblem(BranchProblem):
         varies continuously along the curve): the fold's quadratic coefficient, which
         changes sign at a cusp of cycles.  (A normalisation by a parameter derivative
         G_b would fail there: at a cusp G_b may lie in the range of G_w.)"""
+        import scipy.sparse as sp  # here, not at the top: an equilibrium run never loads it
+        import scipy.sparse.linalg as spla
+
         H, Jd, Gvv = self._eval(z)
         Jz = self._f.csc(1, Jd)
         nw = self.nw
@@ -202,6 +203,9 @@ def _null_vectors(problem: CycleCurveProblem, z: np.ndarray, iterations: int = 3
     singular), unit length: bordered inverse iteration, [G_w r; l^T 0] (v, s) = (0, 1)
     with the borders refined to the current left and right vectors (MATCONT's
     bordering)."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
     nw = problem.nw
     Jz = problem.jacobian(z)
     Gw = Jz[:nw, :nw].tocsc()
