@@ -46,15 +46,16 @@ def git_commit(path: Path | None = None) -> dict[str, Any]:
     """Commit hash and dirty flag of the repository holding ``path`` (or the package)."""
     where = Path(path or Path(__file__).resolve().parent)
     try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=where, capture_output=True,
-                              text=True, timeout=10)
-        # results/ is what the workbench writes: re-solving does not make the code dirty
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
-                                ":/", ":(top,exclude)results"],
-                               cwd=where, capture_output=True, text=True, timeout=10)
-        if head.returncode != 0:
+        # one git call for both (the commit in the "# branch.oid" header line); results/
+        # is what the workbench writes: re-solving does not make the code dirty
+        st = subprocess.run(["git", "status", "--porcelain=v2", "--branch",
+                             "--untracked-files=no", "--", ":/", ":(top,exclude)results"],
+                            cwd=where, capture_output=True, text=True, timeout=10)
+        lines = st.stdout.splitlines()
+        oid = next((ln.split()[2] for ln in lines if ln.startswith("# branch.oid ")), None)
+        if st.returncode != 0 or oid is None or oid == "(initial)":
             return {"commit": None, "dirty": None, "note": "not a git checkout"}
-        return {"commit": head.stdout.strip(), "dirty": bool(dirty.stdout.strip())}
+        return {"commit": oid, "dirty": any(not ln.startswith("#") for ln in lines)}
     except (OSError, subprocess.SubprocessError):
         return {"commit": None, "dirty": None, "note": "git not available"}
 
