@@ -28,13 +28,49 @@ __all__ = ["EXT", "FORMATS", "Column", "Table", "atomic_folder", "check_target",
            "safe_name", "plain_name", "committed"]
 
 # ------------------------------------------------------------------------ provenance
+def _dist_info_versions(names: Iterable[str]) -> dict[str, str]:
+    """The installed versions of ``names`` read from their ``*.dist-info/METADATA``
+    (the ``Version:`` line that :func:`importlib.metadata.version` returns), found by
+    one directory listing per ``sys.path`` entry: importing importlib.metadata and its
+    search of every distribution cost about 0.3 s of a command's start-up."""
+    want = {re.sub(r"[-_.]+", "_", n).lower(): n for n in names}
+    out: dict[str, str] = {}
+    for entry in sys.path:
+        try:
+            listing = os.listdir(entry or ".")
+        except OSError:
+            continue
+        for d in listing:
+            if not d.endswith(".dist-info"):
+                continue
+            key = re.sub(r"[-_.]+", "_", d[:-len(".dist-info")].rsplit("-", 1)[0]).lower()
+            if key not in want or want[key] in out:
+                continue
+            try:
+                with open(os.path.join(entry or ".", d, "METADATA"), encoding="utf-8") as f:
+                    for line in f:
+                        if line.startswith("Version:"):
+                            out[want[key]] = line.split(":", 1)[1].strip()
+                            break
+                        if not line.strip():     # the end of the headers
+                            break
+            except OSError:
+                continue
+    return out
+
+
 def package_versions() -> dict[str, str]:
     """Versions of Python and the numerical stack."""
-    from importlib.metadata import PackageNotFoundError, version
-
+    pkgs = ("casadi", "numpy", "scipy", "cvxpy", "clarabel", "scs", "control",
+            "matplotlib", "iwp-workbench")
+    found = _dist_info_versions(pkgs)
     out = {"python": platform.python_version()}
-    for pkg in ("casadi", "numpy", "scipy", "cvxpy", "clarabel", "scs", "control",
-                "matplotlib", "iwp-workbench"):
+    for pkg in pkgs:
+        if pkg in found:
+            out[pkg] = found[pkg]
+            continue
+        from importlib.metadata import PackageNotFoundError, version  # egg-info, zips
+
         try:
             out[pkg] = version(pkg)
         except PackageNotFoundError:
