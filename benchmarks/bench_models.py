@@ -16,7 +16,9 @@ What is compared, for every zoo model (or the NAMEs given):
 * API: ``wb.analyse(model, P, x0, (LO, HI))`` in this process, on its defaults
   (the same answer as the CLI), timed from the loaded model.  Imports and the first-use
   costs of the process (numba's kernels, CasADi) are paid by an untimed warm-up
-  analysis of examples/bautin.py first, so this is the computation alone.
+  analysis of examples/bautin.py first (on numba's kernels, which a small model's
+  cycles in a fresh process do without: ``collocation.FALLBACK_WORK``), so this is the
+  computation alone, with the kernels from the first step.
 * API at AUTO's discretisation ("api_equal", models with an AUTO run): the same call
   with the cycles on AUTO's mesh: ``ntst`` = AUTO's NTST, ``degree`` = NCOL, the mesh
   equidistributed every IAD = 3 steps as AUTO does, and never refined
@@ -154,9 +156,15 @@ def warm_up():
 
     import workbench as wb
     import workbench.analysis  # noqa: F401
+    from workbench import collocation
 
     m = wb.load_model(str(ROOT / "examples" / "bautin.py"))
-    wb.analyse(m, "mu", np.zeros(2), (-0.5, 0.5))
+    budget, collocation.FALLBACK_WORK = collocation.FALLBACK_WORK, 0.0
+    try:        # on the kernels (a small model's cycles would not load numba otherwise)
+        wb.analyse(m, "mu", np.zeros(2), (-0.5, 0.5))
+    finally:
+        collocation.FALLBACK_WORK = budget
+    assert collocation._condensed is not None or not collocation._compiled_available()
 
 
 def api_run(path, d, equal=None, key="api"):

@@ -76,6 +76,33 @@ def _compiled_available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
+#: Work (sum of N n^2 over the linearisations) that the numpy/SuperLU algebra does in a
+#: process before the compiled kernels take over.  numba's first use costs about 1.2 s
+#: of CPU (its import, which imports scipy.linalg, and its CPU target's set-up at the
+#: first call, although the machine code comes from the on-disk cache), which is more
+#: than the whole cycle continuation of a small model costs without it (bautin: 0.56 s,
+#: 15 000 units; lorenz: 1.18 s, 110 000 units; ab: 7.1 s, 630 000 units at about
+#: 1.1e-5 s per unit).  The budget is counted in work, not time, so that a run gives the
+#: same numbers (to the last digit) on a loaded machine as on an idle one.
+FALLBACK_WORK = 150_000.0
+#: A linearisation at least this large (N n^2: 250 intervals of a 2-state model) uses
+#: the kernels at once.
+KERNEL_SIZE = 1000.0
+_fallback_done = [0.0]
+
+
+def _use_kernels(size: float) -> bool:
+    """Whether a linearisation of ``size`` = N n^2 uses the compiled kernels: numba
+    installed, and either already loaded, or the system large (``size`` at least
+    :data:`KERNEL_SIZE`: there the kernels' advantage per step is largest), or the
+    fallback's work budget (:data:`FALLBACK_WORK`) spent (the ski-rental rule: the
+    fallback's cost stays bounded by about numba's first-use cost)."""
+    if not _compiled_available():
+        return False
+    return (_condensed is not None or size >= KERNEL_SIZE
+            or _fallback_done[0] >= FALLBACK_WORK)
+
+
 # ----------------------------------------------------------------- Gauss-Legendre data
 @lru_cache(maxsize=16)
 def gauss_data(d: int) -> dict[str, np.ndarray]:
@@ -225,10 +252,23 @@ class Collocation:
         self._F_shared = _point_map(model, self._uu, None, ntst * degree)
         self.Ec = np.kron(self.gauss["E"][1:][None, :], np.eye(self.n))   # (n, dn)
         self._blocks: dict[int, FastFunction] = {}
-        #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
-        #: False: the numpy/SuperLU implementation of the same algebra
-        self.compiled = _compiled_available()
+        self._compiled: bool | None = None
         self._pc = None
+
+    @property
+    def compiled(self) -> bool:
+        """Factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
+        False: the numpy/SuperLU implementation of the same algebra (equal to rounding).
+        Unless set, the kernels are used once numba is loaded, for a large system
+        (:data:`KERNEL_SIZE`) or once the numpy algebra has done :data:`FALLBACK_WORK`
+        of work in this process (:func:`_use_kernels`)."""
+        if self._compiled is not None:
+            return self._compiled
+        return _use_kernels(self.N * self.n * self.n)
+
+    @compiled.setter
+    def compiled(self, value: bool) -> None:
+        self._compiled = bool(value)
 
     # -- per-interval blocks -------------------------------------------------------------
     def _point_jacobians(self, k: int) -> FastFunction:
@@ -500,6 +540,7 @@ class Linearisation:
             self._kernel = (LUc, pivc, BG, S, pivs, Wb, F, pivf, pc, self.ac,
                             sysm.gauss["E"])
             return
+        _fallback_done[0] += N * n * n          # the budget of _use_kernels
         self.Cc_inv = np.linalg.inv(J[:, :, n:])                # (N, dn, dn)
         # B = -Cc^-1 C0 (N, dn, n) and Gam = -Cc^-1 [g_T g_lambda] (N, dn, 2) in one product
         BG = -(self.Cc_inv @ np.concatenate([J[:, :, :n], JT[:, :, None], Jl[:, :, None]],
