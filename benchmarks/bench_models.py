@@ -16,7 +16,8 @@ What is compared, for every zoo model (or the NAMEs given):
 * API: ``wb.analyse(model, P, x0, (LO, HI))`` in this process, on its defaults
   (the same answer as the CLI), timed from the loaded model.  Imports and the first-use
   costs of the process (numba's kernels, CasADi) are paid by an untimed warm-up
-  analysis of examples/bautin.py first, so this is the computation alone.
+  analysis of examples/bautin.py and a first use of numba's kernels (used by systems of
+  at least ``collocation.KERNEL_SIZE``), so this is the computation alone.
 * API at AUTO's discretisation ("api_equal", models with an AUTO run): the same call
   with the cycles on AUTO's mesh: ``ntst`` = AUTO's NTST, ``degree`` = NCOL, the mesh
   equidistributed every IAD = 3 steps as AUTO does, and never refined
@@ -154,9 +155,12 @@ def warm_up():
 
     import workbench as wb
     import workbench.analysis  # noqa: F401
+    from workbench import collocation
 
     m = wb.load_model(str(ROOT / "examples" / "bautin.py"))
     wb.analyse(m, "mu", np.zeros(2), (-0.5, 0.5))
+    if collocation._compiled_available():        # the kernels' first use, paid here
+        collocation._kernels()
 
 
 def api_run(path, d, equal=None, key="api"):

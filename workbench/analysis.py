@@ -507,7 +507,7 @@ def _continue_hybrid(model: Any, parameter: str, start: Any, interval: tuple,
 
     def run(d: int) -> cn.BranchResult:
         return hy.continue_hybrid(start, parameter, direction=d, options=opts,
-                                  param_scale=opts.param_scale, progress=progress)
+                                  param_scale=opts.scale(), progress=progress)
 
     return _run(run, dirs)
 

@@ -46,8 +46,6 @@ from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from .blas import single_threaded
 from .cas import FastFunction
@@ -76,6 +74,23 @@ def _compiled_available() -> bool:
     import importlib.util
 
     return importlib.util.find_spec("numba") is not None
+
+
+#: A linearisation at least this large (N n^2: 250 intervals of a 2-state model) uses
+#: the compiled kernels; a smaller one the numpy/SuperLU algebra (equal to rounding).
+#: numba's first use costs about 1.2 s of CPU (its import, which imports scipy.linalg,
+#: and its CPU target's set-up at the first call, although the machine code comes from
+#: the on-disk cache), more than the whole cycle continuation of a small model costs
+#: without it (bautin 0.56 s, lorenz 1.18 s).  The choice depends on the system alone,
+#: never on what the process computed before, so a run gives the same numbers to the
+#: last digit alone or after other runs (``workbench solve all``).
+KERNEL_SIZE = 1000.0
+
+
+def _use_kernels(size: float) -> bool:
+    """Whether a linearisation of ``size`` = N n^2 uses the compiled kernels: numba
+    installed and the system at least :data:`KERNEL_SIZE`."""
+    return _compiled_available() and size >= KERNEL_SIZE
 
 
 # ----------------------------------------------------------------- Gauss-Legendre data
@@ -227,10 +242,22 @@ class Collocation:
         self._F_shared = _point_map(model, self._uu, None, ntst * degree)
         self.Ec = np.kron(self.gauss["E"][1:][None, :], np.eye(self.n))   # (n, dn)
         self._blocks: dict[int, FastFunction] = {}
-        #: factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
-        #: False: the numpy/SuperLU implementation of the same algebra
-        self.compiled = _compiled_available()
+        self._compiled: bool | None = None
         self._pc: tuple | None = None
+
+    @property
+    def compiled(self) -> bool:
+        """Factorise with the compiled kernels of :mod:`workbench.condensed` (numba);
+        False: the numpy/SuperLU implementation of the same algebra (equal to rounding).
+        Unless set, the kernels are used for a large system (:data:`KERNEL_SIZE`,
+        :func:`_use_kernels`)."""
+        if self._compiled is not None:
+            return self._compiled
+        return _use_kernels(self.N * self.n * self.n)
+
+    @compiled.setter
+    def compiled(self, value: bool) -> None:
+        self._compiled = bool(value)
 
     # -- per-interval blocks -------------------------------------------------------------
     def _point_jacobians(self, k: int) -> FastFunction:
@@ -522,6 +549,8 @@ class Linearisation:
                                rows[:, 0, :n].ravel(), gG[0], rows[:, 1, :n].ravel(), gG[1]])
         order, indices, indptr = sysm.reduced_pattern()
         m = N * n + 2
+        import scipy.sparse as sp  # the fallback only: an equilibrium run never loads it
+
         self._A = sp.csc_matrix((vals[order], indices, indptr), shape=(m, m))
 
     @property
@@ -531,6 +560,8 @@ class Linearisation:
         blocks on the diagonal, and the phase and border rows and (T, lambda) columns
         last)."""
         if self._lu is None:
+            import scipy.sparse.linalg as spla
+
             self._lu = spla.splu(self._A, permc_spec="NATURAL")
         return self._lu
 

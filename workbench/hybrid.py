@@ -119,6 +119,8 @@ class HybridModel:
                  fields: Mapping[str, ca.SX], surfaces: Mapping[str, ca.SX],
                  transitions: Sequence[Transition], reference: str = ""):
         self.name, self.reference = name, reference
+        #: a model file's start() (a simulation or a guess), set by load_model
+        self.file_start: Any = None
         self.x, self.p = x, p
         self.states, self.parameters = tuple(states), tuple(parameters)
         self.nx, self.np = int(x.numel()), int(p.numel())

@@ -561,7 +561,7 @@ def load_model(path: str | Path, *, hybrid: bool = False, **kwargs: Any) -> Mode
 
         if isinstance(m, HybridModel):
             m.file_start = getattr(mod, "start", None)
-            return m
+            return m  # type: ignore[return-value]  # hybrid=True asks for a HybridModel
     if not isinstance(m, Model):
         raise InputError(f"model file {path.name}: model() returned "
                          f"{type(m).__name__}, expected a workbench Model"
