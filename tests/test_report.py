@@ -163,3 +163,25 @@ def test_folder_page_is_a_page_to_work_from(tmp_path):
     assert "LMI, dead zone" in page and "lmi-dz" not in page.split("id='checks'")[0]
     if first:
         assert "id='stale'" in page and "commits behind the code" in page
+
+
+def test_commits_behind_counts_only_changes_of_the_code():
+    """A results folder is stale when a commit after it changed the code; a commit that
+    only adds results (or docs) is no change of the code."""
+    import subprocess
+    from pathlib import Path
+
+    from workbench.report import commits_behind
+
+    root = Path(__file__).resolve().parent.parent
+
+    def git(*a):
+        r = subprocess.run(["git", *a], cwd=root, capture_output=True, text=True)
+        return r.stdout.strip() if r.returncode == 0 else None
+
+    last_code = git("log", "-1", "--format=%H", "--", "workbench", "problems", "pyproject.toml")
+    if not last_code or not git("rev-parse", "--verify", "-q", last_code + "^"):
+        pytest.skip("not a git checkout with history")
+    assert commits_behind(last_code, root) == 0      # later commits change no code
+    assert commits_behind(last_code + "^", root) >= 1
+    assert commits_behind("not-a-commit", root) is None

@@ -97,14 +97,19 @@ def git_commit(path: Path | None = None) -> dict[str, Any]:
 
 
 def commits_behind(commit: str | None, path: Path | None = None) -> int | None:
-    """How many commits the code (HEAD of the repository holding ``path``) is ahead of
-    ``commit`` (a results folder's manifest commit): 0 when they are the same, None when
-    git or the commit is not available."""
+    """How many commits that change the code (``workbench/``, ``problems/``,
+    ``pyproject.toml``) lie between ``commit`` (a results folder's manifest commit) and
+    HEAD of the repository holding ``path``: 0 when none does (a later commit that only
+    adds the results is no change of the code), None when git or the commit is not
+    available."""
     if not commit:
         return None
     where = Path(path or Path(__file__).resolve().parent)
     try:
-        r = subprocess.run(["git", "rev-list", "--count", f"{commit}..HEAD"], cwd=where,
+        top = subprocess.run(["git", "rev-parse", "--show-toplevel"], cwd=where,
+                             capture_output=True, text=True, timeout=10).stdout.strip()
+        r = subprocess.run(["git", "rev-list", "--count", f"{commit}..HEAD", "--",
+                            "workbench", "problems", "pyproject.toml"], cwd=top or where,
                            capture_output=True, text=True, timeout=10)
     except (OSError, subprocess.SubprocessError):
         return None
