@@ -182,6 +182,10 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
         bb = t.get_window_extent(renderer)
         if bb.x0 < -1 or bb.y0 < -1 or bb.x1 > W + 1 or bb.y1 > H + 1:
             bad[6].append(f"{name}: text {t.get_text()!r} outside the figure")
+    for ax in fig.axes:             # units in parentheses, as in the tables
+        for lab in (ax.get_xlabel(), ax.get_ylabel()):
+            if re.search(r"\s\[[^\[\]]+\]$", lab):
+                bad[6].append(f"{name}: axis label {lab!r} gives its unit in brackets")
     for lg in _legends(fig):
         bb = lg.get_window_extent(renderer)
         if bb.x0 < -1 or bb.y0 < -1 or bb.x1 > W + 1 or bb.y1 > H + 1:

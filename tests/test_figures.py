@@ -148,3 +148,14 @@ def test_multi_panel_figures_get_letters(tmp_path):
     assert not review_figure(fig, "p").get(6)
     letters = sorted(t.get_text() for a in fig.axes for t in a.texts)
     assert letters == ["(a)", "(b)"]
+
+
+def test_units_in_axis_labels_go_in_parentheses(tmp_path):
+    fig, ax = plotting.figure(managed=False)
+    ax[0, 0].plot([0, 1], [0, 1])
+    ax[0, 0].set_xlabel("$t$ [s]")
+    ax[0, 0].set_ylabel("x[0]")                    # an index, not a unit: kept
+    assert any("unit in brackets" in m for m in review_figure(fig, "raw").get(6, []))
+    plotting.save_figure(fig, tmp_path / "u")
+    assert (fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()) == ("$t$ (s)", "x[0]")
+    assert not any("unit in brackets" in m for m in review_figure(fig, "saved").get(6, []))

@@ -126,6 +126,10 @@ def save_figure(fig, stem: Path) -> list[Path]:
     return paths
 
 
+#: An axis label that ends with its unit in brackets (written as in the tables instead)
+UNIT_BRACKETS = re.compile(r"(.*\S)\s+\[([^\[\]]+)\]", re.S)
+
+
 def for_reader(fig) -> None:
     """Apply the reader's rules (issue 25) to a finished figure, in place.
 
@@ -135,6 +139,7 @@ def for_reader(fig) -> None:
     * axes titles removed: a title's panel letter ``(a)`` is kept as the panel's
       letter, and every panel of a multi-panel figure gets one (top left, outside);
     * the width snapped to the preset's column or page (:func:`use_style`);
+    * units in axis labels in parentheses, as in the tables: ``$k_4$ (1/s)``;
     * special-point labels moved inside their axes, legends off the data, curves of
       one axes that share a line style and a grey level given distinct line styles.
     """
@@ -157,6 +162,10 @@ def for_reader(fig) -> None:
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             _display_ticks(axis, display_text)
+            label = axis.get_label()
+            unit = UNIT_BRACKETS.fullmatch(label.get_text())
+            if unit:                       # "k4 [1/s]" -> "k4 (1/s)", as in the tables
+                label.set_text(f"{unit[1]} ({unit[2]})")
         axis_sizes = dict(labelsize=TEXT_PT)
         ax.tick_params(which="both", **axis_sizes)
     _add_panel_letters(fig, letters)
