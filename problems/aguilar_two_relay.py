@@ -508,7 +508,8 @@ def _draw_branch(run: ProblemRun, c: SimpleNamespace) -> None:
                "$|\\omega_{\\mathrm{orbit}} - \\Omega| / \\Omega$, (b) the amplitude error "
                "$|A_{\\mathrm{orbit}} - A_1| / A_1$, in per cent; stable orbits solid, "
                "unstable dashed, the levels of 1, 5 and 10 per cent dotted, the design "
-               "point and the points where the frequency error passes them marked.")
+               "point and the points where the frequency error passes them marked (stars; their "
+               "values in the table relay_branch_crossings).")
 
 
 def _branch_figure(c: SimpleNamespace):
@@ -518,8 +519,8 @@ def _branch_figure(c: SimpleNamespace):
     om = [r["Omega"] for r in rows]
     stable = [r["stable"] for r in rows]
     fig, ax = figure(1, 2, "page", 2.6)
-    for a, key, title in ((ax[0, 0], "df_error_pct", "(a) frequency error"),
-                          (ax[0, 1], "df_amplitude_error_pct", "(b) amplitude error")):
+    for a, key, what in ((ax[0, 0], "df_error_pct", "frequency"),
+                         (ax[0, 1], "df_amplitude_error_pct", "amplitude")):
         plot_segments(a, om, [r[key] for r in rows], stable, label="relay orbits")
         for thr in RB.THRESHOLDS:
             a.axhline(thr, color="0.5", lw=0.6, ls=":")
@@ -529,15 +530,13 @@ def _branch_figure(c: SimpleNamespace):
         vals = [r[key] for r in rows]
         if max(vals) > 20 * min(vals):
             a.set_yscale("log")
-        a.set_xlabel(r"$\Omega$ [rad/s]")
-        a.set_ylabel("DF error [%]")
-        a.set_title(title)
+        a.set_xlabel(r"$\Omega$ (rad/s)")
+        a.set_ylabel(f"DF {what} error (%)")
     d = min(rows, key=lambda r: abs(r["Omega"] - c.Om))
     mark_point(ax[0, 0], d["Omega"], d["df_error_pct"], "design", "")
     items = [(d["Omega"], d["df_error_pct"], f"design {d['Omega']:g}")]
-    for x in _crossings(c):
+    for x in _crossings(c):        # their values: the table relay_branch_crossings
         mark_point(ax[0, 0], x["Omega"], x["threshold"], "UZ", "")
-        items.append((x["Omega"], x["threshold"], f"{x['threshold']:g} %: {x['Omega']:.3g}"))
     place_labels(ax[0, 0], items)
     ax[0, 0].legend(loc="lower right", fontsize=6)
     return fig
