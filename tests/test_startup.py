@@ -64,19 +64,14 @@ def test_an_equilibrium_run_imports_no_scipy_and_no_numba(tmp_path):
     assert (tmp_path / "out" / "manifest.json").exists()
 
 
-def test_a_small_cycle_run_does_without_numba(tmp_path):
-    """The cycles of a small model (examples/bautin.py, 20-40 intervals of 2 states) are
-    computed by the numpy/SuperLU algebra: less work than numba's first use
-    (below collocation.KERNEL_SIZE); the two algebras agree (tests/test_condensed.py)."""
-    code = (
-        "import sys, runpy\n"
-        f"sys.argv = ['workbench', 'continue', {str(ROOT / 'examples/bautin.py')!r}, "
-        "'--param', 'mu', '--range', '-0.5', '0.5', '--x0=0,0', '--out', "
-        f"{str(tmp_path / 'out')!r}, '--quiet', '--no-figures']\n"
-        "try:\n    runpy.run_module('workbench', run_name='__main__')\n"
-        "except SystemExit as e:\n    code = e.code\n"
-        "print(code, 'numba' in sys.modules)\n")
-    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
-                       text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.split("\n")[-2] == "0 False"
+def test_the_algebra_is_chosen_by_the_system_alone():
+    """Kernels or numpy algebra by the system's size (collocation.KERNEL_SIZE), never by
+    what the process computed before (the same digits alone or in solve all)."""
+    from workbench import collocation as C
+
+    if not C._compiled_available():
+        pytest.skip("numba not installed")
+    before = [C._use_kernels(s) for s in (1.0, 1e3, 1e6)]
+    C._kernels()                                   # numba loaded: nothing changes
+    assert [C._use_kernels(s) for s in (1.0, 1e3, 1e6)] == before
+    assert before == [s >= C.KERNEL_SIZE for s in (1.0, 1e3, 1e6)]

@@ -76,15 +76,15 @@ def _compiled_available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-#: A linearisation at least this large (N n^2: 250 intervals of a 2-state model) uses
-#: the compiled kernels; a smaller one the numpy/SuperLU algebra (equal to rounding).
-#: numba's first use costs about 1.2 s of CPU (its import, which imports scipy.linalg,
-#: and its CPU target's set-up at the first call, although the machine code comes from
-#: the on-disk cache), more than the whole cycle continuation of a small model costs
-#: without it (bautin 0.56 s, lorenz 1.18 s).  The choice depends on the system alone,
-#: never on what the process computed before, so a run gives the same numbers to the
-#: last digit alone or after other runs (``workbench solve all``).
-KERNEL_SIZE = 1000.0
+#: A linearisation at least this large (N n^2) uses the compiled kernels, a smaller one
+#: the numpy/SuperLU algebra (equal to rounding).  0: the kernels wherever numba is
+#: installed.  A threshold of 1000 saved small models numba's first use (about 1.2 s of
+#: CPU), but near a fold of cycles the two algebras' rounding steers the corrector
+#: differently: on the numpy algebra gritli-bifurcation's branch from HB1 took 37
+#: points instead of 38 and lost its BPC at k4 = 1.360829 next to the LPC (its
+#: location failed).  The choice depends on the system alone, never on what the process
+#: computed before, so a run gives the same digits alone or inside ``solve all``.
+KERNEL_SIZE = 0.0
 
 
 def _use_kernels(size: float) -> bool:
