@@ -509,7 +509,7 @@ def _draw_branch(run: ProblemRun, c: SimpleNamespace) -> None:
                "$|A_{\\mathrm{orbit}} - A_1| / A_1$, in per cent; stable orbits solid, "
                "unstable dashed, the levels of 1, 5 and 10 per cent dotted, the design "
                "point and the points where the frequency error passes them marked (stars; their "
-               "values in the table relay_branch_crossings).")
+               "values in the table of crossings).")
 
 
 def _branch_figure(c: SimpleNamespace):

@@ -97,8 +97,8 @@ def git_commit(path: Path | None = None) -> dict[str, Any]:
 
 
 def commits_behind(commit: str | None, path: Path | None = None) -> int | None:
-    """How many commits that change the code (``workbench/``, ``problems/``,
-    ``pyproject.toml``) lie between ``commit`` (a results folder's manifest commit) and
+    """How many commits that change the code (the workbench and problems folders and
+    pyproject.toml) lie between ``commit`` (a results folder's manifest commit) and
     HEAD of the repository holding ``path``: 0 when none does (a later commit that only
     adds the results is no change of the code), None when git or the commit is not
     available."""
