@@ -507,7 +507,8 @@ def _draw_branch(run: ProblemRun, c: SimpleNamespace) -> None:
                f"{c.branch_settings['note']}): (a) the frequency error "
                "$|\\omega_{\\mathrm{orbit}} - \\Omega| / \\Omega$, (b) the amplitude error "
                "$|A_{\\mathrm{orbit}} - A_1| / A_1$, in per cent; stable orbits solid, "
-               "unstable dashed, the levels of 1, 5 and 10 per cent dotted, the design "
+               "unstable dashed, the levels of 1, 5 and 10 per cent that the errors reach "
+               "dotted, the design "
                "point and the points where the frequency error passes them marked (stars; their "
                "values in the table of crossings).")
 
@@ -522,12 +523,14 @@ def _branch_figure(c: SimpleNamespace):
     for a, key, what in ((ax[0, 0], "df_error_pct", "frequency"),
                          (ax[0, 1], "df_amplitude_error_pct", "amplitude")):
         plot_segments(a, om, [r[key] for r in rows], stable, label="relay orbits")
+        vals = [r[key] for r in rows]
         for thr in RB.THRESHOLDS:
+            if not min(vals) <= thr <= max(vals):   # a level the errors never reach
+                continue
             a.axhline(thr, color="0.5", lw=0.6, ls=":")
             a.annotate(f"{thr:g} %", (1.0, thr), xycoords=("axes fraction", "data"),
                        xytext=(-2, 2), textcoords="offset points", ha="right",
                        fontsize=6, color="0.4")
-        vals = [r[key] for r in rows]
         if max(vals) > 20 * min(vals):
             a.set_yscale("log")
         a.set_xlabel(r"$\Omega$ (rad/s)")
