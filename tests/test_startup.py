@@ -1,7 +1,9 @@
 """The start-up shortcuts give what the slow ways give (speed itself is measured in
 benchmarks/bench_startup.py)."""
 
+import ast
 import importlib.metadata as md
+import os
 import shutil
 import subprocess
 import sys
@@ -45,23 +47,79 @@ def test_git_commit_outside_a_checkout(tmp_path):
     assert report.git_commit(tmp_path)["commit"] is None
 
 
+def _continue_imports(tmp_path, model: str, *args: str) -> tuple[int, list[str]]:
+    """Exit status of ``workbench continue MODEL ARGS`` in a fresh interpreter and the
+    heavy modules it imported (looked at from an atexit handler: the command leaves by
+    :func:`workbench.cli.leave`, after the handlers)."""
+    heavy = ["scipy", "scipy.optimize", "numba", "matplotlib", "matplotlib.pyplot"]
+    code = (
+        "import atexit, runpy, sys\n"
+        f"sys.argv = ['workbench', 'continue', {str(ROOT / model)!r}, *{list(args)!r}, "
+        f"'--out', {str(tmp_path / 'out')!r}, '--quiet']\n"
+        f"atexit.register(lambda: print('IMPORTED', sorted(set({heavy!r}) & "
+        "set(sys.modules))))\n"
+        "runpy.run_module('workbench', run_name='__main__')\n")
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                       text=True, timeout=300)
+    line = [ln for ln in r.stdout.splitlines() if ln.startswith("IMPORTED ")]
+    assert line, r.stderr
+    assert (tmp_path / "out" / "manifest.json").exists()
+    return r.returncode, ast.literal_eval(line[0][len("IMPORTED "):])
+
+
+PP2 = ("examples/zoo/pp2.py", "--param", "p1", "--range", "0.1", "1.0", "--x0=0,0")
+
+
 def test_an_equilibrium_run_imports_no_scipy_and_no_numba(tmp_path):
     """``workbench continue --no-figures`` on a model with equilibria only: scipy
     (about 0.5 s of imports), numba and matplotlib are never loaded."""
-    code = (
-        "import sys, runpy\n"
-        f"sys.argv = ['workbench', 'continue', {str(ROOT / 'examples/zoo/pp2.py')!r}, "
-        "'--param', 'p1', '--range', '0.1', '1.0', '--x0=0,0', '--out', "
-        f"{str(tmp_path / 'out')!r}, '--quiet', '--no-figures']\n"
-        "try:\n    runpy.run_module('workbench', run_name='__main__')\n"
-        "except SystemExit as e:\n    code = e.code\n"
-        "print(code, sorted({m.split('.')[0] for m in sys.modules} & "
-        "{'scipy', 'numba', 'matplotlib'}))\n")
-    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
-                       text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.split("\n")[-2] == "0 []"
-    assert (tmp_path / "out" / "manifest.json").exists()
+    assert _continue_imports(tmp_path, *PP2, "--no-figures") == (0, [])
+
+
+def test_figures_of_an_equilibrium_run_need_matplotlib_alone(tmp_path):
+    """With figures: matplotlib without pyplot (the figures are bare Figure objects),
+    and still no scipy nor numba; both files of the diagram are written."""
+    assert _continue_imports(tmp_path, *PP2) == (0, ["matplotlib"])
+    assert {p.name for p in (tmp_path / "out").glob("bifurcation_diagram.*")} == {
+        "bifurcation_diagram.pdf", "bifurcation_diagram.png"}
+
+
+def test_a_cycle_run_without_figures_imports_no_matplotlib(tmp_path):
+    """Cycles from a Hopf point (the collocation kernels: numba where installed, else
+    scipy.sparse) with ``--no-figures``: no matplotlib, no scipy.optimize."""
+    code, imported = _continue_imports(tmp_path, "examples/bautin.py", "--param", "mu",
+                                       "--range", "-0.5", "0.5", "--x0=0,0", "--no-figures")
+    assert code == 0
+    assert not {"matplotlib", "matplotlib.pyplot", "scipy.optimize"} & set(imported)
+
+
+LEAVE = """
+import atexit, ctypes, sys, threading, time
+from workbench.cli import leave
+atexit.register(lambda: print("atexit handler ran"))
+sys.stdout.write("python buffer, ")
+ctypes.CDLL(None).printf(b"C stdio buffer, ")
+if sys.argv[1] == "thread":
+    def late():
+        time.sleep(0.3)
+        print("thread finished", flush=True)
+    threading.Thread(target=late).start()
+leave(int(sys.argv[2]))
+"""
+
+
+@pytest.mark.parametrize("case", ["plain", "thread"])
+def test_leave_exits_as_a_normal_exit_does(case):
+    """:func:`workbench.cli.leave` skips only the interpreter's teardown: into a pipe
+    (fully buffered) the Python and the C stdio buffers arrive, the atexit handlers run,
+    the status is kept, and a running non-daemon thread is waited for."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # buffered
+    r = subprocess.run([sys.executable, "-c", LEAVE, case, "3"], cwd=ROOT, env=env,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 3, r.stderr
+    assert "python buffer, " in r.stdout and "C stdio buffer, " in r.stdout
+    assert "atexit handler ran" in r.stdout
+    assert ("thread finished" in r.stdout) == (case == "thread")
 
 
 def test_the_algebra_is_chosen_by_the_system_alone():

@@ -312,8 +312,10 @@ def _fit_texts(fig) -> None:
 
     r = _renderer(fig)
     _fit_labels(fig, r)
+    changed = False                       # a legend re-made or moved since that drawing
     for lg in list(fig.legends):          # figure legends wider than the figure
         if lg.get_window_extent(r).width > 0.95 * fig.bbox.width:
+            changed = True
             lg = _relegend(lg, fig, ncols=max(1, lg._ncols // 2), title=_wrap(lg))
             r = _renderer(fig)
             if lg.get_window_extent(r).width > 0.95 * fig.bbox.width:
@@ -324,6 +326,7 @@ def _fit_texts(fig) -> None:
         if lg is None or not lg.get_visible():
             continue
         if lg.get_window_extent(r).width > 0.75 * ax.bbox.width:
+            changed = True
             lg = _relegend(lg, ax, ncols=1, title=_wrap(lg))
             r = _renderer(fig)
         wide = lg.get_window_extent(r).width > 0.75 * ax.bbox.width
@@ -339,6 +342,7 @@ def _fit_texts(fig) -> None:
             return False
         if not wide and not covered() and _inside(lg.get_window_extent(r), fig.bbox, -3):
             continue
+        changed = True
         lg.set_loc("best")
         fig.draw_without_rendering()
         bb = lg.get_window_extent(r)
@@ -359,8 +363,20 @@ def _fit_texts(fig) -> None:
                 _relegend(lg, fig, loc="outside lower center", ncols=1, frameon=False,
                           title=title, wrap_labels=True)
         _fit_labels(fig, _renderer(fig))       # the axes moved: fit the labels again
-    # the legends' changes moved the axes: fit the labels to the final layout
-    _fit_labels(fig, _renderer(fig))
+    # the legends' changes moved the axes: fit the labels to the final layout.  Nothing
+    # changed and no layout engine that moves the axes: the labels already fit the
+    # final layout, and drawing again (about 0.04 s) would leave every label in place
+    if changed or _moves_axes(fig):
+        _fit_labels(fig, _renderer(fig))
+
+
+def _moves_axes(fig) -> bool:
+    """Whether drawing ``fig`` may move its axes: a layout engine other than the
+    placeholder that :meth:`~matplotlib.figure.Figure.set_layout_engine` ("none") leaves."""
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    engine = fig.get_layout_engine()
+    return engine is not None and not isinstance(engine, PlaceHolderLayoutEngine)
 
 
 def _fit_labels(fig, r) -> bool:

@@ -841,14 +841,15 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
                        "unit": p.unit, "source": p.source, "description": p.description})
     if spec is None:
         params = [{"name": k, "value": v} for k, v in res.params.items()]
-    from .plugins import registry
-
-    references = registry().references
     ref = getattr(spec.module, "REFERENCE", None) if spec else res.settings.get("reference")
+    if isinstance(ref, str):         # a key of the registered references: its citation
+        from .plugins import registry  # only then: the entry-point scan costs 0.03 s CPU
+
+        ref = registry().references.get(ref, ref)
     return {
         "written_by": WRITER, "problem": res.name,
         "description": spec.description if spec else res.message,
-        "reference": references.get(ref, ref) if isinstance(ref, str) else ref,
+        "reference": ref,
         "status": res.status,
         "message": res.message, "fast": fast, "seed": res.seed,
         "parameters": params, "overrides": dict(overrides), "settings": res.settings,

@@ -188,7 +188,40 @@ def run() -> None:
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
-    sys.exit(code)
+    leave(code)
+
+
+def leave(code: int) -> None:
+    """Exit with ``code`` without the interpreter's teardown of its modules.
+
+    Everything a normal exit does for the outside world is done first: the Python and
+    the C standard streams are flushed (a native solver's ``printf`` output included)
+    and the ``atexit`` handlers run (logging, weakref finalizers such as temporary
+    directories, numba's and matplotlib's).  What is skipped is the destruction of
+    every module and object, which costs more CPU than many a run's analysis: 0.3 to
+    0.9 s for a run that imported numba or matplotlib (benchmarks/README.md).  Where
+    the fast way cannot promise the same (a non-daemon thread still running, a stream
+    that cannot be flushed, no C library to flush), the normal ``sys.exit``."""
+    import atexit
+    import threading
+
+    main_thread = threading.main_thread()
+    if any(t.is_alive() and not t.daemon and t is not main_thread
+           for t in threading.enumerate()):
+        sys.exit(code)
+    try:
+        import ctypes
+
+        fflush = ctypes.CDLL(None).fflush
+        sys.stdout.flush()
+        sys.stderr.flush()
+        atexit._run_exitfuncs()   # what Py_Finalize runs first (CPython's atexit module)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        fflush(None)              # every C stdio stream
+    except Exception:         # anything unusual: the normal exit decides
+        sys.exit(code)
+    os._exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover
