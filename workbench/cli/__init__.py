@@ -174,7 +174,8 @@ def run() -> None:
     Once :func:`main` returned (its status line printed, the results safe), SIGINT and
     SIGTERM are ignored: a late delivery, or one that a native library re-raises from a
     destructor during interpreter shutdown, must not kill the exit with the signal.
-    After an interrupt the process leaves at once (``os._exit``)."""
+    After an interrupt the process leaves at once (``os._exit``); otherwise by
+    :func:`leave`, which skips only the interpreter's teardown of its modules."""
     early: list[int] = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, frame: early.append(signum))
