@@ -133,3 +133,48 @@ def test_the_algebra_is_chosen_by_the_system_alone():
     C._kernels()                                   # numba loaded: nothing changes
     assert [C._use_kernels(s) for s in (1.0, 1e3, 1e6)] == before
     assert before == [s >= C.KERNEL_SIZE for s in (1.0, 1e3, 1e6)]
+
+
+def _labelled_figure():
+    """A bare figure with point labels near its corners, three of them across the
+    frame (for_reader must move them), its layout frozen as plot_analysis leaves it."""
+    from workbench import plotting
+
+    with plotting.style():
+        fig, ax = plotting.figure(1, 1, "column", 2.4, managed=False)
+        ax = ax[0, 0]
+        x = [0.0, 0.02, 0.5, 0.98, 1.0]
+        y = [1.0, 0.0, 0.5, 1.0, 0.02]
+        ax.plot(x, y)
+        for t in plotting.place_labels(ax, [(a, b, f"HB{i} $\\mu$ = {a:.2f}") for i, (a, b)
+                                            in enumerate(zip(x, y, strict=True))]):
+            t.set_position((4, 3))           # all up right: three cross the frame
+            t.set_horizontalalignment("left")
+            t.set_verticalalignment("bottom")
+        fig.legend(["branch"], loc="outside lower center")
+        fig.set_layout_engine("none")
+    return fig
+
+
+def test_for_reader_without_its_last_pass_places_every_label_as_with_it(monkeypatch):
+    """The last redraw and label pass of ``for_reader``, skipped when nothing can have
+    moved, would have left every label where it is: the same positions and the same
+    PNG bytes as with the pass forced."""
+    import io
+
+    from workbench import plotting
+
+    got = []
+    for forced in (False, True):
+        monkeypatch.setattr(plotting, "_moves_axes", lambda fig, f=forced: f)
+        fig = _labelled_figure()
+        with plotting.style():
+            plotting.for_reader(fig)
+            png = io.BytesIO()
+            fig.savefig(png, format="png", metadata={"Software": None})
+        labels = [(t.get_text(), t.get_position(), t.get_horizontalalignment(),
+                   t.get_verticalalignment()) for t in fig.axes[0].texts]
+        got.append((labels, png.getvalue()))
+    assert len(got[0][0]) == 5
+    assert sum(pos != (4, 3) for _t, pos, _h, _v in got[0][0]) >= 2    # labels moved
+    assert got[0] == got[1]
