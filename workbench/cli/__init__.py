@@ -200,7 +200,7 @@ def leave(code: int) -> None:
     and the ``atexit`` handlers run (logging, weakref finalizers such as temporary
     directories, numba's and matplotlib's).  What is skipped is the destruction of
     every module and object, which costs more CPU than many a run's analysis: 0.3 to
-    0.7 s for a run that imported numba or matplotlib (benchmarks/README.md).  Where
+    0.8 s for a run that imported numba or matplotlib (benchmarks/README.md).  Where
     the fast way cannot promise the same (a non-daemon thread still running, a stream
     that cannot be flushed, no C library to flush), the normal ``sys.exit``."""
     import atexit
