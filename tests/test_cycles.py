@@ -61,36 +61,48 @@ def test_the_mesh_error_estimate_bounds_the_true_error(d):
         assert true <= est <= 10 * true, (N, true, est)
 
 
-def fold_pitchfork(b2, s_c):
+def fold_pitchfork(b2, s_c, scale=1.0):
     """r' = r R(r^2 - 1), phi' = 1 with R(s) = b1 + b2 s - s^3 (the cusp-of-cycles form),
     and w' = (s - s_c) w - w^3.  The cycles w = 0 are circles with R(s) = 0, period
     2 pi; their multipliers are 1, exp(2 pi s R'(s)) and exp(2 pi (s - s_c)): a fold
     (LPC) at R'(s) = 0, s_f = -sqrt(b2 / 3), b1 = -b2 s_f + s_f^3, and a symmetric
-    branch point (BPC, w -> -w) at s = s_c, b1 = -b2 s_c + s_c^3."""
-    x = ca.SX.sym("x", 3)
+    branch point (BPC, w -> -w) at s = s_c, b1 = -b2 s_c + s_c^3.  With ``scale`` the
+    states are X = scale x (the same bifurcations in b1)."""
+    X = ca.SX.sym("x", 3)
+    x = X / scale
     p = ca.SX.sym("p", 2)
     s = x[0] ** 2 + x[1] ** 2 - 1
     R = p[0] + p[1] * s - s ** 3
-    rhs = ca.vertcat(x[0] * R - x[1], x[1] * R + x[0], (s - s_c) * x[2] - x[2] ** 3)
-    return Model("fold_pitchfork", x, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w"), (),
+    rhs = scale * ca.vertcat(x[0] * R - x[1], x[1] * R + x[0], (s - s_c) * x[2] - x[2] ** 3)
+    return Model("fold_pitchfork", X, ca.SX.sym("u", 0), p, rhs, ("x", "y", "w"), (),
                  [free("b1", 0.0, "", "test", ""), free("b2", b2, "", "test", "")])
 
 
-def test_a_branch_point_of_cycles_next_to_a_fold_is_located_with_it():
+@pytest.mark.parametrize("scale", [1.0, 1e4])
+def test_a_branch_point_of_cycles_next_to_a_fold_is_located_with_it(scale):
     """The BPC 1e-4 before the LPC falls in the same step at the default step sizes; both
     are located to 1e-9 of the closed form, each with its second multiplier at +1 (the
-    old test prod(mu - 1) changes sign at both, and the BPC was dropped as the fold)."""
+    old test prod(mu - 1) changes sign at both, and the BPC was dropped as the fold).
+
+    With the states scaled by 1e4 the collocation residual's rounding bound (its phase
+    row sums N d n terms of size 1e4 |dx/dtau|) reaches the corrector's tolerance 1e-10
+    next to the two points, where the bordered matrix is nearly singular: the location's
+    correctors stall at it, and they count as converged there
+    (continuation._corrector's ``floor``); before that the LPC was dropped as not
+    located (its corrector stalled at 1.0e-10 against tol = 1e-10)."""
     b2 = 0.3
     s_f = -np.sqrt(b2 / 3)
     s_c = s_f + 0.01
     b1_f, b1_c = -b2 * s_f + s_f ** 3, -b2 * s_c + s_c ** 3
-    m = fold_pitchfork(b2, s_c)
+    m = fold_pitchfork(b2, s_c, scale)
     t = np.linspace(0, 2 * np.pi, 100)
-    o = C.solve_orbit(m, (t, np.c_[np.cos(t), np.sin(t), 0 * t], 2 * np.pi), {})
+    o = C.solve_orbit(m, (t, scale * np.c_[np.cos(t), np.sin(t), 0 * t], 2 * np.pi), {},
+                      options=C.CollocationOptions(tol=1e-10 * scale))
     br = wb.continue_cycles(m, "b1", o, (-0.2, 0.2), {})
     assert br.success, br.message
     kinds = [s.kind for s in br.special_points if s.kind != "BOUND"]
-    assert kinds == ["BPC", "LPC"]                         # in the order along the branch
+    assert kinds == ["BPC", "LPC"], br.message             # in the order along the branch
+    assert not br.guesses
     bpc, lpc = br.specials("BPC")[0], br.specials("LPC")[0]
     assert abs(bpc.parameter - b1_c) < 1e-9 and abs(lpc.parameter - b1_f) < 1e-9
     assert lpc.index == bpc.index + 1                      # one step: nothing in between
@@ -98,6 +110,32 @@ def test_a_branch_point_of_cycles_next_to_a_fold_is_located_with_it():
         mu = C.nontrivial(br.rows[sp.index]["multipliers"])
         assert np.min(np.abs(mu - 1)) < 1e-6
         assert br.rows[sp.index]["accurate"]
+
+
+def test_the_rounding_level_of_the_collocation_residual_is_its_spread_under_rounding():
+    """Collocation.rounding_floor (a first-order bound on how far the residual moves
+    when the unknowns are rounded to floats) bounds the residual's change under random
+    one-ulp perturbations of every unknown, on the fold-pitchfork model scaled by 1e4,
+    and exceeds the largest change seen by at most 100 times (a bound of the right
+    size: it decides when a stalled corrector has converged)."""
+    m = fold_pitchfork(0.3, -0.3, 1e4)
+    N, d, n = 20, 4, 3
+    sysm = C.system(m, N, d)
+    rng = np.random.default_rng(3)
+    mesh = np.linspace(0, 1, N + 1)
+    tau = (mesh[:-1, None] + sysm.gauss["s"][None, :] * np.diff(mesh)[:, None]).ravel()
+    X = 1e4 * np.c_[np.cos(2 * np.pi * tau), np.sin(2 * np.pi * tau), 0.1 * np.sin(
+        4 * np.pi * tau)]
+    z = np.r_[sysm.pack(X.reshape(N, d + 1, n), 2 * np.pi), 0.01]
+    pv, h = np.array([0.01, 0.3]), np.diff(mesh)
+    xref, fref = sysm.reference(z[:-1], pv, h)
+    a = rng.standard_normal(z.size) / np.sqrt(z.size)
+    r0 = sysm.residual(z, pv, h, xref, fref, a, z, 0)
+    spread = max(float(np.max(np.abs(sysm.residual(
+        z * (1 + np.finfo(float).eps * rng.choice([-1.0, 1.0], z.size)), pv, h, xref, fref,
+        a, z, 0) - r0))) for _ in range(8))
+    bound = sysm.rounding_floor(z, pv, h, xref, fref, a, z, 0)
+    assert 0 < spread <= bound <= 100 * spread, (spread, bound)
 
 
 def rossler():

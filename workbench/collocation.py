@@ -78,12 +78,15 @@ def _compiled_available() -> bool:
 
 #: A linearisation at least this large (N n^2) uses the compiled kernels, a smaller one
 #: the numpy/SuperLU algebra (equal to rounding).  0: the kernels wherever numba is
-#: installed.  A threshold of 1000 saved small models numba's first use (about 1.2 s of
-#: CPU), but near a fold of cycles the two algebras' rounding steers the corrector
-#: differently: on the numpy algebra gritli-bifurcation's branch from HB1 took 37
-#: points instead of 38 and lost its BPC at k4 = 1.360829 next to the LPC (its
-#: location failed).  The choice depends on the system alone, never on what the process
-#: computed before, so a run gives the same digits alone or inside ``solve all``.
+#: installed.  A threshold of 1000 saves a small model numba's first use (about 0.7-1 s
+#: of CPU, more than the numpy algebra's extra cost per step over a few hundred steps);
+#: it once cost gritli-bifurcation its BPC at k4 = 1.360829 next to the LPC: the
+#: location's corrector stalled at residual 1.04e-10 against tol = 1e-10, at the
+#: rounding level of that orbit's residual (a wheel angle of 6e3), and either algebra
+#: could lose it.  The location now counts a corrector stalled within the residual's
+#: rounding level as converged (continuation._corrector's ``floor``), and the point is
+#: found on both algebras.  The choice depends on the system alone, never on what the
+#: process computed before, so a run gives the same digits alone or inside ``solve all``.
 KERNEL_SIZE = 0.0
 
 
@@ -114,6 +117,19 @@ def gauss_data(d: int) -> dict[str, Any]:
     coef = np.array([p.coeffs if p.order == d else np.r_[np.zeros(d - p.order), p.coeffs]
                      for p in polys]).T               # vander(s, d+1) @ coef = [L_j(s)]
     return {"s": s, "c": c, "b": b, "D": D, "E": E, "Dd": Dd, "polys": polys, "coef": coef}
+
+
+@lru_cache(maxsize=16)
+def _bernstein(d: int) -> np.ndarray:
+    """The (d+1)-square matrix from the values at the nodes (0 and the Gauss points) of a
+    degree-d polynomial on [0, 1] to its Bernstein coefficients
+    b_j = sum_{k <= j} C(j, k) / C(d, k) a_k (a_k the monomial coefficients)."""
+    from math import comb
+
+    mono = gauss_data(d)["coef"][::-1]             # ascending powers: a = mono @ values
+    B = np.array([[comb(j, k) / comb(d, k) if k <= j else 0.0 for k in range(d + 1)]
+                  for j in range(d + 1)])
+    return B @ mono
 
 
 # ------------------------------------------------------------------------- options
@@ -313,6 +329,30 @@ class Collocation:
         r = self.gauss["D"] @ X - (h * T)[:, None, None] * f       # (N, d, n)
         return self._assemble(r.reshape(N, d * n), z, h, xref, fref, a, zp)
 
+    def rounding_floor(self, z, pv, h, xref, fref, a, zp, k: int) -> float:
+        """The residual's rounding level at z: eps times, per row, the sum of the
+        magnitudes of its terms, which is (to first order) how far the row moves when
+        the unknowns are rounded to the nearest floats (collocation |D| |X| + |h T f|,
+        continuity |X_{i+1,0}| + |E| |X_i|, phase sum |pc| (|X| + |xref|), border
+        |a| (|z| + |zp|)); the largest row's.
+
+        No iteration can bring the residual's infinity norm reliably below it: where it
+        reaches a corrector's tolerance (a state of size 1e4 in a phase row summing N d n
+        terms of size |dx/dtau|), whether that tolerance is met is a matter of
+        rounding."""
+        N, d, n = self.N, self.d, self.n
+        X, T = self.split(z[:-1])
+        p = np.array(pv, dtype=float)
+        p[k] = z[-1]
+        f = self._F_shared(X[:, 1:, :].reshape(-1, n).T, p)[0].reshape(N, d, n)
+        aX = np.abs(X)
+        coll = (np.abs(self.gauss["D"]) @ aX) + np.abs((h * T)[:, None, None] * f)
+        cont = np.roll(aX[:, 0, :], -1, axis=0) + np.abs(self.gauss["E"]) @ aX
+        pc = np.abs(self._phase_weights(h, fref))
+        phase = np.vdot(pc, aX[:, 1:, :].reshape(N, d * n) + np.abs(xref).reshape(N, d * n))
+        border = float(np.abs(a) @ (np.abs(z) + np.abs(zp)))
+        return float(np.finfo(float).eps * max(coll.max(), cont.max(), phase, border))
+
     def _phase_weights(self, h, fref):
         """d phase / d X_c per interval, (N, d n): h_i b_k Fref_{i,k} (kept for the last
         (h, fref) pair: a branch reuses one reference for all its Newton steps)."""
@@ -407,46 +447,57 @@ class Collocation:
         On each interval the state is a polynomial of degree d in s in [0, 1] (the
         Lagrange basis through the interval start and the Gauss points, in monomial form
         ``coef``); its extrema lie at the interval ends or at the real roots in (0, 1) of
-        its derivative, found for all intervals and states at once as the eigenvalues of
-        the derivative's companion matrices.  No sampling grid."""
+        its derivative, found as the eigenvalues of the derivative's companion matrices.
+        No sampling grid.  Only the intervals that can hold a state's extremum are
+        searched: a polynomial on [0, 1] lies between the least and the largest of its
+        Bernstein coefficients (the convex hull property), so an interval whose
+        coefficients stay inside the range of the interval ends (by a margin far above
+        rounding) cannot raise it, and skipping it changes no digit."""
         X, _ = self.split(w)
-        N, d, n = self.N, self.d, self.n
-        P = np.einsum("ab,ibn->ina", self.gauss["coef"], X)   # (N, n, d+1), highest first
+        d = self.d
         ends = np.concatenate([X[:, 0, :], (self.gauss["E"] @ X)], axis=0)   # s = 0, 1
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         if d < 2:
             return lo, hi
-        dP = P[:, :, :-1] * np.arange(d, 0, -1)                  # derivative, degree d-1
-        lead = dP[:, :, 0]
-        big = np.abs(dP).max(axis=2)
+        bern = np.einsum("ab,ibn->ian", _bernstein(d), X)     # (N, d+1, n)
+        margin = 1e-9 * np.maximum(np.maximum(np.abs(lo), np.abs(hi)), 1e-300)
+        cand = (bern.max(axis=1) > hi - margin) | (bern.min(axis=1) < lo + margin)
+        ii, kk = np.nonzero(cand)                                 # (interval, state) pairs
+        if not ii.size:
+            return lo, hi
+        P = np.einsum("ab,kb->ka", self.gauss["coef"], X[ii, :, kk])   # (K, d+1), highest first
+        dP = P[:, :-1] * np.arange(d, 0, -1)                     # derivative, degree d-1
+        lead = dP[:, 0]
+        big = np.abs(dP).max(axis=1)
         ok = np.abs(lead) > 1e-13 * np.maximum(big, 1e-300)
         m = d - 1
         with np.errstate(divide="ignore", invalid="ignore"):
-            monic = dP[:, :, 1:] / np.where(ok, lead, 1.0)[:, :, None]   # (N, n, m)
+            monic = dP[:, 1:] / np.where(ok, lead, 1.0)[:, None]     # (K, m)
         if m == 1:
-            roots = -monic                                       # (N, n, 1)
+            roots = -monic                                       # (K, 1)
         else:
-            C = np.zeros((N, n, m, m))
-            C[:, :, 0, :] = -monic
-            C[:, :, np.arange(1, m), np.arange(m - 1)] = 1.0
+            C = np.zeros((ii.size, m, m))
+            C[:, 0, :] = -monic
+            C[:, np.arange(1, m), np.arange(m - 1)] = 1.0
             roots = np.linalg.eigvals(C)
-        real = ok[:, :, None] & (np.abs(np.imag(roots)) <= 1e-9) & \
+        real = ok[:, None] & (np.abs(np.imag(roots)) <= 1e-9) & \
             (np.real(roots) > 0) & (np.real(roots) < 1)
         r = np.clip(np.real(roots), 0.0, 1.0)
         vals = np.zeros(r.shape)                                 # Horner at the roots
         for j in range(d + 1):
-            vals = vals * r + P[:, :, j][:, :, None]
-        vals = np.moveaxis(vals, 1, 2).reshape(-1, n)            # (N m, n)
-        real = np.moveaxis(real, 1, 2).reshape(-1, n)
-        lo = np.minimum(lo, np.where(real, vals, np.inf).min(axis=0))
-        hi = np.maximum(hi, np.where(real, vals, -np.inf).max(axis=0))
+            vals = vals * r + P[:, j][:, None]
+        for k in np.unique(kk):
+            sel = kk == k
+            lo[k] = min(lo[k], np.where(real[sel], vals[sel], np.inf).min())
+            hi[k] = max(hi[k], np.where(real[sel], vals[sel], -np.inf).max())
         # a near-degenerate interval (derivative of lower degree): its own roots
-        for i, k in zip(*np.nonzero(~ok & (big > 0)), strict=True):
-            rr = np.roots(dP[i, k])
+        for q in np.nonzero(~ok & (big > 0))[0]:
+            k = kk[q]
+            rr = np.roots(dP[q])
             rr = np.real(rr[(np.abs(np.imag(rr)) <= 1e-9) & (np.real(rr) > 0)
                             & (np.real(rr) < 1)])
             if rr.size:
-                v = np.polyval(P[i, k], rr)
+                v = np.polyval(P[q], rr)
                 lo[k], hi[k] = min(lo[k], v.min()), max(hi[k], v.max())
         return lo, hi
 
@@ -997,13 +1048,23 @@ def error_estimate(sysm: Collocation, w: np.ndarray, mesh: np.ndarray
     d = sysm.d
     h = np.diff(mesh)
     xd = np.einsum("j,ijn->in", sysm.gauss["Dd"], X) / h[:, None] ** d    # N, n
-    scale = np.ptp(X.reshape(-1, sysm.n), axis=0)
+    Xf = X.reshape(-1, sysm.n)
+    scale = Xf.max(axis=0) - Xf.min(axis=0)                 # the range of each state
     scale = np.where(scale > 1e-12 * max(1.0, scale.max()), scale, 1.0)
     xd = xd / scale
-    jump = np.roll(xd, -1, axis=0) - xd
-    hbar = (h + np.roll(h, -1)) / 2
-    d1 = np.linalg.norm(jump / hbar[:, None], axis=1)
-    d1 = np.maximum(d1, np.roll(d1, 1))          # interval sees both of its mesh points
+    # (cyclic neighbours by slicing: np.roll costs more than the arithmetic here)
+    jump = np.empty_like(xd)
+    np.subtract(xd[1:], xd[:-1], out=jump[:-1])
+    np.subtract(xd[0], xd[-1], out=jump[-1])
+    hbar = np.empty_like(h)
+    np.add(h[:-1], h[1:], out=hbar[:-1])
+    hbar[-1] = h[-1] + h[0]
+    hbar /= 2
+    q = jump / hbar[:, None]
+    d1 = np.sqrt(np.add.reduce(q * q, axis=1))
+    prev = np.empty_like(d1)
+    prev[1:], prev[0] = d1[:-1], d1[-1]
+    d1 = np.maximum(d1, prev)                    # interval sees both of its mesh points
     ind = h ** (d + 1) * d1
     return ind, float(ind.max())
 
@@ -1018,22 +1079,27 @@ def _error_constant(d: int) -> float:
                  / np.prod(np.arange(1, d + 2)))
 
 
-def mesh_error(sysm: Collocation, w: np.ndarray, mesh: np.ndarray) -> float:
+def mesh_error(sysm: Collocation, w: np.ndarray, mesh: np.ndarray,
+               indicator: np.ndarray | None = None) -> float:
     """The estimated largest deviation of the collocation polynomial from the orbit,
     relative to each state's range along it: the indicator of :func:`error_estimate`
     (h^(d+1) |x^(d+1)|, x^(d+1) from the jumps of the constant d-th derivative, as in
     AUTO) times the interpolation error constant of the nodes (:func:`_error_constant`),
     so that it is comparable to a tolerance (``CollocationOptions.mesh_tol``).  Between
     the mesh points Gauss collocation is accurate to O(h^(d+1)), as this estimate; at the
-    mesh points to O(h^(2d))."""
-    return _error_constant(sysm.d) * error_estimate(sysm, w, mesh)[1]
+    mesh points to O(h^(2d)).  ``indicator``: that of :func:`error_estimate` at (w, mesh)
+    where the caller has it."""
+    top = error_estimate(sysm, w, mesh)[1] if indicator is None else float(indicator.max())
+    return _error_constant(sysm.d) * top
 
 
 def equidistribute(sysm: Collocation, w: np.ndarray, mesh: np.ndarray,
-                   ntst: int | None = None) -> np.ndarray:
+                   ntst: int | None = None, ind: np.ndarray | None = None) -> np.ndarray:
     """New mesh equidistributing the monitor |x^(d+1)|^(1/(d+1)) (de Boor's rule), with
-    ``ntst`` intervals (default: as many as now)."""
-    ind, _ = error_estimate(sysm, w, mesh)
+    ``ntst`` intervals (default: as many as now); ``ind`` is the indicator of
+    :func:`error_estimate` at (w, mesh) where the caller has it."""
+    if ind is None:
+        ind, _ = error_estimate(sysm, w, mesh)
     h = np.diff(mesh)
     d = sysm.d
     dens = (ind / h ** (d + 1)) ** (1.0 / (d + 1))

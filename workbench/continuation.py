@@ -531,6 +531,13 @@ class BranchProblem:
     def snapshot(self, z: np.ndarray) -> BranchPoint:
         raise NotImplementedError
 
+    def residual_floor(self, z: np.ndarray, a: np.ndarray, zp: np.ndarray) -> float:
+        """A bound on the rounding error of the bordered residual at z (border a, through
+        zp): a corrector whose best residual lies below it has converged as far as the
+        arithmetic allows (:func:`_corrector` with ``floor``).  0 by default (no
+        bound: only the tolerance counts)."""
+        return 0.0
+
     def extra_tests(self, z: np.ndarray, t: np.ndarray) -> dict:
         return {}
 
@@ -818,6 +825,7 @@ class CycleProblem(BranchProblem):
         self.amplitude_max = 0.0
         self._last_amplitude = np.inf
         self._rec_lin: col.Linearisation | None = None
+        self._indicator: tuple = (None, None, None)
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
     def params(self, lam: float) -> np.ndarray:
@@ -853,6 +861,11 @@ class CycleProblem(BranchProblem):
     def bordered_solve(self, z, a, rhs):
         return self._lin(z, a, z).solve(rhs)
 
+    def residual_floor(self, z, a, zp):
+        """The collocation residual's rounding bound (:meth:`Collocation.rounding_floor`)."""
+        return self.sys.rounding_floor(z, self.pv, self.h, self.xref, self.fref, a, zp,
+                                       self.k)
+
     def weights(self, z):
         N, d, _n = self.sys.N, self.sys.d, self.sys.n
         wx = np.tile(1.0 / (self.scale ** 2), N * (d + 1)) / (N * (d + 1))
@@ -870,14 +883,16 @@ class CycleProblem(BranchProblem):
             return z, t, False
         old_sys, old_mesh = self.sys, self.mesh
         before = self._bpc_sign(z, t)
-        new = col.equidistribute(old_sys, z[:-1], old_mesh)
+        zi, mi, ind = self._indicator
+        ind = ind if zi is z and mi is old_mesh else None    # record()'s, at this point
+        new = col.equidistribute(old_sys, z[:-1], old_mesh, ind=ind)
         sysn = old_sys
         err = col.mesh_error(old_sys, col.regrid(old_sys, z[:-1], old_mesh, old_sys, new), new)
         N, d = old_sys.N, old_sys.d
         if err > self.opts.mesh_tol and N < self.ntst_max:
             grow = max(1.5, 1.1 * (err / self.opts.mesh_tol) ** (1.0 / (d + 1)))
             N2 = int(min(self.ntst_max, np.ceil(grow * N)))
-            new = col.equidistribute(old_sys, z[:-1], old_mesh, N2)
+            new = col.equidistribute(old_sys, z[:-1], old_mesh, N2, ind=ind)
             sysn = col.system(self.model, N2, d, self.u)
             self.opts = self.opts.replace(ntst=N2)
         zn = np.concatenate([col.regrid(old_sys, z[:-1], old_mesh, sysn, new), z[-1:]])
@@ -941,7 +956,9 @@ class CycleProblem(BranchProblem):
         # the scale of the multipliers' errors: |M| >= max |mu|, and far larger where the
         # orbit lingers near a saddle (a non-normal M of eigenvalues 1 and ~0)
         big = max(1.0, float(np.linalg.norm(M, 2))) if np.all(np.isfinite(M)) else np.inf
-        merr = col.mesh_error(self.sys, z[:-1], self.mesh)
+        ind = col.error_estimate(self.sys, z[:-1], self.mesh)[0]
+        self._indicator = (z, self.mesh, ind)        # for remesh() at the same point
+        merr = col.mesh_error(self.sys, z[:-1], self.mesh, ind)
         o = self.opts
         resolved = bool(merr <= o.accuracy_mesh_tol)
         accurate = bool(resolved and np.isfinite(big)
@@ -1217,12 +1234,22 @@ def hopf_curve_branch(model: Model, hopf: HopfPoint, other: str, pv: np.ndarray,
 
 # ----------------------------------------------------------------------- the driver
 def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndarray,
-               opts: ContinuationOptions, lu=None) -> col.NewtonReport:
+               opts: ContinuationOptions, lu=None, floor: bool = False) -> col.NewtonReport:
     """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse).
 
     Never raises on a failed evaluation (:data:`workbench.newton.FAILURES`: an exception
     of the model's right-hand side, a singular factorisation): that, and a non-finite
-    solution, is an unconverged report with the reason in ``failure``."""
+    solution, is an unconverged report with the reason in ``failure``.
+
+    With ``floor`` (the location of special points), an iteration that ends above
+    ``tol`` but with its best residual within the residual's own rounding bound
+    (:meth:`BranchProblem.residual_floor`) has converged as far as the arithmetic
+    allows, and counts as converged.  Next to a branch point of cycles, where the
+    bordered matrix is nearly singular, the residual of a large-scaled model stalls
+    there (gritli-bifurcation's wheel angle of 6e3: a bound of 1e-10 on the phase row
+    against tol = 1e-10), and whether the tolerance is met was a matter of rounding (the
+    BPC next to the fold at k4 = 1.3608 was located on one algebra and lost on the
+    other).  Only iterations that would have failed are affected."""
     try:
         rep = problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
     except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
@@ -1232,6 +1259,11 @@ def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndar
                                 failure=_describe(exc))
     if rep.converged and not np.all(np.isfinite(rep.w)):
         rep.converged, rep.failure = False, "non-finite solution"
+    elif floor and not rep.converged and np.all(np.isfinite(rep.w)) \
+            and np.isfinite(rep.residual):
+        bound, why = _attempt(problem.residual_floor, rep.w, W * t, zp)
+        if not why and rep.residual <= bound:
+            rep.converged, rep.failure = True, ""
     return rep
 
 
@@ -1513,7 +1545,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         z, t, changed_mesh = meshed
         if changed_mesh:
             lu = t_true = None
-        W = problem.weights(z)
+        W = problem.weights(z) if changed_mesh else Wk
         t = t / wnorm(t)
         if t_true is not None:
             t_true = _unit_like(t_true, t, W)
@@ -1805,7 +1837,8 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
 
     try:
         ga = g(z, None if lu is None else col.NewtonReport(True, 0, 0.0, z, lu))
-        rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu)
+        rep_b = end if end is not None else _corrector(problem, z + ds * t, t, W, opts, lu,
+                                                         floor=True)
         if not rep_b.converged:
             raise _NotLocated(f"the corrector failed at the step's end ({rep_b.failure})")
         gb = g(rep_b.w, rep_b)
@@ -1824,7 +1857,7 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
             return ga
         if s in reps:
             return gb
-        rep = _corrector(problem, z + s * t, t, W, opts, state["lu"])
+        rep = _corrector(problem, z + s * t, t, W, opts, state["lu"], floor=True)
         if not rep.converged:
             raise _NotLocated(f"the corrector failed at s = {s / ds:.3g} ds "
                               f"({rep.failure})")
@@ -1851,7 +1884,7 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
     except RuntimeError as exc:  # brentq: no convergence in maxiter
         raise _NotLocated(_describe(exc)) from None
     if s not in reps:
-        reps[s] = _corrector(problem, z + s * t, t, W, opts, state["lu"])
+        reps[s] = _corrector(problem, z + s * t, t, W, opts, state["lu"], floor=True)
     rep = reps[s]
     if not rep.converged:
         raise _NotLocated(f"the corrector failed at the root ({rep.failure})")
