@@ -459,10 +459,10 @@ class Collocation:
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         if d < 2:
             return lo, hi
-        bern = np.einsum("ab,ibn->ian", _bernstein(d), X)     # (N, d+1, n)
+        bern = _bernstein(d) @ X                                  # (N, d+1, n)
         margin = 1e-9 * np.maximum(np.maximum(np.abs(lo), np.abs(hi)), 1e-300)
-        cand = (bern.max(axis=1) > hi - margin) | (bern.min(axis=1) < lo + margin)
-        ii, kk = np.nonzero(cand)                                 # (interval, state) pairs
+        ii, kk = np.nonzero((bern.max(axis=1) > hi - margin)
+                            | (bern.min(axis=1) < lo + margin))   # (interval, state) pairs
         if not ii.size:
             return lo, hi
         P = np.einsum("ab,kb->ka", self.gauss["coef"], X[ii, :, kk])   # (K, d+1), highest first
@@ -486,10 +486,8 @@ class Collocation:
         vals = np.zeros(r.shape)                                 # Horner at the roots
         for j in range(d + 1):
             vals = vals * r + P[:, j][:, None]
-        for k in np.unique(kk):
-            sel = kk == k
-            lo[k] = min(lo[k], np.where(real[sel], vals[sel], np.inf).min())
-            hi[k] = max(hi[k], np.where(real[sel], vals[sel], -np.inf).max())
+        np.minimum.at(lo, kk, np.where(real, vals, np.inf).min(axis=1))
+        np.maximum.at(hi, kk, np.where(real, vals, -np.inf).max(axis=1))
         # a near-degenerate interval (derivative of lower degree): its own roots
         for q in np.nonzero(~ok & (big > 0))[0]:
             k = kk[q]
@@ -573,6 +571,7 @@ class Linearisation:
         self.aG = a[nX:]                                        # (T, lambda)
         self.pc, self.a = pc, a
         self._lu = self._kernel = self._M = None
+        self._sign: float | None = None
         self._last: np.ndarray | None = None
         self.residual: np.ndarray | None = None
         self.at: np.ndarray | None = None
@@ -651,7 +650,12 @@ class Linearisation:
         the factors' pivots and of their row interchanges (the interval blocks Cc_i, the
         cyclic elimination's pivot rows, the last (n + 2)-square system).  It changes
         where the matrix passes through a singular one, as det [G_z; t^T] does at a
-        branch point but not at a fold (Kuznetsov 2004, Sect. 10.2.2)."""
+        branch point but not at a fold (Kuznetsov 2004, Sect. 10.2.2).  Computed once."""
+        if self._sign is None:
+            self._sign = self._det_sign()
+        return self._sign
+
+    def _det_sign(self) -> float:
         n = self.sys.n
 
         def parity(piv):
@@ -715,11 +719,21 @@ class RowUpdate:
         Xc[:, 1:, :] = (pc - lin.pc).reshape(N, d, n)
         D[:, 1] = a - lin.a
         self.U, self.D = lin._row_columns(), D
-        self.K = np.linalg.inv(np.eye(2) + D.T @ self.U)
+        self.S = np.eye(2) + D.T @ self.U
+        self.K = np.linalg.inv(self.S)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         x = self.lin.solve(b)
         return x - self.U @ (self.K @ (self.D.T @ x))
+
+    def det_sign(self) -> float:
+        """Sign of the determinant, as :meth:`Linearisation.det_sign` (the same ordering
+        constant): det J' = det J det(I + D^T U) (the matrix determinant lemma), so the
+        sign is the linearisation's times that of the 2 x 2 determinant; 0 where either
+        vanishes."""
+        S = self.S
+        det = S[0, 0] * S[1, 1] - S[0, 1] * S[1, 0]
+        return float(self.lin.det_sign() * np.sign(det)) if np.isfinite(det) else 0.0
 
 
 def _perm_parity(perm: np.ndarray) -> int:

@@ -905,8 +905,17 @@ class CycleProblem(BranchProblem):
         return zn, tn, True
 
     def _bpc_sign(self, z, t) -> float:
+        """bpc_flip times sign det [G_z; (W t)^T] at z (the phase row of the present
+        reference): from record()'s linearisation at z where there is one (its phase and
+        border rows replaced, :meth:`~workbench.collocation.RowUpdate.det_sign`: a 2 x 2
+        determinant instead of a new factorisation), else a new linearisation."""
         try:
-            return self.bpc_flip * self._lin(z, self.weights(z) * t, z).det_sign()
+            a = self.weights(z) * t
+            lin = self._rec_lin
+            if lin is not None and lin.at is z and lin.sys is self.sys and np.any(lin.a):
+                return self.bpc_flip * lin.updated(
+                    self.sys._phase_weights(self.h, self.fref), a).det_sign()
+            return self.bpc_flip * self._lin(z, a, z).det_sign()
         except (ZeroDivisionError, np.linalg.LinAlgError, RuntimeError):
             return 0.0
 
