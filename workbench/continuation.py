@@ -22,7 +22,10 @@ step        the predictor error e = |z_{k+1} - z_p|_W measures the curvature; th
             and special points computed so far (it never raises them away)
 events      a sign change of a test function between two points is located by
             Brent's method (newton.root_in_bracket) on the arclength s in (0, ds),
-            re-correcting each time
+            re-correcting each time; a corrector there that stalls within the
+            residual's rounding level counts as converged (next to a branch point the
+            bordered matrix is nearly singular, and a large-scaled orbit's residual
+            cannot be brought below tol reliably: :func:`_corrector`)
 
 The weighted norm |z|_W^2 = sum W_i z_i^2 scales each state by its size along the current
 solution (for orbits: its range over the period), the period by itself and the parameter
