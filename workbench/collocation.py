@@ -789,14 +789,16 @@ class _PointMap:
         self.per_point = [block.nnz_out(i) // size for i in range(block.n_out())]
 
     def __call__(self, X, p) -> list[np.ndarray]:
-        X = np.asarray(X, dtype=float)
-        if self.width > self.M:
-            Xp = np.empty((X.shape[0], self.width))
-            Xp[:, :self.M] = X
-            Xp[:, self.M:] = X[:, -1:]
-            X = Xp
-        out = self.fast(X, p)
-        return [o[:self.M * m] for o, m in zip(out, self.per_point, strict=True)]
+        # straight into the function's input buffers (column-major (n, width): the
+        # points' states one after the other), the padding included: the same values
+        # as padding a copy first, without the copies
+        fast, M = self.fast, self.M
+        pts = fast._in[0].reshape(self.width, -1)
+        pts[:M] = np.asarray(X, dtype=float).T
+        pts[M:] = pts[M - 1]
+        fast._in[1][:] = np.ravel(np.asarray(p, dtype=float), order="F")
+        fast._eval()
+        return [o[:M * m].copy() for o, m in zip(fast._out, self.per_point, strict=True)]
 
 
 def _point_map(model: Model, uu: tuple, k: int | None, M: int):
