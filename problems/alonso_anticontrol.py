@@ -9,6 +9,15 @@ k1_H = (p1 p2 rho / (p1 + p2 rho c) - c - p2 (1 + rho)) / p3 and omega^2 = a2.
 The cycle branch is continued from there to k1 = -10 (collocation), and the amplitude at
 (k1, k2) = (-10, 0.1) is compared with the paper (~2.58 rad) and the errata (~2.568 rad),
 with a simulation overlay (Fig. 10 analog).
+
+Beside it, the same loop on the plant with its friction and dead zone: the true dead zone
+(5) (v+ = 31.8, v- = 30.4) behind the compensation (7)-(8) with the nominal v_dz = 31
+of Sect. 5.1 (a residual dead zone and a jump at u = 0) and the Coulomb term sigma_c2
+sgn q4 at the disk joint (sigma_c2 (1 + rho) = 40 1/s^2, identified in Sect. 5.1), as a
+hybrid model (:mod:`workbench.papers.alonso.hybrid_branch`): its cycle is found by an
+event-driven simulation from the smooth cycle at k1_end, continued in k1 by multi-segment
+collocation until the disk starts to stick (the onset of sliding), every orbit re-checked
+by simulation and by a finite-difference Poincare map.
 """
 
 from __future__ import annotations
@@ -20,6 +29,7 @@ import numpy as np
 import workbench as wb
 from workbench import Column, Parameter, complex_pairs
 from workbench.models import alonso
+from workbench.papers.alonso import hybrid_branch as HB
 from workbench.problem import ProblemResult, ProblemRun, paper_close
 
 NAME = "alonso-anticontrol"
@@ -29,6 +39,14 @@ REFERENCE = "alonso"
 PARAMETERS = alonso.parameters() + alonso.anticontrol_parameters() + [
     Parameter("k1_end", -10.0, "s", "Alonso et al., Sect. 5.3",
               "end of the cycle branch in k1", lower=-200.0, upper=0.0, upper_strict=True),
+    Parameter("vdz", 31.0, "units", "Alonso et al., Sect. 5.1",
+              "v_dz of the compensation (7)-(8) on the nonsmooth plant", lower=0.0),
+    Parameter("sigma_c2_rho", 40.0, "1/s^2", "Alonso et al., Sect. 5.1 (Coulomb analysis)",
+              "sigma_c2 (1 + rho) of the nonsmooth plant (Coulomb friction, disk joint)",
+              lower=0.0),
+    Parameter("k1_nonsmooth_max", 0.0, "s", "this problem",
+              "upper end in k1 of the nonsmooth branch (from k1_end)", lower=-200.0,
+              upper=0.0),
 ]
 #: k1 is the continuation parameter: the branch runs from the Hopf point to k1_end.
 SWEPT = {"k1": "k1_end (the branch runs from the Hopf point to k1_end)"}
@@ -41,7 +59,9 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
     run = ProblemRun(NAME, PARAMETERS, params, fast=fast, seed=seed, progress=progress)
     c = _compute(run)
     _check(run, c)
+    _check_nonsmooth(run, c)
     _tabulate(run, c)
+    _tabulate_nonsmooth(run, c)
     _draw(run, c)
     h, br, orb = c.h, c.br, c.orb
     summary = {"amplitude_rad": c.amp, "period": orb.period, "hopf_k1": h.value,
@@ -50,16 +70,22 @@ def main(params=None, *, fast=False, seed=None, progress=None) -> ProblemResult:
                "special_points": [{"kind": s_.kind, "k1": s_.parameter} for s_ in
                                   br.special_points],
                "floquet_multipliers": complex_pairs(orb.multipliers), "stable": orb.stable,
-               "simulated_amplitude_rad": c.sim_amp, "paper_amplitude_rad": PAPER_AMPLITUDE}
+               "simulated_amplitude_rad": c.sim_amp, "paper_amplitude_rad": PAPER_AMPLITUDE,
+               "nonsmooth_branch": c.nb.to_summary()}
     status = msg = None
     if not br.success:
         status, msg = br.status.for_run(), f"cycle branch: {br.message}"
     return run.result(
-        summary, params={**c.values, "k1_end": c.k1_end}, settings={},
+        summary, params={**c.values, **{k: run.values[k] for k in (
+            "k1_end", "vdz", "sigma_c2_rho", "k1_nonsmooth_max")}}, settings={},
         conventions={"reduced_state": "(q1, q3, q4): q2 is cyclic",
-                     "amplitude": "max q1 on the cycle"},
+                     "amplitude": "max q1 on the cycle",
+                     "nonsmooth_plant": "(6) with the dead zone (5) (vdz_plus, vdz_minus) "
+                     "behind the compensation (7)-(8) with vdz, Coulomb sigma_c2 sgn q4 with "
+                     "sigma_c2 = sigma_c2_rho / (1 + rho); Table 1 otherwise"},
         tolerances={"collocation": c.copts.tol, "cvodes": 1e-10},
-        data={"hopf": c.res, "branch": br, "orbit": orb}, status=status, message=msg)
+        data={"hopf": c.res, "branch": br, "orbit": orb, "equilibria": c.eq,
+              "nonsmooth_branch": c.nb}, status=status, message=msg)
 
 
 def _compute(run: ProblemRun) -> SimpleNamespace:
@@ -127,7 +153,32 @@ def _compute(run: ProblemRun) -> SimpleNamespace:
         c.sim = wb.simulate(c.full, [1.0, 0.0, 0.0, 0.0], t, c.v_end,
                             options=wb.SimOptions(rtol=1e-10, atol=1e-12))
         c.sim_amp = float(np.max(c.sim.x[c.sim.t >= t_end - 10.0, 0]))
+    with run.stage("equilibria", "the equilibrium branch (origin) in k1"):
+        c.eq = wb.continue_equilibria(model, "k1", np.zeros(3), (c.k1_end, 0.0),
+                                      {k: v for k, v in values.items() if k != "k1"})
+    c.rows_smooth = [{"k1": r["k1"], "period": r["period"], "amplitude_rad": r["q1_max"],
+                      "stable": r["stable"]} for r in br.rows]
+    _nonsmooth(run, c)
     return c
+
+
+def _nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The cycle of the plant with dead zone and Coulomb friction, from the smooth cycle
+    at k1_end by simulation, continued in k1 to the onset of sliding; each orbit
+    re-checked by simulation and by a finite-difference Poincare map."""
+    hi = run.setting("k1_nonsmooth_max", fast=c.k1_end + 0.15)
+    vals = {**c.v_end, **{k: run.values[k] for k in ("vdz", "sigma_c2_rho")}}
+    with run.stage("nonsmooth", f"cycles with dead zone and Coulomb friction, k1 from "
+                   f"{c.k1_end:g} up to {hi:g} or sliding"):
+        if not c.k1_end < hi:
+            c.nb = HB.NonsmoothBranch(status=wb.Status.INVALID, message=f"k1_nonsmooth_max"
+                                      f" = {hi:g} is not above k1_end = {c.k1_end:g}")
+            return
+        _t, x0 = c.orb.sample(np.array([0.0]))
+        c.nb = HB.nonsmooth_branch(vals, x0[0], k1_range=(c.k1_end, hi),
+                                   t_transient=6 * c.orb.period,
+                                   recheck_periods=2 if run.fast else 3,
+                                   smooth_rows=c.rows_smooth, progress=run.say)
 
 
 def _check(run: ProblemRun, c: SimpleNamespace) -> None:
@@ -145,6 +196,36 @@ def _check(run: ProblemRun, c: SimpleNamespace) -> None:
                               note="errata value printed to 3 decimals"))
     run.check("simulated steady amplitude vs the collocated cycle", c.sim_amp, c.amp, 1e-5,
               note="simulation from q1(0) = 1 rad, last 10 s")
+
+
+def _check_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The equilibrium branch's Hopf point; every nonsmooth orbit by event-driven
+    simulation and a finite-difference Poincare map; the onset of sliding."""
+    hb = [s_ for s_ in c.eq.special_points if s_.kind == "HB"]
+    run.claim("equilibrium branch: one Hopf point in k1", len(hb) == 1, len(hb), 1)
+    if hb:
+        run.check("equilibrium branch: its Hopf point vs the Hopf search", hb[0].parameter,
+                  c.h.value, 1e-8)
+    nb, rows = c.nb, c.nb.rows
+    run.claim("nonsmooth cycle found by simulation and collocation at k1_end and "
+              "continued", nb.status == "success" and bool(rows), nb.status, "success",
+              note=nb.message)
+    if not rows:
+        return
+    chk = [r for r in rows if "sim_switch_time_error" in r]
+    same = len(chk) == len(rows) and all(r["sim_same_sequence"] for r in chk)
+    for key, what, tol in (("sim_switch_time_error", "switching times", 1e-8),
+                           ("sim_period_error", "period", 1e-8),
+                           ("fd_multiplier_error", "multipliers vs a finite-difference "
+                            "Poincare map", 1e-5)):
+        err = max((r[key] for r in chk), default=np.inf)
+        run.claim(f"nonsmooth branch, every orbit: {what} by event-driven simulation",
+                  same and err <= tol, err, 0.0, tol, f"{len(rows)} orbits; largest error")
+    if nb.sticks is not None:
+        run.claim("onset of sliding confirmed by simulation: from the orbit located there, "
+                  "no sticking 0.02 before it in k1, sticking 0.02 after it",
+                  nb.sticks == (False, True), str(nb.sticks), "(False, True)",
+                  note="event-driven simulation over two periods")
 
 
 def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
@@ -182,35 +263,121 @@ def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
                        "stable": r["stable"], "special": r.get("special", "")})
 
 
+def _tabulate_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The nonsmooth branch beside the smooth one, and its special points."""
+    vals = run.values
+    cap = (f"Anticontrol cycles of the plant with its dead zone ($v^+ = "
+           f"{vals['vdz_plus']:g}$, $v^- = {vals['vdz_minus']:g}$, compensated with "
+           f"$v_{{\\mathrm{{dz}}}} = {vals['vdz']:g}$) and Coulomb friction "
+           f"($\\tilde\\sigma_{{c2}}(1 + \\rho) = {vals['sigma_c2_rho']:g}$) in $k_1$, "
+           f"beside the smooth model (9) ({run.inputs('Table 1 values')})")
+    bt = run.table("branch_nonsmooth", cap,
+                   [Column("k1", "s", ".6g"), Column("period", "s", ".6f", tex="period $T$"),
+                    Column("omega", "rad/s", ".6f", tex=r"$\omega$"),
+                    Column("max q1", "rad", ".6f", tex=r"$q_1^{\max}$"),
+                    Column("max q1 smooth", "rad", ".6f", tex=r"$q_1^{\max}$ (9)"),
+                    Column("dA", "%", ".3f", tex=r"$\Delta q_1^{\max}$"),
+                    Column("dT", "%", ".3f", tex=r"$\Delta T$"),
+                    Column("mu", "", ".6f", tex=r"$|\mu_2|$"),
+                    Column("segments", "", "d"), Column("stable"),
+                    Column("switch time error", "s", ".1e", tex="sim. error")],
+                   notes=("Each orbit by multi-segment collocation (one segment per smooth "
+                          "piece between crossings of $\\cos q_1 = 0$, $q_4 = 0$ and the "
+                          "dead-zone edges), its multipliers with saltation, re-checked by "
+                          "event-driven simulation (largest switching-time error) and a "
+                          "finite-difference Poincare map. The smooth columns are the "
+                          "branch of (9) interpolated (cubic) at the same $k_1$; the "
+                          "differences are in per cent of the smooth value. $|\\mu_2|$: "
+                          "the largest non-trivial multiplier."), key=1)
+    for r in c.nb.rows:
+        mu = max(abs(complex(*m_)) for m_ in r["multipliers"])
+        bt.add(r["k1"], r["period"], r["omega"], r["amplitude_rad"],
+               r.get("smooth_amplitude_rad"), r.get("amplitude_difference_pct"),
+               r.get("period_difference_pct"), mu, r["n_segments"], r["stable"],
+               r.get("sim_switch_time_error"))
+    st = run.table("branch_nonsmooth_events", "Where the segment sequence of the "
+                   "nonsmooth branch changes and where it ends (" + c.nb.end + ")",
+                   [Column("kind"), Column("k1", "s", ".8g"), Column("what")], key=1)
+    for s_ in c.nb.special_points:
+        st.add(s_["kind"], s_["k1"], s_["note"] or _EVENT.get(s_["kind"], ""))
+
+
+_EVENT = {"SLIDING": "onset of sliding: the disk sticks (both fields point into q4 = 0)",
+          "BOUND": "the end of the range", "LPC": "fold of cycles", "PD": "period doubling"}
+
+
 def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
     k2 = c.values["k2"]
-    run.figure("branch", lambda: _branch(c.br, c.h),
+    run.figure("branch_nonsmooth", lambda: _nonsmooth_figure(c),
+               "Anticontrol cycles in $k_1$ of the smooth model (9) and of the plant with "
+               "its dead zone and Coulomb friction (nonsmooth): (a) the amplitude "
+               "$q_1^{\\max}$, (b) the angular frequency $\\omega = 2\\pi / T$; stable "
+               "solid, unstable dashed; the Hopf point of (9), the changes of the segment "
+               "sequence (SEQ) and the onset of sliding (SL, the disk sticks) marked.")
+    run.figure("branch", lambda: _branch(c.br, c.h, c.eq),
                "Hopf anticontrol $u = k_1 q_3 + k_2 q_3^3$: the cycle branch in $k_1$ "
                f"from the Hopf point ($k_2 = {k2:g}$), (a) the amplitude "
-               "$q_1^{\\max}$ and (b) the period.")
+               "$q_1^{\\max}$ with the equilibrium at the origin from which the cycles "
+               "come, and (b) the period; stable solid, unstable dashed.")
     run.figure("fig10_overlay", lambda: _overlay(c.sim, c.orb),
                f"The large oscillation at $k_1 = {c.k1_end:g}$, $k_2 = {k2:g}$ (Fig. 10): "
                "a simulation of (9) against the extremes of the collocated cycle.")
 
 
-def _branch(br, h):
+def _branch(br, h, eq):
     from workbench.plotting import figure, mark_point, plot_segments
 
     fig, ax = figure(1, 2, "page", 2.4)
+    rows = sorted(eq.rows, key=lambda r: r["k1"])
+    plot_segments(ax[0, 0], [r["k1"] for r in rows], [r["x"][0] for r in rows],
+                  [r["stable"] for r in rows], "equilibrium", color="0.45")
     k1 = [r["k1"] for r in br.rows]
     plot_segments(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
                   "cycles")
     mark_point(ax[0, 0], h.value, 0.0, "HB", f"HB $k_1$ = {h.value:.4f}")
     ax[0, 0].axhline(np.pi / 2, color="0.4", lw=0.6, ls=":",
                      label=r"$q_1 = \pi/2$ (pendulum horizontal)")
-    ax[0, 0].set_xlabel("$k_1$ [s]")
-    ax[0, 0].set_ylabel(r"$q_1^{\max}$ [rad]")
+    ax[0, 0].set_xlabel("$k_1$ (s)")
+    ax[0, 0].set_ylabel(r"$q_1^{\max}$ (rad)")
     ax[0, 0].legend(loc="best")
     ax[0, 0].set_title("(a) amplitude")
     plot_segments(ax[0, 1], k1, [r["period"] for r in br.rows], [r["stable"] for r in br.rows])
-    ax[0, 1].set_xlabel("$k_1$ [s]")
-    ax[0, 1].set_ylabel("period $T$ [s]")
+    ax[0, 1].set_xlabel("$k_1$ (s)")
+    ax[0, 1].set_ylabel("period $T$ (s)")
     ax[0, 1].set_title("(b) period")
+    return fig
+
+
+def _nonsmooth_figure(c):
+    from workbench.plotting import figure, mark_point, plot_segments
+
+    fig, ax = figure(1, 2, "page", 2.6)
+    sm, ns = c.br.rows, c.nb.rows
+    for a, key_s, key_n, f in ((ax[0, 0], "q1_max", "amplitude_rad", None),
+                               (ax[0, 1], "period", "period", lambda T: 2 * np.pi / T)):
+        ys = [r[key_s] if f is None else f(r[key_s]) for r in sm]
+        plot_segments(a, [r["k1"] for r in sm], ys, [r["stable"] for r in sm], "smooth (9)")
+        yn = [r[key_n] if f is None else f(r[key_n]) for r in ns]
+        plot_segments(a, [r["k1"] for r in ns], yn, [r["stable"] for r in ns],
+                      "dead zone + Coulomb", color="0.2", lw=1.6)
+        if f is None:
+            mark_point(a, c.h.value, 0.0, "HB", "HB")
+        for s_ in c.nb.special_points:
+            if s_["kind"] in ("SEQUENCE", "SLIDING"):
+                r = min(ns, key=lambda r: abs(r["k1"] - s_["k1"]))
+                y = r[key_n] if f is None else f(r[key_n])
+                mark_point(a, s_["k1"], y, "LP" if s_["kind"] == "SLIDING" else "BP", "")
+        a.set_xlabel("$k_1$ (s)")
+    sl = [s_ for s_ in c.nb.special_points if s_["kind"] == "SLIDING"]
+    if sl:
+        r = min(ns, key=lambda r: abs(r["k1"] - sl[0]["k1"]))
+        ax[0, 0].annotate(f"SL {sl[0]['k1']:.4g}", (sl[0]["k1"], r["amplitude_rad"]),
+                          textcoords="offset points", xytext=(4, -10), fontsize=7)
+    ax[0, 0].set_ylabel(r"$q_1^{\max}$ (rad)")
+    ax[0, 0].set_title("(a) amplitude")
+    ax[0, 1].set_ylabel(r"$\omega$ (rad/s)")
+    ax[0, 1].set_title("(b) frequency")
+    ax[0, 0].legend(loc="upper right", fontsize=6)
     return fig
 
 

@@ -351,3 +351,33 @@ def test_workbench_continue_from_the_guess_of_a_model_file(cli, tmp_path):
     assert s["start"]["period"] == pytest.approx(hysteresis_period(1.0, 2.0, 1.5, 0.3),
                                                  rel=1e-10)
     assert [r_["eps"] for r_ in s["rows"]][0] == pytest.approx(0.2)
+
+
+def coulomb_driven_oscillator(zeta=0.1, Fc=-0.1):
+    """x'' + 2 zeta x' + x = -Fc sign(x') (Fc < 0: a drive along the velocity)."""
+    x, q = ca.SX.sym("x", 2), ca.SX.sym("q", 2)
+    return H.coulomb_friction("coulomb", x, q, ["x", "v"], ["zeta", "Fc"],
+                              {"zeta": zeta, "Fc": Fc},
+                              lambda F: ca.vertcat(x[1], -x[0] - 2 * q[0] * x[1] + F), x[1],
+                              q[1])
+
+
+def test_coulomb_builder_closed_form_orbit():
+    """Closed form: between two zeros of x' the motion is a damped oscillation about
+    c = -Fc sign(x'), whose velocity vanishes again after exactly pi / omega_d
+    (omega_d = sqrt(1 - zeta^2)) with the offset from c scaled by -r, r =
+    exp(-zeta pi / omega_d).  So T = 2 pi / omega_d at every amplitude, the symmetric
+    orbit turns at +-X with X = c (1 + r) / (1 - r), and the return map of the
+    turning point has the slope r^2: the non-trivial multiplier (with saltation)."""
+    zeta, c = 0.1, 0.1
+    wd = np.sqrt(1 - zeta ** 2)
+    r = np.exp(-zeta * np.pi / wd)
+    o = H.orbit_from_simulation(coulomb_driven_oscillator(zeta, -c), [0.0, 0.3], "v+",
+                                t_transient=25.0)
+    assert o.status == "success", o.message
+    assert abs(o.period - 2 * np.pi / wd) < 1e-10
+    _t, X = o.states()
+    assert abs(X[:, 0].max() - c * (1 + r) / (1 - r)) < 1e-10
+    assert abs(X[:, 0].min() + c * (1 + r) / (1 - r)) < 1e-10
+    assert abs(o.nontrivial[0] - r ** 2) < 1e-9 and abs(o.trivial_error) < 1e-9
+    assert not o.sliding

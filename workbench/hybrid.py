@@ -310,15 +310,20 @@ class HybridSim(Result):
 
 def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | None = None,
              *, t_final: float = np.inf, max_events: int = 1000, rtol: float = 1e-12,
-             atol: float = 1e-14, method: str = "DOP853") -> HybridSim:
+             atol: float = 1e-14, method: str = "DOP853",
+             max_step: float = np.inf) -> HybridSim:
     """Integrate a hybrid model from (x0, mode), event by event.
 
     scipy's ``solve_ivp`` and its event location, switching mode (and applying the reset) at
-    every guard crossing.
+    every guard crossing.  solve_ivp looks for sign changes of the guards between its
+    steps: a guard that crosses zero twice within one step (an orbit close to grazing a
+    surface) is missed unless ``max_step`` is below the time spent beyond the surface.
 
     Ends at ``t_final`` or after ``max_events`` events (status 'max_events' only when
     ``t_final`` is finite and was not reached); 'zeno' when events come closer than
-    1e-12 s ten times in a row; 'integrator_failed' when solve_ivp fails.
+    1e-12 s ten times in a row or when a sliding motion starts (after a switch the new
+    mode's field points straight back across the surface: both vector fields point into
+    it); 'integrator_failed' when solve_ivp fails.
     """
     from scipy.integrate import solve_ivp
 
@@ -344,7 +349,7 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
             evs.append(g)
         span = t_final - t if np.isfinite(t_final) else 1e3
         sol = solve_ivp(fun, (t, t + span), x, method=method, rtol=rtol, atol=atol,
-                        events=evs, dense_output=True)
+                        events=evs, dense_output=True, max_step=max_step)
         if sol.status == -1:
             status, msg = Status.INTEGRATOR_FAILED, f"solve_ivp: {sol.message}"
             break
@@ -361,6 +366,15 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
         events.append({"t": te, "source": mode, "surface": tr.surface, "target": tr.target,
                        "x_minus": xm.copy(), "x_plus": xp.copy()})
         t, x, mode = te, xp, tr.target
+        back = model.transitions.get((mode, tr.surface))
+        if back is not None and back.direction * float(
+                np.array(model.hx[tr.surface](xp, pv)).ravel() @ model.field(mode, xp, pv)) > 0:
+            # the new mode's guard on the same surface fires at once: both vector fields
+            # point into the surface (Filippov), a sliding motion that is not followed
+            # (integrating on would run the new mode on the wrong side of the surface)
+            status, msg = Status.ZENO, (f"sliding on the surface {tr.surface!r} at t = "
+                                        f"{t:.12g}: both vector fields point into it")
+            break
         if close >= 10:
             status, msg = Status.ZENO, f"events accumulate at t = {t:.12g}"
             break
@@ -760,7 +774,8 @@ def periodic_sequence(sim: HybridSim, rtol: float = 1e-3, max_len: int = 8
 def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
                           p: np.ndarray | Mapping | None = None, *, t_transient: float,
                           options: HybridOptions | None = None, periods_max: int = 8,
-                          rtol: float = 1e-3, start: str | None = None) -> HybridOrbit:
+                          rtol: float = 1e-3, start: str | None = None,
+                          max_step: float = np.inf) -> HybridOrbit:
     """Find a hybrid orbit from a simulation.
 
     Simulate from (x0, mode) past ``t_transient`` (the transient), read the segment
@@ -769,19 +784,21 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
     The sequence is the shortest one (at most ``periods_max`` events) that the next
     ``2 periods_max`` events repeat with the state back within ``rtol``: a rough return
     is enough, Newton converges the guess.  ``start``: the mode of the first segment
-    (the sequence is rotated so; default: as the run met it).
+    (the sequence is rotated so; default: as the run met it).  ``max_step``: of the
+    integrator (:func:`simulate`: a double crossing within one step is missed).
 
     Status 'not_converged' (with a message) when the run shows no periodic event
     sequence (lengthen ``t_transient``) or Newton fails.
     """
     opts = options or HybridOptions()
     pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
-    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11)
+    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11,
+                   max_step=max_step)
     if sim.status != "success":
         return HybridOrbit(status=sim.status, message=f"the simulation failed: {sim.message}",
                            options=opts, parameters=pv)
     run = simulate(model, sim.x_end, sim.mode_end, pv, max_events=2 * periods_max,
-                   rtol=1e-10, atol=1e-13)
+                   rtol=1e-10, atol=1e-13, max_step=max_step)
     found = periodic_sequence(run, rtol, periods_max)
     if not found:
         return HybridOrbit(status=Status.NOT_CONVERGED, message="no periodic event sequence "
@@ -837,18 +854,20 @@ def orbit_from_guess(model: HybridModel, sequence: Sequence[Transition],
 
 # -------------------------------------------------------------- checks by simulation
 def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
-            atol: float = 1e-14) -> dict:
+            atol: float = 1e-14, max_step: float = np.inf) -> dict:
     """Re-check an orbit by event-driven simulation.
 
     :func:`simulate` from the orbit's x0 over ``periods`` periods: the largest error of the
     switching times (against k T + the orbit's
     switch times), of the period (from the last event), of the states at the switches,
-    and whether the simulation met the same sequence.
+    and whether the simulation met the same sequence.  ``max_step``: of the integrator
+    (:func:`simulate`; below the shortest segment near a grazing).
     """
     _solved(orbit)
     seg = orbit.segments
     model, pv = seg.model, orbit.parameters
-    sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S)
+    sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S,
+                   max_step=max_step)
     ev = sim.events
     expected = np.concatenate([k * orbit.period + orbit.switch_times for k in range(periods)])
     same = len(ev) == periods * seg.S and all(
@@ -871,13 +890,14 @@ def _solved(orbit: HybridOrbit) -> None:
 
 
 def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 1e-12,
-                         atol: float = 1e-14) -> np.ndarray:
+                         atol: float = 1e-14, max_step: float = np.inf) -> np.ndarray:
     """Return the non-trivial multipliers from a finite-difference Poincare map.
 
     P(x) = the state after the orbit's S events from x (mode of segment 0), differentiated by
     central differences of step ``delta`` times the state scale in each coordinate.
     The eigenvalues of DP are the non-trivial multipliers and one 0 (the direction off
-    the section); returned without the one nearest 0, sorted by modulus.
+    the section); returned without the one nearest 0, sorted by modulus.  ``max_step``:
+    as in :func:`recheck`.
     """
     _solved(orbit)
     seg = orbit.segments
@@ -887,7 +907,7 @@ def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 
 
     def P(x):
         sim = simulate(model, x, seg.seq[0].source, pv, max_events=seg.S, rtol=rtol,
-                       atol=atol)
+                       atol=atol, max_step=max_step)
         if len(sim.events) != seg.S:
             raise RuntimeError("the perturbed orbit did not meet the same sequence")
         return sim.events[-1]["x_plus"]

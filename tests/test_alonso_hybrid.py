@@ -1,0 +1,75 @@
+"""The anticontrol loop of Alonso's plant with dead zone and Coulomb friction as a hybrid
+model (workbench.papers.alonso.hybrid_branch), against the smooth model (9) where they
+must agree and by event-driven simulation where they differ."""
+
+import numpy as np
+import pytest
+
+import workbench as wb
+from workbench.core import InputError
+from workbench.models import alonso
+from workbench.papers.alonso import hybrid_branch as HB
+
+
+def values(**kw):
+    v = alonso.anticontrol().param_values()
+    v.update(k1=-10.0, vdz=31.0, sigma_c2_rho=40.0)
+    v.update(kw)
+    return v
+
+
+def test_exact_compensation_without_coulomb_is_the_smooth_cycle():
+    """With v_dz = v+ = v- (exact compensation) and no Coulomb term the hybrid model is
+    model (9) cut at its |cos q1| kink: its cycle is the smooth collocated one.  The
+    smooth collocation loses order at the kink, so its error falls slowly with the mesh:
+    it must fall towards the hybrid values (which treat the kink as a surface)."""
+    v = values(vdz_plus=31.0, vdz_minus=31.0, sigma_c2_rho=0.0)
+    o = HB.start_orbit(v, [-1.0, -9.0, 50.0], t_transient=4.0)
+    assert o.status == "success", o.message
+    assert {t.surface for t in o.sequence} == {"cos", "q4", "u"}
+    assert abs(o.trivial_error) < 1e-9
+    model = alonso.anticontrol().restrict(("q1", "q3", "q4"))
+    t, X = o.states()
+    keep = np.concatenate([[True], np.diff(t) > 0])
+    err = []
+    for n in (20, 80):
+        sm = wb.solve_orbit(model, (t[keep], X[keep], o.period), model.subset(v),
+                            options=wb.CollocationOptions(ntst=n, degree=4))
+        assert sm.success, sm.message
+        mu = np.sort(np.abs(sm.multipliers))[::-1]
+        err.append((abs(sm.period / o.period - 1), abs(sm.extreme(0)[1] / X[:, 0].max() - 1),
+                    abs(mu[1] - abs(o.nontrivial[0]))))
+    assert all(b < a for a, b in zip(*err, strict=True)), err
+    assert err[1][0] < 1e-6 and err[1][1] < 1e-6 and err[1][2] < 1e-3, err
+
+
+def test_nonsmooth_model_structure_and_bad_input():
+    v = values()
+    m = HB.plant_model(HB.hybrid_values(v))
+    # v+ = 31.8 > v_dz = 31 > v- = 30.4: a residual dead zone above u = 0 only
+    assert set(m.h) == {"cos", "q4", "u", "u-a"} and len(m.modes) == 12
+    # u = k1 q3 + k2 q3^3: 9.9 (above the residual dead zone 0 < u < 0.8), -0.49999,
+    # 0.49999 (inside it)
+    assert HB.mode_of(v, [2.0, -1.0, -3.0]) == "c- w- pos"
+    assert HB.mode_of(v, [0.1, 0.05, 1.0]) == "c+ w+ neg"
+    assert HB.mode_of(v, [0.1, -0.05, 1.0]) == "c+ w+ dz+"
+    with pytest.raises(InputError, match="values"):
+        HB.hybrid_values({"k1": -10.0})
+    with pytest.raises(InputError, match="k1_range"):
+        HB.nonsmooth_branch(v, [0.0, 0.0, 1.0], k1_range=(-5.0, 0.0))
+    with pytest.raises(InputError, match="recheck_periods"):
+        HB.nonsmooth_branch(v, [0.0, 0.0, 1.0], k1_range=(-10.0, 0.0), recheck_periods=-1)
+
+
+def test_onset_of_sliding_located_and_confirmed_by_simulation():
+    """Near k1 = -4.43 the disk starts to stick at its velocity reversals: the branch
+    ends at a SLIDING point, and simulations on both sides confirm it."""
+    nb = HB.nonsmooth_branch(values(k1=-4.5), [0.0, -4.0, 8.0], k1_range=(-4.5, -4.3),
+                             t_transient=10.0, recheck_periods=2, recheck_every=10)
+    assert nb.status == "success", nb.message
+    slide = [s for s in nb.special_points if s["kind"] == "SLIDING"]
+    assert len(slide) == 1 and -4.5 < slide[0]["k1"] < -4.3, nb.special_points
+    assert nb.sticks == (False, True)
+    assert nb.rows[-1]["k1"] < slide[0]["k1"] and nb.rows[-1]["sliding_test"] > 0
+    assert all(r["sim_same_sequence"] and r["sim_switch_time_error"] < 1e-8
+               for r in nb.rows if "sim_same_sequence" in r)
