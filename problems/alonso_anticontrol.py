@@ -166,7 +166,7 @@ def _nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
     """The cycle of the plant with dead zone and Coulomb friction, from the smooth cycle
     at k1_end by simulation, continued in k1 to the onset of sliding; each orbit
     re-checked by simulation and by a finite-difference Poincare map."""
-    hi = run.setting("k1_nonsmooth_max", fast=c.k1_end + 0.15)
+    hi = run.setting("k1_nonsmooth_max", fast=c.k1_end + 0.05)
     vals = {**c.v_end, **{k: run.values[k] for k in ("vdz", "sigma_c2_rho")}}
     with run.stage("nonsmooth", f"cycles with dead zone and Coulomb friction, k1 from "
                    f"{c.k1_end:g} up to {hi:g} or sliding"):
@@ -207,6 +207,11 @@ def _check_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
         run.check("equilibrium branch: its Hopf point vs the Hopf search", hb[0].parameter,
                   c.h.value, 1e-8)
     nb, rows = c.nb, c.nb.rows
+    if rows and rows[0].get("smooth_amplitude_rad") is not None:
+        # the smooth columns interpolate the branch (its mesh) at each k1: at k1_end
+        # against the refined orbit there (the |cos q1| kink: ~1e-5)
+        run.check("smooth branch interpolated at k1_end vs the refined orbit",
+                  rows[0]["smooth_amplitude_rad"], c.amp, 1e-4)
     run.claim("nonsmooth cycle found by simulation and collocation at k1_end and "
               "continued", nb.status == "success" and bool(rows), nb.status, "success",
               note=nb.message)
@@ -312,8 +317,10 @@ def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
                "Anticontrol cycles in $k_1$ of the smooth model (9) and of the plant with "
                "its dead zone and Coulomb friction (nonsmooth): (a) the amplitude "
                "$q_1^{\\max}$, (b) the angular frequency $\\omega = 2\\pi / T$; stable "
-               "solid, unstable dashed; the Hopf point of (9), the changes of the segment "
-               "sequence (SEQ) and the onset of sliding (SL, the disk sticks) marked.")
+               "solid, unstable dashed, the computed nonsmooth orbits dotted on their curve; "
+               "the Hopf point of (9) (circle), the changes of the "
+               "segment sequence (diamonds) and the onset of sliding (square, SL: the disk "
+               "starts to stick) marked; their values in the table of events.")
     run.figure("branch", lambda: _branch(c.br, c.h, c.eq),
                "Hopf anticontrol $u = k_1 q_3 + k_2 q_3^3$: the cycle branch in $k_1$ "
                f"from the Hopf point ($k_2 = {k2:g}$), (a) the amplitude "
@@ -359,19 +366,17 @@ def _nonsmooth_figure(c):
         plot_segments(a, [r["k1"] for r in sm], ys, [r["stable"] for r in sm], "smooth (9)")
         yn = [r[key_n] if f is None else f(r[key_n]) for r in ns]
         plot_segments(a, [r["k1"] for r in ns], yn, [r["stable"] for r in ns],
-                      "dead zone + Coulomb", color="0.2", lw=1.6)
+                      "dead zone + Coulomb", color="0.2", lw=1.6, marker=".", ms=3)
         if f is None:
             mark_point(a, c.h.value, 0.0, "HB", "HB")
         for s_ in c.nb.special_points:
-            if s_["kind"] in ("SEQUENCE", "SLIDING"):
-                r = min(ns, key=lambda r: abs(r["k1"] - s_["k1"]))
-                y = r[key_n] if f is None else f(r[key_n])
+            if "amplitude_rad" in s_:       # SEQUENCE, SLIDING: the orbit located there
+                y = s_[key_n] if f is None else f(s_[key_n])
                 mark_point(a, s_["k1"], y, "LP" if s_["kind"] == "SLIDING" else "BP", "")
         a.set_xlabel("$k_1$ (s)")
-    sl = [s_ for s_ in c.nb.special_points if s_["kind"] == "SLIDING"]
+    sl = [s_ for s_ in c.nb.special_points if s_["kind"] == "SLIDING" and "period" in s_]
     if sl:
-        r = min(ns, key=lambda r: abs(r["k1"] - sl[0]["k1"]))
-        ax[0, 0].annotate(f"SL {sl[0]['k1']:.4g}", (sl[0]["k1"], r["amplitude_rad"]),
+        ax[0, 0].annotate(f"SL {sl[0]['k1']:.4g}", (sl[0]["k1"], sl[0]["amplitude_rad"]),
                           textcoords="offset points", xytext=(4, -10), fontsize=7)
     ax[0, 0].set_ylabel(r"$q_1^{\max}$ (rad)")
     ax[0, 0].set_title("(a) amplitude")

@@ -785,15 +785,15 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
     ``2 periods_max`` events repeat with the state back within ``rtol``: a rough return
     is enough, Newton converges the guess.  ``start``: the mode of the first segment
     (the sequence is rotated so; default: as the run met it).  ``max_step``: of the
-    integrator (:func:`simulate`: a double crossing within one step is missed).
+    integrator on the run the sequence is read from (:func:`simulate`: a double crossing
+    within one step is missed; the transient before it only has to converge).
 
     Status 'not_converged' (with a message) when the run shows no periodic event
     sequence (lengthen ``t_transient``) or Newton fails.
     """
     opts = options or HybridOptions()
     pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
-    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11,
-                   max_step=max_step)
+    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11)
     if sim.status != "success":
         return HybridOrbit(status=sim.status, message=f"the simulation failed: {sim.message}",
                            options=opts, parameters=pv)

@@ -141,7 +141,8 @@ class NonsmoothBranch(Result):
     at the onset of sticking) and, when re-checked, sim_switch_time_error,
     sim_period_error (s), sim_same_sequence and fd_multiplier_error),
     ``special_points`` (dicts kind, k1, note: SEQUENCE where the segment sequence
-    changes and the branch was restarted by simulation, SLIDING, GRAZING, LPC, PD, BOUND),
+    changes and the branch was restarted by simulation, SLIDING, GRAZING, LPC, PD, BOUND;
+    SEQUENCE and SLIDING with amplitude_rad and period of the orbit located there),
     ``pieces`` (the :class:`workbench.continuation.BranchResult` of each sequence) and
     ``end`` (why the branch ended).
     """
@@ -212,6 +213,12 @@ def _row(o: hy.HybridOrbit, k1: float, recheck_periods: int) -> dict:
         fd = hy.poincare_multipliers(o, max_step=h)
         row["fd_multiplier_error"] = float(np.max(np.abs(fd - o.nontrivial)))
     return row
+
+
+def _where(o: hy.HybridOrbit) -> dict:
+    """The amplitude (max q1) and period of the orbit at a located point."""
+    _t, X = o.states()
+    return {"amplitude_rad": float(X[:, 0].max()), "period": float(o.period)}
 
 
 def _max_step(o: hy.HybridOrbit) -> float:
@@ -324,7 +331,8 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
             break
         specials.append({"kind": "SEQUENCE", "k1": float(k_end),
                          "note": _change(last.sequence, o.sequence)
-                         + f"; continued from k1 = {k1:.6g} (found by simulation)"})
+                         + f"; continued from k1 = {k1:.6g} (found by simulation)",
+                         **(_where(seed) if at else {})})
     else:
         end = f"stopped after {max_restarts} changes of the segment sequence"
     if recheck_periods:
@@ -339,6 +347,7 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     slide = [sp["k1"] for sp in specials if sp["kind"] == "SLIDING"]
     stick = None
     if slide and at_slide is not None:
+        next(sp for sp in specials if sp["kind"] == "SLIDING").update(_where(at_slide))
         # a second method for the onset: simulations from the orbit located there,
         # restart_step before and after it in k1
         stick = (sticks(at_slide, slide[0] - restart_step),
