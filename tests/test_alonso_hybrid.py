@@ -61,6 +61,10 @@ def test_nonsmooth_model_structure_and_bad_input():
         HB.nonsmooth_branch(v, [0.0, 0.0, 1.0], k1_range=(-10.0, 0.0), recheck_periods=-1)
 
 
+# about 3 s of CPU: the default run covers nonsmooth_branch (start by simulation,
+# continuation, re-checks) in alonso-anticontrol's fast mode (test_problems); the full
+# problem run ends at this SLIDING point and checks it the same way
+@pytest.mark.slow
 def test_onset_of_sliding_located_and_confirmed_by_simulation():
     """Near k1 = -4.43 the disk starts to stick at its velocity reversals: the branch
     ends at a SLIDING point, and simulations on both sides confirm it."""

@@ -255,6 +255,29 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     :func:`workbench.hybrid.poincare_multipliers`); ``recheck_periods = 0``: none.
     ``smooth_rows`` (rows k1, period, amplitude_rad, stable of the smooth model's branch):
     each row gains the smooth branch at its k1 (:func:`compare_smooth`).
+
+    Parameters
+    ----------
+    values : mapping
+        Every name of :data:`NAMES`; ``k1`` is where the branch starts.
+    x0 : array_like, shape (3,)
+        (q1, q3, q4) to start the simulation from (a point of the smooth cycle at k1).
+    k1_range : (float, float)
+        lo <= k1 < hi; the branch runs up to hi.
+    t_transient : float
+        Simulated time (s) before the start orbit's sequence is read.
+    options : ContinuationOptions, optional
+        Default ds 0.1, ds_max 0.5, param_scale 1, 300 s per piece (p_min, p_max set from
+        ``k1_range``).
+    recheck_periods, recheck_every, max_restarts, restart_step, restart_periods,
+    smooth_rows, progress
+        As above; ``progress`` gets one line per continuation step.
+
+    Returns
+    -------
+    NonsmoothBranch
+        Status 'success' with at least one orbit (the end in ``end`` and the message),
+        else the start's failure.
     """
     from ...continuation import ContinuationOptions
 
