@@ -560,11 +560,16 @@ def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
     run.figure("fig6_joints", lambda: _joints(nl, s400),
                "Joint positions $q_1$, $q_2$ of the two-relay loop (Fig. 6), event-driven "
                "and sampled at 400 Hz.")
-    run.figure("fig7_phase_pendulum", lambda: _phase(nl, c.outside),
-               "Phase portrait of the pendulum (Fig. 7) from inside and outside the region "
-               "the relay orbit attracts.")
+    ph = _phase_facts(nl, c.outside, o.period)
+    run.figure("fig7_phase_pendulum", lambda: _phase(nl, c.outside, ph),
+               "Phase portrait of the pendulum (Fig. 7, $\\dot q_1$ against $q_1$) from "
+               f"$q(0) = (3.1, 0.1)$, {ph['where'][0]} the limit cycle, and from "
+               f"$q_1(0) = \\pi + 0.35$, {ph['where'][1]} it: {ph['outcome']} (pendulum "
+               f"amplitudes over the last period {ph['amp'][0]:.4f} and {ph['amp'][1]:.4f} "
+               f"rad after {nl.t[-1]:g} s).")
     run.figure("fig8_q1_q2", lambda: _q1q2(nl),
-               "The pendulum angle $q_1$ against the wheel angle $q_2$ (Fig. 8).")
+               "The wheel angle $q_2$ against the pendulum angle $q_1$ (Fig. 8 of the paper, "
+               "$q_1$ vs $q_2$), event-driven loop from $q(0) = (3.1, 0.1)$.")
     run.figure("fig9_nmpc_vs_relay", lambda: _nmpc_vs_relay(c.cmp_nm, Om, A1),
                "The same oscillation by the two-relay loop and by NMPC on (1), both at "
                f"400 Hz ({design}): (a) the output $y = \\eta$ over the last two periods "
@@ -576,9 +581,11 @@ def _nyquist(values, d):
 
     _, tf = R.plant(values)
     w = np.logspace(-1, 2.5, 3000)
-    W = np.array([complex(tf(1j * x)) for x in w])
+    # W is of order 1e-3: drawn in units of 1e-3, so no axis carries an offset text
+    W = 1e3 * np.array([complex(tf(1j * x)) for x in w])
+    dW = 1e3 * complex(d.W)
     fig, ax = figure(1, 2, "page", 3.0)
-    for j, (a, lim) in enumerate(zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(d.W)),
+    for j, (a, lim) in enumerate(zip(ax[0], (np.abs(W).max() * 1.1, 3 * abs(dW)),
                                      strict=True)):
         a.plot(W.real, W.imag, color=PALETTE[0], label=r"$W(j\omega)$, $\omega > 0$")
         a.axhline(0, color="k", lw=0.6)
@@ -587,14 +594,14 @@ def _nyquist(values, d):
                              ("Q1", "Q2", "Q3", "Q4"), strict=True):
             a.text(x * lim, y * lim, q, ha="center", va="center", color="0.4")
         amps = np.linspace(0, 3 * d.A1, 50)
-        line = -np.pi * amps / (4 * (d.c1 + 1j * d.c2))                    # (12)
+        line = -1e3 * np.pi * amps / (4 * (d.c1 + 1j * d.c2))              # (12)
         a.plot(line.real, line.imag, color=PALETTE[1], ls="--", label="$-1/N(A)$, (12)")
-        a.plot(d.W.real, d.W.imag, "o", color="k", mfc="white", ms=5, zorder=5,
+        a.plot(dW.real, dW.imag, "o", color="k", mfc="white", ms=5, zorder=5,
                label=rf"design $\Omega = {d.omega:g}$, $A_1 = {d.A1:g}$")
         # omega labels on the curve, placed away from each other and from the design point
-        shown = [complex(d.W)]
+        shown = [dW]
         for wm in (5, 8, 12, 15, 20, 30):
-            Wm = complex(tf(1j * wm))
+            Wm = 1e3 * complex(tf(1j * wm))
             if abs(Wm) < lim and all(abs(Wm - q) > 0.12 * lim for q in shown):
                 shown.append(Wm)
                 a.plot(Wm.real, Wm.imag, ".", color=PALETTE[0], ms=3)
@@ -602,10 +609,9 @@ def _nyquist(values, d):
                            textcoords="offset points", fontsize=6, color=PALETTE[0])
         a.set_xlim(-lim, lim)
         a.set_ylim(-lim, lim)
-        a.ticklabel_format(style="sci", scilimits=(-2, 2))
         a.locator_params(nbins=5)
-        a.set_xlabel(r"$\mathrm{Re}\,W$")
-        a.set_ylabel(r"$\mathrm{Im}\,W$")
+        a.set_xlabel(r"$10^{3}\,\mathrm{Re}\,W$")
+        a.set_ylabel(r"$10^{3}\,\mathrm{Im}\,W$")
         a.set_title("(a) Nyquist plot and quadrants" if j == 0 else
                     r"(b) near the design point ($\omega$ in rad/s)")
     fig.legend(*ax[0, 1].get_legend_handles_labels(), loc="outside lower center", ncols=3)
@@ -613,40 +619,32 @@ def _nyquist(values, d):
 
 
 def _output(nl, s400, o):
-    from workbench.plotting import figure
+    from workbench.plotting import figure, figure_legend
 
     fig, ax = figure(1, 2, "page", 2.4)
     ax[0, 0].plot(nl.t, nl.y[:, 0], label="event-driven")
     ax[0, 0].plot(s400.t, s400.y[:, 0], label="sampled at 400 Hz")
-    ax[0, 0].set_xlabel("$t$ [s]")
-    ax[0, 0].set_ylabel(r"$y = \eta$ [rad]")
-    ax[0, 0].set_title("(a) output of the loop")
+    ax[0, 0].set_xlabel("$t$ (s)")
+    ax[0, 0].set_ylabel(r"$y = \eta$ (rad)")
     ax[0, 0].margins(y=0.3)
-    ax[0, 0].legend(loc="upper center", ncols=2)
     t, x = o.states()
-    ax[0, 1].plot(t, x[:, 0], "k", label="exact relay orbit")
     m = nl.t >= nl.t[-1] - 3 * o.period
     tt, yy = nl.t[m], nl.y[m, 0]
     up = np.nonzero((yy[:-1] < 0) & (yy[1:] >= 0))[0][0]     # start at an upward crossing
     sel = (tt >= tt[up]) & (tt <= tt[up] + 2 * o.period)
-    ax[0, 1].plot(tt[sel] - tt[up], yy[sel], "--",
-                  label="simulation, 2 late periods (on the orbit)")
-    _panel(ax[0, 1], "$t$ from an upward zero crossing [s]", r"$y = \eta$ [rad]",
-           "(b) exact orbit and simulation", 2)
+    # the event-driven run in its colour of (a), the exact orbit dashed on top of it
+    ax[0, 1].plot(tt[sel] - tt[up], yy[sel], color=ax[0, 0].lines[0].get_color(),
+                  label="event-driven")
+    ax[0, 1].plot(t, x[:, 0], "k--", label="exact relay orbit", zorder=3)
+    ax[0, 1].set_xlabel("$t$ from an upward zero crossing (s)")
+    ax[0, 1].set_ylabel(r"$y = \eta$ (rad)")
+    ax[0, 1].margins(y=0.3)
+    figure_legend(fig)
     return fig
 
 
-def _panel(ax, xlabel: str, ylabel: str, title: str, ncols: int) -> None:
-    """Labels, title, vertical room and a small top legend of one panel."""
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.margins(y=0.3)
-    ax.legend(loc="upper center", ncols=ncols, fontsize=6)
-
-
 def _nmpc_vs_relay(cmp_nm, Om, A1):
-    from workbench.plotting import figure
+    from workbench.plotting import figure, figure_legend
 
     fig, ax = figure(1, 2, "page", 2.4)
     rel, nm = cmp_nm["relay"], cmp_nm["nmpc"]
@@ -658,8 +656,10 @@ def _nmpc_vs_relay(cmp_nm, Om, A1):
         ax[0, 1].step(t[m], tau[m], where="post", label=label)
     tt = np.linspace(t0, nm.t[-1], 400)
     ax[0, 0].plot(tt, A1 * np.sin(Om * tt), "k:", label=r"$A_1 \sin \Omega t$")
-    _panel(ax[0, 0], "$t$ [s]", r"$y = \eta$ [rad]", "(a) output", 3)
-    _panel(ax[0, 1], "$t$ [s]", r"$\tau$ [N m]", "(b) wheel torque", 2)
+    for a, ylabel in ((ax[0, 0], r"$y = \eta$ (rad)"), (ax[0, 1], r"$\tau$ (N m)")):
+        a.set_xlabel("$t$ (s)")
+        a.set_ylabel(ylabel)
+    figure_legend(fig)
     return fig
 
 
@@ -680,16 +680,42 @@ def _joints(nl, s400):
     return fig
 
 
-def _phase(nl, outside):
+def _phase_facts(nl, outside, period: float) -> dict:
+    """What Fig. 7 shows, from the data: whether each start lies inside the limit cycle
+    (the last period of the run from inside, in the (q1, q1') plane: ray casting) and
+    whether the two runs end on the same oscillation (their pendulum amplitudes over
+    the last period within 1 %)."""
+    m = nl.t >= nl.t[-1] - period
+    cx, cy = nl.x[m, 0], nl.x[m, 2]
+
+    def inside(px: float, py: float) -> bool:
+        x0, y0, x1, y1 = cx, cy, np.roll(cx, 1), np.roll(cy, 1)
+        up = (y0 > py) != (y1 > py)
+        xc = x0 + (py - y0) * (x1 - x0) / np.where(y1 == y0, 1.0, y1 - y0)
+        return bool(np.count_nonzero(up & (px < xc)) % 2)
+
+    amp = []
+    for r_ in (nl, outside):
+        q = r_.x[r_.t >= r_.t[-1] - period, 0]
+        amp.append(0.5 * float(q.max() - q.min()))
+    same = abs(amp[0] - amp[1]) <= 0.01 * max(amp)
+    return {"where": ["inside" if inside(r_.x[0, 0], r_.x[0, 2]) else "outside"
+                      for r_ in (nl, outside)],
+            "amp": amp, "outcome": "both runs converge to the same oscillation" if same
+            else "the two runs end on different oscillations"}
+
+
+def _phase(nl, outside, ph):
     from workbench.plotting import figure
 
     fig, ax = figure(1, 1, "column", 2.6)
-    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 2], lw=0.7, label="$q(0) = (3.1, 0.1)$, inside")
+    ax[0, 0].plot(nl.x[:, 0], nl.x[:, 2], lw=0.7,
+                  label=f"$q(0) = (3.1, 0.1)$, {ph['where'][0]}")
     ax[0, 0].plot(outside.x[:, 0], outside.x[:, 2], lw=0.7,
-                  label=r"$q_1(0) = \pi + 0.35$, outside")
-    ax[0, 0].set_xlabel("$q_1$ [rad]")
-    ax[0, 0].set_ylabel(r"$\dot q_1$ [rad/s]")
-    ax[0, 0].legend(loc="best", fontsize=6)
+                  label=rf"$q_1(0) = \pi + 0.35$, {ph['where'][1]}")
+    ax[0, 0].set_xlabel("$q_1$ (rad)")
+    ax[0, 0].set_ylabel(r"$\dot q_1$ (rad/s)")
+    ax[0, 0].legend(loc="best")
     return fig
 
 
@@ -698,6 +724,43 @@ def _q1q2(nl):
 
     fig, ax = figure(1, 1, "column", 2.6)
     ax[0, 0].plot(nl.x[:, 0], nl.x[:, 1], lw=0.7)
-    ax[0, 0].set_xlabel("$q_1$ [rad]")
-    ax[0, 0].set_ylabel("$q_2$ [rad]")
+    ax[0, 0].set_xlabel("$q_1$ (rad)")
+    ax[0, 0].set_ylabel("$q_2$ (rad)")
     return fig
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "experiment.omega": ("\\Omega", "rad/s", "design frequency of the experiment"),
+    "experiment.A1": ("A_1", "rad", "design amplitude of the output"),
+    "experiment.quadrant": ("", "", "quadrant of the design point, Sect. III-A"),
+    "experiment.c1": ("c_1", "", "relay gain on the output, design (13)-(16)"),
+    "experiment.c2": ("c_2", "", "relay gain on its derivative, design (13)-(16)"),
+    "experiment.stability_lhs": ("", "", "left-hand side of the orbital-stability "
+                                 "condition (23)"),
+    "experiment.stability_rhs": ("", "", "right-hand side of the orbital-stability "
+                                 "condition (23)"),
+    "experiment.df_stable": ("", "", "the describing function predicts a stable orbit (23)"),
+    "experiment.orbit_status": ("", "", "outcome of the exact relay orbit's solve"),
+    "experiment.orbit_omega": ("\\omega", "rad/s", "frequency of the exact relay orbit"),
+    "experiment.orbit_amplitude": ("A", "rad", "output amplitude of the exact relay orbit"),
+    "experiment.orbit_sliding": ("", "", "sliding segments on the exact relay orbit"),
+    "experiment.sim_status": ("", "", "outcome of the nonlinear loop's simulation"),
+    "experiment.sim_omega": ("\\omega", "rad/s", "frequency of the nonlinear loop "
+                             "(event-driven)"),
+    "experiment.sim_amplitude": ("A", "rad", "output amplitude of the nonlinear loop"),
+    "experiment.sim_pendulum_amplitude": ("A_r", "rad", "pendulum amplitude of the "
+                                          "nonlinear loop"),
+    "experiment.pendulum_amplitude_sim": ("A_r", "rad", "pendulum amplitude of the "
+                                          "nonlinear loop (the value the checks use)"),
+    "experiment.Ar_printed": ("A_r", "rad", "pendulum amplitude by the paper's printed "
+                              "formula"),
+    "experiment.Ar_first_harmonic": ("A_r", "rad", "pendulum amplitude by the first "
+                                     "harmonic at the design point"),
+    "experiment.Ar_first_harmonic_exact_orbit": ("A_r", "rad", "pendulum amplitude by the "
+                                                 "first harmonic of the exact orbit"),
+    "relay_branch.parameter": ("", "", "parameter along the branch of relay orbits"),
+    "relay_branch.A1": ("A_1", "rad", "design amplitude kept along the branch"),
+}

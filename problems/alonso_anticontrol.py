@@ -228,3 +228,19 @@ def _overlay(run, orb):
     ax[0, 0].margins(y=0.25)
     fig.legend(loc="outside lower center", ncols=2)
     return fig
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "hopf_k1": ("k_1", "s", "Hopf point in $k_1$ of $u = k_1 q_3 + k_2 q_3^3$ on (9)"),
+    "hopf_k1_closed_form": ("k_1", "s", "the Hopf point by its closed form"),
+    "hopf_omega": ("\\omega", "rad/s", "frequency at the Hopf point"),
+    "hopf_criticality": ("", "", "criticality of the Hopf point"),
+    "amplitude_rad": ("A", "rad", "amplitude of the cycle at $(k_1, k_2) = (-10, 0.1)$"),
+    "period": ("T", "s", "period of that cycle"),
+    "stable": ("", "", "that cycle is stable (Floquet multipliers)"),
+    "simulated_amplitude_rad": ("A", "rad", "amplitude of a simulation at that point"),
+    "paper_amplitude_rad": ("A", "rad", "amplitude printed in the paper (Sect. 5.3)"),
+}

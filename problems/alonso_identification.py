@@ -275,8 +275,11 @@ def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
     """Fig. 2, 3, 4, 8 and 9 of the paper, each with its caption."""
     run.figure("fig2_dead_zone", lambda: _fig2(c.smap, c.smap_c, c.dz),
                "Dead zone of the motor-disk subsystem (Fig. 2): the steady disk speed "
-               "against the command (a) without and (b) with the compensation (7)-(8); "
-               "dashed: the fitted slopes.")
+               "against the command (a) without the compensation, with the slopes fitted "
+               "outside the dead zone (dashed), which end at "
+               f"$v_{{\\mathrm{{dz}}}}^+ = {c.dz['vdz_plus']:.2f}$ and "
+               f"$v_{{\\mathrm{{dz}}}}^- = {c.dz['vdz_minus']:.2f}$, and (b) with the "
+               "compensation (7)-(8).")
     run.figure("fig3_validation", lambda: _fig_val(c.vals, c.preds, (60, 40)),
                "Validation with the pendulum fixed (Fig. 3): disk speed $q_4$ measured and "
                "simulated with the IPOPT output-error model for $u = A \\sin 5t$; the "
@@ -328,15 +331,12 @@ def _fig2(smap, smap_c, dz):
         v = np.linspace(sgn * dz[f"vdz_{side}"], sgn * 100, 10)
         ax[0, 0].plot(v, dz[f"slope_{side}"] * (v - sgn * dz[f"vdz_{side}"]), "k--", lw=0.7,
                       label="fitted slope" if sgn > 0 else None)
-    ax[0, 0].set_xlabel("$v$ [command units]")
-    ax[0, 0].set_ylabel("$q_4$ [rad/s]")
-    ax[0, 0].set_title(rf"(a) uncompensated: $v_{{\mathrm{{dz}}}}^+ = {dz['vdz_plus']:.2f}$, "
-                       rf"$v_{{\mathrm{{dz}}}}^- = {dz['vdz_minus']:.2f}$")
+    ax[0, 0].set_xlabel("$v$ (command units)")
+    ax[0, 0].set_ylabel("$q_4$ (rad/s)")
     ax[0, 0].legend(loc="upper left")
     ax[0, 1].plot(smap_c["levels"], smap_c["speed"], "o", ms=3)
-    ax[0, 1].set_xlabel("$u$ [command units]")
-    ax[0, 1].set_ylabel("$q_4$ [rad/s]")
-    ax[0, 1].set_title("(b) with the compensation (7)-(8)")
+    ax[0, 1].set_xlabel("$u$ (command units)")
+    ax[0, 1].set_ylabel("$q_4$ (rad/s)")
     return fig
 
 
@@ -354,3 +354,33 @@ def _fig_traj(e, pred):
 
     return plot_fit([(e.t, e.q1, pred[:, 0], "$q_1$", "rad", "")],
                     "IPOPT output-error model")
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "true.*": ("{}", "{unit}", "value of {} that made the synthetic experiments"),
+    "ipopt.*": ("{}", "{unit}", "output-error (IPOPT) estimate of {}"),
+    "ipopt_equation_error.*": ("{}", "{unit}", "equation-error (IPOPT) estimate of {}"),
+    "ipopt_fixed_pendulum.p2(1+rho)": ("p_2 (1 + \\rho)", "1/s", "output-error estimate "
+                                       "with the pendulum fixed"),
+    "ipopt_fixed_pendulum.p3(1+rho)": ("p_3 (1 + \\rho)", "1/s^2", "output-error estimate "
+                                       "with the pendulum fixed"),
+    "se.*": ("{}", "{unit}", "standard error of the output-error estimate of {}"),
+    "dead_zone.vdz_plus": ("v_{\\mathrm{dz}}^{+}", "units", "dead zone for positive inputs, "
+                           "from the static map (Fig. 2)"),
+    "dead_zone.vdz_minus": ("v_{\\mathrm{dz}}^{-}", "units", "dead zone for negative inputs, "
+                            "from the static map (Fig. 2)"),
+    "dead_zone.slope_plus": ("", "", "slope of the static map for positive inputs"),
+    "dead_zone.slope_minus": ("", "", "slope of the static map for negative inputs"),
+    "fit_percent_full_model.free_release_q1": ("", "%", "fit of $q_1$ after a free release, "
+                                               "full model"),
+    "fit_percent_full_model.chirp_full_q1": ("", "%", "fit of $q_1$ on the chirp of the "
+                                             "complete system, full model"),
+    "ipopt_status.oe": ("", "", "outcome of the output-error fit"),
+    "ipopt_status.ee": ("", "", "outcome of the equation-error fit"),
+    "coverage.oe.rate": ("", "", "empirical coverage of the 95 % intervals, output error"),
+    "coverage.ls.rate": ("", "", "empirical coverage of the 95 % intervals, least squares"),
+    "paper.vdz": ("v_{\\mathrm{dz}}", "units", "dead zone printed in the paper"),
+}

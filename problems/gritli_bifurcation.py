@@ -527,25 +527,16 @@ def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
     """Fig. 3 (the diagram), the two-parameter curves, Fig. 4 and Fig. 5."""
     h2, t_trans, orbits, f5 = ns.h2, ns.t_trans, ns.orbits, ns.f5
     tau_max = max((c["time_constant_s"] for c in ns.cycles), default=None)
+    lo = [h.value for h in ns.hopf.points if h.value < h2.value]
+    stable = [k for k, st in zip(ns.eq.column("k4"), ns.eq.column("stable"), strict=True)
+              if st]
+    eq_note = (" (stable only between HB1 and HB2)" if lo and stable
+               and min(stable) > lo[0] and max(stable) < h2.value else "")
     run.figure("fig3_bifurcation", lambda: _fig3(
         ns.rows, ns.eq, ns.diag, ns.hopf, ns.branch, ns.near_hopf, h2, tau_max, t_trans,
-        ns.hb1, ns.asym, ns.specials), (
-        "Bifurcation diagram of (8) in $k_4$ (Fig. 3 of Gritli et al.): "
-        r"$\theta_1^{\max}$ of the equilibrium and of the cycle branch from the Hopf point "
-        f"$k_{{4,2}} = {h2.value:.4f}$ (HB2), the unstable cycles from the subcritical HB1 "
-        "up to their fold, and the asymmetric cycles switched onto at the branch point "
-        "BPC1; stable solid, unstable dashed, special points labelled; crosses: the "
-        f"simulation route (maxima after {t_trans:g} s transients). (b) the square-root "
-        "rise near HB2; (c) the symmetry-breaking pitchfork at BPC1 (an asymmetric cycle "
-        r"and its mirror image: $\theta_1^{\max}$ and $-\theta_1^{\min}$)."))
-    run.figure("hopf_curves", lambda: _fig_curves(ns.curves, ns.charts, ns.values), (
-        "Two-parameter continuation: the curves of Hopf points HB1 and HB2 of (8) in "
-        "(a) $(k_3, k_4)$ and (b) $(k_1, k_4)$, over the region where the upright "
-        "equilibrium is stable (shaded, eigenvalues of (10) on a grid), and in (a) the "
-        "curves of the symmetry-breaking branch point of cycles BPC1 (where the symmetric "
-        "cycles lose stability) and of the fold of the unstable cycles LPC1; GH: a "
-        "generalised Hopf point ($\\ell_1 = 0$), where the Hopf bifurcation changes "
-        "criticality, CPC: a cusp of cycles; the dot is the paper's gain."))
+        ns.hb1, ns.asym, ns.specials), _fig3_caption(h2, ns.hb1, ns.asym, t_trans, eq_note))
+    run.figure("hopf_curves", lambda: _fig_curves(ns.curves, ns.charts, ns.values),
+               _curves_caption(ns.curves, ns.charts))
     if orbits:
         run.figure("fig4_cycles", lambda: _fig4(orbits, ns.values),
                    "The limit cycles at the $k_4$ values of Fig. 4 in the planes of (a) the "
@@ -554,8 +545,9 @@ def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
         run.figure("fig5_convergence", lambda: _fig5(**f5), (
             r"Convergence to the cycle at $k_4 = 27.201$ from $\theta_1(0) = -10^\circ$ "
             "(Fig. 5): (a) the first and (b) the last 3 s against the paper's reference "
-            "run; (c) the distance of the peaks from the cycle's maximum against the decay "
-            r"$e^{-t/\tau}$ that the slowest Floquet multiplier predicts."))
+            "run; (c) the distance of the peaks of this run and of a run from 1 % off the "
+            "cycle from the cycle's maximum, with the time constant fitted to each, against "
+            r"the decay $e^{-t/\tau}$ that the slowest Floquet multiplier predicts (dashed)."))
 
 
 def _result(run: ProblemRun, ns: SimpleNamespace) -> ProblemResult:
@@ -1047,111 +1039,194 @@ def _cycles_note(f5, oI, orbits, t_trans, missing) -> str:
     return note.strip()
 
 
+#: Fig. 3's curves: one colour per branch in every panel (stable solid, unstable dashed).
+FIG3_COLORS = {"eq": 6, "hb2": 0, "hb1": 1, "asym": 3, "simulation": 2}
+
+
 def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=None,
           asym=None, specials=()):
-    from workbench.plotting import PALETTE, figure, mark_point, plot_segments
+    """Fig. 3 in four panels: (a) both Hopf branches, (b) the cycles from HB1 up to and
+    beyond their fold, (c) near HB2, (d) beyond BPC1; colours name the branches, line
+    styles the stability (the legend's last two entries)."""
+    from matplotlib.lines import Line2D
 
-    fig, ax = figure(1, 3, "page", 3.2)
-    a0, a1, a2 = ax[0]
+    from workbench.plotting import PALETTE, figure, mark_point, place_labels, plot_segments
+
+    col = {k: PALETTE[i] for k, i in FIG3_COLORS.items()}
+    fig, ax = figure(2, 2, "page", 4.6)
+    a0, aL, a1, a2 = ax.flat
     k4 = np.array([r["k4"] for r in rows])
-    unstable = [i for i, r in enumerate(rows) if r["stable"] is not None and not r["stable"]]
 
-    def seg(a, br_rows, label="", color=PALETTE[0], key="q1_max", sign=1.0):
+    def seg(a, br_rows, color, key="q1_max", sign=1.0):
         # at a located LPC/BPC/PD a multiplier is on the circle: stability is neither
         plot_segments(a, [r["k4"] for r in br_rows],
                       sign * np.rad2deg([r[key] for r in br_rows]),
                       [None if r.get("special") in ("LPC", "BPC", "PD", "NS") else
-                       r["stable"] for r in br_rows], label, color=color)
+                       r["stable"] for r in br_rows], "", color=color)
 
-    for j, a in enumerate(ax[0]):
-        seg(a, rows if j != 1 else near_hopf.rows, "cycles from HB2" if j == 0 else "")
-        if hb1 is not None and j == 0:
-            seg(a, hb1.rows, "cycles from HB1", PALETTE[2])
-        if asym is not None and j != 1:
-            seg(a, asym.rows, r"asymmetric cycles from BPC1: $\theta_1^{\max}$"
-                if j == 2 else "", PALETTE[3])
-            seg(a, asym.rows, r"and $-\theta_1^{\min}$" if j == 2 else "", PALETTE[4],
-                "q1_min", -1.0)
+    for a in ax.flat:
+        seg(a, rows if a is not a1 else near_hopf.rows, col["hb2"])
+        if hb1 is not None and a in (a0, aL):
+            seg(a, hb1.rows, col["hb1"])
+        if asym is not None and a in (a0, a2):
+            seg(a, asym.rows, col["asym"])
+            seg(a, asym.rows, col["asym"], "q1_min", -1.0)
         # the equilibrium on top of the cycles' start, in its own colour
-        plot_segments(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"),
-                      "equilibrium" if j == 0 else "", color=PALETTE[6], zorder=3)
-        a.plot(diag.values, np.rad2deg(diag.maxima), "x", color=PALETTE[1], ms=3.5, mew=0.8,
-               zorder=2, label=(f"simulation, {t_trans:g} s transient"
-                                + (f" ($\\tau$ up to {tau_max:.0f} s)" if tau_max else ""))
-               if j == 0 else None)
-        a.set_xlabel(r"$k_4$ [1/s]")
-        a.set_ylabel(r"$\theta_1^{\max}$ [deg]")
-    for d_ in specials:                   # every special point, labelled, on its panel
-        y = d_["theta1_max_deg"] if d_["kind"] != "HB" else 0.0
-        text = f"{d_['label']} $k_4$ = {d_['k4']:.4f}"
-        if d_["kind"] == "HB":
-            for a in (a0, a1):
-                mark_point(a, d_["k4"], 0.0, "HB", text,
-                           xytext=(4, 6) if d_["k4"] > 1 else (6, 10))
-        elif d_["kind"] in ("LPC", "BPC", "PD") and d_["k4"] > 29.5:
-            mark_point(a2, d_["k4"], y, d_["kind"], text,
-                       xytext=(-4, 12) if d_["kind"] == "BPC" else (4, -10))
-        elif d_["kind"] in ("LPC", "BPC", "PD"):
-            mark_point(a0, d_["k4"], y, d_["kind"], text, xytext=(6, -2))
-        elif d_["kind"] == "USER" and d_["branch"] == "CY3":
-            mark_point(a2, d_["k4"], y, "USER", f"$k_4$ = {d_['k4']:g}", xytext=(4, 4))
-    lo = [h.value for h in hopf.points if h.value < h2.value]
-    if lo and not eq.column("stable")[0]:
-        a0.annotate(f"equilibrium unstable\nfor $k_4 < {lo[0]:.3f}$", (lo[0] / 2, 0),
-                    xytext=(30, 70), textcoords="offset points", fontsize=8,
-                    arrowprops=dict(arrowstyle="->", lw=0.6))
+        plot_segments(a, eq.column("k4"), np.zeros(len(eq.rows)), eq.column("stable"), "",
+                      color=col["eq"], zorder=3)
+        if a is not aL:
+            a.plot(diag.values, np.rad2deg(diag.maxima), "x", color=col["simulation"],
+                   ms=3.5, mew=0.8, zorder=2)
+        a.set_xlabel("$k_4$ (1/s)")
+        a.set_ylabel(r"$\theta_1^{\max}$ (deg)")
     a0.set_xlim(0, k4[-1] + 0.5)
-    a0.set_title("(a) both Hopf branches")
-    legend = {}
-    for a in (a0, a2):
-        for h_, l_ in zip(*a.get_legend_handles_labels(), strict=True):
-            legend.setdefault(l_, h_)
     a1.set_xlim(h2.value - 0.004, h2.value + NEAR_HOPF)
     top = max([np.rad2deg(r["q1_max"]) for r in near_hopf.rows] + [1.0])
     a1.set_ylim(-0.05 * top, 1.1 * top)
-    a1.set_title("(b) near HB2")
+    if hb1 is not None and hb1.rows:
+        ks = [r["k4"] for r in hb1.rows]
+        aL.set_xlim(max(0.0, min(ks) - 0.05), max(ks) + 0.05)
     if asym is not None and len(asym.rows) > 1:
         ks = [r["k4"] for r in asym.rows]
         a2.set_xlim(min(ks) - 0.05, max(ks) + 0.02)
         ys = np.rad2deg([r["q1_max"] for r in asym.rows] + [-r["q1_min"] for r in asym.rows])
         a2.set_ylim(ys.min() - 10, ys.max() + 10)
+        for key, sign, text in (("q1_max", 1.0, r"$\theta_1^{\max}$"),
+                                ("q1_min", -1.0, r"$-\theta_1^{\min}$")):
+            end = asym.rows[-1]
+            a2.annotate(text, (end["k4"], sign * np.rad2deg(end[key])), xytext=(-4, 4),
+                        textcoords="offset points", ha="right", color=col["asym"])
     else:
         a2.set_xlim(k4[-1] - 0.5, k4[-1] + 0.1)
-    if unstable:
-        legend["cycles from HB2 (unstable past BPC1)"] = a2.plot(
-            [], [], color=PALETTE[0], ls="--", lw=1.0)[0]
-    legend.pop("cycles from HB2 (unstable)", None)
-    fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=3,
-               fontsize=6)
-    a2.set_title("(c) beyond the branch point BPC1")
+    items: dict = {a: [] for a in ax.flat}
+    for d_ in specials:                   # every special point, marked and labelled
+        kind = "UZ" if d_["kind"] == "USER" else d_["kind"]
+        y = d_["theta1_max_deg"] if kind != "HB" else 0.0
+        text = f"{d_['label'].replace('USER', 'UZ')} $k_4$ = {d_['k4']:.4f}"
+        if kind == "HB":
+            where = [a0, aL if d_["k4"] < h2.value else a1]
+        elif kind in ("LPC", "BPC", "PD"):
+            where = [a2 if d_["k4"] > 29.5 else aL]
+        elif kind == "UZ" and d_["branch"] == "CY3":
+            where = [a2]
+        else:
+            continue
+        for a in where:
+            mark_point(a, d_["k4"], y, kind, "")
+            items[a].append((d_["k4"], y, text))
+    legend = {"equilibrium": col["eq"], "cycles from HB2": col["hb2"]}
+    if hb1 is not None:
+        legend["cycles from HB1"] = col["hb1"]
+    if asym is not None:
+        legend["asymmetric cycles from BPC1 and their mirror image"] = col["asym"]
+    handles = [Line2D([], [], color=c_, lw=1.2, label=k) for k, c_ in legend.items()]
+    handles += [Line2D([], [], color=col["simulation"], marker="x", ls="none", ms=3.5,
+                       mew=0.8, label=f"simulation, {t_trans:g} s transient"
+                       + (f" ($\\tau$ up to {tau_max:.0f} s)" if tau_max else "")),
+                Line2D([], [], color="0.5", lw=1.0, ls="-", label="stable"),
+                Line2D([], [], color="0.5", lw=1.0, ls="--", label="unstable")]
+    fig.legend(handles=handles, loc="outside lower center", ncols=3)
+    for a in ax.flat:
+        place_labels(a, items[a])
     return fig
 
 
-def _fig_curves(curves, charts, values):
-    from workbench.plotting import LINESTYLES, PALETTE, figure, mark_point
+def _fig3_caption(h2, hb1, asym, t_trans, eq_note: str) -> str:
+    """The caption of Fig. 3, naming the branches that were drawn."""
+    what = [f"the cycle branch from the Hopf point $k_{{4,2}} = {h2.value:.4f}$ (HB2)"]
+    if hb1 is not None:
+        what.append("the unstable cycles from the subcritical HB1 up to their fold LPC1 "
+                    "and beyond it")
+    if asym is not None:
+        what.append("the asymmetric cycles switched onto at the branch point BPC1 (an "
+                    r"asymmetric cycle and its mirror image: $\theta_1^{\max}$ and "
+                    r"$-\theta_1^{\min}$)")
+    panels = ["(a) both Hopf branches"]
+    if hb1 is not None:
+        panels.append("(b) the cycles from HB1")
+    panels.append(f"({'bc'[hb1 is not None]}) the square-root rise near HB2")
+    if asym is not None:
+        panels.append(f"({'cd'[hb1 is not None]}) the symmetry-breaking pitchfork at BPC1")
+    return ("Bifurcation diagram of (8) in $k_4$ (Fig. 3 of Gritli et al.): "
+            r"$\theta_1^{\max}$ of the equilibrium" + eq_note + ", of "
+            + ", of ".join(what) + "; stable solid, unstable dashed, special points marked "
+            f"and labelled; crosses: the simulation route (maxima after {t_trans:g} s "
+            "transients). " + ", ".join(panels) + ".")
 
+
+#: What each kind of curve and point of the two-parameter figure is: the legend's and
+#: the caption's words come from here, for what was drawn only.
+CURVE_NAMES = {"HB": "Hopf curve", "BPC": "branch-point-of-cycles curve",
+               "LPC": "fold-of-cycles curve"}
+CURVE_CLAUSES = {
+    "HB": "the curves of the Hopf points {} of (8)",
+    "BPC": "the curve of the symmetry-breaking branch point of cycles {} (where the "
+           "symmetric cycles lose stability)",
+    "LPC": "the curve of the fold of the unstable cycles {}"}
+POINT_CLAUSES = {
+    "GH": "GH: a generalised Hopf point ($\\ell_1 = 0$), where the Hopf bifurcation "
+          "changes criticality",
+    "BT": "BT: a Bogdanov-Takens point (a double zero eigenvalue)",
+    "ZH": "ZH: a zero-Hopf point (a zero and an imaginary pair)",
+    "CPC": "CPC: a cusp of cycles"}
+
+
+def _curve_styles(curves) -> dict:
+    """One colour and line style per curve (kind, source) in every panel."""
+    from workbench.plotting import LINESTYLES, PALETTE
+
+    ids = list(dict.fromkeys((c["kind"], c["from"]) for c in curves))
+    return {i: (PALETTE[j % len(PALETTE)], LINESTYLES[j % len(LINESTYLES)])
+            for j, i in enumerate(ids)}
+
+
+def _curves_caption(curves, charts) -> str:
+    """The caption of the two-parameter figure, naming the curves and the kinds of
+    point drawn in each panel and nothing else."""
+    panels = []
+    for j, other in enumerate(charts):
+        mine = [c for c in curves if c["parameters"][0] == other]
+        clauses = []
+        for kind, clause in CURVE_CLAUSES.items():
+            src = list(dict.fromkeys(c["from"] for c in mine if c["kind"] == kind))
+            if src:
+                clauses.append(clause.format(" and ".join(src)))
+        panels.append(f"({'ab'[j]}) in $({other[0]}_{other[1:]}, k_4)$: "
+                      + ("; ".join(clauses) or "no curve computed"))
+    kinds = {sp["kind"] for c in curves for sp in c["special_points"]}
+    points = [POINT_CLAUSES[k] for k in POINT_CLAUSES if k in kinds]
+    return ("Two-parameter continuation of (8) over the region where the upright "
+            "equilibrium is stable (shaded, eigenvalues of (10) on a grid): "
+            + "; ".join(panels) + ". " + ("; ".join(points) + "; " if points else "")
+            + "the dot is the paper's gain.")
+
+
+def _fig_curves(curves, charts, values):
+    from matplotlib.patches import Patch
+
+    from workbench.plotting import figure, figure_legend, mark_point
+
+    styles = _curve_styles(curves)
+    units = {"k1": "N m", "k3": "1/s"}
     fig, ax = figure(1, 2, "page", 2.6)
     for a, (other, ch) in zip(ax[0], charts.items(), strict=True):
         ga, gb = ch.grids
         a.contourf(ga, gb, ch.stable.T.astype(float), levels=[0.5, 1.5], colors=["#d6e6f4"])
-        names = {"HB": "Hopf", "BPC": "branch-point-of-cycles", "LPC": "fold-of-cycles"}
-        for c, color, ls in zip([c for c in curves if c["parameters"][0] == other], PALETTE,
-                                LINESTYLES, strict=False):
+        for c in (c for c in curves if c["parameters"][0] == other):
+            color, ls = styles[(c["kind"], c["from"])]
             a.plot([r[other] for r in c["rows"]], [r["k4"] for r in c["rows"]], color=color,
-                   ls=ls, label=f"{names[c['kind']]} curve of {c['from']}")
+                   ls=ls, label=f"{CURVE_NAMES[c['kind']]} of {c['from']}")
             for sp_ in c["special_points"]:
-                mark_point(a, sp_[other], sp_["k4"], sp_["kind"],       # GH: its own marker
+                mark_point(a, sp_[other], sp_["k4"], sp_["kind"],    # its kind's marker
                            f"{sp_['kind']} (${other[0]}_{other[1:]}$ = {sp_[other]:.4f}, "
                            f"$k_4$ = {sp_['k4']:.3f})", xytext=(6, -12))
         a.plot(values[other], values["k4"], "o", color="k", ms=3, zorder=5,
                label="the paper's gains")
         a.set_yscale("log")
-        a.set_xlabel(f"${other[0]}_{other[1:]}$")
-        a.set_ylabel("$k_4$ [1/s]")
+        a.set_xlabel(f"${other[0]}_{other[1:]}$ ({units.get(other, '-')})")
+        a.set_ylabel("$k_4$ (1/s)")
         a.set_xlim(ga[0], ga[-1])
-        a.set_title(f"({'ab'[list(charts).index(other)]}) in $({other[0]}_{other[1:]}, k_4)$")
-    ax[0, 0].plot([], [], "s", color="#d6e6f4", ms=6, label="equilibrium stable")
-    fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside lower center", ncols=4)
+    figure_legend(fig, extra={"equilibrium stable": Patch(color="#d6e6f4")}, ncols=4)
     return fig
 
 
@@ -1175,39 +1250,72 @@ def _fig4(orbits, values):
 
 
 def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
-    from workbench.plotting import figure
+    from workbench.plotting import PALETTE, figure, figure_legend
 
+    # one colour per run in every panel: the reference, the run from -10 deg, the run
+    # from 1 % off the cycle (panel (c) only)
+    runs = {"ref": ("reference run (paper's initial state)", PALETTE[0]),
+            "run": (r"from $\theta_1(0) = -10^\circ$", PALETTE[1]),
+            "near": ("from 1 % off the cycle", PALETTE[2])}
     fig, ax = figure(1, 3, "page", 2.4)
     T = run.t[-1]
-    for a, (lo, hi), title in zip(ax[0, :2], ((0, 3), (T - 3, T)),
-                                  ("(a) first 3 s", "(b) last 3 s"), strict=True):
-        m = (run.t >= lo) & (run.t <= hi)
-        a.plot(ref.t[m], np.rad2deg(ref.x[m, 0]), label="reference run (paper's initial "
-               "state)")
-        a.plot(run.t[m], np.rad2deg(run.x[m, 0]), label=r"from $\theta_1(0) = -10^\circ$")
+    for a, (lo, hi) in zip(ax[0, :2], ((0, 3), (T - 3, T)), strict=True):
+        for key, r_ in (("ref", ref), ("run", run)):
+            m = (r_.t >= lo) & (r_.t <= hi)
+            a.plot(r_.t[m], np.rad2deg(r_.x[m, 0]), label=runs[key][0], color=runs[key][1])
         a.axhline(c201["theta1_max_deg"], color="k", lw=0.7, ls=":",
                   label=r"$\theta_1^{\max}$ of the cycle")
-        a.set_xlabel("$t$ [s]")
-        a.set_ylabel(r"$\theta_1$ [deg]")
-        a.set_title(title)
+        a.set_xlabel("$t$ (s)")
+        a.set_ylabel(r"$\theta_1$ (deg)")
     tau = c201["time_constant_s"]
-    for (tp, yp), lab, mk in ((peaks, rf"peaks from $-10^\circ$ (fit {tau_obs:.0f} s)", "."),
-                              (wb.envelope_time_constant(near.t, near.x[:, 0],
-                                                          np.deg2rad(c201["theta1_max_deg"]),
-                                                          (0, near.t[-1]))[1],
-                               f"peaks from 1 % off the cycle (fit {tau_lin:.0f} s)", "+")):
+    near_peaks = wb.envelope_time_constant(near.t, near.x[:, 0],
+                                           np.deg2rad(c201["theta1_max_deg"]),
+                                           (0, near.t[-1]))[1]
+    for (tp, yp), key, fit, mk in ((peaks, "run", tau_obs, "."),
+                                   (near_peaks, "near", tau_lin, "+")):
         if not len(tp):
             continue
         dev = np.abs(np.rad2deg(yp) - c201["theta1_max_deg"])
-        ax[0, 2].semilogy(tp, dev, mk, ms=2, label=lab)
+        ax[0, 2].semilogy(tp, dev, mk, ms=2, color=runs[key][1], label=runs[key][0])
+        ax[0, 2].annotate(f"fit {fit:.0f} s", (tp[len(tp) // 4], dev[len(tp) // 4]),
+                          textcoords="offset points", xytext=(4, 4), color=runs[key][1])
         k = len(tp) // 2
         ax[0, 2].semilogy(tp, dev[k] * np.exp(-(tp - tp[k]) / tau), "k--", lw=0.7)
     ax[0, 2].plot([], [], "k--", lw=0.7, label=rf"$e^{{-t/\tau}}$, $\tau = -T/\ln|\mu|$ = "
                   f"{tau:.0f} s")
-    ax[0, 2].set_xlabel("$t$ [s]")
-    ax[0, 2].set_ylabel(r"$|\theta_1^{\mathrm{peak}} - \theta_1^{\max}|$ [deg]")
-    ax[0, 2].set_title("(c) convergence of the peaks")
-    h0, l0 = ax[0, 0].get_legend_handles_labels()
-    h2_, l2 = ax[0, 2].get_legend_handles_labels()
-    fig.legend(h0 + h2_, l0 + l2, loc="outside lower center", ncols=3)
+    ax[0, 2].set_xlabel("$t$ (s)")
+    ax[0, 2].set_ylabel(r"$|\theta_1^{\mathrm{peak}} - \theta_1^{\max}|$ (deg)")
+    figure_legend(fig)
     return fig
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "special_points[label=HB1].k4": ("k_4", "1/s", "Hopf point HB1 of the upright "
+                                     "equilibrium"),
+    "special_points[label=HB2].k4": ("k_4", "1/s", "Hopf point HB2 of the upright "
+                                     "equilibrium"),
+    "special_points[label=HB2].period": ("T", "s", "period of the cycles born at HB2"),
+    "special_points[label=BPC1].k4": ("k_4", "1/s", "symmetry-breaking branch point of "
+                                      "cycles BPC1 on the cycles from HB2"),
+    "special_points[label=BPC1].period": ("T", "s", "period of the cycle at BPC1"),
+    "special_points[label=LPC1].k4": ("k_4", "1/s", "fold LPC1 of the cycles from HB1"),
+    "special_points[label=BPC2].k4": ("k_4", "1/s", "branch point of cycles BPC2 on the "
+                                      "cycles from HB1"),
+    "special_points[label=PD1].k4": ("k_4", "1/s", "period doubling PD1 on the asymmetric "
+                                     "cycles"),
+    "special_points[label=PD1].period": ("T", "s", "period of the cycle at PD1"),
+    "cycles[k4=27.201].period": ("T", "s", "period of the cycle at $k_4 = 27.201$ (Fig. 5)"),
+    "cycles[k4=27.201].theta1_max_deg": ("\\theta_1^{\\max}", "deg", "amplitude of the "
+                                         "cycle at $k_4 = 27.201$"),
+    "fig5.tau_predicted_s": ("\\tau", "s", "time constant of the slowest Floquet multiplier "
+                             "at $k_4 = 27.201$"),
+    "fig5.tau_observed_s": ("\\tau", "s", "time constant fitted to the peaks of the run "
+                            "from $\\theta_1(0) = -10^\\circ$ (Fig. 5)"),
+    "fig5.tau_observed_near_cycle_s": ("\\tau", "s", "time constant fitted to the peaks of "
+                                       "a run from 1 % off the cycle"),
+    "simulation_diagram.t_transient_s": ("", "s", "transient left out before the maxima of "
+                                         "the simulation route"),
+}

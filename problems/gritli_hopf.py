@@ -446,3 +446,54 @@ def _plot_loci(model, values, res):
               title="sorted by real part; a complex pair's two curves coincide",
               title_fontsize=6)
     return fig
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "hopf_points.0.k4": ("k_{4,1}", "1/s", "Hopf point HB1 of the upright equilibrium "
+                         "(eigenvalues of (10))"),
+    "hopf_points.0.omega": ("\\omega_1", "rad/s", "frequency of the imaginary pair at HB1"),
+    "hopf_points.0.l1_matcont": ("\\ell_1", "", "first Lyapunov coefficient at HB1, "
+                                 "MATCONT's convention (its sign: the criticality)"),
+    "hopf_points.0.criticality": ("", "", "criticality of HB1"),
+    "hopf_points.1.k4": ("k_{4,2}", "1/s", "Hopf point HB2 of the upright equilibrium "
+                         "(eigenvalues of (10))"),
+    "hopf_points.1.omega": ("\\omega_2", "rad/s", "frequency of the imaginary pair at HB2"),
+    "hopf_points.1.period": ("T_2", "s", "period of the cycles born at HB2"),
+    "hopf_points.1.l1_matcont": ("\\ell_1", "", "first Lyapunov coefficient at HB2, "
+                                 "MATCONT's convention"),
+    "hopf_points.1.criticality": ("", "", "criticality of HB2"),
+    "closed_form.disc": ("\\Delta", "", "discriminant (82a) of the frequency equation (82)"),
+    "closed_form.k1_threshold": ("k_1^{*}", "N m", "right-hand side of (83): two Hopf "
+                                 "points for $k_1$ above it"),
+    "closed_form.collision": ("", "", "the two Hopf points coincide, (85)"),
+    "closed_form.exists": ("", "", "condition (83) holds: two Hopf points"),
+    "closed_form.omega_star": ("\\omega^{*}", "rad/s", "frequency where the two Hopf points "
+                               "meet, (85)-(86)"),
+    "closed_form.k4_star": ("k_4^{*}", "1/s", "$k_4$ where the two Hopf points meet, (86)"),
+    "closed_form.omega1": ("\\omega_1", "rad/s", "frequency at HB1 by the closed form (81a)"),
+    "closed_form.k4_1": ("k_{4,1}", "1/s", "HB1 by the closed form (84a)"),
+    "closed_form.omega2": ("\\omega_2", "rad/s", "frequency at HB2 by the closed form (81b)"),
+    "closed_form.k4_2": ("k_{4,2}", "1/s", "HB2 by the closed form (84b)"),
+    "closed_form.count": ("", "", "number of Hopf points by the closed form"),
+    "paper_override.I": ("I", "kg m^2", "inertia with which the paper's printed Hopf values "
+                         "are reproduced (errata)"),
+    "paper_override.I1": ("I_1", "kg m^2", "pendulum inertia that gives that $I$, the other "
+                          "Table 1 values kept"),
+    "paper.k4_1": ("k_{4,1}", "1/s", "HB1 as printed in the paper"),
+    "paper.k4_2": ("k_{4,2}", "1/s", "HB2 as printed in the paper"),
+    "paper.omega1": ("\\omega_1", "rad/s", "frequency at HB1 as printed in the paper"),
+    "paper.omega2": ("\\omega_2", "rad/s", "frequency at HB2 as printed in the paper"),
+    "paper.T2": ("T_2", "s", "period at HB2 as printed in the paper"),
+    "paper.l1_matcont_1": ("\\ell_1", "", "first Lyapunov coefficient at HB1 as printed "
+                           "(MATCONT's convention)"),
+    "paper.l1_matcont_2": ("\\ell_1", "", "first Lyapunov coefficient at HB2 as printed "
+                           "(MATCONT's convention)"),
+    "paper.I_reproducing": ("I", "kg m^2", "inertia that reproduces the printed values "
+                            "(errata)"),
+    "derived.I": ("I", "kg m^2", "$I = m_1 l_1^2 + m_2 l_2^2 + I_1$ of (2), from Table 1"),
+    "derived.b": ("b", "kg m", "$b = m_1 l_1 + m_2 l_2$ of (2), from Table 1"),
+    "derived.bg": ("b g", "N m", "gravity term $b g$ of (2)"),
+}

@@ -484,3 +484,21 @@ def _errors_fig(runs, I2):
     fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
                ncols=min(4, len(runs) + bool(ends)))
     return fig
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "paper_gain_nominal.final_v": ("v", "N m", "tracking control at the end of the "
+                                   "nominal run with the paper's gain"),
+    "paper_gain_nominal.max_e1_deg_after_4_periods": (
+        "|e_1|^{\\max}", "deg", "largest tracking error after four periods, paper's gain"),
+    "paper_gain_nominal.deadzone_max_e1_deg_after_4_periods": (
+        "|e_1|^{\\max}", "deg", "the same with the dead zone in the loop"),
+    "rho_search.ours.rho_max": ("\\rho^{\\max}", "", "largest uncertainty the robust gain "
+                                "recovers from (bisection)"),
+    "rho_search.paper_K.rho_max": ("\\rho^{\\max}", "", "largest uncertainty the paper's "
+                                   "gain recovers from (bisection)"),
+    "seed": ("", "", "seed of the random scenarios"),
+}

@@ -372,3 +372,21 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
                      "\\mathrm{d}t$ (Bryson weights, so $J$ is in seconds) of every "
                      "controller on every scenario, on a log axis.")
     return figs, caps
+
+
+#: What the headline numbers of ``summary.json`` are, (symbol, unit, meaning) per key
+#: (``workbench.notation.HEADLINES``: paths, ``[field=value]`` list entries, ``*``): the
+#: report shows them so.  Read without importing the script, as ``NAME``.
+HEADLINES = {
+    "lqr.riccati_residual": ("", "", "relative residual of the LQR's Riccati equation"),
+    "lqr.r": ("r", "", "weight of the input in the LQR's cost"),
+    "nmpc.Ts": ("T_s", "s", "sample time of the NMPC at 100 Hz"),
+    "nmpc.horizon": ("", "s", "prediction horizon of the NMPC"),
+    "nmpc.substeps": ("", "", "integrator steps per shooting interval"),
+    "nmpc.solver": ("", "", "QP solver of the NMPC"),
+    "nmpc.qpsol": ("", "", "QP solver of the optimal transfer"),
+    "nmpc.max_iter": ("", "", "SQP iterations per sample (real-time iteration)"),
+    "nmpc.tol": ("", "", "tolerance of the NMPC's QPs"),
+    "nmpc.terminal": ("", "", "the NMPC has a terminal cost"),
+    "seed": ("", "", "seed of the random scenarios"),
+}

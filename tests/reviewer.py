@@ -14,7 +14,9 @@ identifies its rows; 5 one decimal count per column, at most the declared digits
 6 one type size (>= 7 pt), the preset's widths, everything inside the figure, legends
 off the data, curves distinct in greyscale, panel letters, no titles; 7 special-point
 labels inside the axes with their kind's marker, UZ for user points, every legend entry
-drawn.
+drawn; 8 a figure says what is true: its caption names only the special points it
+shows, "$A$ against $B$" has A up and B across, one colour means one thing in all its
+panels.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ import numpy as np
 from workbench import plotting
 from workbench.notation import caption_html, caption_tex, display_keys
 
-E_NOTATION = re.compile(r"\d(?:\.\d+)?[eE][+-]?\d")
+E_NOTATION = re.compile(r"\d(?:\.\d+)?[eE][+\-\u2212]?\d")   # 1e-3, 1e\u22123 (a minus sign)
 PANEL = re.compile(r"^\([a-z]\)$")
 _KEYS = None
 
@@ -286,6 +288,82 @@ def _shown(text: str) -> str:
                    for i, p in enumerate(parts))
 
 
+# ---------------------------------------------------------- rule 8: a figure is true
+#: Special-point abbreviations a caption may name (with a number: HB1, BPC2).
+POINT_NAMES = re.compile(r"(?<![\w-])((?:HB|LPC|BPC|LP|BP|UZ|PD|NS|GH|BT|CPC|CP|ZH)\d*"
+                         r"|R[1-4])(?![\w-])")
+#: ``$A$ against [a few words] $B$``: A is drawn against B (A up, B across).
+AGAINST = re.compile(r"\$([^$]+)\$ against (?:[A-Za-z ]{0,40}?)\$([^$]+)\$")
+
+
+def caption_point_defects(name: str, caption: str, shown: str) -> list[str]:
+    """Rule 8: every special point a caption names (HB1, GH, CPC) is drawn: it appears
+    in the figure's text (``shown``: the PDF's text, or the drawn texts joined)."""
+    drawn = set(POINT_NAMES.findall(shown))
+    kinds = {re.sub(r"\d+$", "", d) for d in drawn}
+    out = []
+    for m in dict.fromkeys(POINT_NAMES.findall(caption)):
+        if m not in drawn and not (m.isalpha() and m in kinds):
+            out.append(f"{name}: the caption names {m}, which the figure does not show")
+    return out
+
+
+def caption_axes_defects(name: str, caption: str, fig) -> list[str]:
+    """Rule 8: a caption's "$A$ against $B$" is drawn so: some axes has A in its y label
+    and B in its x label."""
+    out = []
+    for a, b in AGAINST.findall(caption):
+        if not any(a.strip() in ax.get_ylabel() and b.strip() in ax.get_xlabel()
+                   for ax in fig.axes):
+            out.append(f"{name}: the caption draws ${a}$ against ${b}$, the axes do not")
+    return out
+
+
+def _colour_key(art) -> tuple | None:
+    """What a reader tells an artist by: its colour if it has one (chromatic), else its
+    grey, line style and marker (black and greys are told apart by style)."""
+    from matplotlib.colors import to_hex, to_rgba
+
+    try:
+        c = art.get_color() if hasattr(art, "get_color") and not hasattr(
+            art, "get_facecolor") or type(art).__name__ == "Line2D" else art.get_facecolor()
+        rgba = np.asarray(to_rgba(c if not (hasattr(c, "ndim") and c.ndim == 2) else c[0]))
+    except (ValueError, IndexError, TypeError):
+        return None
+    if rgba[:3].max() - rgba[:3].min() > 0.1:
+        return ("colour", to_hex(rgba[:3]))
+    style = (_dash(art), str(art.get_marker())) if type(art).__name__ == "Line2D" else ()
+    return ("grey", to_hex(rgba[:3]), *style)
+
+
+_STABILITY = re.compile(r"\s*\((?:stable|unstable)\)$")
+
+
+def colour_defects(fig, name: str = "figure") -> list[str]:
+    """Rule 8: one colour, one meaning in all panels of a figure: the labelled curves,
+    points and areas of every axes and every legend entry of one colour carry one label
+    (stable and unstable parts of one branch are one meaning)."""
+    from workbench.notation import display_text
+
+    meanings: dict[tuple, set[str]] = defaultdict(set)
+
+    def add(art, label: str) -> None:
+        key = _colour_key(art)
+        label = _STABILITY.sub("", display_text(label)).strip()
+        if key is not None and label and not label.startswith("_"):
+            meanings[key].add(label)
+    for ax in fig.axes:
+        for art in [*ax.lines, *ax.collections, *ax.patches]:
+            add(art, art.get_label())
+    for lg in _legends(fig):
+        for h, t in zip(getattr(lg, "legend_handles", None) or [], lg.get_texts(),
+                        strict=False):
+            if h is not None:
+                add(h, t.get_text())
+    return [f"{name}: {k[1]} means {len(v)} things: " + "; ".join(sorted(v))
+            for k, v in meanings.items() if len(v) > 1]
+
+
 def check_figures(folder: Path, figures: dict) -> dict[int, list[str]]:
     """Rules 1, 2, 6, 7 over a results folder: the figure objects ``figures`` (name ->
     Figure, as :func:`workbench.plotting.keep_figures` collects them when the folder
@@ -300,12 +378,17 @@ def check_figures(folder: Path, figures: dict) -> dict[int, list[str]]:
 def review_folder_figures(folder: Path, figures: dict | None) -> dict[int, list[str]]:
     folder = Path(folder)
     bad: dict[int, list[str]] = defaultdict(list)
+    captions = json.loads((folder / "manifest.json").read_text()).get("captions", {})
     for name, fig in sorted((figures or {}).items()):
         for r, ms in review_figure(fig, name).items():
             bad[r] += ms
+        bad[8] += colour_defects(fig, name) + caption_axes_defects(
+            name, captions.get(name, ""), fig)
     for pdf in sorted(folder.glob("*.pdf")):
-        bad[1] += reader_text_defects(pdf_text(pdf), pdf.name)
-    captions = json.loads((folder / "manifest.json").read_text()).get("captions", {})
+        text = pdf_text(pdf)
+        bad[1] += reader_text_defects(text, pdf.name)
+        if pdf.stem in captions:
+            bad[8] += caption_point_defects(pdf.stem, captions[pdf.stem], text)
     bad[2] += caption_defects(captions, folder / ".captions")
     return {r: ms for r, ms in bad.items() if ms}
 
@@ -433,3 +516,30 @@ def _drawn(t, ax) -> bool:
     (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
     x, y = t.xy
     return bool(x0 <= x <= x1 and y0 <= y <= y1)
+
+
+# ------------------------------------------------------- rule 9: headline numbers
+def headline_defects(folder: Path, stored: bool = True) -> list[str]:
+    """Rule 9: every headline number of a results folder's summary has a registered
+    description (symbol, unit, meaning), not the fallback; ``stored=False`` uses the
+    problem's registered descriptions instead of those in the manifest (a folder
+    written before the manifest held them)."""
+    from workbench.browse import headline_rows
+
+    folder = Path(folder)
+    man = json.loads((folder / "manifest.json").read_text())
+    summary = json.loads((folder / "summary.json").read_text())
+    units = {p["name"]: p.get("unit", "") for p in man.get("parameters", [])}
+    rows = headline_rows(man["problem"], summary, man.get("headlines") if stored else None,
+                         units)
+    out = [f"{folder.name}: headline {k!r} has no description" for k, _v, _h, reg in rows
+           if not reg]
+    if not rows:
+        out.append(f"{folder.name}: no headline numbers")
+    return out
+
+
+def check_headlines(folder: Path) -> None:
+    """Asserts :func:`headline_defects` finds none."""
+    bad = headline_defects(folder)
+    assert not bad, "\n".join(bad)

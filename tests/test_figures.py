@@ -8,7 +8,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from reviewer import check_tables, review_figure, review_folder_figures, review_table
+from reviewer import (
+    caption_axes_defects,
+    caption_point_defects,
+    check_tables,
+    colour_defects,
+    pdf_text,
+    review_figure,
+    review_folder_figures,
+    review_table,
+)
 
 from workbench import plotting
 from workbench.notation import caption_html, caption_tex, display, display_text, sci_math
@@ -159,3 +168,69 @@ def test_units_in_axis_labels_go_in_parentheses(tmp_path):
     plotting.save_figure(fig, tmp_path / "u")
     assert (fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()) == ("$t$ (s)", "x[0]")
     assert not any("unit in brackets" in m for m in review_figure(fig, "saved").get(6, []))
+
+
+# ------------------------------------------------------- rules 7 and 8 on planted cases
+KINDS = ("HB", "LP", "BP", "UZ", "LPC", "BPC", "PD", "NS", "GH", "BT", "CP", "ZH", "CPC",
+         "R1", "R2", "R3", "R4")
+
+
+def test_every_special_point_kind_has_a_marker_of_its_own():
+    assert set(KINDS) <= set(plotting.MARKERS)
+    assert len(set(plotting.MARKERS.values())) == len(plotting.MARKERS)
+    assert plotting.OTHER_MARKER not in plotting.MARKERS.values()
+    fig, ax = plotting.figure(managed=False)
+    plotting.mark_point(ax[0, 0], 1.0, 1.0, "USER", "")      # a user point is a UZ
+    plotting.mark_point(ax[0, 0], 2.0, 1.0, "design", "")    # no kind: not HB's circle
+    assert [ln.get_marker() for ln in ax[0, 0].lines] == ["*", plotting.OTHER_MARKER]
+
+
+def _diagram(tmp_path, label="HB1"):
+    fig, ax = plotting.figure(managed=False)
+    ax[0, 0].plot([0, 1, 2], [0, 1, 0], label="cycles")
+    plotting.mark_point(ax[0, 0], 1.0, 1.0, label[:2], f"{label} $k_4$ = 1")
+    ax[0, 0].set_xlabel("$k_4$ (1/s)")
+    ax[0, 0].set_ylabel(r"$\theta_1^{\max}$ (deg)")
+    plotting.save_figure(fig, tmp_path / "d")
+    return fig, pdf_text(tmp_path / "d.pdf")
+
+
+def test_a_caption_names_only_the_special_points_drawn(tmp_path):
+    fig, text = _diagram(tmp_path)
+    ok = "The cycles from the Hopf point HB1; HB: a Hopf point."
+    assert not caption_point_defects("d", ok, text)
+    bad = caption_point_defects("d", ok + " GH: a generalised Hopf point, CPC: a cusp "
+                                "of cycles, HB2.", text)
+    assert [m.split("names ")[1].split(",")[0] for m in bad] == ["GH", "CPC", "HB2"]
+
+
+def test_a_caption_says_what_is_drawn_against_what(tmp_path):
+    fig, ax = plotting.figure(managed=False)
+    ax[0, 0].plot([0, 1], [1, 0])
+    ax[0, 0].set_xlabel("$q_1$ (rad)")
+    ax[0, 0].set_ylabel("$q_2$ (rad)")
+    assert not caption_axes_defects("f", "The wheel angle $q_2$ against the pendulum "
+                                    "angle $q_1$.", fig)
+    assert caption_axes_defects("f", "The pendulum angle $q_1$ against the wheel angle "
+                                "$q_2$.", fig)
+
+
+def test_one_colour_means_one_thing_in_every_panel():
+    def build(peaks_color):
+        fig, ax = plotting.figure(1, 2, "page", managed=False)
+        t = np.linspace(0, 1, 20)
+        ax[0, 0].plot(t, t, color=plotting.PALETTE[0], label="reference run")
+        ax[0, 0].plot(t, t ** 2, color=plotting.PALETTE[1], label="from -10 deg")
+        ax[0, 0].axhline(0.5, color="k", ls=":", label="maximum of the cycle")
+        ax[0, 1].plot(t, np.exp(-t), ".", color=peaks_color, label="peaks from -10 deg")
+        ax[0, 1].plot(t, np.exp(-t), "k--", label="predicted decay")
+        fig.legend(loc="outside lower center", ncols=3)
+        return fig
+    swapped = colour_defects(build(plotting.PALETTE[0]), "swap")   # blue: two meanings
+    assert len(swapped) == 1 and "reference run" in swapped[0] and "peaks" in swapped[0]
+    # the same colour with a second label is still a second meaning: one label per run
+    assert colour_defects(build(plotting.PALETTE[1]), "same")
+    fig, ax = plotting.figure(managed=False)
+    plotting.plot_segments(ax[0, 0], [0, 1, 2, 3], [0, 1, 2, 3], [True, True, False, False],
+                           "cycles")                       # stable and unstable: one meaning
+    assert not colour_defects(fig, "branch")

@@ -7,7 +7,7 @@ import re
 
 import pytest
 from latex import assert_compiles, compile_tex
-from reviewer import check_figures, check_tables
+from reviewer import check_figures, check_headlines, check_tables
 from test_tables import md_cells
 
 from workbench import problem as P
@@ -43,6 +43,7 @@ def test_problem_fast_mode(name, tmp_path):
     check_captions(folder, tmp_path)
     check_figures(folder, figs)           # the reviewer's rules (tests/reviewer.py)
     check_tables(folder, tmp_path)
+    check_headlines(folder)               # rule 9: every headline number described
 
 
 def check_exported_tables(folder, name, tmp_path):

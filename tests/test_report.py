@@ -1,6 +1,8 @@
 """Tables and atomic result folders."""
 
 import json
+import re
+from pathlib import Path
 
 import pytest
 
@@ -185,3 +187,79 @@ def test_commits_behind_counts_only_changes_of_the_code():
     assert commits_behind(last_code, root) == 0      # later commits change no code
     assert commits_behind(last_code + "^", root) >= 1
     assert commits_behind("not-a-commit", root) is None
+
+
+# ------------------------------------------------------------ headline numbers (rule 9)
+ROOT = Path(__file__).resolve().parent.parent
+FOLDERS = sorted(p.parent for p in (ROOT / "results").glob("*/manifest.json"))
+
+
+@pytest.mark.parametrize("folder", FOLDERS, ids=[f.name for f in FOLDERS])
+def test_every_committed_headline_has_symbol_unit_and_meaning(folder):
+    """Issue 25, rule 9: each headline number of the committed results is described by
+    its problem's HEADLINES (not the fallback), and every key a problem describes by
+    name leads somewhere in its summary (a renamed key is caught)."""
+    from reviewer import headline_defects
+
+    from workbench.notation import summary_value
+    from workbench.problem import problem_headlines
+
+    assert not headline_defects(folder, stored=False)
+    summary = json.loads((folder / "summary.json").read_text())
+    name = json.loads((folder / "manifest.json").read_text())["problem"]
+    named = [k for k in problem_headlines(name) if "*" not in k]
+    assert named, f"{name} declares no HEADLINES"
+    assert not [k for k in named if summary_value(summary, k) is None]
+
+
+def test_headline_registry_refuses_code_names_and_falls_back_readably():
+
+    from workbench.notation import describe, fallback_headline, register_headlines
+
+    with pytest.raises(ValueError, match="meaning"):
+        register_headlines("demo", {"x": ("x", "", "raw_key")})
+    with pytest.raises(ValueError, match="three strings"):
+        register_headlines("demo", {"x": ("x", "")})
+    register_headlines("demo", {"fit.*": ("{}", "{unit}", "estimate of {}"),
+                                "hb[label=HB1].k4": ("k_4", "1/s", "Hopf point HB1")})
+    h = describe("demo", "fit.sigma_a1", units={"sigma_a1": "1/s"})
+    assert h == ("\\sigma_{a1}", "1/s", "estimate of $\\sigma_{a1}$")
+    assert describe("demo", "fit.rho", units={"rho": "-"}).unit == ""
+    assert describe("demo", "other") is None
+    assert fallback_headline("fig5.tau_observed_s") == ("", "s", "fig5: tau observed")
+    assert fallback_headline("closed_form.k4_1") == ("k_{4,1}", "", "closed form")
+    assert "_" not in fallback_headline("a_b.c_d_e").meaning
+
+
+def test_the_headline_check_fails_on_an_undescribed_number(tmp_path):
+    """The rule-9 check can fail: a summary number no HEADLINES entry describes."""
+    from reviewer import headline_defects
+
+    d = tmp_path / "gritli-hopf"
+    d.mkdir()
+    (d / "manifest.json").write_text(json.dumps({"problem": "gritli-hopf"}))
+    (d / "summary.json").write_text(json.dumps({"closed_form": {"k4_1": 0.87},
+                                                "new_number_s": 1.5}))
+    bad = headline_defects(d, stored=False)
+    assert bad == ["gritli-hopf: headline 'new_number_s' has no description"]
+
+
+def test_the_page_shows_headlines_by_meaning_symbol_and_unit(tmp_path):
+    from workbench.browse import folder_page
+
+    d = tmp_path / "gritli-hopf"
+    d.mkdir()
+    man = {"written_by": "iwp-workbench", "problem": "gritli-hopf", "status": "success"}
+    (d / "manifest.json").write_text(json.dumps(man))
+    (d / "summary.json").write_text(json.dumps({
+        "problem": "gritli-hopf", "hopf_points": [{"k4": 0.8702203495}],
+        "paper": {"l1_matcont_1": 3.121836e-09}, "unknown_thing_s": 2.0}))
+    page, _ = folder_page(d)
+    body = page[page.index("id='headline'"):]
+    body = body[:body.index("</table>")]
+    assert "Hopf point HB1 of the upright equilibrium" in body
+    assert "k<sub>4,1</sub>" in body and "<td>1/s</td>" in body and "0.8702203495" in body
+    assert "3.121836 × 10<sup>-9</sup>" in body and "e-09" not in body
+    assert "unknown thing" in body and "<td>s</td>" in body     # the fallback
+    cells = re.sub(r"<[^>]*>", " ", body)                        # what a reader sees
+    assert "_" not in cells

@@ -108,7 +108,7 @@ _API = {
     # tables and figures (matplotlib is imported on first use of a figure name)
     "Column": "workbench.report", "figure": "workbench.plotting",
     "mark_point": "workbench.plotting", "plot_segments": "workbench.plotting",
-    "place_labels": "workbench.plotting",
+    "place_labels": "workbench.plotting", "figure_legend": "workbench.plotting",
     "plot_fit": "workbench.plotting", "PALETTE": "workbench.plotting",
     "LINESTYLES": "workbench.plotting",
 }

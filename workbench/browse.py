@@ -21,7 +21,7 @@ from typing import Any, Callable
 from urllib.parse import quote
 
 from .core import InputError, Result, Status, bad
-from .notation import caption_html, to_text
+from .notation import Headline, caption_html, describe, fallback_headline, summary_value, to_text
 from .report import (
     commits_behind,
     git_commit,
@@ -151,22 +151,54 @@ def _note(c: dict) -> str:
     return c.get("note") or ""
 
 
-def _headline(summary: dict) -> str:
-    """The summary's scalar numbers (and those one level down) as a table."""
-    rows = []
+_SCALAR = (int, float, str, bool)
+
+
+def headline_rows(problem: str, summary: dict, stored: dict | None = None,
+                  units: dict | None = None) -> list[tuple[str, Any, Headline, bool]]:
+    """The headline numbers of a summary as (key, value, description, registered): the
+    entries the problem's :data:`~workbench.notation.HEADLINES` names (in their order),
+    then every other scalar of the summary and one level down.  ``stored``: the
+    descriptions a results folder's manifest holds (else those registered for
+    ``problem``; ``units``: the parameters' units, name -> unit); an undescribed entry
+    gets :func:`~workbench.notation.fallback_headline` (``registered`` False)."""
+    from .problem import problem_headlines
+
+    table = stored if isinstance(stored, dict) and stored else problem_headlines(problem)
+    keys = [k for k in table if "*" not in k]
     for k, v in summary.items():
         if k in ("problem", "status", "message", "checks"):
             continue
-        if isinstance(v, (int, float, str, bool)):
-            rows.append((k, v))
+        if isinstance(v, _SCALAR):
+            keys.append(k)
         elif isinstance(v, dict):
-            rows += [(f"{k}.{k2}", v2) for k2, v2 in v.items()
-                     if isinstance(v2, (int, float, str, bool))]
-    body = "".join(f"<tr><td><code>{_e(k)}</code></td><td class='num' data-key='{_e(k)}'>"
-                   f"{_value(v)}</td></tr>" for k, v in rows)
-    return ("<table class='wb' id='headline'><thead><tr><th>quantity</th><th>value</th>"
-            f"</tr></thead><tbody>{body}</tbody></table>") if rows else \
-        "<p>No scalar headline numbers (see the tables).</p>"
+            keys += [f"{k}.{k2}" for k2, v2 in v.items() if isinstance(v2, _SCALAR)]
+    rows = []
+    for k in dict.fromkeys(keys):
+        v = summary_value(summary, k)
+        if not isinstance(v, _SCALAR):
+            continue
+        h = describe(problem, k, table, units)
+        rows.append((k, v, h or fallback_headline(k), h is not None))
+    return rows
+
+
+def _headline(summary: dict, man: dict) -> str:
+    """The headline numbers as a table: meaning, symbol, value, unit (the summary key
+    in a tooltip)."""
+    units = {p.get("name"): p.get("unit", "") for p in man.get("parameters", [])
+             if isinstance(p, dict)}
+    rows = headline_rows(str(man.get("problem", summary.get("problem", ""))), summary,
+                         man.get("headlines"), units)
+    body = "".join(
+        f"<tr><td title='{_e(k)}'>{caption_html(h.meaning)}</td><td>"
+        + (to_text(f"${h.symbol}$", True) if h.symbol else "")
+        + f"</td><td class='num' data-key='{_e(k)}'>"
+        + (caption_html(f"{v:.10g}") if isinstance(v, float) else _value(v))
+        + f"</td><td>{_e(h.unit)}</td></tr>" for k, v, h, _ in rows)
+    return ("<table class='wb' id='headline'><thead><tr><th>quantity</th><th>symbol</th>"
+            "<th>value</th><th>unit</th></tr></thead><tbody>" + body + "</tbody></table>"
+            ) if rows else "<p>No scalar headline numbers (see the tables).</p>"
 
 
 def _parameters(man: dict) -> str:
@@ -283,7 +315,7 @@ def folder_page(folder: Path, page: str | None = None) -> tuple[str, dict]:
     parts += [f"<h2 id='checks-section'>Checks</h2><details><summary>{n['passed']} passed, "
               f"{n['failed']} failed, {n['n/a']} not applicable (show all)</summary>"
               f"<div class='scroll'>{checks_html(checks)}</div></details>",
-              "<h2 id='headline-section'>Headline numbers</h2>", _headline(summary)]
+              "<h2 id='headline-section'>Headline numbers</h2>", _headline(summary, man)]
     git = man.get("git", {})
     parts += ["<h2 id='provenance'>Provenance</h2>",
               f"<p>Seed: <code>{_e(man.get('seed'))}</code>; commit <code>"

@@ -13,6 +13,7 @@ from __future__ import annotations
 import html as _html
 import re
 import unicodedata
+from typing import Any, Mapping, NamedTuple, Sequence
 
 GREEK = ("alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi pi rho "
          "sigma tau upsilon phi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Upsilon "
@@ -380,3 +381,132 @@ def caption_tex(text: str) -> str:
 def caption_html(text: str) -> str:
     """A caption as escaped HTML (math converted to Unicode, display names)."""
     return to_text(sci_math(display_text(text)), html=True)
+
+
+# ------------------------------------------------------------------ headline numbers
+class Headline(NamedTuple):
+    """What a headline number of a ``summary.json`` is: its ``symbol`` (math without
+    ``$``, or empty), its ``unit`` (as in the tables: ``1/s``, ``rad``; empty for none)
+    and its ``meaning`` (words)."""
+
+    symbol: str
+    unit: str
+    meaning: str
+
+
+#: The headline descriptions: problem -> summary key -> :class:`Headline`.  A key is a
+#: path into ``summary.json``: ``closed_form.k4_1``, a list entry by a field's value
+#: ``special_points[label=HB1].k4`` or by position ``hopf_points.0.k4``, and ``*`` for
+#: every key of one level (``ipopt.*``; ``{}`` in its symbol and meaning stands for the
+#: key it matched, typeset by :func:`symbol`).  The named problems fill it from their
+#: ``HEADLINES`` (:func:`workbench.problem.problem_headlines`); other code calls
+#: :func:`register_headlines`.
+HEADLINES: dict[str, dict[str, Headline]] = {}
+
+
+def register_headlines(problem: str, descriptions: Mapping[str, Sequence[str]]) -> None:
+    """Register what the headline numbers of ``problem`` are:
+    ``{"closed_form.k4_1": ("k_{4,1}", "1/s", "first Hopf point, closed form (84)")}``.
+
+    Raises :class:`ValueError` for a description that is not (symbol, unit, meaning)
+    or whose meaning is no words (empty, or with a ``_`` or ``\\`` outside math)."""
+    out: dict[str, Headline] = {}
+    for key, d in descriptions.items():
+        if not isinstance(key, str) or not key or not isinstance(d, (tuple, list)) \
+                or len(d) != 3 or not all(isinstance(x, str) for x in d):
+            raise ValueError(f"headline {key!r} of {problem}: {d!r}; expected (symbol, "
+                             "unit, meaning), three strings")
+        words = "".join(str(d[2]).split("$")[::2])
+        if not words.strip() or "_" in words or "\\" in words:
+            raise ValueError(f"headline {key!r} of {problem}: meaning {d[2]!r}; expected "
+                             "words (math between $), without '_' or '\\' outside math")
+        out[key] = Headline(*d)
+    HEADLINES.setdefault(str(problem), {}).update(out)
+
+
+_SEL = re.compile(r"^(?P<name>[^\[\]]+)(?:\[(?P<field>[^=\]]+)=(?P<value>[^\]]*)\])?$")
+
+
+def _segments(key: str) -> list[str]:
+    """``a[label=HB1.x].b`` -> ``["a[label=HB1.x]", "b"]`` (dots inside brackets kept)."""
+    out, depth, cur = [], 0, ""
+    for ch in key:
+        depth += {"[": 1, "]": -1}.get(ch, 0)
+        if ch == "." and depth == 0:
+            out.append(cur)
+            cur = ""
+        else:
+            cur += ch
+    return out + [cur]
+
+
+def summary_value(summary: Any, key: str) -> Any:
+    """The value at ``key`` (a :data:`HEADLINES` path without ``*``) in ``summary``, or
+    None where the path does not lead."""
+    cur = summary
+    for seg in _segments(key):
+        m = _SEL.match(seg)
+        if m is None:
+            return None
+        name = m["name"]
+        if isinstance(cur, list) and name.isdigit():
+            cur = cur[int(name)] if int(name) < len(cur) else None
+        elif isinstance(cur, dict):
+            cur = cur.get(name)
+        else:
+            return None
+        if m["field"] is not None:
+            cur = next((x for x in cur if isinstance(x, dict)
+                        and str(x.get(m["field"])) == m["value"]), None) \
+                if isinstance(cur, list) else None
+        if cur is None:
+            return None
+    return cur
+
+
+def describe(problem: str, key: str, registry: Mapping[str, Sequence[str]] | None = None,
+             units: Mapping[str, str] | None = None) -> Headline | None:
+    """The registered description of ``key`` (``registry``: descriptions to use instead
+    of :data:`HEADLINES`, those a results folder's manifest stores), a ``*`` pattern's
+    filled in (a unit ``{unit}``: the unit ``units`` gives the matched key, a
+    parameter's); None if none is registered."""
+    table = {k: Headline(*v) for k, v in registry.items()} if registry is not None \
+        else HEADLINES.get(problem, {})
+    if key in table:
+        return table[key]
+    segs = _segments(key)
+    for pat, h in table.items():
+        ps = _segments(pat)
+        if "*" in ps and len(ps) == len(segs) and all(p in ("*", s) for p, s in
+                                                      zip(ps, segs, strict=True)):
+            hit = segs[ps.index("*")]
+            sym = symbol(hit) or ""
+            unit = h.unit
+            if unit == "{unit}":
+                unit = str((units or {}).get(hit, ""))
+                unit = "" if unit in NO_UNIT else unit
+            return Headline(h.symbol.replace("{}", sym), unit,
+                            h.meaning.replace("{}", f"${sym}$" if sym else literal(hit)))
+    return None
+
+
+_UNIT_SUFFIX = {"s": "s", "deg": "deg", "rad": "rad", "pct": "%", "percent": "%",
+                "hz": "Hz"}
+
+
+def fallback_headline(key: str) -> Headline:
+    """A readable description of an unregistered key: the symbol of its last part
+    (``k4_1`` -> ``k_{4,1}``), the unit its suffix names (``_s``, ``_deg``, ``_rad``,
+    ``_pct``) and its words (``fig5.tau_observed_s`` -> "fig5: tau observed")."""
+    segs = [_SEL.sub(lambda m: m["name"] + (f" {m['value']}" if m["value"] else ""), s)
+            for s in _segments(key)]
+    last = segs[-1]
+    head, _, suffix = last.rpartition("_")
+    unit = _UNIT_SUFFIX.get(suffix.lower(), "") if head else ""
+    if unit:
+        last = head
+    sym = symbol(last) or ""
+    words = [re.sub(r"[_\s]+", " ", s).strip() for s in segs[:-1]]
+    words.append("" if sym else re.sub(r"[_\s]+", " ", last).strip())
+    meaning = ": ".join(w for w in words if w) or "value"
+    return Headline(sym, unit, literal(meaning.replace("\\", "/")))

@@ -139,7 +139,8 @@ def for_reader(fig) -> None:
     * axes titles removed: a title's panel letter ``(a)`` is kept as the panel's
       letter, and every panel of a multi-panel figure gets one (top left, outside);
     * the width snapped to the preset's column or page (:func:`use_style`);
-    * units in axis labels in parentheses, as in the tables: ``$k_4$ (1/s)``;
+    * units in axis labels in parentheses, as in the tables: ``$k_4$ (1/s)``; an axis
+      offset or scale written as math (``×10^-3``), never in e-notation;
     * special-point labels moved inside their axes, legends off the data, curves of
       one axes that share a line style and a grey level given distinct line styles.
     """
@@ -159,9 +160,13 @@ def for_reader(fig) -> None:
             new = display_text(txt)
             if new != txt:
                 t.set_text(new)
+    from matplotlib.ticker import ScalarFormatter
+
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             _display_ticks(axis, display_text)
+            if isinstance(axis.get_major_formatter(), ScalarFormatter):
+                axis.get_major_formatter().set_useMathText(True)   # "×10^-3", not "1e-3"
             label = axis.get_label()
             unit = UNIT_BRACKETS.fullmatch(label.get_text())
             if unit:                       # "k4 [1/s]" -> "k4 (1/s)", as in the tables
@@ -462,10 +467,26 @@ def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",
     return plt.subplots(nrows, ncols, figsize=(w, h), squeeze=False, **kw)
 
 
+def figure_legend(fig, axes=None, extra=None, ncols: int = 3, **kw):
+    """One legend below the panels: the labelled curves of ``axes`` (default: every
+    axes of ``fig``), each label once (its first artist), then ``extra`` (label ->
+    handle, for what no curve carries: a shaded area).  Returns the legend."""
+    legend: dict = {}
+    for a in (fig.axes if axes is None else axes):
+        for h, lab in zip(*a.get_legend_handles_labels(), strict=True):
+            legend.setdefault(lab, h)
+    legend.update(extra or {})
+    return fig.legend(list(legend.values()), list(legend), loc="outside lower center",
+                      ncols=ncols, **kw)
+
+
 def mark_point(ax, x: float, y: float, kind: str, text: str, xytext=(4, 4), **kw) -> None:
     """A special point: its marker (:data:`MARKERS`) and a label with its kind and value,
-    drawn above the curves (AUTO's and MATCONT's convention)."""
-    ax.plot(x, y, MARKERS.get(kind, "o"), mfc="white", mec="k", mew=0.8,
+    drawn above the curves (AUTO's and MATCONT's convention).  ``kind`` is a key of
+    :data:`MARKERS` (``"USER"`` is drawn as ``"UZ"``); any other point (a design point,
+    the end of a hybrid branch) gets :data:`OTHER_MARKER`, so none borrows a kind's."""
+    kind = KIND_ALIASES.get(kind, kind)
+    ax.plot(x, y, MARKERS.get(kind, OTHER_MARKER), mfc="white", mec="k", mew=0.8,
             ms=6.5 if kind == "UZ" else 5, zorder=6, ls="none", **kw)
     if not text:
         return
@@ -528,10 +549,16 @@ def plot_fit(panels, model: str = "identified model", trim: int = 0):
     return fig
 
 
-#: Marker per special-point kind in bifurcation diagrams (UZ: a user point, AUTO's name;
-#: the codimension-two points GH, BT, ZH and CPC have their own).
+#: Marker per special-point kind in bifurcation diagrams, one of its own for each kind
+#: (UZ: a user point, AUTO's name; the codimension-two points GH, BT, CP, ZH, CPC and
+#: the resonances R1-R4 of a Neimark-Sacker curve included).
 MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "NS": "X",
-           "UZ": "*", "GH": "h", "BT": "d", "ZH": "p", "CPC": "<"}
+           "UZ": "*", "GH": "h", "BT": "d", "ZH": "p", "CPC": "<", "CP": ">",
+           "R1": "1", "R2": "2", "R3": "3", "R4": "4"}
+#: Kinds drawn under another name: a user point is AUTO's UZ.
+KIND_ALIASES = {"USER": "UZ"}
+#: The marker of a point that is no special-point kind (a design point, a branch end).
+OTHER_MARKER = "8"
 #: Offsets (points) tried in turn for a special point's label: up right, down right, up
 #: left, down left, then farther out; the first that keeps the label inside the axes and
 #: clear of the labels already placed is used.

@@ -730,6 +730,24 @@ def registry() -> dict[str, ProblemSpec]:
     return dict(sorted(out.items()))
 
 
+def problem_headlines(name: str) -> dict[str, Any]:
+    """What the headline numbers of the problem ``name`` are: its script's ``HEADLINES``
+    (summary key -> (symbol, unit, meaning); read without importing the script, as
+    ``NAME``), registered in :data:`workbench.notation.HEADLINES`; ``{}`` for an
+    unknown problem or one without ``HEADLINES``."""
+    from .notation import HEADLINES, register_headlines
+
+    if name not in HEADLINES:
+        spec = registry().get(name)
+        found: Any = {}
+        if spec is not None and spec.path is not None:
+            found = _literal(spec.path, ("HEADLINES",)).get("HEADLINES", {})
+        elif spec is not None:
+            found = getattr(spec.module, "HEADLINES", {})
+        register_headlines(name, found if isinstance(found, dict) else {})
+    return {k: tuple(h) for k, h in HEADLINES.get(name, {}).items()}
+
+
 def list_problems() -> list[tuple[str, str]]:
     """(name, description) of every named problem, without importing any of them."""
     return [(name, spec.description) for name, spec in registry().items()]
@@ -858,6 +876,7 @@ def manifest(res: ProblemResult, spec: ProblemSpec | None, overrides: Mapping[st
         "checks": [c.to_dict() for c in res.checks],
         "tables": [t.name for t in res.tables], "figures": sorted(res.figures),
         "captions": {f: res.captions.get(f, "") for f in sorted(res.figures)},
+        "headlines": problem_headlines(res.name) if spec else {},
         "timings_s": res.timings, "packages": package_versions(), "git": git_commit(),
         "machine": machine(), "command": argv,
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
