@@ -540,7 +540,8 @@ def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
     if orbits:
         run.figure("fig4_cycles", lambda: _fig4(orbits, ns.values),
                    "The limit cycles at the $k_4$ values of Fig. 4 in the planes of (a) the "
-                   "pendulum and (b) the inertia wheel.")
+                   "pendulum (in degrees) and (b) the inertia wheel (in radians: it turns "
+                   "several times per period).")
     if f5:
         run.figure("fig5_convergence", lambda: _fig5(**f5), (
             r"Convergence to the cycle at $k_4 = 27.201$ from $\theta_1(0) = -10^\circ$ "
@@ -1135,8 +1136,8 @@ def _fig3_caption(h2, hb1, asym, t_trans, eq_note: str) -> str:
     """The caption of Fig. 3, naming the branches that were drawn."""
     what = [f"the cycle branch from the Hopf point $k_{{4,2}} = {h2.value:.4f}$ (HB2)"]
     if hb1 is not None:
-        what.append("the unstable cycles from the subcritical HB1 up to their fold LPC1 "
-                    "and beyond it")
+        what.append("the cycles from the subcritical HB1, unstable up to their fold LPC1, "
+                    "and on beyond it")
     if asym is not None:
         what.append("the asymmetric cycles switched onto at the branch point BPC1 (an "
                     r"asymmetric cycle and its mirror image: $\theta_1^{\max}$ and "
@@ -1231,21 +1232,19 @@ def _fig_curves(curves, charts, values):
 
 
 def _fig4(orbits, values):
-    from workbench.plotting import figure
+    from workbench.plotting import figure, figure_legend
 
-    fig, ax = figure(1, 2, "page", 2.6)
+    fig, ax = figure(1, 2, "page", 2.8)
     for k4, o in orbits.items():
         _, x = o.states(16)
         th = gritli.x_to_theta(x.T, values | {"k4": k4})
         ax[0, 0].plot(np.rad2deg(th[0]), np.rad2deg(th[2]), label=f"$k_4$ = {k4}")
         ax[0, 1].plot(th[1], th[3])
-    ax[0, 0].set_xlabel(r"$\theta_1$ [deg]")
-    ax[0, 0].set_ylabel(r"$\dot\theta_1$ [deg/s]")
-    ax[0, 0].set_title("(a) pendulum")
-    ax[0, 1].set_xlabel(r"$\theta_2$ [rad]")
-    ax[0, 1].set_ylabel(r"$\dot\theta_2$ [rad/s]")
-    ax[0, 1].set_title("(b) inertia wheel")
-    fig.legend(loc="outside right center")
+    ax[0, 0].set_xlabel(r"$\theta_1$ (deg)")
+    ax[0, 0].set_ylabel(r"$\dot\theta_1$ (deg/s)")
+    ax[0, 1].set_xlabel(r"$\theta_2$ (rad)")
+    ax[0, 1].set_ylabel(r"$\dot\theta_2$ (rad/s)")
+    figure_legend(fig, ncols=4)
     return fig
 
 
@@ -1276,7 +1275,7 @@ def _fig5(run, ref, near, c201, peaks, tau_obs, tau_lin):
         if not len(tp):
             continue
         dev = np.abs(np.rad2deg(yp) - c201["theta1_max_deg"])
-        ax[0, 2].semilogy(tp, dev, mk, ms=2, color=runs[key][1], label=runs[key][0])
+        ax[0, 2].semilogy(tp, dev, mk, ms=3, color=runs[key][1], label=runs[key][0])
         ax[0, 2].annotate(f"fit {fit:.0f} s", (tp[len(tp) // 4], dev[len(tp) // 4]),
                           textcoords="offset points", xytext=(4, 4), color=runs[key][1])
         k = len(tp) // 2

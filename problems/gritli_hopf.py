@@ -114,12 +114,12 @@ def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
                "Stability chart of the upright equilibrium of (8) in "
                "$(k_3, k_4)$ (Routh-Hurwitz (77) and the eigenvalues of (10)): "
                "the two Hopf curves of (80)-(84), the Hopf points found by the "
-               "eigenvalue method, and the two at the chosen $k_3$; $k_4$ on a "
-               "log axis.")
+               "eigenvalue method, and the two at the chosen $k_3$ (HB1 and HB2); $k_4$ "
+               "on a log axis.")
     run.figure("eigenvalue_loci", lambda: _plot_loci(model, values, res),
-               "Real parts of the eigenvalues of the Jacobian (10) along $k_4$ "
-               "with the Hopf points: the pair that crosses zero at HB1 and "
-               "HB2.")
+               "Real parts of the eigenvalues of the Jacobian (10) along $k_4$, the "
+               "largest solid and the others grey, with the Hopf points HB1 and HB2 where "
+               "the largest crosses zero (sub.: subcritical, sup.: supercritical).")
 
 
 def _charpoly(run: ProblemRun, ns: SimpleNamespace) -> None:
@@ -398,13 +398,14 @@ def _stability_chart(model, values, n: int) -> dict:
 
 
 def _plot_chart(chart, res, values):
-    from workbench.plotting import PALETTE, figure
+    from matplotlib.patches import Patch
+
+    from workbench.plotting import PALETTE, figure, figure_legend
 
     fig, ax = figure(1, 1, "column", 2.6)
     ax = ax[0, 0]
     ax.contourf(chart["k3"], chart["k4"], chart["stable"].T.astype(float), levels=[0.5, 1.5],
                 colors=["#d6e6f4"])
-    ax.plot([], [], "s", color="#d6e6f4", ms=6, label="upright equilibrium stable")
     tops = [float(np.max(ln)) for ln in chart["lines"].values()]
     for (name, ln), c in zip(chart["lines"].items(), PALETTE, strict=False):
         sub = name.split("_")[1]
@@ -413,19 +414,22 @@ def _plot_chart(chart, res, values):
         a = np.array(chart["numeric"])
         ax.plot(a[:, 0], a[:, 1], "k.", ms=3, label="Hopf points, eigenvalue method")
         tops.append(float(a[:, 1].max()))
-    ax.plot([values["k3"]] * len(res.points), [h.value for h in res.points], "*",
-            color=PALETTE[1], ms=7, label=f"Hopf points at $k_3 = {values['k3']:g}$")
+    # the Hopf points of the chosen k3 with the Hopf marker of every diagram
+    ax.plot([values["k3"]] * len(res.points), [h.value for h in res.points], "o",
+            mfc="white", mec="k", mew=0.8, ms=5, color="k", zorder=6,
+            label=f"HB1, HB2 at $k_3 = {values['k3']:g}$")
     ax.set_yscale("log")       # k4,1 is about 1/30 of k4,2: a linear axis hides it
-    ax.set_xlabel("$k_3$ [1/s]")
-    ax.set_ylabel("$k_4$ [1/s]")
+    ax.set_xlabel("$k_3$ (1/s)")
+    ax.set_ylabel("$k_4$ (1/s)")
     ax.set_ylim(chart["k4"][0], 1.5 * max(tops + [float(h.value) for h in res.points] + [1.0]))
     ax.set_xlim(chart["k3"][0], chart["k3"][-1])
-    ax.legend(loc="lower right", fontsize=6)
+    figure_legend(fig, extra={"upright equilibrium stable": Patch(color="#d6e6f4")},
+                  ncols=2)
     return fig
 
 
 def _plot_loci(model, values, res):
-    from workbench.plotting import figure, mark_point
+    from workbench.plotting import PALETTE, figure, figure_legend, mark_point
 
     k4 = np.linspace(0.05, 40, 800)
     re = np.array([np.sort(np.linalg.eigvals(wb.jacobian(model, np.zeros(4),
@@ -433,18 +437,19 @@ def _plot_loci(model, values, res):
                    for k in k4])
     fig, ax = figure(1, 1, "column", 2.4)
     ax = ax[0, 0]
-    for i in range(re.shape[1]):
-        ax.plot(k4, re[:, i], label=rf"$\mathrm{{Re}}\,\lambda_{i + 1}$")
+    for i in range(re.shape[1] - 1):        # the others thin and grey, the largest on top
+        ax.plot(k4, re[:, i], color="0.6", lw=0.7, ls="-",
+                label=r"the other $\mathrm{Re}\,\lambda$" if i == 0 else None)
+    ax.plot(k4, re[:, -1], color=PALETTE[0], lw=1.2, ls="-",
+            label=r"$\max\,\mathrm{Re}\,\lambda$")
     ax.axhline(0, color="k", lw=0.6)
     for i, h in enumerate(res.points, start=1):
         mark_point(ax, h.value, 0.0, "HB", f"HB{i} {h.criticality[:3]}., $k_4$ = "
                    f"{h.value:.4f}", xytext=(4, 8 if i % 2 else -14))
     ax.set_ylim(-5, 5)
-    ax.set_xlabel("$k_4$ [1/s]")
-    ax.set_ylabel(r"$\mathrm{Re}\,\lambda$ [1/s]")
-    ax.legend(loc="lower left", ncols=2, fontsize=6,
-              title="sorted by real part; a complex pair's two curves coincide",
-              title_fontsize=6)
+    ax.set_xlabel("$k_4$ (1/s)")
+    ax.set_ylabel(r"$\mathrm{Re}\,\lambda$ (1/s)")
+    figure_legend(fig, ncols=2)
     return fig
 
 

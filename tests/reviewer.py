@@ -323,17 +323,23 @@ def _colour_key(art) -> tuple | None:
     """What a reader tells an artist by: its colour if it has one (chromatic), else its
     grey, line style and marker (black and greys are told apart by style)."""
     from matplotlib.colors import to_hex, to_rgba
+    from matplotlib.lines import Line2D
 
-    try:
-        c = art.get_color() if hasattr(art, "get_color") and not hasattr(
-            art, "get_facecolor") or type(art).__name__ == "Line2D" else art.get_facecolor()
-        rgba = np.asarray(to_rgba(c if not (hasattr(c, "ndim") and c.ndim == 2) else c[0]))
-    except (ValueError, IndexError, TypeError):
+    if isinstance(art, Line2D):
+        c = art.get_color()
+    elif hasattr(art, "get_facecolor"):
+        c = np.asarray(art.get_facecolor(), float)
+        if c.ndim == 2:
+            if not len(c):
+                return None
+            c = c[0]
+    else:
         return None
-    if rgba[:3].max() - rgba[:3].min() > 0.1:
-        return ("colour", to_hex(rgba[:3]))
-    style = (_dash(art), str(art.get_marker())) if type(art).__name__ == "Line2D" else ()
-    return ("grey", to_hex(rgba[:3]), *style)
+    rgb = np.asarray(to_rgba(c))[:3]
+    if rgb.max() - rgb.min() > 0.1:
+        return ("colour", to_hex(rgb))
+    style = (_dash(art), str(art.get_marker())) if isinstance(art, Line2D) else ()
+    return ("grey", to_hex(rgb), *style)
 
 
 _STABILITY = re.compile(r"\s*\((?:stable|unstable)\)$")
