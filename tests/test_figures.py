@@ -234,3 +234,19 @@ def test_one_colour_means_one_thing_in_every_panel():
     plotting.plot_segments(ax[0, 0], [0, 1, 2, 3], [0, 1, 2, 3], [True, True, False, False],
                            "cycles")                       # stable and unstable: one meaning
     assert not colour_defects(fig, "branch")
+
+
+def test_point_labels_keep_off_the_curves():
+    """Issue 25, rule 7: a label's white box hides no piece of a curve where another
+    place is free (the BPC1 label hid the branch it sits on)."""
+    fig, ax = plotting.figure(managed=False)
+    x = np.linspace(0, 1, 50)
+    ax[0, 0].plot(x, x, ls="-")                       # through the up-right place
+    ax[0, 0].set_xlim(0, 1)
+    ax[0, 0].set_ylim(0, 1)
+    (ann,) = plotting.place_labels(ax[0, 0], [(0.5, 0.5, "BPC1 $k_4$ = 1.0")])
+    bb = ann.get_window_extent(plotting._renderer(fig))
+    line = ax[0, 0].transData.transform(np.column_stack([x, x]))
+    inside = ((line[:, 0] > bb.x0) & (line[:, 0] < bb.x1) & (line[:, 1] > bb.y0)
+              & (line[:, 1] < bb.y1))
+    assert not inside.any() and ann.get_position() != plotting.LABEL_OFFSETS[0]

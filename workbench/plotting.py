@@ -581,8 +581,9 @@ def place_labels(ax, items) -> list:
     """Label special points inside the axes, never on top of each other.
 
     ``items``: (x, y, text) in data coordinates.  Each label takes the first offset of
-    :data:`LABEL_OFFSETS` whose box (estimated from the text) lies inside the axes and
-    overlaps no label placed before; if none does, the first that lies inside; the text
+    :data:`LABEL_OFFSETS` whose box (estimated from the text) lies inside the axes,
+    overlaps no label placed before and hides no piece of a curve; failing that, the
+    first clear of the labels; failing that, the first that lies inside; the text
     is clipped to the axes in any case (it never spills over the tick labels).  Call it
     after the curves are drawn (the limits are final).  Returns the annotations."""
     import numpy as np
@@ -602,6 +603,7 @@ def place_labels(ax, items) -> list:
     # every marker is an obstacle too: a label's white box must not hide another point
     placed: list = [(px - 3.5, py - 3.5, px + 3.5, py + 3.5)
                     for px, py in (at(x, y) for x, y, _t in items)]
+    curves = _curve_points(ax)              # and, where it can, no piece of a curve
     out = []
     for x, y, text in items:
         if not (np.isfinite(x) and np.isfinite(y)):
@@ -620,8 +622,11 @@ def place_labels(ax, items) -> list:
             first_inside = first_inside or (dx, dy, box)
             if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3]
                        for b in placed):
-                choice = (dx, dy, box)
-                break
+                choice = choice or (dx, dy, box)
+                if not ((curves[:, 0] > box[0] + 1) & (curves[:, 0] < box[2] - 1)
+                        & (curves[:, 1] > box[1] + 1) & (curves[:, 1] < box[3] - 1)).any():
+                    choice = (dx, dy, box)
+                    break
         dx, dy, box = choice or first_inside or (
             (-4 if px > W / 2 else 4), (-3 if py > H / 2 else 3), None)
         if box is not None:
@@ -638,6 +643,30 @@ def place_labels(ax, items) -> list:
         ann.set_in_layout(False)
         out.append(ann)
     return out
+
+
+def _curve_points(ax, step: float = 2.0):
+    """Points (in points from the axes' lower left corner) every ``step`` pt along the
+    curves drawn in ``ax``: what a label's box should not hide."""
+    import numpy as np
+
+    fig = ax.figure
+    scale = 72.0 / fig.dpi
+    out = [np.zeros((0, 2))]
+    for ln in ax.lines:
+        if not ln.get_visible() or ln.get_linestyle() in ("None", "none", " ", ""):
+            continue
+        xy = np.asarray(ln.get_xydata(), float)
+        if xy.ndim != 2 or len(xy) < 2:
+            continue
+        d = ax.transData.transform(xy[np.isfinite(xy).all(axis=1)])
+        d = (d - (ax.bbox.x0, ax.bbox.y0)) * scale
+        if len(d) < 2:
+            continue
+        s_ = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(d, axis=0).T))])
+        t = np.arange(0.0, s_[-1] + step, step)
+        out.append(np.column_stack([np.interp(t, s_, d[:, 0]), np.interp(t, s_, d[:, 1])]))
+    return np.concatenate(out)
 
 
 def _axis_label(name: str) -> str:
