@@ -546,8 +546,8 @@ def _draw(run: ProblemRun, ns: SimpleNamespace) -> None:
         run.figure("fig5_convergence", lambda: _fig5(**f5), (
             r"Convergence to the cycle at $k_4 = 27.201$ from $\theta_1(0) = -10^\circ$ "
             "(Fig. 5): (a) the first and (b) the last 3 s against the paper's reference "
-            "run; (c) the distance of the peaks of this run and of a run from 1 % off the "
-            "cycle from the cycle's maximum, with the time constant fitted to each, against "
+            "run; (c) the distance of the peaks of this run and of a run from 1 per cent off "
+            "the cycle from the cycle's maximum, with the time constant fitted to each, against "
             r"the decay $e^{-t/\tau}$ that the slowest Floquet multiplier predicts (dashed)."))
 
 
