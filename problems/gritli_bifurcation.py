@@ -1050,6 +1050,7 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=Non
     beyond their fold, (c) near HB2, (d) beyond BPC1; colours name the branches, line
     styles the stability (the legend's last two entries)."""
     from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
     from workbench.plotting import PALETTE, figure, mark_point, place_labels, plot_segments
 
@@ -1120,7 +1121,8 @@ def _fig3(rows, eq, diag, hopf, branch, near_hopf, h2, tau_max, t_trans, hb1=Non
         legend["cycles from HB1"] = col["hb1"]
     if asym is not None:
         legend["asymmetric cycles from BPC1 and their mirror image"] = col["asym"]
-    handles = [Line2D([], [], color=c_, lw=1.2, label=k) for k, c_ in legend.items()]
+    # colour swatches name the branches, the grey line styles their stability
+    handles: list = [Patch(color=c_, label=k) for k, c_ in legend.items()]
     handles += [Line2D([], [], color=col["simulation"], marker="x", ls="none", ms=3.5,
                        mew=0.8, label=f"simulation, {t_trans:g} s transient"
                        + (f" ($\\tau$ up to {tau_max:.0f} s)" if tau_max else "")),

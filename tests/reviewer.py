@@ -161,6 +161,7 @@ def review_figure(fig, name: str = "figure", widths=None) -> dict[int, list[str]
 
 def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
     from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
     from matplotlib.text import Annotation
 
     bad: dict[int, list[str]] = defaultdict(list)
@@ -214,6 +215,12 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
         drawn = [ln for ax in (axes if lg.axes is not None else fig.axes)
                  for ln in ax.lines if ln.get_visible()]
         for h, txt in zip(handles, lg.get_texts(), strict=False):
+            if isinstance(h, Patch):        # a colour swatch: that colour is drawn
+                if not _colour_drawn(h.get_facecolor(), axes if lg.axes is not None
+                                     else fig.axes):
+                    bad[7].append(f"{name}: legend entry {txt.get_text()!r}: its colour is "
+                                  "not drawn")
+                continue
             if not isinstance(h, Line2D) or h.get_marker() in ("None", "none", None, "") \
                     and _dash(h) == ("none",):
                 continue
@@ -275,6 +282,22 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
     if getattr(fig, "_suptitle", None) is not None and fig._suptitle.get_text():
         bad[6].append(f"{name}: a figure title")
     return {r: ms for r, ms in bad.items() if ms}
+
+
+def _colour_drawn(colour, axes) -> bool:
+    """Whether some line with data, or some filled area, of ``axes`` has ``colour``."""
+    from matplotlib.colors import to_hex
+
+    want = to_hex(colour)
+    for ax in axes:
+        for ln in ax.lines:
+            if ln.get_visible() and len(ln.get_xydata()) and to_hex(ln.get_color()) == want:
+                return True
+        for c in ax.collections:
+            fc = np.asarray(c.get_facecolor(), float).reshape(-1, 4)
+            if c.get_visible() and any(to_hex(f) == want for f in fc):
+                return True
+    return False
 
 
 def _shown(text: str) -> str:
