@@ -250,3 +250,15 @@ def test_point_labels_keep_off_the_curves():
     inside = ((line[:, 0] > bb.x0) & (line[:, 0] < bb.x1) & (line[:, 1] > bb.y0)
               & (line[:, 1] < bb.y1))
     assert not inside.any() and ann.get_position() != plotting.LABEL_OFFSETS[0]
+
+
+def test_a_colour_swatch_in_a_legend_is_a_drawn_colour():
+    from matplotlib.patches import Patch
+
+    fig, ax = plotting.figure(managed=False)
+    ax[0, 0].plot([0, 1], [0, 1], color=plotting.PALETTE[0], ls="--")
+    handles = [Patch(color=plotting.PALETTE[0], label="cycles"),
+               Patch(color=plotting.PALETTE[1], label="cycles from HB1")]  # none drawn
+    fig.legend(handles=handles, loc="outside lower center")
+    bad = review_figure(fig, "s").get(7, [])
+    assert bad == ["s: legend entry 'cycles from HB1': its colour is not drawn"]
