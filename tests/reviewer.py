@@ -368,19 +368,36 @@ def _colour_key(art) -> tuple | None:
 _STABILITY = re.compile(r"\s*\((?:stable|unstable)\)$")
 
 
-def colour_defects(fig, name: str = "figure") -> list[str]:
-    """Rule 8: one colour, one meaning in all panels of a figure: the labelled curves,
-    points and areas of every axes and every legend entry of one colour carry one label
-    (stable and unstable parts of one branch are one meaning)."""
+def _meaning(label: str) -> str:
+    """What a legend label names: its words up to a detail (``: ...`` or `` (...)``
+    outside math: "LMI, dead zone: range over 20 ms" names "LMI, dead zone"), with its
+    white space (a wrapped label) made one space."""
     from workbench.notation import display_text
 
+    text = " ".join(_STABILITY.sub("", display_text(label)).split())
+    parts = text.split("$")
+    out = []
+    for i, part in enumerate(parts):
+        if i % 2 == 0 and len(parts) % 2 == 1:
+            m = re.search(r":\s| \(", part)
+            if m:
+                out.append(part[:m.start()])
+                break
+        out.append(part)
+    return "$".join(out).strip()
+
+
+def colour_defects(fig, name: str = "figure") -> list[str]:
+    """Rule 8: one colour, one meaning in all panels of a figure: the labelled curves,
+    points and areas of every axes and every legend entry of one colour name one thing
+    (:func:`_meaning`: stable and unstable parts of one branch, or a detail of it, are
+    one meaning)."""
     meanings: dict[tuple, set[str]] = defaultdict(set)
 
     def add(art, label: str) -> None:
         key = _colour_key(art)
-        label = _STABILITY.sub("", display_text(label)).strip()
         if key is not None and label and not label.startswith("_"):
-            meanings[key].add(label)
+            meanings[key].add(_meaning(label))
     for ax in fig.axes:
         for art in [*ax.lines, *ax.collections, *ax.patches]:
             add(art, art.get_label())

@@ -233,7 +233,12 @@ def test_one_colour_means_one_thing_in_every_panel():
     fig, ax = plotting.figure(managed=False)
     plotting.plot_segments(ax[0, 0], [0, 1, 2, 3], [0, 1, 2, 3], [True, True, False, False],
                            "cycles")                       # stable and unstable: one meaning
-    assert not colour_defects(fig, "branch")
+    ax[0, 0].fill_between([0, 1], [0, 0], [1, 1], color=plotting.PALETTE[0], alpha=0.3,
+                          label="cycles: range over 20 ms")  # a detail of the same thing
+    ax[0, 0].plot([0, 1], [1, 0], "k:", label="optimal transfer (no terminal\ncost)")
+    ax[0, 0].legend()
+    fig.legend([ax[0, 0].lines[-1]], ["optimal transfer (no terminal cost)"])  # re-wrapped
+    assert not colour_defects(fig, "branch"), colour_defects(fig, "branch")
 
 
 def test_point_labels_keep_off_the_curves():
