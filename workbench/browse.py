@@ -15,6 +15,7 @@ import hashlib
 import html
 import json
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -152,6 +153,12 @@ def _note(c: dict) -> str:
 
 
 _SCALAR = (int, float, str, bool)
+_POWER = re.compile(r"\^(-?\d+)")
+
+
+def _unit_html(unit: str) -> str:
+    """A unit as HTML, its powers raised: ``kg m^2`` -> ``kg m<sup>2</sup>``."""
+    return _POWER.sub(r"<sup>\1</sup>", _e(unit))
 
 
 def headline_rows(problem: str, summary: dict, stored: dict | None = None,
@@ -195,7 +202,8 @@ def _headline(summary: dict, man: dict) -> str:
         + (to_text(f"${h.symbol}$", True) if h.symbol else "")
         + f"</td><td class='num' data-key='{_e(k)}'>"
         + (caption_html(f"{v:.10g}") if isinstance(v, float) else _value(v))
-        + f"</td><td>{_e(h.unit)}</td></tr>" for k, v, h, _ in rows)
+        + f"</td><td>{_unit_html(h.unit)}</td></tr>"
+        for k, v, h, _ in rows)
     return ("<table class='wb' id='headline'><thead><tr><th>quantity</th><th>symbol</th>"
             "<th>value</th><th>unit</th></tr></thead><tbody>" + body + "</tbody></table>"
             ) if rows else "<p>No scalar headline numbers (see the tables).</p>"
