@@ -139,7 +139,8 @@ def for_reader(fig) -> None:
     * axes titles removed: a title's panel letter ``(a)`` is kept as the panel's
       letter, and every panel of a multi-panel figure gets one (top left, outside);
     * the width snapped to the preset's column or page (:func:`use_style`);
-    * units in axis labels in parentheses, as in the tables: ``$k_4$ (1/s)``;
+    * units in axis labels in parentheses, as in the tables: ``$k_4$ (1/s)``; an axis
+      offset or scale written as math (``×10^-3``), never in e-notation;
     * special-point labels moved inside their axes, legends off the data, curves of
       one axes that share a line style and a grey level given distinct line styles.
     """
@@ -159,9 +160,13 @@ def for_reader(fig) -> None:
             new = display_text(txt)
             if new != txt:
                 t.set_text(new)
+    from matplotlib.ticker import ScalarFormatter
+
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             _display_ticks(axis, display_text)
+            if isinstance(axis.get_major_formatter(), ScalarFormatter):
+                axis.get_major_formatter().set_useMathText(True)   # "×10^-3", not "1e-3"
             label = axis.get_label()
             unit = UNIT_BRACKETS.fullmatch(label.get_text())
             if unit:                       # "k4 [1/s]" -> "k4 (1/s)", as in the tables
@@ -478,10 +483,26 @@ def figure(nrows: int = 1, ncols: int = 1, width: float | str = "column",
     return plt.subplots(nrows, ncols, figsize=(w, h), squeeze=False, **kw)
 
 
+def figure_legend(fig, axes=None, extra=None, ncols: int = 3, **kw):
+    """One legend below the panels: the labelled curves of ``axes`` (default: every
+    axes of ``fig``), each label once (its first artist), then ``extra`` (label ->
+    handle, for what no curve carries: a shaded area).  Returns the legend."""
+    legend: dict = {}
+    for a in (fig.axes if axes is None else axes):
+        for h, lab in zip(*a.get_legend_handles_labels(), strict=True):
+            legend.setdefault(lab, h)
+    legend.update(extra or {})
+    return fig.legend(list(legend.values()), list(legend), loc="outside lower center",
+                      ncols=ncols, **kw)
+
+
 def mark_point(ax, x: float, y: float, kind: str, text: str, xytext=(4, 4), **kw) -> None:
     """A special point: its marker (:data:`MARKERS`) and a label with its kind and value,
-    drawn above the curves (AUTO's and MATCONT's convention)."""
-    ax.plot(x, y, MARKERS.get(kind, "o"), mfc="white", mec="k", mew=0.8,
+    drawn above the curves (AUTO's and MATCONT's convention).  ``kind`` is a key of
+    :data:`MARKERS` (``"USER"`` is drawn as ``"UZ"``); any other point (a design point,
+    the end of a hybrid branch) gets :data:`OTHER_MARKER`, so none borrows a kind's."""
+    kind = KIND_ALIASES.get(kind, kind)
+    ax.plot(x, y, MARKERS.get(kind, OTHER_MARKER), mfc="white", mec="k", mew=0.8,
             ms=6.5 if kind == "UZ" else 5, zorder=6, ls="none", **kw)
     if not text:
         return
@@ -544,10 +565,16 @@ def plot_fit(panels, model: str = "identified model", trim: int = 0):
     return fig
 
 
-#: Marker per special-point kind in bifurcation diagrams (UZ: a user point, AUTO's name;
-#: the codimension-two points GH, BT, ZH and CPC have their own).
+#: Marker per special-point kind in bifurcation diagrams, one of its own for each kind
+#: (UZ: a user point, AUTO's name; the codimension-two points GH, BT, CP, ZH, CPC and
+#: the resonances R1-R4 of a Neimark-Sacker curve included).
 MARKERS = {"HB": "o", "LP": "s", "BP": "D", "LPC": "^", "BPC": "v", "PD": "P", "NS": "X",
-           "UZ": "*", "GH": "h", "BT": "d", "ZH": "p", "CPC": "<"}
+           "UZ": "*", "GH": "h", "BT": "d", "ZH": "p", "CPC": "<", "CP": ">",
+           "R1": "1", "R2": "2", "R3": "3", "R4": "4"}
+#: Kinds drawn under another name: a user point is AUTO's UZ.
+KIND_ALIASES = {"USER": "UZ"}
+#: The marker of a point that is no special-point kind (a design point, a branch end).
+OTHER_MARKER = "8"
 #: Offsets (points) tried in turn for a special point's label: up right, down right, up
 #: left, down left, then farther out; the first that keeps the label inside the axes and
 #: clear of the labels already placed is used.
@@ -570,8 +597,9 @@ def place_labels(ax, items) -> list:
     """Label special points inside the axes, never on top of each other.
 
     ``items``: (x, y, text) in data coordinates.  Each label takes the first offset of
-    :data:`LABEL_OFFSETS` whose box (estimated from the text) lies inside the axes and
-    overlaps no label placed before; if none does, the first that lies inside; the text
+    :data:`LABEL_OFFSETS` whose box (estimated from the text) lies inside the axes,
+    overlaps no label placed before and hides no piece of a curve; failing that, the
+    first clear of the labels; failing that, the first that lies inside; the text
     is clipped to the axes in any case (it never spills over the tick labels).  Call it
     after the curves are drawn (the limits are final).  Returns the annotations."""
     import numpy as np
@@ -591,6 +619,7 @@ def place_labels(ax, items) -> list:
     # every marker is an obstacle too: a label's white box must not hide another point
     placed: list = [(px - 3.5, py - 3.5, px + 3.5, py + 3.5)
                     for px, py in (at(x, y) for x, y, _t in items)]
+    curves = _curve_points(ax)              # and, where it can, no piece of a curve
     out = []
     for x, y, text in items:
         if not (np.isfinite(x) and np.isfinite(y)):
@@ -609,8 +638,11 @@ def place_labels(ax, items) -> list:
             first_inside = first_inside or (dx, dy, box)
             if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3]
                        for b in placed):
-                choice = (dx, dy, box)
-                break
+                choice = choice or (dx, dy, box)
+                if not ((curves[:, 0] > box[0] + 1) & (curves[:, 0] < box[2] - 1)
+                        & (curves[:, 1] > box[1] + 1) & (curves[:, 1] < box[3] - 1)).any():
+                    choice = (dx, dy, box)
+                    break
         dx, dy, box = choice or first_inside or (
             (-4 if px > W / 2 else 4), (-3 if py > H / 2 else 3), None)
         if box is not None:
@@ -627,6 +659,30 @@ def place_labels(ax, items) -> list:
         ann.set_in_layout(False)
         out.append(ann)
     return out
+
+
+def _curve_points(ax, step: float = 2.0):
+    """Points (in points from the axes' lower left corner) every ``step`` pt along the
+    curves drawn in ``ax``: what a label's box should not hide."""
+    import numpy as np
+
+    fig = ax.figure
+    scale = 72.0 / fig.dpi
+    out = [np.zeros((0, 2))]
+    for ln in ax.lines:
+        if not ln.get_visible() or ln.get_linestyle() in ("None", "none", " ", ""):
+            continue
+        xy = np.asarray(ln.get_xydata(), float)
+        if xy.ndim != 2 or len(xy) < 2:
+            continue
+        d = ax.transData.transform(xy[np.isfinite(xy).all(axis=1)])
+        d = (d - (ax.bbox.x0, ax.bbox.y0)) * scale
+        if len(d) < 2:
+            continue
+        s_ = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(d, axis=0).T))])
+        t = np.arange(0.0, s_[-1] + step, step)
+        out.append(np.column_stack([np.interp(t, s_, d[:, 0]), np.interp(t, s_, d[:, 1])]))
+    return np.concatenate(out)
 
 
 def _axis_label(name: str) -> str:
