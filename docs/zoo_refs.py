@@ -624,6 +624,35 @@ def coupled_brusselators():
     return []
 
 
+@model
+def repressilator():
+    x = 0.25 ** 0.1
+    return [hopf_family("repressilator", [x, x, x], x * 1.25, (0.5, 5.0), j=0, ds=0.1)]
+
+
+@model
+def reaction_wheel():
+    return [hopf_family("reaction_wheel", [0.0, 0.0, 0.0], 1.0, (0.6, 3.0), j=0, ds=0.05)]
+
+
+@model
+def lorenz84():
+    def yz(x):
+        d = (x - 1) ** 2 + 16 * x * x
+        return -0.5 * (x - 1) / d, -2 * x / d
+    y, z = yz(1.015)
+    return [hopf_family("lorenz84", [1.015, y, z], 1.0758, (0.0, 2.5), j=0, ds=0.05)]
+
+
+@model
+def bazykin():
+    out = []
+    for x, a in (([1.88, 1.44], 0.2398), ([3.2, 2.2], 0.42698)):
+        out.append(hopf_family("bazykin", x, a, (0.0, 0.6), j=0, ds=0.01, tmax=300,
+                               mumax=1e9, max_steps=600))
+    return out
+
+
 def summary(out):
     res = []
     for fam in out:

@@ -123,3 +123,27 @@ def test_zoo_model(path, cli, tmp_path):
                  if near is not None and b["from"] == near["label"] and b["kind"] == "cycle"]
         assert not twins, (f"{br['label']} ends at {near['label']} ({par} = {end}), "
                            f"which starts {twins} again")
+
+
+def test_fold_confirmed_by_a_split_jordan_pair():
+    """A fold of cycles whose Jordan pair at 1 the location splits (the crossing
+    multiplier sweeps fast: Hodgkin-Huxley's spike orbits at I = 6.2603, pair 0.9896 and
+    1.0105 at the located point) is confirmed by the pair's mean; a lone multiplier
+    0.98 next to the trivial one, a pair far from 1 and a Hopf-like row are not."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import continuation as cn
+
+    def confirm(mu, kind="LPC", hopf=False):
+        stub = SimpleNamespace(_hopf_like=lambda row: hopf)
+        row = {"accurate": True, "multipliers": np.array(mu, complex)}
+        return cn.CycleProblem.confirm(stub, kind, row)
+
+    assert confirm([1.01052, 0.9896, 0.0, 0.0])                  # HH's fold: accepted
+    assert not confirm([1.01052, 0.9896, 0.0, 0.0], hopf=True)   # a Hopf end is no fold
+    assert not confirm([1.0, 0.98, 0.2])                         # mean 0.99: no fold
+    assert not confirm([1.15, 0.85, 0.0])                        # split 0.3: no fold
+    assert not confirm([1.01052, 0.9896, 0.0], kind="BPC")       # BPC keeps its 1e-3
+    assert confirm([1.0, 0.995, 0.3])                            # the old rule still holds

@@ -999,7 +999,8 @@ class CycleProblem(BranchProblem):
         if kind in ("BPC", "LPC"):
             # at a Hopf point the pair exp(+-i omega T) = 1 is double too: a family
             # that turns there (it reached the Hopf point) has no fold of cycles
-            return bool(np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2)
+            return bool((np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2)
+                         or (kind == "LPC" and _jordan_pair_at_one(row["multipliers"])))
                         and not self._hopf_like(row))
         return True
 
@@ -1088,6 +1089,23 @@ def _trivial_accuracy(mu: np.ndarray) -> float:
     if mu.size < 2:
         return float(d[o[0]])
     return float(min(d[o[0]], abs(mu[o[0]] + mu[o[1]] - 2) / 2))
+
+
+def _jordan_pair_at_one(mu: np.ndarray, mean_tol: float = 1e-3,
+                        split_max: float = 0.1) -> bool:
+    """Whether the two multipliers nearest 1 are the Jordan pair of a fold of cycles.
+
+    At a fold the trivial multiplier and the crossing one form a Jordan block at 1; a
+    location error delta in the arclength splits them like 1 +- sqrt(c delta), and c is
+    large where the crossing multiplier sweeps fast (a spike orbit whose second
+    multiplier falls from 1e4 to 1 over a few steps: at Hodgkin-Huxley's fold near
+    I = 6.2603 the located orbit has the pair 0.9896, 1.0105).  The pair's mean
+    stays at 1 to first order, so the pair is accepted when its mean is within
+    ``mean_tol`` of 1 and its split below ``split_max``."""
+    if mu.size < 2:
+        return False
+    a, b = mu[np.argsort(np.abs(mu - 1))[:2]]
+    return bool(abs((a + b) / 2 - 1) < mean_tol and abs(a - b) < split_max)
 
 
 @lru_cache(maxsize=8)
