@@ -653,6 +653,58 @@ def bazykin():
     return out
 
 
+@model
+def chua():
+    xe = np.sqrt(8 / 3)
+    a = (-3 + np.sqrt(261)) / 2
+    fam = hopf_family("chua", [xe, 0.0, -xe], a, (6.0, 9.0), j=0, ds=0.05)
+    out = [fam]
+    for ev in fam["events"]:
+        if ev["kind"] == "PD":
+            d = doubled_family(fam, ev, (6.0, 9.0), ds=0.05)
+            out.append({"hopf": None, "end": d["end"], "events": d["events"]})
+    return out
+
+
+def orbit_family(name, x_start, p, bounds, j=0, ds=0.05, direction=-1, t_settle=300.0,
+                 max_steps=400, tmax=None, mumax=1e9):
+    """The family of a stable cycle found by simulation (no Hopf point needed): integrate
+    from ``x_start`` at ``p`` for ``t_settle``, take the last maximum of state j as x0
+    and the time between the last two as T, correct by shooting and scan in ``direction``
+    of the parameter."""
+    F = Field(name)
+    F.method = METHOD
+    s = solve_ivp(lambda t, x: F.fn(x, p), (0, t_settle), np.asarray(x_start, float),
+                  method="LSODA", rtol=1e-10, atol=1e-10, dense_output=True)
+    tt = np.linspace(0.5 * t_settle, t_settle, 200001)
+    xx = s.sol(tt)[j]
+    peaks = np.flatnonzero((xx[1:-1] > xx[:-2]) & (xx[1:-1] >= xx[2:])) + 1
+    t1, t2 = tt[peaks[-2]], tt[peaks[-1]]
+    fam = Family(F, j)
+    z = np.concatenate([s.sol(t2), [t2 - t1, p]])
+    z, Jz, M = fam.correct(z)
+    _u, _s, vt = np.linalg.svd(Jz)
+    t = vt[-1] if vt[-1][-1] * direction > 0 else -vt[-1]
+    print(f"{name}: orbit at {F.par} = {p}: T = {z[F.n]:.10g}, max|mu| = "
+          f"{np.abs(nontrivial(M)).max():.6g}")
+    ev, rows, end, last = _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps)
+    print(f"  family ends: {end}; {len(rows)} orbits")
+    return {"hopf": None, "events": ev, "rows": rows, "end": end, "last": last, "fam": fam}
+
+
+@model
+def hodgkin_huxley():
+    """The spiking orbit at I = 10 followed down through its folds and period doublings
+    towards HB1, and the doubled family at each PD."""
+    fam = orbit_family("hodgkin_huxley", [-60.0, 0.1, 0.4, 0.4], 10.0, (0.0, 200.0),
+                       ds=0.05, direction=-1, max_steps=300, tmax=60)
+    out = [fam]
+    for ev in fam["events"]:
+        if ev["kind"] == "PD":
+            d = doubled_family(fam, ev, (0.0, 200.0), ds=0.02, max_steps=300, tmax=120)
+            out.append({"hopf": None, "end": d["end"], "events": d["events"]})
+    return out
+
 def summary(out):
     res = []
     for fam in out:

@@ -147,3 +147,56 @@ def test_fold_confirmed_by_a_split_jordan_pair():
     assert not confirm([1.15, 0.85, 0.0])                        # split 0.3: no fold
     assert not confirm([1.01052, 0.9896, 0.0], kind="BPC")       # BPC keeps its 1e-3
     assert confirm([1.0, 0.995, 0.3])                            # the old rule still holds
+
+
+def test_doubled_family_ends_on_the_double_cover():
+    """A family of doubled cycles ends ('pd_end') where x(tau + 1/2) - x(tau) shrinks
+    below 5 % of its largest along the family (it has reached another PD point of its
+    parent: Hodgkin-Huxley's PD bubble between I = 7.8453 and 7.9178), not at its start,
+    where the difference grows from zero, nor while it still shrinks from its largest."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import continuation as cn
+
+    mesh = np.linspace(0.0, 1.0, 41)
+
+    def evaluate(w, _mesh, tau):     # x = cos(4 pi tau) + eps cos(2 pi tau), eps = w[0]
+        t = np.asarray(tau)
+        return (np.cos(4 * np.pi * t) + w[0] * np.cos(2 * np.pi * t))[:, None]
+
+    stub = SimpleNamespace(mesh=mesh, sys=SimpleNamespace(evaluate=evaluate),
+                           shift_max=0.0, _last_shift=np.inf)
+    ends = [cn.CycleProblem._pd_end(stub, np.array([eps, 0.0]), "p = 1")
+            for eps in (0.005, 0.05, 0.3, 0.5, 0.3, 0.1, 0.015, 0.005)]
+    assert [e is not None for e in ends] == [False] * 6 + [True, True]
+    assert ends[6][0] == "pd_end"
+
+
+def test_step_failed_hint_names_the_cause():
+    """The message of a cycle branch whose steps failed: a resolved orbit with |M| past
+    monodromy_max (the Oregonator's canard explosion at f = 0.51254265, |M| = 1e17,
+    mesh error 8e-4) is not blamed on the mesh; an unresolved one asks for a finer mesh,
+    and for mesh adaptation only where the branch does not adapt already."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import collocation as col
+    from workbench import continuation as cn
+
+    def message(mesh_error, big, adapt_every=5):
+        problem = SimpleNamespace(kind="cycle", name="f", opts=col.CollocationOptions(),
+                                  adapt_every=adapt_every)
+        row = {"accurate": False, "trivial_error": 81.0, "monodromy_norm": big,
+               "mesh_error": mesh_error}
+        fails = [cn._Failed("corrector", "no convergence in 15 iterations")]
+        return cn._step_failed_message(problem, np.array([0.0, 0.51254265]), [row], fails,
+                                       cn.ContinuationOptions())
+
+    canard = message(8e-4, 9.5e16)
+    assert "canard" in canard and "finer mesh" not in canard
+    coarse = message(1e-2, 9.5e16)
+    assert "finer mesh" in coarse and "adapt_every" not in coarse
+    assert "adapt_every" in message(1e-2, 10.0, adapt_every=0)

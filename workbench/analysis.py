@@ -56,8 +56,10 @@ from .models.base import Model
 
 #: Statuses with which a branch legitimately ends: a bound or a user stop ('success'), a
 #: homoclinic orbit ('homoclinic'; 'period_blowup' is its older name) or another Hopf
-#: point at which the cycles shrink to zero amplitude ('hopf_end').
-ENDS = (Status.SUCCESS, Status.HOMOCLINIC, Status.PERIOD_BLOWUP, Status.HOPF_END)
+#: point at which the cycles shrink to zero amplitude ('hopf_end'), or another period
+#: doubling of its parent at which a doubled family meets the double cover ('pd_end').
+ENDS = (Status.SUCCESS, Status.HOMOCLINIC, Status.PERIOD_BLOWUP, Status.HOPF_END,
+        Status.PD_END)
 
 
 def _interval(interval: Any, name: str = "interval") -> tuple[float, float]:
@@ -891,6 +893,25 @@ def _ended_at(branches: list, sp: cn.SpecialPoint, x: np.ndarray) -> str | None:
     return None
 
 
+def _pd_ended_at(branches: list, sp: cn.SpecialPoint) -> str | None:
+    # the label of a doubled family that already ended at the PD point sp (status
+    # 'pd_end': it shrank onto the double cover there), so the family is not followed
+    # again from its other end: its last orbit within a tenth of the family's parameter
+    # extent of sp, with twice sp's period to 5 %
+    pt = sp.point
+    T = float(pt.z[-2]) if pt is not None and pt.kind == "cycle" else None
+    for lab, _frm, br, _lvl in branches:
+        if br.kind != "cycle" or str(br.status) != "pd_end" or len(br.rows) < 2:
+            continue
+        ps = np.array([r[br.parameter] for r in br.rows], float)
+        tol = max(1e-3 * max(1.0, abs(sp.parameter)), 0.1 * float(np.ptp(ps)))
+        Tl = br.rows[-1].get("period")
+        if abs(ps[-1] - sp.parameter) <= tol and (
+                not T or not Tl or abs(Tl - 2 * T) <= 0.05 * 2 * T):
+            return lab
+    return None
+
+
 def _in_box(br: cn.BranchResult, row, x: np.ndarray) -> bool:
     # x inside the orbit's [min, max] per state (1e-3 of the state's size slack)
     states = br.problem.model.states
@@ -1104,6 +1125,12 @@ def analyse(model: Model, parameter: str, start: Any, interval: Any,
             end = _ended_at(branches, sp, sp.data["hopf"].x)
             if end is not None:
                 notes.append(f"{frm}: its cycles are branch {end}, which ends there")
+                continue
+        if what.startswith("cycle") and frm.startswith("PD"):
+            sp = next(s for s in _specials(branches) if s.label == frm)
+            end = _pd_ended_at(branches, sp)
+            if end is not None:
+                notes.append(f"{frm}: its doubled cycles are branch {end}, which ends there")
                 continue
         say(f"{what} ({parameter} in [{lo:g}, {hi:g}], level {level})")
         try:

@@ -817,6 +817,11 @@ class CycleProblem(BranchProblem):
         self.bpc_flip = 1.0
         self.amplitude_max = 0.0
         self._last_amplitude = np.inf
+        #: a family of doubled cycles (started at a PD point, :func:`switch_at`): it ends
+        #: where it shrinks onto the double cover of its parent ('pd_end', :meth:`ended`)
+        self.doubled = False
+        self.shift_max = 0.0
+        self._last_shift = np.inf
         self._rec_lin: col.Linearisation | None = None
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
@@ -1036,6 +1041,10 @@ class CycleProblem(BranchProblem):
             return "homoclinic", (
                 f"the period grew to {T:.6g} ({ratio:.3g} times the first) and {why} at "
                 f"{lam}: the cycles approach a homoclinic orbit, which ends the family")
+        if self.doubled:
+            end = self._pd_end(z, lam)
+            if end is not None:
+                return end
         amp = self._amplitude(row)
         shrinking = amp < self._last_amplitude
         self._last_amplitude = amp
@@ -1045,6 +1054,30 @@ class CycleProblem(BranchProblem):
                 f"the amplitude shrank to {amp:.2g} ({amp / self.amplitude_max:.1g} of "
                 f"the largest) at {lam}, with T = {T:.6g} near 2 pi / omega of the "
                 "equilibrium there: the family ends at a Hopf point")
+        return None
+
+    def _pd_end(self, z: np.ndarray, lam: str) -> tuple[str, str] | None:
+        """'pd_end' where a doubled family shrinks onto the double cover of its parent:
+        the largest |x(tau + 1/2) - x(tau)| over the mesh points, relative to each
+        state's range, falls below 5 % of its largest along the family while shrinking
+        (the family has reached another PD point of its parent, where it meets the
+        double cover at a pitchfork of the doubled-period problem; followed on, it turns
+        there and retraces itself)."""
+        w = z[:-1]
+        tau = self.mesh[:-1]
+        a = self.sys.evaluate(w, self.mesh, tau)
+        b = self.sys.evaluate(w, self.mesh, tau + 0.5)
+        size = np.maximum(np.ptp(a, axis=0), 1e-12)
+        d = float(np.max(np.abs(a - b) / size))
+        shrinking = d < self._last_shift
+        self._last_shift = d
+        self.shift_max = max(self.shift_max, d)
+        if shrinking and d < 0.05 * self.shift_max:
+            return "pd_end", (
+                f"the doubled cycles shrank onto the double cover of their parent at {lam} "
+                f"(x(t + T/2) - x(t) down to {d:.2g} of the orbit's size, "
+                f"{d / self.shift_max:.1g} of its largest): the family ends at a period "
+                "doubling of its parent")
         return None
 
     def _amplitude(self, row) -> float:
@@ -1572,10 +1605,27 @@ def _step_failed_message(problem: BranchProblem, z: np.ndarray, rows: list,
                                     or (row.get("trivial_error") or 0.0) > 1e-3):
         # the orbits are not resolved: the steps fail on discretisation noise, and
         # no step setting helps
+        big = row.get("monodromy_norm") or 0.0
+        copts = getattr(problem, "opts", None)
+        if (copts is not None and big > copts.monodromy_max
+                and (row.get("mesh_error") or 0.0) <= copts.accuracy_mesh_tol):
+            # the orbit is resolved but its multipliers are astronomically large: it
+            # lingers near a repelling slow manifold (a canard explosion) or a saddle;
+            # the mesh is not the cause, and neither mesh nor step settings are known
+            # to pass it (AUTO-07p stalls at such explosions too)
+            return (f"{where}: the orbit is resolved (mesh error "
+                    f"{row.get('mesh_error', np.nan):.2g}) but its multipliers reach "
+                    f"|M| = {big:.2g}: it follows a repelling slow manifold (a canard "
+                    "explosion, the parameter nearly constant while the period changes) "
+                    "or lingers near a saddle, where the corrector's linear systems "
+                    "lose their accuracy; the points so far are kept, the branch ends "
+                    f"here (the last failure: {last.why})")
+        adapting = getattr(problem, "adapt_every", 0)
         return (f"{where}: the last orbit is not resolved on its mesh (trivial "
                 f"multiplier off by {row.get('trivial_error', np.nan):.2g}); a finer mesh "
-                "(CollocationOptions.ntst, twice the present) or mesh adaptation helps "
-                f"(the last failure: {last.why})")
+                "(CollocationOptions.ntst, twice the present)"
+                + ("" if adapting else " or mesh adaptation (CollocationOptions.adapt_every)")
+                + f" helps (the last failure: {last.why})")
     if last.kind == "jump":
         worst = max(f.value for f in fails if f.kind == "jump")
         hint = (f"the corrector keeps converging far from its predictor ({last.why}); if "
@@ -1764,6 +1814,7 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
             z = np.concatenate([w, z[-1:]])
         problem = CycleProblem(pt.model, pt.parameter, pt.parameters, w, mesh, copts, pt.u,
                                opts.scale(), adapt_every=adapt_every)
+        problem.doubled = special.kind == "PD"
     W = problem.weights(z)
     t = t / np.sqrt(np.sum(W * t * t))
     step = ds if ds is not None else opts.ds

@@ -168,6 +168,8 @@ class Status(enum.StrEnum):
                                 "bound, multipliers out of range): a legitimate end")
     HOPF_END = "hopf_end", ("a cycle family shrank to zero amplitude at another Hopf point: "
                             "a legitimate end")
+    PD_END = "pd_end", ("a family of doubled cycles shrank onto the double cover of its "
+                        "parent at another period doubling: a legitimate end")
     NOT_FIRST_RETURN = "not_first_return", "the shooting orbit is not the first return"
     PERIOD_RANGE = "period_range", "the return time left its allowed range"
     INTEGRATOR_FAILED = "integrator_failed", "the ODE integrator failed"
