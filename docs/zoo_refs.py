@@ -23,7 +23,10 @@ exact derivatives):
   for PD, prod(mu_i mu_j - 1) for NS, prod(mu - 1) away from a fold for BPC) and
   locates every sign change by Brent's method on the arclength;
 * at a PD point, the doubled family (orbit traversed twice, kicked along the -1
-  eigenvector), watched the same way.
+  eigenvector), watched the same way;
+* for a family with no Hopf point to start from (``orbit_family``), the stable cycle
+  found by simulating the model (LSODA) at one parameter value, then scanned the same
+  way.
 
 The results are printed; docs/zoo.md quotes them.  It takes a few minutes per cycle
 model on one core.
@@ -704,6 +707,13 @@ def hodgkin_huxley():
             d = doubled_family(fam, ev, (0.0, 200.0), ds=0.02, max_steps=300, tmax=120)
             out.append({"hopf": None, "end": d["end"], "events": d["events"]})
     return out
+
+@model
+def wilson_cowan():
+    return [hopf_family("wilson_cowan", [0.2202274010842666, 0.47193273754578696],
+                        0.8752127496803253, (-1.5, 4.5), j=0, ds=0.02, tmax=60,
+                        mumax=1e12, max_steps=800)]
+
 
 def summary(out):
     res = []

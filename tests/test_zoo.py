@@ -137,7 +137,7 @@ def test_fold_confirmed_by_a_split_jordan_pair():
     from workbench import continuation as cn
 
     def confirm(mu, kind="LPC", hopf=False):
-        stub = SimpleNamespace(_hopf_like=lambda row: hopf)
+        stub = SimpleNamespace(_hopf_like=lambda row: hopf, _past_homoclinic=lambda row: False)
         row = {"accurate": True, "multipliers": np.array(mu, complex)}
         return cn.CycleProblem.confirm(stub, kind, row)
 
@@ -200,3 +200,28 @@ def test_step_failed_hint_names_the_cause():
     coarse = message(1e-2, 9.5e16)
     assert "finer mesh" in coarse and "adapt_every" not in coarse
     assert "adapt_every" in message(1e-2, 10.0, adapt_every=0)
+
+
+def test_no_fold_beyond_the_homoclinic_end():
+    """A fold located on an orbit that meets the family's homoclinic end (Wilson-Cowan at
+    P = 1.0517372: period 10.3 times the first, |M| = 3e14, the parameter 1e-8 from its
+    neighbours) is not reported; the same unresolved-multiplier fold at 6.9 times the
+    first period (a canard, FitzHugh-Nagumo's at 2.9 times) still is."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import collocation as col
+    from workbench import continuation as cn
+
+    stub = SimpleNamespace(period0=2.914, opts=col.CollocationOptions(),
+                           _hopf_like=lambda row: False)
+    stub._past_homoclinic = lambda row: cn.CycleProblem._past_homoclinic(stub, row)
+
+    def confirm(period):
+        row = {"period": period, "monodromy_norm": 3.4e14, "mesh_error": 1e-6,
+               "accurate": False, "resolved": True, "multipliers": np.array([3e14, 1.0])}
+        return cn.CycleProblem.confirm(stub, "LPC", row)
+
+    assert not confirm(29.913)
+    assert confirm(20.0)

@@ -988,6 +988,12 @@ class CycleProblem(BranchProblem):
         is where the bifurcation puts it: PD a real multiplier at -1, BPC and LPC a
         second multiplier at +1 (besides the trivial one; at a fold it is a Jordan pair,
         split by the square root of the location error), NS a complex pair on |mu| = 1."""
+        if self._past_homoclinic(row):
+            # located on an orbit beyond the family's homoclinic end (the step that ends
+            # it): there the parameter has converged to the homoclinic value to rounding
+            # and the tangent's turns are noise (Wilson-Cowan: an "LPC" 1e-8 from its
+            # neighbours at 10.3 times the first period, |M| = 3e14)
+            return False
         if not row.get("accurate", True):
             # an LPC located on a resolved orbit whose multipliers cannot be trusted (a
             # canard, |M| >> 1): the fold is the tangent's turn; the multipliers can
@@ -1033,8 +1039,7 @@ class CycleProblem(BranchProblem):
         # (|M| alone is no end either: along a canard explosion |M| passes 1e8 at three
         # times the first period, and the family goes on through its fold of cycles to
         # the relaxation oscillation; near a homoclinic orbit the period keeps growing)
-        if (ratio > 10 and big > self.opts.monodromy_max) or (
-                ratio > 2 and row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
+        if self._past_homoclinic(row):
             why = (f"the monodromy matrix reached |M| = {big:.2g}"
                    if big > self.opts.monodromy_max
                    else f"the mesh error estimate reached {row['mesh_error']:.2g}")
@@ -1055,6 +1060,16 @@ class CycleProblem(BranchProblem):
                 f"the largest) at {lam}, with T = {T:.6g} near 2 pi / omega of the "
                 "equilibrium there: the family ends at a Hopf point")
         return None
+
+    def _past_homoclinic(self, row) -> bool:
+        """The homoclinic end of :meth:`ended`: the period past ten times the first with
+        |M| above ``opts.monodromy_max``, or past twice the first with the mesh error
+        estimate above 100 ``opts.accuracy_mesh_tol``."""
+        T = row.get("period") or 0.0
+        ratio = T / self.period0 if self.period0 > 0 else 0.0
+        big = row.get("monodromy_norm") or 0.0
+        return bool((ratio > 10 and big > self.opts.monodromy_max) or (
+            ratio > 2 and (row.get("mesh_error") or 0.0) > 100 * self.opts.accuracy_mesh_tol))
 
     def _pd_end(self, z: np.ndarray, lam: str) -> tuple[str, str] | None:
         """'pd_end' where a doubled family shrinks onto the double cover of its parent:
