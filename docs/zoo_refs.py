@@ -23,7 +23,10 @@ exact derivatives):
   for PD, prod(mu_i mu_j - 1) for NS, prod(mu - 1) away from a fold for BPC) and
   locates every sign change by Brent's method on the arclength;
 * at a PD point, the doubled family (orbit traversed twice, kicked along the -1
-  eigenvector), watched the same way.
+  eigenvector), watched the same way;
+* for a family with no Hopf point to start from (``orbit_family``), the stable cycle
+  found by simulating the model (LSODA) at one parameter value, then scanned the same
+  way.
 
 The results are printed; docs/zoo.md quotes them.  It takes a few minutes per cycle
 model on one core.
@@ -622,6 +625,94 @@ def coupled_brusselators():
         print(f"coupled_brusselators: HB at b = {p:.16g}, omega = {om:.15g}, "
               f"l1 = {l1:.12g}, x = {x}")
     return []
+
+
+@model
+def repressilator():
+    x = 0.25 ** 0.1
+    return [hopf_family("repressilator", [x, x, x], x * 1.25, (0.5, 5.0), j=0, ds=0.1)]
+
+
+@model
+def reaction_wheel():
+    return [hopf_family("reaction_wheel", [0.0, 0.0, 0.0], 1.0, (0.6, 3.0), j=0, ds=0.05)]
+
+
+@model
+def lorenz84():
+    def yz(x):
+        d = (x - 1) ** 2 + 16 * x * x
+        return -0.5 * (x - 1) / d, -2 * x / d
+    y, z = yz(1.015)
+    return [hopf_family("lorenz84", [1.015, y, z], 1.0758, (0.0, 2.5), j=0, ds=0.05)]
+
+
+@model
+def bazykin():
+    out = []
+    for x, a in (([1.88, 1.44], 0.2398), ([3.2, 2.2], 0.42698)):
+        out.append(hopf_family("bazykin", x, a, (0.0, 0.6), j=0, ds=0.01, tmax=300,
+                               mumax=1e9, max_steps=600))
+    return out
+
+
+@model
+def chua():
+    xe = np.sqrt(8 / 3)
+    a = (-3 + np.sqrt(261)) / 2
+    fam = hopf_family("chua", [xe, 0.0, -xe], a, (6.0, 9.0), j=0, ds=0.05)
+    out = [fam]
+    for ev in fam["events"]:
+        if ev["kind"] == "PD":
+            d = doubled_family(fam, ev, (6.0, 9.0), ds=0.05)
+            out.append({"hopf": None, "end": d["end"], "events": d["events"]})
+    return out
+
+
+def orbit_family(name, x_start, p, bounds, j=0, ds=0.05, direction=-1, t_settle=300.0,
+                 max_steps=400, tmax=None, mumax=1e9):
+    """The family of a stable cycle found by simulation (no Hopf point needed): integrate
+    from ``x_start`` at ``p`` for ``t_settle``, take the last maximum of state j as x0
+    and the time between the last two as T, correct by shooting and scan in ``direction``
+    of the parameter."""
+    F = Field(name)
+    F.method = METHOD
+    s = solve_ivp(lambda t, x: F.fn(x, p), (0, t_settle), np.asarray(x_start, float),
+                  method="LSODA", rtol=1e-10, atol=1e-10, dense_output=True)
+    tt = np.linspace(0.5 * t_settle, t_settle, 200001)
+    xx = s.sol(tt)[j]
+    peaks = np.flatnonzero((xx[1:-1] > xx[:-2]) & (xx[1:-1] >= xx[2:])) + 1
+    t1, t2 = tt[peaks[-2]], tt[peaks[-1]]
+    fam = Family(F, j)
+    z = np.concatenate([s.sol(t2), [t2 - t1, p]])
+    z, Jz, M = fam.correct(z)
+    _u, _s, vt = np.linalg.svd(Jz)
+    t = vt[-1] if vt[-1][-1] * direction > 0 else -vt[-1]
+    print(f"{name}: orbit at {F.par} = {p}: T = {z[F.n]:.10g}, max|mu| = "
+          f"{np.abs(nontrivial(M)).max():.6g}")
+    ev, rows, end, last = _scan_from(fam, z, Jz, M, t, bounds, ds, tmax, mumax, max_steps)
+    print(f"  family ends: {end}; {len(rows)} orbits")
+    return {"hopf": None, "events": ev, "rows": rows, "end": end, "last": last, "fam": fam}
+
+
+@model
+def hodgkin_huxley():
+    """The spiking orbit at I = 10 followed down through its folds and period doublings
+    towards HB1, and the doubled family at each PD."""
+    fam = orbit_family("hodgkin_huxley", [-60.0, 0.1, 0.4, 0.4], 10.0, (0.0, 200.0),
+                       ds=0.05, direction=-1, max_steps=300, tmax=60)
+    out = [fam]
+    for ev in fam["events"]:
+        if ev["kind"] == "PD":
+            d = doubled_family(fam, ev, (0.0, 200.0), ds=0.02, max_steps=300, tmax=120)
+            out.append({"hopf": None, "end": d["end"], "events": d["events"]})
+    return out
+
+@model
+def wilson_cowan():
+    return [hopf_family("wilson_cowan", [0.2202274010842666, 0.47193273754578696],
+                        0.8752127496803253, (-1.5, 4.5), j=0, ds=0.02, tmax=60,
+                        mumax=1e12, max_steps=800)]
 
 
 def summary(out):

@@ -123,3 +123,105 @@ def test_zoo_model(path, cli, tmp_path):
                  if near is not None and b["from"] == near["label"] and b["kind"] == "cycle"]
         assert not twins, (f"{br['label']} ends at {near['label']} ({par} = {end}), "
                            f"which starts {twins} again")
+
+
+def test_fold_confirmed_by_a_split_jordan_pair():
+    """A fold of cycles whose Jordan pair at 1 the location splits (the crossing
+    multiplier sweeps fast: Hodgkin-Huxley's spike orbits at I = 6.2603, pair 0.9896 and
+    1.0105 at the located point) is confirmed by the pair's mean; a lone multiplier
+    0.98 next to the trivial one, a pair far from 1 and a Hopf-like row are not."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import continuation as cn
+
+    def confirm(mu, kind="LPC", hopf=False):
+        stub = SimpleNamespace(_hopf_like=lambda row: hopf, _past_homoclinic=lambda row: False)
+        row = {"accurate": True, "multipliers": np.array(mu, complex)}
+        return cn.CycleProblem.confirm(stub, kind, row)
+
+    assert confirm([1.01052, 0.9896, 0.0, 0.0])                  # HH's fold: accepted
+    assert not confirm([1.01052, 0.9896, 0.0, 0.0], hopf=True)   # a Hopf end is no fold
+    assert not confirm([1.0, 0.98, 0.2])                         # mean 0.99: no fold
+    assert not confirm([1.15, 0.85, 0.0])                        # split 0.3: no fold
+    assert not confirm([1.01052, 0.9896, 0.0], kind="BPC")       # BPC keeps its 1e-3
+    assert confirm([1.0, 0.995, 0.3])                            # the old rule still holds
+
+
+def test_doubled_family_ends_on_the_double_cover():
+    """A family of doubled cycles ends ('pd_end') where x(tau + 1/2) - x(tau) shrinks
+    below 5 % of its largest along the family (it has reached another PD point of its
+    parent: Hodgkin-Huxley's PD bubble between I = 7.8453 and 7.9178), not at its start,
+    where the difference grows from zero, nor while it still shrinks from its largest."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import continuation as cn
+
+    mesh = np.linspace(0.0, 1.0, 41)
+
+    def evaluate(w, _mesh, tau):     # x = cos(4 pi tau) + eps cos(2 pi tau), eps = w[0]
+        t = np.asarray(tau)
+        return (np.cos(4 * np.pi * t) + w[0] * np.cos(2 * np.pi * t))[:, None]
+
+    stub = SimpleNamespace(mesh=mesh, sys=SimpleNamespace(evaluate=evaluate),
+                           shift_max=0.0, _last_shift=np.inf)
+    ends = [cn.CycleProblem._pd_end(stub, np.array([eps, 0.0]), "p = 1")
+            for eps in (0.005, 0.05, 0.3, 0.5, 0.3, 0.1, 0.015, 0.005)]
+    assert [e is not None for e in ends] == [False] * 6 + [True, True]
+    assert ends[6][0] == "pd_end"
+
+
+def test_step_failed_hint_names_the_cause():
+    """The message of a cycle branch whose steps failed: a resolved orbit with |M| past
+    monodromy_max (the Oregonator's canard explosion at f = 0.51254265, |M| = 1e17,
+    mesh error 8e-4) is not blamed on the mesh; an unresolved one asks for a finer mesh,
+    and for mesh adaptation only where the branch does not adapt already."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import collocation as col
+    from workbench import continuation as cn
+
+    def message(mesh_error, big, adapt_every=5):
+        problem = SimpleNamespace(kind="cycle", name="f", opts=col.CollocationOptions(),
+                                  adapt_every=adapt_every)
+        row = {"accurate": False, "trivial_error": 81.0, "monodromy_norm": big,
+               "mesh_error": mesh_error}
+        fails = [cn._Failed("corrector", "no convergence in 15 iterations")]
+        return cn._step_failed_message(problem, np.array([0.0, 0.51254265]), [row], fails,
+                                       cn.ContinuationOptions())
+
+    canard = message(8e-4, 9.5e16)
+    assert "canard" in canard and "finer mesh" not in canard
+    coarse = message(1e-2, 9.5e16)
+    assert "finer mesh" in coarse and "adapt_every" not in coarse
+    assert "adapt_every" in message(1e-2, 10.0, adapt_every=0)
+
+
+def test_no_fold_beyond_the_homoclinic_end():
+    """A fold located on an orbit that meets the family's homoclinic end (Wilson-Cowan at
+    P = 1.0517372: period 10.3 times the first, |M| = 3e14, the parameter 1e-8 from its
+    neighbours) is not reported; the same unresolved-multiplier fold at 6.9 times the
+    first period (a canard, FitzHugh-Nagumo's at 2.9 times) still is."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from workbench import collocation as col
+    from workbench import continuation as cn
+
+    stub = SimpleNamespace(period0=2.914, opts=col.CollocationOptions(),
+                           _hopf_like=lambda row: False)
+    stub._past_homoclinic = lambda row: cn.CycleProblem._past_homoclinic(stub, row)
+
+    def confirm(period):
+        row = {"period": period, "monodromy_norm": 3.4e14, "mesh_error": 1e-6,
+               "accurate": False, "resolved": True, "multipliers": np.array([3e14, 1.0])}
+        return cn.CycleProblem.confirm(stub, "LPC", row)
+
+    assert not confirm(29.913)
+    assert confirm(20.0)

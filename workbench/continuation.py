@@ -827,6 +827,11 @@ class CycleProblem(BranchProblem):
         self.bpc_flip = 1.0
         self.amplitude_max = 0.0
         self._last_amplitude = np.inf
+        #: a family of doubled cycles (started at a PD point, :func:`switch_at`): it ends
+        #: where it shrinks onto the double cover of its parent ('pd_end', :meth:`ended`)
+        self.doubled = False
+        self.shift_max = 0.0
+        self._last_shift = np.inf
         self._rec_lin: col.Linearisation | None = None
         self._indicator: tuple = (None, None, None)
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
@@ -1012,6 +1017,12 @@ class CycleProblem(BranchProblem):
         is where the bifurcation puts it: PD a real multiplier at -1, BPC and LPC a
         second multiplier at +1 (besides the trivial one; at a fold it is a Jordan pair,
         split by the square root of the location error), NS a complex pair on |mu| = 1."""
+        if self._past_homoclinic(row):
+            # located on an orbit beyond the family's homoclinic end (the step that ends
+            # it): there the parameter has converged to the homoclinic value to rounding
+            # and the tangent's turns are noise (Wilson-Cowan: an "LPC" 1e-8 from its
+            # neighbours at 10.3 times the first period, |M| = 3e14)
+            return False
         if not row.get("accurate", True):
             # an LPC located on a resolved orbit whose multipliers cannot be trusted (a
             # canard, |M| >> 1): the fold is the tangent's turn; the multipliers can
@@ -1028,7 +1039,8 @@ class CycleProblem(BranchProblem):
         if kind in ("BPC", "LPC"):
             # at a Hopf point the pair exp(+-i omega T) = 1 is double too: a family
             # that turns there (it reached the Hopf point) has no fold of cycles
-            return bool(np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2)
+            return bool((np.min(np.abs(mu - 1)) < (1e-3 if kind == "BPC" else 1e-2)
+                         or (kind == "LPC" and _jordan_pair_at_one(row["multipliers"])))
                         and not self._hopf_like(row))
         return True
 
@@ -1056,14 +1068,17 @@ class CycleProblem(BranchProblem):
         # (|M| alone is no end either: along a canard explosion |M| passes 1e8 at three
         # times the first period, and the family goes on through its fold of cycles to
         # the relaxation oscillation; near a homoclinic orbit the period keeps growing)
-        if (ratio > 10 and big > self.opts.monodromy_max) or (
-                ratio > 2 and row["mesh_error"] > 100 * self.opts.accuracy_mesh_tol):
+        if self._past_homoclinic(row):
             why = (f"the monodromy matrix reached |M| = {big:.2g}"
                    if big > self.opts.monodromy_max
                    else f"the mesh error estimate reached {row['mesh_error']:.2g}")
             return "homoclinic", (
                 f"the period grew to {T:.6g} ({ratio:.3g} times the first) and {why} at "
                 f"{lam}: the cycles approach a homoclinic orbit, which ends the family")
+        if self.doubled:
+            end = self._pd_end(z, lam)
+            if end is not None:
+                return end
         amp = self._amplitude(row)
         shrinking = amp < self._last_amplitude
         self._last_amplitude = amp
@@ -1073,6 +1088,40 @@ class CycleProblem(BranchProblem):
                 f"the amplitude shrank to {amp:.2g} ({amp / self.amplitude_max:.1g} of "
                 f"the largest) at {lam}, with T = {T:.6g} near 2 pi / omega of the "
                 "equilibrium there: the family ends at a Hopf point")
+        return None
+
+    def _past_homoclinic(self, row) -> bool:
+        """The homoclinic end of :meth:`ended`: the period past ten times the first with
+        |M| above ``opts.monodromy_max``, or past twice the first with the mesh error
+        estimate above 100 ``opts.accuracy_mesh_tol``."""
+        T = row.get("period") or 0.0
+        ratio = T / self.period0 if self.period0 > 0 else 0.0
+        big = row.get("monodromy_norm") or 0.0
+        return bool((ratio > 10 and big > self.opts.monodromy_max) or (
+            ratio > 2 and (row.get("mesh_error") or 0.0) > 100 * self.opts.accuracy_mesh_tol))
+
+    def _pd_end(self, z: np.ndarray, lam: str) -> tuple[str, str] | None:
+        """'pd_end' where a doubled family shrinks onto the double cover of its parent:
+        the largest |x(tau + 1/2) - x(tau)| over the mesh points, relative to each
+        state's range, falls below 5 % of its largest along the family while shrinking
+        (the family has reached another PD point of its parent, where it meets the
+        double cover at a pitchfork of the doubled-period problem; followed on, it turns
+        there and retraces itself)."""
+        w = z[:-1]
+        tau = self.mesh[:-1]
+        a = self.sys.evaluate(w, self.mesh, tau)
+        b = self.sys.evaluate(w, self.mesh, tau + 0.5)
+        size = np.maximum(np.ptp(a, axis=0), 1e-12)
+        d = float(np.max(np.abs(a - b) / size))
+        shrinking = d < self._last_shift
+        self._last_shift = d
+        self.shift_max = max(self.shift_max, d)
+        if shrinking and d < 0.05 * self.shift_max:
+            return "pd_end", (
+                f"the doubled cycles shrank onto the double cover of their parent at {lam} "
+                f"(x(t + T/2) - x(t) down to {d:.2g} of the orbit's size, "
+                f"{d / self.shift_max:.1g} of its largest): the family ends at a period "
+                "doubling of its parent")
         return None
 
     def _amplitude(self, row) -> float:
@@ -1117,6 +1166,23 @@ def _trivial_accuracy(mu: np.ndarray) -> float:
     if mu.size < 2:
         return float(d[o[0]])
     return float(min(d[o[0]], abs(mu[o[0]] + mu[o[1]] - 2) / 2))
+
+
+def _jordan_pair_at_one(mu: np.ndarray, mean_tol: float = 1e-3,
+                        split_max: float = 0.1) -> bool:
+    """Whether the two multipliers nearest 1 are the Jordan pair of a fold of cycles.
+
+    At a fold the trivial multiplier and the crossing one form a Jordan block at 1; a
+    location error delta in the arclength splits them like 1 +- sqrt(c delta), and c is
+    large where the crossing multiplier sweeps fast (a spike orbit whose second
+    multiplier falls from 1e4 to 1 over a few steps: at Hodgkin-Huxley's fold near
+    I = 6.2603 the located orbit has the pair 0.9896, 1.0105).  The pair's mean
+    stays at 1 to first order, so the pair is accepted when its mean is within
+    ``mean_tol`` of 1 and its split below ``split_max``."""
+    if mu.size < 2:
+        return False
+    a, b = mu[np.argsort(np.abs(mu - 1))[:2]]
+    return bool(abs((a + b) / 2 - 1) < mean_tol and abs(a - b) < split_max)
 
 
 @lru_cache(maxsize=8)
@@ -1598,10 +1664,27 @@ def _step_failed_message(problem: BranchProblem, z: np.ndarray, rows: list,
                                     or (row.get("trivial_error") or 0.0) > 1e-3):
         # the orbits are not resolved: the steps fail on discretisation noise, and
         # no step setting helps
+        big = row.get("monodromy_norm") or 0.0
+        copts = getattr(problem, "opts", None)
+        if (copts is not None and big > copts.monodromy_max
+                and (row.get("mesh_error") or 0.0) <= copts.accuracy_mesh_tol):
+            # the orbit is resolved but its multipliers are astronomically large: it
+            # lingers near a repelling slow manifold (a canard explosion) or a saddle;
+            # the mesh is not the cause, and neither mesh nor step settings are known
+            # to pass it (AUTO-07p stalls at such explosions too)
+            return (f"{where}: the orbit is resolved (mesh error "
+                    f"{row.get('mesh_error', np.nan):.2g}) but its multipliers reach "
+                    f"|M| = {big:.2g}: it follows a repelling slow manifold (a canard "
+                    "explosion, the parameter nearly constant while the period changes) "
+                    "or lingers near a saddle, where the corrector's linear systems "
+                    "lose their accuracy; the points so far are kept, the branch ends "
+                    f"here (the last failure: {last.why})")
+        adapting = getattr(problem, "adapt_every", 0)
         return (f"{where}: the last orbit is not resolved on its mesh (trivial "
                 f"multiplier off by {row.get('trivial_error', np.nan):.2g}); a finer mesh "
-                "(CollocationOptions.ntst, twice the present) or mesh adaptation helps "
-                f"(the last failure: {last.why})")
+                "(CollocationOptions.ntst, twice the present)"
+                + ("" if adapting else " or mesh adaptation (CollocationOptions.adapt_every)")
+                + f" helps (the last failure: {last.why})")
     if last.kind == "jump":
         worst = max(f.value for f in fails if f.kind == "jump")
         hint = (f"the corrector keeps converging far from its predictor ({last.why}); if "
@@ -1790,6 +1873,7 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
             z = np.concatenate([w, z[-1:]])
         problem = CycleProblem(pt.model, pt.parameter, pt.parameters, w, mesh, copts, pt.u,
                                opts.scale(), adapt_every=adapt_every)
+        problem.doubled = special.kind == "PD"
     W = problem.weights(z)
     t = t / np.sqrt(np.sum(W * t * t))
     step = ds if ds is not None else opts.ds
