@@ -9,6 +9,9 @@
 * The scenarios of Sect. 5 and Remark 6 (Fig. 6-12) with the saturated law (72)-(73),
   the dead zone (22) on and off, random friction and disturbances (seeded), the largest
   recoverable constant disturbance, and the mechanical stops the paper ignores.
+* The periodic orbits that hit the stops (workbench/papers/gritli/impacts.py): none on the
+  defaults (evidence: runs from random states), and the family of symmetric impacting
+  orbits below the reference's amplitude, continued in the stop angle.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import numpy as np
 from workbench.core import complex_pairs
 from workbench.models import gritli
 from workbench.models.base import Parameter
+from workbench.papers.gritli import impacts as IMP
 from workbench.papers.gritli import lmi
 from workbench.papers.gritli import reference as paper
 from workbench.papers.gritli import tracking as T
@@ -65,10 +69,11 @@ def main(params=None, *, fast=False, seed=DEFAULT_SEED, progress=None) -> Proble
     _check(run, c)
     _tabulate(run, c)
     _draw(run, c)
+    _stop_orbits(run, c)
     lmi_solve_s = {f"{e:g}/{m}": d.solve_time for e in EPSILONS
                    for m, d in (("feasible", c.designs[e]), *c.modes[e].items())}
     return run.result(
-        _summary(c, seed),
+        {**_summary(c, seed), "stop_orbits": c.stop_orbits},
         params={**values, **{k: v[k] for k in ("sigma", "vmax", "t_final", "friction_bound")}},
         settings={"epsilons": EPSILONS, "tracking": topts.to_dict()},
         conventions={"error_state": "e_bar = (e1, e3, e4) = (q1, p1, p2) errors, (21) corrected",
@@ -483,4 +488,96 @@ def _errors_fig(runs, I2):
                       label="run ended (wheel-speed limit)" if i == 0 else None)
     fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
                ncols=min(4, len(runs) + bool(ends)))
+    return fig
+
+
+def _stop_orbits(run: ProblemRun, c: SimpleNamespace) -> None:
+    """The periodic orbits that hit the stops: none on the defaults (runs from random
+    states with the stops), the impacting family in the stop angle below the reference's
+    amplitude (hybrid collocation), each orbit re-simulated; table, checks, figure."""
+    K, values, sig = c.designs[0.1].K, c.values, run.values["sigma"]
+    with run.stage("stop_orbits", "periodic orbits that hit the stops (hybrid)"):
+        ev = IMP.defaults_evidence(values, K, n_runs=2 if run.fast else 8, seed=run.seed,
+                                   t_final=4.0 if run.fast else 6.0,
+                                   options=c.topts.replace(sigma_deg=sig))
+        b = IMP.impact_branch(values, K, vmax=run.values["vmax"], options=IMP.ImpactOptions(
+            ntst=10 if run.fast else 20, max_time=60.0))
+    amp, rows = b.amplitude_deg, b.rows
+    run.claim(f"no periodic orbit hits the stops at sigma = {sig:g} deg: reference "
+              "max theta1 below sigma, no impact in the last 2 s of any run",
+              amp < sig and ev["late_impacts"] == 0, ev["late_impacts"], 0, None,
+              f"{len(ev['runs'])} runs, {ev['impacts']} impacts in their transients")
+    inner = [r for r in rows if r["special"] not in IMP.ENDS]
+    run.claim("impacting orbits re-simulated (2 periods, |mu| < 100): impact times and "
+              "period to 1e-8", b.status == "success" and all(
+                  r["same_sequence"] and r["impact_time_error"] < 1e-8
+                  and r["period_error"] < 1e-8 for r in inner if r["mu_max"] < 100),
+              max((r["impact_time_error"] for r in inner if r["mu_max"] < 100),
+                  default=None), 1e-8, None, b.message[:300])
+    run.claim("impacting orbits: saturation (73) inactive, rebound above the sticking "
+              "speed, all unstable", all(not r["saturated"] and not r["sticks"]
+                                         and not r["stable"] for r in inner),
+              len(inner), note="interior rows (without the two ends)")
+    end = [e for e in b.ends if e["kind"] == "TRANSVERSAL"]
+    if end:
+        # near the grazing the reference's slow multiplier (0.9989) lets the corrector's
+        # 1e-8 residual move the reference amplitude by ~1e-6 rad
+        run.check("family ends at the grazing of the reference cycle (sigma_s = max "
+                  "theta1 of (16))", end[0]["sigma_s_deg"], amp, 2e-4, "deg",
+                  relative=False)
+    c.stop_orbits = {"reference_max_theta1_deg": amp, "reference_period": b.period,
+                     "defaults_runs": ev["runs"], "rows": rows, "ends": b.ends,
+                     "status": b.status, "message": b.message}
+    t = run.table("stop_orbits", "Periodic orbits hitting the stops $\\pm\\sigma_s$ "
+                  "(restitution 0.5, LMI gain $\\varepsilon = 0.1$; "
+                  f"{run.inputs(DEFAULTS)}): one impact on each stop per reference period",
+                  [Column("sigma_s", "deg", ".5f", tex=r"$\sigma_s$"),
+                   Column("period", "s", ".8f"),
+                   Column("impact speed", "rad/s", ".4g", tex=r"impact $|\dot\theta_1|$"),
+                   Column("max |mu|", "", ".4g", tex=r"$\max|\mu|$"),
+                   Column("peak |v|", "N m", ".3f", tex=r"peak $|v|$"),
+                   Column("impact time error", "s", ".1e"), Column("end")],
+                  notes=(f"No such orbit at $\\sigma = {sig:g}^\\circ$: the reference "
+                         f"cycle reaches {amp:.5f} deg. Below that the family lives between "
+                         "an interior grazing (GRAZING: after an impact the pendulum touches "
+                         "the same stop again; below, it chatters) and the grazing of the "
+                         "reference (TRANSVERSAL: impact speed 0). Impact time error: "
+                         "event-driven re-simulation over 2 periods (the orbits are "
+                         "unstable: it grows like $|\\mu|^2$; -- where the run left the "
+                         "sequence)."))
+    for r in rows:
+        err = r["impact_time_error"] if np.isfinite(r["impact_time_error"]) else None
+        t.add(r["sigma_s_deg"], r["period"], r["impact_speed"], r["mu_max"], r["peak_v"],
+              err, r["special"])
+    if len(rows) > 1:
+        run.figure("stop_orbits", lambda: _stop_orbits_fig(b),
+                   "Periodic orbits of the tracking loop hitting the stops $\\pm\\sigma_s$: "
+                   "(a) impact speed, (b) largest multiplier modulus against the stop "
+                   "angle (the family ends at an interior grazing and at the grazing of "
+                   "the reference cycle, dotted), (c) three orbits in the pendulum's "
+                   "phase plane.")
+
+
+def _stop_orbits_fig(b):
+    """Impact speed and max |mu| along the impacting family, and three orbits."""
+    from workbench.plotting import PALETTE, figure
+
+    fig, ax = figure(1, 3, "page", 2.3)
+    s = np.array([r["sigma_s_deg"] for r in b.rows])
+    for a, y, lab in ((ax[0, 0], [r["impact_speed"] for r in b.rows],
+                       r"impact $|\dot\theta_1|$ (rad/s)"),
+                      (ax[0, 1], [r["mu_max"] for r in b.rows], r"$\max|\mu|$")):
+        a.plot(s, y, marker="o", ms=3, color=PALETTE[0])
+        a.axvline(b.amplitude_deg, color="k", lw=0.6, ls=":")
+        a.set_xlabel(r"$\sigma_s$ (deg)")
+        a.set_ylabel(lab)
+    ax[0, 1].set_yscale("log")
+    picks = sorted({0, len(b.orbits) // 2, len(b.orbits) - 2} - {-1})
+    for k, ls in zip(picks, ("-", "--", ":"), strict=False):
+        _t, X = b.orbits[k].states()
+        ax[0, 2].plot(np.rad2deg(X[:, 0]), X[:, 2], ls=ls, lw=1.0,
+                      label=f"$\\sigma_s$ = {b.rows[k]['sigma_s_deg']:.3f} deg")
+    ax[0, 2].set_xlabel(r"$\theta_1$ (deg)")
+    ax[0, 2].set_ylabel(r"$p_1$ (N m s)")
+    ax[0, 2].legend(loc="lower left")
     return fig

@@ -351,3 +351,199 @@ def test_workbench_continue_from_the_guess_of_a_model_file(cli, tmp_path):
     assert s["start"]["period"] == pytest.approx(hysteresis_period(1.0, 2.0, 1.5, 0.3),
                                                  rel=1e-10)
     assert [r_["eps"] for r_ in s["rows"]][0] == pytest.approx(0.2)
+
+
+# ------------------------------------------- events along a branch: a forced impact oscillator
+FORCED = {"omega": 2.5, "zeta": 0.05, "r": 0.8, "sigma": -0.1, "kappa": 1.0}
+
+
+def forced_impact_oscillator():
+    """x'' + 2 zeta x' + x = cos(omega t) below a stop at x = sigma, v -> -r v there.
+
+    The forcing is made autonomous by the oscillator (c, s) whose attracting cycle
+    c = cos(omega t), s = sin(omega t) is exact (radius 1, radial multiplier
+    exp(-2 kappa T)), so that the single-impact orbits of period T = 2 pi / omega are
+    isolated and have a closed form (:func:`forced_impact_closed_form`)."""
+    x, p = ca.SX.sym("x", 4), ca.SX.sym("p", 5)
+    om, ze, r, sig, ka = (p[i] for i in range(5))
+    rad = 1 - x[2] ** 2 - x[3] ** 2
+    f = ca.vertcat(x[1], -x[0] - 2 * ze * x[1] + x[2], -om * x[3] + ka * x[2] * rad,
+                   om * x[2] + ka * x[3] * rad)
+    return H.impact_model("forced_impact", x, p, ["x", "v", "c", "s"], list(FORCED),
+                          FORCED, f, sig - x[0], ca.vertcat(x[0], -r * x[1], x[2], x[3]))
+
+
+def _forced_parts(om, ze):
+    """Particular solution a cos + b sin of x'' + 2 ze x' + x = cos(om t), the period
+    and the homogeneous flow exp(A t), A = [[0, 1], [-1, -2 ze]], in closed form."""
+    D = (1 - om ** 2) ** 2 + 4 * ze ** 2 * om ** 2
+    wd = np.sqrt(1 - ze ** 2)
+
+    def E(t):
+        t = np.asarray(t, float)
+        ex, c, s = np.exp(-ze * t), np.cos(wd * t), np.sin(wd * t)
+        return ex[..., None, None] * np.stack(
+            [np.stack([c + ze / wd * s, s / wd], -1),
+             np.stack([-s / wd, c - ze / wd * s], -1)], -2)
+
+    return (1 - om ** 2) / D, 2 * ze * om / D, 2 * np.pi / om, E
+
+
+def forced_impact_closed_form(sig, om=2.5, ze=0.05, r=0.8):
+    """The single-impact orbits of period T (the impact at the forcing phase phi, the
+    velocity v before it) and the fold sigma of the family.
+
+    Periodicity z- = exp(A T) z+ of y = x - x_p, with z+- = (sig - x_p, -+r v - x_p'),
+    eliminates v: C cos phi + S sin phi = -alpha sig, two solutions where
+    |alpha sig| < rho = |(C, S)|, which merge at the fold |sig| = rho / |alpha|."""
+    a, b, T, Ef = _forced_parts(om, ze)
+    E = Ef(T)
+    al = r * E[0, 1] * E[1, 0] - (1 + r * E[1, 1]) * (E[0, 0] - 1)
+    be = E[0, 1] * (1 + r)
+    C, S = be * om * b - al * a, -al * b - be * om * a
+    rho = np.hypot(C, S)
+    out = []
+    for sgn in (1, -1):
+        phi = np.arctan2(S, C) + sgn * np.arccos(np.clip(-al * sig / rho, -1, 1))
+        q = sig - (a * np.cos(phi) + b * np.sin(phi))
+        wp = om * (b * np.cos(phi) - a * np.sin(phi))
+        out.append((phi % (2 * np.pi), ((E[0, 0] - 1) * q - E[0, 1] * wp) / (r * E[0, 1])))
+    return out, rho / abs(al)
+
+
+def _forced_path(sig, which, om=2.5, ze=0.05, r=0.8):
+    """x(t) and x'(t) from the impact of orbit ``which`` (closed form)."""
+    a, b, T, Ef = _forced_parts(om, ze)
+    phi, v = forced_impact_closed_form(sig, om, ze, r)[0][which]
+    t0 = phi / om
+    z0 = np.array([sig - a * np.cos(phi) - b * np.sin(phi),
+                   -r * v - om * (b * np.cos(phi) - a * np.sin(phi))])
+
+    def x(t):
+        return a * np.cos(om * t) + b * np.sin(om * t) + (Ef(t - t0) @ z0)[..., 0]
+
+    def dx(t):
+        return om * (b * np.cos(om * t) - a * np.sin(om * t)) + (Ef(t - t0) @ z0)[..., 1]
+
+    return t0, T, x, dx
+
+
+def _forced_impact_map_jacobian(sig, which=0, h=1e-6):
+    """The impact map (phi_n, v_n) -> (phi_n+1, v_n+1) of the closed-form flow (the next
+    impact time by brentq), differentiated by central differences at the orbit."""
+    from scipy.optimize import brentq
+
+    om, ze, r = 2.5, 0.05, 0.8
+    a, b, T, Ef = _forced_parts(om, ze)
+    phi0, v0 = forced_impact_closed_form(sig)[0][which]
+
+    def P(phi, v):
+        t0 = phi / om
+        z0 = np.array([sig - a * np.cos(phi) - b * np.sin(phi),
+                       -r * v - om * (b * np.cos(phi) - a * np.sin(phi))])
+
+        def g(t):
+            return a * np.cos(om * t) + b * np.sin(om * t) + (Ef(t - t0) @ z0)[..., 0] - sig
+
+        ts = t0 + np.linspace(1e-9, 1.5 * T, 3001)
+        gs = g(ts)
+        k = np.nonzero((gs[:-1] < 0) & (gs[1:] >= 0))[0][0]
+        t1 = brentq(g, ts[k], ts[k + 1], xtol=1e-15, rtol=1e-15)
+        z1 = Ef(t1 - t0) @ z0
+        return np.array([om * t1, om * (b * np.cos(om * t1) - a * np.sin(om * t1)) + z1[1]])
+
+    J = np.zeros((2, 2))
+    for i in range(2):
+        d = np.zeros(2)
+        d[i] = h
+        J[:, i] = (P(phi0 + d[0], v0 + d[1]) - P(phi0 - d[0], v0 - d[1])) / (2 * h)
+    return J
+
+
+@pytest.fixture(scope="module")
+def forced():
+    m = forced_impact_oscillator()
+    o = H.orbit_from_simulation(m, [0.0, 0.0, 1.0, 0.0], "free", t_transient=80.0,
+                                options=H.HybridOptions(ntst=10))
+    return m, o
+
+
+def test_forced_impact_orbit_against_its_closed_form(forced):
+    _m, o = forced
+    assert o.status == "success", o.message
+    (phi, v), _ = forced_impact_closed_form(-0.1)[0][0], None
+    T = 2 * np.pi / 2.5
+    assert abs(o.period - T) < 1e-10
+    assert abs(np.arctan2(o.x0[3], o.x0[2]) % (2 * np.pi) - phi) < 1e-10
+    assert abs(-o.x0[1] / 0.8 - v) < 1e-10 and abs(o.x0[0] + 0.1) < 1e-12
+    mu = o.nontrivial[np.argsort(-np.abs(o.nontrivial))]
+    # the impact map's two multipliers: their product is r^2 exp(-2 zeta T) (the flow
+    # contracts areas by exp(-2 zeta T), the impact by r at equal impact speeds); the
+    # forcing oscillator's radial one is exp(-2 kappa T)
+    assert abs(mu[0] * mu[1] - 0.8 ** 2 * np.exp(-2 * 0.05 * T)) < 1e-9
+    assert abs(mu[2] - np.exp(-2 * T)) < 1e-9
+    mu_map = np.linalg.eigvals(_forced_impact_map_jacobian(-0.1))
+    assert np.max(np.abs(np.sort_complex(mu[:2]) - np.sort_complex(mu_map))) < 1e-6
+    chk = H.recheck(o, periods=3)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+
+
+def test_forced_impact_branch_period_doubling_then_grazing_end(forced):
+    """Up in sigma: a period doubling, where the closed-form impact map has a
+    multiplier -1, then the grazing impact (v -> 0) at sigma = the amplitude of the
+    non-impacting response 1 / sqrt(D), where the branch ends on the located point."""
+    from scipy.optimize import brentq
+
+    from workbench.continuation import ContinuationOptions
+
+    _m, o = forced
+    br = H.continue_hybrid(o, "sigma", options=ContinuationOptions(
+        p_max=1.0, ds=0.02, ds_max=0.1, max_time=60))
+    assert br.status == "structure_mismatch", br.message
+    pd = br.specials("PD")
+    assert len(pd) == 1 and not br.specials("LPC")
+    pd_ref = brentq(lambda s: np.linalg.det(np.eye(2) + _forced_impact_map_jacobian(s)),
+                    0.05, 0.11, xtol=1e-14)
+    assert abs(pd[0].parameter - pd_ref) < 1e-8
+    mu = br.rows[pd[0].index]["multipliers"]
+    assert np.min(np.abs(mu + 1)) < 1e-6
+    om, ze = 2.5, 0.05
+    sig_g = 1 / np.sqrt((1 - om ** 2) ** 2 + 4 * ze ** 2 * om ** 2)
+    last = br.rows[-1]
+    assert last["special"] == "TRANSVERSAL" and "grazing at sigma" in br.message
+    assert abs(last["sigma"] - sig_g) < 1e-9
+    assert all(H._valid(r) for r in br.rows[:-1])      # no virtual orbit kept
+
+
+def test_forced_impact_branch_fold_then_interior_grazing(forced):
+    """Down in sigma: the fold where the two closed-form orbits merge, then, on the
+    other orbit, the interior maximum of x rises to the stop: the interior grazing
+    (located on the collocation polynomial, between nodes) ends the branch."""
+    from scipy.optimize import brentq
+
+    from workbench.continuation import ContinuationOptions
+
+    _m, o = forced
+    br = H.continue_hybrid(o, "sigma", direction=-1, options=ContinuationOptions(
+        p_min=-2.0, ds=0.02, ds_max=0.1, max_time=60))
+    assert br.status == "structure_mismatch", br.message
+    lpc = br.specials("LPC")
+    _orbits, fold = forced_impact_closed_form(-0.1)
+    assert len(lpc) == 1 and abs(lpc[0].parameter + fold) < 1e-9
+
+    def interior_max(sig):        # the largest interior maximum of x on orbit 1
+        t0, T, x, dx = _forced_path(sig, 1)
+        ts = t0 + np.linspace(0, T, 2001)[1:-1]
+        g = dx(ts)
+        ks = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
+        tm = max((brentq(dx, ts[k], ts[k + 1], xtol=1e-15) for k in ks), key=x)
+        return float(x(tm)), tm - t0
+
+    sig_i = brentq(lambda s: interior_max(s)[0] - s, -0.38, -0.34, xtol=1e-15)
+    last = br.rows[-1]
+    assert last["special"] == "GRAZING" and "interior grazing" in br.message
+    # the polynomial between the mesh points is accurate to O(h^(d+1)), not to the
+    # superconvergent O(h^(2d)) of the period: 4e-9 on ntst = 10 (1e-11 on 20)
+    assert abs(last["sigma"] - sig_i) < 1e-8
+    assert abs(last["grazing_time"] - interior_max(sig_i)[1]) < 1e-6
+    assert all(H._valid(r) for r in br.rows[:-1])

@@ -310,11 +310,16 @@ class HybridSim(Result):
 
 def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | None = None,
              *, t_final: float = np.inf, max_events: int = 1000, rtol: float = 1e-12,
-             atol: float = 1e-14, method: str = "DOP853") -> HybridSim:
+             atol: float = 1e-14, method: str = "DOP853", max_step: float = np.inf
+             ) -> HybridSim:
     """Integrate a hybrid model from (x0, mode), event by event.
 
     scipy's ``solve_ivp`` and its event location, switching mode (and applying the reset) at
     every guard crossing.
+
+    Events are located where h changes sign between two steps: a surface crossed and
+    left again within one step (a shallow, near-grazing crossing) is missed unless
+    ``max_step`` is below the time spent beyond it.
 
     Ends at ``t_final`` or after ``max_events`` events (status 'max_events' only when
     ``t_final`` is finite and was not reached); 'zeno' when events come closer than
@@ -338,13 +343,25 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
             model.f[mode].call)
         evs = []
         for tr in guards:
-            def g(_t, xx, hc=model.h[tr.surface].call):
-                return float(hc([xx, pv])[0])
+            # a reset that leaves the state on a surface (an impact keeps the position on
+            # the stop) makes h exactly 0 at the start of the piece: then a return to
+            # that surface within the solver's first step would be located at the start
+            # (the root finder takes the bracket's end where h = 0), a spurious event
+            # instead of the true one; at the start h counts as just on its guard's
+            # starting side (the dense output may move it by rounding there)
+            start_on = abs(float(model.h[tr.surface](x, pv))) < 1e-13
+
+            def g(t_, xx, hc=model.h[tr.surface].call, t0=t, side=-tr.direction,
+                  at0=start_on):
+                val = float(hc([xx, pv])[0])
+                if at0 and t_ <= t0 + 1e-15 * max(1.0, abs(t0)) and abs(val) < 1e-13:
+                    return side * max(abs(val), 1e-300)
+                return val
             g.terminal, g.direction = True, tr.direction  # type: ignore[attr-defined]  # read by solve_ivp
             evs.append(g)
         span = t_final - t if np.isfinite(t_final) else 1e3
         sol = solve_ivp(fun, (t, t + span), x, method=method, rtol=rtol, atol=atol,
-                        events=evs, dense_output=True)
+                        events=evs, dense_output=True, max_step=max_step)
         if sol.status == -1:
             status, msg = Status.INTEGRATOR_FAILED, f"solve_ivp: {sol.message}"
             break
@@ -544,34 +561,103 @@ class Segments:
         return np.cumsum(self.durations(w))
 
     def guard_margins(self, w, p) -> list[float]:
-        """Return the grazing margins, one per segment.
+        """Return the grazing margins, one per segment (:meth:`grazing_points`)."""
+        return [g["margin"] for g in self.grazing_points(w, p)]
 
-        Per segment, the smallest interior value of -direction h_s over the guards of
-        its mode (positive: the segment stays on the side the guard starts from; the
-        segment's own end and start nodes excluded); the grazing test.
+    def grazing_points(self, w, p) -> list[dict]:
+        """Return, per segment, where it comes closest to a guard of its mode.
+
+        The smallest interior value of -direction h_s over the guards of the segment's
+        mode (positive: the segment stays on the side the guard starts from; the
+        segment's own end and start nodes excluded): the grazing test.  A smallest value
+        at an interior local minimum of the nodes is refined on the collocation
+        polynomial (golden section on [tau_{k-1}, tau_{k+1}], :meth:`state_at`), so that
+        the test crosses zero where the polynomial, not a node, touches the surface.
+        Per segment a dict: ``margin``, ``surface`` and ``tau`` (the scaled time of the
+        minimum in the segment, nan when no guard applies).
         """
         out = []
         for j, tr in enumerate(self.seq):
             Xj = self.X(w, j)
             prev = self.seq[j - 1]
-            best = np.inf
+            best: dict[str, Any] = {"margin": np.inf, "surface": "", "tau": np.nan}
             for g in self.model.guards(tr.source):
                 hmap = self._hmaps.get(g.surface)
                 if hmap is None:
                     hmap = self._hmaps[g.surface] = self.model.h[g.surface].map(self.nodes)
                 hv = -g.direction * np.array(hmap(Xj.T, p), dtype=float).ravel()
                 inner = hv[1:-1]
+                if not inner.size:
+                    continue
                 if g.surface in (tr.surface, prev.surface):
                     # own surfaces: interior local minima only (their zero is at an end)
-                    loc = [inner[i] for i in range(1, len(inner) - 1)
+                    loc = [i for i in range(1, len(inner) - 1)
                            if inner[i] <= inner[i - 1] and inner[i] <= inner[i + 1]]
-                    cand = min(loc) if loc else np.inf
-                    cand = min(cand, np.min(inner)) if np.min(inner) < 0 else cand
+                    k = min(loc, key=lambda i: inner[i]) if loc else None
+                    if np.min(inner) < 0 and (k is None or np.min(inner) < inner[k]):
+                        k = int(np.argmin(inner))
                 else:
-                    cand = float(np.min(inner))
-                best = min(best, cand)
-            out.append(float(best))
+                    k = int(np.argmin(inner))
+                if k is None:
+                    continue
+                val, tau = self._refine_min(Xj, p, g, k + 1, hv)
+                if val < best["margin"]:
+                    best = {"margin": float(val), "surface": g.surface, "tau": float(tau)}
+            out.append(best)
         return out
+
+    def state_at(self, Xj: np.ndarray, tau: float) -> np.ndarray:
+        """Return the collocation polynomial of one segment at a scaled time.
+
+        ``Xj``: the segment's node values; ``tau`` in [0, 1].
+        """
+        N, d = self.N, self.d
+        i = min(int(tau * N), N - 1)
+        s = tau * N - i
+        return _lagrange(d, s) @ Xj[i * d:i * d + d + 1]
+
+    def _refine_min(self, Xj, p, g: Transition, k: int, hv: np.ndarray
+                    ) -> tuple[float, float]:
+        """Return the minimum of -direction h_g along the polynomial around node k.
+
+        Node k is a local minimum of the node values ``hv``: golden section on
+        [tau_{k-1}, tau_{k+1}]; node k itself where it is not a local minimum (a
+        segment end).  Returns (value, tau).
+        """
+        tau = self.tau()
+        if not (0 < k < self.nodes - 1 and hv[k] <= hv[k - 1] and hv[k] <= hv[k + 1]):
+            return float(hv[k]), float(tau[k])
+
+        def H(t):
+            return -g.direction * self.model.surface(g.surface, self.state_at(Xj, t), p)
+
+        a, b = tau[k - 1], tau[k + 1]
+        r = (np.sqrt(5.0) - 1) / 2
+        c, d = b - r * (b - a), a + r * (b - a)
+        fc, fd = H(c), H(d)
+        while b - a > 1e-9 * (tau[1] - tau[0]):      # the value to ~1e-18 (quadratic)
+            if fc <= fd:
+                b, d, fd = d, c, fc
+                c = b - r * (b - a)
+                fc = H(c)
+            else:
+                a, c, fc = c, d, fd
+                d = a + r * (b - a)
+                fd = H(d)
+        t = (a + b) / 2
+        val = min(H(t), float(hv[k]))
+        return float(val), float(t if val < hv[k] else tau[k])
+
+
+def _lagrange(d: int, s: float) -> np.ndarray:
+    """Return the d + 1 Lagrange polynomials on equispaced nodes of [0, 1] at s."""
+    nodes = np.linspace(0.0, 1.0, d + 1)
+    out = np.ones(d + 1)
+    for k in range(d + 1):
+        for m in range(d + 1):
+            if m != k:
+                out[k] *= (s - nodes[m]) / (nodes[k] - nodes[m])
+    return out
 
 
 def _csc(M: ca.DM) -> sp.csc_matrix:
@@ -614,6 +700,9 @@ class HybridOrbit(Result):
         a sliding motion starts; ``switches[j]["slide_margin"]`` <= 0).
     guard_margin : float
         The grazing test (:meth:`Segments.guard_margins`, smallest over the segments).
+    grazing : list of dict
+        Per segment, its closest approach to a guard of its mode: margin, surface and
+        tau (:meth:`Segments.grazing_points`).
     residual : float
     w, parameters : ndarray
     """
@@ -630,6 +719,7 @@ class HybridOrbit(Result):
     stable: bool = False
     sliding: list = field(default_factory=list)
     guard_margin: float = np.nan
+    grazing: list = field(default_factory=list, repr=False)
     residual: float = np.inf
     w: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     parameters: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
@@ -671,7 +761,8 @@ def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.na
     nt = nontrivial(mu)
     stable = bool(np.all(np.abs(nt) < 1))
     sliding = [j for j, s in enumerate(info) if s["slide_margin"] <= 0]
-    margin = float(min(seg.guard_margins(w, p)))
+    graze = seg.grazing_points(w, p)
+    margin = float(min(g["margin"] for g in graze))
     if status is Status.SUCCESS:
         if np.any(T <= 0):
             status, message = Status.INVALID, f"a segment duration is not positive: {T}"
@@ -690,8 +781,8 @@ def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.na
                        x0=seg.initial(w), switch_times=seg.switch_times(w),
                        switches=switches, multipliers=mu, monodromy=M, trivial_error=triv,
                        stable=stable, sliding=sliding, guard_margin=margin,
-                       residual=residual, w=np.array(w, dtype=float), parameters=p.copy(),
-                       segments=seg)
+                       grazing=graze, residual=residual, w=np.array(w, dtype=float),
+                       parameters=p.copy(), segments=seg)
 
 
 def _state_scale(seg: Segments, w) -> float:
@@ -837,18 +928,20 @@ def orbit_from_guess(model: HybridModel, sequence: Sequence[Transition],
 
 # -------------------------------------------------------------- checks by simulation
 def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
-            atol: float = 1e-14) -> dict:
+            atol: float = 1e-14, max_step: float = np.inf) -> dict:
     """Re-check an orbit by event-driven simulation.
 
     :func:`simulate` from the orbit's x0 over ``periods`` periods: the largest error of the
     switching times (against k T + the orbit's
     switch times), of the period (from the last event), of the states at the switches,
-    and whether the simulation met the same sequence.
+    and whether the simulation met the same sequence.  ``max_step`` bounds the
+    integrator's step (:func:`simulate`: for orbits that reach a surface slowly).
     """
     _solved(orbit)
     seg = orbit.segments
     model, pv = seg.model, orbit.parameters
-    sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S)
+    sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S,
+                   rtol=rtol, atol=atol, max_step=max_step)
     ev = sim.events
     expected = np.concatenate([k * orbit.period + orbit.switch_times for k in range(periods)])
     same = len(ev) == periods * seg.S and all(
@@ -1050,11 +1143,14 @@ class HybridCycleProblem(BranchProblem):
             fm = self.model.field(tr.source, sw["x_minus"], o.parameters)
             rel.append((tr.direction * sw["n_f_minus"] / max(1e-300, np.linalg.norm(hx)
                                                              * np.linalg.norm(fm)), j))
+        jg = int(np.argmin([g["margin"] for g in o.grazing]))
         row = {self.name: float(z[-1]), "period": o.period, "durations": o.durations.copy(),
                "multipliers": o.multipliers, "stable": o.stable,
                "n_unstable": int(np.sum(np.abs(mu) > 1)), "trivial_error": o.trivial_error,
                "sliding": o.sliding, "guard_margin": o.guard_margin, "status": o.status,
                "transversality": float(min(rel)[0]), "grazing_switch": int(min(rel)[1]),
+               "grazing_segment": jg, "grazing_surface": o.grazing[jg]["surface"],
+               "grazing_time": float(o.grazing[jg]["tau"] * o.durations[jg]),
                "tests": {"PD": float(np.real(pd)), "GRAZING": o.guard_margin,
                          "SLIDING": float(slide), "TRANSVERSAL": float(trans),
                          "SEGMENT": float(np.min(o.durations) / o.period)}}
@@ -1123,4 +1219,68 @@ def continue_hybrid(orbit: HybridOrbit, name: str, *,
     e = np.zeros(z0.size)
     e[-1] = float(direction)
     t0 = tangent(prob, z0, e, W)
-    return continue_branch(prob, z0, t0, options or ContinuationOptions(), progress)
+    br = continue_branch(prob, z0, t0, options or ContinuationOptions(), progress)
+    return end_at_event(br)
+
+
+#: the tests whose zero ends the assumed segment sequence (module notes)
+STRUCTURE_TESTS = ("GRAZING", "SLIDING", "TRANSVERSAL", "SEGMENT")
+
+
+def end_at_event(br):
+    """End a hybrid branch at the located event that ended its segment sequence.
+
+    When the branch ended ('structure_mismatch') on a step whose new orbit left the
+    sequence (a guard crossed inside a segment, a sliding switch, an end reached from
+    the wrong side, a vanished segment) and that step located the event (a zero of
+    GRAZING, SLIDING, TRANSVERSAL or SEGMENT, by Brent's method on the arclength), the
+    rows after the event (orbits that are not orbits of the hybrid system) are dropped:
+    the branch's last row is the event, and the message says which segment and surface
+    and where.  Otherwise the branch is returned as it is.
+    """
+    import dataclasses
+
+    rows = br.rows
+    if br.status != Status.STRUCTURE_MISMATCH or len(rows) < 2 or _valid(rows[-1]):
+        return br
+    step = rows[-1].get("step")
+    ev = [sp for sp in br.special_points if sp.kind in STRUCTURE_TESTS and sp.located
+          and rows[sp.index].get("step") == step]
+    if not ev:
+        return br
+    sp = min(ev, key=lambda q: q.index)
+    tie = [q for q in ev if q.kind == "TRANSVERSAL"
+           and abs(q.parameter - sp.parameter) <= 1e-8 * max(1.0, abs(sp.parameter))]
+    if sp.kind == "SLIDING" and tie:
+        # an impact grazing its stop: the velocity before and after the reset vanish
+        # together (v+ = -r v-), SLIDING with TRANSVERSAL; the grazing names it
+        sp = tie[0]
+    k, row, name = sp.index, rows[sp.index], br.parameter
+    where = f"{name} = {row[name]:.10g}"
+    if sp.kind == "GRAZING":
+        j = row["grazing_segment"]
+        what = (f"interior grazing at {where}: segment {j} touches the surface "
+                f"{row['grazing_surface']!r} {row['grazing_time']:.6g} after its start "
+                f"(margin {row['tests']['GRAZING']:.1e}); beyond it the segment crosses "
+                "the surface there")
+    elif sp.kind == "TRANSVERSAL":
+        what = (f"grazing at {where}: segment {row['grazing_switch']} reaches its surface "
+                f"tangentially (h_x f = {row['tests']['TRANSVERSAL']:.1e})")
+    elif sp.kind == "SLIDING":
+        what = f"sliding starts at {where} (margin {row['tests']['SLIDING']:.1e})"
+    else:
+        what = f"a segment vanishes at {where} (T_j / T = {row['tests']['SEGMENT']:.1e})"
+    msg = (f"{what}, period {row['period']:.10g}: the segment sequence changes there and "
+           f"the branch ends ({k + 1} points)")
+    return dataclasses.replace(br, message=msg, rows=rows[:k + 1], points=br.points[:k + 1],
+                               special_points=[q for q in br.special_points
+                                               if q.index <= k])
+
+
+def _valid(row: dict) -> bool:
+    """Whether a branch row is an orbit of its segment sequence.
+
+    Its status is 'success' and the structure tests are positive.
+    """
+    t = row["tests"]
+    return row["status"] == "success" and all(t[k] > 0 for k in STRUCTURE_TESTS)
