@@ -501,7 +501,7 @@ def _stop_orbits(run: ProblemRun, c: SimpleNamespace) -> None:
                                    t_final=4.0 if run.fast else 6.0,
                                    options=c.topts.replace(sigma_deg=sig))
         b = IMP.impact_branch(values, K, vmax=run.values["vmax"], options=IMP.ImpactOptions(
-            ntst=10 if run.fast else 20, max_time=60.0))
+            directions=(-1,) if run.fast else (-1, 1), max_time=60.0))
     amp, rows = b.amplitude_deg, b.rows
     run.claim(f"no periodic orbit hits the stops at sigma = {sig:g} deg: reference "
               "max theta1 below sigma, no impact in the last 2 s of any run",
@@ -553,31 +553,42 @@ def _stop_orbits(run: ProblemRun, c: SimpleNamespace) -> None:
         run.figure("stop_orbits", lambda: _stop_orbits_fig(b),
                    "Periodic orbits of the tracking loop hitting the stops $\\pm\\sigma_s$: "
                    "(a) impact speed, (b) largest multiplier modulus against the stop "
-                   "angle (the family ends at an interior grazing and at the grazing of "
-                   "the reference cycle, dotted), (c) three orbits in the pendulum's "
-                   "phase plane.")
+                   "angle (the family ends at an interior grazing and, at the dotted line, "
+                   "at the grazing of the reference cycle), (c) orbits near the upper "
+                   "stop in the pendulum's phase plane: the rebound "
+                   "$\\dot\\theta_1 \\to -0.5\\,\\dot\\theta_1$ at $\\theta_1 = "
+                   "\\sigma_s$, and the reference cycle.")
 
 
 def _stop_orbits_fig(b):
-    """Impact speed and max |mu| along the impacting family, and three orbits."""
+    """Impact speed and max |mu| along the impacting family, and orbits near the upper
+    stop in the pendulum's phase plane with the reference cycle."""
     from workbench.plotting import PALETTE, figure
 
     fig, ax = figure(1, 3, "page", 2.3)
     s = np.array([r["sigma_s_deg"] for r in b.rows])
+    mu = np.array([r["mu_max"] for r in b.rows])
     for a, y, lab in ((ax[0, 0], [r["impact_speed"] for r in b.rows],
-                       r"impact $|\dot\theta_1|$ (rad/s)"),
-                      (ax[0, 1], [r["mu_max"] for r in b.rows], r"$\max|\mu|$")):
-        a.plot(s, y, marker="o", ms=3, color=PALETTE[0])
-        a.axvline(b.amplitude_deg, color="k", lw=0.6, ls=":")
+                       r"impact $|\dot\theta_1|$ (rad/s)"), (ax[0, 1], mu, r"$\max|\mu|$")):
+        a.plot(s, y, marker="o", ms=3, color=PALETTE[0], label="impacting orbits")
+        a.axvline(b.amplitude_deg, color="k", lw=0.6, ls=":",
+                  label=r"max $\theta_1$ of the reference (16)")
         a.set_xlabel(r"$\sigma_s$ (deg)")
         a.set_ylabel(lab)
-    ax[0, 1].set_yscale("log")
-    picks = sorted({0, len(b.orbits) // 2, len(b.orbits) - 2} - {-1})
-    for k, ls in zip(picks, ("-", "--", ":"), strict=False):
+    if mu.max() > 20 * mu.min():
+        ax[0, 1].set_yscale("log")
+    ax[0, 0].legend(loc="lower left")
+    picks = sorted({0, len(b.orbits) // 2, max(len(b.orbits) - 2, 0)})
+    I = b.inertia
+    for k, ls in zip(picks, ("-", "--", "-."), strict=False):
         _t, X = b.orbits[k].states()
-        ax[0, 2].plot(np.rad2deg(X[:, 0]), X[:, 2], ls=ls, lw=1.0,
+        ax[0, 2].plot(np.rad2deg(X[:, 0]), X[:, 2] / I, ls=ls, lw=1.0,
                       label=f"$\\sigma_s$ = {b.rows[k]['sigma_s_deg']:.3f} deg")
+    ax[0, 2].plot(np.rad2deg(X[:, 4]), X[:, 6] / I, color="k", lw=0.6, ls=":",
+                  label="reference (16)")
+    ax[0, 2].set_xlim(min(s) - 1.0, b.amplitude_deg + 0.3)
+    ax[0, 2].set_ylim(-1.0, 1.0)
     ax[0, 2].set_xlabel(r"$\theta_1$ (deg)")
-    ax[0, 2].set_ylabel(r"$p_1$ (N m s)")
-    ax[0, 2].legend(loc="lower left")
+    ax[0, 2].set_ylabel(r"$\dot\theta_1$ (rad/s)")
+    ax[0, 2].legend(loc="center left")
     return fig

@@ -56,7 +56,13 @@ reaches its own surface tangentially, the grazing impact), ``SEGMENT`` (the shor
 duration over the period: zero where a segment vanishes), ``PD``
 (prod (mu + 1) / (1 + |mu|)) and the fold ``LPC`` (the tangent's parameter component).
 A sign change of GRAZING, SLIDING, TRANSVERSAL or SEGMENT is the end of the assumed
-segment sequence (the branch ends there with status 'structure_mismatch').
+segment sequence (the branch ends there with status 'structure_mismatch').  The driver
+locates each sign change by Brent's method on the arclength; the GRAZING minimum is
+taken on the collocation polynomial between the nodes (golden section), so that it is
+located where the polynomial touches the surface; :func:`end_at_event` then drops the
+rows past the located event (orbits that are not orbits of the hybrid system), so that
+the branch ends on it.  Folds (LPC) and period doublings (PD) come from the tangent and
+from the multipliers with saltation, located like the smooth ones.
 """
 
 from __future__ import annotations

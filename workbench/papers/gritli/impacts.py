@@ -35,7 +35,7 @@ import numpy as np
 
 from ... import hybrid as H
 from ...continuation import ContinuationOptions
-from ...core import Options, Result, Status
+from ...core import Options, Result, Status, bad
 from ...shooting import Section, poincare_orbit
 from . import model as gritli
 from . import tracking as T
@@ -107,7 +107,9 @@ class ImpactOptions(Options):
     segment (20), ``recheck_periods`` (2: the orbits are unstable, a re-simulation drifts
     off them by |mu|^k times the start error), ``tol`` of the corrector (1e-8: the
     residual's rounding floor is about 1e-10 with the wheel angle near 25 rad, and the
-    driver's 1e-10 stalls), ``max_time`` per direction (s).
+    driver's 1e-10 stalls), ``max_time`` per direction (s), ``directions`` (-1: down
+    in sigma_s to the interior grazing, +1: up to the grazing of the reference; both
+    by default, fast mode takes the short way down only).
     """
 
     sigma0_deg: float = 7.0
@@ -115,10 +117,13 @@ class ImpactOptions(Options):
     recheck_periods: int = 2
     tol: float = 1e-8
     max_time: float = 120.0
+    directions: tuple = (-1, 1)
 
     def validate(self) -> None:
         """Check the fields."""
         self.positive("sigma0_deg", "tol", "max_time")
+        if not self.directions or any(d not in (-1, 1) for d in self.directions):
+            raise bad("ImpactOptions.directions", self.directions, "a tuple of -1 and +1")
         self.integer("ntst", 2)
         self.integer("recheck_periods", 1)
 
@@ -133,6 +138,8 @@ class ImpactBranch(Result):
     ends: list = field(default_factory=list)
     amplitude_deg: float = np.nan
     period: float = np.nan
+    #: I = m1 l1^2 + m2 l2^2 + I1 (theta1' = p1 / I)
+    inertia: float = np.nan
     branches: list = field(default_factory=list, repr=False)
     orbits: list = field(default_factory=list, repr=False)
 
@@ -189,15 +196,16 @@ def impact_branch(values: Mapping[str, float], K: Sequence[float], *, vmax: floa
     I = gritli.derived(values)["I"]
     vfun = ca.Function("v", [model.x, model.p], [_law(model)])
     rows, ends, branches, orbits = [], [], [], []
-    for direction in (-1, 1):
+    for direction in opts.directions:
         br = H.continue_hybrid(o, "sigma_s", direction=direction, options=ContinuationOptions(
             p_min=float(np.deg2rad(0.5)), p_max=float(np.deg2rad(min(amp + 1.0, 89.0))),
             ds=0.01, ds_max=0.1, tol=opts.tol, max_time=opts.max_time, max_steps=200))
         branches.append(br)
         for i, r in enumerate(br.rows):
-            if (direction == 1 and i == 0) or (r.get("special") == "SLIDING"
-                                               and br.rows[-1].get("special") ==
-                                               "TRANSVERSAL" and i == len(br.rows) - 2):
+            again = direction == 1 and i == 0 and -1 in opts.directions
+            tie = (r.get("special") == "SLIDING" and i == len(br.rows) - 2
+                   and br.rows[-1].get("special") == "TRANSVERSAL")
+            if again or tie:
                 # the first orbit is in both directions; at the grazing impact SLIDING
                 # and TRANSVERSAL vanish together (v+ = -e v-): one row
                 continue
@@ -221,7 +229,7 @@ def impact_branch(values: Mapping[str, float], K: Sequence[float], *, vmax: floa
            + "; ".join(b.message for b in branches))
     return ImpactBranch(status=Status.SUCCESS if ok else Status.STEP_FAILED, message=msg,
                         rows=rows, ends=ends, branches=branches, orbits=orbits,
-                        options=opts, amplitude_deg=amp, period=float(ref.period))
+                        inertia=I, options=opts, amplitude_deg=amp, period=float(ref.period))
 
 
 def _law(model: H.HybridModel) -> ca.SX:
@@ -270,9 +278,11 @@ def defaults_evidence(values: Mapping[str, float], K: Sequence[float], *, n_runs
                rng.uniform(-20, 20))
         r = T.run(T.Scenario(f"stops_seed_{i}", th0, 0.1), K, values, options=topts)
         late = sum(1 for ev in r.events if ev[1] == "impact" and ev[0] > t_final - tail)
+        q1 = np.abs(r.x[r.t > t_final - tail, 0])
+        q1 = q1[np.isfinite(q1)]            # a run ended by the wheel-speed limit: NaN
         runs.append({"theta0": th0, "status": str(r.status), "impacts":
                      r.metrics["impacts"], "late_impacts": late,
-                     "max_theta1_late_deg": float(np.rad2deg(np.nanmax(np.abs(
-                         r.x[r.t > t_final - tail, 0]))))})
+                     "max_theta1_late_deg": float(np.rad2deg(q1.max())) if q1.size
+                     else None})
     return {"runs": runs, "late_impacts": sum(r["late_impacts"] for r in runs),
             "impacts": sum(r["impacts"] for r in runs)}
