@@ -553,8 +553,9 @@ def _stop_orbits(run: ProblemRun, c: SimpleNamespace) -> None:
         run.figure("stop_orbits", lambda: _stop_orbits_fig(b),
                    "Periodic orbits of the tracking loop hitting the stops $\\pm\\sigma_s$: "
                    "(a) impact speed, (b) largest multiplier modulus against the stop "
-                   "angle (the family ends at an interior grazing and, at the dotted line, "
-                   "at the grazing of the reference cycle), (c) orbits near the upper "
+                   "angle (the family ends at an interior grazing and, at the dotted line "
+                   "$\\sigma_s = \\max\\theta_1$ of the reference, at its grazing), "
+                   "(c) orbits near the upper "
                    "stop in the pendulum's phase plane: the rebound "
                    "$\\dot\\theta_1 \\to -0.5\\,\\dot\\theta_1$ at $\\theta_1 = "
                    "\\sigma_s$, and the reference cycle.")
@@ -570,14 +571,12 @@ def _stop_orbits_fig(b):
     mu = np.array([r["mu_max"] for r in b.rows])
     for a, y, lab in ((ax[0, 0], [r["impact_speed"] for r in b.rows],
                        r"impact $|\dot\theta_1|$ (rad/s)"), (ax[0, 1], mu, r"$\max|\mu|$")):
-        a.plot(s, y, marker="o", ms=3, color=PALETTE[0], label="impacting orbits")
-        a.axvline(b.amplitude_deg, color="k", lw=0.6, ls=":",
-                  label=r"max $\theta_1$ of the reference (16)")
+        a.plot(s, y, marker="o", ms=3, color=PALETTE[0])
+        a.axvline(b.amplitude_deg, color="k", lw=0.6, ls=":")
         a.set_xlabel(r"$\sigma_s$ (deg)")
         a.set_ylabel(lab)
     if mu.max() > 20 * mu.min():
         ax[0, 1].set_yscale("log")
-    ax[0, 0].legend(loc="lower left")
     picks = sorted({0, len(b.orbits) // 2, max(len(b.orbits) - 2, 0)})
     I = b.inertia
     for k, ls in zip(picks, ("-", "--", "-."), strict=False):
@@ -590,5 +589,6 @@ def _stop_orbits_fig(b):
     ax[0, 2].set_ylim(-1.0, 1.0)
     ax[0, 2].set_xlabel(r"$\theta_1$ (deg)")
     ax[0, 2].set_ylabel(r"$\dot\theta_1$ (rad/s)")
-    ax[0, 2].legend(loc="center left")
+    fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
+               ncols=len(picks) + 1)
     return fig
