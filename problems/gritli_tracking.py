@@ -520,8 +520,8 @@ def _stop_orbits(run: ProblemRun, c: SimpleNamespace) -> None:
               len(inner), note="interior rows (without the two ends)")
     end = [e for e in b.ends if e["kind"] == "TRANSVERSAL"]
     if end:
-        # the located end still has an impact speed of about 5e-5 rad/s (the corrector's
-        # tol 1e-8 at |mu| ~ 1e8); the speed falls by about 0.66 rad/s per deg of
+        # the located end still has an impact speed of about 5e-5 rad/s (the location
+        # resolves no further at |mu| ~ 1e8); the speed falls by about 0.66 rad/s per deg of
         # sigma_s there, so the end sits ~7e-5 deg below the reference's max theta1
         run.check("family ends at the grazing of the reference cycle (sigma_s = max "
                   "theta1 of (16))", end[0]["sigma_s_deg"], amp, 2e-4, "deg",
