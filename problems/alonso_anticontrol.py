@@ -415,4 +415,7 @@ HEADLINES = {
     "stable": ("", "", "that cycle is stable (Floquet multipliers)"),
     "simulated_amplitude_rad": ("A", "rad", "amplitude of a simulation at that point"),
     "paper_amplitude_rad": ("A", "rad", "amplitude printed in the paper (Sect. 5.3)"),
+    "nonsmooth_branch.parameter": ("", "", "parameter of the branch of cycles of the plant "
+                                   "with its dead zone and Coulomb friction"),
+    "nonsmooth_branch.end": ("", "", "how that branch ends (onset of sliding or the range)"),
 }

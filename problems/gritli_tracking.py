@@ -506,6 +506,13 @@ HEADLINES = {
     "rho_search.paper_K.rho_max": ("\\rho^{\\max}", "", "largest uncertainty the paper's "
                                    "gain recovers from (bisection)"),
     "seed": ("", "", "seed of the random scenarios"),
+    "stop_orbits.reference_max_theta1_deg": (
+        "\\theta_1^{\\max}", "deg", "largest pendulum angle of the reference cycle (16): "
+        "a periodic orbit hits the stops only where they are closer"),
+    "stop_orbits.reference_period": ("T", "s", "period of the reference cycle (16)"),
+    "stop_orbits.status": ("", "", "status of the branch of impacting orbits in the stop "
+                           "angle"),
+    "stop_orbits.message": ("", "", "how that branch ended"),
 }
 
 
