@@ -507,7 +507,9 @@ def _draw_branch(run: ProblemRun, c: SimpleNamespace) -> None:
                f"{c.branch_settings['note']}): (a) the frequency error "
                "$|\\omega_{\\mathrm{orbit}} - \\Omega| / \\Omega$, (b) the amplitude error "
                "$|A_{\\mathrm{orbit}} - A_1| / A_1$, in per cent; stable orbits solid, "
-               "unstable dashed, the levels of 1, 5 and 10 per cent that the errors reach "
+               + ("unstable dashed, " if any(r["stable"] is False for r in c.rb.rows)
+                  else "(no unstable orbit on this range), ")
+               + "the levels of 1, 5 and 10 per cent that the errors reach "
                "dotted, the design "
                "point and the points where the frequency error passes them marked (stars; their "
                "values in the table of crossings).")

@@ -41,6 +41,9 @@ PARAMETERS = alonso.parameters() + [
               lower=0, upper=1000, lower_strict=False, kind="int", role="numerics"),
 ]
 DEFAULT_SEED = 7
+#: The chirps (amplitude, omega0 in rad/s, rate in rad/s^2) of Sect. 5.1 and 5.2:
+#: u = A sin((omega0 + rate t) t)
+CHIRP_FIXED, CHIRP_FULL = (60.0, 3.2, 1 / 75), (60.0, 3.0, 1 / 100)
 #: Numbers printed by the paper (measured on the real benchmark, not a target here).
 PAPER = {"theta_a": {"p2(1+rho)": 2.930, "p3(1+rho)": 7.759},
          "theta_b": {"p2(1+rho)": 2.190, "p3(1+rho)": 7.794, "sigma_c2(1+rho)": 40.0},
@@ -106,8 +109,8 @@ def _compute(run: ProblemRun, truth: dict) -> SimpleNamespace:
 
     with run.stage("experiments",
                    "synthetic experiments: chirps, free release, validation sinusoids"):
-        ea = exp("chirp_fixed", "fixed", T, lambda t: I.chirp(t, 60, 3.2, 1 / 75), s=2)
-        ef = exp("chirp_full", "full", T, lambda t: I.chirp(t, 60, 3.0, 1 / 100), s=3)
+        ea = exp("chirp_fixed", "fixed", T, lambda t: I.chirp(t, *CHIRP_FIXED), s=2)
+        ef = exp("chirp_full", "full", T, lambda t: I.chirp(t, *CHIRP_FULL), s=3)
         efree = exp("free_release", "free", 60.0 if not run.fast else 30.0,
                     lambda t: np.zeros(t.size), q0=(-1.422, 0.0, 0.0, 0.0), s=4)
         vals = {A: exp(f"validation_{A}", "fixed", 30.0, lambda t, A=A: A * np.sin(5 * t), s=5)
@@ -273,10 +276,16 @@ def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
 
 def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
     """Fig. 2, 3, 4, 8 and 9 of the paper, each with its caption."""
-    run.figure("fig2_dead_zone", lambda: _fig2(c.smap, c.smap_c, c.dz),
+    dz = c.dz
+    run.figure("fig2_dead_zone", lambda: _fig2(c.smap, c.smap_c, dz),
                "Dead zone of the motor-disk subsystem (Fig. 2): the steady disk speed "
-               "against the command (a) without and (b) with the compensation (7)-(8); "
-               "dashed: the fitted slopes.")
+               "against the command (a) without the compensation, dashed: the lines "
+               "fitted to its straight parts, which cross zero speed at "
+               f"$v_{{\\mathrm{{dz}}}}^+ = {dz['vdz_plus']:.2f}$ and "
+               f"$v_{{\\mathrm{{dz}}}}^- = {dz['vdz_minus']:.2f}$ (true "
+               f"{c.truth['vdz_plus']:g} and {c.truth['vdz_minus']:g}); (b) with the "
+               "compensation (7)-(8) built from them, dashed: the slopes of (a) through "
+               "the origin, the map of an exact compensation.")
     run.figure("fig3_validation", lambda: _fig_val(c.vals, c.preds, (60, 40)),
                "Validation with the pendulum fixed (Fig. 3): disk speed $q_4$ measured and "
                "simulated with the IPOPT output-error model for $u = A \\sin 5t$; the "
@@ -286,9 +295,18 @@ def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
     run.figure("fig8_free_pendulum", lambda: _fig_traj(c.efree, c.free_pred),
                "Free release of the pendulum (Fig. 8): $q_1$ measured and simulated with the "
                "IPOPT output-error model.")
-    run.figure("fig9_full_chirp", lambda: _fig_traj(c.ef, c.full_pred),
-               "The complete system under the chirp (Fig. 9): $q_1$ measured and simulated "
-               "with the IPOPT output-error model.")
+    wins = _chirp_windows(c.ef, CHIRP_FULL)
+    A, w0, rate = CHIRP_FULL
+    run.figure("fig9_full_chirp", lambda: _fig_chirp(c.ef, c.full_pred, wins),
+               f"The complete system under the chirp $u = {A:g} \\sin(({w0:g} + "
+               f"t/{1 / rate:g})\\,t)$ (Fig. 9): $q_1$ measured and simulated with the "
+               "IPOPT output-error model (NRMSE fit "
+               f"{c.fits_full['chirp_full_q1']:.2f} %). (a) The measured record, with the "
+               "windows of (c)-(e) shaded; (b) measured minus simulated over the record; "
+               f"(c)-(e) {wins[0][1] - wins[0][0]:g} s windows at the chirp's "
+               "instantaneous frequencies $\\omega = "
+               + ", ".join(f"{w:.1f}" for *_, w in wins) + "$ rad/s, solid: measured, "
+               "dashed: simulated.")
 
 
 def _binomial_lower(n: int, p: float) -> float:
@@ -334,6 +352,9 @@ def _fig2(smap, smap_c, dz):
                        rf"$v_{{\mathrm{{dz}}}}^- = {dz['vdz_minus']:.2f}$")
     ax[0, 0].legend(loc="upper left")
     ax[0, 1].plot(smap_c["levels"], smap_c["speed"], "o", ms=3)
+    for side, sgn in (("plus", 1), ("minus", -1)):
+        u = np.linspace(0.0, sgn * np.abs(smap_c["levels"]).max(), 10)
+        ax[0, 1].plot(u, dz[f"slope_{side}"] * u, "k--", lw=0.7)
     ax[0, 1].set_xlabel("$u$ [command units]")
     ax[0, 1].set_ylabel("$q_4$ [rad/s]")
     ax[0, 1].set_title("(b) with the compensation (7)-(8)")
@@ -347,6 +368,52 @@ def _fig_val(vals, preds, amps):
                       preds[(A, "IPOPT OE (full)")][:, 1], "$q_4$", "rad/s",
                       rf"$u = {A} \sin 5t$") for A in amps],
                     "IPOPT output-error model", trim=10)
+
+
+def _chirp_windows(e, chirp, width: float = 6.0) -> list[tuple[float, float, float]]:
+    """Three windows (start, end, instantaneous frequency at the centre in rad/s) of a
+    chirp record: near its start, around the largest |q1| (the resonance) and near its
+    end; the middle one moves to the centre of the record if it would overlap another."""
+    _A, w0, rate = chirp
+    T = float(e.t[-1])
+    width = min(width, T / 5)
+    starts = [0.05 * T, float(e.t[np.argmax(np.abs(e.q1))]) - width / 2, 0.95 * T - width]
+    starts[1] = float(np.clip(starts[1], 0.0, T - width))
+    if abs(starts[1] - starts[0]) < width or abs(starts[2] - starts[1]) < width:
+        starts[1] = (T - width) / 2
+    # omega(t) = d/dt ((w0 + rate t) t) = w0 + 2 rate t
+    return [(a, a + width, w0 + 2 * rate * (a + width / 2)) for a in starts]
+
+
+def _fig_chirp(e, pred, windows):
+    """A long chirp record: (a) the measured q1, windows shaded; (b) the error over the
+    record; (c)-(e) the windows, measured against simulated."""
+    from workbench.plotting import PALETTE, figure
+
+    fig, ax = figure(3, 3, "page", 4.6, gridspec_kw={"height_ratios": [1.2, 0.8, 1.3]})
+    gs = ax[0, 0].get_gridspec()
+    for a in ax[:2].ravel():
+        a.remove()
+    top, err = fig.add_subplot(gs[0, :]), fig.add_subplot(gs[1, :])
+    t, y, yhat = e.t, e.q1, pred[:, 0]
+    top.plot(t, y, color=PALETTE[0], lw=0.5, label="measured")
+    err.plot(t, y - yhat, color="k", lw=0.4, label="measured minus simulated")
+    for a0, a1, _w in windows:
+        top.axvspan(a0, a1, color=PALETTE[4], alpha=0.35, lw=0)
+    top.set_ylabel("$q_1$ [rad]")
+    err.set_ylabel("error [rad]")
+    err.set_xlabel("$t$ [s]")
+    top.sharex(err)
+    top.tick_params(labelbottom=False)
+    for a, (a0, a1, _w) in zip(ax[2], windows, strict=True):
+        w = (t >= a0) & (t <= a1)
+        a.plot(t[w], y[w], color=PALETTE[0], lw=1.4, label="measured")
+        a.plot(t[w], yhat[w], color=PALETTE[1], lw=0.9, ls="--",
+               label="IPOPT output-error model")
+        a.set_xlabel("$t$ [s]")
+    ax[2, 0].set_ylabel("$q_1$ [rad]")
+    fig.legend(*ax[2, 0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
+    return fig
 
 
 def _fig_traj(e, pred):

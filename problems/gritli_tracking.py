@@ -17,7 +17,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from workbench.core import complex_pairs
+from workbench.core import Status, complex_pairs
 from workbench.models import gritli
 from workbench.models.base import Parameter
 from workbench.papers.gritli import lmi
@@ -408,10 +408,7 @@ def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
                "The dead zone (22) on and off, nominal run from $(10^\\circ, 0, 0, 0)$: with "
                "it the error stays inside the dead zone instead of converging.")
     if stops:
-        run.figure("stops", lambda: _errors_fig(
-            [(r.scenario.name.replace("_", " ") + " (stops)", r) for r in stops], I2),
-            "Mechanical stops at $\\pm\\sigma$ enforced: a run that hits the wheel-speed "
-            "limit ends there (dotted line).")
+        run.figure("stops", lambda: _stops_fig(stops, values), _stops_caption(stops, values))
 
 
 def _states_fig(r, values):
@@ -461,26 +458,154 @@ def _control_fig(runs):
 
 
 def _errors_fig(runs, I2):
-    """Tracking errors e1, the wheel-speed error and v of labelled runs (a terminated
-    run ends at a dotted line)."""
+    """Tracking errors e1, the wheel-speed error and v of labelled runs (runs that end
+    early are drawn by :func:`_stops_fig`, which says why)."""
     from workbench.plotting import figure
 
     deg = np.rad2deg
     wheel = r"$\dot q_2 - \dot q_2^r = e_4/I_2$ [rad/s]"
     fig, ax = figure(1, 3, "page", 2.3)
-    ends = []
     for (lab, r), lw in zip(runs, (1.8, 1.1, 0.7), strict=False):
-        ok = np.isfinite(r.x).all(axis=1)   # nan states after a run's end
         for a, y in zip(ax[0], (deg(r.e[:, 0]), r.e[:, 3] / I2, r.v), strict=True):
-            a.plot(r.t[ok], y[ok], lw=lw, label=lab)
-        if not ok.all():
-            ends.append(r.t[ok][-1])
+            a.plot(r.t, y, lw=lw, label=lab)
     for a, yl in zip(ax[0], ("$e_1$ [deg]", wheel, "$v$ [N m]"), strict=True):
         a.set_xlabel("$t$ [s]")
         a.set_ylabel(yl)
-        for i, te in enumerate(ends):
-            a.axvline(te, color="k", lw=0.6, ls=":",
-                      label="run ended (wheel-speed limit)" if i == 0 else None)
     fig.legend(*ax[0, 2].get_legend_handles_labels(), loc="outside lower center",
-               ncols=min(4, len(runs) + bool(ends)))
+               ncols=min(4, len(runs)))
+    return fig
+
+
+def _stop_facts(r, values) -> dict:
+    """What happened at the stops in one run, from its events (impact, sticking, the
+    terminal wheel-speed event) and its states."""
+    o = r.options
+    impacts = [ev for ev in r.events if ev[1] == "impact"]
+    ok = np.isfinite(r.x).all(axis=1)
+    th = gritli.x_to_theta(r.x[ok].T, values)
+    end = next((ev for ev in r.events if ev[1] == "wheel_runaway"), None)
+    stuck = next((ev for ev in impacts if ev[3][8] != 0), None)
+    te = r.t[ok][-1]
+    during = (r.t[ok] >= stuck[0]) if stuck is not None else np.zeros(ok.sum(), bool)
+    return {"impacts": [ev[0] for ev in impacts],
+            "side": np.sign(impacts[0][2][0]) if impacts else 0.0,
+            "stuck": stuck[0] if stuck is not None else None,
+            "end": end[0] if end is not None else (None if ok.all() else te),
+            "t_last": te, "th1": np.rad2deg(th[0]), "th2dot": th[3],
+            "v_at_bound": (float(np.mean(np.abs(r.v[ok][during]) >= o.vmax * (1 - 1e-9)))
+                           if during.any() else None)}
+
+
+def _stops_caption(stops, values) -> str:
+    """The caption of ``stops``: the stop model and, for each run, why its curve ends
+    where it ends (its impacts, sticking and terminal event, from the run's data)."""
+    o = stops[0].options
+    facts = [_stop_facts(r, values) for r in stops]
+    ended = any(f["end"] is not None for f in facts)
+    zoom = any(f["impacts"] for f in facts) or ended
+    parts = [f"Mechanical stops at $\\theta_1 = \\pm{o.sigma_deg:g}^\\circ$ enforced (the "
+             f"paper ignores them): an impact maps $p_1 \\to -{o.restitution:g}\\,p_1$, "
+             f"below a rebound speed of {o.stick_speed:g} rad/s the pendulum sticks, and a "
+             f"run ends{' (cross)' if ended else ''} when $|\\dot\\theta_2|$ reaches "
+             f"{o.wheel_speed_limit:g} rad/s."
+             + (" Left: the whole run; right: the interval of the impacts." if zoom else "")]
+    for r, f in zip(stops, facts, strict=True):
+        scn = r.scenario
+        s = f"{scn.name} (gain of $\\varepsilon = {scn.epsilon:g}$): "
+        if abs(scn.theta0[0]) >= o.sigma_deg:
+            s += f"it starts on the stop at {scn.theta0[0]:g}$^\\circ$ and leaves it; "
+        if not f["impacts"]:
+            s += (f"no impact ($\\theta_1$ from {f['th1'].min():.3g} to "
+                  f"{f['th1'].max():.3g}$^\\circ$)")
+        else:
+            n = len(f["impacts"])
+            s += (f"it hits the stop at {f['side'] * o.sigma_deg:g}$^\\circ$ at "
+                  f"$t = {f['impacts'][0]:.3f}$ s, {n} impact{'s' if n > 1 else ''} "
+                  f"within {1e3 * (f['impacts'][-1] - f['impacts'][0]):.2g} ms")
+            if f["stuck"] is not None:
+                s += ", then sticks"
+                if f["v_at_bound"] is not None:
+                    s += (f" ($v$ at its bound {o.vmax:g} N m for "
+                          f"{100 * f['v_at_bound']:.0f} % of the time stuck)")
+        if f["end"] is None:
+            s += f"; it runs to $t = {r.t[-1]:g}$ s."
+        elif r.status == Status.TERMINATED:
+            s += (f"; pressed on the stop, the wheel speeds up to {o.wheel_speed_limit:g} "
+                  f"rad/s at $t = {f['end']:.3f}$ s, where the run ends")
+            d = scn.disturbance
+            if d is not None and f["end"] < d.t_on:
+                s += (f", before its disturbance starts at $t = {d.t_on:g}$ s (until then "
+                      "this run differs from a nominal one only in its gain")
+                s += ")." if scn.delta1 == 0 and scn.delta2 == 0 else ", and its friction)."
+            else:
+                s += "."
+        else:
+            s += f"; the run ends at $t = {f['end']:.3f}$ s ({r.status})."
+        parts.append(s)
+    return " ".join(parts)
+
+
+def _stops_fig(stops, values):
+    """theta1 against the stops and the reference, the wheel speed against its limit and
+    v, for the whole run (left) and the interval of the impacts (right); impacts and the
+    end of a run that ended are marked."""
+    from workbench.plotting import PALETTE, figure
+
+    o = stops[0].options
+    facts = [_stop_facts(r, values) for r in stops]
+    times = [t for f in facts for t in f["impacts"] + ([f["end"]] if f["end"] else [])]
+    ncol = 2 if times else 1
+    fig, ax = figure(3, ncol, "page", 4.6, sharex="col")
+    if times:
+        t0, t1 = min(times), max(times)
+        pad = max(0.3 * (t1 - t0), 0.01)
+        ax[0, 1].set_xlim(t0 - pad, t1 + 0.5 * pad)
+    ref = stops[0]
+    thr = np.rad2deg(gritli.x_to_theta(ref.xr.T, values)[0])
+    for j in range(ncol):
+        a1, a2, a3 = ax[:, j]
+        okr = np.isfinite(thr)
+        a1.plot(ref.t[okr], thr[okr], color="0.45", lw=0.7, ls=(0, (1, 1.5)),
+                label="reference $\\theta_1^r$")
+        for sgn in (1, -1):
+            a1.axhline(sgn * o.sigma_deg, color="k", lw=0.6,
+                       label="stops $\\pm\\sigma$" if sgn > 0 else None)
+            a2.axhline(sgn * o.wheel_speed_limit, color="k", lw=0.6, ls=(0, (4, 2)),
+                       label="wheel-speed limit" if sgn > 0 else None)
+        for k, (r, f) in enumerate(zip(stops, facts, strict=True)):
+            ok = np.isfinite(r.x).all(axis=1)
+            kw = dict(color=PALETTE[k], ls=("-", "--", "-.")[k % 3], lw=1.4 - 0.4 * k)
+            t = r.t[ok]
+            for a, y in ((a1, f["th1"]), (a2, f["th2dot"]), (a3, r.v[ok])):
+                a.plot(t, y, label=f"{r.scenario.name} (stops)", **kw)
+                if f["end"] is not None:
+                    a.plot(t[-1], y[-1], "X", color=PALETTE[k], ms=6, mec="k", mew=0.5,
+                           ls="none", label="run ended", zorder=5)
+            if f["impacts"]:
+                a1.plot(f["impacts"], [f["side"] * o.sigma_deg] * len(f["impacts"]), "o",
+                        ms=4, mfc="white", mec=PALETTE[k], ls="none", zorder=6,
+                        label="impacts")
+            d = r.scenario.disturbance
+            if d is not None and j == 0:
+                for a in (a1, a2, a3):
+                    a.axvspan(d.t_on, min(d.t_off, r.t[-1]), color=PALETTE[k], alpha=0.12,
+                              lw=0, label=f"disturbance window, {d.t_on:g} to {d.t_off:g} s")
+        if j == 1:          # the zoom: theta1 near the stop that was hit
+            lo, hi = ax[0, 1].get_xlim()
+            ys = [f["th1"][(r.t[:f["th1"].size] >= lo) & (r.t[:f["th1"].size] <= hi)]
+                  for r, f in zip(stops, facts, strict=True)]
+            ys = np.concatenate([y for y in ys if y.size])
+            span = max(np.ptp(ys), 0.5)
+            a1.set_ylim(ys.min() - 0.25 * span, ys.max() + 0.25 * span)
+        a1.set_ylabel("$\\theta_1$ [deg]")
+        a2.set_ylabel("$\\dot\\theta_2$ [rad/s]")
+        a3.set_ylabel("$v$ [N m]")
+        a3.set_xlabel("$t$ [s]")
+    h, lab = [], []
+    for a in ax[:, 0].tolist() + ([ax[0, 1]] if ncol > 1 else []):
+        for hh, ll in zip(*a.get_legend_handles_labels(), strict=True):
+            if ll not in lab:
+                h.append(hh)
+                lab.append(ll)
+    fig.legend(h, lab, loc="outside lower center", ncols=3)
     return fig

@@ -304,9 +304,9 @@ def _solver_phrase(no) -> str:
 
 def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
     """Figure builders and their captions."""
-    from workbench.plotting import PALETTE, figure
+    from matplotlib.transforms import offset_copy
 
-    widths = dict(zip(controllers, (2.0, 1.4, 1.0, 0.7, 0.6), strict=False))
+    from workbench.plotting import PALETTE, figure
 
     def envelope(t, v, window):          # min and max of v over windows of ``window`` s
         n = max(1, int(round(window / max(t[1] - t[0], 1e-12))))
@@ -315,36 +315,50 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
         vv = v[:m].reshape(-1, n)
         return tt, vv.min(axis=1), vv.max(axis=1)
 
+    bound = "optimal transfer, min $J$ (open loop, no terminal cost)"
+
     def overlay(scn):
-        fig, ax = figure(3, 1, "column", 4.6, sharex=True)
-        for c, color, ls in zip(controllers, PALETTE, ("-", "--", "-.", ":", "-"),
-                                strict=False):
+        """Small multiples: one column per controller (named above it), rows e1, |e1|
+        on a log scale and v, axes shared along each row; on the nominal scenario the
+        optimal transfer is drawn in every panel as the bound."""
+        n = len(controllers)
+        fig, ax = figure(3, n, "page", 4.2, sharex=True, sharey="row")
+        ocp = sim_cost if (sim_cost is not None and scn.name == "nominal_10deg") else None
+        for j, c in enumerate(controllers):
             r = cmp_.runs[(c, scn.name)]
             e1 = np.rad2deg(r.e[:, 0])
-            kw = dict(color=color, ls=ls, lw=widths.get(c, 0.8))
-            ax[0, 0].plot(r.t, e1, label=c, **kw)
-            ax[1, 0].semilogy(r.t, np.abs(e1), **kw)
+            kw = dict(color=PALETTE[j % len(PALETTE)], lw=1.4)
+            ax[0, j].plot(r.t, e1, label=c, **kw)
+            ax[1, j].semilogy(r.t, np.abs(e1), **kw)
             if c.endswith("-dz"):      # the sampled dead-zone law chatters: its range
                 tt, lo, hi = envelope(r.t, r.v, 0.02)
-                ax[2, 0].fill_between(tt, lo, hi, color=color, alpha=0.35, lw=0)
-                ax[2, 0].plot([], [], color=color, lw=4, alpha=0.35,
-                              label=f"{c}: range over 20 ms (chattering)")
+                ax[2, j].fill_between(tt, lo, hi, facecolor=kw["color"], alpha=0.5,
+                                      edgecolor=kw["color"], lw=0.6,
+                                      label="range of $v$ over 20 ms (the law chatters)")
             else:
-                ax[2, 0].plot(r.t, r.v, **kw)
-        if sim_cost is not None and scn.name == "nominal_10deg":
-            e1 = np.rad2deg(sim_cost.e[:, 0])
-            lab = "optimal transfer (no terminal cost: it leaves the cycle at the end)"
-            ax[0, 0].plot(sim_cost.t, e1, color="k", ls=(0, (1, 1)), lw=0.9, label=lab)
-            ax[1, 0].semilogy(sim_cost.t, np.abs(e1), color="k", ls=(0, (1, 1)), lw=0.9)
-            ax[2, 0].plot(sim_cost.t, sim_cost.v, color="k", ls=(0, (1, 1)), lw=0.9)
+                ax[2, j].plot(r.t, r.v, **kw)
+            if ocp is not None:
+                e1o = np.rad2deg(ocp.e[:, 0])
+                ko = dict(color="k", ls=(0, (1, 1.2)), lw=0.7)
+                ax[0, j].plot(ocp.t, e1o, label=bound, **ko)
+                ax[1, j].semilogy(ocp.t, np.abs(e1o), **ko)
+                ax[2, j].plot(ocp.t, ocp.v, **ko)
+            ax[0, j].text(0.5, 1, c, ha="center", va="bottom",   # the column's name
+                          transform=offset_copy(ax[0, j].transAxes, fig, y=3,
+                                                units="points"))
+            ax[2, j].set_xlabel("$t$ [s]")
         ax[0, 0].set_ylabel("$e_1$ [deg]")
         ax[1, 0].set_ylabel("$|e_1|$ [deg]")
         ax[1, 0].set_ylim(bottom=1e-4)
         ax[2, 0].set_ylabel("$v$ [N m]")
-        ax[2, 0].set_xlabel("$t$ [s]")
-        h0, l0 = ax[0, 0].get_legend_handles_labels()
-        h2, l2 = ax[2, 0].get_legend_handles_labels()
-        fig.legend(h0 + h2, l0 + l2, loc="outside lower center", ncols=2, fontsize=6)
+        h, lab = [], []
+        for a in ax.ravel():
+            for hh, ll in zip(*a.get_legend_handles_labels(), strict=True):
+                if ll not in lab and ll not in controllers:
+                    h.append(hh)
+                    lab.append(ll)
+        if h:
+            fig.legend(h, lab, loc="outside lower center", ncols=len(h))
         return fig
 
     def costs():
@@ -363,12 +377,33 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
         return fig
 
     figs = {f"overlay_{s.name}": (lambda s=s: overlay(s)) for s in scns}
-    caps = {f"overlay_{s.name}": (
-        f"Every controller on the scenario {s.name.replace('_', ' ')} ({s.description}): "
-        "the tracking error $e_1$ on a linear and on a log scale, and the control $v$.")
-        for s in scns}
+    caps = {f"overlay_{s.name}": _overlay_caption(s, controllers,
+                                                  sim_cost is not None
+                                                  and s.name == "nominal_10deg")
+            for s in scns}
     figs["costs"] = costs
     caps["costs"] = ("The cost $J = \\int (\\bar e^\\top Q \\bar e + r v^2)\\,"
                      "\\mathrm{d}t$ (Bryson weights, so $J$ is in seconds) of every "
                      "controller on every scenario, on a log axis.")
     return figs, caps
+
+
+def _overlay_caption(scn, controllers, bound: bool) -> str:
+    """The caption of an ``overlay_*`` figure: what each column and row shows, the
+    panel letters of each controller (row-major, as the figure letters them)."""
+    n = len(controllers)
+    letter = "abcdefghijklmnopqrstuvwxyz"
+    cols = ", ".join(f"({letter[j]}, {letter[n + j]}, {letter[2 * n + j]}) {c}"
+                     for j, c in enumerate(controllers))
+    out = (f"Every controller on the scenario {scn.name} ({scn.description}), one column "
+           f"per controller: {cols}. Top row: the tracking error $e_1$; middle: $|e_1|$ "
+           "on a log scale; bottom: the control $v$; the axes of a row are shared.")
+    dz = [j for j, c in enumerate(controllers) if c.endswith("-dz")]
+    if dz:
+        out += (f" In ({letter[2 * n + dz[0]]}) the shaded band is the range of $v$ "
+                "over 20 ms: the sampled dead-zone law chatters.")
+    if bound:
+        out += (" Dotted black, in every panel: the optimal transfer (minimum $J$, open "
+                "loop), the bound on every cost; with no terminal cost it leaves the "
+                "cycle near the end.")
+    return out

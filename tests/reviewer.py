@@ -14,7 +14,11 @@ identifies its rows; 5 one decimal count per column, at most the declared digits
 6 one type size (>= 7 pt), the preset's widths, everything inside the figure, legends
 off the data, curves distinct in greyscale, panel letters, no titles; 7 special-point
 labels inside the axes with their kind's marker, UZ for user points, every legend entry
-drawn.
+drawn; 8 what a figure says is true: a line style, marker or shading a caption names is
+drawn in the panels the caption names, no axes overlays more than
+:data:`MAX_COINCIDENT` curves that lie on top of each other, no axes overlays curves of
+which one turns more than :data:`MAX_PERIODS_PER_INCH` times per inch where they
+coincide.
 """
 
 from __future__ import annotations
@@ -272,7 +276,196 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
             bad[6].append(f"{name}: {len(data_axes)} panels, {letters} panel letters")
     if getattr(fig, "_suptitle", None) is not None and fig._suptitle.get_text():
         bad[6].append(f"{name}: a figure title")
+    for ax in data_axes:
+        bad[8] += _overlay_defects(ax, name)
     return {r: ms for r, ms in bad.items() if ms}
+
+
+# ---------------------------------------------------------------- rule 8: truth
+#: At most this many curves of one axes may lie on top of each other (within
+#: :data:`COINCIDENT_FRACTION` of the axes' height over half their common span).
+MAX_COINCIDENT = 3
+COINCIDENT_FRACTION = 0.03
+#: Two curves that coincide are told apart by their line styles only while one of them
+#: turns less often than this per inch of axes width (a 300 s chirp measured and
+#: simulated in 3.5 in is one solid band, whatever the dashes).
+MAX_PERIODS_PER_INCH = 10.0
+
+
+def _series(ax) -> list:
+    """The data curves of an axes that are functions of x (a time series, a response):
+    (line, display x, display y) of the points in view, x non-decreasing."""
+    box = ax.bbox
+    out = []
+    for ln in ax.lines:
+        if (not ln.get_visible() or ln.get_transform() != ax.transData
+                or _dash(ln) == ("none",)):
+            continue
+        xy = np.asarray(ln.get_xydata(), float)
+        if xy.ndim != 2 or len(xy) < 10:
+            continue
+        xy = xy[np.isfinite(xy).all(axis=1)]
+        if len(xy) < 10 or np.any(np.diff(xy[:, 0]) < 0):
+            continue
+        d = ax.transData.transform(xy)
+        d = d[(d[:, 0] >= box.x0 - 0.5) & (d[:, 0] <= box.x1 + 0.5)]
+        if len(d) >= 10:
+            out.append((ln, d[:, 0], d[:, 1]))
+    return out
+
+
+def _turns(y: np.ndarray, h: float) -> int:
+    """Reversals of ``y`` by more than ``h`` (a zigzag count with hysteresis)."""
+    n, lo, hi, up = 0, y[0], y[0], None
+    for v in y:
+        if up is not False and v > hi:
+            hi = v
+        if up is not True and v < lo:
+            lo = v
+        if up is not False and hi - v > h:          # turned down
+            n += up is True
+            up, lo = False, v
+        elif up is not True and v - lo > h:         # turned up
+            n += up is False
+            up, hi = True, v
+    return n
+
+
+def _overlay_defects(ax, name: str) -> list[str]:
+    """Rule 8 on one axes: no more than :data:`MAX_COINCIDENT` curves on top of each
+    other, and no coinciding curves too dense to tell apart."""
+    out = []
+    ser = _series(ax)
+    box = ax.bbox
+    dpi = ax.figure.dpi
+    tol = COINCIDENT_FRACTION * box.height
+    # -- curves on top of each other (union of pairs that coincide)
+    parent = list(range(len(ser)))
+    pairs: list = []
+
+    def root(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+    for i in range(len(ser)):
+        for j in range(i + 1, len(ser)):
+            (_, xa, ya), (_, xb, yb) = ser[i], ser[j]
+            x0, x1 = max(xa[0], xb[0]), min(xa[-1], xb[-1])
+            if x1 - x0 < 0.5 * box.width:
+                continue
+            xs = np.linspace(x0, x1, 400)
+            a = np.clip(np.interp(xs, xa, ya), box.y0, box.y1)
+            b = np.clip(np.interp(xs, xb, yb), box.y0, box.y1)
+            seen = ~(((a == box.y0) & (b == box.y0)) | ((a == box.y1) & (b == box.y1)))
+            if seen.sum() > 40 and np.mean(np.abs(a - b)[seen] < tol) >= 0.5:
+                parent[root(j)] = root(i)
+                pairs.append((i, j))
+    def label(k):
+        lab = ser[k][0].get_label()
+        return f"curve {k + 1}" if lab.startswith("_") else repr(lab)
+    groups: dict = defaultdict(list)
+    for i in range(len(ser)):
+        groups[root(i)].append(label(i))
+    for g in groups.values():
+        if len(g) > MAX_COINCIDENT:
+            out.append(f"{name}: {len(g)} curves lie on top of each other in one axes "
+                       f"({', '.join(g)}): small multiples or an error panel")
+    # -- coinciding curves too dense to tell apart (the dashes of a curve that turns
+    #    every few points are lost: measured and simulated become one band)
+    def rate(k):
+        _ln, x, y = ser[k]
+        return _turns(y, tol) / 2 / max((x[-1] - x[0]) / dpi, 1e-3)
+    for i, j in pairs:             # the smoother of the two stays visible if it is slow
+        fast = min(rate(i), rate(j))
+        if fast > MAX_PERIODS_PER_INCH:
+            out.append(f"{name}: {label(i)} and {label(j)} coincide and turn "
+                       f"{fast:.0f} times per inch: zoom windows")
+            break
+    return out
+
+
+STYLE_WORDS = {"dash-dotted": "dashdot", "dash-dot": "dashdot", "solid": "solid",
+               "dashed": "dashed", "dotted": "dotted"}
+MARKER_WORDS = {"cross": "xX+P1234", "circle": "o", "dot": "o.", "star": "*",
+                "square": "s", "triangle": "^v<>", "diamond": "Dd"}
+_STYLE_RX = re.compile(r"(?<![\w-])(dash-dotted|dash-dot|solid|dashed|dotted|shaded|"
+                       r"(?:cross|circle|dot|star|square|triangle|diamond)(?:es|s)?)(?![\w-])",
+                       re.I)
+_LETTERS = re.compile(r"\(([a-z])\)\s*[-\u2013]\s*\(([a-z])\)|\(([a-z](?:,\s*[a-z])*)\)")
+
+
+def _style_class(line) -> str:
+    d = _dash(line)
+    if d == ("none",):
+        return "none"
+    if d == ("solid",):
+        return "solid"
+    ons = d[0::2]
+    if all(o <= 1.5 for o in ons):
+        return "dotted"
+    return "dashdot" if any(o <= 1.5 for o in ons) else "dashed"
+
+
+def _draws(ax, word: str) -> bool:
+    """Whether ``ax`` draws what a caption's style word names."""
+    from matplotlib.collections import PathCollection
+
+    w = word.lower()
+    if w == "shaded":
+        return bool(ax.patches) or any(not isinstance(c, PathCollection)
+                                       for c in ax.collections)
+    if w in STYLE_WORDS:
+        return any(_style_class(ln) == STYLE_WORDS[w] for ln in ax.lines
+                   if ln.get_visible() and len(ln.get_xydata()) >= 2)
+    base = re.sub(r"(es|s)$", "", w)
+    if base not in MARKER_WORDS:
+        base = w[:-1] if w[:-1] in MARKER_WORDS else w
+    marks = MARKER_WORDS.get(base, "")
+    return (any(str(ln.get_marker()) in marks for ln in ax.lines if ln.get_visible())
+            or any(isinstance(c, PathCollection) for c in ax.collections))
+
+
+def caption_style_defects(fig, caption: str, name: str = "figure") -> list[str]:
+    """Rule 8: every line style, marker or shading the caption names is drawn where the
+    caption says.  The caption is cut into clauses (at ``;`` and at sentence ends); a
+    clause's first panel letters ``(b)``, ``(c)-(e)``, ``(a, f)`` are its scope (none:
+    every panel).  A key ``dashed: the fitted slopes`` (the word, then a colon) says the
+    thing is drawn so in every panel of the scope; a convention ``unstable dashed``,
+    ``(cross)``, ``the dot is ...`` in at least one (a marker word is read as a
+    key only in these forms: not in "crosses zero" or "the square root")."""
+    axes = _data_axes(fig)
+    letter_of = {}
+    for ax in axes:
+        for t in ax.texts:
+            m = PANEL.match(t.get_text().strip())
+            if m:
+                letter_of[t.get_text().strip()[1]] = ax
+    out = []
+    for clause in re.split(r";|\.\s+(?=[A-Z(])", caption):
+        scope = axes
+        m = _LETTERS.search(clause)
+        if m and letter_of:
+            if m[1]:
+                names = [chr(k) for k in range(ord(m[1]), ord(m[2]) + 1)]
+            else:
+                names = [x.strip() for x in m[3].split(",")]
+            scope = [letter_of[k] for k in names if k in letter_of] or axes
+        for w in _STYLE_RX.finditer(clause):
+            word = w[1]
+            base = word.lower()
+            is_marker = not (base in STYLE_WORDS or base == "shaded")
+            before, after = clause[:w.start()], clause[w.end():]
+            key = re.match(r"[^:;.()]{0,40}:", after) is not None
+            if is_marker and not (key or before.rstrip().endswith("(")
+                                  or re.search(r"\bthe\s*$", before, re.I)
+                                  and re.match(r"\s+(is|are|marks?)\b", after)):
+                continue                     # "crosses zero", "a square root": not a key
+            have = [ax for ax in scope if _draws(ax, word)]
+            if (key and len(have) < len(scope)) or not have:
+                where = "every panel of its clause" if key else "any panel of its clause"
+                out.append(f"{name}: the caption's {word!r} is not drawn in {where} "
+                           f"({len(have)} of {len(scope)}): {clause.strip()[:90]!r}")
+    return out
 
 
 def _shown(text: str) -> str:
@@ -307,6 +500,9 @@ def review_folder_figures(folder: Path, figures: dict | None) -> dict[int, list[
         bad[1] += reader_text_defects(pdf_text(pdf), pdf.name)
     captions = json.loads((folder / "manifest.json").read_text()).get("captions", {})
     bad[2] += caption_defects(captions, folder / ".captions")
+    for name, fig in sorted((figures or {}).items()):
+        if name in captions:
+            bad[8] += caption_style_defects(fig, captions[name], name)
     return {r: ms for r, ms in bad.items() if ms}
 
 

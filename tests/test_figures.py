@@ -3,6 +3,7 @@ on small figures built here: the rules hold for what a reader of the repository 
 and the checks catch each kind of defect they are written for."""
 
 import json
+import re
 import subprocess
 from pathlib import Path
 
@@ -11,6 +12,7 @@ import pytest
 from reviewer import check_tables, review_figure, review_folder_figures, review_table
 
 from workbench import plotting
+from workbench import problem as P
 from workbench.notation import caption_html, caption_tex, display, display_text, sci_math
 from workbench.tables import Column, Table
 
@@ -159,3 +161,144 @@ def test_units_in_axis_labels_go_in_parentheses(tmp_path):
     plotting.save_figure(fig, tmp_path / "u")
     assert (fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()) == ("$t$ (s)", "x[0]")
     assert not any("unit in brackets" in m for m in review_figure(fig, "saved").get(6, []))
+
+
+# ------------------------------------------------------------ rule 8: what is true
+def _saved(fig, tmp_path, name="f"):
+    plotting.for_reader(fig)          # what save_figure does before writing (letters...)
+    return fig
+
+
+def _converging(n, t):
+    return [np.exp(-(3 + 0.1 * k) * t) * 19 for k in range(n)]
+
+
+def test_curves_on_top_of_each_other_are_caught_and_small_multiples_pass(tmp_path):
+    """The overlays' defect: five controllers that all converge lie on one curve."""
+    from reviewer import MAX_COINCIDENT
+
+    t = np.linspace(0, 10, 400)
+    fig, ax = plotting.figure(1, 1, "column", managed=False)
+    for k, y in enumerate(_converging(5, t)):
+        ax[0, 0].plot(t, y, color=plotting.PALETTE[k], label=f"controller {k}")
+    ax[0, 0].set_xlabel("$t$ (s)")
+    bad = review_figure(_saved(fig, tmp_path), "overlay").get(8, [])
+    assert any("5 curves lie on top of each other" in m for m in bad), bad
+    # at most MAX_COINCIDENT coinciding curves, or one panel per curve: no defect
+    for n, (rows, cols) in ((MAX_COINCIDENT, (1, 1)), (5, (1, 2))):
+        fig, ax = plotting.figure(rows, cols, "page", managed=False, sharey=True)
+        for k, y in enumerate(_converging(n, t)):
+            ax.ravel()[k % ax.size].plot(t, y, color=plotting.PALETTE[k])
+        assert 8 not in review_figure(_saved(fig, tmp_path, f"ok{n}"), "ok"), n
+
+
+def test_dense_coinciding_curves_are_caught_and_zoom_windows_pass(tmp_path):
+    """fig9's defect: measured and simulated over a 300 s chirp in one column are one
+    band; the same curves in a 6 s window can be told apart."""
+    t = np.arange(0, 300, 0.005)
+    y = 0.1 * np.sin((3 + t / 100) * t)
+    for tag, sel, flagged in (("full", t >= 0, True), ("window", (t > 97) & (t < 103),
+                                                        False)):
+        fig, ax = plotting.figure(1, 1, "column", managed=False)
+        ax[0, 0].plot(t[sel], y[sel], label="measured")
+        ax[0, 0].plot(t[sel], y[sel] * 1.001, "--", label="simulated")
+        bad = review_figure(_saved(fig, tmp_path, tag), tag).get(8, [])
+        assert any("times per inch" in m for m in bad) is flagged, (tag, bad)
+    # one dense curve alone (a record, a noise band) is not a comparison: no defect
+    fig, ax = plotting.figure(1, 1, "column", managed=False)
+    ax[0, 0].plot(t, y)
+    assert 8 not in review_figure(_saved(fig, tmp_path, "alone"), "alone")
+
+
+def _two_panels(tmp_path, dashed_in_b: bool):
+    fig, ax = plotting.figure(1, 2, "page", managed=False)
+    x = np.linspace(-1, 1, 21)
+    for a in ax[0]:
+        a.plot(x, 2 * x, "o")
+    ax[0, 0].plot(x, 2 * x, "k--")
+    if dashed_in_b:
+        ax[0, 1].plot(x, 2 * x, "k--")
+    return _saved(fig, tmp_path, f"two{dashed_in_b}")
+
+
+def test_caption_styles_must_be_drawn_where_the_caption_says(tmp_path):
+    """fig2's defect: 'dashed: the fitted slopes' for two panels, drawn in (a) only."""
+    from reviewer import caption_style_defects
+
+    fig = _two_panels(tmp_path, False)
+    bad = caption_style_defects(fig, "The map (a) without and (b) with the "
+                                     "compensation; dashed: the fitted slopes.")
+    assert len(bad) == 1 and "'dashed'" in bad[0] and "1 of 2" in bad[0], bad
+    # scoped to the panel that draws it, or drawn in both: true
+    assert not caption_style_defects(fig, "(a) The map, dashed: the fitted slopes; (b) "
+                                          "the compensated map.")
+    assert not caption_style_defects(_two_panels(tmp_path, True),
+                                     "(a) and (b); dashed: the fitted slopes.")
+    # a convention needs its style somewhere; a marker word only as a key
+    bad = caption_style_defects(fig, "Stable dashed, unstable dotted; crosses: the "
+                                     "simulation; the pair that crosses zero (cross).")
+    words = sorted(re.search(r"caption's '([\w-]+)'", m)[1] for m in bad)
+    assert words == ["cross", "crosses", "dotted"], bad
+    assert not caption_style_defects(fig, "Circles: the measured map; the curve crosses "
+                                          "zero at the square root of 2.")
+    # a range of panels: every panel of (a)-(b) must draw it
+    bad = caption_style_defects(fig, "(a)-(b) the maps, dashed: the fitted slopes.")
+    assert bad and "1 of 2" in bad[0], bad
+
+
+def _stop_runs():
+    """Two synthetic runs with the stops: one free for 10 s; one that hits the stop at
+    -10 deg, bounces, sticks and ends at 0.62 s (the wheel-speed limit), before its
+    disturbance would start at 2 s (gritli-tracking's defect: the caption blamed it)."""
+    from workbench.core import Status
+    from workbench.models import gritli
+    from workbench.papers.gritli import tracking as T
+    from workbench.problem import ProblemRun
+
+    G = P.get("gritli-tracking").module
+    values = ProblemRun(G.NAME, G.PARAMETERS, None, fast=True).model_values(
+        gritli.closed_loop())
+    opts = T.TrackingOptions(stops=True)
+    t = np.arange(0.0, 10.0005, 5e-3)
+    scns = {s.name: s for s in T.paper_scenarios()}
+    sig = np.deg2rad(opts.sigma_deg)
+    ref = gritli.theta_to_x(np.array([0.15 * np.sin(10 * t), 0 * t, 1.5 * np.cos(10 * t),
+                                      200 * np.cos(10 * t)]), values).T
+    free = T.TrackingResult(status=Status.SUCCESS, message="", options=opts,
+                            scenario=scns["nominal_10deg"], t=t, x=ref * 1.01, xr=ref,
+                            v=0.1 * np.sin(10 * t))
+    x = ref.copy()
+    stuck = t >= 0.58
+    x[stuck, 0], x[stuck, 2] = -sig, 0.0
+    x[t > 0.62] = np.nan
+
+    def state(q1, p1, mode):
+        return np.array([q1, 0, p1, 0, 0, 0, 0, 0, mode])
+    events = [(0.575, "impact", state(-sig, -0.02, 0), state(-sig, 0.01, 0)),
+              (0.58, "impact", state(-sig, -0.005, 0), state(-sig, 0.0, -1)),
+              (0.62, "wheel_runaway", state(-sig, 0, -1), state(-sig, 0, -1))]
+    ended = T.TrackingResult(status=Status.TERMINATED, message="terminal event",
+                             options=opts, scenario=scns["disturbance_const_1.5"], t=t, x=x,
+                             xr=ref, v=np.where(stuck, opts.vmax, 0.0), events=events)
+    return G, values, free, ended
+
+
+def test_the_stops_caption_says_why_each_run_ends_and_the_figure_marks_it(tmp_path):
+    from reviewer import caption_style_defects
+
+    G, values, free, ended = _stop_runs()
+    cap = G._stops_caption([free, ended], values)
+    one, two = cap.split("nominal_10deg")[1].split("disturbance_const_1.5 (")
+    assert "no impact" in one and "runs to $t = 10$ s" in one
+    assert "2 impacts" in two and "then sticks" in two
+    assert "$t = 0.620$ s, where the run ends" in two
+    assert "before its disturbance starts at $t = 2$ s" in two
+    with plotting.style():            # as the problem builds and saves it
+        fig = _saved(G._stops_fig([free, ended], values), tmp_path, "stops")
+    assert not review_figure(fig, "stops") and not caption_style_defects(fig, cap, "stops")
+    for ax in fig.axes[::2]:          # whole-run column: the end is marked where it ends
+        ends = [ln.get_xydata()[0] for ln in ax.lines if ln.get_marker() == "X"]
+        assert ends and abs(ends[0][0] - 0.62) < 6e-3, ends
+    # no run ended: the caption names no end marker and no impact window
+    cap = G._stops_caption([free], values)
+    assert "(cross)" not in cap and "right:" not in cap
