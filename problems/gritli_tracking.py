@@ -607,5 +607,7 @@ def _stops_fig(stops, values):
             if ll not in lab:
                 h.append(hh)
                 lab.append(ll)
-    fig.legend(h, lab, loc="outside lower center", ncols=3)
+    order = sorted(range(len(lab)), key=lambda i: "(stops)" not in lab[i])   # runs first
+    fig.legend([h[i] for i in order], [lab[i] for i in order], loc="outside lower center",
+               ncols=3)
     return fig

@@ -343,6 +343,11 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
                 ax[0, j].plot(ocp.t, e1o, label=bound, **ko)
                 ax[1, j].semilogy(ocp.t, np.abs(e1o), **ko)
                 ax[2, j].plot(ocp.t, ocp.v, **ko)
+            d = scn.disturbance
+            if d is not None:                  # where the disturbance acts
+                for a in ax[:, j]:
+                    a.axvspan(d.t_on, min(d.t_off, r.t[-1]), color="0.8", alpha=0.5, lw=0,
+                              zorder=0, label="disturbance interval")
             ax[0, j].text(0.5, 1, c, ha="center", va="bottom",   # the column's name
                           transform=offset_copy(ax[0, j].transAxes, fig, y=3,
                                                 units="points"))
@@ -398,6 +403,10 @@ def _overlay_caption(scn, controllers, bound: bool) -> str:
     out = (f"Every controller on the scenario {scn.name} ({scn.description}), one column "
            f"per controller: {cols}. Top row: the tracking error $e_1$; middle: $|e_1|$ "
            "on a log scale; bottom: the control $v$; the axes of a row are shared.")
+    d = scn.disturbance
+    if d is not None:
+        out += (" Shaded grey, in every panel: the interval of the disturbance "
+                f"(${d.t_on:g} \\le t < {d.t_off:g}$ s, up to the end of the run).")
     dz = [j for j, c in enumerate(controllers) if c.endswith("-dz")]
     if dz:
         out += (f" In ({letter[2 * n + dz[0]]}) the shaded band is the range of $v$ "
