@@ -526,7 +526,7 @@ def _stops_caption(stops, values) -> str:
                 s += ", then sticks"
                 if f["v_at_bound"] is not None:
                     s += (f" ($v$ at its bound {o.vmax:g} N m for "
-                          f"{100 * f['v_at_bound']:.0f} % of the time stuck)")
+                          f"{100 * f['v_at_bound']:.0f} per cent of the time stuck)")
         if f["end"] is None:
             s += f"; it runs to $t = {r.t[-1]:g}$ s."
         elif r.status == Status.TERMINATED:
