@@ -387,7 +387,7 @@ def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
         if nm in byname:
             run.figure(f, lambda nm=nm: _states_fig(byname[nm], values),
                        f"Tracking {ref} from $\\theta_1(0) = {ic}^\\circ$ (Fig. 9).")
-    fr = [(n.replace("_", " "), byname[n]) for n in ("friction_const", "friction_random")
+    fr = [(n, byname[n]) for n in ("friction_const", "friction_random")   # display names
           if n in byname]
     if fr:
         run.figure("fig10_friction", lambda: _errors_fig(fr, I2),
@@ -511,7 +511,7 @@ def _stops_caption(stops, values) -> str:
              + (" Left: the whole run; right: the interval of the impacts." if zoom else "")]
     for r, f in zip(stops, facts, strict=True):
         scn = r.scenario
-        s = f"{scn.name} (gain of $\\varepsilon = {scn.epsilon:g}$): "
+        s = f"{T.caption_name(scn.name)} (gain of $\\varepsilon = {scn.epsilon:g}$): "
         if abs(scn.theta0[0]) >= o.sigma_deg:
             s += f"it starts on the stop at {scn.theta0[0]:g}$^\\circ$ and leaves it; "
         if not f["impacts"]:

@@ -374,7 +374,7 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
                       and r["scenario"] == s.name) for s in scns]
             ax[0, 0].plot(J, ys + (j - (len(controllers) - 1) / 2) * 0.12, mk, ls="none",
                           color=PALETTE[j % len(PALETTE)], ms=4, mfc="none", label=c)
-        ax[0, 0].set_yticks(ys, [s.name.replace("_", " ") for s in scns])
+        ax[0, 0].set_yticks(ys, [s.name for s in scns])      # display names when saved
         ax[0, 0].invert_yaxis()
         ax[0, 0].set_xscale("log")
         ax[0, 0].set_xlabel("cost $J$ [s]")
@@ -398,9 +398,10 @@ def _overlay_caption(scn, controllers, bound: bool) -> str:
     panel letters of each controller (row-major, as the figure letters them)."""
     n = len(controllers)
     letter = "abcdefghijklmnopqrstuvwxyz"
-    cols = ", ".join(f"({letter[j]}, {letter[n + j]}, {letter[2 * n + j]}) {c}"
-                     for j, c in enumerate(controllers))
-    out = (f"Every controller on the scenario {scn.name} ({scn.description}), one column "
+    cols = "; ".join(f"({letter[j]}, {letter[n + j]}, {letter[2 * n + j]}) "
+                     f"{T.caption_name(c)}" for j, c in enumerate(controllers))
+    out = (f"Every controller on the scenario {T.caption_name(scn.name)} "
+           f"({scn.description}), one column "
            f"per controller: {cols}. Top row: the tracking error $e_1$; middle: $|e_1|$ "
            "on a log scale; bottom: the control $v$; the axes of a row are shared.")
     d = scn.disturbance

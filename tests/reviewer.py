@@ -58,6 +58,16 @@ def reader_text_defects(text: str, what: str) -> list[str]:
     return out
 
 
+def spaced_code_names(text: str, what: str) -> list[str]:
+    """Rule 1: a code name with its underscores made spaces (``"nominal 10deg"``,
+    ``"friction const"``) is still a code name; checked on the figure objects (the
+    display name is what a reader should see)."""
+    keys = [k.replace("_", " ") for k in display_keys() if "_" in k]
+    rx = re.compile(r"(?<![\w\-])(" + "|".join(map(re.escape, keys))
+                    + r"|disturbance (?:const|random) \d[\d.]*)(?![\w\-])")
+    return [f"{what}: a code name with spaces {m[0]!r}" for m in rx.finditer(text)]
+
+
 def pdf_text(path: Path) -> str:
     exe = shutil.which("pdftotext")
     if exe is None:
@@ -183,6 +193,7 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
         bad[6].append(f"{name}: type sizes {sorted(sizes)} pt (one size, >= 7 pt)")
     for t in texts:
         bad[1] += reader_text_defects(_shown(t.get_text()), f"{name} text")
+        bad[1] += spaced_code_names(t.get_text(), f"{name} text")
         bb = t.get_window_extent(renderer)
         if bb.x0 < -1 or bb.y0 < -1 or bb.x1 > W + 1 or bb.y1 > H + 1:
             bad[6].append(f"{name}: text {t.get_text()!r} outside the figure")

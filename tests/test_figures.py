@@ -288,7 +288,8 @@ def test_the_stops_caption_says_why_each_run_ends_and_the_figure_marks_it(tmp_pa
 
     G, values, free, ended = _stop_runs()
     cap = G._stops_caption([free, ended], values)
-    one, two = cap.split("nominal_10deg")[1].split("disturbance_const_1.5 (")
+    assert "nominal_10deg" not in cap and "disturbance_const" not in cap  # display names
+    one, two = cap.split("nominal, 10$^\\circ$ (")[1].split("constant disturbance 1.5 N m")
     assert "no impact" in one and "runs to $t = 10$ s" in one
     assert "2 impacts" in two and "then sticks" in two
     assert "$t = 0.620$ s, where the run ends" in two

@@ -172,6 +172,15 @@ def paper_scenarios(rhos: Sequence[float] = (0.5, 1.5)) -> list[Scenario]:
     return out
 
 
+def caption_name(name: str) -> str:
+    """A scenario's or controller's name as a caption writes it (the display name of
+    :data:`workbench.notation.NAMES`, degrees as math): ``"nominal_10deg"`` ->
+    ``"nominal, 10$^\\circ$"``, ``"lmi-dz"`` -> ``"LMI, dead zone"``."""
+    from ...notation import display
+
+    return display(name).replace("\N{DEGREE SIGN}", "$^\\circ$")
+
+
 def scenario_seed(seed: int, scn: Scenario) -> int | None:
     """The seed of a scenario's random signals: ``seed`` + its index among
     :func:`paper_scenarios` (None for deterministic scenarios), so that a scenario sees the
