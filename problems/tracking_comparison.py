@@ -304,6 +304,7 @@ def _solver_phrase(no) -> str:
 
 def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
     """Figure builders and their captions."""
+    from matplotlib.ticker import NullFormatter
     from matplotlib.transforms import offset_copy
 
     from workbench.plotting import PALETTE, figure
@@ -375,8 +376,9 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
             ax[0, 0].plot(J, ys + (j - (len(controllers) - 1) / 2) * 0.12, mk, ls="none",
                           color=PALETTE[j % len(PALETTE)], ms=4, mfc="none", label=c)
         ax[0, 0].set_yticks(ys, [s.name for s in scns])      # display names when saved
-        ax[0, 0].invert_yaxis()
+        ax[0, 0].set_ylim(len(scns) - 0.5, -0.5)        # top to bottom, room for the markers
         ax[0, 0].set_xscale("log")
+        ax[0, 0].xaxis.set_minor_formatter(NullFormatter())   # under a decade they overlap
         ax[0, 0].set_xlabel("cost $J$ [s]")
         fig.legend(loc="outside lower center", ncols=min(4, len(controllers)), fontsize=6)
         return fig

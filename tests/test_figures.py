@@ -303,3 +303,15 @@ def test_the_stops_caption_says_why_each_run_ends_and_the_figure_marks_it(tmp_pa
     # no run ended: the caption names no end marker and no impact window
     cap = G._stops_caption([free], values)
     assert "(cross)" not in cap and "right:" not in cap
+
+
+def test_string_tick_labels_get_display_names():
+    """set_ticks(locs, labels) (a FuncFormatter since matplotlib 3.10) in display names:
+    tracking-comparison/costs ticks read "nominal 10deg" before."""
+    fig, ax = plotting.figure(managed=False)
+    ax[0, 0].plot([0, 1], [0, 1])
+    ax[0, 0].set_yticks([0, 1], ["nominal_10deg", "lmi-dz"])
+    plotting.for_reader(fig)
+    fig.draw_without_rendering()
+    assert [t.get_text() for t in ax[0, 0].get_yticklabels()] == ["nominal, 10°",
+                                                                   "LMI, dead zone"]

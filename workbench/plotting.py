@@ -175,11 +175,17 @@ def for_reader(fig) -> None:
 
 def _display_ticks(axis, display_text) -> None:
     """Tick labels given as strings (fixed or categorical) in display names."""
-    from matplotlib.ticker import FixedFormatter
+    from matplotlib.ticker import FixedFormatter, FuncFormatter
 
     fmt = axis.get_major_formatter()
     if isinstance(fmt, FixedFormatter):
         fmt.seq = [display_text(str(x)) for x in fmt.seq]
+    elif isinstance(fmt, FuncFormatter):   # set_ticks(locs, labels) since matplotlib 3.10
+        locs = list(axis.get_ticklocs())
+        labels = [str(fmt(x, i)) for i, x in enumerate(locs)]
+        shown = [display_text(x) for x in labels]
+        if shown != labels:
+            axis.set_ticks(locs, shown)
     elif type(fmt).__name__ == "StrCategoryFormatter":
         units = getattr(axis, "units", None)
         mapping = getattr(units, "_mapping", None)
