@@ -313,14 +313,7 @@ _EVENT = {"SLIDING": "onset of sliding: the disk sticks (both fields point into 
 
 def _draw(run: ProblemRun, c: SimpleNamespace) -> None:
     k2 = c.values["k2"]
-    run.figure("branch_nonsmooth", lambda: _nonsmooth_figure(c),
-               "Anticontrol cycles in $k_1$ of the smooth model (9) and of the plant with "
-               "its dead zone and Coulomb friction (nonsmooth): (a) the amplitude "
-               "$q_1^{\\max}$, (b) the angular frequency $\\omega = 2\\pi / T$; stable "
-               "solid, unstable dashed, the computed nonsmooth orbits dotted on their curve; "
-               "the Hopf point of (9) (circle), the changes of the "
-               "segment sequence (diamonds) and the onset of sliding (square, SL: the disk "
-               "starts to stick) marked; their values in the table of events.")
+    run.figure("branch_nonsmooth", lambda: _nonsmooth_figure(c), _nonsmooth_caption(c))
     run.figure("branch", lambda: _branch(c.br, c.h, c.eq),
                "Hopf anticontrol $u = k_1 q_3 + k_2 q_3^3$: the cycle branch in $k_1$ "
                f"from the Hopf point ($k_2 = {k2:g}$), (a) the amplitude "
@@ -355,6 +348,26 @@ def _branch(br, h, eq):
     return fig
 
 
+def _nonsmooth_caption(c) -> str:
+    """The caption of ``branch_nonsmooth``, naming only what the figure draws."""
+    def dashed(rows):       # plot_segments draws an unstable run joined to the next point
+        st = [r["stable"] is not False for r in rows]
+        return any(not st[i] and (i + 1 < len(st) or (i > 0 and not st[i - 1]))
+                   for i in range(len(st)))
+    styles = "stable solid" + (", unstable dashed" if dashed(c.br.rows) or dashed(c.nb.rows)
+                               else "")
+    marks = ["the Hopf point of (9) in (a) (circle)"]
+    if any(s["kind"] != "SLIDING" and "amplitude_rad" in s for s in c.nb.special_points):
+        marks.append("the changes of the segment sequence (diamonds)")
+    if any(s["kind"] == "SLIDING" and "amplitude_rad" in s for s in c.nb.special_points):
+        marks.append("the onset of sliding (square, SL: the disk starts to stick)")
+    return ("Anticontrol cycles in $k_1$ of the smooth model (9) and of the plant with its "
+            "dead zone and Coulomb friction (nonsmooth): (a) the amplitude $q_1^{\\max}$, "
+            f"(b) the angular frequency $\\omega = 2\\pi / T$; {styles}, the computed "
+            "nonsmooth orbits (dots) on their curve; " + ", ".join(marks)
+            + " marked; their values in the table of events.")
+
+
 def _nonsmooth_figure(c):
     from workbench.plotting import figure, mark_point, plot_segments
 
@@ -372,7 +385,8 @@ def _nonsmooth_figure(c):
         for s_ in c.nb.special_points:
             if "amplitude_rad" in s_:       # SEQUENCE, SLIDING: the orbit located there
                 y = s_[key_n] if f is None else f(s_[key_n])
-                mark_point(a, s_["k1"], y, "LP" if s_["kind"] == "SLIDING" else "BP", "")
+                a.plot(s_["k1"], y, "s" if s_["kind"] == "SLIDING" else "D", color="k",
+                       ms=4, mfc="white", zorder=5)     # events of the branch, not LP/BP
         a.set_xlabel("$k_1$ (s)")
     sl = [s_ for s_ in c.nb.special_points if s_["kind"] == "SLIDING" and "period" in s_]
     if sl:
