@@ -1150,11 +1150,14 @@ def _fig3_caption(h2, hb1, asym, t_trans, eq_note: str) -> str:
     panels.append(f"({'bc'[hb1 is not None]}) the square-root rise near HB2")
     if asym is not None:
         panels.append(f"({'cd'[hb1 is not None]}) the symmetry-breaking pitchfork at BPC1")
+    # the simulation route is drawn in every panel but (b), the cycles from HB1
+    crosses = (f"in ({', '.join(['a', 'c', 'd'][:2 + (asym is not None)])}) "
+               if hb1 is not None else "")
     return ("Bifurcation diagram of (8) in $k_4$ (Fig. 3 of Gritli et al.): "
             r"$\theta_1^{\max}$ of the equilibrium" + eq_note + ", of "
             + ", of ".join(what) + "; stable solid, unstable dashed, special points marked "
-            f"and labelled; crosses: the simulation route (maxima after {t_trans:g} s "
-            "transients). " + ", ".join(panels) + ".")
+            f"and labelled; {crosses}crosses: the simulation route (maxima after {t_trans:g} "
+            "s transients). " + ", ".join(panels) + ".")
 
 
 #: What each kind of curve and point of the two-parameter figure is: the legend's and

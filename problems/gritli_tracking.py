@@ -584,17 +584,17 @@ def _stops_fig(stops, values):
             for a, y in ((a1, f["th1"]), (a2, f["th2dot"]), (a3, r.v[ok])):
                 a.plot(t, y, label=f"{r.scenario.name} (stops)", **kw)
                 if f["end"] is not None:
-                    a.plot(t[-1], y[-1], "X", color=PALETTE[k], ms=6, mec="k", mew=0.5,
-                           ls="none", label="run ended", zorder=5)
+                    a.plot(t[-1], y[-1], "X", color="k", ms=6, mec="k", mew=0.5,
+                           ls="none", label="run ended", zorder=5)     # black: one meaning
             if f["impacts"]:
                 a1.plot(f["impacts"], [f["side"] * o.sigma_deg] * len(f["impacts"]), "o",
-                        ms=4, mfc="white", mec=PALETTE[k], ls="none", zorder=6,
+                        ms=4, color="k", mfc="white", mec="k", ls="none", zorder=6,
                         label="impacts")
             d = r.scenario.disturbance
             if d is not None and j == 0:
                 for a in (a1, a2, a3):
-                    a.axvspan(d.t_on, min(d.t_off, r.t[-1]), color=PALETTE[k], alpha=0.12,
-                              lw=0, label=f"disturbance window, {d.t_on:g} to {d.t_off:g} s")
+                    a.axvspan(d.t_on, min(d.t_off, r.t[-1]), color="0.85", lw=0, zorder=0,
+                              label=f"disturbance window, {d.t_on:g} to {d.t_off:g} s")
         if j == 1:          # the zoom: theta1 near the stop that was hit
             lo, hi = ax[0, 1].get_xlim()
             ys = [f["th1"][(r.t[:f["th1"].size] >= lo) & (r.t[:f["th1"].size] <= hi)]

@@ -335,7 +335,8 @@ def _figures(cmp_, scns, controllers, tr_cost, sim_cost):
                 tt, lo, hi = envelope(r.t, r.v, 0.02)
                 ax[2, j].fill_between(tt, lo, hi, facecolor=kw["color"], alpha=0.5,
                                       edgecolor=kw["color"], lw=0.6,
-                                      label="range of $v$ over 20 ms (the law chatters)")
+                                      label=f"{T.caption_name(c)}: range of $v$ over 20 ms "
+                                      "(the law chatters)")
             else:
                 ax[2, j].plot(r.t, r.v, **kw)
             if ocp is not None:

@@ -313,6 +313,9 @@ def _colour_drawn(colour, axes) -> bool:
             fc = np.asarray(c.get_facecolor(), float).reshape(-1, 4)
             if c.get_visible() and any(to_hex(f) == want for f in fc):
                 return True
+        for p in ax.patches:        # axvspan, bars: a filled patch (not the axes' own)
+            if p.get_visible() and p.get_fill() and to_hex(p.get_facecolor()) == want:
+                return True
     return False
 
 
