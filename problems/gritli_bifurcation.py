@@ -96,6 +96,12 @@ SHOOT = wb.ShootingOptions(tol=3e-13, integrator_tol=1e-14)
 SHOOT_NORM_MAX = 1e5
 
 
+#: theta1's extremes over a cycle in degrees, from a branch row's q1_max and q1_min (the
+#: rows and special points of the summary's branches and curves)
+DEGREES = {"theta1_max_deg": lambda r: float(np.rad2deg(r["q1_max"])),
+           "theta1_min_deg": lambda r: float(np.rad2deg(r["q1_min"]))}
+
+
 def _theta1_max_deg(x) -> float:
     return float(np.rad2deg(np.max(x[:, 0])))
 
@@ -801,11 +807,11 @@ def _hopf_curves(model, values, hopf, say, fast=False, stage=None):
                                                                       **opts)))
             if not c.rows:
                 continue
-            specials = [{"kind": s_.kind, "k4": c.rows[s_.index]["k4"],
-                         other: c.rows[s_.index][other], "omega": c.rows[s_.index]["omega"]}
-                        for s_ in c.special_points if s_.kind in ("GH", "BT", "ZH")]
-            out = [{"k4": r["k4"], other: r[other], "omega": r["omega"],
-                    "l1_kuznetsov": r["l1_kuznetsov"]} for r in c.rows]
+            cols = wb.branch_schema("hopf_curve", "k4", model.states, other)
+            specials = wb.special_rows(c, ("GH", "BT", "ZH"), ["k4", other, "omega"],
+                                       columns=cols)
+            out = wb.select_rows(c.rows, ["k4", other, "omega", "l1_kuznetsov"],
+                                 columns=cols)
             curves.append({"kind": "HB", "from": f"HB{i}", "parameters": [other, "k4"],
                            "rows": out, "special_points": specials})
             if other == "k3" and gritli.frictionless(values) and values["k2"] > 0:
@@ -849,14 +855,11 @@ def _cycle_curves(model, values, sources, fast=False, stage=None):
         c = _bounded(stage, what, opts.max_time, lambda t, sp_=sp_: wb.cycle_curve(
             model, "k3", sp_, {"k3": (lo, hi), "k4": (0.0, 200.0)}, values,
             options=opts.replace(max_time=t), direction="both"))
-        rows = [{"k3": r["k3"], "k4": r["k4"], "period": r["period"],
-                 "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
-                 "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
-                 **({"normal_form_b": r["normal_form_b"]} if kind == "LPC" else {})}
-                for r in c.rows]
-        specials = [{"kind": "CPC", "k3": c.rows[s_.index]["k3"],
-                     "k4": c.rows[s_.index]["k4"], "period": c.rows[s_.index]["period"]}
-                    for s_ in c.special_points if s_.kind == "CPC"]
+        cols = wb.branch_schema("cycle_curve", "k4", model.states, "k3")
+        rows = wb.select_rows(c.rows, ["k3", "k4", "period"]
+                              + (["normal_form_b"] if kind == "LPC" else []), DEGREES,
+                              columns=cols)
+        specials = wb.special_rows(c, ("CPC",), ["k3", "k4", "period"], columns=cols)
         ends = [{"status": half.status, "message": half.message} if not half.rows else
                 {"k3": half.rows[-1]["k3"], "k4": half.rows[-1]["k4"],
                  "status": half.status, "message": half.message} for half in c.halves]
@@ -959,9 +962,7 @@ def _label_branches(eq, hopf, h2, branch, hb1, bpc, asym):
                 bpc_label = lab
             specials.append({"label": lab, "kind": s_.kind, "branch": name,
                              "k4": s_.parameter, "period": r.get("period"),
-                             "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
-                             "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
-                             "note": s_.note})
+                             **{k: f(r) for k, f in DEGREES.items()}, "note": s_.note})
         out.append({"label": name, "kind": "cycle", "from": frm, "status": br.status,
                     "message": br.message, "rows": _branch_rows(br)})
     return out, specials
@@ -972,9 +973,7 @@ def _branch_rows(br) -> list[dict]:
     out = []
     for r in br.rows:
         out.append({"k4": r["k4"], "period": r.get("period"),
-                    "theta1_max_deg": float(np.rad2deg(r["q1_max"])),
-                    "theta1_min_deg": float(np.rad2deg(r["q1_min"])),
-                    "stable": r.get("stable"),
+                    **{k: f(r) for k, f in DEGREES.items()}, "stable": r.get("stable"),
                     "multipliers": complex_pairs(r["multipliers"])
                     if r.get("multipliers") is not None else None,
                     "special": r.get("special", "")})

@@ -4,10 +4,12 @@ whose rows are known in closed form."""
 from dataclasses import replace
 
 import numpy as np
+import pytest
 from reference_systems import fold, hopf_normal_form
 
 from workbench import branch_table as bt
 from workbench import continuation as K
+from workbench.core import InputError
 
 
 def _fold_branch():
@@ -66,3 +68,11 @@ def test_select_rows_keeps_chosen_and_derived_columns():
     rows = [{"a": 1.0, "b": 2.0}, {"a": 3.0}]
     assert bt.select_rows(rows, ["a", "b"], {"twice_a": lambda r: 2 * r["a"]}) == [
         {"a": 1.0, "b": 2.0, "twice_a": 2.0}, {"a": 3.0, "b": None, "twice_a": 6.0}]
+    # a key outside the kind's columns is refused in one line, not filled with None
+    cols = bt.schema("cycle_curve", "a", ["x"], "b")
+    assert bt.select_rows(rows, ["a", "b"], columns=cols)[1] == {"a": 3.0, "b": None}
+    with pytest.raises(InputError, match="keys = 'x_maxx' is invalid.*x_max, x_min"):
+        bt.select_rows(rows, ["a", "x_maxx"], columns=cols)
+    with pytest.raises(InputError, match="keys = 'omega'"):
+        bt.special_rows(_fold_branch(), ("LP",), ["omega"],
+                        columns=bt.schema("equilibrium", "lam", ["x"]))

@@ -89,6 +89,13 @@ def test_a_cusp_of_cycles_is_located_on_the_fold_curve():
     assert abs(row["b1"]) < 1e-8 and abs(row["b2"]) < 1e-8
     assert _radii(c)[cpc[0].index] == pytest.approx(1.0, abs=1e-8)
     assert c.column("b1")[-1] == pytest.approx(-2 * 0.1 ** 1.5, abs=1e-8)   # the other fold
+    # every row has the columns of the cycle_curve kind (branch_table.SCHEMA; a fold
+    # curve carries normal_form_b), and the cusp's row is the one special_rows gives
+    keys = wb.branch_schema("cycle_curve", "b1", m.states, "b2")
+    assert "normal_form_b" in keys and "b2" in keys
+    assert all(set(keys) - {"special"} <= set(r) for r in c.rows)
+    assert wb.special_rows(c, ("CPC",), ["b1", "b2", "period"], columns=keys) == [
+        {"kind": "CPC", "b1": row["b1"], "b2": row["b2"], "period": row["period"]}]
 
 
 def test_the_branch_point_curve_of_a_symmetric_pitchfork_of_cycles():

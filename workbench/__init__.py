@@ -46,6 +46,8 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     solve, list_problems                   the named problems of the papers
     ContinuationOptions, CollocationOptions, NewtonOptions, ...  the options
     Status, InputError, bad                the result statuses and bad input
+    branch_schema, select_rows, special_rows   a branch kind's columns; chosen columns
+                                           of its rows and special points
     figure, mark_point, plot_segments, ... the figure style (matplotlib on first use)
 
 See ``examples/`` for a model file and the README for the command line.
@@ -107,6 +109,8 @@ _API = {
     "complex_pairs": "workbench.core",
     # tables and figures (matplotlib is imported on first use of a figure name)
     "Column": "workbench.report", "figure": "workbench.plotting",
+    "branch_schema": "workbench.branch_table:schema",
+    "select_rows": "workbench.branch_table", "special_rows": "workbench.branch_table",
     "mark_point": "workbench.plotting", "plot_segments": "workbench.plotting",
     "place_labels": "workbench.plotting",
     "plot_fit": "workbench.plotting", "PALETTE": "workbench.plotting",

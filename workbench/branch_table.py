@@ -13,7 +13,9 @@ analysis, :meth:`workbench.analysis.AnalysisResult.summary`), :func:`branch_tabl
 (the ``branch_*`` tables of ``workbench continue``) and :func:`special_points` /
 :func:`special_points_table` (the special points, labelled once: HB1, LPC1, UZ1);
 :func:`select_rows` and :func:`special_rows` give a curve's rows and points in chosen
-columns (the two-parameter curves of a problem's summary).
+columns (the two-parameter curves of a problem's summary), checked against the kind's
+:func:`schema` when it is given (a Hopf curve: ``hopf_curve``; a fold or branch-point
+curve of cycles: ``cycle_curve``).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .core import jsonable
+from .core import bad, jsonable
 
 
 @dataclass(frozen=True)
@@ -93,6 +95,21 @@ SCHEMA: dict[str, tuple[BranchColumn, ...]] = {
         BranchColumn("eigenvalues", "the eigenvalues of the Jacobian", "complex"),
         BranchColumn("l1_kuznetsov", "the first Lyapunov coefficient (Kuznetsov)"),
     ) + PROVENANCE,
+    "cycle_curve": (
+        BranchColumn("{p}", "the first parameter (of the cycle branch's LPC or BPC point)"),
+        BranchColumn("{q}", "the second parameter"),
+        BranchColumn("period", "the period"),
+        BranchColumn("{s}_max", "the maximum of each state over the orbit"),
+        BranchColumn("{s}_min", "the minimum of each state over the orbit"),
+        BranchColumn("multipliers", "the Floquet multipliers (the trivial one included)",
+                     "complex"),
+        BranchColumn("stable", "all non-trivial |mu| < 1", "bool"),
+        BranchColumn("trivial_error", "|mu_trivial - 1|"),
+        BranchColumn("amplitude", "the largest peak-to-peak range of a state (the curve "
+                     "ends where it falls below amplitude_min)"),
+        BranchColumn("normal_form_b", "fold curves (LPC) only: the normal-form "
+                     "coefficient whose zero is a cusp of cycles (CPC)"),
+    ) + PROVENANCE,
 }
 
 #: Special-point kinds reported in a diagram (user points, USER, are reported too,
@@ -105,7 +122,7 @@ def schema(kind: str, parameter: str, states: Sequence[str], other: str = "") ->
 
     Parameters
     ----------
-    kind : {"equilibrium", "cycle", "hopf_curve"}
+    kind : {"equilibrium", "cycle", "hopf_curve", "cycle_curve"}
     parameter : str
         The continuation parameter.
     states : sequence of str
@@ -163,8 +180,20 @@ def summary_rows(br: Any, states: Sequence[str]) -> list[dict]:
     return out
 
 
+def _checked(keys: Sequence[str], columns: Sequence[str] | None) -> Sequence[str]:
+    """``keys``, each refused in one line unless it is one of ``columns`` (if given)."""
+    if columns is None:
+        return keys
+    for k in keys:
+        if k not in columns:
+            raise bad("keys", k, "a column of the branch kind's schema: "
+                      + ", ".join(columns))
+    return keys
+
+
 def select_rows(rows: Iterable[dict], keys: Sequence[str],
-                derived: Mapping[str, Callable[[dict], Any]] | None = None) -> list[dict]:
+                derived: Mapping[str, Callable[[dict], Any]] | None = None, *,
+                columns: Sequence[str] | None = None) -> list[dict]:
     """Return chosen columns of rows as plain dicts (a curve's rows in ``summary.json``).
 
     Parameters
@@ -175,17 +204,26 @@ def select_rows(rows: Iterable[dict], keys: Sequence[str],
         The columns kept, in order (a missing one is None).
     derived : mapping of str to callable, optional
         More columns computed from each row (e.g. an angle in degrees).
+    columns : sequence of str, optional
+        The columns of the rows' kind (:func:`schema`); a key outside them is refused.
 
     Returns
     -------
     list of dict
+
+    Raises
+    ------
+    InputError
+        A key that is not one of ``columns``.
     """
     derived = derived or {}
+    keys = _checked(keys, columns)
     return [{**{k: r.get(k) for k in keys}, **{k: f(r) for k, f in derived.items()}}
             for r in rows]
 
 
-def special_rows(br: Any, kinds: Sequence[str], keys: Sequence[str]) -> list[dict]:
+def special_rows(br: Any, kinds: Sequence[str], keys: Sequence[str], *,
+                 columns: Sequence[str] | None = None) -> list[dict]:
     """Return the special points of ``kinds`` on a branch with chosen columns of their rows.
 
     Parameters
@@ -195,12 +233,20 @@ def special_rows(br: Any, kinds: Sequence[str], keys: Sequence[str]) -> list[dic
         The kinds kept (GH, BT, ZH on a Hopf curve; CPC on a fold curve of cycles).
     keys : sequence of str
         The columns of the point's row.
+    columns : sequence of str, optional
+        The columns of the branch's kind (:func:`schema`); a key outside them is refused.
 
     Returns
     -------
     list of dict
         ``{"kind": ..., key: value, ...}`` in the order found (guesses excluded).
+
+    Raises
+    ------
+    InputError
+        A key that is not one of ``columns``.
     """
+    keys = _checked(keys, columns)
     return [{"kind": sp.kind, **{k: br.rows[sp.index].get(k) for k in keys}}
             for sp in br.special_points if sp.kind in kinds and sp.located]
 
