@@ -1,6 +1,15 @@
 """Shared fixtures: close figures after each test, run CLI commands in a subprocess, and
 one gritli-hopf results folder solved once per session (copied by the tests that change
-it)."""
+it).
+
+One BLAS thread per test process (and per xdist worker and CLI subprocess, which inherit
+the environment), set here before numpy is first imported.  The workbench's own
+continuation runs single-threaded anyway (:mod:`workbench.blas`), but the tests call
+numpy and scipy outside it too: on the shared 2-core machine a 5 x 5 ``scipy.linalg.expm``
+took 1.05 ms of CPU with OpenBLAS's default threads and 17 us with one (the relay orbit
+of tests/test_relay.py: 6.6 s -> 0.03 s of CPU), the helper threads spinning while they
+wait for a core.  A count set by the caller is kept.
+"""
 
 import os
 import shutil
@@ -9,6 +18,9 @@ import sys
 from pathlib import Path
 
 import pytest
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")       # before numpy's first import (module notes)
 
 ROOT = Path(__file__).resolve().parent.parent
 
