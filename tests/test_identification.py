@@ -279,10 +279,12 @@ def test_a_huge_file_is_refused_within_seconds_with_the_options_to_use(tmp_path)
     with path.open("w") as fh:
         fh.write("t,q1,q2,u\n")
         fh.write("".join(f"{i * 0.005},0,0,1\n" for i in range(I.MAX_ROWS + 10)))
-    t0 = time.perf_counter()
+    # CPU seconds of this process, not wall: the refusal is computed here, and on a
+    # shared machine (load 20, two xdist workers) the wall clock measured 40 s for it
+    t0 = time.process_time()
     with pytest.raises(I.InputError, match="--decimate"):
         I.load_csv(path)
-    assert time.perf_counter() - t0 < 30
+    assert time.process_time() - t0 < 30
 
 
 def test_window_and_decimation(tmp_path):
