@@ -58,3 +58,11 @@ def copy_results(src, dst):
     """A private copy of a shared results folder (manifest and all)."""
     shutil.copytree(src, dst)
     return dst
+
+
+def pytest_collection_modifyitems(config, items):
+    """The ``e2e`` tests first (a stable sort: the order within each group is kept).  On
+    the README's two xdist workers the long runs (whole problems, CLI runs, zoo models)
+    then start at once and the short unit tests fill in behind them, instead of a long
+    test starting last and holding up the end of the run."""
+    items.sort(key=lambda item: item.get_closest_marker("e2e") is None)

@@ -27,7 +27,7 @@ What it finds
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Mapping, Sequence
 
 import casadi as ca
@@ -35,8 +35,8 @@ import numpy as np
 
 from ... import hybrid as H
 from ...continuation import ContinuationOptions
-from ...core import Options, Result, Status, bad
-from ...shooting import Section, poincare_orbit
+from ...core import InputError, Options, Result, Status, bad
+from ...shooting import Section, guess_from_trajectory, poincare_orbit
 from . import model as gritli
 from . import tracking as T
 
@@ -82,9 +82,23 @@ def reference_cycle(values: Mapping[str, float]):
     """The reference cycle (16) by Newton shooting from the paper's reference IC
     (section q1 = 0.1 rad): the orbit, its period and max theta1 (rad)."""
     cl = gritli.closed_loop()
-    ref = poincare_orbit(cl, gritli.reference_ic(values), 0.59, cl.param_values(values),
-                         Section((1, 0, 0, 0), 0.1, 1))
-    return ref
+    sec, pv = Section((1, 0, 0, 0), 0.1, 1), cl.param_values(values)
+    ref = poincare_orbit(cl, gritli.reference_ic(values), 0.59, pv, sec)
+    if ref.status == Status.SUCCESS:
+        return ref
+    # other values (an inertia, a gain): the period moves away from the paper's 0.59 s;
+    # the guess then comes from a simulation of (16) (its last return to the section)
+    from ...simulation import simulate
+
+    sim = simulate(cl, gritli.reference_ic(values), np.linspace(0.0, 30.0, 30001), pv)
+    try:
+        x0, T0 = guess_from_trajectory(sim.t, sim.x, sec)
+    except InputError:                 # no cycle to come back to: keep the failed shot
+        return replace(ref, message=(
+            "a 30 s simulation of (16) from the reference IC crosses q1 = 0.1 upwards "
+            f"fewer than twice (no reference cycle there); the shot from T = 0.59 s: "
+            f"{ref.message}"))
+    return poincare_orbit(cl, x0, T0, pv, sec)
 
 
 def cycle_max(ref) -> float:
@@ -188,6 +202,12 @@ def impact_branch(values: Mapping[str, float], K: Sequence[float], *, vmax: floa
     opts = options or ImpactOptions()
     model = stops_loop(values, K, vmax, restitution)
     ref = reference_cycle(values)
+    if ref.status != Status.SUCCESS or not np.size(ref.x):
+        # a user's values where the shooting finds no reference cycle: a status, no
+        # traceback (the problem's checks then fail with this message)
+        return ImpactBranch(status=ref.status if ref.status != Status.SUCCESS
+                            else Status.NO_CYCLE, options=opts,
+                            message=f"no reference cycle (16) by shooting: {ref.message}")
     amp = float(np.rad2deg(cycle_max(ref)))
     o = first_orbit(model, ref, float(np.deg2rad(opts.sigma0_deg)), opts.ntst)
     if o.status != Status.SUCCESS:
