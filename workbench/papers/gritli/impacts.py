@@ -87,18 +87,27 @@ def reference_cycle(values: Mapping[str, float]):
     if ref.status == Status.SUCCESS:
         return ref
     # other values (an inertia, a gain): the period moves away from the paper's 0.59 s;
-    # the guess then comes from a simulation of (16) (its last return to the section)
+    # a second guess comes from a simulation of (16) (its last return to the section)
     from ...simulation import simulate
 
     sim = simulate(cl, gritli.reference_ic(values), np.linspace(0.0, 30.0, 30001), pv)
     try:
         x0, T0 = guess_from_trajectory(sim.t, sim.x, sec)
-    except InputError:                 # no cycle to come back to: keep the failed shot
+    except InputError:                 # no cycle to come back to: keep the first shot
         return replace(ref, message=(
             "a 30 s simulation of (16) from the reference IC crosses q1 = 0.1 upwards "
             f"fewer than twice (no reference cycle there); the shot from T = 0.59 s: "
             f"{ref.message}"))
-    return poincare_orbit(cl, x0, T0, pv, sec)
+    second = poincare_orbit(cl, x0, T0, pv, sec)
+    # the better of the two shots (on the paper's values the first closes to 3.8e-11 but
+    # reports 'wrong_direction', the section's direction, and the second stalls at 2.4e-5:
+    # the first is kept, as before; the branch's message says which was used)
+    return second if second.residual < ref.residual else ref
+
+
+#: A shot whose best iterate misses closing by more than this (the norm of x(T) - x(0))
+#: is no reference cycle: the impacting family is not looked for.
+CLOSING_TOL = 1e-3
 
 
 def cycle_max(ref) -> float:
@@ -202,11 +211,10 @@ def impact_branch(values: Mapping[str, float], K: Sequence[float], *, vmax: floa
     opts = options or ImpactOptions()
     model = stops_loop(values, K, vmax, restitution)
     ref = reference_cycle(values)
-    if ref.status != Status.SUCCESS or not np.size(ref.x):
+    if not np.size(ref.x) or not ref.residual <= CLOSING_TOL:
         # a user's values where the shooting finds no reference cycle: a status, no
         # traceback (the problem's checks then fail with this message)
-        return ImpactBranch(status=ref.status if ref.status != Status.SUCCESS
-                            else Status.NO_CYCLE, options=opts,
+        return ImpactBranch(status=Status.NO_CYCLE, options=opts,
                             message=f"no reference cycle (16) by shooting: {ref.message}")
     amp = float(np.rad2deg(cycle_max(ref)))
     o = first_orbit(model, ref, float(np.deg2rad(opts.sigma0_deg)), opts.ntst)
@@ -246,7 +254,10 @@ def impact_branch(values: Mapping[str, float], K: Sequence[float], *, vmax: floa
     ok = all(b.status in (Status.SUCCESS, Status.STRUCTURE_MISMATCH) for b in branches)
     msg = (f"{len(rows)} impacting orbits for sigma_s in [{rows[0]['sigma_s_deg']:.6g}, "
            f"{rows[-1]['sigma_s_deg']:.6g}] deg; ends: "
-           + "; ".join(b.message for b in branches))
+           + "; ".join(b.message for b in branches)
+           + f"; the reference cycle (16) by shooting: {ref.status}, closing residual "
+           f"{ref.residual:.1e}" + ("" if ref.status == Status.SUCCESS else
+                                    " (its best iterate used)"))
     return ImpactBranch(status=Status.SUCCESS if ok else Status.STEP_FAILED, message=msg,
                         rows=rows, ends=ends, branches=branches, orbits=orbits,
                         inertia=I, options=opts, amplitude_deg=amp, period=float(ref.period))
