@@ -76,3 +76,19 @@ def test_select_rows_keeps_chosen_and_derived_columns():
     with pytest.raises(InputError, match="keys = 'omega'"):
         bt.special_rows(_fold_branch(), ("LP",), ["omega"],
                         columns=bt.schema("equilibrium", "lam", ["x"]))
+
+
+def test_both_cycle_kinds_share_the_orbit_columns():
+    # one tuple of orbit columns (branch_table.ORBIT), the same objects in both kinds and in
+    # the same order, so that a column added to an orbit reaches both
+    for kind in ("cycle", "cycle_curve"):
+        cols = bt.SCHEMA[kind]
+        i = cols.index(bt.ORBIT[0])
+        assert cols[i:i + len(bt.ORBIT)] == bt.ORBIT
+        assert bt.TRIVIAL_ERROR in cols
+    # no key is listed twice in any kind
+    for kind, cols in bt.SCHEMA.items():
+        keys = [c.key for c in cols]
+        assert len(keys) == len(set(keys)), kind
+    assert bt.schema("cycle", "a", ["x"])[:6] == ["a", "period", "x_max", "x_min",
+                                                   "multipliers", "stable"]

@@ -63,6 +63,20 @@ PROVENANCE = (
     BranchColumn("special", "the kind of special point on this row, if any", "str"),
 )
 
+#: The columns of a periodic orbit, shared by the kinds ``cycle`` (a branch of cycles)
+#: and ``cycle_curve`` (a two-parameter curve of LPC or BPC points of cycles).
+ORBIT = (
+    BranchColumn("period", "the period"),
+    BranchColumn("{s}_max", "the maximum of each state over the orbit"),
+    BranchColumn("{s}_min", "the minimum of each state over the orbit"),
+    BranchColumn("multipliers", "the Floquet multipliers (the trivial one included)",
+                 "complex"),
+    BranchColumn("stable", "all non-trivial |mu| < 1", "bool"),
+)
+
+#: The distance of the computed trivial multiplier from 1 (both cycle kinds).
+TRIVIAL_ERROR = BranchColumn("trivial_error", "|mu_trivial - 1|")
+
 #: The columns of each branch kind (the keys of its rows besides ``tests``, the test
 #: functions, and the kind's internal diagnostics).
 SCHEMA: dict[str, tuple[BranchColumn, ...]] = {
@@ -75,16 +89,11 @@ SCHEMA: dict[str, tuple[BranchColumn, ...]] = {
     ) + PROVENANCE,
     "cycle": (
         BranchColumn("{p}", "the continuation parameter"),
-        BranchColumn("period", "the period"),
-        BranchColumn("{s}_max", "the maximum of each state over the orbit"),
-        BranchColumn("{s}_min", "the minimum of each state over the orbit"),
-        BranchColumn("multipliers", "the Floquet multipliers (the trivial one included)",
-                     "complex"),
-        BranchColumn("stable", "all non-trivial |mu| < 1", "bool"),
+    ) + ORBIT + (
         BranchColumn("n_unstable", "multipliers with |mu| > 1", "int"),
         BranchColumn("accurate", "the orbit is resolved and its multipliers trusted",
                      "bool"),
-        BranchColumn("trivial_error", "|mu_trivial - 1|"),
+        TRIVIAL_ERROR,
         BranchColumn("ntst", "mesh intervals", "int"),
     ) + PROVENANCE,
     "hopf_curve": (
@@ -98,13 +107,8 @@ SCHEMA: dict[str, tuple[BranchColumn, ...]] = {
     "cycle_curve": (
         BranchColumn("{p}", "the first parameter (of the cycle branch's LPC or BPC point)"),
         BranchColumn("{q}", "the second parameter"),
-        BranchColumn("period", "the period"),
-        BranchColumn("{s}_max", "the maximum of each state over the orbit"),
-        BranchColumn("{s}_min", "the minimum of each state over the orbit"),
-        BranchColumn("multipliers", "the Floquet multipliers (the trivial one included)",
-                     "complex"),
-        BranchColumn("stable", "all non-trivial |mu| < 1", "bool"),
-        BranchColumn("trivial_error", "|mu_trivial - 1|"),
+    ) + ORBIT + (
+        TRIVIAL_ERROR,
         BranchColumn("amplitude", "the largest peak-to-peak range of a state (the curve "
                      "ends where it falls below amplitude_min)"),
         BranchColumn("normal_form_b", "fold curves (LPC) only: the normal-form "
