@@ -28,6 +28,7 @@ import numpy as np
 
 import workbench as wb
 from workbench import Column, Parameter, complex_pairs
+from workbench.branch_table import drawn_styles
 from workbench.models import alonso
 from workbench.papers.alonso import hybrid_branch as HB
 from workbench.problem import ProblemResult, ProblemRun, paper_close
@@ -350,12 +351,10 @@ def _branch(br, h, eq):
 
 def _nonsmooth_caption(c) -> str:
     """The caption of ``branch_nonsmooth``, naming only what the figure draws."""
-    def dashed(rows):       # plot_segments draws an unstable run joined to the next point
-        st = [r["stable"] is not False for r in rows]
-        return any(not st[i] and (i + 1 < len(st) or (i > 0 and not st[i - 1]))
-                   for i in range(len(st)))
-    styles = "stable solid" + (", unstable dashed" if dashed(c.br.rows) or dashed(c.nb.rows)
-                               else "")
+    # the styles plot_segments draws the two branches with (branch_table.drawn_styles)
+    drawn = {s for rows in (c.br.rows, c.nb.rows)
+             for s in drawn_styles([r["stable"] for r in rows])}
+    styles = "stable solid" + (", unstable dashed" if "unstable" in drawn else "")
     marks = ["the Hopf point of (9) in (a) (circle)"]
     if any(s["kind"] != "SLIDING" and "amplitude_rad" in s for s in c.nb.special_points):
         marks.append("the changes of the segment sequence (diamonds)")

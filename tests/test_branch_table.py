@@ -92,3 +92,18 @@ def test_both_cycle_kinds_share_the_orbit_columns():
         assert len(keys) == len(set(keys)), kind
     assert bt.schema("cycle", "a", ["x"])[:6] == ["a", "period", "x_max", "x_min",
                                                    "multipliers", "stable"]
+
+
+def test_stability_runs_join_each_run_to_the_next_point():
+    # two stable, two unstable points: solid over 0..2 (joined to the first unstable
+    # point), dashed over 2..3
+    assert bt.stability_runs([True, True, False, False]) == [(0, 3, True), (2, 4, False)]
+    # None takes the next point's stability, at the end the previous one's
+    assert bt.stability_runs([None, False, True, None]) == [(0, 3, False), (2, 4, True)]
+    assert bt.stability_runs([None, None]) == [(0, 2, True)]
+    assert bt.stability_runs([]) == []
+    # a lone unstable last point is drawn as one point, no dashed line: not a style drawn
+    assert bt.drawn_styles([True, True, False]) == ("stable",)
+    assert bt.drawn_styles([True, False, True]) == ("stable", "unstable")
+    assert bt.drawn_styles([False, None]) == ("unstable",)
+    assert bt.drawn_styles([True]) == ()

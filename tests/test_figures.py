@@ -243,6 +243,24 @@ def test_one_colour_means_one_thing_in_every_panel():
     assert not colour_defects(fig, "branch"), colour_defects(fig, "branch")
 
 
+def test_plot_segments_returns_the_styles_it_drew():
+    """The styles a caption names come from the lines drawn (branch_table.drawn_styles):
+    each returned style is a line of two points or more in that line style, and a lone
+    last unstable point draws no dashed line, so none is returned."""
+    for stable, want in (([True, True, False, False], ("stable", "unstable")),
+                         ([True, True, True, False], ("stable",)),
+                         ([None, False, False], ("unstable",))):
+        fig, ax = plotting.figure(managed=False)
+        got = plotting.plot_segments(ax[0, 0], range(len(stable)), range(len(stable)),
+                                     stable, "cycles")
+        drawn = {"stable" if ln.get_linestyle() == "-" else "unstable"
+                 for ln in ax[0, 0].lines if len(ln.get_xdata()) > 1}
+        assert got == want and set(got) == drawn, (stable, got, drawn)
+        # the lines cover every point once, joined at the runs' ends (no gap)
+        xs = np.concatenate([ln.get_xdata() for ln in ax[0, 0].lines])
+        assert set(xs) == set(range(len(stable)))
+
+
 def test_point_labels_keep_off_the_curves():
     """Issue 25, rule 7: a label's white box hides no piece of a curve where another
     place is free (the BPC1 label hid the branch it sits on)."""

@@ -146,6 +146,60 @@ def point_label(row: dict) -> str:
     return row.get("special") or ""
 
 
+def stability_runs(stable: Sequence[bool | None]) -> list[tuple[int, int, bool]]:
+    """Split a branch into the runs drawn in one style (stable solid, unstable dashed).
+
+    A point of unknown stability (None) joins the run of the next point (of the previous
+    one at the end; stable if every point is None).  Each run but the last is drawn up
+    to the first point of the next run, so that the curve has no gap.
+
+    Parameters
+    ----------
+    stable : sequence of bool or None
+        The stability of each point of the branch.
+
+    Returns
+    -------
+    list of (int, int, bool)
+        ``(start, stop, stable)``: the points ``start:stop`` drawn in one style.
+    """
+    st = [bool(s) if s is not None else None for s in stable]
+    for i in range(len(st)):
+        if st[i] is None:
+            st[i] = st[i + 1] if i + 1 < len(st) and st[i + 1] is not None else (
+                st[i - 1] if i > 0 else True)
+    runs, start = [], 0
+    for i in range(1, len(st) + 1):
+        if i == len(st) or st[i] != st[start]:
+            runs.append((start, i + 1 if i < len(st) else i, bool(st[start])))
+            start = i
+    return runs
+
+
+def drawn_styles(stable: Sequence[bool | None]) -> tuple[str, ...]:
+    """Return the styles a branch is drawn with as lines.
+
+    What :func:`workbench.plotting.plot_segments` returns and a caption names: a style
+    counts once a run of it (:func:`stability_runs`) has two points or more.
+
+    Parameters
+    ----------
+    stable : sequence of bool or None
+        The stability of each point of the branch.
+
+    Returns
+    -------
+    tuple of str
+        ``"stable"`` and/or ``"unstable"``, in the order they first appear.
+    """
+    out: list[str] = []
+    for start, stop, s in stability_runs(stable):
+        name = "stable" if s else "unstable"
+        if stop - start > 1 and name not in out:
+            out.append(name)
+    return tuple(out)
+
+
 def _pairs(values: Iterable) -> list[list[float]]:
     return [[float(np.real(m)), float(np.imag(m))] for m in values]
 

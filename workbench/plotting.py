@@ -517,32 +517,26 @@ def mark_point(ax, x: float, y: float, kind: str, text: str, xytext=(4, 4), **kw
                                     alpha=0.8))
 
 
-def plot_segments(ax, x, y, stable, label: str = "", **kw):
+def plot_segments(ax, x, y, stable, label: str = "", **kw) -> tuple[str, ...]:
     """Plot a branch with stable parts solid and unstable parts dashed.
 
     ``stable`` is a boolean per point (None for points of unknown stability, which join
-    the neighbouring segment)."""
+    the neighbouring segment; the runs: :func:`workbench.branch_table.stability_runs`).
+    Returns the styles drawn as lines, ``"stable"`` and/or ``"unstable"``
+    (:func:`workbench.branch_table.drawn_styles`, from which a caption names them)."""
     import numpy as np
 
+    from .branch_table import drawn_styles, stability_runs
+
     x, y = np.asarray(x, float), np.asarray(y, float)
-    st = [bool(s) if s is not None else None for s in stable]
-    for i in range(len(st)):
-        if st[i] is None:
-            st[i] = st[i + 1] if i + 1 < len(st) and st[i + 1] is not None else (
-                st[i - 1] if i > 0 else True)
-    start = 0
     first = {True: True, False: True}
-    for i in range(1, len(st) + 1):
-        if i == len(st) or st[i] != st[start]:
-            style = dict(STABLE if st[start] else UNSTABLE)
-            style.update(kw)
-            lab = (f"{label} ({'stable' if st[start] else 'unstable'})"
-                   if label and first[bool(st[start])] else None)
-            first[bool(st[start])] = False
-            ax.plot(x[start:i + 1 if i < len(st) else i], y[start:i + 1 if i < len(st) else i],
-                    label=lab, **style)
-            start = i
-    return ax
+    for start, stop, st in stability_runs(stable):
+        style = dict(STABLE if st else UNSTABLE)
+        style.update(kw)
+        lab = f"{label} ({'stable' if st else 'unstable'})" if label and first[st] else None
+        first[st] = False
+        ax.plot(x[start:stop], y[start:stop], label=lab, **style)
+    return drawn_styles(stable)
 
 
 def plot_fit(panels, model: str = "identified model", trim: int = 0):
