@@ -19,8 +19,9 @@ from pathlib import Path
 
 import pytest
 
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")       # before numpy's first import (module notes)
+from workbench.blas import one_thread_environment
+
+one_thread_environment()        # before numpy's first import (module notes)
 
 ROOT = Path(__file__).resolve().parent.parent
 

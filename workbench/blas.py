@@ -14,6 +14,13 @@ uses cost nothing.  Where no OpenBLAS with a thread-count API is loaded (another
 another platform), it does nothing.  The continuation driver
 (:func:`workbench.continuation.continue_branch`) and the collocation Newton
 (:meth:`workbench.collocation.Collocation.newton`) run inside it.
+
+:func:`one_thread_environment` asks for one thread through the environment instead
+(:data:`THREAD_VARIABLES`), which the BLAS libraries read when they load: for a whole
+process and what it starts (Dask workers, subprocesses inherit the environment), called
+before numpy is first imported.  The command line (:mod:`workbench.cli`) and the tests
+(``tests/conftest.py``) call it; this module and the package's ``__init__`` import no
+numpy, so that importing it comes first.
 """
 
 from __future__ import annotations
@@ -32,6 +39,29 @@ _SYMBOLS = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_thread
             ("scipy_openblas_set_num_threads", "scipy_openblas_get_num_threads"),
             ("openblas_set_num_threads64_", "openblas_get_num_threads64_"),
             ("openblas_set_num_threads", "openblas_get_num_threads"))
+
+#: The environment variables of the thread counts of OpenBLAS, OpenMP and MKL.
+THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def one_thread_environment() -> dict[str, str]:
+    """Ask for one BLAS thread through the environment, keeping a count the caller set.
+
+    Each of :data:`THREAD_VARIABLES` unset in ``os.environ`` is set to ``"1"``.  A BLAS
+    reads them when it is loaded, so this takes effect in the process only when called
+    before numpy (and scipy) are first imported; the processes it starts inherit them
+    in any case.  Inside a process that has loaded numpy already (a notebook), use
+    :func:`single_threaded`.
+
+    Returns
+    -------
+    dict of str to str
+        The values of :data:`THREAD_VARIABLES` now in force.
+    """
+    for var in THREAD_VARIABLES:
+        os.environ.setdefault(var, "1")
+    return {var: os.environ[var] for var in THREAD_VARIABLES}
+
 
 _lock = threading.Lock()
 _depth = 0

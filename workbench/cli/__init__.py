@@ -24,18 +24,21 @@ import os
 import signal
 import sys
 
-# Only the standard library above: the console entry point (run) installs its signal
-# handlers before the numerical stack is imported, so an early Ctrl-C is not a traceback.
+from ..blas import one_thread_environment
+
+# Only the standard library above (workbench.blas imports nothing else): the console
+# entry point (run) installs its signal handlers before the numerical stack is imported,
+# so an early Ctrl-C is not a traceback.
 
 # One BLAS thread for the command line's process and for what it starts (Dask workers,
 # subprocesses: they inherit the environment), set before numpy is first imported; a
 # count the caller set is kept.  The workbench's algebra is small, and OpenBLAS's helper
 # threads only wait for a core: with its default threads a 5 x 5 expm took 1.05 ms of
 # CPU and 17 us with one, the exact relay orbit of the linear plant 6.6 s and 0.03 s
-# (tests/conftest.py does the same for the tests; workbench.blas for the continuation
-# inside a notebook, where the caller's process is not ours to configure).
-for _var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
+# (workbench.blas.one_thread_environment, the tests' too; workbench.blas.single_threaded
+# for the continuation inside a notebook, where the caller's process is not ours to
+# configure).
+one_thread_environment()
 
 
 def build_parser() -> argparse.ArgumentParser:
