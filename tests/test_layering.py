@@ -1,10 +1,14 @@
 """Dependency direction: the toolkit (every module of workbench/ outside workbench/papers/)
-imports no paper and no problem script, and names neither as a string; the papers reach
-the toolkit only through their registration (workbench.plugins)."""
+imports no paper and no problem script, and names neither as a string, nor in a comment
+or a docstring; the papers reach the toolkit only through their registration
+(workbench.plugins)."""
 
 from __future__ import annotations
 
 import ast
+import io
+import re
+import tokenize
 from pathlib import Path
 
 import pytest
@@ -94,6 +98,64 @@ def test_the_checker_finds_each_kind_of_violation(source, module, package):
 ])
 def test_the_checker_passes_the_toolkits_own_imports(source, module, package):
     assert not violations(source, module, package)
+
+
+#: What names a paper or a problem in text: each paper's package under workbench/papers/
+#: (its first author: gritli, ...) and each problem script's name, with - or _ (read from
+#: the tree, so that a new paper or problem is covered without editing this list).
+PROBLEMS = sorted(p.stem for p in (ROOT.parent / "problems").glob("*.py")
+                  if not p.stem.startswith("_"))
+PAPER_NAMES = sorted({p.name for p in (ROOT / "papers").iterdir()
+                      if (p / "__init__.py").is_file()}
+                     | set(PROBLEMS) | {s.replace("_", "-") for s in PROBLEMS})
+_NAMED = re.compile(r"(?<![\w-])(" + "|".join(sorted(map(re.escape, PAPER_NAMES), key=len,
+                                                      reverse=True)) + r")(?!\w)", re.I)
+
+
+def named_papers(source: str) -> list[str]:
+    """Each paper or problem name (:data:`PAPER_NAMES`, any case, as a whole word) in a
+    comment, a docstring or another string of ``source``."""
+    out = []
+    text = (tokenize.COMMENT, tokenize.STRING, getattr(tokenize, "FSTRING_MIDDLE", -1))
+    for tok in tokenize.generate_tokens(io.StringIO(source).readline):
+        if tok.type in text:
+            out += [f"line {tok.start[0] + tok.string[:m.start()].count(chr(10))}: "
+                    f"{m.group(0)!r}" for m in _NAMED.finditer(tok.string)]
+    return out
+
+
+def test_the_names_cover_every_paper_and_problem():
+    assert {"gritli", "alonso", "aguilar", "gritli-hopf", "gritli_hopf",
+            "tracking-comparison"} <= set(PAPER_NAMES)
+
+
+@pytest.mark.parametrize("path", TOOLKIT, ids=lambda p: str(p.relative_to(ROOT.parent)))
+def test_no_toolkit_comment_or_docstring_names_a_paper_or_a_problem(path):
+    """The toolkit is general: an example, a reference or a measurement in its text is
+    restated without the paper's or the problem's name."""
+    found = named_papers(path.read_text(encoding="utf-8"))
+    assert not found, f"{path.relative_to(ROOT.parent)}: " + "; ".join(found)
+
+
+@pytest.mark.parametrize("source", [
+    "# near the fold of gritli-bifurcation\nx = 1\n",
+    'def f():\n    """Conditions (75) of Gritli 2017."""\n',
+    "ref = 'Aguilar et al. (7)'\n",
+    "s = f'{x} as in alonso_anticontrol'\n",
+    '"""Module notes.\n\nThe ALONSO model."""\n',
+])
+def test_the_text_checker_finds_each_kind_of_naming(source):
+    assert named_papers(source)
+
+
+@pytest.mark.parametrize("source", [
+    "# a fold of cycles next to a branch point\nx = 1\n",
+    "gritli_x = 1  # a code name, not text\n",
+    "s = 'the tracking comparison of a registered problem'\n",
+    "s = 'agritlix'\n",
+])
+def test_the_text_checker_passes_general_text(source):
+    assert not named_papers(source)
 
 
 def test_the_papers_reach_the_toolkit_through_the_entry_point():

@@ -81,12 +81,13 @@ def _compiled_available() -> bool:
 #: 0.5-0.7 ms more per linearisation, less over a small model's few hundred steps than
 #: numba's first use (about 0.6-1 s of CPU: its import and its CPU target's set-up);
 #: above 1000 it costs 2-15 times the kernels' (benchmarks/README.md).  The threshold
-#: once had to be 0: near a fold of cycles the numpy algebra's rounding lost
-#: gritli-bifurcation's BPC at k4 = 1.360829 next to the LPC (the location's corrector
-#: stalled at residual 1.04e-10 against tol = 1e-10, the rounding level of that orbit's
-#: residual, and either algebra could lose it).  The location now counts a corrector
-#: stalled within the residual's rounding level as converged (continuation._corrector's
-#: ``floor``), and the point is found on both algebras.  The choice depends on the
+#: once had to be 0: near a fold of cycles the numpy algebra's rounding lost a branch
+#: point of cycles (BPC) next to the fold (LPC) on a model with a state of order 10^3
+#: (the location's corrector stalled at residual 1.04e-10 against tol = 1e-10, the
+#: rounding level of that orbit's residual, and either algebra could lose it).  The
+#: location now counts a corrector stalled within the residual's rounding level as
+#: converged (continuation._corrector's ``floor``), and the point is found on both
+#: algebras.  The choice depends on the
 #: system alone, never on what the process computed before, so a run gives the same
 #: digits alone or inside ``solve all``.
 KERNEL_SIZE = 400.0

@@ -1324,10 +1324,10 @@ def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndar
     (:meth:`BranchProblem.residual_floor`) has converged as far as the arithmetic
     allows, and counts as converged.  Next to a branch point of cycles, where the
     bordered matrix is nearly singular, the residual of a large-scaled model stalls
-    there (gritli-bifurcation's wheel angle of 6e3: a bound of 1e-10 on the phase row
-    against tol = 1e-10), and whether the tolerance is met was a matter of rounding (the
-    BPC next to the fold at k4 = 1.3608 was located on one algebra and lost on the
-    other).  Only iterations that would have failed are affected."""
+    there (a state of order 10^3 on the orbit: a bound of 1e-10 on the phase row
+    against tol = 1e-10), and whether the tolerance is met was a matter of rounding (a
+    BPC next to a fold of cycles was located on one algebra and lost on the other).
+    Only iterations that would have failed are affected."""
     try:
         rep = problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
     except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised

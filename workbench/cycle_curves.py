@@ -12,10 +12,10 @@ v a vector of the same size and (a, b) the two parameters::
 
 A fold of cycles makes G_w singular with the kernel along the branch tangent.  A
 symmetry-breaking branch point of Z2-symmetric cycles (the pitchfork of cycles at
-which Gritli's symmetric cycles lose stability) makes G_w singular too, with an
-antisymmetric kernel, and is a codimension-one event in symmetric systems, so the same
-system continues it (Werner & Spence 1984).  A branch point of cycles without symmetry
-is of codimension two in general and has no curve here.
+which the symmetric cycles of a Z2-symmetric system lose stability) makes G_w singular
+too, with an antisymmetric kernel, and is a codimension-one event in symmetric systems,
+so the same system continues it (Werner & Spence 1984).  A branch point of cycles
+without symmetry is of codimension two in general and has no curve here.
 
 Along a fold curve the cusp of cycles (CPC) is where the fold's quadratic normal-form
 coefficient vanishes, b_nf = <psi, G_ww[v, v]> with psi the left null vector of G_w

@@ -10,9 +10,10 @@ mode m, switching functions h_s(x, p) (CasADi expressions) and transitions
 (m, s) -> (m', direction, reset): in mode m the flow switches to m' when h_s crosses zero
 in ``direction`` (-1 downwards, +1 upwards), with the state mapped by the reset
 x+ = R(x-, p) (the identity for a switch, an impact law for a stop).  The relay element
-(with or without hysteresis), the two-relay element of Aguilar et al. (7), a dead zone and
-Coulomb friction build such models (:func:`relay_feedback`, :func:`two_relay_feedback`,
-:func:`dead_zone_feedback`, :func:`coulomb_friction`, :func:`impact_model`).
+(with or without hysteresis), the two-relay element (a relay on an output and one on its
+derivative), a dead zone and Coulomb friction build such models (:func:`relay_feedback`,
+:func:`two_relay_feedback`, :func:`dead_zone_feedback`, :func:`coulomb_friction`,
+:func:`impact_model`).
 
 Periodic orbits (multi-segment collocation)
 -------------------------------------------
@@ -224,8 +225,8 @@ def relay_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
 def two_relay_feedback(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
                        parameters: Sequence[str], values: Mapping[str, float],
                        rhs: Callable[[Any], ca.SX], y: ca.SX, dy: ca.SX, c1: Any, c2: Any,
-                       reference: str = "Aguilar et al. (7)") -> HybridModel:
-    """Build the loop x' = rhs(u) under u = -c1 sign(y) - c2 sign(y') (Aguilar (7)).
+                       reference: str = "") -> HybridModel:
+    """Build the loop x' = rhs(u) under the two relays u = -c1 sign(y) - c2 sign(y').
 
     Modes ``"++"``, ``"+-"``, ``"--"``, ``"-+"`` (the signs of y and y'), surfaces
     ``"y"`` and ``"dy"``; each relay flips its sign when its input crosses zero.

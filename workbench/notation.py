@@ -284,10 +284,10 @@ def to_text(s: str, html: bool = False) -> str:
 #: stored results render the same without importing the papers; a user's code adds its
 #: own with :func:`register_names`.
 NAMES: dict[str, str] = {
-    # Gritli et al., controllers of the tracking comparison
+    # controllers of a registered tracking comparison
     "lmi": "LMI", "lmi-dz": "LMI, dead zone", "lqr": "LQR", "nmpc": "NMPC 100 Hz",
     "nmpc-400": "NMPC 400 Hz",
-    # Gritli et al., scenarios of Sect. 5 and Remark 6
+    # the scenarios of that comparison's problem
     "nominal_10deg": "nominal, 10°", "nominal_0deg": "nominal, 0°",
     "nominal_90deg": "nominal, 90°", "nominal_180deg": "nominal, 180°",
     "nominal_10deg_deadzone": "nominal, 10°, dead zone",

@@ -8,7 +8,7 @@ problem settings, all overridable by name), optionally ``DEFAULT_SEED``, and
 From a notebook, :func:`solve` is one call::
 
     from workbench.problem import solve
-    res = solve("gritli-hopf", {"I1": 0.0315})
+    res = solve("NAME", {"PARAMETER": 0.0315})
 """
 
 from __future__ import annotations
@@ -814,7 +814,7 @@ def solve(name: str, overrides: Mapping[str, Any] | None = None, *, fast: bool =
     """Run a named problem with parameter overrides; validates every override first.
 
     ``choices`` are non-numeric selections that a problem's ``main`` accepts as keywords
-    (e.g. ``controllers`` and ``scenarios`` of tracking-comparison).
+    (e.g. the ``controllers`` and ``scenarios`` of a registered comparison's problem).
 
     The checks of the result know what they check: paper checks whose inputs were
     overridden are marked not applicable, and the status counts the applicable ones

@@ -1,4 +1,4 @@
-"""Poincare-section shooting for periodic orbits (Gritli 2017, Sect. 2.4, eq. (11)).
+"""Poincare-section shooting for periodic orbits: a fixed point of the first-return map.
 
 The orbit is a fixed point of the first-return map to the section
 S = {x : c^T x = offset, direction * c^T f(x) > 0}.  Newton solves, in y = (x0, T),

@@ -6,8 +6,9 @@ parameter; nothing is special-cased for one system.
 Algorithms
 ----------
 * Characteristic polynomial: Faddeev-LeVerrier on the *symbolic* CasADi Jacobian, so the
-  coefficients are SX expressions in the parameters (compare Gritli 2017, (74)).
-* Routh array and Hurwitz determinants (Gritli 2017, (75)-(77) for the quartic case).
+  coefficients are SX expressions in the parameters.
+* Routh array and Hurwitz determinants (Gantmacher, *The Theory of Matrices*, vol. 2,
+  Ch. XV), and the Hurwitz conditions of a quartic in closed form.
 * Hopf points in one parameter (:func:`hurwitz_scan`): scan the (n-1)-th Hurwitz
   determinant for sign changes,
   then solve the defining system  F(x, a) = 0,  J v = i w v,  c^H v = 1  for
@@ -21,7 +22,8 @@ Algorithms
            / (2 w)
 
   with A q = i w q, A^T p = -i w p, <q, q> = 1, <p, q> = 1, <a, b> = conj(a)^T b.
-  ``l1_matcont`` = w * l1 is the value MATCONT prints (Gritli 2017 uses it).
+  ``l1_matcont`` = w * l1 is the value MATCONT prints (and papers computed with it
+  quote).
 """
 
 from __future__ import annotations
@@ -105,7 +107,7 @@ class RouthResult(Result):
 
 
 def routh_array(coeffs, rtol: float = 1e-12) -> RouthResult:
-    """Routh array of ``coeffs`` = [a0 (leading), a1, ..., an] (Gritli 2017, (75))."""
+    """Routh array of ``coeffs`` = [a0 (leading), a1, ..., an] (module notes)."""
     c = np.asarray(coeffs, dtype=float)
     if c.ndim != 1 or c.size < 2 or c[0] == 0:
         raise bad("coeffs", coeffs, "a 1-D polynomial with non-zero leading coefficient")
@@ -166,7 +168,9 @@ def _hurwitz_sx(c: ca.SX) -> ca.SX:
 
 
 def quartic_conditions(coeffs) -> dict[str, float]:
-    """Conditions (75) of Gritli 2017 for P = l^4 + a1 l^3 + a2 l^2 + a3 l + a4."""
+    """Hurwitz conditions for P = l^4 + a1 l^3 + a2 l^2 + a3 l + a4: every root in
+    Re l < 0 iff all four returned values are positive (then a1 a2 - a3 > 0 and the
+    fourth Hurwitz determinant a4 (a1 a2 a3 - a3^2 - a1^2 a4) > 0 follow)."""
     _, a1, a2, a3, a4 = (float(v) for v in np.asarray(coeffs) / coeffs[0])
     return {"a1": a1, "a3": a3, "a4": a4,
             "a1a2a3-a3^2-a1^2a4": a1 * a2 * a3 - a3 ** 2 - a1 ** 2 * a4}
@@ -282,9 +286,10 @@ class HopfPoint(Result):
     x : ndarray
         Equilibrium.
     omega, period : float
-        Imaginary part of the critical pair and 2 pi / omega (Gritli 2017, (91)).
+        Imaginary part of the critical pair and 2 pi / omega.
     dmu : float
-        Transversality Re d lambda / d parameter (Gritli 2017, (88)).
+        Transversality Re d lambda / d parameter (non-zero: the Hopf theorem's
+        transversality condition).
     l1_kuznetsov, l1_matcont : float
         First Lyapunov coefficient, Kuznetsov (1/(2w)) and MATCONT (w * l1) conventions.
     criticality : str

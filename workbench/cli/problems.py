@@ -180,7 +180,8 @@ def _names(arg: str, value: str | None, valid: tuple) -> tuple | None:
 
 
 def cmd_compare(args) -> int:
-    """Every controller on every scenario (the problem tracking-comparison, with choices)."""
+    """Every controller on every scenario of a registered comparison's problem (choices:
+    the controllers and scenarios)."""
     from ..plugins import registry, resolve
 
     comparisons = registry().comparisons
@@ -208,11 +209,11 @@ def add_compare(sub) -> None:
     p.add_argument("what", help="what to compare: tracking")
     p.add_argument("--controllers", help="comma-separated controller names (lmi, lqr, "
                    "nmpc, ...; default: all)")
-    p.add_argument("--scenarios", help="comma-separated gritli-tracking scenario names "
-                   "(default: all)")
+    p.add_argument("--scenarios", help="comma-separated scenario names of the "
+                   "comparison's problem (default: all)")
     p.add_argument("--seed", type=int, help="seed of the random scenarios (recorded)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="override a parameter of tracking-comparison (repeatable)")
+                   help="override a parameter of the comparison's problem (repeatable)")
     p.add_argument("--out", help="results folder (default results/compare-WHAT)")
     p.add_argument("--fast", action="store_true", help="fast mode (shorter runs)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -1,6 +1,6 @@
 """Models: the :class:`Model` class (:mod:`.base`) and the models applications register.
 
-``workbench.models.NAME`` (``from workbench.models import gritli``) is the module an
+``workbench.models.NAME`` (``from workbench.models import NAME``) is the module an
 application registered under ``NAME`` (:mod:`workbench.plugins`; the papers' models live
 in ``workbench/papers/<paper>/model.py``), imported on first use.
 """

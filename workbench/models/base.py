@@ -1,6 +1,6 @@
 """The model object: symbolic CasADi (SX) right-hand side with named states, inputs, parameters.
 
-A :class:`Model` is built once by a factory (``gritli.closed_loop()``, ...) and is then
+A :class:`Model` is built once by a factory (a model module's ``closed_loop()``, ...) and is then
 immutable.  It exposes ``casadi.Function`` objects for the right-hand side ``f(x, u, p)`` and
 its Jacobians; parameters are always passed explicitly, as in python-control's
 ``updfcn(t, x, u, params)``.  Every parameter carries its unit, default, admissible range
@@ -39,7 +39,7 @@ class Parameter:
     unit : str
         SI unit, ``"-"`` for dimensionless.
     source : str
-        Where the value and its meaning come from, e.g. ``"Gritli 2017, Table 1"``.
+        Where the value and its meaning come from, e.g. ``"Author 2017, Table 1"``.
     description : str
         One line.
     lower, upper : float or None
