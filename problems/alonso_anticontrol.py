@@ -30,6 +30,7 @@ import workbench as wb
 from workbench import Column, Parameter, complex_pairs
 from workbench.branch_table import drawn_styles
 from workbench.models import alonso
+from workbench.notation import number
 from workbench.papers.alonso import hybrid_branch as HB
 from workbench.problem import ProblemResult, ProblemRun, paper_close
 
@@ -335,7 +336,7 @@ def _branch(br, h, eq):
     k1 = [r["k1"] for r in br.rows]
     plot_segments(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
                   "cycles")
-    mark_point(ax[0, 0], h.value, 0.0, "HB", f"HB $k_1$ = {h.value:.4f}")
+    mark_point(ax[0, 0], h.value, 0.0, "HB", f"HB $k_1$ = {number(h.value, '.4f')}")
     ax[0, 0].axhline(np.pi / 2, color="0.4", lw=0.6, ls=":",
                      label=r"$q_1 = \pi/2$ (pendulum horizontal)")
     ax[0, 0].set_xlabel("$k_1$ (s)")
@@ -389,7 +390,7 @@ def _nonsmooth_figure(c):
         a.set_xlabel("$k_1$ (s)")
     sl = [s_ for s_ in c.nb.special_points if s_["kind"] == "SLIDING" and "period" in s_]
     if sl:
-        ax[0, 0].annotate(f"SL {sl[0]['k1']:.4g}", (sl[0]["k1"], sl[0]["amplitude_rad"]),
+        ax[0, 0].annotate(f"SL {number(sl[0]['k1'])}", (sl[0]["k1"], sl[0]["amplitude_rad"]),
                           textcoords="offset points", xytext=(4, -10), fontsize=7)
     ax[0, 0].set_ylabel(r"$q_1^{\max}$ (rad)")
     ax[0, 0].set_title("(a) amplitude")
@@ -406,7 +407,8 @@ def _overlay(run, orb):
     ax[0, 0].plot(run.t, run.x[:, 0], lw=0.7, label="simulation of (9)")
     lo, hi = orb.extreme(0)
     ax[0, 0].axhline(hi, color="k", ls="--", lw=0.8,
-                     label=f"extremes of the cycle ({lo:.4f}, {hi:.4f} rad)")
+                     label=f"extremes of the cycle ({number(lo, '.4f')}, "
+                           f"{number(hi, '.4f')} rad)")
     ax[0, 0].axhline(lo, color="k", ls="--", lw=0.8)
     ax[0, 0].set_xlabel("$t$ [s]")
     ax[0, 0].set_ylabel("$q_1$ [rad]")

@@ -8,7 +8,8 @@ table in the documented page (:data:`workbench.tables.DOCUMENT`) and read what a
 sees with pdftotext.  Used by ``test_problems.py`` (every problem in fast mode) and
 ``test_figures.py`` (the committed ``results/``).
 
-Rules (issue 25): 1 no code names, ``_``, ``\\`` or e-notation in what a reader sees;
+Rules (issue 25): 1 no code names, ``_``, ``\\`` or e-notation in what a reader sees, and
+no hyphen for a minus sign in a figure's numbers (:func:`hyphen_minus_defects`);
 2 captions compile and render; 3 tables fit the page; 4 every part of a split table
 identifies its rows; 5 one decimal count per column, at most the declared digits;
 6 one type size (>= 7 pt), the preset's widths, everything inside the figure, legends
@@ -57,6 +58,23 @@ def reader_text_defects(text: str, what: str) -> list[str]:
             i = text.index(ch)
             out.append(f"{what}: {ch!r} in {text[max(0, i - 25):i + 25]!r}")
     return out
+
+
+#: A hyphen-minus that is a number's sign: before a digit (or ``.5``) and after no word
+#: character, dot or closing bracket, so that ``R1-R4``, ``1-2`` and ``10 -> 6`` pass.
+HYPHEN_MINUS = re.compile(r"(?<![\w.)\]])-(?=\.?\d)")
+
+
+def hyphen_minus_defects(text: str, what: str) -> list[str]:
+    """Rule 1: a negative number in a figure's text outside math is set with the minus
+    sign U+2212 (:func:`workbench.notation.number`), never a hyphen ("SL -4.43"): math
+    (``$-4.43$``) and matplotlib's tick labels set one themselves.  ``text``: a text
+    artist's string (math between ``$`` skipped) or a figure PDF's text."""
+    parts = str(text).split("$")
+    if len(parts) % 2 == 0:
+        parts = [str(text)]
+    return [f"{what}: a hyphen for a minus sign in {p[max(0, m.start() - 20):m.end() + 8]!r}"
+            for i, p in enumerate(parts) if not i % 2 for m in HYPHEN_MINUS.finditer(p)]
 
 
 def spaced_code_names(text: str, what: str) -> list[str]:
@@ -196,6 +214,7 @@ def _review_figure(fig, name: str, widths) -> dict[int, list[str]]:
     for t in texts:
         bad[1] += reader_text_defects(_shown(t.get_text()), f"{name} text")
         bad[1] += spaced_code_names(t.get_text(), f"{name} text")
+        bad[1] += hyphen_minus_defects(t.get_text(), f"{name} text")
         bb = t.get_window_extent(renderer)
         if bb.x0 < -1 or bb.y0 < -1 or bb.x1 > W + 1 or bb.y1 > H + 1:
             bad[6].append(f"{name}: text {t.get_text()!r} outside the figure")
@@ -638,7 +657,7 @@ def review_folder_figures(folder: Path, figures: dict | None) -> dict[int, list[
             name, captions.get(name, ""), fig)
     for pdf in sorted(folder.glob("*.pdf")):
         text = pdf_text(pdf)
-        bad[1] += reader_text_defects(text, pdf.name)
+        bad[1] += reader_text_defects(text, pdf.name) + hyphen_minus_defects(text, pdf.name)
         if pdf.stem in captions:
             bad[8] += caption_point_defects(pdf.stem, captions[pdf.stem], text)
     bad[2] += caption_defects(captions, folder / ".captions")

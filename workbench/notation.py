@@ -352,6 +352,30 @@ def display_text(text: str) -> str:
                     for i, p in enumerate(parts))
 
 
+#: The minus sign (U+2212) a reader sees in a number; a hyphen is not one.
+MINUS = "\N{MINUS SIGN}"
+
+
+def number(value: float, spec: str = ".4g") -> str:
+    """Format a number for text set outside math (a figure's label, a legend entry).
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    spec : str
+        A format specification (:func:`format`), e.g. ``".4g"``, ``".6g"``, ``".4f"``.
+
+    Returns
+    -------
+    str
+        ``format(value, spec)`` with its minus signs as :data:`MINUS`, as matplotlib
+        sets its tick labels and as math (``$-1$``) is set: ``number(-4.43017)`` is
+        ``"−4.43"``.
+    """
+    return format(value, spec).replace("-", MINUS)
+
+
 _SCI = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)[eE]([+-]?\d+)(?![\w.])")
 
 

@@ -21,6 +21,7 @@ import matplotlib
 from cycler import cycler
 
 from .core import bad
+from .notation import number
 
 #: Okabe & Ito's colour-blind-safe palette (blue, vermilion, green, purple, orange, sky
 #: blue, black); every curve also gets its own line style, so none is told apart by
@@ -751,9 +752,9 @@ def _special_items(branch, xs, ys, ax, labels: str) -> list:
             continue
         mark_point(ax, xs[sp.index], ys[sp.index], kind, "")
         if labels != "marks":
-            value = f"{sp.parameter:.6g}".replace("-", "\N{MINUS SIGN}")
             items.append((xs[sp.index], ys[sp.index],
-                          f"{_point_name(sp)} {_axis_label(branch.parameter)} = {value}"))
+                          f"{_point_name(sp)} {_axis_label(branch.parameter)} = "
+                          f"{number(sp.parameter, '.6g')}"))
     return items
 
 
