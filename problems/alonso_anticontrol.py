@@ -10,6 +10,25 @@ The cycle branch is continued from there to k1 = -10 (collocation), and the ampl
 (k1, k2) = (-10, 0.1) is compared with the paper (~2.58 rad) and the errata (~2.568 rad),
 with a simulation overlay (Fig. 10 analog).
 
+The rolling friction sigma_a1 |cos q1| q3 of (9) has a kink at q1 = +-pi/2: the vector
+field is continuous there, its Jacobian jumps.  The cycles beyond q1^max = pi/2 (k1
+below about -5.7) cross it four times a period, and where a crossing falls inside a mesh
+interval the collocation's Gauss points see the Jacobian on one side or the other: the
+orbit keeps its accuracy (it re-integrates to ~1e-6 rad), its multipliers do not.  The
+trivial multiplier, 1 in exact arithmetic, reads 0.99811 at k1 = -10 (the summary's
+``floquet_multipliers``); along the branch (40 intervals) it is off by less than 1e-8
+below pi/2 (9e-8 next to the Hopf point, where a second multiplier tends to 1) and by
+1e-5..3.8e-3 beyond (the branch table's note gives this run's).  Measured at k1 = -10 on
+uniform meshes of 60, 120, 240 and 480 intervals: |mu_1 - 1| = 3.4e-3, 3.1e-3, 1.9e-4,
+3.4e-4, falling about as h, with a constant that depends on where the kinks fall, not
+as the method's order; a shooting with CVODES (tolerance 1e-12) over the same orbit gives
+mu_1 = 0.9999997, mu_2 = 0.72061 (collocation: 0.72197) and mu_3 = 0.0049796.  The
+stability is not in doubt.  The model stays as the paper states it; what restores the
+order is a mesh cut at the crossings, which the hybrid form below does (a segment ends
+at cos q1 = 0: at k1 = -10 with exact compensation and no Coulomb term its trivial
+multiplier is 1 to 3e-10, tests/test_alonso_hybrid.py), and doing so for (9) would
+change its branch's numbers, so its multipliers are left as they are, with this note.
+
 Beside it, the same loop on the plant with its friction and dead zone: the true dead zone
 (5) (v+ = 31.8, v- = 30.4) behind the compensation (7)-(8) with the nominal v_dz = 31
 of Sect. 5.1 (a residual dead zone and a jump at u = 0) and the Coulomb term sigma_c2
@@ -30,7 +49,7 @@ import workbench as wb
 from workbench import Column, Parameter, complex_pairs
 from workbench.branch_table import drawn_styles
 from workbench.models import alonso
-from workbench.notation import number
+from workbench.notation import number, sci_math
 from workbench.papers.alonso import hybrid_branch as HB
 from workbench.problem import ProblemResult, ProblemRun, paper_close
 
@@ -261,13 +280,40 @@ def _tabulate(run: ProblemRun, c: SimpleNamespace) -> None:
                    [Column("k1", "s", ".6g"), Column("period", "s", ".6f", tex="period $T$"),
                     Column("max q1", "rad", ".6f", tex=r"$q_1^{\max}$"),
                     Column("max q4", "rad/s", ".5g", tex=r"$q_4^{\max}$"),
-                    Column("stable"), Column("special")])
+                    Column("stable"), Column("special")], notes=_kink_note(c))
     c.rows = []
     for r in c.br.rows:
         bt.add(r["k1"], r["period"], r["q1_max"], r["q4_max"], r["stable"],
                r.get("special", ""))
         c.rows.append({"k1": r["k1"], "period": r["period"], "amplitude_rad": r["q1_max"],
                        "stable": r["stable"], "special": r.get("special", "")})
+
+
+def _kink_note(c: SimpleNamespace) -> str:
+    """The branch table's note: where the |cos q1| kink costs the multipliers their
+    accuracy (module notes), with this run's trivial-multiplier errors."""
+    note = ("stable: by the Floquet multipliers of the collocation, whose trivial one is 1 "
+            "in exact arithmetic.")
+    rows = [r for r in c.br.rows if r.get("trivial_error") is not None]
+    above = [r for r in rows if r["q1_max"] > np.pi / 2]
+    below = [r for r in rows if r["q1_max"] <= np.pi / 2]
+    if not above:
+        return note
+    worst = [max(rs, key=lambda r: r["trivial_error"]) for rs in (above, below) if rs]
+    err = [sci_math(f"{r['trivial_error']:.1e}") for r in worst]
+    mu = c.orb.multipliers[np.argmin(np.abs(c.orb.multipliers - 1))].real
+    return note + (
+        r" The cycles with $q_1^{\max} > \pi/2$ (here $k_1$ from "
+        f"{number(above[0]['k1'], '.3g')} to {number(above[-1]['k1'], '.3g')}) cross the "
+        r"kink of $|\cos q_1|$ in the rolling friction, where the Jacobian jumps (the "
+        "vector field does not): inside a mesh interval that costs the multipliers the "
+        f"collocation's order, not the orbit, and the trivial one is off 1 by up to {err[0]}"
+        + (rf" against {err[1]} below $\pi/2$ (the largest at $k_1$ = "
+           f"{number(worst[1]['k1'], '.3g')})" if len(err) > 1 else "")
+        + f"; at $k_1$ = {number(c.k1_end, 'g')} the refined orbit's reads {mu:.5f}. "
+        "The non-trivial ones are off by as much (module notes); the multi-segment "
+        r"collocation of the nonsmooth branch ends a segment at $\cos q_1 = 0$ and keeps "
+        "its order.")
 
 
 def _tabulate_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:

@@ -77,3 +77,58 @@ def test_onset_of_sliding_located_and_confirmed_by_simulation():
     assert nb.rows[-1]["k1"] < slide[0]["k1"] and nb.rows[-1]["sliding_test"] > 0
     assert all(r["sim_same_sequence"] and r["sim_switch_time_error"] < 1e-8
                for r in nb.rows if "sim_same_sequence" in r)
+
+
+def test_the_smooth_multipliers_lose_accuracy_at_the_kink_and_only_there():
+    """The branch table's note (problems/alonso_anticontrol.py, module notes): the
+    smooth collocation's trivial multiplier is off 1 by far more than its tolerance on a
+    cycle that crosses the |cos q1| kink (q1^max > pi/2, k1 = -10) and not on one that
+    stays inside (k1 = -5), while two references over the same orbit give 1: a CVODES
+    shooting of model (9) and the multi-segment collocation cut at cos q1 = 0."""
+    from workbench.shooting import (
+        Section,
+        ShootingOptions,
+        crossings,
+        guess_from_trajectory,
+        poincare_orbit,
+    )
+
+    full = alonso.anticontrol()
+    model = full.restrict(("q1", "q3", "q4"))
+    exact = values(vdz_plus=31.0, vdz_minus=31.0, sigma_c2_rho=0.0)
+    up = Section(normal=(1.0, 0.0, 0.0), offset=0.0, direction=1)
+
+    def smooth(k1):
+        """The cycle of (9) on 60 uniform intervals, from a simulation's last period."""
+        v = model.subset(dict(exact, k1=k1))
+        sim = wb.simulate(full, [1.0, 0.0, 0.0, 0.0], np.arange(0.0, 150.0, 2e-3),
+                          full.subset(dict(exact, k1=k1)),
+                          options=wb.SimOptions(rtol=1e-10, atol=1e-12))
+        x = sim.x[:, [0, 2, 3]]
+        tc, _xc = crossings(sim.t, x, up)
+        keep = (sim.t >= tc[-2]) & (sim.t <= tc[-1])
+        sm = wb.solve_orbit(model, (sim.t[keep] - tc[-2], x[keep], tc[-1] - tc[-2]), v,
+                            options=wb.CollocationOptions(ntst=60, degree=4, adapt=0))
+        assert sm.success, sm.message
+        return v, sm
+
+    v, sm = smooth(-10.0)
+    assert sm.extreme(0)[1] > np.pi / 2
+    # measured 2.7e-3 (3.4e-3 from another guess: where the kinks fall in the mesh, module
+    # notes); 1e-5 is 10^9 times the error of the cycle inside the kink (1.5e-14, below)
+    assert sm.trivial_error > 1e-5
+    x0, _T = guess_from_trajectory(*sm.sample(np.linspace(0.0, 2.0, 801)), up)
+    sh = poincare_orbit(model, x0, sm.period, v, up,
+                        options=ShootingOptions(integrator_tol=1e-12))
+    assert sh.status == "success", sh.message
+    assert sh.trivial_error < 1e-6                                  # measured 9.3e-8
+    hy = HB.start_orbit(exact, [-1.0, -9.0, 50.0], t_transient=4.0)  # cut at cos q1 = 0
+    assert hy.status == "success" and hy.trivial_error < 1e-9      # measured 3.1e-10
+    assert abs(hy.period - sh.period) < 1e-6                        # measured 3.7e-10
+    # the non-trivial multipliers: the references agree, the smooth collocation is off by
+    # about as much as its trivial one (measured 1.9e-3 against 2.7e-3)
+    mu_sh = np.sort(np.abs(sh.multipliers))[1]
+    assert abs(mu_sh - abs(hy.nontrivial[0])) < 1e-5                # measured 6.7e-8
+    assert abs(np.sort(np.abs(sm.multipliers))[1] - mu_sh) < 10 * sm.trivial_error
+    _v, inside = smooth(-5.0)
+    assert inside.extreme(0)[1] < np.pi / 2 and inside.trivial_error < 1e-9

@@ -18,6 +18,11 @@ with the asymmetric dead-zone map (5) in command units: f(v) = v+ for v > v+, v 
 (7)-(8) compensation v = u + v+ (u > 0), u - v- (u < 0); (9) the compensated model.
 The anticontrol feedback of Sect. 5.3 is u = k1 q3 + k2 q3^3.
 
+|cos q1| has a kink at q1 = +-pi/2 (the vector field is continuous there, its Jacobian
+jumps): collocation of a cycle that crosses it keeps the orbit's accuracy but not its
+multipliers' (problems/alonso_anticontrol.py, module notes); the hybrid form
+(:mod:`.hybrid_branch`) ends a segment at cos q1 = 0 instead.
+
 Defaults: Table 1 (p1 = 26.0950, p2 = 0.0106, p3 = 0.0286, rho = 247.24, sa1 = 0.0030,
 sb1 = 0.0005, sv1 = 0.01).  The dead zone is v+- ~ 31 (Sect. 5.1); the truth used for the
 synthetic experiments is asymmetric (``vdz_plus`` = 31.8, ``vdz_minus`` = 30.4).
