@@ -15,7 +15,10 @@ analysis, :meth:`workbench.analysis.AnalysisResult.summary`), :func:`branch_tabl
 :func:`select_rows` and :func:`special_rows` give a curve's rows and points in chosen
 columns (the two-parameter curves of a problem's summary), checked against the kind's
 :func:`schema` when it is given (a Hopf curve: ``hopf_curve``; a fold or branch-point
-curve of cycles: ``cycle_curve``).
+curve of cycles: ``cycle_curve``).  :func:`stability_runs` splits a branch into its
+stable and unstable runs as the figures draw them
+(:func:`workbench.plotting.plot_segments`), and :func:`drawn_styles` names the styles
+drawn, for a caption built without drawing.
 """
 
 from __future__ import annotations
