@@ -46,10 +46,8 @@ from types import SimpleNamespace
 import numpy as np
 
 import workbench as wb
-from workbench import Column, Parameter, complex_pairs
-from workbench.branch_table import drawn_styles
+from workbench import Column, Parameter, complex_pairs, drawn_styles, format_number
 from workbench.models import alonso
-from workbench.notation import number, sci_math
 from workbench.papers.alonso import hybrid_branch as HB
 from workbench.problem import ProblemResult, ProblemRun, paper_close
 
@@ -300,17 +298,18 @@ def _kink_note(c: SimpleNamespace) -> str:
     if not above:
         return note
     worst = [max(rs, key=lambda r: r["trivial_error"]) for rs in (above, below) if rs]
-    err = [sci_math(f"{r['trivial_error']:.1e}") for r in worst]
+    err = [f"{r['trivial_error']:.1e}" for r in worst]     # set as math by the table
     mu = c.orb.multipliers[np.argmin(np.abs(c.orb.multipliers - 1))].real
     return note + (
         r" The cycles with $q_1^{\max} > \pi/2$ (here $k_1$ from "
-        f"{number(above[0]['k1'], '.3g')} to {number(above[-1]['k1'], '.3g')}) cross the "
+        f"{format_number(above[0]['k1'], '.3g')} to "
+        f"{format_number(above[-1]['k1'], '.3g')}) cross the "
         r"kink of $|\cos q_1|$ in the rolling friction, where the Jacobian jumps (the "
         "vector field does not): inside a mesh interval that costs the multipliers the "
         f"collocation's order, not the orbit, and the trivial one is off 1 by up to {err[0]}"
         + (rf" against {err[1]} below $\pi/2$ (the largest at $k_1$ = "
-           f"{number(worst[1]['k1'], '.3g')})" if len(err) > 1 else "")
-        + f"; at $k_1$ = {number(c.k1_end, 'g')} the refined orbit's reads {mu:.5f}. "
+           f"{format_number(worst[1]['k1'], '.3g')})" if len(err) > 1 else "")
+        + f"; at $k_1$ = {format_number(c.k1_end, 'g')} the refined orbit's reads {mu:.5f}. "
         "The non-trivial ones are off by as much (module notes); the multi-segment "
         r"collocation of the nonsmooth branch ends a segment at $\cos q_1 = 0$ and keeps "
         "its order.")
@@ -382,7 +381,7 @@ def _branch(br, h, eq):
     k1 = [r["k1"] for r in br.rows]
     plot_segments(ax[0, 0], k1, [r["q1_max"] for r in br.rows], [r["stable"] for r in br.rows],
                   "cycles")
-    mark_point(ax[0, 0], h.value, 0.0, "HB", f"HB $k_1$ = {number(h.value, '.4f')}")
+    mark_point(ax[0, 0], h.value, 0.0, "HB", f"HB $k_1$ = {format_number(h.value, '.4f')}")
     ax[0, 0].axhline(np.pi / 2, color="0.4", lw=0.6, ls=":",
                      label=r"$q_1 = \pi/2$ (pendulum horizontal)")
     ax[0, 0].set_xlabel("$k_1$ (s)")
@@ -436,7 +435,8 @@ def _nonsmooth_figure(c):
         a.set_xlabel("$k_1$ (s)")
     sl = [s_ for s_ in c.nb.special_points if s_["kind"] == "SLIDING" and "period" in s_]
     if sl:
-        ax[0, 0].annotate(f"SL {number(sl[0]['k1'])}", (sl[0]["k1"], sl[0]["amplitude_rad"]),
+        ax[0, 0].annotate(f"SL {format_number(sl[0]['k1'])}",
+                          (sl[0]["k1"], sl[0]["amplitude_rad"]),
                           textcoords="offset points", xytext=(4, -10), fontsize=7)
     ax[0, 0].set_ylabel(r"$q_1^{\max}$ (rad)")
     ax[0, 0].set_title("(a) amplitude")
@@ -453,8 +453,8 @@ def _overlay(run, orb):
     ax[0, 0].plot(run.t, run.x[:, 0], lw=0.7, label="simulation of (9)")
     lo, hi = orb.extreme(0)
     ax[0, 0].axhline(hi, color="k", ls="--", lw=0.8,
-                     label=f"extremes of the cycle ({number(lo, '.4f')}, "
-                           f"{number(hi, '.4f')} rad)")
+                     label=f"extremes of the cycle ({format_number(lo, '.4f')}, "
+                           f"{format_number(hi, '.4f')} rad)")
     ax[0, 0].axhline(lo, color="k", ls="--", lw=0.8)
     ax[0, 0].set_xlabel("$t$ [s]")
     ax[0, 0].set_ylabel("$q_1$ [rad]")

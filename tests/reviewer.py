@@ -67,7 +67,7 @@ HYPHEN_MINUS = re.compile(r"(?<![\w.)\]])-(?=\.?\d)")
 
 def hyphen_minus_defects(text: str, what: str) -> list[str]:
     """Rule 1: a negative number in a figure's text outside math is set with the minus
-    sign U+2212 (:func:`workbench.notation.number`), never a hyphen ("SL -4.43"): math
+    sign U+2212 (:func:`workbench.format_number`), never a hyphen ("SL -4.43"): math
     (``$-4.43$``) and matplotlib's tick labels set one themselves.  ``text``: a text
     artist's string (math between ``$`` skipped) or a figure PDF's text."""
     parts = str(text).split("$")

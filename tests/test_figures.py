@@ -263,16 +263,17 @@ def test_plot_segments_returns_the_styles_it_drew():
 
 def test_a_hyphen_is_no_minus_sign_in_a_figure():
     """Rule 1: "SL -4.43" (alonso-anticontrol's sliding label) is a hyphen before a
-    number; notation.number sets the minus sign, as the tick labels and math do."""
+    number; format_number sets the minus sign, as the tick labels and math do."""
     from reviewer import hyphen_minus_defects
 
-    from workbench.notation import MINUS, number
+    from workbench import format_number
+    from workbench.notation import MINUS
 
-    assert number(-4.43017) == MINUS + "4.43" and number(0.5, ".2f") == "0.50"
+    assert format_number(-4.43017) == MINUS + "4.43" and format_number(0.5, ".2f") == "0.50"
     for bad in ("SL -4.43", "HB $k_1$ = -0.9447", "extremes (-2.5679, 2.5679 rad)",
                 "-.5 at the start", "k = [-1, 1]"):
         assert hyphen_minus_defects(bad, "f"), bad
-    for ok in (f"SL {number(-4.43017)}", "$k_1 = -0.9447$", "R1-R4", "1-2 Hz",
+    for ok in (f"SL {format_number(-4.43017)}", "$k_1 = -0.9447$", "R1-R4", "1-2 Hz",
                "10 -> 6 segments", "two-relay", "q1-q4", "(a)-(b)"):
         assert not hyphen_minus_defects(ok, "f"), ok
     # on a drawn figure: the label as text and its PDF text
@@ -281,7 +282,7 @@ def test_a_hyphen_is_no_minus_sign_in_a_figure():
     ax[0, 0].annotate("SL -4.43", (-4.43, 0.1))
     bad = review_figure(fig, "f").get(1, [])
     assert any("hyphen" in m and "SL -4.43" in m for m in bad), bad
-    ax[0, 0].texts[0].set_text(f"SL {number(-4.43)}")
+    ax[0, 0].texts[0].set_text(f"SL {format_number(-4.43)}")
     assert not [m for m in review_figure(fig, "f").get(1, []) if "hyphen" in m]
 
 

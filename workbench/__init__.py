@@ -49,6 +49,8 @@ The public API (imported lazily, so ``import workbench`` is cheap)::
     branch_schema, select_rows, special_rows   a branch kind's columns; chosen columns
                                            of its rows and special points
     figure, mark_point, plot_segments, ... the figure style (matplotlib on first use)
+    drawn_styles, format_number            the styles a branch is drawn with (for its
+                                           caption); a number with a true minus sign
 
 See ``examples/`` for a model file and the README for the command line.
 """
@@ -111,6 +113,7 @@ _API = {
     "Column": "workbench.report", "figure": "workbench.plotting",
     "branch_schema": "workbench.branch_table:schema",
     "select_rows": "workbench.branch_table", "special_rows": "workbench.branch_table",
+    "drawn_styles": "workbench.branch_table", "format_number": "workbench.notation",
     "mark_point": "workbench.plotting", "plot_segments": "workbench.plotting",
     "place_labels": "workbench.plotting", "figure_legend": "workbench.plotting",
     "plot_fit": "workbench.plotting", "PALETTE": "workbench.plotting",

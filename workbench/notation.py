@@ -356,7 +356,7 @@ def display_text(text: str) -> str:
 MINUS = "\N{MINUS SIGN}"
 
 
-def number(value: float, spec: str = ".4g") -> str:
+def format_number(value: float, spec: str = ".4g") -> str:
     """Format a number for text set outside math (a figure's label, a legend entry).
 
     Parameters
@@ -370,7 +370,7 @@ def number(value: float, spec: str = ".4g") -> str:
     -------
     str
         ``format(value, spec)`` with its minus signs as :data:`MINUS`, as matplotlib
-        sets its tick labels and as math (``$-1$``) is set: ``number(-4.43017)`` is
+        sets its tick labels and as math (``$-1$``) is set: ``format_number(-4.43017)`` is
         ``"−4.43"``.
     """
     return format(value, spec).replace("-", MINUS)

@@ -21,7 +21,7 @@ import matplotlib
 from cycler import cycler
 
 from .core import bad
-from .notation import number
+from .notation import format_number
 
 #: Okabe & Ito's colour-blind-safe palette (blue, vermilion, green, purple, orange, sky
 #: blue, black); every curve also gets its own line style, so none is told apart by
@@ -754,7 +754,7 @@ def _special_items(branch, xs, ys, ax, labels: str) -> list:
         if labels != "marks":
             items.append((xs[sp.index], ys[sp.index],
                           f"{_point_name(sp)} {_axis_label(branch.parameter)} = "
-                          f"{number(sp.parameter, '.6g')}"))
+                          f"{format_number(sp.parameter, '.6g')}"))
     return items
 
 
