@@ -383,6 +383,107 @@ def test_coulomb_builder_closed_form_orbit():
     assert not o.sliding
 
 
+# --------------------------------------------- sliding (Filippov): a stick-slip oscillator
+def belt_oscillator(F=1.0, v0=0.5, gamma=0.1):
+    """A mass on a spring, dragged by a belt at speed v0 through Coulomb friction:
+    x'' + x = F sgn(v0 - x') + gamma (x' - v0), relative velocity v0 - x'.
+
+    The friction sgn(vr) (F - gamma |vr|) decreases with the relative speed (the
+    Stribeck effect, Leine et al. 1998) and has the same static and kinetic level F at
+    vr = 0.  Surface h = x' - v0; modes ``"v-"`` (x' < v0, force +F) and ``"v+"``."""
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 3)
+    return H.coulomb_friction("belt", x, p, ["x", "v"], ["F", "v0", "gamma"],
+                              {"F": F, "v0": v0, "gamma": gamma},
+                              lambda f: ca.vertcat(x[1], -x[0] + f + p[2] * (x[1] - p[1])),
+                              x[1] - p[1], p[0])
+
+
+def stick_slip_closed_form(F, v0, gamma):
+    """The stick-slip orbit of :func:`belt_oscillator`.
+
+    Stick: on h = 0 both fields point into the surface (h_x f- = F - x > 0, h_x f+ =
+    -F - x < 0) for |x| < F; Filippov's a = (F - x) / (2 F) gives x' = v0, v' = 0: the
+    mass rides on the belt until the spring force reaches the static level, x = F
+    (a = 0, the exit into "v-").  Slip from (F, v0) in "v-": with xi = x - x_e,
+    x_e = F - gamma v0, xi'' - gamma xi' + xi = 0, so that xi = e^{s t} (A cos w t +
+    B sin w t), s = gamma / 2, w = sqrt(1 - s^2), A = xi(0) = gamma v0, B = (v0 - s A) / w
+    (xi'(0) = v0).  The velocity first falls (v'' = -v0 at t = 0: the exit is tangential)
+    and returns to v0 at the first root t1 in (pi / w, 2 pi / w) of xi'(t1) = v0 (the
+    spiral grows, so the return is transversal), at x1 = x_e + xi(t1), |x1| < F: it
+    sticks again.  Stick time t_s = (F - x1) / v0, period T = t1 + t_s.  Entry into
+    sliding loses the direction across the surface (h_x S = 0): with the trivial one, the
+    multipliers are exactly 1 and 0 (two states).  (With gamma = 0 the slip is the
+    circle of radius v0 about (F, 0), which returns to the belt speed tangentially at
+    x = F: stick time 0 and a continuum of orbits inside; gamma > 0 makes the stick-slip
+    orbit isolated.)  Returns (t1, t_s, T, x1)."""
+    from scipy.optimize import brentq
+
+    s = gamma / 2
+    w = np.sqrt(1 - s * s)
+    A = gamma * v0
+    B = (v0 - s * A) / w
+
+    def xi(t):
+        return np.exp(s * t) * (A * np.cos(w * t) + B * np.sin(w * t))
+
+    def v(t):
+        return np.exp(s * t) * ((s * A + w * B) * np.cos(w * t) + (s * B - w * A)
+                                * np.sin(w * t))
+
+    t1 = brentq(lambda t: v(t) - v0, np.pi / w, 2 * np.pi / w, xtol=1e-15, rtol=1e-15)
+    x1 = F - gamma * v0 + xi(t1)
+    ts = (F - x1) / v0
+    return t1, ts, t1 + ts, x1
+
+
+def test_stick_slip_orbit_against_its_closed_form():
+    F, v0, gamma = 1.0, 0.5, 0.1
+    t1, ts, T, x1 = stick_slip_closed_form(F, v0, gamma)
+    assert abs(x1) < F
+    m = belt_oscillator(F, v0, gamma)
+    # found by an event-driven simulation that follows the sliding motion
+    o = H.orbit_from_simulation(m, [0.0, 0.0], "v-", t_transient=40.0)
+    assert o.status == "success", o.message
+    sm = "slide v (v- | v+)"
+    assert [(tr.source, tr.surface, tr.target) for tr in o.sequence] == [
+        (sm, sm + ".exit-", "v-"), ("v-", "v", sm)]
+    assert abs(o.period - T) < 1e-10
+    assert abs(o.durations[0] - ts) < 1e-10 and abs(o.durations[1] - t1) < 1e-10
+    _t, X = o.states()
+    assert np.max(np.abs(X[:o.segments.nodes, 1] - v0)) < 1e-12   # sticks: x' = v0
+    assert abs(o.switches[1]["x_minus"][0] - x1) < 1e-10
+    mu = np.sort(np.abs(o.multipliers))
+    assert mu[0] < 1e-10 and abs(mu[1] - 1) < 1e-10
+    # entry into sliding: h_x S = 0 (di Bernardo et al. 2008, (2.57)); exit: S = I
+    assert np.max(np.abs(np.array([0.0, 1.0]) @ o.switches[1]["saltation"])) < 1e-14
+    assert np.max(np.abs(o.switches[0]["saltation"] - np.eye(2))) < 1e-12
+    # the event-driven simulation with sliding, over three periods
+    chk = H.recheck(o, periods=3)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8, chk
+    assert chk["period_error"] < 1e-8
+    # from elsewhere: the simulation sticks, slips and lands on the same orbit
+    sim = H.simulate(m, [-0.5, 0.5], "v-", t_final=5 * T, sliding=True)
+    assert sim.status == "success", sim.message
+    stick = [e for e in sim.events if e["target"] == sm]
+    assert len(stick) >= 4 and abs(stick[-1]["x_minus"][0] - x1) < 1e-10
+    assert abs((stick[-1]["t"] - stick[-2]["t"]) - T) < 1e-10
+    # without ``sliding`` the run stops where the sticking starts (as before)
+    assert H.simulate(m, [0.0, 0.0], "v-", t_final=40.0).status == "zeno"
+
+
+def test_sliding_mode_bad_input():
+    m = belt_oscillator()
+    with pytest.raises(InputError, match="minus"):
+        m.sliding_mode("v", "nope", "v+")
+    with pytest.raises(InputError, match="surface"):
+        m.sliding_mode("v", "v+", "v-")          # plus and minus the wrong way round
+    o = H.orbit_from_simulation(m, [0.0, 0.0], "v-", t_transient=40.0)
+    with pytest.raises(InputError, match="switch"):
+        H.insert_sliding(o, 0)                   # the exit from sliding, not a crossing
+    with pytest.raises(InputError, match="switch"):
+        H.insert_sliding(o, 5)
+
+
 # ------------------------------------------- events along a branch: a forced impact oscillator
 FORCED = {"omega": 2.5, "zeta": 0.05, "r": 0.8, "sigma": -0.1, "kappa": 1.0}
 

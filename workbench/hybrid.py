@@ -43,6 +43,23 @@ eq. (2.47); Leine & Nijmeijer 2004)
 
 One multiplier is 1 (the flow direction); the others decide orbital stability.
 
+Sliding segments (Filippov)
+---------------------------
+Where both vector fields point into a surface h_s = 0 that two modes m- (h < 0) and m+
+cross into each other, the motion slides on it with Filippov's convex field
+f_s = (1 - a) f- + a f+, a = h_x f- / (h_x (f- - f+)) (Filippov 1988; di Bernardo et
+al. 2008, Sect. 2.3; on q4 = 0 with Coulomb friction: sticking).  A sliding mode
+(:meth:`HybridModel.sliding_mode`) is an ordinary mode of the model with that field and
+two exit surfaces, h_x f- (a = 0, into m-) and h_x f+ (a = 1, into m+), so that a
+sliding segment is collocated, evented and continued like the others; h is a first
+integral of f_s (h_x f_s = 0), so that it stays on the surface.  Its saltation matrices
+come out of the formula above: at the entry S = I + (f_s - f-) h_x / (h_x f-), with
+h_x S = 0 (di Bernardo et al. 2008, (2.57)): the monodromy matrix has a zero multiplier;
+at the exit f_s = f- (or f+) and S = I.  :func:`simulate` follows sliding motions with
+``sliding``; at a located SLIDING point :func:`continue_through_sliding` inserts a
+sliding segment of zero length (:func:`insert_sliding`, the grazing-sliding
+transition) and continues on the new sequence.
+
 Events along a branch
 ---------------------
 Recorded per orbit, as test functions of the driver: ``GRAZING`` (the smallest interior
@@ -76,7 +93,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .continuation import BranchProblem
-from .core import Options, Result, Status, bad
+from .core import InputError, Options, Result, Status, bad
 from .floquet import floquet, nontrivial
 from .newton import ChordSolve, newton
 
@@ -138,17 +155,20 @@ class HybridModel:
         if missing:
             raise bad("values", sorted(values), "a value for " + ", ".join(missing))
         self.values = {k: float(values[k]) for k in self.parameters}
-        self.modes = tuple(fields)
-        self.f = {m: ca.Function(f"f_{i}", [x, p], [ca.vec(e)]) for i, (m, e) in
-                  enumerate(fields.items())}
-        self.fx = {m: ca.Function(f"fx_{i}", [x, p], [ca.jacobian(ca.vec(e), x)])
-                   for i, (m, e) in enumerate(fields.items())}
-        self.h = {s: ca.Function(f"h_{i}", [x, p], [e]) for i, (s, e) in
-                  enumerate(surfaces.items())}
-        self.hx = {s: ca.Function(f"hx_{i}", [x, p], [ca.jacobian(e, x)]) for i, (s, e) in
-                   enumerate(surfaces.items())}
+        self.modes: tuple[str, ...] = ()
+        self.f: dict[str, ca.Function] = {}
+        self.fx: dict[str, ca.Function] = {}
+        self.h: dict[str, ca.Function] = {}
+        self.hx: dict[str, ca.Function] = {}
+        self._fexpr: dict[str, ca.SX] = {}
+        self._hexpr: dict[str, ca.SX] = {}
+        for m, e in fields.items():
+            self._add_mode(m, e)
+        for s, e in surfaces.items():
+            self._add_surface(s, e)
         self.transitions: dict[tuple[str, str], Transition] = {}
-        self.R, self.Rx = {}, {}
+        self.R: dict[tuple[str, str], ca.Function] = {}
+        self.Rx: dict[tuple[str, str], ca.Function] = {}
         for i, tr in enumerate(transitions):
             for key, what in ((tr.source, "mode"), (tr.target, "mode"), (tr.surface,
                                                                          "surface")):
@@ -157,11 +177,113 @@ class HybridModel:
                     raise bad(f"transitions[{i}].{what}", key, "one of " + ", ".join(pool))
             if tr.direction not in (-1, 1):
                 raise bad(f"transitions[{i}].direction", tr.direction, "-1 or +1")
-            self.transitions[(tr.source, tr.surface)] = tr
-            r = x if tr.reset is None else ca.vec(tr.reset)
-            self.R[(tr.source, tr.surface)] = ca.Function(f"R_{i}", [x, p], [r])
-            self.Rx[(tr.source, tr.surface)] = ca.Function(f"Rx_{i}", [x, p],
-                                                           [ca.jacobian(r, x)])
+            self._add_transition(tr)
+        #: the sliding modes made so far (:meth:`sliding_mode`): surface, minus, plus
+        self.sliding: dict[str, dict] = {}
+        #: the entries into sliding, (source, surface, sliding mode) -> Transition
+        self.entries: dict[tuple[str, str, str], Transition] = {}
+
+    def _add_mode(self, m: str, e: ca.SX) -> None:
+        i = len(self.modes)
+        self.modes = self.modes + (m,)
+        self._fexpr[m] = ca.vec(e)
+        self.f[m] = ca.Function(f"f_{i}", [self.x, self.p], [ca.vec(e)])
+        self.fx[m] = ca.Function(f"fx_{i}", [self.x, self.p],
+                                 [ca.jacobian(ca.vec(e), self.x)])
+
+    def _add_surface(self, s: str, e: ca.SX) -> None:
+        i = len(self.h)
+        self._hexpr[s] = e
+        self.h[s] = ca.Function(f"h_{i}", [self.x, self.p], [e])
+        self.hx[s] = ca.Function(f"hx_{i}", [self.x, self.p], [ca.jacobian(e, self.x)])
+
+    def _add_transition(self, tr: Transition) -> None:
+        i = len(self.transitions)
+        self.transitions[(tr.source, tr.surface)] = tr
+        r = self.x if tr.reset is None else ca.vec(tr.reset)
+        self.R[(tr.source, tr.surface)] = ca.Function(f"R_{i}", [self.x, self.p], [r])
+        self.Rx[(tr.source, tr.surface)] = ca.Function(f"Rx_{i}", [self.x, self.p],
+                                                       [ca.jacobian(r, self.x)])
+
+    def sliding_mode(self, surface: str, minus: str, plus: str) -> str:
+        """Return (and make, once) the sliding mode on ``surface`` between two modes.
+
+        Filippov's convex field (Filippov 1988; di Bernardo et al. 2008, Sect. 2.3) on
+        h = 0 between ``minus`` (the mode on the side h < 0) and ``plus`` (h > 0):
+
+            f_s = (1 - a) f- + a f+,    a = h_x f- / (h_x (f- - f+)),
+
+        so that h_x f_s = 0: h is a first integral of f_s and the flow stays on the
+        surface (for a surface q4 = 0 with Coulomb friction: sticking, q4 held at 0).
+        Attracting sliding has h_x f- > 0 > h_x f+ (a in (0, 1)); it ends where a leaves
+        [0, 1]: on the exit surface ``"<mode>.exit-"`` (h_x f-, falling through 0: a = 0,
+        into ``minus``) or ``"<mode>.exit+"`` (h_x f+, rising through 0: a = 1, into
+        ``plus``), with the identity reset (the saltation matrix there is the identity:
+        f_s = f- at a = 0).  Entries: the model's crossings of ``surface`` out of
+        ``plus`` and ``minus`` (identity resets), with the sliding mode as target
+        (:attr:`entries`); their saltation S = I + (f_s - f-) h_x / (h_x f-) has
+        h_x S = 0 (di Bernardo et al. 2008, eq. (2.57)): entry into sliding drops a
+        dimension, the monodromy matrix gains a zero multiplier.  The crossings of
+        another surface s2 by both modes in the same direction (the region of u, the
+        sign of cos q1) carry over: the sliding mode switches to the sliding mode between
+        the modes they lead to.
+        """
+        name = f"slide {surface} ({minus} | {plus})"
+        if name in self.sliding:
+            return name
+        for what, m in (("minus", minus), ("plus", plus)):
+            if m not in self._fexpr:
+                raise bad(what, m, "one of " + ", ".join(self.modes))
+        if surface not in self._hexpr:
+            raise bad("surface", surface, "one of " + ", ".join(self.h))
+        cross = {m: self.transitions.get((m, surface)) for m in (minus, plus)}
+        want = {minus: (plus, 1), plus: (minus, -1)}
+        for m, tr in cross.items():
+            if tr is None or (tr.target, tr.direction) != want[m] or tr.reset is not None:
+                raise bad("surface", surface, f"a surface that {minus!r} and {plus!r} cross "
+                          "into each other (identity reset)")
+        hx = ca.jacobian(self._hexpr[surface], self.x)
+        fm, fp = self._fexpr[minus], self._fexpr[plus]
+        nm, npl = ca.mtimes(hx, fm), ca.mtimes(hx, fp)
+        a = nm / (nm - npl)
+        self._add_mode(name, (1 - a) * fm + a * fp)
+        self._add_surface(f"{name}.exit-", nm)
+        self._add_surface(f"{name}.exit+", npl)
+        self.sliding[name] = {"surface": surface, "minus": minus, "plus": plus}
+        self._add_transition(Transition(name, f"{name}.exit-", minus, -1))
+        self._add_transition(Transition(name, f"{name}.exit+", plus, 1))
+        for m in cross:
+            self.entries[(m, surface, name)] = Transition(m, surface, name, want[m][1])
+        for (src, s2), tm in list(self.transitions.items()):
+            tp = self.transitions.get((plus, s2))
+            if src != minus or s2 == surface or tp is None or tm.direction != tp.direction \
+                    or tm.reset is not None or tp.reset is not None:
+                continue
+            try:
+                other = self.sliding_mode(surface, tm.target, tp.target)
+            except InputError:      # the modes there do not cross into each other
+                continue
+            self._add_transition(Transition(name, s2, other, tm.direction))
+        return name
+
+    def transition(self, source: str, surface: str, target: str) -> Transition:
+        """Return the transition (source, surface) -> target.
+
+        A crossing of the model or an entry into sliding (:meth:`sliding_mode`).
+        """
+        tr = self.transitions.get((source, surface))
+        if tr is not None and tr.target == target:
+            return tr
+        tr = self.entries.get((source, surface, target))
+        if tr is None:
+            raise bad("transition", (source, surface, target), "a transition of the model "
+                      "or an entry into one of its sliding modes")
+        return tr
+
+    def knows(self, tr: Transition) -> bool:
+        """Whether ``tr`` is a transition of the model or an entry into sliding."""
+        return self.transitions.get((tr.source, tr.surface)) == tr or \
+            self.entries.get((tr.source, tr.surface, tr.target)) == tr
 
     def __repr__(self) -> str:
         return (f"HybridModel({self.name!r}: {self.nx} states, modes {list(self.modes)}, "
@@ -268,8 +390,8 @@ def coulomb_friction(name: str, x: ca.SX, p: ca.SX, states: Sequence[str],
     """Build x' = rhs(F) with the Coulomb friction force F = -Fc sign(velocity).
 
     Modes ``"v+"`` (F = -Fc) and ``"v-"`` (F = +Fc), surface ``"v"``.  Sticking (velocity at 0
-    with |applied force| < Fc) is a sliding motion on ``"v"``: it is detected (the
-    SLIDING test), not followed.
+    with |applied force| < Fc) is a sliding motion on ``"v"``: the SLIDING test detects
+    its onset; the sliding mode (:meth:`HybridModel.sliding_mode`) follows it.
     """
     levels = {"v+": -Fc, "v-": Fc}
     trs = [Transition("v+", "v", "v-", -1), Transition("v-", "v", "v+", 1)]
@@ -316,8 +438,8 @@ class HybridSim(Result):
 
 def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | None = None,
              *, t_final: float = np.inf, max_events: int = 1000, rtol: float = 1e-12,
-             atol: float = 1e-14, method: str = "DOP853", max_step: float = np.inf
-             ) -> HybridSim:
+             atol: float = 1e-14, method: str = "DOP853", max_step: float = np.inf,
+             sliding: bool = False) -> HybridSim:
     """Integrate a hybrid model from (x0, mode), event by event.
 
     scipy's ``solve_ivp`` and its event location, switching mode (and applying the reset) at
@@ -334,6 +456,15 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
     1e-12 s ten times in a row or when a sliding motion starts (after a switch the new
     mode's field points straight back across the surface: both vector fields point into
     it); 'integrator_failed' when solve_ivp fails.
+
+    With ``sliding``, a sliding motion on a surface that two modes cross into each
+    other with identity resets is followed instead: the run continues in the sliding
+    mode (:meth:`HybridModel.sliding_mode`, Filippov's convex field, the event's
+    ``target``) until its exit event (a leaves [0, 1]) or a crossing of another surface;
+    only sliding on two surfaces at once (or after an impact) still ends as 'zeno'.
+    After the exit, the surface is left tangentially (h ~ t^2): its guard counts as on
+    the starting side while |h| < 1e-12 within 1e-3 (time units) of the exit, so that
+    the rounding of h near 0 gives no spurious crossing.
     """
     from scipy.integrate import solve_ivp
 
@@ -343,6 +474,7 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
         raise bad("x0", x.tolist(), f"{model.nx} numbers")
     model.guards(mode)
     t, close = 0.0, 0
+    left = ""               # the surface just left by a sliding exit
     events: list[dict] = []
     pieces: list = []
     status, msg = Status.SUCCESS, ""
@@ -360,11 +492,14 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
             # instead of the true one; at the start h counts as just on its guard's
             # starting side (the dense output may move it by rounding there)
             start_on = abs(float(model.h[tr.surface](x, pv))) < 1e-13
+            # after a sliding exit (module notes of simulate): a tangential departure
+            near = 1e-3 if tr.surface == left and start_on else 1e-15 * max(1.0, abs(t))
+            tiny = 1e-12 if tr.surface == left and start_on else 1e-13
 
             def g(t_, xx, hc=model.h[tr.surface].call, t0=t, side=-tr.direction,
-                  at0=start_on):
+                  at0=start_on, near=near, tiny=tiny):
                 val = float(hc([xx, pv])[0])
-                if at0 and t_ <= t0 + 1e-15 * max(1.0, abs(t0)) and abs(val) < 1e-13:
+                if at0 and t_ <= t0 + near and abs(val) < tiny:
                     return side * max(abs(val), 1e-300)
                 return val
             g.terminal, g.direction = True, tr.direction  # type: ignore[attr-defined]  # read by solve_ivp
@@ -387,13 +522,25 @@ def simulate(model: HybridModel, x0: Any, mode: str, p: np.ndarray | Mapping | N
         close = close + 1 if te - t < 1e-12 else 0
         events.append({"t": te, "source": mode, "surface": tr.surface, "target": tr.target,
                        "x_minus": xm.copy(), "x_plus": xp.copy()})
+        source = mode
         t, x, mode = te, xp, tr.target
+        sl = model.sliding.get(source)
+        left = sl["surface"] if sl is not None and tr.target in (sl["minus"], sl["plus"]) \
+            else ""
         back = model.transitions.get((mode, tr.surface))
         if back is not None and back.direction * float(
                 np.array(model.hx[tr.surface](xp, pv)).ravel() @ model.field(mode, xp, pv)) > 0:
             # the new mode's guard on the same surface fires at once: both vector fields
-            # point into the surface (Filippov), a sliding motion that is not followed
-            # (integrating on would run the new mode on the wrong side of the surface)
+            # point into the surface (Filippov), a sliding motion: followed with
+            # ``sliding`` (Filippov's field), else the run ends (integrating on would
+            # run the new mode on the wrong side of the surface)
+            if sliding and tr.reset is None and back.target == source and \
+                    back.reset is None and not model.sliding.get(source) \
+                    and not model.sliding.get(mode):
+                minus, plus = (mode, source) if tr.direction < 0 else (source, mode)
+                mode = model.sliding_mode(tr.surface, minus, plus)
+                events[-1]["target"] = mode
+                continue
             status, msg = Status.ZENO, (f"sliding on the surface {tr.surface!r} at t = "
                                         f"{t:.12g}: both vector fields point into it")
             break
@@ -466,9 +613,9 @@ class Segments:
         if S < 1:
             raise bad("sequence", [], "at least one transition")
         for j, tr in enumerate(sequence):
-            if model.transitions.get((tr.source, tr.surface)) is None:
+            if not model.knows(tr):
                 raise bad(f"sequence[{j}]", (tr.source, tr.surface), "a transition of the "
-                          "model")
+                          "model (or an entry into one of its sliding modes)")
             nxt = sequence[(j + 1) % S].source
             if tr.target != nxt:
                 raise bad(f"sequence[{j}].target", tr.target, f"the mode of the next "
@@ -782,8 +929,10 @@ def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.na
     sliding = [j for j, s in enumerate(info) if s["slide_margin"] <= 0]
     graze = seg.grazing_points(w, p)
     margin = float(min(g["margin"] for g in graze))
+    # a sliding segment may have zero length: the grazing-sliding point where it starts
+    slides = np.array([tr.source in seg.model.sliding for tr in seg.seq])
     if status is Status.SUCCESS:
-        if np.any(T <= 0):
+        if np.any(T < 0) or np.any((T == 0) & ~slides):
             status, message = Status.INVALID, f"a segment duration is not positive: {T}"
         elif margin < 0:
             status = Status.STRUCTURE_MISMATCH
@@ -855,8 +1004,8 @@ def periodic_sequence(sim: HybridSim, rtol: float = 1e-3, max_len: int = 8
     ev = sim.events
     for k in range(1, min(max_len, len(ev) // 2) + 1):
         last, prev = ev[-k:], ev[-2 * k:-k]
-        if [(e["source"], e["surface"]) for e in last] != [(e["source"], e["surface"])
-                                                           for e in prev]:
+        if [(e["source"], e["surface"], e["target"]) for e in last] != [
+                (e["source"], e["surface"], e["target"]) for e in prev]:
             continue
         x1, x0 = last[-1]["x_plus"], prev[-1]["x_plus"]
         if np.max(np.abs(x1 - x0)) <= rtol * max(1.0, np.max(np.abs(x1))):
@@ -889,12 +1038,13 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
     """
     opts = options or HybridOptions()
     pv = p if isinstance(p, np.ndarray) else model.p_vector(p)
-    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11)
+    sim = simulate(model, x0, mode, pv, t_final=t_transient, rtol=1e-8, atol=1e-11,
+                   sliding=True)
     if sim.status != "success":
         return HybridOrbit(status=sim.status, message=f"the simulation failed: {sim.message}",
                            options=opts, parameters=pv)
     run = simulate(model, sim.x_end, sim.mode_end, pv, max_events=2 * periods_max,
-                   rtol=1e-10, atol=1e-13, max_step=max_step)
+                   rtol=1e-10, atol=1e-13, max_step=max_step, sliding=True)
     found = periodic_sequence(run, rtol, periods_max)
     if not found:
         return HybridOrbit(status=Status.NOT_CONVERGED, message="no periodic event sequence "
@@ -909,7 +1059,7 @@ def orbit_from_simulation(model: HybridModel, x0: Any, mode: str,
                                f"sequence {keys} has no segment in mode {start!r}",
                                options=opts, parameters=pv)
         k = first
-    seq = [model.transitions[kk] for kk in keys]
+    seq = [model.transition(e["source"], e["surface"], e["target"]) for e in evs[1:]]
     seg = Segments(model, seq[k:] + seq[:k], opts)
     Xs, T = [], []
     for j in range(len(seq)):
@@ -958,16 +1108,20 @@ def recheck(orbit: HybridOrbit, periods: int = 3, rtol: float = 1e-12,
     switch times), of the period (from the last event), of the states at the switches,
     and whether the simulation met the same sequence.  ``max_step`` bounds the
     integrator's step (:func:`simulate`: for orbits that reach a surface slowly).
+    Sliding motions are followed (:func:`simulate` with ``sliding``); the sequence
+    compares source, surface and target of each event.
     """
     _solved(orbit)
     seg = orbit.segments
     model, pv = seg.model, orbit.parameters
     sim = simulate(model, orbit.x0, seg.seq[0].source, pv, max_events=periods * seg.S,
-                   rtol=rtol, atol=atol, max_step=max_step)
+                   rtol=rtol, atol=atol, max_step=max_step, sliding=True)
     ev = sim.events
     expected = np.concatenate([k * orbit.period + orbit.switch_times for k in range(periods)])
     same = len(ev) == periods * seg.S and all(
-        (e["source"], e["surface"]) == (seg.seq[i % seg.S].source, seg.seq[i % seg.S].surface)
+        (e["source"], e["surface"], e["target"]) == (seg.seq[i % seg.S].source,
+                                                     seg.seq[i % seg.S].surface,
+                                                     seg.seq[i % seg.S].target)
         for i, e in enumerate(ev))
     if not same:
         return {"same_sequence": False, "switch_time_error": np.inf, "period_error": np.inf,
@@ -1003,7 +1157,7 @@ def poincare_multipliers(orbit: HybridOrbit, delta: float = 1e-6, rtol: float = 
 
     def P(x):
         sim = simulate(model, x, seg.seq[0].source, pv, max_events=seg.S, rtol=rtol,
-                       atol=atol, max_step=max_step)
+                       atol=atol, max_step=max_step, sliding=True)
         if len(sim.events) != seg.S:
             raise RuntimeError("the perturbed orbit did not meet the same sequence")
         return sim.events[-1]["x_plus"]
@@ -1307,3 +1461,117 @@ def _valid(row: dict) -> bool:
     """
     t = row["tests"]
     return row["status"] == "success" and all(t[k] > 0 for k in STRUCTURE_TESTS)
+
+
+# ------------------------------------------------------- through the onset of sliding
+def insert_sliding(orbit: HybridOrbit, switch: int) -> HybridOrbit:
+    """Return the orbit with a sliding segment of zero length after switch ``switch``.
+
+    At the onset of sliding (the SLIDING test zero at switch j: the field of the next
+    mode m' is tangent to the surface there, h_x f_{m'} = 0) the crossing (m, s) -> m'
+    becomes an entry into sliding on s (:meth:`HybridModel.sliding_mode`) followed by
+    the exit into m' where a leaves [0, 1] (h_x f_{m'} = 0, the exit event): the
+    grazing-sliding transition (di Bernardo et al. 2008, Sect. 2.3), where the new
+    segment has zero length.  The new sequence has S + 1 segments, the sliding one with
+    all its nodes at the switch point and duration 0; solved by :func:`solve_orbit` at
+    the orbit's parameters (off the onset, Newton moves the sliding duration to the
+    sign of the side: negative before the onset).  :func:`continue_through_sliding`
+    solves the onset itself on the new sequence.
+    """
+    new, w1, pv = _with_sliding(orbit, switch)
+    return solve_orbit(new, w1, pv)
+
+
+def _with_sliding(orbit: HybridOrbit, switch: int) -> tuple[Segments, np.ndarray,
+                                                            np.ndarray]:
+    """Return the segments and unknowns of :func:`insert_sliding` (not solved)."""
+    _solved(orbit)
+    seg, w, pv = orbit.segments, orbit.w, orbit.parameters
+    if isinstance(switch, bool) or not isinstance(switch, (int, np.integer)) \
+            or not 0 <= switch < seg.S:
+        raise bad("switch", switch, f"an integer in [0, {seg.S - 1}]")
+    model, tr = seg.model, seg.seq[switch]
+    if tr.source in model.sliding or tr.target in model.sliding:
+        raise bad("switch", switch, "a crossing between two ordinary modes (not into or "
+                  "out of sliding)")
+    m, mp = tr.source, tr.target
+    minus, plus = (mp, m) if tr.direction < 0 else (m, mp)
+    sm = model.sliding_mode(tr.surface, minus, plus)     # checks the crossing
+    exit_ = model.transitions[(sm, f"{sm}.exit-" if mp == minus else f"{sm}.exit+")]
+    seq = seg.seq[:switch + 1] + [exit_] + seg.seq[switch + 1:]
+    seq[switch] = model.transition(m, tr.surface, sm)
+    new = Segments(model, seq, seg.opts)
+    Xs = [seg.X(w, j) for j in range(seg.S)]
+    xp = np.array(model.R[(m, tr.surface)](Xs[switch][-1], pv), dtype=float).ravel()
+    Xs.insert(switch + 1, np.tile(xp, (new.nodes, 1)))
+    T = list(seg.durations(w))
+    T.insert(switch + 1, 0.0)
+    return new, new.pack(Xs, T), pv
+
+
+def _solve_onset(seg: Segments, w: np.ndarray, j: int, prob: "HybridCycleProblem",
+                 lam: float) -> tuple[HybridOrbit, float]:
+    """Solve G(w, lambda) = 0 with T_j = 0 and lambda free.
+
+    The onset of sliding on the sequence with the sliding segment j; returns (orbit,
+    lambda).
+    """
+    o1 = analyse(seg, w, prob.params(lam))
+    pb = HybridCycleProblem(o1, prob.name, prob.path, lam, prob.param_scale)
+    iT = seg.S * seg.block + j
+    scale = max(_state_scale(seg, w), 1e-12)
+
+    def fj(z, jac=True):
+        G = np.concatenate([pb.residual(z), [z[iT]]])
+        if not jac:
+            return G, None
+        e = sp.csc_matrix(([1.0], ([0], [iT])), shape=(1, z.size))
+        return G, sp.vstack([pb.jacobian(z), e], format="csc")
+
+    rep = newton(fj, pb.z0, _SparseSolve(), tol=seg.opts.tol * scale,
+                 max_iter=seg.opts.max_iter, backtrack=8)
+    z = rep.w.copy()
+    z[iT] = 0.0             # its equation (linear: exact to rounding after one step)
+    o = analyse(seg, z[:-1], pb.params(z[-1]), rep.residual)
+    if not rep.converged and not rep.residual <= 1e3 * seg.opts.tol * scale:
+        o = HybridOrbit(**{**_fields(o), "status": Status.NOT_CONVERGED,
+                           "message": f"the onset of sliding on the new sequence: Newton "
+                           f"did not converge (residual {rep.residual:.2e}, {rep.failure})"})
+    return o, float(z[-1])
+
+
+def continue_through_sliding(br, *, options: Any = None, progress=None):
+    """Continue a hybrid branch that ended at the onset of sliding on the new sequence.
+
+    ``br``: a branch of :func:`continue_hybrid` whose last row is a located SLIDING
+    point (:func:`end_at_event`).  The crossing whose SLIDING margin vanishes there gains
+    a sliding segment of zero length (:func:`insert_sliding`), the onset is solved again
+    on the new sequence (Newton on G(w, lambda) = 0 with the sliding duration held at 0,
+    lambda free), and the branch is continued from it in the same direction of the
+    parameter (the sliding duration grows from 0) by :func:`continue_hybrid`, with
+    ``options`` (default those of ``br``).  Returns (the new branch, the orbit at the
+    onset on the new sequence); the branch is None when ``br`` has no located SLIDING
+    end or the onset does not solve on the new sequence (the orbit's status and message
+    say why).
+    """
+    prob = br.problem
+    if not isinstance(prob, HybridCycleProblem):
+        raise bad("br", type(prob).__name__, "a branch of continue_hybrid")
+    rows = br.rows
+    ev = [q for q in br.special_points if q.kind == "SLIDING" and q.located
+          and q.index == len(rows) - 1 and q.point is not None]
+    if not ev or len(rows) < 2:
+        return None, HybridOrbit(status=Status.INVALID, message="the branch does not end "
+                                 "at a located onset of sliding", options=prob.seg.opts)
+    at = ev[0].point.orbit()
+    j = int(np.argmin([s["slide_margin"] for s in at.switches]))
+    seg, w1, _pv = _with_sliding(at, j)
+    o, lam = _solve_onset(seg, w1, j + 1, prob, float(ev[0].point.value))
+    if o.status != Status.SUCCESS:
+        return None, o
+    direction = 1 if rows[-1][prob.name] > rows[-2][prob.name] else -1
+    new = continue_hybrid(o, prob.name, path=prob.path,
+                          value=None if prob.path is None else lam, direction=direction,
+                          options=options or br.options, param_scale=prob.param_scale,
+                          progress=progress)
+    return new, o
