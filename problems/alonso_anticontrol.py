@@ -16,8 +16,10 @@ of Sect. 5.1 (a residual dead zone and a jump at u = 0) and the Coulomb term sig
 sgn q4 at the disk joint (sigma_c2 (1 + rho) = 40 1/s^2, identified in Sect. 5.1), as a
 hybrid model (:mod:`workbench.papers.alonso.hybrid_branch`): its cycle is found by an
 event-driven simulation from the smooth cycle at k1_end, continued in k1 by multi-segment
-collocation until the disk starts to stick (the onset of sliding), every orbit re-checked
-by simulation and by a finite-difference Poincare map.
+collocation through the onsets of sticking of the disk (sliding on q4 = 0: a sticking
+segment of zero length inserted there) into the stick-slip cycles, up to their fold,
+every orbit re-checked by an event-driven simulation that follows the sticking and by a
+finite-difference Poincare map.
 """
 
 from __future__ import annotations
@@ -178,7 +180,8 @@ def _nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
         c.nb = HB.nonsmooth_branch(vals, x0[0], k1_range=(c.k1_end, hi),
                                    t_transient=6 * c.orb.period,
                                    recheck_periods=2 if run.fast else 3,
-                                   smooth_rows=c.rows_smooth, progress=run.say)
+                                   smooth_rows=c.rows_smooth, sliding=True,
+                                   progress=run.say)
 
 
 def _check(run: ProblemRun, c: SimpleNamespace) -> None:
@@ -223,9 +226,36 @@ def _check_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
                            ("sim_period_error", "period", 1e-8),
                            ("fd_multiplier_error", "multipliers vs a finite-difference "
                             "Poincare map", 1e-5)):
-        err = max((r[key] for r in chk), default=np.inf)
+        # no finite differences at an onset of sticking (the map is not smooth there)
+        vals = [r[key] for r in chk if r[key] is not None]
+        err = max(vals, default=np.inf)
         run.claim(f"nonsmooth branch, every orbit: {what} by event-driven simulation",
-                  same and err <= tol, err, 0.0, tol, f"{len(rows)} orbits; largest error")
+                  same and err <= tol, err, 0.0, tol, f"{len(vals)} of {len(rows)} orbits; "
+                  "largest error" + ("; the simulation follows the sticking" if any(
+                      r["n_stick"] for r in rows) else ""))
+    stick = [r for r in rows if r["n_stick"]]
+    if stick:
+        # entry into sticking drops a dimension (h_x S = 0): a multiplier 0
+        mu0 = max(min(np.hypot(*m_) for m_ in r["multipliers"]) for r in stick)
+        run.claim("stick-slip orbits: a zero multiplier (entry into sticking, h_x S = 0)",
+                  mu0 < 1e-12, mu0, 0.0, 1e-12, f"{len(stick)} orbits; largest")
+    for s_ in nb.special_points:
+        if s_["kind"] == "SLIDING" and "k1_onset" in s_:
+            # two methods: Brent on the SLIDING test of the old sequence, Newton with a
+            # sticking segment of length 0 on the new one
+            run.check(f"onset of sticking at k1 = {s_['k1']:.6g}: located on the old "
+                      "sequence vs solved on the new one", s_["k1_onset"], s_["k1"], 1e-8)
+    lpc = [s_ for s_ in nb.special_points if s_["kind"] == "LPC"]
+    if lpc and stick:
+        # the fold's second method: the largest multiplier passes 1 there (the two
+        # orbits nearest it in k1: the stable one before it, the unstable one past it)
+        mu = {r["k1"]: max(np.hypot(*m_) for m_ in r["multipliers"]) for r in stick}
+        near = sorted(mu, key=lambda k: abs(k - lpc[0]["k1"]))[:2]
+        vals = sorted(mu[k] for k in near)
+        run.claim(f"fold of the stick-slip cycles at k1 = {lpc[0]['k1']:.6g}: a multiplier "
+                  "through 1 between the two orbits nearest it",
+                  len(vals) == 2 and vals[0] < 1 < vals[1], vals, 1.0, None,
+                  "largest |mu| of each")
     if nb.sticks is not None:
         run.claim("onset of sliding confirmed by simulation: from the orbit located there, "
                   "no sticking 0.02 before it in k1, sticking 0.02 after it",
@@ -284,7 +314,8 @@ def _tabulate_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
                     Column("dA", "%", ".3f", tex=r"$\Delta q_1^{\max}$"),
                     Column("dT", "%", ".3f", tex=r"$\Delta T$"),
                     Column("mu", "", ".6f", tex=r"$|\mu_2|$"),
-                    Column("segments", "", "d"), Column("stable"),
+                    Column("segments", "", "d"),
+                    Column("stick", "%", ".3f", tex="stick"), Column("stable"),
                     Column("switch time error", "s", ".1e", tex="sim. error")],
                    notes=("Each orbit by multi-segment collocation (one segment per smooth "
                           "piece between crossings of $\\cos q_1 = 0$, $q_4 = 0$ and the "
@@ -293,12 +324,16 @@ def _tabulate_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
                           "finite-difference Poincare map. The smooth columns are the "
                           "branch of (9) interpolated (cubic) at the same $k_1$; the "
                           "differences are in per cent of the smooth value. $|\\mu_2|$: "
-                          "the largest non-trivial multiplier."), key=1)
+                          "the largest non-trivial multiplier. stick: the time the disk "
+                          "sticks ($q_4 = 0$ held by the Coulomb friction: sliding "
+                          "segments, Filippov's field) in per cent of the period; past "
+                          "the onset of sticking one multiplier is 0."), key=1)
     for r in c.nb.rows:
         mu = max(abs(complex(*m_)) for m_ in r["multipliers"])
         bt.add(r["k1"], r["period"], r["omega"], r["amplitude_rad"],
                r.get("smooth_amplitude_rad"), r.get("amplitude_difference_pct"),
-               r.get("period_difference_pct"), mu, r["n_segments"], r["stable"],
+               r.get("period_difference_pct"), mu, r["n_segments"],
+               100 * r["stick_fraction"], r["stable"],
                r.get("sim_switch_time_error"))
     st = run.table("branch_nonsmooth_events", "Where the segment sequence of the "
                    "nonsmooth branch changes and where it ends (" + c.nb.end + ")",
@@ -308,6 +343,8 @@ def _tabulate_nonsmooth(run: ProblemRun, c: SimpleNamespace) -> None:
 
 
 _EVENT = {"SLIDING": "onset of sliding: the disk sticks (both fields point into q4 = 0)",
+          "SEGMENT": "a segment vanishes: the segment sequence changes",
+          "GRAZING": "a segment touches a switching surface",
           "BOUND": "the end of the range", "LPC": "fold of cycles", "PD": "period doubling"}
 
 
@@ -361,9 +398,16 @@ def _nonsmooth_caption(c) -> str:
         marks.append("the changes of the segment sequence (diamonds)")
     if any(s["kind"] == "SLIDING" and "amplitude_rad" in s for s in c.nb.special_points):
         marks.append("the onset of sliding (square, SL: the disk starts to stick)")
+    stick = any(r["n_stick"] for r in c.nb.rows)
+    fold = any(s["kind"] == "LPC" for s in c.nb.special_points)
     return ("Anticontrol cycles in $k_1$ of the smooth model (9) and of the plant with its "
             "dead zone and Coulomb friction (nonsmooth): (a) the amplitude $q_1^{\\max}$, "
-            f"(b) the angular frequency $\\omega = 2\\pi / T$; {styles}, the computed "
+            "(b) the angular frequency $\\omega = 2\\pi / T$"
+            + ("; (c) past the onset of sticking, the time the disk sticks ($q_4 = 0$, "
+               "sliding) in per cent of the period (the onsets as squares"
+               + (", the fold of the stick-slip cycles dotted" if fold else "") + ")"
+               if stick else "")
+            + f"; {styles}, the computed "
             "nonsmooth orbits (dots) on their curve; " + ", ".join(marks)
             + " marked; their values in the table of events.")
 
@@ -371,7 +415,8 @@ def _nonsmooth_caption(c) -> str:
 def _nonsmooth_figure(c):
     from workbench.plotting import figure, mark_point, plot_segments
 
-    fig, ax = figure(1, 2, "page", 2.6)
+    stick = [r for r in c.nb.rows if r["n_stick"]]
+    fig, ax = figure(1, 3 if stick else 2, "page", 2.6)
     sm, ns = c.br.rows, c.nb.rows
     for a, key_s, key_n, f in ((ax[0, 0], "q1_max", "amplitude_rad", None),
                                (ax[0, 1], "period", "period", lambda T: 2 * np.pi / T)):
@@ -397,6 +442,26 @@ def _nonsmooth_figure(c):
     ax[0, 1].set_ylabel(r"$\omega$ (rad/s)")
     ax[0, 1].set_title("(b) frequency")
     ax[0, 0].legend(loc="upper right", fontsize=6)
+    if stick:
+        # (c) the stick-slip cycles: the time the disk sticks, per cent of the period
+        plot_segments(ax[0, 2], [r["k1"] for r in stick],
+                      [100 * r["stick_fraction"] for r in stick],
+                      [r["stable"] for r in stick], "stick-slip", color="0.2", lw=1.6,
+                      marker=".", ms=3)
+        for s_ in c.nb.special_points:
+            if s_["kind"] == "SLIDING" and "k1_onset" in s_:
+                y = next((100 * r["stick_fraction"] for r in stick
+                          if abs(r["k1"] - s_["k1_onset"]) < 1e-9), None)
+                if y is not None:
+                    ax[0, 2].plot(s_["k1_onset"], y, "s", color="k", ms=4, mfc="white",
+                                  zorder=5)
+            if s_["kind"] == "LPC":
+                ax[0, 2].axvline(s_["k1"], color="0.4", lw=0.6, ls=":",
+                                 label=f"fold {s_['k1']:.4f}")
+        ax[0, 2].set_xlabel("$k_1$ (s)")
+        ax[0, 2].set_ylabel("sticking time / $T$ (%)")
+        ax[0, 2].set_title("(c) stick-slip")
+        ax[0, 2].legend(loc="upper left", fontsize=6)
     return fig
 
 

@@ -77,3 +77,35 @@ def test_onset_of_sliding_located_and_confirmed_by_simulation():
     assert nb.rows[-1]["k1"] < slide[0]["k1"] and nb.rows[-1]["sliding_test"] > 0
     assert all(r["sim_same_sequence"] and r["sim_switch_time_error"] < 1e-8
                for r in nb.rows if "sim_same_sequence" in r)
+
+
+# about 10 s of CPU
+@pytest.mark.slow
+def test_stick_slip_cycles_past_the_onset_of_sliding():
+    """Through the onset of sticking at k1 = -4.4302 (a sticking segment of zero length
+    inserted there, the grazing-sliding transition) into the stick-slip cycles: the
+    onset solved on the new sequence agrees with the one located on the old, the
+    sticking time grows from 0, one multiplier is 0, and every orbit is re-checked by
+    an event-driven simulation that follows the sticking; the rows before the onset are
+    those of the branch that stops there."""
+    kw = dict(k1_range=(-4.5, -4.33), t_transient=10.0, recheck_periods=2)
+    ref = HB.nonsmooth_branch(values(k1=-4.5), [0.0, -4.0, 8.0], **kw)
+    nb = HB.nonsmooth_branch(values(k1=-4.5), [0.0, -4.0, 8.0], sliding=True, **kw)
+    assert nb.status == "success", nb.message
+    slide = [s for s in nb.special_points if s["kind"] == "SLIDING"]
+    assert len(slide) == 1 and abs(slide[0]["k1_onset"] - slide[0]["k1"]) < 1e-8
+    before = [r for r in nb.rows if not r["n_stick"]]
+    assert len(before) == len(ref.rows)
+    for a, b in zip(before, ref.rows, strict=True):
+        assert abs(a["period"] - b["period"]) < 1e-10 and a["k1"] == b["k1"]
+    after = [r for r in nb.rows if r["n_stick"]]
+    assert len(after) >= 3 and -4.35 < after[-1]["k1"] <= -4.33     # up to the bound
+    assert after[0]["stick_fraction"] == 0.0 and after[0]["k1"] == pytest.approx(
+        slide[0]["k1"], abs=1e-8)
+    frac = [r["stick_fraction"] for r in after]
+    assert all(b > a for a, b in zip(frac, frac[1:], strict=False)), frac
+    assert all(min(np.hypot(*m) for m in r["multipliers"]) < 1e-12 for r in after)
+    assert all(r["sim_same_sequence"] and r["sim_switch_time_error"] < 1e-8
+               and r["sim_period_error"] < 1e-8 for r in nb.rows)
+    fd = [r["fd_multiplier_error"] for r in after[1:]]
+    assert after[0]["fd_multiplier_error"] is None and max(fd) < 1e-5, fd

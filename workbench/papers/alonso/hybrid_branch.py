@@ -30,8 +30,10 @@ v+ > v_dz gives ``u-a``, v- > v_dz gives ``u+b``).
 
 Sticking of the disk (q4 = 0 held by the Coulomb friction, |applied torque| below
 sigma_c2) is a sliding motion on ``q4`` (Filippov); it is detected as the branch's
-SLIDING event (the flow after the switch points straight back across q4 = 0), not
-followed.
+SLIDING event (the flow after the switch points straight back across q4 = 0) and, with
+``sliding`` in :func:`nonsmooth_branch`, followed: a sticking segment (the sliding mode
+of :meth:`workbench.hybrid.HybridModel.sliding_mode`, q4 = 0 and the drive balanced by
+the friction) is inserted where it starts, and the stick-slip cycles are continued.
 """
 
 from __future__ import annotations
@@ -138,7 +140,8 @@ class NonsmoothBranch(Result):
     ``rows`` (one per regular orbit, increasing k1: k1, period, omega, amplitude_rad
     (max q1), q1_min, q4_max, n_segments, stable, multipliers (non-trivial, [re, im]),
     sliding_test (the smallest stiction margin over the q4 switches, 1/s^2 in q4': zero
-    at the onset of sticking) and, when re-checked, sim_switch_time_error,
+    at the onset of sticking), n_stick (the sticking segments: sliding on q4 = 0),
+    stick_fraction (their time over the period) and, when re-checked, sim_switch_time_error,
     sim_period_error (s), sim_same_sequence and fd_multiplier_error),
     ``special_points`` (dicts kind, k1, note: SEQUENCE where the segment sequence
     changes and the branch was restarted by simulation, SLIDING, GRAZING, LPC, PD, BOUND;
@@ -161,7 +164,8 @@ class NonsmoothBranch(Result):
         from ...core import jsonable
 
         keys = ("k1", "period", "omega", "amplitude_rad", "stable", "multipliers",
-                "n_segments", "sliding_test", "smooth_period", "smooth_amplitude_rad",
+                "n_segments", "sliding_test", "n_stick", "stick_fraction", "smooth_period",
+                "smooth_amplitude_rad",
                 "amplitude_difference_pct", "period_difference_pct",
                 "sim_switch_time_error", "sim_period_error", "fd_multiplier_error")
         return jsonable({"parameter": "k1",
@@ -193,16 +197,30 @@ def start_orbit(values: Mapping[str, float], x0, *, t_transient: float,
                                     options=options, max_step=SIM_STEP)
 
 
+def _n_stick(o: hy.HybridOrbit) -> int:
+    """The number of sticking (sliding) segments of an orbit."""
+    return sum(tr.source in o.segments.model.sliding for tr in o.sequence)
+
+
+def _n_q4(o: hy.HybridOrbit) -> int:
+    """The number of reversals of q4 (crossings of q4 = 0 or sticking) of an orbit."""
+    return sum(tr.surface == "q4" for tr in o.sequence)
+
+
 def _row(o: hy.HybridOrbit, k1: float, recheck_periods: int) -> dict:
     _t, X = o.states()
+    # the crossings of q4 = 0 (an entry into sticking has no margin: infinite)
     slide = [s["slide_margin"] for tr, s in zip(o.sequence, o.switches, strict=True)
-             if tr.surface == "q4"]
+             if tr.surface == "q4" and np.isfinite(s["slide_margin"])]
+    sticking = [T for tr, T in zip(o.sequence, o.durations, strict=True)
+                if tr.source in o.segments.model.sliding]
     row = {"k1": float(k1), "period": float(o.period), "omega": float(2 * np.pi / o.period),
            "amplitude_rad": float(X[:, 0].max()), "q1_min": float(X[:, 0].min()),
            "q4_max": float(np.abs(X[:, 2]).max()), "n_segments": len(o.sequence),
            "stable": bool(o.stable),
            "multipliers": [[float(m.real), float(m.imag)] for m in o.nontrivial],
            "sliding_test": float(min(slide)) if slide else None,
+           "n_stick": len(sticking), "stick_fraction": float(sum(sticking) / o.period),
            "sequence": " | ".join(tr.source for tr in o.sequence)}
     if recheck_periods:
         h = _max_step(o)
@@ -210,8 +228,13 @@ def _row(o: hy.HybridOrbit, k1: float, recheck_periods: int) -> dict:
         row.update(sim_same_sequence=bool(chk["same_sequence"]),
                    sim_switch_time_error=float(chk["switch_time_error"]),
                    sim_period_error=float(chk["period_error"]))
-        fd = hy.poincare_multipliers(o, max_step=h)
-        row["fd_multiplier_error"] = float(np.max(np.abs(fd - o.nontrivial)))
+        if any(T == 0 for T in sticking):
+            # at the onset of sticking (a sticking segment of zero length) the return
+            # map is only piecewise smooth (a perturbation sticks or not): no derivative
+            row["fd_multiplier_error"] = None
+        else:
+            fd = hy.poincare_multipliers(o, max_step=h)
+            row["fd_multiplier_error"] = float(np.max(np.abs(fd - o.nontrivial)))
     return row
 
 
@@ -237,7 +260,7 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
                      recheck_periods: int = 3, recheck_every: int = 1,
                      max_restarts: int = 6, restart_step: float = 0.02,
                      restart_periods: int = 12, smooth_rows: list | None = None,
-                     progress=None) -> NonsmoothBranch:
+                     sliding: bool = False, progress=None) -> NonsmoothBranch:
     """Continue the nonsmooth anticontrol cycle in k1, from k1 = ``values['k1']`` up.
 
     The start orbit comes from :func:`start_orbit` (x0 a point of the smooth cycle there).
@@ -247,7 +270,10 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     from the last regular orbit at ``restart_step`` beyond the located point and
     continued with its new sequence (at most ``max_restarts`` times).  The branch ends at
     the onset of sliding (the disk sticks: a SLIDING point, the end reported), at the
-    upper end of ``k1_range``, or where a restart fails.
+    upper end of ``k1_range``, or where a restart fails.  With ``sliding`` it goes on
+    through each onset of sliding (:func:`workbench.hybrid.continue_through_sliding`: a
+    sticking segment of zero length inserted at the q4 reversal where it starts) into
+    the stick-slip cycles, and ends there at a fold of those cycles (or as above).
 
     Every ``recheck_every``-th regular orbit (and the last) is re-checked by
     event-driven simulation over ``recheck_periods`` periods and by a
@@ -270,7 +296,7 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
         Default ds 0.1, ds_max 0.5, param_scale 1, 300 s per piece (p_min, p_max set from
         ``k1_range``).
     recheck_periods, recheck_every, max_restarts, restart_step, restart_periods,
-    smooth_rows, progress
+    smooth_rows, sliding, progress
         As above; ``progress`` gets one line per continuation step.
 
     Returns
@@ -301,16 +327,22 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     rows: list[dict] = []
     k1, end = vals["k1"], ""
     at_slide = None
-    for _restart in range(max_restarts + 1):
-        br = hy.continue_hybrid(o, "k1", options=opts, progress=progress)
+    nxt = None                 # the branch continued through an onset of sliding
+    restarts = 0
+    while restarts <= max_restarts:
+        br = nxt if nxt is not None else hy.continue_hybrid(o, "k1", options=opts,
+                                                            progress=progress)
+        nxt = None
         pieces.append(br)
+        # the first event along the branch (by row: past a fold k1 runs back)
         endpts = sorted((sp for sp in br.special_points if sp.kind in _ENDS),
-                        key=lambda sp: sp.parameter)
+                        key=lambda sp: sp.index)
         k_end = endpts[0].parameter if endpts else np.inf
+        i_end = endpts[0].index if endpts else len(br.rows)
         last = None
-        for r, pt in zip(br.rows, br.points, strict=True):
+        for i, (r, pt) in enumerate(zip(br.rows, br.points, strict=True)):
             if pt is None or r.get("special") or r["status"] != "success" or \
-                    r["sliding"] or r["k1"] > k_end or \
+                    r["sliding"] or i > i_end or \
                     (rows and r["k1"] <= rows[-1]["k1"] + 1e-12):
                 continue
             last = pt.orbit()
@@ -319,19 +351,41 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
         # the points up to where the sequence ends (past it the driver follows orbits
         # of the assumed sequence with a vanishing segment: a fold there is no fold)
         for sp in br.special_points:
-            if sp.parameter <= k_end + 1e-9:
+            if sp.index <= i_end:
                 specials.append({"kind": sp.kind, "k1": float(sp.parameter),
                                  "note": sp.note})
         if endpts and endpts[0].kind == "SLIDING":
-            if endpts[0].point is not None:
+            if endpts[0].point is not None and at_slide is None:
                 at_slide = endpts[0].point.orbit()
-            end = (f"onset of sliding at k1 = {k_end:.8g}: the disk sticks (q4 = 0 held by "
-                   "the Coulomb friction, both vector fields point into the surface); the "
-                   "stick-slip cycles beyond are not followed")
+            if not sliding:
+                end = (f"onset of sliding at k1 = {k_end:.8g}: the disk sticks (q4 = 0 held "
+                       "by the Coulomb friction, both vector fields point into the surface);"
+                       " the stick-slip cycles beyond are not followed")
+                break
+            # the grazing-sliding transition: a sticking segment of zero length
+            nxt, on = hy.continue_through_sliding(br, options=opts.replace(
+                ds=min(opts.ds, 0.01), ds_max=min(opts.ds_max, 0.02)), progress=progress)
+            if nxt is None:
+                end = (f"onset of sliding at k1 = {k_end:.8g}, not continued on the sequence "
+                       f"with sticking: {on.message}")
+                break
+            sl = next(s_ for s_ in reversed(specials) if s_["kind"] == "SLIDING")
+            sl["note"] = (f"the disk starts to stick at a reversal of q4 ({_n_stick(on)} of "
+                          f"{_n_q4(on)}): continued with a sliding segment")
+            sl.update(_where(on), k1_onset=float(on.parameters[NAMES.index("k1")]))
+            continue
+        folds = [sp for sp in br.special_points if sp.kind == "LPC" and sp.index <= i_end]
+        if sliding and folds and any(t.source in br.problem.model.sliding
+                                     for t in br.problem.seg.seq):
+            end = (f"fold of the stick-slip cycles at k1 = {folds[0].parameter:.8g}: the "
+                   "stable cycle meets an unstable one (a multiplier through 1); beyond "
+                   "it this family has no cycle, and the cycles a simulation drifts to "
+                   "(slowly) are not followed")
             break
         if br.status != "structure_mismatch" or not endpts or last is None:
             end = br.message
             break
+        restarts += 1
         # the sequence ended (a vanishing segment, a grazing): find the orbit again
         k1 = k_end + restart_step
         if k1 >= hi:
