@@ -678,3 +678,56 @@ def test_forced_impact_branch_fold_then_interior_grazing(forced):
     assert abs(last["sigma"] - sig_i) < 1e-8
     assert abs(last["grazing_time"] - interior_max(sig_i)[1]) < 1e-6
     assert all(H._valid(r) for r in br.rows[:-1])
+
+
+def van_der_pol_on_a_belt():
+    """x'' - mu (1 - x^2) x' + x = F sgn(v0 - x'): a self-excited oscillator with Coulomb
+    friction against a belt at v0; its slipping cycle crosses x' = v0 twice per period
+    and, as F grows, starts to stick (the v+ field at a downward crossing turns back:
+    the onset of sliding), then stick-slips."""
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 3)
+    return H.coulomb_friction("vdp_belt", x, p, ["x", "v"], ["F", "v0", "mu"],
+                              {"F": 0.5, "v0": 0.2, "mu": 1.0},
+                              lambda f: ca.vertcat(x[1], -x[0] + p[2] * (1 - x[0] ** 2)
+                                                   * x[1] + f), x[1] - p[1], p[0])
+
+
+def test_continuation_through_the_onset_of_sliding():
+    """The slipping branch in F ends at the located SLIDING point; the onset solved on
+    the sequence with a sticking segment of zero length (Newton, the sticking time held
+    at 0, F free) is the same point; past it the sticking time grows from 0, the
+    multipliers are 1 and 0, and each orbit is re-checked by a simulation that follows
+    the sticking."""
+    from workbench.continuation import ContinuationOptions
+
+    m = van_der_pol_on_a_belt()
+    o = H.orbit_from_simulation(m, [2.0, 0.0], "v-", t_transient=40.0)
+    assert o.status == "success" and o.segments.S == 2, o.message
+    br = H.continue_hybrid(o, "F", options=ContinuationOptions(
+        ds=0.05, ds_max=0.2, param_scale=1.0, max_time=60, p_min=0.0, p_max=2.0))
+    assert br.status == "structure_mismatch" and "sliding starts" in br.message
+    F_slide = br.rows[-1]["F"]
+    new, on = H.continue_through_sliding(br)
+    assert on.status == "success" and new is not None, on.message
+    assert abs(on.parameters[0] - F_slide) < 1e-8       # two methods for the onset
+    sm = "slide v (v- | v+)"
+    j = next(i for i, tr in enumerate(on.sequence) if tr.source == sm)
+    assert on.durations[j] == 0.0 and on.segments.S == 3
+    rows = [r for r in new.rows if r["status"] == "success"]
+    assert len(rows) >= 5 and rows[0]["F"] == pytest.approx(F_slide, abs=1e-8)
+    stick = [r["durations"][j] for r in rows]
+    assert stick[0] == 0.0 and all(b > a for a, b in zip(stick[:4], stick[1:5],
+                                                          strict=True)), stick
+    for r, pt in zip(new.rows, new.points, strict=True):
+        if r["status"] != "success":
+            continue
+        mu = np.sort(np.abs(r["multipliers"]))
+        # the trivial one is 1 to the discretisation error (up to 1.4e-10 measured on
+        # these orbits, T ~ 10, at the default 20 intervals); the zero one is exact
+        assert mu[0] < 1e-12 and abs(mu[1] - 1) < 1e-8
+        if r["durations"][j] > 0:
+            chk = H.recheck(pt.orbit(), periods=2)
+            assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8, (r["F"], chk)
+    # a branch that did not end at sliding is refused politely
+    none, why = H.continue_through_sliding(new)
+    assert none is None and why.status == "invalid"
