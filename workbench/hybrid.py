@@ -604,7 +604,9 @@ class Segments:
 
     ``sequence`` is a list of transitions; segment j runs in ``sequence[j].source`` and
     ends on ``sequence[j].surface``; ``sequence[j].target`` must be the mode of segment
-    j + 1 (cyclically).
+    j + 1 (cyclically).  Transitions are the model's or entries into its sliding modes
+    (:meth:`HybridModel.transition`); a sliding segment is collocated with Filippov's
+    field like any other (module notes).
     """
 
     def __init__(self, model: HybridModel, sequence: Sequence[Transition],
@@ -916,7 +918,8 @@ def analyse(seg: Segments, w: np.ndarray, p: np.ndarray, residual: float = np.na
 
     Period, switches, multipliers, sliding and grazing tests (status 'structure_mismatch'
     when a segment crosses a guard of its mode in
-    its interior, 'invalid' for a non-positive duration).
+    its interior, 'invalid' for a negative duration or a zero one outside sliding: a
+    sliding segment of zero length is the onset of sliding, :func:`insert_sliding`).
     """
     T = seg.durations(w)
     M, info = seg.monodromy(w, p, Jw)
