@@ -379,8 +379,7 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
                                      for t in br.problem.seg.seq):
             end = (f"fold of the stick-slip cycles at k1 = {folds[0].parameter:.8g}: the "
                    "stable cycle meets an unstable one (a multiplier through 1); beyond "
-                   "it this family has no cycle, and the cycles a simulation drifts to "
-                   "(slowly) are not followed")
+                   "it this family has no cycle")
             break
         if br.status != "structure_mismatch" or not endpts or last is None:
             end = br.message
