@@ -458,29 +458,35 @@ def _forced_path(sig, which, om=2.5, ze=0.05, r=0.8):
     return t0, T, x, dx
 
 
-def _forced_impact_map_jacobian(sig, which=0, h=1e-6):
-    """The impact map (phi_n, v_n) -> (phi_n+1, v_n+1) of the closed-form flow (the next
-    impact time by brentq), differentiated by central differences at the orbit."""
+def _forced_impact_map(sig, phi, v, om=2.5, ze=0.05, r=0.8):
+    """The impact map (phi_n, v_n) -> (phi_n+1, v_n+1) of the closed-form flow: from an
+    impact at the forcing phase phi with the velocity v before it, the next impact (its
+    time by brentq on the closed-form x(t) - sigma)."""
     from scipy.optimize import brentq
 
-    om, ze, r = 2.5, 0.05, 0.8
     a, b, T, Ef = _forced_parts(om, ze)
+    t0 = phi / om
+    z0 = np.array([sig - a * np.cos(phi) - b * np.sin(phi),
+                   -r * v - om * (b * np.cos(phi) - a * np.sin(phi))])
+
+    def g(t):
+        return a * np.cos(om * t) + b * np.sin(om * t) + (Ef(t - t0) @ z0)[..., 0] - sig
+
+    ts = t0 + np.linspace(1e-9, 1.5 * T, 3001)
+    gs = g(ts)
+    k = np.nonzero((gs[:-1] < 0) & (gs[1:] >= 0))[0][0]
+    t1 = brentq(g, ts[k], ts[k + 1], xtol=1e-15, rtol=1e-15)
+    z1 = Ef(t1 - t0) @ z0
+    return np.array([om * t1, om * (b * np.cos(om * t1) - a * np.sin(om * t1)) + z1[1]])
+
+
+def _forced_impact_map_jacobian(sig, which=0, h=1e-6):
+    """The impact map (:func:`_forced_impact_map`) differentiated by central
+    differences at the closed-form orbit ``which``."""
     phi0, v0 = forced_impact_closed_form(sig)[0][which]
 
     def P(phi, v):
-        t0 = phi / om
-        z0 = np.array([sig - a * np.cos(phi) - b * np.sin(phi),
-                       -r * v - om * (b * np.cos(phi) - a * np.sin(phi))])
-
-        def g(t):
-            return a * np.cos(om * t) + b * np.sin(om * t) + (Ef(t - t0) @ z0)[..., 0] - sig
-
-        ts = t0 + np.linspace(1e-9, 1.5 * T, 3001)
-        gs = g(ts)
-        k = np.nonzero((gs[:-1] < 0) & (gs[1:] >= 0))[0][0]
-        t1 = brentq(g, ts[k], ts[k + 1], xtol=1e-15, rtol=1e-15)
-        z1 = Ef(t1 - t0) @ z0
-        return np.array([om * t1, om * (b * np.cos(om * t1) - a * np.sin(om * t1)) + z1[1]])
+        return _forced_impact_map(sig, phi, v)
 
     J = np.zeros((2, 2))
     for i in range(2):
@@ -531,7 +537,8 @@ def test_forced_impact_branch_period_doubling_then_grazing_end(forced):
         p_max=1.0, ds=0.02, ds_max=0.1, max_time=60))
     assert br.status == "structure_mismatch", br.message
     pd = br.specials("PD")
-    assert len(pd) == 1 and not br.specials("LPC")
+    # the branch point test does not vanish at a period doubling (G_z stays regular)
+    assert len(pd) == 1 and not br.specials("LPC") and not br.specials("BPC")
     pd_ref = brentq(lambda s: np.linalg.det(np.eye(2) + _forced_impact_map_jacobian(s)),
                     0.05, 0.11, xtol=1e-14)
     assert abs(pd[0].parameter - pd_ref) < 1e-8
@@ -560,6 +567,8 @@ def test_forced_impact_branch_fold_then_interior_grazing(forced):
     lpc = br.specials("LPC")
     _orbits, fold = forced_impact_closed_form(-0.1)
     assert len(lpc) == 1 and abs(lpc[0].parameter + fold) < 1e-9
+    # the branch point test keeps its sign through a fold (only the tangent turns)
+    assert not br.specials("BPC")
 
     def interior_max(sig):        # the largest interior maximum of x on orbit 1
         t0, T, x, dx = _forced_path(sig, 1)
@@ -577,3 +586,225 @@ def test_forced_impact_branch_fold_then_interior_grazing(forced):
     assert abs(last["sigma"] - sig_i) < 1e-8
     assert abs(last["grazing_time"] - interior_max(sig_i)[1]) < 1e-6
     assert all(H._valid(r) for r in br.rows[:-1])
+
+
+def test_forced_impact_period_doubling_switch_onto_the_doubled_orbits(forced):
+    """At the PD of the single-impact orbits, switch_hybrid follows the doubled orbits
+    (two impacts per two forcing periods, the sequence taken twice): their period is
+    exactly 2 T (the forcing's), each is a fixed point of the closed-form impact map
+    taken twice but not once, and a simulation re-checks it."""
+    from workbench.continuation import ContinuationOptions
+
+    _m, o = forced
+    opts = ContinuationOptions(p_max=1.0, ds=0.02, ds_max=0.1, max_time=60)
+    br = H.continue_hybrid(o, "sigma", options=opts)
+    pd = br.specials("PD")[0]
+    nb = H.switch_hybrid(br, pd, opts)
+    assert nb.rows[0]["special"] == "PD" and len(nb.rows) > 10, nb.message
+    T = 2 * np.pi / 2.5
+    # ntst = 10 per segment: the period is exact to the collocation's 1e-9 (the grazing
+    # end of the doubled family, mu = 1e13, loses a few more digits)
+    assert all(abs(r["period"] - 2 * T) < 1e-8 for r in nb.rows[1:-1])
+    assert all(len(r["durations"]) == 2 for r in nb.rows)
+    # supercritical: the doubled orbits are born at sigma > sigma_PD, stable
+    assert nb.rows[1]["sigma"] > pd.parameter and nb.rows[1]["stable"]
+    for i in (2, len(nb.rows) // 3):
+        od = nb.points[i].orbit()
+        sig = od.parameters[3]
+        q = [(np.arctan2(x[3], x[2]), -x[1] / 0.8)          # after the impact, in (phi, v)
+             for x in (od.x0, od.switches[0]["x_plus"])]
+        q1 = _forced_impact_map(sig, *q[0])
+        q2 = _forced_impact_map(sig, *q1)
+
+        def dist(p, qq):
+            dphi = (p[0] - qq[0] + np.pi) % (2 * np.pi) - np.pi
+            return max(abs(dphi), abs(p[1] - qq[1]))
+        assert dist(q1, q[1]) < 1e-7 and dist(q2, q[0]) < 1e-7     # period 2 of the map
+        assert dist(q[0], q[1]) > 1e-3                             # not period 1
+        chk = H.recheck(od, periods=3)
+        assert chk["same_sequence"] and chk["switch_time_error"] < 1e-7
+    with pytest.raises(InputError, match="special"):
+        H.switch_hybrid(br, br.specials("TRANSVERSAL")[0], opts)
+
+
+def pitchfork_relay():
+    """The first-order hysteresis relay (x) with a pitchfork in the transverse state z:
+    z' = (mu + k x) z - z^3.
+
+    Symmetric orbits z = 0 at every mu, with the multiplier exp(mu T + k int x dt) =
+    exp(mu T) in z (int x dt = 0 over the symmetric relay orbit): a branch point at mu
+    = 0 exactly.  Beyond it, the pair +-z(t) with w = 1 / z^2 periodic of
+    w' = -2 (mu + k x) w + 2 (closed form :func:`pitchfork_z0`) and the multiplier
+    exp(-2 mu T) (int z^2 = mu T along them)."""
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 6)
+    a, b, c, eps, mu, k = (p[i] for i in range(6))
+    return H.relay_feedback("pitchfork", x, p, ["x", "z"], ["a", "b", "c", "eps", "mu", "k"],
+                            {"a": 1.0, "b": 2.0, "c": 1.5, "eps": 0.3, "mu": -0.5, "k": 0.8},
+                            lambda u: ca.vertcat(-a * x[0] + b * u,
+                                                 (mu + k * x[0]) * x[1] - x[1] ** 3),
+                            x[0], c, hysteresis=eps)
+
+
+def pitchfork_z0(mu, a=1.0, b=2.0, c=1.5, eps=0.3, k=0.8):
+    """|z| at the start of the u+ segment (x = -eps) on the asymmetric orbits: w(0) =
+    2 int_0^T exp(-2 int_s^T (mu + k x)) ds / (1 - exp(-2 mu T)), x(t) the closed-form
+    relay orbit (x' = -a x +- b c between -eps and eps), by quadrature."""
+    from scipy.integrate import quad
+
+    K, h = b * c / a, hysteresis_period(a, b, c, eps) / 2
+
+    def X(t):                    # int_0^t x: the u+ half from -eps, then the u- half
+        if t <= h:
+            return K * t + (-eps - K) * (1 - np.exp(-a * t)) / a
+        return X(h) - K * (t - h) + (eps + K) * (1 - np.exp(-a * (t - h))) / a
+
+    T = 2 * h
+
+    def f(s):
+        return np.exp(-2 * (mu * (T - s) + k * (X(T) - X(s))))
+    w0 = 2 * (quad(f, 0, h, epsabs=1e-15, epsrel=1e-13)[0]
+              + quad(f, h, T, epsabs=1e-15, epsrel=1e-13)[0]) / (1 - np.exp(-2 * mu * T))
+    return 1 / np.sqrt(w0)
+
+
+def test_pitchfork_of_relay_orbits_located_and_switched():
+    """The branch point test locates the symmetry breaking at mu = 0 (confirmed by a
+    second multiplier at +1, with neither a PD nor a fold there); switch_hybrid follows
+    both halves of the pitchfork, each against the closed form of z and of its
+    multiplier, re-checked by simulation and a finite-difference Poincare map."""
+    from workbench.continuation import ContinuationOptions
+
+    m = pitchfork_relay()
+    o = H.orbit_from_simulation(m, [0.0, 0.0], "u+", t_transient=3.0, start="u+")
+    assert o.status == "success", o.message
+    T = hysteresis_period(1.0, 2.0, 1.5, 0.3)
+    assert abs(o.nontrivial[0] - np.exp(-0.5 * T)) < 1e-10
+    # tol 1e-12: next to the pitchfork the slow multiplier exp(-2 mu T) ~ 1 amplifies
+    # the corrector's residual in the states (HybridOptions notes): a corrector that
+    # stopped at 5e-13 left z off by 2.8e-9 at mu = 0.005 (1 - mu = 0.004), Newton
+    # at fixed mu from there brings it to 5e-11
+    opts = ContinuationOptions(p_min=-1.0, p_max=1.0, ds=0.05, ds_max=0.2, max_time=60,
+                               tol=1e-12)
+    br = H.continue_hybrid(o, "mu", options=opts)
+    assert br.status == "success", br.message
+    bpc = br.specials("BPC")
+    assert len(bpc) == 1 and not br.specials("PD") and not br.specials("LPC")
+    # the test's zero (noisy at 1e-11: from an LU of the bordered Jacobian)
+    assert abs(bpc[0].parameter) < 1e-9
+    mu_b = H.nontrivial(br.rows[bpc[0].index]["multipliers"])
+    assert np.min(np.abs(mu_b - 1)) < 1e-8
+    for direction, sign in ((1, 1.0), (-1, -1.0)):
+        nb = H.switch_hybrid(br, bpc[0], opts, direction=direction)
+        assert nb.status == "success" and nb.rows[0]["special"] == "BPC", nb.message
+        mus = np.array([r["mu"] for r in nb.rows])
+        # the pitchfork's new branch leaves vertically (mu ~ z^2): its first points sit
+        # at the branch point's mu to rounding
+        assert mus.max() == pytest.approx(1.0) and np.all(mus[1:] > -1e-10)
+        far = [i for i in range(1, len(nb.rows)) if mus[i] > 1e-3]
+        assert len(far) > 5
+        for i in far[::3]:
+            r = nb.rows[i]
+            od = nb.points[i].orbit()
+            assert abs(r["period"] - T) < 1e-10
+            assert abs(od.x0[0] + 0.3) < 1e-12
+            assert abs(od.x0[1] - sign * pitchfork_z0(r["mu"])) < 5e-9
+            fixed = H.solve_orbit(od.segments, od.w, od.parameters)
+            assert abs(fixed.x0[1] - sign * pitchfork_z0(r["mu"])) < 2e-10
+            assert abs(od.nontrivial[0] - np.exp(-2 * r["mu"] * T)) < 1e-8
+        od = nb.points[len(nb.rows) // 2].orbit()
+        chk = H.recheck(od, periods=3)
+        assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+        assert abs(H.poincare_multipliers(od)[0] - od.nontrivial[0]) < 1e-5
+
+
+def filtered_relay():
+    """The hysteresis relay x' = -a x +- b c gain, its output filtered y' = 5 (x - y),
+    the gain ``gamma`` above y = theta (modes 'u+- lo' / 'u+- hi').
+
+    Above y_max of the plain relay orbit (closed form :func:`filtered_relay_ymax`) its
+    two segments never reach y = theta; below it they cross it (the interior grazing
+    at theta = y_max) and the orbit has four segments."""
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 6)
+    a, b, c, eps, th, g = (p[i] for i in range(6))
+    fields, trs = {}, []
+    for u, us in (("u+", 1), ("u-", -1)):
+        for reg, gain in (("lo", 1), ("hi", g)):
+            fields[f"{u} {reg}"] = ca.vertcat(-a * x[0] + b * us * c * gain,
+                                              5 * (x[0] - x[1]))
+    for reg in ("lo", "hi"):
+        trs.append(H.Transition(f"u- {reg}", "x+eps", f"u+ {reg}", -1))
+        trs.append(H.Transition(f"u+ {reg}", "x-eps", f"u- {reg}", +1))
+    for u in ("u+", "u-"):
+        trs.append(H.Transition(f"{u} lo", "y", f"{u} hi", +1))
+        trs.append(H.Transition(f"{u} hi", "y", f"{u} lo", -1))
+    return H.HybridModel("filtered_relay", x, p, ["x", "y"],
+                         ["a", "b", "c", "eps", "theta", "gamma"],
+                         {"a": 2.0, "b": 4.0, "c": 1.0, "eps": 0.5, "theta": 0.5,
+                          "gamma": 0.5}, fields,
+                         {"x+eps": x[0] + eps, "x-eps": x[0] - eps, "y": x[1] - th}, trs)
+
+
+def filtered_relay_ymax(a=2.0, b=4.0, c=1.0, eps=0.5, r=5.0):
+    """y_max of the plain relay orbit and its time after the u- segment's start.
+
+    In u+ from x = -eps: x = K + (-eps - K) e^{-a t}, y = e^{-r t} y0 + K (1 - e^{-r t})
+    + r (-eps - K) (e^{-a t} - e^{-r t}) / (r - a); symmetry y(T/2) = -y0 gives y0; the
+    minimum of y on the u+ half (x = y, by brentq) is -y_max, half a period from the
+    maximum."""
+    from scipy.optimize import brentq
+
+    K = b * c / a
+    h = np.log((K + eps) / (K - eps)) / a
+
+    def part(t):
+        return K * (1 - np.exp(-r * t)) + r * (-eps - K) * (np.exp(-a * t) - np.exp(-r * t)
+                                                            ) / (r - a)
+    y0 = -part(h) / (1 + np.exp(-r * h))
+    ts = brentq(lambda t: K + (-eps - K) * np.exp(-a * t) - np.exp(-r * t) * y0 - part(t),
+                1e-9, h, xtol=1e-15)
+    return -(np.exp(-r * ts) * y0 + part(ts)), ts
+
+
+def test_family_switches_at_an_interior_grazing():
+    """continue_hybrid(on_event='switch') down in theta: the two-segment orbits graze
+    y = theta at the closed-form y_max; past it a simulation finds the four-segment
+    orbit, whose branch goes on (a second change follows, at a corner where the y
+    crossing passes the relay switch).  The new orbit is re-checked by simulation, and
+    its branch continued back up ends at the same theta from the other side (its new
+    segment in 'hi' vanishing)."""
+    from workbench.continuation import ContinuationOptions
+
+    m = filtered_relay()
+    o = H.orbit_from_simulation(m, [0.0, 0.0], "u+ lo", t_transient=5.0, start="u+ lo")
+    assert o.status == "success" and len(o.sequence) == 2, o.message
+    opts = ContinuationOptions(p_min=-0.2, ds=0.02, ds_max=0.05, max_time=60)
+    fam = H.continue_hybrid(o, "theta", direction=-1, options=opts, on_event="switch")
+    assert isinstance(fam, H.HybridFamily) and fam.status == "success", fam.message
+    assert fam.end["reason"] == "branch" and len(fam.pieces) == len(fam.events) + 1 >= 2
+    ymax, tmax = filtered_relay_ymax()
+    ev = fam.events[0]
+    assert ev["kind"] == "GRAZING" and abs(ev["value"] - ymax) < 1e-9
+    assert fam.pieces[0].rows[-1]["special"] == "GRAZING"
+    assert abs(fam.pieces[0].rows[-1]["grazing_time"] - tmax) < 1e-6
+    assert len(ev["before"]) == 2 and len(ev["after"]) == 4
+    assert sum(k[1] == "y" for k in ev["after"]) == 2          # up and down through y
+    assert ev["restart"] == pytest.approx(ymax - 0.02, abs=1e-12)
+    new = ev["start"]
+    chk = H.recheck(new, periods=3)
+    assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
+    assert fam.sequences[1] == ev["after"] and fam.pieces[1].rows[0]["theta"] == \
+        pytest.approx(ev["restart"], abs=1e-12)
+    assert all(H._valid(r) for br in fam.pieces for r in br.rows[:-1])
+    assert fam.pieces[-1].rows[-1]["theta"] == pytest.approx(-0.2)
+    back = H.continue_hybrid(new, "theta", direction=1, options=ContinuationOptions(
+        p_max=0.5, ds=0.005, ds_max=0.01, max_time=60))
+    assert back.status == "structure_mismatch", back.message
+    # the segment in 'hi' shrinks to nothing where the old orbit grazed (the two
+    # crossings of y merge): SEGMENT or the grazing of its neighbour, located there
+    assert abs(back.rows[-1]["theta"] - ymax) < 1e-8, back.message
+    with pytest.raises(InputError, match="on_event"):
+        H.continue_hybrid(o, "theta", on_event="jump")
+    with pytest.raises(InputError, match="SwitchOptions.restart_step"):
+        H.SwitchOptions(restart_step=-0.1)
+    with pytest.raises(InputError, match="SwitchOptions.max_step"):
+        H.SwitchOptions(max_step=0.0)

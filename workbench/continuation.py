@@ -1874,15 +1874,30 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
         problem = CycleProblem(pt.model, pt.parameter, pt.parameters, w, mesh, copts, pt.u,
                                opts.scale(), adapt_every=adapt_every)
         problem.doubled = special.kind == "PD"
+    return switch_onto(problem, z, t, special.kind, opts, direction=direction, ds=ds,
+                       progress=progress)
+
+
+def switch_onto(problem: BranchProblem, z: np.ndarray, t: np.ndarray, kind: str,
+                options: ContinuationOptions, *, direction: int = 1,
+                ds: float | None = None, progress=None) -> BranchResult:
+    """Leave a simple branch point z (tangent t of the old branch) along the new one.
+
+    The step of :func:`switch_at` for any :class:`BranchProblem` whose G_z at z has the
+    two-dimensional kernel span(t, phi): phi from :func:`null_direction` (its sense by
+    ``direction``), one corrector from z + ds phi, then :func:`continue_branch`.  Row 0
+    of the result is z itself (``special`` = ``kind``); status 'start_failed' when the
+    first corrector fails."""
+    opts = options
     W = problem.weights(z)
     t = t / np.sqrt(np.sum(W * t * t))
     step = ds if ds is not None else opts.ds
 
     def failed(why):
         return BranchResult(status=Status.START_FAILED, message=f"no point on the new "
-                            f"branch at distance {step:g} from the {special.kind} ({why}); try "
+                            f"branch at distance {step:g} from the {kind} ({why}); try "
                             "a smaller ds", options=opts, kind=problem.kind,
-                            parameter=pt.parameter, rows=[], special_points=[], points=[],
+                            parameter=problem.name, rows=[], special_points=[], points=[],
                             problem=problem)
 
     try:
@@ -1895,7 +1910,7 @@ def switch_at(special: SpecialPoint, options: ContinuationOptions | None = None,
         z1 = rep.w
         problem.accept(z1)
         t1 = tangent(problem, z1, phi, W)
-        first = dict(problem.record(z), special=special.kind, note=f"{special.kind}: branch switch")
+        first = dict(problem.record(z), special=kind, note=f"{kind}: branch switch")
     except Exception as exc:     # noqa: BLE001 - FAILURES only
         if not _failure(exc):
             raise

@@ -1055,6 +1055,8 @@ class HybridCycleProblem(BranchProblem):
     several parameters with one (the relays (c1, c2) redesigned at each frequency
     Omega); G_lambda = G_p dp/dlambda, with dp/dlambda by central differences of
     ``path`` (step ``fd_step`` max(1, |lambda|)) or exactly e_k for a named parameter.
+    ``state_scale`` ('range' or 'size') chooses how the arclength weights scale the
+    states (:meth:`weights`).
 
     Rows: the parameter, ``period``, ``durations``, ``multipliers``, ``stable``,
     ``trivial_error``, ``sliding``, ``guard_margin``, ``<state>_max``/``_min`` (at the
@@ -1064,16 +1066,21 @@ class HybridCycleProblem(BranchProblem):
     """
 
     kind = "hybrid_cycle"
-    kinds = ("LPC", "PD", "GRAZING", "SLIDING", "TRANSVERSAL", "SEGMENT")
+    kinds = ("LPC", "BPC", "PD", "GRAZING", "SLIDING", "TRANSVERSAL", "SEGMENT")
     tangent_tests = ("LPC",)
-    noisy_tests = ("PD",)
+    noisy_tests = ("BPC", "PD")
 
     def __init__(self, orbit: HybridOrbit, name: str,
                  path: Callable[[float], np.ndarray] | None = None,
                  value: float | None = None, param_scale: float = 1.0,
-                 fd_step: float = 1e-6, graze_tol: float = 1e-6):
+                 fd_step: float = 1e-6, graze_tol: float = 1e-6,
+                 state_scale: str = "range"):
+        from .core import check_choice
+
         if orbit.segments is None or not np.all(np.isfinite(orbit.w)):
             raise bad("orbit", orbit.status, "a solved hybrid orbit")
+        #: how the arclength weights scale the states (:meth:`weights`)
+        self.state_scale = check_choice("state_scale", state_scale, ("range", "size"))
         self.seg, self.model, self.name = orbit.segments, orbit.segments.model, name
         self.pv = np.array(orbit.parameters, dtype=float)
         self.param_scale, self.fd_step = float(param_scale), float(fd_step)
@@ -1094,6 +1101,8 @@ class HybridCycleProblem(BranchProblem):
         #: the branch ends (grazing) where the cosine between h_x and f- at a segment
         #: end falls below this
         self.graze_tol = float(graze_tol)
+        #: (z, G_w, G_p) of the last record(), reused by extra_tests at the same z
+        self._lin: tuple = (None, None, None)
 
     # -- parameters
     def params(self, lam: float) -> np.ndarray:
@@ -1118,17 +1127,36 @@ class HybridCycleProblem(BranchProblem):
         """Return G(z) (the BranchProblem interface)."""
         return self.seg.residual(z[:-1], self.params(z[-1]))
 
+    def _linearise(self, z) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        """Return (G_w, G_p) at z, from record()'s evaluation at the same z if any."""
+        at, Jw, Jp = self._lin
+        if at is None or not np.array_equal(at, z):
+            _, Jw, Jp = self.seg.linearise(z[:-1], self.params(z[-1]))
+            self._lin = (np.array(z, dtype=float), Jw, Jp)
+        return Jw, Jp
+
     def jacobian(self, z):
         """Return [G_w, G_lambda] (CSC)."""
-        _, Jw, Jp = self.seg.linearise(z[:-1], self.params(z[-1]))
+        Jw, Jp = self._linearise(z)
         col = Jp @ self.dparams(z[-1])
         return sp.hstack([Jw, sp.csc_matrix(col[:, None])], format="csc")
 
     def weights(self, z):
-        """Return the arclength weights: states by their range, durations, lambda."""
+        """Return the arclength weights: states by their range, durations, lambda.
+
+        A state's scale is its range over the nodes (``state_scale`` 'range') or the
+        larger of its range and its size, the root mean square over the nodes ('size',
+        as :func:`workbench.collocation.orbit_scales`), floored at 1e-3 of the largest:
+        a state constant on the orbits (0 on the symmetric ones of a pitchfork) must
+        not freeze the steps, and on the branch that leaves them (z ~ sqrt(mu), hardly
+        moving along an orbit) a state is measured by its size.
+        """
         seg, w = self.seg, z[:-1]
         X = np.vstack([seg.X(w, j) for j in range(seg.S)])
-        rng = np.maximum(X.max(axis=0) - X.min(axis=0), 1e-12 * max(1.0, np.abs(X).max()))
+        span = X.max(axis=0) - X.min(axis=0)
+        if self.state_scale == "size":
+            span = np.maximum(span, np.sqrt(np.mean(X ** 2, axis=0)))
+        rng = np.maximum(span, max(1e-3 * span.max(), 1e-12 * max(1.0, np.abs(X).max())))
         wx = np.tile(1.0 / rng ** 2, seg.S * seg.nodes) / (seg.S * seg.nodes)
         T = seg.durations(w)
         wt = np.full(seg.S, 1.0 / (seg.S * max(T.sum(), 1e-12) ** 2))
@@ -1147,7 +1175,7 @@ class HybridCycleProblem(BranchProblem):
 
     def orbit(self, z) -> HybridOrbit:
         """Return the analysed orbit at z."""
-        return analyse(self.seg, z[:-1], self.params(z[-1]))
+        return analyse(self.seg, z[:-1], self.params(z[-1]), Jw=self._linearise(z)[0])
 
     def record(self, z, lin=None) -> dict:
         """Return the row of z (class notes)."""
@@ -1186,14 +1214,47 @@ class HybridCycleProblem(BranchProblem):
         return HybridPoint("hybrid_cycle", z.copy(), self.name, self.params(z[-1]), self.seg)
 
     def extra_tests(self, z, t):
-        """Return the fold test: the tangent's parameter component."""
-        return {"LPC": float(t[-1])}
+        """Return the fold test LPC and the branch point test BPC.
+
+        LPC is the tangent's parameter component.
+        BPC = sign det A / (1 + |c^T A^-1 c|), A = [G_z; (W t)^T] the bordered Jacobian
+        of the collocation system, c a fixed unit vector: the test of
+        :class:`workbench.continuation.CycleProblem` (AUTO's and MATCONT's), on the
+        sparse LU of A (sign det A from the pivots of U and the parities of SuperLU's
+        row and column permutations).  det A keeps its sign through a fold, where only
+        the tangent turns, and changes it where G_z gains a second null vector, at a
+        branch point of cycles (Kuznetsov 2004, Sect. 10.2.2); the bordering value
+        makes the zero simple.
+        """
+        from .collocation import _perm_parity
+        from .continuation import _probe
+
+        try:
+            A = sp.vstack([self.jacobian(z), sp.csr_matrix((self.weights(z) * t)[None, :])],
+                          format="csc")
+            lu = spla.splu(A)
+            du = lu.U.diagonal()
+            neg = int(np.sum(du < 0)) + _perm_parity(lu.perm_r) + _perm_parity(lu.perm_c)
+            c = _probe(z.size)
+            q = float(c @ lu.solve(c))
+            bpc = 0.0 if np.any(du == 0) or not np.isfinite(q) else (-1.0) ** neg / (
+                1.0 + abs(q))
+        except (RuntimeError, np.linalg.LinAlgError, ArithmeticError):
+            bpc = 0.0
+        return {"LPC": float(t[-1]), "BPC": float(bpc)}
 
     def confirm(self, kind, row):
-        """PD confirmed by a real multiplier near -1; the others as located."""
+        """Confirm a located point by its crossing multiplier.
+
+        PD: a non-trivial multiplier within 1e-3 of -1; BPC: a real non-trivial one
+        within 1e-3 of +1 (a branch point has its second multiplier at +1, a period
+        doubling at -1: the two are told apart by it); the others as located.
+        """
+        mu = nontrivial(row["multipliers"])
         if kind == "PD":
-            mu = nontrivial(row["multipliers"])
             return bool(mu.size and np.min(np.abs(mu + 1)) < 1e-3)
+        if kind == "BPC":
+            return bool(mu.size and np.min(np.abs(mu - 1)) < 1e-3)
         return True
 
     def ended(self, z, row, options=None):
@@ -1222,20 +1283,101 @@ class HybridCycleProblem(BranchProblem):
         return super().ended(z, row, options)
 
 
+@dataclass(frozen=True)
+class SwitchOptions(Options):
+    """How :func:`continue_hybrid` goes on past a change of the segment sequence.
+
+    At a located GRAZING, TRANSVERSAL or SEGMENT event (module notes) the orbit there is
+    simulated (:func:`orbit_from_simulation`) at ``restart_step`` beyond the event in
+    the parameter (the sense the branch was travelling), for a transient of
+    ``restart_periods`` periods of the located orbit; the new sequence is the shortest
+    one of at most ``periods_max`` events that the run repeats with the state back
+    within ``rtol``, its first segment in the mode of the located orbit's first one;
+    ``max_step`` bounds the integrator's step on that run (:func:`simulate`: a double
+    crossing within one step is missed).  At most ``max_pieces`` sequences are followed.
+    """
+
+    restart_step: float = 0.02
+    restart_periods: float = 12.0
+    periods_max: int = 16
+    rtol: float = 1e-2
+    max_step: float = np.inf
+    max_pieces: int = 8
+
+    def validate(self) -> None:
+        """Check the fields."""
+        self.positive("restart_step", "restart_periods", "rtol")
+        if not (isinstance(self.max_step, (int, float)) and self.max_step > 0):
+            raise bad(self._name("max_step"), self.max_step, "a positive number (inf: no "
+                      "bound)")
+        self.integer("periods_max", 1)
+        self.integer("max_pieces", 1)
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class HybridFamily(Result):
+    """A family of hybrid orbits across changes of its segment sequence.
+
+    ``pieces``: the :class:`workbench.continuation.BranchResult` of each sequence, in
+    the order followed; ``sequences``: the (mode, surface) keys of each piece's
+    sequence; ``events``: between piece i and i + 1, a dict with ``kind`` (GRAZING,
+    TRANSVERSAL or SEGMENT), ``value`` (the parameter where piece i ends, located),
+    ``restart`` (where piece i + 1 starts), ``before`` and ``after`` (the two
+    sequences), ``orbit`` (the located orbit at the event) and ``start`` (the first
+    orbit of piece i + 1); ``end``: why the family ends (``reason``: 'branch' (the last
+    piece's own end: a bound, the step budget ...), 'sliding', 'range', 'no_orbit',
+    'same_sequence' or 'max_pieces'; ``value``, the parameter there; ``message``; after
+    a restart that was tried, ``restart``, and ``orbit``, what the simulation found).
+    """
+
+    parameter: str = ""
+    pieces: list = field(default_factory=list, repr=False)
+    sequences: list = field(default_factory=list, repr=False)
+    events: list = field(default_factory=list, repr=False)
+    end: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def rows(self) -> list[dict]:
+        """The rows of every piece, in order, each with its ``piece`` index."""
+        return [dict(r, piece=i) for i, br in enumerate(self.pieces) for r in br.rows]
+
+
+def _keys(seq: Sequence[Transition]) -> list[tuple[str, str]]:
+    return [(tr.source, tr.surface) for tr in seq]
+
+
 def continue_hybrid(orbit: HybridOrbit, name: str, *,
                     path: Callable[[float], np.ndarray] | None = None,
                     value: float | None = None, direction: int = 1,
-                    options: Any = None, param_scale: float = 1.0, progress=None):
+                    options: Any = None, param_scale: float = 1.0, progress=None,
+                    on_event: str = "stop", switching: SwitchOptions | None = None):
     """Continue a hybrid orbit in a parameter with the pseudo-arclength driver.
 
-    In ``name``, or along ``path`` (lambda = ``value`` at the start); returns its
-    :class:`workbench.continuation.BranchResult` (rows, special points GRAZING,
-    SLIDING, PD, LPC, USER; points are :class:`HybridPoint`).
+    In ``name``, or along ``path`` (lambda = ``value`` at the start).  With
+    ``on_event`` = 'stop' (the default) the branch ends where its segment sequence
+    ends (:func:`end_at_event`): returns its
+    :class:`workbench.continuation.BranchResult` (rows, special points LPC, BPC, PD,
+    GRAZING, SLIDING, TRANSVERSAL, SEGMENT, USER; points are :class:`HybridPoint`).
+    With 'switch' it goes on across every change of the sequence (GRAZING, TRANSVERSAL,
+    SEGMENT), restarting on the new sequence read off a simulation from the located
+    orbit (``switching``, :class:`SwitchOptions`), and returns a :class:`HybridFamily`
+    of the pieces; it stops at the onset of sliding (SLIDING: the sliding motion is not
+    a segment of this model), at the parameter bounds, or where no orbit of another
+    sequence is found.  A restart by simulation finds the new orbit where it attracts
+    (the simulation settles on it); past an unstable orbit's event it finds the
+    attractor instead, or nothing ('no_orbit', 'same_sequence').  Branch points (BPC)
+    and period doublings (PD) are switched at by :func:`switch_hybrid`.
     """
     from .continuation import ContinuationOptions, continue_branch, tangent
+    from .core import check_choice
 
     if direction not in (-1, 1):
         raise bad("direction", direction, "+1 or -1")
+    check_choice("on_event", on_event, ("stop", "switch"))
+    if on_event == "switch":
+        return _continue_family(orbit, name, path, value, direction,
+                                options or ContinuationOptions(), param_scale, progress,
+                                switching or SwitchOptions())
     prob = HybridCycleProblem(orbit, name, path, value, param_scale)
     z0 = prob.z0
     W = prob.weights(z0)
@@ -1243,6 +1385,143 @@ def continue_hybrid(orbit: HybridOrbit, name: str, *,
     e[-1] = float(direction)
     t0 = tangent(prob, z0, e, W)
     br = continue_branch(prob, z0, t0, options or ContinuationOptions(), progress)
+    return end_at_event(br)
+
+
+def _ending_event(br):
+    """Return the located structure event that ended a branch, or None.
+
+    Its first by arclength; SLIDING tied with TRANSVERSAL is the grazing impact, as in
+    :func:`end_at_event`.
+    """
+    ev = [q for q in br.special_points if q.kind in STRUCTURE_TESTS and q.located
+          and q.point is not None]
+    if br.status != Status.STRUCTURE_MISMATCH or not ev:
+        return None
+    sp = min(ev, key=lambda q: q.index)
+    tie = [q for q in ev if q.kind == "TRANSVERSAL"
+           and abs(q.parameter - sp.parameter) <= 1e-8 * max(1.0, abs(sp.parameter))]
+    return tie[0] if sp.kind == "SLIDING" and tie else sp
+
+
+def _continue_family(orbit, name, path, value, direction, opts, param_scale, progress,
+                     sw: SwitchOptions) -> HybridFamily:
+    """Run the loop of :func:`continue_hybrid` with ``on_event`` = 'switch'."""
+    pieces, sequences, events = [], [], []
+    o, lam, d = orbit, value, direction
+    end: dict = {}
+    for _piece in range(sw.max_pieces):
+        br = continue_hybrid(o, name, path=path, value=lam, direction=d, options=opts,
+                             param_scale=param_scale, progress=progress)
+        pieces.append(br)
+        sequences.append(_keys(o.sequence))
+        sp = _ending_event(br)
+        if sp is None:
+            end = {"reason": "branch", "value": float(br.rows[-1][name]) if br.rows
+                   else np.nan, "message": br.message}
+            break
+        lam_e = float(sp.parameter)
+        if sp.kind == "SLIDING":
+            end = {"reason": "sliding", "value": lam_e, "message": (
+                f"sliding starts at {name} = {lam_e:.10g}: the family is not followed "
+                "onto the sliding orbits")}
+            break
+        seed = sp.point.orbit()
+        t = np.asarray(sp.data.get("tangent", []), dtype=float)
+        k = sp.index
+        if t.size and t[-1] != 0:
+            d = int(np.sign(t[-1]))
+        elif k > 0:
+            d = int(np.sign(br.rows[k][name] - br.rows[k - 1][name]) or d)
+        lam_new = lam_e + d * sw.restart_step
+        if not opts.p_min < lam_new < opts.p_max:
+            end = {"reason": "range", "value": lam_e, "restart": lam_new, "message": (
+                f"the segment sequence changes at {name} = {lam_e:.10g} ({sp.kind}), at "
+                "the range's end")}
+            break
+        pv = br.problem.params(lam_new)
+        new = orbit_from_simulation(seed.segments.model, seed.x0, seed.sequence[0].source,
+                                    pv, t_transient=sw.restart_periods * seed.period,
+                                    periods_max=sw.periods_max, rtol=sw.rtol,
+                                    options=seed.segments.opts, max_step=sw.max_step)
+        if new.status != Status.SUCCESS or _keys(new.sequence) == sequences[-1]:
+            same = new.status == Status.SUCCESS
+            end = {"reason": "same_sequence" if same else "no_orbit", "value": lam_e,
+                   "restart": lam_new, "orbit": new, "message": (
+                       f"the segment sequence ends at {name} = {lam_e:.10g} ({sp.kind}) and "
+                       f"no orbit of another sequence was found at {name} = {lam_new:.10g}"
+                       f": {new.message}")}
+            break
+        events.append({"kind": sp.kind, "value": lam_e, "restart": lam_new,
+                       "before": sequences[-1], "after": _keys(new.sequence),
+                       "orbit": seed, "start": new})
+        o, lam = new, (lam_new if path is not None else None)
+    else:
+        end = {"reason": "max_pieces", "value": events[-1]["value"] if events else np.nan,
+               "message": f"stopped after {sw.max_pieces} segment sequences "
+               "(SwitchOptions.max_pieces)"}
+    last = pieces[-1]
+    status = last.status if end["reason"] == "branch" else (
+        Status.SUCCESS if end["reason"] in ("sliding", "range", "max_pieces")
+        else Status.STRUCTURE_MISMATCH)
+    msg = (f"{len(pieces)} segment sequence(s), {len(events)} change(s) "
+           + "".join(f"; {e['kind']} at {name} = {e['value']:.10g}: {len(e['before'])} -> "
+                     f"{len(e['after'])} segments" for e in events)
+           + f"; end: {end['message']}")
+    return HybridFamily(status=status, message=msg, options=sw, parameter=name,
+                        pieces=pieces, sequences=sequences, events=events, end=end)
+
+
+def switch_hybrid(branch, special, options: Any = None, *, direction: int = 1,
+                  ds: float | None = None, progress=None):
+    """Switch onto the other branch at a located BPC or PD of a hybrid branch.
+
+    ``branch`` is the :class:`workbench.continuation.BranchResult` of
+    :func:`continue_hybrid` and ``special`` one of its located special points.  At a
+    BPC (a branch point of hybrid cycles: a symmetry-breaking pitchfork, a
+    transcritical point) the new branch leaves along the second null vector of the
+    bordered collocation Jacobian (:func:`workbench.continuation.switch_onto`); at a PD
+    the orbit is taken twice (its segment sequence repeated, the durations and the
+    tangent too), where the doubled family meets the double cover at a simple branch
+    point, and the null vector there is the direction of the doubled orbits (the -1
+    eigenvector of the monodromy, alternating in sign between the two copies).
+    ``direction`` (+1 or -1) chooses between the two senses (the mirror images at a
+    pitchfork, the two phases of the doubled orbit).  Returns the new branch, its row 0
+    the special point, ended at a change of its sequence (:func:`end_at_event`).
+    """
+    from .continuation import ContinuationOptions, switch_onto
+
+    prob = getattr(branch, "problem", None)
+    if not isinstance(prob, HybridCycleProblem):
+        raise bad("branch", type(prob).__name__, "the branch of continue_hybrid")
+    if (getattr(special, "kind", None) not in ("BPC", "PD")
+            or not isinstance(special.point, HybridPoint)
+            or "tangent" not in special.data):
+        raise bad("special", getattr(special, "kind", special),
+                  "a BPC or PD point located on the branch")
+    if direction not in (-1, 1):
+        raise bad("direction", direction, "+1 or -1")
+    opts = options or ContinuationOptions()
+    pt = special.point
+    z, t = pt.z.copy(), np.asarray(special.data["tangent"], dtype=float).copy()
+    seg = pt.segments
+    if special.kind == "PD":
+        seg2 = Segments(seg.model, seg.seq + seg.seq, seg.opts)
+        nb = seg.S * seg.block
+
+        def twice(v):
+            return np.concatenate([v[:nb], v[:nb], v[nb:-1], v[nb:-1], v[-1:]])
+
+        z, t = twice(z), twice(t)
+        seg = seg2
+    start = analyse(seg, z[:-1], pt.parameters)
+    # past a pitchfork a state that was constant (0) on the old branch moves as a whole
+    # (z ~ sqrt(mu)) and hardly along an orbit: measured by its size, not its range
+    problem = HybridCycleProblem(start, prob.name, prob.path, float(z[-1]),
+                                 prob.param_scale, prob.fd_step, prob.graze_tol,
+                                 "size" if special.kind == "BPC" else prob.state_scale)
+    br = switch_onto(problem, z, t, special.kind, opts, direction=direction, ds=ds,
+                     progress=progress)
     return end_at_event(br)
 
 
