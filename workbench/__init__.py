@@ -92,6 +92,8 @@ _API = {
     "relay_feedback": "workbench.hybrid", "two_relay_feedback": "workbench.hybrid",
     "dead_zone_feedback": "workbench.hybrid", "coulomb_friction": "workbench.hybrid",
     "impact_model": "workbench.hybrid", "continue_hybrid": "workbench.hybrid",
+    "switch_hybrid": "workbench.hybrid", "HybridFamily": "workbench.hybrid",
+    "SwitchOptions": "workbench.hybrid",
     "simulate_hybrid": "workbench.hybrid:simulate",
     "hybrid_orbit_from_simulation": "workbench.hybrid:orbit_from_simulation",
     "hybrid_orbit_from_guess": "workbench.hybrid:orbit_from_guess",

@@ -62,7 +62,23 @@ taken on the collocation polynomial between the nodes (golden section), so that 
 located where the polynomial touches the surface; :func:`end_at_event` then drops the
 rows past the located event (orbits that are not orbits of the hybrid system), so that
 the branch ends on it.  Folds (LPC) and period doublings (PD) come from the tangent and
-from the multipliers with saltation, located like the smooth ones.
+from the multipliers with saltation, located like the smooth ones; branch points of
+hybrid cycles (``BPC``: a symmetry-breaking pitchfork, a transcritical point) from the
+smooth cycles' test, sign det [G_z; (W t)^T] / (1 + |c^T [G_z; (W t)^T]^-1 c|) of the
+bordered collocation Jacobian, which keeps its sign through a fold.  A located PD is
+confirmed by a multiplier at -1, a BPC by a second one at +1.
+
+Switching
+---------
+:func:`continue_hybrid` with ``on_event='switch'`` goes on across a change of the
+segment sequence (GRAZING, TRANSVERSAL, SEGMENT): from the orbit located at the event a
+simulation just past it (:func:`orbit_from_simulation`, :class:`SwitchOptions`) reads
+off the new sequence, whose branch is continued in turn; one call returns the family as
+a :class:`HybridFamily` of pieces, with the events between them.  At a located BPC or
+PD :func:`switch_hybrid` follows the other branch: at a BPC along the second null vector
+of the bordered Jacobian, at a PD on the orbit taken twice (its sequence repeated),
+where the doubled family branches off the double cover
+(:func:`workbench.continuation.switch_onto`, the step of the smooth ``switch_at``).
 """
 
 from __future__ import annotations

@@ -241,11 +241,12 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     """Continue the nonsmooth anticontrol cycle in k1, from k1 = ``values['k1']`` up.
 
     The start orbit comes from :func:`start_orbit` (x0 a point of the smooth cycle there).
-    The branch is continued by :func:`workbench.hybrid.continue_hybrid`; where its segment
-    sequence ends at a vanishing segment or a grazing (a SEQUENCE point: two crossings
-    change order, or a new crossing appears), the orbit is found again by simulation
-    from the last regular orbit at ``restart_step`` beyond the located point and
-    continued with its new sequence (at most ``max_restarts`` times).  The branch ends at
+    The branch is continued by :func:`workbench.hybrid.continue_hybrid` with
+    ``on_event='switch'``: where its segment sequence ends at a vanishing segment or a
+    grazing (a SEQUENCE point: two crossings change order, or a new crossing appears),
+    the orbit is found again by simulation from the orbit located there at
+    ``restart_step`` beyond it (``restart_periods`` periods of transient) and continued
+    with its new sequence (at most ``max_restarts`` times).  The branch ends at
     the onset of sliding (the disk sticks: a SLIDING point, the end reported), at the
     upper end of ``k1_range``, or where a restart fails.
 
@@ -295,14 +296,18 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     if o.status != "success":
         return NonsmoothBranch(status=o.status, message=f"no nonsmooth cycle at k1 = "
                                f"{vals['k1']:g}: {o.message}", end="no start orbit")
+    sw = hy.SwitchOptions(restart_step=restart_step, restart_periods=restart_periods,
+                          periods_max=16, rtol=1e-2, max_step=SIM_STEP,
+                          max_pieces=max_restarts + 1)
+    fam = hy.continue_hybrid(o, "k1", options=opts, progress=progress, on_event="switch",
+                             switching=sw)
     pieces: list = []
     orbits: list[hy.HybridOrbit] = []
     specials: list[dict] = []
     rows: list[dict] = []
-    k1, end = vals["k1"], ""
+    end = ""
     at_slide = None
-    for _restart in range(max_restarts + 1):
-        br = hy.continue_hybrid(o, "k1", options=opts, progress=progress)
+    for i, br in enumerate(fam.pieces):
         pieces.append(br)
         endpts = sorted((sp for sp in br.special_points if sp.kind in _ENDS),
                         key=lambda sp: sp.parameter)
@@ -332,32 +337,27 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
         if br.status != "structure_mismatch" or not endpts or last is None:
             end = br.message
             break
-        # the sequence ended (a vanishing segment, a grazing): find the orbit again
-        k1 = k_end + restart_step
-        if k1 >= hi:
+        if i < len(fam.events):
+            # the sequence ended (a vanishing segment, a grazing) and the toolkit found
+            # the orbit again by simulation from the orbit located there
+            ev = fam.events[i]
+            specials.append({"kind": "SEQUENCE", "k1": float(k_end),
+                             "note": _change(last.sequence, ev["start"].sequence)
+                             + f"; continued from k1 = {ev['restart']:.6g} (found by "
+                             "simulation)", **_where(ev["orbit"])})
+            continue
+        why = fam.end
+        if why["reason"] == "range":
             end = f"the segment sequence changes at k1 = {k_end:.8g}, at the range's end"
-            break
-        # from the orbit at the located end (the closest to the new sequence)
-        at = [sp.point for sp in br.special_points if sp.kind in _ENDS and
-              sp.point is not None and abs(sp.parameter - k_end) < 1e-9]
-        seed = at[0].orbit() if at else last
-        pv = seed.parameters.copy()
-        pv[NAMES.index("k1")] = k1
-        o = hy.orbit_from_simulation(seed.segments.model, seed.x0,
-                                     seed.sequence[0].source, pv,
-                                     t_transient=restart_periods * seed.period,
-                                     periods_max=16, rtol=1e-2, max_step=SIM_STEP)
-        prev = [t.source for t in last.sequence]
-        if o.status != "success" or [t.source for t in o.sequence] == prev:
+        elif why["reason"] in ("no_orbit", "same_sequence"):
             end = (f"the segment sequence ends at k1 = {k_end:.8g} and no orbit of "
-                   f"another sequence was found at k1 = {k1:.8g}: {o.message}")
-            break
-        specials.append({"kind": "SEQUENCE", "k1": float(k_end),
-                         "note": _change(last.sequence, o.sequence)
-                         + f"; continued from k1 = {k1:.6g} (found by simulation)",
-                         **(_where(seed) if at else {})})
-    else:
-        end = f"stopped after {max_restarts} changes of the segment sequence"
+                   f"another sequence was found at k1 = {why['restart']:.8g}: "
+                   f"{why['orbit'].message}")
+        elif why["reason"] == "max_pieces":
+            end = f"stopped after {max_restarts} changes of the segment sequence"
+        else:
+            end = why["message"]
+        break
     if recheck_periods:
         pick = set(range(0, len(rows), max(1, recheck_every))) | {len(rows) - 1}
         for i in sorted(pick):
