@@ -627,6 +627,25 @@ def test_forced_impact_period_doubling_switch_onto_the_doubled_orbits(forced):
         H.switch_hybrid(br, br.specials("TRANSVERSAL")[0], opts)
 
 
+def test_family_ends_where_no_orbit_of_another_sequence_is_found(forced):
+    """Past the grazing impact (sigma_g = 1 / sqrt(D)) the forced oscillator settles on
+    the response that never reaches the stop: no event, no hybrid orbit; the family
+    ends there with 'no_orbit' and the message says where."""
+    from workbench.continuation import ContinuationOptions
+
+    _m, o = forced
+    fam = H.continue_hybrid(o, "sigma", options=ContinuationOptions(
+        p_max=1.0, ds=0.02, ds_max=0.1, max_time=60), on_event="switch",
+        switching=H.SwitchOptions(restart_periods=20.0))
+    assert fam.status == "structure_mismatch" and fam.end["reason"] == "no_orbit", \
+        fam.message
+    sig_g = 1 / np.sqrt((1 - 2.5 ** 2) ** 2 + 4 * 0.05 ** 2 * 2.5 ** 2)
+    assert len(fam.pieces) == 1 and not fam.events
+    assert abs(fam.end["value"] - sig_g) < 1e-9 and "TRANSVERSAL" in fam.end["message"]
+    assert fam.end["restart"] == pytest.approx(sig_g + 0.02, abs=1e-12)
+    assert fam.end["orbit"].status != "success"
+
+
 def pitchfork_relay():
     """The first-order hysteresis relay (x) with a pitchfork in the transverse state z:
     z' = (mu + k x) z - z^3.
@@ -715,6 +734,18 @@ def test_pitchfork_of_relay_orbits_located_and_switched():
         chk = H.recheck(od, periods=3)
         assert chk["same_sequence"] and chk["switch_time_error"] < 1e-8
         assert abs(H.poincare_multipliers(od)[0] - od.nontrivial[0]) < 1e-5
+        if direction == 1:
+            first = nb
+    # the same switch from the family driver, as the user asks (SwitchOptions)
+    fam = H.continue_hybrid(o, "mu", options=opts, on_event="switch",
+                            switching=H.SwitchOptions(branch_points=("BPC",)))
+    assert fam.end["reason"] == "branch" and len(fam.branches) == 1, fam.message
+    got = fam.branches[0]["branch"]
+    assert fam.branches[0]["kind"] == "BPC" and len(got.rows) == len(first.rows)
+    assert max(abs(a["z_max"] - b["z_max"]) for a, b in zip(got.rows, first.rows,
+                                                            strict=True)) < 1e-12
+    with pytest.raises(InputError, match="SwitchOptions.branch_points"):
+        H.SwitchOptions(branch_points=("LPC",))
 
 
 def filtered_relay():

@@ -1311,6 +1311,10 @@ class SwitchOptions(Options):
     within ``rtol``, its first segment in the mode of the located orbit's first one;
     ``max_step`` bounds the integrator's step on that run (:func:`simulate`: a double
     crossing within one step is missed).  At most ``max_pieces`` sequences are followed.
+    ``branch_points``: the kinds of located special points (of 'PD', 'BPC') whose other
+    branch is followed too (:func:`switch_hybrid`, ``direction`` +1: the mirror image
+    at a pitchfork, the other phase of a doubled orbit, is the same family), each into
+    :attr:`HybridFamily.branches`.
     """
 
     restart_step: float = 0.02
@@ -1319,9 +1323,14 @@ class SwitchOptions(Options):
     rtol: float = 1e-2
     max_step: float = np.inf
     max_pieces: int = 8
+    branch_points: tuple = ()
 
     def validate(self) -> None:
         """Check the fields."""
+        if not isinstance(self.branch_points, tuple) or any(
+                k not in ("PD", "BPC") for k in self.branch_points):
+            raise bad(self._name("branch_points"), self.branch_points,
+                      "a tuple of 'PD', 'BPC'")
         self.positive("restart_step", "restart_periods", "rtol")
         if not (isinstance(self.max_step, (int, float)) and self.max_step > 0):
             raise bad(self._name("max_step"), self.max_step, "a positive number (inf: no "
@@ -1343,7 +1352,10 @@ class HybridFamily(Result):
     orbit of piece i + 1); ``end``: why the family ends (``reason``: 'branch' (the last
     piece's own end: a bound, the step budget ...), 'sliding', 'range', 'no_orbit',
     'same_sequence' or 'max_pieces'; ``value``, the parameter there; ``message``; after
-    a restart that was tried, ``restart``, and ``orbit``, what the simulation found).
+    a restart that was tried, ``restart``, and ``orbit``, what the simulation found);
+    ``branches``: per special point of ``SwitchOptions.branch_points`` on a piece, a
+    dict ``kind``, ``value``, ``piece`` (its index) and ``branch`` (the
+    :class:`workbench.continuation.BranchResult` of :func:`switch_hybrid` there).
     """
 
     parameter: str = ""
@@ -1351,6 +1363,7 @@ class HybridFamily(Result):
     sequences: list = field(default_factory=list, repr=False)
     events: list = field(default_factory=list, repr=False)
     end: dict = field(default_factory=dict, repr=False)
+    branches: list = field(default_factory=list, repr=False)
 
     @property
     def rows(self) -> list[dict]:
@@ -1476,6 +1489,10 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
         end = {"reason": "max_pieces", "value": events[-1]["value"] if events else np.nan,
                "message": f"stopped after {sw.max_pieces} segment sequences "
                "(SwitchOptions.max_pieces)"}
+    branches = [{"kind": q.kind, "value": float(q.parameter), "piece": i,
+                 "branch": switch_hybrid(br, q, opts, progress=progress)}
+                for i, br in enumerate(pieces) for q in br.special_points
+                if q.kind in sw.branch_points and q.located and q.point is not None]
     last = pieces[-1]
     status = last.status if end["reason"] == "branch" else (
         Status.SUCCESS if end["reason"] in ("sliding", "range", "max_pieces")
@@ -1484,8 +1501,11 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
            + "".join(f"; {e['kind']} at {name} = {e['value']:.10g}: {len(e['before'])} -> "
                      f"{len(e['after'])} segments" for e in events)
            + f"; end: {end['message']}")
+    msg += "".join(f"; {b['kind']} at {name} = {b['value']:.10g} switched: "
+                   f"{b['branch'].status}, {len(b['branch'].rows)} points" for b in branches)
     return HybridFamily(status=status, message=msg, options=sw, parameter=name,
-                        pieces=pieces, sequences=sequences, events=events, end=end)
+                        pieces=pieces, sequences=sequences, events=events, end=end,
+                        branches=branches)
 
 
 def switch_hybrid(branch, special, options: Any = None, *, direction: int = 1,
