@@ -96,6 +96,8 @@ _API = {
     "impact_model": "workbench.hybrid", "continue_hybrid": "workbench.hybrid",
     "continue_through_sliding": "workbench.hybrid",
     "insert_sliding": "workbench.hybrid",
+    "switch_hybrid": "workbench.hybrid", "HybridFamily": "workbench.hybrid",
+    "SwitchOptions": "workbench.hybrid",
     "simulate_hybrid": "workbench.hybrid:simulate",
     "hybrid_orbit_from_simulation": "workbench.hybrid:orbit_from_simulation",
     "hybrid_orbit_from_guess": "workbench.hybrid:orbit_from_guess",

@@ -264,11 +264,13 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     """Continue the nonsmooth anticontrol cycle in k1, from k1 = ``values['k1']`` up.
 
     The start orbit comes from :func:`start_orbit` (x0 a point of the smooth cycle there).
-    The branch is continued by :func:`workbench.hybrid.continue_hybrid`; where its segment
-    sequence ends at a vanishing segment or a grazing (a SEQUENCE point: two crossings
-    change order, or a new crossing appears), the orbit is found again by simulation
-    from the last regular orbit at ``restart_step`` beyond the located point and
-    continued with its new sequence (at most ``max_restarts`` times).  The branch ends at
+    The branch is continued by :func:`workbench.hybrid.continue_hybrid` with
+    ``on_event='switch'``: where its segment sequence ends at a vanishing segment or a
+    grazing (a SEQUENCE point: two crossings change order, or a new crossing appears),
+    the orbit is found again by simulation from the orbit located there at
+    ``restart_step`` beyond it (``restart_periods`` periods of transient) and continued
+    with its new sequence (at most ``max_restarts`` changes, onsets of sliding
+    included).  The branch ends at
     the onset of sliding (the disk sticks: a SLIDING point, the end reported), at the
     upper end of ``k1_range``, or where a restart fails.  With ``sliding`` it goes on
     through each onset of sliding (:func:`workbench.hybrid.continue_through_sliding`: a
@@ -321,18 +323,18 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
     if o.status != "success":
         return NonsmoothBranch(status=o.status, message=f"no nonsmooth cycle at k1 = "
                                f"{vals['k1']:g}: {o.message}", end="no start orbit")
+    sw = hy.SwitchOptions(restart_step=restart_step, restart_periods=restart_periods,
+                          periods_max=16, rtol=1e-2, max_step=SIM_STEP,
+                          max_pieces=max_restarts + 1, sliding=sliding)
+    fam = hy.continue_hybrid(o, "k1", options=opts, progress=progress, on_event="switch",
+                             switching=sw)
     pieces: list = []
     orbits: list[hy.HybridOrbit] = []
     specials: list[dict] = []
     rows: list[dict] = []
-    k1, end = vals["k1"], ""
+    end = ""
     at_slide = None
-    nxt = None                 # the branch continued through an onset of sliding
-    restarts = 0
-    while restarts <= max_restarts:
-        br = nxt if nxt is not None else hy.continue_hybrid(o, "k1", options=opts,
-                                                            progress=progress)
-        nxt = None
+    for ip, br in enumerate(fam.pieces):
         pieces.append(br)
         # the first event along the branch (by row: past a fold k1 runs back)
         endpts = sorted((sp for sp in br.special_points if sp.kind in _ENDS),
@@ -362,13 +364,14 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
                        "by the Coulomb friction, both vector fields point into the surface);"
                        " the stick-slip cycles beyond are not followed")
                 break
-            # the grazing-sliding transition: a sticking segment of zero length
-            nxt, on = hy.continue_through_sliding(br, options=opts.replace(
-                ds=min(opts.ds, 0.01), ds_max=min(opts.ds_max, 0.02)), progress=progress)
-            if nxt is None:
+            # the grazing-sliding transition: the toolkit went on with a sticking
+            # segment of zero length (hybrid.continue_through_sliding)
+            if ip >= len(fam.events):
+                on = fam.end.get("orbit")
                 end = (f"onset of sliding at k1 = {k_end:.8g}, not continued on the sequence "
-                       f"with sticking: {on.message}")
+                       f"with sticking: {on.message if on is not None else fam.end['message']}")
                 break
+            on = fam.events[ip]["start"]
             sl = next(s_ for s_ in reversed(specials) if s_["kind"] == "SLIDING")
             sl["note"] = (f"the disk starts to stick at a reversal of q4 ({_n_stick(on)} of "
                           f"{_n_q4(on)}): continued with a sliding segment")
@@ -384,33 +387,27 @@ def nonsmooth_branch(values: Mapping[str, float], x0, *, k1_range: tuple[float, 
         if br.status != "structure_mismatch" or not endpts or last is None:
             end = br.message
             break
-        restarts += 1
-        # the sequence ended (a vanishing segment, a grazing): find the orbit again
-        k1 = k_end + restart_step
-        if k1 >= hi:
+        if ip < len(fam.events):
+            # the sequence ended (a vanishing segment, a grazing) and the toolkit found
+            # the orbit again by simulation from the orbit located there
+            ev = fam.events[ip]
+            specials.append({"kind": "SEQUENCE", "k1": float(k_end),
+                             "note": _change(last.sequence, ev["start"].sequence)
+                             + f"; continued from k1 = {ev['restart']:.6g} (found by "
+                             "simulation)", **_where(ev["orbit"])})
+            continue
+        why = fam.end
+        if why["reason"] == "range":
             end = f"the segment sequence changes at k1 = {k_end:.8g}, at the range's end"
-            break
-        # from the orbit at the located end (the closest to the new sequence)
-        at = [sp.point for sp in br.special_points if sp.kind in _ENDS and
-              sp.point is not None and abs(sp.parameter - k_end) < 1e-9]
-        seed = at[0].orbit() if at else last
-        pv = seed.parameters.copy()
-        pv[NAMES.index("k1")] = k1
-        o = hy.orbit_from_simulation(seed.segments.model, seed.x0,
-                                     seed.sequence[0].source, pv,
-                                     t_transient=restart_periods * seed.period,
-                                     periods_max=16, rtol=1e-2, max_step=SIM_STEP)
-        prev = [t.source for t in last.sequence]
-        if o.status != "success" or [t.source for t in o.sequence] == prev:
+        elif why["reason"] in ("no_orbit", "same_sequence"):
             end = (f"the segment sequence ends at k1 = {k_end:.8g} and no orbit of "
-                   f"another sequence was found at k1 = {k1:.8g}: {o.message}")
-            break
-        specials.append({"kind": "SEQUENCE", "k1": float(k_end),
-                         "note": _change(last.sequence, o.sequence)
-                         + f"; continued from k1 = {k1:.6g} (found by simulation)",
-                         **(_where(seed) if at else {})})
-    else:
-        end = f"stopped after {max_restarts} changes of the segment sequence"
+                   f"another sequence was found at k1 = {why['restart']:.8g}: "
+                   f"{why['orbit'].message}")
+        elif why["reason"] == "max_pieces":
+            end = f"stopped after {max_restarts} changes of the segment sequence"
+        else:
+            end = why["message"]
+        break
     if recheck_periods:
         pick = set(range(0, len(rows), max(1, recheck_every))) | {len(rows) - 1}
         for i in sorted(pick):
