@@ -503,7 +503,7 @@ def _nonsmooth_figure(c):
                                   zorder=5)
             if s_["kind"] == "LPC":
                 ax[0, 2].axvline(s_["k1"], color="0.4", lw=0.6, ls=":",
-                                 label=f"fold {s_['k1']:.4f}")
+                                 label=f"fold {format_number(s_['k1'], '.4f')}")
         ax[0, 2].set_xlabel("$k_1$ (s)")
         ax[0, 2].set_ylabel("sticking time / $T$ (%)")
         ax[0, 2].set_title("(c) stick-slip")

@@ -256,6 +256,11 @@ def test_plot_segments_returns_the_styles_it_drew():
         drawn = {"stable" if ln.get_linestyle() == "-" else "unstable"
                  for ln in ax[0, 0].lines if len(ln.get_xdata()) > 1}
         assert got == want and set(got) == drawn, (stable, got, drawn)
+        # the legend names what is drawn as a line, no more (a lone unstable point has
+        # no 'unstable' entry)
+        labels = {ln.get_label() for ln in ax[0, 0].lines
+                  if not ln.get_label().startswith("_")}
+        assert labels == {f"cycles ({w})" for w in want}, (stable, labels)
         # the lines cover every point once, joined at the runs' ends (no gap)
         xs = np.concatenate([ln.get_xdata() for ln in ax[0, 0].lines])
         assert set(xs) == set(range(len(stable)))

@@ -534,8 +534,12 @@ def plot_segments(ax, x, y, stable, label: str = "", **kw) -> tuple[str, ...]:
     for start, stop, st in stability_runs(stable):
         style = dict(STABLE if st else UNSTABLE)
         style.update(kw)
-        lab = f"{label} ({'stable' if st else 'unstable'})" if label and first[st] else None
-        first[st] = False
+        # a legend entry only for a run drawn as a line (two points or more), as
+        # drawn_styles counts it: a lone last point is no dashed curve
+        drawn = stop - start > 1
+        lab = f"{label} ({'stable' if st else 'unstable'})" if (
+            label and first[st] and drawn) else None
+        first[st] = first[st] and not drawn
         ax.plot(x[start:stop], y[start:stop], label=lab, **style)
     return drawn_styles(stable)
 
