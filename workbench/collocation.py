@@ -427,6 +427,21 @@ class Collocation:
         indptr = np.searchsorted(cols[order], np.arange(m + 1))
         return order, rows[order].astype(np.int32), indptr.astype(np.int32)
 
+    @lru_cache(maxsize=1)  # noqa: B019 (systems live in the module cache anyway)
+    def reduced_matrix(self):
+        """(A, lock): a CSC matrix of the reduced system's pattern (:meth:`reduced_pattern`),
+        whose values a :class:`Linearisation` sets under the lock before it factorises."""
+        import threading
+
+        import scipy.sparse as sp  # the fallback only: an equilibrium run never loads it
+
+        order, indices, indptr = self.reduced_pattern()
+        m = self.N * self.n + 2
+        A = sp.csc_matrix((np.zeros(order.size), indices, indptr), shape=(m, m))
+        if not A.has_canonical_format:      # duplicates (one interval): not shared
+            raise ValueError("the reduced pattern of one interval has duplicates")
+        return A, threading.Lock()
+
     def _transitions(self, J: np.ndarray) -> np.ndarray:
         n, d = self.n, self.d
         B = -np.linalg.solve(J[:, :, n:], J[:, :, :n])          # dXc/dX0: (N, dn, n)
@@ -504,7 +519,7 @@ class Collocation:
     @single_threaded    # one BLAS thread: long vectors, small blocks (workbench.blas)
     def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int,
                lin: "Linearisation | None" = None, quasi: bool = False,
-               refactor: float = 0.9) -> NewtonReport:
+               refactor: float = 0.9, polish: float = 1.0) -> NewtonReport:
         """Newton on the bordered system (condensed linear algebra: the linearisation
         solves itself, :class:`workbench.newton.OperatorSolve`).
 
@@ -526,22 +541,45 @@ class Collocation:
             return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
         chord = (lin.updated(self._phase_weights(h, fref), a)
                  if isinstance(lin, Linearisation) and lin.sys is self else None)
-        rep = newton(fun, z0, BroydenSolve(chord, refactor, factor=lambda J: J), tol=tol,
+        # Broyden down to ``polish`` tol, then one Newton step, as full Newton would end:
+        # its linearisation is needed at the solution anyway (the row's multipliers, the
+        # tangent), and from a residual r it leaves about C r^2: from r = 1e-7 (polish
+        # 1e3, tol 1e-10, a branch's ordinary steps) the rounding level, where Broyden
+        # needed two more iterations.  Near a branch point the system is ill-conditioned
+        # (C large): the located points keep polish = 1 (Broyden to tol), and the step
+        # makes their parameter accurate.  A step that misses tol goes on with Broyden
+        # on that linearisation.
+        start = polish * tol if 1.0 <= polish and polish * tol < 1e-4 else tol
+        rep = newton(fun, z0, BroydenSolve(chord, refactor, factor=lambda J: J), tol=start,
                      max_iter=max_iter)
+        if rep.converged:
+            rep = self._polish(rep, fun, tol, max_iter)
         if not rep.converged:
             return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
-        # one Newton step from the converged iterate, as full Newton would end: near a
-        # branch point the system is ill-conditioned and a residual just below tol
-        # leaves the parameter inaccurate; the step's linearisation (within tol of the
-        # solution) is the one reported
-        ln = self.linearise(rep.w, pv, h, xref, fref, a, zp, k)
+        return rep
+
+    def _polish(self, rep: NewtonReport, fun, tol: float, max_iter: int) -> NewtonReport:
+        """One Newton step from the converged iterate of :meth:`newton` (its report,
+        with ``lu`` the linearisation at the better of the two points): converged when
+        the better residual is within tol, else Broyden on the step's linearisation."""
+        ln = fun(rep.w)[1]
         assert ln.residual is not None     # set by linearise
         w = rep.w + ln.solve(-ln.residual)
-        r = float(np.max(np.abs(self.residual(w, pv, h, xref, fref, a, zp, k))))
+        r = float(np.max(np.abs(fun(w, False)[0])))
         if r <= rep.residual:
             rep.w, rep.residual, ln.at = w, r, w
         rep.lu = ln
-        return rep
+        if rep.residual <= tol:
+            rep.converged = True
+            return rep
+        more = newton(fun, rep.w, BroydenSolve(ln, 0.9, factor=lambda J: J), tol=tol,
+                      max_iter=max(1, max_iter - rep.steps))
+        if more.converged:
+            more.iterations += rep.steps
+            more.steps += rep.steps
+            if not isinstance(more.lu, Linearisation):
+                more.lu = ln
+        return more
 
     def solve_fixed(self, w0: np.ndarray, pv: np.ndarray, mesh: np.ndarray, tol: float,
                     max_iter: int, ref: tuple | None = None, k: int = 0) -> "NewtonReport":
@@ -572,7 +610,8 @@ class Linearisation:
         self.ac = np.ascontiguousarray(aX[:, 1:, :].reshape(N, d * n))  # (N, dn)
         self.aG = a[nX:]                                        # (T, lambda)
         self.pc, self.a = pc, a
-        self._lu = self._kernel = self._M = None
+        self._kernel = self._M = None
+        self._lu: Any = None
         self._sign: float | None = None
         self._last: np.ndarray | None = None
         self.residual: np.ndarray | None = None
@@ -587,7 +626,10 @@ class Linearisation:
         # B = -Cc^-1 C0 (N, dn, n) and Gam = -Cc^-1 [g_T g_lambda] (N, dn, 2) in one product
         BG = -(self.Cc_inv @ np.concatenate([J[:, :, :n], JT[:, :, None], Jl[:, :, None]],
                                             axis=2))
-        self.B, self.Gam = BG[:, :, :n], BG[:, :, n:]
+        self.BG = BG
+        # the products of :meth:`_solve_many` with the interior right-hand side at once
+        self._R = np.concatenate([self.Cc_inv, sysm.Ec @ self.Cc_inv,
+                                  np.stack([pc, self.ac], axis=1) @ self.Cc_inv], axis=1)
         # (N, n, n+2): Ec @ BG
         PP = np.tensordot(BG.reshape(N, d, n, n + 2), sysm.gauss["E"][1:], axes=([1], [0]))
         self.Phi = sysm.gauss["E"][0] * np.eye(n) + PP[:, :, :n]
@@ -599,45 +641,70 @@ class Linearisation:
         gG[1] += self.aG
         vals = np.concatenate([np.ones(N * n), -self.Phi.ravel(), -self.Psi.ravel(),
                                rows[:, 0, :n].ravel(), gG[0], rows[:, 1, :n].ravel(), gG[1]])
-        order, indices, indptr = sysm.reduced_pattern()
-        m = N * n + 2
-        import scipy.sparse as sp  # the fallback only: an equilibrium run never loads it
-
-        self._A = sp.csc_matrix((vals[order], indices, indptr), shape=(m, m))
+        # the values in CSC order, factorised on first use (:attr:`lu`)
+        self._vals = vals[sysm.reduced_pattern()[0]]
 
     @property
     def lu(self):
         """Sparse LU of the reduced (N n + 2)-square system, computed on first use
         (natural column order and partial pivoting: the stored order puts the identity
         blocks on the diagonal, and the phase and border rows and (T, lambda) columns
-        last)."""
+        last).  The matrix is the system's one CSC matrix of the constant pattern
+        (:meth:`Collocation.reduced_matrix`) with this linearisation's values: SuperLU
+        keeps its own factors, so one matrix serves every linearisation, and building a
+        CSC matrix (scipy's checks) cost a fifth of the factorisation."""
         if self._lu is None:
             import scipy.sparse.linalg as spla
 
-            self._lu = spla.splu(self._A, permc_spec="NATURAL")
+            if self.sys.N > 1:
+                A, lock = self.sys.reduced_matrix()
+                with lock:
+                    A.data[:] = self._vals
+                    self._lu = spla.splu(A, permc_spec="NATURAL")
+            else:
+                import scipy.sparse as sp
+
+                _o, indices, indptr = self.sys.reduced_pattern()
+                m = self.sys.n + 2
+                self._lu = spla.splu(sp.csc_matrix((self._vals, indices, indptr),
+                                                   shape=(m, m)), permc_spec="NATURAL")
         return self._lu
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kernel is not None:
             return _kernels().solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
+        return self._solve_many(np.asarray(b, dtype=float)[:, None])[:, 0]
+
+    def _solve_many(self, b: np.ndarray, interior: bool = True) -> np.ndarray:
+        """The numpy algebra's solve for the k columns of b (M, k) (``interior`` False:
+        b is zero in the collocation and continuity rows)."""
         sysm = self.sys
         N, d, n = sysm.N, sysm.d, sysm.n
-        bR = b[:N * d * n].reshape(N, d * n, 1)
-        bS = b[N * d * n:N * (d + 1) * n].reshape(N, n)
-        aa = (self.Cc_inv @ bR)[:, :, 0]                        # Cc^-1 bR: (N, dn)
-        rhs = np.empty(N * n + 2)
-        rhs[:N * n] = np.roll(bS + aa @ sysm.Ec.T, 1, axis=0).ravel()   # stored order
-        rhs[-2] = b[-2] - np.vdot(self.pc, aa)
-        rhs[-1] = b[-1] - np.vdot(self.ac, aa)
+        m1, m2, k = N * d * n, N * (d + 1) * n, b.shape[1]
+        rhs = np.empty((N * n + 2, k))
+        if interior:
+            # R = [Cc^-1; Ec Cc^-1; pc^T Cc^-1; ac^T Cc^-1] per interval, one product
+            u = self._R @ b[:m1].reshape(N, d * n, k)          # (N, dn + n + 2, k)
+            aa = u[:, :d * n]                                   # Cc^-1 bR
+            top = b[m1:m2].reshape(N, n, k) + u[:, d * n:d * n + n]
+            rhs[:n] = top[-1]                                   # stored order: rolled
+            rhs[n:N * n] = top[:-1].reshape((N - 1) * n, k)
+            rhs[-2:] = b[-2:] - u[:, d * n + n:].sum(axis=0)
+        else:
+            rhs[:N * n] = 0.0
+            rhs[-2:] = b[-2:]
         y = self.lu.solve(rhs)
-        dX0 = y[:N * n].reshape(N, n)
-        dG = y[N * n:]
-        dXc = aa + (self.B @ dX0[:, :, None])[:, :, 0] + self.Gam @ dG
-        out = np.empty(b.size)
-        X = out[:N * (d + 1) * n].reshape(N, d + 1, n)
-        X[:, 0, :] = dX0
-        X[:, 1:, :] = dXc.reshape(N, d, n)
-        out[N * (d + 1) * n:] = dG
+        v = np.empty((N, n + 2, k))                             # (dX0_i, dG) per interval
+        v[:, :n] = y[:N * n].reshape(N, n, k)
+        v[:, n:] = y[N * n:]
+        dXc = self.BG @ v                                       # B dX0 + Gam dG
+        if interior:
+            dXc += aa
+        out = np.empty((b.shape[0], k))
+        X = out[:m2].reshape(N, d + 1, n, k)
+        X[:, 0] = v[:, :n]
+        X[:, 1:] = dXc.reshape(N, d, n, k)
+        out[m2:] = y[N * n:]
         return out
 
     def monodromy(self) -> np.ndarray:
@@ -688,7 +755,10 @@ class Linearisation:
         if self._last is None:
             E = np.zeros((self.a.size, 2))
             E[-2, 0] = E[-1, 1] = 1.0
-            self._last = np.stack([self.solve(E[:, 0]), self.solve(E[:, 1])], axis=1)
+            if self._kernel is not None:
+                self._last = np.stack([self.solve(E[:, 0]), self.solve(E[:, 1])], axis=1)
+            else:
+                self._last = self._solve_many(E, interior=False)
         return self._last
 
     def updated(self, pc: np.ndarray, a: np.ndarray) -> "Linearisation | RowUpdate":
@@ -743,7 +813,7 @@ def _perm_parity(perm: np.ndarray) -> int:
     perm = np.asarray(perm)
     seen = np.zeros(perm.size, dtype=bool)
     odd = 0
-    for i in range(perm.size):
+    for i in np.flatnonzero(perm != np.arange(perm.size)).tolist():   # fixed points: even
         if not seen[i]:
             j, length = i, 0
             while not seen[j]:
