@@ -262,6 +262,7 @@ class Collocation:
         self._blocks: dict[int, FastFunction] = {}
         self._compiled: bool | None = None
         self._pc: tuple | None = None
+        self._Dn: np.ndarray | None = None
 
     @property
     def compiled(self) -> bool:
@@ -303,8 +304,10 @@ class Collocation:
                                                      T, self.gauss["D"])
             return r.reshape(N, d * n), J, JT, Jl
         hT = (h * T)[:, None, None]
+        if self._Dn is None:
+            self._Dn = np.kron(self.gauss["D"], np.eye(n))      # D (x) I, constant
         J = np.empty((N, d * n, (d + 1) * n))
-        J[:] = np.kron(self.gauss["D"], np.eye(n))
+        J[:] = self._Dn
         J5 = J.reshape(N, d, n, d + 1, n)
         for j in range(d):
             J5[:, j, :, j + 1, :] -= hT * A[:, j]
@@ -471,18 +474,20 @@ class Collocation:
         coefficients stay inside the range of the interval ends (by a margin far above
         rounding) cannot raise it, and skipping it changes no digit."""
         X, _ = self.split(w)
-        d = self.d
-        ends = np.concatenate([X[:, 0, :], (self.gauss["E"] @ X)], axis=0)   # s = 0, 1
+        d, N, n = self.d, self.N, self.n
+        # the nodes of every (interval, state) pair as columns: one product per basis
+        Xt = X.transpose(1, 0, 2).reshape(d + 1, N * n)
+        ends = np.concatenate([Xt[0], self.gauss["E"] @ Xt]).reshape(2 * N, n)   # s = 0, 1
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         if d < 2:
             return lo, hi
-        bern = _bernstein(d) @ X                                  # (N, d+1, n)
+        bern = _bernstein(d) @ Xt                                 # (d+1, N n)
         margin = 1e-9 * np.maximum(np.maximum(np.abs(lo), np.abs(hi)), 1e-300)
-        ii, kk = np.nonzero((bern.max(axis=1) > hi - margin)
-                            | (bern.min(axis=1) < lo + margin))   # (interval, state) pairs
+        ii, kk = np.nonzero((bern.max(axis=0).reshape(N, n) > hi - margin)
+                            | (bern.min(axis=0).reshape(N, n) < lo + margin))   # pairs
         if not ii.size:
             return lo, hi
-        P = np.einsum("ab,kb->ka", self.gauss["coef"], X[ii, :, kk])   # (K, d+1), highest first
+        P = (self.gauss["coef"] @ Xt[:, ii * n + kk]).T          # (K, d+1), highest first
         dP = P[:, :-1] * np.arange(d, 0, -1)                     # derivative, degree d-1
         lead = dP[:, 0]
         big = np.abs(dP).max(axis=1)
@@ -791,8 +796,11 @@ class RowUpdate:
         Xc[:, 1:, :] = (pc - lin.pc).reshape(N, d, n)
         D[:, 1] = a - lin.a
         self.U, self.D = lin._row_columns(), D
-        self.S = np.eye(2) + D.T @ self.U
-        self.K = np.linalg.inv(self.S)
+        self.S = S = np.eye(2) + D.T @ self.U
+        det = S[0, 0] * S[1, 1] - S[0, 1] * S[1, 0]
+        if det == 0 or not np.isfinite(det):
+            raise np.linalg.LinAlgError("singular row update")
+        self.K = np.array([[S[1, 1], -S[0, 1]], [-S[1, 0], S[0, 0]]]) / det   # S^-1
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         x = self.lin.solve(b)

@@ -646,7 +646,7 @@ class _CasadiProblem(BranchProblem):
 
     def _eval(self, z):
         zl, F, J = self._last
-        if zl is None or zl.shape != z.shape or not np.array_equal(zl, z):
+        if zl is None or zl.shape != z.shape or not (zl == z).all():
             if self._fast is None:
                 self._fast = _dense_fast(self._f)
             if self._fast is not False:      # into preallocated buffers (workbench.cas)
@@ -668,8 +668,16 @@ class _CasadiProblem(BranchProblem):
 
     def bordered(self, z, a, zp, jacobian=True):
         F, J = self._eval(z)
-        H = np.concatenate([F, [a @ (z - zp)]])
-        return (H, np.vstack([J, a[None, :]])) if jacobian else (H, None)
+        m = F.size
+        H = np.empty(m + 1)
+        H[:m] = F
+        H[m] = a @ (z - zp)
+        if not jacobian:
+            return H, None
+        A = np.empty((m + 1, z.size))
+        A[:m] = J
+        A[m] = a
+        return H, A
 
     def correct(self, zp, a, tol, max_iter, hint=None):
         """Full Newton on the bordered system, dense: at this size a factorisation

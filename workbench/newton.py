@@ -282,7 +282,7 @@ def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_ite
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             for it in range(max_iter + 1):
                 r, J = fun(x, solve.needs_jacobian)
-                nrm = float(np.max(np.abs(r))) if np.size(r) else 0.0
+                nrm = float(np.abs(r).max()) if np.size(r) else 0.0
                 if not np.isfinite(nrm):
                     why = f"non-finite residual at iteration {it}"
                     break
@@ -299,7 +299,7 @@ def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_ite
                 if it == max_iter:
                     break
                 dx = solve(x, r, J, nrm, fun)
-                if not np.all(np.isfinite(dx)):
+                if not np.isfinite(dx).all():
                     why = f"non-finite step at iteration {it}"
                     break
                 if backtrack:
