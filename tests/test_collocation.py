@@ -97,3 +97,49 @@ def test_a_grown_equidistributed_mesh_carries_the_orbit():
     assert o2.success and abs(o2.period - ref["T"]) < 1e-10
     e2 = C.mesh_error(sys2, o2.w, new)
     assert e2 < e1 / 2 ** 4, (e1, e2)
+
+
+def _circle_linearisation(N=20, seed=0):
+    """The circle's orbit on N intervals and a bordered linearisation at it with a random
+    border row (N n^2 = 4 N: the numpy algebra)."""
+    m, ref = circle()
+    o = C.solve_orbit(m, guess(ref["T"]), {}, options=C.CollocationOptions(ntst=N))
+    assert o.success
+    sysm, h = o.system, np.diff(o.mesh)
+    pv = np.array(o.parameters, dtype=float)
+    xref, fref = sysm.reference(o.w, pv, h)
+    z = np.concatenate([o.w, [pv[0]]])
+    a = np.random.default_rng(seed).standard_normal(z.size)
+    return sysm, z, pv, h, xref, fref, a
+
+
+def test_the_numpy_algebra_solves_as_the_kernels_do():
+    """The numpy algebra's solve (one batched product for the interior right-hand side,
+    SuperLU on the reduced system) and its row columns J^-1 [e_phase, e_border] (a
+    two-column solve) against the compiled kernels' factorisation of the same Jacobian,
+    an independent implementation: equal to 1e-12 relative (rounding of a system of
+    condition ~1e3), the same determinant sign, and J x = b to 1e-12 through the
+    linearisation's own residual's derivative (a central difference of the residual,
+    exact for the affine border and to O(eps^(2/3)) elsewhere: 1e-6 relative)."""
+    sysm, z, pv, h, xref, fref, a = _circle_linearisation()
+    assert not sysm.compiled                        # N n^2 = 80: the numpy algebra
+    lin = sysm.linearise(z, pv, h, xref, fref, a, z, 0)
+    b = np.random.default_rng(1).standard_normal(z.size)
+    x = lin.solve(b)
+    # J x by a central difference of the bordered residual
+    eps = 1e-6 / np.abs(x).max()
+    res = [sysm.residual(z + s * eps * x, pv, h, xref, fref, a, z, 0) for s in (1, -1)]
+    Jx = (res[0] - res[1]) / (2 * eps)
+    assert np.abs(Jx - b).max() < 1e-6 * np.abs(b).max()
+    if not C._compiled_available():
+        pytest.skip("numba missing: no kernels to compare with")
+    sysm.compiled = True
+    try:
+        ker = sysm.linearise(z, pv, h, xref, fref, a, z, 0)
+        xk = ker.solve(b)
+        assert np.abs(x - xk).max() < 1e-12 * np.abs(xk).max()
+        cols, colk = lin._row_columns(), ker._row_columns()
+        assert np.abs(cols - colk).max() < 1e-12 * np.abs(colk).max()
+        assert lin.det_sign() == ker.det_sign() != 0
+    finally:
+        sysm._compiled = None                 # back to the size rule (a cached system)

@@ -524,7 +524,7 @@ class Collocation:
     @single_threaded    # one BLAS thread: long vectors, small blocks (workbench.blas)
     def newton(self, z0, pv, h, xref, fref, a, zp, k: int, tol: float, max_iter: int,
                lin: "Linearisation | None" = None, quasi: bool = False,
-               refactor: float = 0.9, polish: float = 1.0) -> NewtonReport:
+               refactor: float = 0.9) -> NewtonReport:
         """Newton on the bordered system (condensed linear algebra: the linearisation
         solves itself, :class:`workbench.newton.OperatorSolve`).
 
@@ -546,45 +546,22 @@ class Collocation:
             return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
         chord = (lin.updated(self._phase_weights(h, fref), a)
                  if isinstance(lin, Linearisation) and lin.sys is self else None)
-        # Broyden down to ``polish`` tol, then one Newton step, as full Newton would end:
-        # its linearisation is needed at the solution anyway (the row's multipliers, the
-        # tangent), and from a residual r it leaves about C r^2: from r = 1e-7 (polish
-        # 1e3, tol 1e-10, a branch's ordinary steps) the rounding level, where Broyden
-        # needed two more iterations.  Near a branch point the system is ill-conditioned
-        # (C large): the located points keep polish = 1 (Broyden to tol), and the step
-        # makes their parameter accurate.  A step that misses tol goes on with Broyden
-        # on that linearisation.
-        start = polish * tol if 1.0 <= polish and polish * tol < 1e-4 else tol
-        rep = newton(fun, z0, BroydenSolve(chord, refactor, factor=lambda J: J), tol=start,
+        rep = newton(fun, z0, BroydenSolve(chord, refactor, factor=lambda J: J), tol=tol,
                      max_iter=max_iter)
-        if rep.converged:
-            rep = self._polish(rep, fun, tol, max_iter)
         if not rep.converged:
             return newton(fun, z0, OperatorSolve(), tol=tol, max_iter=max_iter)
-        return rep
-
-    def _polish(self, rep: NewtonReport, fun, tol: float, max_iter: int) -> NewtonReport:
-        """One Newton step from the converged iterate of :meth:`newton` (its report,
-        with ``lu`` the linearisation at the better of the two points): converged when
-        the better residual is within tol, else Broyden on the step's linearisation."""
-        ln = fun(rep.w)[1]
+        # one Newton step from the converged iterate, as full Newton would end: near a
+        # branch point the system is ill-conditioned and a residual just below tol
+        # leaves the parameter inaccurate; the step's linearisation (within tol of the
+        # solution) is the one reported
+        ln = self.linearise(rep.w, pv, h, xref, fref, a, zp, k)
         assert ln.residual is not None     # set by linearise
         w = rep.w + ln.solve(-ln.residual)
-        r = float(np.max(np.abs(fun(w, False)[0])))
+        r = float(np.max(np.abs(self.residual(w, pv, h, xref, fref, a, zp, k))))
         if r <= rep.residual:
             rep.w, rep.residual, ln.at = w, r, w
         rep.lu = ln
-        if rep.residual <= tol:
-            rep.converged = True
-            return rep
-        more = newton(fun, rep.w, BroydenSolve(ln, 0.9, factor=lambda J: J), tol=tol,
-                      max_iter=max(1, max_iter - rep.steps))
-        if more.converged:
-            more.iterations += rep.steps
-            more.steps += rep.steps
-            if not isinstance(more.lu, Linearisation):
-                more.lu = ln
-        return more
+        return rep
 
     def solve_fixed(self, w0: np.ndarray, pv: np.ndarray, mesh: np.ndarray, tol: float,
                     max_iter: int, ref: tuple | None = None, k: int = 0) -> "NewtonReport":
@@ -798,8 +775,8 @@ class RowUpdate:
         self.U, self.D = lin._row_columns(), D
         self.S = S = np.eye(2) + D.T @ self.U
         det = S[0, 0] * S[1, 1] - S[0, 1] * S[1, 0]
-        if det == 0 or not np.isfinite(det):
-            raise np.linalg.LinAlgError("singular row update")
+        if det == 0 or not np.isfinite(det):    # as numpy's inverse (NaN too) would
+            raise np.linalg.LinAlgError("Singular matrix")
         self.K = np.array([[S[1, 1], -S[0, 1]], [-S[1, 0], S[0, 0]]]) / det   # S^-1
 
     def solve(self, b: np.ndarray) -> np.ndarray:

@@ -516,13 +516,6 @@ class BranchProblem:
             rep = col.sparse_newton(fj, zp, tol, max_iter)
         return rep
 
-    def correct_step(self, zp: np.ndarray, a: np.ndarray, tol: float, max_iter: int,
-                     hint=None):
-        """The corrector of an ordinary step of the branch (not of a located point):
-        :meth:`correct` unless a problem has a cheaper one that is as accurate away
-        from special points."""
-        return self.correct(zp, a, tol, max_iter, hint)
-
     def tangent_solve(self, z: np.ndarray, a: np.ndarray):
         """Solve [G_z; a^T] t = e_last; returns (t, factorisation)."""
         A = self.bordered(z, a, z)[1]
@@ -874,13 +867,6 @@ class CycleProblem(BranchProblem):
         or on the linearisation at zp (:meth:`Collocation.newton`)."""
         return self.sys.newton(zp, self.pv, self.h, self.xref, self.fref, a, zp, self.k, tol,
                                max_iter, hint, quasi=True)
-
-    def correct_step(self, zp, a, tol, max_iter, hint=None):
-        """:meth:`correct` with Broyden stopped at 1e3 tol and the closing Newton step
-        (:meth:`Collocation.newton`'s ``polish``): the same point to rounding at two
-        residuals and solves less per step."""
-        return self.sys.newton(zp, self.pv, self.h, self.xref, self.fref, a, zp, self.k, tol,
-                               max_iter, hint, quasi=True, polish=1e3)
 
     def tangent_solve(self, z, a):
         lin = self._lin(z, a, z)
@@ -1334,10 +1320,8 @@ def hopf_curve_branch(model: Model, hopf: HopfPoint, other: str, pv: np.ndarray,
 
 # ----------------------------------------------------------------------- the driver
 def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndarray,
-               opts: ContinuationOptions, lu=None, floor: bool = False,
-               step: bool = False) -> col.NewtonReport:
-    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse;
-    ``step``: an ordinary step of the branch, :meth:`BranchProblem.correct_step`).
+               opts: ContinuationOptions, lu=None, floor: bool = False) -> col.NewtonReport:
+    """Newton on G(z) = 0, (W t)^T (z - zp) = 0 (``lu``: a factorisation to reuse).
 
     Never raises on a failed evaluation (:data:`workbench.newton.FAILURES`: an exception
     of the model's right-hand side, a singular factorisation): that, and a non-finite
@@ -1353,8 +1337,7 @@ def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndar
     BPC next to the fold at k4 = 1.3608 was located on one algebra and lost on the
     other).  Only iterations that would have failed are affected."""
     try:
-        rep = (problem.correct_step if step else problem.correct)(
-            zp, W * t, opts.tol, opts.max_newton, lu)
+        rep = problem.correct(zp, W * t, opts.tol, opts.max_newton, lu)
     except Exception as exc:     # noqa: BLE001 - FAILURES only, bad input re-raised
         if not _failure(exc):
             raise
@@ -1468,7 +1451,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         """One step of length ds from (z, t): the accepted point and what goes with it,
         or the reason (a string) why the step failed."""
         zpred = z + ds * t
-        rep = _corrector(problem, zpred, t, W, opts, lu, step=True)
+        rep = _corrector(problem, zpred, t, W, opts, lu)
         if not rep.converged:
             return _Failed("corrector", rep.failure or "no convergence", rep.residual)
         dist = wnorm(rep.w - zpred)
