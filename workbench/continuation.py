@@ -1641,8 +1641,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         err = float(np.sqrt(np.sum((W if W.size == znew.size else Wk)
                                    * (znew - got["zpred"]) ** 2)))
         factor = opts.grow if err == 0 else np.sqrt(opts.target_error / err)
-        ds = float(np.clip(ds * np.clip(factor, opts.shrink, opts.grow), opts.ds_min,
-                           opts.ds_max))
+        # np.clip's arithmetic (minimum of maximum), on scalars without its overhead
+        ds = float(min(max(ds * min(max(factor, opts.shrink), opts.grow), opts.ds_min),
+                       opts.ds_max))
         if step % 10 == 0:
             say(f"{problem.name} = {z[-1]:.6g} ({len(rows)} points)")
     else:

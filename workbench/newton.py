@@ -290,12 +290,12 @@ def newton(fun: Callable, x0: Any, solve: Any, *, tol: float | Callable, max_ite
                 if nrm > diverge * max(1.0, first):
                     why = f"diverging (residual {nrm:.1e} at iteration {it})"
                     break
-                if nrm < best.residual:
-                    best = NewtonReport(False, it, nrm, x.copy(), solve.keep(J),
-                                        solve.factorizations)
                 if nrm <= limit(x):
                     return NewtonReport(True, it, nrm, x, solve.keep(J),
                                         solve.factorizations, steps=it)
+                if nrm < best.residual:
+                    best = NewtonReport(False, it, nrm, x.copy(), solve.keep(J),
+                                        solve.factorizations)
                 if it == max_iter:
                     break
                 dx = solve(x, r, J, nrm, fun)
