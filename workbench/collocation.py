@@ -263,6 +263,7 @@ class Collocation:
         self._blocks: dict[int, FastFunction] = {}
         self._compiled: bool | None = None
         self._pc: tuple | None = None
+        self._Dn: np.ndarray | None = None
 
     @property
     def compiled(self) -> bool:
@@ -304,8 +305,10 @@ class Collocation:
                                                      T, self.gauss["D"])
             return r.reshape(N, d * n), J, JT, Jl
         hT = (h * T)[:, None, None]
+        if self._Dn is None:
+            self._Dn = np.kron(self.gauss["D"], np.eye(n))      # D (x) I, constant
         J = np.empty((N, d * n, (d + 1) * n))
-        J[:] = np.kron(self.gauss["D"], np.eye(n))
+        J[:] = self._Dn
         J5 = J.reshape(N, d, n, d + 1, n)
         for j in range(d):
             J5[:, j, :, j + 1, :] -= hT * A[:, j]
@@ -428,6 +431,21 @@ class Collocation:
         indptr = np.searchsorted(cols[order], np.arange(m + 1))
         return order, rows[order].astype(np.int32), indptr.astype(np.int32)
 
+    @lru_cache(maxsize=1)  # noqa: B019 (systems live in the module cache anyway)
+    def reduced_matrix(self):
+        """(A, lock): a CSC matrix of the reduced system's pattern (:meth:`reduced_pattern`),
+        whose values a :class:`Linearisation` sets under the lock before it factorises."""
+        import threading
+
+        import scipy.sparse as sp  # the fallback only: an equilibrium run never loads it
+
+        order, indices, indptr = self.reduced_pattern()
+        m = self.N * self.n + 2
+        A = sp.csc_matrix((np.zeros(order.size), indices, indptr), shape=(m, m))
+        if not A.has_canonical_format:      # duplicates (one interval): not shared
+            raise ValueError("the reduced pattern of one interval has duplicates")
+        return A, threading.Lock()
+
     def _transitions(self, J: np.ndarray) -> np.ndarray:
         n, d = self.n, self.d
         B = -np.linalg.solve(J[:, :, n:], J[:, :, :n])          # dXc/dX0: (N, dn, n)
@@ -457,18 +475,20 @@ class Collocation:
         coefficients stay inside the range of the interval ends (by a margin far above
         rounding) cannot raise it, and skipping it changes no digit."""
         X, _ = self.split(w)
-        d = self.d
-        ends = np.concatenate([X[:, 0, :], (self.gauss["E"] @ X)], axis=0)   # s = 0, 1
+        d, N, n = self.d, self.N, self.n
+        # the nodes of every (interval, state) pair as columns: one product per basis
+        Xt = X.transpose(1, 0, 2).reshape(d + 1, N * n)
+        ends = np.concatenate([Xt[0], self.gauss["E"] @ Xt]).reshape(2 * N, n)   # s = 0, 1
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         if d < 2:
             return lo, hi
-        bern = _bernstein(d) @ X                                  # (N, d+1, n)
+        bern = _bernstein(d) @ Xt                                 # (d+1, N n)
         margin = 1e-9 * np.maximum(np.maximum(np.abs(lo), np.abs(hi)), 1e-300)
-        ii, kk = np.nonzero((bern.max(axis=1) > hi - margin)
-                            | (bern.min(axis=1) < lo + margin))   # (interval, state) pairs
+        ii, kk = np.nonzero((bern.max(axis=0).reshape(N, n) > hi - margin)
+                            | (bern.min(axis=0).reshape(N, n) < lo + margin))   # pairs
         if not ii.size:
             return lo, hi
-        P = np.einsum("ab,kb->ka", self.gauss["coef"], X[ii, :, kk])   # (K, d+1), highest first
+        P = (self.gauss["coef"] @ Xt[:, ii * n + kk]).T          # (K, d+1), highest first
         dP = P[:, :-1] * np.arange(d, 0, -1)                     # derivative, degree d-1
         lead = dP[:, 0]
         big = np.abs(dP).max(axis=1)
@@ -573,7 +593,8 @@ class Linearisation:
         self.ac = np.ascontiguousarray(aX[:, 1:, :].reshape(N, d * n))  # (N, dn)
         self.aG = a[nX:]                                        # (T, lambda)
         self.pc, self.a = pc, a
-        self._lu = self._kernel = self._M = None
+        self._kernel = self._M = None
+        self._lu: Any = None
         self._sign: float | None = None
         self._last: np.ndarray | None = None
         self.residual: np.ndarray | None = None
@@ -588,7 +609,10 @@ class Linearisation:
         # B = -Cc^-1 C0 (N, dn, n) and Gam = -Cc^-1 [g_T g_lambda] (N, dn, 2) in one product
         BG = -(self.Cc_inv @ np.concatenate([J[:, :, :n], JT[:, :, None], Jl[:, :, None]],
                                             axis=2))
-        self.B, self.Gam = BG[:, :, :n], BG[:, :, n:]
+        self.BG = BG
+        # the products of :meth:`_solve_many` with the interior right-hand side at once
+        self._R = np.concatenate([self.Cc_inv, sysm.Ec @ self.Cc_inv,
+                                  np.stack([pc, self.ac], axis=1) @ self.Cc_inv], axis=1)
         # (N, n, n+2): Ec @ BG
         PP = np.tensordot(BG.reshape(N, d, n, n + 2), sysm.gauss["E"][1:], axes=([1], [0]))
         self.Phi = sysm.gauss["E"][0] * np.eye(n) + PP[:, :, :n]
@@ -600,45 +624,70 @@ class Linearisation:
         gG[1] += self.aG
         vals = np.concatenate([np.ones(N * n), -self.Phi.ravel(), -self.Psi.ravel(),
                                rows[:, 0, :n].ravel(), gG[0], rows[:, 1, :n].ravel(), gG[1]])
-        order, indices, indptr = sysm.reduced_pattern()
-        m = N * n + 2
-        import scipy.sparse as sp  # the fallback only: an equilibrium run never loads it
-
-        self._A = sp.csc_matrix((vals[order], indices, indptr), shape=(m, m))
+        # the values in CSC order, factorised on first use (:attr:`lu`)
+        self._vals = vals[sysm.reduced_pattern()[0]]
 
     @property
     def lu(self):
         """Sparse LU of the reduced (N n + 2)-square system, computed on first use
         (natural column order and partial pivoting: the stored order puts the identity
         blocks on the diagonal, and the phase and border rows and (T, lambda) columns
-        last)."""
+        last).  The matrix is the system's one CSC matrix of the constant pattern
+        (:meth:`Collocation.reduced_matrix`) with this linearisation's values: SuperLU
+        keeps its own factors, so one matrix serves every linearisation, and building a
+        CSC matrix (scipy's checks) cost a fifth of the factorisation."""
         if self._lu is None:
             import scipy.sparse.linalg as spla
 
-            self._lu = spla.splu(self._A, permc_spec="NATURAL")
+            if self.sys.N > 1:
+                A, lock = self.sys.reduced_matrix()
+                with lock:
+                    A.data[:] = self._vals
+                    self._lu = spla.splu(A, permc_spec="NATURAL")
+            else:
+                import scipy.sparse as sp
+
+                _o, indices, indptr = self.sys.reduced_pattern()
+                m = self.sys.n + 2
+                self._lu = spla.splu(sp.csc_matrix((self._vals, indices, indptr),
+                                                   shape=(m, m)), permc_spec="NATURAL")
         return self._lu
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kernel is not None:
             return _kernels().solve(*self._kernel, np.ascontiguousarray(b, dtype=float))
+        return self._solve_many(np.asarray(b, dtype=float)[:, None])[:, 0]
+
+    def _solve_many(self, b: np.ndarray, interior: bool = True) -> np.ndarray:
+        """The numpy algebra's solve for the k columns of b (M, k) (``interior`` False:
+        b is zero in the collocation and continuity rows)."""
         sysm = self.sys
         N, d, n = sysm.N, sysm.d, sysm.n
-        bR = b[:N * d * n].reshape(N, d * n, 1)
-        bS = b[N * d * n:N * (d + 1) * n].reshape(N, n)
-        aa = (self.Cc_inv @ bR)[:, :, 0]                        # Cc^-1 bR: (N, dn)
-        rhs = np.empty(N * n + 2)
-        rhs[:N * n] = np.roll(bS + aa @ sysm.Ec.T, 1, axis=0).ravel()   # stored order
-        rhs[-2] = b[-2] - np.vdot(self.pc, aa)
-        rhs[-1] = b[-1] - np.vdot(self.ac, aa)
+        m1, m2, k = N * d * n, N * (d + 1) * n, b.shape[1]
+        rhs = np.empty((N * n + 2, k))
+        if interior:
+            # R = [Cc^-1; Ec Cc^-1; pc^T Cc^-1; ac^T Cc^-1] per interval, one product
+            u = self._R @ b[:m1].reshape(N, d * n, k)          # (N, dn + n + 2, k)
+            aa = u[:, :d * n]                                   # Cc^-1 bR
+            top = b[m1:m2].reshape(N, n, k) + u[:, d * n:d * n + n]
+            rhs[:n] = top[-1]                                   # stored order: rolled
+            rhs[n:N * n] = top[:-1].reshape((N - 1) * n, k)
+            rhs[-2:] = b[-2:] - u[:, d * n + n:].sum(axis=0)
+        else:
+            rhs[:N * n] = 0.0
+            rhs[-2:] = b[-2:]
         y = self.lu.solve(rhs)
-        dX0 = y[:N * n].reshape(N, n)
-        dG = y[N * n:]
-        dXc = aa + (self.B @ dX0[:, :, None])[:, :, 0] + self.Gam @ dG
-        out = np.empty(b.size)
-        X = out[:N * (d + 1) * n].reshape(N, d + 1, n)
-        X[:, 0, :] = dX0
-        X[:, 1:, :] = dXc.reshape(N, d, n)
-        out[N * (d + 1) * n:] = dG
+        v = np.empty((N, n + 2, k))                             # (dX0_i, dG) per interval
+        v[:, :n] = y[:N * n].reshape(N, n, k)
+        v[:, n:] = y[N * n:]
+        dXc = self.BG @ v                                       # B dX0 + Gam dG
+        if interior:
+            dXc += aa
+        out = np.empty((b.shape[0], k))
+        X = out[:m2].reshape(N, d + 1, n, k)
+        X[:, 0] = v[:, :n]
+        X[:, 1:] = dXc.reshape(N, d, n, k)
+        out[m2:] = y[N * n:]
         return out
 
     def monodromy(self) -> np.ndarray:
@@ -689,7 +738,10 @@ class Linearisation:
         if self._last is None:
             E = np.zeros((self.a.size, 2))
             E[-2, 0] = E[-1, 1] = 1.0
-            self._last = np.stack([self.solve(E[:, 0]), self.solve(E[:, 1])], axis=1)
+            if self._kernel is not None:
+                self._last = np.stack([self.solve(E[:, 0]), self.solve(E[:, 1])], axis=1)
+            else:
+                self._last = self._solve_many(E, interior=False)
         return self._last
 
     def updated(self, pc: np.ndarray, a: np.ndarray) -> "Linearisation | RowUpdate":
@@ -722,8 +774,11 @@ class RowUpdate:
         Xc[:, 1:, :] = (pc - lin.pc).reshape(N, d, n)
         D[:, 1] = a - lin.a
         self.U, self.D = lin._row_columns(), D
-        self.S = np.eye(2) + D.T @ self.U
-        self.K = np.linalg.inv(self.S)
+        self.S = S = np.eye(2) + D.T @ self.U
+        det = S[0, 0] * S[1, 1] - S[0, 1] * S[1, 0]
+        if det == 0 or not np.isfinite(det):    # as numpy's inverse (NaN too) would
+            raise np.linalg.LinAlgError("Singular matrix")
+        self.K = np.array([[S[1, 1], -S[0, 1]], [-S[1, 0], S[0, 0]]]) / det   # S^-1
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         x = self.lin.solve(b)
@@ -744,7 +799,7 @@ def _perm_parity(perm: np.ndarray) -> int:
     perm = np.asarray(perm)
     seen = np.zeros(perm.size, dtype=bool)
     odd = 0
-    for i in range(perm.size):
+    for i in np.flatnonzero(perm != np.arange(perm.size)).tolist():   # fixed points: even
         if not seen[i]:
             j, length = i, 0
             while not seen[j]:
