@@ -902,52 +902,29 @@ def test_pitchfork_of_relay_orbits_located_and_switched():
         H.SwitchOptions(branch_points=("LPC",))
 
 
+def _filtered_example():
+    import runpy
+    from pathlib import Path
+
+    return runpy.run_path(str(Path(__file__).resolve().parent.parent / "examples"
+                              / "relay_filtered.py"))
+
+
 def filtered_relay():
-    """The hysteresis relay x' = -a x +- b c gain, its output filtered y' = 5 (x - y),
-    the gain ``gamma`` above y = theta (modes 'u+- lo' / 'u+- hi').
+    """The model of examples/relay_filtered.py: the hysteresis relay x' = -a x +- b c
+    gain, its output filtered y' = 5 (x - y), the gain ``gamma`` above y = theta (modes
+    'u+- lo' / 'u+- hi').
 
     Above y_max of the plain relay orbit (closed form :func:`filtered_relay_ymax`) its
     two segments never reach y = theta; below it they cross it (the interior grazing
     at theta = y_max) and the orbit has four segments."""
-    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 6)
-    a, b, c, eps, th, g = (p[i] for i in range(6))
-    fields, trs = {}, []
-    for u, us in (("u+", 1), ("u-", -1)):
-        for reg, gain in (("lo", 1), ("hi", g)):
-            fields[f"{u} {reg}"] = ca.vertcat(-a * x[0] + b * us * c * gain,
-                                              5 * (x[0] - x[1]))
-    for reg in ("lo", "hi"):
-        trs.append(H.Transition(f"u- {reg}", "x+eps", f"u+ {reg}", -1))
-        trs.append(H.Transition(f"u+ {reg}", "x-eps", f"u- {reg}", +1))
-    for u in ("u+", "u-"):
-        trs.append(H.Transition(f"{u} lo", "y", f"{u} hi", +1))
-        trs.append(H.Transition(f"{u} hi", "y", f"{u} lo", -1))
-    return H.HybridModel("filtered_relay", x, p, ["x", "y"],
-                         ["a", "b", "c", "eps", "theta", "gamma"],
-                         {"a": 2.0, "b": 4.0, "c": 1.0, "eps": 0.5, "theta": 0.5,
-                          "gamma": 0.5}, fields,
-                         {"x+eps": x[0] + eps, "x-eps": x[0] - eps, "y": x[1] - th}, trs)
+    return _filtered_example()["model"]()
 
 
-def filtered_relay_ymax(a=2.0, b=4.0, c=1.0, eps=0.5, r=5.0):
-    """y_max of the plain relay orbit and its time after the u- segment's start.
-
-    In u+ from x = -eps: x = K + (-eps - K) e^{-a t}, y = e^{-r t} y0 + K (1 - e^{-r t})
-    + r (-eps - K) (e^{-a t} - e^{-r t}) / (r - a); symmetry y(T/2) = -y0 gives y0; the
-    minimum of y on the u+ half (x = y, by brentq) is -y_max, half a period from the
-    maximum."""
-    from scipy.optimize import brentq
-
-    K = b * c / a
-    h = np.log((K + eps) / (K - eps)) / a
-
-    def part(t):
-        return K * (1 - np.exp(-r * t)) + r * (-eps - K) * (np.exp(-a * t) - np.exp(-r * t)
-                                                            ) / (r - a)
-    y0 = -part(h) / (1 + np.exp(-r * h))
-    ts = brentq(lambda t: K + (-eps - K) * np.exp(-a * t) - np.exp(-r * t) * y0 - part(t),
-                1e-9, h, xtol=1e-15)
-    return -(np.exp(-r * ts) * y0 + part(ts)), ts
+def filtered_relay_ymax(**kw):
+    """y_max of the plain relay orbit and its time after the u- segment's start (the
+    closed form of examples/relay_filtered.py, ``ymax``)."""
+    return _filtered_example()["ymax"](**kw)
 
 
 def test_family_switches_at_an_interior_grazing():
@@ -993,3 +970,56 @@ def test_family_switches_at_an_interior_grazing():
         H.SwitchOptions(restart_step=-0.1)
     with pytest.raises(InputError, match="SwitchOptions.max_step"):
         H.SwitchOptions(max_step=0.0)
+
+
+def test_workbench_continue_switches_at_a_change_of_the_segment_sequence(cli, tmp_path):
+    """`workbench continue examples/relay_filtered.py --on-event switch`: down in theta
+    the two-segment orbits graze y = theta at the closed-form y_max (the file's
+    ``ymax``); the family goes on with the four-segment orbits, continued back to the
+    grazing as well, so that the branch has no gap; every orbit re-checked by
+    simulation, exit 0.  With ``stop`` (the default) the branch ends at the grazing;
+    ``--on-event`` on a smooth model is refused in one line."""
+    import json
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    ex = root / "examples" / "relay_filtered.py"
+    ymax, _ = filtered_relay_ymax()
+    out = tmp_path / "sw"
+    r = cli("continue", str(ex), "--param", "theta", "--range", "-0.2", "0.9",
+            "--on-event", "switch", "--no-figures", "--out", str(out), "--quiet",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    graze = [p["theta"] for p in s["special_points"] if p["kind"] == "GRAZING"]
+    assert graze and abs(max(graze) - ymax) < 1e-9, graze
+    rows = sorted(s["rows"], key=lambda q: q["theta"])
+    th = np.array([q["theta"] for q in rows])
+    nseg = np.array([len(q["durations"]) for q in rows])
+    assert th.min() == pytest.approx(-0.2) and th.max() == pytest.approx(0.9)
+    assert set(nseg) == {2, 4} and np.all(nseg[th > ymax + 1e-9] == 2)
+    assert np.all(nseg[th < ymax - 1e-9] == 4)
+    # no gap at the grazing: the four-segment branch was continued back to it
+    near = th[(th < ymax - 1e-9) & (nseg == 4)]
+    assert ymax - near.max() < 1e-3, ymax - near.max()
+    # the two-segment orbits are the plain relay's (the gain never acts):
+    # T = (2 / a) ln((K + eps) / (K - eps)), K = b c / a
+    K = 4.0 / 2.0
+    T2 = np.log((K + 0.5) / (K - 0.5))
+    for q in rows:
+        if len(q["durations"]) == 2:
+            assert abs(q["period"] - T2) < 1e-8 * T2
+    assert all(c["outcome"] == "passed" for c in s["checks"]), s["checks"]
+    man = json.loads((out / "manifest.json").read_text())
+    assert "'on_event': 'switch'" in json.dumps(man).replace('"', "'"), "not recorded"
+    out2 = tmp_path / "stop"
+    r = cli("continue", str(ex), "--param", "theta", "--range", "-0.2", "0.9",
+            "--no-figures", "--out", str(out2), "--quiet", cwd=tmp_path)
+    s2 = json.loads((out2 / "summary.json").read_text())
+    assert min(q["theta"] for q in s2["rows"]) == pytest.approx(ymax, abs=1e-9)
+    assert all(len(q["durations"]) == 2 for q in s2["rows"])
+    smooth = root / "examples" / "bautin.py"
+    r = cli("continue", str(smooth), "--param", "mu", "--range", "-0.5", "0.5",
+            "--on-event", "switch", "--out", str(tmp_path / "bad"), cwd=tmp_path)
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2 and len(lines) == 1 and "--on-event" in lines[0], r.stderr

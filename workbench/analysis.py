@@ -51,7 +51,7 @@ from . import continuation as cn
 from . import cycle_curves as cyc
 from . import stability as st
 from .branch_table import REPORTED, special_points, summary_rows
-from .core import InputError, Result, Status, bad, jsonable
+from .core import InputError, Result, Status, bad, check_choice, jsonable
 from .models.base import Model
 
 #: Statuses with which a branch legitimately ends: a bound or a user stop ('success'), a
@@ -358,6 +358,7 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
                     collocation: col.CollocationOptions | None = None, u: Any = None,
                     amplitude: float | None = None, dlam: float | None = None,
                     direction: int | str = 1, adapt_every: int | None = None,
+                    on_event: str = "stop", switching: Any = None,
                     progress=None) -> cn.BranchResult:
     """Continue periodic orbits in ``parameter`` within ``interval`` from ``start``.
 
@@ -394,18 +395,31 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
         of the new branch.  From a Hopf point only 1 (the normal form gives the side).
     adapt_every : int, optional
         Mesh adaptation every this many steps (0: never).
+    on_event : {'stop', 'switch'}
+        A hybrid start only: where the segment sequence changes (grazing, a vanishing
+        segment, the onset of sliding) the branch ends ('stop') or goes on with the new
+        sequence ('switch': :func:`workbench.hybrid.continue_hybrid`, the pieces joined
+        by :meth:`workbench.hybrid.HybridFamily.as_branch`).
+    switching : SwitchOptions, optional
+        With ``on_event='switch'``: how (:class:`workbench.hybrid.SwitchOptions`).
     progress : callable, optional
 
     Returns
     -------
     BranchResult
     """
+    check_choice("on_event", on_event, ("stop", "switch"))
+    if on_event != "stop" and type(start).__name__ != "HybridOrbit":
+        raise bad("on_event", on_event, "'stop' for a smooth start (sequence changes are "
+                  "events of orbits with switching)")
+    if switching is not None and on_event != "switch":
+        raise bad("switching", type(switching).__name__, "None unless on_event='switch'")
     lo, hi = _interval(interval)
     opts = _ranged(options, lo, hi)
     copts = collocation or col.CollocationOptions()
     if type(start).__name__ == "HybridOrbit":        # no import of hybrid otherwise
         return _continue_hybrid(model, parameter, start, (lo, hi), params, opts,
-                                direction, progress)
+                                direction, progress, on_event, switching)
     if isinstance(start, cn.SpecialPoint) and start.kind in ("BPC", "PD"):
         return switch_branch(model, parameter, start, (lo, hi), params, options=opts,
                              direction=direction, adapt_every=adapt_every,
@@ -473,7 +487,8 @@ def continue_cycles(model: Model, parameter: str, start: Any, interval: Any,
 
 def _continue_hybrid(model: Any, parameter: str, start: Any, interval: tuple,
                      params: Mapping[str, Any] | None, opts: cn.ContinuationOptions,
-                     direction: int | str, progress) -> cn.BranchResult:
+                     direction: int | str, progress,
+                     on_event: str = "stop", switching: Any = None) -> cn.BranchResult:
     """Continue a hybrid orbit for :func:`continue_cycles`.
 
     :func:`workbench.hybrid.continue_hybrid` in the one convention.
@@ -508,8 +523,10 @@ def _continue_hybrid(model: Any, parameter: str, start: Any, interval: tuple,
     dirs = _directions(direction)
 
     def run(d: int) -> cn.BranchResult:
-        return hy.continue_hybrid(start, parameter, direction=d, options=opts,
-                                  param_scale=opts.scale(), progress=progress)
+        res = hy.continue_hybrid(start, parameter, direction=d, options=opts,
+                                 param_scale=opts.scale(), progress=progress,
+                                 on_event=on_event, switching=switching)
+        return res.as_branch() if isinstance(res, hy.HybridFamily) else res
 
     return _run(run, dirs)
 

@@ -1474,7 +1474,11 @@ class SwitchOptions(Options):
     ``branch_points``: the kinds of located special points (of 'PD', 'BPC') whose other
     branch is followed too (:func:`switch_hybrid`, ``direction`` +1: the mirror image
     at a pitchfork, the other phase of a doubled orbit, is the same family), each into
-    :attr:`HybridFamily.branches`.  ``sliding``: at a located SLIDING event (the onset of
+    :attr:`HybridFamily.branches`.  ``back``: the branch of a sequence found by a restart
+    is continued back towards the event as well (steps as near an onset of sliding,
+    below), where it ends from the other side (the event's ``back`` branch and
+    ``value_back``), so that the family has no gap.  ``sliding``: at a located SLIDING
+    event (the onset of
     a sliding motion) the family goes on with a sliding segment of zero length
     (:func:`continue_through_sliding`, steps ds <= ``restart_step`` / 2, ds_max <=
     ``restart_step`` near the onset); False: it ends there.
@@ -1488,11 +1492,13 @@ class SwitchOptions(Options):
     max_pieces: int = 8
     branch_points: tuple = ()
     sliding: bool = True
+    back: bool = False
 
     def validate(self) -> None:
         """Check the fields."""
-        if not isinstance(self.sliding, bool):
-            raise bad(self._name("sliding"), self.sliding, "True or False")
+        for k in ("sliding", "back"):
+            if not isinstance(getattr(self, k), bool):
+                raise bad(self._name(k), getattr(self, k), "True or False")
         if not isinstance(self.branch_points, tuple) or any(
                 k not in ("PD", "BPC") for k in self.branch_points):
             raise bad(self._name("branch_points"), self.branch_points,
@@ -1513,7 +1519,9 @@ class HybridFamily(Result):
     the order followed; ``sequences``: the (mode, surface) keys of each piece's
     sequence; ``events``: between piece i and i + 1, a dict with ``kind`` (GRAZING,
     TRANSVERSAL or SEGMENT), ``value`` (the parameter where piece i ends, located),
-    ``restart`` (where piece i + 1 starts), ``before`` and ``after`` (the two
+    ``restart`` (where piece i + 1 starts; with ``SwitchOptions.back`` ``back``, its
+    branch from there back to the event, and ``value_back``, where it ends, None where
+    no event ended it), ``before`` and ``after`` (the two
     sequences), ``orbit`` (the located orbit at the event) and ``start`` (the first
     orbit of piece i + 1); ``end``: why the family ends (``reason``: 'branch' (the last
     piece's own end: a bound, the step budget ...), 'sliding', 'range', 'no_orbit',
@@ -1535,6 +1543,47 @@ class HybridFamily(Result):
     def rows(self) -> list[dict]:
         """The rows of every piece, in order, each with its ``piece`` index."""
         return [dict(r, piece=i) for i, br in enumerate(self.pieces) for r in br.rows]
+
+    def as_branch(self):
+        """Join the pieces into one :class:`workbench.continuation.BranchResult`.
+
+        Rows (each with its ``piece`` index), points and special points (re-indexed)
+        of every piece in order; the family's status and message; the last piece's
+        problem.  Between two pieces the parameter jumps by the restart step
+        (``SwitchOptions.restart_step``) past the located event that ends the first,
+        unless the piece was continued back to the event (``SwitchOptions.back``):
+        then its rows from the event on come first.
+        """
+        import dataclasses
+
+        rows, points, specials, guesses, off = [], [], [], [], 0
+        for i, br in enumerate(self.pieces):
+            bk = self.events[i - 1].get("back") if 0 < i <= len(self.events) else None
+            if bk is not None and len(bk.rows) > 2:
+                # the piece continued back to the event: its rows reversed, then the
+                # piece (row 0, the restart orbit, once); without its last row, the
+                # event itself on the new sequence (a segment of length zero: the
+                # previous piece ends on it) and the points located there
+                nb = len(bk.rows) - 1
+                at = bk.rows[-1][self.parameter]
+                while nb > 1 and abs(bk.rows[nb - 1][self.parameter] - at) <= 1e-9 * max(
+                        1.0, abs(at)):
+                    nb -= 1                 # the other points located at the event
+                rows += [dict(r, piece=i) for r in bk.rows[nb - 1:0:-1]]
+                points += list(bk.points[nb - 1:0:-1])
+                specials += [dataclasses.replace(q, index=off + nb - 1 - q.index)
+                             for q in bk.special_points if 0 < q.index < nb]
+                off += nb - 1
+            rows += [dict(r, piece=i) for r in br.rows]
+            points += list(br.points)
+            specials += [dataclasses.replace(q, index=q.index + off)
+                         for q in br.special_points]
+            guesses += [dataclasses.replace(q, index=q.index + off) for q in br.guesses]
+            off += len(br.rows)
+        last = self.pieces[-1]
+        return dataclasses.replace(last, status=self.status, message=self.message,
+                                   rows=rows, points=points, special_points=specials,
+                                   guesses=guesses)
 
 
 def _keys(seq: Sequence[Transition]) -> list[tuple[str, str]]:
@@ -1670,6 +1719,14 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
                        "before": sequences[-1], "after": _keys(new.sequence),
                        "orbit": seed, "start": new})
         o, lam = new, (lam_new if path is not None else None)
+        if sw.back:
+            fine = opts.replace(ds=min(opts.ds, sw.restart_step / 2),
+                                ds_max=min(opts.ds_max, sw.restart_step))
+            bk = continue_hybrid(o, name, path=path, value=lam, direction=-d, options=fine,
+                                 param_scale=param_scale, progress=progress)
+            events[-1]["back"] = bk
+            events[-1]["value_back"] = (float(bk.rows[-1][name]) if
+                                        _ending_event(bk) is not None else None)
     else:
         end = {"reason": "max_pieces", "value": events[-1]["value"] if events else np.nan,
                "message": f"stopped after {sw.max_pieces} segment sequences "
@@ -1682,7 +1739,7 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
     status = last.status if end["reason"] == "branch" else (
         Status.SUCCESS if end["reason"] in ("sliding", "range", "max_pieces")
         else Status.STRUCTURE_MISMATCH)
-    msg = (f"{len(pieces)} segment sequence(s), {len(events)} change(s) "
+    msg = (f"{len(pieces)} segment sequence(s), {len(events)} change(s)"
            + "".join(f"; {e['kind']} at {name} = {e['value']:.10g}: {len(e['before'])} -> "
                      f"{len(e['after'])} segments" for e in events)
            + f"; end: {end['message']}")

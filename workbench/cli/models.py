@@ -254,6 +254,11 @@ def cmd_continue(args) -> int:
     if not isinstance(model, Model):            # a model with switching surfaces
         return cmd_continue_hybrid(args, model, t0)
     model.parameters.index(args.param)
+    for flag, v in (("--mode", args.mode), ("--transient", args.transient),
+                    ("--on-event", args.on_event)):
+        if v is not None:
+            raise bad(flag, v, "not given: it applies to a model with switching surfaces "
+                      "only")
     lo, hi = (as_float("--range", v) for v in args.range)
     if not lo < hi:
         raise bad("--range", f"{args.range[0]} {args.range[1]}", "LO HI with LO < HI")
@@ -416,11 +421,14 @@ def cmd_continue_hybrid(args, model, t0: float) -> int:
     if orbit.status == "success":
         direction = "both" if lo < value0 < hi else (1 if value0 == lo else -1)
         br = continue_cycles(model, args.param, orbit, (lo, hi), options=opts,
-                             direction=direction, progress=say)
+                             direction=direction, on_event=args.on_event or "stop",
+                             switching=hy.SwitchOptions(back=True) if args.on_event == "switch"
+                             else None, progress=say)
     src = Path(args.file).read_bytes()
     settings = {"file": str(args.file), "file_sha256": hashlib.sha256(src).hexdigest(),
                 "param": args.param, "range": [lo, hi], "start": how,
-                "start_value": value0, "given": {**cont, **hk},
+                "start_value": value0, "on_event": args.on_event or "stop",
+                "given": {**cont, **hk},
                 "hybrid": hopts.to_dict(), "continuation": opts.to_dict()}
     res = hybrid_result(model, args.param, (lo, hi), orbit, br, sets, settings,
                         figures=not args.no_figures,
@@ -428,6 +436,11 @@ def cmd_continue_hybrid(args, model, t0: float) -> int:
     folder = write(res, out, None, sets, False, sys.argv, figures=not args.no_figures)
     report(res, folder, "")
     return 0 if res.success else 1
+
+
+#: orbits with a segment shorter than this fraction of the period are not re-checked by
+#: simulation (its step must stay below the shortest segment)
+SHORT = 1e-3
 
 
 def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
@@ -469,12 +482,20 @@ def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
 
     mname = literal(model.name)
     checks, rows, specials, sim = [], [], [], []
+    n_short = 0
     if br is not None:
         rows = br.rows
         specials = [s for s in br.special_points if s.kind != "BOUND"]
         for pt in br.points:
-            sim.append(hy.recheck(pt.orbit(), periods=recheck_periods)
-                       if pt is not None else None)
+            o = pt.orbit() if pt is not None else None
+            # a step below the shortest segment: a short excursion across a surface
+            # (next to a grazing) falls between two step ends otherwise; an orbit with
+            # a segment below SHORT of its period is not simulated (too many steps)
+            short = o is not None and float(np.min(o.durations)) < SHORT * o.period
+            n_short += bool(short)
+            sim.append(hy.recheck(o, periods=recheck_periods,
+                                  max_step=float(np.min(o.durations)) / 2)
+                       if o is not None and not short else None)
     done = [s for s in sim if s is not None]
     if done:
         same = all(s["same_sequence"] for s in done)
@@ -484,7 +505,9 @@ def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
             Check(f"every orbit re-checked by event-driven simulation over "
                   f"{recheck_periods} periods: same switching sequence and switching "
                   "times", same and t_err <= 1e-8, t_err, 0.0, 1e-8,
-                  f"{len(done)} orbits; largest switching-time error"),
+                  f"{len(done)} orbits; largest switching-time error"
+                  + (f"; {n_short} orbit(s) with a segment shorter than {SHORT:g} of the "
+                     "period (next to a grazing) not simulated" if n_short else "")),
             Check("every orbit's period by simulation", same and p_err <= 1e-8, p_err,
                   0.0, 1e-8, "largest |T_sim - T|")]
         triv = max(float(r.get("trivial_error", np.inf)) for r in rows)
@@ -536,9 +559,10 @@ def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
                            for s in specials]})
     figs, caps = {}, {}
     if figures and rows:
-        figs["branch"] = lambda: _hybrid_figure(model, par, rows, specials)
+        shown = _shown_state(model, rows)
+        figs["branch"] = lambda: _hybrid_figure(model, par, rows, specials, shown)
         caps["branch"] = (f"Periodic orbits of {mname} with switching in {math(par)}: (a) "
-                          f"the period, (b) the maximum and minimum of {math(model.states[0])}"
+                          f"the period, (b) the maximum and minimum of {math(shown)}"
                           " over the orbit; stable solid, unstable dashed, special points "
                           "marked with their kind.")
     return ProblemResult(
@@ -551,17 +575,36 @@ def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
         timings=dict(timings or {}))
 
 
-def _hybrid_figure(model, par, rows, specials):
-    """The period and the first state's range along a hybrid branch."""
+def _shown_state(model, rows) -> str:
+    """The state drawn in a hybrid branch's panel (b): the one whose maximum and minimum
+    move most along the branch relative to its range (the first on a tie)."""
+    import numpy as np
+
+    def spread(s):
+        hi, lo = (np.array([r[f"{s}_{e}"] for r in rows]) for e in ("max", "min"))
+        size = max(float(hi.max() - lo.min()), 1e-300)
+        return float(max(np.ptp(hi), np.ptp(lo))) / size
+
+    return max(model.states, key=lambda s: (spread(s), -model.states.index(s)))
+
+
+def _hybrid_figure(model, par, rows, specials, s0: str):
+    """The period and one state's range (``s0``) along a hybrid branch."""
     from ..plotting import figure, mark_point, plot_segments
 
-    x = [r[par] for r in rows]
-    st = [r["stable"] for r in rows]
-    s0 = model.states[0]
     fig, ax = figure(1, 2, "page", 2.4)
-    plot_segments(ax[0, 0], x, [r["period"] for r in rows], st, label="period")
-    plot_segments(ax[0, 1], x, [r[f"{s0}_max"] for r in rows], st, label="max")
-    plot_segments(ax[0, 1], x, [r[f"{s0}_min"] for r in rows], st, label="min", lw=0.8)
+    # one curve per segment sequence (a family across sequence changes: rows' 'piece')
+    pieces = sorted({r.get("piece", 0) for r in rows})
+    for k in pieces:
+        rk = [r for r in rows if r.get("piece", 0) == k]
+        x, st = [r[par] for r in rk], [r["stable"] for r in rk]
+        lab = k == pieces[0]
+        plot_segments(ax[0, 0], x, [r["period"] for r in rk], st,
+                      label="period" if lab else "")
+        plot_segments(ax[0, 1], x, [r[f"{s0}_max"] for r in rk], st,
+                      label="max" if lab else "")
+        plot_segments(ax[0, 1], x, [r[f"{s0}_min"] for r in rk], st,
+                      label="min" if lab else "", lw=0.8)
     for s in specials:
         r = rows[s.index]
         mark_point(ax[0, 0], r[par], r["period"], s.kind, s.kind)
@@ -614,6 +657,10 @@ def add(sub) -> None:
     p.add_argument("--transient", type=float, metavar="T", help="a model with switching "
                    "surfaces: simulated time before the orbit is read off (default: the "
                    "file's start() or 50)")
+    p.add_argument("--on-event", choices=("stop", "switch"), help="a model with switching "
+                   "surfaces: where the segment sequence changes (grazing, a vanishing "
+                   "segment, the onset of sliding) the branch ends (stop, the default) or "
+                   "goes on with the new sequence (switch)")
     p.add_argument("--no-figures", action="store_true", help="write no figures (faster)")
     p.add_argument("--out", help="results folder (default results/continue-MODEL)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
