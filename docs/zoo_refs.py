@@ -715,6 +715,56 @@ def wilson_cowan():
                         mumax=1e12, max_steps=800)]
 
 
+@model
+def goodwin():
+    s = 2 ** (1 / 12)
+    return [hopf_family("goodwin", [0.25 * s, 0.5 * s, s], 3 * 0.125 * s, (0.1, 2.0), j=0,
+                        ds=0.05)]
+
+
+@model
+def schnakenberg():
+    out = []
+    for b in (0.10914884844, 0.77888506629):
+        u = 0.1 + b
+        out.append(hopf_family("schnakenberg", [u, b / u ** 2], b, (0.05, 1.2), j=0,
+                               ds=0.02, tmax=200, mumax=1e9, max_steps=600))
+    return out
+
+
+@model
+def brusselator_1e4():
+    return [hopf_family("brusselator_1e4", [1.5e4, 1e4], 3.25, (1.5, 4.5), ds=0.1)]
+
+
+@model
+def brusselator_micro():
+    return [hopf_family("brusselator_micro", [1.5e-6, 1e-6], 3.25, (1.5, 4.5), ds=0.1)]
+
+
+@model
+def abc():
+    """The four Hopf points (Newton from AUTO's 6-digit labels; no families: the cycles'
+    folds are AUTO-07p's)."""
+    F = Field("abc")
+    for d in (0.204185, 0.229839, 0.259958, 0.346208):
+        x = np.zeros(3)
+        for dd in np.linspace(0.0, d, 400)[1:]:      # follow the equilibrium from 0
+            x = F.equilibrium(x, dd)
+        x, p, om, l1 = F.hopf(x, d)
+        print(f"abc: HB at D = {p:.16g}, omega = {om:.15g}, l1 = {l1:.12g} "
+              f"({'supercritical' if l1 < 0 else 'subcritical'})")
+    return []
+
+
+@model
+def chen():
+    c = 20.070387644925646
+    x = np.sqrt(3 * (2 * c - 35))
+    return [hopf_family("chen", [x, x, 2 * c - 35], c, (10.0, 25.0), j=0, ds=0.1, tmax=40,
+                        mumax=1e9)]
+
+
 def summary(out):
     res = []
     for fam in out:
