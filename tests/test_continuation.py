@@ -499,3 +499,93 @@ def test_a_zero_pivot_of_the_condensed_kernel_ends_a_cycle_branch_with_its_point
     np.testing.assert_allclose(br.column("x_max")[1:], np.sqrt(alpha), rtol=2e-3)
     (user,) = br.specials("USER")
     assert user.parameter == pytest.approx(0.25, abs=1e-12)
+
+
+def test_no_fold_of_cycles_in_the_rounding_at_a_homoclinic_end():
+    """Next to a homoclinic orbit whose saddle has real eigenvalues the parameter
+    converges monotonically, p - p_hom ~ exp(-lambda_u T), and a family that ends
+    'homoclinic' must not report the tangent's turn in the rounding as a fold (Chen's
+    system at c = 19.680160975, 6.5e-10 from the end, multipliers lost: AUTO-07p's c is
+    monotone there).  A fold on an accurate orbit just as close (a stable family turning
+    before its loop, AUTO's ab) and a fold far from the end on a lost-multiplier orbit
+    (a canard) stay."""
+    opts = K.ContinuationOptions()
+
+    def run(p_fold, accurate, end=19.6801609759638):
+        rows = [{"accurate": True}, {"accurate": accurate, "special": "LPC"},
+                {"accurate": False}]
+        specials = [K._special("HB", 0, 20.07), K._special("LPC", 1, p_fold)]
+        notes: list = []
+        K._drop_homoclinic_folds(specials, rows, end, opts, notes, "c")
+        return [s.kind for s in specials], notes
+
+    kinds, notes = run(19.680160975313363, accurate=False)
+    assert kinds == ["HB"] and "homoclinic end" in notes[0]
+    assert run(19.680160975313363, accurate=True)[0] == ["HB", "LPC"]
+    assert run(19.6812, accurate=False)[0] == ["HB", "LPC"]     # 5e-5 from the end
+    # the bound is 100 tol relative to max(1, |p|): 1.97e-7 at p = 19.68
+    assert run(19.6801609759638 + 1.9e-7, accurate=False)[0] == ["HB"]
+    assert run(19.6801609759638 + 2.1e-7, accurate=False)[0] == ["HB", "LPC"]
+
+
+def _brusselator(scale):
+    import casadi as ca
+    S = scale
+    x, y = ca.SX.sym("X"), ca.SX.sym("Y")
+    a, b = ca.SX.sym("a"), ca.SX.sym("b")
+    return wb.Model.from_expressions(
+        name="brusselator-scaled", states={"X": x, "Y": y},
+        parameters={"b": (b, 1.5), "a": (a, 1.5)},
+        rhs=[a * S - (b + 1) * x + x ** 2 * y / S ** 2, b * x - x ** 2 * y / S ** 2])
+
+
+def test_a_model_in_units_of_1e4_continues_as_the_unscaled_one():
+    """The Brusselator with X = S x, Y = S y, S = 1e4 (concentrations of order 1e4): the
+    collocation residual's rounding level (eps times its largest row's terms, ~1e-8
+    here) lies above the corrector's tol = 1e-10, and every cycle step failed at
+    b = 3.534 (step_failed, residual stalled at 3.3e-10).  A step whose residual is
+    within that level has converged as far as the arithmetic allows and is accepted:
+    the branch reaches b = 4.5 with the unscaled branch's period there (the scaling
+    leaves T unchanged), HB at the closed form b = 1 + a^2."""
+    out = {}
+    for scale in (1.0, 1.0e4):
+        res = wb.analyse(_brusselator(scale), "b", [1.5 * scale, scale], (1.5, 4.5))
+        assert res.success, res.message
+        cyc = [br for _lab, _frm, br in res.branches if br.kind == "cycle"]
+        assert len(cyc) == 1 and cyc[0].success, cyc[0].message
+        hb = [sp for _l, _f, br in res.branches if br.kind == "equilibrium"
+              for sp in br.special_points if sp.kind == "HB"]
+        assert len(hb) == 1 and hb[0].parameter == pytest.approx(3.25, rel=1e-12)
+        assert cyc[0].rows[-1]["b"] == pytest.approx(4.5, rel=1e-14)
+        out[scale] = cyc[0].rows[-1]["period"]
+    # the same steps on the same branch: T at b = 4.5 to the corrector's accuracy
+    assert out[1.0e4] == pytest.approx(out[1.0], rel=1e-9)
+
+
+def test_the_mesh_grows_where_the_error_stays_above_mesh_tol_after_re_spacing():
+    """x' = x (1 - r^2) - w y (1 - k x), y' = y (1 - r^2) + w x (1 - k x): the orbit is
+    the unit circle at every k, travelled at the speed w (1 - k cos theta), so
+    T = 2 pi / (w sqrt(1 - k^2)) (closed form), and as k -> 1 it needs an ever more
+    graded mesh.  The estimate after re-spacing, taken on the regridded orbit before it
+    is solved, stayed below mesh_tol = 1e-5 while the solved rows reached 3e-5 on the
+    40 intervals (the mesh never grew; T 1.8e-9 off at k = 0.999).  The solved orbit's
+    own error on an equidistributed mesh now counts too: the mesh grows, the last rows
+    are within mesh_tol and T within 1e-9 of the closed form on every row."""
+    import casadi as ca
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    k, w = ca.SX.sym("k"), ca.SX.sym("omega")
+    r2 = x * x + y * y
+    m = wb.Model.from_expressions(
+        name="graded-circle", states={"x": x, "y": y},
+        parameters={"k": (k, 0.0), "omega": (w, 1.0)},
+        rhs=[x * (1 - r2) - w * y * (1 - k * x), y * (1 - r2) + w * x * (1 - k * x)])
+    t = np.linspace(0, 2 * np.pi, 200)
+    orb = C.solve_orbit(m, (t, np.c_[np.cos(t), np.sin(t)], 2 * np.pi),
+                        {"k": 0.0, "omega": 1.0})
+    br = wb.continue_cycles(m, "k", orb, (0.0, 0.999))
+    assert br.success and br.rows[-1]["k"] == pytest.approx(0.999, rel=1e-12)
+    kk, T = br.column("k"), br.column("period")
+    np.testing.assert_allclose(T, 2 * np.pi / np.sqrt(1 - kk ** 2), rtol=1e-9)
+    tol = C.CollocationOptions().mesh_tol
+    assert max(r["ntst"] for r in br.rows) > 40
+    assert all(r["mesh_error"] <= tol for r in br.rows[-10:])

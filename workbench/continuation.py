@@ -834,6 +834,8 @@ class CycleProblem(BranchProblem):
         self._last_shift = np.inf
         self._rec_lin: col.Linearisation | None = None
         self._indicator: tuple = (None, None, None)
+        #: whether the mesh is the result of an equidistribution (:meth:`remesh`)
+        self._respaced = False
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
     def params(self, lam: float) -> np.ndarray:
@@ -896,6 +898,14 @@ class CycleProblem(BranchProblem):
         new = col.equidistribute(old_sys, z[:-1], old_mesh, ind=ind)
         sysn = old_sys
         err = col.mesh_error(old_sys, col.regrid(old_sys, z[:-1], old_mesh, old_sys, new), new)
+        if self._respaced:
+            # the present mesh is itself equidistributed, and the orbit was solved on it:
+            # its own error is what re-spacing achieves (the estimate on the regridded,
+            # unsolved orbit above underrates it: Hodgkin-Huxley's rows at 1e-5 to 8e-5
+            # on 40 intervals while it stayed below mesh_tol = 1e-5, so the mesh never
+            # grew and the fold at I = 6.2603 was 9.2e-7 off)
+            err = max(err, col.mesh_error(old_sys, z[:-1], old_mesh, ind))
+        self._respaced = True
         N, d = old_sys.N, old_sys.d
         if err > self.opts.mesh_tol and N < self.ntst_max:
             grow = max(1.5, 1.1 * (err / self.opts.mesh_tol) ** (1.0 / (d + 1)))
@@ -1319,10 +1329,13 @@ def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndar
     of the model's right-hand side, a singular factorisation): that, and a non-finite
     solution, is an unconverged report with the reason in ``failure``.
 
-    With ``floor`` (the location of special points), an iteration that ends above
-    ``tol`` but with its best residual within the residual's own rounding bound
-    (:meth:`BranchProblem.residual_floor`) has converged as far as the arithmetic
-    allows, and counts as converged.  Next to a branch point of cycles, where the
+    With ``floor`` (the steps of a branch and the location of special points), an
+    iteration that ends above ``tol`` but with its best residual within the residual's
+    own rounding bound (:meth:`BranchProblem.residual_floor`) has converged as far as
+    the arithmetic allows, and counts as converged.  On a model in units of 1e4 (the
+    Brusselator with X = 1e4 x) that bound is ~1e-8 and the cycles' steps stalled at
+    3.3e-10 against tol = 1e-10 until every step failed (step_failed at b = 3.534); the
+    steps use the bound too since.  Next to a branch point of cycles, where the
     bordered matrix is nearly singular, the residual of a large-scaled model stalls
     there (gritli-bifurcation's wheel angle of 6e3: a bound of 1e-10 on the phase row
     against tol = 1e-10), and whether the tolerance is met was a matter of rounding (the
@@ -1443,7 +1456,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         """One step of length ds from (z, t): the accepted point and what goes with it,
         or the reason (a string) why the step failed."""
         zpred = z + ds * t
-        rep = _corrector(problem, zpred, t, W, opts, lu)
+        rep = _corrector(problem, zpred, t, W, opts, lu, floor=True)
         if not rep.converged:
             return _Failed("corrector", rep.failure or "no convergence", rep.residual)
         dist = wnorm(rep.w - zpred)
@@ -1600,6 +1613,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         end = problem.ended(znew, rec, opts)
         if end is not None:
             status, msg = Status.of(end[0]), end[1]
+            if end[0] == "homoclinic":
+                _drop_homoclinic_folds(specials, rows, znew[-1], opts, notes, problem.name)
             break
         if bound is None and not problem.inside(znew):
             status, msg = Status.SUCCESS, (f"{problem.exit_message(znew)} after "
@@ -1788,6 +1803,32 @@ def _fold_pair_below_resolution(specials: list, kind: Any, value: float,
     if kind not in ("LP", "LPC") or not specials or specials[-1].kind != kind:
         return False
     return abs(specials[-1].parameter - value) <= 100 * opts.tol * max(1.0, abs(value))
+
+
+def _drop_homoclinic_folds(specials: list, rows: list, end: float,
+                           opts: ContinuationOptions, notes: list, name: str) -> None:
+    """Drop the folds of cycles (LPC) a family located just before its homoclinic end
+    on orbits whose multipliers are lost (row not ``accurate``) and whose parameter is
+    within 100 ``tol`` (relative to max(1, |end|)) of the end's.
+
+    There the parameter has converged to the homoclinic value exponentially,
+    p - p_hom ~ exp(-lambda_u T), to below what the corrector resolves, and a sign change
+    of the tangent's parameter component is rounding, not a fold; with the multipliers
+    lost, no second multiplier at 1 can confirm it.  (A fold on an accurate orbit next to
+    the loop, as where a stable family must turn before a loop of positive saddle
+    quantity, is kept: its multipliers confirmed it.)  A no-op unless the family ended
+    'homoclinic'."""
+    while specials and specials[-1].kind == "LPC" and specials[-1].located:
+        sp = specials[-1]
+        row = rows[sp.index] if 0 <= sp.index < len(rows) else {}
+        if row.get("accurate", True) or (
+                abs(sp.parameter - end) > 100 * opts.tol * max(1.0, abs(end))):
+            return
+        specials.pop()
+        row.pop("special", None)
+        notes.append(f"an LPC at {name} = {sp.parameter:.12g}, {abs(sp.parameter - end):.1e} "
+                     "from the homoclinic end, on an orbit whose multipliers are lost: the "
+                     "parameter's turn is rounding, not reported")
 
 
 def _user_stop(opts: ContinuationOptions, problem: BranchProblem, rec: dict) -> str:
