@@ -765,6 +765,20 @@ def chen():
                         mumax=1e9)]
 
 
+@model
+def abc_cycles():
+    """The two cycle families of abc by shooting, from HB1 and from HB2 (their folds)."""
+    F = Field("abc")
+    out = []
+    for d in (0.2041845357006137, 0.2298390376484667):
+        x = np.zeros(3)
+        for dd in np.linspace(0.0, d, 400)[1:]:
+            x = F.equilibrium(x, dd)
+        out.append(hopf_family("abc", x, d, (0.0, 0.4), j=0, ds=0.02, tmax=100,
+                               mumax=1e9, max_steps=600))
+    return out
+
+
 def summary(out):
     res = []
     for fam in out:

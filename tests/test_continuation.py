@@ -589,3 +589,82 @@ def test_the_mesh_grows_where_the_error_stays_above_mesh_tol_after_re_spacing():
     tol = C.CollocationOptions().mesh_tol
     assert max(r["ntst"] for r in br.rows) > 40
     assert all(r["mesh_error"] <= tol for r in br.rows[-10:])
+
+
+def test_a_closed_branch_ends_back_at_its_first_point():
+    """x' = x^2 + mu^2 - 1, y' = -y: the equilibria are the unit circle in (x, mu), a
+    closed branch with folds at mu = +-1 (closed form), inside the range [-2, 2].  It
+    ends where it comes back to its first point (status success, one round: the folds
+    once each) instead of going round until max_steps."""
+    import casadi as ca
+    x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+    m = wb.Model.from_expressions(name="circle", states={"x": x, "y": y},
+                                  parameters={"mu": (mu, 0.0)},
+                                  rhs=[x ** 2 + mu ** 2 - 1, -y])
+    br = K.equilibrium_branch(m, "mu", [1.0, 0.0], {"mu": 0.0},
+                              options=K.ContinuationOptions(p_min=-2.0, p_max=2.0))
+    assert br.success and "closed loop" in br.message, br.message
+    lps = sorted(s.parameter for s in br.specials("LP"))
+    assert len(lps) == 2 and lps[0] == pytest.approx(-1, abs=1e-9) \
+        and lps[1] == pytest.approx(1, abs=1e-9)
+    x_, mu_ = np.array([r["x"][0] for r in br.rows]), br.column("mu")
+    np.testing.assert_allclose(x_ ** 2 + mu_ ** 2, 1.0, atol=1e-9)
+
+
+def test_an_orbit_collapsed_onto_its_equilibrium_is_no_point_of_the_family():
+    """A step that lands on a constant solution (amplitude 1e-10 of the family's
+    largest: the equilibrium solves the periodic problem for every period) is refused
+    and retried; an orbit at 1e-3 of the largest, next to a Hopf end, is kept."""
+    from types import SimpleNamespace
+
+    stub = SimpleNamespace(amplitude_max=2.0,
+                           _amplitude=lambda row: row["amp"])
+
+    def off(amp):
+        return K.CycleProblem.off_branch(stub, {"amp": amp})
+
+    assert "collapsed" in off(2e-10)
+    assert off(2e-3) == ""
+    stub.amplitude_max = 0.0                 # the first orbit: nothing to compare with
+    assert off(0.0) == ""
+
+
+def test_two_enzyme_cells_fold_only_where_the_jacobian_is_singular():
+    """Two diffusively coupled cells with substrate inhibition (AUTO-07p's demo enz, mu
+    = 0): the asymmetric branches from the two pitchforks form a closed loop that
+    crosses the symmetric branch at both.  Closed forms on the symmetric branch (rho R'(s)
+    = -1: LP, -3: BP, R(s) = s / (1 + s + s^2), rho = 100).  Where a step of the loop
+    crossed a pitchfork, the correctors of the fold's location converged onto the
+    symmetric branch for part of the bracket and Brent's method closed on that jump: four
+    "LP" within 5e-3 of the pitchforks with the tangent's s0 component still 1e-3 to 0.2,
+    and F_x not singular (smallest singular value 2e-6 to 0.05).  Now the sign change of
+    a jump locates nothing, every fold has a singular F_x, and the loop branches end back
+    at their first point (they went round until max_steps)."""
+    import casadi as ca
+    s1, s2, s0 = ca.SX.sym("s1"), ca.SX.sym("s2"), ca.SX.sym("s0")
+
+    def r(s):
+        return s / (1 + s + s ** 2)
+    rhs = [(s0 - s1) + (s2 - s1) - 100 * r(s1), (s0 - s2) + (s1 - s2) - 100 * r(s2)]
+    m = wb.Model.from_expressions(name="enz", states={"s1": s1, "s2": s2},
+                                  parameters={"s0": (s0, 0.0)}, rhs=rhs)
+    jac = ca.Function("J", [ca.vertcat(s1, s2), s0],
+                      [ca.jacobian(ca.vertcat(*rhs), ca.vertcat(s1, s2))])
+
+    def closed(c):      # s0 where 100 R'(s) = -c on the symmetric branch, s > 1
+        q = np.polyadd(c * np.polymul([1.0, 1.0, 1.0], [1.0, 1.0, 1.0]), [-100.0, 0, 100.0])
+        ss = [z.real for z in np.roots(q) if abs(z.imag) < 1e-12 and z.real > 1]
+        return sorted(s + 100 * s / (1 + s + s * s) for s in ss)
+
+    res = wb.analyse(m, "s0", [0.0, 0.0], (0.0, 40.0))
+    assert res.success, res.message
+    lp = [p for p in res.special_points() if p["kind"] == "LP"]
+    bp = sorted(p["s0"] for p in res.special_points() if p["kind"] == "BP")
+    np.testing.assert_allclose(bp, closed(3.0), rtol=1e-10)
+    sym = sorted(p["s0"] for p in lp if abs(p["x"]["s1"] - p["x"]["s2"]) < 1e-8)
+    np.testing.assert_allclose(sym, closed(1.0), rtol=1e-10)
+    for p in lp:
+        assert min(abs(p["s0"] - b) for b in bp) > 0.05, p
+        J = np.asarray(jac([p["x"]["s1"], p["x"]["s2"]], p["s0"]))
+        assert np.linalg.svd(J, compute_uv=False)[-1] < 1e-8, p
+    assert len(lp) == 6          # 2 symmetric, 2 on each asymmetric half (AUTO-07p)

@@ -573,6 +573,12 @@ class BranchProblem:
         (a row that is not accurate enough for it never brackets a special point)."""
         return True
 
+    def off_branch(self, row: dict) -> str:
+        """Why the corrected point of a step, recorded as ``row``, is no point of this
+        branch (the step fails and is retried shorter), or ''.  None by default;
+        :meth:`CycleProblem.off_branch`: an orbit collapsed onto its equilibrium."""
+        return ""
+
     def ended(self, z: np.ndarray, row: dict, options: "ContinuationOptions | None" = None
               ) -> tuple[str, str] | None:
         """(status, message) when the branch ends at the accepted point z (its row), or
@@ -1110,6 +1116,19 @@ class CycleProblem(BranchProblem):
         return bool((ratio > 10 and big > self.opts.monodromy_max) or (
             ratio > 2 and (row.get("mesh_error") or 0.0) > 100 * self.opts.accuracy_mesh_tol))
 
+    def off_branch(self, row: dict) -> str:
+        """'' unless the orbit's amplitude has collapsed below 1e-6 of the family's
+        largest: a constant solution, the equilibrium, which solves the periodic problem
+        for every period (the corrector fell onto it from a step that passed the family's
+        Hopf end: AUTO's abc, from D = 0.25973 next to HB3 at 0.25996 onto the
+        equilibrium at D = 0.2588139, whose period then grew to 286 at constant D).  The
+        step is retried shorter and the family ends at the Hopf point ('hopf_end')."""
+        amp = self._amplitude(row)
+        if self.amplitude_max > 0 and amp <= 1e-6 * self.amplitude_max:
+            return (f"the orbit collapsed onto the equilibrium (amplitude {amp:.1g}, "
+                    f"{amp / self.amplitude_max:.1g} of the largest)")
+        return ""
+
     def _pd_end(self, z: np.ndarray, lam: str) -> tuple[str, str] | None:
         """'pd_end' where a doubled family shrinks onto the double cover of its parent:
         the largest |x(tau + 1/2) - x(tau)| over the mesh points, relative to each
@@ -1412,6 +1431,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     def wnorm(v):
         return float(np.sqrt(np.sum(W * v * v)))
 
+    z_first, W_first, travelled = z.copy(), W.copy(), 0.0
+
     def tests(zz, tt, rec):
         rec["tests"].update(problem.extra_tests(zz, tt))
         rec["tests"].update({("USER", float(v)): zz[-1] - v for v in opts.stops})
@@ -1500,6 +1521,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         if not (np.all(np.isfinite(tnew)) and np.all(np.isfinite(ttrue))):
             return _Failed("record", "non-finite tangent")
         rec = tests(znew, ttrue, problem.record(znew, rep.lu))
+        off = problem.off_branch(rec)
+        if off:
+            return _Failed("jump", off, dist / ds)
         return {"z": znew, "zpred": zpred, "rep_step": rep_step, "bound": bound,
                 "t": tnew, "ttrue": ttrue, "lu": lu_new, "rec": rec}
 
@@ -1609,6 +1633,12 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         stop = _user_stop(opts, problem, rec)
         if stop:
             status, msg = Status.SUCCESS, f"{stop} after {len(rows)} points (a user stop)"
+            break
+        travelled += float(ds)
+        if _passes_through(z_first, z, znew, W_first, travelled):
+            status, msg = Status.SUCCESS, (
+                f"back at its first point ({problem.name} = {z_first[-1]:.8g}) after "
+                f"{len(rows)} points: the branch is a closed loop")
             break
         end = problem.ended(znew, rec, opts)
         if end is not None:
@@ -1803,6 +1833,25 @@ def _fold_pair_below_resolution(specials: list, kind: Any, value: float,
     if kind not in ("LP", "LPC") or not specials or specials[-1].kind != kind:
         return False
     return abs(specials[-1].parameter - value) <= 100 * opts.tol * max(1.0, abs(value))
+
+
+def _passes_through(z0: np.ndarray, za: np.ndarray, zb: np.ndarray, W: np.ndarray,
+                    travelled: float) -> bool:
+    """Whether the step from ``za`` to ``zb`` passes through the branch's first point
+    ``z0`` (within a quarter of the step's length, in the first point's weighted norm)
+    after the branch has travelled more than five such steps: a closed loop (the
+    asymmetric branch of two coupled enzyme cells, which joins two pitchforks and came
+    round to its start again and again until max_steps).  Points of another size (a
+    cycle's mesh changed) never match."""
+    if not (z0.shape == za.shape == zb.shape):
+        return False
+    step = zb - za
+    length = float(np.sqrt(np.sum(W * step * step)))
+    if not length > 0 or travelled <= 5 * length:
+        return False
+    u = float(np.clip(np.sum(W * (z0 - za) * step) / length ** 2, 0.0, 1.0))
+    d = z0 - (za + u * step)
+    return bool(np.sqrt(np.sum(W * d * d)) <= 0.25 * length)
 
 
 def _drop_homoclinic_folds(specials: list, rows: list, end: float,
@@ -2033,6 +2082,12 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
         raise _NotLocated(_describe(exc)) from None
     if gtol <= 0 and abs(gs) > max(abs(ga), abs(gb)):
         return None      # the sign changed through a pole (l1 at a zero-Hopf point)
+    if gtol <= 0 and abs(gs) > 1e-3 * max(abs(ga), abs(gb)):
+        # the bracket closed on a jump, not a zero: the correctors on either side of s
+        # converged onto different branches (two coupled enzyme cells, where the
+        # asymmetric branch crosses the symmetric one at a pitchfork: an "LP" at
+        # s0 = 34.2186 with the tangent's s0 component still 0.2)
+        return None
     return rep.w, rep
 
 
