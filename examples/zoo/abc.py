@@ -12,12 +12,17 @@ Kuznetsov's l1 (docs/zoo_refs.py abc: 0.2041845357006137, 0.2298390376484667,
 third subcritical; AUTO-07p's labels 0.204185, 0.229839, 0.259958, 0.346208 agree to the
 6 digits it prints, its saved HB rows 0.2298390278, 0.34620849499 to 8e-8 relative, its
 EPSL); no fold of equilibria in D in [0, 0.4] (AUTO: none).  Two cycle
-families, each joining two Hopf points: HB1 -> HB4 with folds (LPC) at D = 0.21369735727
-(T = 7.6110397) and 0.21190326672 (T = 8.2892049), HB2 -> HB3 with one fold at
-D = 0.22496205879 (T = 6.5253106): AUTO-07p (the demo's abc.f90, EPSL = EPSU = 1e-10,
-EPSS 1e-8, NTST 150, ISP 2, ILP 1; the cycle runs from every HB, each family found twice,
-once from each end; no PD or TR label; its "BP" labels at D = 0.25993 are the family
-passing through HB3, the Hopf end, as on selkov).
+families, each joining two Hopf points: HB1 -> HB4 with folds (LPC) at
+D = 0.213697369218615 (T = 7.61103891964) and 0.211903277123424 (T = 8.28920420045), by
+single shooting (docs/zoo_refs.py abc_cycles: DOP853 at 1e-12, the second multiplier at
+1 to 3e-6 there), and HB2 -> HB3 with one fold at D = 0.22496205879 (T = 6.5253106).
+AUTO-07p (the demo's abc.f90, EPSL = EPSU = 1e-10, EPSS 1e-8, NTST 150 and 300 alike,
+ISP 2, ILP 1; the cycle runs from every HB, each family found twice, once from each end;
+no PD or TR label; its "BP" labels at D = 0.25993 are the family passing through HB3,
+the Hopf end, as on selkov) puts the first two folds at 0.21369735727 and 0.21190326672,
+5.6e-8 and 4.9e-8 below the shooting values, as its Hopf points are 4e-8 to 8e-8 off the
+Newton values: the fold at 0.22496205879 is AUTO's, good to about 5e-8 (the workbench:
+0.2249620655, 3.0e-8 above it; with 160 intervals the same to 1e-11).
 """
 
 import casadi as ca
@@ -54,10 +59,12 @@ REFERENCE = [
      "source": "Newton on the Hopf system (docs/zoo_refs.py abc), l1 = +0.8610"},
     {"kind": "HB", "value": 0.3462085216073893, "criticality": "supercritical",
      "source": "Newton on the Hopf system (docs/zoo_refs.py abc), l1 = -0.3025"},
-    {"kind": "LPC", "value": 0.21369735727, "criticality": None,
-     "source": _AUTO.format("7.6110397")},
-    {"kind": "LPC", "value": 0.21190326672, "criticality": None,
-     "source": _AUTO.format("8.2892049")},
+    {"kind": "LPC", "value": 0.213697369218615, "criticality": None,
+     "source": "single shooting (docs/zoo_refs.py abc_cycles), T = 7.61103891964; "
+               "AUTO-07p 0.21369735727"},
+    {"kind": "LPC", "value": 0.211903277123424, "criticality": None,
+     "source": "single shooting (docs/zoo_refs.py abc_cycles), T = 8.28920420045; "
+               "AUTO-07p 0.21190326672"},
     {"kind": "LPC", "value": 0.22496205879, "criticality": None,
      "source": _AUTO.format("6.5253106")},
 ]
