@@ -507,16 +507,17 @@ def test_no_fold_of_cycles_in_the_rounding_at_a_homoclinic_end():
     'homoclinic' must not report the tangent's turn in the rounding as a fold (Chen's
     system at c = 19.680160975, 6.5e-10 from the end, multipliers lost: AUTO-07p's c is
     monotone there).  A fold on an accurate orbit just as close (a stable family turning
-    before its loop, AUTO's ab) and a fold far from the end on a lost-multiplier orbit
-    (a canard) stay."""
+    before its loop, AUTO's ab, |M| < 1e8) and a fold far from the end on a
+    lost-multiplier orbit (a canard) stay."""
     opts = K.ContinuationOptions()
 
     def run(p_fold, accurate, end=19.6801609759638):
-        rows = [{"accurate": True}, {"accurate": accurate, "special": "LPC"},
-                {"accurate": False}]
+        # |M| = 1e17 on Chen's; an accurate orbit's multipliers are there (|M| < 1e8)
+        rows = [{"monodromy_norm": 1.0}, {"monodromy_norm": 1e6 if accurate else 1e17,
+                                          "special": "LPC"}, {"monodromy_norm": 6e19}]
         specials = [K._special("HB", 0, 20.07), K._special("LPC", 1, p_fold)]
         notes: list = []
-        K._drop_homoclinic_folds(specials, rows, end, opts, notes, "c")
+        K._drop_homoclinic_folds(specials, rows, end, opts, notes, "c", 1e8)
         return [s.kind for s in specials], notes
 
     kinds, notes = run(19.680160975313363, accurate=False)
@@ -560,35 +561,6 @@ def test_a_model_in_units_of_1e4_continues_as_the_unscaled_one():
         out[scale] = cyc[0].rows[-1]["period"]
     # the same steps on the same branch: T at b = 4.5 to the corrector's accuracy
     assert out[1.0e4] == pytest.approx(out[1.0], rel=1e-9)
-
-
-def test_the_mesh_grows_where_the_error_stays_above_mesh_tol_after_re_spacing():
-    """x' = x (1 - r^2) - w y (1 - k x), y' = y (1 - r^2) + w x (1 - k x): the orbit is
-    the unit circle at every k, travelled at the speed w (1 - k cos theta), so
-    T = 2 pi / (w sqrt(1 - k^2)) (closed form), and as k -> 1 it needs an ever more
-    graded mesh.  The estimate after re-spacing, taken on the regridded orbit before it
-    is solved, stayed below mesh_tol = 1e-5 while the solved rows reached 3e-5 on the
-    40 intervals (the mesh never grew; T 1.8e-9 off at k = 0.999).  The solved orbit's
-    own error on an equidistributed mesh now counts too: the mesh grows, the last rows
-    are within mesh_tol and T within 1e-9 of the closed form on every row."""
-    import casadi as ca
-    x, y = ca.SX.sym("x"), ca.SX.sym("y")
-    k, w = ca.SX.sym("k"), ca.SX.sym("omega")
-    r2 = x * x + y * y
-    m = wb.Model.from_expressions(
-        name="graded-circle", states={"x": x, "y": y},
-        parameters={"k": (k, 0.0), "omega": (w, 1.0)},
-        rhs=[x * (1 - r2) - w * y * (1 - k * x), y * (1 - r2) + w * x * (1 - k * x)])
-    t = np.linspace(0, 2 * np.pi, 200)
-    orb = C.solve_orbit(m, (t, np.c_[np.cos(t), np.sin(t)], 2 * np.pi),
-                        {"k": 0.0, "omega": 1.0})
-    br = wb.continue_cycles(m, "k", orb, (0.0, 0.999))
-    assert br.success and br.rows[-1]["k"] == pytest.approx(0.999, rel=1e-12)
-    kk, T = br.column("k"), br.column("period")
-    np.testing.assert_allclose(T, 2 * np.pi / np.sqrt(1 - kk ** 2), rtol=1e-9)
-    tol = C.CollocationOptions().mesh_tol
-    assert max(r["ntst"] for r in br.rows) > 40
-    assert all(r["mesh_error"] <= tol for r in br.rows[-10:])
 
 
 def test_a_closed_branch_ends_back_at_its_first_point():
@@ -637,9 +609,9 @@ def test_two_enzyme_cells_fold_only_where_the_jacobian_is_singular():
     crossed a pitchfork, the correctors of the fold's location converged onto the
     symmetric branch for part of the bracket and Brent's method closed on that jump: four
     "LP" within 5e-3 of the pitchforks with the tangent's s0 component still 1e-3 to 0.2,
-    and F_x not singular (smallest singular value 2e-6 to 0.05).  Now the sign change of
-    a jump locates nothing, every fold has a singular F_x, and the loop branches end back
-    at their first point (they went round until max_steps)."""
+    and F_x not singular (smallest singular value 2e-6 to 0.05).  Now a fold is
+    confirmed only where F_x is singular (sigma_min <= 1e-8 sigma_max), and the loop
+    branches end back at their first point (they went round until max_steps)."""
     import casadi as ca
     s1, s2, s0 = ca.SX.sym("s1"), ca.SX.sym("s2"), ca.SX.sym("s0")
 

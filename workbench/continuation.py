@@ -573,6 +573,14 @@ class BranchProblem:
         (a row that is not accurate enough for it never brackets a special point)."""
         return True
 
+    def located_ok(self, kind: str, row: dict) -> bool:
+        """Whether a point of test ``kind`` located at ``row`` (after :meth:`confirm`)
+        satisfies its defining condition there, not just a sign change of its test
+        function across a jump.  True by default; :meth:`EquilibriumProblem.located_ok`
+        asks an LP for a singular F_x.  (Not asked of the guesses, which sit on a
+        branch row beside the point.)"""
+        return True
+
     def off_branch(self, row: dict) -> str:
         """Why the corrected point of a step, recorded as ``row``, is no point of this
         branch (the step fails and is retried shorter), or ''.  None by default;
@@ -784,6 +792,19 @@ class EquilibriumProblem(_CasadiProblem):
             return abs(lam[i].imag) > 1e-8 and abs(lam[j].imag) > 1e-8
         return True
 
+    def located_ok(self, kind, row):
+        """A located LP is a fold only where F_x is singular there (its tangent has no
+        parameter component), to the location's accuracy: sigma_min(F_x) ~ 1e-12
+        |[F_x | F_p]| at a located fold.  Where the bracket closed on a jump instead (two
+        coupled enzyme cells: the correctors inside a step across a pitchfork converged
+        onto the symmetric branch for part of it), the "fold" had sigma_min(F_x) = 7e-7
+        to 2e-2 of it and the tangent's parameter component 1e-3 to 0.2."""
+        if kind != "LP":
+            return True
+        G = self._eval(np.concatenate([np.asarray(row["x"], float), [row[self.name]]]))[1]
+        low = np.linalg.svd(G[:, :-1], compute_uv=False)[-1]
+        return bool(low <= 1e-8 * np.linalg.norm(G, 2))
+
 
 class CycleProblem(BranchProblem):
     """Periodic orbits of ``model`` as ``name`` varies, by collocation (module notes).
@@ -840,8 +861,6 @@ class CycleProblem(BranchProblem):
         self._last_shift = np.inf
         self._rec_lin: col.Linearisation | None = None
         self._indicator: tuple = (None, None, None)
-        #: whether the mesh is the result of an equidistribution (:meth:`remesh`)
-        self._respaced = False
         self.set_reference(np.concatenate([w0, [self.pv[self.k]]]))
 
     def params(self, lam: float) -> np.ndarray:
@@ -904,14 +923,6 @@ class CycleProblem(BranchProblem):
         new = col.equidistribute(old_sys, z[:-1], old_mesh, ind=ind)
         sysn = old_sys
         err = col.mesh_error(old_sys, col.regrid(old_sys, z[:-1], old_mesh, old_sys, new), new)
-        if self._respaced:
-            # the present mesh is itself equidistributed, and the orbit was solved on it:
-            # its own error is what re-spacing achieves (the estimate on the regridded,
-            # unsolved orbit above underrates it: Hodgkin-Huxley's rows at 1e-5 to 8e-5
-            # on 40 intervals while it stayed below mesh_tol = 1e-5, so the mesh never
-            # grew and the fold at I = 6.2603 was 9.2e-7 off)
-            err = max(err, col.mesh_error(old_sys, z[:-1], old_mesh, ind))
-        self._respaced = True
         N, d = old_sys.N, old_sys.d
         if err > self.opts.mesh_tol and N < self.ntst_max:
             grow = max(1.5, 1.1 * (err / self.opts.mesh_tol) ** (1.0 / (d + 1)))
@@ -1596,7 +1607,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                     if pt is None:   # the sign changed through a pole, not a zero
                         continue
                     zk, rk = pt
-                    if not (user or problem.confirm(kind, rk)):
+                    if not (user or (problem.confirm(kind, rk)
+                                     and problem.located_ok(kind, rk))):
                         continue
                 except Exception as exc:   # noqa: BLE001 - FAILURES only
                     if not isinstance(exc, _NotLocated) and not _failure(exc):
@@ -1644,7 +1656,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         if end is not None:
             status, msg = Status.of(end[0]), end[1]
             if end[0] == "homoclinic":
-                _drop_homoclinic_folds(specials, rows, znew[-1], opts, notes, problem.name)
+                _drop_homoclinic_folds(specials, rows, znew[-1], opts, notes, problem.name,
+                                       getattr(getattr(problem, "opts", None),
+                                               "monodromy_max", np.inf))
             break
         if bound is None and not problem.inside(znew):
             status, msg = Status.SUCCESS, (f"{problem.exit_message(znew)} after "
@@ -1855,22 +1869,22 @@ def _passes_through(z0: np.ndarray, za: np.ndarray, zb: np.ndarray, W: np.ndarra
 
 
 def _drop_homoclinic_folds(specials: list, rows: list, end: float,
-                           opts: ContinuationOptions, notes: list, name: str) -> None:
+                           opts: ContinuationOptions, notes: list, name: str,
+                           monodromy_max: float) -> None:
     """Drop the folds of cycles (LPC) a family located just before its homoclinic end
-    on orbits whose multipliers are lost (row not ``accurate``) and whose parameter is
-    within 100 ``tol`` (relative to max(1, |end|)) of the end's.
+    on orbits whose multipliers are lost (|M| above ``monodromy_max``) and whose
+    parameter is within 100 ``tol`` (relative to max(1, |end|)) of the end's.
 
     There the parameter has converged to the homoclinic value exponentially,
     p - p_hom ~ exp(-lambda_u T), to below what the corrector resolves, and a sign change
     of the tangent's parameter component is rounding, not a fold; with the multipliers
-    lost, no second multiplier at 1 can confirm it.  (A fold on an accurate orbit next to
-    the loop, as where a stable family must turn before a loop of positive saddle
-    quantity, is kept: its multipliers confirmed it.)  A no-op unless the family ended
-    'homoclinic'."""
+    lost, no second multiplier at 1 can confirm it.  (A fold whose multipliers are still
+    there, as where ab's stable family turns 1e-10 before its loop, |M| < 1e8, is
+    kept.)  A no-op unless the family ended 'homoclinic'."""
     while specials and specials[-1].kind == "LPC" and specials[-1].located:
         sp = specials[-1]
         row = rows[sp.index] if 0 <= sp.index < len(rows) else {}
-        if row.get("accurate", True) or (
+        if not (row.get("monodromy_norm") or 0.0) > monodromy_max or (
                 abs(sp.parameter - end) > 100 * opts.tol * max(1.0, abs(end))):
             return
         specials.pop()
@@ -2082,12 +2096,6 @@ def _locate(problem, z, t, ds, W, opts, g, gtol: float = 0.0, lu=None, noisy: bo
         raise _NotLocated(_describe(exc)) from None
     if gtol <= 0 and abs(gs) > max(abs(ga), abs(gb)):
         return None      # the sign changed through a pole (l1 at a zero-Hopf point)
-    if gtol <= 0 and abs(gs) > 1e-3 * max(abs(ga), abs(gb)):
-        # the bracket closed on a jump, not a zero: the correctors on either side of s
-        # converged onto different branches (two coupled enzyme cells, where the
-        # asymmetric branch crosses the symmetric one at a pitchfork: an "LP" at
-        # s0 = 34.2186 with the tangent's s0 component still 0.2)
-        return None
     return rep.w, rep
 
 

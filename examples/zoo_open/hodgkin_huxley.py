@@ -36,9 +36,10 @@ doubled family from the first PD runs to the second (a period-doubling bubble) a
 there.  The workbench's default mesh (40 intervals throughout, mesh error estimates 1e-5 to
 8e-5 near the fold) puts the
 fold at 6.2603 at 6.260327039, 9.2e-7 from AUTO: a discretisation error (160 intervals
-give 6.26032127454), inside the zoo's 1e-6 with little margin.  Since the mesh also grows
-where the solved orbit's own error on an equidistributed mesh exceeds mesh_tol
-(CycleProblem.remesh), the defaults give 6.260321277066, 4.0e-10 from AUTO (3.9 s CPU).
+give 6.26032127454), inside the zoo's 1e-6 with little margin.  (Growing the mesh also
+where the solved orbit's own error on an equidistributed mesh exceeds mesh_tol gave
+6.260321277066, 4.0e-10 from AUTO, but cost ab its fold of cycles next to the
+homoclinic orbit: docs/zoo.md, "Issue 22's hidden set"; not adopted.)
 
 OPEN (here, not in the zoo, for want of references at depth 2).  Since this session
 ``workbench continue`` on its defaults exits 0 in 5.7 s CPU (before: exit 1 after a
