@@ -499,3 +499,144 @@ def test_a_zero_pivot_of_the_condensed_kernel_ends_a_cycle_branch_with_its_point
     np.testing.assert_allclose(br.column("x_max")[1:], np.sqrt(alpha), rtol=2e-3)
     (user,) = br.specials("USER")
     assert user.parameter == pytest.approx(0.25, abs=1e-12)
+
+
+def test_no_fold_of_cycles_in_the_rounding_at_a_homoclinic_end():
+    """Next to a homoclinic orbit whose saddle has real eigenvalues the parameter
+    converges monotonically, p - p_hom ~ exp(-lambda_u T), and a family that ends
+    'homoclinic' must not report the tangent's turn in the rounding as a fold (Chen's
+    system at c = 19.680160975, 6.5e-10 from the end, multipliers lost: AUTO-07p's c is
+    monotone there).  A fold on an accurate orbit just as close (a stable family turning
+    before its loop, AUTO's ab, |M| < 1e8) and a fold far from the end on a
+    lost-multiplier orbit (a canard) stay."""
+    opts = K.ContinuationOptions()
+
+    def run(p_fold, accurate, end=19.6801609759638):
+        # |M| = 1e17 on Chen's; an accurate orbit's multipliers are there (|M| < 1e8)
+        rows = [{"monodromy_norm": 1.0}, {"monodromy_norm": 1e6 if accurate else 1e17,
+                                          "special": "LPC"}, {"monodromy_norm": 6e19}]
+        specials = [K._special("HB", 0, 20.07), K._special("LPC", 1, p_fold)]
+        notes: list = []
+        K._drop_homoclinic_folds(specials, rows, end, opts, notes, "c", 1e8)
+        return [s.kind for s in specials], notes
+
+    kinds, notes = run(19.680160975313363, accurate=False)
+    assert kinds == ["HB"] and "homoclinic end" in notes[0]
+    assert run(19.680160975313363, accurate=True)[0] == ["HB", "LPC"]
+    assert run(19.6812, accurate=False)[0] == ["HB", "LPC"]     # 5e-5 from the end
+    # the bound is 100 tol relative to max(1, |p|): 1.97e-7 at p = 19.68
+    assert run(19.6801609759638 + 1.9e-7, accurate=False)[0] == ["HB"]
+    assert run(19.6801609759638 + 2.1e-7, accurate=False)[0] == ["HB", "LPC"]
+
+
+def _brusselator(scale):
+    import casadi as ca
+    S = scale
+    x, y = ca.SX.sym("X"), ca.SX.sym("Y")
+    a, b = ca.SX.sym("a"), ca.SX.sym("b")
+    return wb.Model.from_expressions(
+        name="brusselator-scaled", states={"X": x, "Y": y},
+        parameters={"b": (b, 1.5), "a": (a, 1.5)},
+        rhs=[a * S - (b + 1) * x + x ** 2 * y / S ** 2, b * x - x ** 2 * y / S ** 2])
+
+
+def test_a_model_in_units_of_1e4_continues_as_the_unscaled_one():
+    """The Brusselator with X = S x, Y = S y, S = 1e4 (concentrations of order 1e4): the
+    collocation residual's rounding level (eps times its largest row's terms, ~1e-8
+    here) lies above the corrector's tol = 1e-10, and every cycle step failed at
+    b = 3.534 (step_failed, residual stalled at 3.3e-10).  A step whose residual is
+    within that level has converged as far as the arithmetic allows and is accepted:
+    the branch reaches b = 4.5 with the unscaled branch's period there (the scaling
+    leaves T unchanged), HB at the closed form b = 1 + a^2."""
+    out = {}
+    for scale in (1.0, 1.0e4):
+        res = wb.analyse(_brusselator(scale), "b", [1.5 * scale, scale], (1.5, 4.5))
+        assert res.success, res.message
+        cyc = [br for _lab, _frm, br in res.branches if br.kind == "cycle"]
+        assert len(cyc) == 1 and cyc[0].success, cyc[0].message
+        hb = [sp for _l, _f, br in res.branches if br.kind == "equilibrium"
+              for sp in br.special_points if sp.kind == "HB"]
+        assert len(hb) == 1 and hb[0].parameter == pytest.approx(3.25, rel=1e-12)
+        assert cyc[0].rows[-1]["b"] == pytest.approx(4.5, rel=1e-14)
+        out[scale] = cyc[0].rows[-1]["period"]
+    # the same steps on the same branch: T at b = 4.5 to the corrector's accuracy
+    assert out[1.0e4] == pytest.approx(out[1.0], rel=1e-9)
+
+
+def test_a_closed_branch_ends_back_at_its_first_point():
+    """x' = x^2 + mu^2 - 1, y' = -y: the equilibria are the unit circle in (x, mu), a
+    closed branch with folds at mu = +-1 (closed form), inside the range [-2, 2].  It
+    ends where it comes back to its first point (status success, one round: the folds
+    once each) instead of going round until max_steps."""
+    import casadi as ca
+    x, y, mu = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("mu")
+    m = wb.Model.from_expressions(name="circle", states={"x": x, "y": y},
+                                  parameters={"mu": (mu, 0.0)},
+                                  rhs=[x ** 2 + mu ** 2 - 1, -y])
+    br = K.equilibrium_branch(m, "mu", [1.0, 0.0], {"mu": 0.0},
+                              options=K.ContinuationOptions(p_min=-2.0, p_max=2.0))
+    assert br.success and "closed loop" in br.message, br.message
+    lps = sorted(s.parameter for s in br.specials("LP"))
+    assert len(lps) == 2 and lps[0] == pytest.approx(-1, abs=1e-9) \
+        and lps[1] == pytest.approx(1, abs=1e-9)
+    x_, mu_ = np.array([r["x"][0] for r in br.rows]), br.column("mu")
+    np.testing.assert_allclose(x_ ** 2 + mu_ ** 2, 1.0, atol=1e-9)
+
+
+def test_an_orbit_collapsed_onto_its_equilibrium_is_no_point_of_the_family():
+    """A step that lands on a constant solution (amplitude 1e-10 of the family's
+    largest: the equilibrium solves the periodic problem for every period) is refused
+    and retried; an orbit at 1e-3 of the largest, next to a Hopf end, is kept."""
+    from types import SimpleNamespace
+
+    stub = SimpleNamespace(amplitude_max=2.0,
+                           _amplitude=lambda row: row["amp"])
+
+    def off(amp):
+        return K.CycleProblem.off_branch(stub, {"amp": amp})
+
+    assert "collapsed" in off(2e-10)
+    assert off(2e-3) == ""
+    stub.amplitude_max = 0.0                 # the first orbit: nothing to compare with
+    assert off(0.0) == ""
+
+
+def test_two_enzyme_cells_fold_only_where_the_jacobian_is_singular():
+    """Two diffusively coupled cells with substrate inhibition (AUTO-07p's demo enz, mu
+    = 0): the asymmetric branches from the two pitchforks form a closed loop that
+    crosses the symmetric branch at both.  Closed forms on the symmetric branch (rho R'(s)
+    = -1: LP, -3: BP, R(s) = s / (1 + s + s^2), rho = 100).  Where a step of the loop
+    crossed a pitchfork, the correctors of the fold's location converged onto the
+    symmetric branch for part of the bracket and Brent's method closed on that jump: four
+    "LP" within 5e-3 of the pitchforks with the tangent's s0 component still 1e-3 to 0.2,
+    and F_x not singular (smallest singular value 2e-6 to 0.05).  Now a fold is
+    confirmed only where F_x is singular (sigma_min <= 1e-8 sigma_max), and the loop
+    branches end back at their first point (they went round until max_steps)."""
+    import casadi as ca
+    s1, s2, s0 = ca.SX.sym("s1"), ca.SX.sym("s2"), ca.SX.sym("s0")
+
+    def r(s):
+        return s / (1 + s + s ** 2)
+    rhs = [(s0 - s1) + (s2 - s1) - 100 * r(s1), (s0 - s2) + (s1 - s2) - 100 * r(s2)]
+    m = wb.Model.from_expressions(name="enz", states={"s1": s1, "s2": s2},
+                                  parameters={"s0": (s0, 0.0)}, rhs=rhs)
+    jac = ca.Function("J", [ca.vertcat(s1, s2), s0],
+                      [ca.jacobian(ca.vertcat(*rhs), ca.vertcat(s1, s2))])
+
+    def closed(c):      # s0 where 100 R'(s) = -c on the symmetric branch, s > 1
+        q = np.polyadd(c * np.polymul([1.0, 1.0, 1.0], [1.0, 1.0, 1.0]), [-100.0, 0, 100.0])
+        ss = [z.real for z in np.roots(q) if abs(z.imag) < 1e-12 and z.real > 1]
+        return sorted(s + 100 * s / (1 + s + s * s) for s in ss)
+
+    res = wb.analyse(m, "s0", [0.0, 0.0], (0.0, 40.0))
+    assert res.success, res.message
+    lp = [p for p in res.special_points() if p["kind"] == "LP"]
+    bp = sorted(p["s0"] for p in res.special_points() if p["kind"] == "BP")
+    np.testing.assert_allclose(bp, closed(3.0), rtol=1e-10)
+    sym = sorted(p["s0"] for p in lp if abs(p["x"]["s1"] - p["x"]["s2"]) < 1e-8)
+    np.testing.assert_allclose(sym, closed(1.0), rtol=1e-10)
+    for p in lp:
+        assert min(abs(p["s0"] - b) for b in bp) > 0.05, p
+        J = np.asarray(jac([p["x"]["s1"], p["x"]["s2"]], p["s0"]))
+        assert np.linalg.svd(J, compute_uv=False)[-1] < 1e-8, p
+    assert len(lp) == 6          # 2 symmetric, 2 on each asymmetric half (AUTO-07p)

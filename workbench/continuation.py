@@ -573,6 +573,20 @@ class BranchProblem:
         (a row that is not accurate enough for it never brackets a special point)."""
         return True
 
+    def located_ok(self, kind: str, row: dict) -> bool:
+        """Whether a point of test ``kind`` located at ``row`` (after :meth:`confirm`)
+        satisfies its defining condition there, not just a sign change of its test
+        function across a jump.  True by default; :meth:`EquilibriumProblem.located_ok`
+        asks an LP for a singular F_x.  (Not asked of the guesses, which sit on a
+        branch row beside the point.)"""
+        return True
+
+    def off_branch(self, row: dict) -> str:
+        """Why the corrected point of a step, recorded as ``row``, is no point of this
+        branch (the step fails and is retried shorter), or ''.  None by default;
+        :meth:`CycleProblem.off_branch`: an orbit collapsed onto its equilibrium."""
+        return ""
+
     def ended(self, z: np.ndarray, row: dict, options: "ContinuationOptions | None" = None
               ) -> tuple[str, str] | None:
         """(status, message) when the branch ends at the accepted point z (its row), or
@@ -785,6 +799,19 @@ class EquilibriumProblem(_CasadiProblem):
                        key=lambda ij: abs(lam[ij[0]] + lam[ij[1]]))
             return abs(lam[i].imag) > 1e-8 and abs(lam[j].imag) > 1e-8
         return True
+
+    def located_ok(self, kind, row):
+        """A located LP is a fold only where F_x is singular there (its tangent has no
+        parameter component), to the location's accuracy: sigma_min(F_x) ~ 1e-12
+        |[F_x | F_p]| at a located fold.  Where the bracket closed on a jump instead (two
+        coupled enzyme cells: the correctors inside a step across a pitchfork converged
+        onto the symmetric branch for part of it), the "fold" had sigma_min(F_x) = 7e-7
+        to 2e-2 of it and the tangent's parameter component 1e-3 to 0.2."""
+        if kind != "LP":
+            return True
+        G = self._eval(np.concatenate([np.asarray(row["x"], float), [row[self.name]]]))[1]
+        low = np.linalg.svd(G[:, :-1], compute_uv=False)[-1]
+        return bool(low <= 1e-8 * np.linalg.norm(G, 2))
 
 
 class CycleProblem(BranchProblem):
@@ -1108,6 +1135,19 @@ class CycleProblem(BranchProblem):
         return bool((ratio > 10 and big > self.opts.monodromy_max) or (
             ratio > 2 and (row.get("mesh_error") or 0.0) > 100 * self.opts.accuracy_mesh_tol))
 
+    def off_branch(self, row: dict) -> str:
+        """'' unless the orbit's amplitude has collapsed below 1e-6 of the family's
+        largest: a constant solution, the equilibrium, which solves the periodic problem
+        for every period (the corrector fell onto it from a step that passed the family's
+        Hopf end: AUTO's abc, from D = 0.25973 next to HB3 at 0.25996 onto the
+        equilibrium at D = 0.2588139, whose period then grew to 286 at constant D).  The
+        step is retried shorter and the family ends at the Hopf point ('hopf_end')."""
+        amp = self._amplitude(row)
+        if self.amplitude_max > 0 and amp <= 1e-6 * self.amplitude_max:
+            return (f"the orbit collapsed onto the equilibrium (amplitude {amp:.1g}, "
+                    f"{amp / self.amplitude_max:.1g} of the largest)")
+        return ""
+
     def _pd_end(self, z: np.ndarray, lam: str) -> tuple[str, str] | None:
         """'pd_end' where a doubled family shrinks onto the double cover of its parent:
         the largest |x(tau + 1/2) - x(tau)| over the mesh points, relative to each
@@ -1327,10 +1367,13 @@ def _corrector(problem: BranchProblem, zp: np.ndarray, t: np.ndarray, W: np.ndar
     of the model's right-hand side, a singular factorisation): that, and a non-finite
     solution, is an unconverged report with the reason in ``failure``.
 
-    With ``floor`` (the location of special points), an iteration that ends above
-    ``tol`` but with its best residual within the residual's own rounding bound
-    (:meth:`BranchProblem.residual_floor`) has converged as far as the arithmetic
-    allows, and counts as converged.  Next to a branch point of cycles, where the
+    With ``floor`` (the steps of a branch and the location of special points), an
+    iteration that ends above ``tol`` but with its best residual within the residual's
+    own rounding bound (:meth:`BranchProblem.residual_floor`) has converged as far as
+    the arithmetic allows, and counts as converged.  On a model in units of 1e4 (the
+    Brusselator with X = 1e4 x) that bound is ~1e-8 and the cycles' steps stalled at
+    3.3e-10 against tol = 1e-10 until every step failed (step_failed at b = 3.534); the
+    steps use the bound too since.  Next to a branch point of cycles, where the
     bordered matrix is nearly singular, the residual of a large-scaled model stalls
     there (a state of order 10^3 on the orbit: a bound of 1e-10 on the phase row
     against tol = 1e-10), and whether the tolerance is met was a matter of rounding (a
@@ -1407,6 +1450,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
     def wnorm(v):
         return float(np.sqrt(np.sum(W * v * v)))
 
+    z_first, W_first, travelled = z.copy(), W.copy(), 0.0
+
     def tests(zz, tt, rec):
         rec["tests"].update(problem.extra_tests(zz, tt))
         rec["tests"].update({("USER", float(v)): zz[-1] - v for v in opts.stops})
@@ -1451,7 +1496,7 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         """One step of length ds from (z, t): the accepted point and what goes with it,
         or the reason (a string) why the step failed."""
         zpred = z + ds * t
-        rep = _corrector(problem, zpred, t, W, opts, lu)
+        rep = _corrector(problem, zpred, t, W, opts, lu, floor=True)
         if not rep.converged:
             return _Failed("corrector", rep.failure or "no convergence", rep.residual)
         dist = wnorm(rep.w - zpred)
@@ -1495,6 +1540,9 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         if not (np.all(np.isfinite(tnew)) and np.all(np.isfinite(ttrue))):
             return _Failed("record", "non-finite tangent")
         rec = tests(znew, ttrue, problem.record(znew, rep.lu))
+        off = problem.off_branch(rec)
+        if off:
+            return _Failed("jump", off, dist / ds)
         return {"z": znew, "zpred": zpred, "rep_step": rep_step, "bound": bound,
                 "t": tnew, "ttrue": ttrue, "lu": lu_new, "rec": rec}
 
@@ -1567,7 +1615,8 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
                     if pt is None:   # the sign changed through a pole, not a zero
                         continue
                     zk, rk = pt
-                    if not (user or problem.confirm(kind, rk)):
+                    if not (user or (problem.confirm(kind, rk)
+                                     and problem.located_ok(kind, rk))):
                         continue
                 except Exception as exc:   # noqa: BLE001 - FAILURES only
                     if not isinstance(exc, _NotLocated) and not _failure(exc):
@@ -1605,9 +1654,19 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
         if stop:
             status, msg = Status.SUCCESS, f"{stop} after {len(rows)} points (a user stop)"
             break
+        travelled += float(ds)
+        if _passes_through(z_first, z, znew, W_first, travelled):
+            status, msg = Status.SUCCESS, (
+                f"back at its first point ({problem.name} = {z_first[-1]:.8g}) after "
+                f"{len(rows)} points: the branch is a closed loop")
+            break
         end = problem.ended(znew, rec, opts)
         if end is not None:
             status, msg = Status.of(end[0]), end[1]
+            if end[0] == "homoclinic":
+                _drop_homoclinic_folds(specials, rows, znew[-1], opts, notes, problem.name,
+                                       getattr(getattr(problem, "opts", None),
+                                               "monodromy_max", np.inf))
             break
         if bound is None and not problem.inside(znew):
             status, msg = Status.SUCCESS, (f"{problem.exit_message(znew)} after "
@@ -1797,6 +1856,51 @@ def _fold_pair_below_resolution(specials: list, kind: Any, value: float,
     if kind not in ("LP", "LPC") or not specials or specials[-1].kind != kind:
         return False
     return abs(specials[-1].parameter - value) <= 100 * opts.tol * max(1.0, abs(value))
+
+
+def _passes_through(z0: np.ndarray, za: np.ndarray, zb: np.ndarray, W: np.ndarray,
+                    travelled: float) -> bool:
+    """Whether the step from ``za`` to ``zb`` passes through the branch's first point
+    ``z0`` (within a quarter of the step's length, in the first point's weighted norm)
+    after the branch has travelled more than five such steps: a closed loop (the
+    asymmetric branch of two coupled enzyme cells, which joins two pitchforks and came
+    round to its start again and again until max_steps).  Points of another size (a
+    cycle's mesh changed) never match."""
+    if not (z0.shape == za.shape == zb.shape):
+        return False
+    step = zb - za
+    length = float(np.sqrt(np.sum(W * step * step)))
+    if not length > 0 or travelled <= 5 * length:
+        return False
+    u = float(np.clip(np.sum(W * (z0 - za) * step) / length ** 2, 0.0, 1.0))
+    d = z0 - (za + u * step)
+    return bool(np.sqrt(np.sum(W * d * d)) <= 0.25 * length)
+
+
+def _drop_homoclinic_folds(specials: list, rows: list, end: float,
+                           opts: ContinuationOptions, notes: list, name: str,
+                           monodromy_max: float) -> None:
+    """Drop the folds of cycles (LPC) a family located just before its homoclinic end
+    on orbits whose multipliers are lost (|M| above ``monodromy_max``) and whose
+    parameter is within 100 ``tol`` (relative to max(1, |end|)) of the end's.
+
+    There the parameter has converged to the homoclinic value exponentially,
+    p - p_hom ~ exp(-lambda_u T), to below what the corrector resolves, and a sign change
+    of the tangent's parameter component is rounding, not a fold; with the multipliers
+    lost, no second multiplier at 1 can confirm it.  (A fold whose multipliers are still
+    there, as where ab's stable family turns 1e-10 before its loop, |M| < 1e8, is
+    kept.)  A no-op unless the family ended 'homoclinic'."""
+    while specials and specials[-1].kind == "LPC" and specials[-1].located:
+        sp = specials[-1]
+        row = rows[sp.index] if 0 <= sp.index < len(rows) else {}
+        if not (row.get("monodromy_norm") or 0.0) > monodromy_max or (
+                abs(sp.parameter - end) > 100 * opts.tol * max(1.0, abs(end))):
+            return
+        specials.pop()
+        row.pop("special", None)
+        notes.append(f"an LPC at {name} = {sp.parameter:.12g}, {abs(sp.parameter - end):.1e} "
+                     "from the homoclinic end, on an orbit whose multipliers are lost: the "
+                     "parameter's turn is rounding, not reported")
 
 
 def _user_stop(opts: ContinuationOptions, problem: BranchProblem, rec: dict) -> str:
