@@ -471,3 +471,19 @@ def test_string_tick_labels_get_display_names():
     fig.draw_without_rendering()
     assert [t.get_text() for t in ax[0, 0].get_yticklabels()] == ["nominal, 10°",
                                                                    "LMI, dead zone"]
+
+
+def test_the_line_style_changes_at_the_bifurcation_not_at_the_next_point():
+    """A branch stable past its Hopf point (rows: unstable, unstable, the HB row whose
+    computed stability is rounding, stable, stable): the dashed line ends at the HB
+    point and the solid one starts there (branch_table.drawing_stability), not at the
+    next computed point."""
+    from workbench.branch_table import drawing_stability, stability_runs
+
+    rows = [{"stable": False}, {"stable": False}, {"stable": False, "special": "HB"},
+            {"stable": True}, {"stable": True, "special": "UZ"}]
+    st = drawing_stability(rows)
+    assert st == [False, False, None, True, True]
+    assert stability_runs(st) == [(0, 3, False), (2, 5, True)]
+    back = [{"stable": True}, {"stable": True, "special": "LPC"}, {"stable": False}]
+    assert stability_runs(drawing_stability(back)) == [(0, 2, True), (1, 3, False)]

@@ -179,6 +179,31 @@ def stability_runs(stable: Sequence[bool | None]) -> list[tuple[int, int, bool]]
     return runs
 
 
+#: special points where a branch changes stability: their own row is marginal (an
+#: eigenvalue or multiplier on the boundary, its computed sign is rounding)
+MARGINAL = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
+
+
+def drawing_stability(rows: Sequence[Mapping]) -> list[bool | None]:
+    """Return the stability to draw a branch's rows with.
+
+    A row located at a special point where the stability changes (:data:`MARGINAL`) is
+    drawn as unknown (None), so that it joins the run after it and the run before it
+    ends on it (:func:`stability_runs`): the line style changes at the bifurcation, not
+    at the next computed point.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Branch rows with ``stable`` and, at located points, ``special`` (the kind).
+
+    Returns
+    -------
+    list of bool or None
+    """
+    return [None if r.get("special") in MARGINAL else r.get("stable") for r in rows]
+
+
 def drawn_styles(stable: Sequence[bool | None]) -> tuple[str, ...]:
     """Return the styles a branch is drawn with as lines.
 

@@ -717,6 +717,8 @@ def plot_branch(branch, y: str | None = None, ax=None, label: str | None = None,
     """
     import numpy as np
 
+    from .branch_table import drawing_stability
+
     model = branch.problem.model if branch.problem is not None else None
     first = model.states[0] if model is not None else "x"
     if y is None:
@@ -729,7 +731,7 @@ def plot_branch(branch, y: str | None = None, ax=None, label: str | None = None,
         xs = np.array([r[branch.parameter] for r in rows], dtype=float)
         ys = np.array([r.get(y, np.nan) if r.get(y) is not None else np.nan
                        for r in rows], dtype=float)
-        plot_segments(ax, xs, ys, [r.get("stable") for r in rows],
+        plot_segments(ax, xs, ys, drawing_stability(rows),
                       f"{branch.kind} branch" if label is None else label, **kw)
         items = _special_items(branch, xs, ys, ax, labels)
         ax.set_xlabel(_axis_label(branch.parameter))

@@ -590,6 +590,7 @@ def _shown_state(model, rows) -> str:
 
 def _hybrid_figure(model, par, rows, specials, s0: str):
     """The period and one state's range (``s0``) along a hybrid branch."""
+    from ..branch_table import drawing_stability
     from ..plotting import figure, mark_point, plot_segments
 
     fig, ax = figure(1, 2, "page", 2.4)
@@ -597,7 +598,7 @@ def _hybrid_figure(model, par, rows, specials, s0: str):
     pieces = sorted({r.get("piece", 0) for r in rows})
     for k in pieces:
         rk = [r for r in rows if r.get("piece", 0) == k]
-        x, st = [r[par] for r in rk], [r["stable"] for r in rk]
+        x, st = [r[par] for r in rk], drawing_stability(rk)
         lab = k == pieces[0]
         plot_segments(ax[0, 0], x, [r["period"] for r in rk], st,
                       label="period" if lab else "")
