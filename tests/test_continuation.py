@@ -56,6 +56,17 @@ def test_cycle_branch_matches_the_normal_form():
     assert len(user) == 1 and user[0].parameter == pytest.approx(0.25, abs=1e-12)
 
 
+def test_a_user_point_on_the_bound_is_the_bound_point_once():
+    """stops = (0.25, p_max): the branch lands on p_max = 1 to 4e-16 relative, either
+    side of it; the user point there is the BOUND point, not a USER twin of it (the
+    one at 0.25 stays)."""
+    _m, br = _cycle_branch(stops=(0.25, 1.0))
+    assert br.success
+    assert [round(s.parameter, 9) for s in br.specials("USER")] == [0.25]
+    bound = br.specials("BOUND")
+    assert len(bound) == 1 and bound[0].parameter == pytest.approx(1.0, abs=1e-14)
+
+
 def test_weighted_norm_does_not_let_a_large_state_starve_the_step():
     """Rescaling y by 1000 leaves the branch (in scaled units) essentially unchanged."""
     _, a = _cycle_branch(1.0)

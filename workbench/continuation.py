@@ -112,7 +112,8 @@ class ContinuationOptions(Options):
     detect : bool
         Detect and locate special points. Default True.
     stops : tuple of float
-        Parameter values at which a point is located exactly (user points).
+        Parameter values at which a point is located exactly (user points); one on
+        ``p_min`` or ``p_max`` is the BOUND point there.
     locate_tol : float
         Relative tolerance on the arclength when locating events. Default 1e-10.
     predictor : str
@@ -1452,9 +1453,15 @@ def continue_branch(problem: BranchProblem, z0: np.ndarray, t0: np.ndarray,
 
     z_first, W_first, travelled = z.copy(), W.copy(), 0.0
 
+    # a user point on a parameter bound is the BOUND point that ends the branch there
+    # (landed on to 4e-16 relative, either side: a USER twin would be one point twice)
+    user_values = [float(v) for v in opts.stops if not any(
+        np.isfinite(b) and abs(v - b) <= 1e-15 * max(1.0, abs(b))
+        for b in (opts.p_min, opts.p_max))]
+
     def tests(zz, tt, rec):
         rec["tests"].update(problem.extra_tests(zz, tt))
-        rec["tests"].update({("USER", float(v)): zz[-1] - v for v in opts.stops})
+        rec["tests"].update({("USER", v): zz[-1] - v for v in user_values})
         return rec
 
     def add(rec, zz, kind=None, note="", tt=None):
