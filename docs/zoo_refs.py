@@ -733,6 +733,13 @@ def schnakenberg():
 
 
 @model
+def holling_tanner():
+    x = (-0.1 + (0.01 + 0.4) ** 0.5) / 2
+    return [hopf_family("holling_tanner", [x, x], 0.2625157, (0.05, 1.0), j=0, ds=0.02,
+                        tmax=400, mumax=1e9, max_steps=600)]
+
+
+@model
 def brusselator_1e4():
     return [hopf_family("brusselator_1e4", [1.5e4, 1e4], 3.25, (1.5, 4.5), ds=0.1)]
 
