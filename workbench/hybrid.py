@@ -1556,24 +1556,25 @@ class HybridFamily(Result):
         """
         import dataclasses
 
+        from .analysis import both_ways
+
         rows, points, specials, guesses, off = [], [], [], [], 0
         for i, br in enumerate(self.pieces):
             bk = self.events[i - 1].get("back") if 0 < i <= len(self.events) else None
             if bk is not None and len(bk.rows) > 2:
-                # the piece continued back to the event: its rows reversed, then the
-                # piece (row 0, the restart orbit, once); without its last row, the
-                # event itself on the new sequence (a segment of length zero: the
-                # previous piece ends on it) and the points located there
+                # the piece continued back to the event comes first (both_ways: the
+                # restart orbit once), without its last rows: the event itself on the
+                # new sequence (a segment of length zero: the previous piece ends on
+                # it) and the other points located there
                 nb = len(bk.rows) - 1
                 at = bk.rows[-1][self.parameter]
                 while nb > 1 and abs(bk.rows[nb - 1][self.parameter] - at) <= 1e-9 * max(
                         1.0, abs(at)):
-                    nb -= 1                 # the other points located at the event
-                rows += [dict(r, piece=i) for r in bk.rows[nb - 1:0:-1]]
-                points += list(bk.points[nb - 1:0:-1])
-                specials += [dataclasses.replace(q, index=off + nb - 1 - q.index)
-                             for q in bk.special_points if 0 < q.index < nb]
-                off += nb - 1
+                    nb -= 1
+                br = both_ways(dataclasses.replace(
+                    bk, rows=bk.rows[:nb], points=bk.points[:nb],
+                    special_points=[q for q in bk.special_points if q.index < nb],
+                    guesses=[q for q in bk.guesses if q.index < nb]), br)
             rows += [dict(r, piece=i) for r in br.rows]
             points += list(br.points)
             specials += [dataclasses.replace(q, index=q.index + off)
@@ -1656,6 +1657,9 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
     o, lam, d = orbit, value, direction
     end: dict = {}
     nxt = None                     # a piece already continued through an onset of sliding
+    # the steps next to an event (through an onset of sliding, back to an event)
+    fine = opts.replace(ds=min(opts.ds, sw.restart_step / 2),
+                        ds_max=min(opts.ds_max, sw.restart_step))
     for _piece in range(sw.max_pieces):
         br = nxt if nxt is not None else continue_hybrid(
             o, name, path=path, value=lam, direction=d, options=opts,
@@ -1675,8 +1679,6 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
                     f"sliding starts at {name} = {lam_e:.10g}: the family is not followed "
                     "onto the sliding orbits (SwitchOptions.sliding)")}
                 break
-            fine = opts.replace(ds=min(opts.ds, sw.restart_step / 2),
-                                ds_max=min(opts.ds_max, sw.restart_step))
             nxt, on = continue_through_sliding(br, options=fine, progress=progress)
             if nxt is None:
                 end = {"reason": "sliding", "value": lam_e, "orbit": on, "message": (
@@ -1720,8 +1722,6 @@ def _continue_family(orbit, name, path, value, direction, opts, param_scale, pro
                        "orbit": seed, "start": new})
         o, lam = new, (lam_new if path is not None else None)
         if sw.back:
-            fine = opts.replace(ds=min(opts.ds, sw.restart_step / 2),
-                                ds_max=min(opts.ds_max, sw.restart_step))
             bk = continue_hybrid(o, name, path=path, value=lam, direction=-d, options=fine,
                                  param_scale=param_scale, progress=progress)
             events[-1]["back"] = bk

@@ -491,10 +491,10 @@ def hybrid_result(model, par: str, interval, orbit, br, params, settings, *,
             # a step below the shortest segment: a short excursion across a surface
             # (next to a grazing) falls between two step ends otherwise; an orbit with
             # a segment below SHORT of its period is not simulated (too many steps)
-            short = o is not None and float(np.min(o.durations)) < SHORT * o.period
+            shortest = float(np.min(o.durations)) if o is not None else 0.0
+            short = o is not None and shortest < SHORT * o.period
             n_short += bool(short)
-            sim.append(hy.recheck(o, periods=recheck_periods,
-                                  max_step=float(np.min(o.durations)) / 2)
+            sim.append(hy.recheck(o, periods=recheck_periods, max_step=shortest / 2)
                        if o is not None and not short else None)
     done = [s for s in sim if s is not None]
     if done:
