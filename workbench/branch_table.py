@@ -179,9 +179,10 @@ def stability_runs(stable: Sequence[bool | None]) -> list[tuple[int, int, bool]]
     return runs
 
 
-#: special points where a branch changes stability: their own row is marginal (an
-#: eigenvalue or multiplier on the boundary, its computed sign is rounding)
-MARGINAL = ("HB", "LP", "BP", "LPC", "BPC", "PD", "NS")
+#: special points where a branch changes stability, the reported bifurcations: their
+#: own row is marginal (an eigenvalue or multiplier on the boundary, its computed sign
+#: is rounding)
+MARGINAL = REPORTED
 
 
 def drawing_stability(rows: Sequence[Mapping]) -> list[bool | None]:
